@@ -1,0 +1,202 @@
+"""Quasi-static loads on a massless castor (spec section 3).
+
+Ground on castor at C: ``F_C = F_t t + F_n n + F_l l`` and a rolling-resistance
+moment ``M_t t``; vehicle on castor at D: ``F_D`` and ``M_D``. With
+``F_l = -f_r F_n``, ``M_t = -F_l r_w`` and a frictionless swivel bearing
+(``M_D . w = 0``) the moment balance about D gives the closed form::
+
+    F_t = -(M_t (t.w) + F_n (r x n).w + F_l (r x l).w) / (r x t).w,   r = r_C/D
+
+and everything else follows from the force and moment balances. The castor
+puts ``-F_D = F_C`` and ``-M_D`` (about D) on the vehicle.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ._results import ResultMixin
+from .design import FIELDS, Castor, check_array
+from .errors import ParameterError, UndefinedStateError
+from .kinematics import geometry
+
+__all__ = ["Loads", "loads", "MOMENT_ARM_TOL"]
+
+#: |(r_C/D x t).w| below this times the castor's size counts as "no moment arm"
+MOMENT_ARM_TOL = 1e-10
+
+_DESIGN_NAMES = tuple(f.name for f in FIELDS)
+
+
+@dataclass(frozen=True, repr=False)
+class Loads(ResultMixin):
+    """Loads of a castor in quasi-static equilibrium (spec section 3).
+
+    Scalar fields have the broadcast shape of the design and the state;
+    vector fields add a trailing axis of length 3, in the vehicle frame B.
+
+    Attributes
+    ----------
+    lateral_force : ndarray, N
+        F_t, ground on castor along t (positive cant at swivel 0 gives a
+        positive value).
+    longitudinal_force : ndarray, N
+        F_l = -f_r F_n, ground on castor along the rolling direction l.
+    normal_force : ndarray, N
+        F_n, ground on castor along n (the given load).
+    rolling_resistance_moment : ndarray, N m
+        M_t = -F_l r_w, ground on wheel about t.
+    contact_force : ndarray (..., 3), N
+        F_C, the whole ground force on the castor at C.
+    force_on_vehicle : ndarray (..., 3), N
+        -F_D, the force the castor puts on the vehicle at D (equals F_C).
+    moment_on_vehicle : ndarray (..., 3), N m
+        -M_D, the moment the castor puts on the vehicle, about D.
+    swivel_bending_moment : ndarray, N m
+        Magnitude of the part of M_D perpendicular to w (all of M_D, since
+        the swivel bearing is frictionless).
+    wheel_bearing_axial_load : ndarray, N
+        Component along the spin axis s of the force the wheel bearing
+        carries (F_C . s); at F_t = 0 it is sin(camber) F_n.
+    wheel_bearing_radial_load : ndarray, N
+        Magnitude of that force perpendicular to s.
+    camber : ndarray, rad
+        Wheel camber, ``sin(camber) = s.n``.
+    undefined : ndarray of bool
+        True where the equilibrium is undefined (only with
+        ``on_undefined='nan'``; the other fields are NaN there).
+    """
+
+    lateral_force: np.ndarray
+    longitudinal_force: np.ndarray
+    normal_force: np.ndarray
+    rolling_resistance_moment: np.ndarray
+    contact_force: np.ndarray
+    force_on_vehicle: np.ndarray
+    moment_on_vehicle: np.ndarray
+    swivel_bending_moment: np.ndarray
+    wheel_bearing_axial_load: np.ndarray
+    wheel_bearing_radial_load: np.ndarray
+    camber: np.ndarray
+    undefined: np.ndarray
+
+    _VECTORS = ("contact_force", "force_on_vehicle", "moment_on_vehicle")
+
+
+def _cross(a, b):
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def _dot(a, b):
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def moment_arm(castor: Castor, g) -> np.ndarray:
+    """``(r_C/D x t) . w``: the lateral force's moment arm about the swivel axis (m).
+
+    It is also ``(w x r_C/D) . t``, the lateral speed of the contact point per
+    unit swivel rate, which :mod:`castorlab.turning` uses.
+    """
+    return _dot(_cross(g.rC, g.t), g.w)
+
+
+def undefined_mask(castor: Castor, g, arm) -> np.ndarray:
+    """True where the equilibrium is undefined: no moment arm, or the wheel lies flat."""
+    size = castor.wheel_radius + castor.stem_length + castor.trail + np.abs(castor.lateral_trail)
+    return g.flat | (np.abs(arm) <= MOMENT_ARM_TOL * size)
+
+
+def describe_undefined(castor: Castor, mask, states: dict, what: str) -> str:
+    """Message naming the first undefined state's design and state values."""
+    mask = np.asarray(mask)
+    index = np.unravel_index(int(np.argmax(mask)), mask.shape) if mask.ndim else ()
+    values = {**castor.as_dict(), **states}
+    shown = ", ".join(f"{name}={float(np.broadcast_to(v, mask.shape)[index]):.6g}"
+                      for name, v in values.items())
+    count = f"{int(mask.sum())} of {mask.size} states" if mask.ndim else "the state"
+    return (f"{what} undefined at {count}, first at {shown} (SI units): the lateral force has no "
+            "moment arm about the swivel axis ((r_C/D x t).w = 0, e.g. zero trail) or the wheel "
+            "plane is parallel to the ground; pass on_undefined='nan' for NaN with a mask")
+
+
+def check_on_undefined(on_undefined: str) -> None:
+    if on_undefined not in ("raise", "nan"):
+        raise ParameterError(f"on_undefined = {on_undefined!r} is not allowed; use 'raise' or 'nan'")
+
+
+def loads(castor: Castor, swivel, normal_force, rolling_resistance=0.0, *,
+          on_undefined: str = "raise") -> Loads:
+    """Solve the quasi-static equilibrium of spec section 3.
+
+    Parameters
+    ----------
+    castor : Castor
+        The design; its fields broadcast with the state arguments.
+    swivel : float or array_like, rad
+        Swivel angle of the fork.
+    normal_force : float or array_like, N
+        Normal force F_n of the ground on the wheel, >= 0.
+    rolling_resistance : float or array_like, optional
+        Rolling-resistance coefficient f_r >= 0 (dimensionless); default 0.
+    on_undefined : {'raise', 'nan'}, optional
+        What to do where the equilibrium is undefined: raise
+        :class:`~castorlab.errors.UndefinedStateError` (default) naming the
+        offending values, or return NaN there with ``undefined`` set.
+
+    Returns
+    -------
+    Loads
+        Named fields, broadcast over design and state.
+    """
+    check_on_undefined(on_undefined)
+    swivel = check_array("swivel", swivel)
+    fn = check_array("normal_force", normal_force, "nonnegative_force")
+    fr = check_array("rolling_resistance", rolling_resistance, "nonnegative_coefficient")
+    g = geometry(castor, swivel)
+    rw = castor.wheel_radius
+    arm = moment_arm(castor, g)
+    bad = undefined_mask(castor, g, arm)
+    shape = np.broadcast_shapes(np.shape(bad), np.shape(fn), np.shape(fr), castor.shape)
+    if np.any(bad):
+        if on_undefined == "raise":
+            mask = np.broadcast_to(bad, shape)
+            raise UndefinedStateError(
+                describe_undefined(castor, mask, {"swivel": swivel, "normal_force": fn,
+                                                  "rolling_resistance": fr}, "equilibrium"),
+                mask=mask.copy())
+        arm = np.where(bad, np.nan, arm)
+    r, t, l, w = g.rC, g.t, g.l, g.w
+    fl = -fr * fn
+    mt = -fl * rw
+    # (r x n).w with n = b3, and (r x l).w with l horizontal, written out
+    r_n_w = r[1] * w[0] - r[0] * w[1]
+    r_l_w = -r[2] * l[1] * w[0] + r[2] * l[0] * w[1] + (r[0] * l[1] - r[1] * l[0]) * w[2]
+    t_w = t[0] * w[0] + t[1] * w[1]
+    ft = -(mt * t_w + fn * r_n_w + fl * r_l_w) / arm
+    fc = (ft * t[0] + fl * l[0], ft * t[1] + fl * l[1], fn + 0.0 * ft)
+    r_x_f = _cross(r, fc)
+    mv = (mt * t[0] + r_x_f[0], mt * t[1] + r_x_f[1], r_x_f[2])
+    axial = _dot(fc, g.s)
+    total2 = _dot(fc, fc)
+    out = dict(
+        lateral_force=ft, longitudinal_force=fl, normal_force=fn, rolling_resistance_moment=mt,
+        contact_force=fc, force_on_vehicle=fc, moment_on_vehicle=mv,
+        swivel_bending_moment=np.sqrt(_dot(mv, mv)),
+        wheel_bearing_axial_load=axial,
+        wheel_bearing_radial_load=np.sqrt(np.maximum(total2 - axial * axial, 0.0)),
+        camber=np.arcsin(np.clip(g.sin_camber, -1.0, 1.0)))
+    for key, value in out.items():
+        if key in Loads._VECTORS:
+            stacked = np.empty((*shape, 3))
+            for axis in range(3):
+                stacked[..., axis] = value[axis]
+            out[key] = stacked
+        else:
+            out[key] = np.broadcast_to(value, shape) if np.shape(value) != shape else value
+    nan_rows = np.broadcast_to(bad, shape)
+    if np.any(nan_rows):
+        for key in ("camber",):
+            out[key] = np.where(nan_rows, np.nan, out[key])
+    return Loads(**out, undefined=np.array(nan_rows))

@@ -1,0 +1,72 @@
+"""Independent formulation of spec sections 2-3, for the tests only.
+
+Written straight from the spec with rotation matrices, ``np.cross`` and the
+full ten-unknown linear system solved point by point with
+``numpy.linalg.solve``; it shares no code with castorlab's vectorised core.
+"""
+
+import numpy as np
+
+
+def rx(a):
+    c, s = np.cos(a), np.sin(a)
+    return np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
+
+
+def ry(a):
+    c, s = np.cos(a), np.sin(a)
+    return np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])
+
+
+def rz(a):
+    c, s = np.cos(a), np.sin(a)
+    return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
+
+
+def point_geometry(cant, rake, bank, wheel_radius, stem_length, trail, lateral_trail, swivel):
+    n = np.array([0.0, 0.0, 1.0])
+    R = rx(cant) @ ry(rake) @ rz(swivel)
+    f1, f2, w = R[:, 0], R[:, 1], R[:, 2]
+    s = np.cos(bank) * f2 + np.sin(bank) * w
+    r_a = -trail * f1 - stem_length * w + lateral_trail * s
+    u = n - (n @ s) * s
+    r_c = r_a - wheel_radius * u / np.linalg.norm(u)
+    l = np.cross(s, n)
+    l /= np.linalg.norm(l)
+    if l @ f1 < 0:
+        l = -l
+    t = np.cross(l, n)
+    return dict(n=n, f1=f1, f2=f2, w=w, s=s, l=l, t=t, r_a=r_a, r_c=r_c)
+
+
+def point_loads(cant, rake, bank, wheel_radius, stem_length, trail, lateral_trail, swivel,
+                normal_force, rolling_resistance):
+    """Solve the ten equations of spec section 3 for one state.
+
+    Unknowns: x = [F_t, F_n, F_l, M_t, F_D (3), M_D (3)].
+    """
+    g = point_geometry(cant, rake, bank, wheel_radius, stem_length, trail, lateral_trail, swivel)
+    n, l, t, w, r = g["n"], g["l"], g["t"], g["w"], g["r_c"]
+    A = np.zeros((10, 10))
+    b = np.zeros(10)
+    # force balance F_D + F_t t + F_n n + F_l l = 0
+    A[0:3, 0], A[0:3, 1], A[0:3, 2] = t, n, l
+    A[0:3, 4:7] = np.eye(3)
+    # moment balance about D: M_D + M_t t + r x (F_t t + F_n n + F_l l) = 0
+    A[3:6, 0], A[3:6, 1], A[3:6, 2] = np.cross(r, t), np.cross(r, n), np.cross(r, l)
+    A[3:6, 3] = t
+    A[3:6, 7:10] = np.eye(3)
+    A[6, 1], b[6] = 1.0, normal_force                               # F_n given
+    A[7, 2], A[7, 1] = 1.0, rolling_resistance                     # F_l = -f_r F_n
+    A[8, 3], A[8, 2] = 1.0, wheel_radius                           # M_t = -F_l r_w
+    A[9, 7:10] = w                                                 # M_D . w = 0
+    x = np.linalg.solve(A, b)
+    F_D, M_D = x[4:7], x[7:10]
+    F_C = x[0] * t + x[1] * n + x[2] * l
+    return dict(lateral_force=x[0], normal_force=x[1], longitudinal_force=x[2],
+                rolling_resistance_moment=x[3], force_on_vehicle=-F_D, moment_on_vehicle=-M_D,
+                contact_force=F_C, swivel_bending_moment=np.linalg.norm(M_D - (M_D @ w) * w),
+                wheel_bearing_axial_load=F_C @ g["s"],
+                wheel_bearing_radial_load=np.linalg.norm(F_C - (F_C @ g["s"]) * g["s"]),
+                camber=np.arcsin(g["s"] @ n), moment_arm=np.cross(r, t) @ w,
+                height=-r[2])

@@ -1,0 +1,95 @@
+"""The Castor design object: validation, broadcasting, presets, TOML."""
+
+import numpy as np
+import pytest
+
+from castorlab import Castor, presets
+from castorlab.errors import ParameterError
+
+
+@pytest.mark.parametrize("field, value, match", [
+    ("wheel_radius", 0.0, r"wheel_radius = 0.0 is not allowed; wheel_radius must be a finite length > 0 m"),
+    ("wheel_radius", -0.1, "wheel_radius = -0.1"),
+    ("stem_length", -1e-3, "stem_length = -0.001"),
+    ("trail", -0.01, "trail = -0.01"),
+    ("cant", np.pi / 2, r"cant = 1.57\d* is not allowed; cant must be a finite angle with \|value\| < pi/2"),
+    ("rake", -2.0, "rake = -2.0"),
+    ("bank", np.nan, "bank = nan"),
+    ("lateral_trail", np.inf, "lateral_trail = inf"),
+    ("cant", "abc", "cant: expected a number"),
+])
+def test_invalid_fields_name_parameter_value_and_range(field, value, match):
+    with pytest.raises(ParameterError, match=match):
+        Castor(**{field: value})
+
+
+def test_array_error_says_how_many_entries():
+    with pytest.raises(ParameterError, match=r"trail = -1.0 \(at 1 of 3 entries\)"):
+        Castor(trail=[0.05, -1.0, 0.02])
+
+
+def test_parameter_error_is_a_value_error():
+    assert issubclass(ParameterError, ValueError)
+
+
+def test_fields_broadcast_and_are_read_only():
+    castor = Castor(cant=np.array([0.0, 0.1]), trail=np.array([[0.03], [0.05], [0.07]]))
+    assert castor.shape == (3, 2)
+    with pytest.raises(ValueError):
+        castor.cant[0] = 1.0
+    with pytest.raises(AttributeError):
+        castor.cant = 0.2
+    with pytest.raises(ParameterError, match="do not broadcast"):
+        Castor(cant=np.zeros(2), trail=np.full(3, 0.05))
+
+
+def test_replace_and_unknown_keys():
+    castor = Castor.preset("reference-treadmill")
+    assert castor.replace(cant=0.2).cant == 0.2
+    assert castor.cant == 0.1
+    with pytest.raises(ParameterError, match="unknown key 'cnat'"):
+        castor.replace(cnat=0.2)
+
+
+def test_presets_listed_with_sources():
+    listing = presets()
+    assert "reference-treadmill" in listing and "inferred" in listing["reference-treadmill"]
+    reference = Castor.preset("reference-treadmill")
+    assert (reference.wheel_radius, reference.trail, reference.stem_length) == (0.095, 0.05, 0.175)
+    assert (reference.lateral_trail, reference.bank) == (0.0, 0.0)
+    with pytest.raises(ParameterError, match="unknown castor preset 'nope'; available: reference-treadmill"):
+        Castor.preset("nope")
+
+
+def test_repr_shows_units():
+    text = repr(Castor.preset("reference-treadmill"))
+    assert "cant=0.1 rad (5.73 deg)" in text and "wheel_radius=0.095 m" in text
+    assert "array(shape=(3,)" in repr(Castor(cant=[0.0, 0.1, 0.2]))
+
+
+def test_toml_round_trip(tmp_path):
+    castor = Castor(cant=np.array([0.0, 0.05, 0.1]), trail=0.04, name="sweep")
+    path = tmp_path / "c.toml"
+    castor.to_toml(path)
+    assert Castor.from_toml(path) == castor
+
+
+def test_toml_with_units_and_errors(tmp_path):
+    path = tmp_path / "c.toml"
+    path.write_text('[castor]\ncant = "5.7deg"\nwheel_radius = "95mm"\n')
+    castor = Castor.from_toml(path)
+    assert castor.cant == pytest.approx(np.radians(5.7)) and castor.wheel_radius == pytest.approx(0.095)
+    path.write_text("[castor]\ncant = 0.1\ncamber = 0.2\n")
+    with pytest.raises(ParameterError, match=r"c.toml: \[castor\]: unknown key 'camber'"):
+        Castor.from_toml(path)
+    path.write_text("[castor]\ncant = \"5kg\"\n")
+    with pytest.raises(ParameterError, match="c.toml: \\[castor\\]: cant: unknown or wrong unit 'kg'"):
+        Castor.from_toml(path)
+    path.write_text("[castr]\ncant = 0.1\n")
+    with pytest.raises(ParameterError, match="unknown key 'castr'"):
+        Castor.from_toml(path)
+    path.write_text("[castor\n")
+    with pytest.raises(ParameterError, match="not valid TOML"):
+        Castor.from_toml(path)
+    with pytest.raises(ParameterError, match="file not found"):
+        Castor.from_toml(tmp_path / "missing.toml")
