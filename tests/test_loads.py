@@ -168,3 +168,19 @@ def test_reference_geometry_agrees_with_kinematics():
             assert np.allclose(getattr(kin, name), ref[name], atol=1e-14), name
         assert np.allclose(kin.C - kin.D, ref["r_c"], atol=1e-14)
         assert kin.C[2] == pytest.approx(0.0, abs=1e-15)
+
+
+def test_blocked_solution_equals_one_block(monkeypatch):
+    import castorlab.loads as module
+
+    castor = Castor(cant=0.0, trail=np.concatenate([np.full(2500, 0.05), [0.0], np.full(499, 0.04)])[:, None])
+    swivel = np.linspace(-3, 3, 4)
+    whole = castor.loads(swivel, 60.0, 0.025, on_undefined="nan")
+    monkeypatch.setattr(module, "BLOCK", 100)
+    blocked = castor.loads(swivel, 60.0, 0.025, on_undefined="nan")
+    for name, value in whole.as_dict().items():
+        assert np.array_equal(value, getattr(blocked, name), equal_nan=True), name
+    assert blocked.undefined[2500].all() and blocked.undefined.sum() == 4
+    with pytest.raises(UndefinedStateError, match="4 of 12000 states") as info:
+        castor.loads(swivel, 60.0, 0.025)
+    assert info.value.mask.shape == (3000, 4)

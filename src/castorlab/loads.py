@@ -14,6 +14,7 @@ puts ``-F_D = F_C`` and ``-M_D`` (about D) on the vehicle.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from types import SimpleNamespace
 
 import numpy as np
 
@@ -126,6 +127,53 @@ def check_on_undefined(on_undefined: str) -> None:
         raise ParameterError(f"on_undefined = {on_undefined!r} is not allowed; use 'raise' or 'nan'")
 
 
+#: states per block: large requests are solved block by block along their leading
+#: axis so that the temporaries stay in cache (about twice as fast at 1e6 states)
+BLOCK = 16384
+
+
+def _solve(design, swivel, fn, fr) -> tuple[dict, np.ndarray]:
+    """Closed-form equilibrium for one block; vectors as (x, y, z) component tuples."""
+    g = geometry(design, swivel)
+    arm = moment_arm(design, g)
+    bad = undefined_mask(design, g, arm)
+    arm = np.where(bad, np.nan, arm)
+    r, t, l, w = g.rC, g.t, g.l, g.w
+    fl = -fr * fn
+    mt = -fl * design.wheel_radius
+    # (r x n).w with n = b3, and (r x l).w with l horizontal, written out
+    r_n_w = r[1] * w[0] - r[0] * w[1]
+    r_l_w = -r[2] * l[1] * w[0] + r[2] * l[0] * w[1] + (r[0] * l[1] - r[1] * l[0]) * w[2]
+    t_w = t[0] * w[0] + t[1] * w[1]
+    ft = -(mt * t_w + fn * r_n_w + fl * r_l_w) / arm
+    fc = (ft * t[0] + fl * l[0], ft * t[1] + fl * l[1], fn + 0.0 * ft)
+    r_x_f = _cross(r, fc)
+    mv = (mt * t[0] + r_x_f[0], mt * t[1] + r_x_f[1], r_x_f[2])
+    axial = _dot(fc, g.s)
+    out = dict(
+        lateral_force=ft, longitudinal_force=fl, normal_force=fn, rolling_resistance_moment=mt,
+        contact_force=fc, force_on_vehicle=fc, moment_on_vehicle=mv,
+        swivel_bending_moment=np.sqrt(_dot(mv, mv)),
+        wheel_bearing_axial_load=axial,
+        wheel_bearing_radial_load=np.sqrt(np.maximum(_dot(fc, fc) - axial * axial, 0.0)),
+        camber=np.where(bad, np.nan, np.arcsin(np.clip(g.sin_camber, -1.0, 1.0))))
+    return out, bad
+
+
+def _blocks(shape, inputs: dict):
+    """Yield (slice along axis 0, inputs for that block); one block for small requests."""
+    size = int(np.prod(shape)) if shape else 1
+    if size <= 2 * BLOCK or shape[0] == 1:
+        yield Ellipsis, inputs
+        return
+    step = max(1, BLOCK // max(1, size // shape[0]))
+    for start in range(0, shape[0], step):
+        part = slice(start, start + step)
+        # only inputs that run along axis 0 are sliced; the rest broadcast as they are
+        yield part, {k: (v[part] if np.ndim(v) == len(shape) and np.shape(v)[0] > 1 else v)
+                     for k, v in inputs.items()}
+
+
 def loads(castor: Castor, swivel, normal_force, rolling_resistance=0.0, *,
           on_undefined: str = "raise") -> Loads:
     """Solve the quasi-static equilibrium of spec section 3.
@@ -154,49 +202,30 @@ def loads(castor: Castor, swivel, normal_force, rolling_resistance=0.0, *,
     swivel = check_array("swivel", swivel)
     fn = check_array("normal_force", normal_force, "nonnegative_force")
     fr = check_array("rolling_resistance", rolling_resistance, "nonnegative_coefficient")
-    g = geometry(castor, swivel)
-    rw = castor.wheel_radius
-    arm = moment_arm(castor, g)
-    bad = undefined_mask(castor, g, arm)
-    shape = np.broadcast_shapes(np.shape(bad), np.shape(fn), np.shape(fr), castor.shape)
-    if np.any(bad):
-        if on_undefined == "raise":
-            mask = np.broadcast_to(bad, shape)
-            raise UndefinedStateError(
-                describe_undefined(castor, mask, {"swivel": swivel, "normal_force": fn,
-                                                  "rolling_resistance": fr}, "equilibrium"),
-                mask=mask.copy())
-        arm = np.where(bad, np.nan, arm)
-    r, t, l, w = g.rC, g.t, g.l, g.w
-    fl = -fr * fn
-    mt = -fl * rw
-    # (r x n).w with n = b3, and (r x l).w with l horizontal, written out
-    r_n_w = r[1] * w[0] - r[0] * w[1]
-    r_l_w = -r[2] * l[1] * w[0] + r[2] * l[0] * w[1] + (r[0] * l[1] - r[1] * l[0]) * w[2]
-    t_w = t[0] * w[0] + t[1] * w[1]
-    ft = -(mt * t_w + fn * r_n_w + fl * r_l_w) / arm
-    fc = (ft * t[0] + fl * l[0], ft * t[1] + fl * l[1], fn + 0.0 * ft)
-    r_x_f = _cross(r, fc)
-    mv = (mt * t[0] + r_x_f[0], mt * t[1] + r_x_f[1], r_x_f[2])
-    axial = _dot(fc, g.s)
-    total2 = _dot(fc, fc)
-    out = dict(
-        lateral_force=ft, longitudinal_force=fl, normal_force=fn, rolling_resistance_moment=mt,
-        contact_force=fc, force_on_vehicle=fc, moment_on_vehicle=mv,
-        swivel_bending_moment=np.sqrt(_dot(mv, mv)),
-        wheel_bearing_axial_load=axial,
-        wheel_bearing_radial_load=np.sqrt(np.maximum(total2 - axial * axial, 0.0)),
-        camber=np.arcsin(np.clip(g.sin_camber, -1.0, 1.0)))
-    for key, value in out.items():
-        if key in Loads._VECTORS:
-            stacked = np.empty((*shape, 3))
-            for axis in range(3):
-                stacked[..., axis] = value[axis]
-            out[key] = stacked
-        else:
-            out[key] = np.broadcast_to(value, shape) if np.shape(value) != shape else value
-    nan_rows = np.broadcast_to(bad, shape)
-    if np.any(nan_rows):
-        for key in ("camber",):
-            out[key] = np.where(nan_rows, np.nan, out[key])
-    return Loads(**out, undefined=np.array(nan_rows))
+    shape = np.broadcast_shapes(np.shape(swivel), np.shape(fn), np.shape(fr), castor.shape)
+    inputs = {**castor.as_dict(), "swivel": swivel, "fn": fn, "fr": fr}
+    out = {name: np.empty((*shape, 3) if name in Loads._VECTORS else shape) for name in _OUTPUTS}
+    undefined = np.empty(shape, dtype=bool)
+    for part, block in _blocks(shape, inputs):
+        design = SimpleNamespace(**{name: block[name] for name in _DESIGN_NAMES})
+        values, bad = _solve(design, block["swivel"], block["fn"], block["fr"])
+        undefined[part] = bad
+        for name, value in values.items():
+            if name in Loads._VECTORS:
+                for axis in range(3):
+                    out[name][part][..., axis] = value[axis]
+            else:
+                out[name][part] = value
+    if on_undefined == "raise" and undefined.any():
+        raise UndefinedStateError(
+            describe_undefined(castor, undefined, {"swivel": swivel, "normal_force": fn,
+                                                   "rolling_resistance": fr}, "equilibrium"),
+            mask=undefined)
+    for name in Loads._VECTORS:
+        out[name][undefined] = np.nan
+    out["longitudinal_force"][undefined] = np.nan
+    out["rolling_resistance_moment"][undefined] = np.nan
+    return Loads(**out, undefined=undefined)
+
+
+_OUTPUTS = tuple(f for f in Loads.__dataclass_fields__ if f != "undefined")

@@ -1,0 +1,73 @@
+"""The ``castorlab`` command line.
+
+Only argparse is imported at start-up so that ``castorlab --help`` answers at
+once; each command imports the numeric core (and Matplotlib) when it runs.
+Every error a user can cause prints one line and exits with status 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+__all__ = ["main", "build_parser"]
+
+COMMANDS = {
+    "forces": ("castorlab.cli.forces", "loads on the castor and the vehicle, for one state or a sweep"),
+    "presets": ("castorlab.cli.presets", "list the built-in castor presets or show one as TOML"),
+    "draw": ("castorlab.cli.draw", "3D picture of a castor design at a swivel angle (PNG/SVG)"),
+}
+
+
+class _Parser(argparse.ArgumentParser):
+    """ArgumentParser whose errors are one line and exit status 2."""
+
+    def error(self, message):
+        sys.stderr.write(f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+        raise SystemExit(2)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    import importlib
+
+    parser = _Parser(prog="castorlab", description=(
+        "Compute, design and check castor wheels with slanted swivel axes. SI units and radians; "
+        "values may carry units (5.7deg, 95mm, 60N) and sweeps are start:stop:step "
+        "(e.g. --swivel=-180:180:45deg)."))
+    from castorlab import __version__
+    parser.add_argument("--version", action="version", version=f"castorlab {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    for name, (module, summary) in COMMANDS.items():
+        command = sub.add_parser(name, help=summary, description=summary[0].upper() + summary[1:] + ".")
+        importlib.import_module(module).add_arguments(command)
+        command.set_defaults(_module=module)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the command line; returns the exit status."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not getattr(args, "command", None):
+        parser.print_help()
+        return 2
+    import importlib
+
+    from castorlab.errors import CastorlabError
+
+    try:
+        return importlib.import_module(args._module).run(args) or 0
+    except CastorlabError as error:
+        sys.stderr.write(f"castorlab {args.command}: error: {error}\n")
+        return 2
+    except OSError as error:
+        sys.stderr.write(f"castorlab {args.command}: error: {error.strerror or error}: "
+                         f"{getattr(error, 'filename', '') or ''}\n")
+        return 2
+    except KeyboardInterrupt:
+        sys.stderr.write(f"castorlab {args.command}: interrupted\n")
+        return 130
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,59 @@
+"""Options shared by several commands: the castor design and output format."""
+
+from __future__ import annotations
+
+import argparse
+
+#: API name -> unit kind, in the spec's order (kept here so --help needs no NumPy)
+DESIGN_OPTIONS = {
+    "cant": ("angle", "tilt of the swivel axis in the frontal plane, top toward the right"),
+    "rake": ("angle", "tilt of the swivel axis in the sagittal plane, top forward"),
+    "bank": ("angle", "tilt of the spin axis away from perpendicular to the swivel axis"),
+    "wheel_radius": ("length", "wheel radius"),
+    "stem_length": ("length", "distance along the swivel axis from the mount point to the fork arm"),
+    "trail": ("length", "distance between swivel axis and wheel spin axis"),
+    "lateral_trail": ("length", "offset of the wheel centre along the spin axis"),
+}
+UNIT_HINT = {"angle": "rad or e.g. 5.7deg", "length": "m or e.g. 95mm", "force": "N or e.g. 1.2kN",
+             "dimensionless": "e.g. 0.025 or 2.5%"}
+
+
+def flag(name: str) -> str:
+    return "--" + name.replace("_", "-")
+
+
+def add_design_arguments(parser: argparse.ArgumentParser, sweep: bool) -> None:
+    group = parser.add_argument_group("castor design (defaults: the preset or design file, else reference-treadmill)")
+    group.add_argument("--preset", metavar="NAME", help="start from a named preset (see 'castorlab presets')")
+    group.add_argument("--design", metavar="FILE.toml", help="start from a design file with a [castor] table")
+    what = "value or start:stop:step" if sweep else "value"
+    for name, (kind, text) in DESIGN_OPTIONS.items():
+        group.add_argument(flag(name), dest=name, metavar="X", help=f"{text} ({what}; {UNIT_HINT[kind]})")
+
+
+def build_castor(args, sweep: bool):
+    """The Castor the options describe; ranges become 1-D arrays when ``sweep``."""
+    from castorlab.design import Castor
+    from castorlab.errors import ParameterError
+    from castorlab.units import parse_quantity, parse_values
+
+    if args.preset and args.design:
+        raise ParameterError("--preset and --design: give one of them, not both")
+    if args.design:
+        castor = Castor.from_toml(args.design)
+    else:
+        castor = Castor.preset(args.preset or "reference-treadmill")
+    changes = {}
+    for name, (kind, _text) in DESIGN_OPTIONS.items():
+        text = getattr(args, name)
+        if text is None:
+            continue
+        parse = parse_values if sweep else parse_quantity
+        changes[name] = parse(text, kind, flag(name))
+    return castor.replace(**changes) if changes else castor
+
+
+def add_format_argument(parser, default="table") -> None:
+    parser.add_argument("--format", choices=("table", "csv", "json"), default=default,
+                        help=f"output format (default: {default})")
+    parser.add_argument("--output", "-o", metavar="FILE", help="write to FILE instead of standard output")

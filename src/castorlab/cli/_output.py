@@ -1,0 +1,79 @@
+"""Streaming writers for table, CSV and JSON output of named columns."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import sys
+import tempfile
+from contextlib import contextmanager
+
+
+@contextmanager
+def open_output(path):
+    """Standard output, or a file written atomically (nothing is left behind on error)."""
+    if not path:
+        yield sys.stdout
+        return
+    directory = os.path.dirname(os.path.abspath(path))
+    handle, temporary = tempfile.mkstemp(dir=directory, prefix=".castorlab-", suffix=".tmp")
+    try:
+        with os.fdopen(handle, "w", newline="") as stream:
+            yield stream
+        os.replace(temporary, path)
+    except BaseException:
+        os.unlink(temporary)
+        raise
+
+
+def _cell(value, digits: int) -> str:
+    if isinstance(value, (bool,)) or type(value).__name__ == "bool_":
+        return "true" if value else "false"
+    value = float(value)
+    return "nan" if math.isnan(value) else f"{value:.{digits}g}"
+
+
+class Writer:
+    """Write rows of named columns as ``table``, ``csv`` or ``json``, chunk by chunk."""
+
+    def __init__(self, stream, fmt: str, columns: list[str], units: dict[str, str], meta: dict | None = None):
+        self.stream, self.fmt, self.columns, self.units = stream, fmt, columns, units
+        self.meta = meta or {}
+        self.rows_written = 0
+        self.widths = [max(12, len(self._header(c))) for c in columns]
+
+    def _header(self, column: str) -> str:
+        unit = self.units.get(column, "")
+        return f"{column} [{unit}]" if unit and unit != "1" else column
+
+    def begin(self) -> None:
+        if self.fmt == "table":
+            for key, value in self.meta.items():
+                self.stream.write(f"# {key}: {value}\n")
+            self.stream.write("  ".join(self._header(c).rjust(w) for c, w in zip(self.columns, self.widths)) + "\n")
+        elif self.fmt == "csv":
+            self.stream.write(",".join(self.columns) + "\n")
+        else:
+            head = {"meta": self.meta, "units": {c: self.units.get(c, "1") for c in self.columns}}
+            self.stream.write(json.dumps(head)[:-1] + ', "states": [')
+
+    def write(self, data: dict) -> None:
+        """Write the rows of ``data`` (column name -> 1-D array of equal length)."""
+        arrays = [data[c].tolist() for c in self.columns]
+        lines = []
+        for row in zip(*arrays):
+            if self.fmt == "table":
+                lines.append("  ".join(_cell(v, 6).rjust(w) for v, w in zip(row, self.widths)))
+            elif self.fmt == "csv":
+                lines.append(",".join(_cell(v, 12) for v in row))
+            else:
+                record = {c: (None if isinstance(v, float) and math.isnan(v) else v)
+                          for c, v in zip(self.columns, row)}
+                lines.append(("" if self.rows_written == 0 and not lines else ", ") + json.dumps(record))
+        self.rows_written += len(lines)
+        self.stream.write(("\n".join(lines) + "\n") if self.fmt != "json" else "".join(lines))
+
+    def end(self) -> None:
+        if self.fmt == "json":
+            self.stream.write("]}\n")

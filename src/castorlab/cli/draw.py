@@ -1,0 +1,34 @@
+"""``castorlab draw``: a 3D picture of a castor at a swivel angle, as PNG or SVG."""
+
+from __future__ import annotations
+
+from ._options import add_design_arguments, build_castor
+
+
+def add_arguments(parser) -> None:
+    add_design_arguments(parser, sweep=False)
+    parser.add_argument("--swivel", default="0", metavar="X", help="swivel angle (rad or e.g. 30deg; default 0)")
+    parser.add_argument("--normal-force", dest="normal_force", default="60", metavar="X",
+                        help="normal force for the contact-force arrow (N; default 60)")
+    parser.add_argument("--rolling-resistance", dest="rolling_resistance", default="0.025", metavar="X",
+                        help="rolling-resistance coefficient (default 0.025)")
+    parser.add_argument("--out", "-o", default="castor.png", metavar="FILE",
+                        help="output file, .png or .svg (default castor.png)")
+
+
+def run(args) -> int:
+    from castorlab.errors import ParameterError
+    from castorlab.units import parse_quantity
+
+    if not args.out.lower().endswith((".png", ".svg")):
+        raise ParameterError(f"--out = {args.out!r}: the picture is written as .png or .svg")
+    from castorlab.figures import draw_castor
+
+    castor = build_castor(args, sweep=False)
+    figure = draw_castor(castor, parse_quantity(args.swivel, "angle", "--swivel"),
+                         normal_force=parse_quantity(args.normal_force, "force", "--normal-force"),
+                         rolling_resistance=parse_quantity(args.rolling_resistance, "dimensionless",
+                                                           "--rolling-resistance"))
+    figure.savefig(args.out, dpi=150)
+    print(f"wrote {args.out}")
+    return 0

@@ -1,0 +1,128 @@
+"""``castorlab forces``: loads for one state or a sweep over any inputs.
+
+Every option may be a range ``start:stop:step`` (stop included) or a comma
+list; the sweep is the outer product of all of them, computed in chunks of
+65536 states so that memory stays bounded, with a progress bar on standard
+error when it takes more than a second.
+"""
+
+from __future__ import annotations
+
+from ._options import DESIGN_OPTIONS, UNIT_HINT, add_design_arguments, add_format_argument, build_castor
+
+CHUNK = 65536
+STATE_OPTIONS = {
+    "swivel": ("angle", "swivel angle of the fork", "0"),
+    "normal_force": ("force", "normal force of the ground on the wheel", "60"),
+    "rolling_resistance": ("dimensionless", "rolling-resistance coefficient", "0.025"),
+}
+UNITS = {"angle": "rad", "length": "m", "force": "N", "dimensionless": "1"}
+OUTPUTS = {
+    "lateral_force": "N", "normalised_lateral_force": "1", "longitudinal_force": "N",
+    "rolling_resistance_moment": "N m", "camber": "rad", "swivel_bending_moment": "N m",
+    "wheel_bearing_axial_load": "N", "wheel_bearing_radial_load": "N",
+    "force_on_vehicle_x": "N", "force_on_vehicle_y": "N", "force_on_vehicle_z": "N",
+    "moment_on_vehicle_x": "N m", "moment_on_vehicle_y": "N m", "moment_on_vehicle_z": "N m",
+}
+TABLE_OUTPUTS = ["lateral_force", "normalised_lateral_force", "longitudinal_force", "camber",
+                 "swivel_bending_moment", "wheel_bearing_axial_load", "wheel_bearing_radial_load"]
+
+
+def add_arguments(parser) -> None:
+    parser.epilog = ("Example: castorlab forces --preset reference-treadmill --swivel=-180:180:45deg "
+                     "--format csv. Write negative values as --swivel=-90deg.")
+    add_design_arguments(parser, sweep=True)
+    group = parser.add_argument_group("state")
+    for name, (kind, text, default) in STATE_OPTIONS.items():
+        group.add_argument("--" + name.replace("_", "-"), dest=name, metavar="X", default=default,
+                           help=f"{text} (value or start:stop:step; {UNIT_HINT[kind]}; default {default})")
+    add_format_argument(parser)
+    parser.add_argument("--columns", metavar="A,B,...",
+                        help="columns to write (default: all for csv/json, the varying inputs and main loads "
+                             "for table)")
+    parser.add_argument("--on-undefined", choices=("raise", "nan"), default="raise",
+                        help="undefined equilibrium: stop with an error (default) or write nan and an "
+                             "'undefined' column")
+
+
+def _inputs(args):
+    import numpy as np
+
+    from castorlab.units import parse_values
+
+    castor = build_castor(args, sweep=True)
+    values = {}
+    for name, (kind, _text) in DESIGN_OPTIONS.items():
+        value = np.asarray(getattr(castor, name), dtype=float)
+        if value.ndim > 1:
+            from castorlab.errors import ParameterError
+            raise ParameterError(f"{name}: the design file holds a {value.ndim}-D array; the CLI sweeps 1-D lists")
+        values[name] = (np.atleast_1d(value), UNITS[kind])
+    for name, (kind, _text, _default) in STATE_OPTIONS.items():
+        value = parse_values(getattr(args, name), kind, "--" + name.replace("_", "-"))
+        values[name] = (np.atleast_1d(np.asarray(value, dtype=float)), UNITS[kind])
+    return castor, values
+
+
+def _columns(args, values) -> list[str]:
+    from castorlab.errors import ParameterError
+
+    available = list(values) + list(OUTPUTS) + (["undefined"] if args.on_undefined == "nan" else [])
+    if args.columns:
+        chosen = [c.strip() for c in args.columns.split(",") if c.strip()]
+        unknown = [c for c in chosen if c not in available]
+        if unknown:
+            raise ParameterError(f"--columns: unknown column {unknown[0]!r}; available: {', '.join(available)}")
+        return chosen
+    if args.format != "table":
+        return available
+    varying = [name for name, (array, _unit) in values.items() if array.size > 1] or ["swivel", "normal_force"]
+    return varying + TABLE_OUTPUTS + (["undefined"] if args.on_undefined == "nan" else [])
+
+
+def compute_chunk(values: dict, index, on_undefined: str) -> dict:
+    """Loads for the grid states ``index`` (a tuple of index arrays, one per input)."""
+    import numpy as np
+
+    from castorlab.design import Castor
+
+    state = {name: array[i] for (name, (array, _unit)), i in zip(values.items(), index)}
+    castor = Castor(**{name: state[name] for name in DESIGN_OPTIONS})
+    loads = castor.loads(state["swivel"], state["normal_force"], state["rolling_resistance"],
+                         on_undefined=on_undefined)
+    out = dict(state)
+    out.update(loads.columns())
+    with np.errstate(invalid="ignore", divide="ignore"):
+        fn = loads.normal_force
+        out["normalised_lateral_force"] = np.where(fn > 0, loads.lateral_force / np.where(fn > 0, fn, 1), np.nan)
+    return out
+
+
+def run(args) -> int:
+    import numpy as np
+
+    from ._output import Writer, open_output
+    from ._progress import Progress
+
+    castor, values = _inputs(args)
+    columns = _columns(args, values)
+    sizes = [array.size for array, _unit in values.values()]
+    total = int(np.prod(sizes))
+    units = {name: unit for name, (_array, unit) in values.items()} | OUTPUTS | {"undefined": ""}
+    fixed = {name: f"{array[0]:.6g} {unit}".replace(" 1", "") for name, (array, unit) in values.items()
+             if array.size == 1}
+    meta = {"castor": castor.name or "custom", "fixed": ", ".join(f"{k}={v}" for k, v in fixed.items())}
+    progress = Progress(total, "castorlab forces")
+    first = compute_chunk(values, np.unravel_index(np.arange(min(CHUNK, total)), sizes), args.on_undefined)
+    with open_output(args.output) as stream:
+        writer = Writer(stream, args.format, columns, units, meta)
+        writer.begin()
+        for start in range(0, total, CHUNK):
+            stop = min(start + CHUNK, total)
+            data = first if start == 0 else compute_chunk(
+                values, np.unravel_index(np.arange(start, stop), sizes), args.on_undefined)
+            writer.write({c: np.asarray(data[c]).reshape(-1) for c in columns})
+            progress.update(stop - start)
+        writer.end()
+    progress.close()
+    return 0
