@@ -3,7 +3,8 @@
 Kinematics, quasi-static loads, the cosine approximation and steady turning
 of a castor whose swivel axis is tilted by cant and rake (see
 ``docs/conventions.md`` for frames and signs). The numeric core needs only
-NumPy and SciPy; plotting and the CLI live at the edges.
+NumPy and SciPy; plotting and the CLI live at the edges. Attributes load on
+first use, so ``import castorlab`` (and ``castorlab --help``) stays instant.
 
 Examples
 --------
@@ -14,17 +15,31 @@ Examples
 5.734
 """
 
-from .approx import CosineDifference, cosine_difference, cosine_lateral_force
-from .design import Castor, presets
-from .errors import CastorlabError, DataError, ParameterError, UndefinedStateError
-from .kinematics import HeightRange, Kinematics
-from .loads import Loads
-from .turning import steady_swivel, swivel_rate
+import importlib
 
 __version__ = "0.1.0"
 
-__all__ = [
-    "Castor", "presets", "Kinematics", "HeightRange", "Loads", "CosineDifference",
-    "cosine_lateral_force", "cosine_difference", "steady_swivel", "swivel_rate",
-    "CastorlabError", "ParameterError", "UndefinedStateError", "DataError",
-]
+#: public name -> module that defines it
+_EXPORTS = {
+    "Castor": "design", "presets": "design",
+    "Kinematics": "kinematics", "HeightRange": "kinematics",
+    "Loads": "loads",
+    "CosineDifference": "approx", "cosine_lateral_force": "approx", "cosine_difference": "approx",
+    "steady_swivel": "turning", "swivel_rate": "turning",
+    "CastorlabError": "errors", "ParameterError": "errors", "UndefinedStateError": "errors",
+    "DataError": "errors",
+}
+
+__all__ = list(_EXPORTS)
+
+
+def __getattr__(name):
+    if name in _EXPORTS:
+        value = getattr(importlib.import_module(f".{_EXPORTS[name]}", __name__), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'castorlab' has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted([*globals(), *_EXPORTS])

@@ -125,7 +125,7 @@ class Castor:
     --------
     >>> castor = Castor.preset("reference-treadmill")
     >>> round(float(castor.loads(0.0, 60.0).lateral_force), 3)
-    6.025
+    6.02
     """
 
     cant: np.ndarray | float = 0.0
@@ -272,5 +272,11 @@ PRESETS: dict[str, tuple[dict, str]] = {
 
 
 def presets() -> dict[str, str]:
-    """Names of the castor presets and where their numbers come from."""
+    """Names of the castor presets and where their numbers come from.
+
+    Returns
+    -------
+    dict of str to str
+        Preset name -> source of its numbers; load one with :meth:`Castor.preset`.
+    """
     return {name: source for name, (_values, source) in PRESETS.items()}

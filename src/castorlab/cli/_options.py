@@ -15,7 +15,7 @@ DESIGN_OPTIONS = {
     "lateral_trail": ("length", "offset of the wheel centre along the spin axis"),
 }
 UNIT_HINT = {"angle": "rad or e.g. 5.7deg", "length": "m or e.g. 95mm", "force": "N or e.g. 1.2kN",
-             "dimensionless": "e.g. 0.025 or 2.5%"}
+             "dimensionless": "e.g. 0.025 or 2.5%%"}
 
 
 def flag(name: str) -> str:

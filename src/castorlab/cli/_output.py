@@ -27,11 +27,14 @@ def open_output(path):
         raise
 
 
-def _cell(value, digits: int) -> str:
+def _cell(value, digits: int | None) -> str:
+    """Format one cell; ``digits=None`` gives the shortest text that reads back exactly."""
     if isinstance(value, (bool,)) or type(value).__name__ == "bool_":
         return "true" if value else "false"
     value = float(value)
-    return "nan" if math.isnan(value) else f"{value:.{digits}g}"
+    if math.isnan(value):
+        return "nan"
+    return repr(value) if digits is None else f"{value:.{digits}g}"
 
 
 class Writer:
@@ -66,7 +69,7 @@ class Writer:
             if self.fmt == "table":
                 lines.append("  ".join(_cell(v, 6).rjust(w) for v, w in zip(row, self.widths)))
             elif self.fmt == "csv":
-                lines.append(",".join(_cell(v, 12) for v in row))
+                lines.append(",".join(_cell(v, None) for v in row))
             else:
                 record = {c: (None if isinstance(v, float) and math.isnan(v) else v)
                           for c, v in zip(self.columns, row)}

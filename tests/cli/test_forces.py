@@ -1,0 +1,99 @@
+"""``castorlab forces`` through the installed command: outputs, units, errors."""
+
+import csv
+import io
+import json
+
+import numpy as np
+import pytest
+
+from castorlab import Castor
+
+
+def test_issue_example_json_matches_api(run):
+    result = run("forces", "--preset", "reference-treadmill", "--cant", "0.1", "--swivel=-180:180:45deg",
+                 "--format", "json", check=0)
+    data = json.loads(result.stdout)
+    states = data["states"]
+    assert len(states) == 9
+    assert data["units"]["lateral_force"] == "N" and data["units"]["swivel"] == "rad"
+    swivel = np.array([s["swivel"] for s in states])
+    api = Castor.preset("reference-treadmill").loads(swivel, 60.0, 0.025)
+    assert np.allclose([s["lateral_force"] for s in states], api.lateral_force, rtol=1e-11)
+    assert np.allclose([s["moment_on_vehicle_z"] for s in states], api.moment_on_vehicle[:, 2], rtol=1e-11)
+
+
+def test_csv_sweep_over_design_and_state_with_units(run):
+    result = run("forces", "--cant", "0:0.2:0.1", "--wheel-radius", "95mm", "--swivel", "0,90deg",
+                 "--normal-force", "0.06kN", "--format", "csv", check=0)
+    rows = list(csv.DictReader(io.StringIO(result.stdout)))
+    assert len(rows) == 6
+    for row in rows:
+        assert float(row["wheel_radius"]) == pytest.approx(0.095)
+        assert float(row["normal_force"]) == pytest.approx(60.0)
+        expected = Castor.preset("reference-treadmill").replace(cant=float(row["cant"])).loads(
+            float(row["swivel"]), 60.0, 0.025)
+        assert float(row["lateral_force"]) == pytest.approx(float(expected.lateral_force), rel=1e-10, abs=1e-12)
+        assert float(row["normalised_lateral_force"]) == pytest.approx(float(row["lateral_force"]) / 60.0)
+
+
+def test_table_shows_varying_inputs_and_units(run):
+    result = run("forces", "--swivel=-90:90:90deg", check=0)
+    lines = result.stdout.splitlines()
+    assert lines[0] == "# castor: reference-treadmill"
+    assert "swivel [rad]" in lines[2] and "lateral_force [N]" in lines[2]
+    assert len(lines) == 3 + 3
+
+
+def test_columns_option_and_output_file(run, tmp_path):
+    run("forces", "--columns", "swivel,lateral_force", "--format", "csv", "-o", "out.csv", check=0)
+    assert (tmp_path / "out.csv").read_text().splitlines()[0] == "swivel,lateral_force"
+    result = run("forces", "--columns", "swivel,latral_force", check=2)
+    assert "unknown column 'latral_force'" in result.stderr
+
+
+def test_design_file_and_override(run, tmp_path):
+    (tmp_path / "mine.toml").write_text('[castor]\ncant = "5deg"\ntrail = "40mm"\n')
+    result = run("forces", "--design", "mine.toml", "--stem-length", "0.2", "--format", "json", check=0)
+    meta = json.loads(result.stdout)["meta"]["fixed"]
+    assert "trail=0.04 m" in meta and "stem_length=0.2 m" in meta and "cant=0.0872665 rad" in meta
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--cant", "5kg"], "--cant: unknown or wrong unit 'kg'"),
+    (["--trail", "-1"], "trail = -1.0 is not allowed"),
+    (["--cant", "2"], "cant = 2.0 is not allowed"),
+    (["--preset", "nope"], "unknown castor preset 'nope'"),
+    (["--design", "missing.toml"], "missing.toml: file not found"),
+    (["--swivel", "0:1"], "a range is start:stop:step"),
+    (["--cant", "0", "--trail", "0"], "equilibrium undefined"),
+    (["--format", "xml"], "invalid choice: 'xml'"),
+    (["--cnat", "0.1"], "unrecognized arguments: --cnat"),
+])
+def test_errors_are_one_line_and_exit_2(run, args, message):
+    result = run("forces", *args, check=2)
+    assert message in result.stderr
+    assert len(result.stderr.strip().splitlines()) == 1
+    assert "Traceback" not in result.stderr
+    assert result.stdout == ""
+
+
+def test_unknown_key_in_design_file(run, tmp_path):
+    (tmp_path / "bad.toml").write_text("[castor]\ncant = 0.1\nradius = 0.1\n")
+    result = run("forces", "--design", "bad.toml", check=2)
+    assert "bad.toml: [castor]: unknown key 'radius'" in result.stderr
+
+
+def test_undefined_as_nan_on_request(run):
+    result = run("forces", "--cant", "0", "--trail", "0,0.05", "--format", "csv", "--on-undefined", "nan", check=0)
+    rows = list(csv.DictReader(io.StringIO(result.stdout)))
+    assert [r["undefined"] for r in rows] == ["true", "false"]
+    assert rows[0]["lateral_force"] == "nan" and rows[1]["lateral_force"] != "nan"
+
+
+def test_large_sweep_streams_in_chunks_with_progress(run, tmp_path):
+    result = run("forces", "--swivel=-180:180:0.001deg", "--cant", "0:0.2:0.1", "--format", "csv",
+                 "--columns", "cant,swivel,lateral_force", "-o", "big.csv", check=0)
+    lines = (tmp_path / "big.csv").read_text().splitlines()
+    assert len(lines) == 1 + 3 * 360001
+    assert "castorlab forces:" in result.stderr and "100%" in result.stderr
