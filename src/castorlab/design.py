@@ -49,6 +49,7 @@ _ALLOWED = {
     "positive": "a finite length > 0 m",
     "nonnegative": "a finite length >= 0 m",
     "finite": "a finite length in m",
+    "any": "a number (inf allowed), not NaN",
     "nonnegative_force": "a finite force >= 0 N",
     "nonnegative_coefficient": "a finite coefficient >= 0",
 }
@@ -63,14 +64,14 @@ def check_array(name: str, value, check: str = "finite") -> np.ndarray | float:
         Parameter name for the error message.
     value : array_like
         The value to check.
-    check : {'finite', 'positive', 'nonnegative', 'angle'}
-        The allowed range.
+    check : {'finite', 'positive', 'nonnegative', 'angle', 'any'}
+        The allowed range ('any': anything but NaN, infinities included).
     """
     try:
         array = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
         raise ParameterError(f"{name}: expected a number or array of numbers, got {value!r}") from None
-    bad = ~np.isfinite(array)
+    bad = np.isnan(array) if check == "any" else ~np.isfinite(array)
     if check == "angle":
         bad |= np.abs(array) >= math.pi / 2
     elif check == "positive":

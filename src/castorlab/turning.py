@@ -28,7 +28,7 @@ from types import SimpleNamespace
 __all__ = ["steady_swivel", "swivel_rate", "unit_velocity"]
 
 _DESIGN = tuple(f.name for f in FIELDS)
-_GRID = 72
+_GRID = 36
 
 
 def _direction(direction) -> np.ndarray | float:
@@ -167,9 +167,15 @@ def steady_swivel(castor: Castor, mount_x, mount_y, turn_radius=math.inf, direct
     design = tuple(np.broadcast_to(np.asarray(getattr(castor, n), dtype=float), shape) for n in _DESIGN)
     args = tuple(np.broadcast_to(np.asarray(a, dtype=float), shape)
                  for a in (mount_x, mount_y, curvature, sign, centre_x))
-    result = elementwise.find_root(_slip, (lower, upper), args=(*args, *design),
-                                   tolerances=dict(xatol=1e-13, xrtol=0.0, fatol=0.0, frtol=0.0))
-    swivel = np.angle(np.exp(1j * result.x))
+    if shape == ():
+        # one state: SciPy's compiled Brent solver has far less overhead per call
+        from scipy.optimize import brentq
+
+        root = brentq(lambda x: float(_slip(x, *args, *design)), float(lower), float(upper), xtol=1e-14, rtol=1e-15)
+    else:
+        root = elementwise.find_root(_slip, (lower, upper), args=(*args, *design),
+                                     tolerances=dict(xatol=1e-13, xrtol=0.0, fatol=0.0, frtol=0.0)).x
+    swivel = np.angle(np.exp(1j * root))
     g = geometry(castor, swivel)
     cx, cy = _contact_xy(g, mount_x, mount_y)
     vx, vy = unit_velocity(cx, cy, curvature, sign, centre_x)
