@@ -54,14 +54,14 @@ def geometry(castor: Castor, swivel) -> SimpleNamespace:
     sin_camber = s[2]
     cos_camber = np.sqrt(np.maximum(1.0 - sin_camber * sin_camber, 0.0))
     flat = cos_camber < FLAT_WHEEL_TOL
-    safe_cos = np.where(flat, 1.0, cos_camber)
+    safe_cos = np.maximum(cos_camber, FLAT_WHEEL_TOL)  # flat states are flagged, not used
     # l = +-unit(s x n) with l.f1 > 0; s x n = (s_y, -s_x, 0)
     lx, ly = s[1] / safe_cos, -s[0] / safe_cos
     along = lx * f1[0] + ly * f1[1]
     flat = flat | (np.abs(along) < FLAT_WHEEL_TOL)
-    sign = np.where(along < 0, -1.0, 1.0)
+    sign = np.copysign(1.0, along)
     lx, ly = sign * lx, sign * ly
-    zero = np.zeros_like(lx)
+    zero = 0.0 * lx
     l = (lx, ly, zero)
     t = (ly, -lx, zero)  # t = l x n
     rw, lw, lf, ls = castor.wheel_radius, castor.stem_length, castor.trail, castor.lateral_trail

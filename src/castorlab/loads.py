@@ -132,12 +132,13 @@ def check_on_undefined(on_undefined: str) -> None:
 BLOCK = 16384
 
 
-def _solve(design, swivel, fn, fr) -> tuple[dict, np.ndarray]:
-    """Closed-form equilibrium for one block; vectors as (x, y, z) component tuples."""
-    g = geometry(design, swivel)
-    arm = moment_arm(design, g)
-    bad = undefined_mask(design, g, arm)
-    arm = np.where(bad, np.nan, arm)
+def contact_wrench(design, g, arm, fn, fr):
+    """F_t, F_l, M_t, F_C and the moment on the vehicle about D, from the closed form.
+
+    Vectors are (x, y, z) component tuples; ``arm`` is :func:`moment_arm`.
+    No validation: ``fr`` may be signed (a wheel rolling against l, as in the
+    time-domain simulation).
+    """
     r, t, l, w = g.rC, g.t, g.l, g.w
     fl = -fr * fn
     mt = -fl * design.wheel_radius
@@ -149,6 +150,15 @@ def _solve(design, swivel, fn, fr) -> tuple[dict, np.ndarray]:
     fc = (ft * t[0] + fl * l[0], ft * t[1] + fl * l[1], fn + 0.0 * ft)
     r_x_f = _cross(r, fc)
     mv = (mt * t[0] + r_x_f[0], mt * t[1] + r_x_f[1], r_x_f[2])
+    return ft, fl, mt, fc, mv
+
+
+def _solve(design, swivel, fn, fr) -> tuple[dict, np.ndarray]:
+    """Closed-form equilibrium for one block; vectors as (x, y, z) component tuples."""
+    g = geometry(design, swivel)
+    arm = moment_arm(design, g)
+    bad = undefined_mask(design, g, arm)
+    ft, fl, mt, fc, mv = contact_wrench(design, g, np.where(bad, np.nan, arm), fn, fr)
     axial = _dot(fc, g.s)
     out = dict(
         lateral_force=ft, longitudinal_force=fl, normal_force=fn, rolling_resistance_moment=mt,

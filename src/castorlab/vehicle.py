@@ -28,7 +28,7 @@ from .errors import ParameterError
 from .units import parse_quantity
 
 __all__ = ["RearAxle", "CastorMount", "Handle", "Vehicle", "VEHICLE_PRESETS", "vehicle_presets",
-           "normal_forces", "GRAVITY"]
+           "normal_forces", "affine_coefficients", "GRAVITY"]
 
 GRAVITY = 9.81  # m/s^2, standard enough for rehabilitation engineering
 
@@ -320,20 +320,29 @@ def normal_forces(wheel_x, wheel_y, load, x_eff, y_eff) -> np.ndarray:
     ndarray (..., n_wheels), N
         Normal forces summing to ``load`` with their moment centred at (x_eff, y_eff).
     """
-    x = np.asarray(wheel_x, dtype=float)
-    y = np.asarray(wheel_y, dtype=float)
-    x, y = np.broadcast_arrays(x, y)
-    ones = np.ones_like(x)
-    basis = np.stack([ones, x, y], axis=-1)                           # (..., n, 3)
-    gram = np.einsum("...ni,...nj->...ij", basis, basis)              # (..., 3, 3)
+    x, y = np.broadcast_arrays(np.asarray(wheel_x, dtype=float), np.asarray(wheel_y, dtype=float))
+    a, b, c = affine_coefficients(float(x.shape[-1]), x.sum(axis=-1), y.sum(axis=-1), (x * x).sum(axis=-1),
+                                  (x * y).sum(axis=-1), (y * y).sum(axis=-1), load, x_eff, y_eff)
+    return a[..., None] + b[..., None] * x + c[..., None] * y
+
+
+def affine_coefficients(n, sx, sy, sxx, sxy, syy, load, x_eff, y_eff, check: bool = True):
+    """Coefficients (a, b, c) of ``N = a + b x + c y`` from the wheels' moment sums.
+
+    The normal equations of the affine rule, solved by Cramer's rule (3 x 3,
+    vectorised); ``n`` wheels with position sums ``sx = sum x``, ``sxy = sum x y``, ...
+    ``check=False`` skips the test for wheels on one line (for callers that made it once).
+    """
     load = np.asarray(load, dtype=float)
-    rhs = np.stack(np.broadcast_arrays(load, load * x_eff, load * y_eff), axis=-1)   # (..., 3)
-    batch = np.broadcast_shapes(gram.shape[:-2], rhs.shape[:-1])
-    gram = np.broadcast_to(gram, (*batch, 3, 3))
-    if np.any(np.abs(np.linalg.det(gram)) < 1e-12):
+    r0, r1, r2 = load, load * x_eff, load * y_eff
+    c00, c01, c02 = sxx * syy - sxy * sxy, sxy * sy - sx * syy, sx * sxy - sxx * sy
+    det = n * c00 + sx * c01 + sy * c02
+    if check and np.any(np.abs(det) < 1e-12):
         raise ParameterError("wheel contact points are on one line: the normal forces are undefined")
-    coefficients = np.linalg.solve(gram, np.broadcast_to(rhs, (*batch, 3))[..., None])[..., 0]
-    return np.einsum("...ni,...i->...n", basis, coefficients)
+    a = (r0 * c00 + r1 * c01 + r2 * c02) / det
+    b = (r0 * c01 + r1 * (n * syy - sy * sy) + r2 * (sy * sx - n * sxy)) / det
+    c = (r0 * c02 + r1 * (sx * sy - n * sxy) + r2 * (n * sxx - sx * sx)) / det
+    return a, b, c
 
 
 # ---------------------------------------------------------------------- presets
