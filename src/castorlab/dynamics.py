@@ -45,7 +45,7 @@ from .loads import contact_wrench, moment_arm
 from .steady import Manoeuvre, steady_state
 from .vehicle import GRAVITY, Vehicle, affine_coefficients
 
-__all__ = ["Caregiver", "Trajectory", "simulate", "straight_running_eigenvalues", "ROLLING_SMOOTHING",
+__all__ = ["Caregiver", "Trajectory", "Linearisation", "simulate", "linearise", "ROLLING_SMOOTHING",
            "RTOL", "ATOL"]
 
 #: m/s: rolling resistance ramps in as tanh(speed / this) (avoids a jump at rest)
@@ -278,7 +278,7 @@ class _Model:
 
 def simulate(vehicle: Vehicle, caregiver: Caregiver = Caregiver(), duration: float = 60.0, *, grade: float = 0.0,
              cross_slope: float = 0.0, sample_rate: float = 20.0, initial_speed: float = 0.0,
-             initial_swivel=None, method: str = "LSODA") -> Trajectory:
+             initial_yaw_rate: float = 0.0, initial_swivel=None, method: str = "LSODA") -> Trajectory:
     """Simulate the vehicle pushed by ``caregiver`` from rest.
 
     Parameters
@@ -296,6 +296,8 @@ def simulate(vehicle: Vehicle, caregiver: Caregiver = Caregiver(), duration: flo
         Output samples per second (default 20).
     initial_speed : float, m/s, optional
         Start speed (default 0: from rest).
+    initial_yaw_rate : float, rad/s, optional
+        Start yaw rate (default 0).
     initial_swivel : array_like, rad, optional
         Start swivel angles; default each castor's neutral (lowest-D) orientation.
     method : str, optional
@@ -315,6 +317,7 @@ def simulate(vehicle: Vehicle, caregiver: Caregiver = Caregiver(), duration: flo
     model = _Model(vehicle, caregiver, float(check_array("grade", grade, "angle")),
                    float(check_array("cross_slope", cross_slope, "angle")))
     start = model.initial_state(float(check_array("initial_speed", initial_speed, "nonnegative")))
+    start[4] = float(check_array("initial_yaw_rate", initial_yaw_rate))
     if initial_swivel is not None:
         swivel = np.atleast_1d(check_array("initial_swivel", initial_swivel))
         if swivel.shape != (model.n,):
@@ -333,14 +336,47 @@ def simulate(vehicle: Vehicle, caregiver: Caregiver = Caregiver(), duration: flo
                       rear_lateral_force=forces["rear_lateral_force"])
 
 
-def straight_running_eigenvalues(vehicle: Vehicle, caregiver: Caregiver = Caregiver(), speed: float = 0.83):
-    """Eigenvalues of the motion linearised about straight running at ``speed``.
+@dataclass(frozen=True, repr=False)
+class Linearisation(ResultMixin):
+    """The motion linearised about straight running.
 
-    The caregiver holds the speed (``caregiver.push`` is taken as ``'speed'``)
-    and adds the steady free moment as a constant, plus the caregiver's
-    heading feedback if any. The reduced state is ``[speed, yaw_rate,
-    swivel_1..n]`` (and heading when the caregiver feeds it back); position
-    and, without feedback, heading are neutral and left out.
+    Attributes
+    ----------
+    eigenvalues : ndarray (complex), 1/s
+        Sorted by real part, largest first; straight running is stable when
+        all real parts are negative.
+    jacobian : ndarray (n, n), 1/s
+        d(state rate)/d(state) for the reduced state.
+    states : tuple of str
+        Names of the reduced state components, in order.
+    equilibrium : ndarray (n,)
+        The straight-running values of the reduced state.
+    free_moment : float, N m
+        The constant free moment that holds straight running (the steady value).
+    """
+
+    eigenvalues: np.ndarray
+    jacobian: np.ndarray
+    states: tuple
+    equilibrium: np.ndarray
+    free_moment: float
+
+    @property
+    def stable(self) -> bool:
+        """True when every eigenvalue has a negative real part."""
+        return bool(np.all(self.eigenvalues.real < 0))
+
+
+def linearise(vehicle: Vehicle, caregiver: Caregiver = Caregiver(), speed: float = 0.83) -> Linearisation:
+    """Linearise the motion about straight running at ``speed``.
+
+    The caregiver holds the speed (``caregiver.push`` is taken as ``'speed'``,
+    with no ramp) and adds the steady free moment as a constant, plus the
+    caregiver's heading feedback if any. The reduced state is ``[speed,
+    yaw_rate, swivel_1..n]`` (and heading first when the caregiver feeds it
+    back); position and, without feedback, heading are neutral and left out.
+    The Jacobian is the central difference (step 1e-6) of the same
+    right-hand side that :func:`simulate` integrates.
 
     Parameters
     ----------
@@ -353,14 +389,13 @@ def straight_running_eigenvalues(vehicle: Vehicle, caregiver: Caregiver = Caregi
 
     Returns
     -------
-    ndarray (complex)
-        Eigenvalues (1/s), sorted by real part, largest first; straight running
-        is stable when all real parts are negative.
+    Linearisation
+        Eigenvalues, Jacobian and the equilibrium.
     """
     from dataclasses import replace
 
     speed = float(check_array("speed", speed, "positive"))
-    care = replace(caregiver, push="speed", speed=speed)
+    care = replace(caregiver, push="speed", speed=speed, ramp_time=0.0)
     steady = steady_state(vehicle, Manoeuvre(speed=speed), vehicle.handle(care.handle),
                           push_direction=care.push_direction)
     model = _Model(vehicle, care, 0.0, 0.0, free_moment_offset=float(steady.free_moment))
@@ -376,4 +411,7 @@ def straight_running_eigenvalues(vehicle: Vehicle, caregiver: Caregiver = Caregi
     derivative = model.evaluate(columns)
     jacobian = (derivative[keep][:, 0::2] - derivative[keep][:, 1::2]) / (2 * step)
     values = np.linalg.eigvals(jacobian)
-    return values[np.argsort(-values.real)]
+    names = ("x", "y", "heading", "speed", "yaw_rate", *(f"swivel_{i}" for i in range(model.n)))
+    return Linearisation(eigenvalues=values[np.argsort(-values.real)], jacobian=jacobian,
+                         states=tuple(names[i] for i in keep), equilibrium=state[keep],
+                         free_moment=float(steady.free_moment))

@@ -350,11 +350,14 @@ def _proof_of_concept() -> Vehicle:
     castor = Castor.preset("reference-treadmill")
     mount_x, trail = 0.42, castor.trail
     mass = 54.0  # 40 kg load (published) on a chair of about 14 kg (assumed)
-    # place the centre of mass so that the castor carries the published 48.9 N
-    com_x = 48.9 / (mass * GRAVITY) * (mount_x - trail)
+    castor_load, pull, castor_fr = 48.9, 4.55, 0.025  # published (spec section 7)
+    # calibrations, not predictions: the centre of mass puts the published 48.9 N on the
+    # castor, and the rear rolling resistance makes the straight pull the published 4.55 N
+    com_x = castor_load / (mass * GRAVITY) * (mount_x - trail)
+    rear_fr = (pull - castor_fr * castor_load) / (mass * GRAVITY - castor_load)
     return Vehicle(
-        rear_axle=RearAxle(track_width=0.55, wheel_radius=0.3, rolling_resistance=0.0069),
-        castors=(CastorMount(castor, x=mount_x, y=0.0, rolling_resistance=0.025, name="front"),),
+        rear_axle=RearAxle(track_width=0.55, wheel_radius=0.3, rolling_resistance=rear_fr),
+        castors=(CastorMount(castor, x=mount_x, y=0.0, rolling_resistance=castor_fr, name="front"),),
         mass=mass, centre_of_mass=(com_x, 0.0, 0.45), yaw_inertia=4.0,
         handles=(Handle("rear-left", -0.05, 0.22, 0.95), Handle("rear-right", -0.05, -0.22, 0.95),
                  Handle("rear-centre", -0.05, 0.0, 0.95), Handle("side-bar", 0.0, -0.40, 1.0)),
@@ -378,8 +381,9 @@ VEHICLE_PRESETS = {
     "proof-of-concept-3-wheel": (
         _proof_of_concept,
         "three-wheeled chair of the published proof of concept: one reference-treadmill castor (cant 0.1) on the "
-        "sagittal plane, 40 kg load; castor load 48.9 N and pull force about 4.55 N as published; track, "
-        "positions, chair mass (14 kg), inertia and rear rolling resistance are plausible choices, not published"),
+        "sagittal plane, 40 kg load; the centre of mass and the rear rolling resistance are calibrated to the "
+        "published castor load (48.9 N) and pull force (4.55 N); track, positions, chair mass (14 kg) and inertia "
+        "are plausible choices, not published"),
     "conventional-4-wheel": (
         _four_wheel,
         "a conventional four-wheeled manual wheelchair with two vertical castors and a 75 kg occupant; "
