@@ -73,8 +73,9 @@ class Caregiver:
     speed_gain : float, N s/m
         Proportional gain of the speed-holding push (default 60).
     ramp_time : float, s
-        The target speed rises linearly from 0 over this time (default 5),
-        as a caregiver starts gently; 0 asks for the full speed at once.
+        The target speed moves linearly from the start speed to ``speed`` over
+        this time (default 5), as a caregiver starts gently; 0 asks for
+        ``speed`` at once.
     max_force : float, N
         Limit of the speed-holding push (default 30).
     force : float, N
@@ -203,6 +204,7 @@ class _Model:
         # the wheel layout is checked once here; the right-hand side skips the check
         steady_state(vehicle, Manoeuvre(), handle)
         self.feedforward = 0.0
+        self.start_speed = 0.0
         self.free_moment_offset = free_moment_offset
         if caregiver.push == "speed":
             steady = steady_state(vehicle, Manoeuvre(speed=caregiver.speed, grade=grade, cross_slope=cross_slope),
@@ -244,7 +246,8 @@ class _Model:
         care = self.caregiver
         if care.push == "speed":
             ramp = np.minimum(time / care.ramp_time, 1.0) if care.ramp_time > 0 else 1.0
-            push = np.minimum(np.maximum(self.feedforward + care.speed_gain * (ramp * care.speed - v),
+            target = self.start_speed + ramp * (care.speed - self.start_speed)
+            push = np.minimum(np.maximum(self.feedforward + care.speed_gain * (target - v),
                                          -care.max_force), care.max_force)
         else:
             push = np.full(k, care.force)
@@ -272,6 +275,7 @@ class _Model:
         return self.evaluate(state, time=t)
 
     def initial_state(self, speed: float = 0.0) -> np.ndarray:
+        self.start_speed = speed
         neutral = [float(m.castor.height_range().neutral_swivel) for m in self.vehicle.castors]
         return np.array([0.0, 0.0, 0.0, speed, 0.0, *neutral])
 

@@ -13,7 +13,7 @@ import numpy as np
 from .design import Castor
 from .errors import CastorlabError
 
-__all__ = ["draw_castor", "require_matplotlib"]
+__all__ = ["draw_castor", "require_matplotlib", "plot_design_chart", "plot_free_moment_vs_radius", "plot_trajectories"]
 
 
 def require_matplotlib():
@@ -112,4 +112,97 @@ def draw_castor(castor: Castor, swivel: float = 0.0, *, normal_force: float = 60
         f"F_n {normal_force:.4g} N, f_r {rolling_resistance:.3g}: F_t = {float(loads.lateral_force):.4g} N "
         f"(along t), camber {np.degrees(float(loads.camber)):.2f} deg, D {1000 * float(kin.height):.1f} mm high",
         fontsize=10)
+    return fig
+
+
+def _figure(size=(7.5, 5)):
+    Figure = require_matplotlib()
+    return Figure(figsize=size, layout="constrained")
+
+
+def plot_design_chart(chart, *, figure=None):
+    """Required cant against push-bar offset, one line per castor load fraction.
+
+    Parameters
+    ----------
+    chart : castorlab.vehicle_design.DesignChart
+        From :func:`castorlab.vehicle_design.design_chart`.
+    figure : matplotlib.figure.Figure, optional
+        Draw into this figure.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    fig = figure or _figure()
+    ax = fig.add_subplot()
+    for fraction, cant in zip(chart.load_fraction, chart.cant):
+        ax.plot(100 * chart.offset, cant, label=f"castor carries {100 * fraction:.0f} %")
+    ax.set_xlabel("push-bar offset to the right of the centreline [cm]")
+    ax.set_ylabel("cant for zero free moment [rad]")
+    ax.set_title("Design chart: cant that lets the chair be pushed straight from the side")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, ncol=2)
+    return fig
+
+
+def plot_free_moment_vs_radius(radii, curves: dict, *, figure=None):
+    """Free moment the caregiver must add against turn radius, for several designs.
+
+    Parameters
+    ----------
+    radii : array_like, m
+        Positive turn radii; left turns are drawn at +R, right turns at -R.
+    curves : dict of str to (ndarray, ndarray)
+        Label -> (free moment in left turns, free moment in right turns), N m.
+    figure : matplotlib.figure.Figure, optional
+        Draw into this figure.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    fig = figure or _figure()
+    ax = fig.add_subplot()
+    radii = np.asarray(radii)
+    for (label, (left, right)), color in zip(curves.items(), ("tab:gray", "tab:red", "tab:blue", "tab:green")):
+        ax.plot(radii, left, color=color, label=f"{label}, left turns")
+        ax.plot(radii, right, color=color, linestyle="--", label=f"{label}, right turns")
+    ax.axhline(0.0, color="black", linewidth=0.8)
+    ax.set_xscale("log")
+    ax.set_xlabel("turn radius [m]")
+    ax.set_ylabel("free moment needed [N m] (+ counter-clockwise)")
+    ax.set_title("Free moment in steady turns, pushed at the side bar")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=8)
+    return fig
+
+
+def plot_trajectories(runs: dict, *, figure=None):
+    """Paths, headings and free moments of simulated runs.
+
+    Parameters
+    ----------
+    runs : dict of str to castorlab.dynamics.Trajectory
+        Label -> trajectory.
+    figure : matplotlib.figure.Figure, optional
+        Draw into this figure.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    fig = figure or _figure((11, 4.2))
+    path, heading, moment = fig.subplots(1, 3)
+    for label, run in runs.items():
+        path.plot(run.x, run.y, label=label)
+        heading.plot(run.time, np.degrees(run.heading), label=label)
+        moment.plot(run.time, run.free_moment, label=label)
+    path.set_aspect("equal", adjustable="datalim")
+    path.set_xlabel("x [m]"), path.set_ylabel("y [m]"), path.set_title("path of the rear-axle midpoint")
+    heading.set_xlabel("time [s]"), heading.set_ylabel("heading [deg]"), heading.set_title("heading")
+    moment.set_xlabel("time [s]"), moment.set_ylabel("free moment [N m]"), moment.set_title("caregiver's free moment")
+    for ax in (path, heading, moment):
+        ax.grid(alpha=0.3)
+    path.legend(fontsize=8)
     return fig

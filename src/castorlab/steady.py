@@ -33,7 +33,7 @@ from .loads import Loads, loads
 from .turning import steady_swivel
 from .vehicle import GRAVITY, Handle, Vehicle, normal_forces
 
-__all__ = ["Manoeuvre", "SteadyState", "steady_state", "gravity_vector", "STRAIGHT"]
+__all__ = ["Manoeuvre", "SteadyState", "steady_state", "gravity_vector", "STRAIGHT", "DEFAULT_PROFILE", "read_profile"]
 
 
 @dataclass(frozen=True)
@@ -256,3 +256,58 @@ def _wheel_name(vehicle: Vehicle, index: int) -> str:
         return ("rear-left", "rear-right")[index]
     mount = vehicle.castors[index - 2]
     return f"castor {mount.name or index - 2}"
+
+
+#: a plausible everyday use profile: mostly straight, turns both ways, gentle slopes
+DEFAULT_PROFILE = (
+    Manoeuvre(weight=6.0, name="straight"),
+    Manoeuvre(turn_radius=2.0, name="left turn R 2 m"), Manoeuvre(turn_radius=-2.0, name="right turn R 2 m"),
+    Manoeuvre(turn_radius=5.0, name="left turn R 5 m"), Manoeuvre(turn_radius=-5.0, name="right turn R 5 m"),
+    Manoeuvre(grade=0.02, name="uphill 2 %"), Manoeuvre(grade=-0.02, name="downhill 2 %"),
+    Manoeuvre(cross_slope=0.02, name="cross slope 2 %, right side low"),
+    Manoeuvre(cross_slope=-0.02, name="cross slope 2 %, left side low"),
+)
+
+_MANOEUVRE_KINDS = {"turn_radius": "length", "speed": "speed", "grade": "angle", "cross_slope": "angle",
+                    "weight": "dimensionless"}
+
+
+def read_profile(path) -> tuple[Manoeuvre, ...]:
+    """Read a use profile: a TOML file with one ``[[manoeuvre]]`` table per manoeuvre.
+
+    Keys: ``name``, ``direction``, ``turn_radius`` (``inf`` or e.g. ``"2m"``), ``speed``
+    (e.g. ``"3km/h"``), ``grade``, ``cross_slope`` (e.g. ``"2deg"`` or ``"2%"`` as a
+    slope ratio), ``weight``. Unknown keys are errors naming the file.
+
+    Returns
+    -------
+    tuple of Manoeuvre
+    """
+    from ._toml import read_toml
+    from .units import parse_quantity
+
+    data = read_toml(path)
+    if set(data) != {"manoeuvre"} or not isinstance(data["manoeuvre"], list):
+        raise ParameterError(f"{path}: expected only [[manoeuvre]] tables, got keys {sorted(data)}")
+    profile = []
+    for i, table in enumerate(data["manoeuvre"]):
+        where = f"{path}: [[manoeuvre]] #{i + 1}"
+        allowed = ("name", "direction", *_MANOEUVRE_KINDS)
+        unknown = [k for k in table if k not in allowed]
+        if unknown:
+            raise ParameterError(f"{where}: unknown key {unknown[0]!r}; allowed keys: {', '.join(allowed)}")
+        values = {}
+        for key, value in table.items():
+            if key in ("name", "direction"):
+                values[key] = str(value)
+            elif key in ("grade", "cross_slope") and isinstance(value, str) and value.strip().endswith("%"):
+                values[key] = math.atan(parse_quantity(value, "dimensionless", f"{where} {key}"))
+            else:
+                values[key] = parse_quantity(value, _MANOEUVRE_KINDS[key], f"{where} {key}")
+        try:
+            profile.append(Manoeuvre(**values))
+        except ParameterError as error:
+            raise ParameterError(f"{where}: {error}") from None
+    if not profile:
+        raise ParameterError(f"{path}: no [[manoeuvre]] tables")
+    return tuple(profile)

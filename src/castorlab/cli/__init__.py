@@ -16,6 +16,8 @@ COMMANDS = {
     "forces": ("castorlab.cli.forces", "loads on the castor and the vehicle, for one state or a sweep"),
     "presets": ("castorlab.cli.presets", "list the built-in castor presets or show one as TOML"),
     "draw": ("castorlab.cli.draw", "3D picture of a castor design at a swivel angle (PNG/SVG)"),
+    "design": ("castorlab.cli.design", "cant (and rake) that lets a vehicle be pushed from a handle"),
+    "simulate": ("castorlab.cli.simulate", "push a vehicle over time: path, heading, caregiver effort"),
 }
 
 

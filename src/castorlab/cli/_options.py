@@ -57,3 +57,28 @@ def add_format_argument(parser, default="table") -> None:
     parser.add_argument("--format", choices=("table", "csv", "json"), default=default,
                         help=f"output format (default: {default})")
     parser.add_argument("--output", "-o", metavar="FILE", help="write to FILE instead of standard output")
+
+
+def add_vehicle_arguments(parser) -> None:
+    group = parser.add_argument_group("vehicle")
+    group.add_argument("--vehicle", default="proof-of-concept-3-wheel", metavar="PRESET|FILE.toml",
+                       help="vehicle preset or TOML file (default: proof-of-concept-3-wheel; "
+                            "see 'castorlab presets --vehicles')")
+    group.add_argument("--handle", default="side-bar", metavar="NAME",
+                       help="push handle of the vehicle (default: side-bar)")
+    group.add_argument("--castor", type=int, default=0, metavar="N",
+                       help="index of the castor to design or override (default 0)")
+
+
+def load_vehicle(args):
+    """The vehicle named by --vehicle: a preset name, or a TOML file."""
+    import os
+
+    from castorlab.vehicle import VEHICLE_PRESETS, Vehicle
+
+    name = args.vehicle
+    if name in VEHICLE_PRESETS:
+        return Vehicle.preset(name)
+    if name.endswith(".toml") or os.path.exists(name):
+        return Vehicle.from_toml(name)
+    return Vehicle.preset(name)  # raises naming the presets

@@ -31,6 +31,8 @@ def _cell(value, digits: int | None) -> str:
     """Format one cell; ``digits=None`` gives the shortest text that reads back exactly."""
     if isinstance(value, (bool,)) or type(value).__name__ == "bool_":
         return "true" if value else "false"
+    if isinstance(value, str):
+        return f'"{value}"' if digits is None and ("," in value or '"' in value) else value
     value = float(value)
     if math.isnan(value):
         return "nan"
@@ -46,11 +48,21 @@ class Writer:
         self.rows_written = 0
         self.widths = [max(12, len(self._header(c))) for c in columns]
 
+    def fit(self, data: dict) -> None:
+        """Widen text columns of the table to their longest entry in ``data``."""
+        for i, column in enumerate(self.columns):
+            values = data.get(column)
+            if values is not None and len(values) and isinstance(values[0], str):
+                self.widths[i] = max(self.widths[i], max(len(v) for v in values))
+
     def _header(self, column: str) -> str:
         unit = self.units.get(column, "")
         return f"{column} [{unit}]" if unit and unit != "1" else column
 
-    def begin(self) -> None:
+    def begin(self, first: dict | None = None) -> None:
+        """Write the header; ``first`` (the first chunk) lets the table size its text columns."""
+        if first is not None:
+            self.fit(first)
         if self.fmt == "table":
             for key, value in self.meta.items():
                 self.stream.write(f"# {key}: {value}\n")
@@ -67,7 +79,8 @@ class Writer:
         lines = []
         for row in zip(*arrays):
             if self.fmt == "table":
-                lines.append("  ".join(_cell(v, 6).rjust(w) for v, w in zip(row, self.widths)))
+                lines.append("  ".join(_cell(v, 6).rjust(w) if not isinstance(v, str) else v.ljust(w)
+                                       for v, w in zip(row, self.widths)))
             elif self.fmt == "csv":
                 lines.append(",".join(_cell(v, None) for v in row))
             else:

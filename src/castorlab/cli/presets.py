@@ -1,4 +1,4 @@
-"""``castorlab presets``: list the castor presets, or show one as a TOML design file."""
+"""``castorlab presets``: list the castor (or vehicle) presets, or show one as a TOML file."""
 
 from __future__ import annotations
 
@@ -7,20 +7,25 @@ def add_arguments(parser) -> None:
     parser.add_argument("action", nargs="?", choices=("list", "show"), default="list",
                         help="list the presets (default) or show one")
     parser.add_argument("name", nargs="?", help="preset to show (with 'show')")
+    parser.add_argument("--vehicles", action="store_true", help="vehicle presets instead of castor presets")
 
 
 def run(args) -> int:
     from castorlab.design import Castor, presets
     from castorlab.errors import ParameterError
+    from castorlab.vehicle import Vehicle, vehicle_presets
 
+    listing = vehicle_presets() if args.vehicles else presets()
+    kind = "vehicle" if args.vehicles else "castor"
     if args.action == "list":
-        listing = presets()
         width = max(len(name) for name in listing)
         for name, source in listing.items():
             print(f"{name:<{width}}  {source}")
         return 0
     if not args.name:
-        raise ParameterError("presets show: name a preset, e.g. 'castorlab presets show reference-treadmill'")
-    print(f"# castor preset {args.name!r}: {presets().get(args.name, '')}".rstrip(": "))
-    print(Castor.preset(args.name).to_toml(), end="")
+        raise ParameterError(f"presets show: name a {kind} preset, e.g. 'castorlab presets show {next(iter(listing))}'"
+                             + (" --vehicles" if args.vehicles else ""))
+    text = (Vehicle if args.vehicles else Castor).preset(args.name).to_toml()
+    print(f"# {kind} preset {args.name!r}: {listing[args.name]}")
+    print(text, end="")
     return 0

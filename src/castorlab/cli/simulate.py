@@ -1,0 +1,137 @@
+"""``castorlab simulate``: push the vehicle over time and report the caregiver's effort.
+
+With ``--compare`` it runs the vertical axis against the cant designed for
+straight motion at the handle (or ``--cant``), the figure people want: the
+chair veers with the vertical axis and runs straight with the cant.
+"""
+
+from __future__ import annotations
+
+from ._options import add_format_argument, add_vehicle_arguments, load_vehicle
+
+
+def add_arguments(parser) -> None:
+    add_vehicle_arguments(parser)
+    parser.add_argument("--cant", metavar="X", help="cant of the chosen castor (rad or e.g. 6deg; default: as in the "
+                                                    "vehicle)")
+    parser.add_argument("--compare", action="store_true",
+                        help="run a vertical axis and the cant designed for straight motion side by side")
+    parser.add_argument("--duration", default="60s", metavar="T", help="simulated time (default 60s)")
+    parser.add_argument("--push", choices=("speed", "constant"), default="speed",
+                        help="hold a speed (default) or push with a constant force")
+    parser.add_argument("--speed", default="3km/h", metavar="V", help="target speed (default 3km/h)")
+    parser.add_argument("--force", default=None, metavar="F",
+                        help="constant push force (default: the steady push at --speed)")
+    parser.add_argument("--heading-gain", default="0", metavar="K",
+                        help="heading-holding free moment, N m per rad (default 0: none)")
+    parser.add_argument("--heading-damping", default="0", metavar="D",
+                        help="its damping, N m s per rad (default 0)")
+    parser.add_argument("--start", choices=("rest", "moving"), default="rest",
+                        help="start from rest with the castor neutral (default) or at speed with it trailing")
+    parser.add_argument("--grade", default="0", metavar="A", help="grade (rad or e.g. 2deg)")
+    parser.add_argument("--cross-slope", dest="cross_slope", default="0", metavar="A", help="cross slope")
+    add_format_argument(parser)
+    parser.add_argument("--trajectory", metavar="FILE.csv", help="write the sampled trajectories as CSV")
+    parser.add_argument("--plot", metavar="FILE.png|svg", help="write paths, headings and free moments")
+
+
+def run(args) -> int:
+    import sys
+    import time
+
+    import numpy as np
+
+    from castorlab.dynamics import Caregiver, simulate
+    from castorlab.errors import ParameterError
+    from castorlab.steady import Manoeuvre, steady_state
+    from castorlab.units import parse_quantity
+    from castorlab.vehicle_design import zero_moment_cant
+
+    from ._output import Writer, open_output
+
+    vehicle = load_vehicle(args)
+    if not 0 <= args.castor < len(vehicle.castors):
+        raise ParameterError(f"--castor {args.castor}: this vehicle has castors 0 to {len(vehicle.castors) - 1}")
+    if args.plot and not args.plot.lower().endswith((".png", ".svg")):
+        raise ParameterError(f"--plot = {args.plot!r}: the plot is written as .png or .svg")
+    speed = parse_quantity(args.speed, "speed", "--speed")
+    duration = parse_quantity(args.duration, "time", "--duration")
+    grade = parse_quantity(args.grade, "angle", "--grade")
+    cross = parse_quantity(args.cross_slope, "angle", "--cross-slope")
+    runs = {}
+    if args.compare:
+        designed = float(zero_moment_cant(vehicle, args.handle, castor=args.castor).cant)
+        if not np.isfinite(designed):
+            raise ParameterError("--compare: no cant within (-0.5, 0.5) rad zeroes the free moment at this handle")
+        runs["vertical axis"] = vehicle.with_castor(args.castor, cant=0.0, rake=0.0)
+        runs[f"cant {designed:.4f} rad (designed)"] = vehicle.with_castor(args.castor, cant=designed)
+    else:
+        chosen = vehicle if args.cant is None else vehicle.with_castor(
+            args.castor, cant=parse_quantity(args.cant, "angle", "--cant"))
+        runs[f"cant {float(np.asarray(chosen.castors[args.castor].castor.cant)):.4f} rad"] = chosen
+    summary = {k: [] for k in ("run", "cant", "mean_push_force", "rms_free_moment", "peak_free_moment",
+                               "heading_change", "lateral_offset", "final_speed")}
+    trajectories = {}
+    for label, chosen in runs.items():
+        force = args.force
+        if args.push == "constant" and force is None:
+            force = float(steady_state(chosen, Manoeuvre(speed=speed, grade=grade, cross_slope=cross),
+                                       args.handle).push_force)
+        caregiver = Caregiver(handle=args.handle, push=args.push, speed=speed,
+                              force=parse_quantity(force, "force", "--force") if force is not None else 5.0,
+                              heading_gain=parse_quantity(args.heading_gain, "dimensionless", "--heading-gain"),
+                              heading_damping=parse_quantity(args.heading_damping, "dimensionless",
+                                                             "--heading-damping"))
+        moving = args.start == "moving"
+        started = time.perf_counter()
+        sys.stderr.write(f"castorlab simulate: {label}, {duration:g} s ... ")
+        sys.stderr.flush()
+        run_ = simulate(chosen, caregiver, duration, grade=grade, cross_slope=cross,
+                        initial_speed=speed if moving else 0.0,
+                        initial_swivel=[0.0] * len(chosen.castors) if moving else None)
+        sys.stderr.write(f"done in {time.perf_counter() - started:.2f} s\n")
+        trajectories[label] = run_
+        effort = run_.effort()
+        summary["run"].append(label)
+        summary["cant"].append(float(np.asarray(chosen.castors[args.castor].castor.cant)))
+        for key in ("mean_push_force", "rms_free_moment", "peak_free_moment", "heading_change", "lateral_offset"):
+            summary[key].append(effort[key])
+        summary["final_speed"].append(float(run_.speed[-1]))
+    units = {"cant": "rad", "mean_push_force": "N", "rms_free_moment": "N m", "peak_free_moment": "N m",
+             "heading_change": "rad", "lateral_offset": "m", "final_speed": "m/s"}
+    meta = {"vehicle": vehicle.name or args.vehicle, "handle": args.handle, "push": args.push,
+            "start": args.start, "duration": f"{duration:g} s"}
+    with open_output(args.output) as stream:
+        data = {k: np.array(v, dtype=object if k == "run" else float) for k, v in summary.items()}
+        writer = Writer(stream, args.format, list(summary), units, meta)
+        writer.begin(data)
+        writer.write(data)
+        writer.end()
+    if args.trajectory:
+        _write_trajectories(args.trajectory, trajectories)
+    if args.plot:
+        from castorlab.figures import plot_trajectories
+        plot_trajectories(trajectories).savefig(args.plot, dpi=130)
+        sys.stderr.write(f"wrote {args.plot}\n")
+    return 0
+
+
+def _write_trajectories(path, trajectories) -> None:
+    import sys
+
+    import numpy as np
+
+    from ._output import Writer, open_output
+
+    first = next(iter(trajectories.values()))
+    columns = ["run", *first.columns()]
+    units = {"time": "s", "x": "m", "y": "m", "heading": "rad", "speed": "m/s", "yaw_rate": "rad/s",
+             "push_force": "N", "free_moment": "N m", "rear_lateral_force": "N"}
+    with open_output(path) as stream:
+        writer = Writer(stream, "csv", columns, units)
+        writer.begin()
+        for label, run in trajectories.items():
+            data = run.columns()
+            data["run"] = np.full(run.time.shape, label, dtype=object)
+            writer.write(data)
+    sys.stderr.write(f"wrote {path}\n")

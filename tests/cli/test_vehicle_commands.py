@@ -1,0 +1,74 @@
+"""``castorlab design`` and ``castorlab simulate`` through the installed command."""
+
+import csv
+import io
+import json
+
+import numpy as np
+import pytest
+
+from castorlab.steady import DEFAULT_PROFILE
+from castorlab.vehicle import Vehicle
+from castorlab.vehicle_design import design_for_profile, zero_moment_cant
+
+
+def test_design_straight_matches_api(run):
+    result = run("design", "--format", "json", check=0)
+    data = json.loads(result.stdout)
+    api = zero_moment_cant(Vehicle.preset("proof-of-concept-3-wheel"))
+    assert data["meta"]["cant"].startswith(f"{float(api.cant):.6g} rad")
+    assert abs(data["states"][0]["free_moment"]) < 1e-9
+    assert data["states"][0]["free_moment_vertical_axis"] < -1.0
+
+
+def test_design_default_profile_and_chart(run, tmp_path):
+    result = run("design", "--profile", "default", "--format", "csv", "--chart", "chart.svg", check=0)
+    rows = list(csv.DictReader(io.StringIO(result.stdout)))
+    assert len(rows) == len(DEFAULT_PROFILE)
+    api = design_for_profile(Vehicle.preset("proof-of-concept-3-wheel"), DEFAULT_PROFILE)
+    assert np.allclose([float(r["free_moment"]) for r in rows], api.free_moment, atol=1e-9)
+    assert "<svg" in (tmp_path / "chart.svg").read_text()[:500]
+    lines = (tmp_path / "chart.csv").read_text().splitlines()
+    assert lines[0].startswith("load_fraction,offset_0.0500m") and len(lines) == 11
+
+
+def test_design_profile_file_and_errors(run, tmp_path):
+    (tmp_path / "p.toml").write_text('[[manoeuvre]]\nname = "ramp"\ngrade = "2%"\nweight = 2\n'
+                                     '[[manoeuvre]]\nturn_radius = "3m"\nspeed = "4km/h"\n')
+    result = run("design", "--profile", "p.toml", "--rake", "--format", "json", check=0)
+    assert [s["manoeuvre"] for s in json.loads(result.stdout)["states"]][0] == "ramp"
+    (tmp_path / "bad.toml").write_text("[[manoeuvre]]\nradius = 3\n")
+    assert "bad.toml: [[manoeuvre]] #1: unknown key 'radius'" in run("design", "--profile", "bad.toml", check=2).stderr
+    assert "unknown vehicle preset 'nope'" in run("design", "--vehicle", "nope", check=2).stderr
+    assert "unknown handle 'front'" in run("design", "--handle", "front", check=2).stderr
+    assert "no cant within --bounds" in run("design", "--bounds", "0:0.01", check=2).stderr
+
+
+def test_simulate_compare_writes_trajectories_and_plot(run, tmp_path):
+    result = run("simulate", "--compare", "--start", "moving", "--duration", "20s", "--format", "csv",
+                 "--trajectory", "runs.csv", "--plot", "runs.png", check=0)
+    rows = list(csv.DictReader(io.StringIO(result.stdout)))
+    assert rows[0]["run"] == "vertical axis" and abs(float(rows[0]["heading_change"])) > 1.0
+    assert abs(float(rows[1]["heading_change"])) < 1e-4
+    trajectory = list(csv.DictReader((tmp_path / "runs.csv").open()))
+    assert len(trajectory) == 2 * 401 and {"time", "x", "y", "heading", "swivel_0"} <= set(trajectory[0])
+    assert (tmp_path / "runs.png").read_bytes()[:4] == b"\x89PNG"
+    assert "castorlab simulate: vertical axis" in result.stderr
+
+
+def test_simulate_vehicle_file_and_errors(run, tmp_path):
+    (tmp_path / "v.toml").write_text(Vehicle.preset("conventional-4-wheel").to_toml())
+    result = run("simulate", "--vehicle", "v.toml", "--cant", "3deg", "--castor", "1", "--duration", "5",
+                 "--format", "json", check=0)
+    data = json.loads(result.stdout)
+    assert data["states"][0]["cant"] == pytest.approx(np.radians(3))
+    assert "--castor 4" in run("simulate", "--castor", "4", check=2).stderr
+    assert "--speed: unknown or wrong unit 'kg'" in run("simulate", "--speed", "3kg", check=2).stderr
+    assert "written as .png or .svg" in run("simulate", "--plot", "x.pdf", check=2).stderr
+
+
+def test_vehicle_presets_listed_and_shown(run, tmp_path):
+    assert "conventional-4-wheel" in run("presets", "--vehicles", check=0).stdout
+    shown = run("presets", "show", "conventional-4-wheel", "--vehicles", check=0).stdout
+    (tmp_path / "v.toml").write_text(shown)
+    assert Vehicle.from_toml(tmp_path / "v.toml").to_toml() == Vehicle.preset("conventional-4-wheel").to_toml()
