@@ -24,13 +24,14 @@ KINDS: dict[str, dict[str, float]] = {
     "mass": {"kg": 1.0, "g": 1e-3},
     "speed": {"m/s": 1.0, "km/h": 1 / 3.6},
     "time": {"s": 1.0, "ms": 1e-3, "min": 60.0},
-    "moment": {"Nm": 1.0, "N*m": 1.0, "N.m": 1.0},
+    "frequency": {"Hz": 1.0, "kHz": 1e3},
+    "moment": {"Nm": 1.0, "N*m": 1.0, "N.m": 1.0, "N m": 1.0},
     "inertia": {"kg*m^2": 1.0, "kgm2": 1.0},
     "dimensionless": {"": 1.0, "%": 1e-2},
 }
 
 _SI_SYMBOL = {"angle": "rad", "length": "m", "force": "N", "mass": "kg", "speed": "m/s",
-              "time": "s", "moment": "N m", "inertia": "kg m^2", "dimensionless": "1"}
+              "time": "s", "frequency": "Hz", "moment": "N m", "inertia": "kg m^2", "dimensionless": "1"}
 
 _NUMBER = r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?|[+-]?inf"
 _QUANTITY = re.compile(rf"^\s*({_NUMBER})\s*([^\d\s:,][^\s:,]*)?\s*$")

@@ -1,0 +1,19 @@
+"""Write the example datasets shipped in examples/data (simulated, see castorlab.example_data).
+
+    python examples/make_example_dataset.py [OUTPUT_DIR]
+"""
+
+import sys
+from pathlib import Path
+
+from castorlab.example_data import make_rig_dataset, make_wheelchair_dataset
+
+
+def main(argv):
+    out = Path(argv[1]) if len(argv) > 1 else Path(__file__).resolve().parent / "data"
+    print("wrote", make_rig_dataset(out / "rig")["manifest"])
+    print("wrote", make_wheelchair_dataset(out / "wheelchair"))
+
+
+if __name__ == "__main__":
+    main(sys.argv)
