@@ -28,7 +28,7 @@ def first_trial(folder: Path) -> Path:
 
 def test_reads_the_example_datasets():
     rig = read_dataset(EXAMPLES / "rig")
-    assert rig.kind == "castor-rig" and len(rig.trials) == 27 and rig.notes == ()
+    assert rig.kind == "castor-rig" and len(rig.trials) == 28 and rig.notes == ()
     trial = rig.trials[0]
     assert set(trial.data) == set(RIG_SCHEMA) and trial.meta["sample_rate"] == 50.0
     assert np.allclose(rig.sensor_offset, [0, 0, 0.02])

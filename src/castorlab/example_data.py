@@ -78,7 +78,7 @@ def make_rig_dataset(directory, truth: dict = RIG_TRUTH) -> dict:
     drawn = {}
     weight = truth["castor_mass"] * GRAVITY
     conditions = [(cant, load, 0.0) for cant in truth["cants"] for load in truth["loads"]]
-    conditions += [(0.1, truth["swivel_load"], math.radians(s)) for s in truth["swivels_deg"] if s != 0]
+    conditions += [(0.1, truth["swivel_load"], math.radians(s)) for s in truth["swivels_deg"]]
     trials = []
     for cant, load, swivel in conditions:
         ident = f"c{cant:.2f}-n{load:.1f}-s{math.degrees(swivel):+04.0f}"

@@ -116,7 +116,8 @@ class RigAnalysis(ResultMixin):
         ``cant``, ``nominal_normal_force``, ``rmse``, ``samples``: RMSE of the measured
         normalised lateral force against the model, per condition.
     model_rolling_resistance : float
-        f_r used for the model curves (the mean measured at the largest load).
+        f_r used for the model curves: the mean weight-corrected coefficient at
+        the largest load (the plain mean where the castor weight cannot be estimated).
     castor_weight : float, N
         Estimated weight below the sensor (from F_t = k (F_n,measured + W) per
         cant at swivel 0, averaged over canted conditions); NaN if it cannot be estimated.
@@ -189,8 +190,14 @@ def analyze_rig(dataset: Dataset, model_rolling_resistance: float | None = None)
                           pvalue=float(fit.pvalue), stderr=float(fit.stderr))
     else:
         regression = dict(slope=np.nan, intercept=np.nan, rvalue=np.nan, pvalue=np.nan, stderr=np.nan)
-    fr_model = float(np.mean(table["rolling_resistance"][at_largest])) if model_rolling_resistance is None \
-        else float(model_rolling_resistance)
+    weight = _castor_weight(table, stats)
+    if model_rolling_resistance is not None:
+        fr_model = float(model_rolling_resistance)
+    elif np.isfinite(weight):
+        fr_model = float(np.mean(np.concatenate([-samples[i]["fl"] / (samples[i]["fn"] + weight)
+                                                 for i in np.nonzero(at_largest)[0]])))
+    else:
+        fr_model = float(np.mean(table["rolling_resistance"][at_largest]))
     model = np.array([float(s["castor"].loads(sw, 1.0, fr_model).lateral_force)
                       for s, sw in zip(samples, table["swivel"])])
     table["model_normalised_lateral_force"] = model
@@ -202,14 +209,6 @@ def analyze_rig(dataset: Dataset, model_rolling_resistance: float | None = None)
         rmse["cant"].append(cant), rmse["nominal_normal_force"].append(load)
         rmse["rmse"].append(float(np.sqrt(np.mean(errors ** 2)))), rmse["samples"].append(len(errors))
     rmse = {k: np.asarray(v) for k, v in rmse.items()}
-    weights = []
-    for cant in np.unique(table["cant"]):
-        members = np.nonzero((table["cant"] == cant) & np.isclose(table["swivel"], 0.0))[0]
-        if cant > 0 and len(np.unique(table["nominal_normal_force"][members])) >= 2:
-            fit = stats.linregress(table["normal_force"][members], table["lateral_force"][members])
-            if fit.slope > 0:
-                weights.append(fit.intercept / fit.slope)
-    weight = float(np.mean(weights)) if weights else float("nan")
     # the ground carries the castor's weight too, so f_r = -F_l / (F_n,measured + W)
     corrected = [np.concatenate([-samples[i]["fl"] / (samples[i]["fn"] + weight)
                                  for i in np.nonzero(at_largest & (table["cant"] == cant))[0]]) for cant in cants]
@@ -217,6 +216,18 @@ def analyze_rig(dataset: Dataset, model_rolling_resistance: float | None = None)
     return RigAnalysis(trials=table, rolling_resistance_by_cant=by_cant, regression=regression,
                        rmse_by_condition=rmse, model_rolling_resistance=fr_model, castor_weight=weight,
                        notes=dataset.notes)
+
+
+def _castor_weight(table: dict, stats) -> float:
+    """W from F_t = k (F_n,measured + W) at swivel 0, per canted condition, averaged."""
+    weights = []
+    for cant in np.unique(table["cant"]):
+        members = np.nonzero((table["cant"] == cant) & np.isclose(table["swivel"], 0.0))[0]
+        if cant > 0 and len(np.unique(table["nominal_normal_force"][members])) >= 2:
+            fit = stats.linregress(table["normal_force"][members], table["lateral_force"][members])
+            if fit.slope > 0:
+                weights.append(fit.intercept / fit.slope)
+    return float(np.mean(weights)) if weights else float("nan")
 
 
 @dataclass(frozen=True, repr=False)

@@ -206,3 +206,75 @@ def plot_trajectories(runs: dict, *, figure=None):
         ax.grid(alpha=0.3)
     path.legend(fontsize=8)
     return fig
+
+
+def plot_curves(x, curves: dict, *, xlabel: str, ylabel: str, title: str, styles: dict | None = None,
+                points: dict | None = None, note: str | None = None, figure=None):
+    """A general line plot of named curves, with optional measured points (mean and spread).
+
+    Parameters
+    ----------
+    x : array_like
+        Shared abscissa of the curves.
+    curves : dict of str to array_like
+        Label -> ordinate.
+    xlabel, ylabel, title : str
+        Axis labels and title.
+    styles : dict of str to dict, optional
+        Label -> keyword arguments for ``Axes.plot`` (color, linestyle, ...).
+    points : dict of str to (x, y, spread), optional
+        Label -> measured points drawn with error bars.
+    note : str, optional
+        Text in the corner (e.g. the max and RMS difference).
+    figure : matplotlib.figure.Figure, optional
+        Draw into this figure.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    fig = figure or _figure((9.5, 5))
+    ax = fig.add_subplot()
+    styles = styles or {}
+    for label, y in curves.items():
+        ax.plot(x, y, label=label, **styles.get(label, {}))
+    for label, (px, py, spread) in (points or {}).items():
+        ax.errorbar(px, py, yerr=spread, fmt="o", markersize=4, capsize=3, label=label,
+                    **{k: v for k, v in styles.get(label, {}).items() if k == "color"})
+    if note:
+        ax.text(0.01, 0.99, note, transform=ax.transAxes, fontsize=7.5, family="monospace", va="top",
+                bbox=dict(facecolor="white", alpha=0.85, edgecolor="0.8"))
+    ax.set_xlabel(xlabel), ax.set_ylabel(ylabel), ax.set_title(title, fontsize=10)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7.5, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    return fig
+
+
+def plot_conditions(values: dict, *, ylabel: str, title: str, note: str | None = None, figure=None):
+    """Per-trial values of two or more conditions as points with the condition means.
+
+    Parameters
+    ----------
+    values : dict of str to array_like
+        Condition -> per-trial values.
+    ylabel, title : str
+        Axis label and title.
+    note : str, optional
+        Text under the title (e.g. the t-test).
+    figure : matplotlib.figure.Figure, optional
+        Draw into this figure.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    fig = figure or _figure((6, 4.5))
+    ax = fig.add_subplot()
+    for i, (condition, data) in enumerate(values.items()):
+        data = np.asarray(data, dtype=float)
+        ax.scatter(np.full(data.shape, i) + np.linspace(-0.08, 0.08, data.size), data, zorder=3)
+        ax.hlines(data.mean(), i - 0.25, i + 0.25, color="black")
+    ax.set_xticks(range(len(values)), list(values))
+    ax.set_ylabel(ylabel), ax.set_title(title + (f"\n{note}" if note else ""), fontsize=10)
+    ax.grid(alpha=0.3, axis="y")
+    return fig

@@ -1,0 +1,80 @@
+"""``castorlab analyze DIR``: analyse a castor-rig or wheelchair dataset (a folder with manifest.toml).
+
+Prints the per-trial table (or CSV/JSON) and the dataset-level results; with
+``--out`` also writes them as CSV files.
+"""
+
+from __future__ import annotations
+
+from ._options import add_format_argument
+
+
+def add_arguments(parser) -> None:
+    parser.add_argument("directory", metavar="DIR", help="dataset folder (holds manifest.toml)")
+    add_format_argument(parser)
+    parser.add_argument("--out", metavar="DIR", help="also write trials.csv and results.csv into DIR")
+
+
+def _results(result) -> dict:
+    from castorlab.experiments import RigAnalysis
+
+    if isinstance(result, RigAnalysis):
+        out = {"castor_weight [N]": result.castor_weight,
+               "model_rolling_resistance": result.model_rolling_resistance}
+        for key, value in result.regression.items():
+            out[f"regression_of_rolling_resistance_on_cant_{key}"] = value
+        by = result.rolling_resistance_by_cant
+        for i, cant in enumerate(by["cant"]):
+            out[f"rolling_resistance_at_cant_{cant:g}"] = f"{by['mean'][i]:.4f} +- {by['std'][i]:.4f} " \
+                                                          f"(weight-corrected {by['corrected_mean'][i]:.4f})"
+        return out
+    out = {"conditions": " vs ".join(result.conditions)}
+    for name, test in (("pull_force", result.pull_force_test), ("castor_normal_force", result.castor_normal_force_test)):
+        out[f"{name}_means [N]"] = f"{test['mean_0']:.4g} vs {test['mean_1']:.4g}"
+        out[f"{name}_t"], out[f"{name}_p"] = test["t"], test["p"]
+    return out
+
+
+def run(args) -> int:
+    import sys
+    from pathlib import Path
+
+    import numpy as np
+
+    from castorlab.datasets import read_dataset
+    from castorlab.experiments import analyze
+
+    from ._output import Writer, open_output
+
+    dataset = read_dataset(args.directory)
+    result = analyze(dataset)
+    table = result.trials
+    units = {"cant": "rad", "swivel": "rad", "nominal_normal_force": "N", "normal_force": "N",
+             "normal_force_std": "N", "lateral_force": "N", "lateral_force_std": "N", "dropped": "s",
+             "pull_force": "N", "pull_force_std": "N", "castor_normal_force": "N", "castor_normal_force_std": "N"}
+    data = {k: np.asarray(v, dtype=object if np.asarray(v).dtype.kind in "UO" else float) for k, v in table.items()}
+    results = _results(result)
+    meta = {"dataset": f"{dataset.name} ({dataset.kind}, {len(dataset.trials)} trials)", **{
+        k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in results.items()}}
+    for i, note in enumerate(dataset.notes):
+        meta[f"note {i + 1}"] = note
+    with open_output(args.output) as stream:
+        writer = Writer(stream, args.format, list(data), units, meta)
+        writer.begin(data)
+        writer.write(data)
+        writer.end()
+    if args.out:
+        out = Path(args.out)
+        out.mkdir(parents=True, exist_ok=True)
+        with (out / "trials.csv").open("w") as stream:
+            writer = Writer(stream, "csv", list(data), units)
+            writer.begin()
+            writer.write(data)
+        with (out / "results.csv").open("w") as stream:
+            stream.write("quantity,value\n")
+            for key, value in results.items():
+                stream.write(f'"{key}","{value}"\n')
+        sys.stderr.write(f"wrote {out / 'trials.csv'} and {out / 'results.csv'}\n")
+    for note in dataset.notes:
+        sys.stderr.write(f"note: {note}\n")
+    return 0
