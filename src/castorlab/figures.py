@@ -23,7 +23,7 @@ def require_matplotlib():
         matplotlib.use("Agg", force=False)
         from matplotlib.figure import Figure
     except ImportError:
-        raise CastorlabError("this needs Matplotlib, which is not installed: pip install 'castorlab[plot]'") from None
+        raise CastorlabError("this needs Matplotlib, which is not installed: pip install matplotlib") from None
     return Figure
 
 

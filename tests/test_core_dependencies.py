@@ -1,0 +1,38 @@
+"""The numeric core runs with only NumPy and SciPy: Matplotlib and pyarrow are blocked here."""
+
+import subprocess
+import sys
+
+CODE = """
+import sys
+for name in ("matplotlib", "pyarrow", "pandas"):
+    sys.modules[name] = None          # importing them now raises ImportError
+import numpy as np
+import castorlab
+from castorlab.vehicle import Vehicle
+from castorlab.steady import steady_state
+from castorlab.vehicle_design import zero_moment_cant
+from castorlab.dynamics import simulate, Caregiver
+from castorlab.datasets import read_dataset
+from castorlab.experiments import analyze
+castor = castorlab.Castor.preset("reference-treadmill")
+castor.loads(np.linspace(-3, 3, 7), 60.0, 0.025)
+castor.height_range(); castor.steady_swivel(0.45, 0.0, 2.0)
+chair = Vehicle.preset("proof-of-concept-3-wheel")
+zero_moment_cant(chair); simulate(chair, Caregiver(), 2.0)
+analyze(read_dataset(sys.argv[1]))
+try:
+    from castorlab.figures import draw_castor
+    draw_castor(castor)
+except castorlab.CastorlabError as error:
+    print("clear error:", error)
+"""
+
+
+def test_core_without_matplotlib(tmp_path):
+    from pathlib import Path
+
+    data = Path(__file__).resolve().parents[1] / "examples" / "data" / "rig"
+    result = subprocess.run([sys.executable, "-c", CODE, str(data)], capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    assert "clear error: this needs Matplotlib, which is not installed" in result.stdout
