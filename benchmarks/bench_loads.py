@@ -6,10 +6,7 @@ when a target of the core issue is missed (>= 5e6 solutions/s on one core,
 >= 300x the per-point solve, < 1 KB peak memory per state in chunks).
 """
 
-import os
-
-for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
-    os.environ.setdefault(_var, "1")  # one core
+from _timing import best_time, print_rows  # first: pins one core before NumPy loads
 
 import argparse
 import math
@@ -26,15 +23,6 @@ from reference import point_loads  # noqa: E402  (the independent baseline)
 from castorlab import Castor  # noqa: E402
 
 CHUNK = 65536
-
-
-def best_time(function, repeat=5):
-    times = []
-    for _ in range(repeat):
-        start = time.perf_counter()
-        function()
-        times.append(time.perf_counter() - start)
-    return min(times)
 
 
 def main(argv=None):
@@ -88,14 +76,9 @@ def main(argv=None):
         (f"peak memory per state, one chunk of {CHUNK}", f"{peak_chunk / CHUNK:,.0f} B/state", ""),
         (f"peak memory per state, {n} states in chunks", f"{peak_stream / n:,.1f} B/state", ""),
     ]
-    width = max(len(r[0]) for r in rows)
-    for label, value, extra in rows:
-        print(f"{label:<{width}}  {value:>24}  {extra}")
     targets = [(rate_one >= 5e6, "solutions/s >= 5e6"), (rate_one / rate_point >= 300, "ratio >= 300"),
                (peak_chunk / CHUNK < 1024, "peak memory < 1 KB/state")]
-    missed = [label for ok, label in targets if not ok]
-    print("targets: " + ("all met" if not missed else "missed: " + ", ".join(missed)))
-    return 1 if (args.check and missed) else 0
+    return print_rows(rows, targets, args.check)
 
 
 if __name__ == "__main__":

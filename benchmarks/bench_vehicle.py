@@ -7,14 +7,10 @@ chart against 50 scalar designs (extrapolated to 2500), and the simulation
 against real time.
 """
 
-import os
-
-for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
-    os.environ.setdefault(_var, "1")
+from _timing import best_time, print_rows  # first: pins one core before NumPy loads
 
 import argparse
 import sys
-import time
 
 import numpy as np
 
@@ -23,28 +19,19 @@ from castorlab.vehicle import Handle, Vehicle
 from castorlab.vehicle_design import design_chart, zero_moment_cant
 
 
-def best(function, repeat):
-    times = []
-    for _ in range(repeat):
-        start = time.perf_counter()
-        function()
-        times.append(time.perf_counter() - start)
-    return min(times)
-
-
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--check", action="store_true", help="exit 1 if a target is missed")
     args = parser.parse_args(argv)
     poc, four = Vehicle.preset("proof-of-concept-3-wheel"), Vehicle.preset("conventional-4-wheel")
     zero_moment_cant(poc)  # warm-up (imports)
-    t_design = best(lambda: zero_moment_cant(poc), 10)
+    t_design = best_time(lambda: zero_moment_cant(poc), 10)
     offsets, fractions = np.linspace(0.05, 0.6, 50), np.linspace(0.05, 0.5, 50)
-    t_chart = best(lambda: design_chart(poc, offsets, fractions), 3)
-    t_scalar = best(lambda: [zero_moment_cant(poc, Handle("bar", 0.0, -o)) for o in offsets], 1) / 50
+    t_chart = best_time(lambda: design_chart(poc, offsets, fractions), 3)
+    t_scalar = best_time(lambda: [zero_moment_cant(poc, Handle("bar", 0.0, -o)) for o in offsets], 1) / 50
     simulate(poc, Caregiver(), 1.0)
-    t_sim3 = best(lambda: simulate(poc, Caregiver(), 60.0), 3)
-    t_sim4 = best(lambda: simulate(four, Caregiver(handle="rear-left"), 60.0), 3)
+    t_sim3 = best_time(lambda: simulate(poc, Caregiver(), 60.0), 3)
+    t_sim4 = best_time(lambda: simulate(four, Caregiver(handle="rear-left"), 60.0), 3)
     rows = [
         ("straight-line cant design (3-wheel chair)", f"{t_design * 1e3:.1f} ms"),
         ("design chart 50 offsets x 50 load fractions", f"{t_chart:.3f} s"),
@@ -53,13 +40,8 @@ def main(argv=None):
         ("60 s simulated, 3-wheel chair, side push", f"{t_sim3:.3f} s ({60 / t_sim3:.0f}x real time)"),
         ("60 s simulated, 4-wheel chair, two castors", f"{t_sim4:.3f} s ({60 / t_sim4:.0f}x real time)"),
     ]
-    width = max(len(r[0]) for r in rows)
-    for label, value in rows:
-        print(f"{label:<{width}}  {value}")
     targets = [(t_design < 0.05, "design < 50 ms"), (t_chart < 2.0, "chart < 2 s"), (t_sim3 < 0.5, "60 s sim < 0.5 s")]
-    missed = [label for ok, label in targets if not ok]
-    print("targets: " + ("all met" if not missed else "missed: " + ", ".join(missed)))
-    return 1 if (args.check and missed) else 0
+    return print_rows(rows, targets, args.check)
 
 
 if __name__ == "__main__":

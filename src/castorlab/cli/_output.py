@@ -93,3 +93,16 @@ class Writer:
     def end(self) -> None:
         if self.fmt == "json":
             self.stream.write("]}\n")
+
+
+def write_rows(path, fmt: str, rows: dict, units: dict, meta: dict | None = None) -> None:
+    """Write a small table of rows (column -> list of numbers or strings) to ``path`` or standard output."""
+    import numpy as np
+
+    data = {k: np.array(v, dtype=object if v and isinstance(v[0], str) else float) if isinstance(v, list)
+            else np.asarray(v) for k, v in rows.items()}
+    with open_output(path) as stream:
+        writer = Writer(stream, fmt, list(data), units, meta)
+        writer.begin(data)
+        writer.write(data)
+        writer.end()

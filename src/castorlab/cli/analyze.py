@@ -44,7 +44,7 @@ def run(args) -> int:
     from castorlab.datasets import read_dataset
     from castorlab.experiments import analyze
 
-    from ._output import Writer, open_output
+    from ._output import Writer, write_rows
 
     dataset = read_dataset(args.directory)
     result = analyze(dataset)
@@ -58,11 +58,7 @@ def run(args) -> int:
         k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in results.items()}}
     for i, note in enumerate(dataset.notes):
         meta[f"note {i + 1}"] = note
-    with open_output(args.output) as stream:
-        writer = Writer(stream, args.format, list(data), units, meta)
-        writer.begin(data)
-        writer.write(data)
-        writer.end()
+    write_rows(args.output, args.format, data, units, meta)
     if args.out:
         out = Path(args.out)
         out.mkdir(parents=True, exist_ok=True)

@@ -41,7 +41,7 @@ def run(args) -> int:
     from castorlab.steady import DEFAULT_PROFILE, STRAIGHT, read_profile, steady_state
     from castorlab.vehicle_design import design_chart, design_for_profile, zero_moment_cant
 
-    from ._output import Writer, open_output
+    from ._output import write_rows
 
     vehicle = load_vehicle(args)
     handle = vehicle.handle(args.handle)
@@ -82,12 +82,7 @@ def run(args) -> int:
         rows["swivel"].append(float(state.swivel[..., castor]))
     units = {"weight": "1", "push_force": "N", "free_moment": "N m", "free_moment_vertical_axis": "N m",
              "swivel": "rad"}
-    with open_output(args.output) as stream:
-        data = {k: np.array(v, dtype=object if k == "manoeuvre" else float) for k, v in rows.items()}
-        writer = Writer(stream, args.format, list(rows), units, meta)
-        writer.begin(data)
-        writer.write(data)
-        writer.end()
+    write_rows(args.output, args.format, rows, units, meta)
     if args.chart:
         _write_chart(args, vehicle, handle, castor, bounds, design_chart)
     return 0

@@ -47,7 +47,7 @@ def run(args) -> int:
     from castorlab.units import parse_quantity
     from castorlab.vehicle_design import zero_moment_cant
 
-    from ._output import Writer, open_output
+    from ._output import write_rows
 
     vehicle = load_vehicle(args)
     if not 0 <= args.castor < len(vehicle.castors):
@@ -101,12 +101,7 @@ def run(args) -> int:
              "heading_change": "rad", "lateral_offset": "m", "final_speed": "m/s"}
     meta = {"vehicle": vehicle.name or args.vehicle, "handle": args.handle, "push": args.push,
             "start": args.start, "duration": f"{duration:g} s"}
-    with open_output(args.output) as stream:
-        data = {k: np.array(v, dtype=object if k == "run" else float) for k, v in summary.items()}
-        writer = Writer(stream, args.format, list(summary), units, meta)
-        writer.begin(data)
-        writer.write(data)
-        writer.end()
+    write_rows(args.output, args.format, summary, units, meta)
     if args.trajectory:
         _write_trajectories(args.trajectory, trajectories)
     if args.plot:
