@@ -1,6 +1,5 @@
 """Time-domain simulation: against the steady state, symmetry, and running straight."""
 
-from dataclasses import replace
 
 import numpy as np
 import pytest

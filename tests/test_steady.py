@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 
 from castorlab.errors import ParameterError, UndefinedStateError
 from castorlab.steady import Manoeuvre, steady_state
-from castorlab.vehicle import CastorMount, Handle, Vehicle
+from castorlab.vehicle import Handle, Vehicle
 from castorlab.vehicle_design import zero_moment_cant
 
 POC = Vehicle.preset("proof-of-concept-3-wheel")

@@ -13,7 +13,7 @@ axis toward the right (-b2); positive rake tilts it forward.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np

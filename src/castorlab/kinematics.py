@@ -20,7 +20,6 @@ import numpy as np
 
 from ._results import ResultMixin
 from .design import FIELDS, Castor, check_array
-from .errors import UndefinedStateError
 
 __all__ = ["Kinematics", "HeightRange", "kinematics", "height_range", "geometry"]
 

@@ -14,7 +14,6 @@ import base64
 import html
 import io
 import math
-import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -250,7 +249,7 @@ def report_data(castor: Castor, vehicle: Vehicle, data=None, *, handle: str = "s
         rows.append((f"t-test of the pull force, {a} vs {b}: t", test["t"], "1", "scipy.stats.ttest_ind, 1-s windows"))
         rows.append((f"t-test of the pull force, {a} vs {b}: p", test["p"], "1", "scipy.stats.ttest_ind"))
         normal = out.wheelchair.castor_normal_force_test
-        rows.append((f"t-test of the castor normal force: p", normal["p"], "1", "scipy.stats.ttest_ind"))
+        rows.append(("t-test of the castor normal force: p", normal["p"], "1", "scipy.stats.ttest_ind"))
     return out
 
 

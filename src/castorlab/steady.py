@@ -31,7 +31,7 @@ from .errors import ParameterError, UndefinedStateError
 from .kinematics import geometry
 from .loads import Loads, loads
 from .turning import steady_swivel
-from .vehicle import GRAVITY, Handle, Vehicle, normal_forces
+from .vehicle import GRAVITY, Vehicle, normal_forces
 
 __all__ = ["Manoeuvre", "SteadyState", "steady_state", "gravity_vector", "STRAIGHT", "DEFAULT_PROFILE", "read_profile"]
 

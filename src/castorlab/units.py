@@ -89,7 +89,7 @@ def _example(kind: str) -> str:
 
 
 def _split_unit(text: str) -> tuple[str, str]:
-    match = re.match(rf"^(.*?\d|.*?inf)\s*([^\d\s:,.][^\s:,]*)?$", text.strip())
+    match = re.match(r"^(.*?\d|.*?inf)\s*([^\d\s:,.][^\s:,]*)?$", text.strip())
     if not match:
         return text, ""
     return match.group(1), match.group(2) or ""
