@@ -111,3 +111,15 @@ def test_bad_simulation_arguments():
     sweep = POC.with_castor(0, cant=np.array([0.0, 0.1]))
     with pytest.raises(ParameterError, match="design sweep"):
         simulate(sweep, duration=1.0)
+
+
+def test_stability_map_equals_single_linearisations():
+    from castorlab.dynamics import stability_map
+
+    result = stability_map(POC, [0.5, 1.5], [0.0, 0.1])
+    assert result.eigenvalues.shape == (2, 2, 3) and result.max_real.shape == (2, 2)
+    single = linearise(POC.with_castor(0, cant=0.1), speed=1.5).eigenvalues
+    assert np.allclose(result.eigenvalues[1, 1], single)
+    assert np.all(result.max_real < 0)
+    with pytest.raises(ParameterError, match="speeds = 0.0"):
+        stability_map(POC, [0.0], [0.1])

@@ -45,7 +45,7 @@ from .loads import contact_wrench, moment_arm
 from .steady import Manoeuvre, steady_state
 from .vehicle import GRAVITY, Vehicle, affine_coefficients
 
-__all__ = ["Caregiver", "Trajectory", "Linearisation", "simulate", "linearise", "ROLLING_SMOOTHING",
+__all__ = ["Caregiver", "Trajectory", "Linearisation", "StabilityMap", "simulate", "linearise", "stability_map", "ROLLING_SMOOTHING",
            "RTOL", "ATOL"]
 
 #: m/s: rolling resistance ramps in as tanh(speed / this) (avoids a jump at rest)
@@ -419,3 +419,53 @@ def linearise(vehicle: Vehicle, caregiver: Caregiver = Caregiver(), speed: float
     return Linearisation(eigenvalues=values[np.argsort(-values.real)], jacobian=jacobian,
                          states=tuple(names[i] for i in keep), equilibrium=state[keep],
                          free_moment=float(steady.free_moment))
+
+
+@dataclass(frozen=True, repr=False)
+class StabilityMap(ResultMixin):
+    """Eigenvalues of straight running over a grid of speeds and cants.
+
+    Attributes
+    ----------
+    speed : ndarray (n_speeds,), m/s
+        Forward speeds.
+    cant : ndarray (n_cants,), rad
+        Cants of the chosen castor.
+    eigenvalues : ndarray (n_cants, n_speeds, n_states), complex, 1/s
+        Sorted by real part, largest first.
+    max_real : ndarray (n_cants, n_speeds), 1/s
+        Largest real part: negative means straight running is stable.
+    """
+
+    speed: np.ndarray
+    cant: np.ndarray
+    eigenvalues: np.ndarray
+    max_real: np.ndarray
+
+
+def stability_map(vehicle: Vehicle, speeds, cants, *, castor: int = 0,
+                  caregiver: Caregiver = Caregiver()) -> StabilityMap:
+    """Linearise straight running (:func:`linearise`) for every speed and cant of a grid.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        A single vehicle.
+    speeds : array_like, m/s
+        Forward speeds (> 0).
+    cants : array_like, rad
+        Cants of castor ``castor``.
+    castor : int, optional
+        Which castor's cant to vary.
+    caregiver : Caregiver, optional
+        Handle and gains (see :func:`linearise`).
+
+    Returns
+    -------
+    StabilityMap
+    """
+    speeds = np.atleast_1d(check_array("speeds", speeds, "positive"))
+    cants = np.atleast_1d(check_array("cants", cants, "angle"))
+    values = np.array([[linearise(vehicle.with_castor(castor, cant=float(c)), caregiver, float(v)).eigenvalues
+                        for v in speeds] for c in cants])
+    return StabilityMap(speed=speeds, cant=cants, eigenvalues=values, max_real=values.real.max(axis=-1))

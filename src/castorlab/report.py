@@ -206,6 +206,13 @@ def report_data(castor: Castor, vehicle: Vehicle, data=None, *, handle: str = "s
         table[f"{label}_right"] = steady_state(chair, Manoeuvre(turn_radius=-radii), handle).free_moment
     out.tables["fig5b_free_moment_vs_turn_radius"] = table
 
+    from .dynamics import linearise
+
+    for label, chair in (("vertical axis", vertical), ("designed cant", canted)):
+        rows.append((f"largest eigenvalue real part of straight running at 0.83 m/s, {label}",
+                     float(linearise(chair, Caregiver(handle=handle), 0.83).eigenvalues.real.max()), "1/s",
+                     "linearise (negative: stable)"))
+
     say("figure 6: simulated pushing from the side (4 runs of 60 s)")
     push = float(steady_state(canted, Manoeuvre(), handle).push_force)
     constant = Caregiver(handle=handle, push="constant", force=push)

@@ -72,3 +72,11 @@ def test_vehicle_presets_listed_and_shown(run, tmp_path):
     shown = run("presets", "show", "conventional-4-wheel", "--vehicles", check=0).stdout
     (tmp_path / "v.toml").write_text(shown)
     assert Vehicle.from_toml(tmp_path / "v.toml").to_toml() == Vehicle.preset("conventional-4-wheel").to_toml()
+
+
+def test_stability_command(run):
+    result = run("stability", "--speeds", "1,3km/h", "--format", "json", check=0)
+    rows = json.loads(result.stdout)["states"]
+    assert len(rows) == 4 and {r["stable"] for r in rows} == {"yes"}
+    assert rows[0]["cant"] == 0.0 and rows[0]["speed"] == pytest.approx(1 / 3.6)
+    assert "--speeds: unknown or wrong unit 'kg'" in run("stability", "--speeds", "1kg", check=2).stderr

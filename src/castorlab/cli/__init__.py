@@ -18,6 +18,7 @@ COMMANDS = {
     "draw": ("castorlab.cli.draw", "3D picture of a castor design at a swivel angle (PNG/SVG)"),
     "design": ("castorlab.cli.design", "cant (and rake) that lets a vehicle be pushed from a handle"),
     "simulate": ("castorlab.cli.simulate", "push a vehicle over time: path, heading, caregiver effort"),
+    "stability": ("castorlab.cli.stability", "eigenvalues of straight running against speed and cant"),
     "analyze": ("castorlab.cli.analyze", "analyse a castor-rig or wheelchair dataset (manifest + CSV/Parquet)"),
     "report": ("castorlab.cli.report", "the main job: one HTML report with figures, CSVs and a summary"),
 }

@@ -1,0 +1,49 @@
+"""``castorlab stability``: is straight running stable? Eigenvalues against speed and cant."""
+
+from __future__ import annotations
+
+from ._options import add_format_argument, add_vehicle_arguments, load_vehicle
+
+
+def add_arguments(parser) -> None:
+    add_vehicle_arguments(parser)
+    parser.add_argument("--speeds", default="0.2:2:0.2", metavar="A:B:STEP",
+                        help="forward speeds (default 0.2:2:0.2 m/s; units allowed, e.g. 1:7:1km/h)")
+    parser.add_argument("--cants", default=None, metavar="LIST",
+                        help="cants of the chosen castor (default: vertical and the cant designed for the handle)")
+    add_format_argument(parser)
+
+
+def run(args) -> int:
+    import numpy as np
+
+    from castorlab.dynamics import Caregiver, stability_map
+    from castorlab.errors import ParameterError
+    from castorlab.units import parse_values
+    from castorlab.vehicle_design import zero_moment_cant
+
+    from ._output import write_rows
+
+    vehicle = load_vehicle(args)
+    if not 0 <= args.castor < len(vehicle.castors):
+        raise ParameterError(f"--castor {args.castor}: this vehicle has castors 0 to {len(vehicle.castors) - 1}")
+    speeds = np.atleast_1d(parse_values(args.speeds, "speed", "--speeds"))
+    if args.cants is None:
+        designed = float(zero_moment_cant(vehicle, args.handle, castor=args.castor).cant)
+        cants = np.array([0.0] + ([designed] if np.isfinite(designed) else []))
+    else:
+        cants = np.atleast_1d(parse_values(args.cants, "angle", "--cants"))
+    result = stability_map(vehicle, speeds, cants, castor=args.castor, caregiver=Caregiver(handle=args.handle))
+    rows = {"cant": [], "speed": [], "max_real_part": [], "stable": [], "eigenvalues": []}
+    for i, cant in enumerate(result.cant):
+        for j, speed in enumerate(result.speed):
+            rows["cant"].append(float(cant))
+            rows["speed"].append(float(speed))
+            rows["max_real_part"].append(float(result.max_real[i, j]))
+            rows["stable"].append("yes" if result.max_real[i, j] < 0 else "NO")
+            rows["eigenvalues"].append(" ".join(f"{z.real:.4g}{z.imag:+.4g}j" for z in result.eigenvalues[i, j]))
+    units = {"cant": "rad", "speed": "m/s", "max_real_part": "1/s"}
+    meta = {"vehicle": vehicle.name or args.vehicle, "handle": args.handle,
+            "model": "linearised about straight running, caregiver holds the speed, no heading feedback"}
+    write_rows(args.output, args.format, rows, units, meta)
+    return 0
