@@ -40,7 +40,7 @@ from pathlib import Path
 import numpy as np
 
 from ._toml import read_toml
-from .design import Castor
+from .design import Castor, reject_unknown
 from .errors import DataError, ParameterError
 from .units import KINDS, parse_quantity
 
@@ -215,9 +215,7 @@ def _read_parquet(path: Path):
 
 def _trial_meta(table: dict, kind: str, where: str) -> dict:
     allowed = _TRIAL_KEYS[kind]
-    unknown = [k for k in table if k not in allowed]
-    if unknown:
-        raise DataError(f"{where}: unknown key {unknown[0]!r}; allowed keys: {', '.join(allowed)}")
+    reject_unknown(table, allowed, where, DataError)
     missing = [k for k in _REQUIRED[kind] if k not in table]
     if missing:
         raise DataError(f"{where}: missing key {missing[0]!r} (required: {', '.join(_REQUIRED[kind])})")

@@ -22,7 +22,7 @@ from ._toml import dumps_table, read_toml
 from .errors import ParameterError
 from .units import format_quantity, parse_quantity
 
-__all__ = ["Castor", "FIELDS", "PRESETS", "presets", "check_array"]
+__all__ = ["Castor", "FIELDS", "DESIGN_NAMES", "PRESETS", "presets", "check_array", "reject_unknown"]
 
 
 @dataclass(frozen=True)
@@ -43,7 +43,8 @@ FIELDS: tuple[_Field, ...] = (
     _Field("trail", "length", "distance between swivel axis and wheel spin axis", "nonnegative"),
     _Field("lateral_trail", "length", "offset of the wheel centre along the spin axis", "finite"),
 )
-_NAMES = tuple(f.name for f in FIELDS)
+#: the design variables, in the spec's order
+DESIGN_NAMES = tuple(f.name for f in FIELDS)
 _ALLOWED = {
     "angle": "a finite angle with |value| < pi/2 rad",
     "positive": "a finite length > 0 m",
@@ -144,24 +145,24 @@ class Castor:
         if not isinstance(self.name, str):
             raise ParameterError(f"name: expected a string, got {self.name!r}")
         try:
-            np.broadcast_shapes(*(np.shape(getattr(self, n)) for n in _NAMES))
+            np.broadcast_shapes(*(np.shape(getattr(self, n)) for n in DESIGN_NAMES))
         except ValueError:
-            shapes = ", ".join(f"{n}{np.shape(getattr(self, n))}" for n in _NAMES if np.ndim(getattr(self, n)))
+            shapes = ", ".join(f"{n}{np.shape(getattr(self, n))}" for n in DESIGN_NAMES if np.ndim(getattr(self, n)))
             raise ParameterError(f"Castor fields do not broadcast together: {shapes}") from None
 
     # ------------------------------------------------------------------ basics
     @property
     def shape(self) -> tuple[int, ...]:
         """Broadcast shape of the design variables (``()`` for a single design)."""
-        return np.broadcast_shapes(*(np.shape(getattr(self, n)) for n in _NAMES))
+        return np.broadcast_shapes(*(np.shape(getattr(self, n)) for n in DESIGN_NAMES))
 
     def as_dict(self) -> dict:
         """The design variables as a dict of SI values (floats or arrays)."""
-        return {n: getattr(self, n) for n in _NAMES}
+        return {n: getattr(self, n) for n in DESIGN_NAMES}
 
     def replace(self, **changes) -> "Castor":
         """Return a copy with some fields changed; unknown names raise :class:`ParameterError`."""
-        _reject_unknown(changes, (*_NAMES, "name"), "Castor.replace")
+        reject_unknown(changes, (*DESIGN_NAMES, "name"), "Castor.replace")
         values = {**self.as_dict(), "name": self.name, **changes}
         return Castor(**values)
 
@@ -175,7 +176,7 @@ class Castor:
         if not isinstance(other, Castor):
             return NotImplemented
         return self.name == other.name and all(
-            np.array_equal(getattr(self, n), getattr(other, n)) for n in _NAMES)
+            np.array_equal(getattr(self, n), getattr(other, n)) for n in DESIGN_NAMES)
 
     __hash__ = None
 
@@ -191,7 +192,7 @@ class Castor:
     @classmethod
     def from_dict(cls, table: dict, source: str = "castor") -> "Castor":
         """Build from a mapping of design variables; values may be SI numbers or strings with units."""
-        _reject_unknown(table, (*_NAMES, "name"), source)
+        reject_unknown(table, (*DESIGN_NAMES, "name"), source)
         kinds = {spec.name: spec.kind for spec in FIELDS}
         values = {}
         for key, value in table.items():
@@ -211,7 +212,7 @@ class Castor:
         missing fields take the defaults, unknown keys are errors.
         """
         data = read_toml(path)
-        _reject_unknown(data, ("castor",), str(path))
+        reject_unknown(data, ("castor",), str(path))
         if "castor" not in data:
             raise ParameterError(f"{path}: no [castor] table")
         return cls.from_dict(data["castor"], source=f"{path}: [castor]")
@@ -248,10 +249,11 @@ class Castor:
         return steady_swivel(self, mount_x, mount_y, turn_radius, direction, centre_x=centre_x)
 
 
-def _reject_unknown(table: dict, allowed, source: str) -> None:
+def reject_unknown(table: dict, allowed, source: str, error=ParameterError) -> None:
+    """Raise ``error`` naming the first key of ``table`` that is not in ``allowed``."""
     unknown = [k for k in table if k not in allowed]
     if unknown:
-        raise ParameterError(f"{source}: unknown key {unknown[0]!r}; allowed keys: {', '.join(allowed)}")
+        raise error(f"{source}: unknown key {unknown[0]!r}; allowed keys: {', '.join(allowed)}")
 
 
 #: name -> (design variables in SI, where the numbers come from)

@@ -37,8 +37,7 @@ from types import SimpleNamespace
 import numpy as np
 
 from ._results import ResultMixin
-from .design import FIELDS as CASTOR_FIELDS
-from .design import check_array
+from .design import DESIGN_NAMES, check_array
 from .errors import ParameterError
 from .kinematics import geometry
 from .loads import contact_wrench, moment_arm
@@ -53,7 +52,6 @@ ROLLING_SMOOTHING = 0.02
 #: solve_ivp tolerances (relative, absolute) used by :func:`simulate`
 RTOL, ATOL = 1e-6, 1e-9
 
-_DESIGN = tuple(f.name for f in CASTOR_FIELDS)
 
 
 @dataclass(frozen=True)
@@ -188,7 +186,7 @@ class _Model:
         self.vehicle, self.caregiver = vehicle, caregiver
         self.n = len(vehicle.castors)
         self.design = SimpleNamespace(**{k: np.array([float(getattr(m.castor, k)) for m in vehicle.castors])[:, None]
-                                         for k in _DESIGN})
+                                         for k in DESIGN_NAMES})
         self.mount_x = np.array([float(m.x) for m in vehicle.castors])[:, None]
         self.mount_y = np.array([float(m.y) for m in vehicle.castors])[:, None]
         self.castor_fr = np.array([float(m.rolling_resistance) for m in vehicle.castors])[:, None]

@@ -19,11 +19,9 @@ from types import SimpleNamespace
 import numpy as np
 
 from ._results import ResultMixin
-from .design import FIELDS, Castor, check_array
+from .design import DESIGN_NAMES, Castor, check_array
 
 __all__ = ["Kinematics", "HeightRange", "kinematics", "height_range", "geometry"]
-
-DESIGN_NAMES = tuple(f.name for f in FIELDS)
 
 #: camber this close to 90 degrees (cos below this) means the wheel lies flat: undefined
 FLAT_WHEEL_TOL = 1e-9
@@ -204,7 +202,9 @@ class HeightRange(ResultMixin):
     peak_to_peak: np.ndarray
 
 
-def _design_args(castor: Castor, shape) -> tuple[np.ndarray, ...]:
+def design_args(castor: Castor, shape) -> tuple[np.ndarray, ...]:
+    """The design variables broadcast to ``shape``, in :data:`DESIGN_NAMES` order (for SciPy's
+    elementwise solvers, which pass only the still-active elements of their ``args``)."""
     return tuple(np.broadcast_to(np.asarray(getattr(castor, name), dtype=float), shape)
                  for name in DESIGN_NAMES)
 
@@ -234,7 +234,7 @@ def _extreme(castor: Castor, sign: float, samples: int = 72, candidates: int = 3
     centre = grid[np.argsort(values, axis=0)[:candidates]]          # (candidates, *shape)
     # A vertical axis has constant height: any angle is extreme, report 0.
     flat_profile = np.ptp(values, axis=0) <= 1e-15 * (1 + np.abs(values).max(axis=0))
-    design = _design_args(castor, (candidates, *shape))
+    design = design_args(castor, (candidates, *shape))
     low, high = centre - step, centre + step
     bracketed = np.sign(_height_slope(low, *design)) != np.sign(_height_slope(high, *design))
     result = elementwise.find_root(_height_slope, (low, high), args=design,

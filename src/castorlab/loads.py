@@ -19,7 +19,7 @@ from types import SimpleNamespace
 import numpy as np
 
 from ._results import ResultMixin
-from .design import FIELDS, Castor, check_array
+from .design import DESIGN_NAMES, Castor, check_array
 from .errors import ParameterError, UndefinedStateError
 from .kinematics import geometry
 
@@ -28,7 +28,6 @@ __all__ = ["Loads", "loads", "MOMENT_ARM_TOL"]
 #: |(r_C/D x t).w| below this times the castor's size counts as "no moment arm"
 MOMENT_ARM_TOL = 1e-10
 
-_DESIGN_NAMES = tuple(f.name for f in FIELDS)
 
 
 @dataclass(frozen=True, repr=False)
@@ -217,7 +216,7 @@ def loads(castor: Castor, swivel, normal_force, rolling_resistance=0.0, *,
     out = {name: np.empty((*shape, 3) if name in Loads._VECTORS else shape) for name in _OUTPUTS}
     undefined = np.empty(shape, dtype=bool)
     for part, block in _blocks(shape, inputs):
-        design = SimpleNamespace(**{name: block[name] for name in _DESIGN_NAMES})
+        design = SimpleNamespace(**{name: block[name] for name in DESIGN_NAMES})
         values, bad = _solve(design, block["swivel"], block["fn"], block["fr"])
         undefined[part] = bad
         for name, value in values.items():

@@ -26,7 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ._results import ResultMixin
-from .design import check_array
+from .design import check_array, reject_unknown
 from .errors import ParameterError, UndefinedStateError
 from .kinematics import geometry
 from .loads import Loads, loads
@@ -292,10 +292,7 @@ def read_profile(path) -> tuple[Manoeuvre, ...]:
     profile = []
     for i, table in enumerate(data["manoeuvre"]):
         where = f"{path}: [[manoeuvre]] #{i + 1}"
-        allowed = ("name", "direction", *_MANOEUVRE_KINDS)
-        unknown = [k for k in table if k not in allowed]
-        if unknown:
-            raise ParameterError(f"{where}: unknown key {unknown[0]!r}; allowed keys: {', '.join(allowed)}")
+        reject_unknown(table, ("name", "direction", *_MANOEUVRE_KINDS), where)
         values = {}
         for key, value in table.items():
             if key in ("name", "direction"):

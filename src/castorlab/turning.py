@@ -19,15 +19,14 @@ import math
 
 import numpy as np
 
-from .design import FIELDS, Castor, check_array
+from .design import DESIGN_NAMES, Castor, check_array
 from .errors import ParameterError, UndefinedStateError
-from .kinematics import geometry
+from .kinematics import design_args, geometry
 from .loads import moment_arm
 from types import SimpleNamespace
 
 __all__ = ["steady_swivel", "swivel_rate", "unit_velocity"]
 
-_DESIGN = tuple(f.name for f in FIELDS)
 _GRID = 36
 
 
@@ -66,7 +65,7 @@ def _contact_xy(g, mount_x, mount_y):
 
 
 def _slip(swivel, mount_x, mount_y, curvature, direction, centre_x, *design):
-    castor = SimpleNamespace(**dict(zip(_DESIGN, design)))
+    castor = SimpleNamespace(**dict(zip(DESIGN_NAMES, design)))
     g = geometry(castor, swivel)
     cx, cy = _contact_xy(g, mount_x, mount_y)
     vx, vy = unit_velocity(cx, cy, curvature, direction, centre_x)
@@ -164,7 +163,7 @@ def steady_swivel(castor: Castor, mount_x, mount_y, turn_radius=math.inf, direct
 
     lower = grid.reshape(-1)[k]
     upper = grid.reshape(-1)[k + 1]
-    design = tuple(np.broadcast_to(np.asarray(getattr(castor, n), dtype=float), shape) for n in _DESIGN)
+    design = design_args(castor, shape)
     args = tuple(np.broadcast_to(np.asarray(a, dtype=float), shape)
                  for a in (mount_x, mount_y, curvature, sign, centre_x))
     if shape == ():

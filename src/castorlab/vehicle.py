@@ -21,8 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from ._toml import dumps_table, read_toml
-from .design import FIELDS as CASTOR_FIELDS
-from .design import Castor, check_array
+from .design import DESIGN_NAMES, Castor, check_array, reject_unknown
 from .errors import ParameterError
 from .units import parse_quantity
 
@@ -30,12 +29,6 @@ __all__ = ["RearAxle", "CastorMount", "Handle", "Vehicle", "VEHICLE_PRESETS", "v
            "normal_forces", "affine_coefficients", "GRAVITY"]
 
 GRAVITY = 9.81  # m/s^2, standard enough for rehabilitation engineering
-
-
-def _reject_unknown(table: dict, allowed, source: str) -> None:
-    unknown = [k for k in table if k not in allowed]
-    if unknown:
-        raise ParameterError(f"{source}: unknown key {unknown[0]!r}; allowed keys: {', '.join(allowed)}")
 
 
 def _require(table: dict, keys, source: str) -> None:
@@ -185,7 +178,7 @@ class Vehicle:
 
     def replace(self, **changes) -> "Vehicle":
         """A copy with fields changed; unknown names raise :class:`ParameterError`."""
-        _reject_unknown(changes, [f.name for f in fields(self)], "Vehicle.replace")
+        reject_unknown(changes, [f.name for f in fields(self)], "Vehicle.replace")
         return replace(self, **changes)
 
     def with_castor(self, index: int, **changes) -> "Vehicle":
@@ -231,13 +224,13 @@ class Vehicle:
         """
         data = read_toml(path)
         source = str(path)
-        _reject_unknown(data, ("vehicle", "rear_axle", "castor", "handle"), source)
+        reject_unknown(data, ("vehicle", "rear_axle", "castor", "handle"), source)
         _require(data, ("vehicle", "rear_axle", "castor"), source)
         body = data["vehicle"]
-        _reject_unknown(body, ("name", "mass", "centre_of_mass", "yaw_inertia"), f"{source}: [vehicle]")
+        reject_unknown(body, ("name", "mass", "centre_of_mass", "yaw_inertia"), f"{source}: [vehicle]")
         _require(body, ("mass", "centre_of_mass", "yaw_inertia"), f"{source}: [vehicle]")
         axle = data["rear_axle"]
-        _reject_unknown(axle, ("track_width", "wheel_radius", "rolling_resistance"), f"{source}: [rear_axle]")
+        reject_unknown(axle, ("track_width", "wheel_radius", "rolling_resistance"), f"{source}: [rear_axle]")
         kinds = {"track_width": "length", "wheel_radius": "length", "rolling_resistance": "dimensionless"}
         rear = RearAxle(**{k: parse_quantity(v, kinds[k], f"{source}: [rear_axle] {k}") for k, v in axle.items()})
         castors = tuple(_castor_from_table(t, f"{source}: [[castor]] #{i + 1}")
@@ -245,7 +238,7 @@ class Vehicle:
         handles = []
         for i, table in enumerate(_table_list(data.get("handle", []), "handle", source)):
             where = f"{source}: [[handle]] #{i + 1}"
-            _reject_unknown(table, ("name", "x", "y", "z"), where)
+            reject_unknown(table, ("name", "x", "y", "z"), where)
             _require(table, ("name", "x", "y"), where)
             handles.append(Handle(name=str(table["name"]), **{
                 k: parse_quantity(table[k], "length", f"{where} {k}") for k in ("x", "y", "z") if k in table}))
@@ -286,8 +279,8 @@ def _table_list(value, name, source):
 
 
 def _castor_from_table(table: dict, where: str) -> CastorMount:
-    design_keys = [f.name for f in CASTOR_FIELDS]
-    _reject_unknown(table, ("name", "x", "y", "rolling_resistance", "preset", *design_keys), where)
+    design_keys = DESIGN_NAMES
+    reject_unknown(table, ("name", "x", "y", "rolling_resistance", "preset", *design_keys), where)
     _require(table, ("x",), where)
     castor = Castor.preset(table["preset"]) if "preset" in table else Castor()
     design = {k: v for k, v in table.items() if k in design_keys}
