@@ -72,7 +72,7 @@ def main(argv=None):
         (f"chunked ({CHUNK} states a chunk), {n} states", f"{n / t_chunked:,.0f} solutions/s",
          f"{t_chunked * 1e3:.1f} ms"),
         ("baseline: per-point 10x10 numpy.linalg.solve", f"{rate_point:,.0f} solutions/s", ""),
-        ("ratio, vectorised / per-point", f"{rate_one / rate_point:,.0f}x", ""),
+        ("ratio, vectorized / per-point", f"{rate_one / rate_point:,.0f}x", ""),
         (f"peak memory per state, one chunk of {CHUNK}", f"{peak_chunk / CHUNK:,.0f} B/state", ""),
         (f"peak memory per state, {n} states in chunks", f"{peak_stream / n:,.1f} B/state", ""),
     ]

@@ -14,9 +14,9 @@ import sys
 
 import numpy as np
 
-from castorlab.dynamics import Caregiver, simulate
-from castorlab.vehicle import Handle, Vehicle
-from castorlab.vehicle_design import design_chart, zero_moment_cant
+from castorlab.vehicle.simulate import Caregiver, simulate
+from castorlab.vehicle.model import Handle, Vehicle
+from castorlab.vehicle.cant_design import design_chart, zero_moment_cant
 
 
 def main(argv=None):
@@ -36,7 +36,7 @@ def main(argv=None):
         ("straight-line cant design (3-wheel chair)", f"{t_design * 1e3:.1f} ms"),
         ("design chart 50 offsets x 50 load fractions", f"{t_chart:.3f} s"),
         ("  baseline: 2500 scalar designs (from 50)", f"{2500 * t_scalar:.1f} s"),
-        ("  ratio, vectorised chart / scalar loop", f"{2500 * t_scalar / t_chart:.0f}x"),
+        ("  ratio, vectorized chart / scalar loop", f"{2500 * t_scalar / t_chart:.0f}x"),
         ("60 s simulated, 3-wheel chair, side push", f"{t_sim3:.3f} s ({60 / t_sim3:.0f}x real time)"),
         ("60 s simulated, 4-wheel chair, two castors", f"{t_sim4:.3f} s ({60 / t_sim4:.0f}x real time)"),
     ]

@@ -5,7 +5,7 @@ from pathlib import Path
 import numpy as np
 
 from castorlab import Castor
-from castorlab.figures import draw_castor
+from castorlab.report.plots import draw_castor
 
 HERE = Path(__file__).resolve().parent
 

@@ -1,4 +1,4 @@
-"""Write the example datasets shipped in examples/data (simulated, see castorlab.example_data).
+"""Write the example datasets shipped in examples/data (simulated, see castorlab.trials.examples).
 
     python examples/make_example_dataset.py [OUTPUT_DIR]
 """
@@ -6,7 +6,7 @@
 import sys
 from pathlib import Path
 
-from castorlab.example_data import make_rig_dataset, make_wheelchair_dataset
+from castorlab.trials.examples import make_rig_dataset, make_wheelchair_dataset
 
 
 def main(argv):

@@ -2,7 +2,7 @@
 
 Written straight from the spec with rotation matrices, ``np.cross`` and the
 full ten-unknown linear system solved point by point with
-``numpy.linalg.solve``; it shares no code with castorlab's vectorised core.
+``numpy.linalg.solve``; it shares no code with castorlab's vectorized core.
 """
 
 import numpy as np

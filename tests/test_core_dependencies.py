@@ -9,12 +9,12 @@ for name in ("matplotlib", "pyarrow", "pandas"):
     sys.modules[name] = None          # importing them now raises ImportError
 import numpy as np
 import castorlab
-from castorlab.vehicle import Vehicle
-from castorlab.steady import steady_state
-from castorlab.vehicle_design import zero_moment_cant
-from castorlab.dynamics import simulate, Caregiver
-from castorlab.datasets import read_dataset
-from castorlab.experiments import analyze
+from castorlab.vehicle.model import Vehicle
+from castorlab.vehicle.steady import steady_state
+from castorlab.vehicle.cant_design import zero_moment_cant
+from castorlab.vehicle.simulate import simulate, Caregiver
+from castorlab.trials.io import read_dataset
+from castorlab.trials.analysis import analyze
 castor = castorlab.Castor.preset("reference-treadmill")
 castor.loads(np.linspace(-3, 3, 7), 60.0, 0.025)
 castor.height_range(); castor.steady_swivel(0.45, 0.0, 2.0)
@@ -22,7 +22,7 @@ chair = Vehicle.preset("proof-of-concept-3-wheel")
 zero_moment_cant(chair); simulate(chair, Caregiver(), 2.0)
 analyze(read_dataset(sys.argv[1]))
 try:
-    from castorlab.figures import draw_castor
+    from castorlab.report.plots import draw_castor
     draw_castor(castor)
 except castorlab.CastorlabError as error:
     print("clear error:", error)

@@ -19,13 +19,28 @@ import importlib
 
 __version__ = "0.1.0"
 
-#: public name -> module that defines it
+#: public name -> module that defines it (one name, one place; see each module for the rest)
 _EXPORTS = {
-    "Castor": "design", "presets": "design",
-    "Kinematics": "kinematics", "HeightRange": "kinematics",
-    "Loads": "loads",
-    "CosineDifference": "approx", "cosine_lateral_force": "approx", "cosine_difference": "approx",
-    "steady_swivel": "turning", "swivel_rate": "turning",
+    # one castor
+    "Castor": "castor.design", "presets": "castor.design",
+    "Kinematics": "castor.kinematics", "HeightRange": "castor.kinematics",
+    "kinematics": "castor.kinematics", "height_range": "castor.kinematics",
+    "Loads": "castor.loads", "loads": "castor.loads",
+    "CosineDifference": "castor.cosine", "cosine_lateral_force": "castor.cosine",
+    "cosine_difference": "castor.cosine",
+    "steady_swivel": "castor.swivel", "swivel_rate": "castor.swivel",
+    # a whole vehicle
+    "Vehicle": "vehicle.model", "RearAxle": "vehicle.model", "CastorMount": "vehicle.model",
+    "Handle": "vehicle.model", "vehicle_presets": "vehicle.model",
+    "Maneuver": "vehicle.steady", "SteadyState": "vehicle.steady", "steady_state": "vehicle.steady",
+    "zero_moment_cant": "vehicle.cant_design", "design_for_profile": "vehicle.cant_design",
+    "design_chart": "vehicle.cant_design",
+    "Caregiver": "vehicle.simulate", "Trajectory": "vehicle.simulate", "simulate": "vehicle.simulate",
+    "Linearization": "vehicle.stability", "linearize": "vehicle.stability",
+    "stability_map": "vehicle.stability",
+    # trials
+    "read_dataset": "trials.io", "analyze": "trials.analysis",
+    # errors
     "CastorlabError": "errors", "ParameterError": "errors", "UndefinedStateError": "errors",
     "DataError": "errors",
 }

@@ -1,4 +1,4 @@
-"""Shared behaviour of castorlab's result objects (frozen dataclasses of arrays)."""
+"""Shared behavior of castorlab's result objects (frozen dataclasses of arrays)."""
 
 from __future__ import annotations
 

@@ -1,6 +1,6 @@
 """Parsing of quantities with units, for the CLI and for TOML files.
 
-The API is SI throughout (metres, newtons, radians). At the edges a user may
+The API is SI throughout (meters, newtons, radians). At the edges a user may
 write ``5.7deg``, ``95mm``, ``1.2kN`` or ranges ``-180:180:45deg``; this module
 turns such text into SI floats and rejects units of the wrong kind by name.
 """

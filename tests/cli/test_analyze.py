@@ -6,8 +6,8 @@ import json
 import shutil
 from pathlib import Path
 
-from castorlab.datasets import read_dataset
-from castorlab.experiments import analyze
+from castorlab.trials.io import read_dataset
+from castorlab.trials.analysis import analyze
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples" / "data"
 
@@ -46,5 +46,5 @@ def test_analyze_notes_go_to_stderr(run, tmp_path):
     shutil.copytree(EXAMPLES / "wheelchair", target)
     shutil.copy(sorted((target / "trials").glob("*.csv"))[0], target / "trials" / "extra.csv")
     result = run("analyze", str(target), "--format", "csv", check=0)
-    assert "note: files not in the manifest (not analysed): trials/extra.csv" in result.stderr
+    assert "note: files not in the manifest (not analyzed): trials/extra.csv" in result.stderr
     assert len(list(csv.DictReader(io.StringIO(result.stdout)))) == 6

@@ -7,9 +7,9 @@ import json
 import numpy as np
 import pytest
 
-from castorlab.steady import DEFAULT_PROFILE
-from castorlab.vehicle import Vehicle
-from castorlab.vehicle_design import design_for_profile, zero_moment_cant
+from castorlab.vehicle.steady import DEFAULT_PROFILE
+from castorlab.vehicle.model import Vehicle
+from castorlab.vehicle.cant_design import design_for_profile, zero_moment_cant
 
 
 def test_design_straight_matches_api(run):
@@ -33,12 +33,12 @@ def test_design_default_profile_and_chart(run, tmp_path):
 
 
 def test_design_profile_file_and_errors(run, tmp_path):
-    (tmp_path / "p.toml").write_text('[[manoeuvre]]\nname = "ramp"\ngrade = "2%"\nweight = 2\n'
-                                     '[[manoeuvre]]\nturn_radius = "3m"\nspeed = "4km/h"\n')
+    (tmp_path / "p.toml").write_text('[[maneuver]]\nname = "ramp"\ngrade = "2%"\nweight = 2\n'
+                                     '[[maneuver]]\nturn_radius = "3m"\nspeed = "4km/h"\n')
     result = run("design", "--profile", "p.toml", "--rake", "--format", "json", check=0)
-    assert [s["manoeuvre"] for s in json.loads(result.stdout)["states"]][0] == "ramp"
-    (tmp_path / "bad.toml").write_text("[[manoeuvre]]\nradius = 3\n")
-    assert "bad.toml: [[manoeuvre]] #1: unknown key 'radius'" in run("design", "--profile", "bad.toml", check=2).stderr
+    assert [s["maneuver"] for s in json.loads(result.stdout)["states"]][0] == "ramp"
+    (tmp_path / "bad.toml").write_text("[[maneuver]]\nradius = 3\n")
+    assert "bad.toml: [[maneuver]] #1: unknown key 'radius'" in run("design", "--profile", "bad.toml", check=2).stderr
     assert "unknown vehicle preset 'nope'" in run("design", "--vehicle", "nope", check=2).stderr
     assert "unknown handle 'front'" in run("design", "--handle", "front", check=2).stderr
     assert "no cant within --bounds" in run("design", "--bounds", "0:0.01", check=2).stderr

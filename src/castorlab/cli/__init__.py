@@ -19,7 +19,7 @@ COMMANDS = {
     "design": ("castorlab.cli.design", "cant (and rake) that lets a vehicle be pushed from a handle"),
     "simulate": ("castorlab.cli.simulate", "push a vehicle over time: path, heading, caregiver effort"),
     "stability": ("castorlab.cli.stability", "eigenvalues of straight running against speed and cant"),
-    "analyze": ("castorlab.cli.analyze", "analyse a castor-rig or wheelchair dataset (manifest + CSV/Parquet)"),
+    "analyze": ("castorlab.cli.analyze", "analyze a castor-rig or wheelchair dataset (manifest + CSV/Parquet)"),
     "report": ("castorlab.cli.report", "the main job: one HTML report with figures, CSVs and a summary"),
 }
 

@@ -12,7 +12,7 @@ DESIGN_OPTIONS = {
     "wheel_radius": ("length", "wheel radius"),
     "stem_length": ("length", "distance along the swivel axis from the mount point to the fork arm"),
     "trail": ("length", "distance between swivel axis and wheel spin axis"),
-    "lateral_trail": ("length", "offset of the wheel centre along the spin axis"),
+    "lateral_trail": ("length", "offset of the wheel center along the spin axis"),
 }
 UNIT_HINT = {"angle": "rad or e.g. 5.7deg", "length": "m or e.g. 95mm", "force": "N or e.g. 1.2kN",
              "dimensionless": "e.g. 0.025 or 2.5%%"}
@@ -33,7 +33,7 @@ def add_design_arguments(parser: argparse.ArgumentParser, sweep: bool) -> None:
 
 def build_castor(args, sweep: bool):
     """The Castor the options describe; ranges become 1-D arrays when ``sweep``."""
-    from castorlab.design import Castor
+    from castorlab.castor.design import Castor
     from castorlab.errors import ParameterError
     from castorlab.units import parse_quantity, parse_values
 
@@ -74,7 +74,7 @@ def load_vehicle(args):
     """The vehicle named by --vehicle: a preset name, or a TOML file."""
     import os
 
-    from castorlab.vehicle import VEHICLE_PRESETS, Vehicle
+    from castorlab.vehicle.model import VEHICLE_PRESETS, Vehicle
 
     name = args.vehicle
     if name in VEHICLE_PRESETS:

@@ -1,4 +1,4 @@
-"""``castorlab analyze DIR``: analyse a castor-rig or wheelchair dataset (a folder with manifest.toml).
+"""``castorlab analyze DIR``: analyze a castor-rig or wheelchair dataset (a folder with manifest.toml).
 
 Prints the per-trial table (or CSV/JSON) and the dataset-level results; with
 ``--out`` also writes them as CSV files.
@@ -16,7 +16,7 @@ def add_arguments(parser) -> None:
 
 
 def _results(result) -> dict:
-    from castorlab.experiments import RigAnalysis
+    from castorlab.trials.analysis import RigAnalysis
 
     if isinstance(result, RigAnalysis):
         out = {"castor_weight [N]": result.castor_weight,
@@ -41,8 +41,8 @@ def run(args) -> int:
 
     import numpy as np
 
-    from castorlab.datasets import read_dataset
-    from castorlab.experiments import analyze
+    from castorlab.trials.io import read_dataset
+    from castorlab.trials.analysis import analyze
 
     from ._output import Writer, write_rows
 

@@ -1,8 +1,8 @@
 """``castorlab design``: the cant (and rake) that lets the vehicle be pushed from a handle.
 
 Straight motion by default; ``--profile`` designs for a use profile (a TOML
-file of manoeuvres, or ``default`` for a built-in everyday profile) by
-minimising the weighted RMS free moment. ``--chart`` adds the design chart.
+file of maneuvers, or ``default`` for a built-in everyday profile) by
+minimizing the weighted RMS free moment. ``--chart`` adds the design chart.
 """
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ from ._options import add_format_argument, add_vehicle_arguments, load_vehicle
 def add_arguments(parser) -> None:
     add_vehicle_arguments(parser)
     parser.add_argument("--profile", metavar="FILE.toml|default",
-                        help="design for a use profile of manoeuvres (default: straight motion only)")
+                        help="design for a use profile of maneuvers (default: straight motion only)")
     parser.add_argument("--rake", action="store_true", help="design cant and rake together (with --profile)")
     parser.add_argument("--any-castor", action="store_true",
                         help="with --profile: try every castor and keep the best")
@@ -38,8 +38,8 @@ def _bounds(text):
 def run(args) -> int:
     import numpy as np
 
-    from castorlab.steady import DEFAULT_PROFILE, STRAIGHT, read_profile, steady_state
-    from castorlab.vehicle_design import design_chart, design_for_profile, zero_moment_cant
+    from castorlab.vehicle.steady import DEFAULT_PROFILE, STRAIGHT, read_profile, steady_state
+    from castorlab.vehicle.cant_design import design_chart, design_for_profile, zero_moment_cant
 
     from ._output import write_rows
 
@@ -52,11 +52,11 @@ def run(args) -> int:
         design = design_for_profile(vehicle, profile, handle, variables=variables,
                                     castor=None if args.any_castor else args.castor, bounds=bounds, rake_bounds=bounds)
         castor, cant, rake = design.castor, design.cant, design.rake
-        labels = design.manoeuvres
+        labels = design.maneuvers
         meta = {"vehicle": vehicle.name or args.vehicle, "handle": handle.name, "castor": castor,
                 "cant": f"{cant:.6g} rad ({np.degrees(cant):.3g} deg)",
                 "rake": f"{rake:.6g} rad ({np.degrees(rake):.3g} deg)",
-                "rms_free_moment": f"{design.rms_free_moment:.4g} N m", "optimiser": design.message}
+                "rms_free_moment": f"{design.rms_free_moment:.4g} N m", "optimizer": design.message}
     else:
         profile = (STRAIGHT,)
         result = zero_moment_cant(vehicle, handle, castor=args.castor, bounds=bounds)
@@ -70,12 +70,12 @@ def run(args) -> int:
                 "cant": f"{cant:.6g} rad ({np.degrees(cant):.3g} deg)"}
     designed = vehicle.with_castor(castor, cant=cant, rake=rake)
     original = vehicle.with_castor(castor, cant=0.0, rake=0.0)
-    rows = {"manoeuvre": [], "weight": [], "push_force": [], "free_moment": [], "free_moment_vertical_axis": [],
+    rows = {"maneuver": [], "weight": [], "push_force": [], "free_moment": [], "free_moment_vertical_axis": [],
             "swivel": []}
-    for label, manoeuvre in zip(labels, profile):
-        state, vertical = steady_state(designed, manoeuvre, handle), steady_state(original, manoeuvre, handle)
-        rows["manoeuvre"].append(label)
-        rows["weight"].append(float(manoeuvre.weight))
+    for label, maneuver in zip(labels, profile):
+        state, vertical = steady_state(designed, maneuver, handle), steady_state(original, maneuver, handle)
+        rows["maneuver"].append(label)
+        rows["weight"].append(float(maneuver.weight))
         rows["push_force"].append(float(state.push_force))
         rows["free_moment"].append(float(state.free_moment))
         rows["free_moment_vertical_axis"].append(float(vertical.free_moment))
@@ -95,7 +95,7 @@ def _write_chart(args, vehicle, handle, castor, bounds, design_chart) -> None:
     import numpy as np
 
     from castorlab.errors import ParameterError
-    from castorlab.figures import plot_design_chart
+    from castorlab.report.plots import plot_design_chart
 
     path = Path(args.chart)
     if path.suffix.lower() not in (".png", ".svg"):

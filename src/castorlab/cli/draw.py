@@ -22,7 +22,7 @@ def run(args) -> int:
 
     if not args.out.lower().endswith((".png", ".svg")):
         raise ParameterError(f"--out = {args.out!r}: the picture is written as .png or .svg")
-    from castorlab.figures import draw_castor
+    from castorlab.report.plots import draw_castor
 
     castor = build_castor(args, sweep=False)
     figure = draw_castor(castor, parse_quantity(args.swivel, "angle", "--swivel"),

@@ -18,13 +18,13 @@ STATE_OPTIONS = {
 }
 UNITS = {"angle": "rad", "length": "m", "force": "N", "dimensionless": "1"}
 OUTPUTS = {
-    "lateral_force": "N", "normalised_lateral_force": "1", "longitudinal_force": "N",
+    "lateral_force": "N", "normalized_lateral_force": "1", "longitudinal_force": "N",
     "rolling_resistance_moment": "N m", "camber": "rad", "swivel_bending_moment": "N m",
     "wheel_bearing_axial_load": "N", "wheel_bearing_radial_load": "N",
     "force_on_vehicle_x": "N", "force_on_vehicle_y": "N", "force_on_vehicle_z": "N",
     "moment_on_vehicle_x": "N m", "moment_on_vehicle_y": "N m", "moment_on_vehicle_z": "N m",
 }
-TABLE_OUTPUTS = ["lateral_force", "normalised_lateral_force", "longitudinal_force", "camber",
+TABLE_OUTPUTS = ["lateral_force", "normalized_lateral_force", "longitudinal_force", "camber",
                  "swivel_bending_moment", "wheel_bearing_axial_load", "wheel_bearing_radial_load"]
 
 
@@ -84,7 +84,7 @@ def compute_chunk(values: dict, index, on_undefined: str) -> dict:
     """Loads for the grid states ``index`` (a tuple of index arrays, one per input)."""
     import numpy as np
 
-    from castorlab.design import Castor
+    from castorlab.castor.design import Castor
 
     state = {name: array[i] for (name, (array, _unit)), i in zip(values.items(), index)}
     castor = Castor(**{name: state[name] for name in DESIGN_OPTIONS})
@@ -94,7 +94,7 @@ def compute_chunk(values: dict, index, on_undefined: str) -> dict:
     out.update(loads.columns())
     with np.errstate(invalid="ignore", divide="ignore"):
         fn = loads.normal_force
-        out["normalised_lateral_force"] = np.where(fn > 0, loads.lateral_force / np.where(fn > 0, fn, 1), np.nan)
+        out["normalized_lateral_force"] = np.where(fn > 0, loads.lateral_force / np.where(fn > 0, fn, 1), np.nan)
     return out
 
 

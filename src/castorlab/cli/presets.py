@@ -11,9 +11,9 @@ def add_arguments(parser) -> None:
 
 
 def run(args) -> int:
-    from castorlab.design import Castor, presets
+    from castorlab.castor.design import Castor, presets
     from castorlab.errors import ParameterError
-    from castorlab.vehicle import Vehicle, vehicle_presets
+    from castorlab.vehicle.model import Vehicle, vehicle_presets
 
     listing = vehicle_presets() if args.vehicles else presets()
     kind = "vehicle" if args.vehicles else "castor"

@@ -27,8 +27,8 @@ def run(args) -> int:
     import sys
     import time
 
-    from castorlab.design import PRESETS, Castor
-    from castorlab.report import report_data, write_report
+    from castorlab.castor.design import PRESETS, Castor
+    from castorlab.report.data import report_data, write_report
 
     started = time.perf_counter()
 

@@ -41,11 +41,11 @@ def run(args) -> int:
 
     import numpy as np
 
-    from castorlab.dynamics import Caregiver, simulate
+    from castorlab.vehicle.simulate import Caregiver, simulate
     from castorlab.errors import ParameterError
-    from castorlab.steady import Manoeuvre, steady_state
+    from castorlab.vehicle.steady import Maneuver, steady_state
     from castorlab.units import parse_quantity
-    from castorlab.vehicle_design import zero_moment_cant
+    from castorlab.vehicle.cant_design import zero_moment_cant
 
     from ._output import write_rows
 
@@ -75,7 +75,7 @@ def run(args) -> int:
     for label, chosen in runs.items():
         force = args.force
         if args.push == "constant" and force is None:
-            force = float(steady_state(chosen, Manoeuvre(speed=speed, grade=grade, cross_slope=cross),
+            force = float(steady_state(chosen, Maneuver(speed=speed, grade=grade, cross_slope=cross),
                                        args.handle).push_force)
         caregiver = Caregiver(handle=args.handle, push=args.push, speed=speed,
                               force=parse_quantity(force, "force", "--force") if force is not None else 5.0,
@@ -105,7 +105,7 @@ def run(args) -> int:
     if args.trajectory:
         _write_trajectories(args.trajectory, trajectories)
     if args.plot:
-        from castorlab.figures import plot_trajectories
+        from castorlab.report.plots import plot_trajectories
         plot_trajectories(trajectories).savefig(args.plot, dpi=130)
         sys.stderr.write(f"wrote {args.plot}\n")
     return 0

@@ -17,10 +17,12 @@ def add_arguments(parser) -> None:
 def run(args) -> int:
     import numpy as np
 
-    from castorlab.dynamics import Caregiver, stability_map
+    from castorlab.vehicle.simulate import Caregiver
+
+    from castorlab.vehicle.stability import stability_map
     from castorlab.errors import ParameterError
     from castorlab.units import parse_values
-    from castorlab.vehicle_design import zero_moment_cant
+    from castorlab.vehicle.cant_design import zero_moment_cant
 
     from ._output import write_rows
 
@@ -44,6 +46,6 @@ def run(args) -> int:
             rows["eigenvalues"].append(" ".join(f"{z.real:.4g}{z.imag:+.4g}j" for z in result.eigenvalues[i, j]))
     units = {"cant": "rad", "speed": "m/s", "max_real_part": "1/s"}
     meta = {"vehicle": vehicle.name or args.vehicle, "handle": args.handle,
-            "model": "linearised about straight running, caregiver holds the speed, no heading feedback"}
+            "model": "linearized about straight running, caregiver holds the speed, no heading feedback"}
     write_rows(args.output, args.format, rows, units, meta)
     return 0

@@ -1,0 +1,233 @@
+"""The castor design: seven design variables, presets and TOML files.
+
+A :class:`Castor` is immutable. Each of its fields may be a scalar or an
+array; arrays broadcast against each other and against the state arguments
+of :meth:`Castor.kinematics`, :meth:`Castor.loads` and friends, so a whole
+design sweep is one call.
+
+Conventions (spec section 2): vehicle frame b1 forward, b2 left, b3 up;
+swivel axis ``w = Rx(cant) Ry(rake) b3``. Positive cant tilts the top of the
+axis toward the right (-b2); positive rake tilts it forward.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .._toml import dumps_table, read_toml
+from ..errors import ParameterError
+from ..units import format_quantity, parse_quantity
+from ..validation import check_array, reject_unknown
+
+__all__ = ["Castor", "FIELDS", "DESIGN_NAMES", "PRESETS", "presets"]
+
+
+@dataclass(frozen=True)
+class _Field:
+    name: str
+    kind: str
+    description: str
+    check: str  # "angle" (|x| < pi/2), "positive", "nonnegative", "finite"
+
+
+#: Design variables in the spec's order, with their unit kind and allowed range.
+FIELDS: tuple[_Field, ...] = (
+    _Field("cant", "angle", "tilt of the swivel axis in the frontal plane (top toward -b2)", "angle"),
+    _Field("rake", "angle", "tilt of the swivel axis in the sagittal plane (top forward)", "angle"),
+    _Field("bank", "angle", "tilt of the spin axis away from perpendicular to the swivel axis", "angle"),
+    _Field("wheel_radius", "length", "radius of the thin rigid wheel", "positive"),
+    _Field("stem_length", "length", "distance along the swivel axis from D to the fork arm", "nonnegative"),
+    _Field("trail", "length", "distance between swivel axis and wheel spin axis", "nonnegative"),
+    _Field("lateral_trail", "length", "offset of the wheel center along the spin axis", "finite"),
+)
+#: the design variables, in the spec's order
+DESIGN_NAMES = tuple(f.name for f in FIELDS)
+@dataclass(frozen=True, repr=False, eq=False)
+class Castor:
+    """A castor wheel with a slanted swivel axis (spec section 2).
+
+    Parameters
+    ----------
+    cant : float or array_like, rad
+        Tilt of the swivel axis in the frontal plane; positive tilts the top of
+        the axis toward the right (-b2). ``|cant| < pi/2``.
+    rake : float or array_like, rad
+        Tilt of the swivel axis in the sagittal plane; positive tilts the top
+        forward. ``|rake| < pi/2``.
+    bank : float or array_like, rad
+        Tilt of the wheel spin axis away from perpendicular to the swivel axis:
+        ``s = cos(bank) f2 + sin(bank) w``. ``|bank| < pi/2``.
+    wheel_radius : float or array_like, m
+        Radius of the thin rigid wheel, > 0.
+    stem_length : float or array_like, m
+        Distance along the swivel axis from the mount point D down to the fork
+        arm, >= 0.
+    trail : float or array_like, m
+        Shortest distance between swivel axis and wheel spin axis, >= 0.
+    lateral_trail : float or array_like, m
+        Offset of the wheel center along the spin axis (either sign).
+    name : str, optional
+        A label (preset name or source); not used in any computation.
+
+    Notes
+    -----
+    All fields broadcast like NumPy arrays. Instances are immutable; use
+    :meth:`replace` for a modified copy.
+
+    Examples
+    --------
+    >>> castor = Castor.preset("reference-treadmill")
+    >>> round(float(castor.loads(0.0, 60.0).lateral_force), 3)
+    6.02
+    """
+
+    cant: np.ndarray | float = 0.0
+    rake: np.ndarray | float = 0.0
+    bank: np.ndarray | float = 0.0
+    wheel_radius: np.ndarray | float = 0.095
+    stem_length: np.ndarray | float = 0.175
+    trail: np.ndarray | float = 0.05
+    lateral_trail: np.ndarray | float = 0.0
+    name: str = ""
+
+    def __post_init__(self):
+        for spec in FIELDS:
+            object.__setattr__(self, spec.name, check_array(spec.name, getattr(self, spec.name), spec.check))
+        if not isinstance(self.name, str):
+            raise ParameterError(f"name: expected a string, got {self.name!r}")
+        try:
+            np.broadcast_shapes(*(np.shape(getattr(self, n)) for n in DESIGN_NAMES))
+        except ValueError:
+            shapes = ", ".join(f"{n}{np.shape(getattr(self, n))}" for n in DESIGN_NAMES if np.ndim(getattr(self, n)))
+            raise ParameterError(f"Castor fields do not broadcast together: {shapes}") from None
+
+    # ------------------------------------------------------------------ basics
+    @property
+    def shape(self) -> tuple[int, ...]:
+        """Broadcast shape of the design variables (``()`` for a single design)."""
+        return np.broadcast_shapes(*(np.shape(getattr(self, n)) for n in DESIGN_NAMES))
+
+    def as_dict(self) -> dict:
+        """The design variables as a dict of SI values (floats or arrays)."""
+        return {n: getattr(self, n) for n in DESIGN_NAMES}
+
+    def replace(self, **changes) -> "Castor":
+        """Return a copy with some fields changed; unknown names raise :class:`ParameterError`."""
+        reject_unknown(changes, (*DESIGN_NAMES, "name"), "Castor.replace")
+        values = {**self.as_dict(), "name": self.name, **changes}
+        return Castor(**values)
+
+    def __repr__(self) -> str:
+        body = ", ".join(f"{spec.name}={format_quantity(getattr(self, spec.name), spec.kind)}"
+                         for spec in FIELDS)
+        label = f"{self.name!r}, " if self.name else ""
+        return f"Castor({label}{body})"
+
+    def __eq__(self, other) -> bool:
+        if not isinstance(other, Castor):
+            return NotImplemented
+        return self.name == other.name and all(
+            np.array_equal(getattr(self, n), getattr(other, n)) for n in DESIGN_NAMES)
+
+    __hash__ = None
+
+    # ------------------------------------------------------------------ presets and files
+    @classmethod
+    def preset(cls, name: str) -> "Castor":
+        """A named preset (see :func:`presets`)."""
+        if name not in PRESETS:
+            raise ParameterError(f"unknown castor preset {name!r}; available: {', '.join(PRESETS)}")
+        values, _source = PRESETS[name]
+        return cls(**values, name=name)
+
+    @classmethod
+    def from_dict(cls, table: dict, source: str = "castor") -> "Castor":
+        """Build from a mapping of design variables; values may be SI numbers or strings with units."""
+        reject_unknown(table, (*DESIGN_NAMES, "name"), source)
+        kinds = {spec.name: spec.kind for spec in FIELDS}
+        values = {}
+        for key, value in table.items():
+            if key == "name":
+                values[key] = value
+            elif isinstance(value, list):
+                values[key] = np.array([parse_quantity(v, kinds[key], f"{source}: {key}") for v in value])
+            else:
+                values[key] = parse_quantity(value, kinds[key], f"{source}: {key}")
+        return cls(**values)
+
+    @classmethod
+    def from_toml(cls, path) -> "Castor":
+        """Load a design from a TOML file with a ``[castor]`` table.
+
+        Values are SI numbers or strings with units (``cant = "5.7deg"``);
+        missing fields take the defaults, unknown keys are errors.
+        """
+        data = read_toml(path)
+        reject_unknown(data, ("castor",), str(path))
+        if "castor" not in data:
+            raise ParameterError(f"{path}: no [castor] table")
+        return cls.from_dict(data["castor"], source=f"{path}: [castor]")
+
+    def to_toml(self, path=None) -> str:
+        """Write the design as TOML (SI units) to ``path`` if given; return the text."""
+        table = {"name": self.name} if self.name else {}
+        table.update(self.as_dict())
+        units = {spec.name: "rad" if spec.kind == "angle" else "m" for spec in FIELDS}
+        text = dumps_table("castor", table, units)
+        if path is not None:
+            Path(path).write_text(text)
+        return text
+
+    # ------------------------------------------------------------------ physics (see the modules)
+    def kinematics(self, swivel):
+        """Geometry at swivel angle ``swivel`` (rad); see :func:`castorlab.castor.kinematics.kinematics`."""
+        from .kinematics import kinematics
+        return kinematics(self, swivel)
+
+    def loads(self, swivel, normal_force, rolling_resistance=0.0, *, on_undefined="raise"):
+        """Quasi-static loads; see :func:`castorlab.castor.loads.loads`."""
+        from .loads import loads
+        return loads(self, swivel, normal_force, rolling_resistance, on_undefined=on_undefined)
+
+    def height_range(self):
+        """Lowest and highest mount-point height over a full turn; see :func:`castorlab.castor.kinematics.height_range`."""
+        from .kinematics import height_range
+        return height_range(self)
+
+    def steady_swivel(self, mount_x, mount_y, turn_radius=math.inf, direction="forward", *, center_x=0.0):
+        """Steady swivel angle in a turn or straight motion; see :func:`castorlab.castor.swivel.steady_swivel`."""
+        from .swivel import steady_swivel
+        return steady_swivel(self, mount_x, mount_y, turn_radius, direction, center_x=center_x)
+
+
+#: name -> (design variables in SI, where the numbers come from)
+PRESETS: dict[str, tuple[dict, str]] = {
+    "reference-treadmill": (
+        dict(cant=0.1, rake=0.0, bank=0.0, wheel_radius=0.095, stem_length=0.175, trail=0.05,
+             lateral_trail=0.0),
+        "treadmill-rig castor of the published experiments (spec section 7) at the proof-of-concept "
+        "cant 0.1 rad; stem_length inferred, not published"),
+    "reference-treadmill-vertical": (
+        dict(cant=0.0, rake=0.0, bank=0.0, wheel_radius=0.095, stem_length=0.175, trail=0.05,
+             lateral_trail=0.0),
+        "the same castor with a vertical swivel axis (the published control condition)"),
+    "standard-wheelchair": (
+        dict(cant=0.0, rake=0.0, bank=0.0, wheel_radius=0.1016, stem_length=0.12, trail=0.045,
+             lateral_trail=0.0),
+        "a regular 8-inch wheelchair castor with a vertical axis; plausible dimensions, not measured"),
+}
+
+
+def presets() -> dict[str, str]:
+    """Names of the castor presets and where their numbers come from.
+
+    Returns
+    -------
+    dict of str to str
+        Preset name -> source of its numbers; load one with :meth:`Castor.preset`.
+    """
+    return {name: source for name, (_values, source) in PRESETS.items()}

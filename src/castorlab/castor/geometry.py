@@ -1,0 +1,122 @@
+"""The one place where the spec's frames are turned into numbers (spec section 2).
+
+Every function here works on separate ``(x, y, z)`` component arrays rather
+than stacked vectors: they broadcast over the design and the state without
+allocating a trailing axis, which keeps the loads core and the simulation's
+right-hand side fast. :mod:`castorlab.castor.kinematics` and
+:mod:`castorlab.castor.loads` wrap them in validated, named results; the
+vehicle model calls them directly in its hot loops.
+
+Nothing here validates its input: callers do.
+"""
+
+from __future__ import annotations
+
+from types import SimpleNamespace
+
+import numpy as np
+
+from ..constants import FLAT_WHEEL_TOL, MOMENT_ARM_TOL
+from .design import DESIGN_NAMES
+
+__all__ = ["geometry", "moment_arm", "contact_wrench", "undefined_mask", "design_args", "cross", "dot"]
+
+
+def geometry(castor, swivel) -> SimpleNamespace:
+    """Vectors of spec section 2 as component tuples ``(x, y, z)``.
+
+    ``castor`` is a :class:`~castorlab.castor.design.Castor` or any object with
+    its design attributes (SciPy's elementwise solvers pass plain arrays).
+
+    Returns a namespace with ``w, f1, f2, s, l, t`` (unit vectors), ``rA, rC``
+    (A and C relative to D), ``sin_camber, cos_camber`` and ``flat``, a bool
+    array that is True where the wheel plane is parallel to the ground or the
+    rolling direction is undefined. Arrays broadcast over the design and
+    ``swivel``; no input validation (callers validate).
+    """
+    cant, rake, bank = castor.cant, castor.rake, castor.bank
+    cx, sx = np.cos(cant), np.sin(cant)
+    cy, sy = np.cos(rake), np.sin(rake)
+    cd, sd = np.cos(swivel), np.sin(swivel)
+    cb, sb = np.cos(bank), np.sin(bank)
+    # a1, a2, a3 = Rx(cant) Ry(rake) (b1, b2, b3); the fork frame adds Rz(swivel).
+    a1 = (cy, sx * sy, -cx * sy)
+    a2 = (0.0, cx, sx)
+    w = (sy, -sx * cy, cx * cy)
+    f1 = tuple(cd * a1[i] + sd * a2[i] for i in range(3))
+    f2 = tuple(cd * a2[i] - sd * a1[i] for i in range(3))
+    s = tuple(cb * f2[i] + sb * w[i] for i in range(3))
+    sin_camber = s[2]
+    cos_camber = np.sqrt(np.maximum(1.0 - sin_camber * sin_camber, 0.0))
+    flat = cos_camber < FLAT_WHEEL_TOL
+    safe_cos = np.maximum(cos_camber, FLAT_WHEEL_TOL)  # flat states are flagged, not used
+    # l = +-unit(s x n) with l.f1 > 0; s x n = (s_y, -s_x, 0)
+    lx, ly = s[1] / safe_cos, -s[0] / safe_cos
+    along = lx * f1[0] + ly * f1[1]
+    flat = flat | (np.abs(along) < FLAT_WHEEL_TOL)
+    sign = np.copysign(1.0, along)
+    lx, ly = sign * lx, sign * ly
+    zero = 0.0 * lx
+    l = (lx, ly, zero)
+    t = (ly, -lx, zero)  # t = l x n
+    rw, lw, lf, ls = castor.wheel_radius, castor.stem_length, castor.trail, castor.lateral_trail
+    rA = tuple(-lf * f1[i] - lw * w[i] + ls * s[i] for i in range(3))
+    # r_C/A = -r_w unit(n - (n.s) s)
+    ux, uy, uz = (-sin_camber * s[0] / safe_cos, -sin_camber * s[1] / safe_cos,
+                  (1.0 - sin_camber * s[2]) / safe_cos)
+    rC = (rA[0] - rw * ux, rA[1] - rw * uy, rA[2] - rw * uz)
+    return SimpleNamespace(w=w, f1=f1, f2=f2, s=s, l=l, t=t, rA=rA, rC=rC,
+                           sin_camber=sin_camber, cos_camber=cos_camber, flat=flat)
+
+
+def cross(a, b):
+    """Cross product of two (x, y, z) component tuples."""
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def dot(a, b):
+    """Dot product of two (x, y, z) component tuples."""
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def moment_arm(castor, g) -> np.ndarray:
+    """``(r_C/D x t) . w``: the lateral force's moment arm about the swivel axis (m).
+
+    It is also ``(w x r_C/D) . t``, the lateral speed of the contact point per
+    unit swivel rate, which :mod:`castorlab.castor.swivel` uses.
+    """
+    return dot(cross(g.rC, g.t), g.w)
+
+
+def undefined_mask(castor, g, arm) -> np.ndarray:
+    """True where the equilibrium is undefined: no moment arm, or the wheel lies flat."""
+    size = castor.wheel_radius + castor.stem_length + castor.trail + np.abs(castor.lateral_trail)
+    return g.flat | (np.abs(arm) <= MOMENT_ARM_TOL * size)
+
+
+def contact_wrench(design, g, arm, fn, fr):
+    """F_t, F_l, M_t, F_C and the moment on the vehicle about D, from the closed form.
+
+    Vectors are (x, y, z) component tuples; ``arm`` is :func:`moment_arm`.
+    No validation: ``fr`` may be signed (a wheel rolling against l, as in the
+    time-domain simulation).
+    """
+    r, t, l, w = g.rC, g.t, g.l, g.w
+    fl = -fr * fn
+    mt = -fl * design.wheel_radius
+    # (r x n).w with n = b3, and (r x l).w with l horizontal, written out
+    r_n_w = r[1] * w[0] - r[0] * w[1]
+    r_l_w = -r[2] * l[1] * w[0] + r[2] * l[0] * w[1] + (r[0] * l[1] - r[1] * l[0]) * w[2]
+    t_w = t[0] * w[0] + t[1] * w[1]
+    ft = -(mt * t_w + fn * r_n_w + fl * r_l_w) / arm
+    fc = (ft * t[0] + fl * l[0], ft * t[1] + fl * l[1], fn + 0.0 * ft)
+    r_x_f = cross(r, fc)
+    mv = (mt * t[0] + r_x_f[0], mt * t[1] + r_x_f[1], r_x_f[2])
+    return ft, fl, mt, fc, mv
+
+
+def design_args(castor, shape) -> tuple[np.ndarray, ...]:
+    """The design variables broadcast to ``shape``, in :data:`DESIGN_NAMES` order (for SciPy's
+    elementwise solvers, which pass only the still-active elements of their ``args``)."""
+    return tuple(np.broadcast_to(np.asarray(getattr(castor, name), dtype=float), shape)
+                 for name in DESIGN_NAMES)

@@ -1,0 +1,192 @@
+"""Quasi-static loads on a massless castor (spec section 3).
+
+Ground on castor at C: ``F_C = F_t t + F_n n + F_l l`` and a rolling-resistance
+moment ``M_t t``; vehicle on castor at D: ``F_D`` and ``M_D``. With
+``F_l = -f_r F_n``, ``M_t = -F_l r_w`` and a frictionless swivel bearing
+(``M_D . w = 0``) the moment balance about D gives the closed form::
+
+    F_t = -(M_t (t.w) + F_n (r x n).w + F_l (r x l).w) / (r x t).w,   r = r_C/D
+
+and everything else follows from the force and moment balances. The castor
+puts ``-F_D = F_C`` and ``-M_D`` (about D) on the vehicle.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from types import SimpleNamespace
+
+import numpy as np
+
+from .._results import ResultMixin
+from ..errors import ParameterError, UndefinedStateError
+from ..validation import check_array
+from .design import DESIGN_NAMES, Castor
+from .geometry import contact_wrench, dot, geometry, moment_arm, undefined_mask
+
+__all__ = ["Loads", "loads"]
+
+@dataclass(frozen=True, repr=False)
+class Loads(ResultMixin):
+    """Loads of a castor in quasi-static equilibrium (spec section 3).
+
+    Scalar fields have the broadcast shape of the design and the state;
+    vector fields add a trailing axis of length 3, in the vehicle frame B.
+
+    Attributes
+    ----------
+    lateral_force : ndarray, N
+        F_t, ground on castor along t (positive cant at swivel 0 gives a
+        positive value).
+    longitudinal_force : ndarray, N
+        F_l = -f_r F_n, ground on castor along the rolling direction l.
+    normal_force : ndarray, N
+        F_n, ground on castor along n (the given load).
+    rolling_resistance_moment : ndarray, N m
+        M_t = -F_l r_w, ground on wheel about t.
+    contact_force : ndarray (..., 3), N
+        F_C, the whole ground force on the castor at C.
+    force_on_vehicle : ndarray (..., 3), N
+        -F_D, the force the castor puts on the vehicle at D (equals F_C).
+    moment_on_vehicle : ndarray (..., 3), N m
+        -M_D, the moment the castor puts on the vehicle, about D.
+    swivel_bending_moment : ndarray, N m
+        Magnitude of the part of M_D perpendicular to w (all of M_D, since
+        the swivel bearing is frictionless).
+    wheel_bearing_axial_load : ndarray, N
+        Component along the spin axis s of the force the wheel bearing
+        carries (F_C . s); at F_t = 0 it is sin(camber) F_n.
+    wheel_bearing_radial_load : ndarray, N
+        Magnitude of that force perpendicular to s.
+    camber : ndarray, rad
+        Wheel camber, ``sin(camber) = s.n``.
+    undefined : ndarray of bool
+        True where the equilibrium is undefined (only with
+        ``on_undefined='nan'``; the other fields are NaN there).
+    """
+
+    lateral_force: np.ndarray
+    longitudinal_force: np.ndarray
+    normal_force: np.ndarray
+    rolling_resistance_moment: np.ndarray
+    contact_force: np.ndarray
+    force_on_vehicle: np.ndarray
+    moment_on_vehicle: np.ndarray
+    swivel_bending_moment: np.ndarray
+    wheel_bearing_axial_load: np.ndarray
+    wheel_bearing_radial_load: np.ndarray
+    camber: np.ndarray
+    undefined: np.ndarray
+
+    _VECTORS = ("contact_force", "force_on_vehicle", "moment_on_vehicle")
+
+
+def describe_undefined(castor: Castor, mask, states: dict, what: str) -> str:
+    """Message naming the first undefined state's design and state values."""
+    mask = np.asarray(mask)
+    index = np.unravel_index(int(np.argmax(mask)), mask.shape) if mask.ndim else ()
+    values = {**castor.as_dict(), **states}
+    shown = ", ".join(f"{name}={float(np.broadcast_to(v, mask.shape)[index]):.6g}"
+                      for name, v in values.items())
+    count = f"{int(mask.sum())} of {mask.size} states" if mask.ndim else "the state"
+    return (f"{what} undefined at {count}, first at {shown} (SI units): the lateral force has no "
+            "moment arm about the swivel axis ((r_C/D x t).w = 0, e.g. zero trail) or the wheel "
+            "plane is parallel to the ground; pass on_undefined='nan' for NaN with a mask")
+
+
+def check_on_undefined(on_undefined: str) -> None:
+    if on_undefined not in ("raise", "nan"):
+        raise ParameterError(f"on_undefined = {on_undefined!r} is not allowed; use 'raise' or 'nan'")
+
+
+#: states per block: large requests are solved block by block along their leading
+#: axis so that the temporaries stay in cache (about twice as fast at 1e6 states)
+BLOCK = 16384
+
+
+def _solve(design, swivel, fn, fr) -> tuple[dict, np.ndarray]:
+    """Closed-form equilibrium for one block; vectors as (x, y, z) component tuples."""
+    g = geometry(design, swivel)
+    arm = moment_arm(design, g)
+    bad = undefined_mask(design, g, arm)
+    ft, fl, mt, fc, mv = contact_wrench(design, g, np.where(bad, np.nan, arm), fn, fr)
+    axial = dot(fc, g.s)
+    out = dict(
+        lateral_force=ft, longitudinal_force=fl, normal_force=fn, rolling_resistance_moment=mt,
+        contact_force=fc, force_on_vehicle=fc, moment_on_vehicle=mv,
+        swivel_bending_moment=np.sqrt(dot(mv, mv)),
+        wheel_bearing_axial_load=axial,
+        wheel_bearing_radial_load=np.sqrt(np.maximum(dot(fc, fc) - axial * axial, 0.0)),
+        camber=np.where(bad, np.nan, np.arcsin(np.clip(g.sin_camber, -1.0, 1.0))))
+    return out, bad
+
+
+def _blocks(shape, inputs: dict):
+    """Yield (slice along axis 0, inputs for that block); one block for small requests."""
+    size = int(np.prod(shape)) if shape else 1
+    if size <= 2 * BLOCK or shape[0] == 1:
+        yield Ellipsis, inputs
+        return
+    step = max(1, BLOCK // max(1, size // shape[0]))
+    for start in range(0, shape[0], step):
+        part = slice(start, start + step)
+        # only inputs that run along axis 0 are sliced; the rest broadcast as they are
+        yield part, {k: (v[part] if np.ndim(v) == len(shape) and np.shape(v)[0] > 1 else v)
+                     for k, v in inputs.items()}
+
+
+def loads(castor: Castor, swivel, normal_force, rolling_resistance=0.0, *,
+          on_undefined: str = "raise") -> Loads:
+    """Solve the quasi-static equilibrium of spec section 3.
+
+    Parameters
+    ----------
+    castor : Castor
+        The design; its fields broadcast with the state arguments.
+    swivel : float or array_like, rad
+        Swivel angle of the fork.
+    normal_force : float or array_like, N
+        Normal force F_n of the ground on the wheel, >= 0.
+    rolling_resistance : float or array_like, optional
+        Rolling-resistance coefficient f_r >= 0 (dimensionless); default 0.
+    on_undefined : {'raise', 'nan'}, optional
+        What to do where the equilibrium is undefined: raise
+        :class:`~castorlab.errors.UndefinedStateError` (default) naming the
+        offending values, or return NaN there with ``undefined`` set.
+
+    Returns
+    -------
+    Loads
+        Named fields, broadcast over design and state.
+    """
+    check_on_undefined(on_undefined)
+    swivel = check_array("swivel", swivel)
+    fn = check_array("normal_force", normal_force, "nonnegative_force")
+    fr = check_array("rolling_resistance", rolling_resistance, "nonnegative_coefficient")
+    shape = np.broadcast_shapes(np.shape(swivel), np.shape(fn), np.shape(fr), castor.shape)
+    inputs = {**castor.as_dict(), "swivel": swivel, "fn": fn, "fr": fr}
+    out = {name: np.empty((*shape, 3) if name in Loads._VECTORS else shape) for name in _OUTPUTS}
+    undefined = np.empty(shape, dtype=bool)
+    for part, block in _blocks(shape, inputs):
+        design = SimpleNamespace(**{name: block[name] for name in DESIGN_NAMES})
+        values, bad = _solve(design, block["swivel"], block["fn"], block["fr"])
+        undefined[part] = bad
+        for name, value in values.items():
+            if name in Loads._VECTORS:
+                for axis in range(3):
+                    out[name][part][..., axis] = value[axis]
+            else:
+                out[name][part] = value
+    if on_undefined == "raise" and undefined.any():
+        raise UndefinedStateError(
+            describe_undefined(castor, undefined, {"swivel": swivel, "normal_force": fn,
+                                                   "rolling_resistance": fr}, "equilibrium"),
+            mask=undefined)
+    for name in Loads._VECTORS:
+        out[name][undefined] = np.nan
+    out["longitudinal_force"][undefined] = np.nan
+    out["rolling_resistance_moment"][undefined] = np.nan
+    return Loads(**out, undefined=undefined)
+
+
+_OUTPUTS = tuple(f for f in Loads.__dataclass_fields__ if f != "undefined")

@@ -1,0 +1,197 @@
+"""Steady turning and the no-lateral-slip swivel kinematics (spec section 5).
+
+The castor is massless and its wheel does not slip sideways, so the velocity
+of the wheel's material point at C has no component along t. With the vehicle
+moving in the plane (origin velocity ``v``, yaw rate ``omega``) and the fork
+swivelling at ``d(swivel)/dt`` about w, that condition reads::
+
+    (v_vehicle(C) + swivel_rate * (w x r_C/D)) . t = 0
+    =>  swivel_rate = -(v_vehicle(C) . t) / ((r_C/D x t) . w)
+
+The denominator is the same moment arm that appears in the loads. In steady
+motion the swivel rate is zero; of the roots, the trailing one is the stable
+one of this swivel dynamics, which is what the solver returns.
+"""
+
+from __future__ import annotations
+
+import math
+from types import SimpleNamespace
+
+import numpy as np
+
+from ..errors import ParameterError, UndefinedStateError
+from ..validation import check_array
+from .design import DESIGN_NAMES, Castor
+from .geometry import design_args, geometry, moment_arm
+
+__all__ = ["steady_swivel", "swivel_rate", "unit_velocity"]
+
+_GRID = 36
+
+
+def _direction(direction) -> np.ndarray | float:
+    if isinstance(direction, str):
+        if direction not in ("forward", "backward"):
+            raise ParameterError(f"direction = {direction!r} is not allowed; use 'forward' or 'backward'")
+        return 1.0 if direction == "forward" else -1.0
+    array = np.asarray(direction, dtype=float)
+    if not np.all(np.isin(array, (-1.0, 1.0))):
+        raise ParameterError(f"direction = {direction!r} is not allowed; use 'forward', 'backward', +1 or -1")
+    return array
+
+
+def _curvature(turn_radius) -> np.ndarray | float:
+    radius = np.asarray(turn_radius, dtype=float)
+    if np.any(np.isnan(radius)) or np.any(radius == 0):
+        raise ParameterError(
+            f"turn_radius = {turn_radius!r} is not allowed; use a nonzero radius in m "
+            "(positive: center on the left, negative: right, inf: straight)")
+    curvature = 1.0 / radius
+    return float(curvature) if curvature.ndim == 0 else curvature
+
+
+def unit_velocity(x, y, curvature, direction, center_x=0.0):
+    """Velocity of vehicle point (x, y) per unit speed of the vehicle origin's motion.
+
+    The vehicle turns about the center ``(center_x, 1/curvature)``; positive
+    curvature turns left when moving forward. Straight motion: curvature 0.
+    """
+    return direction * (1.0 - curvature * y), direction * curvature * (x - center_x)
+
+
+def _contact_xy(g, mount_x, mount_y):
+    return mount_x + g.rC[0], mount_y + g.rC[1]
+
+
+def _slip(swivel, mount_x, mount_y, curvature, direction, center_x, *design):
+    castor = SimpleNamespace(**dict(zip(DESIGN_NAMES, design)))
+    g = geometry(castor, swivel)
+    cx, cy = _contact_xy(g, mount_x, mount_y)
+    vx, vy = unit_velocity(cx, cy, curvature, direction, center_x)
+    return vx * g.t[0] + vy * g.t[1]
+
+
+def swivel_rate(castor: Castor, swivel, mount_x, mount_y, velocity_x, velocity_y, yaw_rate):
+    """Swivel rate that keeps the castor wheel from slipping sideways.
+
+    Parameters
+    ----------
+    castor : Castor
+        The design.
+    swivel : array_like, rad
+        Current swivel angle.
+    mount_x, mount_y : array_like, m
+        Mount point D in the vehicle frame.
+    velocity_x, velocity_y : array_like, m/s
+        Velocity of the vehicle frame origin, in the vehicle frame.
+    yaw_rate : array_like, rad/s
+        Yaw rate of the vehicle about b3.
+
+    Returns
+    -------
+    ndarray, rad/s
+        d(swivel)/dt; NaN where the moment arm vanishes (undefined).
+    """
+    g = geometry(castor, swivel)
+    cx, cy = _contact_xy(g, mount_x, mount_y)
+    vx = velocity_x - yaw_rate * cy
+    vy = velocity_y + yaw_rate * cx
+    arm = moment_arm(castor, g)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(arm == 0, np.nan, -(vx * g.t[0] + vy * g.t[1]) / np.where(arm == 0, 1.0, arm))
+
+
+def steady_swivel(castor: Castor, mount_x, mount_y, turn_radius=math.inf, direction="forward", *,
+                  center_x=0.0) -> np.ndarray:
+    """Steady (trailing) swivel angle for straight motion or a constant-radius turn.
+
+    Parameters
+    ----------
+    castor : Castor
+        The design(s).
+    mount_x, mount_y : float or array_like, m
+        Mount point D in the vehicle frame (origin: middle of the rear axle).
+    turn_radius : float or array_like, m, optional
+        Signed radius of the turn of the vehicle origin: the center of rotation
+        is at ``(center_x, turn_radius)``; positive turns left when moving
+        forward; ``inf`` (default) is straight motion.
+    direction : {'forward', 'backward'} or array of +1/-1, optional
+        Direction of travel.
+    center_x : float or array_like, m, optional
+        x of the center of rotation (0 for a vehicle on a rear axle).
+
+    Returns
+    -------
+    ndarray, rad
+        Swivel angle in (-pi, pi], broadcast over all inputs.
+
+    Raises
+    ------
+    UndefinedStateError
+        Where no trailing solution exists (e.g. the contact point sits at the
+        center of rotation).
+    """
+    mount_x = check_array("mount_x", mount_x)
+    mount_y = check_array("mount_y", mount_y)
+    center_x = check_array("center_x", center_x)
+    curvature = _curvature(turn_radius)
+    sign = _direction(direction)
+    shape = np.broadcast_shapes(castor.shape, np.shape(mount_x), np.shape(mount_y),
+                                np.shape(curvature), np.shape(sign), np.shape(center_x))
+    # Offset by half a step so that the common roots 0 and pi lie inside intervals.
+    grid = np.linspace(-math.pi, math.pi, _GRID + 1) + math.pi / _GRID
+    grid = grid.reshape((_GRID + 1,) + (1,) * len(shape))
+    g = geometry(castor, grid)
+    cx, cy = _contact_xy(g, mount_x, mount_y)
+    vx, vy = unit_velocity(cx, cy, curvature, sign, center_x)
+    slip = np.broadcast_to(vx * g.t[0] + vy * g.t[1], (_GRID + 1, *shape))
+    arm = np.broadcast_to(moment_arm(castor, g), (_GRID + 1, *shape))
+    rolling = np.broadcast_to(vx * g.l[0] + vy * g.l[1], (_GRID + 1, *shape))
+    s0, s1 = slip[:-1], slip[1:]
+    crosses = (np.sign(s0) != np.sign(s1)) | (s0 == 0)
+    # stable root of d(swivel)/dt = -speed * slip / arm: slip rises where arm > 0
+    stable = (np.sign(s1 - s0) == np.sign(arm[:-1])) & (arm[:-1] * arm[1:] > 0)
+    candidate = crosses & stable
+    score = np.where(candidate, rolling[:-1], -np.inf)
+    k = np.argmax(score, axis=0)
+    found = np.take_along_axis(candidate, k[None], axis=0)[0]
+    if not np.all(found):
+        raise UndefinedStateError(_no_solution_message(castor, ~found, mount_x, mount_y, turn_radius),
+                                  mask=~found)
+    from scipy.optimize import elementwise
+
+    lower = grid.reshape(-1)[k]
+    upper = grid.reshape(-1)[k + 1]
+    design = design_args(castor, shape)
+    args = tuple(np.broadcast_to(np.asarray(a, dtype=float), shape)
+                 for a in (mount_x, mount_y, curvature, sign, center_x))
+    if shape == ():
+        # one state: SciPy's compiled Brent solver has far less overhead per call
+        from scipy.optimize import brentq
+
+        root = brentq(lambda x: float(_slip(x, *args, *design)), float(lower), float(upper), xtol=1e-14, rtol=1e-15)
+    else:
+        root = elementwise.find_root(_slip, (lower, upper), args=(*args, *design),
+                                     tolerances=dict(xatol=1e-13, xrtol=0.0, fatol=0.0, frtol=0.0)).x
+    swivel = np.angle(np.exp(1j * root))
+    g = geometry(castor, swivel)
+    cx, cy = _contact_xy(g, mount_x, mount_y)
+    vx, vy = unit_velocity(cx, cy, curvature, sign, center_x)
+    scale = 1.0 + np.abs(curvature) * (np.abs(mount_x) + np.abs(mount_y) + np.abs(center_x))
+    still = np.hypot(vx, vy) < 1e-6 * scale
+    if np.any(still):
+        raise UndefinedStateError(_no_solution_message(castor, np.broadcast_to(still, shape), mount_x,
+                                                       mount_y, turn_radius), mask=np.broadcast_to(still, shape))
+    return swivel if swivel.ndim else float(swivel)
+
+
+def _no_solution_message(castor, mask, mount_x, mount_y, turn_radius) -> str:
+    index = np.unravel_index(int(np.argmax(mask)), mask.shape) if mask.ndim else ()
+    values = {**castor.as_dict(), "mount_x": mount_x, "mount_y": mount_y, "turn_radius": turn_radius}
+    shown = ", ".join(f"{k}={float(np.broadcast_to(np.asarray(v, dtype=float), mask.shape)[index]):.6g}"
+                      for k, v in values.items())
+    return (f"steady swivel undefined at {int(np.sum(mask))} of {mask.size} states, first at {shown} "
+            "(SI units): no stable trailing no-slip orientation; either the contact point sits at the "
+            "center of rotation, or the lateral moment arm (r_C/D x t).w changes sign over the turn "
+            "(a large cant with a large wheel and a short trail), so the castor does not trail")

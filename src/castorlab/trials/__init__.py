@@ -1,0 +1,7 @@
+"""Treadmill-rig and wheelchair trials: reading, analysis and synthetic data.
+
+- :mod:`~castorlab.trials.io`: the dataset format (TOML manifest, CSV/Parquet trials).
+- :mod:`~castorlab.trials.analysis`: steady windows, rolling resistance, model error, pull forces.
+- :mod:`~castorlab.trials.synthetic`: simulated rig and wheelchair trials with sensor noise.
+- :mod:`~castorlab.trials.examples`: the shipped example datasets, made by the simulators.
+"""

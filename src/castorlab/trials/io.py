@@ -1,0 +1,344 @@
+"""Reading trial datasets: a TOML manifest that lists trials, each a CSV (or Parquet) table.
+
+Format (see ``docs/data-format.md``): a dataset is a folder with
+``manifest.toml``::
+
+    [dataset]
+    name = "my-rig"
+    kind = "castor-rig"          # or "wheelchair"
+    [castor]                     # castor-rig: the castor's design (cant, rake per trial)
+    preset = "reference-treadmill"
+    [sensor]                     # castor-rig: sensor-to-vehicle transform for every trial
+    rotation = [[0, -1, 0], [1, 0, 0], [0, 0, 1]]   # columns: sensor axes in the vehicle frame
+    offset = [0, 0, "20mm"]                         # sensor origin relative to D
+    [[trial]]
+    id = "c010-n60"
+    file = "trials/c010-n60.csv"
+    cant = "0.1"
+    swivel = "0deg"
+    normal_force = "60.3N"
+    belt_speed = "3km/h"
+    sample_rate = "50Hz"
+
+Every table has a header row whose columns carry units in brackets,
+``time [s], Fx [N], ..., Mz [N m]``; values are converted to SI. Problems
+raise :class:`~castorlab.errors.DataError` naming the file, the column and
+the row: missing columns, units of the wrong kind, NaN runs, time that does
+not increase, a sample rate that disagrees with the time column, trials
+missing on disk. Extra columns and files not listed in the manifest are kept
+in the dataset's ``notes``, never silently dropped.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from .._toml import read_toml
+from ..castor.design import Castor
+from ..errors import DataError, ParameterError
+from ..units import KINDS, parse_quantity
+from ..validation import reject_unknown
+
+__all__ = ["Dataset", "Trial", "read_dataset", "read_table", "write_table", "RIG_SCHEMA", "WHEELCHAIR_SCHEMA"]
+
+RIG_SCHEMA = {"time": "time", "Fx": "force", "Fy": "force", "Fz": "force",
+              "Mx": "moment", "My": "moment", "Mz": "moment"}
+WHEELCHAIR_SCHEMA = {"time": "time", "rope_force": "force", "castor_normal_force": "force",
+                     **{f"{m}_{a}": "length" for m in ("rope_a", "rope_b", "handle_left", "handle_right")
+                        for a in "xyz"}}
+_TRIAL_KEYS = {
+    "castor-rig": {"id": None, "file": None, "cant": "angle", "rake": "angle", "swivel": "angle",
+                   "normal_force": "force", "belt_speed": "speed", "sample_rate": "frequency",
+                   "steady_start": "time", "rotation": None, "offset": None},
+    "wheelchair": {"id": None, "file": None, "condition": None, "cant": "angle", "handle": None,
+                   "belt_speed": "speed", "sample_rate": "frequency", "load": "mass", "steady_start": "time"},
+}
+_REQUIRED = {"castor-rig": ("id", "file", "cant", "swivel", "normal_force", "sample_rate"),
+             "wheelchair": ("id", "file", "condition", "sample_rate")}
+_HEADER = re.compile(r"^\s*([A-Za-z_][A-Za-z0-9_]*)\s*(?:\[(.*)\])?\s*$")
+
+
+@dataclass(frozen=True)
+class Trial:
+    """One trial of a dataset.
+
+    Attributes
+    ----------
+    id : str
+        Trial identifier from the manifest.
+    path : pathlib.Path
+        The data file.
+    meta : dict
+        Manifest values in SI units (cant, swivel, normal_force, belt_speed,
+        sample_rate, condition, ...).
+    data : dict of str to ndarray
+        Columns in SI units.
+    """
+
+    id: str
+    path: Path
+    meta: dict
+    data: dict
+
+
+@dataclass(frozen=True)
+class Dataset:
+    """A dataset read from a folder with a manifest.
+
+    Attributes
+    ----------
+    name : str
+        From the manifest.
+    kind : str
+        ``'castor-rig'`` or ``'wheelchair'``.
+    directory : pathlib.Path
+        The folder.
+    trials : tuple of Trial
+        In manifest order.
+    castor : Castor or None
+        The rig's castor design (castor-rig datasets).
+    sensor_rotation, sensor_offset : ndarray or None
+        Default sensor-to-vehicle transform (castor-rig datasets).
+    notes : tuple of str
+        Things kept but not used: extra columns, files not in the manifest.
+    """
+
+    name: str
+    kind: str
+    directory: Path
+    trials: tuple
+    castor: Castor | None = None
+    sensor_rotation: np.ndarray | None = None
+    sensor_offset: np.ndarray | None = None
+    notes: tuple = field(default_factory=tuple)
+
+
+def _unit_factor(path, column: str, unit: str, kind: str) -> float:
+    units = KINDS[kind]
+    if unit in units:
+        return units[unit]
+    allowed = ", ".join(u for u in units if u)
+    raise DataError(f"{path}: column {column!r}: unit [{unit}] is not a {kind} unit; use one of: {allowed}")
+
+
+def read_table(path, schema: dict) -> tuple[dict, list[str]]:
+    """Read a CSV or Parquet table with units in its header, checked against ``schema``.
+
+    Parameters
+    ----------
+    path : path-like
+        ``.csv`` or ``.parquet`` file.
+    schema : dict of str to str
+        Required column name -> unit kind (see :data:`castorlab.units.KINDS`).
+
+    Returns
+    -------
+    (dict of str to ndarray, list of str)
+        Required columns in SI units, and the names of extra columns (kept out).
+    """
+    path = Path(path)
+    if not path.exists():
+        raise DataError(f"{path}: file not found")
+    header, values = _read_parquet(path) if path.suffix.lower() == ".parquet" else _read_csv(path)
+    parsed = {}
+    for position, text in enumerate(header):
+        match = _HEADER.match(text)
+        if not match:
+            raise DataError(f"{path}: header column {position + 1} {text!r} is not 'name [unit]'")
+        parsed[match.group(1)] = (position, (match.group(2) or "").strip())
+    missing = [c for c in schema if c not in parsed]
+    if missing:
+        raise DataError(f"{path}: missing column {missing[0]!r} (required: {', '.join(schema)})")
+    data = {}
+    for column, kind in schema.items():
+        position, unit = parsed[column]
+        if not unit:
+            raise DataError(f"{path}: column {column!r} has no unit; write e.g. '{column} [{_si(kind)}]'")
+        array = values[:, position] * _unit_factor(path, column, unit, kind)
+        bad = np.isnan(array)
+        if bad.any():
+            first = int(np.argmax(bad))
+            last = first + int(np.argmax(~bad[first:])) - 1 if (~bad[first:]).any() else len(array) - 1
+            raise DataError(f"{path}: column {column!r}: NaN in data rows {first + 1} to {last + 1} "
+                            f"(file lines {first + 2} to {last + 2}); fill or cut them, nothing is dropped silently")
+        data[column] = array
+    step = np.diff(data["time"])
+    if np.any(step <= 0):
+        row = int(np.argmax(step <= 0)) + 2
+        raise DataError(f"{path}: column 'time': time does not increase at data row {row} (file line {row + 1})")
+    extra = [c for c in parsed if c not in schema]
+    return data, extra
+
+
+def _si(kind: str) -> str:
+    return {"time": "s", "force": "N", "moment": "N m", "length": "m"}.get(kind, "")
+
+
+def _read_csv(path: Path):
+    with path.open(newline="") as stream:
+        rows = list(csv.reader(stream))
+    if not rows:
+        raise DataError(f"{path}: empty file")
+    header, body = rows[0], rows[1:]
+    if not body:
+        raise DataError(f"{path}: no data rows")
+    values = np.empty((len(body), len(header)))
+    for i, row in enumerate(body):
+        if len(row) != len(header):
+            raise DataError(f"{path}: data row {i + 1} (file line {i + 2}) has {len(row)} fields, "
+                            f"the header has {len(header)}")
+        for j, cell in enumerate(row):
+            try:
+                values[i, j] = float(cell) if cell.strip() else math.nan
+            except ValueError:
+                raise DataError(f"{path}: column {header[j]!r}, data row {i + 1} (file line {i + 2}): "
+                                f"cannot read {cell!r} as a number") from None
+    return header, values
+
+
+def _read_parquet(path: Path):
+    try:
+        import pyarrow.parquet as pq
+    except ImportError:
+        raise DataError(f"{path}: reading Parquet needs pyarrow, which is not installed: "
+                        "pip install 'castorlab[parquet]'") from None
+    table = pq.read_table(path)
+    header = list(table.column_names)
+    values = np.column_stack([table.column(name).to_numpy().astype(float) for name in header])
+    return header, values
+
+
+def _trial_meta(table: dict, kind: str, where: str) -> dict:
+    allowed = _TRIAL_KEYS[kind]
+    reject_unknown(table, allowed, where, DataError)
+    missing = [k for k in _REQUIRED[kind] if k not in table]
+    if missing:
+        raise DataError(f"{where}: missing key {missing[0]!r} (required: {', '.join(_REQUIRED[kind])})")
+    meta = {}
+    for key, value in table.items():
+        unit_kind = allowed[key]
+        try:
+            meta[key] = parse_quantity(value, unit_kind, f"{where} {key}") if unit_kind else value
+        except ParameterError as error:
+            raise DataError(str(error)) from None
+    return meta
+
+
+def _transform(table: dict, where: str):
+    rotation = np.asarray(table.get("rotation", np.eye(3)), dtype=float)
+    if rotation.shape != (3, 3) or not np.allclose(rotation.T @ rotation, np.eye(3), atol=1e-6) \
+            or np.linalg.det(rotation) < 0:
+        raise DataError(f"{where}: rotation must be a proper 3 x 3 rotation matrix (columns: sensor axes), "
+                        f"got {table.get('rotation')!r}")
+    offset = table.get("offset", [0.0, 0.0, 0.0])
+    if not isinstance(offset, list) or len(offset) != 3:
+        raise DataError(f"{where}: offset must be [x, y, z], got {offset!r}")
+    try:
+        offset = np.array([parse_quantity(o, "length", f"{where} offset") for o in offset])
+    except ParameterError as error:
+        raise DataError(str(error)) from None
+    return rotation, offset
+
+
+def read_dataset(directory) -> Dataset:
+    """Read a dataset folder (``manifest.toml`` and the trial files it lists).
+
+    Parameters
+    ----------
+    directory : path-like
+        Folder holding ``manifest.toml``.
+
+    Returns
+    -------
+    Dataset
+        All trials, validated, in SI units.
+    """
+    directory = Path(directory)
+    manifest = directory / "manifest.toml"
+    if not manifest.exists():
+        raise DataError(f"{directory}: no manifest.toml (a dataset folder lists its trials there)")
+    try:
+        data = read_toml(manifest)
+    except ParameterError as error:
+        raise DataError(str(error)) from None
+    unknown = [k for k in data if k not in ("dataset", "castor", "sensor", "trial")]
+    if unknown:
+        raise DataError(f"{manifest}: unknown table {unknown[0]!r}; allowed: dataset, castor, sensor, trial")
+    head = data.get("dataset", {})
+    kind = head.get("kind")
+    if kind not in _TRIAL_KEYS:
+        raise DataError(f"{manifest}: [dataset] kind = {kind!r}; use 'castor-rig' or 'wheelchair'")
+    extra_head = [k for k in head if k not in ("name", "kind", "description")]
+    if extra_head:
+        raise DataError(f"{manifest}: [dataset]: unknown key {extra_head[0]!r}; allowed: name, kind, description")
+    trials_table = data.get("trial")
+    if not isinstance(trials_table, list) or not trials_table:
+        raise DataError(f"{manifest}: no [[trial]] tables")
+    castor = rotation = offset = None
+    if kind == "castor-rig":
+        table = dict(data.get("castor", {}))
+        preset = table.pop("preset", None)
+        try:
+            base = Castor.preset(preset) if preset else Castor()
+            castor = Castor.from_dict({**base.as_dict(), **table}, f"{manifest}: [castor]")
+        except ParameterError as error:
+            raise DataError(str(error)) from None
+        rotation, offset = _transform(data.get("sensor", {}), f"{manifest}: [sensor]")
+    schema = RIG_SCHEMA if kind == "castor-rig" else WHEELCHAIR_SCHEMA
+    trials, notes, seen = [], [], set()
+    for i, table in enumerate(trials_table):
+        where = f"{manifest}: [[trial]] #{i + 1}"
+        meta = _trial_meta(table, kind, where)
+        if meta["id"] in seen:
+            raise DataError(f"{where}: duplicate trial id {meta['id']!r}")
+        seen.add(meta["id"])
+        path = directory / str(meta["file"])
+        if not path.exists():
+            raise DataError(f"{where}: trial file {meta['file']!r} is not on disk ({path})")
+        if kind == "castor-rig":
+            meta["rotation"], meta["offset"] = _transform(
+                {"rotation": meta.get("rotation", rotation.tolist()),
+                 "offset": meta.get("offset", offset.tolist())}, where)
+        columns, extra = read_table(path, schema)
+        if extra:
+            notes.append(f"{path.name}: extra columns kept out of the analysis: {', '.join(extra)}")
+        interval = float(np.median(np.diff(columns["time"])))
+        if abs(interval * meta["sample_rate"] - 1.0) > 0.01:
+            raise DataError(f"{path}: the time column steps by {interval:.6g} s, but the manifest says "
+                            f"sample_rate = {meta['sample_rate']:g} Hz ({where})")
+        trials.append(Trial(id=str(meta["id"]), path=path, meta=meta, data=columns))
+    listed = {t.path.resolve() for t in trials}
+    unlisted = sorted(str(p.relative_to(directory)) for p in directory.rglob("*")
+                      if p.suffix.lower() in (".csv", ".parquet") and p.resolve() not in listed)
+    if unlisted:
+        notes.append(f"files not in the manifest (not analyzed): {', '.join(unlisted)}")
+    return Dataset(name=str(head.get("name", directory.name)), kind=kind, directory=directory,
+                   trials=tuple(trials), castor=castor, sensor_rotation=rotation, sensor_offset=offset,
+                   notes=tuple(notes))
+
+
+def write_table(path, columns: dict, units: dict) -> None:
+    """Write columns (SI) as a CSV table with units in the header (the format :func:`read_table` reads).
+
+    Parameters
+    ----------
+    path : path-like
+        Output file (``.csv``).
+    columns : dict of str to ndarray
+        Equal-length columns.
+    units : dict of str to str
+        Unit written in the header for each column.
+    """
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    names = list(columns)
+    matrix = np.column_stack([np.asarray(columns[n], dtype=float) for n in names])
+    with path.open("w", newline="") as stream:
+        stream.write(",".join(f"{n} [{units[n]}]" for n in names) + "\n")
+        np.savetxt(stream, matrix, delimiter=",", fmt="%.6g")

@@ -1,0 +1,395 @@
+"""Vehicle description: rear axle, castors, mass properties and push handles (spec sections 8-9).
+
+Vehicle frame: origin at the middle of the rear axle on the ground, b1 forward,
+b2 left, b3 up. A castor is placed by its mount point D = (x, y). The rear
+wheels roll freely and do not slip sideways.
+
+Static normal forces follow from the center of mass with the *affine rule*:
+the chassis is rigid and every wheel equally stiff, so each wheel's normal
+force is an affine function ``a + b x + c y`` of its contact point. The three
+coefficients follow from the vertical force and the two tipping moments. For
+three wheels this is the statically determinate solution; for four or more it
+is the usual rigid-chassis, equal-tire rule. Contact points are used (the
+castor's moves with its swivel angle), not mount points.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, fields, replace
+from pathlib import Path
+
+import numpy as np
+
+from .._toml import dumps_table, read_toml
+from ..castor.design import DESIGN_NAMES, Castor
+from ..constants import GRAVITY
+from ..errors import ParameterError
+from ..units import parse_quantity
+from ..validation import check_array, reject_unknown
+
+__all__ = ["RearAxle", "CastorMount", "Handle", "Vehicle", "VEHICLE_PRESETS", "vehicle_presets",
+           "normal_forces", "affine_coefficients"]
+
+
+
+def _require(table: dict, keys, source: str) -> None:
+    missing = [k for k in keys if k not in table]
+    if missing:
+        raise ParameterError(f"{source}: missing key {missing[0]!r} (required: {', '.join(keys)})")
+
+
+@dataclass(frozen=True)
+class RearAxle:
+    """The rear axle: two freely rolling wheels that do not slip sideways.
+
+    Parameters
+    ----------
+    track_width : float, m
+        Distance between the two rear contact points, > 0.
+    wheel_radius : float, m
+        Rear wheel radius, > 0 (for pictures and speed; rolling resistance is a coefficient).
+    rolling_resistance : float
+        Rolling-resistance coefficient of each rear wheel, >= 0.
+    """
+
+    track_width: float = 0.55
+    wheel_radius: float = 0.3
+    rolling_resistance: float = 0.007
+
+    def __post_init__(self):
+        object.__setattr__(self, "track_width", check_array("track_width", self.track_width, "positive"))
+        object.__setattr__(self, "wheel_radius", check_array("rear wheel_radius", self.wheel_radius, "positive"))
+        object.__setattr__(self, "rolling_resistance", check_array(
+            "rear rolling_resistance", self.rolling_resistance, "nonnegative_coefficient"))
+
+
+@dataclass(frozen=True)
+class CastorMount:
+    """A castor mounted on the vehicle.
+
+    Parameters
+    ----------
+    castor : Castor
+        The castor design (fields may be arrays: a design sweep).
+    x, y : float, m
+        Mount point D in the vehicle frame; x > 0 (ahead of the rear axle).
+    rolling_resistance : float
+        Rolling-resistance coefficient f_r of this castor wheel, >= 0.
+    name : str
+        A label, e.g. ``"front"`` or ``"left"``.
+    """
+
+    castor: Castor
+    x: float
+    y: float = 0.0
+    rolling_resistance: float = 0.025
+    name: str = ""
+
+    def __post_init__(self):
+        if not isinstance(self.castor, Castor):
+            raise ParameterError(f"castor: expected a Castor, got {type(self.castor).__name__}")
+        object.__setattr__(self, "x", check_array("castor x", self.x, "positive"))
+        object.__setattr__(self, "y", check_array("castor y", self.y))
+        object.__setattr__(self, "rolling_resistance", check_array(
+            "castor rolling_resistance", self.rolling_resistance, "nonnegative_coefficient"))
+
+
+@dataclass(frozen=True)
+class Handle:
+    """A place where the caregiver pushes.
+
+    Parameters
+    ----------
+    name : str
+        E.g. ``"rear-left"``, ``"side-bar"``.
+    x, y : float or array_like, m
+        Point of application in the vehicle frame (a caregiver on the right
+        pushes a side bar at negative y).
+    z : float, m
+        Height (recorded; the planar model does not use it).
+    """
+
+    name: str
+    x: float
+    y: float
+    z: float = 1.0
+
+    def __post_init__(self):
+        for key in ("x", "y", "z"):
+            object.__setattr__(self, key, check_array(f"handle {key}", getattr(self, key)))
+
+
+@dataclass(frozen=True, repr=False)
+class Vehicle:
+    """A vehicle on a rear axle with one or more castors, pushed at handles.
+
+    Parameters
+    ----------
+    rear_axle : RearAxle
+        The rear axle (origin of the vehicle frame at its middle, on the ground).
+    castors : tuple of CastorMount
+        One or more castors, any mix of slanted and vertical ones.
+    mass : float or array_like, kg
+        Total mass (vehicle and occupant), > 0.
+    center_of_mass : tuple of 3 floats or arrays, m
+        (x, y, z) of the center of mass in the vehicle frame; z >= 0.
+    yaw_inertia : float or array_like, kg m^2
+        Moment of inertia about the vertical axis through the center of mass, > 0.
+    handles : tuple of Handle
+        Push handles, referred to by name.
+    name : str
+        A label (preset name or source).
+    """
+
+    rear_axle: RearAxle
+    castors: tuple
+    mass: float
+    center_of_mass: tuple
+    yaw_inertia: float
+    handles: tuple = ()
+    name: str = ""
+
+    def __post_init__(self):
+        castors = tuple(self.castors)
+        if not castors:
+            raise ParameterError("castors: a vehicle needs at least one castor")
+        object.__setattr__(self, "castors", castors)
+        object.__setattr__(self, "handles", tuple(self.handles))
+        object.__setattr__(self, "mass", check_array("mass", self.mass, "positive"))
+        object.__setattr__(self, "yaw_inertia", check_array("yaw_inertia", self.yaw_inertia, "positive"))
+        com = tuple(self.center_of_mass)
+        if len(com) != 3:
+            raise ParameterError(f"center_of_mass: expected (x, y, z), got {self.center_of_mass!r}")
+        com = (check_array("center_of_mass x", com[0]), check_array("center_of_mass y", com[1]),
+               check_array("center_of_mass z", com[2], "nonnegative"))
+        object.__setattr__(self, "center_of_mass", com)
+        names = [h.name for h in self.handles]
+        if len(set(names)) != len(names):
+            raise ParameterError(f"handles: names must be unique, got {names}")
+
+    # ------------------------------------------------------------------ access
+    def handle(self, name) -> Handle:
+        """The handle called ``name`` (a :class:`Handle` passes through)."""
+        if isinstance(name, Handle):
+            return name
+        for handle in self.handles:
+            if handle.name == name:
+                return handle
+        raise ParameterError(f"unknown handle {name!r}; this vehicle has: {', '.join(h.name for h in self.handles)}")
+
+    def replace(self, **changes) -> "Vehicle":
+        """A copy with fields changed; unknown names raise :class:`ParameterError`."""
+        reject_unknown(changes, [f.name for f in fields(self)], "Vehicle.replace")
+        return replace(self, **changes)
+
+    def with_castor(self, index: int, **changes) -> "Vehicle":
+        """A copy with castor ``index``'s design fields (cant, rake, ...) changed."""
+        if not 0 <= index < len(self.castors):
+            raise ParameterError(f"castor index {index} is out of range; this vehicle has {len(self.castors)}")
+        mounts = list(self.castors)
+        mounts[index] = replace(mounts[index], castor=mounts[index].castor.replace(**changes))
+        return replace(self, castors=tuple(mounts))
+
+    @property
+    def weight(self):
+        """Weight m g, N."""
+        return self.mass * GRAVITY
+
+    def __repr__(self) -> str:
+        com = ", ".join(f"{float(np.mean(c)):.3g}" for c in self.center_of_mass)
+        castors = "; ".join(f"{m.name or i}: x={float(np.mean(m.x)):.3g} m y={float(np.mean(m.y)):.3g} m "
+                            f"cant={np.array2string(np.asarray(m.castor.cant), precision=4)} rad"
+                            for i, m in enumerate(self.castors))
+        handles = ", ".join(f"{h.name} ({float(np.mean(h.x)):.3g}, {float(np.mean(h.y)):.3g}) m" for h in self.handles)
+        return (f"Vehicle({self.name!r}, mass={np.array2string(np.asarray(self.mass), precision=4)} kg, "
+                f"center_of_mass=({com}) m, yaw_inertia={np.array2string(np.asarray(self.yaw_inertia), precision=4)} "
+                f"kg m^2, track_width={float(self.rear_axle.track_width):.3g} m, castors=[{castors}], "
+                f"handles=[{handles}])")
+
+    # ------------------------------------------------------------------ presets and files
+    @classmethod
+    def preset(cls, name: str) -> "Vehicle":
+        """A named preset (see :func:`vehicle_presets`)."""
+        if name not in VEHICLE_PRESETS:
+            raise ParameterError(f"unknown vehicle preset {name!r}; available: {', '.join(VEHICLE_PRESETS)}")
+        builder, _source = VEHICLE_PRESETS[name]
+        return builder()
+
+    @classmethod
+    def from_toml(cls, path) -> "Vehicle":
+        """Load a vehicle file: ``[vehicle]``, ``[rear_axle]``, ``[[castor]]`` and ``[[handle]]`` tables.
+
+        A castor table has ``x``, ``y``, ``rolling_resistance``, ``name``, an
+        optional ``preset`` and any castor design field; values are SI numbers
+        or strings with units. Unknown keys are errors naming the file.
+        """
+        data = read_toml(path)
+        source = str(path)
+        reject_unknown(data, ("vehicle", "rear_axle", "castor", "handle"), source)
+        _require(data, ("vehicle", "rear_axle", "castor"), source)
+        body = data["vehicle"]
+        reject_unknown(body, ("name", "mass", "center_of_mass", "yaw_inertia"), f"{source}: [vehicle]")
+        _require(body, ("mass", "center_of_mass", "yaw_inertia"), f"{source}: [vehicle]")
+        axle = data["rear_axle"]
+        reject_unknown(axle, ("track_width", "wheel_radius", "rolling_resistance"), f"{source}: [rear_axle]")
+        kinds = {"track_width": "length", "wheel_radius": "length", "rolling_resistance": "dimensionless"}
+        rear = RearAxle(**{k: parse_quantity(v, kinds[k], f"{source}: [rear_axle] {k}") for k, v in axle.items()})
+        castors = tuple(_castor_from_table(t, f"{source}: [[castor]] #{i + 1}")
+                        for i, t in enumerate(_table_list(data["castor"], "castor", source)))
+        handles = []
+        for i, table in enumerate(_table_list(data.get("handle", []), "handle", source)):
+            where = f"{source}: [[handle]] #{i + 1}"
+            reject_unknown(table, ("name", "x", "y", "z"), where)
+            _require(table, ("name", "x", "y"), where)
+            handles.append(Handle(name=str(table["name"]), **{
+                k: parse_quantity(table[k], "length", f"{where} {k}") for k in ("x", "y", "z") if k in table}))
+        com = body["center_of_mass"]
+        if not isinstance(com, list) or len(com) != 3:
+            raise ParameterError(f"{source}: [vehicle] center_of_mass: expected [x, y, z], got {com!r}")
+        return cls(rear_axle=rear, castors=castors, handles=tuple(handles), name=str(body.get("name", "")),
+                   mass=parse_quantity(body["mass"], "mass", f"{source}: [vehicle] mass"),
+                   center_of_mass=tuple(parse_quantity(c, "length", f"{source}: [vehicle] center_of_mass")
+                                        for c in com),
+                   yaw_inertia=parse_quantity(body["yaw_inertia"], "inertia", f"{source}: [vehicle] yaw_inertia"))
+
+    def to_toml(self, path=None) -> str:
+        """Write the vehicle as TOML (SI units) to ``path`` if given; return the text."""
+        parts = [dumps_table("vehicle", {"name": self.name, "mass": self.mass,
+                                         "center_of_mass": np.array([float(c) for c in self.center_of_mass]),
+                                         "yaw_inertia": self.yaw_inertia},
+                             {"mass": "kg", "center_of_mass": "m", "yaw_inertia": "kg m^2, about the center of mass"}),
+                 dumps_table("rear_axle", {f.name: getattr(self.rear_axle, f.name) for f in fields(RearAxle)})]
+        for mount in self.castors:
+            table = {"name": mount.name, "x": mount.x, "y": mount.y, "rolling_resistance": mount.rolling_resistance}
+            table.update(mount.castor.as_dict())
+            parts.append(dumps_table("[castor]", table))
+        for handle in self.handles:
+            parts.append(dumps_table("[handle]", {"name": handle.name, "x": handle.x, "y": handle.y, "z": handle.z}))
+        text = "\n".join(parts)
+        if path is not None:
+            Path(path).write_text(text)
+        return text
+
+
+def _table_list(value, name, source):
+    if isinstance(value, dict):
+        return [value]
+    if not isinstance(value, list) or not all(isinstance(v, dict) for v in value):
+        raise ParameterError(f"{source}: '{name}' must be an array of tables ([[{name}]])")
+    return value
+
+
+def _castor_from_table(table: dict, where: str) -> CastorMount:
+    design_keys = DESIGN_NAMES
+    reject_unknown(table, ("name", "x", "y", "rolling_resistance", "preset", *design_keys), where)
+    _require(table, ("x",), where)
+    castor = Castor.preset(table["preset"]) if "preset" in table else Castor()
+    design = {k: v for k, v in table.items() if k in design_keys}
+    if design:
+        castor = castor.replace(**Castor.from_dict(design, where).as_dict()) if not castor.name else \
+            Castor.from_dict({**castor.as_dict(), **design}, where).replace(name=castor.name)
+    return CastorMount(castor=castor, name=str(table.get("name", "")),
+                       x=parse_quantity(table["x"], "length", f"{where} x"),
+                       y=parse_quantity(table.get("y", 0.0), "length", f"{where} y"),
+                       rolling_resistance=parse_quantity(table.get("rolling_resistance", 0.025), "dimensionless",
+                                                         f"{where} rolling_resistance"))
+
+
+def normal_forces(wheel_x, wheel_y, load, x_eff, y_eff) -> np.ndarray:
+    """Normal force of each wheel by the affine rule (rigid chassis, equally stiff wheels).
+
+    Parameters
+    ----------
+    wheel_x, wheel_y : array_like (..., n_wheels), m
+        Contact points; n_wheels >= 3, not all on one line.
+    load : array_like, N
+        Total normal load (weight component normal to the ground).
+    x_eff, y_eff : array_like, m
+        Point on the ground where the resultant load acts (the center of mass,
+        shifted by load transfer).
+
+    Returns
+    -------
+    ndarray (..., n_wheels), N
+        Normal forces summing to ``load`` with their moment centerd at (x_eff, y_eff).
+    """
+    x, y = np.broadcast_arrays(np.asarray(wheel_x, dtype=float), np.asarray(wheel_y, dtype=float))
+    a, b, c = affine_coefficients(float(x.shape[-1]), x.sum(axis=-1), y.sum(axis=-1), (x * x).sum(axis=-1),
+                                  (x * y).sum(axis=-1), (y * y).sum(axis=-1), load, x_eff, y_eff)
+    return a[..., None] + b[..., None] * x + c[..., None] * y
+
+
+def affine_coefficients(n, sx, sy, sxx, sxy, syy, load, x_eff, y_eff, check: bool = True):
+    """Coefficients (a, b, c) of ``N = a + b x + c y`` from the wheels' moment sums.
+
+    The normal equations of the affine rule, solved by Cramer's rule (3 x 3,
+    vectorized); ``n`` wheels with position sums ``sx = sum x``, ``sxy = sum x y``, ...
+    ``check=False`` skips the test for wheels on one line (for callers that made it once).
+    """
+    load = np.asarray(load, dtype=float)
+    r0, r1, r2 = load, load * x_eff, load * y_eff
+    c00, c01, c02 = sxx * syy - sxy * sxy, sxy * sy - sx * syy, sx * sxy - sxx * sy
+    det = n * c00 + sx * c01 + sy * c02
+    if check and np.any(np.abs(det) < 1e-12):
+        raise ParameterError("wheel contact points are on one line: the normal forces are undefined")
+    a = (r0 * c00 + r1 * c01 + r2 * c02) / det
+    b = (r0 * c01 + r1 * (n * syy - sy * sy) + r2 * (sy * sx - n * sxy)) / det
+    c = (r0 * c02 + r1 * (sx * sy - n * sxy) + r2 * (n * sxx - sx * sx)) / det
+    return a, b, c
+
+
+# ---------------------------------------------------------------------- presets
+def _proof_of_concept() -> Vehicle:
+    castor = Castor.preset("reference-treadmill")
+    mount_x, trail = 0.42, castor.trail
+    mass = 54.0  # 40 kg load (published) on a chair of about 14 kg (assumed)
+    castor_load, pull, castor_fr = 48.9, 4.55, 0.025  # published (spec section 7)
+    # calibrations, not predictions: the center of mass puts the published 48.9 N on the
+    # castor, and the rear rolling resistance makes the straight pull the published 4.55 N
+    com_x = castor_load / (mass * GRAVITY) * (mount_x - trail)
+    rear_fr = (pull - castor_fr * castor_load) / (mass * GRAVITY - castor_load)
+    return Vehicle(
+        rear_axle=RearAxle(track_width=0.55, wheel_radius=0.3, rolling_resistance=rear_fr),
+        castors=(CastorMount(castor, x=mount_x, y=0.0, rolling_resistance=castor_fr, name="front"),),
+        mass=mass, center_of_mass=(com_x, 0.0, 0.45), yaw_inertia=4.0,
+        handles=(Handle("rear-left", -0.05, 0.22, 0.95), Handle("rear-right", -0.05, -0.22, 0.95),
+                 Handle("rear-center", -0.05, 0.0, 0.95), Handle("side-bar", 0.0, -0.40, 1.0)),
+        name="proof-of-concept-3-wheel")
+
+
+def _four_wheel() -> Vehicle:
+    castor = Castor.preset("standard-wheelchair")
+    return Vehicle(
+        rear_axle=RearAxle(track_width=0.56, wheel_radius=0.305, rolling_resistance=0.008),
+        castors=(CastorMount(castor, x=0.42, y=0.22, rolling_resistance=0.025, name="left"),
+                 CastorMount(castor, x=0.42, y=-0.22, rolling_resistance=0.025, name="right")),
+        mass=90.0, center_of_mass=(0.12, 0.0, 0.5), yaw_inertia=7.5,
+        handles=(Handle("rear-left", -0.08, 0.21, 0.95), Handle("rear-right", -0.08, -0.21, 0.95),
+                 Handle("rear-center", -0.08, 0.0, 0.95), Handle("side-bar", 0.0, -0.40, 1.0)),
+        name="conventional-4-wheel")
+
+
+#: name -> (builder, where the numbers come from)
+VEHICLE_PRESETS = {
+    "proof-of-concept-3-wheel": (
+        _proof_of_concept,
+        "three-wheeled chair of the published proof of concept: one reference-treadmill castor (cant 0.1) on the "
+        "sagittal plane, 40 kg load; the center of mass and the rear rolling resistance are calibrated to the "
+        "published castor load (48.9 N) and pull force (4.55 N); track, positions, chair mass (14 kg) and inertia "
+        "are plausible choices, not published"),
+    "conventional-4-wheel": (
+        _four_wheel,
+        "a conventional four-wheeled manual wheelchair with two vertical castors and a 75 kg occupant; "
+        "plausible dimensions, not measured"),
+}
+
+
+def vehicle_presets() -> dict[str, str]:
+    """Names of the vehicle presets and where their numbers come from.
+
+    Returns
+    -------
+    dict of str to str
+        Preset name -> source; load one with :meth:`Vehicle.preset`.
+    """
+    return {name: source for name, (_builder, source) in VEHICLE_PRESETS.items()}

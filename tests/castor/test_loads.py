@@ -1,0 +1,186 @@
+"""Loads: against the independent ten-unknown solve, and physical invariants."""
+
+import numpy as np
+import pytest
+from hypothesis import assume, given
+from hypothesis import strategies as st
+from hypothesis.extra.numpy import arrays
+
+from castorlab import Castor, UndefinedStateError
+from castorlab.errors import ParameterError
+
+from reference import point_geometry, point_loads
+from strategies import designs, normal_forces, rolling
+
+FIELDS = ["lateral_force", "longitudinal_force", "normal_force", "rolling_resistance_moment",
+          "contact_force", "force_on_vehicle", "moment_on_vehicle", "swivel_bending_moment",
+          "wheel_bearing_axial_load", "wheel_bearing_radial_load", "camber"]
+STATES = 24
+
+
+@given(design=designs,
+       swivel=arrays(float, STATES, elements=st.floats(-3.15, 3.15)),
+       normal_force=arrays(float, STATES, elements=st.floats(0.0, 2000.0)),
+       fr=rolling)
+def test_matches_point_by_point_linear_solve(design, swivel, normal_force, fr):
+    refs = []
+    for d, fn in zip(swivel, normal_force):
+        ref = point_loads(**design, swivel=d, normal_force=fn, rolling_resistance=fr)
+        refs.append(ref)
+    arms = np.array([r["moment_arm"] for r in refs])
+    assume(np.all(np.abs(arms) > 2e-3))  # keep the comparison well conditioned
+    got = Castor(**design).loads(swivel, normal_force, fr)
+    scale = 1.0 + normal_force[:, None]
+    for name in FIELDS:
+        expected = np.array([r[name] for r in refs])
+        value = getattr(got, name)
+        tol = 1e-9 * (scale if value.ndim == 2 else scale[:, 0])
+        if name == "camber":
+            tol = 1e-12
+        assert np.all(np.abs(value - expected) <= tol), name
+
+
+@given(design=designs, fr=rolling)
+def test_broadcast_design_grid_equals_points(design, fr):
+    cants = np.array([-0.2, 0.0, 0.15])[:, None]
+    swivel = np.linspace(-3, 3, 7)
+    got = Castor(**{**design, "cant": cants}).loads(swivel, 50.0, fr, on_undefined="nan")
+    assert got.lateral_force.shape == (3, 7)
+    assert got.contact_force.shape == (3, 7, 3)
+    for i, cant in enumerate(cants[:, 0]):
+        for j, d in enumerate(swivel):
+            ref = point_loads(**{**design, "cant": cant}, swivel=d, normal_force=50.0,
+                              rolling_resistance=fr)
+            if abs(ref["moment_arm"]) < 2e-3:
+                continue
+            assert got.lateral_force[i, j] == pytest.approx(ref["lateral_force"], abs=1e-9 * 51)
+
+
+@given(design=designs, swivel=st.floats(-3.15, 3.15), fn=normal_forces, fr=rolling)
+def test_equilibrium_residuals_and_frictionless_swivel(design, swivel, fn, fr):
+    castor = Castor(**design)
+    loads = castor.loads(swivel, fn, fr, on_undefined="nan")
+    assume(not loads.undefined)
+    kin = castor.kinematics(swivel)
+    # force and moment balance about D of the whole castor, from kinematics points
+    r = kin.C - kin.D
+    moment_from_ground = loads.rolling_resistance_moment * kin.t + np.cross(r, loads.contact_force)
+    assert np.allclose(loads.moment_on_vehicle, moment_from_ground, atol=1e-9 * (1 + fn))
+    assert np.allclose(loads.force_on_vehicle, loads.contact_force)
+    # frictionless swivel: no moment about w reaches the vehicle
+    assert abs(loads.moment_on_vehicle @ kin.w) <= 1e-9 * (1 + fn)
+    # free wheel bearing and rolling resistance as the spec states them
+    assert loads.longitudinal_force == pytest.approx(-fr * fn, abs=1e-12)
+    assert loads.rolling_resistance_moment == pytest.approx(fr * fn * castor.wheel_radius, abs=1e-12)
+    # the contact force is F_t t + F_n n + F_l l
+    recomposed = loads.lateral_force * kin.t + fn * kin.n + loads.longitudinal_force * kin.l
+    assert np.allclose(loads.contact_force, recomposed, atol=1e-9 * (1 + fn))
+    assert loads.swivel_bending_moment == pytest.approx(np.linalg.norm(loads.moment_on_vehicle))
+
+
+@given(design=designs, swivel=st.floats(-3.15, 3.15), fn=normal_forces, fr=rolling)
+def test_mirror_symmetry(design, swivel, fn, fr):
+    castor = Castor(**design)
+    mirrored = castor.replace(cant=-castor.cant, bank=-castor.bank, lateral_trail=-castor.lateral_trail)
+    a = castor.loads(swivel, fn, fr, on_undefined="nan")
+    b = mirrored.loads(-swivel, fn, fr, on_undefined="nan")
+    assume(not a.undefined)
+    M = np.diag([1.0, -1.0, 1.0])
+    tol = 1e-9 * (1 + fn)
+    assert b.lateral_force == pytest.approx(-a.lateral_force, abs=tol)
+    assert np.allclose(b.force_on_vehicle, M @ a.force_on_vehicle, atol=tol)
+    assert np.allclose(b.moment_on_vehicle, -(M @ a.moment_on_vehicle), atol=tol)  # pseudo-vector
+    assert b.camber == pytest.approx(-a.camber, abs=1e-12)
+    assert b.swivel_bending_moment == pytest.approx(a.swivel_bending_moment, abs=tol)
+    assert b.wheel_bearing_radial_load == pytest.approx(a.wheel_bearing_radial_load, abs=tol)
+
+
+@given(swivel=st.floats(-3.15, 3.15), fn=normal_forces, fr=rolling,
+       trail=st.floats(0.01, 0.2), radius=st.floats(0.02, 0.3))
+def test_vertical_axis_limit(swivel, fn, fr, trail, radius):
+    loads = Castor(wheel_radius=radius, trail=trail).loads(swivel, fn, fr)
+    assert abs(loads.lateral_force) <= 1e-12 * (1 + fn)
+    assert loads.camber == 0.0
+    assert abs(loads.wheel_bearing_axial_load) <= 1e-12 * (1 + fn)
+    kin = Castor(wheel_radius=radius, trail=trail).kinematics(swivel)
+    assert np.angle(np.exp(1j * (kin.heading - swivel))) == pytest.approx(0.0, abs=1e-12)
+
+
+def test_positive_cant_at_swivel_zero_pushes_along_positive_t():
+    loads = Castor.preset("reference-treadmill").loads(0.0, 60.0, 0.025)
+    assert loads.lateral_force > 0
+    # t points to the right (-b2) at swivel 0: the ground pushes the vehicle to the right
+    assert loads.force_on_vehicle[1] < 0
+
+
+def test_wheel_bearing_axial_load_is_static_value_where_lateral_force_vanishes():
+    castor = Castor.preset("reference-treadmill")
+    neutral = castor.height_range().neutral_swivel
+    loads = castor.loads(neutral, 60.0, 0.0)
+    assert abs(loads.lateral_force) < 1e-9
+    assert loads.wheel_bearing_axial_load == pytest.approx(np.sin(loads.camber) * 60.0, abs=1e-9)
+
+
+def test_bending_moment_grows_with_cant():
+    cants = np.array([0.0, 0.05, 0.1, 0.15, 0.2])[:, None]
+    swivel = np.linspace(-np.pi, np.pi, 361)
+    loads = Castor.preset("reference-treadmill").replace(cant=cants).loads(swivel, 1.0, 0.025)
+    peak = loads.swivel_bending_moment.max(axis=1)
+    assert np.all(np.diff(peak) > 0)
+
+
+def test_undefined_state_raises_with_values():
+    with pytest.raises(UndefinedStateError, match=r"trail=0\b.*swivel=0.5") as info:
+        Castor(trail=0.0).loads(0.5, 10.0)
+    assert info.value.mask.shape == ()
+
+
+def test_undefined_state_nan_with_mask():
+    castor = Castor(trail=np.array([0.0, 0.05]))
+    loads = castor.loads(0.3, 10.0, on_undefined="nan")
+    assert loads.undefined.tolist() == [True, False]
+    assert np.isnan(loads.lateral_force[0]) and np.isfinite(loads.lateral_force[1])
+    assert np.all(np.isnan(loads.contact_force[0])) and np.all(np.isnan(loads.moment_on_vehicle[0]))
+    with pytest.raises(UndefinedStateError, match="1 of 2 states"):
+        castor.loads(0.3, 10.0)
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    (dict(normal_force=-1.0), "normal_force = -1.0 is not allowed"),
+    (dict(normal_force=np.nan), "normal_force"),
+    (dict(rolling_resistance=-0.1), "rolling_resistance = -0.1"),
+    (dict(swivel=np.inf), "swivel = inf"),
+    (dict(on_undefined="ignore"), "on_undefined = 'ignore'"),
+])
+def test_bad_state_arguments(kwargs, match):
+    args = dict(swivel=0.0, normal_force=10.0, rolling_resistance=0.0) | kwargs
+    on_undefined = args.pop("on_undefined", "raise")
+    with pytest.raises(ParameterError, match=match):
+        Castor().loads(**args, on_undefined=on_undefined)
+
+
+def test_reference_geometry_agrees_with_kinematics():
+    castor = Castor(cant=0.2, rake=-0.1, bank=0.1, lateral_trail=0.01)
+    for swivel in np.linspace(-3, 3, 13):
+        ref = point_geometry(**castor.as_dict(), swivel=swivel)
+        kin = castor.kinematics(swivel)
+        for name in ("w", "s", "l", "t", "f1", "f2"):
+            assert np.allclose(getattr(kin, name), ref[name], atol=1e-14), name
+        assert np.allclose(kin.C - kin.D, ref["r_c"], atol=1e-14)
+        assert kin.C[2] == pytest.approx(0.0, abs=1e-15)
+
+
+def test_blocked_solution_equals_one_block(monkeypatch):
+    import castorlab.castor.loads as module
+
+    castor = Castor(cant=0.0, trail=np.concatenate([np.full(2500, 0.05), [0.0], np.full(499, 0.04)])[:, None])
+    swivel = np.linspace(-3, 3, 4)
+    whole = castor.loads(swivel, 60.0, 0.025, on_undefined="nan")
+    monkeypatch.setattr(module, "BLOCK", 100)
+    blocked = castor.loads(swivel, 60.0, 0.025, on_undefined="nan")
+    for name, value in whole.as_dict().items():
+        assert np.array_equal(value, getattr(blocked, name), equal_nan=True), name
+    assert blocked.undefined[2500].all() and blocked.undefined.sum() == 4
+    with pytest.raises(UndefinedStateError, match="4 of 12000 states") as info:
+        castor.loads(swivel, 60.0, 0.025)
+    assert info.value.mask.shape == (3000, 4)

@@ -1,0 +1,116 @@
+"""Experiment analysis: the pipeline recovers what made the simulated data."""
+
+import tempfile
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from castorlab.trials.io import read_dataset
+from castorlab.trials.examples import RIG_TRUTH, WHEELCHAIR_TRUTH, make_rig_dataset, make_wheelchair_dataset
+from castorlab.trials.analysis import analyze, analyze_rig, analyze_wheelchair, steady_window
+from castorlab.vehicle.steady import steady_state
+from castorlab.constants import GRAVITY
+from castorlab.vehicle.model import Vehicle
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples" / "data"
+
+
+@pytest.fixture(scope="module")
+def rig(tmp_path_factory):
+    made = make_rig_dataset(tmp_path_factory.mktemp("rig"))
+    return made, analyze_rig(read_dataset(made["manifest"].parent))
+
+
+def test_shipped_example_is_what_the_script_writes(tmp_path):
+    make_rig_dataset(tmp_path / "rig")
+    make_wheelchair_dataset(tmp_path / "wheelchair")
+    for kind in ("rig", "wheelchair"):
+        shipped = sorted(p.relative_to(EXAMPLES / kind) for p in (EXAMPLES / kind).rglob("*") if p.is_file())
+        fresh = sorted(p.relative_to(tmp_path / kind) for p in (tmp_path / kind).rglob("*") if p.is_file())
+        assert shipped == fresh
+        for name in shipped:
+            assert (EXAMPLES / kind / name).read_bytes() == (tmp_path / kind / name).read_bytes(), name
+
+
+def test_recovers_castor_weight(rig):
+    _made, result = rig
+    assert result.castor_weight == pytest.approx(RIG_TRUTH["castor_mass"] * GRAVITY, rel=0.05)
+
+
+def test_recovers_rolling_resistance_per_trial(rig):
+    made, result = rig
+    truth = made["rolling_resistance"]
+    by_cant = result.rolling_resistance_by_cant
+    at_largest = [f"c{c:.2f}-n{max(RIG_TRUTH['loads']):.1f}-s+000" for c in by_cant["cant"]]
+    expected = np.array([truth[i] for i in at_largest])
+    assert by_cant["corrected_mean"] == pytest.approx(expected, abs=1e-3)
+    # the plain coefficient (as published) is biased up by F_n / (F_n - W)
+    load = max(RIG_TRUTH["loads"])
+    weight = RIG_TRUTH["castor_mass"] * GRAVITY
+    assert by_cant["mean"] == pytest.approx(expected * (load + weight) / load, abs=1.5e-3)
+
+
+def test_regression_of_rolling_resistance_on_cant(rig):
+    made, result = rig
+    reg = result.regression
+    assert set(reg) == {"slope", "intercept", "rvalue", "pvalue", "stderr"}
+    # the truth has no dependence on cant: zero lies inside the 99 % interval
+    assert abs(reg["slope"]) < 4.6 * reg["stderr"]   # t(0.995, 3 dof) = 5.84; stricter here
+    assert 0.0 <= reg["pvalue"] <= 1.0
+
+
+def test_start_up_transient_dropped_and_reported(rig):
+    _made, result = rig
+    dropped = result.trials["dropped"]
+    assert np.all(dropped > 0.0) and np.all(dropped <= 2.0)
+    assert np.all(result.trials["steady_samples"] >= 300)
+
+
+def test_model_comparison_shows_castor_weight_deviation(rig):
+    _made, result = rig
+    rmse = result.rmse_by_condition
+    weight = RIG_TRUTH["castor_mass"] * GRAVITY
+    for cant in (0.1, 0.2):
+        rows = np.nonzero(np.isclose(rmse["cant"], cant) & np.isin(rmse["nominal_normal_force"], RIG_TRUTH["loads"]))[0]
+        loads = rmse["nominal_normal_force"][rows]
+        errors = rmse["rmse"][rows]
+        assert np.all(np.diff(errors[np.argsort(loads)]) < 0)   # fits better at higher loads
+        # the bias is cant * W / F_n,measured (lateral force grows with the true load)
+        low = rows[np.argmin(loads)]
+        assert rmse["rmse"][low] == pytest.approx(cant * weight / loads.min(), rel=0.15)
+
+
+def test_steady_window_finds_the_end_of_a_transient():
+    time = np.arange(0, 10, 0.01)
+    rng = np.random.default_rng(1)
+    signal = 5 * (1 - np.exp(-time / 0.5)) + rng.normal(0, 0.1, time.size)
+    start = steady_window(time, signal)
+    assert 1.5 <= time[start] <= 4.0
+    assert steady_window(time, rng.normal(3, 0.1, time.size)) <= 100  # no transient: keep nearly all
+
+
+def test_wheelchair_pull_force_matches_the_vehicle_model():
+    result = analyze(read_dataset(EXAMPLES / "wheelchair"))
+    chair = Vehicle.preset("proof-of-concept-3-wheel")
+    for condition, setup in WHEELCHAIR_TRUTH["conditions"].items():
+        model = steady_state(chair.with_castor(0, cant=setup["cant"]), handle=setup["handle"])
+        rows = result.trials["condition"] == condition
+        assert result.trials["pull_force"][rows].mean() == pytest.approx(float(model.push_force), abs=0.08)
+        assert result.trials["castor_normal_force"][rows].mean() == pytest.approx(float(model.normal_force[2]),
+                                                                                   abs=0.3)
+    assert result.conditions == ("control", "test")
+    assert set(result.pull_force_test) == {"t", "p", "mean_0", "mean_1"}
+
+
+@pytest.mark.slow
+def test_t_test_is_calibrated_under_the_null():
+    """Both conditions pull with 4.55 N: over many seeds about 5 % of p-values fall below 0.05."""
+    p_values = []
+    for seed in range(30):
+        with tempfile.TemporaryDirectory() as folder:
+            make_wheelchair_dataset(folder, {**WHEELCHAIR_TRUTH, "seed": seed, "trials_per_condition": 1})
+            p_values.append(analyze_wheelchair(read_dataset(folder)).pull_force_test["p"])
+    p_values = np.array(p_values)
+    assert np.mean(p_values < 0.05) <= 0.2
+    assert 0.3 < np.median(p_values) < 0.7

@@ -1,0 +1,127 @@
+"""Time-domain simulation: against the steady state, symmetry, and running straight."""
+
+
+import numpy as np
+import pytest
+
+from castorlab.vehicle.simulate import Caregiver, simulate
+
+from castorlab.vehicle.stability import linearize
+from castorlab.errors import ParameterError
+from castorlab.vehicle.steady import Maneuver, steady_state
+from castorlab.vehicle.model import Vehicle
+from castorlab.vehicle.cant_design import zero_moment_cant
+
+from vehicle.test_steady import mirrored
+
+POC = Vehicle.preset("proof-of-concept-3-wheel")
+DESIGNED = POC.with_castor(0, cant=float(zero_moment_cant(POC).cant))
+VERTICAL = POC.with_castor(0, cant=0.0)
+
+
+def test_long_time_limit_equals_steady_state_straight():
+    caregiver = Caregiver(heading_gain=20.0, heading_damping=10.0)
+    run = simulate(VERTICAL, caregiver, 60.0)
+    steady = steady_state(VERTICAL, Maneuver(speed=caregiver.speed), "side-bar")
+    assert run.speed[-1] == pytest.approx(caregiver.speed, rel=1e-4)
+    assert run.push_force[-1] == pytest.approx(float(steady.push_force), rel=1e-3)
+    assert run.free_moment[-1] == pytest.approx(float(steady.free_moment), rel=1e-3)
+    assert run.rear_lateral_force[-1] == pytest.approx(float(steady.rear_lateral_force), abs=1e-2)
+    assert run.swivel[-1, 0] == pytest.approx(float(steady.swivel[0]), abs=1e-4)
+
+
+@pytest.mark.slow
+def test_long_time_circle_is_a_steady_turn_with_no_free_moment():
+    """Pushed from the side with a vertical axis the chair settles on a circle; the steady
+    model at that radius and speed must need no free moment and the same push."""
+    run = simulate(VERTICAL, Caregiver(), 120.0)
+    speed, rate = run.speed[-1], run.yaw_rate[-1]
+    radius = speed / rate
+    steady = steady_state(VERTICAL, Maneuver(turn_radius=radius, speed=speed), "side-bar")
+    assert abs(float(steady.free_moment)) < 2e-3
+    assert float(steady.push_force) == pytest.approx(run.push_force[-1], rel=1e-3)
+    assert float(steady.swivel[0]) == pytest.approx(run.swivel[-1, 0], abs=1e-3)
+
+
+def test_designed_cant_runs_straight_and_vertical_axis_does_not():
+    push = float(steady_state(DESIGNED).push_force)
+    caregiver = Caregiver(push="constant", force=push)
+    straight = simulate(DESIGNED, caregiver, 60.0, initial_speed=0.83, initial_swivel=[0.0])
+    veers = simulate(VERTICAL, caregiver, 60.0, initial_speed=0.83, initial_swivel=[0.0])
+    # stated bound: under 0.05 degree of heading drift in 60 s
+    assert np.degrees(np.abs(straight.heading).max()) < 0.05
+    assert np.degrees(np.abs(veers.heading).max()) > 90.0
+
+
+def test_from_rest_with_neutral_castor_settles_straight():
+    run = simulate(DESIGNED, Caregiver(), 60.0)
+    assert run.swivel[0, 0] == pytest.approx(float(DESIGNED.castors[0].castor.height_range().neutral_swivel))
+    after = run.time >= 20.0
+    drift = np.degrees(run.heading[after][-1] - run.heading[after][0])
+    assert abs(drift) < 0.05          # stated bound: under 0.05 degree from 20 s to 60 s
+    vertical = simulate(VERTICAL, Caregiver(), 60.0)
+    assert abs(np.degrees(vertical.heading[after][-1] - vertical.heading[after][0])) > 90.0
+
+
+def test_mirror_symmetry():
+    a = simulate(POC, Caregiver(), 20.0)
+    b = simulate(mirrored(POC), Caregiver(), 20.0)
+    assert np.allclose(b.heading, -a.heading, atol=1e-4)
+    assert np.allclose(b.y, -a.y, atol=1e-4)
+    assert np.allclose(b.free_moment, -a.free_moment, atol=1e-9)
+
+
+def test_heading_holding_caregiver_effort():
+    care = Caregiver(heading_gain=20.0, heading_damping=10.0)
+    vertical, designed = simulate(VERTICAL, care, 60.0).effort(20.0), simulate(DESIGNED, care, 60.0).effort(20.0)
+    assert vertical["rms_free_moment"] > 1.5 and designed["rms_free_moment"] < 0.01
+    assert vertical["mean_push_force"] == pytest.approx(designed["mean_push_force"], rel=0.01)
+
+
+@pytest.mark.parametrize("name", ["proof-of-concept-3-wheel", "conventional-4-wheel"])
+@pytest.mark.parametrize("speed", [0.3, 0.83, 2.0])
+def test_straight_running_is_stable(name, speed):
+    result = linearize(Vehicle.preset(name), speed=speed)
+    assert result.stable and np.all(result.eigenvalues.real < 0)
+    assert result.states[:2] == ("speed", "yaw_rate")
+
+
+def test_linearization_predicts_the_simulated_response_to_a_kick():
+    """A small yaw-rate kick: the nonlinear simulation follows expm(J t) of the linearization."""
+    from scipy.linalg import expm
+
+    kick = 1e-3
+    result = linearize(DESIGNED, Caregiver(), speed=0.83)
+    run = simulate(DESIGNED, Caregiver(ramp_time=0.0), 3.0, initial_speed=0.83, initial_yaw_rate=kick,
+                   initial_swivel=[0.0], sample_rate=10)
+    start = np.zeros(len(result.states))
+    start[result.states.index("yaw_rate")] = kick
+    for t in (0.5, 1.0, 2.0, 3.0):
+        predicted = expm(result.jacobian * t) @ start
+        k = int(round(t * 10))
+        simulated = np.array([run.speed[k] - 0.83, run.yaw_rate[k], run.swivel[k, 0]])
+        assert np.allclose(simulated, predicted, atol=2e-3 * kick, rtol=1e-2), t
+
+
+def test_bad_simulation_arguments():
+    with pytest.raises(ParameterError, match="push = 'pull'"):
+        Caregiver(push="pull")
+    with pytest.raises(ParameterError, match="duration = -1.0"):
+        simulate(POC, duration=-1.0)
+    with pytest.raises(ParameterError, match="initial_swivel: expected 1 angles"):
+        simulate(POC, duration=1.0, initial_swivel=[0.0, 0.0])
+    sweep = POC.with_castor(0, cant=np.array([0.0, 0.1]))
+    with pytest.raises(ParameterError, match="design sweep"):
+        simulate(sweep, duration=1.0)
+
+
+def test_stability_map_equals_single_linearizations():
+    from castorlab.vehicle.stability import stability_map
+
+    result = stability_map(POC, [0.5, 1.5], [0.0, 0.1])
+    assert result.eigenvalues.shape == (2, 2, 3) and result.max_real.shape == (2, 2)
+    single = linearize(POC.with_castor(0, cant=0.1), speed=1.5).eigenvalues
+    assert np.allclose(result.eigenvalues[1, 1], single)
+    assert np.all(result.max_real < 0)
+    with pytest.raises(ParameterError, match="speeds = 0.0"):
+        stability_map(POC, [0.0], [0.1])

@@ -1,0 +1,127 @@
+"""Steady straight motion, turns and slopes of a whole vehicle."""
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from castorlab.errors import ParameterError, UndefinedStateError
+from castorlab.vehicle.steady import Maneuver, steady_state
+from castorlab.vehicle.model import Handle, Vehicle
+from castorlab.vehicle.cant_design import zero_moment_cant
+
+POC = Vehicle.preset("proof-of-concept-3-wheel")
+
+
+def mirrored(vehicle: Vehicle) -> Vehicle:
+    mounts = tuple(replace(m, y=-m.y, castor=m.castor.replace(cant=-m.castor.cant, bank=-m.castor.bank,
+                                                              lateral_trail=-m.castor.lateral_trail))
+                   for m in vehicle.castors)
+    x, y, z = vehicle.center_of_mass
+    return replace(vehicle, castors=mounts, center_of_mass=(x, -y, z),
+                   handles=tuple(Handle(h.name, h.x, -h.y, h.z) for h in vehicle.handles))
+
+
+def test_published_pull_force_and_castor_load_calibration():
+    """The preset is calibrated to these two published numbers; this checks the calibration holds."""
+    state = steady_state(POC.with_castor(0, cant=0.0), handle="rear-center")
+    assert f"{float(state.push_force):.2f}" == "4.55"
+    assert f"{float(state.normal_force[2]):.1f}" == "48.9"
+
+
+def test_published_cant_makes_side_push_nearly_free():
+    """Published: cant 0.1 rad with the side bar ran straight; here the free moment nearly vanishes."""
+    vertical = steady_state(POC.with_castor(0, cant=0.0), handle="side-bar")
+    canted = steady_state(POC, handle="side-bar")
+    assert abs(float(canted.free_moment)) < 0.1 * abs(float(vertical.free_moment))
+    # a caregiver on the right: the push turns the chair left, the needed free moment is clockwise
+    assert vertical.free_moment < 0
+
+
+def test_symmetric_vehicle_pushed_at_center_needs_no_free_moment():
+    state = steady_state(Vehicle.preset("conventional-4-wheel"), handle="rear-center")
+    assert float(state.free_moment) == pytest.approx(0.0, abs=1e-12)
+    assert float(state.rear_lateral_force) == pytest.approx(0.0, abs=1e-12)
+
+
+@pytest.mark.parametrize("name", ["proof-of-concept-3-wheel", "conventional-4-wheel"])
+@pytest.mark.parametrize("handle", ["rear-left", "side-bar"])
+def test_power_balance_in_straight_motion(name, handle):
+    vehicle = Vehicle.preset(name).with_castor(0, cant=0.08, bank=0.05)
+    state = steady_state(vehicle, Maneuver(speed=1.2), handle)
+    assert float(state.push_power) == pytest.approx(float(state.rolling_loss), rel=1e-12)
+
+
+@given(radius=st.one_of(st.just(np.inf), st.floats(1.5, 30.0), st.floats(-30.0, -1.5)),
+       grade=st.floats(-0.04, 0.04), cross=st.floats(-0.06, 0.06), backward=st.booleans())
+def test_mirror_symmetry(radius, grade, cross, backward):
+    direction = "backward" if backward else "forward"
+    a = steady_state(POC, Maneuver(turn_radius=radius, grade=grade, cross_slope=cross, direction=direction))
+    b = steady_state(mirrored(POC), Maneuver(turn_radius=-radius, grade=grade, cross_slope=-cross,
+                                              direction=direction))
+    assert float(b.push_force) == pytest.approx(float(a.push_force), rel=1e-9, abs=1e-9)
+    assert float(b.free_moment) == pytest.approx(-float(a.free_moment), rel=1e-9, abs=1e-9)
+    assert float(b.rear_lateral_force) == pytest.approx(-float(a.rear_lateral_force), rel=1e-9, abs=1e-9)
+
+
+def test_three_and_four_wheel_models_agree_for_a_split_castor():
+    """Two identical castors at one point carry half the load each: loads are linear in F_n."""
+    mount = POC.castors[0]
+    split = replace(POC, castors=(mount, replace(mount, name="twin")))
+    for maneuver in (Maneuver(), Maneuver(turn_radius=3.0), Maneuver(grade=0.04, cross_slope=-0.03)):
+        a, b = steady_state(POC, maneuver), steady_state(split, maneuver)
+        assert float(b.normal_force[2]) == pytest.approx(float(a.normal_force[2]) / 2)
+        for name in ("push_force", "free_moment", "rear_lateral_force"):
+            assert float(getattr(b, name)) == pytest.approx(float(getattr(a, name)), rel=1e-10, abs=1e-12), name
+
+
+def test_zero_moment_cant_does_not_depend_on_mass_at_fixed_distribution():
+    masses = np.array([40.0, 54.0, 120.0, 200.0])
+    design = zero_moment_cant(replace(POC, mass=masses, yaw_inertia=4.0))
+    assert np.all(design.found)
+    assert np.ptp(design.cant) < 1e-12
+    # the push force and the moments all scale with the mass
+    assert design.push_force / masses == pytest.approx(np.full(4, design.push_force[0] / masses[0]))
+
+
+def test_uphill_and_downhill_break_the_balance():
+    design = zero_moment_cant(POC)
+    chair = POC.with_castor(0, cant=float(design.cant))
+    level = steady_state(chair)
+    up, down = steady_state(chair, Maneuver(grade=0.05)), steady_state(chair, Maneuver(grade=-0.05))
+    assert abs(float(level.free_moment)) < 1e-12
+    assert float(up.push_force) > float(level.push_force) > float(down.push_force)
+    assert float(up.free_moment) < -1.0 and float(down.free_moment) > 1.0
+
+
+def test_cross_slope_adds_a_sideways_gravity_component():
+    chair = POC.with_castor(0, cant=float(zero_moment_cant(POC).cant))
+    right_low = steady_state(chair, Maneuver(cross_slope=0.05))   # left side higher
+    assert float(right_low.rear_lateral_force) > 20.0                # the axle holds the chair from sliding right
+    assert abs(float(right_low.free_moment)) > 0.1
+
+
+def test_turn_swivels_and_centripetal_force():
+    left = steady_state(POC, Maneuver(turn_radius=2.0, speed=1.5))
+    assert float(left.swivel[0]) > 0.1
+    slow = steady_state(POC, Maneuver(turn_radius=2.0, speed=0.1))
+    # centripetal force points to the center (left): the rear axle pushes left
+    assert float(left.rear_lateral_force) > float(slow.rear_lateral_force)
+
+
+def test_errors():
+    with pytest.raises(UndefinedStateError, match="lifts off"):
+        steady_state(replace(POC, center_of_mass=(0.6, 0.0, 0.4)))
+    # a rear-heavy chair (center of mass 3.4 cm ahead of the axle, 45 cm up) tips back uphill
+    with pytest.raises(UndefinedStateError, match="wheel castor front lifts off in straight, forward, grade"):
+        steady_state(POC, Maneuver(grade=0.08))
+    with pytest.raises(ParameterError, match="direction = 'sideways'"):
+        Maneuver(direction="sideways")
+    with pytest.raises(ParameterError, match="turn_radius = 0"):
+        Maneuver(turn_radius=0)
+    with pytest.raises(ParameterError, match="past vertical"):
+        Maneuver(grade=1.2, cross_slope=1.2)
+    with pytest.raises(ParameterError, match="unknown handle"):
+        steady_state(POC, handle="front")
