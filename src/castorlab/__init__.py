@@ -42,7 +42,7 @@ _EXPORTS = {
     "read_dataset": "trials.io", "analyze": "trials.analysis",
     # errors
     "CastorlabError": "errors", "ParameterError": "errors", "UndefinedStateError": "errors",
-    "DataError": "errors",
+    "DataError": "errors", "ParameterTypeError": "errors", "MissingDependencyError": "errors",
 }
 
 __all__ = list(_EXPORTS)

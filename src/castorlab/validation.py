@@ -8,10 +8,11 @@ the offending value and what is allowed.
 from __future__ import annotations
 
 import math
+import numbers
 
 import numpy as np
 
-from .errors import ParameterError
+from .errors import ParameterError, ParameterTypeError
 
 __all__ = ["check_array", "reject_unknown"]
 
@@ -26,6 +27,35 @@ _ALLOWED = {
 }
 
 
+def _as_float_array(name: str, value) -> np.ndarray:
+    """``value`` as a float array; booleans, complex numbers and non-numbers are type errors."""
+    if isinstance(value, (str, bytes)):
+        raise ParameterTypeError(f"{name}: expected a number or array of numbers, got the string {value!r}")
+    raw = np.asarray(value) if not isinstance(value, np.ndarray) else value
+    kind = raw.dtype.kind
+    if kind == "b":
+        raise ParameterTypeError(f"{name}: expected a number, got the boolean {value!r}")
+    if kind == "c":
+        raise ParameterTypeError(f"{name}: expected a real number, got the complex value {value!r}")
+    if kind not in "iuf":
+        items = raw.ravel().tolist() if kind == "O" else None
+        if items is None or not all(isinstance(v, numbers.Real) and not isinstance(v, bool) for v in items):
+            raise ParameterTypeError(f"{name}: expected a number or array of numbers, got {value!r}")
+        try:
+            raw = raw.astype(float)
+        except OverflowError:
+            raise ParameterError(f"{name} = {_short(value)} is too large for a float") from None
+    try:
+        return np.asarray(raw, dtype=float)
+    except OverflowError:
+        raise ParameterError(f"{name} = {_short(value)} is too large for a float") from None
+
+
+def _short(value) -> str:
+    text = repr(value)
+    return text if len(text) <= 40 else text[:20] + "..." + text[-8:]
+
+
 def check_array(name: str, value, check: str = "finite") -> np.ndarray | float:
     """Return ``value`` as a float or read-only float array, or raise naming ``name``.
 
@@ -38,10 +68,7 @@ def check_array(name: str, value, check: str = "finite") -> np.ndarray | float:
     check : {'finite', 'positive', 'nonnegative', 'angle', 'any'}
         The allowed range ('any': anything but NaN, infinities included).
     """
-    try:
-        array = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise ParameterError(f"{name}: expected a number or array of numbers, got {value!r}") from None
+    array = _as_float_array(name, value)
     bad = np.isnan(array) if check == "any" else ~np.isfinite(array)
     if check == "angle":
         bad |= np.abs(array) >= math.pi / 2

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from castorlab import Castor, presets
-from castorlab.errors import ParameterError
+from castorlab.errors import CastorlabError, ParameterError, ParameterTypeError
 
 
 @pytest.mark.parametrize("field, value, match", [
@@ -16,11 +16,30 @@ from castorlab.errors import ParameterError
     ("rake", -2.0, "rake = -2.0"),
     ("bank", np.nan, "bank = nan"),
     ("lateral_trail", np.inf, "lateral_trail = inf"),
-    ("cant", "abc", "cant: expected a number"),
 ])
 def test_invalid_fields_name_parameter_value_and_range(field, value, match):
     with pytest.raises(ParameterError, match=match):
         Castor(**{field: value})
+
+
+@pytest.mark.parametrize("value, match", [
+    ("abc", "cant: expected a number or array of numbers, got the string 'abc'"),
+    ("0.1", "got the string '0.1'"),
+    (True, "cant: expected a number, got the boolean True"),
+    (np.array([True, False]), "got the boolean"),
+    (0.1 + 0.2j, "cant: expected a real number, got the complex value"),
+    ([0.1, None], "cant: expected a number or array of numbers"),
+    (object(), "cant: expected a number"),
+])
+def test_wrong_types_are_type_errors_naming_the_parameter(value, match):
+    with pytest.raises(ParameterTypeError, match=match) as info:
+        Castor(cant=value)
+    assert isinstance(info.value, TypeError) and isinstance(info.value, CastorlabError)
+
+
+def test_a_number_too_large_for_a_float_is_a_parameter_error():
+    with pytest.raises(ParameterError, match=r"cant = 10000000000000000000\.\.\.00000000 is too large for a float"):
+        Castor(cant=10 ** 400)
 
 
 def test_array_error_says_how_many_entries():

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from castorlab.trials.io import RIG_SCHEMA, read_dataset, read_table, write_table
-from castorlab.errors import DataError
+from castorlab.errors import DataError, MissingDependencyError
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples" / "data"
 GOOD = "time [s],Fx [N],Fy [N],Fz [N],Mx [N m],My [N m],Mz [N m]\n" + "".join(
@@ -119,8 +119,9 @@ def test_parquet_without_pyarrow_is_a_clear_error(tmp_path, monkeypatch):
     path.write_bytes(b"PAR1")
     monkeypatch.setitem(sys.modules, "pyarrow", None)
     monkeypatch.setitem(sys.modules, "pyarrow.parquet", None)
-    with pytest.raises(DataError, match=r"t.parquet: reading Parquet needs pyarrow.*castorlab\[parquet\]"):
+    with pytest.raises(MissingDependencyError, match=r"t.parquet: reading Parquet needs pyarrow.*castorlab\[parquet\]") as info:
         read_table(path, RIG_SCHEMA)
+    assert isinstance(info.value, ImportError)
 
 
 def test_parquet_round_trip(tmp_path):

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..castor.design import Castor
-from ..errors import CastorlabError
+from ..errors import MissingDependencyError, ParameterError
 
 __all__ = ["draw_castor", "require_matplotlib", "plot_design_chart", "plot_free_moment_vs_radius", "plot_trajectories"]
 
@@ -23,7 +23,7 @@ def require_matplotlib():
         matplotlib.use("Agg", force=False)
         from matplotlib.figure import Figure
     except ImportError:
-        raise CastorlabError("this needs Matplotlib, which is not installed: pip install matplotlib") from None
+        raise MissingDependencyError("matplotlib", "plot", "drawing figures") from None
     return Figure
 
 
@@ -57,7 +57,7 @@ def draw_castor(castor: Castor, swivel: float = 0.0, *, normal_force: float = 60
         The figure; save it with ``figure.savefig("castor.png")`` or ``.svg``.
     """
     if castor.shape != ():
-        raise CastorlabError(f"draw_castor draws one design; this Castor has shape {castor.shape}")
+        raise ParameterError(f"draw_castor draws one design; this Castor has shape {castor.shape}")
     Figure = require_matplotlib()
     kin = castor.kinematics(swivel)
     loads = castor.loads(swivel, normal_force, rolling_resistance)

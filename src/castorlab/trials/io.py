@@ -41,7 +41,7 @@ import numpy as np
 
 from .._toml import read_toml
 from ..castor.design import Castor
-from ..errors import DataError, ParameterError
+from ..errors import DataError, MissingDependencyError, ParameterError
 from ..units import KINDS, parse_quantity
 from ..validation import reject_unknown
 
@@ -206,8 +206,7 @@ def _read_parquet(path: Path):
     try:
         import pyarrow.parquet as pq
     except ImportError:
-        raise DataError(f"{path}: reading Parquet needs pyarrow, which is not installed: "
-                        "pip install 'castorlab[parquet]'") from None
+        raise MissingDependencyError("pyarrow", "parquet", f"{path}: reading Parquet") from None
     table = pq.read_table(path)
     header = list(table.column_names)
     values = np.column_stack([table.column(name).to_numpy().astype(float) for name in header])
