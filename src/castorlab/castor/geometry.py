@@ -19,7 +19,7 @@ import numpy as np
 from ..constants import FLAT_WHEEL_TOL, MOMENT_ARM_TOL
 from .design import DESIGN_NAMES
 
-__all__ = ["geometry", "moment_arm", "contact_wrench", "undefined_mask", "design_args", "cross", "dot"]
+__all__ = ["geometry", "moment_arm", "swivel_moment_terms", "contact_wrench", "undefined_mask", "design_args", "cross", "dot"]
 
 
 def geometry(castor, swivel) -> SimpleNamespace:
@@ -94,6 +94,29 @@ def undefined_mask(castor, g, arm) -> np.ndarray:
     return g.flat | (np.abs(arm) <= MOMENT_ARM_TOL * size)
 
 
+def swivel_moment_terms(g):
+    """Moments about the swivel axis w per unit normal force, longitudinal force and rolling moment.
+
+    Parameters
+    ----------
+    g : types.SimpleNamespace
+        The result of :func:`geometry`.
+
+    Returns
+    -------
+    tuple of ndarray
+        ``((r x n).w, (r x l).w, t.w)`` with ``r = r_C/D`` (m, m, 1): the moment
+        of the ground's wrench at C about w is
+        ``F_t * moment_arm + F_n (r x n).w + F_l (r x l).w + M_t t.w``.
+    """
+    r, l, w, t = g.rC, g.l, g.w, g.t
+    # n = b3 and l, t horizontal: the cross products written out
+    r_n_w = r[1] * w[0] - r[0] * w[1]
+    r_l_w = -r[2] * l[1] * w[0] + r[2] * l[0] * w[1] + (r[0] * l[1] - r[1] * l[0]) * w[2]
+    t_w = t[0] * w[0] + t[1] * w[1]
+    return r_n_w, r_l_w, t_w
+
+
 def contact_wrench(design, g, arm, fn, fr):
     """F_t, F_l, M_t, F_C and the moment on the vehicle about D, from the closed form.
 
@@ -101,13 +124,10 @@ def contact_wrench(design, g, arm, fn, fr):
     No validation: ``fr`` may be signed (a wheel rolling against l, as in the
     time-domain simulation).
     """
-    r, t, l, w = g.rC, g.t, g.l, g.w
+    r, t, l = g.rC, g.t, g.l
     fl = -fr * fn
     mt = -fl * design.wheel_radius
-    # (r x n).w with n = b3, and (r x l).w with l horizontal, written out
-    r_n_w = r[1] * w[0] - r[0] * w[1]
-    r_l_w = -r[2] * l[1] * w[0] + r[2] * l[0] * w[1] + (r[0] * l[1] - r[1] * l[0]) * w[2]
-    t_w = t[0] * w[0] + t[1] * w[1]
+    r_n_w, r_l_w, t_w = swivel_moment_terms(g)
     ft = -(mt * t_w + fn * r_n_w + fl * r_l_w) / arm
     fc = (ft * t[0] + fl * l[0], ft * t[1] + fl * l[1], fn + 0.0 * ft)
     r_x_f = cross(r, fc)

@@ -1,0 +1,461 @@
+"""Swivel dynamics of a towed castor on a compliant tire: shimmy (spec section 8).
+
+The classical towed-castor problem: the mount point D moves straight along b1
+at constant ``speed``; the fork turns about the swivel axis w with inertia
+``swivel_inertia`` (kg m^2, fork and wheel about w), viscous ``swivel_damping``
+and optional Coulomb ``swivel_friction``; the tire makes its lateral force from
+its slip (:mod:`castorlab.castor.tire`). The state is ``(swivel, swivel_rate,
+alpha_eff)``::
+
+    d(swivel)/dt      = swivel_rate
+    I d(rate)/dt      = M_w(swivel, F_t) - c rate - friction
+    sigma d(alpha)/dt = -(v.t) - |v.l| alpha
+    F_t               = C_alpha alpha + C_gamma camber      (runs: limited by friction)
+
+``M_w`` is the moment of the ground's wrench about w (lateral force, normal
+force, rolling resistance: :func:`castorlab.castor.tire.swivel_moment`), and
+``v = speed b1 + rate (w x r_C/D)`` the velocity of the wheel's material point
+at C. With a tilted axis, ``M_w`` holds the normal force's centering moment
+``-F_n dh/d(swivel)`` (the castor seeks its lowest mount point) and the
+camber thrust, so cant and rake move the stability boundary.
+
+For a vertical axis (trail e, pneumatic trail t_p, k = (e + t_p) C_alpha) the
+characteristic polynomial is ``I sigma s^3 + (c sigma + I V) s^2 + (c V + k e) s
++ k V``; Routh-Hurwitz gives the closed forms of :func:`vertical_axis_limits`,
+which the tests reproduce from the eigenvalues. Without damping the castor is
+stable at every speed exactly when the trail exceeds the relaxation length.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .._results import ResultMixin
+from ..errors import ParameterError
+from ..validation import check_array
+from .design import Castor
+from .geometry import geometry, moment_arm
+from .tire import Tire, camber_of, slip_terms, swivel_moment, tire_steady_state
+
+__all__ = ["TowedCastorStability", "towed_castor_stability", "VerticalAxisLimits", "vertical_axis_limits",
+           "ShimmyChart", "shimmy_chart", "required_damping", "TowedCastorRun", "simulate_towed_castor"]
+
+#: relative step of the finite-difference Jacobian (a 5-point stencil: error ~ step^4)
+_STEP = 1e-3
+#: rad/s: Coulomb swivel friction ramps in as tanh(rate / this)
+FRICTION_SMOOTHING = 1e-3
+
+
+class _Towed:
+    """The towed castor's right-hand side, vectorized over any broadcast shape."""
+
+    def __init__(self, castor, tire, speed, normal_force, rolling_resistance, inertia, damping, friction=0.0,
+                 saturate=False):
+        self.castor, self.tire = castor, tire
+        self.speed, self.fn, self.fr = speed, normal_force, rolling_resistance
+        self.inertia, self.damping, self.friction = inertia, damping, friction
+        self.saturate = saturate
+        self.c_alpha = tire.cornering_coefficient * normal_force
+        self.c_gamma = tire.camber_coefficient * normal_force
+        self.limit = tire.friction_coefficient * normal_force
+
+    def force(self, g, alpha):
+        force = self.c_alpha * alpha + self.c_gamma * camber_of(g)
+        if self.saturate:
+            # the contact slides once the lateral force would exceed what friction leaves
+            # beside the rolling resistance; below that the tire is exactly linear
+            limit = np.sqrt(np.maximum(self.limit ** 2 - (self.fr * self.fn) ** 2, 0.0))
+            force = np.clip(force, -limit, limit)
+        return force
+
+    def rates(self, swivel, rate, alpha):
+        g = geometry(self.castor, swivel)
+        arm = moment_arm(self.castor, g)
+        v_t, v_l = slip_terms(g, arm, self.speed, rate)
+        moment = swivel_moment(self.castor, g, arm, self.force(g, alpha), self.fn, self.fr * np.sign(v_l),
+                               self.tire.pneumatic_trail)
+        moment = moment - self.damping * rate - self.friction * np.tanh(rate / FRICTION_SMOOTHING)
+        sigma = self.tire.relaxation_length
+        return rate, moment / self.inertia, (-v_t - np.abs(v_l) * alpha) / sigma
+
+
+@dataclass(frozen=True, repr=False)
+class TowedCastorStability(ResultMixin):
+    """Linearized swivel dynamics of a towed castor about steady straight rolling.
+
+    Attributes
+    ----------
+    eigenvalues : ndarray (..., 3), complex, 1/s
+        Of the state (swivel, swivel_rate, alpha_eff), sorted by real part, largest first.
+    max_real : ndarray, 1/s
+        Largest real part: negative means the castor runs without shimmy.
+    stable : ndarray of bool
+        ``max_real < 0``.
+    frequency : ndarray, Hz
+        Frequency of the least stable oscillatory mode (0 where it does not oscillate).
+    swivel : ndarray, rad
+        The steady swivel angle linearized about.
+    jacobian : ndarray (..., 3, 3), 1/s
+        d(state rate)/d(state).
+    """
+
+    eigenvalues: np.ndarray
+    max_real: np.ndarray
+    stable: np.ndarray
+    frequency: np.ndarray
+    swivel: np.ndarray
+    jacobian: np.ndarray
+
+
+def _check_inputs(castor, tire, speed, normal_force, rolling_resistance, swivel_inertia, swivel_damping):
+    if not isinstance(castor, Castor):
+        raise ParameterError(f"castor: expected a castorlab Castor, got {type(castor).__name__}")
+    if not isinstance(tire, Tire):
+        raise ParameterError(f"tire: expected a castorlab Tire, got {type(tire).__name__}")
+    if np.any(tire.rigid):
+        raise ParameterError("tire: the shimmy model needs a finite cornering_coefficient (a rigid tire "
+                             "gives the first-order no-slip swivel of castorlab.castor.swivel)")
+    if np.any(np.asarray(tire.relaxation_length) <= 0):
+        raise ParameterError("tire.relaxation_length must be > 0 m for the shimmy model (the slip lag is "
+                             "what makes a castor shimmy)")
+    return (check_array("speed", speed, "positive"), check_array("normal_force", normal_force, "positive"),
+            check_array("rolling_resistance", rolling_resistance, "nonnegative"),
+            check_array("swivel_inertia", swivel_inertia, "positive"),
+            check_array("swivel_damping", swivel_damping, "nonnegative"))
+
+
+def towed_castor_stability(castor: Castor, speed, *, normal_force, tire: Tire, swivel_inertia,
+                           swivel_damping=0.0, rolling_resistance=0.0) -> TowedCastorStability:
+    """Eigenvalues of the towed castor's swivel motion about steady straight rolling.
+
+    Every argument broadcasts like NumPy, so a whole stability chart is one call
+    (the eigenvalues of the 3 x 3 Jacobians are computed in one batch).
+
+    Parameters
+    ----------
+    castor : Castor
+        The design(s).
+    speed : float or array_like, m/s
+        Speed of the mount point along b1, > 0.
+    normal_force : float or array_like, N
+        Normal force on the wheel, > 0.
+    tire : Tire
+        The tire; needs a finite cornering coefficient and a relaxation length > 0.
+    swivel_inertia : float or array_like, kg m^2
+        Moment of inertia of fork and wheel about the swivel axis, > 0.
+    swivel_damping : float or array_like, N m s/rad, optional
+        Viscous damping of the swivel bearing (default 0).
+    rolling_resistance : float or array_like, optional
+        Rolling-resistance coefficient (default 0).
+
+    Returns
+    -------
+    TowedCastorStability
+        Eigenvalues, largest real part, stability, frequency of the shimmy mode.
+    """
+    speed, fn, fr, inertia, damping = _check_inputs(castor, tire, speed, normal_force, rolling_resistance,
+                                                    swivel_inertia, swivel_damping)
+    steady = tire_steady_state(castor, tire, fn, fr)
+    model = _Towed(castor, tire, speed, fn, fr, inertia, damping)
+    swivel = steady.swivel
+    g = geometry(castor, swivel)
+    v_t, v_l = slip_terms(g, moment_arm(castor, g), speed, 0.0)
+    alpha = -v_t / np.abs(v_l)
+    state = np.broadcast_arrays(swivel, 0.0 * swivel, alpha, speed, fn, fr, inertia, damping,
+                                tire.cornering_coefficient, tire.relaxation_length)[:3]
+    jacobian = _jacobian(model, state)
+    values = np.linalg.eigvals(jacobian)
+    values = np.take_along_axis(values, np.argsort(-values.real, axis=-1), axis=-1)
+    oscillating = np.where(np.abs(values.imag) > 0, values.real, -np.inf)
+    least = np.take_along_axis(values, np.argmax(oscillating, axis=-1)[..., None], axis=-1)[..., 0]
+    frequency = np.where(np.isfinite(oscillating.max(axis=-1)), np.abs(least.imag) / (2 * math.pi), 0.0)
+    max_real = values.real[..., 0]
+    return TowedCastorStability(eigenvalues=values, max_real=max_real, stable=max_real < 0, frequency=frequency,
+                                swivel=np.asarray(swivel, dtype=float) * np.ones(max_real.shape), jacobian=jacobian)
+
+
+def _jacobian(model: _Towed, state) -> np.ndarray:
+    """d(rates)/d(state) by a 5-point central stencil on the vectorized right-hand side."""
+    base = [np.asarray(x, dtype=float) for x in state]
+    shape = np.broadcast_shapes(*(np.shape(x) for x in base))
+    base = [np.broadcast_to(x, shape) for x in base]
+    columns = []
+    for j in range(3):
+        h = _STEP
+        rows = []
+        for offset, weight in ((-2, 1.0), (-1, -8.0), (1, 8.0), (2, -1.0)):
+            point = [x + offset * h if i == j else x for i, x in enumerate(base)]
+            rows.append([weight * r for r in model.rates(*point)])
+        columns.append([sum(r[i] for r in rows) / (12 * h) for i in range(3)])
+    # columns[j][i] = d rate_i / d state_j
+    return np.stack([np.stack([np.broadcast_to(columns[j][i], shape) for j in range(3)], axis=-1)
+                     for i in range(3)], axis=-2)
+
+
+# ---------------------------------------------------------------------------- closed forms (vertical axis)
+@dataclass(frozen=True, repr=False)
+class VerticalAxisLimits(ResultMixin):
+    """Closed-form stability limits of a towed castor with a vertical swivel axis.
+
+    Attributes
+    ----------
+    required_damping : ndarray, N m s/rad
+        Smallest swivel damping that keeps the castor stable at every speed:
+        ``sqrt(I k) (1 - sqrt(e / sigma))`` when the trail e is shorter than
+        the relaxation length sigma, else 0 (k = (e + t_p) C_alpha).
+    lower_critical_speed, upper_critical_speed : ndarray, m/s
+        The band of speeds in which the castor shimmies with the given damping
+        (NaN where it is stable at every speed; 0 and inf without damping).
+    """
+
+    required_damping: np.ndarray
+    lower_critical_speed: np.ndarray
+    upper_critical_speed: np.ndarray
+
+
+def vertical_axis_limits(trail, *, normal_force, tire: Tire, swivel_inertia, swivel_damping=0.0) -> VerticalAxisLimits:
+    """Routh-Hurwitz limits of the towed castor with a vertical axis (no cant, rake or bank).
+
+    With ``a3 = I sigma, a2 = c sigma + I V, a1 = c V + k e, a0 = k V`` the
+    castor is stable when ``a2 a1 > a3 a0``, i.e. when
+    ``I c V^2 + (c^2 sigma - I k (sigma - e)) V + c sigma k e > 0``.
+
+    Parameters
+    ----------
+    trail : float or array_like, m
+        Trail e > 0.
+    normal_force : float or array_like, N
+        Normal force.
+    tire : Tire
+        The tire (cornering stiffness, relaxation length, pneumatic trail).
+    swivel_inertia : float or array_like, kg m^2
+        Inertia about the swivel axis.
+    swivel_damping : float or array_like, N m s/rad, optional
+        Viscous swivel damping c.
+
+    Returns
+    -------
+    VerticalAxisLimits
+    """
+    e = check_array("trail", trail, "positive")
+    fn = check_array("normal_force", normal_force, "positive")
+    inertia = check_array("swivel_inertia", swivel_inertia, "positive")
+    c = check_array("swivel_damping", swivel_damping, "nonnegative")
+    sigma = tire.relaxation_length
+    k = (e + tire.pneumatic_trail) * tire.cornering_coefficient * fn
+    required = np.where(e < sigma, np.sqrt(inertia * k) * (1.0 - np.sqrt(e / sigma)), 0.0)
+    b = c * c * sigma - inertia * k * (sigma - e)
+    disc = b * b - 4.0 * inertia * c * c * sigma * k * e
+    band = (c < required) & (e < sigma)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        root = np.sqrt(np.where(band, disc, 0.0))
+        # the smaller root written without cancellation (V1 V2 = sigma k e / I)
+        low = np.where(c > 0, 2 * c * sigma * k * e / np.where(band, -b + root, 1.0), 0.0)
+        high = np.where(c > 0, (-b + root) / (2 * inertia * np.where(c > 0, c, 1.0)), np.inf)
+    return VerticalAxisLimits(required_damping=required * np.ones(np.shape(b)),
+                              lower_critical_speed=np.where(band, low, np.nan),
+                              upper_critical_speed=np.where(band, high, np.nan))
+
+
+# ---------------------------------------------------------------------------- charts and design
+@dataclass(frozen=True, repr=False)
+class ShimmyChart(ResultMixin):
+    """Largest real part of the towed castor's eigenvalues over trail and speed.
+
+    Attributes
+    ----------
+    trail : ndarray (n_trails,), m
+    speed : ndarray (n_speeds,), m/s
+    max_real : ndarray (n_trails, n_speeds), 1/s
+        Negative: stable.
+    frequency : ndarray (n_trails, n_speeds), Hz
+        Frequency of the least stable oscillatory mode.
+    """
+
+    trail: np.ndarray
+    speed: np.ndarray
+    max_real: np.ndarray
+    frequency: np.ndarray
+
+
+def shimmy_chart(castor: Castor, trails, speeds, *, normal_force, tire: Tire, swivel_inertia,
+                 swivel_damping=0.0, rolling_resistance=0.0) -> ShimmyChart:
+    """Stability of the towed castor over a grid of trails and speeds (one batched call).
+
+    Parameters
+    ----------
+    castor : Castor
+        A single design; its trail is replaced by ``trails``.
+    trails : array_like, m
+        Trails (> 0).
+    speeds : array_like, m/s
+        Speeds (> 0).
+    normal_force, tire, swivel_inertia, swivel_damping, rolling_resistance
+        As for :func:`towed_castor_stability` (scalars).
+
+    Returns
+    -------
+    ShimmyChart
+    """
+    if castor.shape != ():
+        raise ParameterError(f"shimmy_chart: castor must be a single design, got shape {castor.shape}")
+    trails = np.atleast_1d(check_array("trails", trails, "positive"))
+    speeds = np.atleast_1d(check_array("speeds", speeds, "positive"))
+    if trails.ndim != 1 or speeds.ndim != 1 or not trails.size or not speeds.size:
+        raise ParameterError("trails and speeds must be non-empty 1-D lists")
+    result = towed_castor_stability(castor.replace(trail=trails[:, None]), speeds[None, :], normal_force=normal_force,
+                                    tire=tire, swivel_inertia=swivel_inertia, swivel_damping=swivel_damping,
+                                    rolling_resistance=rolling_resistance)
+    return ShimmyChart(trail=trails, speed=speeds, max_real=result.max_real, frequency=result.frequency)
+
+
+def required_damping(castor: Castor, *, normal_force, tire: Tire, swivel_inertia, speeds=None,
+                     rolling_resistance=0.0, tolerance=1e-6) -> np.ndarray:
+    """Smallest swivel damping that keeps the towed castor stable at every speed of ``speeds``.
+
+    Bisection on the damping, vectorized over the design (each step one batched
+    stability evaluation over the speeds).
+
+    Parameters
+    ----------
+    castor : Castor
+        The design(s).
+    normal_force : float or array_like, N
+    tire : Tire
+    swivel_inertia : float or array_like, kg m^2
+    speeds : array_like, m/s, optional
+        Speeds to hold stability at (default 0.05 to 10 m/s, 200 points,
+        geometrically spaced).
+    rolling_resistance : float, optional
+    tolerance : float, N m s/rad, optional
+        Bisection tolerance on the damping (default 1e-6).
+
+    Returns
+    -------
+    ndarray, N m s/rad
+        0 where the castor is stable without damping.
+    """
+    speeds = np.geomspace(0.05, 10.0, 200) if speeds is None else np.atleast_1d(check_array("speeds", speeds, "positive"))
+    tolerance = float(check_array("tolerance", tolerance, "positive"))
+
+    def worst(damping):
+        result = towed_castor_stability(castor, speeds, normal_force=np.asarray(normal_force)[..., None],
+                                        tire=tire, swivel_inertia=np.asarray(swivel_inertia)[..., None],
+                                        swivel_damping=np.asarray(damping)[..., None],
+                                        rolling_resistance=rolling_resistance)
+        return result.max_real.max(axis=-1)
+
+    shape = np.broadcast_shapes(castor.shape, np.shape(normal_force), np.shape(swivel_inertia))
+    castor = castor.replace(**{k: np.asarray(v)[..., None] for k, v in castor.as_dict().items()})
+    low = np.zeros(shape)
+    high = np.ones(shape) * 1e-3
+    for _ in range(60):  # grow the bracket until stable
+        unstable = worst(high) >= 0
+        if not np.any(unstable):
+            break
+        high = np.where(unstable, high * 4, high)
+    else:
+        raise ParameterError("required_damping: no damping up to 1e33 N m s/rad stabilizes this castor")
+    stable_undamped = worst(low) < 0
+    while np.max(high - low) > tolerance:
+        mid = 0.5 * (low + high)
+        ok = worst(mid) < 0
+        high, low = np.where(ok, mid, high), np.where(ok, low, mid)
+    return np.where(stable_undamped, 0.0, high)
+
+
+# ---------------------------------------------------------------------------- nonlinear runs
+@dataclass(frozen=True, repr=False)
+class TowedCastorRun(ResultMixin):
+    """A simulated run of the towed castor (nonlinear, friction-limited tire).
+
+    Attributes
+    ----------
+    time : ndarray (n,), s
+    swivel : ndarray (n,), rad
+    swivel_rate : ndarray (n,), rad/s
+    slip_angle : ndarray (n,), rad
+        The lagged slip state alpha_eff.
+    lateral_force : ndarray (n,), N
+        Tire force along t (saturated at the friction limit).
+    steady_swivel : float, rad
+        The steady swivel the run starts from (before the kick).
+    """
+
+    time: np.ndarray
+    swivel: np.ndarray
+    swivel_rate: np.ndarray
+    slip_angle: np.ndarray
+    lateral_force: np.ndarray
+    steady_swivel: float
+
+
+def simulate_towed_castor(castor: Castor, speed: float, *, normal_force: float, tire: Tire, swivel_inertia: float,
+                          swivel_damping: float = 0.0, swivel_friction: float = 0.0, rolling_resistance: float = 0.0,
+                          kick: float = 0.1, duration: float = 2.0, sample_rate: float = 1000.0) -> TowedCastorRun:
+    """Integrate the towed castor after a swivel kick, with the tire's friction limit.
+
+    The lateral force is linear in the slip up to the friction limit
+    ``sqrt((mu F_n)^2 - F_l^2)`` and stays there while the contact slides, so a
+    small kick follows the linearization exactly and a large oscillation is
+    bounded by sliding; Coulomb swivel friction
+    ``swivel_friction`` (N m) acts as ``tanh(rate / FRICTION_SMOOTHING)``.
+
+    Parameters
+    ----------
+    castor : Castor
+        A single design.
+    speed : float, m/s
+        Towing speed (> 0).
+    normal_force : float, N
+    tire : Tire
+    swivel_inertia : float, kg m^2
+    swivel_damping : float, N m s/rad, optional
+    swivel_friction : float, N m, optional
+    rolling_resistance : float, optional
+    kick : float, rad, optional
+        Initial swivel offset from the steady orientation (default 0.1).
+    duration : float, s, optional
+        Simulated time (default 2; at most 600).
+    sample_rate : float, Hz, optional
+        Output samples per second (default 1000; at most 1e5 samples in all).
+
+    Returns
+    -------
+    TowedCastorRun
+    """
+    from scipy.integrate import solve_ivp
+
+    if castor.shape != ():
+        raise ParameterError(f"simulate_towed_castor: castor must be a single design, got shape {castor.shape}")
+    speed, fn, fr, inertia, damping = (float(v) for v in _check_inputs(
+        castor, tire, speed, normal_force, rolling_resistance, swivel_inertia, swivel_damping))
+    friction = float(check_array("swivel_friction", swivel_friction, "nonnegative"))
+    kick = float(check_array("kick", kick, "angle"))
+    duration = float(check_array("duration", duration, "positive"))
+    sample_rate = float(check_array("sample_rate", sample_rate, "positive"))
+    if duration > 600 or duration * sample_rate > 1e5:
+        raise ParameterError(f"duration = {duration} s at sample_rate = {sample_rate} Hz asks for "
+                             f"{duration * sample_rate:.3g} samples; the limits are 600 s and 1e5 samples")
+    if np.ndim(tire.cornering_coefficient) or np.ndim(tire.relaxation_length):
+        raise ParameterError("simulate_towed_castor: the tire must have scalar fields")
+    model = _Towed(castor, tire, speed, fn, fr, inertia, damping, friction, saturate=True)
+    steady = float(tire_steady_state(castor, tire, fn, fr).swivel)
+    g = geometry(castor, steady)
+    v_t, v_l = slip_terms(g, moment_arm(castor, g), speed, 0.0)
+    start = np.array([steady + kick, 0.0, float(-v_t / abs(v_l))])
+
+    def rhs(_t, y):
+        return np.array(model.rates(y[0], y[1], y[2]), dtype=float)
+
+    samples = np.linspace(0.0, duration, int(round(duration * sample_rate)) + 1)
+    solution = solve_ivp(rhs, (0.0, duration), start, method="LSODA", t_eval=samples, rtol=1e-8, atol=1e-10)
+    if not solution.success:
+        raise ParameterError(f"the integration failed: {solution.message}")
+    swivel, rate, alpha = solution.y
+    force = model.force(geometry(castor, swivel), alpha)
+    return TowedCastorRun(time=solution.t, swivel=swivel, swivel_rate=rate, slip_angle=alpha,
+                          lateral_force=force, steady_swivel=steady)

@@ -1,0 +1,338 @@
+"""A compliant tire for the castor wheel, and the steady state it gives (spec section 8).
+
+The quasi-static model lets the ground supply whatever lateral force F_t the
+castor's equilibrium needs. A real tire makes that force only by slipping:
+
+    F_t = C_alpha * alpha + C_gamma * camber        (along t)
+
+with ``alpha`` the slip angle from the wheel's heading ``l`` to the velocity of
+the contact point (positive about n) and ``camber`` the wheel's camber
+(``sin(camber) = s.n``). Both stiffnesses are proportional to the normal
+force (``C_alpha = cornering_coefficient * F_n``), as for the rolling
+resistance, so the results per newton of load do not depend on the load.
+Signs: a wheel slipping to the left (alpha > 0: its contact point moves
+left of its heading) is pushed right, along +t; a wheel leaning to the right
+(camber > 0, the top toward t) is pushed right too.
+
+Transient slip follows the single-point first-order relaxation model (Pacejka,
+*Tire and Vehicle Dynamics*, ch. 7): with ``v`` the velocity of the wheel's
+material point at C,
+
+    relaxation_length * d(alpha_eff)/dt + |v.l| alpha_eff = -(v.t)
+
+which for steady rolling gives ``alpha_eff = -(v.t)/|v.l|`` (the tangent of
+the slip angle; equal to it to first order). An infinitely stiff tire
+recovers the no-slip model (test: :mod:`tests.castor.test_tire`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from types import SimpleNamespace
+
+import numpy as np
+
+from .._results import ResultMixin
+from ..errors import ParameterError
+from ..validation import check_array, reject_unknown
+from .design import DESIGN_NAMES, Castor
+from .geometry import design_args, dot, geometry, moment_arm, swivel_moment_terms
+
+__all__ = ["Tire", "TireSteadyState", "tire_steady_state", "TIRE_PRESETS"]
+
+
+@dataclass(frozen=True, repr=False, eq=False)
+class Tire:
+    """Lateral properties of the castor's tire.
+
+    Parameters
+    ----------
+    cornering_coefficient : float or array_like, 1/rad
+        Cornering stiffness per newton of normal load, ``C_alpha / F_n`` (> 0;
+        ``inf``: a tire that cannot slip, the no-slip model).
+    camber_coefficient : float or array_like, 1/rad
+        Camber stiffness per newton of normal load, ``C_gamma / F_n`` (>= 0).
+    relaxation_length : float or array_like, m
+        Distance rolled to build up the slip force (>= 0; 0: the force follows
+        the slip at once).
+    pneumatic_trail : float or array_like, m
+        Distance behind the contact point at which the lateral force acts
+        (default 0).
+    friction_coefficient : float or array_like
+        Friction limit of the tire-ground contact (> 0): the lateral and
+        longitudinal forces together may not exceed ``friction_coefficient * F_n``.
+    name : str, optional
+        A label (preset name or source).
+
+    Examples
+    --------
+    >>> tire = Tire.preset("solid-castor")
+    >>> float(tire.cornering_coefficient)
+    6.0
+    """
+
+    cornering_coefficient: np.ndarray | float = 6.0
+    camber_coefficient: np.ndarray | float = 0.6
+    relaxation_length: np.ndarray | float = 0.015
+    pneumatic_trail: np.ndarray | float = 0.0
+    friction_coefficient: np.ndarray | float = 0.8
+    name: str = ""
+
+    #: field -> check_array range ("any" for the cornering coefficient: inf is the rigid tire)
+    _CHECKS = {"cornering_coefficient": "any", "camber_coefficient": "nonnegative",
+               "relaxation_length": "nonnegative", "pneumatic_trail": "finite", "friction_coefficient": "positive"}
+
+    def __post_init__(self):
+        for name, check in self._CHECKS.items():
+            object.__setattr__(self, name, check_array(name, getattr(self, name), check))
+        if np.any(np.asarray(self.cornering_coefficient) <= 0):
+            raise ParameterError(f"cornering_coefficient = {self.cornering_coefficient!r} is not allowed; it must "
+                                 "be > 0 per rad (inf for a tire that cannot slip)")
+        if not isinstance(self.name, str):
+            raise ParameterError(f"name: expected a string, got {self.name!r}")
+
+    @property
+    def rigid(self) -> np.ndarray:
+        """True where the tire cannot slip (infinite cornering stiffness)."""
+        return np.isinf(self.cornering_coefficient)
+
+    def as_dict(self) -> dict:
+        """The tire's parameters as a dict of SI values."""
+        return {name: getattr(self, name) for name in self._CHECKS}
+
+    def replace(self, **changes) -> "Tire":
+        """A copy with some fields changed; unknown names raise :class:`~castorlab.errors.ParameterError`.
+
+        Parameters
+        ----------
+        **changes
+            New values of fields of :class:`Tire`.
+
+        Returns
+        -------
+        Tire
+        """
+        reject_unknown(changes, (*self.as_dict(), "name"), "Tire.replace")
+        return Tire(**{**self.as_dict(), "name": self.name, **changes})
+
+    def __repr__(self) -> str:
+        body = ", ".join(f"{k}={np.array2string(np.asarray(v), precision=4)}" for k, v in self.as_dict().items())
+        return f"Tire({self.name!r}, {body})" if self.name else f"Tire({body})"
+
+    @classmethod
+    def preset(cls, name: str) -> "Tire":
+        """A named preset (see :data:`TIRE_PRESETS`).
+
+        Parameters
+        ----------
+        name : str
+            One of the keys of :data:`TIRE_PRESETS`.
+
+        Returns
+        -------
+        Tire
+        """
+        if not isinstance(name, str) or name not in TIRE_PRESETS:
+            raise ParameterError(f"unknown tire preset {name!r}; available: {', '.join(TIRE_PRESETS)}")
+        values, _source = TIRE_PRESETS[name]
+        return cls(**values, name=name)
+
+
+#: name -> (parameters, where the numbers come from)
+TIRE_PRESETS: dict[str, tuple[dict, str]] = {
+    "solid-castor": (
+        dict(cornering_coefficient=6.0, camber_coefficient=0.6, relaxation_length=0.015, pneumatic_trail=0.0,
+             friction_coefficient=0.8),
+        "a hard polyurethane wheelchair castor tire on a smooth floor: plausible values of the order "
+        "that hard small wheels show (cornering stiffness a few per rad per newton, camber stiffness a "
+        "tenth of it, relaxation length of the order of the contact length), not measured"),
+    "rigid": (
+        dict(cornering_coefficient=math.inf, camber_coefficient=0.0, relaxation_length=0.0,
+             pneumatic_trail=0.0, friction_coefficient=1.0),
+        "a tire that cannot slip: the quasi-static no-slip model of spec section 3"),
+}
+
+
+# ---------------------------------------------------------------------------- shared with the dynamics
+def slip_terms(g, arm, speed, swivel_rate):
+    """Velocity of the wheel's material point at C along t and along l, for a mount moving at ``speed`` b1.
+
+    Parameters
+    ----------
+    g : types.SimpleNamespace
+        :func:`castorlab.castor.geometry.geometry` at the current swivel.
+    arm : ndarray, m
+        :func:`castorlab.castor.geometry.moment_arm` (equals ``(w x r_C/D).t``).
+    speed : array_like, m/s
+        Speed of the mount point D along b1.
+    swivel_rate : array_like, rad/s
+        Rate of the fork about w.
+
+    Returns
+    -------
+    tuple of ndarray, m/s
+        ``(v.t, v.l)`` with ``v = speed b1 + swivel_rate (w x r_C/D)``.
+    """
+    w_x_r = (g.w[1] * g.rC[2] - g.w[2] * g.rC[1], g.w[2] * g.rC[0] - g.w[0] * g.rC[2],
+             g.w[0] * g.rC[1] - g.w[1] * g.rC[0])
+    return speed * g.t[0] + swivel_rate * arm, speed * g.l[0] + swivel_rate * dot(w_x_r, g.l)
+
+
+def swivel_moment(design, g, arm, lateral_force, normal_force, rolling_resistance, pneumatic_trail):
+    """Moment of the ground's wrench on the castor about the swivel axis w (N m).
+
+    Parameters
+    ----------
+    design : Castor or namespace
+        Design variables (for the wheel radius).
+    g : types.SimpleNamespace
+        :func:`castorlab.castor.geometry.geometry`.
+    arm : ndarray, m
+        Moment arm of the lateral force about w.
+    lateral_force, normal_force : ndarray, N
+        F_t along t and F_n along n.
+    rolling_resistance : ndarray
+        Signed coefficient: F_l = -rolling_resistance * F_n.
+    pneumatic_trail : ndarray, m
+        The lateral force acts this far behind C (along -l).
+
+    Returns
+    -------
+    ndarray, N m
+        Zero in quasi-static equilibrium of a frictionless, massless castor.
+    """
+    r_n_w, r_l_w, t_w = swivel_moment_terms(g)
+    fl = -rolling_resistance * normal_force
+    mt = -fl * design.wheel_radius
+    # F_t at -pneumatic_trail * l from C adds pneumatic_trail * F_t * (n.w): (-l) x t = n
+    return (lateral_force * (arm + pneumatic_trail * g.w[2]) + normal_force * r_n_w + fl * r_l_w + mt * t_w)
+
+
+def camber_of(g) -> np.ndarray:
+    """Camber angle (rad) from :func:`castorlab.castor.geometry.geometry`: ``asin(s.n)``."""
+    return np.arcsin(np.clip(g.sin_camber, -1.0, 1.0))
+
+
+# ---------------------------------------------------------------------------- steady straight rolling
+@dataclass(frozen=True, repr=False)
+class TireSteadyState(ResultMixin):
+    """A castor on a compliant tire, its mount moving straight ahead at constant speed.
+
+    Attributes
+    ----------
+    swivel : ndarray, rad
+        Steady swivel angle with the tire.
+    no_slip_swivel : ndarray, rad
+        Steady swivel angle of the no-slip model (the limit of a rigid tire).
+    swivel_change : ndarray, rad
+        ``swivel - no_slip_swivel``.
+    slip_angle : ndarray, rad
+        Slip angle alpha the tire runs at (from l to the contact point's velocity, about n).
+    lateral_force : ndarray, N
+        F_t along t: ``C_alpha * alpha_eff + C_gamma * camber``.
+    camber : ndarray, rad
+        Camber of the wheel.
+    camber_thrust : ndarray, N
+        The part ``C_gamma * camber`` of the lateral force.
+    camber_share : ndarray
+        ``camber_thrust / lateral_force`` (NaN where the lateral force is 0).
+    induced_drag : ndarray, N
+        Component of the lateral force against the direction of travel
+        (``-F_t t.b1``): the extra rolling resistance that slip costs.
+    friction_margin : ndarray
+        ``1 - |F_t t + F_l l| / (friction_coefficient * F_n)``: the share of
+        the friction limit still unused (negative: the tire slides).
+    """
+
+    swivel: np.ndarray
+    no_slip_swivel: np.ndarray
+    swivel_change: np.ndarray
+    slip_angle: np.ndarray
+    lateral_force: np.ndarray
+    camber: np.ndarray
+    camber_thrust: np.ndarray
+    camber_share: np.ndarray
+    induced_drag: np.ndarray
+    friction_margin: np.ndarray
+
+
+def _finite(stiffness):
+    # a rigid tire's force comes from the equilibrium, not from its (zero) slip
+    return np.where(np.isinf(stiffness), 0.0, stiffness)
+
+
+def _tire_residual(swivel, fn, fr, cc, cg, tp, *design):
+    # swivel moment with the tire force of steady rolling (speed cancels: alpha = -t_x / |l_x|)
+    castor = SimpleNamespace(**dict(zip(DESIGN_NAMES, design)))
+    g = geometry(castor, swivel)
+    arm = moment_arm(castor, g)
+    alpha = -g.t[0] / np.abs(g.l[0])
+    force = _finite(cc) * fn * alpha + cg * fn * camber_of(g)
+    return swivel_moment(castor, g, arm, force, fn, fr, tp)
+
+
+def tire_steady_state(castor: Castor, tire: Tire, normal_force, rolling_resistance=0.0) -> TireSteadyState:
+    """Steady straight rolling of a castor on a compliant tire.
+
+    The mount point D moves along b1; the swivel settles where the moment of
+    the ground's wrench about the swivel axis vanishes, the lateral force being
+    the one the tire makes at its slip and camber. The speed drops out.
+
+    Parameters
+    ----------
+    castor : Castor
+        The design(s).
+    tire : Tire
+        The tire (fields broadcast with the design).
+    normal_force : float or array_like, N
+        Normal force F_n > 0.
+    rolling_resistance : float or array_like, optional
+        Rolling-resistance coefficient f_r >= 0 (default 0).
+
+    Returns
+    -------
+    TireSteadyState
+        Broadcast over the design, the tire and the loads.
+    """
+    from scipy.optimize import elementwise
+
+    from .swivel import steady_swivel
+
+    if not isinstance(tire, Tire):
+        raise ParameterError(f"tire: expected a castorlab Tire, got {type(tire).__name__}")
+    fn = check_array("normal_force", normal_force, "positive")
+    fr = check_array("rolling_resistance", rolling_resistance, "nonnegative")
+    params = (fn, fr, tire.cornering_coefficient, tire.camber_coefficient, tire.pneumatic_trail)
+    shape = np.broadcast_shapes(castor.shape, *(np.shape(p) for p in params), np.shape(tire.friction_coefficient))
+    no_slip = np.broadcast_to(steady_swivel(castor, 0.0, 0.0), shape)
+    args = tuple(np.broadcast_to(np.asarray(p, dtype=float), shape) for p in params) + design_args(castor, shape)
+    # the tire moment grows steeply away from the no-slip orientation: the root lies close by
+    low, high = no_slip - 0.6, no_slip + 0.6
+    root = elementwise.find_root(_tire_residual, (low, high), args=args,
+                                 tolerances=dict(xatol=1e-14, xrtol=0.0, fatol=0.0, frtol=0.0))
+    rigid = np.broadcast_to(tire.rigid, shape)
+    swivel = np.where(rigid, no_slip, root.x)
+    if np.any(~rigid & ~root.success):
+        raise ParameterError("tire_steady_state: no steady swivel within 0.6 rad of the no-slip orientation "
+                             "(the tire is too soft for this design and load)")
+    g = geometry(castor, swivel)
+    alpha = np.where(rigid, 0.0, -g.t[0] / np.abs(g.l[0]))
+    camber = camber_of(g)
+    thrust = tire.camber_coefficient * fn * camber
+    force = _finite(tire.cornering_coefficient) * fn * alpha + thrust
+    if np.any(rigid):
+        # a rigid tire supplies the equilibrium force: the quasi-static loads
+        from .loads import loads
+
+        force = np.where(rigid, loads(castor, swivel, fn, fr, on_undefined="nan").lateral_force, force)
+    fl = -fr * fn
+    contact = np.hypot(force, fl)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        share = np.where(force != 0, thrust / np.where(force != 0, force, 1.0), np.nan)
+    return TireSteadyState(
+        swivel=np.asarray(swivel, dtype=float), no_slip_swivel=np.asarray(no_slip, dtype=float),
+        swivel_change=np.asarray(swivel - no_slip, dtype=float), slip_angle=np.arctan(alpha) * np.ones(shape),
+        lateral_force=force * np.ones(shape), camber=camber * np.ones(shape), camber_thrust=thrust * np.ones(shape),
+        camber_share=share * np.ones(shape), induced_drag=-force * g.t[0] * np.ones(shape),
+        friction_margin=(1.0 - contact / (tire.friction_coefficient * fn)) * np.ones(shape))

@@ -1,0 +1,196 @@
+"""Shimmy of the towed castor: closed forms, kicks against expm, energy, limits."""
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+from scipy.linalg import expm
+
+from castorlab import Castor
+from castorlab.castor.geometry import geometry, moment_arm
+from castorlab.castor.shimmy import (_Towed, required_damping, shimmy_chart, simulate_towed_castor,
+                                     towed_castor_stability, vertical_axis_limits)
+from castorlab.castor.swivel import swivel_rate
+from castorlab.castor.tire import Tire, slip_terms
+from castorlab.errors import ParameterError
+
+VERTICAL = Castor.preset("reference-treadmill-vertical")
+SOFT = Tire(relaxation_length=0.08, pneumatic_trail=0.005)  # longer than the 0.05 m trail: can shimmy
+INERTIA = 0.002
+LOAD = 60.0
+
+
+def _closed_form_polynomial(speed, damping, trail=0.05, tire=SOFT):
+    k = (trail + tire.pneumatic_trail) * tire.cornering_coefficient * LOAD
+    sigma = tire.relaxation_length
+    return np.array([INERTIA * sigma, damping * sigma + INERTIA * speed, damping * speed + k * trail, k * speed])
+
+
+@pytest.mark.parametrize("speed, damping", [(0.3, 0.0), (1.0, 0.01), (2.5, 0.05), (8.0, 0.2)])
+def test_vertical_axis_characteristic_polynomial(speed, damping):
+    result = towed_castor_stability(VERTICAL, speed, normal_force=LOAD, tire=SOFT, swivel_inertia=INERTIA,
+                                    swivel_damping=damping)
+    exact = _closed_form_polynomial(speed, damping)
+    assert np.poly(result.jacobian) == pytest.approx(exact / exact[0], rel=1e-9)
+    roots = np.sort_complex(np.roots(exact))
+    assert np.sort_complex(result.eigenvalues) == pytest.approx(roots, rel=1e-9)
+
+
+def test_vertical_axis_critical_speeds_and_required_damping():
+    damping = 0.02
+    limits = vertical_axis_limits(0.05, normal_force=LOAD, tire=SOFT, swivel_inertia=INERTIA,
+                                  swivel_damping=damping)
+    low, high = float(limits.lower_critical_speed), float(limits.upper_critical_speed)
+    assert 0 < low < high
+    # at the critical speeds a pair of eigenvalues sits on the imaginary axis
+    for speed in (low, high):
+        result = towed_castor_stability(VERTICAL, speed, normal_force=LOAD, tire=SOFT, swivel_inertia=INERTIA,
+                                        swivel_damping=damping)
+        assert abs(result.max_real) < 1e-9 * np.abs(result.eigenvalues).max()
+    inside = towed_castor_stability(VERTICAL, np.sqrt(low * high), normal_force=LOAD, tire=SOFT,
+                                    swivel_inertia=INERTIA, swivel_damping=damping)
+    outside = towed_castor_stability(VERTICAL, np.array([low / 2, 2 * high]), normal_force=LOAD, tire=SOFT,
+                                     swivel_inertia=INERTIA, swivel_damping=damping)
+    assert not inside.stable and inside.frequency > 0 and np.all(outside.stable)
+    # the closed-form damping, and the bisection over speeds that only uses eigenvalues, agree
+    needed = float(limits.required_damping)
+    k = 0.055 * SOFT.cornering_coefficient * LOAD
+    assert needed == pytest.approx(np.sqrt(INERTIA * k) * (1 - np.sqrt(0.05 / 0.08)), rel=1e-12)
+    found = required_damping(VERTICAL, normal_force=LOAD, tire=SOFT, swivel_inertia=INERTIA,
+                             speeds=np.geomspace(0.01, 1000, 600), tolerance=1e-9)
+    assert found == pytest.approx(needed, rel=1e-3)  # the speed grid only brackets the worst speed
+    just_enough = vertical_axis_limits(0.05, normal_force=LOAD, tire=SOFT, swivel_inertia=INERTIA,
+                                       swivel_damping=needed * 1.001)
+    assert np.isnan(just_enough.lower_critical_speed)
+
+
+def test_without_damping_a_trail_longer_than_the_relaxation_length_is_stable_at_every_speed():
+    speeds = np.geomspace(0.05, 50, 30)
+    for trail, stable in ((0.07, False), (0.09, True)):
+        result = towed_castor_stability(VERTICAL.replace(trail=trail), speeds, normal_force=LOAD, tire=SOFT,
+                                        swivel_inertia=INERTIA)
+        assert np.all(result.stable == stable)
+    assert float(vertical_axis_limits(0.09, normal_force=LOAD, tire=SOFT, swivel_inertia=INERTIA)
+                 .required_damping) == 0.0
+
+
+@pytest.mark.parametrize("cant, rake", [(0.0, 0.0), (0.1, 0.0), (0.1, 0.08)])
+def test_small_kick_follows_the_linearization(cant, rake):
+    castor = VERTICAL.replace(cant=cant, rake=rake)
+    speed, damping = 1.2, 0.03
+    run = simulate_towed_castor(castor, speed, normal_force=LOAD, tire=SOFT, swivel_inertia=INERTIA,
+                                swivel_damping=damping, rolling_resistance=0.02, kick=1e-5, duration=0.3,
+                                sample_rate=200)
+    linear = towed_castor_stability(castor, speed, normal_force=LOAD, tire=SOFT, swivel_inertia=INERTIA,
+                                    swivel_damping=damping, rolling_resistance=0.02)
+    start = np.array([1e-5, 0.0, 0.0])
+    predicted = np.array([expm(linear.jacobian * t) @ start for t in run.time])
+    deviation = run.swivel - run.steady_swivel
+    assert deviation == pytest.approx(predicted[:, 0], abs=2e-8)
+
+
+def test_energy_balance_of_the_towed_castor():
+    # d/dt (I w^2/2 + C sigma a^2/2 + F_n h) = -c w^2 - F_t V t_x - C |v.l| a^2 + F_t t_p w_z w
+    # (no rolling resistance; the pneumatic trail's moment is not conservative)
+    castor = VERTICAL.replace(cant=0.12, rake=0.05)
+    tire = SOFT.replace(camber_coefficient=0.0)
+    speed, damping = 0.8, 0.004
+    model = _Towed(castor, tire, speed, LOAD, 0.0, INERTIA, damping)
+    stiffness = tire.cornering_coefficient * LOAD
+
+    def energy(y):
+        height = castor.kinematics(y[0]).height
+        return 0.5 * INERTIA * y[1] ** 2 + 0.5 * stiffness * tire.relaxation_length * y[2] ** 2 + LOAD * height
+
+    def power(y):
+        g = geometry(castor, y[0])
+        v_t, v_l = slip_terms(g, moment_arm(castor, g), speed, y[1])
+        force = stiffness * y[2]
+        return (-damping * y[1] ** 2 - force * speed * g.t[0] - stiffness * abs(v_l) * y[2] ** 2
+                + force * tire.pneumatic_trail * g.w[2] * y[1])
+
+    def rhs(t, y):
+        return [*model.rates(y[0], y[1], y[2]), power(y)]
+
+    solution = solve_ivp(rhs, (0, 0.5), [0.4, 0.0, 0.0, 0.0], rtol=1e-10, atol=1e-12, dense_output=True)
+    for t in np.linspace(0.05, 0.5, 10):
+        y = solution.sol(t)
+        assert energy(y[:3]) - energy(solution.y[:3, 0]) == pytest.approx(y[3], abs=1e-8)
+
+
+def test_lossless_standing_castor_conserves_energy():
+    # no speed, damping, rolling resistance or pneumatic trail, a vertical axis: the tire is a pure spring
+    model = _Towed(VERTICAL, SOFT.replace(pneumatic_trail=0.0), 0.0, LOAD, 0.0, INERTIA, 0.0)
+    stiffness = SOFT.cornering_coefficient * LOAD
+    solution = solve_ivp(lambda t, y: model.rates(*y), (0, 0.3), [0.0, 5.0, 0.0], rtol=1e-11, atol=1e-13,
+                         t_eval=np.linspace(0, 0.3, 50))
+    energy = 0.5 * INERTIA * solution.y[1] ** 2 + 0.5 * stiffness * SOFT.relaxation_length * solution.y[2] ** 2
+    assert np.ptp(energy) < 1e-9 * energy[0]
+    assert np.ptp(solution.y[1]) > 5  # it does oscillate
+
+
+@pytest.mark.parametrize("cant, rake", [(0.0, 0.0), (0.1, 0.0), (0.05, 0.1)])
+def test_massless_rigid_limit_is_the_no_slip_swivel(cant, rake):
+    castor = VERTICAL.replace(cant=cant, rake=rake)
+    speed = 0.9
+    stiff = Tire(cornering_coefficient=1e6, camber_coefficient=0.0, relaxation_length=1e-7)
+    result = towed_castor_stability(castor, speed, normal_force=LOAD, tire=stiff, swivel_inertia=1e-9,
+                                    swivel_damping=0.0)
+    slowest = result.eigenvalues[np.argmin(np.abs(result.eigenvalues))]
+    # no-slip swivel rate of the massless model, differentiated about its steady orientation
+    step = 1e-6
+    rate = [swivel_rate(castor, result.swivel + s, 0.0, 0.0, speed, 0.0, 0.0) for s in (step, -step)]
+    expected = (rate[0] - rate[1]) / (2 * step)
+    assert expected < 0
+    assert slowest.real == pytest.approx(expected, rel=1e-3) and abs(slowest.imag) < 1e-6
+
+
+def test_cant_and_rake_move_the_boundary():
+    # explained in docs/shimmy.md: positive rake shortens the ground trail, negative rake lengthens it
+    base = dict(normal_force=LOAD, tire=SOFT, swivel_inertia=INERTIA)
+    needed = {rake: float(required_damping(VERTICAL.replace(rake=rake), **base)) for rake in (-0.1, 0.0, 0.1)}
+    assert needed[-0.1] < needed[0.0] < needed[0.1]
+    canted = float(required_damping(VERTICAL.replace(cant=0.2), **base))
+    assert canted > needed[0.0]
+    mirrored = towed_castor_stability(VERTICAL.replace(cant=np.array([0.15, -0.15])), 1.0, **base)
+    assert mirrored.max_real[0] == pytest.approx(mirrored.max_real[1], rel=1e-9)
+
+
+def test_chart_is_one_batched_call_equal_to_pointwise_calls():
+    trails, speeds = np.array([0.03, 0.06, 0.1]), np.array([0.5, 2.0])
+    chart = shimmy_chart(VERTICAL, trails, speeds, normal_force=LOAD, tire=SOFT, swivel_inertia=INERTIA,
+                         swivel_damping=0.01)
+    assert chart.max_real.shape == (3, 2)
+    for i, trail in enumerate(trails):
+        for j, speed in enumerate(speeds):
+            point = towed_castor_stability(VERTICAL.replace(trail=trail), speed, normal_force=LOAD, tire=SOFT,
+                                           swivel_inertia=INERTIA, swivel_damping=0.01)
+            assert chart.max_real[i, j] == pytest.approx(point.max_real, rel=1e-12)
+
+
+def test_large_kick_is_bounded_by_sliding():
+    # past the boundary the linear model grows without bound; the friction limit bounds the swing
+    run = simulate_towed_castor(VERTICAL, 2.0, normal_force=LOAD, tire=SOFT, swivel_inertia=INERTIA,
+                                swivel_damping=0.0, kick=0.3, duration=1.0, sample_rate=2000)
+    limit = SOFT.friction_coefficient * LOAD
+    assert np.max(np.abs(run.lateral_force)) == pytest.approx(limit, rel=1e-9)
+    late = run.swivel[run.time > 0.5]
+    assert 0.05 < np.ptp(late) < 2 * np.pi  # a sustained, bounded oscillation
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    (dict(tire=Tire.preset("rigid")), "finite cornering_coefficient"),
+    (dict(tire=SOFT.replace(relaxation_length=0.0)), "relaxation_length must be > 0"),
+    (dict(swivel_inertia=0.0), "swivel_inertia = 0.0"),
+    (dict(swivel_damping=-1.0), "swivel_damping = -1.0"),
+    (dict(tire="soft"), "tire: expected a castorlab Tire"),
+])
+def test_bad_arguments_are_named(kwargs, match):
+    arguments = {**dict(normal_force=LOAD, tire=SOFT, swivel_inertia=INERTIA), **kwargs}
+    with pytest.raises(ParameterError, match=match):
+        towed_castor_stability(VERTICAL, 1.0, **arguments)
+
+
+def test_run_size_is_limited():
+    with pytest.raises(ParameterError, match="the limits are 600 s and 1e5 samples"):
+        simulate_towed_castor(VERTICAL, 1.0, normal_force=LOAD, tire=SOFT, swivel_inertia=INERTIA,
+                              duration=500.0, sample_rate=1000.0)
