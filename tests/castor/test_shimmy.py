@@ -88,24 +88,29 @@ def test_small_kick_follows_the_linearization(cant, rake):
     assert deviation == pytest.approx(predicted[:, 0], abs=2e-8)
 
 
+def _tire_energy(tire, a):
+    # sigma * integral of the saturating tire law over the slip state: the tread's stored energy
+    limit = tire.friction_limit(LOAD)
+    stiffness = tire.cornering_coefficient * LOAD
+    return tire.relaxation_length * limit ** 2 / stiffness * np.log(np.cosh(stiffness * a / limit))
+
+
 def test_energy_balance_of_the_towed_castor():
-    # d/dt (I w^2/2 + C sigma a^2/2 + F_n h) = -c w^2 - F_t V t_x - C |v.l| a^2 + F_t t_p w_z w
-    # (no rolling resistance; the pneumatic trail's moment is not conservative)
+    # d/dt (I w^2/2 + U(a) + F_n h) = -c w^2 - F_t V t_x - F_t |v.l| a + F_t t_p w_z w
+    # (no rolling resistance or camber thrust; the pneumatic trail's moment is not conservative)
     castor = VERTICAL.replace(cant=0.12, rake=0.05)
     tire = SOFT.replace(camber_coefficient=0.0)
     speed, damping = 0.8, 0.004
     model = _Towed(castor, tire, speed, LOAD, 0.0, INERTIA, damping)
-    stiffness = tire.cornering_coefficient * LOAD
 
     def energy(y):
-        height = castor.kinematics(y[0]).height
-        return 0.5 * INERTIA * y[1] ** 2 + 0.5 * stiffness * tire.relaxation_length * y[2] ** 2 + LOAD * height
+        return 0.5 * INERTIA * y[1] ** 2 + _tire_energy(tire, y[2]) + LOAD * castor.kinematics(y[0]).height
 
     def power(y):
         g = geometry(castor, y[0])
         v_t, v_l = slip_terms(g, moment_arm(castor, g), speed, y[1])
-        force = stiffness * y[2]
-        return (-damping * y[1] ** 2 - force * speed * g.t[0] - stiffness * abs(v_l) * y[2] ** 2
+        force = tire.lateral_force(y[2], 0.0, LOAD)
+        return (-damping * y[1] ** 2 - force * speed * g.t[0] - force * abs(v_l) * y[2]
                 + force * tire.pneumatic_trail * g.w[2] * y[1])
 
     def rhs(t, y):
@@ -119,11 +124,11 @@ def test_energy_balance_of_the_towed_castor():
 
 def test_lossless_standing_castor_conserves_energy():
     # no speed, damping, rolling resistance or pneumatic trail, a vertical axis: the tire is a pure spring
-    model = _Towed(VERTICAL, SOFT.replace(pneumatic_trail=0.0), 0.0, LOAD, 0.0, INERTIA, 0.0)
-    stiffness = SOFT.cornering_coefficient * LOAD
+    tire = SOFT.replace(pneumatic_trail=0.0)
+    model = _Towed(VERTICAL, tire, 0.0, LOAD, 0.0, INERTIA, 0.0)
     solution = solve_ivp(lambda t, y: model.rates(*y), (0, 0.3), [0.0, 5.0, 0.0], rtol=1e-11, atol=1e-13,
                          t_eval=np.linspace(0, 0.3, 50))
-    energy = 0.5 * INERTIA * solution.y[1] ** 2 + 0.5 * stiffness * SOFT.relaxation_length * solution.y[2] ** 2
+    energy = 0.5 * INERTIA * solution.y[1] ** 2 + _tire_energy(tire, solution.y[2])
     assert np.ptp(energy) < 1e-9 * energy[0]
     assert np.ptp(solution.y[1]) > 5  # it does oscillate
 
@@ -171,8 +176,8 @@ def test_large_kick_is_bounded_by_sliding():
     # past the boundary the linear model grows without bound; the friction limit bounds the swing
     run = simulate_towed_castor(VERTICAL, 2.0, normal_force=LOAD, tire=SOFT, swivel_inertia=INERTIA,
                                 swivel_damping=0.0, kick=0.3, duration=1.0, sample_rate=2000)
-    limit = SOFT.friction_coefficient * LOAD
-    assert np.max(np.abs(run.lateral_force)) == pytest.approx(limit, rel=1e-9)
+    limit = SOFT.friction_limit(LOAD)
+    assert 0.9 * limit < np.max(np.abs(run.lateral_force)) < limit
     late = run.swivel[run.time > 0.5]
     assert 0.05 < np.ptp(late) < 2 * np.pi  # a sustained, bounded oscillation
 

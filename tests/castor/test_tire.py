@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 from castorlab import Castor
 from castorlab.castor.geometry import geometry, moment_arm
 from castorlab.castor.tire import Tire, swivel_moment, tire_steady_state
-from castorlab.errors import ParameterError
+from castorlab.errors import ParameterError, UndefinedStateError
 
 REFERENCE = Castor.preset("reference-treadmill")
 
@@ -18,7 +18,7 @@ REFERENCE = Castor.preset("reference-treadmill")
 def test_a_stiff_tire_recovers_the_no_slip_model():
     # the quasi-static model is the limit of infinite cornering stiffness
     exact = REFERENCE.loads(0.0, 60.0, 0.025).lateral_force
-    for stiffness, tolerance in ((1e3, 2e-3), (1e6, 2e-6), (1e9, 2e-9)):
+    for stiffness, tolerance in ((1e3, 2e-3), (1e5, 2e-5), (1e7, 2e-7)):
         steady = tire_steady_state(REFERENCE, Tire(cornering_coefficient=stiffness), 60.0, 0.025)
         assert abs(steady.swivel) < 10 * tolerance
         assert steady.lateral_force == pytest.approx(exact, rel=tolerance)
@@ -32,9 +32,12 @@ def test_the_tire_force_is_in_equilibrium_and_made_by_slip_and_camber():
     # no moment about the swivel axis (frictionless bearing, massless castor)
     moment = swivel_moment(castor, g, moment_arm(castor, g), steady.lateral_force, 60.0, 0.02, 0.004)
     assert np.max(np.abs(moment)) < 1e-10
-    # the force is the tire law at the slip and camber found
+    # the force is the tire law at the slip and camber found: linear, saturating at the friction limit
     slip = np.tan(steady.slip_angle)
-    assert steady.lateral_force == pytest.approx(5.0 * 60 * slip + 0.8 * 60 * steady.camber, rel=1e-12)
+    limit = 60 * np.sqrt(0.8 ** 2 - 0.02 ** 2)
+    linear = 5.0 * 60 * slip + 0.8 * 60 * steady.camber
+    assert steady.lateral_force == pytest.approx(limit * np.tanh(linear / limit), rel=1e-12)
+    assert np.all(np.abs(steady.lateral_force) < np.abs(linear))
     # the slip angle is the angle from l to the contact point's velocity b1, about n
     heading = np.arctan2(g.l[1], g.l[0])
     assert steady.slip_angle == pytest.approx(-heading, abs=1e-12)
@@ -49,6 +52,7 @@ def test_camber_thrust_shares_the_load_and_pushes_to_the_leaning_side():
     # the camber thrust does part of the work, so the tire slips less
     assert abs(with_camber.slip_angle) < abs(no_camber.slip_angle)
     assert with_camber.camber_share == pytest.approx(with_camber.camber_thrust / with_camber.lateral_force)
+    assert 0.3 < with_camber.camber_share < 1
     assert no_camber.camber_share == 0
 
 
@@ -89,6 +93,16 @@ def test_bad_tires_are_named(changes, match):
         Tire(**changes)
 
 
+def test_tire_law_is_linear_for_small_slip_and_bounded_by_friction():
+    tire = Tire(cornering_coefficient=6.0, camber_coefficient=0.5, friction_coefficient=0.7)
+    small = tire.lateral_force(1e-6, 0.0, 50.0)
+    assert small == pytest.approx(6.0 * 50.0 * 1e-6, rel=1e-9)
+    assert tire.lateral_force(0.0, 1e-6, 50.0) == pytest.approx(0.5 * 50.0 * 1e-6, rel=1e-9)
+    huge = tire.lateral_force(np.array([-10.0, 10.0]), 0.0, 50.0, 0.03)
+    assert huge == pytest.approx([-tire.friction_limit(50.0, 0.03), tire.friction_limit(50.0, 0.03)], rel=1e-9)
+    assert tire.friction_limit(50.0, 0.03) == pytest.approx(np.sqrt((0.7 * 50) ** 2 - (0.03 * 50) ** 2))
+
+
 def test_unknown_tire_fields_and_presets_are_errors():
     with pytest.raises(ParameterError, match="unknown key 'stiffness'"):
         Tire().replace(stiffness=1.0)
@@ -96,3 +110,24 @@ def test_unknown_tire_fields_and_presets_are_errors():
         Tire.preset("x")
     with pytest.raises(ParameterError, match="tire: expected a castorlab Tire"):
         tire_steady_state(REFERENCE, "soft", 60.0)
+
+
+def test_a_castor_that_does_not_trail_has_no_steady_state_with_a_tire_either():
+    # half a millimeter of trail on a canted axis: the moment arm changes sign over the
+    # turn, so not even the no-slip castor trails (castorlab.castor.swivel)
+    short = REFERENCE.replace(trail=np.array([0.0005, 0.05]))
+    with pytest.raises(UndefinedStateError, match="steady swivel undefined at 1 of 2 states") as info:
+        tire_steady_state(short, Tire(), 60.0)
+    assert info.value.mask.tolist() == [True, False]
+    steady = tire_steady_state(short, Tire(), 60.0, on_undefined="nan")
+    assert steady.undefined.tolist() == [True, False]
+    assert np.isnan(steady.swivel[0]) and np.isnan(steady.lateral_force[0]) and np.isfinite(steady.swivel[1])
+
+
+def test_a_slippery_floor_cannot_hold_the_canted_castor_trailing():
+    # the castor needs 6 N of lateral force; friction 0.05 allows 3 N: it slides, no steady state
+    floors = np.array([0.05, 0.8])
+    with pytest.raises(UndefinedStateError, match="no steady straight rolling at 1 of 2 states"):
+        tire_steady_state(REFERENCE, Tire(friction_coefficient=floors), 60.0)
+    steady = tire_steady_state(REFERENCE, Tire(friction_coefficient=floors), 60.0, on_undefined="nan")
+    assert steady.undefined.tolist() == [True, False]

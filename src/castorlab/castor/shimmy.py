@@ -10,7 +10,7 @@ alpha_eff)``::
     d(swivel)/dt      = swivel_rate
     I d(rate)/dt      = M_w(swivel, F_t) - c rate - friction
     sigma d(alpha)/dt = -(v.t) - |v.l| alpha
-    F_t               = C_alpha alpha + C_gamma camber      (runs: limited by friction)
+    F_t               = L tanh((C_alpha alpha + C_gamma camber) / L)   (L: friction limit)
 
 ``M_w`` is the moment of the ground's wrench about w (lateral force, normal
 force, rolling resistance: :func:`castorlab.castor.tire.swivel_moment`), and
@@ -52,24 +52,13 @@ FRICTION_SMOOTHING = 1e-3
 class _Towed:
     """The towed castor's right-hand side, vectorized over any broadcast shape."""
 
-    def __init__(self, castor, tire, speed, normal_force, rolling_resistance, inertia, damping, friction=0.0,
-                 saturate=False):
+    def __init__(self, castor, tire, speed, normal_force, rolling_resistance, inertia, damping, friction=0.0):
         self.castor, self.tire = castor, tire
         self.speed, self.fn, self.fr = speed, normal_force, rolling_resistance
         self.inertia, self.damping, self.friction = inertia, damping, friction
-        self.saturate = saturate
-        self.c_alpha = tire.cornering_coefficient * normal_force
-        self.c_gamma = tire.camber_coefficient * normal_force
-        self.limit = tire.friction_coefficient * normal_force
 
     def force(self, g, alpha):
-        force = self.c_alpha * alpha + self.c_gamma * camber_of(g)
-        if self.saturate:
-            # the contact slides once the lateral force would exceed what friction leaves
-            # beside the rolling resistance; below that the tire is exactly linear
-            limit = np.sqrt(np.maximum(self.limit ** 2 - (self.fr * self.fn) ** 2, 0.0))
-            force = np.clip(force, -limit, limit)
-        return force
+        return self.tire.lateral_force(alpha, camber_of(g), self.fn, self.fr)
 
     def rates(self, swivel, rate, alpha):
         g = geometry(self.castor, swivel)
@@ -78,8 +67,7 @@ class _Towed:
         moment = swivel_moment(self.castor, g, arm, self.force(g, alpha), self.fn, self.fr * np.sign(v_l),
                                self.tire.pneumatic_trail)
         moment = moment - self.damping * rate - self.friction * np.tanh(rate / FRICTION_SMOOTHING)
-        sigma = self.tire.relaxation_length
-        return rate, moment / self.inertia, (-v_t - np.abs(v_l) * alpha) / sigma
+        return rate, moment / self.inertia, (-v_t - np.abs(v_l) * alpha) / self.tire.relaxation_length
 
 
 @dataclass(frozen=True, repr=False)
@@ -93,13 +81,16 @@ class TowedCastorStability(ResultMixin):
     max_real : ndarray, 1/s
         Largest real part: negative means the castor runs without shimmy.
     stable : ndarray of bool
-        ``max_real < 0``.
+        ``max_real < 0`` (False where undefined).
     frequency : ndarray, Hz
         Frequency of the least stable oscillatory mode (0 where it does not oscillate).
     swivel : ndarray, rad
         The steady swivel angle linearized about.
     jacobian : ndarray (..., 3, 3), 1/s
         d(state rate)/d(state).
+    undefined : ndarray of bool
+        True where no steady straight rolling exists (only with
+        ``on_undefined='nan'``; NaN there).
     """
 
     eigenvalues: np.ndarray
@@ -108,6 +99,7 @@ class TowedCastorStability(ResultMixin):
     frequency: np.ndarray
     swivel: np.ndarray
     jacobian: np.ndarray
+    undefined: np.ndarray
 
 
 def _check_inputs(castor, tire, speed, normal_force, rolling_resistance, swivel_inertia, swivel_damping):
@@ -128,7 +120,8 @@ def _check_inputs(castor, tire, speed, normal_force, rolling_resistance, swivel_
 
 
 def towed_castor_stability(castor: Castor, speed, *, normal_force, tire: Tire, swivel_inertia,
-                           swivel_damping=0.0, rolling_resistance=0.0) -> TowedCastorStability:
+                           swivel_damping=0.0, rolling_resistance=0.0,
+                           on_undefined: str = "raise") -> TowedCastorStability:
     """Eigenvalues of the towed castor's swivel motion about steady straight rolling.
 
     Every argument broadcasts like NumPy, so a whole stability chart is one call
@@ -150,6 +143,10 @@ def towed_castor_stability(castor: Castor, speed, *, normal_force, tire: Tire, s
         Viscous damping of the swivel bearing (default 0).
     rolling_resistance : float or array_like, optional
         Rolling-resistance coefficient (default 0).
+    on_undefined : {'raise', 'nan'}, optional
+        Where no steady straight rolling exists (see
+        :func:`~castorlab.castor.tire.tire_steady_state`): raise (default) or
+        give NaN with ``undefined`` set.
 
     Returns
     -------
@@ -158,23 +155,27 @@ def towed_castor_stability(castor: Castor, speed, *, normal_force, tire: Tire, s
     """
     speed, fn, fr, inertia, damping = _check_inputs(castor, tire, speed, normal_force, rolling_resistance,
                                                     swivel_inertia, swivel_damping)
-    steady = tire_steady_state(castor, tire, fn, fr)
+    steady = tire_steady_state(castor, tire, fn, fr, on_undefined=on_undefined)
     model = _Towed(castor, tire, speed, fn, fr, inertia, damping)
-    swivel = steady.swivel
+    swivel = np.where(steady.undefined, 0.0, steady.swivel)  # NaN-free; masked below
     g = geometry(castor, swivel)
     v_t, v_l = slip_terms(g, moment_arm(castor, g), speed, 0.0)
     alpha = -v_t / np.abs(v_l)
     state = np.broadcast_arrays(swivel, 0.0 * swivel, alpha, speed, fn, fr, inertia, damping,
                                 tire.cornering_coefficient, tire.relaxation_length)[:3]
     jacobian = _jacobian(model, state)
-    values = np.linalg.eigvals(jacobian)
+    undefined = np.broadcast_to(steady.undefined, jacobian.shape[:-2])
+    jacobian = np.where(undefined[..., None, None], np.nan, jacobian)
+    values = np.linalg.eigvals(np.where(undefined[..., None, None], 0.0, jacobian))
+    values = np.where(undefined[..., None], np.nan, values)
     values = np.take_along_axis(values, np.argsort(-values.real, axis=-1), axis=-1)
     oscillating = np.where(np.abs(values.imag) > 0, values.real, -np.inf)
     least = np.take_along_axis(values, np.argmax(oscillating, axis=-1)[..., None], axis=-1)[..., 0]
     frequency = np.where(np.isfinite(oscillating.max(axis=-1)), np.abs(least.imag) / (2 * math.pi), 0.0)
     max_real = values.real[..., 0]
     return TowedCastorStability(eigenvalues=values, max_real=max_real, stable=max_real < 0, frequency=frequency,
-                                swivel=np.asarray(swivel, dtype=float) * np.ones(max_real.shape), jacobian=jacobian)
+                                swivel=np.where(undefined, np.nan, swivel * np.ones(max_real.shape)),
+                                jacobian=jacobian, undefined=undefined.copy())
 
 
 def _jacobian(model: _Towed, state) -> np.ndarray:
@@ -182,9 +183,12 @@ def _jacobian(model: _Towed, state) -> np.ndarray:
     base = [np.asarray(x, dtype=float) for x in state]
     shape = np.broadcast_shapes(*(np.shape(x) for x in base))
     base = [np.broadcast_to(x, shape) for x in base]
+    # the tire law bends on the scale limit / C_alpha of the slip state: step well inside it
+    knee = model.tire.friction_limit(model.fn, model.fr) / (model.tire.cornering_coefficient * model.fn)
+    steps = (_STEP, _STEP, _STEP * np.minimum(1.0, 0.1 * knee))
     columns = []
     for j in range(3):
-        h = _STEP
+        h = steps[j]
         rows = []
         for offset, weight in ((-2, 1.0), (-1, -8.0), (1, 8.0), (2, -1.0)):
             point = [x + offset * h if i == j else x for i, x in enumerate(base)]
@@ -270,7 +274,8 @@ class ShimmyChart(ResultMixin):
     trail : ndarray (n_trails,), m
     speed : ndarray (n_speeds,), m/s
     max_real : ndarray (n_trails, n_speeds), 1/s
-        Negative: stable.
+        Negative: stable; NaN where the tire cannot hold the castor trailing
+        at all (no steady straight rolling).
     frequency : ndarray (n_trails, n_speeds), Hz
         Frequency of the least stable oscillatory mode.
     """
@@ -308,7 +313,7 @@ def shimmy_chart(castor: Castor, trails, speeds, *, normal_force, tire: Tire, sw
         raise ParameterError("trails and speeds must be non-empty 1-D lists")
     result = towed_castor_stability(castor.replace(trail=trails[:, None]), speeds[None, :], normal_force=normal_force,
                                     tire=tire, swivel_inertia=swivel_inertia, swivel_damping=swivel_damping,
-                                    rolling_resistance=rolling_resistance)
+                                    rolling_resistance=rolling_resistance, on_undefined="nan")
     return ShimmyChart(trail=trails, speed=speeds, max_real=result.max_real, frequency=result.frequency)
 
 
@@ -398,10 +403,10 @@ def simulate_towed_castor(castor: Castor, speed: float, *, normal_force: float, 
                           kick: float = 0.1, duration: float = 2.0, sample_rate: float = 1000.0) -> TowedCastorRun:
     """Integrate the towed castor after a swivel kick, with the tire's friction limit.
 
-    The lateral force is linear in the slip up to the friction limit
-    ``sqrt((mu F_n)^2 - F_l^2)`` and stays there while the contact slides, so a
-    small kick follows the linearization exactly and a large oscillation is
-    bounded by sliding; Coulomb swivel friction
+    The lateral force saturates smoothly at the friction limit
+    (:meth:`~castorlab.castor.tire.Tire.lateral_force`, the same law the
+    linearization uses), so a small kick follows the linearization and a large
+    oscillation is bounded by sliding; Coulomb swivel friction
     ``swivel_friction`` (N m) acts as ``tanh(rate / FRICTION_SMOOTHING)``.
 
     Parameters
@@ -442,7 +447,7 @@ def simulate_towed_castor(castor: Castor, speed: float, *, normal_force: float, 
                              f"{duration * sample_rate:.3g} samples; the limits are 600 s and 1e5 samples")
     if np.ndim(tire.cornering_coefficient) or np.ndim(tire.relaxation_length):
         raise ParameterError("simulate_towed_castor: the tire must have scalar fields")
-    model = _Towed(castor, tire, speed, fn, fr, inertia, damping, friction, saturate=True)
+    model = _Towed(castor, tire, speed, fn, fr, inertia, damping, friction)
     steady = float(tire_steady_state(castor, tire, fn, fr).swivel)
     g = geometry(castor, steady)
     v_t, v_l = slip_terms(g, moment_arm(castor, g), speed, 0.0)

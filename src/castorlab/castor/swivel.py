@@ -103,7 +103,7 @@ def swivel_rate(castor: Castor, swivel, mount_x, mount_y, velocity_x, velocity_y
 
 
 def steady_swivel(castor: Castor, mount_x, mount_y, turn_radius=math.inf, direction="forward", *,
-                  center_x=0.0) -> np.ndarray:
+                  center_x=0.0, on_undefined: str = "raise") -> np.ndarray:
     """Steady (trailing) swivel angle for straight motion or a constant-radius turn.
 
     Parameters
@@ -120,11 +120,14 @@ def steady_swivel(castor: Castor, mount_x, mount_y, turn_radius=math.inf, direct
         Direction of travel.
     center_x : float or array_like, m, optional
         x of the center of rotation (0 for a vehicle on a rear axle).
+    on_undefined : {'raise', 'nan'}, optional
+        Where no trailing solution exists: raise (default) or return NaN there.
 
     Returns
     -------
     ndarray, rad
-        Swivel angle in (-pi, pi], broadcast over all inputs.
+        Swivel angle in (-pi, pi], broadcast over all inputs (NaN where
+        undefined, with ``on_undefined='nan'``).
 
     Raises
     ------
@@ -132,6 +135,8 @@ def steady_swivel(castor: Castor, mount_x, mount_y, turn_radius=math.inf, direct
         Where no trailing solution exists (e.g. the contact point sits at the
         center of rotation).
     """
+    if on_undefined not in ("raise", "nan"):
+        raise ParameterError(f"on_undefined = {on_undefined!r} is not allowed; use 'raise' or 'nan'")
     mount_x = check_array("mount_x", mount_x)
     mount_y = check_array("mount_y", mount_y)
     center_x = check_array("center_x", center_x)
@@ -156,9 +161,11 @@ def steady_swivel(castor: Castor, mount_x, mount_y, turn_radius=math.inf, direct
     score = np.where(candidate, rolling[:-1], -np.inf)
     k = np.argmax(score, axis=0)
     found = np.take_along_axis(candidate, k[None], axis=0)[0]
-    if not np.all(found):
+    if not np.all(found) and on_undefined == "raise":
         raise UndefinedStateError(_no_solution_message(castor, ~found, mount_x, mount_y, turn_radius),
                                   mask=~found)
+    if shape == () and not found:
+        return math.nan
     from scipy.optimize import elementwise
 
     lower = grid.reshape(-1)[k]
@@ -174,15 +181,15 @@ def steady_swivel(castor: Castor, mount_x, mount_y, turn_radius=math.inf, direct
     else:
         root = elementwise.find_root(_slip, (lower, upper), args=(*args, *design),
                                      tolerances=dict(xatol=1e-13, xrtol=0.0, fatol=0.0, frtol=0.0)).x
-    swivel = np.angle(np.exp(1j * root))
+    swivel = np.where(found, np.angle(np.exp(1j * root)), np.nan)
     g = geometry(castor, swivel)
     cx, cy = _contact_xy(g, mount_x, mount_y)
     vx, vy = unit_velocity(cx, cy, curvature, sign, center_x)
     scale = 1.0 + np.abs(curvature) * (np.abs(mount_x) + np.abs(mount_y) + np.abs(center_x))
-    still = np.hypot(vx, vy) < 1e-6 * scale
-    if np.any(still):
-        raise UndefinedStateError(_no_solution_message(castor, np.broadcast_to(still, shape), mount_x,
-                                                       mount_y, turn_radius), mask=np.broadcast_to(still, shape))
+    still = np.broadcast_to(np.hypot(vx, vy) < 1e-6 * scale, shape)
+    if np.any(still) and on_undefined == "raise":
+        raise UndefinedStateError(_no_solution_message(castor, still, mount_x, mount_y, turn_radius), mask=still)
+    swivel = np.where(still, np.nan, swivel)
     return swivel if swivel.ndim else float(swivel)
 
 

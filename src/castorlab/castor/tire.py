@@ -3,7 +3,7 @@
 The quasi-static model lets the ground supply whatever lateral force F_t the
 castor's equilibrium needs. A real tire makes that force only by slipping:
 
-    F_t = C_alpha * alpha + C_gamma * camber        (along t)
+    F_t = C_alpha * alpha + C_gamma * camber        (along t, for small slip)
 
 with ``alpha`` the slip angle from the wheel's heading ``l`` to the velocity of
 the contact point (positive about n) and ``camber`` the wheel's camber
@@ -22,7 +22,9 @@ material point at C,
 
 which for steady rolling gives ``alpha_eff = -(v.t)/|v.l|`` (the tangent of
 the slip angle; equal to it to first order). An infinitely stiff tire
-recovers the no-slip model (test: :mod:`tests.castor.test_tire`).
+recovers the no-slip model (test: :mod:`tests.castor.test_tire`). Towards
+the friction limit the force saturates smoothly (:meth:`Tire.lateral_force`),
+one law for steady states, linearizations and runs.
 """
 
 from __future__ import annotations
@@ -34,7 +36,7 @@ from types import SimpleNamespace
 import numpy as np
 
 from .._results import ResultMixin
-from ..errors import ParameterError
+from ..errors import ParameterError, UndefinedStateError
 from ..validation import check_array, reject_unknown
 from .design import DESIGN_NAMES, Castor
 from .geometry import design_args, dot, geometry, moment_arm, swivel_moment_terms
@@ -120,6 +122,49 @@ class Tire:
         body = ", ".join(f"{k}={np.array2string(np.asarray(v), precision=4)}" for k, v in self.as_dict().items())
         return f"Tire({self.name!r}, {body})" if self.name else f"Tire({body})"
 
+    def lateral_force(self, slip, camber, normal_force, rolling_resistance=0.0):
+        """The tire law: lateral force along t from slip and camber, limited by friction.
+
+        ``F_t = L tanh((C_alpha slip + C_gamma camber) / L)`` with the friction
+        limit ``L = sqrt((mu F_n)^2 - F_l^2)`` left beside the rolling
+        resistance ``F_l = -f_r F_n``: linear for small slip (its slope at zero
+        is the cornering stiffness), sliding smoothly towards the limit.
+
+        Parameters
+        ----------
+        slip : array_like, rad
+            Slip state alpha_eff (the tangent of the slip angle in steady rolling).
+        camber : array_like, rad
+            Camber of the wheel.
+        normal_force : array_like, N
+            Normal force F_n.
+        rolling_resistance : array_like, optional
+            Rolling-resistance coefficient f_r.
+
+        Returns
+        -------
+        ndarray, N
+            F_t; NaN where the cornering coefficient is infinite (a rigid tire
+            has no force law: the equilibrium sets its force).
+        """
+        return _tire_law(self.cornering_coefficient, self.camber_coefficient, self.friction_coefficient,
+                         slip, camber, normal_force, rolling_resistance)
+
+    def friction_limit(self, normal_force, rolling_resistance=0.0):
+        """Largest lateral force (N) friction allows beside the rolling resistance.
+
+        Parameters
+        ----------
+        normal_force : array_like, N
+        rolling_resistance : array_like, optional
+
+        Returns
+        -------
+        ndarray, N
+            ``sqrt((mu F_n)^2 - (f_r F_n)^2)``.
+        """
+        return _friction_limit(self.friction_coefficient, normal_force, rolling_resistance)
+
     @classmethod
     def preset(cls, name: str) -> "Tire":
         """A named preset (see :data:`TIRE_PRESETS`).
@@ -152,6 +197,16 @@ TIRE_PRESETS: dict[str, tuple[dict, str]] = {
              pneumatic_trail=0.0, friction_coefficient=1.0),
         "a tire that cannot slip: the quasi-static no-slip model of spec section 3"),
 }
+
+
+def _friction_limit(mu, normal_force, rolling_resistance):
+    return normal_force * np.sqrt(np.maximum(mu * mu - rolling_resistance * rolling_resistance, 0.0))
+
+
+def _tire_law(cornering, camber_stiffness, mu, slip, camber, normal_force, rolling_resistance):
+    # plain arrays in, so that SciPy's elementwise solvers can pass their active elements
+    limit = _friction_limit(mu, normal_force, rolling_resistance)
+    return limit * np.tanh(normal_force * (cornering * slip + camber_stiffness * camber) / limit)
 
 
 # ---------------------------------------------------------------------------- shared with the dynamics
@@ -243,6 +298,9 @@ class TireSteadyState(ResultMixin):
     friction_margin : ndarray
         ``1 - |F_t t + F_l l| / (friction_coefficient * F_n)``: the share of
         the friction limit still unused (negative: the tire slides).
+    undefined : ndarray of bool
+        True where no steady straight rolling exists (only with
+        ``on_undefined='nan'``; the other fields are NaN there).
     """
 
     swivel: np.ndarray
@@ -255,24 +313,24 @@ class TireSteadyState(ResultMixin):
     camber_share: np.ndarray
     induced_drag: np.ndarray
     friction_margin: np.ndarray
+    undefined: np.ndarray
 
 
-def _finite(stiffness):
-    # a rigid tire's force comes from the equilibrium, not from its (zero) slip
-    return np.where(np.isinf(stiffness), 0.0, stiffness)
+#: rad: the steady swivel with a tire is searched this far either side of the no-slip one
+_SEARCH = 0.6
+_SEARCH_POINTS = 24
 
 
-def _tire_residual(swivel, fn, fr, cc, cg, tp, *design):
+def _tire_residual(swivel, fn, fr, cc, cg, tp, mu, *design):
     # swivel moment with the tire force of steady rolling (speed cancels: alpha = -t_x / |l_x|)
     castor = SimpleNamespace(**dict(zip(DESIGN_NAMES, design)))
     g = geometry(castor, swivel)
-    arm = moment_arm(castor, g)
-    alpha = -g.t[0] / np.abs(g.l[0])
-    force = _finite(cc) * fn * alpha + cg * fn * camber_of(g)
-    return swivel_moment(castor, g, arm, force, fn, fr, tp)
+    force = _tire_law(cc, cg, mu, -g.t[0] / np.abs(g.l[0]), camber_of(g), fn, fr)
+    return swivel_moment(castor, g, moment_arm(castor, g), force, fn, fr, tp)
 
 
-def tire_steady_state(castor: Castor, tire: Tire, normal_force, rolling_resistance=0.0) -> TireSteadyState:
+def tire_steady_state(castor: Castor, tire: Tire, normal_force, rolling_resistance=0.0, *,
+                      on_undefined: str = "raise") -> TireSteadyState:
     """Steady straight rolling of a castor on a compliant tire.
 
     The mount point D moves along b1; the swivel settles where the moment of
@@ -289,6 +347,12 @@ def tire_steady_state(castor: Castor, tire: Tire, normal_force, rolling_resistan
         Normal force F_n > 0.
     rolling_resistance : float or array_like, optional
         Rolling-resistance coefficient f_r >= 0 (default 0).
+    on_undefined : {'raise', 'nan'}, optional
+        Where the friction-limited tire cannot hold the castor trailing (its
+        moment about the swivel axis stays below what the normal force and the
+        rolling resistance ask for, e.g. a very short trail on a canted axis):
+        raise :class:`~castorlab.errors.UndefinedStateError` (default), or
+        return NaN there with ``undefined`` set.
 
     Returns
     -------
@@ -301,26 +365,48 @@ def tire_steady_state(castor: Castor, tire: Tire, normal_force, rolling_resistan
 
     if not isinstance(tire, Tire):
         raise ParameterError(f"tire: expected a castorlab Tire, got {type(tire).__name__}")
+    if on_undefined not in ("raise", "nan"):
+        raise ParameterError(f"on_undefined = {on_undefined!r} is not allowed; use 'raise' or 'nan'")
     fn = check_array("normal_force", normal_force, "positive")
     fr = check_array("rolling_resistance", rolling_resistance, "nonnegative")
-    params = (fn, fr, tire.cornering_coefficient, tire.camber_coefficient, tire.pneumatic_trail)
-    shape = np.broadcast_shapes(castor.shape, *(np.shape(p) for p in params), np.shape(tire.friction_coefficient))
-    no_slip = np.broadcast_to(steady_swivel(castor, 0.0, 0.0), shape)
+    rigid = tire.rigid
+    stiffness = np.where(rigid, 1.0, tire.cornering_coefficient)  # rigid: solved by the loads below
+    params = (fn, fr, stiffness, tire.camber_coefficient, tire.pneumatic_trail, tire.friction_coefficient)
+    shape = np.broadcast_shapes(castor.shape, *(np.shape(p) for p in params))
+    no_slip = np.broadcast_to(steady_swivel(castor, 0.0, 0.0, on_undefined="nan"), shape)
+    if np.any(np.isnan(no_slip)) and on_undefined == "raise":
+        steady_swivel(castor, 0.0, 0.0)  # raises naming the design that does not trail
     args = tuple(np.broadcast_to(np.asarray(p, dtype=float), shape) for p in params) + design_args(castor, shape)
-    # the tire moment grows steeply away from the no-slip orientation: the root lies close by
-    low, high = no_slip - 0.6, no_slip + 0.6
+    # The tire's restoring moment grows steeply away from the no-slip orientation, so the
+    # steady swivel lies close by; a grid brackets the stable root (the moment falls through
+    # zero) nearest to it, since a saturating tire can add far roots.
+    offsets = np.linspace(-_SEARCH, _SEARCH, 2 * _SEARCH_POINTS + 1).reshape((-1,) + (1,) * len(shape))
+    grid = no_slip + offsets
+    values = _tire_residual(grid, *args)
+    falls = (values[:-1] >= 0) & (values[1:] < 0)
+    distance = np.where(falls, np.abs(offsets[:-1] + offsets[1:]), np.inf)
+    k = np.argmin(distance, axis=0)
+    found = np.take_along_axis(falls, k[None], axis=0)[0]
+    low = np.take_along_axis(np.broadcast_to(grid[:-1], values[:-1].shape), k[None], axis=0)[0]
+    high = np.take_along_axis(np.broadcast_to(grid[1:], values[1:].shape), k[None], axis=0)[0]
     root = elementwise.find_root(_tire_residual, (low, high), args=args,
                                  tolerances=dict(xatol=1e-14, xrtol=0.0, fatol=0.0, frtol=0.0))
-    rigid = np.broadcast_to(tire.rigid, shape)
+    rigid = np.broadcast_to(rigid, shape)
     swivel = np.where(rigid, no_slip, root.x)
-    if np.any(~rigid & ~root.success):
-        raise ParameterError("tire_steady_state: no steady swivel within 0.6 rad of the no-slip orientation "
-                             "(the tire is too soft for this design and load)")
+    undefined = np.isnan(no_slip) | (~rigid & ~(found & root.success))
+    if np.any(undefined) and on_undefined == "raise":
+        first = np.unravel_index(int(np.argmax(undefined)), shape) if shape else ()
+        shown = ", ".join(f"{k}={float(np.broadcast_to(v, shape)[first]):.6g}" for k, v in castor.as_dict().items())
+        raise UndefinedStateError(
+            f"no steady straight rolling at {int(undefined.sum())} of {undefined.size} states, first at {shown} "
+            "(SI units): the friction-limited tire cannot make the moment about the swivel axis that holds "
+            "the castor trailing; pass on_undefined='nan' for NaN with a mask", mask=undefined)
+    swivel = np.where(undefined, np.nan, swivel)
     g = geometry(castor, swivel)
     alpha = np.where(rigid, 0.0, -g.t[0] / np.abs(g.l[0]))
     camber = camber_of(g)
     thrust = tire.camber_coefficient * fn * camber
-    force = _finite(tire.cornering_coefficient) * fn * alpha + thrust
+    force = _tire_law(stiffness, tire.camber_coefficient, tire.friction_coefficient, alpha, camber, fn, fr)
     if np.any(rigid):
         # a rigid tire supplies the equilibrium force: the quasi-static loads
         from .loads import loads
@@ -335,4 +421,5 @@ def tire_steady_state(castor: Castor, tire: Tire, normal_force, rolling_resistan
         swivel_change=np.asarray(swivel - no_slip, dtype=float), slip_angle=np.arctan(alpha) * np.ones(shape),
         lateral_force=force * np.ones(shape), camber=camber * np.ones(shape), camber_thrust=thrust * np.ones(shape),
         camber_share=share * np.ones(shape), induced_drag=-force * g.t[0] * np.ones(shape),
-        friction_margin=(1.0 - contact / (tire.friction_coefficient * fn)) * np.ones(shape))
+        friction_margin=(1.0 - contact / (tire.friction_coefficient * fn)) * np.ones(shape),
+        undefined=np.broadcast_to(undefined, shape).copy())

@@ -278,3 +278,66 @@ def plot_conditions(values: dict, *, ylabel: str, title: str, note: str | None =
     ax.set_ylabel(ylabel), ax.set_title(title + (f"\n{note}" if note else ""), fontsize=10)
     ax.grid(alpha=0.3, axis="y")
     return fig
+
+
+def plot_shimmy_chart(chart, *, design_trail=None, figure=None):
+    """Stability chart of the towed castor: trail against speed, colored by the largest real part.
+
+    Parameters
+    ----------
+    chart : castorlab.castor.shimmy.ShimmyChart
+        From :func:`castorlab.castor.shimmy.shimmy_chart`.
+    design_trail : float, m, optional
+        Marks this trail (the design's) with a line.
+    figure : matplotlib.figure.Figure, optional
+        Draw into this figure.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    fig = figure or _figure((7.5, 5))
+    ax = fig.add_subplot()
+    values = np.asarray(chart.max_real)
+    # a symmetric, diverging scale centered on the boundary: blue stable, red shimmy
+    bound = float(np.nanmax(np.abs(values))) or 1.0
+    mesh = ax.pcolormesh(chart.speed, chart.trail * 1e3, values, cmap="RdBu_r", vmin=-bound, vmax=bound,
+                         shading="nearest")
+    if np.nanmin(values) < 0 < np.nanmax(values):
+        ax.contour(chart.speed, chart.trail * 1e3, values, levels=[0.0], colors="black", linewidths=1.5)
+    if design_trail is not None:
+        ax.axhline(design_trail * 1e3, color="0.2", linestyle="--", linewidth=1)
+        ax.annotate("this castor's trail", (chart.speed[0], design_trail * 1e3), xytext=(4, 4),
+                    textcoords="offset points", fontsize=8)
+    fig.colorbar(mesh, ax=ax, label="largest real part of the eigenvalues [1/s] (> 0: shimmy)")
+    ax.set_xlabel("speed [m/s]"), ax.set_ylabel("trail [mm]")
+    ax.set_title("Where the towed castor shimmies (black line: the stability boundary)", fontsize=10)
+    return fig
+
+
+def plot_towed_run(run, *, speed: float, figure=None):
+    """Swivel angle and tire force of a simulated towed-castor run after a kick.
+
+    Parameters
+    ----------
+    run : castorlab.castor.shimmy.TowedCastorRun
+        From :func:`castorlab.castor.shimmy.simulate_towed_castor`.
+    speed : float, m/s
+        Towing speed, for the title.
+    figure : matplotlib.figure.Figure, optional
+        Draw into this figure.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    fig = figure or _figure((8, 5))
+    top, bottom = fig.subplots(2, 1, sharex=True)
+    top.plot(run.time, np.degrees(run.swivel - run.steady_swivel), color="C0")
+    top.set_ylabel("swivel from steady [deg]")
+    top.set_title(f"Towed castor at {speed:.3g} m/s after a kick", fontsize=10)
+    bottom.plot(run.time, run.lateral_force, color="C3")
+    bottom.set_ylabel("tire lateral force [N]"), bottom.set_xlabel("time [s]")
+    for ax in (top, bottom):
+        ax.grid(alpha=0.3)
+    return fig
