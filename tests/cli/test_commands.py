@@ -37,3 +37,16 @@ def test_draw_png_and_svg(run, tmp_path):
     assert "<svg" in (tmp_path / "c.svg").read_text()[:500]
     assert "written as .png or .svg" in run("draw", "-o", "c.pdf", check=2).stderr
     assert "--swivel: cannot read" in run("draw", "--swivel", "abc", check=2).stderr
+
+
+def test_python_dash_m_runs_the_command(tmp_path):
+    # the module form must behave as the installed script: same output and exit status
+    version = subprocess.run([sys.executable, "-m", "castorlab", "--version"], capture_output=True, text=True,
+                             cwd=tmp_path)
+    assert version.returncode == 0 and version.stdout.startswith("castorlab ")
+    shown = subprocess.run([sys.executable, "-m", "castorlab", "presets", "show", "reference-treadmill"],
+                           capture_output=True, text=True, cwd=tmp_path)
+    assert shown.returncode == 0 and "[castor]" in shown.stdout
+    wrong = subprocess.run([sys.executable, "-m", "castorlab", "presets", "show", "x"], capture_output=True,
+                           text=True, cwd=tmp_path)
+    assert wrong.returncode == 2 and "unknown castor preset 'x'" in wrong.stderr
