@@ -35,3 +35,13 @@ def test_ranges_include_stop_and_share_the_unit():
 def test_errors_name_the_parameter(text, match):
     with pytest.raises(ParameterError, match=match):
         parse_values(text, "angle", "cant")
+
+
+@pytest.mark.parametrize("text, expected", [
+    ("-20:20deg", ("-20:20", "deg")), ("95mm", ("95", "mm")), ("0.1", ("0.1", "")),
+    ("0,50,95mm", ("0,50,95", "mm")), ("-inf", ("-inf", "")), ("3km/h", ("3", "km/h")),
+])
+def test_split_unit(text, expected):
+    from castorlab.units import split_unit
+
+    assert split_unit(text) == expected

@@ -14,7 +14,7 @@ import numpy as np
 
 from .errors import ParameterError
 
-__all__ = ["KINDS", "parse_quantity", "parse_values", "format_quantity"]
+__all__ = ["KINDS", "parse_quantity", "parse_values", "split_unit", "format_quantity"]
 
 #: unit symbol -> factor to SI, for each kind of quantity
 KINDS: dict[str, dict[str, float]] = {
@@ -89,7 +89,19 @@ def _example(kind: str) -> str:
             "speed": "'0.83', '3km/h'"}.get(kind, "'1.0'")
 
 
-def _split_unit(text: str) -> tuple[str, str]:
+def split_unit(text: str) -> tuple[str, str]:
+    """Split a trailing unit off a value or range, e.g. ``'-20:20deg'`` -> ``('-20:20', 'deg')``.
+
+    Parameters
+    ----------
+    text : str
+        A number, a list ``a,b,c`` or a range ``a:b[:c]``, with an optional unit at the end.
+
+    Returns
+    -------
+    (str, str)
+        The numbers as written, and the unit (``''`` if there is none).
+    """
     match = re.match(r"^(.*?\d|.*?inf)\s*([^\d\s:,.][^\s:,]*)?$", text.strip())
     if not match:
         return text, ""
@@ -110,7 +122,7 @@ def parse_values(text: str | float, kind: str, name: str) -> np.ndarray | float:
     """
     if not isinstance(text, str):
         return parse_quantity(text, kind, name)
-    body, unit = _split_unit(text)
+    body, unit = split_unit(text)
     if ":" in body:
         parts = body.split(":")
         if len(parts) != 3:
@@ -133,7 +145,7 @@ def _with_unit(part: str, unit: str) -> str:
     part = part.strip()
     if not part:
         return part
-    _, own = _split_unit(part)
+    _, own = split_unit(part)
     return part if own else part + unit
 
 

@@ -26,9 +26,9 @@ def add_arguments(parser) -> None:
 
 def _bounds(text):
     from castorlab.errors import ParameterError
-    from castorlab.units import _split_unit, parse_quantity
+    from castorlab.units import parse_quantity, split_unit
 
-    body, unit = _split_unit(text)
+    body, unit = split_unit(text)
     parts = body.split(":")
     if len(parts) != 2:
         raise ParameterError(f"--bounds: expected LOW:HIGH, got {text!r}")
