@@ -196,7 +196,7 @@ def test_the_package_follows_the_layering():
 def test_the_checker_sees_the_whole_package():
     # guards against a checker that passes because it parsed nothing
     modules = module_names(SOURCE)
-    assert {"castorlab.castor.loads", "castorlab.vehicle.steady", "castorlab.report.data",
+    assert {"castorlab.castor.loads", "castorlab.vehicle.steady", "castorlab.report.figures",
             "castorlab.cli", "castorlab.__main__"} <= set(modules)
     imports = [i for n, p in modules.items() for i in _imports_of(n, p, modules)]
     assert any(i.importer == "castorlab.castor.loads" and i.target == "castorlab.castor.geometry" and not i.lazy
@@ -211,7 +211,7 @@ def test_the_checker_sees_the_whole_package():
     ("vehicle/steady.py", "from ..trials.io import read_dataset", "vehicle imports trials"),
     ("trials/analysis.py", "from ..cli import main", "trials imports cli"),
     ("castor/kinematics.py", "import matplotlib.pyplot as plt", "castor must not import matplotlib"),
-    ("report/data.py", "import matplotlib", "matplotlib imported at module level"),
+    ("report/html.py", "import matplotlib", "matplotlib imported at module level"),
     ("cli/design.py", "from castorlab.units import _split_unit", "private castorlab.units._split_unit"),
     ("castor/design.py", "from .loads import Loads", "module-level import cycle"),
 ])

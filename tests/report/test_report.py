@@ -11,7 +11,7 @@ import pytest
 from castorlab import Castor, cosine_difference
 from castorlab.trials.io import read_dataset
 from castorlab.trials.analysis import analyze
-from castorlab.report.data import FIGURES
+from castorlab.report.figures import FIGURES, TRAJECTORIES, WHEELCHAIR_PULL_FORCE
 from castorlab.vehicle.steady import steady_state
 from castorlab.vehicle.model import Vehicle
 from castorlab.vehicle.cant_design import zero_moment_cant
@@ -48,13 +48,16 @@ def report_with_data(tmp_path_factory, castorlab_cmd):
 
 def test_every_figure_and_csv_is_there(report_default):
     folder, result = report_default
-    for name in FIGURES:
+    drawn = [spec for spec in FIGURES if spec is not WHEELCHAIR_PULL_FORCE]   # figure 7 needs wheelchair data
+    for spec in drawn:
         for suffix in (".png", ".svg", ".csv"):
-            assert (folder / f"{name}{suffix}").stat().st_size > 0, name + suffix
+            assert (folder / f"{spec.name}{suffix}").stat().st_size > 0, spec.name + suffix
+    assert (folder / "fig3_neutral.csv").exists() and (folder / "fig6_runs.csv").exists()
+    assert not (folder / f"{WHEELCHAIR_PULL_FORCE.name}.png").exists()
     page = (folder / "report.html").read_text()
     assert page.index('id="summary"') < page.index("<figure")   # opens with the summary
-    assert page.count("data:image/png;base64,") == len(FIGURES)   # self-contained
-    assert "figure 6: simulated pushing" in result.stderr          # says what it is doing
+    assert page.count("data:image/png;base64,") == len(drawn)   # self-contained
+    assert f"{TRAJECTORIES.name}: {TRAJECTORIES.title}" in result.stderr   # says what it is doing
 
 
 def test_summary_numbers_equal_the_api(report_default):
@@ -86,7 +89,7 @@ def test_report_with_data_adds_the_analysis(report_with_data):
     assert values["castor weight missed by the sensor (estimate)"] == rig.castor_weight
     assert values["regression of f_r on cant: p-value"] == rig.regression["pvalue"]
     assert values["t-test of the pull force, control vs test: p"] == wheelchair.pull_force_test["p"]
-    assert (folder / "fig7_wheelchair_pull_force.png").exists()
+    assert (folder / f"{WHEELCHAIR_PULL_FORCE.name}.png").exists()
     fig2 = list(csv.DictReader((folder / "fig2_lateral_force_vs_load.csv").open()))
     assert "model_with_castor_weight_cant_0.2" in fig2[0]
 

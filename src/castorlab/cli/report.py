@@ -28,7 +28,7 @@ def run(args) -> int:
     import time
 
     from castorlab.castor.design import PRESETS, Castor
-    from castorlab.report.data import report_data, write_report
+    from castorlab.report.document import report_data, write_report
 
     started = time.perf_counter()
 
@@ -41,6 +41,6 @@ def run(args) -> int:
     vehicle = load_vehicle(args)
     data = report_data(castor, vehicle, args.data, handle=args.handle, say=say)
     path = write_report(data, args.out, say=say)
-    say(f"wrote {path} ({len(data.summary)} summary rows)")
+    say(f"wrote {path} ({len(data.rows)} summary rows)")
     print(path)
     return 0
