@@ -6,16 +6,39 @@ from dataclasses import fields
 
 import numpy as np
 
+__all__ = ["ResultMixin"]
+
 
 class ResultMixin:
-    """Named fields, a short repr and conversion to a flat dict of columns."""
+    """Named fields, a short repr and conversion to a flat dict of columns.
+
+    Mixed into castorlab's frozen result dataclasses; a class lists its vector-valued fields
+    (trailing axis of length 3) in ``_VECTORS``.
+
+    Attributes
+    ----------
+    _VECTORS : tuple of str
+        Names of the fields that hold vectors (optional; default none).
+    """
 
     def as_dict(self) -> dict[str, np.ndarray]:
-        """The fields as a dict (vectors keep their trailing axis of length 3)."""
+        """The fields as a dict (vectors keep their trailing axis of length 3).
+
+        Returns
+        -------
+        dict of str to ndarray
+            Field name -> value, in the units of the field.
+        """
         return {f.name: getattr(self, f.name) for f in fields(self)}
 
     def columns(self) -> dict[str, np.ndarray]:
-        """Flat columns: vector fields split into ``name_x``, ``name_y``, ``name_z``."""
+        """Flat columns: vector fields split into ``name_x``, ``name_y``, ``name_z``.
+
+        Returns
+        -------
+        dict of str to ndarray
+            Column name -> values, in the units of the field.
+        """
         out = {}
         for name, value in self.as_dict().items():
             value = np.asarray(value)

@@ -19,7 +19,18 @@ __all__ = ["read_toml", "dumps_table"]
 
 
 def read_toml(path) -> dict:
-    """Read a TOML file; errors name the file."""
+    """Read a TOML file; errors name the file.
+
+    Parameters
+    ----------
+    path : path-like
+        The file.
+
+    Returns
+    -------
+    dict
+        The parsed tables (values as TOML gives them: numbers, strings, lists, tables).
+    """
     path = Path(path)
     try:
         with path.open("rb") as stream:
@@ -49,7 +60,22 @@ def _value(value) -> str:
 
 
 def dumps_table(name: str, table: dict, comments: dict | None = None) -> str:
-    """Format ``table`` as the TOML table ``[name]`` with optional trailing comments."""
+    """Format ``table`` as the TOML table ``[name]`` with optional trailing comments.
+
+    Parameters
+    ----------
+    name : str
+        Name of the table.
+    table : dict
+        Key -> number, string, boolean or 1-D array of numbers (NaN and infinities allowed).
+    comments : dict of str to str, optional
+        Key -> comment written after its value (e.g. the unit).
+
+    Returns
+    -------
+    str
+        The table as TOML text, ending with a newline.
+    """
     comments = comments or {}
     lines = [f"[{name}]"]
     for key, value in table.items():

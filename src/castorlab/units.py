@@ -115,6 +115,16 @@ def parse_values(text: str | float, kind: str, name: str) -> np.ndarray | float:
     ``-180:180:45deg`` and ``-180deg:180deg:45deg`` are the same nine angles.
     The stop value is included when it falls on the grid.
 
+    Parameters
+    ----------
+    text : str or float
+        A value (``'95mm'``), a comma list (``'0,50,95mm'``) or a range
+        (``'-180:180:45deg'``); a number is taken as SI already.
+    kind : str
+        One of :data:`KINDS` (``'angle'``, ``'length'``, ...).
+    name : str
+        Parameter name used in error messages.
+
     Returns
     -------
     float or numpy.ndarray
@@ -150,7 +160,20 @@ def _with_unit(part: str, unit: str) -> str:
 
 
 def format_quantity(value, kind: str) -> str:
-    """Format an SI value (scalar or array) for display with its SI unit."""
+    """Format an SI value (scalar or array) for display with its SI unit.
+
+    Parameters
+    ----------
+    value : float or array_like
+        The value in SI units.
+    kind : str
+        One of :data:`KINDS`; angles are also shown in degrees.
+
+    Returns
+    -------
+    str
+        E.g. ``'0.1 rad (5.73 deg)'``, ``'0.095 m'``, or the range of an array.
+    """
     symbol = _SI_SYMBOL[kind]
     array = np.asarray(value, dtype=float)
     if array.ndim == 0:

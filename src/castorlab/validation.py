@@ -64,9 +64,14 @@ def check_array(name: str, value, check: str = "finite") -> np.ndarray | float:
     name : str
         Parameter name for the error message.
     value : array_like
-        The value to check.
-    check : {'finite', 'positive', 'nonnegative', 'angle', 'any'}
+        The value to check, in the SI unit of the parameter.
+    check : {'finite', 'positive', 'nonnegative', 'angle', 'any', 'nonnegative_force', 'nonnegative_coefficient'}
         The allowed range ('any': anything but NaN, infinities included).
+
+    Returns
+    -------
+    float or ndarray
+        A float for a scalar, else a read-only float copy, in the unit of ``value``.
     """
     array = _as_float_array(name, value)
     bad = np.isnan(array) if check == "any" else ~np.isfinite(array)
@@ -89,7 +94,19 @@ def check_array(name: str, value, check: str = "finite") -> np.ndarray | float:
 
 
 def reject_unknown(table: dict, allowed, source: str, error=ParameterError) -> None:
-    """Raise ``error`` naming the first key of ``table`` that is not in ``allowed``."""
+    """Raise ``error`` naming the first key of ``table`` that is not in ``allowed``.
+
+    Parameters
+    ----------
+    table : dict
+        The keys to check (e.g. a TOML table or keyword arguments).
+    allowed : sequence of str
+        The allowed keys, in the order the message lists them.
+    source : str
+        Where the table comes from (a file and table name), for the message.
+    error : type, optional
+        Exception class raised (default :class:`~castorlab.errors.ParameterError`).
+    """
     unknown = [k for k in table if k not in allowed]
     if unknown:
         raise error(f"{source}: unknown key {unknown[0]!r}; allowed keys: {', '.join(allowed)}")

@@ -31,7 +31,9 @@ def test_reads_the_example_datasets():
     assert rig.kind == "castor-rig" and len(rig.trials) == 28 and rig.notes == ()
     trial = rig.trials[0]
     assert set(trial.data) == set(RIG_SCHEMA) and trial.meta["sample_rate"] == 50.0
-    assert np.allclose(rig.sensor_offset, [0, 0, 0.02])
+    # the manifest's [sensor] table reaches every trial, in SI units (offset = [0, 0, "20mm"])
+    assert all(np.allclose(t.meta["offset"], [0, 0, 0.02]) for t in rig.trials)
+    assert all(np.array_equal(t.meta["rotation"], [[0, -1, 0], [1, 0, 0], [0, 0, 1]]) for t in rig.trials)
     chair = read_dataset(EXAMPLES / "wheelchair")
     assert chair.kind == "wheelchair" and {t.meta["condition"] for t in chair.trials} == {"control", "test"}
 

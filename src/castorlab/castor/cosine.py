@@ -58,10 +58,10 @@ class CosineDifference(ResultMixin):
 
     Attributes
     ----------
-    max_difference : ndarray
-        Largest absolute difference of the normalized lateral force.
-    rms_difference : ndarray
-        Root mean square of the difference over the circle.
+    max_difference : ndarray, 1
+        Largest absolute difference of the normalized lateral force (dimensionless).
+    rms_difference : ndarray, 1
+        Root mean square of the difference over the circle (dimensionless).
     swivel_of_max : ndarray, rad
         Swivel angle where the largest difference occurs.
     """
@@ -79,8 +79,8 @@ def cosine_difference(castor: Castor, rolling_resistance=0.0, *, samples: int = 
     castor : Castor
         Design(s); the comparison broadcasts over its fields.
     rolling_resistance : float or array_like, optional
-        Rolling-resistance coefficient used in the full model (the published
-        comparison used 0.025).
+        Rolling-resistance coefficient (dimensionless) used in the full model
+        (the published comparison used 0.025).
     samples : int, optional
         Evenly spaced swivel angles over [-pi, pi); default 3600 (0.1 degree).
 

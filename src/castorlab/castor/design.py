@@ -112,11 +112,28 @@ class Castor:
         return np.broadcast_shapes(*(np.shape(getattr(self, n)) for n in DESIGN_NAMES))
 
     def as_dict(self) -> dict:
-        """The design variables as a dict of SI values (floats or arrays)."""
+        """The design variables as a dict of SI values.
+
+        Returns
+        -------
+        dict of str to float or ndarray
+            Design variable -> value in SI units (rad, m), in the spec's order (no ``name``).
+        """
         return {n: getattr(self, n) for n in DESIGN_NAMES}
 
     def replace(self, **changes) -> "Castor":
-        """Return a copy with some fields changed; unknown names raise :class:`ParameterError`."""
+        """Return a copy with some fields changed; unknown names raise :class:`ParameterError`.
+
+        Parameters
+        ----------
+        **changes
+            Design variables (SI: rad, m; scalars or arrays) or ``name``.
+
+        Returns
+        -------
+        Castor
+            The modified copy, validated like a new design.
+        """
         reject_unknown(changes, (*DESIGN_NAMES, "name"), "Castor.replace")
         values = {**self.as_dict(), "name": self.name, **changes}
         return Castor(**values)
@@ -138,7 +155,18 @@ class Castor:
     # ------------------------------------------------------------------ presets and files
     @classmethod
     def preset(cls, name: str) -> "Castor":
-        """A named preset (see :func:`presets`)."""
+        """A named preset (see :func:`presets`).
+
+        Parameters
+        ----------
+        name : str
+            Preset name, e.g. ``'reference-treadmill'``.
+
+        Returns
+        -------
+        Castor
+            The preset design, named after it.
+        """
         if name not in PRESETS:
             raise ParameterError(f"unknown castor preset {name!r}; available: {', '.join(PRESETS)}")
         values, _source = PRESETS[name]
@@ -146,7 +174,21 @@ class Castor:
 
     @classmethod
     def from_dict(cls, table: dict, source: str = "castor") -> "Castor":
-        """Build from a mapping of design variables; values may be SI numbers or strings with units."""
+        """Build from a mapping of design variables; values may be SI numbers or strings with units.
+
+        Parameters
+        ----------
+        table : dict
+            Design variable -> SI number, string with a unit (``"5.7deg"``) or list of them;
+            optionally ``name``. Unknown keys are errors.
+        source : str, optional
+            Where the table comes from, for error messages.
+
+        Returns
+        -------
+        Castor
+            The design; missing variables take the defaults.
+        """
         reject_unknown(table, (*DESIGN_NAMES, "name"), source)
         kinds = {spec.name: spec.kind for spec in FIELDS}
         values = {}
@@ -165,6 +207,16 @@ class Castor:
 
         Values are SI numbers or strings with units (``cant = "5.7deg"``);
         missing fields take the defaults, unknown keys are errors.
+
+        Parameters
+        ----------
+        path : path-like
+            The TOML file.
+
+        Returns
+        -------
+        Castor
+            The design.
         """
         data = read_toml(path)
         reject_unknown(data, ("castor",), str(path))
@@ -173,7 +225,18 @@ class Castor:
         return cls.from_dict(data["castor"], source=f"{path}: [castor]")
 
     def to_toml(self, path=None) -> str:
-        """Write the design as TOML (SI units) to ``path`` if given; return the text."""
+        """Write the design as TOML (SI units) to ``path`` if given; return the text.
+
+        Parameters
+        ----------
+        path : path-like, optional
+            File to write; none: only return the text.
+
+        Returns
+        -------
+        str
+            A ``[castor]`` table that :meth:`from_toml` reads back to an equal design.
+        """
         table = {"name": self.name} if self.name else {}
         table.update(self.as_dict())
         units = {spec.name: "rad" if spec.kind == "angle" else "m" for spec in FIELDS}
@@ -184,22 +247,73 @@ class Castor:
 
     # ------------------------------------------------------------------ physics (see the modules)
     def kinematics(self, swivel):
-        """Geometry at swivel angle ``swivel`` (rad); see :func:`castorlab.castor.kinematics.kinematics`."""
+        """Geometry at swivel angle ``swivel``; see :func:`castorlab.castor.kinematics.kinematics`.
+
+        Parameters
+        ----------
+        swivel : float or array_like, rad
+            Swivel angle of the fork.
+
+        Returns
+        -------
+        castorlab.castor.kinematics.Kinematics
+            Unit vectors, points (m), camber and heading (rad), height of D (m).
+        """
         from .kinematics import kinematics
         return kinematics(self, swivel)
 
     def loads(self, swivel, normal_force, rolling_resistance=0.0, *, on_undefined="raise"):
-        """Quasi-static loads; see :func:`castorlab.castor.loads.loads`."""
+        """Quasi-static loads; see :func:`castorlab.castor.loads.loads`.
+
+        Parameters
+        ----------
+        swivel : float or array_like, rad
+            Swivel angle of the fork.
+        normal_force : float or array_like, N
+            Normal force of the ground on the wheel, >= 0.
+        rolling_resistance : float or array_like, optional
+            Rolling-resistance coefficient f_r >= 0 (dimensionless); default 0.
+        on_undefined : {'raise', 'nan'}, optional
+            Raise where the equilibrium is undefined (default), or give NaN with a mask.
+
+        Returns
+        -------
+        castorlab.castor.loads.Loads
+            Forces (N) and moments (N m) on the castor, the vehicle and the bearings.
+        """
         from .loads import loads
         return loads(self, swivel, normal_force, rolling_resistance, on_undefined=on_undefined)
 
     def height_range(self):
-        """Lowest and highest mount-point height over a full turn; see :func:`castorlab.castor.kinematics.height_range`."""
+        """Lowest and highest mount-point height over a full turn; see :func:`castorlab.castor.kinematics.height_range`.
+
+        Returns
+        -------
+        castorlab.castor.kinematics.HeightRange
+            Neutral and highest swivel angles (rad) and the heights of D there (m).
+        """
         from .kinematics import height_range
         return height_range(self)
 
     def steady_swivel(self, mount_x, mount_y, turn_radius=math.inf, direction="forward", *, center_x=0.0):
-        """Steady swivel angle in a turn or straight motion; see :func:`castorlab.castor.swivel.steady_swivel`."""
+        """Steady swivel angle in a turn or straight motion; see :func:`castorlab.castor.swivel.steady_swivel`.
+
+        Parameters
+        ----------
+        mount_x, mount_y : float or array_like, m
+            Mount point D in the vehicle frame.
+        turn_radius : float or array_like, m, optional
+            Signed turn radius of the vehicle origin (positive: left); ``inf`` (default): straight.
+        direction : {'forward', 'backward'} or array of +1/-1, optional
+            Direction of travel.
+        center_x : float or array_like, m, optional
+            x of the center of rotation (0 for a vehicle on a rear axle).
+
+        Returns
+        -------
+        float or ndarray, rad
+            The trailing swivel angle, in (-pi, pi].
+        """
         from .swivel import steady_swivel
         return steady_swivel(self, mount_x, mount_y, turn_radius, direction, center_x=center_x)
 

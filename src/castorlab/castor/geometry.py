@@ -25,14 +25,24 @@ __all__ = ["geometry", "moment_arm", "contact_wrench", "undefined_mask", "design
 def geometry(castor, swivel) -> SimpleNamespace:
     """Vectors of spec section 2 as component tuples ``(x, y, z)``.
 
-    ``castor`` is a :class:`~castorlab.castor.design.Castor` or any object with
-    its design attributes (SciPy's elementwise solvers pass plain arrays).
+    Arrays broadcast over the design and ``swivel``; no input validation
+    (callers validate).
 
-    Returns a namespace with ``w, f1, f2, s, l, t`` (unit vectors), ``rA, rC``
-    (A and C relative to D), ``sin_camber, cos_camber`` and ``flat``, a bool
-    array that is True where the wheel plane is parallel to the ground or the
-    rolling direction is undefined. Arrays broadcast over the design and
-    ``swivel``; no input validation (callers validate).
+    Parameters
+    ----------
+    castor : Castor or namespace
+        A :class:`~castorlab.castor.design.Castor` or any object with its design
+        attributes in SI units (SciPy's elementwise solvers pass plain arrays).
+    swivel : float or ndarray, rad
+        Swivel angle of the fork.
+
+    Returns
+    -------
+    types.SimpleNamespace
+        ``w, f1, f2, s, l, t``: unit vectors (dimensionless); ``rA, rC``: A and C
+        relative to D, m; ``sin_camber, cos_camber`` (dimensionless); ``flat``: bool,
+        True where the wheel plane is parallel to the ground or the rolling
+        direction is undefined.
     """
     cant, rake, bank = castor.cant, castor.rake, castor.bank
     cx, sx = np.cos(cant), np.sin(cant)
@@ -70,26 +80,76 @@ def geometry(castor, swivel) -> SimpleNamespace:
 
 
 def cross(a, b):
-    """Cross product of two (x, y, z) component tuples."""
+    """Cross product of two (x, y, z) component tuples.
+
+    Parameters
+    ----------
+    a, b : tuple of three float or ndarray
+        Components of two vectors, any unit; they broadcast.
+
+    Returns
+    -------
+    tuple of three float or ndarray
+        ``a x b``, in the product of the units of ``a`` and ``b``.
+    """
     return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
 
 
 def dot(a, b):
-    """Dot product of two (x, y, z) component tuples."""
+    """Dot product of two (x, y, z) component tuples.
+
+    Parameters
+    ----------
+    a, b : tuple of three float or ndarray
+        Components of two vectors, any unit; they broadcast.
+
+    Returns
+    -------
+    float or ndarray
+        ``a . b``, in the product of the units of ``a`` and ``b``.
+    """
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 
 
 def moment_arm(castor, g) -> np.ndarray:
-    """``(r_C/D x t) . w``: the lateral force's moment arm about the swivel axis (m).
+    """``(r_C/D x t) . w``: the lateral force's moment arm about the swivel axis.
 
     It is also ``(w x r_C/D) . t``, the lateral speed of the contact point per
     unit swivel rate, which :mod:`castorlab.castor.swivel` uses.
+
+    Parameters
+    ----------
+    castor : Castor or namespace
+        The design (unused; kept so that every kernel function takes the design first).
+    g : types.SimpleNamespace
+        From :func:`geometry`.
+
+    Returns
+    -------
+    float or ndarray, m
+        The signed moment arm.
     """
     return dot(cross(g.rC, g.t), g.w)
 
 
 def undefined_mask(castor, g, arm) -> np.ndarray:
-    """True where the equilibrium is undefined: no moment arm, or the wheel lies flat."""
+    """True where the equilibrium is undefined: no moment arm, or the wheel lies flat.
+
+    Parameters
+    ----------
+    castor : Castor or namespace
+        The design; its size (m) scales the moment-arm tolerance
+        :data:`~castorlab.constants.MOMENT_ARM_TOL`.
+    g : types.SimpleNamespace
+        From :func:`geometry`.
+    arm : float or ndarray, m
+        From :func:`moment_arm`.
+
+    Returns
+    -------
+    ndarray of bool
+        True where the state is undefined.
+    """
     size = castor.wheel_radius + castor.stem_length + castor.trail + np.abs(castor.lateral_trail)
     return g.flat | (np.abs(arm) <= MOMENT_ARM_TOL * size)
 
@@ -97,9 +157,28 @@ def undefined_mask(castor, g, arm) -> np.ndarray:
 def contact_wrench(design, g, arm, fn, fr):
     """F_t, F_l, M_t, F_C and the moment on the vehicle about D, from the closed form.
 
-    Vectors are (x, y, z) component tuples; ``arm`` is :func:`moment_arm`.
     No validation: ``fr`` may be signed (a wheel rolling against l, as in the
     time-domain simulation).
+
+    Parameters
+    ----------
+    design : Castor or namespace
+        The design (its wheel radius, m, sets M_t).
+    g : types.SimpleNamespace
+        From :func:`geometry`.
+    arm : float or ndarray, m
+        From :func:`moment_arm` (NaN where undefined, to propagate).
+    fn : float or ndarray, N
+        Normal force F_n of the ground on the wheel.
+    fr : float or ndarray
+        Rolling-resistance coefficient f_r (dimensionless, signed).
+
+    Returns
+    -------
+    tuple
+        ``(F_t, F_l, M_t, F_C, M)``: lateral and longitudinal force (N), rolling-resistance
+        moment (N m), the ground force on the castor (component tuple, N) and the moment
+        on the vehicle about D (component tuple, N m).
     """
     r, t, l, w = g.rC, g.t, g.l, g.w
     fl = -fr * fn
@@ -116,7 +195,21 @@ def contact_wrench(design, g, arm, fn, fr):
 
 
 def design_args(castor, shape) -> tuple[np.ndarray, ...]:
-    """The design variables broadcast to ``shape``, in :data:`DESIGN_NAMES` order (for SciPy's
-    elementwise solvers, which pass only the still-active elements of their ``args``)."""
+    """The design variables broadcast to ``shape``, in :data:`DESIGN_NAMES` order.
+
+    For SciPy's elementwise solvers, which pass only the still-active elements of their ``args``.
+
+    Parameters
+    ----------
+    castor : Castor
+        The design.
+    shape : tuple of int
+        The shape to broadcast to (the design's shape must broadcast to it).
+
+    Returns
+    -------
+    tuple of ndarray
+        One read-only array per design variable, SI units (rad, m).
+    """
     return tuple(np.broadcast_to(np.asarray(getattr(castor, name), dtype=float), shape)
                  for name in DESIGN_NAMES)

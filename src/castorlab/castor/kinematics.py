@@ -46,11 +46,11 @@ class Kinematics(ResultMixin):
     s : ndarray (..., 3)
         Unit vector along the wheel spin axis.
     l : ndarray (..., 3)
-        Rolling direction (horizontal, l.f1 > 0: the wheel trails).
+        Unit vector along the rolling direction (horizontal, l.f1 > 0: the wheel trails).
     t : ndarray (..., 3)
-        Lateral direction ``t = l x n`` (horizontal, to the right of l).
+        Unit vector along the lateral direction ``t = l x n`` (horizontal, to the right of l).
     n : ndarray (..., 3)
-        Ground normal, b3.
+        Unit ground normal, b3.
     D, A, C : ndarray (..., 3), m
         Mount point, wheel center and contact point.
     camber : ndarray, rad

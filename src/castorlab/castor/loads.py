@@ -24,7 +24,7 @@ from ..validation import check_array
 from .design import DESIGN_NAMES, Castor
 from .geometry import contact_wrench, dot, geometry, moment_arm, undefined_mask
 
-__all__ = ["Loads", "loads"]
+__all__ = ["Loads", "loads", "describe_undefined", "check_on_undefined"]
 
 @dataclass(frozen=True, repr=False)
 class Loads(ResultMixin):
@@ -82,7 +82,24 @@ class Loads(ResultMixin):
 
 
 def describe_undefined(castor: Castor, mask, states: dict, what: str) -> str:
-    """Message naming the first undefined state's design and state values."""
+    """Message naming the first undefined state's design and state values.
+
+    Parameters
+    ----------
+    castor : Castor
+        The design (its values at the first undefined state are shown).
+    mask : array_like of bool
+        True where the state is undefined.
+    states : dict of str to array_like
+        State name -> values in SI units (e.g. ``swivel``, rad), broadcastable to ``mask``.
+    what : str
+        What is undefined (``'equilibrium'``), the start of the message.
+
+    Returns
+    -------
+    str
+        How many states are undefined, the first one's values (SI) and why.
+    """
     mask = np.asarray(mask)
     index = np.unravel_index(int(np.argmax(mask)), mask.shape) if mask.ndim else ()
     values = {**castor.as_dict(), **states}
@@ -95,6 +112,13 @@ def describe_undefined(castor: Castor, mask, states: dict, what: str) -> str:
 
 
 def check_on_undefined(on_undefined: str) -> None:
+    """Raise :class:`~castorlab.errors.ParameterError` unless ``on_undefined`` is ``'raise'`` or ``'nan'``.
+
+    Parameters
+    ----------
+    on_undefined : str
+        The policy for undefined states a caller was given.
+    """
     if on_undefined not in ("raise", "nan"):
         raise ParameterError(f"on_undefined = {on_undefined!r} is not allowed; use 'raise' or 'nan'")
 

@@ -56,6 +56,22 @@ def unit_velocity(x, y, curvature, direction, center_x=0.0):
 
     The vehicle turns about the center ``(center_x, 1/curvature)``; positive
     curvature turns left when moving forward. Straight motion: curvature 0.
+
+    Parameters
+    ----------
+    x, y : float or ndarray, m
+        The point in the vehicle frame.
+    curvature : float or ndarray, 1/m
+        Signed curvature of the origin's path, ``1 / turn_radius``.
+    direction : float or ndarray
+        +1 forward, -1 backward (dimensionless).
+    center_x : float or ndarray, m, optional
+        x of the center of rotation.
+
+    Returns
+    -------
+    (float or ndarray, float or ndarray)
+        x and y components of the point's velocity per unit speed (dimensionless, m/s per m/s).
     """
     return direction * (1.0 - curvature * y), direction * curvature * (x - center_x)
 

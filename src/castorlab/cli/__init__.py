@@ -12,6 +12,7 @@ import sys
 
 __all__ = ["main", "build_parser"]
 
+#: command -> (module with ``add_arguments(parser)`` and ``run(args)``, one-line summary)
 COMMANDS = {
     "forces": ("castorlab.cli.forces", "loads on the castor and the vehicle, for one state or a sweep"),
     "presets": ("castorlab.cli.presets", "list the built-in castor presets or show one as TOML"),
@@ -33,6 +34,13 @@ class _Parser(argparse.ArgumentParser):
 
 
 def build_parser() -> argparse.ArgumentParser:
+    """The parser of the ``castorlab`` command with one subparser per entry of :data:`COMMANDS`.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        Errors print one line and exit with status 2.
+    """
     import importlib
 
     parser = _Parser(prog="castorlab", description=(
@@ -50,7 +58,19 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Run the command line; returns the exit status."""
+    """Run the command line.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The arguments after the program name (default: ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        Exit status: 0 on success, 2 for a user's error (one line on standard error) or no
+        command, 130 when interrupted.
+    """
     parser = build_parser()
     args = parser.parse_args(argv)
     if not getattr(args, "command", None):

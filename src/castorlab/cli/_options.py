@@ -4,6 +4,9 @@ from __future__ import annotations
 
 import argparse
 
+__all__ = ["DESIGN_OPTIONS", "UNIT_HINT", "flag", "add_design_arguments", "build_castor", "add_format_argument",
+           "add_vehicle_arguments", "load_vehicle"]
+
 #: API name -> unit kind, in the spec's order (kept here so --help needs no NumPy)
 DESIGN_OPTIONS = {
     "cant": ("angle", "tilt of the swivel axis in the frontal plane, top toward the right"),
@@ -14,15 +17,37 @@ DESIGN_OPTIONS = {
     "trail": ("length", "distance between swivel axis and wheel spin axis"),
     "lateral_trail": ("length", "offset of the wheel center along the spin axis"),
 }
+#: unit kind -> how to write a value of it, for --help
 UNIT_HINT = {"angle": "rad or e.g. 5.7deg", "length": "m or e.g. 95mm", "force": "N or e.g. 1.2kN",
              "dimensionless": "e.g. 0.025 or 2.5%%"}
 
 
 def flag(name: str) -> str:
+    """The option for an API name, ``'wheel_radius'`` -> ``'--wheel-radius'``.
+
+    Parameters
+    ----------
+    name : str
+        The API name.
+
+    Returns
+    -------
+    str
+        The command-line flag.
+    """
     return "--" + name.replace("_", "-")
 
 
 def add_design_arguments(parser: argparse.ArgumentParser, sweep: bool) -> None:
+    """Add ``--preset``, ``--design`` and one option per design variable.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The command's subparser.
+    sweep : bool
+        Whether the options take ranges ``start:stop:step`` (a sweep) or one value.
+    """
     group = parser.add_argument_group("castor design (defaults: the preset or design file, else reference-treadmill)")
     group.add_argument("--preset", metavar="NAME", help="start from a named preset (see 'castorlab presets')")
     group.add_argument("--design", metavar="FILE.toml", help="start from a design file with a [castor] table")
@@ -32,7 +57,20 @@ def add_design_arguments(parser: argparse.ArgumentParser, sweep: bool) -> None:
 
 
 def build_castor(args, sweep: bool):
-    """The Castor the options describe; ranges become 1-D arrays when ``sweep``."""
+    """The Castor the options describe; ranges become 1-D arrays when ``sweep``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Parsed options of :func:`add_design_arguments`.
+    sweep : bool
+        Whether ranges and lists are allowed.
+
+    Returns
+    -------
+    castorlab.castor.design.Castor
+        The preset or design file, with the options' values (SI) replacing its fields.
+    """
     from castorlab.castor.design import Castor
     from castorlab.errors import ParameterError
     from castorlab.units import parse_quantity, parse_values
@@ -54,12 +92,28 @@ def build_castor(args, sweep: bool):
 
 
 def add_format_argument(parser, default="table") -> None:
+    """Add ``--format`` (table, csv, json) and ``--output``.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The command's subparser.
+    default : str, optional
+        The default format (``'table'``).
+    """
     parser.add_argument("--format", choices=("table", "csv", "json"), default=default,
                         help=f"output format (default: {default})")
     parser.add_argument("--output", "-o", metavar="FILE", help="write to FILE instead of standard output")
 
 
 def add_vehicle_arguments(parser) -> None:
+    """Add ``--vehicle``, ``--handle`` and ``--castor`` (the castor's index).
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The command's subparser.
+    """
     group = parser.add_argument_group("vehicle")
     group.add_argument("--vehicle", default="proof-of-concept-3-wheel", metavar="PRESET|FILE.toml",
                        help="vehicle preset or TOML file (default: proof-of-concept-3-wheel; "
@@ -71,7 +125,18 @@ def add_vehicle_arguments(parser) -> None:
 
 
 def load_vehicle(args):
-    """The vehicle named by --vehicle: a preset name, or a TOML file."""
+    """The vehicle named by --vehicle: a preset name, or a TOML file.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Parsed options with ``vehicle``.
+
+    Returns
+    -------
+    castorlab.vehicle.model.Vehicle
+        The vehicle.
+    """
     import os
 
     from castorlab.vehicle.model import VEHICLE_PRESETS, Vehicle

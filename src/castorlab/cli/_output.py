@@ -9,10 +9,23 @@ import sys
 import tempfile
 from contextlib import contextmanager
 
+__all__ = ["open_output", "Writer", "write_rows"]
+
 
 @contextmanager
 def open_output(path):
-    """Standard output, or a file written atomically (nothing is left behind on error)."""
+    """Standard output, or a file written atomically (nothing is left behind on error).
+
+    Parameters
+    ----------
+    path : str or None
+        The file; empty or None: standard output.
+
+    Yields
+    ------
+    io.TextIOBase
+        The stream to write to; a file replaces ``path`` only when the block ends without error.
+    """
     if not path:
         yield sys.stdout
         return
@@ -40,7 +53,28 @@ def _cell(value, digits: int | None) -> str:
 
 
 class Writer:
-    """Write rows of named columns as ``table``, ``csv`` or ``json``, chunk by chunk."""
+    """Write rows of named columns as ``table``, ``csv`` or ``json``, chunk by chunk.
+
+    Parameters
+    ----------
+    stream : io.TextIOBase
+        Where to write.
+    fmt : {'table', 'csv', 'json'}
+        The format.
+    columns : list of str
+        The columns, in order.
+    units : dict of str to str
+        Column -> unit shown in the header (``'1'`` or missing: none).
+    meta : dict, optional
+        Header lines of the table, or the ``meta`` object of the JSON document.
+
+    Attributes
+    ----------
+    rows_written : int
+        Number of rows written so far.
+    widths : list of int
+        Width of each table column.
+    """
 
     def __init__(self, stream, fmt: str, columns: list[str], units: dict[str, str], meta: dict | None = None):
         self.stream, self.fmt, self.columns, self.units = stream, fmt, columns, units
@@ -49,7 +83,13 @@ class Writer:
         self.widths = [max(12, len(self._header(c))) for c in columns]
 
     def fit(self, data: dict) -> None:
-        """Widen text columns of the table to their longest entry in ``data``."""
+        """Widen text columns of the table to their longest entry in ``data``.
+
+        Parameters
+        ----------
+        data : dict of str to array_like
+            Column -> values, in the columns' units (text columns are widened).
+        """
         for i, column in enumerate(self.columns):
             values = data.get(column)
             if values is not None and len(values) and isinstance(values[0], str):
@@ -60,7 +100,13 @@ class Writer:
         return f"{column} [{unit}]" if unit and unit != "1" else column
 
     def begin(self, first: dict | None = None) -> None:
-        """Write the header; ``first`` (the first chunk) lets the table size its text columns."""
+        """Write the header; ``first`` (the first chunk) lets the table size its text columns.
+
+        Parameters
+        ----------
+        first : dict of str to array_like, optional
+            The first chunk of rows, column -> values in the columns' units.
+        """
         if first is not None:
             self.fit(first)
         if self.fmt == "table":
@@ -74,7 +120,13 @@ class Writer:
             self.stream.write(json.dumps(head)[:-1] + ', "states": [')
 
     def write(self, data: dict) -> None:
-        """Write the rows of ``data`` (column name -> 1-D array of equal length)."""
+        """Write the rows of ``data``.
+
+        Parameters
+        ----------
+        data : dict of str to ndarray
+            Column name -> 1-D array, all of one length, in the columns' units.
+        """
         arrays = [data[c].tolist() for c in self.columns]
         lines = []
         for row in zip(*arrays):
@@ -91,12 +143,27 @@ class Writer:
         self.stream.write(("\n".join(lines) + "\n") if self.fmt != "json" else "".join(lines))
 
     def end(self) -> None:
+        """Close the JSON document (nothing to do for table and CSV)."""
         if self.fmt == "json":
             self.stream.write("]}\n")
 
 
 def write_rows(path, fmt: str, rows: dict, units: dict, meta: dict | None = None) -> None:
-    """Write a small table of rows (column -> list of numbers or strings) to ``path`` or standard output."""
+    """Write a small table of rows to ``path`` or standard output.
+
+    Parameters
+    ----------
+    path : str or None
+        The file (written atomically); None: standard output.
+    fmt : {'table', 'csv', 'json'}
+        The format.
+    rows : dict of str to list or ndarray
+        Column -> numbers (in ``units``) or strings, all of one length.
+    units : dict of str to str
+        Column -> unit for the header.
+    meta : dict, optional
+        Header lines (table) or the JSON ``meta`` object.
+    """
     import numpy as np
 
     data = {k: np.array(v, dtype=object if v and isinstance(v[0], str) else float) if isinstance(v, list)

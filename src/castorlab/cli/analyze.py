@@ -8,8 +8,17 @@ from __future__ import annotations
 
 from ._options import add_format_argument
 
+__all__ = ["add_arguments", "run"]
+
 
 def add_arguments(parser) -> None:
+    """Add the options of ``castorlab analyze`` to its subparser.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The command's subparser.
+    """
     parser.add_argument("directory", metavar="DIR", help="dataset folder (holds manifest.toml)")
     add_format_argument(parser)
     parser.add_argument("--out", metavar="DIR", help="also write trials.csv and results.csv into DIR")
@@ -36,6 +45,19 @@ def _results(result) -> dict:
 
 
 def run(args) -> int:
+    """Run ``castorlab analyze``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options.
+
+    Returns
+    -------
+    int
+        Exit status, 0 on success (a user's error raises :class:`~castorlab.errors.CastorlabError`,
+        which :func:`castorlab.cli.main` turns into one line and status 2).
+    """
     import sys
     from pathlib import Path
 

@@ -9,8 +9,17 @@ from __future__ import annotations
 
 from ._options import add_format_argument, add_vehicle_arguments, load_vehicle
 
+__all__ = ["add_arguments", "run"]
+
 
 def add_arguments(parser) -> None:
+    """Add the options of ``castorlab design`` to its subparser.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The command's subparser.
+    """
     add_vehicle_arguments(parser)
     parser.add_argument("--profile", metavar="FILE.toml|default",
                         help="design for a use profile of maneuvers (default: straight motion only)")
@@ -36,6 +45,19 @@ def _bounds(text):
 
 
 def run(args) -> int:
+    """Run ``castorlab design``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options.
+
+    Returns
+    -------
+    int
+        Exit status, 0 on success (a user's error raises :class:`~castorlab.errors.CastorlabError`,
+        which :func:`castorlab.cli.main` turns into one line and status 2).
+    """
     import numpy as np
 
     from castorlab.vehicle.steady import DEFAULT_PROFILE, STRAIGHT, read_profile, steady_state

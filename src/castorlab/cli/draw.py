@@ -4,8 +4,17 @@ from __future__ import annotations
 
 from ._options import add_design_arguments, build_castor
 
+__all__ = ["add_arguments", "run"]
+
 
 def add_arguments(parser) -> None:
+    """Add the options of ``castorlab draw`` to its subparser.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The command's subparser.
+    """
     add_design_arguments(parser, sweep=False)
     parser.add_argument("--swivel", default="0", metavar="X", help="swivel angle (rad or e.g. 30deg; default 0)")
     parser.add_argument("--normal-force", dest="normal_force", default="60", metavar="X",
@@ -17,6 +26,19 @@ def add_arguments(parser) -> None:
 
 
 def run(args) -> int:
+    """Run ``castorlab draw``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options.
+
+    Returns
+    -------
+    int
+        Exit status, 0 on success (a user's error raises :class:`~castorlab.errors.CastorlabError`,
+        which :func:`castorlab.cli.main` turns into one line and status 2).
+    """
     from castorlab.errors import ParameterError
     from castorlab.units import parse_quantity
 

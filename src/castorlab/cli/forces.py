@@ -10,6 +10,8 @@ from __future__ import annotations
 
 from ._options import DESIGN_OPTIONS, UNIT_HINT, add_design_arguments, add_format_argument, build_castor
 
+__all__ = ["add_arguments", "run", "compute_chunk"]
+
 CHUNK = 65536
 STATE_OPTIONS = {
     "swivel": ("angle", "swivel angle of the fork", "0"),
@@ -29,6 +31,13 @@ TABLE_OUTPUTS = ["lateral_force", "normalized_lateral_force", "longitudinal_forc
 
 
 def add_arguments(parser) -> None:
+    """Add the options of ``castorlab forces`` to its subparser.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The command's subparser.
+    """
     parser.epilog = ("Example: castorlab forces --preset reference-treadmill --swivel=-180:180:45deg "
                      "--format csv. Write negative values as --swivel=-90deg.")
     add_design_arguments(parser, sweep=True)
@@ -81,7 +90,24 @@ def _columns(args, values) -> list[str]:
 
 
 def compute_chunk(values: dict, index, on_undefined: str) -> dict:
-    """Loads for the grid states ``index`` (a tuple of index arrays, one per input)."""
+    """Loads for some states of the sweep's grid.
+
+    Parameters
+    ----------
+    values : dict of str to (ndarray, str)
+        Input name -> (its 1-D values in SI units, unit), design variables first, then
+        ``swivel``, ``normal_force`` and ``rolling_resistance``.
+    index : tuple of ndarray of int
+        One index array per input (as :func:`numpy.unravel_index` gives them).
+    on_undefined : {'raise', 'nan'}
+        As for :func:`castorlab.castor.loads.loads`.
+
+    Returns
+    -------
+    dict of str to ndarray
+        The inputs and every column of the loads (SI units), plus ``normalized_lateral_force``
+        (dimensionless, NaN where F_n = 0).
+    """
     import numpy as np
 
     from castorlab.castor.design import Castor
@@ -99,6 +125,19 @@ def compute_chunk(values: dict, index, on_undefined: str) -> dict:
 
 
 def run(args) -> int:
+    """Run ``castorlab forces``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options.
+
+    Returns
+    -------
+    int
+        Exit status, 0 on success (a user's error raises :class:`~castorlab.errors.CastorlabError`,
+        which :func:`castorlab.cli.main` turns into one line and status 2).
+    """
     import numpy as np
 
     from ._output import Writer, open_output

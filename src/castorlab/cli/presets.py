@@ -2,8 +2,17 @@
 
 from __future__ import annotations
 
+__all__ = ["add_arguments", "run"]
+
 
 def add_arguments(parser) -> None:
+    """Add the options of ``castorlab presets`` to its subparser.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The command's subparser.
+    """
     parser.add_argument("action", nargs="?", choices=("list", "show"), default="list",
                         help="list the presets (default) or show one")
     parser.add_argument("name", nargs="?", help="preset to show (with 'show')")
@@ -11,6 +20,19 @@ def add_arguments(parser) -> None:
 
 
 def run(args) -> int:
+    """Run ``castorlab presets``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options.
+
+    Returns
+    -------
+    int
+        Exit status, 0 on success (a user's error raises :class:`~castorlab.errors.CastorlabError`,
+        which :func:`castorlab.cli.main` turns into one line and status 2).
+    """
     from castorlab.castor.design import Castor, presets
     from castorlab.errors import ParameterError
     from castorlab.vehicle.model import Vehicle, vehicle_presets

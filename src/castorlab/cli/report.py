@@ -10,8 +10,17 @@ from __future__ import annotations
 
 from ._options import load_vehicle
 
+__all__ = ["add_arguments", "run"]
+
 
 def add_arguments(parser) -> None:
+    """Add the options of ``castorlab report`` to its subparser.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The command's subparser.
+    """
     parser.add_argument("--castor", default="reference-treadmill", metavar="PRESET|FILE.toml",
                         help="castor preset or design file (default reference-treadmill)")
     parser.add_argument("--vehicle", default="proof-of-concept-3-wheel", metavar="PRESET|FILE.toml",
@@ -23,6 +32,19 @@ def add_arguments(parser) -> None:
 
 
 def run(args) -> int:
+    """Run ``castorlab report``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options.
+
+    Returns
+    -------
+    int
+        Exit status, 0 on success (a user's error raises :class:`~castorlab.errors.CastorlabError`,
+        which :func:`castorlab.cli.main` turns into one line and status 2).
+    """
     import os
     import sys
     import time

@@ -9,8 +9,17 @@ from __future__ import annotations
 
 from ._options import add_format_argument, add_vehicle_arguments, load_vehicle
 
+__all__ = ["add_arguments", "run"]
+
 
 def add_arguments(parser) -> None:
+    """Add the options of ``castorlab simulate`` to its subparser.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The command's subparser.
+    """
     add_vehicle_arguments(parser)
     parser.add_argument("--cant", metavar="X", help="cant of the chosen castor (rad or e.g. 6deg; default: as in the "
                                                     "vehicle)")
@@ -36,6 +45,19 @@ def add_arguments(parser) -> None:
 
 
 def run(args) -> int:
+    """Run ``castorlab simulate``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options.
+
+    Returns
+    -------
+    int
+        Exit status, 0 on success (a user's error raises :class:`~castorlab.errors.CastorlabError`,
+        which :func:`castorlab.cli.main` turns into one line and status 2).
+    """
     import sys
     import time
 

@@ -4,8 +4,17 @@ from __future__ import annotations
 
 from ._options import add_format_argument, add_vehicle_arguments, load_vehicle
 
+__all__ = ["add_arguments", "run"]
+
 
 def add_arguments(parser) -> None:
+    """Add the options of ``castorlab stability`` to its subparser.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The command's subparser.
+    """
     add_vehicle_arguments(parser)
     parser.add_argument("--speeds", default="0.2:2:0.2", metavar="A:B:STEP",
                         help="forward speeds (default 0.2:2:0.2 m/s; units allowed, e.g. 1:7:1km/h)")
@@ -15,6 +24,19 @@ def add_arguments(parser) -> None:
 
 
 def run(args) -> int:
+    """Run ``castorlab stability``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options.
+
+    Returns
+    -------
+    int
+        Exit status, 0 on success (a user's error raises :class:`~castorlab.errors.CastorlabError`,
+        which :func:`castorlab.cli.main` turns into one line and status 2).
+    """
     import numpy as np
 
     from castorlab.vehicle.simulate import Caregiver

@@ -65,7 +65,7 @@ class MeasuredPoints:
     x : ndarray
         Abscissa (the unit of the figure's x axis).
     y : ndarray
-        Measured means.
+        Measured means, in the unit of the figure's y axis.
     spread : ndarray
         Standard deviation of each mean's samples (drawn as error bars), in the unit of ``y``.
     """
@@ -86,7 +86,7 @@ class FigureData:
     rows : tuple of SummaryRow, optional
         The figure's lines of the summary table, in order.
     extra_tables : mapping of str to mapping of str to ndarray, optional
-        Further CSV tables, key -> columns, written as ``<figure number>_<key>.csv``
+        Further CSV tables, key -> columns (SI units), written as ``<figure number>_<key>.csv``
         (e.g. ``fig3_neutral.csv``).
     """
 

@@ -94,7 +94,7 @@ class FigureSpec:
         Returns
         -------
         dict of str to mapping of str to ndarray
-            ``name`` -> the main table, ``<number>_<key>`` -> each extra table.
+            ``name`` -> the main table, ``<number>_<key>`` -> each extra table (SI units).
         """
         return {self.name: data.table, **{f"{self.number}_{key}": table for key, table in data.extra_tables.items()}}
 
@@ -132,7 +132,7 @@ class CosineComparison(FigureData):
     max_difference, rms_difference : ndarray
         Per cant: largest absolute and RMS difference of F_t/F_n (dimensionless).
     rolling_resistance : float
-        f_r of the full model.
+        f_r of the full model (dimensionless).
     measured : MeasuredPoints or None
         Measured F_t/F_n against swivel (deg) at cant 0.1 rad and 60.3 N, if the rig data has them.
     """
@@ -153,7 +153,7 @@ class CantCurves(FigureData):
     cants : tuple of float, rad
         The cants of the curves, in the table's column order.
     measured : mapping of float to MeasuredPoints, optional
-        Cant -> measured points, when the rig data has them.
+        Cant (rad) -> measured points, when the rig data has them.
     """
 
     cants: tuple
@@ -279,6 +279,7 @@ def _draw_lateral_force_vs_swivel(data: CosineComparison):
               f"f_r = {data.rolling_resistance:.4f}")
 
 
+#: figure 1: F_t/F_n against swivel, full model and cosine approximation, the published check
 LATERAL_FORCE_VS_SWIVEL = FigureSpec(
     name="fig1_lateral_force_vs_swivel",
     title="lateral force against swivel angle, full model and cosine approximation",
@@ -324,6 +325,7 @@ def _draw_lateral_force_vs_load(data: CantCurves):
                              title="Normalized lateral force against load")
 
 
+#: figure 2: F_t/F_n at swivel 0 against normal force, with the castor weight when measured
 LATERAL_FORCE_VS_LOAD = FigureSpec(
     name="fig2_lateral_force_vs_load",
     title="lateral force at swivel 0 against normal force",
@@ -364,6 +366,7 @@ def _draw_height_vs_swivel(data: CantCurves):
                              title="Height of the mount point over a turn of the fork")
 
 
+#: figure 3: height of D over a turn of the fork, the neutral orientation
 HEIGHT_VS_SWIVEL = FigureSpec(
     name="fig3_height_vs_swivel",
     title="height of the mount point against swivel angle",
@@ -395,6 +398,7 @@ def _draw_bending_moment(data: CantCurves):
         title="Swivel-bearing bending moment per N of normal force")
 
 
+#: figure 4: swivel-bearing bending moment per newton against swivel
 BENDING_MOMENT = FigureSpec(
     name="fig4_bending_moment",
     title="swivel-bearing bending moment against swivel angle",
@@ -421,6 +425,7 @@ def _design_chart(context: ReportContext) -> ChartData:
     return ChartData(table=table, rows=tuple(rows), chart=chart)
 
 
+#: figure 5a: cant for zero free moment against push-bar offset; the designed cant
 DESIGN_CHART = FigureSpec(
     name="fig5a_design_chart",
     title="design chart: cant for zero free moment against push-bar offset",
@@ -447,6 +452,7 @@ def _draw_free_moment_vs_turn_radius(data: FigureData):
                                "designed cant": (table["designed_left"], table["designed_right"])})
 
 
+#: figure 5b: free moment in steady turns, vertical axis and designed cant
 FREE_MOMENT_VS_TURN_RADIUS = FigureSpec(
     name="fig5b_free_moment_vs_turn_radius",
     title="free moment in steady turns, vertical axis against the designed cant",
@@ -481,6 +487,7 @@ def _trajectories(context: ReportContext) -> RunsData:
     return RunsData(table=table, rows=tuple(rows), extra_tables={"runs": labels}, runs=runs)
 
 
+#: figure 6: simulated side pushing; the eigenvalues of straight running
 TRAJECTORIES = FigureSpec(
     name="fig6_trajectories",
     title=f"simulated pushing from the side (4 runs of {DURATION:g} s)",
@@ -506,6 +513,7 @@ def _rig_rows(context: ReportContext) -> tuple:
     )
 
 
+#: rows of the rig analysis (castor weight, f_r and its regression, worst RMSE)
 RIG_ANALYSIS = SummarySpec(
     name="rig analysis", title="castor weight, rolling resistance and model error of the rig trials",
     compute=_rig_rows, applies=lambda context: context.rig is not None)
@@ -533,6 +541,7 @@ def _draw_wheelchair_pull_force(data: ConditionsData):
                                  note=f"t = {data.t:.3g}, p = {data.p:.3g} (1-s windows)")
 
 
+#: figure 7: wheelchair trials, pull force per trial and the t-tests
 WHEELCHAIR_PULL_FORCE = FigureSpec(
     name="fig7_wheelchair_pull_force",
     title="wheelchair trials: pull force per trial and the t-test",

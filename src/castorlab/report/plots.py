@@ -1,5 +1,7 @@
-"""Pictures of castor designs (Matplotlib, imported only when a picture is made).
+"""Every picture castorlab draws, as Matplotlib drawing primitives (imported only when drawing).
 
+Each function returns a :class:`matplotlib.figure.Figure` (no pyplot state); the report's figures
+(:mod:`castorlab.report.figures`), ``castorlab draw``, ``design --chart`` and ``simulate --plot`` use them.
 :func:`draw_castor` shows one design at one swivel angle in the vehicle frame:
 the swivel axis w through the mount point D, the fork, the wheel, the unit
 vectors s, l, t, n and the contact force on the castor at C, so a user can
@@ -13,11 +15,20 @@ import numpy as np
 from ..castor.design import Castor
 from ..errors import MissingDependencyError, ParameterError
 
-__all__ = ["draw_castor", "require_matplotlib", "plot_design_chart", "plot_free_moment_vs_radius", "plot_trajectories"]
+__all__ = ["draw_castor", "require_matplotlib", "plot_curves", "plot_conditions", "plot_design_chart",
+           "plot_free_moment_vs_radius", "plot_trajectories"]
 
 
 def require_matplotlib():
-    """Import Matplotlib's Figure class, or raise a clear error naming the install step."""
+    """Import Matplotlib's Figure class, or raise a clear error naming the install step.
+
+    Matplotlib is set to its non-interactive Agg backend unless one is chosen already.
+
+    Returns
+    -------
+    type
+        :class:`matplotlib.figure.Figure`.
+    """
     try:
         import matplotlib
         matplotlib.use("Agg", force=False)
@@ -215,9 +226,9 @@ def plot_curves(x, curves: dict, *, xlabel: str, ylabel: str, title: str, styles
     Parameters
     ----------
     x : array_like
-        Shared abscissa of the curves.
+        Shared abscissa of the curves, in the unit named by ``xlabel``.
     curves : dict of str to array_like
-        Label -> ordinate.
+        Label -> ordinate, in the unit named by ``ylabel``.
     xlabel, ylabel, title : str
         Axis labels and title.
     styles : dict of str to dict, optional
@@ -256,7 +267,7 @@ def plot_conditions(values: dict, *, ylabel: str, title: str, note: str | None =
     Parameters
     ----------
     values : dict of str to array_like
-        Condition -> per-trial values.
+        Condition -> per-trial values, in the unit named by ``ylabel``.
     ylabel, title : str
         Axis label and title.
     note : str, optional

@@ -25,7 +25,7 @@ from ..errors import DataError
 from .io import Dataset
 
 __all__ = ["steady_window", "RigAnalysis", "WheelchairAnalysis", "analyze_rig", "analyze_wheelchair",
-           "analyze", "rig_trial_forces"]
+           "analyze", "rig_trial_forces", "projected_pull_force"]
 
 
 def steady_window(time, signal, *, window: float = 0.5, tolerance: float = 3.0, settle: int = 3) -> int:
@@ -43,11 +43,11 @@ def steady_window(time, signal, *, window: float = 0.5, tolerance: float = 3.0, 
     time : ndarray, s
         Increasing sample times.
     signal : ndarray
-        One channel (e.g. the lateral force).
+        One channel (e.g. the lateral force), any unit.
     window : float, s
         Averaging window.
     tolerance : float
-        Allowed deviation of a window mean, in standard errors.
+        Allowed deviation of a window mean, in standard errors (a count, dimensionless).
     settle : int
         Number of following windows that must stay inside too.
 
@@ -76,12 +76,25 @@ def steady_window(time, signal, *, window: float = 0.5, tolerance: float = 3.0, 
 
 
 def rig_trial_forces(dataset: Dataset, trial) -> dict:
-    """Lateral, longitudinal and normal force of one rig trial, per sample (N).
+    """Lateral, longitudinal and normal force of one rig trial, per sample.
 
     The sensor reading is rotated into the vehicle frame; the force on the
     vehicle is projected on the model's t, l and n at the trial's cant, rake
-    and swivel. Returns ``lateral_force``, ``longitudinal_force``,
-    ``normal_force`` (as the sensor sees it) and ``moment_z`` (about D).
+    and swivel.
+
+    Parameters
+    ----------
+    dataset : Dataset
+        A castor-rig dataset (its castor design).
+    trial : Trial
+        One of its trials (sensor transform, cant, rake and swivel in ``meta``).
+
+    Returns
+    -------
+    dict
+        ``lateral_force``, ``longitudinal_force``, ``normal_force`` (as the sensor sees
+        it), N, and ``moment_z`` (about D), N m: arrays per sample; ``castor``: the
+        trial's :class:`~castorlab.castor.design.Castor`.
     """
     rotation, offset = trial.meta["rotation"], trial.meta["offset"]
     d = trial.data
@@ -111,10 +124,11 @@ class RigAnalysis(ResultMixin):
         ``-F_l / (F_n,measured + castor_weight)``: the sensor misses the castor's weight,
         which biases the plain coefficient upward by ``F_n / (F_n - W)``.
     regression : dict of str to float
-        f_r on cant over those trials: ``slope``, ``intercept``, ``rvalue``, ``pvalue``, ``stderr``.
+        f_r on cant over those trials: ``slope`` (1/rad), ``intercept`` (dimensionless),
+        ``rvalue``, ``pvalue``, ``stderr`` (of the slope, 1/rad).
     rmse_by_condition : dict of str to ndarray
-        ``cant``, ``nominal_normal_force``, ``rmse``, ``samples``: RMSE of the measured
-        normalized lateral force against the model, per condition.
+        ``cant`` (rad), ``nominal_normal_force`` (N), ``rmse`` (dimensionless), ``samples``
+        (count): RMSE of the measured normalized lateral force against the model, per condition.
     model_rolling_resistance : float
         f_r used for the model curves: the mean weight-corrected coefficient at
         the largest load (the plain mean where the castor weight cannot be estimated).
@@ -142,7 +156,7 @@ def analyze_rig(dataset: Dataset, model_rolling_resistance: float | None = None)
     dataset : Dataset
         From :func:`castorlab.trials.io.read_dataset`, kind ``'castor-rig'``.
     model_rolling_resistance : float, optional
-        f_r for the model; default: the mean measured at the largest load.
+        f_r (dimensionless) for the model; default: the mean measured at the largest load.
 
     Returns
     -------
@@ -243,9 +257,10 @@ class WheelchairAnalysis(ResultMixin):
     conditions : tuple of str
         The two conditions compared, in order.
     pull_force_test : dict of str to float
-        ``t``, ``p``, ``mean_0``, ``mean_1`` of the projected pull force (window means).
+        ``t`` (statistic), ``p``, ``mean_0``, ``mean_1`` (N) of the projected pull force
+        (window means).
     castor_normal_force_test : dict of str to float
-        The same for the castor normal force.
+        The same for the castor normal force (means in N).
     notes : tuple of str
         What the dataset reader kept out.
     """
@@ -258,11 +273,21 @@ class WheelchairAnalysis(ResultMixin):
 
 
 def projected_pull_force(data: dict) -> np.ndarray:
-    """Rope force projected on the direction of travel, per sample (N).
+    """Rope force projected on the direction of travel, per sample.
 
     The direction of travel is horizontal and perpendicular to the line from
     the right to the left handle marker; the rope direction runs from marker
     ``rope_a`` (at the chair) to ``rope_b`` (at the puller).
+
+    Parameters
+    ----------
+    data : dict of str to ndarray
+        Columns of a wheelchair trial (:data:`~castorlab.trials.io.WHEELCHAIR_SCHEMA`, SI units).
+
+    Returns
+    -------
+    ndarray, N
+        The pull force along the direction of travel.
     """
     left = np.column_stack([data[f"handle_left_{a}"] for a in "xy"])
     right = np.column_stack([data[f"handle_right_{a}"] for a in "xy"])

@@ -47,8 +47,10 @@ from ..validation import reject_unknown
 
 __all__ = ["Dataset", "Trial", "read_dataset", "read_table", "write_table", "RIG_SCHEMA", "WHEELCHAIR_SCHEMA"]
 
+#: castor-rig trial columns -> unit kind: time and the six sensor channels (sensor frame)
 RIG_SCHEMA = {"time": "time", "Fx": "force", "Fy": "force", "Fz": "force",
               "Mx": "moment", "My": "moment", "Mz": "moment"}
+#: wheelchair trial columns -> unit kind: rope force, castor normal force and marker positions
 WHEELCHAIR_SCHEMA = {"time": "time", "rope_force": "force", "castor_normal_force": "force",
                      **{f"{m}_{a}": "length" for m in ("rope_a", "rope_b", "handle_left", "handle_right")
                         for a in "xyz"}}
@@ -102,9 +104,9 @@ class Dataset:
     trials : tuple of Trial
         In manifest order.
     castor : Castor or None
-        The rig's castor design (castor-rig datasets).
-    sensor_rotation, sensor_offset : ndarray or None
-        Default sensor-to-vehicle transform (castor-rig datasets).
+        The rig's castor design (castor-rig datasets). The sensor-to-vehicle transform of
+        each trial (the ``[sensor]`` table unless the trial gives its own) is in its ``meta``
+        as ``rotation`` (3 x 3, dimensionless) and ``offset`` (m).
     notes : tuple of str
         Things kept but not used: extra columns, files not in the manifest.
     """
@@ -114,8 +116,6 @@ class Dataset:
     directory: Path
     trials: tuple
     castor: Castor | None = None
-    sensor_rotation: np.ndarray | None = None
-    sensor_offset: np.ndarray | None = None
     notes: tuple = field(default_factory=tuple)
 
 
@@ -318,8 +318,7 @@ def read_dataset(directory) -> Dataset:
     if unlisted:
         notes.append(f"files not in the manifest (not analyzed): {', '.join(unlisted)}")
     return Dataset(name=str(head.get("name", directory.name)), kind=kind, directory=directory,
-                   trials=tuple(trials), castor=castor, sensor_rotation=rotation, sensor_offset=offset,
-                   notes=tuple(notes))
+                   trials=tuple(trials), castor=castor, notes=tuple(notes))
 
 
 def write_table(path, columns: dict, units: dict) -> None:
@@ -330,7 +329,7 @@ def write_table(path, columns: dict, units: dict) -> None:
     path : path-like
         Output file (``.csv``).
     columns : dict of str to ndarray
-        Equal-length columns.
+        Equal-length columns, SI units.
     units : dict of str to str
         Unit written in the header for each column.
     """

@@ -40,7 +40,9 @@ from ..constants import GRAVITY
 __all__ = ["simulate_rig_trial", "simulate_wheelchair_trial", "sensor_readings", "RIG_COLUMNS",
            "WHEELCHAIR_COLUMNS"]
 
+#: columns of a simulated rig trial -> unit (what a six-axis sensor records)
 RIG_COLUMNS = {"time": "s", "Fx": "N", "Fy": "N", "Fz": "N", "Mx": "N m", "My": "N m", "Mz": "N m"}
+#: columns of a simulated wheelchair trial -> unit (rope force, castor normal force, markers)
 WHEELCHAIR_COLUMNS = {"time": "s", "rope_force": "N", "castor_normal_force": "N",
                       **{f"{marker}_{axis}": "m" for marker in ("rope_a", "rope_b", "handle_left", "handle_right")
                          for axis in "xyz"}}
@@ -54,14 +56,14 @@ def sensor_readings(force, moment_about_d, rotation, offset):
     force, moment_about_d : array_like (..., 3)
         Force on the vehicle and its moment about D, vehicle frame (N, N m).
     rotation : array_like (3, 3)
-        Columns are the sensor axes in the vehicle frame (sensor -> vehicle).
+        Rotation matrix (dimensionless): columns are the sensor axes in the vehicle frame.
     offset : array_like (3,), m
         Sensor origin relative to D, vehicle frame.
 
     Returns
     -------
     (ndarray, ndarray)
-        Force and moment about the sensor origin, in sensor axes.
+        Force (N) and moment about the sensor origin (N m), in sensor axes.
     """
     rotation = np.asarray(rotation, dtype=float)
     moment_about_sensor = np.asarray(moment_about_d) - np.cross(np.asarray(offset, dtype=float), force)
@@ -95,7 +97,7 @@ def simulate_rig_trial(castor: Castor, swivel: float, normal_force: float, *, ro
     force_noise, moment_noise : float
         Standard deviation of the sensor noise (N, N m).
     sensor_rotation : array_like (3, 3), optional
-        Sensor axes in the vehicle frame; default: rotated 90 degrees about b3
+        Rotation matrix of the sensor axes in the vehicle frame; default: rotated 90 degrees about b3
         (sensor x along b2), so that the analysis must apply the transform.
     sensor_offset : array_like (3,), m
         Sensor origin relative to D.
@@ -162,7 +164,7 @@ def simulate_wheelchair_trial(push_force: float, castor_normal_force: float, *, 
     Returns
     -------
     dict of str to ndarray
-        Columns of :data:`WHEELCHAIR_COLUMNS`.
+        Columns of :data:`WHEELCHAIR_COLUMNS` (SI units).
     """
     rng = rng or np.random.default_rng()
     n = int(round(duration * sample_rate))
