@@ -8,6 +8,5 @@ DESIGN = dict(
     trail=st.floats(0.01, 0.2), lateral_trail=st.floats(-0.05, 0.05),
 )
 designs = st.fixed_dictionaries(DESIGN)
-swivels = st.floats(-3.15, 3.15)
 normal_forces = st.floats(0.0, 2000.0)
 rolling = st.floats(0.0, 0.1)

@@ -23,7 +23,6 @@ KINDS: dict[str, dict[str, float]] = {
     "force": {"N": 1.0, "kN": 1e3, "mN": 1e-3},
     "mass": {"kg": 1.0, "g": 1e-3},
     "speed": {"m/s": 1.0, "km/h": 1 / 3.6},
-    "rate": {"1/s": 1.0, "Hz": 1.0},
     "time": {"s": 1.0, "ms": 1e-3, "min": 60.0},
     "frequency": {"Hz": 1.0, "kHz": 1e3},
     "moment": {"Nm": 1.0, "N*m": 1.0, "N.m": 1.0, "N m": 1.0},
@@ -32,10 +31,12 @@ KINDS: dict[str, dict[str, float]] = {
 }
 
 _SI_SYMBOL = {"angle": "rad", "length": "m", "force": "N", "mass": "kg", "speed": "m/s",
-              "time": "s", "frequency": "Hz", "rate": "1/s", "moment": "N m", "inertia": "kg m^2", "dimensionless": "1"}
+              "time": "s", "frequency": "Hz", "moment": "N m", "inertia": "kg m^2", "dimensionless": "1"}
 
 _NUMBER = r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?|[+-]?inf"
-_QUANTITY = re.compile(rf"^\s*({_NUMBER})\s*([^\d\s:,][^\s:,]*)?\s*$")
+#: a unit: starts with a non-digit, may hold single spaces ("N m", as in the CSV headers)
+_UNIT = r"[^\d\s:,](?:[^\s:,]| (?=[^\s:,]))*"
+_QUANTITY = re.compile(rf"^\s*({_NUMBER})\s*({_UNIT})?\s*$")
 
 
 def _factor(unit: str, kind: str, name: str, text: str) -> float:
@@ -102,7 +103,7 @@ def split_unit(text: str) -> tuple[str, str]:
     (str, str)
         The numbers as written, and the unit (``''`` if there is none).
     """
-    match = re.match(r"^(.*?\d|.*?inf)\s*([^\d\s:,.][^\s:,]*)?$", text.strip())
+    match = re.match(rf"^(.*?\d|.*?inf)\s*((?![.]){_UNIT})?$", text.strip())
     if not match:
         return text, ""
     return match.group(1), match.group(2) or ""

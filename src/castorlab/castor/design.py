@@ -29,20 +29,19 @@ __all__ = ["Castor", "FIELDS", "DESIGN_NAMES", "PRESETS", "presets"]
 @dataclass(frozen=True)
 class _Field:
     name: str
-    kind: str
-    description: str
+    kind: str   # unit kind, a key of castorlab.units.KINDS
     check: str  # "angle" (|x| < pi/2), "positive", "nonnegative", "finite"
 
 
-#: Design variables in the spec's order, with their unit kind and allowed range.
+#: Design variables in the spec's order, with their unit kind and allowed range (described in :class:`Castor`).
 FIELDS: tuple[_Field, ...] = (
-    _Field("cant", "angle", "tilt of the swivel axis in the frontal plane (top toward -b2)", "angle"),
-    _Field("rake", "angle", "tilt of the swivel axis in the sagittal plane (top forward)", "angle"),
-    _Field("bank", "angle", "tilt of the spin axis away from perpendicular to the swivel axis", "angle"),
-    _Field("wheel_radius", "length", "radius of the thin rigid wheel", "positive"),
-    _Field("stem_length", "length", "distance along the swivel axis from D to the fork arm", "nonnegative"),
-    _Field("trail", "length", "distance between swivel axis and wheel spin axis", "nonnegative"),
-    _Field("lateral_trail", "length", "offset of the wheel center along the spin axis", "finite"),
+    _Field("cant", "angle", "angle"),
+    _Field("rake", "angle", "angle"),
+    _Field("bank", "angle", "angle"),
+    _Field("wheel_radius", "length", "positive"),
+    _Field("stem_length", "length", "nonnegative"),
+    _Field("trail", "length", "nonnegative"),
+    _Field("lateral_trail", "length", "finite"),
 )
 #: the design variables, in the spec's order
 DESIGN_NAMES = tuple(f.name for f in FIELDS)
