@@ -50,7 +50,19 @@ def test_difference_grows_with_rolling_resistance_and_cant(cant):
     with_fr = cosine_difference(castor, 0.025)
     assert np.all(with_fr.max_difference > without.max_difference)
     assert with_fr.max_difference[1] > with_fr.max_difference[0]
-    assert np.all(with_fr.rms_difference <= with_fr.max_difference)
+
+
+@pytest.mark.parametrize("cant, rake", [(0.1, 0.0), (0.2, 0.0), (0.0, 0.15), (0.1, -0.1)])
+def test_difference_against_a_direct_sweep(cant, rake):
+    # the largest and RMS difference and where the largest is, from loads and the formula on a grid
+    castor = Castor.preset("reference-treadmill").replace(cant=cant, rake=rake)
+    swivel = np.linspace(-np.pi, np.pi, 3600, endpoint=False)
+    difference = castor.loads(swivel, 1.0, 0.025).lateral_force - (cant * np.cos(swivel) + rake * np.sin(swivel))
+    result = cosine_difference(castor, 0.025)
+    worst = np.argmax(np.abs(difference))
+    assert float(result.max_difference) == pytest.approx(abs(difference[worst]), rel=1e-12)
+    assert float(result.rms_difference) == pytest.approx(np.sqrt(np.mean(difference ** 2)), rel=1e-12)
+    assert float(result.swivel_of_max) == pytest.approx(swivel[worst], abs=1e-12)
 
 
 def test_difference_broadcasts_and_validates():

@@ -47,8 +47,11 @@ def test_array_error_says_how_many_entries():
         Castor(trail=[0.05, -1.0, 0.02])
 
 
-def test_parameter_error_is_a_value_error():
-    assert issubclass(ParameterError, ValueError)
+def test_a_bad_value_can_be_caught_as_a_value_error():
+    with pytest.raises(ValueError, match="trail = -1.0"):
+        Castor(trail=-1.0)
+    with pytest.raises(ValueError, match="unknown castor preset"):
+        Castor.preset("nope")
 
 
 def test_fields_broadcast_and_are_read_only():

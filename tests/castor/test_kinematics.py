@@ -18,10 +18,19 @@ def test_unit_vectors_are_orthonormal_where_the_spec_says(design, swivel):
     assert kin.l @ kin.f1 > 0           # the wheel trails
     assert kin.l @ kin.s == pytest.approx(0.0, abs=1e-12)
     assert np.allclose(kin.t, np.cross(kin.l, kin.n), atol=1e-12)
-    assert np.sin(kin.camber) == pytest.approx(kin.s @ kin.n, abs=1e-12)
-    assert kin.C[2] == pytest.approx(0.0, abs=1e-14)
-    assert kin.height == pytest.approx(kin.D[2])
+    # C is the lowest point of the rim (the circle of radius r_w about A, normal to s), and it
+    # touches the ground: every rim point lies at or above it
     assert np.linalg.norm(kin.C - kin.A) == pytest.approx(design["wheel_radius"], rel=1e-12)
+    assert (kin.C - kin.A) @ kin.s == pytest.approx(0.0, abs=1e-12)
+    radial = (kin.C - kin.A) / design["wheel_radius"]
+    theta = np.linspace(0, 2 * np.pi, 361)[:, None]
+    rim = kin.A + design["wheel_radius"] * (np.cos(theta) * radial + np.sin(theta) * np.cross(kin.s, radial))
+    assert rim[:, 2].min() >= kin.C[2] - 1e-12 and kin.C[2] == pytest.approx(0.0, abs=1e-12)
+    # camber: the wheel plane leans from the normal by the angle between n and the spoke C -> A,
+    # toward the side s points up to
+    spoke = (kin.A - kin.C) / design["wheel_radius"]
+    assert np.arccos(np.clip(spoke @ kin.n, -1, 1)) == pytest.approx(abs(kin.camber), abs=1e-7)
+    assert np.sign(kin.camber) == np.sign(kin.s @ kin.n) or abs(kin.camber) < 1e-12
 
 
 def test_swivel_axis_sign_convention():
@@ -42,8 +51,8 @@ def test_neutral_swivel_is_the_lowest_point(design):
     grid = castor.kinematics(np.linspace(-np.pi, np.pi, 2001)).height
     assert rng.min_height <= grid.min() + 1e-12
     assert rng.max_height >= grid.max() - 1e-12
-    assert rng.peak_to_peak == pytest.approx(rng.max_height - rng.min_height)
     assert castor.kinematics(rng.neutral_swivel).height == pytest.approx(rng.min_height, abs=1e-15)
+    assert castor.kinematics(rng.max_swivel).height == pytest.approx(rng.max_height, abs=1e-15)
 
 
 def test_height_range_broadcasts_over_designs():

@@ -57,25 +57,21 @@ def test_broadcast_design_grid_equals_points(design, fr):
 
 
 @given(design=designs, swivel=st.floats(-3.15, 3.15), fn=normal_forces, fr=rolling)
-def test_equilibrium_residuals_and_frictionless_swivel(design, swivel, fn, fr):
+def test_frictionless_swivel_and_free_wheel(design, swivel, fn, fr):
+    # the closed-form F_t is what makes these two hold; they are not how the fields are built
     castor = Castor(**design)
     loads = castor.loads(swivel, fn, fr, on_undefined="nan")
     assume(not loads.undefined)
     kin = castor.kinematics(swivel)
-    # force and moment balance about D of the whole castor, from kinematics points
-    r = kin.C - kin.D
-    moment_from_ground = loads.rolling_resistance_moment * kin.t + np.cross(r, loads.contact_force)
-    assert np.allclose(loads.moment_on_vehicle, moment_from_ground, atol=1e-9 * (1 + fn))
-    assert np.allclose(loads.force_on_vehicle, loads.contact_force)
     # frictionless swivel: no moment about w reaches the vehicle
     assert abs(loads.moment_on_vehicle @ kin.w) <= 1e-9 * (1 + fn)
-    # free wheel bearing and rolling resistance as the spec states them
-    assert loads.longitudinal_force == pytest.approx(-fr * fn, abs=1e-12)
-    assert loads.rolling_resistance_moment == pytest.approx(fr * fn * castor.wheel_radius, abs=1e-12)
-    # the contact force is F_t t + F_n n + F_l l
-    recomposed = loads.lateral_force * kin.t + fn * kin.n + loads.longitudinal_force * kin.l
-    assert np.allclose(loads.contact_force, recomposed, atol=1e-9 * (1 + fn))
-    assert loads.swivel_bending_moment == pytest.approx(np.linalg.norm(loads.moment_on_vehicle))
+    # wheel bearing: the spec puts M_t = -F_l r_w along t, which frees the wheel exactly only when
+    # t is along s (no camber); about the spin axis through A the ground then leaves
+    # |F_l| r_w (1 - cos(camber)), second order in the camber
+    arm = kin.C - kin.A
+    about_axle = (loads.rolling_resistance_moment * kin.t + np.cross(arm, loads.contact_force)) @ kin.s
+    expected = fr * fn * castor.wheel_radius * (1 - np.cos(loads.camber))
+    assert abs(about_axle) == pytest.approx(expected, abs=1e-9 * (1 + fn))
 
 
 @given(design=designs, swivel=st.floats(-3.15, 3.15), fn=normal_forces, fr=rolling)

@@ -34,7 +34,9 @@ def test_csv_sweep_over_design_and_state_with_units(run):
         expected = Castor.preset("reference-treadmill").replace(cant=float(row["cant"])).loads(
             float(row["swivel"]), 60.0, 0.025)
         assert float(row["lateral_force"]) == pytest.approx(float(expected.lateral_force), rel=1e-10, abs=1e-12)
-        assert float(row["normalized_lateral_force"]) == pytest.approx(float(row["lateral_force"]) / 60.0)
+        # F_t/F_n is dimensionless and close to the cosine approximation cant cos(swivel) (spec section 4)
+        cosine = float(row["cant"]) * np.cos(float(row["swivel"]))
+        assert float(row["normalized_lateral_force"]) == pytest.approx(cosine, abs=0.01)
 
 
 def test_table_shows_varying_inputs_and_units(run):

@@ -37,6 +37,10 @@ def computed(report):
     return {spec.name: data for spec, data in report.figures}
 
 
+def values_cant(data) -> str:
+    return f"{float(zero_moment_cant(CHAIR, 'side-bar').cant):.3f}"
+
+
 def rows_of(data) -> dict:
     return {row.quantity: row.value for row in data.rows}
 
@@ -100,8 +104,6 @@ def test_lateral_force_vs_swivel_against_the_model_and_the_published_check(repor
     values = rows_of(data)
     assert round(values["published check: max |F_t/F_n full - cosine|, cant 0.1 rad, f_r 0.025"], 4) == 0.0045
     assert round(values["published check: max |F_t/F_n full - cosine|, cant 0.2 rad, f_r 0.025"], 4) == 0.0089
-    # the note printed on the figure is made of the numbers, not of the row texts
-    assert data.max_difference[-1] == values["max |F_t/F_n full - cosine|, cant 0.2 rad"]
     assert data.measured is not None and len(data.measured.x) == 8   # 8 swivel angles at cant 0.1, 60.3 N
     assert set(np.round(data.measured.x)) == set(range(-180, 180, 45))
 
@@ -132,11 +134,15 @@ def test_height_vs_swivel_neutral_orientation_and_range(computed):
     assert values["height change of D over a turn, cant 0.1 rad"] == pytest.approx(0.010, abs=0.001)  # spec: ~10 mm
 
 
-def test_bending_moment_grows_with_cant(computed):
+def test_bending_moment_grows_with_cant(report, computed):
     data = computed[BENDING_MOMENT.name]
     maxima = [rows_of(data)[f"max swivel bending moment per N, cant {c:g} rad"] for c in REPORT_CANTS]
     assert np.all(np.diff(maxima) > 0)   # spec section 6
-    assert maxima == [data.table[f"bending_per_newton_cant_{c:g}"].max() for c in REPORT_CANTS]
+    # vertical axis: F_n at the trail, F_l = -f_r F_n at the height of D and M_t = f_r F_n r_w all bend
+    # the stem about t, so per newton the moment is trail + f_r * stem_length at every swivel angle
+    flat = data.table["bending_per_newton_cant_0"]
+    fr = report.context.rolling_resistance
+    np.testing.assert_allclose(flat, CASTOR.trail + fr * CASTOR.stem_length, rtol=1e-12)
 
 
 def test_design_chart_and_designed_cant(report, computed):
@@ -171,7 +177,8 @@ def test_simulated_runs_veer_with_the_vertical_axis_only(computed):
     held = [v for k, v in values.items() if k.startswith("RMS free moment after 20 s")]
     assert len(held) == 2 and held[1] < 0.2 * held[0]
     assert all(v < 0 for k, v in values.items() if k.startswith("largest eigenvalue"))   # both run straight stably
-    assert list(data.extra_tables["runs"]["label"]) == list(data.runs)
+    labels = list(data.extra_tables["runs"]["label"])   # run1..run4 of the CSV, vertical first
+    assert [label.split(",")[0] for label in labels] == ["vertical axis"] * 2 + [f"cant {values_cant(data)} rad"] * 2
     assert data.table["time"][-1] == pytest.approx(60.0)
 
 

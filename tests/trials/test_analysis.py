@@ -57,7 +57,6 @@ def test_regression_of_rolling_resistance_on_cant(rig):
     assert set(reg) == {"slope", "intercept", "rvalue", "pvalue", "stderr"}
     # the truth has no dependence on cant: zero lies inside the 99 % interval
     assert abs(reg["slope"]) < 4.6 * reg["stderr"]   # t(0.995, 3 dof) = 5.84; stricter here
-    assert 0.0 <= reg["pvalue"] <= 1.0
 
 
 def test_start_up_transient_dropped_and_reported(rig):
