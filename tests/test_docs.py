@@ -222,8 +222,8 @@ def public_names():
 
 def _public_definitions(module) -> list[str]:
     """Public functions and classes defined in ``module`` itself."""
-    return [n for n, v in vars(module).items() if not n.startswith("_") and (inspect.isfunction(v) or inspect.isclass(v))
-            and v.__module__ == module.__name__]
+    return [n for n, v in vars(module).items()
+            if not n.startswith("_") and (inspect.isfunction(v) or inspect.isclass(v)) and v.__module__ == module.__name__]
 
 
 @pytest.mark.parametrize("module_name", MODULES)

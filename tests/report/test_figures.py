@@ -220,7 +220,8 @@ def test_computing_needs_no_matplotlib():
             "from castorlab import Castor, Vehicle\n"
             "from castorlab.report.data import ReportContext\n"
             "from castorlab.report.figures import HEIGHT_VS_SWIVEL, LATERAL_FORCE_VS_SWIVEL\n"
-            "context = ReportContext(Castor.preset('reference-treadmill'), Vehicle.preset('proof-of-concept-3-wheel'))\n"
+            "context = ReportContext(Castor.preset('reference-treadmill'),\n"
+            "                        Vehicle.preset('proof-of-concept-3-wheel'))\n"
             "print(len(LATERAL_FORCE_VS_SWIVEL.compute(context).rows), len(HEIGHT_VS_SWIVEL.compute(context).rows))\n")
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert result.returncode == 0, result.stderr

@@ -526,7 +526,8 @@ def _wheelchair_pull_force(context: ReportContext) -> ConditionsData:
     a, b = analysis.conditions
     rows = (SummaryRow(f"pull force, {a}", test["mean_0"], "N", "analyze_wheelchair (projected on travel)"),
             SummaryRow(f"pull force, {b}", test["mean_1"], "N", "analyze_wheelchair"),
-            SummaryRow(f"t-test of the pull force, {a} vs {b}: t", test["t"], "1", "scipy.stats.ttest_ind, 1-s windows"),
+            SummaryRow(f"t-test of the pull force, {a} vs {b}: t", test["t"], "1",
+                       "scipy.stats.ttest_ind, 1-s windows"),
             SummaryRow(f"t-test of the pull force, {a} vs {b}: p", test["p"], "1", "scipy.stats.ttest_ind"),
             SummaryRow("t-test of the castor normal force: p", normal["p"], "1", "scipy.stats.ttest_ind"))
     trials = analysis.trials
