@@ -14,7 +14,7 @@ import numpy as np
 
 from .errors import ParameterError
 
-__all__ = ["KINDS", "parse_quantity", "parse_values", "format_quantity"]
+__all__ = ["KINDS", "parse_quantity", "parse_values", "split_unit", "format_quantity"]
 
 #: unit symbol -> factor to SI, for each kind of quantity
 KINDS: dict[str, dict[str, float]] = {
@@ -23,7 +23,6 @@ KINDS: dict[str, dict[str, float]] = {
     "force": {"N": 1.0, "kN": 1e3, "mN": 1e-3},
     "mass": {"kg": 1.0, "g": 1e-3},
     "speed": {"m/s": 1.0, "km/h": 1 / 3.6},
-    "rate": {"1/s": 1.0, "Hz": 1.0},
     "time": {"s": 1.0, "ms": 1e-3, "min": 60.0},
     "frequency": {"Hz": 1.0, "kHz": 1e3},
     "moment": {"Nm": 1.0, "N*m": 1.0, "N.m": 1.0, "N m": 1.0},
@@ -33,11 +32,13 @@ KINDS: dict[str, dict[str, float]] = {
 }
 
 _SI_SYMBOL = {"angle": "rad", "length": "m", "force": "N", "mass": "kg", "speed": "m/s",
-              "time": "s", "frequency": "Hz", "rate": "1/s", "moment": "N m", "inertia": "kg m^2", "damping": "N m s/rad",
-              "dimensionless": "1"}
+              "time": "s", "frequency": "Hz", "moment": "N m", "inertia": "kg m^2",
+              "damping": "N m s/rad", "dimensionless": "1"}
 
 _NUMBER = r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?|[+-]?inf"
-_QUANTITY = re.compile(rf"^\s*({_NUMBER})\s*([^\d\s:,][^\s:,]*)?\s*$")
+#: a unit: starts with a non-digit, may hold single spaces ("N m", as in the CSV headers)
+_UNIT = r"[^\d\s:,](?:[^\s:,]| (?=[^\s:,]))*"
+_QUANTITY = re.compile(rf"^\s*({_NUMBER})\s*({_UNIT})?\s*$")
 
 
 def _factor(unit: str, kind: str, name: str, text: str) -> float:
@@ -91,8 +92,20 @@ def _example(kind: str) -> str:
             "speed": "'0.83', '3km/h'"}.get(kind, "'1.0'")
 
 
-def _split_unit(text: str) -> tuple[str, str]:
-    match = re.match(r"^(.*?\d|.*?inf)\s*([^\d\s:,.][^\s:,]*)?$", text.strip())
+def split_unit(text: str) -> tuple[str, str]:
+    """Split a trailing unit off a value or range, e.g. ``'-20:20deg'`` -> ``('-20:20', 'deg')``.
+
+    Parameters
+    ----------
+    text : str
+        A number, a list ``a,b,c`` or a range ``a:b[:c]``, with an optional unit at the end.
+
+    Returns
+    -------
+    (str, str)
+        The numbers as written, and the unit (``''`` if there is none).
+    """
+    match = re.match(rf"^(.*?\d|.*?inf)\s*((?![.]){_UNIT})?$", text.strip())
     if not match:
         return text, ""
     return match.group(1), match.group(2) or ""
@@ -105,6 +118,16 @@ def parse_values(text: str | float, kind: str, name: str) -> np.ndarray | float:
     ``-180:180:45deg`` and ``-180deg:180deg:45deg`` are the same nine angles.
     The stop value is included when it falls on the grid.
 
+    Parameters
+    ----------
+    text : str or float
+        A value (``'95mm'``), a comma list (``'0,50,95mm'``) or a range
+        (``'-180:180:45deg'``); a number is taken as SI already.
+    kind : str
+        One of :data:`KINDS` (``'angle'``, ``'length'``, ...).
+    name : str
+        Parameter name used in error messages.
+
     Returns
     -------
     float or numpy.ndarray
@@ -112,7 +135,7 @@ def parse_values(text: str | float, kind: str, name: str) -> np.ndarray | float:
     """
     if not isinstance(text, str):
         return parse_quantity(text, kind, name)
-    body, unit = _split_unit(text)
+    body, unit = split_unit(text)
     if ":" in body:
         parts = body.split(":")
         if len(parts) != 3:
@@ -135,12 +158,25 @@ def _with_unit(part: str, unit: str) -> str:
     part = part.strip()
     if not part:
         return part
-    _, own = _split_unit(part)
+    _, own = split_unit(part)
     return part if own else part + unit
 
 
 def format_quantity(value, kind: str) -> str:
-    """Format an SI value (scalar or array) for display with its SI unit."""
+    """Format an SI value (scalar or array) for display with its SI unit.
+
+    Parameters
+    ----------
+    value : float or array_like
+        The value in SI units.
+    kind : str
+        One of :data:`KINDS`; angles are also shown in degrees.
+
+    Returns
+    -------
+    str
+        E.g. ``'0.1 rad (5.73 deg)'``, ``'0.095 m'``, or the range of an array.
+    """
     symbol = _SI_SYMBOL[kind]
     array = np.asarray(value, dtype=float)
     if array.ndim == 0:

@@ -335,6 +335,7 @@ def required_damping(castor: Castor, *, normal_force, tire: Tire, swivel_inertia
         Speeds to hold stability at (default 0.05 to 10 m/s, 200 points,
         geometrically spaced).
     rolling_resistance : float, optional
+        Rolling-resistance coefficient (default 0).
     tolerance : float, N m s/rad, optional
         Bisection tolerance on the damping (default 1e-6).
 
@@ -420,7 +421,9 @@ def simulate_towed_castor(castor: Castor, speed: float, *, normal_force: float, 
     swivel_inertia : float, kg m^2
     swivel_damping : float, N m s/rad, optional
     swivel_friction : float, N m, optional
+        Coulomb friction moment of the swivel bearing (default 0).
     rolling_resistance : float, optional
+        Rolling-resistance coefficient (default 0).
     kick : float, rad, optional
         Initial swivel offset from the steady orientation (default 0.1).
     duration : float, s, optional

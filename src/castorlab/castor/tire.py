@@ -41,7 +41,7 @@ from ..validation import check_array, reject_unknown
 from .design import DESIGN_NAMES, Castor
 from .geometry import design_args, dot, geometry, moment_arm, swivel_moment_terms
 
-__all__ = ["Tire", "TireSteadyState", "tire_steady_state", "TIRE_PRESETS"]
+__all__ = ["Tire", "TireSteadyState", "tire_steady_state", "TIRE_PRESETS", "slip_terms", "swivel_moment", "camber_of"]
 
 
 @dataclass(frozen=True, repr=False, eq=False)
@@ -62,7 +62,7 @@ class Tire:
         Distance behind the contact point at which the lateral force acts
         (default 0).
     friction_coefficient : float or array_like
-        Friction limit of the tire-ground contact (> 0): the lateral and
+        Dimensionless friction limit of the tire-ground contact (> 0): the lateral and
         longitudinal forces together may not exceed ``friction_coefficient * F_n``.
     name : str, optional
         A label (preset name or source).
@@ -100,7 +100,13 @@ class Tire:
         return np.isinf(self.cornering_coefficient)
 
     def as_dict(self) -> dict:
-        """The tire's parameters as a dict of SI values."""
+        """The tire's parameters.
+
+        Returns
+        -------
+        dict of str to float or ndarray
+            Field name -> value, in SI units.
+        """
         return {name: getattr(self, name) for name in self._CHECKS}
 
     def replace(self, **changes) -> "Tire":
@@ -156,7 +162,9 @@ class Tire:
         Parameters
         ----------
         normal_force : array_like, N
+            Normal force F_n.
         rolling_resistance : array_like, optional
+            Rolling-resistance coefficient f_r.
 
         Returns
         -------
@@ -265,7 +273,17 @@ def swivel_moment(design, g, arm, lateral_force, normal_force, rolling_resistanc
 
 
 def camber_of(g) -> np.ndarray:
-    """Camber angle (rad) from :func:`castorlab.castor.geometry.geometry`: ``asin(s.n)``."""
+    """Camber angle of the wheel, ``asin(s.n)``.
+
+    Parameters
+    ----------
+    g : types.SimpleNamespace
+        :func:`castorlab.castor.geometry.geometry`.
+
+    Returns
+    -------
+    ndarray, rad
+    """
     return np.arcsin(np.clip(g.sin_camber, -1.0, 1.0))
 
 
@@ -291,12 +309,12 @@ class TireSteadyState(ResultMixin):
     camber_thrust : ndarray, N
         The part ``C_gamma * camber`` of the lateral force.
     camber_share : ndarray
-        ``camber_thrust / lateral_force`` (NaN where the lateral force is 0).
+        Dimensionless share ``camber_thrust / lateral_force`` (NaN where the lateral force is 0).
     induced_drag : ndarray, N
         Component of the lateral force against the direction of travel
         (``-F_t t.b1``): the extra rolling resistance that slip costs.
     friction_margin : ndarray
-        ``1 - |F_t t + F_l l| / (friction_coefficient * F_n)``: the share of
+        Dimensionless share ``1 - |F_t t + F_l l| / (friction_coefficient * F_n)``: the share of
         the friction limit still unused (negative: the tire slides).
     undefined : ndarray of bool
         True where no steady straight rolling exists (only with

@@ -22,6 +22,13 @@ _OPTIONS = {
 
 
 def add_arguments(parser) -> None:
+    """Add the options of ``castorlab shimmy`` to its subparser.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The command's subparser.
+    """
     add_design_arguments(parser, sweep=False)
     group = parser.add_argument_group("load, tire and swivel bearing (tire defaults: --tire solid-castor)")
     group.add_argument("--tire", default="solid-castor", metavar="PRESET",
@@ -52,6 +59,18 @@ def _tire(args):
 
 
 def run(args) -> int:
+    """Run ``castorlab shimmy``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options.
+
+    Returns
+    -------
+    int
+        Exit status (0).
+    """
     import numpy as np
 
     from castorlab.castor.shimmy import required_damping, shimmy_chart, towed_castor_stability
