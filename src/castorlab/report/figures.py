@@ -32,7 +32,7 @@ from .vehicle_api import (DURATION, SPEED, design_chart_for, largest_eigenvalue_
 __all__ = ["FigureSpec", "SummarySpec", "CosineComparison", "CantCurves", "ChartData", "RunsData",
            "ConditionsData", "LATERAL_FORCE_VS_SWIVEL", "LATERAL_FORCE_VS_LOAD", "HEIGHT_VS_SWIVEL",
            "BENDING_MOMENT", "DESIGN_CHART", "FREE_MOMENT_VS_TURN_RADIUS", "TRAJECTORIES", "RIG_ANALYSIS",
-           "WHEELCHAIR_PULL_FORCE", "SECTIONS", "FIGURES"]
+           "WHEELCHAIR_PULL_FORCE", "ShimmyData", "SHIMMY_CASE", "SHIMMY", "SECTIONS", "FIGURES"]
 
 #: line colors of the report's cants, in order (gray: the vertical axis)
 COLORS = ("tab:gray", "tab:blue", "tab:green", "tab:orange", "tab:red")
@@ -188,7 +188,7 @@ class RunsData(FigureData):
 
 @dataclass(frozen=True, eq=False, kw_only=True)
 class ConditionsData(FigureData):
-    """Figure 7's data: a per-trial value of two conditions and their t-test.
+    """Figure 8's data: a per-trial value of two conditions and their t-test.
 
     Parameters
     ----------
@@ -519,7 +519,7 @@ RIG_ANALYSIS = SummarySpec(
     compute=_rig_rows, applies=lambda context: context.rig is not None)
 
 
-# ---------------------------------------------------------------------- figure 7
+# ---------------------------------------------------------------------- figure 8
 def _wheelchair_pull_force(context: ReportContext) -> ConditionsData:
     analysis = context.wheelchair
     test, normal = analysis.pull_force_test, analysis.castor_normal_force_test
@@ -542,17 +542,69 @@ def _draw_wheelchair_pull_force(data: ConditionsData):
                                  note=f"t = {data.t:.3g}, p = {data.p:.3g} (1-s windows)")
 
 
-#: figure 7: wheelchair trials, pull force per trial and the t-tests
+#: figure 8: wheelchair trials, pull force per trial and the t-tests
 WHEELCHAIR_PULL_FORCE = FigureSpec(
-    name="fig7_wheelchair_pull_force",
+    name="fig8_wheelchair_pull_force",
     title="wheelchair trials: pull force per trial and the t-test",
     caption="Wheelchair trials: pull force along the direction of travel, per trial.",
     compute=_wheelchair_pull_force, draw=_draw_wheelchair_pull_force,
     applies=lambda context: context.wheelchair is not None)
 
 
+# ---------------------------------------------------------------------- figure 7 (shimmy)
+@dataclass(frozen=True, eq=False, kw_only=True)
+class ShimmyData(FigureData):
+    """Figure 7's data (shimmy).
+
+    Parameters
+    ----------
+    chart : castorlab.castor.shimmy.ShimmyChart
+        Largest real part of the towed castor's eigenvalues (1/s) over trail (m) and speed (m/s).
+    trail : float, m
+        The castor's own trail.
+    """
+
+    chart: object
+    trail: float
+
+
+#: the tire, bearing and load of figure 7 (plausible values, see castorlab.castor.tire.TIRE_PRESETS)
+SHIMMY_CASE = dict(normal_force=60.0, swivel_inertia=0.0025, rolling_resistance=DEFAULT_ROLLING_RESISTANCE)
+
+
+def _shimmy(context: ReportContext) -> ShimmyData:
+    from ..castor.shimmy import required_damping, shimmy_chart, towed_castor_stability
+    from ..castor.tire import Tire
+
+    castor, tire = context.castor, Tire.preset("solid-castor")
+    trails, speeds = np.linspace(0.004, 0.08, 39), np.linspace(0.1, 3.0, 59)
+    chart = shimmy_chart(castor, trails, speeds, tire=tire, **SHIMMY_CASE)
+    table = {"trail": chart.trail}
+    for j, speed in enumerate(chart.speed):
+        table[f"max_real_part_speed_{speed:.2f}"] = chart.max_real[:, j]
+    at_walking = towed_castor_stability(castor, SPEED, tire=tire, on_undefined="nan", **SHIMMY_CASE)
+    needed = required_damping(castor, tire=tire, **SHIMMY_CASE)
+    rows = (SummaryRow(f"largest real part of the swivel eigenvalues, towed at {SPEED:g} m/s", at_walking.max_real,
+                       "1/s", "towed_castor_stability (solid-castor tire; < 0: no shimmy)"),
+            SummaryRow("swivel damping needed for no shimmy from 0.05 to 10 m/s", needed, "N m s/rad",
+                       "required_damping (0: stable undamped; tire relaxation length "
+                       f"{tire.relaxation_length:g} m)"))
+    return ShimmyData(table=table, rows=rows, chart=chart, trail=float(castor.trail))
+
+
+#: figure 7: shimmy stability of the towed castor over trail and speed
+SHIMMY = FigureSpec(
+    name="fig7_shimmy_chart",
+    title="shimmy: stability of the towed castor over trail and speed",
+    caption="Shimmy chart: largest real part of the towed castor's swivel eigenvalues (red: it shimmies) against "
+            "speed and trail, for this castor's cant and rake on a solid castor tire (relaxation length 15 mm), "
+            "60 N and no swivel damping. Read off how much trail keeps it out of the red; the dashed line is "
+            "this castor's trail.",
+    compute=_shimmy, draw=lambda data: plots.plot_shimmy_chart(data.chart, design_trail=data.trail))
+
+
 #: the report's sections, in the order of the summary table
 SECTIONS = (LATERAL_FORCE_VS_SWIVEL, LATERAL_FORCE_VS_LOAD, HEIGHT_VS_SWIVEL, BENDING_MOMENT, DESIGN_CHART,
-            FREE_MOMENT_VS_TURN_RADIUS, TRAJECTORIES, RIG_ANALYSIS, WHEELCHAIR_PULL_FORCE)
+            FREE_MOMENT_VS_TURN_RADIUS, TRAJECTORIES, SHIMMY, RIG_ANALYSIS, WHEELCHAIR_PULL_FORCE)
 #: the report's figures, in order
 FIGURES = tuple(section for section in SECTIONS if isinstance(section, FigureSpec))

@@ -310,10 +310,12 @@ def plot_shimmy_chart(chart, *, design_trail=None, figure=None):
     fig = figure or _figure((7.5, 5))
     ax = fig.add_subplot()
     values = np.asarray(chart.max_real)
-    # a symmetric, diverging scale centered on the boundary: blue stable, red shimmy
-    bound = float(np.nanmax(np.abs(values))) or 1.0
-    mesh = ax.pcolormesh(chart.speed, chart.trail * 1e3, values, cmap="RdBu_r", vmin=-bound, vmax=bound,
-                         shading="nearest")
+    from matplotlib.colors import TwoSlopeNorm
+
+    # a diverging scale centered on the boundary, each side to its own extreme: blue stable, red shimmy
+    low, high = float(np.nanmin(values)), float(np.nanmax(values))
+    norm = TwoSlopeNorm(0.0, vmin=min(low, -1e-9), vmax=max(high, 1e-9))
+    mesh = ax.pcolormesh(chart.speed, chart.trail * 1e3, values, cmap="RdBu_r", norm=norm, shading="nearest")
     if np.nanmin(values) < 0 < np.nanmax(values):
         ax.contour(chart.speed, chart.trail * 1e3, values, levels=[0.0], colors="black", linewidths=1.5)
     if design_trail is not None:
