@@ -5,7 +5,9 @@ from pathlib import Path
 import numpy as np
 
 from castorlab import Castor
-from castorlab.report.plots import draw_castor
+from castorlab.castor.shimmy import shimmy_chart, simulate_towed_castor
+from castorlab.castor.tire import Tire
+from castorlab.report.plots import draw_castor, plot_shimmy_chart, plot_towed_run
 
 HERE = Path(__file__).resolve().parent
 
@@ -15,6 +17,14 @@ def main():
     castor = Castor.preset("reference-treadmill").replace(cant=0.3, rake=0.1, name="conventions")
     draw_castor(castor, np.radians(40.0)).savefig(HERE / "conventions.png", dpi=110)
     print(f"wrote {HERE / 'conventions.png'}")
+    # shimmy: the vertical-axis reference castor on a tire with a long relaxation length, lightly damped
+    vertical, tire = Castor.preset("reference-treadmill-vertical"), Tire(relaxation_length=0.08)
+    case = dict(normal_force=60.0, tire=tire, swivel_inertia=0.0025, swivel_damping=0.02, rolling_resistance=0.025)
+    chart = shimmy_chart(vertical, np.linspace(0.005, 0.1, 77), np.linspace(0.1, 6.0, 119), **case)
+    plot_shimmy_chart(chart, design_trail=0.05).savefig(HERE / "shimmy_chart.png", dpi=100)
+    run = simulate_towed_castor(vertical, 2.0, kick=0.2, duration=2.0, sample_rate=500.0, **case)
+    plot_towed_run(run, speed=2.0).savefig(HERE / "shimmy_run.png", dpi=100)
+    print(f"wrote {HERE / 'shimmy_chart.png'} and {HERE / 'shimmy_run.png'}")
 
 
 if __name__ == "__main__":
