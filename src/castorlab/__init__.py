@@ -29,6 +29,8 @@ _EXPORTS = {
     "CosineDifference": "castor.cosine", "cosine_lateral_force": "castor.cosine",
     "cosine_difference": "castor.cosine",
     "steady_swivel": "castor.swivel", "swivel_rate": "castor.swivel",
+    "Wedge": "castor.wedge", "wedge": "castor.wedge", "wedge_from_angle": "castor.wedge",
+    "wedge_rotation": "castor.wedge",
     # a whole vehicle
     "Vehicle": "vehicle.model", "RearAxle": "vehicle.model", "CastorMount": "vehicle.model",
     "Handle": "vehicle.model", "vehicle_presets": "vehicle.model",

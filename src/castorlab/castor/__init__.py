@@ -9,4 +9,6 @@ Modules, in the order data flows through them:
 - :mod:`~castorlab.castor.loads`: the quasi-static equilibrium and the loads on vehicle and bearings.
 - :mod:`~castorlab.castor.cosine`: the cosine approximation and how far it is off.
 - :mod:`~castorlab.castor.swivel`: the steady swivel angle and the no-slip swivel rate.
+- :mod:`~castorlab.castor.wedge`: the wedge adapter that sets cant and rake, and how to turn it
+  (its solid model is at the edge, in :mod:`castorlab.cad`).
 """
