@@ -19,6 +19,7 @@ COMMANDS = {
     "design": ("castorlab.cli.design", "cant (and rake) that lets a vehicle be pushed from a handle"),
     "simulate": ("castorlab.cli.simulate", "push a vehicle over time: path, heading, caregiver effort"),
     "stability": ("castorlab.cli.stability", "eigenvalues of straight running against speed and cant"),
+    "wedge": ("castorlab.cli.wedge", "the wedge adapter that sets cant and rake, as STEP, STL or 3MF"),
     "analyze": ("castorlab.cli.analyze", "analyze a castor-rig or wheelchair dataset (manifest + CSV/Parquet)"),
     "report": ("castorlab.cli.report", "the main job: one HTML report with figures, CSVs and a summary"),
 }

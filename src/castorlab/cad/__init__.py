@@ -1,0 +1,21 @@
+"""Solid models at the edge: the wedge adapter as STEP, STL and 3MF (build123d, optional).
+
+- :mod:`~castorlab.cad.patterns`: bolt patterns (``"4x M8 on 80x60mm"``), pure Python.
+- :mod:`~castorlab.cad.wedge_model`: the wedge's solid, its export and read-back checks.
+
+The geometry (wedge angle, thick side, turning one wedge) is in the numeric
+core, :mod:`castorlab.castor.wedge`, which never imports this package.
+build123d is imported when a solid is built: ``pip install "castorlab[cad]"``;
+without it :class:`~castorlab.MissingDependencyError` names the extra.
+"""
+
+from .patterns import BoltPattern, parse_pattern
+
+__all__ = ["BoltPattern", "parse_pattern", "WedgeModel", "wedge_model"]
+
+
+def __getattr__(name):
+    if name in ("WedgeModel", "wedge_model"):
+        from . import wedge_model as module
+        return getattr(module, name)
+    raise AttributeError(f"module 'castorlab.cad' has no attribute {name!r}")

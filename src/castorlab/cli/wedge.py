@@ -1,0 +1,72 @@
+"""``castorlab wedge``: the wedge adapter that sets the design's cant and rake, as STEP, STL or 3MF."""
+
+from __future__ import annotations
+
+from ._options import add_design_arguments, build_castor
+
+
+def add_arguments(parser) -> None:
+    add_design_arguments(parser, sweep=False)
+    group = parser.add_argument_group("the part")
+    group.add_argument("--plate", required=True, metavar="PATTERN",
+                       help="the castor top plate's bolt pattern, e.g. '4x M8 on 80x60mm' (rectangle, first size "
+                            "forward) or '4x M6 on 70mm circle'; its holes run along the swivel axis")
+    group.add_argument("--mount", metavar="PATTERN",
+                       help="the mount's bolt pattern (vertical holes); default: the plate's pattern turned by "
+                            "--mount-rotation")
+    group.add_argument("--mount-rotation", dest="mount_rotation", default="45deg", metavar="X",
+                       help="turn of the default mount pattern against the plate's (default 45deg)")
+    group.add_argument("--diameter", metavar="X", help="disc diameter (m or e.g. 130mm; default: the least that fits)")
+    group.add_argument("--min-thickness", dest="min_thickness", metavar="X",
+                       help="thickness at the thin side (m or e.g. 10mm; default: the least the counterbores allow)")
+    group.add_argument("--counterbore-depth", dest="counterbore_depth", metavar="X",
+                       help="depth of all counterbores (default: bolt head height + 0.5 mm; 0 for none)")
+    group.add_argument("--no-engrave", dest="engrave", action="store_false",
+                       help="leave out the engraved forward arrow and angles")
+    group.add_argument("--tolerance", default="0.01mm", metavar="X",
+                       help="largest distance of the STL/3MF mesh from the exact surface (default 0.01mm)")
+    parser.add_argument("--output", "-o", default="wedge.step", metavar="FILE",
+                        help="output file: .step/.stp (CAD), .stl or .3mf (printing); default wedge.step")
+
+
+def run(args) -> int:
+    import math
+    import os
+    import tempfile
+
+    from castorlab.cad.patterns import parse_pattern
+    from castorlab.cad.wedge_model import export_format
+    from castorlab.units import parse_quantity
+
+    export_format(args.output)  # a bad suffix fails before the CAD kernel loads
+    castor = build_castor(args, sweep=False)
+    options = {}
+    if args.counterbore_depth is not None:
+        options["counterbore_depth"] = parse_quantity(args.counterbore_depth, "length", "--counterbore-depth")
+    plate = parse_pattern(args.plate, "--plate", **options)
+    mount = parse_pattern(args.mount, "--mount", **options) if args.mount else None
+    lengths = {name: parse_quantity(getattr(args, name), "length", "--" + name.replace("_", "-"))
+               for name in ("diameter", "min_thickness") if getattr(args, name) is not None}
+    tolerance = parse_quantity(args.tolerance, "length", "--tolerance")
+
+    from castorlab.cad.wedge_model import wedge_model
+
+    model = wedge_model(castor.cant, castor.rake, plate=plate, mount=mount,
+                        mount_rotation=parse_quantity(args.mount_rotation, "angle", "--mount-rotation"),
+                        engrave=args.engrave, **lengths)
+    directory = os.path.dirname(os.path.abspath(args.output))
+    suffix = os.path.splitext(args.output)[1]
+    handle, temporary = tempfile.mkstemp(dir=directory, prefix=".castorlab-", suffix=suffix)
+    os.close(handle)
+    try:
+        model.export(temporary, tolerance=tolerance)
+        os.replace(temporary, args.output)
+    finally:
+        if os.path.exists(temporary):
+            os.unlink(temporary)
+    w = model.wedge
+    print(f"wrote {args.output}: wedge {math.degrees(w.wedge_angle):.2f} deg, thick side "
+          f"{math.degrees(w.thick_side):.1f} deg from forward (counter-clockwise from above), "
+          f"{model.diameter * 1e3:g} mm across, {model.min_thickness * 1e3:.3g} to {model.max_thickness * 1e3:.3g} mm "
+          f"thick, plate {model.plate.text}, mount {model.mount.text}")
+    return 0
