@@ -15,6 +15,17 @@ def main():
     castor = Castor.preset("reference-treadmill").replace(cant=0.3, rake=0.1, name="conventions")
     draw_castor(castor, np.radians(40.0)).savefig(HERE / "conventions.png", dpi=110)
     print(f"wrote {HERE / 'conventions.png'}")
+    wedge_figure()
+
+
+def wedge_figure():
+    """docs/wedge.png: the wedge adapter (needs build123d: pip install -e ".[cad]")."""
+    from castorlab.cad.picture import draw_wedge
+    from castorlab.cad.wedge_model import wedge_model
+
+    model = wedge_model(0.1, 0.05, plate="4x M8 on 80x60mm")
+    draw_wedge(model).savefig(HERE / "wedge.png", dpi=110)
+    print(f"wrote {HERE / 'wedge.png'}")
 
 
 if __name__ == "__main__":
