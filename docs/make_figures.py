@@ -21,7 +21,7 @@ def main():
 def wedge_figure():
     """docs/wedge.png: the wedge adapter (needs build123d: pip install -e ".[cad]")."""
     from castorlab.cad.picture import draw_wedge
-    from castorlab.cad.wedge_model import wedge_model
+    from castorlab.cad.solid import wedge_model
 
     model = wedge_model(0.1, 0.05, plate="4x M8 on 80x60mm")
     draw_wedge(model).savefig(HERE / "wedge.png", dpi=110)

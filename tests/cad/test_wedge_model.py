@@ -17,7 +17,7 @@ from castorlab.errors import MissingDependencyError, ParameterError
 
 pytest.importorskip("build123d", reason="the CAD checks need build123d (pip install -e '.[test]')")
 
-from castorlab.cad.wedge_model import (  # noqa: E402
+from castorlab.cad.solid import (  # noqa: E402
     hole_axes, measure_faces, read_solid, read_stl, wedge_model)
 
 pytestmark = pytest.mark.slow
@@ -180,29 +180,24 @@ def test_thickest_point_of_the_solid_is_at_the_thick_side(blank, engraved):
 
 
 def test_3mf_is_a_valid_closed_mesh(engraved, tmp_path):
-    import build123d
+    lib3mf = pytest.importorskip("lib3mf")              # the 3MF library build123d's Mesher uses
 
     path = tmp_path / "wedge.3mf"
     assert engraved.export(path) == "3mf"
     with zipfile.ZipFile(path) as archive:
-        model_xml = archive.read("3D/3dmodel.model").decode()
         assert {"[Content_Types].xml", "_rels/.rels"} <= set(archive.namelist())
-    assert 'unit="millimeter"' in model_xml
-    with pytest.warns(None) if False else _no_warning():   # lib3mf warns when the mesh is not manifold
-        shapes = build123d.Mesher().read(path)
-    assert len(shapes) == 1
-    assert shapes[0].volume * 1e-9 == pytest.approx(analytic_volume(engraved), rel=2e-4)
-
-
-class _no_warning:
-    def __enter__(self):
-        import warnings
-        self._catch = warnings.catch_warnings()
-        self._catch.__enter__()
-        warnings.simplefilter("error")
-
-    def __exit__(self, *exc):
-        return self._catch.__exit__(*exc)
+        assert 'unit="millimeter"' in archive.read("3D/3dmodel.model").decode()
+    model = lib3mf.get_wrapper().CreateModel()
+    model.QueryReader("3mf").ReadFromFile(str(path))
+    objects = model.GetMeshObjects()
+    assert objects.Count() == 1
+    objects.MoveNext()
+    mesh = objects.GetCurrentMeshObject()
+    assert mesh.IsValid() and mesh.IsManifoldAndOriented()
+    vertices = np.array([v.Coordinates[0:3] for v in mesh.GetVertices()], dtype=float) * 1e-3
+    triangles = np.array([t.Indices[0:3] for t in mesh.GetTriangleIndices()], dtype=np.int64)
+    assert len(triangles) > 1000
+    assert mesh_volume(vertices, triangles) == pytest.approx(analytic_volume(engraved), rel=2e-4)
 
 
 def test_flat_spacer_and_summary():
@@ -236,7 +231,7 @@ def test_bad_suffix_and_arrays(engraved, tmp_path):
 
 def test_missing_build123d_names_the_extra():
     code = ("import sys\nsys.modules['build123d'] = None\n"
-            "from castorlab.cad.wedge_model import wedge_model\nfrom castorlab.cli import main\n"
+            "from castorlab.cad.solid import wedge_model\nfrom castorlab.cli import main\n"
             "try:\n    wedge_model(0.1, plate='4x M8 on 80x60mm')\n"
             "except ImportError as error:\n    print(type(error).__name__, error)\n"
             "sys.exit(main(['wedge', '--plate', '4x M8 on 80x60mm', '-o', 'x.stl']))\n")

@@ -84,6 +84,7 @@ def test_published_wedges_and_signs():
     assert wedge(-0.1).thick_side == pytest.approx(math.pi / 2, abs=1e-15)
     # positive rake tilts it forward: thick side at the front
     assert wedge(0.0, 0.1).thick_side == 0.0 and wedge(0.0, -0.1).thick_side == pytest.approx(math.pi)
+    assert wedge(0.0, -0.0).thick_side == 0.0 and wedge(-0.0, -0.0).thick_side == 0.0
     flat = wedge(0.0, 0.0)
     assert flat.wedge_angle == 0.0 and flat.thick_side == 0.0 and math.copysign(1, flat.thick_side) == 1
     assert list(flat.axis) == [0.0, 0.0, 1.0]
@@ -158,6 +159,8 @@ def test_broadcasting_and_validation():
         wedge_from_angle(-0.1, 0.0)
     with pytest.raises(ParameterTypeError):
         wedge("0.1")
+    with pytest.raises(ParameterError, match=r"cant \(3,\) and rake \(2,\) do not broadcast"):
+        wedge(np.zeros(3), np.zeros(2))
     with pytest.raises(ParameterError, match="diameter"):
         wedge(0.1).thickness_rise(0.0)
 

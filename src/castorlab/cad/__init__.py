@@ -1,7 +1,8 @@
 """Solid models at the edge: the wedge adapter as STEP, STL and 3MF (build123d, optional).
 
 - :mod:`~castorlab.cad.patterns`: bolt patterns (``"4x M8 on 80x60mm"``), pure Python.
-- :mod:`~castorlab.cad.wedge_model`: the wedge's solid, its export and read-back checks.
+- :mod:`~castorlab.cad.solid`: the wedge's solid (:func:`wedge_model`), its export and read-back checks.
+- :mod:`~castorlab.cad.picture`: a Matplotlib picture of the part.
 
 The geometry (wedge angle, thick side, turning one wedge) is in the numeric
 core, :mod:`castorlab.castor.wedge`, which never imports this package.
@@ -16,6 +17,6 @@ __all__ = ["BoltPattern", "parse_pattern", "WedgeModel", "wedge_model"]
 
 def __getattr__(name):
     if name in ("WedgeModel", "wedge_model"):
-        from . import wedge_model as module
-        return getattr(module, name)
+        from . import solid
+        return getattr(solid, name)
     raise AttributeError(f"module 'castorlab.cad' has no attribute {name!r}")

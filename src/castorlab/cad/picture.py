@@ -37,8 +37,8 @@ def draw_wedge(model, *, tolerance: float = 0.05e-3, figure=None):
 
     Parameters
     ----------
-    model : castorlab.cad.wedge_model.WedgeModel
-        The part, as built by :func:`~castorlab.cad.wedge_model.wedge_model`.
+    model : castorlab.cad.solid.WedgeModel
+        The part, as built by :func:`~castorlab.cad.solid.wedge_model`.
     tolerance : float, m, optional
         Mesh tolerance of the picture (default 0.05 mm).
     figure : matplotlib.figure.Figure, optional

@@ -211,13 +211,13 @@ def wedge(cant, rake=0.0) -> Wedge:
     """
     cant = check_array("cant", cant, "angle")
     rake = check_array("rake", rake, "angle")
-    cant, rake = np.broadcast_arrays(cant, rake) if np.ndim(cant) or np.ndim(rake) else (cant, rake)
+    cant, rake = _broadcast("cant", cant, "rake", rake)
     sx, cx = np.sin(cant), np.cos(cant)
     sy, cy = np.sin(rake), np.cos(rake)
     w = (sy, -sx * cy, cx * cy)
     theta = np.arctan2(np.hypot(w[0], w[1]), w[2])
-    psi = np.arctan2(w[1], w[0])
-    return _result(cant, rake, theta, _wrap(psi), w)
+    psi = np.where(theta == 0.0, 0.0, _wrap(np.arctan2(w[1], w[0])))  # a flat spacer has no thick side
+    return _result(cant, rake, theta, psi, w)
 
 
 def wedge_from_angle(wedge_angle, thick_side) -> Wedge:
@@ -245,13 +245,23 @@ def wedge_from_angle(wedge_angle, thick_side) -> Wedge:
     """
     theta = _check_wedge_angle(wedge_angle)
     psi = check_array("thick_side", thick_side)
-    theta, psi = np.broadcast_arrays(theta, psi) if np.ndim(theta) or np.ndim(psi) else (theta, psi)
+    theta, psi = _broadcast("wedge_angle", theta, "thick_side", psi)
     st, ct = np.sin(theta), np.cos(theta)
     w = (st * np.cos(psi), st * np.sin(psi), ct + 0.0 * psi)
     cant = np.arctan2(-w[1], w[2])
     rake = np.arctan2(w[0], np.hypot(w[1], w[2]))
     psi = np.where(theta == 0.0, 0.0, _wrap(psi))
     return _result(cant, rake, theta, psi, w)
+
+
+def _broadcast(first_name, first, second_name, second):
+    if not (np.ndim(first) or np.ndim(second)):
+        return first, second
+    try:
+        return np.broadcast_arrays(first, second)
+    except ValueError:
+        raise ParameterError(f"{first_name} {np.shape(first)} and {second_name} {np.shape(second)} do not "
+                             "broadcast together") from None
 
 
 def _check_wedge_angle(wedge_angle):

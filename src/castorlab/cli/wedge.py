@@ -35,7 +35,7 @@ def run(args) -> int:
     import tempfile
 
     from castorlab.cad.patterns import parse_pattern
-    from castorlab.cad.wedge_model import export_format
+    from castorlab.cad.solid import export_format
     from castorlab.units import parse_quantity
 
     export_format(args.output)  # a bad suffix fails before the CAD kernel loads
@@ -49,7 +49,7 @@ def run(args) -> int:
                for name in ("diameter", "min_thickness") if getattr(args, name) is not None}
     tolerance = parse_quantity(args.tolerance, "length", "--tolerance")
 
-    from castorlab.cad.wedge_model import wedge_model
+    from castorlab.cad.solid import wedge_model
 
     model = wedge_model(castor.cant, castor.rake, plate=plate, mount=mount,
                         mount_rotation=parse_quantity(args.mount_rotation, "angle", "--mount-rotation"),

@@ -38,7 +38,7 @@ from ..validation import check_array
 from .patterns import BoltPattern, parse_pattern
 
 __all__ = ["WedgeModel", "wedge_model", "FORMATS", "MIN_WALL", "MIN_THICKNESS", "export_format", "read_solid",
-           "measure_faces", "hole_axes", "read_stl", "write_3mf"]
+           "measure_faces", "hole_axes", "merge_vertices", "read_stl", "write_stl", "write_3mf"]
 
 #: file suffix -> format written by :meth:`WedgeModel.export`
 FORMATS = {".step": "step", ".stp": "step", ".stl": "stl", ".3mf": "3mf"}
@@ -152,8 +152,9 @@ class WedgeModel:
         """Write the part; the format follows the suffix (.step/.stp, .stl, .3mf).
 
         STEP holds the exact B-rep (mm). STL (binary) and 3MF hold the same
-        mesh, made with an *absolute* tolerance (build123d's own exporters
-        mesh with one relative to each edge's size).
+        mesh (mm), made with an *absolute* tolerance (build123d's own
+        exporters mesh with one relative to each edge's size) and with each
+        point once, so the files are closed meshes.
 
         Parameters
         ----------
@@ -176,12 +177,9 @@ class WedgeModel:
         if fmt == "step":
             ok = bd.export_step(self.solid, path, unit=bd.Unit.MM)
         elif fmt == "stl":
-            from OCP.StlAPI import StlAPI_Writer
-
-            self.mesh(tolerance, angular_tolerance)
-            writer = StlAPI_Writer()
-            writer.ASCIIMode = False
-            ok = writer.Write(self.solid.wrapped, path)
+            vertices, triangles = self.mesh(tolerance, angular_tolerance)
+            write_stl(path, vertices * 1e3, triangles)
+            ok = True
         else:
             vertices, triangles = self.mesh(tolerance, angular_tolerance)
             write_3mf(path, vertices * 1e3, triangles, name="castorlab wedge adapter")
@@ -203,8 +201,9 @@ class WedgeModel:
         Returns
         -------
         tuple of ndarray
-            ``(vertices, triangles)``, triangles oriented outward; vertices
-            shared between faces appear once per face.
+            ``(vertices, triangles)``, triangles oriented outward. Each point
+            appears once: the faces' nodes on a shared edge are merged (on
+            the glyphs' B-spline faces they differ by up to about 1e-12 m).
         """
         from OCP.BRepMesh import BRepMesh_IncrementalMesh
         from OCP.BRepTools import BRepTools
@@ -214,8 +213,9 @@ class WedgeModel:
         BRepTools.Clean_s(self.solid.wrapped)
         BRepMesh_IncrementalMesh(self.solid.wrapped, tolerance, False, angular_tolerance, True)
         vertices, triangles = self.solid.tessellate(tolerance, angular_tolerance)  # reuses that mesh
-        return (np.array([tuple(v) for v in vertices], dtype=float) * 1e-3,
-                np.array(triangles, dtype=np.int64).reshape(-1, 3))
+        return merge_vertices(np.array([tuple(v) for v in vertices], dtype=float) * 1e-3,
+                              np.array(triangles, dtype=np.int64).reshape(-1, 3))
+
 
     def summary_rows(self) -> list[tuple[str, float, str]]:
         """The part's parameters as ``(label, value, unit)`` rows (the wedge's first).
@@ -231,6 +231,41 @@ class WedgeModel:
                  ("wedge: thickness at the thick side", self.max_thickness, "m"),
                  ("wedge: volume", self.analytic_volume, "m^3")]
         return rows
+
+
+def merge_vertices(vertices, triangles, tolerance: float = 1e-9):
+    """Merge vertices closer than ``tolerance`` and drop the triangles that collapse.
+
+    Parameters
+    ----------
+    vertices : ndarray (n, 3)
+        Vertex coordinates (m).
+    triangles : ndarray (m, 3)
+        Vertex indices.
+    tolerance : float, m, optional
+        Points closer than this are one (default 1e-9 m, far below any mesh tolerance).
+
+    Returns
+    -------
+    tuple of ndarray
+        The merged vertices and the re-indexed triangles.
+    """
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+    from scipy.spatial import cKDTree
+
+    pairs = cKDTree(vertices).query_pairs(tolerance, output_type="ndarray")
+    n = len(vertices)
+    graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(n, n)) if len(pairs) else \
+        coo_matrix((n, n))
+    _, label = connected_components(graph, directed=False)
+    first = np.full(label.max() + 1, -1)
+    first[label[::-1]] = np.arange(n)[::-1]       # the first vertex of each group represents it
+    merged = vertices[first]
+    triangles = label[triangles]
+    keep = (triangles[:, 0] != triangles[:, 1]) & (triangles[:, 1] != triangles[:, 2]) & \
+        (triangles[:, 2] != triangles[:, 0])
+    return merged, triangles[keep]
 
 
 def export_format(path) -> str:
@@ -609,6 +644,30 @@ def hole_axes(shape, radius: float):
     return np.array(points).reshape(-1, 3), np.array(directions).reshape(-1, 3)
 
 
+def write_stl(path, vertices, triangles) -> None:
+    """Write a triangle mesh as a binary STL file.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        Output file.
+    vertices : ndarray (n, 3)
+        Vertex coordinates (the file has no units; castorlab writes mm).
+    triangles : ndarray (m, 3)
+        Vertex indices, counter-clockwise seen from outside.
+    """
+    corners = np.asarray(vertices, dtype=float)[np.asarray(triangles)]
+    normals = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
+    normals /= np.maximum(np.linalg.norm(normals, axis=1, keepdims=True), 1e-300)
+    record = np.dtype([("normal", "<f4", 3), ("corners", "<f4", (3, 3)), ("attribute", "<u2")])
+    data = np.zeros(len(corners), dtype=record)
+    data["normal"], data["corners"] = normals, corners
+    with open(path, "wb") as stream:
+        stream.write(b"castorlab wedge adapter, binary STL, mm".ljust(80, b" "))
+        stream.write(np.uint32(len(data)).tobytes())
+        stream.write(data.tobytes())
+
+
 def write_3mf(path, vertices, triangles, *, name: str = "part") -> None:
     """Write a triangle mesh as a 3MF file (core specification, millimeters).
 
@@ -617,7 +676,7 @@ def write_3mf(path, vertices, triangles, *, name: str = "part") -> None:
     path : str or os.PathLike
         Output file.
     vertices : ndarray (n, 3), mm
-        Vertex coordinates; equal vertices are merged.
+        Vertex coordinates; vertices closer than 1e-6 mm are merged.
     triangles : ndarray (m, 3)
         Vertex indices, counter-clockwise seen from outside.
     name : str, optional
@@ -626,11 +685,8 @@ def write_3mf(path, vertices, triangles, *, name: str = "part") -> None:
     import zipfile
     from xml.sax.saxutils import quoteattr
 
-    unique, inverse = np.unique(np.asarray(vertices, dtype=float), axis=0, return_inverse=True)
-    triangles = inverse.reshape(-1)[np.asarray(triangles).reshape(-1)].reshape(-1, 3)
-    triangles = triangles[(triangles[:, 0] != triangles[:, 1]) & (triangles[:, 1] != triangles[:, 2])
-                          & (triangles[:, 2] != triangles[:, 0])]
-    vertex_xml = "".join(f'<vertex x="{x:.9g}" y="{y:.9g}" z="{z:.9g}"/>' for x, y, z in unique)
+    unique, triangles = merge_vertices(np.asarray(vertices, dtype=float), np.asarray(triangles), 1e-6)
+    vertex_xml = "".join(f'<vertex x="{x:.12g}" y="{y:.12g}" z="{z:.12g}"/>' for x, y, z in unique)
     triangle_xml = "".join(f'<triangle v1="{a}" v2="{b}" v3="{c}"/>' for a, b, c in triangles)
     model = ('<?xml version="1.0" encoding="UTF-8"?>\n'
              '<model unit="millimeter" xml:lang="en-US" '
