@@ -179,6 +179,37 @@ def test_thickest_point_of_the_solid_is_at_the_thick_side(blank, engraved):
         assert np.hypot(vertices[:, 0], vertices[:, 1]).max() == pytest.approx(model.diameter / 2, rel=1e-9)
 
 
+def test_engraved_arrow_points_forward(engraved):
+    """The engraving's floor (a plane 0.6 mm inside the bottom face): the arrow's head, its widest
+    part, is at its forward end, forward being b1 seen from above."""
+    vertices, triangles = engraved.mesh(0.05e-3)
+    axis = engraved.wedge.axis
+    corners = vertices[triangles]
+    normals = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
+    normals /= np.linalg.norm(normals, axis=1, keepdims=True)
+    height = corners.mean(axis=1) @ axis + engraved.center_thickness * axis[2]   # above the bottom plane
+    floor = (np.abs(normals @ axis + 1) < 1e-6) & (np.abs(height - engraved.engraving_depth) < 1e-9)
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    used = triangles[floor]                            # the floor's pieces: the arrow and each glyph
+    edges = np.concatenate([used[:, [0, 1]], used[:, [1, 2]]])
+    graph = coo_matrix((np.ones(len(edges)), (edges[:, 0], edges[:, 1])), shape=(len(vertices),) * 2)
+    _, piece = connected_components(graph, directed=False)
+    forward = np.array([1.0, 0.0, -axis[0] / axis[2]])
+    forward /= np.linalg.norm(forward)
+    side = np.cross(-axis, forward)                   # the sketch's y: the arrow lies above the text
+    index = np.unique(used)
+    top = index[np.argmax(vertices[index] @ side)]
+    arrow = index[piece[index] == piece[top]]
+    x, y = vertices[arrow] @ forward, vertices[arrow] @ side
+    assert x.max() - x.min() > 0.02                    # an arrow several cm long
+    head = y[x > x.min() + 0.7 * (x.max() - x.min())]
+    tail = y[x < x.min() + 0.2 * (x.max() - x.min())]
+    assert np.ptp(head) > 2.5 * np.ptp(tail)
+    assert forward[0] > 0.99 and abs(forward[1]) < 1e-15
+
+
 def test_3mf_is_a_valid_closed_mesh(engraved, tmp_path):
     lib3mf = pytest.importorskip("lib3mf")              # the 3MF library build123d's Mesher uses
 
