@@ -25,6 +25,17 @@ def main():
     run = simulate_towed_castor(vertical, 2.0, kick=0.2, duration=2.0, sample_rate=500.0, **case)
     plot_towed_run(run, speed=2.0).savefig(HERE / "shimmy_run.png", dpi=100)
     print(f"wrote {HERE / 'shimmy_chart.png'} and {HERE / 'shimmy_run.png'}")
+    wedge_figure()
+
+
+def wedge_figure():
+    """docs/wedge.png: the wedge adapter (needs build123d: pip install -e ".[cad]")."""
+    from castorlab.cad.picture import draw_wedge
+    from castorlab.cad.solid import wedge_model
+
+    model = wedge_model(0.1, 0.05, plate="4x M8 on 80x60mm")
+    draw_wedge(model).savefig(HERE / "wedge.png", dpi=110)
+    print(f"wrote {HERE / 'wedge.png'}")
 
 
 if __name__ == "__main__":

@@ -35,8 +35,9 @@ ALLOWED = {
     "castor": {"base", "castor"},
     "vehicle": {"base", "castor", "vehicle"},
     "trials": {"base", "castor", "vehicle", "trials"},
-    "report": {"base", "castor", "vehicle", "trials", "report"},
-    "cli": {"base", "castor", "vehicle", "trials", "report", "cli"},
+    "report": {"base", "castor", "vehicle", "trials", "report", "cad"},
+    "cad": {"base", "castor", "cad"},  # an edge beside report: the wedge's solid model
+    "cli": {"base", "castor", "vehicle", "trials", "report", "cad", "cli"},
 }
 #: group -> third-party top-level packages it must never import
 FORBIDDEN_THIRD_PARTY = {
@@ -46,7 +47,7 @@ FORBIDDEN_THIRD_PARTY = {
     "trials": {"matplotlib"},
 }
 #: optional or slow dependencies: only ever imported inside the function that needs them
-LAZY_ONLY = {"matplotlib", "pyarrow", "pandas"}
+LAZY_ONLY = {"matplotlib", "pyarrow", "pandas", "build123d", "OCP"}
 
 
 @dataclass(frozen=True)

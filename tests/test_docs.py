@@ -35,7 +35,7 @@ VEHICLE_REASON = "vehicle docstrings: being rewritten on branch vehicle"
 
 #: unit symbols that may close an entry's type line or open its description
 UNITS = ("rad", "deg", "m", "mm", "N", "N m", "m/s", "s", "Hz", "1/s", "kg", "kg m^2", "rad/s", "m/s^2",
-         "N s/m", "N m/rad", "N m s/rad", "1/rad", "1/m", "W", "1", "SI")
+         "N s/m", "N m/rad", "N m s/rad", "1/rad", "1/m", "W", "1", "SI", "m^2", "m^3")
 #: words that say an entry has no unit (or speak of its unit)
 UNITLESS = re.compile(r"\b(dimensionless|coefficients?|fractions?|shares?|ratios?|counts?|number of|index|statistic|"
                       r"p-value|bool|units?|rotation)\b")
