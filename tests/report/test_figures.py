@@ -15,7 +15,8 @@ from castorlab.report.data import REPORT_CANTS, ReportContext, SummaryRow, repor
 from castorlab.report.document import compute_report
 from castorlab.report.figures import (BENDING_MOMENT, DESIGN_CHART, FIGURES, FREE_MOMENT_VS_TURN_RADIUS,
                                       HEIGHT_VS_SWIVEL, LATERAL_FORCE_VS_LOAD, LATERAL_FORCE_VS_SWIVEL, RIG_ANALYSIS,
-                                      SECTIONS, TRAJECTORIES, WHEELCHAIR_PULL_FORCE, FigureSpec)
+                                      SECTIONS, TRAJECTORIES, WEDGE, WHEELCHAIR_PULL_FORCE, FigureSpec,
+                                      SummarySpec)
 from castorlab.trials.analysis import analyze
 from castorlab.trials.io import read_dataset
 from castorlab.vehicle.model import Vehicle
@@ -57,7 +58,9 @@ def test_each_figure_name_is_written_once_in_the_package():
 
 def test_sections_apply_to_the_data_they_need():
     plain = ReportContext(castor=CASTOR, vehicle=CHAIR)
-    assert [s.name for s in SECTIONS if s.applies(plain)] == [s.name for s in FIGURES[:-1]]
+    assert ([s.name for s in SECTIONS if s.applies(plain) and isinstance(s, FigureSpec)]
+            == [s.name for s in FIGURES[:-1]])
+    assert WEDGE.applies(plain)
     assert not RIG_ANALYSIS.applies(plain) and not WHEELCHAIR_PULL_FORCE.applies(plain)
     assert plain.rolling_resistance == 0.025
 
@@ -66,7 +69,7 @@ def test_the_summary_is_the_sections_rows_in_order(report):
     expected = []
     for section in SECTIONS:
         if section.applies(report.context):
-            expected.extend(section.compute(report.context) if section is RIG_ANALYSIS else
+            expected.extend(section.compute(report.context) if isinstance(section, SummarySpec) else
                             dict(report.figures)[section].rows)
     assert [row.quantity for row in report.rows] == [row.quantity for row in expected]
     assert all(isinstance(row, SummaryRow) and type(row.value) is float and row.unit for row in report.rows)
@@ -244,3 +247,15 @@ def test_a_new_figure_is_one_more_spec(tmp_path):
     assert "A made-up figure." in page and "data-value='0.05'" in page
     assert (tmp_path / "fig9_trail.csv").read_text() == "x\n0.0\n1.0\n2.0\n"
     assert (tmp_path / "summary.csv").read_text() == 'quantity,value,unit,how\n"trail",0.05,"m","Castor.trail"\n'
+
+
+def test_the_wedge_rows_tilt_a_vertical_mount_to_the_designed_axis():
+    # the wedge angle is the angle between b3 and the designed swivel axis w = Rx(cant) Ry(rake) b3
+    context = ReportContext(castor=CASTOR, vehicle=CHAIR)
+    rows = {row.quantity: row.value for row in WEDGE.compute(context)}
+    cant = context.chair.designed_cant
+    assert rows["wedge: cant"] == pytest.approx(cant)
+    axis = CASTOR.replace(cant=cant).kinematics(0.0).w
+    assert rows["wedge: wedge angle"] == pytest.approx(np.arccos(axis[2]), rel=1e-12)
+    # positive cant tilts the top toward the right: the thick side is at -90 deg from forward
+    assert rows["wedge: thick side from forward, counter-clockwise from above"] == pytest.approx(-np.pi / 2)

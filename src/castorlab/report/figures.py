@@ -32,7 +32,7 @@ from .vehicle_api import (DURATION, SPEED, design_chart_for, largest_eigenvalue_
 __all__ = ["FigureSpec", "SummarySpec", "CosineComparison", "CantCurves", "ChartData", "RunsData",
            "ConditionsData", "LATERAL_FORCE_VS_SWIVEL", "LATERAL_FORCE_VS_LOAD", "HEIGHT_VS_SWIVEL",
            "BENDING_MOMENT", "DESIGN_CHART", "FREE_MOMENT_VS_TURN_RADIUS", "TRAJECTORIES", "RIG_ANALYSIS",
-           "WHEELCHAIR_PULL_FORCE", "ShimmyData", "SHIMMY_CASE", "SHIMMY", "SECTIONS", "FIGURES"]
+           "WHEELCHAIR_PULL_FORCE", "ShimmyData", "SHIMMY_CASE", "SHIMMY", "WEDGE", "SECTIONS", "FIGURES"]
 
 #: line colors of the report's cants, in order (gray: the vertical axis)
 COLORS = ("tab:gray", "tab:blue", "tab:green", "tab:orange", "tab:red")
@@ -551,6 +551,26 @@ WHEELCHAIR_PULL_FORCE = FigureSpec(
     applies=lambda context: context.wheelchair is not None)
 
 
+# ---------------------------------------------------------------------- the wedge adapter
+def _wedge_rows(context: ReportContext) -> tuple:
+    import math
+
+    from ..castor.wedge import wedge
+
+    cant = context.chair.designed_cant
+    if not np.isfinite(cant):
+        return ()
+    part = wedge(cant, float(np.asarray(context.castor.rake).ravel()[0]))
+    return tuple(SummaryRow(label, value, unit, f"castorlab.wedge ({math.degrees(value):.2f} deg); "
+                            "print it with castorlab wedge --plate ...")
+                 for label, value, unit in part.summary_rows() if unit == "rad")
+
+
+#: rows of the wedge that sets the designed cant (and the castor's rake) on a vertical mount
+WEDGE = SummarySpec(name="wedge adapter", title="the wedge that tilts a vertical mount to the designed cant",
+                    compute=_wedge_rows)
+
+
 # ---------------------------------------------------------------------- figure 7 (shimmy)
 @dataclass(frozen=True, eq=False, kw_only=True)
 class ShimmyData(FigureData):
@@ -605,6 +625,6 @@ SHIMMY = FigureSpec(
 
 #: the report's sections, in the order of the summary table
 SECTIONS = (LATERAL_FORCE_VS_SWIVEL, LATERAL_FORCE_VS_LOAD, HEIGHT_VS_SWIVEL, BENDING_MOMENT, DESIGN_CHART,
-            FREE_MOMENT_VS_TURN_RADIUS, TRAJECTORIES, SHIMMY, RIG_ANALYSIS, WHEELCHAIR_PULL_FORCE)
+            FREE_MOMENT_VS_TURN_RADIUS, TRAJECTORIES, WEDGE, SHIMMY, RIG_ANALYSIS, WHEELCHAIR_PULL_FORCE)
 #: the report's figures, in order
 FIGURES = tuple(section for section in SECTIONS if isinstance(section, FigureSpec))
