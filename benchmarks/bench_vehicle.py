@@ -14,7 +14,7 @@ import sys
 
 import numpy as np
 
-from castorlab.vehicle.simulate import Caregiver, simulate
+from castorlab.vehicle.simulate import simulate
 from castorlab.vehicle.model import Handle, Vehicle
 from castorlab.vehicle.cant_design import design_chart, zero_moment_cant
 
@@ -28,10 +28,10 @@ def main(argv=None):
     t_design = best_time(lambda: zero_moment_cant(poc), 10)
     offsets, fractions = np.linspace(0.05, 0.6, 50), np.linspace(0.05, 0.5, 50)
     t_chart = best_time(lambda: design_chart(poc, offsets, fractions), 3)
-    t_scalar = best_time(lambda: [zero_moment_cant(poc, Handle("bar", 0.0, -o)) for o in offsets], 1) / 50
-    simulate(poc, Caregiver(), 1.0)
-    t_sim3 = best_time(lambda: simulate(poc, Caregiver(), 60.0), 3)
-    t_sim4 = best_time(lambda: simulate(four, Caregiver(handle="rear-left"), 60.0), 3)
+    t_scalar = best_time(lambda: [zero_moment_cant(poc, handle=Handle("bar", 0.0, -o)) for o in offsets], 1) / 50
+    simulate(poc, duration=1.0)
+    t_sim3 = best_time(lambda: simulate(poc, duration=60.0), 3)
+    t_sim4 = best_time(lambda: simulate(four, handle="rear-left", duration=60.0), 3)
     rows = [
         ("straight-line cant design (3-wheel chair)", f"{t_design * 1e3:.1f} ms"),
         ("design chart 50 offsets x 50 load fractions", f"{t_chart:.3f} s"),

@@ -19,7 +19,7 @@ castor = castorlab.Castor.preset("reference-treadmill")
 castor.loads(np.linspace(-3, 3, 7), 60.0, 0.025)
 castor.height_range(); castor.steady_swivel(0.45, 0.0, 2.0)
 chair = Vehicle.preset("proof-of-concept-3-wheel")
-zero_moment_cant(chair); simulate(chair, Caregiver(), 2.0)
+zero_moment_cant(chair); simulate(chair, caregiver=Caregiver(), duration=2.0)
 analyze(read_dataset(sys.argv[1]))
 try:
     from castorlab.report.plots import draw_castor

@@ -28,11 +28,13 @@ KINDS: dict[str, dict[str, float]] = {
     "frequency": {"Hz": 1.0, "kHz": 1e3},
     "moment": {"Nm": 1.0, "N*m": 1.0, "N.m": 1.0, "N m": 1.0},
     "inertia": {"kg*m^2": 1.0, "kgm2": 1.0},
+    "stiffness": {"N/m": 1.0, "kN/m": 1e3, "N/mm": 1e3},
     "dimensionless": {"": 1.0, "%": 1e-2},
 }
 
 _SI_SYMBOL = {"angle": "rad", "length": "m", "force": "N", "mass": "kg", "speed": "m/s",
-              "time": "s", "frequency": "Hz", "rate": "1/s", "moment": "N m", "inertia": "kg m^2", "dimensionless": "1"}
+              "time": "s", "frequency": "Hz", "rate": "1/s", "moment": "N m", "inertia": "kg m^2", "stiffness": "N/m",
+              "dimensionless": "1"}
 
 _NUMBER = r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?|[+-]?inf"
 _QUANTITY = re.compile(rf"^\s*({_NUMBER})\s*([^\d\s:,][^\s:,]*)?\s*$")

@@ -31,9 +31,9 @@ def test_no_root_in_bounds_is_reported_not_invented():
 def test_vectorized_over_handle_offsets_equals_scalar_solves():
     offsets = np.array([0.1, 0.3, 0.5])
     handle = Handle("bar", 0.0, -offsets)
-    design = zero_moment_cant(POC, handle)
+    design = zero_moment_cant(POC, handle=handle)
     for offset, cant in zip(offsets, design.cant):
-        assert float(zero_moment_cant(POC, Handle("bar", 0.0, -offset)).cant) == pytest.approx(cant, abs=1e-10)
+        assert float(zero_moment_cant(POC, handle=Handle("bar", 0.0, -offset)).cant) == pytest.approx(cant, abs=1e-10)
     assert np.all(np.diff(design.cant) > 0)
 
 
@@ -54,14 +54,14 @@ def test_design_chart_is_consistent_and_monotonic():
         return float(state.normal_force[2] / POC.weight) - fractions[i]
 
     vehicle = replace(POC, center_of_mass=(brentq(excess, 0.0, 0.3, xtol=1e-14), cy, cz))
-    direct = zero_moment_cant(vehicle, Handle("bar", 0.0, -offsets[j]))
+    direct = zero_moment_cant(vehicle, handle=Handle("bar", 0.0, -offsets[j]))
     assert float(direct.cant) == pytest.approx(chart.cant[i, j], rel=1e-9)
 
 
 def test_profile_of_straight_motion_reproduces_zero_moment_cant():
     profile = design_for_profile(POC, [Maneuver()])
     assert profile.success
-    assert profile.cant == pytest.approx(float(zero_moment_cant(POC).cant), abs=1e-6)
+    assert float(profile.cant[0]) == pytest.approx(float(zero_moment_cant(POC).cant), abs=1e-6)
     assert profile.rms_free_moment < 1e-6
 
 
@@ -71,17 +71,17 @@ def test_profile_with_rake_is_at_least_as_good_and_picks_a_castor():
     cant_only = design_for_profile(FOUR, profile)
     both = design_for_profile(FOUR, profile, variables=("cant", "rake"))
     assert both.rms_free_moment <= cant_only.rms_free_moment + 1e-9
-    assert cant_only.castor in (0, 1) and len(cant_only.free_moment) == 5
+    assert cant_only.castor_index in ((0,), (1,)) and len(cant_only.free_moment) == 5
     weights = np.array([3, 1, 1, 1, 1.0])
     assert cant_only.rms_free_moment == pytest.approx(
         np.sqrt(np.sum(weights * cant_only.free_moment ** 2) / weights.sum()))
-    left = design_for_profile(FOUR, profile, castor=0)
-    right = design_for_profile(FOUR, profile, castor=1)
+    left = design_for_profile(FOUR, profile, castor_index=0)
+    right = design_for_profile(FOUR, profile, castor_index=1)
     assert cant_only.rms_free_moment == pytest.approx(min(left.rms_free_moment, right.rms_free_moment))
 
 
 @pytest.mark.parametrize("call, match", [
-    (lambda: zero_moment_cant(POC, castor=3), "castor = 3 is not allowed"),
+    (lambda: zero_moment_cant(POC, castor_index=3), "castor_index = 3 is not allowed"),
     (lambda: zero_moment_cant(POC, bounds=(0.2, 0.1)), "bounds = "),
     (lambda: design_for_profile(POC, []), "profile: give one or more"),
     (lambda: design_for_profile(POC, [Maneuver()], variables=("bank",)), "variables = "),

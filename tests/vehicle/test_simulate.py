@@ -4,7 +4,7 @@
 import numpy as np
 import pytest
 
-from castorlab.vehicle.simulate import Caregiver, simulate
+from castorlab.vehicle.simulate import Caregiver, Effort, simulate
 
 from castorlab.vehicle.stability import linearize
 from castorlab.errors import ParameterError
@@ -19,25 +19,63 @@ DESIGNED = POC.with_castor(0, cant=float(zero_moment_cant(POC).cant))
 VERTICAL = POC.with_castor(0, cant=0.0)
 
 
-def test_long_time_limit_equals_steady_state_straight():
+def _effective(maneuver: Maneuver, heading: float, speed: float) -> Maneuver:
+    """The slope of a world-fixed maneuver as the vehicle sees it at ``heading``, at ``speed``."""
+    s0, s1 = np.sin(maneuver.grade), np.sin(maneuver.cross_slope)
+    return Maneuver(speed=speed, grade=float(np.arcsin(s0 * np.cos(heading) + s1 * np.sin(heading))),
+                    cross_slope=float(np.arcsin(-s0 * np.sin(heading) + s1 * np.cos(heading))))
+
+
+@pytest.mark.parametrize("chair, maneuver", [
+    (VERTICAL, Maneuver()),
+    (DESIGNED, Maneuver(cross_slope=0.03, speed=1.1)),
+    (POC.with_castor(0, cant=0.15, rake=0.05), Maneuver(grade=0.02, cross_slope=-0.02, speed=0.6)),
+])
+def test_long_time_limit_equals_steady_state(chair, maneuver):
+    """Integrated for 60 s, the run settles where the steady balance says: this tests the integrator,
+    as both solve the same balance (the heading the caregiver's PD moment settles at turns the
+    world-fixed slope, and the proportional speed hold then settles a little off the target
+    speed; the steady state is taken at that heading and speed)."""
     caregiver = Caregiver(heading_gain=20.0, heading_damping=10.0)
-    run = simulate(VERTICAL, caregiver, 60.0)
-    steady = steady_state(VERTICAL, Maneuver(speed=caregiver.speed), "side-bar")
-    assert run.speed[-1] == pytest.approx(caregiver.speed, rel=1e-4)
-    assert run.push_force[-1] == pytest.approx(float(steady.push_force), rel=1e-3)
-    assert run.free_moment[-1] == pytest.approx(float(steady.free_moment), rel=1e-3)
-    assert run.rear_lateral_force[-1] == pytest.approx(float(steady.rear_lateral_force), abs=1e-2)
-    assert run.swivel[-1, 0] == pytest.approx(float(steady.swivel[0]), abs=1e-4)
+    run = simulate(chair, maneuver, caregiver=caregiver, duration=60.0)
+    assert run.speed[-1] == pytest.approx(float(maneuver.speed), rel=0.1)
+    assert abs(run.speed[-1] - run.speed[-21]) < 1e-8                          # settled
+    steady = steady_state(chair, _effective(maneuver, float(run.heading[-1]), float(run.speed[-1])),
+                          handle="side-bar")
+    assert run.yaw_rate[-1] == pytest.approx(0.0, abs=1e-7)
+    assert run.push_force[-1] == pytest.approx(float(steady.push_force), rel=1e-6)
+    assert run.free_moment[-1] == pytest.approx(float(steady.free_moment), rel=1e-5, abs=1e-7)
+    assert run.rear_lateral_force[-1] == pytest.approx(float(steady.rear_lateral_force), rel=1e-5, abs=1e-7)
+    assert run.normal_force[-1] == pytest.approx(steady.normal_force, rel=1e-6)
+    assert run.swivel[-1, 0] == pytest.approx(float(steady.swivel[0]), abs=1e-6)
+
+
+def test_rear_lateral_force_balances_the_lateral_forces_by_hand():
+    """m a_y of the center of mass = push + rear reaction + castor lateral force + gravity, at every
+    sample of a run on a cross slope (castor force from the core's public loads)."""
+    maneuver = Maneuver(cross_slope=0.04)
+    run = simulate(DESIGNED, maneuver, caregiver=Caregiver(heading_gain=20.0, heading_damping=10.0),
+                   duration=12.0, initial_speed=0.83, initial_swivel=[0.0], sample_rate=200.0)
+    keep = slice(200, -200)
+    mass, (xc, yc, _zc) = DESIGNED.mass, DESIGNED.center_of_mass
+    mount = DESIGNED.castors[0]
+    castor = mount.castor.loads(run.swivel[keep, 0], run.normal_force[keep, 2], mount.rolling_resistance)
+    r, v = run.yaw_rate[keep], run.speed[keep]
+    r_dot = np.gradient(run.yaw_rate, run.time)[keep]
+    gravity_y = -9.81 * (-np.sin(0.0) * np.sin(run.heading[keep]) + np.sin(0.04) * np.cos(run.heading[keep]))
+    lateral = run.rear_lateral_force[keep] + castor.force_on_vehicle[:, 1] + mass * gravity_y
+    assert mass * (v * r + xc * r_dot - r * r * yc) == pytest.approx(lateral, abs=2e-3)
+    assert np.mean(np.abs(run.rear_lateral_force[keep])) > 15.0   # a real force, not a zero to get right by luck
 
 
 @pytest.mark.slow
 def test_long_time_circle_is_a_steady_turn_with_no_free_moment():
     """Pushed from the side with a vertical axis the chair settles on a circle; the steady
     model at that radius and speed must need no free moment and the same push."""
-    run = simulate(VERTICAL, Caregiver(), 120.0)
+    run = simulate(VERTICAL, duration=120.0)
     speed, rate = run.speed[-1], run.yaw_rate[-1]
     radius = speed / rate
-    steady = steady_state(VERTICAL, Maneuver(turn_radius=radius, speed=speed), "side-bar")
+    steady = steady_state(VERTICAL, Maneuver(turn_radius=radius, speed=speed), handle="side-bar")
     assert abs(float(steady.free_moment)) < 2e-3
     assert float(steady.push_force) == pytest.approx(run.push_force[-1], rel=1e-3)
     assert float(steady.swivel[0]) == pytest.approx(run.swivel[-1, 0], abs=1e-3)
@@ -46,26 +84,26 @@ def test_long_time_circle_is_a_steady_turn_with_no_free_moment():
 def test_designed_cant_runs_straight_and_vertical_axis_does_not():
     push = float(steady_state(DESIGNED).push_force)
     caregiver = Caregiver(push="constant", force=push)
-    straight = simulate(DESIGNED, caregiver, 60.0, initial_speed=0.83, initial_swivel=[0.0])
-    veers = simulate(VERTICAL, caregiver, 60.0, initial_speed=0.83, initial_swivel=[0.0])
+    straight = simulate(DESIGNED, caregiver=caregiver, initial_speed=0.83, initial_swivel=[0.0])
+    veers = simulate(VERTICAL, caregiver=caregiver, initial_speed=0.83, initial_swivel=[0.0])
     # stated bound: under 0.05 degree of heading drift in 60 s
     assert np.degrees(np.abs(straight.heading).max()) < 0.05
     assert np.degrees(np.abs(veers.heading).max()) > 90.0
 
 
 def test_from_rest_with_neutral_castor_settles_straight():
-    run = simulate(DESIGNED, Caregiver(), 60.0)
+    run = simulate(DESIGNED, duration=60.0)
     assert run.swivel[0, 0] == pytest.approx(float(DESIGNED.castors[0].castor.height_range().neutral_swivel))
     after = run.time >= 20.0
     drift = np.degrees(run.heading[after][-1] - run.heading[after][0])
     assert abs(drift) < 0.05          # stated bound: under 0.05 degree from 20 s to 60 s
-    vertical = simulate(VERTICAL, Caregiver(), 60.0)
+    vertical = simulate(VERTICAL, duration=60.0)
     assert abs(np.degrees(vertical.heading[after][-1] - vertical.heading[after][0])) > 90.0
 
 
 def test_mirror_symmetry():
-    a = simulate(POC, Caregiver(), 20.0)
-    b = simulate(mirrored(POC), Caregiver(), 20.0)
+    a = simulate(POC, duration=20.0)
+    b = simulate(mirrored(POC), duration=20.0)
     assert np.allclose(b.heading, -a.heading, atol=1e-4)
     assert np.allclose(b.y, -a.y, atol=1e-4)
     assert np.allclose(b.free_moment, -a.free_moment, atol=1e-9)
@@ -73,15 +111,19 @@ def test_mirror_symmetry():
 
 def test_heading_holding_caregiver_effort():
     care = Caregiver(heading_gain=20.0, heading_damping=10.0)
-    vertical, designed = simulate(VERTICAL, care, 60.0).effort(20.0), simulate(DESIGNED, care, 60.0).effort(20.0)
-    assert vertical["rms_free_moment"] > 1.5 and designed["rms_free_moment"] < 0.01
-    assert vertical["mean_push_force"] == pytest.approx(designed["mean_push_force"], rel=0.01)
+    vertical = simulate(VERTICAL, caregiver=care).effort(20.0)
+    designed = simulate(DESIGNED, caregiver=care).effort(20.0)
+    assert vertical.rms_free_moment > 1.5 and designed.rms_free_moment < 0.01
+    assert vertical.mean_push_force == pytest.approx(designed.mean_push_force, rel=0.01)
+    assert isinstance(vertical, Effort)
+    with pytest.raises(ParameterError, match="after = 100"):
+        simulate(VERTICAL, caregiver=care, duration=2.0).effort(100)
 
 
 @pytest.mark.parametrize("name", ["proof-of-concept-3-wheel", "conventional-4-wheel"])
 @pytest.mark.parametrize("speed", [0.3, 0.83, 2.0])
 def test_straight_running_is_stable(name, speed):
-    result = linearize(Vehicle.preset(name), speed=speed)
+    result = linearize(Vehicle.preset(name), Maneuver(speed=speed))
     assert result.stable and np.all(result.eigenvalues.real < 0)
     assert result.states[:2] == ("speed", "yaw_rate")
 
@@ -91,9 +133,9 @@ def test_linearization_predicts_the_simulated_response_to_a_kick():
     from scipy.linalg import expm
 
     kick = 1e-3
-    result = linearize(DESIGNED, Caregiver(), speed=0.83)
-    run = simulate(DESIGNED, Caregiver(ramp_time=0.0), 3.0, initial_speed=0.83, initial_yaw_rate=kick,
-                   initial_swivel=[0.0], sample_rate=10)
+    result = linearize(DESIGNED, Maneuver(speed=0.83))
+    run = simulate(DESIGNED, Maneuver(speed=0.83), caregiver=Caregiver(ramp_time=0.0), duration=3.0,
+                   initial_speed=0.83, initial_yaw_rate=kick, initial_swivel=[0.0], sample_rate=10)
     start = np.zeros(len(result.states))
     start[result.states.index("yaw_rate")] = kick
     for t in (0.5, 1.0, 2.0, 3.0):
@@ -113,6 +155,14 @@ def test_bad_simulation_arguments():
     sweep = POC.with_castor(0, cant=np.array([0.0, 0.1]))
     with pytest.raises(ParameterError, match="design sweep"):
         simulate(sweep, duration=1.0)
+    with pytest.raises(ParameterError, match="follows straight forward pushing only"):
+        simulate(POC, Maneuver(turn_radius=3.0), duration=1.0)
+    with pytest.raises(ParameterError, match="follows straight forward pushing only"):
+        simulate(POC, Maneuver(direction="backward"), duration=1.0)
+    with pytest.raises(ParameterError, match="maneuver speed: the simulation takes a single value"):
+        simulate(POC, Maneuver(speed=np.array([0.5, 1.0])), duration=1.0)
+    with pytest.raises(ParameterError, match="maneuver speed = 0.0 is not allowed"):
+        linearize(POC, Maneuver(speed=0.0))
 
 
 def test_stability_map_equals_single_linearizations():
@@ -120,7 +170,7 @@ def test_stability_map_equals_single_linearizations():
 
     result = stability_map(POC, [0.5, 1.5], [0.0, 0.1])
     assert result.eigenvalues.shape == (2, 2, 3) and result.max_real.shape == (2, 2)
-    single = linearize(POC.with_castor(0, cant=0.1), speed=1.5).eigenvalues
+    single = linearize(POC.with_castor(0, cant=0.1), Maneuver(speed=1.5)).eigenvalues
     assert np.allclose(result.eigenvalues[1, 1], single)
     assert np.all(result.max_real < 0)
     with pytest.raises(ParameterError, match="speeds = 0.0"):

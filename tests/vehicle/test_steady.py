@@ -50,8 +50,31 @@ def test_symmetric_vehicle_pushed_at_center_needs_no_free_moment():
 @pytest.mark.parametrize("handle", ["rear-left", "side-bar"])
 def test_power_balance_in_straight_motion(name, handle):
     vehicle = Vehicle.preset(name).with_castor(0, cant=0.08, bank=0.05)
-    state = steady_state(vehicle, Maneuver(speed=1.2), handle)
+    state = steady_state(vehicle, Maneuver(speed=1.2), handle=handle)
     assert float(state.push_power) == pytest.approx(float(state.rolling_loss), rel=1e-12)
+
+
+@given(radius=st.one_of(st.just(np.inf), st.floats(1.5, 30.0), st.floats(-30.0, -1.5)),
+       speed=st.floats(0.1, 1.5), backward=st.booleans(), four=st.booleans(),
+       handle=st.sampled_from(["rear-left", "rear-right", "side-bar"]), cant=st.floats(-0.2, 0.2))
+def test_power_balance_in_turns(radius, speed, backward, four, handle, cant):
+    """On level ground the push and the free moment supply what rolling resistance takes: every wheel
+    f N times its rolling speed, the speeds assembled here by hand from the contact points."""
+    vehicle = (Vehicle.preset("conventional-4-wheel") if four else POC).with_castor(0, cant=cant)
+    maneuver = Maneuver(turn_radius=radius, speed=speed, direction="backward" if backward else "forward")
+    state = steady_state(vehicle, maneuver, handle=handle)
+    v = speed * (-1.0 if backward else 1.0)
+    r = v / radius
+    half = vehicle.rear_axle.track_width / 2
+    loss = sum(vehicle.rear_axle.rolling_resistance * state.normal_force[i] * abs(v - r * y)
+               for i, y in enumerate((half, -half)))
+    for k, mount in enumerate(vehicle.castors):
+        contact = mount.castor.kinematics(state.swivel[k]).C
+        cx, cy = mount.x + contact[0], mount.y + contact[1]
+        loss += mount.rolling_resistance * state.normal_force[2 + k] * np.hypot(v - r * cy, r * cx)
+    assert float(state.rolling_loss) == pytest.approx(float(loss), rel=1e-10)
+    supplied = float(state.push_power) + float(state.free_moment) * r
+    assert supplied == pytest.approx(float(loss), rel=1e-9, abs=1e-12)
 
 
 @given(radius=st.one_of(st.just(np.inf), st.floats(1.5, 30.0), st.floats(-30.0, -1.5)),

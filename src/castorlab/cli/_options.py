@@ -66,8 +66,29 @@ def add_vehicle_arguments(parser) -> None:
                             "see 'castorlab presets --vehicles')")
     group.add_argument("--handle", default="side-bar", metavar="NAME",
                        help="push handle of the vehicle (default: side-bar)")
-    group.add_argument("--castor", type=int, default=0, metavar="N",
-                       help="index of the castor to design or override (default 0)")
+    group.add_argument("--castor", default="0", metavar="N|all|I,J",
+                       help="index of the castor to design or override (default 0); 'all' or a list I,J "
+                            "designs several at one cant")
+
+
+def castor_index(args, vehicle):
+    """The castors --castor picks: an int, a tuple of ints or 'all', checked against ``vehicle``."""
+    from castorlab.errors import ParameterError
+    from castorlab.vehicle.cant_design import castor_indices
+
+    text = str(args.castor).strip()
+    try:
+        value = text if text == "all" else tuple(int(part) for part in text.split(","))
+    except ValueError:
+        raise ParameterError(f"--castor {text}: use an index, a list I,J or 'all'") from None
+    if isinstance(value, tuple) and len(value) == 1:
+        value = value[0]
+    try:
+        castor_indices(vehicle, value)
+    except ParameterError:
+        raise ParameterError(f"--castor {text}: this vehicle has castors 0 to {len(vehicle.castors) - 1}; "
+                             "use an index, a list I,J or 'all'") from None
+    return value
 
 
 def load_vehicle(args):

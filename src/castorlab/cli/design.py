@@ -38,57 +38,79 @@ def _bounds(text):
 def run(args) -> int:
     import numpy as np
 
+    from castorlab.vehicle.cant_design import castor_indices, design_chart, design_for_profile, zero_moment_cant
     from castorlab.vehicle.steady import DEFAULT_PROFILE, STRAIGHT, read_profile, steady_state
-    from castorlab.vehicle.cant_design import design_chart, design_for_profile, zero_moment_cant
 
+    from ._options import castor_index
     from ._output import write_rows
 
     vehicle = load_vehicle(args)
     handle = vehicle.handle(args.handle)
     bounds = _bounds(args.bounds)
+    chosen = castor_index(args, vehicle)
     if args.profile:
         profile = DEFAULT_PROFILE if args.profile == "default" else read_profile(args.profile)
         variables = ("cant", "rake") if args.rake else ("cant",)
-        design = design_for_profile(vehicle, profile, handle, variables=variables,
-                                    castor=None if args.any_castor else args.castor, bounds=bounds, rake_bounds=bounds)
-        castor, cant, rake = design.castor, design.cant, design.rake
+        design = design_for_profile(vehicle, profile, handle=handle, variables=variables,
+                                    castor_index=None if args.any_castor else chosen, bounds=bounds,
+                                    rake_bounds=bounds)
+        indices, cants, rakes = design.castor_index, design.cant, design.rake
         labels = design.maneuvers
-        meta = {"vehicle": vehicle.name or args.vehicle, "handle": handle.name, "castor": castor,
-                "cant": f"{cant:.6g} rad ({np.degrees(cant):.3g} deg)",
-                "rake": f"{rake:.6g} rad ({np.degrees(rake):.3g} deg)",
+        meta = {"vehicle": vehicle.name or args.vehicle, "handle": handle.name, "castor": _indices(indices),
+                "cant": _angles(cants), "rake": _angles(rakes),
                 "rms_free_moment": f"{design.rms_free_moment:.4g} N m", "optimizer": design.message}
     else:
         profile = (STRAIGHT,)
-        result = zero_moment_cant(vehicle, handle, castor=args.castor, bounds=bounds)
+        result = zero_moment_cant(vehicle, STRAIGHT, handle=handle, castor_index=chosen, bounds=bounds)
         if not result.found:
             from castorlab.errors import CastorlabError
             raise CastorlabError(f"no cant within --bounds {args.bounds} makes the free moment zero; widen the bounds")
-        castor, cant = result.castor, float(result.cant)
-        rake = float(np.asarray(vehicle.castors[castor].castor.rake))
+        indices = result.castor_index
+        cants = np.full(len(indices), float(result.cant))
+        rakes = np.array([float(np.asarray(vehicle.castors[i].castor.rake)) for i in indices])
         labels = (STRAIGHT.label,)
-        meta = {"vehicle": vehicle.name or args.vehicle, "handle": handle.name, "castor": castor,
-                "cant": f"{cant:.6g} rad ({np.degrees(cant):.3g} deg)"}
-    designed = vehicle.with_castor(castor, cant=cant, rake=rake)
-    original = vehicle.with_castor(castor, cant=0.0, rake=0.0)
+        meta = {"vehicle": vehicle.name or args.vehicle, "handle": handle.name, "castor": _indices(indices),
+                "cant": _angles(cants)}
+    designed, original = vehicle, vehicle
+    for index, cant, rake in zip(indices, cants, rakes):
+        designed = designed.with_castor(index, cant=float(cant), rake=float(rake))
+        original = original.with_castor(index, cant=0.0, rake=0.0)
     rows = {"maneuver": [], "weight": [], "push_force": [], "free_moment": [], "free_moment_vertical_axis": [],
-            "swivel": []}
+            **{f"swivel_{i}": [] for i in indices}, **{f"normal_force_{i}": [] for i in indices}}
     for label, maneuver in zip(labels, profile):
-        state, vertical = steady_state(designed, maneuver, handle), steady_state(original, maneuver, handle)
+        state = steady_state(designed, maneuver, handle=handle)
+        vertical = steady_state(original, maneuver, handle=handle)
         rows["maneuver"].append(label)
         rows["weight"].append(float(maneuver.weight))
         rows["push_force"].append(float(state.push_force))
         rows["free_moment"].append(float(state.free_moment))
         rows["free_moment_vertical_axis"].append(float(vertical.free_moment))
-        rows["swivel"].append(float(state.swivel[..., castor]))
+        for i in indices:
+            rows[f"swivel_{i}"].append(float(state.swivel[..., i]))
+            rows[f"normal_force_{i}"].append(float(state.normal_force[..., 2 + i]))
     units = {"weight": "1", "push_force": "N", "free_moment": "N m", "free_moment_vertical_axis": "N m",
-             "swivel": "rad"}
+             **{f"swivel_{i}": "rad" for i in indices}, **{f"normal_force_{i}": "N" for i in indices}}
     write_rows(args.output, args.format, rows, units, meta)
     if args.chart:
-        _write_chart(args, vehicle, handle, castor, bounds, design_chart)
+        _write_chart(args, vehicle, handle, castor_indices(vehicle, chosen), bounds, design_chart)
     return 0
 
 
-def _write_chart(args, vehicle, handle, castor, bounds, design_chart) -> None:
+def _indices(indices) -> str:
+    return ",".join(str(i) for i in indices)
+
+
+def _angles(values) -> str:
+    import numpy as np
+
+    values = np.atleast_1d(values)
+    if np.ptp(values) == 0:
+        value = float(values[0])
+        return f"{value:.6g} rad ({np.degrees(value):.3g} deg)"
+    return ", ".join(f"{float(v):.6g} rad" for v in values)
+
+
+def _write_chart(args, vehicle, handle, indices, bounds, design_chart) -> None:
     import sys
     from pathlib import Path
 
@@ -100,8 +122,8 @@ def _write_chart(args, vehicle, handle, castor, bounds, design_chart) -> None:
     path = Path(args.chart)
     if path.suffix.lower() not in (".png", ".svg"):
         raise ParameterError(f"--chart = {args.chart!r}: the chart is written as .png or .svg")
-    chart = design_chart(vehicle, np.linspace(0.05, 0.6, 50), np.linspace(0.05, 0.5, 10), handle,
-                         castor=castor, bounds=bounds)
+    chart = design_chart(vehicle, np.linspace(0.05, 0.6, 50), np.linspace(0.05, 0.5, 10), handle=handle,
+                         castor_index=indices, bounds=bounds, on_undefined="nan")
     plot_design_chart(chart).savefig(path, dpi=130)
     table = path.with_suffix(".csv")
     with table.open("w") as stream:

@@ -41,43 +41,50 @@ def run(args) -> int:
 
     import numpy as np
 
-    from castorlab.vehicle.simulate import Caregiver, simulate
     from castorlab.errors import ParameterError
-    from castorlab.vehicle.steady import Maneuver, steady_state
     from castorlab.units import parse_quantity
-    from castorlab.vehicle.cant_design import zero_moment_cant
+    from castorlab.vehicle.cant_design import castor_indices, zero_moment_cant
+    from castorlab.vehicle.simulate import Caregiver, simulate
+    from castorlab.vehicle.steady import Maneuver, steady_state
 
+    from ._options import castor_index
     from ._output import write_rows
 
     vehicle = load_vehicle(args)
-    if not 0 <= args.castor < len(vehicle.castors):
-        raise ParameterError(f"--castor {args.castor}: this vehicle has castors 0 to {len(vehicle.castors) - 1}")
+    chosen = castor_index(args, vehicle)
+    indices = castor_indices(vehicle, chosen)
     if args.plot and not args.plot.lower().endswith((".png", ".svg")):
         raise ParameterError(f"--plot = {args.plot!r}: the plot is written as .png or .svg")
-    speed = parse_quantity(args.speed, "speed", "--speed")
     duration = parse_quantity(args.duration, "time", "--duration")
-    grade = parse_quantity(args.grade, "angle", "--grade")
-    cross = parse_quantity(args.cross_slope, "angle", "--cross-slope")
+    maneuver = Maneuver(speed=parse_quantity(args.speed, "speed", "--speed"),
+                        grade=parse_quantity(args.grade, "angle", "--grade"),
+                        cross_slope=parse_quantity(args.cross_slope, "angle", "--cross-slope"))
+
+    def with_cant(cant, rake=None):
+        chair = vehicle
+        for index in indices:
+            chair = chair.with_castor(index, cant=cant) if rake is None else chair.with_castor(index, cant=cant,
+                                                                                                  rake=rake)
+        return chair
+
     runs = {}
     if args.compare:
-        designed = float(zero_moment_cant(vehicle, args.handle, castor=args.castor).cant)
+        designed = float(zero_moment_cant(vehicle, handle=args.handle, castor_index=chosen).cant)
         if not np.isfinite(designed):
             raise ParameterError("--compare: no cant within (-0.5, 0.5) rad zeroes the free moment at this handle")
-        runs["vertical axis"] = vehicle.with_castor(args.castor, cant=0.0, rake=0.0)
-        runs[f"cant {designed:.4f} rad (designed)"] = vehicle.with_castor(args.castor, cant=designed)
+        runs["vertical axis"] = with_cant(0.0, 0.0)
+        runs[f"cant {designed:.4f} rad (designed)"] = with_cant(designed)
     else:
-        chosen = vehicle if args.cant is None else vehicle.with_castor(
-            args.castor, cant=parse_quantity(args.cant, "angle", "--cant"))
-        runs[f"cant {float(np.asarray(chosen.castors[args.castor].castor.cant)):.4f} rad"] = chosen
+        chosen_vehicle = vehicle if args.cant is None else with_cant(parse_quantity(args.cant, "angle", "--cant"))
+        runs[f"cant {float(np.asarray(chosen_vehicle.castors[indices[0]].castor.cant)):.4f} rad"] = chosen_vehicle
     summary = {k: [] for k in ("run", "cant", "mean_push_force", "rms_free_moment", "peak_free_moment",
                                "heading_change", "lateral_offset", "final_speed")}
     trajectories = {}
-    for label, chosen in runs.items():
+    for label, chair in runs.items():
         force = args.force
         if args.push == "constant" and force is None:
-            force = float(steady_state(chosen, Maneuver(speed=speed, grade=grade, cross_slope=cross),
-                                       args.handle).push_force)
-        caregiver = Caregiver(handle=args.handle, push=args.push, speed=speed,
+            force = float(steady_state(chair, maneuver, handle=args.handle).push_force)
+        caregiver = Caregiver(push=args.push,
                               force=parse_quantity(force, "force", "--force") if force is not None else 5.0,
                               heading_gain=parse_quantity(args.heading_gain, "dimensionless", "--heading-gain"),
                               heading_damping=parse_quantity(args.heading_damping, "dimensionless",
@@ -86,16 +93,16 @@ def run(args) -> int:
         started = time.perf_counter()
         sys.stderr.write(f"castorlab simulate: {label}, {duration:g} s ... ")
         sys.stderr.flush()
-        run_ = simulate(chosen, caregiver, duration, grade=grade, cross_slope=cross,
-                        initial_speed=speed if moving else 0.0,
-                        initial_swivel=[0.0] * len(chosen.castors) if moving else None)
+        run_ = simulate(chair, maneuver, handle=args.handle, caregiver=caregiver, duration=duration,
+                        initial_speed=float(maneuver.speed) if moving else 0.0,
+                        initial_swivel=[0.0] * len(chair.castors) if moving else None)
         sys.stderr.write(f"done in {time.perf_counter() - started:.2f} s\n")
         trajectories[label] = run_
         effort = run_.effort()
         summary["run"].append(label)
-        summary["cant"].append(float(np.asarray(chosen.castors[args.castor].castor.cant)))
+        summary["cant"].append(float(np.asarray(chair.castors[indices[0]].castor.cant)))
         for key in ("mean_push_force", "rms_free_moment", "peak_free_moment", "heading_change", "lateral_offset"):
-            summary[key].append(effort[key])
+            summary[key].append(getattr(effort, key))
         summary["final_speed"].append(float(run_.speed[-1]))
     units = {"cant": "rad", "mean_push_force": "N", "rms_free_moment": "N m", "peak_free_moment": "N m",
              "heading_change": "rad", "lateral_offset": "m", "final_speed": "m/s"}
@@ -121,7 +128,8 @@ def _write_trajectories(path, trajectories) -> None:
     first = next(iter(trajectories.values()))
     columns = ["run", *first.columns()]
     units = {"time": "s", "x": "m", "y": "m", "heading": "rad", "speed": "m/s", "yaw_rate": "rad/s",
-             "push_force": "N", "free_moment": "N m", "rear_lateral_force": "N"}
+             "push_force": "N", "free_moment": "N m", "rear_lateral_force": "N",
+             **{name: "N" for name in first.columns() if name.startswith("normal_force_")}}
     with open_output(path) as stream:
         writer = Writer(stream, "csv", columns, units)
         writer.begin()

@@ -17,25 +17,22 @@ def add_arguments(parser) -> None:
 def run(args) -> int:
     import numpy as np
 
-    from castorlab.vehicle.simulate import Caregiver
-
-    from castorlab.vehicle.stability import stability_map
-    from castorlab.errors import ParameterError
     from castorlab.units import parse_values
     from castorlab.vehicle.cant_design import zero_moment_cant
+    from castorlab.vehicle.stability import stability_map
 
+    from ._options import castor_index
     from ._output import write_rows
 
     vehicle = load_vehicle(args)
-    if not 0 <= args.castor < len(vehicle.castors):
-        raise ParameterError(f"--castor {args.castor}: this vehicle has castors 0 to {len(vehicle.castors) - 1}")
+    chosen = castor_index(args, vehicle)
     speeds = np.atleast_1d(parse_values(args.speeds, "speed", "--speeds"))
     if args.cants is None:
-        designed = float(zero_moment_cant(vehicle, args.handle, castor=args.castor).cant)
+        designed = float(zero_moment_cant(vehicle, handle=args.handle, castor_index=chosen).cant)
         cants = np.array([0.0] + ([designed] if np.isfinite(designed) else []))
     else:
         cants = np.atleast_1d(parse_values(args.cants, "angle", "--cants"))
-    result = stability_map(vehicle, speeds, cants, castor=args.castor, caregiver=Caregiver(handle=args.handle))
+    result = stability_map(vehicle, speeds, cants, handle=args.handle, castor_index=chosen)
     rows = {"cant": [], "speed": [], "max_real_part": [], "stable": [], "eigenvalues": []}
     for i, cant in enumerate(result.cant):
         for j, speed in enumerate(result.speed):

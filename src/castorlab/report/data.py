@@ -180,47 +180,49 @@ def report_data(castor: Castor, vehicle: Vehicle, data=None, *, handle: str = "s
     out.tables["fig4_bending_moment"] = table
 
     say("figure 5: design chart and free moment in turns")
-    chart = design_chart(vehicle, np.linspace(0.05, 0.6, 50), np.linspace(0.05, 0.5, 10), handle)
+    chart = design_chart(vehicle, np.linspace(0.05, 0.6, 50), np.linspace(0.05, 0.5, 10), handle=handle,
+                         on_undefined="nan")
     table = {"offset": chart.offset}
     for fraction, cant_row in zip(chart.load_fraction, chart.cant):
         table[f"cant_load_fraction_{fraction:.2f}"] = cant_row
     out.tables["fig5a_design_chart"] = table
-    designed = zero_moment_cant(vehicle, handle)
+    designed = zero_moment_cant(vehicle, handle=handle)
     cant_star = float(designed.cant)
     vertical = vehicle.with_castor(0, cant=0.0, rake=0.0)
     canted = vehicle.with_castor(0, cant=cant_star)
-    straight_vertical = steady_state(vertical, Maneuver(), handle)
+    straight_vertical = steady_state(vertical, Maneuver(), handle=handle)
     rows.append((f"cant for zero free moment, {vehicle.name or 'vehicle'} at {handle}", cant_star, "rad",
                  "zero_moment_cant (straight, 0.83 m/s)"))
     rows.append(("push force in straight motion", float(designed.push_force), "N", "steady_state"))
     rows.append(("free moment needed with a vertical axis", float(straight_vertical.free_moment), "N m",
                  "steady_state (+ counter-clockwise)"))
     for grade in (0.02, -0.02):
-        state = steady_state(canted, Maneuver(grade=grade), handle)
+        state = steady_state(canted, Maneuver(grade=grade), handle=handle)
         rows.append((f"free moment with the designed cant on a {100 * grade:+.0f} % grade",
                      float(state.free_moment), "N m", "steady_state: slopes break the balance"))
     radii = np.geomspace(1.0, 50.0, 40)
     table = {"turn_radius": radii}
     for label, chair in (("vertical", vertical), ("designed", canted)):
-        table[f"{label}_left"] = steady_state(chair, Maneuver(turn_radius=radii), handle).free_moment
-        table[f"{label}_right"] = steady_state(chair, Maneuver(turn_radius=-radii), handle).free_moment
+        table[f"{label}_left"] = steady_state(chair, Maneuver(turn_radius=radii), handle=handle).free_moment
+        table[f"{label}_right"] = steady_state(chair, Maneuver(turn_radius=-radii), handle=handle).free_moment
     out.tables["fig5b_free_moment_vs_turn_radius"] = table
 
     from ..vehicle.stability import linearize
 
     for label, chair in (("vertical axis", vertical), ("designed cant", canted)):
         rows.append((f"largest eigenvalue real part of straight running at 0.83 m/s, {label}",
-                     float(linearize(chair, Caregiver(handle=handle), 0.83).eigenvalues.real.max()), "1/s",
+                     float(linearize(chair, Maneuver(speed=0.83), handle=handle).eigenvalues.real.max()), "1/s",
                      "linearize (negative: stable)"))
 
     say("figure 6: simulated pushing from the side (4 runs of 60 s)")
-    push = float(steady_state(canted, Maneuver(), handle).push_force)
-    constant = Caregiver(handle=handle, push="constant", force=push)
-    holding = Caregiver(handle=handle, heading_gain=20.0, heading_damping=10.0)
+    push = float(steady_state(canted, Maneuver(), handle=handle).push_force)
+    constant = Caregiver(push="constant", force=push)
+    holding = Caregiver(heading_gain=20.0, heading_damping=10.0)
     for label, chair in (("vertical axis", vertical), (f"cant {cant_star:.3f} rad", canted)):
-        out.runs[f"{label}, no correction"] = simulate(chair, constant, 60.0, initial_speed=0.83,
-                                                       initial_swivel=[0.0] * len(chair.castors))
-        out.runs[f"{label}, caregiver holds heading"] = simulate(chair, holding, 60.0)
+        out.runs[f"{label}, no correction"] = simulate(chair, handle=handle, caregiver=constant, duration=60.0,
+                                                       initial_speed=0.83, initial_swivel=[0.0] * len(chair.castors))
+        out.runs[f"{label}, caregiver holds heading"] = simulate(chair, handle=handle, caregiver=holding,
+                                                                duration=60.0)
     table = {"time": next(iter(out.runs.values())).time}
     for index, (label, run) in enumerate(out.runs.items()):
         for key in ("x", "y", "heading", "free_moment"):
@@ -234,7 +236,7 @@ def report_data(castor: Castor, vehicle: Vehicle, data=None, *, handle: str = "s
     rows.append(("heading change in 60 s, designed cant, constant side push", float(out.runs[labels[2]].heading[-1]),
                  "rad", "simulate, started at speed with the castor trailing"))
     for label in (labels[1], labels[3]):
-        rows.append((f"RMS free moment after 20 s, {label}", out.runs[label].effort(20.0)["rms_free_moment"], "N m",
+        rows.append((f"RMS free moment after 20 s, {label}", out.runs[label].effort(20.0).rms_free_moment, "N m",
                      "simulate from rest, PD heading hold"))
 
     if out.rig is not None:
@@ -329,8 +331,9 @@ def _figures(data: ReportData) -> dict:
         ylabel="swivel bending moment per newton [mm]", title="Swivel-bearing bending moment per N of normal force")
     t5 = data.tables["fig5a_design_chart"]
     fractions = [float(k.rsplit("_", 1)[1]) for k in t5 if k.startswith("cant_")]
-    chart = DesignChart(offset=t5["offset"], load_fraction=np.array(fractions),
-                        cant=np.array([t5[k] for k in t5 if k.startswith("cant_")]))
+    cant = np.array([t5[k] for k in t5 if k.startswith("cant_")])
+    chart = DesignChart(offset=t5["offset"], load_fraction=np.array(fractions), cant=cant,
+                        undefined=~np.isfinite(cant), castor_index=(0,))
     figures["fig5a_design_chart"] = plot_design_chart(chart)
     t5b = data.tables["fig5b_free_moment_vs_turn_radius"]
     figures["fig5b_free_moment_vs_turn_radius"] = plot_free_moment_vs_radius(

@@ -1,11 +1,12 @@
 """Design of cant (and rake) for a push location (spec section 8).
 
-:func:`zero_moment_cant` finds the cant of one castor that makes the
-caregiver's free moment zero in a maneuver (straight motion by default),
+:func:`zero_moment_cant` finds the cant of one castor (or one cant for several) that makes
+the caregiver's free moment zero in a maneuver (straight motion by default),
 vectorized over any array-valued vehicle parameters with SciPy's elementwise
 bracketing root finder. :func:`design_for_profile` minimizes the weighted RMS
 free moment over a use profile with :func:`scipy.optimize.least_squares`,
-with bounds, for cant or cant and rake, on a chosen castor or the best one.
+with bounds, for cant or cant and rake, on a chosen castor, the best one, or several
+castors together (one design for all or each its own).
 :func:`design_chart` gives the required cant against push-bar offset for
 several castor load fractions.
 """
@@ -19,26 +20,70 @@ import numpy as np
 from .._results import ResultMixin
 from ..errors import ParameterError, UndefinedStateError
 from .model import Handle, Vehicle
+from ._balance import check_on_undefined
 from .steady import STRAIGHT, Maneuver, steady_state
 
 __all__ = ["CantDesign", "ProfileDesign", "DesignChart", "zero_moment_cant", "design_for_profile",
-           "design_chart", "DEFAULT_BOUNDS"]
+           "design_chart", "castor_indices", "DEFAULT_BOUNDS"]
 
 DEFAULT_BOUNDS = (-0.5, 0.5)  # rad; beyond about 0.3 rad the cosine approximation is poor anyway
 
-_PARAMS = ("handle_x", "handle_y", "com_x", "com_y", "com_z", "mass")
+_PARAMS = ("handle_x", "handle_y", "handle_z", "com_x", "com_y", "com_z", "mass")
+
+
+def castor_indices(vehicle: Vehicle, castor_index, name: str = "castor_index") -> tuple[int, ...]:
+    """The castors an index argument picks: an int, a tuple of ints or ``'all'``.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The vehicle whose castors are counted.
+    castor_index : int, tuple of int or 'all'
+        Which castors.
+    name : str, optional
+        The argument's name for error messages.
+
+    Returns
+    -------
+    tuple of int
+        Distinct indices in increasing order.
+    """
+    count = len(vehicle.castors)
+    allowed = f"use an index from 0 to {count - 1}, a tuple of them or 'all'"
+    if isinstance(castor_index, str):
+        if castor_index != "all":
+            raise ParameterError(f"{name} = {castor_index!r} is not allowed; {allowed}")
+        return tuple(range(count))
+    items = castor_index if isinstance(castor_index, (tuple, list)) else (castor_index,)
+    if not items:
+        raise ParameterError(f"{name} = {castor_index!r} is not allowed; {allowed}")
+    for item in items:
+        if isinstance(item, (bool, np.bool_)) or not isinstance(item, (int, np.integer)) or not 0 <= item < count:
+            raise ParameterError(f"{name} = {castor_index!r} is not allowed; {allowed}")
+    if len(set(items)) != len(items):
+        raise ParameterError(f"{name} = {castor_index!r}: each castor at most once")
+    return tuple(sorted(int(i) for i in items))
 
 
 def _params(vehicle: Vehicle, handle: Handle) -> dict:
     (cx, cy, cz) = vehicle.center_of_mass
-    return dict(handle_x=handle.x, handle_y=handle.y, com_x=cx, com_y=cy, com_z=cz, mass=vehicle.mass)
+    return dict(handle_x=handle.x, handle_y=handle.y, handle_z=handle.z, com_x=cx, com_y=cy, com_z=cz,
+                mass=vehicle.mass)
 
 
-def _with(vehicle: Vehicle, handle: Handle, castor: int, cant, rake, values: dict):
+def _designed(vehicle: Vehicle, indices, cants, rakes=None) -> Vehicle:
+    """``vehicle`` with castor ``indices[k]`` at ``cants[k]`` (and ``rakes[k]``)."""
+    for k, index in enumerate(indices):
+        changes = {"cant": cants[k]} if rakes is None else {"cant": cants[k], "rake": rakes[k]}
+        vehicle = vehicle.with_castor(index, **changes)
+    return vehicle
+
+
+def _with(vehicle: Vehicle, handle: Handle, indices, cant, values: dict):
     moved = replace(vehicle, mass=values["mass"],
                     center_of_mass=(values["com_x"], values["com_y"], values["com_z"]))
-    changes = {"cant": cant} if rake is None else {"cant": cant, "rake": rake}
-    return moved.with_castor(castor, **changes), Handle(handle.name, values["handle_x"], values["handle_y"], handle.z)
+    where = Handle(handle.name, values["handle_x"], values["handle_y"], values["handle_z"])
+    return _designed(moved, indices, [cant] * len(indices)), where
 
 
 @dataclass(frozen=True, repr=False)
@@ -48,28 +93,28 @@ class CantDesign(ResultMixin):
     Attributes
     ----------
     cant : ndarray, rad
-        Required cant of the designed castor (NaN where none lies in the bounds).
+        Required cant of the designed castors, one value for all of them (NaN where none
+        lies in the bounds or the state is undefined).
     free_moment : ndarray, N m
         Residual free moment at that cant (about zero where found).
     push_force : ndarray, N
         Push force at that cant.
     found : ndarray of bool
-        False where the bounds hold no root (the free moment has one sign).
-    castor : int
-        Index of the designed castor in ``vehicle.castors``.
+        False where the bounds hold no root (the free moment has one sign) or the state is
+        undefined.
+    undefined : ndarray of bool
+        True where the steady state is undefined at the bounds or at the root (only with
+        ``on_undefined='nan'``).
+    castor_index : tuple of int
+        Indices of the designed castors in ``vehicle.castors``.
     """
 
     cant: np.ndarray
     free_moment: np.ndarray
     push_force: np.ndarray
     found: np.ndarray
-    castor: int
-
-
-def _check_castor(vehicle: Vehicle, castor) -> int:
-    if not isinstance(castor, (int, np.integer)) or not 0 <= castor < len(vehicle.castors):
-        raise ParameterError(f"castor = {castor!r} is not allowed; use an index from 0 to {len(vehicle.castors) - 1}")
-    return int(castor)
+    undefined: np.ndarray
+    castor_index: tuple
 
 
 def _check_bounds(bounds, name="bounds"):
@@ -79,22 +124,24 @@ def _check_bounds(bounds, name="bounds"):
     return low, high
 
 
-def zero_moment_cant(vehicle: Vehicle, handle="side-bar", maneuver: Maneuver = STRAIGHT, *, castor: int = 0,
-                     bounds=DEFAULT_BOUNDS) -> CantDesign:
-    """Cant of castor ``castor`` that makes the free moment zero.
+def zero_moment_cant(vehicle: Vehicle, maneuver: Maneuver = STRAIGHT, *, handle="side-bar", castor_index=0,
+                     bounds=DEFAULT_BOUNDS, on_undefined: str = "raise") -> CantDesign:
+    """Cant of the castors ``castor_index`` that makes the free moment zero.
 
     Parameters
     ----------
     vehicle : Vehicle
         The vehicle; its mass, center of mass and the handle position may be arrays.
-    handle : str or Handle, optional
-        Push location (default ``"side-bar"``).
     maneuver : Maneuver, optional
         Default: straight forward at 0.83 m/s.
-    castor : int, optional
-        Which castor to cant (default 0); the others keep their design.
+    handle : str or Handle, optional
+        Push location (default ``"side-bar"``).
+    castor_index : int, tuple of int or 'all', optional
+        Which castors to cant (default 0), all at one cant; the others keep their design.
     bounds : (float, float), rad, optional
         Search interval for the cant.
+    on_undefined : {'raise', 'nan'}, optional
+        Undefined steady states raise (default) or give NaN with ``undefined`` set.
 
     Returns
     -------
@@ -103,7 +150,8 @@ def zero_moment_cant(vehicle: Vehicle, handle="side-bar", maneuver: Maneuver = S
     """
     from scipy.optimize import elementwise
 
-    index = _check_castor(vehicle, castor)
+    check_on_undefined(on_undefined)
+    indices = castor_indices(vehicle, castor_index)
     low, high = _check_bounds(bounds)
     handle = vehicle.handle(handle)
     params = _params(vehicle, handle)
@@ -111,24 +159,30 @@ def zero_moment_cant(vehicle: Vehicle, handle="side-bar", maneuver: Maneuver = S
     args = tuple(np.broadcast_to(np.asarray(params[k], dtype=float), shape) for k in _PARAMS)
 
     def free_moment(cant, *values):
-        moved, where = _with(vehicle, handle, index, cant, None, dict(zip(_PARAMS, values)))
-        return steady_state(moved, maneuver, where).free_moment
+        moved, where = _with(vehicle, handle, indices, cant, dict(zip(_PARAMS, values)))
+        return steady_state(moved, maneuver, handle=where, on_undefined=on_undefined).free_moment
 
     f_low, f_high = free_moment(np.full(shape, low), *args), free_moment(np.full(shape, high), *args)
-    found = np.sign(f_low) != np.sign(f_high)
+    undefined = ~np.isfinite(f_low) | ~np.isfinite(f_high)
+    found = (np.sign(f_low) != np.sign(f_high)) & ~undefined
     if shape == () and found:
         # one design: SciPy's compiled Brent solver has far less overhead per call
         from scipy.optimize import brentq
 
         root = brentq(lambda c: float(free_moment(c, *args)), low, high, xtol=1e-12)
-    else:
+    elif np.any(found):
         root = elementwise.find_root(free_moment, (np.full(shape, low), np.full(shape, high)), args=args,
                                      tolerances=dict(xatol=1e-12, xrtol=0.0, fatol=0.0, frtol=0.0)).x
+    else:
+        root = np.full(shape, np.nan)
     cant = np.where(found, root, np.nan)
-    moved, where = _with(vehicle, handle, index, np.where(found, cant, 0.0), None, dict(zip(_PARAMS, args)))
-    final = steady_state(moved, maneuver, where)
-    return CantDesign(cant=cant, free_moment=np.where(found, final.free_moment, np.nan),
-                      push_force=np.where(found, final.push_force, np.nan), found=found, castor=index)
+    moved, where = _with(vehicle, handle, indices, np.where(found, cant, 0.0), dict(zip(_PARAMS, args)))
+    final = steady_state(moved, maneuver, handle=where, on_undefined=on_undefined)
+    undefined = undefined | (found & ~np.isfinite(final.free_moment))
+    found = found & ~undefined
+    return CantDesign(cant=np.where(found, cant, np.nan), free_moment=np.where(found, final.free_moment, np.nan),
+                      push_force=np.where(found, final.push_force, np.nan), found=found, undefined=undefined,
+                      castor_index=indices)
 
 
 @dataclass(frozen=True, repr=False)
@@ -137,12 +191,12 @@ class ProfileDesign(ResultMixin):
 
     Attributes
     ----------
-    castor : int
-        Index of the designed castor.
-    cant : float, rad
-        Designed cant.
-    rake : float, rad
-        Designed rake (the castor's own rake if rake was not a variable).
+    castor_index : tuple of int
+        Indices of the designed castors.
+    cant : ndarray (n_designed,), rad
+        Designed cant of each designed castor (all equal when shared).
+    rake : ndarray (n_designed,), rad
+        Designed rake of each (the castor's own rake if rake was not a variable).
     rms_free_moment : float, N m
         Weighted RMS of the free moment over the profile at the design.
     free_moment : ndarray (n_maneuvers,), N m
@@ -155,21 +209,26 @@ class ProfileDesign(ResultMixin):
         Whether the optimizer reported convergence.
     message : str
         The optimizer's message.
+    undefined : bool
+        True when a maneuver's steady state is undefined at the start (only with
+        ``on_undefined='nan'``; the numbers are NaN then).
     """
 
-    castor: int
-    cant: float
-    rake: float
+    castor_index: tuple
+    cant: np.ndarray
+    rake: np.ndarray
     rms_free_moment: float
     free_moment: np.ndarray
     push_force: np.ndarray
     maneuvers: tuple
     success: bool
     message: str
+    undefined: bool
 
 
-def design_for_profile(vehicle: Vehicle, profile, handle="side-bar", *, variables=("cant",), castor=None,
-                       bounds=DEFAULT_BOUNDS, rake_bounds=DEFAULT_BOUNDS) -> ProfileDesign:
+def design_for_profile(vehicle: Vehicle, profile, *, handle="side-bar", variables=("cant",), castor_index=None,
+                       shared: bool = True, bounds=DEFAULT_BOUNDS, rake_bounds=DEFAULT_BOUNDS,
+                       on_undefined: str = "raise") -> ProfileDesign:
     """Cant (or cant and rake) minimizing the weighted RMS free moment over ``profile``.
 
     Parameters
@@ -182,10 +241,16 @@ def design_for_profile(vehicle: Vehicle, profile, handle="side-bar", *, variable
         Push location (default ``"side-bar"``).
     variables : ('cant',) or ('cant', 'rake'), optional
         What to design.
-    castor : int or None, optional
-        Which castor to design; None tries each and keeps the best.
+    castor_index : int, tuple of int, 'all' or None, optional
+        Which castors to design together; None (default) tries each castor alone and keeps
+        the best.
+    shared : bool, optional
+        With several castors: True (default) gives them one common design, False gives each
+        its own cant (and rake).
     bounds, rake_bounds : (float, float), rad, optional
         Bounds of cant and rake.
+    on_undefined : {'raise', 'nan'}, optional
+        Undefined steady states raise (default) or give a NaN design with ``undefined`` set.
 
     Returns
     -------
@@ -194,44 +259,73 @@ def design_for_profile(vehicle: Vehicle, profile, handle="side-bar", *, variable
     """
     from scipy.optimize import least_squares
 
+    check_on_undefined(on_undefined)
     profile = tuple(profile)
     if not profile or not all(isinstance(m, Maneuver) for m in profile):
         raise ParameterError("profile: give one or more Maneuver objects")
     variables = tuple(variables)
     if variables not in (("cant",), ("cant", "rake")):
         raise ParameterError(f"variables = {variables!r} is not allowed; use ('cant',) or ('cant', 'rake')")
+    if not isinstance(shared, (bool, np.bool_)):
+        raise ParameterError(f"shared = {shared!r} is not allowed; use True or False")
     weights = np.array([float(m.weight) for m in profile])
     if weights.sum() <= 0:
         raise ParameterError("profile: the maneuver weights sum to zero")
     scale = np.sqrt(weights / weights.sum())
     handle = vehicle.handle(handle)
-    lows, highs = zip(*([_check_bounds(bounds)] + ([_check_bounds(rake_bounds, "rake_bounds")]
-                                                    if len(variables) == 2 else [])))
-    candidates = range(len(vehicle.castors)) if castor is None else [_check_castor(vehicle, castor)]
+    cant_bounds = _check_bounds(bounds)
+    rake_limits = _check_bounds(rake_bounds, "rake_bounds") if len(variables) == 2 else None
+    candidates = ([(i,) for i in range(len(vehicle.castors))] if castor_index is None
+                  else [castor_indices(vehicle, castor_index)])
     best = None
-    for index in candidates:
-        def evaluate(x, index=index):
-            changes = dict(zip(variables, x))
-            moved = vehicle.with_castor(index, **changes)
-            states = [steady_state(moved, m, handle) for m in profile]
+    for indices in candidates:
+        count = 1 if shared else len(indices)
+
+        def designed(x, indices=indices, count=count):
+            cants = [float(c) for c in x[:count]]
+            rakes = [float(r) for r in x[count:]] if len(variables) == 2 else None
+            if count == 1:
+                cants = cants * len(indices)
+                rakes = None if rakes is None else rakes * len(indices)
+            return _designed(vehicle, indices, cants, rakes)
+
+        def evaluate(x, designed=designed):
+            states = [steady_state(designed(x), m, handle=handle, on_undefined=on_undefined) for m in profile]
             return np.array([float(s.free_moment) for s in states]), np.array([float(s.push_force) for s in states])
 
-        start = np.clip([0.0] * len(variables), lows, highs)
+        lows = [cant_bounds[0]] * count + ([rake_limits[0]] * count if rake_limits else [])
+        highs = [cant_bounds[1]] * count + ([rake_limits[1]] * count if rake_limits else [])
+        start = np.clip(np.zeros(len(lows)), lows, highs)
         try:
+            moments, _pushes = evaluate(start)
+            if not np.all(np.isfinite(moments)):
+                design = _undefined_design(indices, profile)
+                best = best or design
+                continue
             fit = least_squares(lambda x: scale * evaluate(x)[0], start, bounds=(lows, highs), xtol=1e-12,
                                 ftol=1e-12, gtol=1e-12)
         except UndefinedStateError as error:
-            raise UndefinedStateError(f"castor {index}: {error}") from None
+            raise UndefinedStateError(f"castor_index {indices}: {error}") from None
         moments, pushes = evaluate(fit.x)
+        final = designed(fit.x)
         design = ProfileDesign(
-            castor=index, cant=float(fit.x[0]),
-            rake=float(fit.x[1]) if len(variables) == 2 else float(np.asarray(vehicle.castors[index].castor.rake)),
+            castor_index=indices,
+            cant=np.array([float(np.asarray(final.castors[i].castor.cant)) for i in indices]),
+            rake=np.array([float(np.asarray(final.castors[i].castor.rake)) for i in indices]),
             rms_free_moment=float(np.sqrt(np.sum(weights * moments ** 2) / weights.sum())),
             free_moment=moments, push_force=pushes, maneuvers=tuple(m.label for m in profile),
-            success=bool(fit.success), message=str(fit.message))
-        if best is None or design.rms_free_moment < best.rms_free_moment:
+            success=bool(fit.success), message=str(fit.message), undefined=False)
+        if best is None or best.undefined or design.rms_free_moment < best.rms_free_moment:
             best = design
     return best
+
+
+def _undefined_design(indices, profile) -> ProfileDesign:
+    nan = np.full(len(indices), np.nan)
+    return ProfileDesign(castor_index=indices, cant=nan, rake=nan.copy(), rms_free_moment=float("nan"),
+                         free_moment=np.full(len(profile), np.nan), push_force=np.full(len(profile), np.nan),
+                         maneuvers=tuple(m.label for m in profile), success=False,
+                         message="a steady state of the profile is undefined at the start", undefined=True)
 
 
 @dataclass(frozen=True, repr=False)
@@ -243,23 +337,29 @@ class DesignChart(ResultMixin):
     offset : ndarray (n_offsets,), m
         Lateral offset of the push point to the right of the centerline (handle y = -offset).
     load_fraction : ndarray (n_fractions,)
-        Share of the total normal load carried by the designed castor.
+        Share of the total normal load carried by the designed castors together, at rest.
     cant : ndarray (n_fractions, n_offsets), rad
         Cant that zeroes the free moment in straight motion (NaN outside the bounds).
+    undefined : ndarray (n_fractions, n_offsets) of bool
+        True where the steady state is undefined (only with ``on_undefined='nan'``).
+    castor_index : tuple of int
+        Indices of the designed castors (one cant for all of them).
     """
 
     offset: np.ndarray
     load_fraction: np.ndarray
     cant: np.ndarray
+    undefined: np.ndarray
+    castor_index: tuple
 
 
-def design_chart(vehicle: Vehicle, offsets, load_fractions, handle="side-bar", *, castor: int = 0,
-                 bounds=DEFAULT_BOUNDS) -> DesignChart:
+def design_chart(vehicle: Vehicle, offsets, load_fractions, *, handle="side-bar", castor_index=0,
+                 bounds=DEFAULT_BOUNDS, on_undefined: str = "raise") -> DesignChart:
     """Required cant for straight motion against push-bar offset and castor load fraction.
 
-    The push point keeps the handle's x; its y is ``-offset``. The load
-    fraction is set by moving the center of mass along b1 (the castor's share
-    of the load is affine in that position, so two evaluations fix it).
+    The push point keeps the handle's x and z; its y is ``-offset``. The load fraction is
+    the designed castors' share of the normal load at rest, set by moving the center of mass
+    along b1 (that share is affine in its position, so two evaluations fix it).
 
     Parameters
     ----------
@@ -270,11 +370,13 @@ def design_chart(vehicle: Vehicle, offsets, load_fractions, handle="side-bar", *
     load_fractions : array_like
         Castor load fractions, each in (0, 1).
     handle : str or Handle, optional
-        The handle whose x is used (default ``"side-bar"``).
-    castor : int, optional
-        The designed castor.
+        The handle whose x and z are used (default ``"side-bar"``).
+    castor_index : int, tuple of int or 'all', optional
+        The designed castors (default 0), all at one cant.
     bounds : (float, float), rad, optional
         Search interval for the cant.
+    on_undefined : {'raise', 'nan'}, optional
+        Undefined steady states raise (default) or give NaN with ``undefined`` set.
 
     Returns
     -------
@@ -287,13 +389,18 @@ def design_chart(vehicle: Vehicle, offsets, load_fractions, handle="side-bar", *
     fractions = np.atleast_1d(check_array("load_fractions", load_fractions))
     if np.any((fractions <= 0) | (fractions >= 1)):
         raise ParameterError(f"load_fractions = {load_fractions!r}: each must lie in (0, 1)")
-    index = _check_castor(vehicle, castor)
+    indices = castor_indices(vehicle, castor_index)
     base = vehicle.handle(handle)
     cx, cy, cz = vehicle.center_of_mass
-    share = [steady_state(replace(vehicle, center_of_mass=(x, cy, cz)), STRAIGHT, base).normal_force[..., 2 + index]
-             / (vehicle.weight) for x in (0.0, 0.1)]
+    rest = replace(STRAIGHT, speed=0.0)
+    share = []
+    for x in (0.0, 0.1):
+        normal = steady_state(replace(vehicle, center_of_mass=(x, cy, cz)), rest, handle=base).normal_force
+        share.append(sum(normal[..., 2 + i] for i in indices) / np.sum(normal, axis=-1))
     com_x = 0.1 * (fractions - share[0]) / (share[1] - share[0])
     chart_vehicle = replace(vehicle, center_of_mass=(com_x[:, None], cy, cz))
     where = Handle(base.name, base.x, -offsets[None, :], base.z)
-    result = zero_moment_cant(chart_vehicle, where, STRAIGHT, castor=index, bounds=bounds)
-    return DesignChart(offset=offsets, load_fraction=fractions, cant=result.cant)
+    result = zero_moment_cant(chart_vehicle, STRAIGHT, handle=where, castor_index=indices, bounds=bounds,
+                              on_undefined=on_undefined)
+    return DesignChart(offset=offsets, load_fraction=fractions, cant=result.cant,
+                       undefined=np.broadcast_to(result.undefined, result.cant.shape).copy(), castor_index=indices)

@@ -169,7 +169,18 @@ class Vehicle:
 
     # ------------------------------------------------------------------ access
     def handle(self, name) -> Handle:
-        """The handle called ``name`` (a :class:`Handle` passes through)."""
+        """The handle called ``name``.
+
+        Parameters
+        ----------
+        name : str or Handle
+            A handle name of this vehicle; a :class:`Handle` passes through.
+
+        Returns
+        -------
+        Handle
+            Its position (x, y, z) in m.
+        """
         if isinstance(name, Handle):
             return name
         for handle in self.handles:
@@ -178,12 +189,36 @@ class Vehicle:
         raise ParameterError(f"unknown handle {name!r}; this vehicle has: {', '.join(h.name for h in self.handles)}")
 
     def replace(self, **changes) -> "Vehicle":
-        """A copy with fields changed; unknown names raise :class:`ParameterError`."""
+        """A copy with fields changed; unknown names raise :class:`ParameterError`.
+
+        Parameters
+        ----------
+        **changes
+            Field name -> new value (SI units), e.g. ``mass=80.0``.
+
+        Returns
+        -------
+        Vehicle
+            The changed copy.
+        """
         reject_unknown(changes, [f.name for f in fields(self)], "Vehicle.replace")
         return replace(self, **changes)
 
     def with_castor(self, index: int, **changes) -> "Vehicle":
-        """A copy with castor ``index``'s design fields (cant, rake, ...) changed."""
+        """A copy with castor ``index``'s design fields (cant, rake, ...) changed.
+
+        Parameters
+        ----------
+        index : int
+            Which castor, counted in ``castors``.
+        **changes
+            Design field -> new value (rad, m), e.g. ``cant=0.1``.
+
+        Returns
+        -------
+        Vehicle
+            The changed copy.
+        """
         if not 0 <= index < len(self.castors):
             raise ParameterError(f"castor index {index} is out of range; this vehicle has {len(self.castors)}")
         mounts = list(self.castors)
@@ -209,7 +244,18 @@ class Vehicle:
     # ------------------------------------------------------------------ presets and files
     @classmethod
     def preset(cls, name: str) -> "Vehicle":
-        """A named preset (see :func:`vehicle_presets`)."""
+        """A named preset.
+
+        Parameters
+        ----------
+        name : str
+            One of :func:`vehicle_presets`.
+
+        Returns
+        -------
+        Vehicle
+            The preset vehicle.
+        """
         if name not in VEHICLE_PRESETS:
             raise ParameterError(f"unknown vehicle preset {name!r}; available: {', '.join(VEHICLE_PRESETS)}")
         builder, _source = VEHICLE_PRESETS[name]
@@ -222,6 +268,16 @@ class Vehicle:
         A castor table has ``x``, ``y``, ``rolling_resistance``, ``name``, an
         optional ``preset`` and any castor design field; values are SI numbers
         or strings with units. Unknown keys are errors naming the file.
+
+        Parameters
+        ----------
+        path : path-like
+            The TOML file.
+
+        Returns
+        -------
+        Vehicle
+            The vehicle it describes.
         """
         data = read_toml(path)
         source = str(path)
@@ -253,7 +309,18 @@ class Vehicle:
                    yaw_inertia=parse_quantity(body["yaw_inertia"], "inertia", f"{source}: [vehicle] yaw_inertia"))
 
     def to_toml(self, path=None) -> str:
-        """Write the vehicle as TOML (SI units) to ``path`` if given; return the text."""
+        """Write the vehicle as TOML (SI units).
+
+        Parameters
+        ----------
+        path : path-like, optional
+            Where to write it; None only returns the text.
+
+        Returns
+        -------
+        str
+            The TOML text.
+        """
         parts = [dumps_table("vehicle", {"name": self.name, "mass": self.mass,
                                          "center_of_mass": np.array([float(c) for c in self.center_of_mass]),
                                          "yaw_inertia": self.yaw_inertia},
@@ -323,8 +390,26 @@ def affine_coefficients(n, sx, sy, sxx, sxy, syy, load, x_eff, y_eff, check: boo
     """Coefficients (a, b, c) of ``N = a + b x + c y`` from the wheels' moment sums.
 
     The normal equations of the affine rule, solved by Cramer's rule (3 x 3,
-    vectorized); ``n`` wheels with position sums ``sx = sum x``, ``sxy = sum x y``, ...
-    ``check=False`` skips the test for wheels on one line (for callers that made it once).
+    vectorized).
+
+    Parameters
+    ----------
+    n : float
+        Number of wheels.
+    sx, sy, sxx, sxy, syy : array_like, m and m^2
+        Sums over the wheels' contact points of x, y, x^2, x y and y^2.
+    load : array_like, N
+        Total normal load.
+    x_eff, y_eff : array_like, m
+        Point where the resultant load acts.
+    check : bool, optional
+        False skips the test for wheels on one line (for callers that made it once).
+
+    Returns
+    -------
+    a : ndarray, N
+    b, c : ndarray, N/m
+        ``N = a + b x + c y`` at each wheel.
     """
     load = np.asarray(load, dtype=float)
     r0, r1, r2 = load, load * x_eff, load * y_eff

@@ -8,44 +8,30 @@ speed, yaw rate, and each castor's swivel angle). Each massless castor obeys
 its no-lateral-slip swivel rate (:mod:`castorlab.castor.swivel`) and puts its full
 quasi-static loads on the vehicle at every instant (:mod:`castorlab.castor.loads`).
 
-With F and M_O the known forces and their yaw moment about the axle midpoint
-(push, free moment, rolling resistance of every wheel, castor loads,
-gravity), the equations of motion in the vehicle frame are::
-
-    (I_c + m x_c^2) d(yaw_rate)/dt = M_O + y_c F_x - m x_c (v r - r^2 y_c)
-    dv/dt = F_x / m + y_c d(yaw_rate)/dt + r^2 x_c
-
-with the rear axle's lateral reaction ``m (v r + x_c dr/dt - r^2 y_c) - F_y``.
-Rolling resistance acts against each wheel's rolling speed, smoothed as
-``tanh(speed / ROLLING_SMOOTHING)`` so that starting from rest is smooth.
-Normal forces follow the static affine rule of :mod:`castorlab.vehicle.model` on
-the current contact points, with load transfer from gravity and the
-velocity-dependent (centripetal) accelerations; the tipping effect of dv/dt
-and dr/dt is neglected.
-
-The right-hand side works on a batch of states at once, so outputs at the
-samples, the Jacobian for linearization and solve_ivp's vectorized mode all
-use one formulation.
+At every instant :func:`castorlab.vehicle._balance.solve`, the same whole-vehicle balance
+that :func:`castorlab.vehicle.steady.steady_state` solves, gives the forward and yaw
+accelerations, the rear axle's lateral reaction and the normal forces, with the push and the
+free moment given by the caregiver model. Rolling resistance acts against each wheel's
+rolling speed, smoothed as ``tanh(speed / ROLLING_SMOOTHING)`` so that starting from rest is
+smooth; that smoothing is the only difference from the steady balance.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from types import SimpleNamespace
 
 import numpy as np
 
 from .._results import ResultMixin
-from ..castor.design import DESIGN_NAMES
-from ..castor.geometry import contact_wrench, geometry, moment_arm
 from ..constants import GRAVITY
 from ..errors import ParameterError
 from ..validation import check_array
-from .model import Vehicle, affine_coefficients
-from .steady import Maneuver, steady_state
+from ._balance import Body, clip_rounding, lift_off, solve
+from .model import Vehicle
+from .steady import STRAIGHT, Maneuver, steady_state
 
-__all__ = ["Caregiver", "Trajectory", "simulate", "ROLLING_SMOOTHING", "RTOL", "ATOL"]
+__all__ = ["Caregiver", "Effort", "Trajectory", "simulate", "ROLLING_SMOOTHING", "RTOL", "ATOL"]
 
 #: m/s: rolling resistance ramps in as tanh(speed / this) (avoids a jump at rest)
 ROLLING_SMOOTHING = 0.02
@@ -56,24 +42,19 @@ RTOL, ATOL = 1e-6, 1e-9
 
 @dataclass(frozen=True)
 class Caregiver:
-    """How the caregiver pushes.
+    """How the caregiver pushes (where, how fast and on what slope come from the maneuver).
 
     Parameters
     ----------
-    handle : str
-        Handle of the vehicle where the push force acts (default ``"side-bar"``).
     push : {'speed', 'constant'}
-        ``'speed'``: hold ``speed`` with a proportional push around the steady
-        push force, limited to +-``max_force``; ``'constant'``: a constant
-        ``force`` along ``push_direction``.
-    speed : float, m/s
-        Target speed for ``push='speed'`` (default 0.83, 3 km/h).
+        ``'speed'``: hold the maneuver's speed with a proportional push around the steady
+        push force, limited to +-``max_force``; ``'constant'``: a constant ``force`` along
+        ``push_direction``.
     speed_gain : float, N s/m
         Proportional gain of the speed-holding push (default 60).
     ramp_time : float, s
-        The target speed moves linearly from the start speed to ``speed`` over
-        this time (default 5), as a caregiver starts gently; 0 asks for
-        ``speed`` at once.
+        The target speed moves linearly from the start speed to the maneuver's speed over
+        this time (default 5), as a caregiver starts gently; 0 asks for it at once.
     max_force : float, N
         Limit of the speed-holding push (default 30).
     force : float, N
@@ -86,9 +67,7 @@ class Caregiver:
         Derivative gain of the heading-holding free moment (0: none).
     """
 
-    handle: str = "side-bar"
     push: str = "speed"
-    speed: float = 0.83
     speed_gain: float = 60.0
     ramp_time: float = 5.0
     max_force: float = 30.0
@@ -100,14 +79,38 @@ class Caregiver:
     def __post_init__(self):
         if self.push not in ("speed", "constant"):
             raise ParameterError(f"push = {self.push!r} is not allowed; use 'speed' or 'constant'")
-        for name, check in (("speed", "nonnegative"), ("speed_gain", "nonnegative"), ("ramp_time", "nonnegative"),
-                            ("max_force", "positive"),
+        for name, check in (("speed_gain", "nonnegative"), ("ramp_time", "nonnegative"), ("max_force", "positive"),
                             ("force", "finite"), ("push_direction", "angle"), ("heading_gain", "nonnegative"),
                             ("heading_damping", "nonnegative")):
             value = check_array(name, getattr(self, name), check)
             if np.ndim(value):
                 raise ParameterError(f"{name}: the simulation takes a single value, got shape {np.shape(value)}")
             object.__setattr__(self, name, float(value))
+
+
+@dataclass(frozen=True, repr=False)
+class Effort(ResultMixin):
+    """The caregiver's effort over a window of a simulated run.
+
+    Attributes
+    ----------
+    mean_push_force : float, N
+        Mean push force.
+    rms_free_moment : float, N m
+        Root mean square of the free moment.
+    peak_free_moment : float, N m
+        Largest magnitude of the free moment.
+    heading_change : float, rad
+        Heading at the end of the window minus at its start.
+    lateral_offset : float, m
+        Lateral (world y) position of the end point from the start line.
+    """
+
+    mean_push_force: float
+    rms_free_moment: float
+    peak_free_moment: float
+    heading_change: float
+    lateral_offset: float
 
 
 @dataclass(frozen=True, repr=False)
@@ -134,6 +137,8 @@ class Trajectory(ResultMixin):
         The caregiver's free moment (positive counter-clockwise).
     rear_lateral_force : ndarray (n,), N
         Lateral reaction of the rear axle.
+    normal_force : ndarray (n, 2 + n_castors), N
+        Normal forces: rear left, rear right, then the castors.
     """
 
     time: np.ndarray
@@ -146,125 +151,113 @@ class Trajectory(ResultMixin):
     push_force: np.ndarray
     free_moment: np.ndarray
     rear_lateral_force: np.ndarray
+    normal_force: np.ndarray
 
     def columns(self):
-        out = {k: v for k, v in self.as_dict().items() if k != "swivel"}
-        for i in range(self.swivel.shape[1]):
-            out[f"swivel_{i}"] = self.swivel[:, i]
+        out = {k: v for k, v in self.as_dict().items() if k not in ("swivel", "normal_force")}
+        for name in ("swivel", "normal_force"):
+            values = getattr(self, name)
+            for i in range(values.shape[1]):
+                out[f"{name}_{i}"] = values[:, i]
         return out
 
-    def effort(self, after: float = 0.0) -> dict:
-        """Caregiver effort from ``after`` seconds on: mean push force, RMS and peak free moment.
+    def effort(self, after: float = 0.0) -> Effort:
+        """Caregiver effort from ``after`` seconds on.
+
+        Parameters
+        ----------
+        after : float, s, optional
+            Start of the window (default 0: the whole run).
 
         Returns
         -------
-        dict
-            ``mean_push_force`` (N), ``rms_free_moment`` and ``peak_free_moment`` (N m),
-            ``heading_change`` (rad, over the window) and ``lateral_offset`` (m, of the end
-            point from the start line).
+        Effort
+            Mean push force, RMS and peak free moment, heading change and lateral offset.
         """
         keep = self.time >= after
+        if not np.any(keep):
+            raise ParameterError(f"after = {after!r}: the run ends at {float(self.time[-1]):g} s")
         moment = self.free_moment[keep]
-        return dict(mean_push_force=float(np.mean(self.push_force[keep])),
-                    rms_free_moment=float(np.sqrt(np.mean(moment ** 2))),
-                    peak_free_moment=float(np.max(np.abs(moment))),
-                    heading_change=float(self.heading[keep][-1] - self.heading[keep][0]),
-                    lateral_offset=float(self.y[-1]))
+        return Effort(mean_push_force=float(np.mean(self.push_force[keep])),
+                      rms_free_moment=float(np.sqrt(np.mean(moment ** 2))),
+                      peak_free_moment=float(np.max(np.abs(moment))),
+                      heading_change=float(self.heading[keep][-1] - self.heading[keep][0]),
+                      lateral_offset=float(self.y[-1]))
+
+
+def _check_maneuver(maneuver: Maneuver) -> None:
+    if not isinstance(maneuver, Maneuver):
+        raise ParameterError(f"maneuver: expected a Maneuver, got {type(maneuver).__name__}")
+    for name in ("turn_radius", "speed", "grade", "cross_slope"):
+        if np.ndim(getattr(maneuver, name)):
+            raise ParameterError(f"maneuver {name}: the simulation takes a single value, "
+                                 f"got shape {np.shape(getattr(maneuver, name))}")
+    if not math.isinf(float(maneuver.turn_radius)) or maneuver.direction != "forward":
+        raise ParameterError(
+            f"maneuver = {maneuver.label!r}: the simulation follows straight forward pushing only "
+            "(turn_radius inf, direction 'forward'); the caregiver model does not steer a turn or push backward")
 
 
 class _Model:
     """Everything the right-hand side needs, precomputed once."""
 
-    def __init__(self, vehicle: Vehicle, caregiver: Caregiver, grade: float, cross_slope: float,
+    def __init__(self, vehicle: Vehicle, maneuver: Maneuver, handle, caregiver: Caregiver,
                  free_moment_offset: float = 0.0):
+        _check_maneuver(maneuver)
+        if not isinstance(caregiver, Caregiver):
+            raise ParameterError(f"caregiver: expected a Caregiver, got {type(caregiver).__name__}")
         for mount in vehicle.castors:
             if mount.castor.shape != ():
                 raise ParameterError("simulate takes one design per castor; this vehicle holds a design sweep")
         for name, value in (("mass", vehicle.mass), ("yaw_inertia", vehicle.yaw_inertia)):
             if np.ndim(value):
                 raise ParameterError(f"simulate takes a single vehicle; {name} is an array")
-        self.vehicle, self.caregiver = vehicle, caregiver
-        self.n = len(vehicle.castors)
-        self.design = SimpleNamespace(**{k: np.array([float(getattr(m.castor, k)) for m in vehicle.castors])[:, None]
-                                         for k in DESIGN_NAMES})
-        self.mount_x = np.array([float(m.x) for m in vehicle.castors])[:, None]
-        self.mount_y = np.array([float(m.y) for m in vehicle.castors])[:, None]
-        self.castor_fr = np.array([float(m.rolling_resistance) for m in vehicle.castors])[:, None]
-        self.mass, self.inertia = float(vehicle.mass), float(vehicle.yaw_inertia)
-        self.xc, self.yc, self.zc = (float(c) for c in vehicle.center_of_mass)
-        self.half = float(vehicle.rear_axle.track_width) / 2
-        self.rear_fr = float(vehicle.rear_axle.rolling_resistance)
-        handle = vehicle.handle(caregiver.handle)
-        self.hx, self.hy = float(handle.x), float(handle.y)
-        self.cos_a, self.sin_a = math.cos(caregiver.push_direction), math.sin(caregiver.push_direction)
+        handle = vehicle.handle(handle)
+        self.vehicle, self.caregiver, self.maneuver, self.handle = vehicle, caregiver, maneuver, handle
+        self.body = Body.of(vehicle, 1)
+        self.n = self.body.n
+        self.hxyz = (float(handle.x), float(handle.y), float(handle.z))
+        self.target_speed = float(maneuver.speed)
         # world uphill direction (at the start heading 0): gradient components
-        self.slope = (math.sin(grade), math.sin(cross_slope))
+        self.slope = (math.sin(float(maneuver.grade)), math.sin(float(maneuver.cross_slope)))
         # the wheel layout is checked once here; the right-hand side skips the check
-        steady_state(vehicle, Maneuver(), handle)
+        steady_state(vehicle, Maneuver(), handle=handle)
         self.feedforward = 0.0
         self.start_speed = 0.0
         self.free_moment_offset = free_moment_offset
         if caregiver.push == "speed":
-            steady = steady_state(vehicle, Maneuver(speed=caregiver.speed, grade=grade, cross_slope=cross_slope),
-                                  handle, push_direction=caregiver.push_direction)
+            steady = steady_state(vehicle, maneuver, handle=handle, push_direction=caregiver.push_direction)
             self.feedforward = float(steady.push_force)
 
     def evaluate(self, state: np.ndarray, outputs: bool = False, time=np.inf):
-        """Time derivative of a batch of states (n_state, k) at ``time``; with ``outputs`` also the forces."""
+        """Time derivative of a batch of states (n_state, k) at ``time``; with ``outputs`` also the balance."""
         heading, v, r = state[2], state[3], state[4]
         swivel = state[5:5 + self.n]
-        g = geometry(self.design, swivel)
-        cx, cy = self.mount_x + g.rC[0], self.mount_y + g.rC[1]
-        # velocity of the contact points (vehicle frame) and no-slip swivel rate
-        vcx, vcy = v - r * cy, r * cx
-        arm = moment_arm(self.design, g)
-        swivel_rate = -(vcx * g.t[0] + vcy * g.t[1]) / arm
-        rolling = vcx * g.l[0] + vcy * g.l[1]
         # gravity in the vehicle frame for the current heading
         ch, sh = np.cos(heading), np.sin(heading)
         up_x = self.slope[0] * ch + self.slope[1] * sh
         up_y = -self.slope[0] * sh + self.slope[1] * ch
         gx, gy = -GRAVITY * up_x, -GRAVITY * up_y
         gz = -np.sqrt(GRAVITY ** 2 - gx ** 2 - gy ** 2)
-        m = self.mass
-        # load transfer from gravity and the velocity-dependent part of the CoM acceleration
-        ax, ay = -r * r * self.xc, v * r - r * r * self.yc
-        fcx, fcy, load = m * (gx - ax), m * (gy - ay), -m * gz
-        k = state.shape[1]
-        # affine rule on the contact points: two rear wheels at (0, +-half), then the castors
-        a, b, c = affine_coefficients(2.0 + self.n, cx.sum(axis=0), cy.sum(axis=0), (cx * cx).sum(axis=0),
-                                      (cx * cy).sum(axis=0), 2 * self.half ** 2 + (cy * cy).sum(axis=0), load,
-                                      self.xc + self.zc * fcx / load, self.yc + self.zc * fcy / load, check=False)
-        castor_normal = a + b * cx + c * cy
-        rear_normal = (a + c * self.half, a - c * self.half)
-        _ft, _fl, _mt, force, moment = contact_wrench(self.design, g, arm, castor_normal,
-                                                      self.castor_fr * np.tanh(rolling / ROLLING_SMOOTHING))
-        rear_speed = (v - r * self.half, v + r * self.half)
-        rear_fx = [-self.rear_fr * rear_normal[i] * np.tanh(s / ROLLING_SMOOTHING) for i, s in enumerate(rear_speed)]
         care = self.caregiver
         if care.push == "speed":
             ramp = np.minimum(time / care.ramp_time, 1.0) if care.ramp_time > 0 else 1.0
-            target = self.start_speed + ramp * (care.speed - self.start_speed)
+            target = self.start_speed + ramp * (self.target_speed - self.start_speed)
             push = np.minimum(np.maximum(self.feedforward + care.speed_gain * (target - v),
                                          -care.max_force), care.max_force)
         else:
-            push = np.full(k, care.force)
+            push = np.full(state.shape[1], care.force)
         free = self.free_moment_offset - care.heading_gain * heading - care.heading_damping * r
-        px, py = push * self.cos_a, push * self.sin_a
-        fx = px + rear_fx[0] + rear_fx[1] + force[0].sum(axis=0) + m * gx
-        fy = py + force[1].sum(axis=0) + m * gy
-        yaw = (self.hx * py - self.hy * px + free - self.half * rear_fx[0] + self.half * rear_fx[1]
-               + (self.mount_x * force[1] - self.mount_y * force[0] + moment[2]).sum(axis=0)
-               + self.xc * m * gy - self.yc * m * gx)
-        r_dot = (yaw + self.yc * fx - m * self.xc * (v * r - r * r * self.yc)) / (self.inertia + m * self.xc ** 2)
-        v_dot = fx / m + self.yc * r_dot + r * r * self.xc
-        derivative = np.empty((5 + self.n, k))
-        derivative[0], derivative[1], derivative[2], derivative[3], derivative[4] = v * ch, v * sh, r, v_dot, r_dot
-        derivative[5:] = swivel_rate
+        result = solve(self.body, speed=v, yaw_rate=r, swivel=swivel, gravity=(gx, gy, gz), handle=self.hxyz,
+                       push_direction=care.push_direction, push=push, free_moment=free,
+                       rolling_sign=lambda speed: np.tanh(speed / ROLLING_SMOOTHING))
+        derivative = np.empty((5 + self.n, state.shape[1]))
+        derivative[0], derivative[1], derivative[2] = v * ch, v * sh, r
+        derivative[3], derivative[4] = result.forward_acceleration, result.yaw_acceleration
+        derivative[5:] = result.swivel_rate
         if not outputs:
             return derivative
-        rear_lateral = m * (v * r + self.xc * r_dot - r * r * self.yc) - fy
-        return derivative, dict(push_force=push, free_moment=free, rear_lateral_force=rear_lateral)
+        return derivative, result
 
     def rhs(self, t, state):
         state = np.asarray(state, dtype=float)
@@ -278,8 +271,8 @@ class _Model:
         return np.array([0.0, 0.0, 0.0, speed, 0.0, *neutral])
 
 
-def simulate(vehicle: Vehicle, caregiver: Caregiver = Caregiver(), duration: float = 60.0, *, grade: float = 0.0,
-             cross_slope: float = 0.0, sample_rate: float = 20.0, initial_speed: float = 0.0,
+def simulate(vehicle: Vehicle, maneuver: Maneuver = STRAIGHT, *, handle="side-bar", caregiver: Caregiver = Caregiver(),
+             duration: float = 60.0, sample_rate: float = 20.0, initial_speed: float = 0.0,
              initial_yaw_rate: float = 0.0, initial_swivel=None, method: str = "LSODA") -> Trajectory:
     """Simulate the vehicle pushed by ``caregiver`` from rest.
 
@@ -287,13 +280,17 @@ def simulate(vehicle: Vehicle, caregiver: Caregiver = Caregiver(), duration: flo
     ----------
     vehicle : Vehicle
         A single vehicle (scalar fields).
+    maneuver : Maneuver, optional
+        Straight forward pushing (the simulation follows no turn); gives the target speed of
+        a speed-holding caregiver and the slope (grade and cross slope, as seen at the start
+        heading: the ground is fixed in the world, so they change as the vehicle turns).
+        Default: level ground, 0.83 m/s.
+    handle : str or Handle, optional
+        Where the caregiver pushes (default ``"side-bar"``).
     caregiver : Caregiver, optional
-        Push and free-moment model; default: hold 3 km/h at the side bar, no free moment.
+        Push and free-moment model; default: hold the speed, no free moment.
     duration : float, s, optional
         Simulated time (default 60).
-    grade, cross_slope : float, rad, optional
-        Slope of the ground, as seen at the start heading (the ground is fixed
-        in the world, so they change as the vehicle turns).
     sample_rate : float, Hz, optional
         Output samples per second (default 20).
     initial_speed : float, m/s, optional
@@ -316,8 +313,7 @@ def simulate(vehicle: Vehicle, caregiver: Caregiver = Caregiver(), duration: flo
 
     duration = float(check_array("duration", duration, "positive"))
     sample_rate = float(check_array("sample_rate", sample_rate, "positive"))
-    model = _Model(vehicle, caregiver, float(check_array("grade", grade, "angle")),
-                   float(check_array("cross_slope", cross_slope, "angle")))
+    model = _Model(vehicle, maneuver, handle, caregiver)
     start = model.initial_state(float(check_array("initial_speed", initial_speed, "nonnegative")))
     start[4] = float(check_array("initial_yaw_rate", initial_yaw_rate))
     if initial_swivel is not None:
@@ -331,8 +327,12 @@ def simulate(vehicle: Vehicle, caregiver: Caregiver = Caregiver(), duration: flo
     if not solution.success:
         raise ParameterError(f"the integration failed: {solution.message}")
     states = solution.y
-    _derivative, forces = model.evaluate(states, outputs=True, time=solution.t)
+    _derivative, result = model.evaluate(states, outputs=True, time=solution.t)
+    lift_off(model.body, result.normal, f"{maneuver.label} pushed at {model.handle.name} (simulated)")
+    shape = solution.t.shape
     return Trajectory(time=solution.t, x=states[0], y=states[1], heading=states[2], speed=states[3],
-                      yaw_rate=states[4], swivel=states[5:].T.copy(), push_force=np.asarray(forces["push_force"]),
-                      free_moment=np.broadcast_to(forces["free_moment"], solution.t.shape).astype(float),
-                      rear_lateral_force=forces["rear_lateral_force"])
+                      yaw_rate=states[4], swivel=states[5:].T.copy(),
+                      push_force=np.broadcast_to(result.push, shape).astype(float),
+                      free_moment=np.broadcast_to(result.free_moment, shape).astype(float),
+                      rear_lateral_force=np.broadcast_to(result.rear_lateral, shape).astype(float),
+                      normal_force=clip_rounding(result.normal).T.copy())

@@ -12,10 +12,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._results import ResultMixin
+from ..errors import ParameterError
 from ..validation import check_array
 from .model import Vehicle
-from .simulate import Caregiver, _Model
-from .steady import Maneuver, steady_state
+from .simulate import Caregiver, _check_maneuver, _Model
+from .steady import STRAIGHT, Maneuver, steady_state
 
 __all__ = ["Linearization", "StabilityMap", "linearize", "stability_map"]
 
@@ -51,41 +52,48 @@ class Linearization(ResultMixin):
         return bool(np.all(self.eigenvalues.real < 0))
 
 
-def linearize(vehicle: Vehicle, caregiver: Caregiver = Caregiver(), speed: float = 0.83) -> Linearization:
-    """Linearize the motion about straight running at ``speed``.
+def linearize(vehicle: Vehicle, maneuver: Maneuver = STRAIGHT, *, handle="side-bar",
+              caregiver: Caregiver = Caregiver()) -> Linearization:
+    """Linearize the motion about straight running in ``maneuver``.
 
-    The caregiver holds the speed (``caregiver.push`` is taken as ``'speed'``,
-    with no ramp) and adds the steady free moment as a constant, plus the
-    caregiver's heading feedback if any. The reduced state is ``[speed,
-    yaw_rate, swivel_1..n]`` (and heading first when the caregiver feeds it
-    back); position and, without feedback, heading are neutral and left out.
-    The Jacobian is the central difference (step 1e-6) of the same
-    right-hand side that :func:`simulate` integrates.
+    The caregiver holds the maneuver's speed (``caregiver.push`` is taken as ``'speed'``,
+    with no ramp) and adds the steady free moment as a constant, plus the caregiver's
+    heading feedback if any. The reduced state is ``[speed, yaw_rate, swivel_1..n]``, with
+    heading first when the caregiver feeds it back or the ground slopes (gravity then turns
+    with the heading); position and otherwise heading are neutral and left out. The
+    Jacobian is the central difference (step 1e-6) of the same right-hand side that
+    :func:`~castorlab.vehicle.simulate.simulate` integrates.
 
     Parameters
     ----------
     vehicle : Vehicle
         A single vehicle.
+    maneuver : Maneuver, optional
+        Straight forward running at a speed > 0 (m/s), on a slope if given; default 0.83 m/s
+        on level ground.
+    handle : str or Handle, optional
+        Where the caregiver pushes (default ``"side-bar"``).
     caregiver : Caregiver, optional
-        Gains and handle; its ``speed`` is replaced by ``speed``.
-    speed : float, m/s, optional
-        Forward speed (> 0).
+        Gains and push direction.
 
     Returns
     -------
     Linearization
-        Eigenvalues, Jacobian and the equilibrium.
+        Eigenvalues (1/s), Jacobian and the equilibrium.
     """
     from dataclasses import replace
 
-    speed = float(check_array("speed", speed, "positive"))
-    care = replace(caregiver, push="speed", speed=speed, ramp_time=0.0)
-    steady = steady_state(vehicle, Maneuver(speed=speed), vehicle.handle(care.handle),
-                          push_direction=care.push_direction)
-    model = _Model(vehicle, care, 0.0, 0.0, free_moment_offset=float(steady.free_moment))
+    _check_maneuver(maneuver)
+    if float(maneuver.speed) <= 0:
+        raise ParameterError(f"maneuver speed = {float(maneuver.speed)!r} is not allowed; straight running "
+                             "is linearized at a speed > 0 m/s")
+    care = replace(caregiver, push="speed", ramp_time=0.0)
+    steady = steady_state(vehicle, maneuver, handle=handle, push_direction=care.push_direction)
+    model = _Model(vehicle, maneuver, handle, care, free_moment_offset=float(steady.free_moment))
+    speed = float(maneuver.speed)
     state = np.array([0.0, 0.0, 0.0, speed, 0.0, *np.atleast_1d(steady.swivel).ravel()])
     keep = [3, 4, *range(5, 5 + model.n)]
-    if care.heading_gain > 0:
+    if care.heading_gain > 0 or float(maneuver.grade) != 0 or float(maneuver.cross_slope) != 0:
         keep = [2, *keep]
     step = 1e-6
     columns = np.repeat(state[:, None], 2 * len(keep), axis=1)
@@ -123,7 +131,7 @@ class StabilityMap(ResultMixin):
     max_real: np.ndarray
 
 
-def stability_map(vehicle: Vehicle, speeds, cants, *, castor: int = 0,
+def stability_map(vehicle: Vehicle, speeds, cants, *, handle="side-bar", castor_index=0,
                   caregiver: Caregiver = Caregiver()) -> StabilityMap:
     """Linearize straight running (:func:`linearize`) for every speed and cant of a grid.
 
@@ -132,20 +140,32 @@ def stability_map(vehicle: Vehicle, speeds, cants, *, castor: int = 0,
     vehicle : Vehicle
         A single vehicle.
     speeds : array_like, m/s
-        Forward speeds (> 0).
+        Forward speeds (> 0) on level ground.
     cants : array_like, rad
-        Cants of castor ``castor``.
-    castor : int, optional
-        Which castor's cant to vary.
+        Cants of the castors ``castor_index``.
+    handle : str or Handle, optional
+        Where the caregiver pushes (default ``"side-bar"``).
+    castor_index : int, tuple of int or 'all', optional
+        Which castors' cant to vary (default 0), all at one cant.
     caregiver : Caregiver, optional
-        Handle and gains (see :func:`linearize`).
+        Gains and push direction (see :func:`linearize`).
 
     Returns
     -------
     StabilityMap
+        Eigenvalues (1/s) and their largest real part for each cant and speed.
     """
+    from .cant_design import castor_indices
+
+    indices = castor_indices(vehicle, castor_index)
     speeds = np.atleast_1d(check_array("speeds", speeds, "positive"))
     cants = np.atleast_1d(check_array("cants", cants, "angle"))
-    values = np.array([[linearize(vehicle.with_castor(castor, cant=float(c)), caregiver, float(v)).eigenvalues
-                        for v in speeds] for c in cants])
+    values = []
+    for cant in cants:
+        chair = vehicle
+        for index in indices:
+            chair = chair.with_castor(index, cant=float(cant))
+        values.append([linearize(chair, Maneuver(speed=float(v)), handle=handle, caregiver=caregiver).eigenvalues
+                       for v in speeds])
+    values = np.array(values)
     return StabilityMap(speed=speeds, cant=cants, eigenvalues=values, max_real=values.real.max(axis=-1))

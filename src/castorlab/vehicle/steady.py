@@ -21,20 +21,21 @@ and of the castor moments (small against the weight).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from .._results import ResultMixin
-from ..castor.geometry import geometry
 from ..castor.loads import Loads, loads
 from ..castor.swivel import steady_swivel
 from ..constants import GRAVITY
 from ..errors import ParameterError, UndefinedStateError
 from ..validation import check_array, reject_unknown
-from .model import Vehicle, normal_forces
+from ._balance import Body, _stack, check_on_undefined, clip_rounding, lift_off, solve
+from .model import Vehicle
 
-__all__ = ["Maneuver", "SteadyState", "steady_state", "gravity_vector", "STRAIGHT", "DEFAULT_PROFILE", "read_profile"]
+__all__ = ["Maneuver", "SteadyState", "steady_state", "maneuver_motion", "gravity_vector", "STRAIGHT",
+           "DEFAULT_PROFILE", "read_profile"]
 
 
 @dataclass(frozen=True)
@@ -106,6 +107,18 @@ def gravity_vector(grade, cross_slope):
 
     The grade and the cross slope are the angles whose sines are the
     components of -g/|g| along b1 and b2.
+
+    Parameters
+    ----------
+    grade : array_like, rad
+        Slope along b1, positive facing uphill.
+    cross_slope : array_like, rad
+        Slope along b2, positive when the left side is higher.
+
+    Returns
+    -------
+    gx, gy, gz : ndarray, m/s^2
+        Gravity per unit mass along b1, b2, b3.
     """
     gx = -GRAVITY * np.sin(grade)
     gy = -GRAVITY * np.sin(cross_slope)
@@ -137,6 +150,10 @@ class SteadyState(ResultMixin):
         Power lost to rolling resistance at all wheels (f N times rolling speed).
     castor_loads : tuple of Loads
         Full loads of each castor (from :func:`castorlab.castor.loads.loads`).
+    undefined : ndarray of bool
+        True where the state is undefined (only with ``on_undefined='nan'``; the other
+        fields are NaN there): a castor without a steady trailing orientation or without a
+        moment arm, or a wheel that lifts off.
     """
 
     push_force: np.ndarray
@@ -148,6 +165,7 @@ class SteadyState(ResultMixin):
     push_power: np.ndarray
     rolling_loss: np.ndarray
     castor_loads: tuple
+    undefined: np.ndarray
 
     _VECTORS = ()
 
@@ -160,9 +178,70 @@ class SteadyState(ResultMixin):
         return out
 
 
-def steady_state(vehicle: Vehicle, maneuver: Maneuver = STRAIGHT, handle="side-bar", *,
-                 push_direction=0.0) -> SteadyState:
-    """Solve the steady planar balance of ``vehicle`` in ``maneuver``.
+def _label_at(maneuver: Maneuver, shape, index: int) -> str:
+    """The label of state ``index`` (flat, in ``shape``) of a maneuver with array fields."""
+    values = {name: float(np.broadcast_to(getattr(maneuver, name), shape).reshape(-1)[index])
+              for name in ("turn_radius", "speed", "grade", "cross_slope")}
+    return replace(maneuver, **values).label
+
+
+def _masked(result: Loads, undefined) -> Loads:
+    """``result`` with NaN (and ``undefined`` set) where the vehicle state is undefined."""
+    if not np.any(undefined):
+        return result
+    changes = {}
+    for name, value in result.as_dict().items():
+        if name == "undefined":
+            changes[name] = value | undefined
+        else:
+            mask = undefined[..., None] if name in Loads._VECTORS else undefined
+            changes[name] = np.where(mask, np.nan, value)
+    return replace(result, **changes)
+
+
+def maneuver_motion(maneuver: Maneuver):
+    """Signed speed (m/s), yaw rate (rad/s) and gravity per unit mass (m/s^2) of a maneuver.
+
+    Parameters
+    ----------
+    maneuver : Maneuver
+        The maneuver.
+
+    Returns
+    -------
+    speed : ndarray, m/s
+        Forward speed of the rear-axle midpoint, negative backward.
+    yaw_rate : ndarray, rad/s
+        Speed over turn radius.
+    gravity : tuple of 3 ndarrays, m/s^2
+        Gravity in the vehicle frame (:func:`gravity_vector`).
+    """
+    sign = 1.0 if maneuver.direction == "forward" else -1.0
+    speed = sign * np.asarray(maneuver.speed, dtype=float)
+    return speed, speed / maneuver.turn_radius, gravity_vector(maneuver.grade, maneuver.cross_slope)
+
+
+def _steady_swivels(vehicle: Vehicle, maneuver: Maneuver, nan: bool):
+    """Each castor's steady swivel and the mask of states where it has none (with ``nan``)."""
+    swivels, masks = [], []
+    for mount in vehicle.castors:
+        try:
+            swivels.append(steady_swivel(mount.castor, mount.x, mount.y, maneuver.turn_radius, maneuver.direction))
+            masks.append(False)
+        except UndefinedStateError as error:
+            if not nan or error.mask is None:
+                raise
+            # solve again with the undefined states made straight, then mark them
+            radius = np.where(error.mask, np.inf, np.broadcast_to(maneuver.turn_radius, error.mask.shape))
+            swivel = steady_swivel(mount.castor, mount.x, mount.y, radius, maneuver.direction)
+            swivels.append(np.where(error.mask, 0.0, swivel))
+            masks.append(error.mask)
+    return swivels, masks
+
+
+def steady_state(vehicle: Vehicle, maneuver: Maneuver = STRAIGHT, *, handle="side-bar", push_direction=0.0,
+                 on_undefined: str = "raise") -> SteadyState:
+    """Solve the steady balance of ``vehicle`` in ``maneuver``.
 
     Parameters
     ----------
@@ -175,6 +254,10 @@ def steady_state(vehicle: Vehicle, maneuver: Maneuver = STRAIGHT, handle="side-b
         Where the caregiver pushes (default ``"side-bar"``).
     push_direction : float or array_like, rad, optional
         Direction of the push force from b1 about b3; default 0 (along the chair).
+    on_undefined : {'raise', 'nan'}, optional
+        Undefined states (a castor with no steady trailing orientation or no moment arm, a
+        wheel that lifts off) raise :class:`~castorlab.errors.UndefinedStateError` (default)
+        or give NaN with ``undefined`` set.
 
     Returns
     -------
@@ -184,79 +267,54 @@ def steady_state(vehicle: Vehicle, maneuver: Maneuver = STRAIGHT, handle="side-b
     Raises
     ------
     UndefinedStateError
-        A wheel lifts off (negative normal force) or a castor has no steady orientation.
+        A wheel lifts off (its normal force is negative beyond rounding) or a castor has no
+        steady orientation (with ``on_undefined='raise'``).
     """
+    check_on_undefined(on_undefined)
+    nan = on_undefined == "nan"
     handle = vehicle.handle(handle)
     alpha = check_array("push_direction", push_direction)
     if np.any(np.abs(np.cos(alpha)) < 1e-9):
         raise ParameterError(f"push_direction = {push_direction!r}: a push across the chair cannot hold its speed")
-    m = maneuver
-    sign = 1.0 if m.direction == "forward" else -1.0
-    curvature = 1.0 / m.turn_radius
-    v = m.speed
-    omega = sign * v * curvature
-    mass, (xc, yc, zc) = vehicle.mass, vehicle.center_of_mass
-    half = vehicle.rear_axle.track_width / 2
-
-    swivels, cx, cy = [], [], []
-    for mount in vehicle.castors:
-        swivel = steady_swivel(mount.castor, mount.x, mount.y, m.turn_radius, m.direction)
-        g = geometry(mount.castor, swivel)
-        swivels.append(swivel)
-        cx.append(mount.x + g.rC[0])
-        cy.append(mount.y + g.rC[1])
-    gx, gy, gz = gravity_vector(m.grade, m.cross_slope)
-    # gravity plus d'Alembert force of the centripetal acceleration, at the center of mass
-    fcx = mass * (gx + omega ** 2 * xc)
-    fcy = mass * (gy + omega ** 2 * yc - v ** 2 * curvature)
-    load = -mass * gz
-    wheel_x = np.stack(np.broadcast_arrays(0.0, 0.0, *cx), axis=-1)
-    wheel_y = np.stack(np.broadcast_arrays(half, -half, *cy), axis=-1)
-    normal = normal_forces(wheel_x, wheel_y, load, xc + zc * fcx / load, yc + zc * fcy / load)
-    if np.any(normal < 0):
-        which = int(np.argmax(np.any(normal.reshape(-1, normal.shape[-1]) < 0, axis=0)))
-        raise UndefinedStateError(f"wheel {_wheel_name(vehicle, which)} lifts off in {m.label} "
-                                  f"(normal force {float(np.min(normal[..., which])):.4g} N): the vehicle tips")
-
-    rear_speed = [sign * v * (1 - curvature * y) for y in (half, -half)]
-    rear_fx = [-vehicle.rear_axle.rolling_resistance * normal[..., i] * np.sign(s) for i, s in enumerate(rear_speed)]
-    castor_loads: list[Loads] = []
-    fx_sum = rear_fx[0] + rear_fx[1]
-    fy_sum = 0.0
-    yaw = -half * rear_fx[0] + half * rear_fx[1]
-    castor_yaw = []
-    loss = sum(vehicle.rear_axle.rolling_resistance * normal[..., i] * np.abs(s) for i, s in enumerate(rear_speed))
-    for k, mount in enumerate(vehicle.castors):
-        result = loads(mount.castor, swivels[k], normal[..., 2 + k], mount.rolling_resistance)
-        castor_loads.append(result)
-        force, moment = result.force_on_vehicle, result.moment_on_vehicle
-        fx_sum = fx_sum + force[..., 0]
-        fy_sum = fy_sum + force[..., 1]
-        castor_yaw.append(mount.x * force[..., 1] - mount.y * force[..., 0] + moment[..., 2])
-        yaw = yaw + castor_yaw[-1]
-        cvx, cvy = sign * v * (1 - curvature * cy[k]), sign * v * curvature * cx[k]
-        loss = loss + mount.rolling_resistance * normal[..., 2 + k] * np.hypot(cvx, cvy)
-    push = -(fx_sum + fcx) / np.cos(alpha)
-    px, py = push * np.cos(alpha), push * np.sin(alpha)
-    rear_lateral = -(py + fy_sum + fcy)
-    yaw_push = handle.x * py - handle.y * px
-    free = -(yaw_push + yaw + xc * fcy - yc * fcx)
-    handle_vx, handle_vy = sign * v * (1 - curvature * handle.y), sign * v * curvature * handle.x
-    shape = np.broadcast_shapes(np.shape(push), np.shape(free), np.shape(rear_lateral))
-    b = lambda a: np.broadcast_to(a, shape).astype(float)  # noqa: E731
+    swivels, masks = _steady_swivels(vehicle, maneuver, nan)
+    speed, yaw_rate, gravity = maneuver_motion(maneuver)
+    inputs = [speed, yaw_rate, *gravity, alpha, handle.x, handle.y, handle.z, vehicle.mass, vehicle.yaw_inertia,
+              *vehicle.center_of_mass, *swivels]
+    ndim = max(np.ndim(x) for x in inputs + [m.castor.cant for m in vehicle.castors])
+    body = Body.of(vehicle, ndim)
+    swivel = _stack(swivels, ndim)
+    result = solve(body, speed=speed, yaw_rate=yaw_rate, swivel=swivel, gravity=gravity,
+                   handle=(handle.x, handle.y, handle.z), push_direction=alpha, forward_acceleration=0.0,
+                   yaw_acceleration=0.0)
+    shape = np.broadcast_shapes(np.shape(result.push), np.shape(result.free_moment), np.shape(result.rear_lateral),
+                                result.normal.shape[1:], *(np.shape(mk) for mk in masks))
+    undefined = np.broadcast_to(result.undefined, shape).copy()
+    for mask in masks:
+        undefined |= np.broadcast_to(mask, shape)
+    normal = np.broadcast_to(result.normal, (result.normal.shape[0], *shape))
+    normal = clip_rounding(normal)
+    lifted = np.any(normal < 0, axis=0)
+    if np.any(lifted & ~undefined) and not nan:
+        lift_off(body, np.where(undefined, 0.0, normal), lambda i: _label_at(maneuver, shape, i))
+    undefined |= lifted
+    if not nan and np.any(undefined):
+        # a castor without a moment arm: let the core name the values
+        for k, mount in enumerate(vehicle.castors):
+            loads(mount.castor, swivels[k], 1.0)
+    b = lambda a: np.where(undefined, np.nan, np.broadcast_to(a, shape))  # noqa: E731
+    castor_loads = tuple(
+        _masked(loads(mount.castor, np.where(undefined, 0.0, np.broadcast_to(swivels[k], shape)),
+                      np.where(undefined, 0.0, normal[2 + k]),
+                      mount.rolling_resistance * np.maximum(np.broadcast_to(result.castor_sign[k], shape), 0.0),
+                      on_undefined="nan"), undefined)
+        for k, mount in enumerate(vehicle.castors))
     return SteadyState(
-        push_force=b(push), free_moment=b(free), rear_lateral_force=b(rear_lateral),
-        swivel=np.stack(np.broadcast_arrays(*[np.broadcast_to(s, shape) for s in swivels]), axis=-1),
-        normal_force=np.broadcast_to(normal, (*shape, normal.shape[-1])).copy(),
-        castor_yaw_moment=np.stack([np.broadcast_to(c, shape) for c in castor_yaw], axis=-1),
-        push_power=b(px * handle_vx + py * handle_vy), rolling_loss=b(loss), castor_loads=tuple(castor_loads))
-
-
-def _wheel_name(vehicle: Vehicle, index: int) -> str:
-    if index < 2:
-        return ("rear-left", "rear-right")[index]
-    mount = vehicle.castors[index - 2]
-    return f"castor {mount.name or index - 2}"
+        push_force=b(result.push), free_moment=b(result.free_moment), rear_lateral_force=b(result.rear_lateral),
+        swivel=np.stack([b(s) for s in swivels], axis=-1),
+        normal_force=np.moveaxis(np.where(undefined, np.nan, normal), 0, -1).copy(),
+        castor_yaw_moment=np.stack([b(result.castor_yaw[k]) for k in range(body.n)], axis=-1),
+        push_power=b(result.push_power), rolling_loss=b(result.rolling_loss), castor_loads=castor_loads,
+        undefined=undefined)
 
 
 #: a plausible everyday use profile: mostly straight, turns both ways, gentle slopes
@@ -280,9 +338,15 @@ def read_profile(path) -> tuple[Maneuver, ...]:
     (e.g. ``"3km/h"``), ``grade``, ``cross_slope`` (e.g. ``"2deg"`` or ``"2%"`` as a
     slope ratio), ``weight``. Unknown keys are errors naming the file.
 
+    Parameters
+    ----------
+    path : path-like
+        The TOML file.
+
     Returns
     -------
     tuple of Maneuver
+        The maneuvers, in order.
     """
     from .._toml import read_toml
     from ..units import parse_quantity
