@@ -36,7 +36,7 @@ _EXPORTS = {
     "zero_moment_cant": "vehicle.cant_design", "design_for_profile": "vehicle.cant_design",
     "design_chart": "vehicle.cant_design",
     "Caregiver": "vehicle.simulate", "Trajectory": "vehicle.simulate", "Effort": "vehicle.simulate",
-    "simulate": "vehicle.simulate",
+    "EnergyBalance": "vehicle.simulate", "simulate": "vehicle.simulate",
     "Linearization": "vehicle.stability", "linearize": "vehicle.stability",
     "stability_map": "vehicle.stability",
     # trials

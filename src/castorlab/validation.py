@@ -24,6 +24,7 @@ _ALLOWED = {
     "any": "a number (inf allowed), not NaN",
     "nonnegative_force": "a finite force >= 0 N",
     "nonnegative_coefficient": "a finite coefficient >= 0",
+    "positive_stiffness": "a finite stiffness > 0 N/m",
 }
 
 
@@ -72,7 +73,7 @@ def check_array(name: str, value, check: str = "finite") -> np.ndarray | float:
     bad = np.isnan(array) if check == "any" else ~np.isfinite(array)
     if check == "angle":
         bad |= np.abs(array) >= math.pi / 2
-    elif check == "positive":
+    elif check.startswith("positive"):
         bad |= array <= 0
     elif check.startswith("nonnegative"):
         bad |= array < 0

@@ -63,7 +63,7 @@ def test_castor_selection_is_called_castor_index_everywhere():
 
 
 def test_results_are_frozen_dataclasses():
-    from castorlab.vehicle.simulate import Effort, Trajectory
+    from castorlab.vehicle.simulate import Effort, EnergyBalance, Trajectory
 
-    for cls in (Effort, Trajectory):
+    for cls in (Effort, EnergyBalance, Trajectory):
         assert dataclasses.is_dataclass(cls) and cls.__dataclass_params__.frozen

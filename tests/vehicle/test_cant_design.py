@@ -49,8 +49,8 @@ def test_design_chart_is_consistent_and_monotonic():
     i, j = 1, 2
     cx, cy, cz = POC.center_of_mass
 
-    def excess(com_x):
-        state = steady_state(replace(POC, center_of_mass=(com_x, cy, cz)))
+    def excess(com_x):   # the castor's share of the load at rest
+        state = steady_state(replace(POC, center_of_mass=(com_x, cy, cz)), Maneuver(speed=0.0))
         return float(state.normal_force[2] / POC.weight) - fractions[i]
 
     vehicle = replace(POC, center_of_mass=(brentq(excess, 0.0, 0.3, xtol=1e-14), cy, cz))

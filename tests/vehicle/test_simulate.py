@@ -7,7 +7,7 @@ import pytest
 from castorlab.vehicle.simulate import Caregiver, Effort, simulate
 
 from castorlab.vehicle.stability import linearize
-from castorlab.errors import ParameterError
+from castorlab.errors import ParameterError, UndefinedStateError
 from castorlab.vehicle.steady import Maneuver, steady_state
 from castorlab.vehicle.model import Vehicle
 from castorlab.vehicle.cant_design import zero_moment_cant
@@ -175,3 +175,73 @@ def test_stability_map_equals_single_linearizations():
     assert np.all(result.max_real < 0)
     with pytest.raises(ParameterError, match="speeds = 0.0"):
         stability_map(POC, [0.0], [0.1])
+
+
+def test_energy_balance_closes_with_the_lift_work():
+    """Kinetic energy = push + free moment + gravity work - rolling loss - lift work, to integration
+    error; the lift work (the potential energy the chair gains as the castor's D rises from its neutral
+    orientation to trailing) is the castor's normal force times the rise of D, integrated here from
+    the samples with the core's kinematics."""
+    maneuver = Maneuver(grade=0.02)
+    run = simulate(DESIGNED, maneuver, caregiver=Caregiver(heading_gain=20.0, heading_damping=10.0),
+                   duration=30.0, sample_rate=200.0)
+    energy = run.energy
+    assert np.max(np.abs(energy.residual)) < 1e-6 * energy.rolling_loss[-1]
+    assert energy.gravity_work[-1] < -100.0 and energy.push_work[-1] > 300.0
+    height = DESIGNED.castors[0].castor.kinematics(run.swivel[:, 0]).height
+    by_hand = np.concatenate([[0.0], np.cumsum(0.5 * (run.normal_force[1:, 2] + run.normal_force[:-1, 2])
+                                                * np.diff(height))])
+    assert energy.lift_work == pytest.approx(by_hand, abs=2e-4 * float(np.max(np.abs(by_hand))))
+    # D rises about 5 mm as the castor swings from sideways to trailing, under about 60 N
+    rise = float(height[-1] - height[0])
+    assert 3e-3 < rise < 7e-3
+    assert energy.lift_work[-1] == pytest.approx(rise * np.mean(run.normal_force[:, 2]), rel=0.3)
+
+
+def test_start_up_balance_by_hand_with_dalembert_forces():
+    """During a hard start the push at 1 m and the inertia at the center of mass (0.45 m) pitch the chair
+    onto its castor; at every sample the six equations hold with the accelerations of the run itself
+    (finite differences at 200 Hz), assembled here from the core's castor loads."""
+    run = simulate(VERTICAL, caregiver=Caregiver(push="constant", force=25.0, heading_gain=40.0, heading_damping=20.0),
+                   duration=2.0, initial_speed=0.3, initial_swivel=[0.0], sample_rate=200.0)
+    keep = slice(20, -20)
+    v, r = run.speed[keep], run.yaw_rate[keep]
+    v_dot, r_dot = np.gradient(run.speed, run.time)[keep], np.gradient(run.yaw_rate, run.time)[keep]
+    m, (xc, yc, zc), inertia = VERTICAL.mass, VERTICAL.center_of_mass, VERTICAL.yaw_inertia
+    ax, ay = v_dot - r_dot * yc - r * r * xc, v * r + r_dot * xc - r * r * yc
+    half, f, radius = VERTICAL.rear_axle.track_width / 2, VERTICAL.rear_axle.rolling_resistance, \
+        VERTICAL.rear_axle.wheel_radius
+    mount = VERTICAL.castors[0]
+    loads = mount.castor.loads(run.swivel[keep, 0], run.normal_force[keep, 2],
+                               mount.rolling_resistance * np.tanh(v / 0.02))
+    d = np.stack([np.full(v.shape, mount.x), np.full(v.shape, mount.y),
+                  mount.castor.kinematics(run.swivel[keep, 0]).height], axis=-1)
+    total = np.zeros((v.size, 6))
+    push = np.stack([run.push_force[keep], 0 * v, 0 * v], axis=-1)
+    total[:, :3] += push
+    total[:, 3:] += np.cross(np.array([0.0, -0.4, 1.0]), push)
+    total[:, 5] += run.free_moment[keep]
+    total[:, 1] += run.rear_lateral_force[keep]
+    for k, y in enumerate((half, -half)):
+        n, s = run.normal_force[keep, k], np.tanh((v - r * y) / 0.02)
+        force = np.stack([-f * n * s, 0 * n, n], axis=-1)
+        total[:, :3] += force
+        total[:, 3:] += np.cross(np.array([0.0, y, 0.0]), force) + np.stack([0 * n, -f * n * radius * s, 0 * n], -1)
+    total[:, :3] += loads.force_on_vehicle
+    total[:, 3:] += np.cross(d, loads.force_on_vehicle) + loads.moment_on_vehicle
+    inertial = m * np.stack([-ax, -ay, np.full(v.shape, -9.81)], axis=-1)
+    total[:, :3] += inertial
+    total[:, 3:] += np.cross(np.array([xc, yc, zc]), inertial)
+    total[:, 5] -= inertia * r_dot
+    assert np.max(np.abs(total)) < 5e-3
+    # the start pitches the chair onto the castor: more load than in steady pushing at that speed
+    assert run.normal_force[30, 2] > float(steady_state(VERTICAL, Maneuver(speed=float(run.speed[30]))).normal_force[2]) + 5
+
+
+def test_a_simulated_lift_off_names_the_wheel_and_the_time():
+    """Braking with 45 N at the 1 m high side bar lifts the rear-heavy chair's castor."""
+    with pytest.raises(UndefinedStateError, match=r"wheel castor front lifts off in straight, forward, pushed at "
+                                                  r"side-bar, from t = [\d.]+ s of the run \(worst at [\d.]+ s\): its normal force "
+                                                  r"would be -"):
+        simulate(DESIGNED, caregiver=Caregiver(push="constant", force=-45.0), duration=1.0, initial_speed=0.83,
+                 initial_swivel=[0.0])

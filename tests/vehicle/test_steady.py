@@ -25,17 +25,25 @@ def mirrored(vehicle: Vehicle) -> Vehicle:
 
 
 def test_published_pull_force_and_castor_load_calibration():
-    """The preset is calibrated to these two published numbers; this checks the calibration holds."""
-    state = steady_state(POC.with_castor(0, cant=0.0), handle="rear-center")
-    assert f"{float(state.push_force):.2f}" == "4.55"
-    assert f"{float(state.normal_force[2]):.1f}" == "48.9"
+    """The preset is calibrated to these two published numbers: the castor load at rest (a kitchen
+    scale) and the pull of the control condition (vertical axis, pulled at the rear handles)."""
+    rest = steady_state(POC.with_castor(0, cant=0.0), Maneuver(speed=0.0), handle="rear-center")
+    assert f"{float(rest.normal_force[2]):.1f}" == "48.9"
+    assert float(rest.push_force) == 0.0
+    control = steady_state(POC.with_castor(0, cant=0.0), handle="rear-center")
+    assert f"{float(control.push_force):.2f}" == "4.55"
+    # pulled 0.95 m up, the chair pitches forward: the castor carries 18 % more than at rest
+    assert 57.0 < float(control.normal_force[2]) < 58.5
 
 
 def test_published_cant_makes_side_push_nearly_free():
-    """Published: cant 0.1 rad with the side bar ran straight; here the free moment nearly vanishes."""
+    """Published: cant 0.1 rad with the side bar ran straight, pulled with 4.56 N. Here the free moment
+    at cant 0.1 is a ninth of the vertical axis' (the designed cant is 0.090 with the push loading the
+    castor), and the pull is the published 4.56 N, a prediction (the calibration used the control)."""
     vertical = steady_state(POC.with_castor(0, cant=0.0), handle="side-bar")
     canted = steady_state(POC, handle="side-bar")
-    assert abs(float(canted.free_moment)) < 0.1 * abs(float(vertical.free_moment))
+    assert abs(float(canted.free_moment)) < 0.15 * abs(float(vertical.free_moment))
+    assert f"{float(canted.push_force):.2f}" == "4.56"
     # a caregiver on the right: the push turns the chair left, the needed free moment is clockwise
     assert vertical.free_moment < 0
 
@@ -60,7 +68,9 @@ def test_power_balance_in_straight_motion(name, handle):
 def test_power_balance_in_turns(radius, speed, backward, four, handle, cant):
     """On level ground the push and the free moment supply what rolling resistance takes: every wheel
     f N times its rolling speed, the speeds assembled here by hand from the contact points."""
-    vehicle = (Vehicle.preset("conventional-4-wheel") if four else POC).with_castor(0, cant=cant)
+    vehicle = POC.with_castor(0, cant=cant)
+    if four:   # both castors canted (one alone twists the chair onto three wheels at large cants)
+        vehicle = Vehicle.preset("conventional-4-wheel").with_castor(0, cant=cant).with_castor(1, cant=0.7 * cant)
     maneuver = Maneuver(turn_radius=radius, speed=speed, direction="backward" if backward else "forward")
     state = steady_state(vehicle, maneuver, handle=handle)
     v = speed * (-1.0 if backward else 1.0)
@@ -137,9 +147,11 @@ def test_turn_swivels_and_centripetal_force():
 def test_errors():
     with pytest.raises(UndefinedStateError, match="lifts off"):
         steady_state(replace(POC, center_of_mass=(0.6, 0.0, 0.4)))
-    # a rear-heavy chair (center of mass 3.4 cm ahead of the axle, 45 cm up) tips back uphill
-    with pytest.raises(UndefinedStateError, match="wheel castor front lifts off in straight, forward, grade"):
-        steady_state(POC, Maneuver(grade=0.08))
+    # a rear-heavy chair (center of mass 3.4 cm ahead of the axle, 45 cm up) held back downhill at the
+    # 1 m high side bar tips back (uphill the push loads the castor)
+    with pytest.raises(UndefinedStateError, match=r"wheel castor front lifts off in straight, forward, grade -4.58 deg: "
+                                                  r"its normal force would be -\d"):
+        steady_state(POC, Maneuver(grade=-0.08))
     with pytest.raises(ParameterError, match="direction = 'sideways'"):
         Maneuver(direction="sideways")
     with pytest.raises(ParameterError, match="turn_radius = 0"):

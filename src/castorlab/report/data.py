@@ -25,9 +25,12 @@ from ..errors import DataError
 from ..vehicle.model import Vehicle
 from ..vehicle.steady import Maneuver, steady_state
 
-__all__ = ["ReportData", "report_data", "write_report", "find_datasets", "REPORT_CANTS"]
+__all__ = ["ReportData", "report_data", "write_report", "find_datasets", "push_height_effect", "REPORT_CANTS",
+           "PUSH_HEIGHTS"]
 
 REPORT_CANTS = (0.0, 0.05, 0.1, 0.15, 0.2)
+#: m: handle heights of the push-height table (a caregiver's hands between hip and chest)
+PUSH_HEIGHTS = (0.8, 0.9, 1.0, 1.1, 1.2)
 FIGURES = ("fig1_lateral_force_vs_swivel", "fig2_lateral_force_vs_load", "fig3_height_vs_swivel",
            "fig4_bending_moment", "fig5a_design_chart", "fig5b_free_moment_vs_turn_radius", "fig6_trajectories")
 
@@ -60,6 +63,45 @@ class ReportData:
     castor: Castor | None = None
     vehicle: Vehicle | None = None
     rolling_resistance: float = 0.025
+
+
+def push_height_effect(vehicle: Vehicle, handle: str = "side-bar", heights=PUSH_HEIGHTS, *,
+                       castor_index: int = 0) -> dict:
+    """How the height of the push changes the castor's load and the design (whole-body balance).
+
+    The handle keeps its x and y; only its height changes. The castor's load at rest is what a
+    scale shows; pushed, the push high on the chair pitches it forward onto its castors.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The vehicle (scalar fields).
+    handle : str, optional
+        The handle whose x and y are used (default ``"side-bar"``).
+    heights : sequence of float, m, optional
+        Handle heights (default :data:`PUSH_HEIGHTS`).
+    castor_index : int, optional
+        The castor whose load is shown and whose cant is designed (default 0).
+
+    Returns
+    -------
+    dict of str to ndarray
+        ``handle_height`` (m), ``castor_load_at_rest`` and ``castor_load_pushed`` (N),
+        ``push_force`` (N, with the vehicle's own cant) and ``zero_moment_cant`` (rad), one
+        entry per height.
+    """
+    from ..vehicle.cant_design import zero_moment_cant
+    from ..vehicle.model import Handle
+
+    base = vehicle.handle(handle)
+    heights = np.asarray(heights, dtype=float)
+    where = Handle(base.name, base.x, base.y, heights)
+    rest = steady_state(vehicle, Maneuver(speed=0.0), handle=base).normal_force[..., 2 + castor_index]
+    pushed = steady_state(vehicle, Maneuver(), handle=where)
+    design = zero_moment_cant(vehicle, handle=where, castor_index=castor_index)
+    return {"handle_height": heights, "castor_load_at_rest": np.full(heights.shape, float(rest)),
+            "castor_load_pushed": pushed.normal_force[..., 2 + castor_index],
+            "push_force": pushed.push_force, "zero_moment_cant": design.cant}
 
 
 def find_datasets(directory) -> list[Path]:
@@ -213,6 +255,18 @@ def report_data(castor: Castor, vehicle: Vehicle, data=None, *, handle: str = "s
         rows.append((f"largest eigenvalue real part of straight running at 0.83 m/s, {label}",
                      float(linearize(chair, Maneuver(speed=0.83), handle=handle).eigenvalues.real.max()), "1/s",
                      "linearize (negative: stable)"))
+
+    say("push height: the castor's load at rest and pushed, and the design")
+    effect = push_height_effect(vehicle, handle)
+    out.tables["push_height_effect"] = effect
+    middle = int(np.argmin(np.abs(effect["handle_height"] - float(vehicle.handle(handle).z))))
+    rows.append(("castor load at rest", float(effect["castor_load_at_rest"][0]), "N",
+                 "steady_state at 0 m/s (what a scale shows)"))
+    rows.append((f"castor load pushed at {handle} ({effect['handle_height'][middle]:g} m up)",
+                 float(effect["castor_load_pushed"][middle]), "N", "steady_state, whole-body balance"))
+    for i in (0, -1):
+        rows.append((f"cant for zero free moment, push {effect['handle_height'][i]:g} m up",
+                     float(effect["zero_moment_cant"][i]), "rad", "zero_moment_cant (push-height table)"))
 
     say("figure 6: simulated pushing from the side (4 runs of 60 s)")
     push = float(steady_state(canted, Maneuver(), handle=handle).push_force)

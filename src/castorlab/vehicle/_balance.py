@@ -1,23 +1,40 @@
-"""The one whole-vehicle balance: forces and moments on the vehicle, one linear solve per state.
+"""The one whole-vehicle balance: six equations of a rigid body, one linear solve per state.
 
 :func:`castorlab.vehicle.steady.steady_state` and the simulation's right-hand side
 (:mod:`castorlab.vehicle.simulate`) both call :func:`solve`; they differ only in which
 quantities are unknown and in the sign of rolling resistance (``numpy.sign`` in steady motion,
 a smooth ``tanh`` in the simulation so that starting from rest is smooth).
 
-Vehicle frame (spec section 9): origin at the middle of the rear axle on the ground, b1
-forward, b2 left, b3 up. Forces on the vehicle:
+Vehicle frame (spec section 9): origin O at the middle of the rear axle on the ground, b1
+forward, b2 left, b3 up. The vehicle stays parallel to the ground (small heave, roll and
+pitch). Forces on the vehicle, with moments about O:
 
-- the push ``P (cos a, sin a)`` at the handle and the caregiver's free moment about b3;
-- each rear wheel (contact at (0, +-half, 0)): rolling resistance ``-f N sigma`` along b1
-  (``sigma`` the sign of its rolling speed), the normal force, and the axle's lateral
-  reaction (both wheels together, acting on the axle line: no moment about the origin);
-- each castor: its whole wrench at D from :func:`castorlab.castor.geometry.contact_wrench`
-  (linear in its normal force);
-- gravity and d'Alembert inertia at the center of mass: ``m (g - a)`` with
-  ``a = (dv/dt - y_c dr/dt - r^2 x_c, v r + x_c dr/dt - r^2 y_c)`` and ``-I_c dr/dt``.
+- the push ``(P cos a, P sin a, P_z)`` at the handle ``H = (x, y, z)`` and the caregiver's
+  free moment ``M_f`` about b3;
+- each rear wheel i, contact at ``(0, y_i, 0)`` with ``y_i = +-half``: the normal force
+  ``N_i``, rolling resistance as the castor model treats its wheel, a force ``-f N_i sigma_i``
+  along b1 at the contact and a moment ``-f N_i r sigma_i b2`` (``sigma_i`` the direction of
+  its rolling speed), and the axle's lateral reaction (both wheels together: its line of
+  action passes through O);
+- each castor's whole wrench at its mount point D = (x, y, h(swivel)): ``force_on_vehicle``
+  and ``moment_on_vehicle`` of the core, both linear in its normal force
+  (:func:`castorlab.castor.geometry.contact_wrench`);
+- gravity and d'Alembert inertia at the center of mass G: ``m (g - a_G)`` with
+  ``a_G = (dv/dt - y_c dr/dt - r^2 x_c, v r + x_c dr/dt - r^2 y_c, 0)``, and ``-I_c dr/dt``
+  about b3 (principal axes vertical).
 
-Unknowns: the rear lateral reaction and two of push, free moment, forward acceleration and yaw
+The normal forces come from vertical springs: ``N_i = k_i (A + B x_i + C y_i + dh_i)`` at
+the contact points (:mod:`castorlab.vehicle.model`), with ``dh_i`` the rise of a castor's D
+above its neutral height; ``A, B, C`` (the chassis' heave, roll and pitch) are unknowns, so the
+balance stays six linear equations in six unknowns for any number of wheels::
+
+    x:  P cos a + sum_i N_i e_x,i + m (g_x - a_x)                        = 0
+    y:  P sin a + F_rear + sum_i N_i e_y,i + m (g_y - a_y)               = 0
+    z:  P_z + sum_i N_i + m g_z                                         = 0
+    roll, pitch, yaw about O: (H x P) + sum_i N_i e_m,i + G x m (g - a_G) + M_f b3 - I_c dr/dt b3 = 0
+
+with ``e_i`` each wheel's wrench per newton of normal force. Unknowns: the rear lateral
+reaction, ``A, B, C``, and two of push, free moment, forward acceleration and yaw
 acceleration (steady state: push and free moment; simulation: the two accelerations).
 """
 
@@ -29,12 +46,11 @@ from types import SimpleNamespace
 import numpy as np
 
 from ..castor.design import DESIGN_NAMES
-from ..castor.geometry import contact_wrench, geometry, moment_arm, undefined_mask
+from ..castor.geometry import contact_wrench, cross, geometry, moment_arm, undefined_mask
 from ..constants import LIFT_OFF_TOL
 from ..errors import ParameterError, UndefinedStateError
-from .model import affine_coefficients
 
-#: the quantities that may be unknown besides the rear lateral reaction
+#: the quantities that may be unknown besides the rear lateral reaction and the normal forces
 CHOICES = ("push", "free_moment", "forward_acceleration", "yaw_acceleration")
 
 
@@ -61,6 +77,8 @@ class Body:
 
     Castor arrays carry the castors on a leading axis, followed by ``ndim`` batch axes that
     broadcast with the state; everything else broadcasts with the state directly.
+    ``reference_height`` (the castors' neutral heights of D, m) is None where heights cannot
+    shift load: three wheels, or only vertical swivel axes.
     """
 
     mass: np.ndarray
@@ -69,10 +87,13 @@ class Body:
     half: np.ndarray
     rear_radius: np.ndarray
     rear_fr: np.ndarray
+    rear_stiffness: np.ndarray
     design: SimpleNamespace
     mount_x: np.ndarray
     mount_y: np.ndarray
     castor_fr: np.ndarray
+    castor_stiffness: np.ndarray
+    reference_height: np.ndarray | None
     names: tuple
     n: int
 
@@ -83,17 +104,38 @@ class Body:
         design = SimpleNamespace(**{name: _stack([getattr(m.castor, name) for m in mounts], ndim)
                                     for name in DESIGN_NAMES})
         names = ("rear-left", "rear-right", *(f"castor {m.name or i}" for i, m in enumerate(mounts)))
+        tilted = any(np.any(m.castor.cant != 0) or np.any(m.castor.rake != 0) for m in mounts)
+        reference = (_stack([m.castor.height_range().min_height for m in mounts], ndim)
+                     if len(mounts) > 1 and tilted else None)
+        axle = vehicle.rear_axle
         return cls(mass=vehicle.mass, com=tuple(vehicle.center_of_mass), inertia=vehicle.yaw_inertia,
-                   half=vehicle.rear_axle.track_width / 2, rear_radius=vehicle.rear_axle.wheel_radius,
-                   rear_fr=vehicle.rear_axle.rolling_resistance, design=design,
+                   half=axle.track_width / 2, rear_radius=axle.wheel_radius, rear_fr=axle.rolling_resistance,
+                   rear_stiffness=axle.vertical_stiffness, design=design,
                    mount_x=_stack([m.x for m in mounts], ndim), mount_y=_stack([m.y for m in mounts], ndim),
-                   castor_fr=_stack([m.rolling_resistance for m in mounts], ndim), names=names, n=len(mounts))
+                   castor_fr=_stack([m.rolling_resistance for m in mounts], ndim),
+                   castor_stiffness=_stack([m.vertical_stiffness for m in mounts], ndim),
+                   reference_height=reference, names=names, n=len(mounts))
+
+
+def _wheels_last(values, extra: int = 0) -> np.ndarray:
+    """Per-castor ``values`` (n, ..., [extra axes]) with the castor axis moved after the batch axes."""
+    values = np.asarray(values, dtype=float)
+    batch = values.ndim - 1 - extra
+    return values.transpose((*range(1, batch + 1), 0, *range(batch + 1, values.ndim)))
+
+
+def _vector(*components) -> np.ndarray:
+    """Components that broadcast, stacked on a trailing axis (assignment broadcasts; cheap)."""
+    out = np.empty(np.broadcast(*components).shape + (len(components),))
+    for j, component in enumerate(components):
+        out[..., j] = component
+    return out
 
 
 def solve(body: Body, *, speed, yaw_rate, swivel, gravity, handle, push_direction=0.0, push_vertical=0.0,
           push=None, free_moment=None, forward_acceleration=None, yaw_acceleration=None,
           rolling_sign=np.sign) -> SimpleNamespace:
-    """Solve the balance of the vehicle for its unknowns in one state (arrays: a batch of states).
+    """Solve the six equations of the vehicle for its unknowns (arrays: a batch of states).
 
     Parameters
     ----------
@@ -123,8 +165,9 @@ def solve(body: Body, *, speed, yaw_rate, swivel, gravity, handle, push_directio
     -------
     types.SimpleNamespace
         The four quantities above, ``rear_lateral`` (N), ``normal`` (n_wheels, ...) N (rear
-        left, rear right, castors), castor forces and moments, contact points, rolling speeds,
-        swivel rates, powers and the ``undefined`` mask (castor without a moment arm).
+        left, rear right, castors), castor forces and moments (at D), contact points, heights,
+        rolling speeds, swivel rates, powers (W) and the ``undefined`` mask (a castor with no
+        moment arm).
     """
     given = dict(push=push, free_moment=free_moment, forward_acceleration=forward_acceleration,
                  yaw_acceleration=yaw_acceleration)
@@ -137,69 +180,104 @@ def solve(body: Body, *, speed, yaw_rate, swivel, gravity, handle, push_directio
     hx, hy, hz = handle
     ca, sa = np.cos(push_direction), np.sin(push_direction)
 
-    # ---- castors: geometry, contact points, rolling speeds
+    # ---- castors: geometry, contact points, heights, rolling speeds, swivel rates
     g = geometry(body.design, swivel)
     arm = moment_arm(body.design, g)
     bad = undefined_mask(body.design, g, arm)
     safe_arm = np.where(bad, 1.0, arm)
-    cx, cy = body.mount_x + g.rC[0], body.mount_y + g.rC[1]
+    cx, cy, height = body.mount_x + g.rC[0], body.mount_y + g.rC[1], -g.rC[2]
     vcx, vcy = v - r * cy, r * cx
     rolling = vcx * g.l[0] + vcy * g.l[1]
     swivel_rate = -(vcx * g.t[0] + vcy * g.t[1]) / safe_arm
     castor_sign = rolling_sign(rolling)
-    rear_speed = (v - r * half, v + r * half)
-    rear_sign = tuple(rolling_sign(s) for s in rear_speed)
+    rear_y = (half, -half)
+    rear_speed = tuple(v - r * y for y in rear_y)
+    rear_sign = tuple(rolling_sign(u) for u in rear_speed)
 
-    # ---- normal forces: the affine rule with gravity and velocity-dependent inertia at the
-    # center of mass (today's rule; the tipping moments of the push and of the wheels are left out)
-    fgx, fgy = m * (gx + r * r * xc), m * (gy - v * r + r * r * yc)
-    load = -m * gz
-    a, b, c = affine_coefficients(2.0 + body.n, cx.sum(axis=0), cy.sum(axis=0), (cx * cx).sum(axis=0),
-                                  (cx * cy).sum(axis=0), 2 * half ** 2 + (cy * cy).sum(axis=0), load,
-                                  xc + zc * fgx / load, yc + zc * fgy / load, check=False)
-    castor_normal = a + b * cx + c * cy
-    rear_normal = (a + c * half, a - c * half)
+    # ---- each wheel's wrench on the vehicle per newton of its normal force, about O, as
+    # wrench[..., wheel, component] with the wheels rear left, rear right, then the castors
+    _ft, fl1, mt1, force1, moment1 = contact_wrench(body.design, g, safe_arm, 1.0, body.castor_fr * castor_sign)
+    about_d = cross((body.mount_x, body.mount_y, height), force1)
+    castor = _vector(*force1, *(about_d[j] + moment1[j] for j in range(3)))     # (n, ..., 6)
+    fr, rr = body.rear_fr, body.rear_radius
+    sign = _vector(*rear_sign)                                                 # (..., 2)
+    ys = _vector(half, -half)
+    rear = _vector(-fr * sign, 0.0, 1.0, ys, -fr * rr * sign, ys * fr * sign)   # (..., 2, 6)
+    shape = np.broadcast(rear[..., 0, 0], castor[0, ..., 0]).shape
+    wheels = 2 + body.n
+    wrench = np.empty((*shape, wheels, 6))
+    wrench[..., :2, :] = rear
+    wrench[..., 2:, :] = _wheels_last(castor, 1)
 
-    # ---- loads per wheel
-    _ft, _fl, _mt, force, moment = contact_wrench(body.design, g, safe_arm, castor_normal,
-                                                  body.castor_fr * castor_sign)
-    rear_fx = tuple(-body.rear_fr * rear_normal[i] * rear_sign[i] for i in range(2))
-    castor_yaw = body.mount_x * force[1] - body.mount_y * force[0] + moment[2]
+    # ---- springs: N_i = w_i (A + B x_i + C y_i) + k_i dh_i with w = k / (mean k), as
+    # field[..., wheel, (A, B, C)] so that the normal forces are field @ (A, B, C)
+    field = np.empty((*shape, wheels, 3))
+    field[..., :2, 0] = np.asarray(body.rear_stiffness)[..., None]
+    field[..., 2:, 0] = _wheels_last(body.castor_stiffness)
+    field[..., 0] /= field[..., 0].mean(axis=-1, keepdims=True)
+    field[..., :2, 1] = 0.0
+    field[..., 2:, 1] = _wheels_last(cx)
+    field[..., :2, 2] = ys
+    field[..., 2:, 2] = _wheels_last(cy)
+    field[..., 1:] *= field[..., :1]
+    preload = None
+    if body.reference_height is not None:
+        preload = _wheels_last(body.castor_stiffness * (height - body.reference_height))   # (..., n)
 
-    # ---- the planar balance: x force, y force, yaw moment about the origin, linear in the unknowns
-    known_x = rear_fx[0] + rear_fx[1] + force[0].sum(axis=0) + fgx
-    known_y = force[1].sum(axis=0) + fgy
-    known_z = half * (rear_fx[1] - rear_fx[0]) + castor_yaw.sum(axis=0) + xc * fgy - yc * fgx
-    columns = dict(push=(ca, sa, hx * sa - hy * ca), free_moment=(0.0, 0.0, 1.0),
-                   forward_acceleration=(-m, 0.0, m * yc),
-                   yaw_acceleration=(m * yc, -m * xc, -m * (xc * xc + yc * yc) - inertia))
+    # ---- the known wrench (gravity, velocity-dependent inertia, vertical push, given unknowns)
+    # and the columns of the two chosen unknowns
+    columns = dict(
+        push=(ca, sa, 0.0, -hz * sa, hz * ca, hx * sa - hy * ca), free_moment=(0.0, 0.0, 0.0, 0.0, 0.0, 1.0),
+        forward_acceleration=(-m, 0.0, 0.0, 0.0, -m * zc, m * yc),
+        yaw_acceleration=(m * yc, -m * xc, 0.0, m * zc * xc, m * zc * yc, -m * (xc * xc + yc * yc) - inertia))
+    fx, fy, fz = m * (gx + r * r * xc), m * (gy - v * r + r * r * yc), m * gz
+    pz = push_vertical
+    known = [fx, fy, fz + pz, yc * fz - zc * fy + hy * pz, zc * fx - xc * fz - hx * pz, xc * fy - yc * fx]
     for name in CHOICES:
         if given[name] is not None:
-            col = columns[name]
-            known_x, known_y, known_z = (known_x + col[0] * given[name], known_y + col[1] * given[name],
-                                         known_z + col[2] * given[name])
-    # rows x and z hold only the two chosen unknowns (the rear reaction has no x force and no
-    # moment about the origin); row y then gives the rear reaction
-    (p0, _q0, s0), (p1, _q1, s1) = columns[unknown[0]], columns[unknown[1]]
-    det = p0 * s1 - p1 * s0
-    first = (-known_x * s1 + known_z * p1) / det
-    second = (-known_z * p0 + known_x * s0) / det
+            known = [known[j] + columns[name][j] * given[name] for j in range(6)]
+    known = _vector(*known)
+    if preload is not None:
+        known = known + np.matmul(preload[..., None, :], wrench[..., 2:, :])[..., 0, :]
+    springs = np.matmul(wrench.swapaxes(-1, -2), field)                        # (..., 6, 3)
+    first, second = _vector(*columns[unknown[0]]), _vector(*columns[unknown[1]])
+    shape = np.broadcast(springs[..., 0, 0], known[..., 0], first[..., 0], second[..., 0]).shape
+    matrix = np.zeros((*shape, 6, 6))
+    matrix[..., 0], matrix[..., 1], matrix[..., 1, 2], matrix[..., 3:] = first, second, 1.0, springs
+    rhs = np.empty((*shape, 6, 1))
+    rhs[..., 0] = known
+    solution = np.linalg.solve(matrix, -rhs)[..., 0]
     values = dict(given)
-    values[unknown[0]], values[unknown[1]] = first, second
-    rear_lateral = -(known_y + columns[unknown[0]][1] * first + columns[unknown[1]][1] * second)
+    values[unknown[0]], values[unknown[1]] = solution[..., 0], solution[..., 1]
+    rear_lateral = solution[..., 2]
 
-    # ---- powers
+    # ---- normal forces (wheels first) and the castor loads they carry
+    normal = np.matmul(field, solution[..., 3:, None])[..., 0]
+    if preload is not None:
+        normal[..., 2:] += preload
+    normal = normal.transpose((normal.ndim - 1, *range(normal.ndim - 1)))
+    rear_normal, castor_normal = normal[:2], normal[2:]
+    force = tuple(castor_normal * f for f in force1)
+    moment = tuple(castor_normal * mo for mo in moment1)
+
+    # ---- powers (planar motion): what the push, free moment and gravity supply, what rolling
+    # takes, and what raises the chair where a castor's D rises with its swivel
+    height_slope = -(g.rC[1] * g.w[0] - g.rC[0] * g.w[1])            # dh/dswivel = -(r_C/D x n).w
+    r_l_w = (g.rC[1] * g.l[2] - g.rC[2] * g.l[1]) * g.w[0] + (g.rC[2] * g.l[0] - g.rC[0] * g.l[2]) * g.w[1] \
+        + (g.rC[0] * g.l[1] - g.rC[1] * g.l[0]) * g.w[2]
+    t_w = g.t[0] * g.w[0] + g.t[1] * g.w[1]
+    castor_loss = castor_normal * (body.castor_fr * castor_sign * rolling - swivel_rate * (mt1 * t_w + fl1 * r_l_w))
+    rear_loss = sum(fr * rear_sign[i] * rear_normal[i] * rear_speed[i] for i in range(2))
     push_value = values["push"]
-    handle_vx, handle_vy = v - r * hy, r * hx
-    castor_loss = body.castor_fr * castor_sign * castor_normal * rolling
-    rear_loss = sum(body.rear_fr * rear_sign[i] * rear_normal[i] * rear_speed[i] for i in range(2))
     return SimpleNamespace(
-        **values, rear_lateral=rear_lateral,
-        normal=np.stack(np.broadcast_arrays(*rear_normal, *castor_normal), axis=0),
-        castor_force=force, castor_moment=moment, castor_yaw=castor_yaw, contact=(cx, cy),
-        rolling=rolling, castor_sign=castor_sign, rear_speed=rear_speed, swivel_rate=swivel_rate,
-        push_power=push_value * (ca * handle_vx + sa * handle_vy),
-        rolling_loss=castor_loss.sum(axis=0) + rear_loss, undefined=np.any(bad, axis=0))
+        **values, rear_lateral=rear_lateral, push_vertical=push_vertical, normal=normal,
+        castor_force=force, castor_moment=moment, castor_yaw=castor_normal * (about_d[2] + moment1[2]),
+        contact=(cx, cy),
+        height=height, rolling=rolling, castor_sign=castor_sign, rear_speed=rear_speed, swivel_rate=swivel_rate,
+        push_power=push_value * (ca * (v - r * hy) + sa * r * hx), free_moment_power=values["free_moment"] * r,
+        gravity_power=m * (gx * (v - r * yc) + gy * r * xc),
+        rolling_loss=castor_loss.sum(axis=0) + rear_loss,
+        lift_power=(castor_normal * height_slope * swivel_rate).sum(axis=0), undefined=np.any(bad, axis=0))
 
 
 def clip_rounding(normal: np.ndarray) -> np.ndarray:
@@ -208,12 +286,13 @@ def clip_rounding(normal: np.ndarray) -> np.ndarray:
     return np.where((normal < 0) & (normal >= -scale), 0.0, normal)
 
 
-def lift_off(body: Body, normal: np.ndarray, where: str) -> None:
+def lift_off(body: Body, normal: np.ndarray, where, count: bool = True) -> None:
     """Raise naming the wheel and its margin if a normal force is negative beyond rounding.
 
     ``normal`` has the wheels on its leading axis; ``where`` names the maneuver, or is a
-    function of the flat state index that does. The margin is how far the worst normal force
-    lies below zero, also as a share of the total load.
+    function of the flat index of the worst state that does. The margin is how far the worst
+    normal force lies below zero, also as a share of the total load; ``count`` adds how many
+    states lift off.
     """
     total = np.abs(normal).sum(axis=0)
     lifted = normal < -LIFT_OFF_TOL * total
@@ -222,10 +301,9 @@ def lift_off(body: Body, normal: np.ndarray, where: str) -> None:
     flat = normal.reshape(normal.shape[0], -1)
     share = flat / np.broadcast_to(total, normal.shape[1:]).reshape(-1)
     wheel, state = np.unravel_index(int(np.argmin(share)), share.shape)
-    count = int(np.any(lifted, axis=0).sum())
-    states = f" (the worst of {count} of {np.any(lifted, axis=0).size} states)" if normal.ndim > 1 and \
-        np.any(lifted, axis=0).size > 1 else ""
+    states = np.any(lifted, axis=0)
+    counted = f" (the worst of {int(states.sum())} of {states.size} states)" if count and states.size > 1 else ""
     raise UndefinedStateError(
-        f"wheel {body.names[wheel]} lifts off in {where(state) if callable(where) else where}{states}: its normal force would be "
-        f"{float(flat[wheel, state]):.4g} N, {100 * float(-share[wheel, state]):.3g} % of the total normal load "
-        "below zero; the vehicle tips", mask=np.any(lifted, axis=0))
+        f"wheel {body.names[wheel]} lifts off in {where(state) if callable(where) else where}{counted}: its "
+        f"normal force would be {float(flat[wheel, state]):.4g} N, {100 * float(-share[wheel, state]):.3g} % of "
+        "the total normal load below zero; the vehicle tips", mask=states)

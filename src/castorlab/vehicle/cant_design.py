@@ -21,7 +21,7 @@ from .._results import ResultMixin
 from ..errors import ParameterError, UndefinedStateError
 from .model import Handle, Vehicle
 from ._balance import check_on_undefined
-from .steady import STRAIGHT, Maneuver, steady_state
+from .steady import STRAIGHT, Maneuver, solve_steady, steady_state
 
 __all__ = ["CantDesign", "ProfileDesign", "DesignChart", "zero_moment_cant", "design_for_profile",
            "design_chart", "castor_indices", "DEFAULT_BOUNDS"]
@@ -124,9 +124,24 @@ def _check_bounds(bounds, name="bounds"):
     return low, high
 
 
+#: a profile design keeps every wheel's normal force above this share of the total load in every
+#: maneuver (a design that barely keeps a wheel down is not one a chair should be built to)
+LIFT_MARGIN = 0.005
+#: N m per N: weight of the lift-off hinge against the free moments in the profile design
+LIFT_PENALTY = 10.0
+
+#: cants scanned over the bounds before refining a root (states where a wheel lifts off are skipped)
+SCAN = 21
+
+
 def zero_moment_cant(vehicle: Vehicle, maneuver: Maneuver = STRAIGHT, *, handle="side-bar", castor_index=0,
                      bounds=DEFAULT_BOUNDS, on_undefined: str = "raise") -> CantDesign:
     """Cant of the castors ``castor_index`` that makes the free moment zero.
+
+    The free moment is scanned at :data:`SCAN` cants over ``bounds``; of its sign changes the
+    one nearest zero cant is refined to 1e-12 rad with SciPy's bracketing root finders. The
+    search runs on the balance's smooth continuation where a wheel would lift off; the
+    design itself is checked: a design that tips raises (or is NaN with ``undefined``).
 
     Parameters
     ----------
@@ -141,7 +156,9 @@ def zero_moment_cant(vehicle: Vehicle, maneuver: Maneuver = STRAIGHT, *, handle=
     bounds : (float, float), rad, optional
         Search interval for the cant.
     on_undefined : {'raise', 'nan'}, optional
-        Undefined steady states raise (default) or give NaN with ``undefined`` set.
+        Where the steady state is undefined at every scanned cant or at the designed cant
+        (a castor state, or a wheel lifting off): raise (default) or give NaN with
+        ``undefined`` set.
 
     Returns
     -------
@@ -159,26 +176,38 @@ def zero_moment_cant(vehicle: Vehicle, maneuver: Maneuver = STRAIGHT, *, handle=
     args = tuple(np.broadcast_to(np.asarray(params[k], dtype=float), shape) for k in _PARAMS)
 
     def free_moment(cant, *values):
+        # the smooth continuation through states where a wheel lifts off; the result is checked
         moved, where = _with(vehicle, handle, indices, cant, dict(zip(_PARAMS, values)))
-        return steady_state(moved, maneuver, handle=where, on_undefined=on_undefined).free_moment
+        state = solve_steady(moved, maneuver, handle=where, on_undefined="nan")
+        return np.where(state.undefined, np.nan, state.result.free_moment)
 
-    f_low, f_high = free_moment(np.full(shape, low), *args), free_moment(np.full(shape, high), *args)
-    undefined = ~np.isfinite(f_low) | ~np.isfinite(f_high)
-    found = (np.sign(f_low) != np.sign(f_high)) & ~undefined
+    grid = np.linspace(low, high, SCAN).reshape((SCAN,) + (1,) * len(shape))
+    scan = np.broadcast_to(free_moment(grid, *args), (SCAN, *shape))
+    left, right = scan[:-1], scan[1:]
+    change = np.isfinite(left) & np.isfinite(right) & ((np.sign(left) != np.sign(right)) | (left == 0))
+    middle = np.abs(grid[:-1] + grid[1:]).reshape((SCAN - 1,) + (1,) * len(shape))
+    pick = np.argmin(np.where(change, middle, np.inf), axis=0)
+    found = np.take_along_axis(change, pick[None], axis=0)[0]
+    nowhere = np.all(~np.isfinite(scan), axis=0)
+    if on_undefined == "raise" and np.any(nowhere):
+        moved, where = _with(vehicle, handle, indices, np.full(shape, low), dict(zip(_PARAMS, args)))
+        solve_steady(moved, maneuver, handle=where)   # raises, naming the state
+    lower = np.where(found, grid.reshape(-1)[pick], low)
+    upper = np.where(found, grid.reshape(-1)[pick + 1], high)
     if shape == () and found:
         # one design: SciPy's compiled Brent solver has far less overhead per call
         from scipy.optimize import brentq
 
-        root = brentq(lambda c: float(free_moment(c, *args)), low, high, xtol=1e-12)
+        root = brentq(lambda c: float(free_moment(c, *args)), float(lower), float(upper), xtol=1e-12)
     elif np.any(found):
-        root = elementwise.find_root(free_moment, (np.full(shape, low), np.full(shape, high)), args=args,
+        root = elementwise.find_root(free_moment, (lower, upper), args=args,
                                      tolerances=dict(xatol=1e-12, xrtol=0.0, fatol=0.0, frtol=0.0)).x
     else:
         root = np.full(shape, np.nan)
     cant = np.where(found, root, np.nan)
     moved, where = _with(vehicle, handle, indices, np.where(found, cant, 0.0), dict(zip(_PARAMS, args)))
     final = steady_state(moved, maneuver, handle=where, on_undefined=on_undefined)
-    undefined = undefined | (found & ~np.isfinite(final.free_moment))
+    undefined = nowhere | (found & ~np.isfinite(final.free_moment))
     found = found & ~undefined
     return CantDesign(cant=np.where(found, cant, np.nan), free_moment=np.where(found, final.free_moment, np.nan),
                       push_force=np.where(found, final.push_force, np.nan), found=found, undefined=undefined,
@@ -230,6 +259,10 @@ def design_for_profile(vehicle: Vehicle, profile, *, handle="side-bar", variable
                        shared: bool = True, bounds=DEFAULT_BOUNDS, rake_bounds=DEFAULT_BOUNDS,
                        on_undefined: str = "raise") -> ProfileDesign:
     """Cant (or cant and rake) minimizing the weighted RMS free moment over ``profile``.
+
+    :func:`scipy.optimize.least_squares` with bounds, on the whole-body balance; every wheel
+    must keep at least :data:`LIFT_MARGIN` of the total normal load in every maneuver (a
+    hinge residual of weight :data:`LIFT_PENALTY`), so the design does not tip the vehicle.
 
     Parameters
     ----------
@@ -289,24 +322,30 @@ def design_for_profile(vehicle: Vehicle, profile, *, handle="side-bar", variable
                 rakes = None if rakes is None else rakes * len(indices)
             return _designed(vehicle, indices, cants, rakes)
 
-        def evaluate(x, designed=designed):
-            states = [steady_state(designed(x), m, handle=handle, on_undefined=on_undefined) for m in profile]
+        def residuals(x, designed=designed):
+            # the weighted free moments, and a hinge that keeps every wheel down with a margin in
+            # every maneuver (the optimizer runs on the balance's smooth continuation beyond it)
+            states = [solve_steady(designed(x), m, handle=handle, on_undefined="nan") for m in profile]
+            moments = np.array([np.nan if s.undefined else float(s.result.free_moment) for s in states])
+            margins = np.concatenate([s.normal.ravel() - LIFT_MARGIN * np.abs(s.normal).sum() for s in states])
+            return np.concatenate([scale * moments, LIFT_PENALTY * np.minimum(margins, 0.0)])
+
+        def evaluate(x, designed=designed, policy="raise"):
+            states = [steady_state(designed(x), m, handle=handle, on_undefined=policy) for m in profile]
             return np.array([float(s.free_moment) for s in states]), np.array([float(s.push_force) for s in states])
 
         lows = [cant_bounds[0]] * count + ([rake_limits[0]] * count if rake_limits else [])
         highs = [cant_bounds[1]] * count + ([rake_limits[1]] * count if rake_limits else [])
         start = np.clip(np.zeros(len(lows)), lows, highs)
         try:
-            moments, _pushes = evaluate(start)
+            moments, _pushes = evaluate(start, policy=on_undefined)
             if not np.all(np.isfinite(moments)):
-                design = _undefined_design(indices, profile)
-                best = best or design
+                best = best or _undefined_design(indices, profile)
                 continue
-            fit = least_squares(lambda x: scale * evaluate(x)[0], start, bounds=(lows, highs), xtol=1e-12,
-                                ftol=1e-12, gtol=1e-12)
+            fit = least_squares(residuals, start, bounds=(lows, highs), xtol=1e-12, ftol=1e-12, gtol=1e-12)
+            moments, pushes = evaluate(fit.x, policy=on_undefined)
         except UndefinedStateError as error:
             raise UndefinedStateError(f"castor_index {indices}: {error}") from None
-        moments, pushes = evaluate(fit.x)
         final = designed(fit.x)
         design = ProfileDesign(
             castor_index=indices,

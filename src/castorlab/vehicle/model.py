@@ -4,17 +4,19 @@ Vehicle frame: origin at the middle of the rear axle on the ground, b1 forward,
 b2 left, b3 up. A castor is placed by its mount point D = (x, y). The rear
 wheels roll freely and do not slip sideways.
 
-Static normal forces follow from the center of mass with the *affine rule*:
-the chassis is rigid and every wheel equally stiff, so each wheel's normal
-force is an affine function ``a + b x + c y`` of its contact point. The three
-coefficients follow from the vertical force and the two tipping moments. For
-three wheels this is the statically determinate solution; for four or more it
-is the usual rigid-chassis, equal-tire rule. Contact points are used (the
-castor's moves with its swivel angle), not mount points.
+Each wheel sits on a vertical stiffness (tyre in series with the frame; default
+:data:`castorlab.constants.WHEEL_STIFFNESS`) under a rigid chassis, so its normal force is
+``k (a + b x + c y + dh)`` at its contact point (x, y): the chassis' heave, roll and pitch
+``(a, b, c)`` plus ``dh``, how far a castor's mount point stands above where it stands in
+the castor's neutral (lowest-D) orientation. The whole-vehicle balance
+(:mod:`castorlab.vehicle._balance`) solves for ``(a, b, c)``. Three wheels are statically
+determinate and independent of the stiffnesses; with equal stiffnesses and no height change
+the rule is the *affine rule* of :func:`normal_forces`.
 """
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, fields, replace
 from pathlib import Path
 
@@ -22,7 +24,7 @@ import numpy as np
 
 from .._toml import dumps_table, read_toml
 from ..castor.design import DESIGN_NAMES, Castor
-from ..constants import GRAVITY
+from ..constants import GRAVITY, WHEEL_STIFFNESS
 from ..errors import ParameterError
 from ..units import parse_quantity
 from ..validation import check_array, reject_unknown
@@ -50,17 +52,23 @@ class RearAxle:
         Rear wheel radius, > 0 (for pictures and speed; rolling resistance is a coefficient).
     rolling_resistance : float
         Rolling-resistance coefficient of each rear wheel, >= 0.
+    vertical_stiffness : float, N/m
+        Vertical stiffness of each rear wheel (tyre and frame), > 0; it matters only with
+        more than three wheels. Default :data:`~castorlab.constants.WHEEL_STIFFNESS`.
     """
 
     track_width: float = 0.55
     wheel_radius: float = 0.3
     rolling_resistance: float = 0.007
+    vertical_stiffness: float = WHEEL_STIFFNESS
 
     def __post_init__(self):
         object.__setattr__(self, "track_width", check_array("track_width", self.track_width, "positive"))
         object.__setattr__(self, "wheel_radius", check_array("rear wheel_radius", self.wheel_radius, "positive"))
         object.__setattr__(self, "rolling_resistance", check_array(
             "rear rolling_resistance", self.rolling_resistance, "nonnegative_coefficient"))
+        object.__setattr__(self, "vertical_stiffness", check_array(
+            "rear vertical_stiffness", self.vertical_stiffness, "positive_stiffness"))
 
 
 @dataclass(frozen=True)
@@ -77,6 +85,9 @@ class CastorMount:
         Rolling-resistance coefficient f_r of this castor wheel, >= 0.
     name : str
         A label, e.g. ``"front"`` or ``"left"``.
+    vertical_stiffness : float, N/m
+        Vertical stiffness of this wheel (tyre and frame), > 0; it matters only with more
+        than three wheels. Default :data:`~castorlab.constants.WHEEL_STIFFNESS`.
     """
 
     castor: Castor
@@ -84,6 +95,7 @@ class CastorMount:
     y: float = 0.0
     rolling_resistance: float = 0.025
     name: str = ""
+    vertical_stiffness: float = WHEEL_STIFFNESS
 
     def __post_init__(self):
         if not isinstance(self.castor, Castor):
@@ -92,6 +104,8 @@ class CastorMount:
         object.__setattr__(self, "y", check_array("castor y", self.y))
         object.__setattr__(self, "rolling_resistance", check_array(
             "castor rolling_resistance", self.rolling_resistance, "nonnegative_coefficient"))
+        object.__setattr__(self, "vertical_stiffness", check_array(
+            "castor vertical_stiffness", self.vertical_stiffness, "positive_stiffness"))
 
 
 @dataclass(frozen=True)
@@ -105,8 +119,9 @@ class Handle:
     x, y : float or array_like, m
         Point of application in the vehicle frame (a caregiver on the right
         pushes a side bar at negative y).
-    z : float, m
-        Height (recorded; the planar model does not use it).
+    z : float or array_like, m
+        Height above the ground, >= 0: a push high on the chair pitches it forward and loads
+        the castors.
     """
 
     name: str
@@ -115,8 +130,8 @@ class Handle:
     z: float = 1.0
 
     def __post_init__(self):
-        for key in ("x", "y", "z"):
-            object.__setattr__(self, key, check_array(f"handle {key}", getattr(self, key)))
+        for key, check in (("x", "finite"), ("y", "finite"), ("z", "nonnegative")):
+            object.__setattr__(self, key, check_array(f"handle {key}", getattr(self, key), check))
 
 
 @dataclass(frozen=True, repr=False)
@@ -287,8 +302,9 @@ class Vehicle:
         reject_unknown(body, ("name", "mass", "center_of_mass", "yaw_inertia"), f"{source}: [vehicle]")
         _require(body, ("mass", "center_of_mass", "yaw_inertia"), f"{source}: [vehicle]")
         axle = data["rear_axle"]
-        reject_unknown(axle, ("track_width", "wheel_radius", "rolling_resistance"), f"{source}: [rear_axle]")
-        kinds = {"track_width": "length", "wheel_radius": "length", "rolling_resistance": "dimensionless"}
+        kinds = {"track_width": "length", "wheel_radius": "length", "rolling_resistance": "dimensionless",
+                 "vertical_stiffness": "stiffness"}
+        reject_unknown(axle, tuple(kinds), f"{source}: [rear_axle]")
         rear = RearAxle(**{k: parse_quantity(v, kinds[k], f"{source}: [rear_axle] {k}") for k, v in axle.items()})
         castors = tuple(_castor_from_table(t, f"{source}: [[castor]] #{i + 1}")
                         for i, t in enumerate(_table_list(data["castor"], "castor", source)))
@@ -327,7 +343,8 @@ class Vehicle:
                              {"mass": "kg", "center_of_mass": "m", "yaw_inertia": "kg m^2, about the center of mass"}),
                  dumps_table("rear_axle", {f.name: getattr(self.rear_axle, f.name) for f in fields(RearAxle)})]
         for mount in self.castors:
-            table = {"name": mount.name, "x": mount.x, "y": mount.y, "rolling_resistance": mount.rolling_resistance}
+            table = {"name": mount.name, "x": mount.x, "y": mount.y, "rolling_resistance": mount.rolling_resistance,
+                     "vertical_stiffness": mount.vertical_stiffness}
             table.update(mount.castor.as_dict())
             parts.append(dumps_table("[castor]", table))
         for handle in self.handles:
@@ -348,7 +365,8 @@ def _table_list(value, name, source):
 
 def _castor_from_table(table: dict, where: str) -> CastorMount:
     design_keys = DESIGN_NAMES
-    reject_unknown(table, ("name", "x", "y", "rolling_resistance", "preset", *design_keys), where)
+    reject_unknown(table, ("name", "x", "y", "rolling_resistance", "vertical_stiffness", "preset", *design_keys),
+                   where)
     _require(table, ("x",), where)
     castor = Castor.preset(table["preset"]) if "preset" in table else Castor()
     design = {k: v for k, v in table.items() if k in design_keys}
@@ -359,7 +377,9 @@ def _castor_from_table(table: dict, where: str) -> CastorMount:
                        x=parse_quantity(table["x"], "length", f"{where} x"),
                        y=parse_quantity(table.get("y", 0.0), "length", f"{where} y"),
                        rolling_resistance=parse_quantity(table.get("rolling_resistance", 0.025), "dimensionless",
-                                                         f"{where} rolling_resistance"))
+                                                         f"{where} rolling_resistance"),
+                       vertical_stiffness=parse_quantity(table.get("vertical_stiffness", WHEEL_STIFFNESS),
+                                                         "stiffness", f"{where} vertical_stiffness"))
 
 
 def normal_forces(wheel_x, wheel_y, load, x_eff, y_eff) -> np.ndarray:
@@ -424,22 +444,43 @@ def affine_coefficients(n, sx, sy, sxx, sxy, syy, load, x_eff, y_eff, check: boo
 
 
 # ---------------------------------------------------------------------- presets
-def _proof_of_concept() -> Vehicle:
+#: published figures of the proof of concept (spec section 7) the preset is calibrated to
+PUBLISHED_CASTOR_LOAD, PUBLISHED_PULL = 48.9, 4.55
+
+
+def _proof_of_concept(rear_fr=None) -> Vehicle:
     castor = Castor.preset("reference-treadmill")
     mount_x, trail = 0.42, castor.trail
     mass = 54.0  # 40 kg load (published) on a chair of about 14 kg (assumed)
-    castor_load, pull, castor_fr = 48.9, 4.55, 0.025  # published (spec section 7)
-    # calibrations, not predictions: the center of mass puts the published 48.9 N on the
-    # castor, and the rear rolling resistance makes the straight pull the published 4.55 N
-    com_x = castor_load / (mass * GRAVITY) * (mount_x - trail)
-    rear_fr = (pull - castor_fr * castor_load) / (mass * GRAVITY - castor_load)
-    return Vehicle(
-        rear_axle=RearAxle(track_width=0.55, wheel_radius=0.3, rolling_resistance=rear_fr),
+    castor_fr = 0.025  # published mean (spec section 7)
+    # calibrations, not predictions: the center of mass puts the published 48.9 N on the castor at
+    # rest (a kitchen scale), and the rear rolling resistance makes the pull of the control
+    # condition (vertical axis, pulled at the rear handles, 0.95 m up) the published 4.55 N
+    # with the whole-body balance, in which the pull itself loads the castor
+    com_x = PUBLISHED_CASTOR_LOAD / (mass * GRAVITY) * (mount_x - trail)
+    chair = Vehicle(
+        rear_axle=RearAxle(track_width=0.55, wheel_radius=0.3,
+                           rolling_resistance=_calibrated_rear_fr() if rear_fr is None else rear_fr),
         castors=(CastorMount(castor, x=mount_x, y=0.0, rolling_resistance=castor_fr, name="front"),),
         mass=mass, center_of_mass=(com_x, 0.0, 0.45), yaw_inertia=4.0,
         handles=(Handle("rear-left", -0.05, 0.22, 0.95), Handle("rear-right", -0.05, -0.22, 0.95),
                  Handle("rear-center", -0.05, 0.0, 0.95), Handle("side-bar", 0.0, -0.40, 1.0)),
         name="proof-of-concept-3-wheel")
+    return chair
+
+
+@functools.lru_cache(maxsize=1)
+def _calibrated_rear_fr() -> float:
+    """Rear rolling resistance that makes the control pull the published 4.55 N (solved once)."""
+    from scipy.optimize import brentq
+
+    from .steady import steady_state
+
+    def excess(rear_fr):
+        control = _proof_of_concept(rear_fr).with_castor(0, cant=0.0)
+        return float(steady_state(control, handle="rear-center").push_force) - PUBLISHED_PULL
+
+    return brentq(excess, 0.0, 0.05, xtol=1e-15)
 
 
 def _four_wheel() -> Vehicle:
@@ -459,9 +500,10 @@ VEHICLE_PRESETS = {
     "proof-of-concept-3-wheel": (
         _proof_of_concept,
         "three-wheeled chair of the published proof of concept: one reference-treadmill castor (cant 0.1) on the "
-        "sagittal plane, 40 kg load; the center of mass and the rear rolling resistance are calibrated to the "
-        "published castor load (48.9 N) and pull force (4.55 N); track, positions, chair mass (14 kg) and inertia "
-        "are plausible choices, not published"),
+        "sagittal plane, 40 kg load; the center of mass is calibrated to the published castor load at rest "
+        "(48.9 N) and the rear rolling resistance to the published pull force of the control condition (4.55 N, "
+        "vertical axis pulled at the rear handles, whole-body balance); track, positions, handle heights, chair "
+        "mass (14 kg) and inertia are plausible choices, not published"),
     "conventional-4-wheel": (
         _four_wheel,
         "a conventional four-wheeled manual wheelchair with two vertical castors and a 75 kg occupant; "

@@ -24,19 +24,22 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._results import ResultMixin
-from ..constants import GRAVITY
+from ..constants import GRAVITY, LIFT_OFF_TOL
 from ..errors import ParameterError
 from ..validation import check_array
 from ._balance import Body, clip_rounding, lift_off, solve
 from .model import Vehicle
 from .steady import STRAIGHT, Maneuver, steady_state
 
-__all__ = ["Caregiver", "Effort", "Trajectory", "simulate", "ROLLING_SMOOTHING", "RTOL", "ATOL"]
+__all__ = ["Caregiver", "Effort", "EnergyBalance", "Trajectory", "simulate", "ROLLING_SMOOTHING", "RTOL", "ATOL"]
 
 #: m/s: rolling resistance ramps in as tanh(speed / this) (avoids a jump at rest)
 ROLLING_SMOOTHING = 0.02
 #: solve_ivp tolerances (relative, absolute) used by :func:`simulate`
 RTOL, ATOL = 1e-6, 1e-9
+#: J: absolute tolerance of the energy accumulators, so large that they never shorten a step (nothing
+#: depends on them; they are integrated on the steps the motion needs)
+ENERGY_ATOL = 1e3
 
 
 
@@ -61,6 +64,9 @@ class Caregiver:
         Push force for ``push='constant'`` (default 5).
     push_direction : float, rad
         Direction of the push from b1 about b3 (default 0: along the chair).
+    push_vertical : float, N
+        Vertical force at the handle besides the push: positive lifts, negative presses down
+        (default 0).
     heading_gain : float, N m/rad
         Proportional gain of the heading-holding free moment (0: none).
     heading_damping : float, N m s/rad
@@ -73,6 +79,7 @@ class Caregiver:
     max_force: float = 30.0
     force: float = 5.0
     push_direction: float = 0.0
+    push_vertical: float = 0.0
     heading_gain: float = 0.0
     heading_damping: float = 0.0
 
@@ -80,7 +87,8 @@ class Caregiver:
         if self.push not in ("speed", "constant"):
             raise ParameterError(f"push = {self.push!r} is not allowed; use 'speed' or 'constant'")
         for name, check in (("speed_gain", "nonnegative"), ("ramp_time", "nonnegative"), ("max_force", "positive"),
-                            ("force", "finite"), ("push_direction", "angle"), ("heading_gain", "nonnegative"),
+                            ("force", "finite"), ("push_direction", "angle"), ("push_vertical", "finite"),
+                            ("heading_gain", "nonnegative"),
                             ("heading_damping", "nonnegative")):
             value = check_array(name, getattr(self, name), check)
             if np.ndim(value):
@@ -114,6 +122,42 @@ class Effort(ResultMixin):
 
 
 @dataclass(frozen=True, repr=False)
+class EnergyBalance(ResultMixin):
+    """Where the work goes in a simulated run, accumulated from the start (J).
+
+    ``kinetic_energy - kinetic_energy[0] = push_work + free_moment_work + gravity_work -
+    rolling_loss - lift_work + residual``, with ``residual`` the integration error.
+
+    Attributes
+    ----------
+    kinetic_energy : ndarray (n,), J
+        Kinetic energy of the vehicle, translation of the center of mass and yaw.
+    push_work : ndarray (n,), J
+        Work of the push at the handle.
+    free_moment_work : ndarray (n,), J
+        Work of the caregiver's free moment.
+    gravity_work : ndarray (n,), J
+        Work of gravity along the sloping ground (minus the change of its potential energy).
+    rolling_loss : ndarray (n,), J
+        Energy rolling resistance takes at every wheel (the castors' also while they swivel).
+    lift_work : ndarray (n,), J
+        Work done raising the chair where a castor's mount point D rises with its swivel
+        (the castor's normal force times the rise of D): the potential energy the chair gains as
+        the castor heights change, which a planar model without it leaves unaccounted.
+    residual : ndarray (n,), J
+        What the balance above leaves over (integration error; zero for an exact integration).
+    """
+
+    kinetic_energy: np.ndarray
+    push_work: np.ndarray
+    free_moment_work: np.ndarray
+    gravity_work: np.ndarray
+    rolling_loss: np.ndarray
+    lift_work: np.ndarray
+    residual: np.ndarray
+
+
+@dataclass(frozen=True, repr=False)
 class Trajectory(ResultMixin):
     """A simulated run, sampled at ``time``.
 
@@ -139,6 +183,8 @@ class Trajectory(ResultMixin):
         Lateral reaction of the rear axle.
     normal_force : ndarray (n, 2 + n_castors), N
         Normal forces: rear left, rear right, then the castors.
+    energy : EnergyBalance
+        Kinetic energy and the work of every force since the start.
     """
 
     time: np.ndarray
@@ -152,13 +198,16 @@ class Trajectory(ResultMixin):
     free_moment: np.ndarray
     rear_lateral_force: np.ndarray
     normal_force: np.ndarray
+    energy: EnergyBalance
 
     def columns(self):
-        out = {k: v for k, v in self.as_dict().items() if k not in ("swivel", "normal_force")}
+        out = {k: v for k, v in self.as_dict().items() if k not in ("swivel", "normal_force", "energy")}
         for name in ("swivel", "normal_force"):
             values = getattr(self, name)
             for i in range(values.shape[1]):
                 out[f"{name}_{i}"] = values[:, i]
+        for name, values in self.energy.as_dict().items():
+            out[f"energy_{name}"] = values
         return out
 
     def effort(self, after: float = 0.0) -> Effort:
@@ -230,7 +279,10 @@ class _Model:
             self.feedforward = float(steady.push_force)
 
     def evaluate(self, state: np.ndarray, outputs: bool = False, time=np.inf):
-        """Time derivative of a batch of states (n_state, k) at ``time``; with ``outputs`` also the balance."""
+        """Time derivative of a batch of states (n_state, k) at ``time``; with ``outputs`` also the balance.
+
+        Rows beyond ``5 + n`` (the energy accumulators) are ignored: nothing depends on them.
+        """
         heading, v, r = state[2], state[3], state[4]
         swivel = state[5:5 + self.n]
         # gravity in the vehicle frame for the current heading
@@ -249,8 +301,8 @@ class _Model:
             push = np.full(state.shape[1], care.force)
         free = self.free_moment_offset - care.heading_gain * heading - care.heading_damping * r
         result = solve(self.body, speed=v, yaw_rate=r, swivel=swivel, gravity=(gx, gy, gz), handle=self.hxyz,
-                       push_direction=care.push_direction, push=push, free_moment=free,
-                       rolling_sign=lambda speed: np.tanh(speed / ROLLING_SMOOTHING))
+                       push_direction=care.push_direction, push_vertical=care.push_vertical, push=push,
+                       free_moment=free, rolling_sign=lambda speed: np.tanh(speed / ROLLING_SMOOTHING))
         derivative = np.empty((5 + self.n, state.shape[1]))
         derivative[0], derivative[1], derivative[2] = v * ch, v * sh, r
         derivative[3], derivative[4] = result.forward_acceleration, result.yaw_acceleration
@@ -260,10 +312,34 @@ class _Model:
         return derivative, result
 
     def rhs(self, t, state):
+        """The integrated system: the motion and the energy accumulators (push, free moment, gravity,
+        rolling loss and lift work)."""
         state = np.asarray(state, dtype=float)
-        if state.ndim == 1:
-            return self.evaluate(state[:, None], time=t)[:, 0]
-        return self.evaluate(state, time=t)
+        single = state.ndim == 1
+        state = state[:, None] if single else state
+        motion, result = self.evaluate(state, outputs=True, time=t)
+        out = np.empty((motion.shape[0] + 5, state.shape[1]))
+        out[:motion.shape[0]] = motion
+        out[motion.shape[0]:] = (result.push_power, result.free_moment_power, result.gravity_power,
+                                 result.rolling_loss, result.lift_power)
+        return out[:, 0] if single else out
+
+    def jacobian(self, t, state, rows=None, step: float = 1e-6):
+        """Central-difference Jacobian of the motion (one batched evaluation); the accumulators'
+        rows are included when ``rows`` is None (for the integrator) and have zero columns."""
+        state = np.asarray(state, dtype=float)
+        moving = 5 + self.n
+        columns = np.repeat(state[:moving, None], 2 * moving, axis=1)
+        index = np.arange(moving)
+        columns[index, 2 * index] += step
+        columns[index, 2 * index + 1] -= step
+        if rows is None:
+            derivative = self.rhs(t, np.vstack([columns, np.zeros((state.size - moving, 2 * moving))]))
+        else:
+            derivative = self.evaluate(columns, time=t)
+        full = np.zeros((derivative.shape[0], state.size))
+        full[:, :moving] = (derivative[:, 0::2] - derivative[:, 1::2]) / (2 * step)
+        return full
 
     def initial_state(self, speed: float = 0.0) -> np.ndarray:
         self.start_speed = speed
@@ -322,17 +398,31 @@ def simulate(vehicle: Vehicle, maneuver: Maneuver = STRAIGHT, *, handle="side-ba
             raise ParameterError(f"initial_swivel: expected {model.n} angles, got shape {swivel.shape}")
         start[5:] = swivel
     samples = np.linspace(0.0, duration, int(round(duration * sample_rate)) + 1)
-    solution = solve_ivp(model.rhs, (0.0, duration), start, method=method, t_eval=samples, rtol=RTOL, atol=ATOL,
-                         vectorized=True)
+    start = np.concatenate([start, np.zeros(5)])            # energy accumulators
+    solution = solve_ivp(model.rhs, (0.0, duration), start, method=method, t_eval=samples, rtol=RTOL,
+                         atol=np.concatenate([np.full(5 + model.n, ATOL), np.full(5, ENERGY_ATOL)]), vectorized=True,
+                         **({"jac": model.jacobian} if method in ("LSODA", "BDF", "Radau") else {}))
     if not solution.success:
         raise ParameterError(f"the integration failed: {solution.message}")
     states = solution.y
     _derivative, result = model.evaluate(states, outputs=True, time=solution.t)
-    lift_off(model.body, result.normal, f"{maneuver.label} pushed at {model.handle.name} (simulated)")
+    total = np.abs(result.normal).sum(axis=0)
+    lifted = np.any(result.normal < -LIFT_OFF_TOL * total, axis=0)
+    first = float(solution.t[np.argmax(lifted)])
+    lift_off(model.body, result.normal, lambda i: f"{maneuver.label}, pushed at {model.handle.name}, from "
+             f"t = {first:.4g} s of the run (worst at {solution.t[i]:.4g} s)", count=False)
     shape = solution.t.shape
+    moving = 5 + model.n
+    mass, inertia, (xc, yc, _zc) = model.body.mass, model.body.inertia, model.body.com
+    v, r = states[3], states[4]
+    kinetic = 0.5 * mass * ((v - r * yc) ** 2 + (r * xc) ** 2) + 0.5 * inertia * r * r
+    push_work, free_work, gravity_work, loss, lift = states[moving:]
+    energy = EnergyBalance(kinetic_energy=kinetic, push_work=push_work, free_moment_work=free_work,
+                           gravity_work=gravity_work, rolling_loss=loss, lift_work=lift,
+                           residual=kinetic - kinetic[0] - (push_work + free_work + gravity_work - loss - lift))
     return Trajectory(time=solution.t, x=states[0], y=states[1], heading=states[2], speed=states[3],
-                      yaw_rate=states[4], swivel=states[5:].T.copy(),
+                      yaw_rate=states[4], swivel=states[5:moving].T.copy(),
                       push_force=np.broadcast_to(result.push, shape).astype(float),
                       free_moment=np.broadcast_to(result.free_moment, shape).astype(float),
                       rear_lateral_force=np.broadcast_to(result.rear_lateral, shape).astype(float),
-                      normal_force=clip_rounding(result.normal).T.copy())
+                      normal_force=clip_rounding(result.normal).T.copy(), energy=energy)

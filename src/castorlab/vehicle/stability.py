@@ -95,13 +95,7 @@ def linearize(vehicle: Vehicle, maneuver: Maneuver = STRAIGHT, *, handle="side-b
     keep = [3, 4, *range(5, 5 + model.n)]
     if care.heading_gain > 0 or float(maneuver.grade) != 0 or float(maneuver.cross_slope) != 0:
         keep = [2, *keep]
-    step = 1e-6
-    columns = np.repeat(state[:, None], 2 * len(keep), axis=1)
-    for j, i in enumerate(keep):
-        columns[i, 2 * j] += step
-        columns[i, 2 * j + 1] -= step
-    derivative = model.evaluate(columns)
-    jacobian = (derivative[keep][:, 0::2] - derivative[keep][:, 1::2]) / (2 * step)
+    jacobian = model.jacobian(np.inf, state, rows="motion")[np.ix_(keep, keep)]
     values = np.linalg.eigvals(jacobian)
     names = ("x", "y", "heading", "speed", "yaw_rate", *(f"swivel_{i}" for i in range(model.n)))
     return Linearization(eigenvalues=values[np.argsort(-values.real)], jacobian=jacobian,

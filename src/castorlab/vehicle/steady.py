@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
+from types import SimpleNamespace
 
 import numpy as np
 
@@ -34,7 +35,7 @@ from ..validation import check_array, reject_unknown
 from ._balance import Body, _stack, check_on_undefined, clip_rounding, lift_off, solve
 from .model import Vehicle
 
-__all__ = ["Maneuver", "SteadyState", "steady_state", "maneuver_motion", "gravity_vector", "STRAIGHT",
+__all__ = ["Maneuver", "SteadyState", "steady_state", "solve_steady", "maneuver_motion", "gravity_vector", "STRAIGHT",
            "DEFAULT_PROFILE", "read_profile"]
 
 
@@ -240,8 +241,13 @@ def _steady_swivels(vehicle: Vehicle, maneuver: Maneuver, nan: bool):
 
 
 def steady_state(vehicle: Vehicle, maneuver: Maneuver = STRAIGHT, *, handle="side-bar", push_direction=0.0,
-                 on_undefined: str = "raise") -> SteadyState:
-    """Solve the steady balance of ``vehicle`` in ``maneuver``.
+                 push_vertical=0.0, on_undefined: str = "raise") -> SteadyState:
+    """Solve the steady whole-body balance of ``vehicle`` in ``maneuver``.
+
+    All six equations of the rigid vehicle (:mod:`castorlab.vehicle._balance`): the push at
+    the handle's height pitches the chair and loads the castors; each castor's whole wrench,
+    every wheel's rolling resistance (force and moment), gravity on slopes and centripetal
+    inertia enter all of them.
 
     Parameters
     ----------
@@ -253,7 +259,10 @@ def steady_state(vehicle: Vehicle, maneuver: Maneuver = STRAIGHT, *, handle="sid
     handle : str or Handle, optional
         Where the caregiver pushes (default ``"side-bar"``).
     push_direction : float or array_like, rad, optional
-        Direction of the push force from b1 about b3; default 0 (along the chair).
+        Direction of the horizontal push force from b1 about b3; default 0 (along the chair).
+    push_vertical : float or array_like, N, optional
+        Vertical component of the push at the handle: positive lifts, negative presses down
+        (default 0).
     on_undefined : {'raise', 'nan'}, optional
         Undefined states (a castor with no steady trailing orientation or no moment arm, a
         wheel that lifts off) raise :class:`~castorlab.errors.UndefinedStateError` (default)
@@ -267,40 +276,19 @@ def steady_state(vehicle: Vehicle, maneuver: Maneuver = STRAIGHT, *, handle="sid
     Raises
     ------
     UndefinedStateError
-        A wheel lifts off (its normal force is negative beyond rounding) or a castor has no
-        steady orientation (with ``on_undefined='raise'``).
+        A wheel lifts off (its normal force is negative beyond rounding; the message names
+        the wheel, the maneuver and the margin) or a castor has no steady orientation (with
+        ``on_undefined='raise'``).
     """
     check_on_undefined(on_undefined)
     nan = on_undefined == "nan"
-    handle = vehicle.handle(handle)
-    alpha = check_array("push_direction", push_direction)
-    if np.any(np.abs(np.cos(alpha)) < 1e-9):
-        raise ParameterError(f"push_direction = {push_direction!r}: a push across the chair cannot hold its speed")
-    swivels, masks = _steady_swivels(vehicle, maneuver, nan)
-    speed, yaw_rate, gravity = maneuver_motion(maneuver)
-    inputs = [speed, yaw_rate, *gravity, alpha, handle.x, handle.y, handle.z, vehicle.mass, vehicle.yaw_inertia,
-              *vehicle.center_of_mass, *swivels]
-    ndim = max(np.ndim(x) for x in inputs + [m.castor.cant for m in vehicle.castors])
-    body = Body.of(vehicle, ndim)
-    swivel = _stack(swivels, ndim)
-    result = solve(body, speed=speed, yaw_rate=yaw_rate, swivel=swivel, gravity=gravity,
-                   handle=(handle.x, handle.y, handle.z), push_direction=alpha, forward_acceleration=0.0,
-                   yaw_acceleration=0.0)
-    shape = np.broadcast_shapes(np.shape(result.push), np.shape(result.free_moment), np.shape(result.rear_lateral),
-                                result.normal.shape[1:], *(np.shape(mk) for mk in masks))
-    undefined = np.broadcast_to(result.undefined, shape).copy()
-    for mask in masks:
-        undefined |= np.broadcast_to(mask, shape)
-    normal = np.broadcast_to(result.normal, (result.normal.shape[0], *shape))
-    normal = clip_rounding(normal)
+    state = solve_steady(vehicle, maneuver, handle=handle, push_direction=push_direction,
+                         push_vertical=push_vertical, on_undefined=on_undefined)
+    result, swivels, shape, undefined, normal = state.result, state.swivels, state.shape, state.undefined, state.normal
     lifted = np.any(normal < 0, axis=0)
     if np.any(lifted & ~undefined) and not nan:
-        lift_off(body, np.where(undefined, 0.0, normal), lambda i: _label_at(maneuver, shape, i))
-    undefined |= lifted
-    if not nan and np.any(undefined):
-        # a castor without a moment arm: let the core name the values
-        for k, mount in enumerate(vehicle.castors):
-            loads(mount.castor, swivels[k], 1.0)
+        lift_off(state.body, np.where(undefined, 0.0, normal), lambda i: _label_at(maneuver, shape, i))
+    undefined = undefined | lifted
     b = lambda a: np.where(undefined, np.nan, np.broadcast_to(a, shape))  # noqa: E731
     castor_loads = tuple(
         _masked(loads(mount.castor, np.where(undefined, 0.0, np.broadcast_to(swivels[k], shape)),
@@ -312,9 +300,62 @@ def steady_state(vehicle: Vehicle, maneuver: Maneuver = STRAIGHT, *, handle="sid
         push_force=b(result.push), free_moment=b(result.free_moment), rear_lateral_force=b(result.rear_lateral),
         swivel=np.stack([b(s) for s in swivels], axis=-1),
         normal_force=np.moveaxis(np.where(undefined, np.nan, normal), 0, -1).copy(),
-        castor_yaw_moment=np.stack([b(result.castor_yaw[k]) for k in range(body.n)], axis=-1),
+        castor_yaw_moment=np.stack([b(result.castor_yaw[k]) for k in range(state.body.n)], axis=-1),
         push_power=b(result.push_power), rolling_loss=b(result.rolling_loss), castor_loads=castor_loads,
         undefined=undefined)
+
+
+def solve_steady(vehicle: Vehicle, maneuver: Maneuver = STRAIGHT, *, handle="side-bar", push_direction=0.0,
+                 push_vertical=0.0, on_undefined: str = "raise", gravity=None) -> SimpleNamespace:
+    """The steady balance without the lift-off check: its smooth continuation for solvers.
+
+    Where a normal force comes out negative the numbers continue smoothly (as if the wheel
+    could pull on the ground); :func:`steady_state` reports such states, and the design
+    functions search on the continuation and check their result.
+
+    Parameters
+    ----------
+    vehicle, maneuver, handle, push_direction, push_vertical, on_undefined
+        As for :func:`steady_state` (``on_undefined`` covers castor states only here).
+    gravity : (gx, gy, gz), m/s^2, optional
+        Gravity per unit mass in the vehicle frame instead of the maneuver's slope (for the
+        tipping limits, whose normal forces are affine in it).
+
+    Returns
+    -------
+    types.SimpleNamespace
+        ``result`` (the balance), ``swivels`` (per castor, rad) and ``swivel`` (stacked as
+        the balance takes them), ``shape``, ``undefined`` (castor states), ``normal`` (wheels
+        first, N, zero to rounding clipped) and ``body``.
+    """
+    handle = vehicle.handle(handle)
+    alpha = check_array("push_direction", push_direction)
+    vertical = check_array("push_vertical", push_vertical)
+    if np.any(np.abs(np.cos(alpha)) < 1e-9):
+        raise ParameterError(f"push_direction = {push_direction!r}: a push across the chair cannot hold its speed")
+    swivels, masks = _steady_swivels(vehicle, maneuver, on_undefined == "nan")
+    speed, yaw_rate, slope_gravity = maneuver_motion(maneuver)
+    gravity = slope_gravity if gravity is None else gravity
+    inputs = [speed, yaw_rate, *gravity, alpha, vertical, handle.x, handle.y, handle.z, vehicle.mass,
+              vehicle.yaw_inertia, *vehicle.center_of_mass, *swivels]
+    ndim = max(np.ndim(x) for x in inputs + [m.castor.cant for m in vehicle.castors])
+    body = Body.of(vehicle, ndim)
+    swivel = _stack(swivels, ndim)
+    result = solve(body, speed=speed, yaw_rate=yaw_rate, swivel=swivel, gravity=gravity,
+                   handle=(handle.x, handle.y, handle.z), push_direction=alpha, push_vertical=vertical,
+                   forward_acceleration=0.0, yaw_acceleration=0.0)
+    shape = np.broadcast_shapes(np.shape(result.push), np.shape(result.free_moment), np.shape(result.rear_lateral),
+                                result.normal.shape[1:], *(np.shape(mk) for mk in masks))
+    undefined = np.broadcast_to(result.undefined, shape).copy()
+    for mask in masks:
+        undefined |= np.broadcast_to(mask, shape)
+    if on_undefined == "raise" and np.any(undefined):
+        # a castor without a moment arm: let the core name the values
+        for k, mount in enumerate(vehicle.castors):
+            loads(mount.castor, swivels[k], 1.0)
+    normal = clip_rounding(np.broadcast_to(result.normal, (result.normal.shape[0], *shape)))
+    return SimpleNamespace(result=result, swivels=swivels, swivel=swivel, shape=shape, undefined=undefined,
+                           normal=normal, body=body)
 
 
 #: a plausible everyday use profile: mostly straight, turns both ways, gentle slopes
