@@ -37,6 +37,7 @@ _EXPORTS = {
     "design_chart": "vehicle.cant_design",
     "Caregiver": "vehicle.simulate", "Trajectory": "vehicle.simulate", "Effort": "vehicle.simulate",
     "EnergyBalance": "vehicle.simulate", "simulate": "vehicle.simulate",
+    "TippingLimits": "vehicle.tipping", "tipping_limits": "vehicle.tipping",
     "Linearization": "vehicle.stability", "linearize": "vehicle.stability",
     "stability_map": "vehicle.stability",
     # trials

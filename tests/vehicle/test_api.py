@@ -41,7 +41,7 @@ def test_every_public_function_has_parameters_and_returns_with_units(name, funct
     assert "Returns\n-------" in doc, name
 
 
-@pytest.mark.parametrize("name", ["steady_state", "zero_moment_cant", "simulate", "linearize"])
+@pytest.mark.parametrize("name", ["steady_state", "zero_moment_cant", "simulate", "linearize", "tipping_limits"])
 def test_vehicle_then_maneuver_then_keywords(name):
     modules = [importlib.import_module(m) for m in MODULES]
     function = next(getattr(m, name) for m in modules if hasattr(m, name))
@@ -64,6 +64,7 @@ def test_castor_selection_is_called_castor_index_everywhere():
 
 def test_results_are_frozen_dataclasses():
     from castorlab.vehicle.simulate import Effort, EnergyBalance, Trajectory
+    from castorlab.vehicle.tipping import TippingLimits
 
-    for cls in (Effort, EnergyBalance, Trajectory):
+    for cls in (Effort, EnergyBalance, Trajectory, TippingLimits):
         assert dataclasses.is_dataclass(cls) and cls.__dataclass_params__.frozen

@@ -1,4 +1,4 @@
-"""A whole vehicle on its castors: steady motion, cant design, simulation, stability.
+"""A whole vehicle on its castors: steady motion, cant design, simulation, stability, tipping.
 
 - :mod:`~castorlab.vehicle.model`: :class:`Vehicle` (rear axle, castor mounts, handles, wheel stiffnesses),
   presets and files.
@@ -8,4 +8,5 @@
 - :mod:`~castorlab.vehicle.cant_design`: the cant (and rake) that zeroes the caregiver's free moment.
 - :mod:`~castorlab.vehicle.simulate`: time-domain pushing by a caregiver, with its energy balance.
 - :mod:`~castorlab.vehicle.stability`: eigenvalues of straight running.
+- :mod:`~castorlab.vehicle.tipping`: the slopes and push forces at which a wheel lifts off.
 """
