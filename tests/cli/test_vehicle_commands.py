@@ -80,3 +80,37 @@ def test_stability_command(run):
     assert len(rows) == 4 and {r["stable"] for r in rows} == {"yes"}
     assert rows[0]["cant"] == 0.0 and rows[0]["speed"] == pytest.approx(1 / 3.6)
     assert "--speeds: unknown or wrong unit 'kg'" in run("stability", "--speeds", "1kg", check=2).stderr
+
+
+def test_design_both_castors_of_a_four_wheel_chair(run):
+    result = run("design", "--vehicle", "conventional-4-wheel", "--castor", "all", "--format", "json", check=0)
+    data = json.loads(result.stdout)
+    api = zero_moment_cant(Vehicle.preset("conventional-4-wheel"), castor_index="all")
+    assert data["meta"]["castor"] == "0,1"
+    assert data["meta"]["cant"].startswith(f"{float(api.cant):.6g} rad")
+    state = data["states"][0]
+    assert abs(state["free_moment"]) < 1e-9 and state["normal_force_0"] > 100 and state["normal_force_1"] > 100
+    profile = run("design", "--vehicle", "conventional-4-wheel", "--castor", "0,1", "--profile", "default",
+                  "--format", "json", check=0)
+    api = design_for_profile(Vehicle.preset("conventional-4-wheel"), DEFAULT_PROFILE, castor_index=(0, 1))
+    assert json.loads(profile.stdout)["meta"]["cant"].startswith(f"{float(api.cant[0]):.6g} rad")
+    assert "--castor 2,5: this vehicle has castors 0 to 1" in run("design", "--vehicle", "conventional-4-wheel",
+                                                                   "--castor", "2,5", check=2).stderr
+    assert "--castor x: use an index" in run("design", "--castor", "x", check=2).stderr
+
+
+def test_four_wheel_chart_no_longer_trips_on_a_zero_to_rounding_load(run, tmp_path):
+    """At a load fraction of 50 % per castor the rear wheels carry nothing: -5.7e-14 N used to be a lift-off."""
+    run("design", "--vehicle", "conventional-4-wheel", "--chart", "c.png", check=0)
+    rows = [line.split(",") for line in (tmp_path / "c.csv").read_text().splitlines()[1:]]
+    assert len(rows) == 10 and float(rows[0][0]) == 0.05            # plain numbers, not np.float64(...)
+    cants = np.array([[float(v) for v in row[1:]] for row in rows])
+    # NaN where the bounds hold no root, or where the pushed chair would lift its rear wheels (at 45 and 50 %
+    # on one castor of four, the other castor carries as much: the rear wheels carry 10 and 0 % at rest)
+    assert np.isfinite(cants[1:8]).all() and not np.isfinite(cants[9]).any()
+
+
+@pytest.mark.slow
+def test_report_on_the_four_wheel_chair(run, tmp_path):
+    result = run("report", "--vehicle", "conventional-4-wheel", "--out", "r", check=0)
+    assert "wrote" in result.stderr and (tmp_path / "r" / "push_height_effect.csv").exists()

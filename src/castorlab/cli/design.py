@@ -129,5 +129,5 @@ def _write_chart(args, vehicle, handle, indices, bounds, design_chart) -> None:
     with table.open("w") as stream:
         stream.write("load_fraction," + ",".join(f"offset_{o:.4f}m" for o in chart.offset) + "\n")
         for fraction, row in zip(chart.load_fraction, chart.cant):
-            stream.write(f"{fraction!r}," + ",".join(repr(float(c)) for c in row) + "\n")
+            stream.write(f"{float(fraction)!r}," + ",".join(repr(float(c)) for c in row) + "\n")
     sys.stderr.write(f"wrote {path} and {table}\n")
