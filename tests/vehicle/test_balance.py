@@ -352,3 +352,43 @@ def test_mass_independence_holds_unless_a_spring_is_preloaded_by_a_castor_height
         assert design.push_force / masses == pytest.approx(np.full(3, design.push_force[0] / masses[0]), rel=1e-9)
     one = zero_moment_cant(FOUR.replace(mass=masses), castor_index=0)
     assert np.all(np.diff(one.cant) > 1e-3)   # a heavier occupant needs more cant: the preload weighs less
+
+
+def _mirrored(vehicle):
+    mounts = tuple(replace(m, y=-m.y, castor=m.castor.replace(cant=-m.castor.cant, bank=-m.castor.bank,
+                                                              lateral_trail=-m.castor.lateral_trail))
+                   for m in reversed(vehicle.castors))
+    x, y, z = vehicle.center_of_mass
+    return replace(vehicle, castors=mounts, center_of_mass=(x, -y, z),
+                   handles=tuple(Handle(h.name, h.x, -h.y, h.z) for h in vehicle.handles))
+
+
+@pytest.mark.parametrize("maneuver", [Maneuver(), Maneuver(turn_radius=3.0, grade=0.02, cross_slope=0.03),
+                                      Maneuver(turn_radius=-5.0, direction="backward", cross_slope=-0.02)])
+def test_mirror_symmetry_of_the_whole_body_balance(maneuver):
+    """Mirrored about the centerline (castor order reversed, so left stays first), a four-wheel chair with one
+    canted castor, pushed at a high side bar with a vertical force, gives mirrored forces and wheel loads."""
+    chair = FOUR.with_castor(0, cant=0.08, bank=0.02).replace(center_of_mass=(0.12, 0.02, 0.5))
+    a = steady_state(chair, maneuver, handle="side-bar", push_vertical=-25.0, push_direction=0.1)
+    mirrored = replace(maneuver, turn_radius=-maneuver.turn_radius, cross_slope=-maneuver.cross_slope)
+    b = steady_state(_mirrored(chair), mirrored, handle="side-bar", push_vertical=-25.0, push_direction=-0.1)
+    assert float(b.push_force) == pytest.approx(float(a.push_force), rel=1e-9)
+    assert float(b.free_moment) == pytest.approx(-float(a.free_moment), rel=1e-9, abs=1e-9)
+    assert float(b.rear_lateral_force) == pytest.approx(-float(a.rear_lateral_force), rel=1e-9, abs=1e-9)
+    assert b.normal_force == pytest.approx(a.normal_force[[1, 0, 3, 2]], rel=1e-9)
+
+
+def test_the_figures_the_issue_quotes_under_its_assumption():
+    """Issue: 'the castor carries close to 59 N while pushed, not 48.9 N, and the zero-moment cant drops from
+    0.107 rad to about 0.092 rad'. That holds with the rear rolling resistance of the planar calibration
+    kept (0.00692): push 4.73 N, castor 58.65 N, cant 0.0925 rad. The preset is instead re-calibrated to
+    the published control pull with load transfer (rear 0.00658): castor 58.34 N, cant 0.0898 rad."""
+    from castorlab.vehicle.cant_design import zero_moment_cant
+
+    kept = POC.replace(rear_axle=replace(POC.rear_axle, rolling_resistance=0.006920181349))
+    state = steady_state(kept)
+    assert f"{float(state.push_force):.2f}" == "4.73" and f"{float(state.normal_force[2]):.2f}" == "58.65"
+    assert f"{float(zero_moment_cant(kept).cant):.4f}" == "0.0925"
+    assert f"{float(steady_state(POC).normal_force[2]):.2f}" == "58.34"
+    assert f"{float(zero_moment_cant(POC).cant):.4f}" == "0.0898"
+    assert f"{float(POC.rear_axle.rolling_resistance):.5f}" == "0.00658"

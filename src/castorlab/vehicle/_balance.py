@@ -93,6 +93,8 @@ class Body:
     mount_y: np.ndarray
     castor_fr: np.ndarray
     castor_stiffness: np.ndarray
+    rear_weight: np.ndarray
+    castor_weight: np.ndarray
     reference_height: np.ndarray | None
     names: tuple
     n: int
@@ -108,13 +110,15 @@ class Body:
         reference = (_stack([m.castor.height_range().min_height for m in mounts], ndim)
                      if len(mounts) > 1 and tilted else None)
         axle = vehicle.rear_axle
+        castor_stiffness = _stack([m.vertical_stiffness for m in mounts], ndim)
+        mean = (2 * axle.vertical_stiffness + castor_stiffness.sum(axis=0)) / (2 + len(mounts))
         return cls(mass=vehicle.mass, com=tuple(vehicle.center_of_mass), inertia=vehicle.yaw_inertia,
                    half=axle.track_width / 2, rear_radius=axle.wheel_radius, rear_fr=axle.rolling_resistance,
                    rear_stiffness=axle.vertical_stiffness, design=design,
                    mount_x=_stack([m.x for m in mounts], ndim), mount_y=_stack([m.y for m in mounts], ndim),
                    castor_fr=_stack([m.rolling_resistance for m in mounts], ndim),
-                   castor_stiffness=_stack([m.vertical_stiffness for m in mounts], ndim),
-                   reference_height=reference, names=names, n=len(mounts))
+                   castor_stiffness=castor_stiffness, rear_weight=axle.vertical_stiffness / mean,
+                   castor_weight=castor_stiffness / mean, reference_height=reference, names=names, n=len(mounts))
 
 
 def _wheels_last(values, extra: int = 0) -> np.ndarray:
@@ -209,12 +213,11 @@ def solve(body: Body, *, speed, yaw_rate, swivel, gravity, handle, push_directio
     wrench[..., :2, :] = rear
     wrench[..., 2:, :] = _wheels_last(castor, 1)
 
-    # ---- springs: N_i = w_i (A + B x_i + C y_i) + k_i dh_i with w = k / (mean k), as
+    # ---- springs: N_i = w_i (A + B x_i + C y_i) + k_i dh_i with w = k / (mean k) (in the body), as
     # field[..., wheel, (A, B, C)] so that the normal forces are field @ (A, B, C)
     field = np.empty((*shape, wheels, 3))
-    field[..., :2, 0] = np.asarray(body.rear_stiffness)[..., None]
-    field[..., 2:, 0] = _wheels_last(body.castor_stiffness)
-    field[..., 0] /= field[..., 0].mean(axis=-1, keepdims=True)
+    field[..., :2, 0] = np.asarray(body.rear_weight)[..., None]
+    field[..., 2:, 0] = _wheels_last(body.castor_weight)
     field[..., :2, 1] = 0.0
     field[..., 2:, 1] = _wheels_last(cx)
     field[..., :2, 2] = ys
@@ -235,7 +238,7 @@ def solve(body: Body, *, speed, yaw_rate, swivel, gravity, handle, push_directio
     known = [fx, fy, fz + pz, yc * fz - zc * fy + hy * pz, zc * fx - xc * fz - hx * pz, xc * fy - yc * fx]
     for name in CHOICES:
         if given[name] is not None:
-            known = [known[j] + columns[name][j] * given[name] for j in range(6)]
+            known = [k if np.ndim(c) == 0 and c == 0.0 else k + c * given[name] for k, c in zip(known, columns[name])]
     known = _vector(*known)
     if preload is not None:
         known = known + np.matmul(preload[..., None, :], wrench[..., 2:, :])[..., 0, :]
