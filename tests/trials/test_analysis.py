@@ -105,7 +105,8 @@ def test_wheelchair_pull_force_matches_the_vehicle_model():
 
 @pytest.mark.slow
 def test_t_test_is_calibrated_under_the_null():
-    """Both conditions pull with about 4.55 N (4.550 and 4.562): over many seeds about 5 % of p-values fall below 0.05."""
+    """Both conditions pull with about 4.55 N (4.550 and 4.562): over many seeds about 5 % of p-values fall
+    below 0.05."""
     p_values = []
     for seed in range(30):
         with tempfile.TemporaryDirectory() as folder:

@@ -125,9 +125,11 @@ def _random_vehicle(draw):
                                       rolling_resistance=draw(st.floats(0.0, 0.02)),
                                       vertical_stiffness=draw(st.floats(2e4, 2e5))),
                    castors=tuple(mounts), mass=draw(st.floats(40.0, 150.0)),
-                   center_of_mass=(draw(st.floats(0.08, 0.25)), draw(st.floats(-0.04, 0.04)), draw(st.floats(0.3, 0.7))),
+                   center_of_mass=(draw(st.floats(0.08, 0.25)), draw(st.floats(-0.04, 0.04)),
+                                   draw(st.floats(0.3, 0.7))),
                    yaw_inertia=draw(st.floats(2.0, 10.0)),
-                   handles=(Handle("h", draw(st.floats(-0.1, 0.3)), draw(st.floats(-0.5, 0.5)), draw(st.floats(0.0, 1.2))),))
+                   handles=(Handle("h", draw(st.floats(-0.1, 0.3)), draw(st.floats(-0.5, 0.5)),
+                                   draw(st.floats(0.0, 1.2))),))
 
 
 @st.composite

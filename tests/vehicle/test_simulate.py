@@ -235,13 +235,14 @@ def test_start_up_balance_by_hand_with_dalembert_forces():
     total[:, 5] -= inertia * r_dot
     assert np.max(np.abs(total)) < 5e-3
     # the start pitches the chair onto the castor: more load than in steady pushing at that speed
-    assert run.normal_force[30, 2] > float(steady_state(VERTICAL, Maneuver(speed=float(run.speed[30]))).normal_force[2]) + 5
+    steady = steady_state(VERTICAL, Maneuver(speed=float(run.speed[30])))
+    assert run.normal_force[30, 2] > float(steady.normal_force[2]) + 5
 
 
 def test_a_simulated_lift_off_names_the_wheel_and_the_time():
     """Braking with 45 N at the 1 m high side bar lifts the rear-heavy chair's castor."""
-    with pytest.raises(UndefinedStateError, match=r"wheel castor front lifts off in straight, forward, pushed at "
-                                                  r"side-bar, from t = [\d.]+ s of the run \(worst at [\d.]+ s\): its normal force "
-                                                  r"would be -"):
+    message = (r"wheel castor front lifts off in straight, forward, pushed at side-bar, from t = [\d.]+ s of the "
+               r"run \(worst at [\d.]+ s\): its normal force would be -")
+    with pytest.raises(UndefinedStateError, match=message):
         simulate(DESIGNED, caregiver=Caregiver(push="constant", force=-45.0), duration=1.0, initial_speed=0.83,
                  initial_swivel=[0.0])

@@ -149,8 +149,8 @@ def test_errors():
         steady_state(replace(POC, center_of_mass=(0.6, 0.0, 0.4)))
     # a rear-heavy chair (center of mass 3.4 cm ahead of the axle, 45 cm up) held back downhill at the
     # 1 m high side bar tips back (uphill the push loads the castor)
-    with pytest.raises(UndefinedStateError, match=r"wheel castor front lifts off in straight, forward, grade -4.58 deg: "
-                                                  r"its normal force would be -\d"):
+    message = r"wheel castor front lifts off in straight, forward, grade -4.58 deg: its normal force would be -\d"
+    with pytest.raises(UndefinedStateError, match=message):
         steady_state(POC, Maneuver(grade=-0.08))
     with pytest.raises(ParameterError, match="direction = 'sideways'"):
         Maneuver(direction="sideways")

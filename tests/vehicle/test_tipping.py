@@ -23,16 +23,17 @@ def _state(vehicle, maneuver, **kw):
 def test_at_each_slope_limit_a_wheel_just_touches(vehicle, maneuver):
     limits = tipping_limits(vehicle, maneuver)
     weight = float(vehicle.weight)
-    for field, other in (("grade", "cross_slope"), ("cross_slope", "grade")):
+    for field in ("grade", "cross_slope"):
         for side in (0, 1):
             value = float(getattr(limits, field)[side])
             wheel = int(getattr(limits, f"{field}_wheel")[side])
             if not np.isfinite(value):
                 continue
-            inside = _state(vehicle, replace(maneuver, **{field: value - 1e-7 * np.sign(value - getattr(maneuver, field))}))
+            outward = np.sign(value - getattr(maneuver, field))
+            inside = _state(vehicle, replace(maneuver, **{field: value - 1e-7 * outward}))
             assert np.nanmin(inside.normal_force) >= 0.0 and not inside.undefined
             assert float(inside.normal_force[wheel]) == pytest.approx(0.0, abs=1e-4 * weight)
-            beyond = replace(maneuver, **{field: value + 1e-4 * np.sign(value - getattr(maneuver, field))})
+            beyond = replace(maneuver, **{field: value + 1e-4 * outward})
             with pytest.raises(UndefinedStateError, match=f"wheel {limits.wheels[wheel]} lifts off"):
                 steady_state(vehicle, beyond)
 

@@ -270,12 +270,12 @@ def report_data(castor: Castor, vehicle: Vehicle, data=None, *, handle: str = "s
     from ..vehicle.tipping import tipping_limits
 
     limits = tipping_limits(canted, handle=handle)
-    for label, field, unit in (("grade", "grade", "rad"), ("push force", "push_force", "N")):
+    for label, name, unit in (("grade", "grade", "rad"), ("push force", "push_force", "N")):
         for side, end in ((0, "lowest"), (1, "highest")):
-            wheel = int(getattr(limits, f"{field}_wheel")[side])
+            wheel = int(getattr(limits, f"{name}_wheel")[side])
             rows.append((f"tipping: {end} {label} before a wheel lifts off, designed cant"
                          f" ({limits.wheels[wheel] if wheel >= 0 else 'none'})",
-                         float(getattr(limits, field)[side]), unit, "tipping_limits (straight, at the handle)"))
+                         float(getattr(limits, name)[side]), unit, "tipping_limits (straight, at the handle)"))
 
     say("figure 6: simulated pushing from the side (4 runs of 60 s)")
     push = float(steady_state(canted, Maneuver(), handle=handle).push_force)

@@ -40,12 +40,13 @@ acceleration (steady state: push and free moment; simulation: the two accelerati
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from types import SimpleNamespace
 
 import numpy as np
 
-from ..castor.design import DESIGN_NAMES
+from ..castor.design import DESIGN_NAMES, Castor
 from ..castor.geometry import contact_wrench, cross, geometry, moment_arm, undefined_mask
 from ..constants import LIFT_OFF_TOL
 from ..errors import ParameterError, UndefinedStateError
@@ -69,6 +70,19 @@ def _stack(values, ndim: int) -> np.ndarray:
     """Per-castor values stacked on a new leading axis, each padded to ``ndim`` batch axes."""
     arrays = np.broadcast_arrays(*[_pad(v, ndim) for v in values])
     return np.stack(arrays, axis=0)
+
+
+@functools.lru_cache(maxsize=256)
+def _neutral_height_of(design: tuple) -> float:
+    return float(Castor(**dict(zip(DESIGN_NAMES, design))).height_range().min_height)
+
+
+def neutral_height(castor: Castor):
+    """Height of D in the castor's neutral (lowest-D) orientation, m; cached for single designs
+    (design searches ask for the same castor many times)."""
+    if castor.shape == ():
+        return _neutral_height_of(tuple(float(getattr(castor, name)) for name in DESIGN_NAMES))
+    return castor.height_range().min_height
 
 
 @dataclass(frozen=True)
@@ -107,7 +121,7 @@ class Body:
                                     for name in DESIGN_NAMES})
         names = ("rear-left", "rear-right", *(f"castor {m.name or i}" for i, m in enumerate(mounts)))
         tilted = any(np.any(m.castor.cant != 0) or np.any(m.castor.rake != 0) for m in mounts)
-        reference = (_stack([m.castor.height_range().min_height for m in mounts], ndim)
+        reference = (_stack([neutral_height(m.castor) for m in mounts], ndim)
                      if len(mounts) > 1 and tilted else None)
         axle = vehicle.rear_axle
         castor_stiffness = _stack([m.vertical_stiffness for m in mounts], ndim)
