@@ -31,11 +31,10 @@ import pytest
 import castorlab
 
 MODULES = sorted(m.name for m in pkgutil.walk_packages(castorlab.__path__, "castorlab."))
-VEHICLE_REASON = "vehicle docstrings: being rewritten on branch vehicle"
 
 #: unit symbols that may close an entry's type line or open its description
 UNITS = ("rad", "deg", "m", "mm", "N", "N m", "m/s", "s", "Hz", "1/s", "kg", "kg m^2", "rad/s", "m/s^2",
-         "N s/m", "N m/rad", "N m s/rad", "1/rad", "1/m", "W", "1", "SI", "m^2", "m^3")
+         "N s/m", "N m/rad", "N m s/rad", "1/rad", "1/m", "W", "1", "SI", "m^2", "m^3", "N/m", "J")
 #: words that say an entry has no unit (or speak of its unit)
 UNITLESS = re.compile(r"\b(dimensionless|coefficients?|fractions?|shares?|ratios?|counts?|number of|index|statistic|"
                       r"p-value|bool|units?|rotation)\b")
@@ -213,11 +212,7 @@ def public_names():
         module = importlib.import_module(module_name)
         for name in getattr(module, "__all__", ()):
             if _defined_here(module, name):
-                problems = object_problems(module_name, name)
-                marks = ()
-                if module_name.startswith("castorlab.vehicle.") and problems:
-                    marks = pytest.mark.xfail(strict=False, reason=VEHICLE_REASON + ": " + "; ".join(problems))
-                yield pytest.param(module_name, name, marks=marks, id=f"{module_name}.{name}")
+                yield pytest.param(module_name, name, id=f"{module_name}.{name}")
 
 
 def _public_definitions(module) -> list[str]:

@@ -28,12 +28,13 @@ KINDS: dict[str, dict[str, float]] = {
     "moment": {"Nm": 1.0, "N*m": 1.0, "N.m": 1.0, "N m": 1.0},
     "inertia": {"kg*m^2": 1.0, "kgm2": 1.0},
     "damping": {"N*m*s/rad": 1.0, "Nms/rad": 1.0, "Nms": 1.0},
+    "stiffness": {"N/m": 1.0, "kN/m": 1e3, "N/mm": 1e3},
     "dimensionless": {"": 1.0, "%": 1e-2},
 }
 
 _SI_SYMBOL = {"angle": "rad", "length": "m", "force": "N", "mass": "kg", "speed": "m/s",
               "time": "s", "frequency": "Hz", "moment": "N m", "inertia": "kg m^2",
-              "damping": "N m s/rad", "dimensionless": "1"}
+              "damping": "N m s/rad", "stiffness": "N/m", "dimensionless": "1"}
 
 _NUMBER = r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?|[+-]?inf"
 #: a unit: starts with a non-digit, may hold single spaces ("N m", as in the CSV headers)

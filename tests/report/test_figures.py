@@ -39,7 +39,7 @@ def computed(report):
 
 
 def values_cant(data) -> str:
-    return f"{float(zero_moment_cant(CHAIR, 'side-bar').cant):.3f}"
+    return f"{float(zero_moment_cant(CHAIR, handle='side-bar').cant):.3f}"
 
 
 def rows_of(data) -> dict:
@@ -152,7 +152,7 @@ def test_design_chart_and_designed_cant(report, computed):
     data = computed[DESIGN_CHART.name]
     values = rows_of(data)
     cant = values["cant for zero free moment, proof-of-concept-3-wheel at side-bar"]
-    assert cant == float(zero_moment_cant(CHAIR, "side-bar").cant) and 0.0 < cant < 0.5
+    assert cant == float(zero_moment_cant(CHAIR, handle="side-bar").cant) and 0.0 < cant < 0.5
     # with the designed cant the chair needs no free moment in straight motion, the vertical axis does
     assert abs(float(steady_state(CHAIR.with_castor(0, cant=cant), handle="side-bar").free_moment)) < 1e-6
     assert abs(values["free moment needed with a vertical axis"]) > 0.1

@@ -26,13 +26,13 @@ import numpy as np
 from ..castor.cosine import cosine_difference, cosine_lateral_force
 from . import plots
 from .data import DEFAULT_ROLLING_RESISTANCE, SWIVEL_DEGREES, FigureData, MeasuredPoints, ReportContext, SummaryRow
-from .vehicle_api import (DURATION, SPEED, design_chart_for, largest_eigenvalue_real_part, rms_free_moment,
-                          side_push_runs, steady)
+from .vehicle_api import (DURATION, SPEED, design_chart_for, largest_eigenvalue_real_part, push_height_effect,
+                          rms_free_moment, side_push_runs, steady, tipping)
 
 __all__ = ["FigureSpec", "SummarySpec", "CosineComparison", "CantCurves", "ChartData", "RunsData",
            "ConditionsData", "LATERAL_FORCE_VS_SWIVEL", "LATERAL_FORCE_VS_LOAD", "HEIGHT_VS_SWIVEL",
            "BENDING_MOMENT", "DESIGN_CHART", "FREE_MOMENT_VS_TURN_RADIUS", "TRAJECTORIES", "RIG_ANALYSIS",
-           "WHEELCHAIR_PULL_FORCE", "ShimmyData", "SHIMMY_CASE", "SHIMMY", "WEDGE", "SECTIONS", "FIGURES"]
+           "WHEELCHAIR_PULL_FORCE", "ShimmyData", "SHIMMY_CASE", "SHIMMY", "WEDGE", "PUSH_HEIGHT", "TIPPING", "SECTIONS", "FIGURES"]
 
 #: line colors of the report's cants, in order (gray: the vertical axis)
 COLORS = ("tab:gray", "tab:blue", "tab:green", "tab:orange", "tab:red")
@@ -551,6 +551,58 @@ WHEELCHAIR_PULL_FORCE = FigureSpec(
     applies=lambda context: context.wheelchair is not None)
 
 
+# ---------------------------------------------------------------------- figure 5c
+def _push_height(context: ReportContext) -> FigureData:
+    effect = push_height_effect(context.vehicle, context.handle)
+    heights = effect["handle_height"]
+    middle = int(np.argmin(np.abs(heights - float(context.vehicle.handle(context.handle).z))))
+    rows = [SummaryRow("castor load at rest", effect["castor_load_at_rest"][0], "N",
+                       "steady_state at 0 m/s (what a scale shows)"),
+            SummaryRow(f"castor load pushed at {context.handle} ({heights[middle]:g} m up)",
+                       effect["castor_load_pushed"][middle], "N", "steady_state, whole-body balance")]
+    for i in (0, -1):
+        rows.append(SummaryRow(f"cant for zero free moment, push {heights[i]:g} m up", effect["zero_moment_cant"][i],
+                               "rad", "zero_moment_cant (push-height table)"))
+    return FigureData(table=effect, rows=tuple(rows))
+
+
+def _draw_push_height(data: FigureData):
+    table = data.table
+    cants = ", ".join(f"{h:g} m: {c:.4f} rad" for h, c in zip(table["handle_height"], table["zero_moment_cant"]))
+    return plots.plot_curves(table["handle_height"], {"castor load pushed": table["castor_load_pushed"],
+                                                      "castor load at rest": table["castor_load_at_rest"]},
+                             xlabel="handle height [m]", ylabel="castor normal force [N]",
+                             title="The push loads the castor: whole-body balance",
+                             note="cant for zero free moment\n" + cants.replace(", ", "\n"))
+
+
+#: figure 5c: the castor's load and the design against the height of the push
+PUSH_HEIGHT = FigureSpec(
+    name="fig5c_push_height",
+    title="push height: the castor's load at rest and pushed, and the design",
+    caption="The castor's normal force at rest (a kitchen scale) and pushed at the handle, against the handle's "
+            "height (whole-body balance: a push high on the chair pitches it onto its castor). The note lists the "
+            "cant that zeroes the free moment at each height: the higher the push, the less cant.",
+    compute=_push_height, draw=_draw_push_height)
+
+
+def _tipping_rows(context: ReportContext) -> tuple:
+    limits = tipping(context.chair.canted, context.handle)
+    rows = []
+    for label, name, unit in (("grade", "grade", "rad"), ("push force", "push_force", "N")):
+        for side, end in ((0, "lowest"), (1, "highest")):
+            wheel = int(getattr(limits, f"{name}_wheel")[side])
+            rows.append(SummaryRow(f"tipping: {end} {label} before a wheel lifts off, designed cant"
+                                   f" ({limits.wheels[wheel] if wheel >= 0 else 'none'})",
+                                   getattr(limits, name)[side], unit, "tipping_limits (straight, at the handle)"))
+    return tuple(rows)
+
+
+#: rows of the tipping limits of the designed chair
+TIPPING = SummarySpec(name="tipping limits", title="grades and push forces at which a wheel lifts off",
+                      compute=_tipping_rows)
+
+
 # ---------------------------------------------------------------------- the wedge adapter
 def _wedge_rows(context: ReportContext) -> tuple:
     import math
@@ -625,6 +677,7 @@ SHIMMY = FigureSpec(
 
 #: the report's sections, in the order of the summary table
 SECTIONS = (LATERAL_FORCE_VS_SWIVEL, LATERAL_FORCE_VS_LOAD, HEIGHT_VS_SWIVEL, BENDING_MOMENT, DESIGN_CHART,
-            FREE_MOMENT_VS_TURN_RADIUS, TRAJECTORIES, WEDGE, SHIMMY, RIG_ANALYSIS, WHEELCHAIR_PULL_FORCE)
+            FREE_MOMENT_VS_TURN_RADIUS, PUSH_HEIGHT, TIPPING, TRAJECTORIES, WEDGE, SHIMMY, RIG_ANALYSIS,
+            WHEELCHAIR_PULL_FORCE)
 #: the report's figures, in order
 FIGURES = tuple(section for section in SECTIONS if isinstance(section, FigureSpec))

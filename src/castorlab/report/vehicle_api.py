@@ -15,12 +15,15 @@ import numpy as np
 from ..vehicle.model import Vehicle
 
 __all__ = ["ChairCases", "chair_cases", "steady", "design_chart_for", "largest_eigenvalue_real_part",
-           "side_push_runs", "rms_free_moment", "SPEED", "DURATION"]
+           "side_push_runs", "rms_free_moment", "push_height_effect", "tipping", "SPEED", "DURATION",
+           "PUSH_HEIGHTS"]
 
 #: m/s: the speed of the published trials (3 km/h), for steady states, eigenvalues and runs
 SPEED = 0.83
 #: s: length of each simulated run
 DURATION = 60.0
+#: m: handle heights of the push-height table (a caregiver's hands between hip and chest)
+PUSH_HEIGHTS = (0.8, 0.9, 1.0, 1.1, 1.2)
 
 
 @dataclass(frozen=True, eq=False)
@@ -68,7 +71,7 @@ def chair_cases(vehicle: Vehicle, handle: str) -> ChairCases:
     """
     from ..vehicle.cant_design import zero_moment_cant
 
-    designed = zero_moment_cant(vehicle, handle)
+    designed = zero_moment_cant(vehicle, handle=handle)
     cant = float(designed.cant)
     return ChairCases(vehicle=vehicle, handle=handle, designed_cant=cant,
                       designed_push_force=float(designed.push_force),
@@ -96,7 +99,7 @@ def steady(vehicle: Vehicle, handle: str, **maneuver):
     """
     from ..vehicle.steady import Maneuver, steady_state
 
-    return steady_state(vehicle, Maneuver(**maneuver), handle)
+    return steady_state(vehicle, Maneuver(**maneuver), handle=handle)
 
 
 def design_chart_for(vehicle: Vehicle, handle: str):
@@ -116,7 +119,8 @@ def design_chart_for(vehicle: Vehicle, handle: str):
     """
     from ..vehicle.cant_design import design_chart
 
-    return design_chart(vehicle, np.linspace(0.05, 0.6, 50), np.linspace(0.05, 0.5, 10), handle)
+    return design_chart(vehicle, np.linspace(0.05, 0.6, 50), np.linspace(0.05, 0.5, 10), handle=handle,
+                        on_undefined="nan")
 
 
 def largest_eigenvalue_real_part(vehicle: Vehicle, handle: str, speed: float = SPEED) -> float:
@@ -136,10 +140,10 @@ def largest_eigenvalue_real_part(vehicle: Vehicle, handle: str, speed: float = S
     float, 1/s
         ``max(Re(eigenvalues))`` of the motion linearized about straight running.
     """
-    from ..vehicle.simulate import Caregiver
     from ..vehicle.stability import linearize
+    from ..vehicle.steady import Maneuver
 
-    return float(linearize(vehicle, Caregiver(handle=handle), speed).eigenvalues.real.max())
+    return float(linearize(vehicle, Maneuver(speed=speed), handle=handle).eigenvalues.real.max())
 
 
 def side_push_runs(cases: ChairCases) -> dict:
@@ -162,13 +166,15 @@ def side_push_runs(cases: ChairCases) -> dict:
     from ..vehicle.simulate import Caregiver, simulate
 
     push = float(steady(cases.canted, cases.handle).push_force)
-    constant = Caregiver(handle=cases.handle, push="constant", force=push)
-    holding = Caregiver(handle=cases.handle, heading_gain=20.0, heading_damping=10.0)
+    constant = Caregiver(push="constant", force=push)
+    holding = Caregiver(heading_gain=20.0, heading_damping=10.0)
     runs = {}
     for label, chair in (("vertical axis", cases.vertical), (f"cant {cases.designed_cant:.3f} rad", cases.canted)):
-        runs[f"{label}, no correction"] = simulate(chair, constant, DURATION, initial_speed=SPEED,
+        runs[f"{label}, no correction"] = simulate(chair, handle=cases.handle, caregiver=constant,
+                                                   duration=DURATION, initial_speed=SPEED,
                                                    initial_swivel=[0.0] * len(chair.castors))
-        runs[f"{label}, caregiver holds heading"] = simulate(chair, holding, DURATION)
+        runs[f"{label}, caregiver holds heading"] = simulate(chair, handle=cases.handle, caregiver=holding,
+                                                            duration=DURATION)
     return runs
 
 
@@ -187,4 +193,64 @@ def rms_free_moment(run, after: float) -> float:
     float, N m
         RMS free moment over the window.
     """
-    return float(run.effort(after)["rms_free_moment"])
+    return float(run.effort(after).rms_free_moment)
+
+
+def push_height_effect(vehicle: Vehicle, handle: str = "side-bar", heights=PUSH_HEIGHTS, *,
+                       castor_index: int = 0) -> dict:
+    """How the height of the push changes the castor's load and the design (whole-body balance).
+
+    The handle keeps its x and y; only its height changes. The castor's load at rest is what a
+    scale shows; pushed, the push high on the chair pitches it forward onto its castors.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The vehicle (scalar fields).
+    handle : str, optional
+        The handle whose x and y are used (default ``"side-bar"``).
+    heights : sequence of float, m, optional
+        Handle heights (default :data:`PUSH_HEIGHTS`).
+    castor_index : int, optional
+        The castor whose load is shown and whose cant is designed (default 0).
+
+    Returns
+    -------
+    dict of str to ndarray
+        ``handle_height`` (m), ``castor_load_at_rest`` and ``castor_load_pushed`` (N),
+        ``push_force`` (N, with the vehicle's own cant) and ``zero_moment_cant`` (rad), one
+        entry per height.
+    """
+    from ..vehicle.cant_design import zero_moment_cant
+    from ..vehicle.model import Handle
+    from ..vehicle.steady import Maneuver, steady_state
+
+    base = vehicle.handle(handle)
+    heights = np.asarray(heights, dtype=float)
+    where = Handle(base.name, base.x, base.y, heights)
+    rest = steady_state(vehicle, Maneuver(speed=0.0), handle=base).normal_force[..., 2 + castor_index]
+    pushed = steady_state(vehicle, Maneuver(), handle=where)
+    design = zero_moment_cant(vehicle, handle=where, castor_index=castor_index)
+    return {"handle_height": heights, "castor_load_at_rest": np.full(heights.shape, float(rest)),
+            "castor_load_pushed": pushed.normal_force[..., 2 + castor_index],
+            "push_force": pushed.push_force, "zero_moment_cant": design.cant}
+
+
+def tipping(vehicle: Vehicle, handle: str):
+    """Grades, cross slopes and push forces at which a wheel of ``vehicle`` lifts off.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The vehicle.
+    handle : str
+        Name of the push handle.
+
+    Returns
+    -------
+    castorlab.vehicle.tipping.TippingLimits
+        Limits (rad for slopes, N for forces) and the wheel that lifts off at each end.
+    """
+    from ..vehicle.tipping import tipping_limits
+
+    return tipping_limits(vehicle, handle=handle)
