@@ -38,3 +38,24 @@ def run(castorlab_cmd, tmp_path):
             assert result.returncode == check, result.stderr
         return result
     return _run
+
+
+@pytest.fixture
+def cli(capsys, tmp_path, monkeypatch):
+    """Run ``castorlab.cli.main(argv)`` in-process in ``tmp_path``: (exit status, stdout, stderr)."""
+    from castorlab.cli import main
+
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setenv("MPLBACKEND", "Agg")
+
+    def _cli(*args, check=None):
+        capsys.readouterr()
+        try:
+            status = main(list(args))
+        except SystemExit as exit_:  # argparse
+            status = exit_.code
+        out, err = capsys.readouterr()
+        if check is not None:
+            assert status == check, err
+        return status, out, err
+    return _cli

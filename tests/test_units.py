@@ -35,3 +35,86 @@ def test_ranges_include_stop_and_share_the_unit():
 def test_errors_name_the_parameter(text, match):
     with pytest.raises(ParameterError, match=match):
         parse_values(text, "angle", "cant")
+
+
+# ---------------------------------------------------------------- issue 8: exponents, shared units, limits
+import math
+import re
+
+from hypothesis import given, strategies as st
+
+from castorlab.constants import MAX_RANGE_SIZE
+
+
+@pytest.mark.parametrize("text, expected", [
+    ("0:1:1e-1", [i / 10 for i in range(11)]),
+    ("0.1,2e-1", [0.1, 0.2]),
+    ("10:100:1e1", [10.0 * i for i in range(1, 11)]),
+    ("1E1,2e+1,3.0e0", [10.0, 20.0, 3.0]),
+    ("-1e-3:1e-3:1e-3", [-1e-3, 0.0, 1e-3]),
+])
+def test_an_exponent_belongs_to_its_number(text, expected):
+    assert np.allclose(parse_values(text, "dimensionless", "x"), expected, rtol=1e-12, atol=1e-15)
+
+
+def test_a_unit_written_once_at_the_end_applies_to_every_element():
+    assert np.allclose(parse_values("0,5,10deg", "angle", "a"), np.radians([0, 5, 10]))
+    assert np.allclose(parse_values("-180:180:45deg", "angle", "a"), np.radians(np.arange(-180, 181, 45)))
+    assert np.allclose(parse_values("1e1,2e1mm", "length", "l"), [0.01, 0.02])
+
+
+def test_a_unit_on_an_inner_element_only_is_ambiguous():
+    with pytest.raises(ParameterError, match="a: '0deg,5' gives a unit to some elements but not to the last"):
+        parse_values("0deg,5", "angle", "a")
+
+
+_ELEMENT = st.floats(allow_nan=False, allow_infinity=False, min_value=-1e12, max_value=1e12)
+_FORMATS = st.sampled_from(["{!r}", "{:e}", "{:E}", "{:.3e}", "{:g}", "{:.17g}", "{:f}"])
+
+
+@given(st.lists(st.tuples(_ELEMENT, _FORMATS), min_size=1, max_size=6),
+       st.sampled_from(["", "deg", "mm", " rad", "%"]))
+def test_lists_parse_like_float_on_every_element(elements, unit):
+    texts = [fmt.format(value) for value, fmt in elements]
+    kind = {"": "length", "deg": "angle", "mm": "length", " rad": "angle", "%": "dimensionless"}[unit]
+    factor = {"": 1.0, "deg": math.pi / 180, "mm": 1e-3, " rad": 1.0, "%": 1e-2}[unit]
+    parsed = np.atleast_1d(parse_values(",".join(texts) + unit, kind, "x"))
+    assert parsed.tolist() == [float(t) * factor for t in texts]
+    # a unit on every element gives the same numbers
+    if unit:
+        again = np.atleast_1d(parse_values(",".join(t + unit for t in texts), kind, "x"))
+        assert again.tolist() == parsed.tolist()
+
+
+@given(_ELEMENT, st.floats(1e-6, 1e6), st.integers(0, 50), _FORMATS)
+def test_ranges_parse_like_float_on_every_element(start, step, count, fmt):
+    texts = [fmt.format(v) for v in (start, start + step * count, step)]
+    first, stop, delta = (float(t) for t in texts)
+    if not (delta > 0 and stop >= first):
+        return
+    parsed = parse_values(":".join(texts), "length", "x")
+    assert np.array_equal(parsed, first + delta * np.arange(len(parsed)))
+    slack = 1e-9 * (abs(stop) + abs(first) + delta)
+    assert parsed[-1] <= stop + slack and parsed[-1] + delta > stop - slack   # the stop is within the last step
+
+
+@pytest.mark.parametrize("text", ["0:1e12:1", "0:1e308:1e-308", "0:1:1e-300"])
+def test_huge_ranges_are_refused_with_their_size(text):
+    with pytest.raises(ParameterError, match=rf"--swivel: the range {re.escape(text)!s} has (about|more than) .* elements; "
+                                             rf"at most {MAX_RANGE_SIZE:,}"):
+        parse_values(text, "angle", "--swivel")
+
+
+@pytest.mark.parametrize("value", [10 ** 400, -10 ** 400], ids=["1e400", "-1e400"])
+def test_huge_integers_are_parameter_errors(value):
+    with pytest.raises(ParameterError, match="too large"):
+        parse_quantity(value, "length", "x")
+
+
+@pytest.mark.parametrize("value, kind", [(["x"], "ParameterTypeError"), ({"a": 1}, "ParameterTypeError"),
+                                         (None, "ParameterTypeError"), (1j, "ParameterTypeError")])
+def test_non_numbers_are_type_errors(value, kind):
+    from castorlab import errors
+
+    with pytest.raises(getattr(errors, kind), match="x: expected a number or a string"):
+        parse_quantity(value, "length", "x")

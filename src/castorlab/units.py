@@ -8,13 +8,15 @@ turns such text into SI floats and rejects units of the wrong kind by name.
 from __future__ import annotations
 
 import math
+import numbers
 import re
 
 import numpy as np
 
-from .errors import ParameterError
+from .constants import MAX_RANGE_SIZE
+from .errors import ParameterError, ParameterTypeError
 
-__all__ = ["KINDS", "parse_quantity", "parse_values", "format_quantity"]
+__all__ = ["KINDS", "parse_quantity", "parse_values", "parse_elements", "format_quantity"]
 
 #: unit symbol -> factor to SI, for each kind of quantity
 KINDS: dict[str, dict[str, float]] = {
@@ -34,8 +36,10 @@ KINDS: dict[str, dict[str, float]] = {
 _SI_SYMBOL = {"angle": "rad", "length": "m", "force": "N", "mass": "kg", "speed": "m/s",
               "time": "s", "frequency": "Hz", "rate": "1/s", "moment": "N m", "inertia": "kg m^2", "dimensionless": "1"}
 
-_NUMBER = r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?|[+-]?inf"
-_QUANTITY = re.compile(rf"^\s*({_NUMBER})\s*([^\d\s:,][^\s:,]*)?\s*$")
+#: a number as float() reads it (finite or inf; NaN is not a value): the exponent belongs to it
+_NUMBER = r"[+-]?(?:(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?|[iI][nN][fF](?:[iI][nN][iI][tT][yY])?)"
+#: one element: a number, then optionally its unit (anything after the number)
+_ELEMENT = re.compile(rf"^\s*({_NUMBER})\s*(.*?)\s*$")
 
 
 def _factor(unit: str, kind: str, name: str, text: str) -> float:
@@ -50,8 +54,33 @@ def _factor(unit: str, kind: str, name: str, text: str) -> float:
         f"allowed units: {allowed} (a bare number is SI, {_SI_SYMBOL[kind]})")
 
 
+def _number(value, name: str) -> float:
+    """A real Python or NumPy number as a float; booleans and everything else are type errors."""
+    if isinstance(value, (bool, np.bool_)):
+        raise ParameterTypeError(f"{name}: expected a number, got the boolean {value!r}")
+    if not isinstance(value, numbers.Real):
+        shown = repr(value) if len(repr(value)) <= 40 else repr(value)[:37] + "..."
+        raise ParameterTypeError(f"{name}: expected a number or a string with a unit, got "
+                                 f"{type(value).__name__} {shown}")
+    try:
+        return float(value)
+    except OverflowError:
+        raise ParameterError(f"{name}: the integer {str(value)[:12]}... ({len(str(abs(value)))} digits) is too "
+                             "large for a float") from None
+
+
+def _split(text: str, kind: str, name: str, whole: str | None = None) -> tuple[str, str]:
+    """(number, unit) of one element, or raise naming the parameter."""
+    match = _ELEMENT.match(text)
+    if not match:
+        raise ParameterError(
+            f"{name}: cannot read {text.strip()!r}{'' if whole is None else f' in {whole!r}'} as "
+            f"{_article(kind)} {kind}; write a number with an optional unit, e.g. {_example(kind)}")
+    return match.group(1), match.group(2)
+
+
 def parse_quantity(text: str | float, kind: str, name: str) -> float:
-    """Parse one value such as ``'5.7deg'`` into SI.
+    """Parse one value such as ``'5.7deg'`` or ``'1e-1'`` into SI.
 
     Parameters
     ----------
@@ -66,18 +95,18 @@ def parse_quantity(text: str | float, kind: str, name: str) -> float:
     -------
     float
         The value in SI units (radians for angles).
+
+    Raises
+    ------
+    ParameterError
+        Unreadable text, a unit of the wrong kind, or an integer too large for a float.
+    ParameterTypeError
+        Neither a number nor a string (booleans included).
     """
-    if isinstance(text, bool):
-        raise ParameterError(f"{name}: expected a number, got {text!r}")
-    if isinstance(text, (int, float)):
-        return float(text)
-    match = _QUANTITY.match(str(text))
-    if not match:
-        raise ParameterError(
-            f"{name}: cannot read {text!r} as {_article(kind)} {kind}; write a number with an optional unit, "
-            f"e.g. {_example(kind)}")
-    value, unit = match.group(1), match.group(2) or ""
-    return float(value) * _factor(unit, kind, name, str(text))
+    if not isinstance(text, str):
+        return _number(text, name)
+    number, unit = _split(text, kind, name)
+    return float(number) * _factor(unit, kind, name, text)
 
 
 def _article(kind: str) -> str:
@@ -89,19 +118,55 @@ def _example(kind: str) -> str:
             "speed": "'0.83', '3km/h'"}.get(kind, "'1.0'")
 
 
-def _split_unit(text: str) -> tuple[str, str]:
-    match = re.match(r"^(.*?\d|.*?inf)\s*([^\d\s:,.][^\s:,]*)?$", text.strip())
-    if not match:
-        return text, ""
-    return match.group(1), match.group(2) or ""
+def parse_elements(text: str, separator: str, kind: str, name: str) -> list[float]:
+    """Parse ``text`` split at ``separator`` into SI floats, one per element.
+
+    Each element is a number (its exponent is part of it: ``1e-1``) with an
+    optional unit. A unit written once, on the last element, applies to every
+    element without one (``0,5,10deg``); a unit on some inner elements but not
+    on the last is ambiguous and an error.
+
+    Parameters
+    ----------
+    text : str
+        E.g. ``'0,5,10deg'`` or ``'-20:20deg'``.
+    separator : str
+        ``','`` or ``':'``.
+    kind, name : str
+        Unit kind and parameter name, as for :func:`parse_quantity`.
+
+    Returns
+    -------
+    list of float
+        The elements in SI units.
+    """
+    parts = text.split(separator)
+    for part in parts:
+        if not part.strip():
+            raise ParameterError(f"{name}: empty element in {text!r}; write numbers between the {separator!r}")
+    split = [_split(part, kind, name, text) for part in parts]
+    shared = split[-1][1]
+    if not shared and any(unit for _number_text, unit in split):
+        raise ParameterError(f"{name}: {text!r} gives a unit to some elements but not to the last; write the unit "
+                             "on every element, or once at the end for all")
+    return [float(number) * _factor(unit or shared, kind, name, text) for number, unit in split]
 
 
 def parse_values(text: str | float, kind: str, name: str) -> np.ndarray | float:
     """Parse a value, a comma list or an inclusive range ``start:stop:step[unit]``.
 
     A unit written once at the end applies to every number without one, so
-    ``-180:180:45deg`` and ``-180deg:180deg:45deg`` are the same nine angles.
-    The stop value is included when it falls on the grid.
+    ``-180:180:45deg`` and ``-180deg:180deg:45deg`` are the same nine angles;
+    an exponent belongs to its number (``0:1:1e-1`` is eleven values). The stop
+    value is included when it falls on the grid. A range may hold at most
+    :data:`~castorlab.constants.MAX_RANGE_SIZE` elements.
+
+    Parameters
+    ----------
+    text : str or float
+        The value, list or range.
+    kind, name : str
+        Unit kind and parameter name, as for :func:`parse_quantity`.
 
     Returns
     -------
@@ -110,31 +175,27 @@ def parse_values(text: str | float, kind: str, name: str) -> np.ndarray | float:
     """
     if not isinstance(text, str):
         return parse_quantity(text, kind, name)
-    body, unit = _split_unit(text)
-    if ":" in body:
-        parts = body.split(":")
+    if ":" in text:
+        parts = parse_elements(text, ":", kind, name)
         if len(parts) != 3:
             raise ParameterError(f"{name}: a range is start:stop:step, got {text!r}")
-        start, stop, step = (parse_quantity(_with_unit(p, unit), kind, name) for p in parts)
+        start, stop, step = parts
         if not (math.isfinite(start) and math.isfinite(stop) and math.isfinite(step)):
             raise ParameterError(f"{name}: range {text!r} must have finite start, stop and step")
         if step <= 0:
             raise ParameterError(f"{name}: range step must be > 0, got {text!r}")
         if stop < start:
             raise ParameterError(f"{name}: range stop must be >= start, got {text!r}")
-        count = math.floor((stop - start) / step * (1 + 1e-12) + 1e-9) + 1
+        span = (stop - start) / step
+        if not span < MAX_RANGE_SIZE:  # also inf
+            size = f"about {span + 1:.3g}" if math.isfinite(span) else "more than 1e308"
+            raise ParameterError(f"{name}: the range {text} has {size} elements; at most {MAX_RANGE_SIZE:,} "
+                                 "are allowed in one range (use a larger step or split the sweep)")
+        count = math.floor(span * (1 + 1e-12) + 1e-9) + 1
         return start + step * np.arange(count)
-    if "," in body:
-        return np.array([parse_quantity(_with_unit(p, unit), kind, name) for p in body.split(",")])
+    if "," in text:
+        return np.array(parse_elements(text, ",", kind, name))
     return parse_quantity(text, kind, name)
-
-
-def _with_unit(part: str, unit: str) -> str:
-    part = part.strip()
-    if not part:
-        return part
-    _, own = _split_unit(part)
-    return part if own else part + unit
 
 
 def format_quantity(value, kind: str) -> str:

@@ -26,13 +26,14 @@ def add_arguments(parser) -> None:
 
 def _bounds(text):
     from castorlab.errors import ParameterError
-    from castorlab.units import _split_unit, parse_quantity
+    from castorlab.units import parse_elements
 
-    body, unit = _split_unit(text)
-    parts = body.split(":")
+    if ":" not in text:
+        raise ParameterError(f"--bounds: expected LOW:HIGH, got {text!r}")
+    parts = parse_elements(text, ":", "angle", "--bounds")
     if len(parts) != 2:
         raise ParameterError(f"--bounds: expected LOW:HIGH, got {text!r}")
-    return tuple(parse_quantity(p + ("" if p.strip()[-1:].isalpha() else unit), "angle", "--bounds") for p in parts)
+    return tuple(parts)
 
 
 def run(args) -> int:

@@ -1,0 +1,54 @@
+"""Issue 8 at the command line: nothing wrong gets through (in-process through ``castorlab.cli.main``)."""
+
+import csv
+import io
+import json
+
+import numpy as np
+import pytest
+
+
+def rows(text):
+    return list(csv.DictReader(io.StringIO(text)))
+
+
+def one_line_error(status, err, message):
+    assert status == 2
+    assert message in err
+    assert len(err.strip().splitlines()) == 1, err
+    assert "Traceback" not in err
+
+
+# ---------------------------------------------------------------- exponents in lists and ranges
+@pytest.mark.parametrize("option, text, expected", [
+    ("--swivel", "0:1:1e-1", np.arange(11) / 10),
+    ("--swivel", "0.1,2e-1", [0.1, 0.2]),
+    ("--normal-force", "10:100:1e1", np.arange(1, 11) * 10.0),
+    ("--cant", "0,1e-1", [0.0, 0.1]),
+])
+def test_forces_reads_exponents_as_part_of_the_number(cli, option, text, expected):
+    name = option[2:].replace("-", "_")
+    _, out, _ = cli("forces", f"{option}={text}", "--format", "csv", "--columns", name, check=0)
+    assert np.allclose([float(r[name]) for r in rows(out)], expected, rtol=1e-12)
+
+
+def test_stability_reads_exponents(cli):
+    _, out, _ = cli("stability", "--speeds=0.5,2e-1", "--cants=0.05,1e-1", "--format", "csv", check=0)
+    table = rows(out)
+    assert sorted({float(r["speed"]) for r in table}) == [0.2, 0.5]
+    assert sorted({float(r["cant"]) for r in table}) == [0.05, 0.1]
+
+
+def test_design_bounds_read_exponents(cli):
+    _, plain, _ = cli("design", "--format", "json", check=0)
+    _, exponent, _ = cli("design", "--bounds=-5e-1:5e-1", "--format", "json", check=0)
+    assert json.loads(exponent)["meta"]["cant"] == json.loads(plain)["meta"]["cant"]
+    _, degrees, _ = cli("design", "--bounds=-20:20deg", "--format", "json", check=0)
+    assert json.loads(degrees)["meta"]["cant"] == json.loads(plain)["meta"]["cant"]
+
+
+def test_huge_range_is_refused_with_its_size(cli):
+    status, _, err = cli("forces", "--swivel=0:1e12:1")
+    one_line_error(status, err, "--swivel: the range 0:1e12:1 has about 1e+12 elements; at most 10,000,000")
+    status, _, err = cli("forces", "--swivel=0:1e308:1e-308")
+    one_line_error(status, err, "more than 1e308 elements")
