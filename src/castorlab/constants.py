@@ -6,15 +6,28 @@ that the docs, the tests and the code agree on the limits.
 
 from __future__ import annotations
 
-__all__ = ["GRAVITY", "FLAT_WHEEL_TOL", "MOMENT_ARM_TOL", "MAX_RANGE_SIZE"]
+__all__ = ["GRAVITY", "FLAT_WHEEL_TOL", "MOMENT_ARM_TOL", "MAX_LATERAL_FORCE_RATIO", "MAX_RANGE_SIZE", "MAX_STATES"]
 
 #: m/s^2: standard gravity, ample for rehabilitation engineering
 GRAVITY = 9.81
 #: cos(camber) below this means the wheel lies flat: rolling direction undefined
 FLAT_WHEEL_TOL = 1e-9
-#: |(r_C/D x t).w| below this times the castor's size counts as "no moment arm"
-MOMENT_ARM_TOL = 1e-10
+#: |(r_C/D x t).w| below this times |r_C/D| counts as "no moment arm": the arm is then
+#: indistinguishable from rounding error (about 1e-16 |r_C/D|). Relative to the contact
+#: point's own distance, so it does not grow with the design's size beyond rounding: a
+#: 0.05 m arm on a wheel of radius 1e12 m is still resolved.
+MOMENT_ARM_TOL = 1e-14
+#: conditioning limit of the quasi-static equilibrium: where |F_t| / F_n exceeds this, the
+#: state is undefined. F_t / F_n is a ratio of lengths (the moment arm in the denominator), so
+#: the limit does not depend on size or load. No tire holds a lateral force of ten times its
+#: load without sliding (rubber on floors: friction coefficient about 1), so the no-slip
+#: model does not apply there, and the closed form divides by a vanishing moment arm. The
+#: published range (cant <= 0.2 rad) stays below 0.25.
+MAX_LATERAL_FORCE_RATIO = 10.0
 
 # ---------------------------------------------------------------------- size limits (docs/limits.md)
 #: elements in one ``start:stop:step`` range (80 MB as floats); a longer range is refused
 MAX_RANGE_SIZE = 10_000_000
+#: states in one call of loads, kinematics or cosine_difference (about 3 GB of Loads results);
+#: the ``forces`` command streams larger sweeps in chunks
+MAX_STATES = 20_000_000

@@ -14,17 +14,29 @@ import numpy as np
 
 from .errors import ParameterError, ParameterTypeError
 
-__all__ = ["check_array", "reject_unknown"]
+__all__ = ["check_array", "reject_unknown", "broadcast_shapes", "check_size"]
 
+#: check -> (what is allowed, with {quantity} and {unit} filled in from the unit kind)
 _ALLOWED = {
     "angle": "a finite angle with |value| < pi/2 rad",
-    "positive": "a finite length > 0 m",
-    "nonnegative": "a finite length >= 0 m",
-    "finite": "a finite length in m",
-    "any": "a number (inf allowed), not NaN",
+    "positive": "a finite {quantity} > 0{unit}",
+    "nonnegative": "a finite {quantity} >= 0{unit}",
+    "finite": "a finite {quantity}{in_unit}",
+    "any": "a {quantity}{in_unit} (inf allowed), not NaN",
     "nonnegative_force": "a finite force >= 0 N",
     "nonnegative_coefficient": "a finite coefficient >= 0",
+    "fraction": "a finite coefficient with 0 <= value < 1",
 }
+
+
+def _allowed(check: str, kind: str | None) -> str:
+    from .units import _SI_SYMBOL
+
+    symbol = _SI_SYMBOL.get(kind, "") if kind else ""
+    quantity = "number" if kind in (None, "dimensionless") else kind
+    unit = "" if symbol in ("", "1") else f" {symbol}"
+    return _ALLOWED.get(check, "a finite number").format(quantity=quantity, unit=unit,
+                                                          in_unit=f" in{unit}" if unit else "")
 
 
 def _as_float_array(name: str, value) -> np.ndarray:
@@ -56,7 +68,7 @@ def _short(value) -> str:
     return text if len(text) <= 40 else text[:20] + "..." + text[-8:]
 
 
-def check_array(name: str, value, check: str = "finite") -> np.ndarray | float:
+def check_array(name: str, value, check: str = "finite", kind: str | None = None) -> np.ndarray | float:
     """Return ``value`` as a float or read-only float array, or raise naming ``name``.
 
     Parameters
@@ -65,8 +77,18 @@ def check_array(name: str, value, check: str = "finite") -> np.ndarray | float:
         Parameter name for the error message.
     value : array_like
         The value to check.
-    check : {'finite', 'positive', 'nonnegative', 'angle', 'any'}
-        The allowed range ('any': anything but NaN, infinities included).
+    check : {'finite', 'positive', 'nonnegative', 'angle', 'any', 'fraction'}
+        The allowed range ('any': anything but NaN, infinities included;
+        'fraction': 0 <= value < 1, e.g. a rolling-resistance coefficient).
+    kind : str, optional
+        The unit kind of :data:`castorlab.units.KINDS` (``'length'``, ``'mass'``,
+        ...), so that the message says what is allowed in the right unit; without
+        it the message speaks of a number.
+
+    Returns
+    -------
+    float or numpy.ndarray
+        A float for a scalar, else a read-only float array.
     """
     array = _as_float_array(name, value)
     bad = np.isnan(array) if check == "any" else ~np.isfinite(array)
@@ -76,16 +98,70 @@ def check_array(name: str, value, check: str = "finite") -> np.ndarray | float:
         bad |= array <= 0
     elif check.startswith("nonnegative"):
         bad |= array < 0
+    elif check == "fraction":
+        bad |= (array < 0) | (array >= 1)
     if np.any(bad):
         offending = float(array[bad].ravel()[0]) if array.ndim else float(array)
         where = "" if array.ndim == 0 else f" (at {int(bad.sum())} of {array.size} entries)"
-        allowed = _ALLOWED.get(check, "a finite number")
-        raise ParameterError(f"{name} = {offending!r}{where} is not allowed; {name} must be {allowed}")
+        raise ParameterError(f"{name} = {offending!r}{where} is not allowed; {name} must be "
+                             f"{_allowed(check, kind)}")
     if array.ndim == 0:
         return float(array)
     array = array.copy()
     array.flags.writeable = False
     return array
+
+
+def broadcast_shapes(what: str, **arrays) -> tuple[int, ...]:
+    """The broadcast shape of ``arrays`` (name -> value), or a :class:`ParameterError` naming their shapes.
+
+    Parameters
+    ----------
+    what : str
+        The computation, for the message (e.g. ``'loads'``).
+    **arrays : array_like or tuple of int
+        The arguments by name; a tuple of ints is taken as a shape.
+
+    Returns
+    -------
+    tuple of int
+        The broadcast shape.
+    """
+    shapes = {k: (v if isinstance(v, tuple) and all(isinstance(n, int) for n in v) else np.shape(v))
+              for k, v in arrays.items()}
+    try:
+        return np.broadcast_shapes(*shapes.values())
+    except ValueError:
+        shown = ", ".join(f"{k} {v}" for k, v in shapes.items() if v)
+        raise ParameterError(f"{what}: the shapes of {shown} do not broadcast together "
+                             "(NumPy rules: trailing axes equal or 1)") from None
+
+
+def check_size(what: str, shape: tuple[int, ...], limit: int | None = None) -> int:
+    """Raise :class:`ParameterError` if ``shape`` holds more than ``limit`` states; return the count.
+
+    Parameters
+    ----------
+    what : str
+        The computation, for the message.
+    shape : tuple of int
+        The broadcast shape of the request.
+    limit : int, optional
+        Default :data:`castorlab.constants.MAX_STATES`.
+
+    Returns
+    -------
+    int
+        The number of states.
+    """
+    from .constants import MAX_STATES
+
+    limit = MAX_STATES if limit is None else limit
+    count = math.prod(shape)
+    if count > limit:
+        raise ParameterError(f"{what}: {count:.3g} states requested (shape {shape}); at most {limit:,} are "
+                             "computed in one call (split the request into blocks)")
+    return count
 
 
 def reject_unknown(table: dict, allowed, source: str, error=ParameterError) -> None:

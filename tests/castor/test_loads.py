@@ -7,6 +7,7 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 from castorlab import Castor, UndefinedStateError
+from castorlab.constants import MAX_LATERAL_FORCE_RATIO
 from castorlab.errors import ParameterError
 
 from reference import point_geometry, point_loads
@@ -29,11 +30,18 @@ def test_matches_point_by_point_linear_solve(design, swivel, normal_force, fr):
         refs.append(ref)
     arms = np.array([r["moment_arm"] for r in refs])
     assume(np.all(np.abs(arms) > 2e-3))  # keep the comparison well conditioned
-    got = Castor(**design).loads(swivel, normal_force, fr)
-    scale = 1.0 + normal_force[:, None]
+    ratios = np.array([abs(r["lateral_force"]) / r["normal_force"] if r["normal_force"] > 0 else abs(
+        point_loads(**design, swivel=d, normal_force=1.0, rolling_resistance=fr)["lateral_force"])
+        for r, d in zip(refs, swivel)])
+    assume(np.all(np.abs(ratios - MAX_LATERAL_FORCE_RATIO) > 1e-6 * MAX_LATERAL_FORCE_RATIO))
+    got = Castor(**design).loads(swivel, normal_force, fr, on_undefined="nan")
+    # undefined exactly past the conditioning limit, defined (and equal to the reference) elsewhere
+    assert got.undefined.tolist() == (ratios > MAX_LATERAL_FORCE_RATIO).tolist()
+    keep = ~got.undefined
+    scale = 1.0 + normal_force[keep][:, None]
     for name in FIELDS:
-        expected = np.array([r[name] for r in refs])
-        value = getattr(got, name)
+        expected = np.array([r[name] for r in refs])[keep]
+        value = getattr(got, name)[keep]
         tol = 1e-9 * (scale if value.ndim == 2 else scale[:, 0])
         if name == "camber":
             tol = 1e-12
@@ -52,6 +60,9 @@ def test_broadcast_design_grid_equals_points(design, fr):
             ref = point_loads(**{**design, "cant": cant}, swivel=d, normal_force=50.0,
                               rolling_resistance=fr)
             if abs(ref["moment_arm"]) < 2e-3:
+                continue
+            if got.undefined[i, j]:   # only past the conditioning limit
+                assert abs(ref["lateral_force"]) / 50.0 > 0.999999 * MAX_LATERAL_FORCE_RATIO
                 continue
             assert got.lateral_force[i, j] == pytest.approx(ref["lateral_force"], abs=1e-9 * 51)
 
@@ -184,3 +195,40 @@ def test_blocked_solution_equals_one_block(monkeypatch):
     with pytest.raises(UndefinedStateError, match="4 of 12000 states") as info:
         castor.loads(swivel, 60.0, 0.025)
     assert info.value.mask.shape == (3000, 4)
+
+
+# ---------------------------------------------------------------- issue 8: conditioning limit
+def test_near_singular_state_is_undefined_not_a_huge_number():
+    castor = Castor(cant=np.radians(89.9999))
+    with pytest.raises(UndefinedStateError, match=r"ill-conditioned \(\|F_t\| > 10 F_n"):
+        castor.loads(np.pi, 60.0)
+    loads = castor.loads(np.array([0.0, np.pi]), 60.0, on_undefined="nan")
+    assert loads.undefined.tolist()[1] is True and np.isnan(loads.lateral_force[1])
+
+
+@given(design=designs, swivel=arrays(float, 16, elements=st.floats(-3.15, 3.15)), fn=normal_forces, fr=rolling)
+def test_no_defined_state_exceeds_the_conditioning_limit(design, swivel, fn, fr):
+    loads = Castor(**design).loads(swivel, fn, fr, on_undefined="nan")
+    defined = ~loads.undefined
+    assert np.all(np.abs(loads.lateral_force[defined]) <= MAX_LATERAL_FORCE_RATIO * fn)
+    assert np.all(np.isfinite(loads.moment_on_vehicle[defined]))
+    assert np.all(np.isnan(loads.lateral_force[loads.undefined]))
+
+
+def test_the_moment_arm_tolerance_does_not_grow_with_size():
+    # a vertical axis has the trail as its moment arm, whatever the wheel's size
+    for radius in (1e-3, 0.095, 1e3, 1e12):
+        loads = Castor(wheel_radius=radius, trail=0.05).loads(np.linspace(-3, 3, 7), 60.0, 0.0)
+        assert not loads.undefined.any()
+        assert np.all(np.abs(loads.lateral_force) <= 1e-9)
+    # zero trail stays undefined at any size
+    for radius in (1e-3, 1e12):
+        assert Castor(wheel_radius=radius, trail=0.0).loads(0.3, 60.0, on_undefined="nan").undefined
+
+
+def test_published_reference_range_is_well_inside_the_limit():
+    """Cant up to 0.2 rad over the full swivel circle (the published checks) is never undefined."""
+    castor = Castor.preset("reference-treadmill").replace(cant=np.linspace(0.0, 0.2, 5)[:, None])
+    loads = castor.loads(np.linspace(-np.pi, np.pi, 3601), 60.0, 0.025)
+    assert not loads.undefined.any()
+    assert np.max(np.abs(loads.lateral_force)) / 60.0 < 0.25

@@ -18,8 +18,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._results import ResultMixin
-from ..errors import ParameterError
-from ..validation import check_array
+from ..errors import ParameterError, ParameterTypeError
+from ..validation import broadcast_shapes, check_array, check_size
 from .design import Castor
 from .loads import loads
 
@@ -47,8 +47,10 @@ def cosine_lateral_force(cant, swivel, normal_force, rake=0.0):
     """
     cant = check_array("cant", cant, "angle")
     rake = check_array("rake", rake, "angle")
-    swivel = check_array("swivel", swivel)
-    normal_force = check_array("normal_force", normal_force, "nonnegative_force")
+    swivel = check_array("swivel", swivel, kind="angle")
+    normal_force = check_array("normal_force", normal_force, "nonnegative", kind="force")
+    check_size("cosine_lateral_force", broadcast_shapes("cosine_lateral_force", cant=cant, rake=rake, swivel=swivel,
+                                                        normal_force=normal_force))
     return normal_force * (cant * np.cos(swivel) + rake * np.sin(swivel))
 
 
@@ -83,15 +85,22 @@ def cosine_difference(castor: Castor, rolling_resistance=0.0, *, samples: int = 
         comparison used 0.025).
     samples : int, optional
         Evenly spaced swivel angles over [-pi, pi); default 3600 (0.1 degree).
+        ``samples`` times the number of designs may be at most
+        :data:`~castorlab.constants.MAX_STATES`.
 
     Returns
     -------
     CosineDifference
         Normalized differences (both forces divided by F_n).
     """
-    if not isinstance(samples, int) or samples < 8:
+    if not isinstance(castor, Castor):
+        raise ParameterTypeError(f"castor: expected a Castor, got {type(castor).__name__}")
+    if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 8:
         raise ParameterError(f"samples = {samples!r} is not allowed; use an integer >= 8")
-    shape = np.broadcast_shapes(castor.shape, np.shape(rolling_resistance))
+    samples = int(samples)
+    rolling_resistance = check_array("rolling_resistance", rolling_resistance, "fraction")
+    shape = broadcast_shapes("cosine_difference", castor=castor.shape, rolling_resistance=rolling_resistance)
+    check_size("cosine_difference", (samples, *shape))
     swivel = np.linspace(-math.pi, math.pi, samples, endpoint=False).reshape((samples,) + (1,) * len(shape))
     full = loads(castor, swivel, 1.0, rolling_resistance).lateral_force
     approx = cosine_lateral_force(castor.cant, swivel, 1.0, castor.rake)

@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from .._toml import dumps_table, read_toml
-from ..errors import ParameterError
+from ..errors import ParameterError, ParameterTypeError
 from ..units import format_quantity, parse_quantity
 from ..validation import check_array, reject_unknown
 
@@ -96,9 +96,10 @@ class Castor:
 
     def __post_init__(self):
         for spec in FIELDS:
-            object.__setattr__(self, spec.name, check_array(spec.name, getattr(self, spec.name), spec.check))
+            object.__setattr__(self, spec.name, check_array(spec.name, getattr(self, spec.name), spec.check,
+                                                            spec.kind))
         if not isinstance(self.name, str):
-            raise ParameterError(f"name: expected a string, got {self.name!r}")
+            raise ParameterTypeError(f"name: expected a string, got {self.name!r}")
         try:
             np.broadcast_shapes(*(np.shape(getattr(self, n)) for n in DESIGN_NAMES))
         except ValueError:
@@ -139,6 +140,9 @@ class Castor:
     @classmethod
     def preset(cls, name: str) -> "Castor":
         """A named preset (see :func:`presets`)."""
+        if not isinstance(name, str):
+            raise ParameterTypeError(f"castor preset: expected a name (a string), got {name!r}; available: "
+                                     f"{', '.join(PRESETS)}")
         if name not in PRESETS:
             raise ParameterError(f"unknown castor preset {name!r}; available: {', '.join(PRESETS)}")
         values, _source = PRESETS[name]

@@ -16,10 +16,11 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from ..constants import FLAT_WHEEL_TOL, MOMENT_ARM_TOL
+from ..constants import FLAT_WHEEL_TOL, MAX_LATERAL_FORCE_RATIO, MOMENT_ARM_TOL
 from .design import DESIGN_NAMES
 
-__all__ = ["geometry", "moment_arm", "contact_wrench", "undefined_mask", "design_args", "cross", "dot"]
+__all__ = ["geometry", "moment_arm", "lateral_force_ratio", "contact_wrench", "undefined_mask", "design_args", "cross",
+           "dot"]
 
 
 def geometry(castor, swivel) -> SimpleNamespace:
@@ -88,27 +89,51 @@ def moment_arm(castor, g) -> np.ndarray:
     return dot(cross(g.rC, g.t), g.w)
 
 
-def undefined_mask(castor, g, arm) -> np.ndarray:
-    """True where the equilibrium is undefined: no moment arm, or the wheel lies flat."""
-    size = castor.wheel_radius + castor.stem_length + castor.trail + np.abs(castor.lateral_trail)
-    return g.flat | (np.abs(arm) <= MOMENT_ARM_TOL * size)
+def lateral_force_ratio(design, g, arm, fr):
+    """``F_t / F_n`` from the closed form: F_t is proportional to F_n, so this is a ratio of lengths.
 
+    ``arm`` is :func:`moment_arm`; ``fr`` the (possibly signed) rolling-resistance
+    coefficient. With ``M_t = f_r F_n r_w`` and ``F_l = -f_r F_n``::
 
-def contact_wrench(design, g, arm, fn, fr):
-    """F_t, F_l, M_t, F_C and the moment on the vehicle about D, from the closed form.
-
-    Vectors are (x, y, z) component tuples; ``arm`` is :func:`moment_arm`.
-    No validation: ``fr`` may be signed (a wheel rolling against l, as in the
-    time-domain simulation).
+        F_t / F_n = -(f_r r_w (t.w) + (r x n).w - f_r (r x l).w) / (r x t).w
     """
     r, t, l, w = g.rC, g.t, g.l, g.w
-    fl = -fr * fn
-    mt = -fl * design.wheel_radius
     # (r x n).w with n = b3, and (r x l).w with l horizontal, written out
     r_n_w = r[1] * w[0] - r[0] * w[1]
     r_l_w = -r[2] * l[1] * w[0] + r[2] * l[0] * w[1] + (r[0] * l[1] - r[1] * l[0]) * w[2]
     t_w = t[0] * w[0] + t[1] * w[1]
-    ft = -(mt * t_w + fn * r_n_w + fl * r_l_w) / arm
+    return -(fr * (design.wheel_radius * t_w - r_l_w) + r_n_w) / arm
+
+
+def undefined_mask(castor, g, arm, ratio=None) -> np.ndarray:
+    """True where the equilibrium is undefined.
+
+    The wheel lies flat; or the lateral force has no moment arm about the swivel
+    axis (``|arm|`` at most :data:`~castorlab.constants.MOMENT_ARM_TOL` times
+    ``|r_C/D|``, i.e. rounding error); or, with ``ratio`` (:func:`lateral_force_ratio`),
+    the state is ill-conditioned: ``|F_t| / F_n`` above (or NaN)
+    :data:`~castorlab.constants.MAX_LATERAL_FORCE_RATIO`. All three tests are free of
+    units and of the castor's size.
+    """
+    reach = np.sqrt(dot(g.rC, g.rC))
+    bad = g.flat | (np.abs(arm) <= MOMENT_ARM_TOL * reach)
+    if ratio is not None:
+        bad = bad | ~(np.abs(ratio) <= MAX_LATERAL_FORCE_RATIO)
+    return bad
+
+
+def contact_wrench(design, g, arm, fn, fr, ratio=None):
+    """F_t, F_l, M_t, F_C and the moment on the vehicle about D, from the closed form.
+
+    Vectors are (x, y, z) component tuples; ``arm`` is :func:`moment_arm`;
+    ``ratio`` is :func:`lateral_force_ratio` if the caller has it already.
+    No validation: ``fr`` may be signed (a wheel rolling against l, as in the
+    time-domain simulation).
+    """
+    r, t, l = g.rC, g.t, g.l
+    fl = -fr * fn
+    mt = -fl * design.wheel_radius
+    ft = fn * (lateral_force_ratio(design, g, arm, fr) if ratio is None else ratio)
     fc = (ft * t[0] + fl * l[0], ft * t[1] + fl * l[1], fn + 0.0 * ft)
     r_x_f = cross(r, fc)
     mv = (mt * t[0] + r_x_f[0], mt * t[1] + r_x_f[1], r_x_f[2])

@@ -17,7 +17,8 @@ from types import SimpleNamespace
 import numpy as np
 
 from .._results import ResultMixin
-from ..validation import check_array
+from ..errors import ParameterTypeError
+from ..validation import broadcast_shapes, check_array, check_size
 from .design import DESIGN_NAMES, Castor
 from .geometry import design_args, geometry
 
@@ -100,7 +101,10 @@ def kinematics(castor: Castor, swivel) -> Kinematics:
         Named fields; states where the wheel lies flat are NaN and flagged in
         ``undefined`` (kinematics never raises for them; loads do).
     """
-    swivel = check_array("swivel", swivel)
+    if not isinstance(castor, Castor):
+        raise ParameterTypeError(f"castor: expected a Castor, got {type(castor).__name__}")
+    swivel = check_array("swivel", swivel, kind="angle")
+    check_size("kinematics", broadcast_shapes("kinematics", castor=castor.shape, swivel=swivel))
     g = geometry(castor, swivel)
     shape = np.broadcast_shapes(castor.shape, np.shape(swivel), np.shape(g.sin_camber))
     height = -np.asarray(g.rC[2], dtype=float)

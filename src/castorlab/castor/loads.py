@@ -19,10 +19,11 @@ from types import SimpleNamespace
 import numpy as np
 
 from .._results import ResultMixin
-from ..errors import ParameterError, UndefinedStateError
-from ..validation import check_array
+from ..constants import MAX_LATERAL_FORCE_RATIO
+from ..errors import ParameterError, ParameterTypeError, UndefinedStateError
+from ..validation import broadcast_shapes, check_array, check_size
 from .design import DESIGN_NAMES, Castor
-from .geometry import contact_wrench, dot, geometry, moment_arm, undefined_mask
+from .geometry import contact_wrench, dot, geometry, lateral_force_ratio, moment_arm, undefined_mask
 
 __all__ = ["Loads", "loads"]
 
@@ -90,8 +91,10 @@ def describe_undefined(castor: Castor, mask, states: dict, what: str) -> str:
                       for name, v in values.items())
     count = f"{int(mask.sum())} of {mask.size} states" if mask.ndim else "the state"
     return (f"{what} undefined at {count}, first at {shown} (SI units): the lateral force has no "
-            "moment arm about the swivel axis ((r_C/D x t).w = 0, e.g. zero trail) or the wheel "
-            "plane is parallel to the ground; pass on_undefined='nan' for NaN with a mask")
+            "moment arm about the swivel axis ((r_C/D x t).w = 0, e.g. zero trail), the wheel plane is "
+            f"parallel to the ground, or the state is ill-conditioned (|F_t| > {MAX_LATERAL_FORCE_RATIO:g} F_n: "
+            "the moment arm nearly vanishes, and no tire holds that without sliding); pass on_undefined='nan' "
+            "for NaN with a mask")
 
 
 def check_on_undefined(on_undefined: str) -> None:
@@ -108,8 +111,10 @@ def _solve(design, swivel, fn, fr) -> tuple[dict, np.ndarray]:
     """Closed-form equilibrium for one block; vectors as (x, y, z) component tuples."""
     g = geometry(design, swivel)
     arm = moment_arm(design, g)
-    bad = undefined_mask(design, g, arm)
-    ft, fl, mt, fc, mv = contact_wrench(design, g, np.where(bad, np.nan, arm), fn, fr)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        ratio = lateral_force_ratio(design, g, arm, fr)
+    bad = undefined_mask(design, g, arm, ratio)
+    ft, fl, mt, fc, mv = contact_wrench(design, g, arm, fn, fr, np.where(bad, np.nan, ratio))
     axial = dot(fc, g.s)
     out = dict(
         lateral_force=ft, longitudinal_force=fl, normal_force=fn, rolling_resistance_moment=mt,
@@ -148,11 +153,19 @@ def loads(castor: Castor, swivel, normal_force, rolling_resistance=0.0, *,
     normal_force : float or array_like, N
         Normal force F_n of the ground on the wheel, >= 0.
     rolling_resistance : float or array_like, optional
-        Rolling-resistance coefficient f_r >= 0 (dimensionless); default 0.
+        Rolling-resistance coefficient f_r, 0 <= f_r < 1 (dimensionless); default 0.
     on_undefined : {'raise', 'nan'}, optional
         What to do where the equilibrium is undefined: raise
         :class:`~castorlab.errors.UndefinedStateError` (default) naming the
         offending values, or return NaN there with ``undefined`` set.
+
+    Notes
+    -----
+    A state is undefined where the wheel lies flat, where the lateral force
+    has no moment arm about the swivel axis, or past the conditioning limit
+    ``|F_t| > MAX_LATERAL_FORCE_RATIO * F_n`` (:mod:`castorlab.constants`,
+    ``docs/limits.md``). At most :data:`~castorlab.constants.MAX_STATES` states
+    are solved in one call.
 
     Returns
     -------
@@ -160,10 +173,13 @@ def loads(castor: Castor, swivel, normal_force, rolling_resistance=0.0, *,
         Named fields, broadcast over design and state.
     """
     check_on_undefined(on_undefined)
-    swivel = check_array("swivel", swivel)
-    fn = check_array("normal_force", normal_force, "nonnegative_force")
-    fr = check_array("rolling_resistance", rolling_resistance, "nonnegative_coefficient")
-    shape = np.broadcast_shapes(np.shape(swivel), np.shape(fn), np.shape(fr), castor.shape)
+    if not isinstance(castor, Castor):
+        raise ParameterTypeError(f"castor: expected a Castor, got {type(castor).__name__}")
+    swivel = check_array("swivel", swivel, kind="angle")
+    fn = check_array("normal_force", normal_force, "nonnegative", kind="force")
+    fr = check_array("rolling_resistance", rolling_resistance, "fraction")
+    shape = broadcast_shapes("loads", castor=castor.shape, swivel=swivel, normal_force=fn, rolling_resistance=fr)
+    check_size("loads", shape)
     inputs = {**castor.as_dict(), "swivel": swivel, "fn": fn, "fr": fr}
     out = {name: np.empty((*shape, 3) if name in Loads._VECTORS else shape) for name in _OUTPUTS}
     undefined = np.empty(shape, dtype=bool)

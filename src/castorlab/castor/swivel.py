@@ -20,8 +20,8 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from ..errors import ParameterError, UndefinedStateError
-from ..validation import check_array
+from ..errors import ParameterError, ParameterTypeError, UndefinedStateError
+from ..validation import broadcast_shapes, check_array, check_size
 from .design import DESIGN_NAMES, Castor
 from .geometry import design_args, geometry, moment_arm
 
@@ -35,15 +35,15 @@ def _direction(direction) -> np.ndarray | float:
         if direction not in ("forward", "backward"):
             raise ParameterError(f"direction = {direction!r} is not allowed; use 'forward' or 'backward'")
         return 1.0 if direction == "forward" else -1.0
-    array = np.asarray(direction, dtype=float)
+    array = check_array("direction", direction)
     if not np.all(np.isin(array, (-1.0, 1.0))):
         raise ParameterError(f"direction = {direction!r} is not allowed; use 'forward', 'backward', +1 or -1")
     return array
 
 
 def _curvature(turn_radius) -> np.ndarray | float:
-    radius = np.asarray(turn_radius, dtype=float)
-    if np.any(np.isnan(radius)) or np.any(radius == 0):
+    radius = np.asarray(check_array("turn_radius", turn_radius, "any", "length"), dtype=float)
+    if np.any(radius == 0):
         raise ParameterError(
             f"turn_radius = {turn_radius!r} is not allowed; use a nonzero radius in m "
             "(positive: center on the left, negative: right, inf: straight)")
@@ -132,13 +132,16 @@ def steady_swivel(castor: Castor, mount_x, mount_y, turn_radius=math.inf, direct
         Where no trailing solution exists (e.g. the contact point sits at the
         center of rotation).
     """
-    mount_x = check_array("mount_x", mount_x)
-    mount_y = check_array("mount_y", mount_y)
-    center_x = check_array("center_x", center_x)
+    if not isinstance(castor, Castor):
+        raise ParameterTypeError(f"castor: expected a Castor, got {type(castor).__name__}")
+    mount_x = check_array("mount_x", mount_x, kind="length")
+    mount_y = check_array("mount_y", mount_y, kind="length")
+    center_x = check_array("center_x", center_x, kind="length")
     curvature = _curvature(turn_radius)
     sign = _direction(direction)
-    shape = np.broadcast_shapes(castor.shape, np.shape(mount_x), np.shape(mount_y),
-                                np.shape(curvature), np.shape(sign), np.shape(center_x))
+    shape = broadcast_shapes("steady_swivel", castor=castor.shape, mount_x=mount_x, mount_y=mount_y,
+                             turn_radius=curvature, direction=sign, center_x=center_x)
+    check_size("steady_swivel", (_GRID + 1, *shape))
     # Offset by half a step so that the common roots 0 and pi lie inside intervals.
     grid = np.linspace(-math.pi, math.pi, _GRID + 1) + math.pi / _GRID
     grid = grid.reshape((_GRID + 1,) + (1,) * len(shape))

@@ -23,13 +23,24 @@ import numpy as np
 from .._toml import dumps_table, read_toml
 from ..castor.design import DESIGN_NAMES, Castor
 from ..constants import GRAVITY
-from ..errors import ParameterError
+from ..errors import ParameterError, ParameterTypeError
 from ..units import parse_quantity
 from ..validation import check_array, reject_unknown
 
 __all__ = ["RearAxle", "CastorMount", "Handle", "Vehicle", "VEHICLE_PRESETS", "vehicle_presets",
            "normal_forces", "affine_coefficients"]
 
+
+
+def _sequence(value, name: str, kind: type) -> tuple:
+    """``value`` as a tuple of ``kind`` objects, or a type error naming the first that is not."""
+    if isinstance(value, (str, bytes, dict)) or not hasattr(value, "__iter__"):
+        raise ParameterTypeError(f"{name}: expected a sequence of {kind.__name__}, got {type(value).__name__}")
+    items = tuple(value)
+    for i, item in enumerate(items):
+        if not isinstance(item, kind):
+            raise ParameterTypeError(f"{name}[{i}]: expected a {kind.__name__}, got {type(item).__name__} {item!r}")
+    return items
 
 
 def _require(table: dict, keys, source: str) -> None:
@@ -57,10 +68,11 @@ class RearAxle:
     rolling_resistance: float = 0.007
 
     def __post_init__(self):
-        object.__setattr__(self, "track_width", check_array("track_width", self.track_width, "positive"))
-        object.__setattr__(self, "wheel_radius", check_array("rear wheel_radius", self.wheel_radius, "positive"))
+        object.__setattr__(self, "track_width", check_array("track_width", self.track_width, "positive", "length"))
+        object.__setattr__(self, "wheel_radius", check_array("rear wheel_radius", self.wheel_radius, "positive",
+                                                             "length"))
         object.__setattr__(self, "rolling_resistance", check_array(
-            "rear rolling_resistance", self.rolling_resistance, "nonnegative_coefficient"))
+            "rear rolling_resistance", self.rolling_resistance, "fraction"))
 
 
 @dataclass(frozen=True)
@@ -87,11 +99,13 @@ class CastorMount:
 
     def __post_init__(self):
         if not isinstance(self.castor, Castor):
-            raise ParameterError(f"castor: expected a Castor, got {type(self.castor).__name__}")
-        object.__setattr__(self, "x", check_array("castor x", self.x, "positive"))
-        object.__setattr__(self, "y", check_array("castor y", self.y))
+            raise ParameterTypeError(f"castor: expected a Castor, got {type(self.castor).__name__}")
+        object.__setattr__(self, "x", check_array("castor x", self.x, "positive", "length"))
+        object.__setattr__(self, "y", check_array("castor y", self.y, kind="length"))
         object.__setattr__(self, "rolling_resistance", check_array(
-            "castor rolling_resistance", self.rolling_resistance, "nonnegative_coefficient"))
+            "castor rolling_resistance", self.rolling_resistance, "fraction"))
+        if not isinstance(self.name, str):
+            raise ParameterTypeError(f"castor name: expected a string, got {self.name!r}")
 
 
 @dataclass(frozen=True)
@@ -115,8 +129,10 @@ class Handle:
     z: float = 1.0
 
     def __post_init__(self):
+        if not isinstance(self.name, str):
+            raise ParameterTypeError(f"handle name: expected a string, got {self.name!r}")
         for key in ("x", "y", "z"):
-            object.__setattr__(self, key, check_array(f"handle {key}", getattr(self, key)))
+            object.__setattr__(self, key, check_array(f"handle {key}", getattr(self, key), kind="length"))
 
 
 @dataclass(frozen=True, repr=False)
@@ -150,18 +166,24 @@ class Vehicle:
     name: str = ""
 
     def __post_init__(self):
-        castors = tuple(self.castors)
+        if not isinstance(self.rear_axle, RearAxle):
+            raise ParameterTypeError(f"rear_axle: expected a RearAxle, got {type(self.rear_axle).__name__}")
+        castors = _sequence(self.castors, "castors", CastorMount)
         if not castors:
             raise ParameterError("castors: a vehicle needs at least one castor")
         object.__setattr__(self, "castors", castors)
-        object.__setattr__(self, "handles", tuple(self.handles))
-        object.__setattr__(self, "mass", check_array("mass", self.mass, "positive"))
-        object.__setattr__(self, "yaw_inertia", check_array("yaw_inertia", self.yaw_inertia, "positive"))
-        com = tuple(self.center_of_mass)
-        if len(com) != 3:
+        object.__setattr__(self, "handles", _sequence(self.handles, "handles", Handle))
+        object.__setattr__(self, "mass", check_array("mass", self.mass, "positive", "mass"))
+        object.__setattr__(self, "yaw_inertia", check_array("yaw_inertia", self.yaw_inertia, "positive", "inertia"))
+        if isinstance(self.center_of_mass, (str, bytes)) or not hasattr(self.center_of_mass, "__len__") \
+                or len(self.center_of_mass) != 3:
             raise ParameterError(f"center_of_mass: expected (x, y, z), got {self.center_of_mass!r}")
-        com = (check_array("center_of_mass x", com[0]), check_array("center_of_mass y", com[1]),
-               check_array("center_of_mass z", com[2], "nonnegative"))
+        com = tuple(self.center_of_mass)
+        com = (check_array("center_of_mass x", com[0], kind="length"),
+               check_array("center_of_mass y", com[1], kind="length"),
+               check_array("center_of_mass z", com[2], "nonnegative", "length"))
+        if not isinstance(self.name, str):
+            raise ParameterTypeError(f"vehicle name: expected a string, got {self.name!r}")
         object.__setattr__(self, "center_of_mass", com)
         names = [h.name for h in self.handles]
         if len(set(names)) != len(names):
@@ -210,6 +232,9 @@ class Vehicle:
     @classmethod
     def preset(cls, name: str) -> "Vehicle":
         """A named preset (see :func:`vehicle_presets`)."""
+        if not isinstance(name, str):
+            raise ParameterTypeError(f"vehicle preset: expected a name (a string), got {name!r}; available: "
+                                     f"{', '.join(VEHICLE_PRESETS)}")
         if name not in VEHICLE_PRESETS:
             raise ParameterError(f"unknown vehicle preset {name!r}; available: {', '.join(VEHICLE_PRESETS)}")
         builder, _source = VEHICLE_PRESETS[name]
@@ -314,9 +339,16 @@ def normal_forces(wheel_x, wheel_y, load, x_eff, y_eff) -> np.ndarray:
         Normal forces summing to ``load`` with their moment centerd at (x_eff, y_eff).
     """
     x, y = np.broadcast_arrays(np.asarray(wheel_x, dtype=float), np.asarray(wheel_y, dtype=float))
-    a, b, c = affine_coefficients(float(x.shape[-1]), x.sum(axis=-1), y.sum(axis=-1), (x * x).sum(axis=-1),
-                                  (x * y).sum(axis=-1), (y * y).sum(axis=-1), load, x_eff, y_eff)
-    return a[..., None] + b[..., None] * x + c[..., None] * y
+    with np.errstate(over="ignore", invalid="ignore"):
+        a, b, c = affine_coefficients(float(x.shape[-1]), x.sum(axis=-1), y.sum(axis=-1), (x * x).sum(axis=-1),
+                                      (x * y).sum(axis=-1), (y * y).sum(axis=-1), load, x_eff, y_eff)
+        normal = a[..., None] + b[..., None] * x + c[..., None] * y
+    if not np.all(np.isfinite(normal)):
+        reach = float(np.nanmax(np.abs(np.concatenate([x.ravel(), y.ravel()]))))
+        raise ParameterError(f"the wheel layout (contact points up to {reach:.3g} m from the rear axle, load "
+                             f"{float(np.max(load)):.3g} N) overflows the normal-force balance; check the track "
+                             "width, castor positions and center of mass")
+    return normal
 
 
 def affine_coefficients(n, sx, sy, sxx, sxy, syy, load, x_eff, y_eff, check: bool = True):
@@ -330,7 +362,11 @@ def affine_coefficients(n, sx, sy, sxx, sxy, syy, load, x_eff, y_eff, check: boo
     r0, r1, r2 = load, load * x_eff, load * y_eff
     c00, c01, c02 = sxx * syy - sxy * sxy, sxy * sy - sx * syy, sx * sxy - sxx * sy
     det = n * c00 + sx * c01 + sy * c02
-    if check and np.any(np.abs(det) < 1e-12):
+    if check and not np.all(np.isfinite(det)):
+        raise ParameterError(f"the wheel layout (position sums up to {float(np.nanmax(np.abs([sxx, syy]))):.3g} m^2) "
+                             "overflows the normal-force balance; check the track width and castor positions")
+    # relative to the scale of the Gram determinant, so that small and large vehicles are judged alike
+    if check and np.any(~(np.abs(det) > 1e-12 * n * np.abs(sxx) * np.abs(syy))):
         raise ParameterError("wheel contact points are on one line: the normal forces are undefined")
     a = (r0 * c00 + r1 * c01 + r2 * c02) / det
     b = (r0 * c01 + r1 * (n * syy - sy * sy) + r2 * (sy * sx - n * sxy)) / det
