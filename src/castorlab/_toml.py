@@ -7,6 +7,7 @@ so that no extra runtime dependency is needed.
 
 from __future__ import annotations
 
+import codecs
 import math
 import tomllib
 from pathlib import Path
@@ -15,19 +16,111 @@ import numpy as np
 
 from .errors import ParameterError
 
-__all__ = ["read_toml", "dumps_table"]
+__all__ = ["read_toml", "read_bytes", "decode_text", "expect_table", "expect_tables", "expect_string",
+           "dumps_table"]
 
 
-def read_toml(path) -> dict:
-    """Read a TOML file; errors name the file."""
+def decode_text(raw: bytes, path, error=ParameterError) -> str:
+    """``raw`` as UTF-8 text (a UTF-8 byte-order mark is dropped), or ``error`` naming the file.
+
+    Parameters
+    ----------
+    raw : bytes
+        The file's content.
+    path : path-like
+        For the message.
+    error : type, optional
+        The exception raised (a :class:`~castorlab.errors.CastorlabError`).
+
+    Returns
+    -------
+    str
+        The text.
+    """
+    if raw.startswith(codecs.BOM_UTF8):
+        raw = raw[len(codecs.BOM_UTF8):]
+    elif raw.startswith((codecs.BOM_UTF16_LE, codecs.BOM_UTF16_BE, codecs.BOM_UTF32_LE, codecs.BOM_UTF32_BE)):
+        raise error(f"{path}: the file is UTF-16 or UTF-32 text; save it as UTF-8")
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as problem:
+        line = raw[:problem.start].count(b"\n") + 1
+        raise error(f"{path}: not UTF-8 text (byte 0x{raw[problem.start]:02x} on line {line}); save the file as "
+                    "UTF-8 (a Latin-1 degree sign is a common cause)") from None
+    if "\x00" in text:
+        line = text[:text.index("\x00")].count("\n") + 1
+        raise error(f"{path}: a NUL character on line {line}: not a text file")
+    return text
+
+
+def read_bytes(path, error=ParameterError, what: str = "file") -> bytes:
+    """The content of ``path``; a missing file, a folder or an unreadable file is ``error`` naming it."""
     path = Path(path)
     try:
-        with path.open("rb") as stream:
-            return tomllib.load(stream)
+        return path.read_bytes()
     except FileNotFoundError:
-        raise ParameterError(f"{path}: file not found") from None
-    except tomllib.TOMLDecodeError as error:
-        raise ParameterError(f"{path}: not valid TOML: {error}") from None
+        raise error(f"{path}: {what} not found") from None
+    except IsADirectoryError:
+        raise error(f"{path}: is a folder, not a {what}") from None
+    except OSError as problem:
+        raise error(f"{path}: cannot read the {what}: {problem.strerror or problem}") from None
+
+
+def read_toml(path, error=ParameterError) -> dict:
+    """Read a UTF-8 TOML file (a byte-order mark is accepted); every problem is ``error`` naming the file.
+
+    Parameters
+    ----------
+    path : path-like
+        The file.
+    error : type, optional
+        The exception raised (default :class:`~castorlab.errors.ParameterError`).
+
+    Returns
+    -------
+    dict
+        The parsed document.
+    """
+    text = decode_text(read_bytes(path, error, "file"), path, error)
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as problem:
+        raise error(f"{path}: not valid TOML: {problem}") from None
+    except RecursionError:
+        raise error(f"{path}: not valid TOML: arrays or tables nested too deeply") from None
+
+
+def _type_name(value) -> str:
+    return {dict: "a table", list: "an array", str: "a string", bool: "a boolean", int: "an integer",
+            float: "a float"}.get(type(value), type(value).__name__)
+
+
+def expect_table(value, where: str, error=ParameterError) -> dict:
+    """``value`` if it is a TOML table, else ``error`` naming where it is and what it is."""
+    if not isinstance(value, dict):
+        raise error(f"{where} must be a table, got {_type_name(value)} {_short(value)}")
+    return value
+
+
+def expect_tables(value, where: str, error=ParameterError) -> list:
+    """``value`` as a list of TOML tables (one table is accepted as a list of one)."""
+    if isinstance(value, dict):
+        return [value]
+    if not isinstance(value, list) or not all(isinstance(v, dict) for v in value):
+        raise error(f"{where} must be an array of tables ([[...]]), got {_type_name(value)} {_short(value)}")
+    return value
+
+
+def expect_string(value, where: str, error=ParameterError) -> str:
+    """``value`` if it is a string, else ``error`` naming where it is."""
+    if not isinstance(value, str):
+        raise error(f"{where} must be a string, got {_type_name(value)} {_short(value)}")
+    return value
+
+
+def _short(value) -> str:
+    text = repr(value)
+    return text if len(text) <= 40 else text[:37] + "..."
 
 
 def _value(value) -> str:

@@ -112,3 +112,22 @@ def test_toml_with_units_and_errors(tmp_path):
         Castor.from_toml(path)
     with pytest.raises(ParameterError, match="file not found"):
         Castor.from_toml(tmp_path / "missing.toml")
+
+
+# ---------------------------------------------------------------- issue 8: design files with wrong types
+@pytest.mark.parametrize("text, message", [
+    ("castor = 5\n", r"d.toml: castor must be a table, got an integer 5"),
+    ('castor = "reference"\n', r"d.toml: castor must be a table, got a string"),
+    ("[castor]\ncant = []\n", r"d.toml: \[castor\]: cant = \[\] is an empty list"),
+    ("[castor]\ncant = {a = 1}\n", r"d.toml: \[castor\]: cant: expected a number or a string with a unit, got dict"),
+    ("[castor]\ncant = true\n", r"d.toml: \[castor\]: cant: expected a number, got the boolean True"),
+    ("[castor]\ncant = [[0.1]]\n", r"d.toml: \[castor\]: cant: expected a number or a string with a unit, got list"),
+    ("[castor]\ncant = 1979-05-27\n", r"d.toml: \[castor\]: cant: expected a number or a string with a unit, got date"),
+    ("[castor]\nname = 5\n", r"d.toml: \[castor\]: name must be a string, got an integer 5"),
+    ("[castor]\ntrail = 1e400\n", r"trail = inf is not allowed"),
+])
+def test_design_file_with_wrong_types_is_one_error_naming_file_table_and_key(tmp_path, text, message):
+    path = tmp_path / "d.toml"
+    path.write_text(text)
+    with pytest.raises(CastorlabError, match=message):
+        Castor.from_toml(path)

@@ -52,3 +52,16 @@ def test_huge_range_is_refused_with_its_size(cli):
     one_line_error(status, err, "--swivel: the range 0:1e12:1 has about 1e+12 elements; at most 10,000,000")
     status, _, err = cli("forces", "--swivel=0:1e308:1e-308")
     one_line_error(status, err, "more than 1e308 elements")
+
+
+# ---------------------------------------------------------------- vehicle files with a design sweep
+@pytest.mark.parametrize("command", [["simulate", "--duration", "1s"], ["design"], ["stability"], ["report"]])
+def test_a_vehicle_file_with_a_cant_list_is_refused(cli, tmp_path, command):
+    from castorlab.vehicle.model import Vehicle
+
+    text = Vehicle.preset("proof-of-concept-3-wheel").to_toml().replace("cant = 0.1\n", "cant = [0.0, 0.1]\n")
+    (tmp_path / "v.toml").write_text(text)
+    status, out, err = cli(*command, "--vehicle", "v.toml", "--out" if command == ["report"] else "--format",
+                           "r" if command == ["report"] else "csv")
+    one_line_error(status, err, "--vehicle v.toml: castor 0 (front) has 2 values of cant; the command takes one value")
+    assert out == ""

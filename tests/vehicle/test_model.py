@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from castorlab import Castor
-from castorlab.errors import ParameterError
+from castorlab.errors import CastorlabError, ParameterError
 from castorlab.constants import GRAVITY
 from castorlab.vehicle.model import CastorMount, Handle, RearAxle, Vehicle, normal_forces, vehicle_presets
 
@@ -125,3 +125,34 @@ def test_with_castor_and_replace():
     with pytest.raises(ParameterError, match="unknown key 'masss'"):
         vehicle.replace(masss=3)
     assert "conventional-4-wheel" in repr(vehicle) and "kg" in repr(vehicle)
+
+
+# ---------------------------------------------------------------- issue 8: vehicle files with wrong types
+def _drop_table(text, header):
+    """``text`` without the table that starts with the line ``header``."""
+    start = text.index(header + "\n")
+    end = text.find("\n[", start + len(header))
+    return text[:start] + (text[end + 1:] if end >= 0 else "")
+
+
+@pytest.mark.parametrize("edit, message", [
+    (lambda t: "rear_axle = 5\n" + _drop_table(t, "[rear_axle]"), r"v.toml: rear_axle must be a table, got an "
+                                                                   "integer 5"),
+    (lambda t: "vehicle = [1, 2]\n" + _drop_table(t, "[vehicle]"), r"v.toml: vehicle must be a table"),
+    (lambda t: "castor = 5\n" + _drop_table(t, "[[castor]]"), r"v.toml: castor must be an array of tables"),
+    (lambda t: t.replace('name = "front"', 'name = "front"\npreset = ["x"]'),
+     r"v.toml: \[\[castor\]\] #1 preset must be a string, got an array \['x'\]"),
+    (lambda t: t.replace('name = "front"', 'name = 5'), r"\[\[castor\]\] #1 name must be a string"),
+    (lambda t: t.replace('name = "side-bar"', 'name = ["side-bar"]'), r"\[\[handle\]\] #4 name must be a string"),
+    (lambda t: t.replace("mass = 54.0", 'mass = "54m"'), r"\[vehicle\] mass: unknown or wrong unit 'm'"),
+    (lambda t: t.replace("mass = 54.0", "mass = -54.0"), r"mass = -54.0 is not allowed; mass must be a finite "
+                                                         r"mass > 0 kg"),
+])
+def test_vehicle_file_with_wrong_types_is_one_error_naming_file_table_and_key(tmp_path, edit, message):
+    path = tmp_path / "v.toml"
+    text = Vehicle.preset("proof-of-concept-3-wheel").to_toml()
+    changed = edit(text)
+    assert changed != text
+    path.write_text(changed)
+    with pytest.raises(CastorlabError, match=message):
+        Vehicle.from_toml(path)

@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .._toml import dumps_table, read_toml
+from .._toml import dumps_table, expect_string, expect_table, read_toml
 from ..errors import ParameterError, ParameterTypeError
 from ..units import format_quantity, parse_quantity
 from ..validation import check_array, reject_unknown
@@ -151,13 +151,16 @@ class Castor:
     @classmethod
     def from_dict(cls, table: dict, source: str = "castor") -> "Castor":
         """Build from a mapping of design variables; values may be SI numbers or strings with units."""
+        expect_table(table, source)
         reject_unknown(table, (*DESIGN_NAMES, "name"), source)
         kinds = {spec.name: spec.kind for spec in FIELDS}
         values = {}
         for key, value in table.items():
             if key == "name":
-                values[key] = value
+                values[key] = expect_string(value, f"{source}: name")
             elif isinstance(value, list):
+                if not value:
+                    raise ParameterError(f"{source}: {key} = [] is an empty list; give a value or a list of values")
                 values[key] = np.array([parse_quantity(v, kinds[key], f"{source}: {key}") for v in value])
             else:
                 values[key] = parse_quantity(value, kinds[key], f"{source}: {key}")
@@ -174,7 +177,7 @@ class Castor:
         reject_unknown(data, ("castor",), str(path))
         if "castor" not in data:
             raise ParameterError(f"{path}: no [castor] table")
-        return cls.from_dict(data["castor"], source=f"{path}: [castor]")
+        return cls.from_dict(expect_table(data["castor"], f"{path}: castor"), source=f"{path}: [castor]")
 
     def to_toml(self, path=None) -> str:
         """Write the design as TOML (SI units) to ``path`` if given; return the text."""

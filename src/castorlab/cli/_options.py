@@ -71,14 +71,24 @@ def add_vehicle_arguments(parser) -> None:
 
 
 def load_vehicle(args):
-    """The vehicle named by --vehicle: a preset name, or a TOML file."""
+    """The vehicle named by --vehicle: a preset name, or a TOML file with one design per castor."""
     import os
 
+    import numpy as np
+
+    from castorlab.errors import ParameterError
     from castorlab.vehicle.model import VEHICLE_PRESETS, Vehicle
 
     name = args.vehicle
     if name in VEHICLE_PRESETS:
         return Vehicle.preset(name)
-    if name.endswith(".toml") or os.path.exists(name):
-        return Vehicle.from_toml(name)
-    return Vehicle.preset(name)  # raises naming the presets
+    if not (name.endswith(".toml") or os.path.exists(name)):
+        return Vehicle.preset(name)  # raises naming the presets
+    vehicle = Vehicle.from_toml(name)
+    for index, mount in enumerate(vehicle.castors):
+        for field, value in mount.castor.as_dict().items():
+            if np.ndim(value):
+                raise ParameterError(f"--vehicle {name}: castor {index} ({mount.name or 'unnamed'}) has {np.size(value)} "
+                                     f"values of {field}; the command takes one value per field (sweep designs with "
+                                     "castorlab forces or the Python API)")
+    return vehicle

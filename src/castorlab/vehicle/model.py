@@ -20,7 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .._toml import dumps_table, read_toml
+from .._toml import dumps_table, expect_string, expect_table, expect_tables, read_toml
 from ..castor.design import DESIGN_NAMES, Castor
 from ..constants import GRAVITY
 from ..errors import ParameterError, ParameterTypeError
@@ -252,26 +252,27 @@ class Vehicle:
         source = str(path)
         reject_unknown(data, ("vehicle", "rear_axle", "castor", "handle"), source)
         _require(data, ("vehicle", "rear_axle", "castor"), source)
-        body = data["vehicle"]
+        body = expect_table(data["vehicle"], f"{source}: vehicle")
         reject_unknown(body, ("name", "mass", "center_of_mass", "yaw_inertia"), f"{source}: [vehicle]")
         _require(body, ("mass", "center_of_mass", "yaw_inertia"), f"{source}: [vehicle]")
-        axle = data["rear_axle"]
+        axle = expect_table(data["rear_axle"], f"{source}: rear_axle")
         reject_unknown(axle, ("track_width", "wheel_radius", "rolling_resistance"), f"{source}: [rear_axle]")
         kinds = {"track_width": "length", "wheel_radius": "length", "rolling_resistance": "dimensionless"}
         rear = RearAxle(**{k: parse_quantity(v, kinds[k], f"{source}: [rear_axle] {k}") for k, v in axle.items()})
         castors = tuple(_castor_from_table(t, f"{source}: [[castor]] #{i + 1}")
-                        for i, t in enumerate(_table_list(data["castor"], "castor", source)))
+                        for i, t in enumerate(expect_tables(data["castor"], f"{source}: castor")))
         handles = []
-        for i, table in enumerate(_table_list(data.get("handle", []), "handle", source)):
+        for i, table in enumerate(expect_tables(data.get("handle", []), f"{source}: handle")):
             where = f"{source}: [[handle]] #{i + 1}"
             reject_unknown(table, ("name", "x", "y", "z"), where)
             _require(table, ("name", "x", "y"), where)
-            handles.append(Handle(name=str(table["name"]), **{
+            handles.append(Handle(name=expect_string(table["name"], f"{where} name"), **{
                 k: parse_quantity(table[k], "length", f"{where} {k}") for k in ("x", "y", "z") if k in table}))
         com = body["center_of_mass"]
         if not isinstance(com, list) or len(com) != 3:
             raise ParameterError(f"{source}: [vehicle] center_of_mass: expected [x, y, z], got {com!r}")
-        return cls(rear_axle=rear, castors=castors, handles=tuple(handles), name=str(body.get("name", "")),
+        name = expect_string(body.get("name", ""), f"{source}: [vehicle] name")
+        return cls(rear_axle=rear, castors=castors, handles=tuple(handles), name=name,
                    mass=parse_quantity(body["mass"], "mass", f"{source}: [vehicle] mass"),
                    center_of_mass=tuple(parse_quantity(c, "length", f"{source}: [vehicle] center_of_mass")
                                         for c in com),
@@ -296,24 +297,16 @@ class Vehicle:
         return text
 
 
-def _table_list(value, name, source):
-    if isinstance(value, dict):
-        return [value]
-    if not isinstance(value, list) or not all(isinstance(v, dict) for v in value):
-        raise ParameterError(f"{source}: '{name}' must be an array of tables ([[{name}]])")
-    return value
-
-
 def _castor_from_table(table: dict, where: str) -> CastorMount:
     design_keys = DESIGN_NAMES
     reject_unknown(table, ("name", "x", "y", "rolling_resistance", "preset", *design_keys), where)
     _require(table, ("x",), where)
-    castor = Castor.preset(table["preset"]) if "preset" in table else Castor()
+    castor = Castor.preset(expect_string(table["preset"], f"{where} preset")) if "preset" in table else Castor()
     design = {k: v for k, v in table.items() if k in design_keys}
     if design:
         castor = castor.replace(**Castor.from_dict(design, where).as_dict()) if not castor.name else \
             Castor.from_dict({**castor.as_dict(), **design}, where).replace(name=castor.name)
-    return CastorMount(castor=castor, name=str(table.get("name", "")),
+    return CastorMount(castor=castor, name=expect_string(table.get("name", ""), f"{where} name"),
                        x=parse_quantity(table["x"], "length", f"{where} x"),
                        y=parse_quantity(table.get("y", 0.0), "length", f"{where} y"),
                        rolling_resistance=parse_quantity(table.get("rolling_resistance", 0.025), "dimensionless",

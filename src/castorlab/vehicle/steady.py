@@ -284,20 +284,20 @@ def read_profile(path) -> tuple[Maneuver, ...]:
     -------
     tuple of Maneuver
     """
-    from .._toml import read_toml
+    from .._toml import expect_string, expect_tables, read_toml
     from ..units import parse_quantity
 
     data = read_toml(path)
     if set(data) != {"maneuver"} or not isinstance(data["maneuver"], list):
         raise ParameterError(f"{path}: expected only [[maneuver]] tables, got keys {sorted(data)}")
     profile = []
-    for i, table in enumerate(data["maneuver"]):
+    for i, table in enumerate(expect_tables(data["maneuver"], f"{path}: maneuver")):
         where = f"{path}: [[maneuver]] #{i + 1}"
         reject_unknown(table, ("name", "direction", *_MANEUVER_KINDS), where)
         values = {}
         for key, value in table.items():
             if key in ("name", "direction"):
-                values[key] = str(value)
+                values[key] = expect_string(value, f"{where} {key}")
             elif key in ("grade", "cross_slope") and isinstance(value, str) and value.strip().endswith("%"):
                 values[key] = math.atan(parse_quantity(value, "dimensionless", f"{where} {key}"))
             else:

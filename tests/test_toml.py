@@ -1,0 +1,38 @@
+"""Issue 8: files that are not UTF-8 TOML give one error naming the file; a UTF-8 BOM is fine."""
+
+import codecs
+import math
+
+import pytest
+
+from castorlab import Castor
+from castorlab.errors import CastorlabError, ParameterError
+from castorlab.vehicle.model import Vehicle
+
+DESIGN = '[castor]\ncant = "5.7deg"\ntrail = "50mm"\n'
+
+
+def test_a_utf8_byte_order_mark_is_accepted(tmp_path):
+    path = tmp_path / "bom.toml"
+    path.write_bytes(codecs.BOM_UTF8 + DESIGN.encode())
+    assert Castor.from_toml(path) == Castor(cant=5.7 * (math.pi / 180), trail=0.05)
+
+
+@pytest.mark.parametrize("content, message", [
+    (DESIGN.replace('"5.7deg"', '"5.7\u00b0"').encode("latin-1"), r"not UTF-8 text \(byte 0xb0 on line 2\)"),
+    (DESIGN.encode("utf-16"), "the file is UTF-16 or UTF-32 text; save it as UTF-8"),
+    (bytes(range(128, 256)) * 3, "not UTF-8 text"),
+    (b"[castor]\ncant = 0.1\x00\n", "a NUL character on line 2"),
+    (b"[castor]\ncant = " + b"[" * 5000 + b"]" * 5000 + b"\n", "not valid TOML"),
+])
+def test_text_that_is_not_utf8_toml_is_one_error_naming_the_file(tmp_path, content, message):
+    path = tmp_path / "bad.toml"
+    path.write_bytes(content)
+    for reader in (Castor.from_toml, Vehicle.from_toml):
+        with pytest.raises(CastorlabError, match=rf"bad.toml: {message}"):
+            reader(path)
+
+
+def test_a_folder_is_not_a_file(tmp_path):
+    with pytest.raises(ParameterError, match="is a folder, not a file"):
+        Castor.from_toml(tmp_path)
