@@ -6,7 +6,8 @@ that the docs, the tests and the code agree on the limits.
 
 from __future__ import annotations
 
-__all__ = ["GRAVITY", "FLAT_WHEEL_TOL", "MOMENT_ARM_TOL", "MAX_LATERAL_FORCE_RATIO", "MAX_RANGE_SIZE", "MAX_STATES"]
+__all__ = ["GRAVITY", "FLAT_WHEEL_TOL", "MOMENT_ARM_TOL", "MAX_LATERAL_FORCE_RATIO", "MAX_RANGE_SIZE", "MAX_STATES",
+           "MEASURED_LIMITS"]
 
 #: m/s^2: standard gravity, ample for rehabilitation engineering
 GRAVITY = 9.81
@@ -31,3 +32,9 @@ MAX_RANGE_SIZE = 10_000_000
 #: states in one call of loads, kinematics or cosine_difference (about 3 GB of Loads results);
 #: the ``forces`` command streams larger sweeps in chunks
 MAX_STATES = 20_000_000
+
+# ---------------------------------------------------------------------- plausibility of measured data
+#: largest magnitude a measured value may have, by unit kind (SI); beyond it a dataset value is an
+#: error (a sensor glitch such as a single 1e308 cell, or a wrong unit), never averaged in: 1 MN is
+#: a hundred tonnes on one castor, 10 km a marker far outside any treadmill, 1e7 s four months
+MEASURED_LIMITS = {"force": 1e6, "moment": 1e6, "length": 1e4, "time": 1e7}

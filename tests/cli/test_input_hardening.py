@@ -65,3 +65,15 @@ def test_a_vehicle_file_with_a_cant_list_is_refused(cli, tmp_path, command):
                            "r" if command == ["report"] else "csv")
     one_line_error(status, err, "--vehicle v.toml: castor 0 (front) has 2 values of cant; the command takes one value")
     assert out == ""
+
+
+def test_report_refuses_two_datasets_of_one_kind(cli, tmp_path):
+    import shutil
+    from pathlib import Path
+
+    examples = Path(__file__).resolve().parents[2] / "examples" / "data"
+    shutil.copytree(examples / "rig", tmp_path / "data" / "rig-a")
+    shutil.copytree(examples / "rig", tmp_path / "data" / "rig-b")
+    status, out, err = cli("report", "--data", "data", "--out", "r")
+    one_line_error(status, err, "--data data: 2 castor-rig datasets (rig-a, rig-b); the report shows one of each kind")
+    assert not (tmp_path / "r").exists()

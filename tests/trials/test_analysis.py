@@ -114,3 +114,21 @@ def test_t_test_is_calibrated_under_the_null():
     p_values = np.array(p_values)
     assert np.mean(p_values < 0.05) <= 0.2
     assert 0.3 < np.median(p_values) < 0.7
+
+
+def test_a_steady_start_near_the_end_is_an_error_not_nan(tmp_path):
+    """Issue 8: a steady window of less than two 1-s windows cannot feed the t-test."""
+    import shutil
+    from pathlib import Path
+
+    from castorlab.errors import DataError
+    from castorlab.trials.analysis import analyze
+    from castorlab.trials.io import read_dataset
+
+    source = Path(__file__).resolve().parents[2] / "examples" / "data" / "wheelchair"
+    shutil.copytree(source, tmp_path / "w")
+    manifest = tmp_path / "w" / "manifest.toml"
+    manifest.write_text(manifest.read_text().replace('sample_rate = "20Hz"', 'sample_rate = "20Hz"\n'
+                                                     'steady_start = "29.2s"', 1))
+    with pytest.raises(DataError, match="control-1.csv: the steady part .* holds fewer than two 1-s windows"):
+        analyze(read_dataset(tmp_path / "w"))

@@ -144,3 +144,140 @@ def test_write_table_reads_back(tmp_path):
     write_table(tmp_path / "w.csv", columns, {"time": "s", "Fx": "N"})
     back, _ = read_table(tmp_path / "w.csv", {"time": "time", "Fx": "force"})
     assert np.allclose(back["Fx"], columns["Fx"])
+
+
+# ---------------------------------------------------------------- issue 8: hostile datasets
+def _edit_manifest(folder: Path, old: str, new: str, count: int = 1) -> None:
+    manifest = folder / "manifest.toml"
+    text = manifest.read_text()
+    assert old in text, old
+    manifest.write_text(text.replace(old, new, count))
+
+
+FIRST_FILE = 'file = "trials/c0.00-n19.8-s+000.csv"'
+
+
+@pytest.mark.parametrize("file", ["/etc/passwd", "../../../../etc/passwd", "trials/../../outside.csv"])
+def test_manifest_paths_must_stay_inside_the_dataset(rig, file):
+    (rig.parent / "outside.csv").write_text("root:x:0:0:root:/root:/bin/bash\n")
+    _edit_manifest(rig, FIRST_FILE, f'file = "{file}"')
+    with pytest.raises(DataError, match=r"\[\[trial\]\] #1: file .* (is an absolute path|leads outside the dataset "
+                                        r"folder)") as info:
+        read_dataset(rig)
+    assert "root:" not in str(info.value)          # names the entry, never the content
+
+
+def test_a_symbolic_link_out_of_the_dataset_is_refused(rig):
+    outside = rig.parent / "elsewhere.csv"
+    shutil.copy(first_trial(rig), outside)
+    first_trial(rig).unlink()
+    first_trial_path = rig / "trials" / "c0.00-n19.8-s+000.csv"
+    first_trial_path.symlink_to(outside)
+    with pytest.raises(DataError, match=r"#1: file 'trials/c0.00-n19.8-s\+000.csv' leads outside the dataset folder"):
+        read_dataset(rig)
+
+
+def test_a_symbolic_link_inside_the_dataset_is_fine(rig):
+    target = rig / "trials" / "real.csv"
+    first_trial(rig).rename(target)
+    (rig / "trials" / "c0.00-n19.8-s+000.csv").symlink_to(target)
+    assert len(read_dataset(rig).trials) == 28
+
+
+@pytest.mark.parametrize("old, new, message", [
+    ('id = "c0.00-n39.3-s+000"', 'id = "c0.00-n19.8-s+000"', r"#2: duplicate trial id"),
+    ('id = "c0.00-n19.8-s+000"', "id = 5", None),
+    ('file = "trials/c0.00-n39.3-s+000.csv"', FIRST_FILE, r"#2: trial file '.*' is also trial #1's"),
+    ('id = "c0.00-n19.8-s+000"', 'id = ["a"]', r"#1 id must be a string or an integer, got an array"),
+    ('name = "example-castor-rig"', "name = 5", r"\[dataset\] name must be a string"),
+    ('[dataset]\nname = "example-castor-rig"\nkind = "castor-rig"\ndescription = "simulated treadmill-rig trials '
+     'of the reference castor"\n', 'dataset = 5\n', r"manifest.toml: dataset must be a table, got an integer 5"),
+    ('rotation = [[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]]', 'rotation = "identity"',
+     r"\[sensor\]: rotation must be a proper 3 x 3 rotation matrix of numbers"),
+    ('rotation = [[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]]', 'rotation = [[true, 0, 0], [0, 1, 0], [0, 0, 1]]',
+     r"rotation must be a proper"),
+    ('offset = [0.0, 0.0, "20mm"]', 'offset = [0.0, 0.0, "20mm"]\ngain = 2', r"\[sensor\]: unknown key 'gain'"),
+    ('offset = [0.0, 0.0, "20mm"]', "offset = [0, 0, nan]", r"\[sensor\] offset = nan is not allowed"),
+    ('preset = "reference-treadmill"', 'preset = ["x"]', r"\[castor\] preset must be a string"),
+    ('normal_force = "19.8N"', 'normal_force = "-19.8N"', r"#1 normal_force = -19.8 is not allowed; .* > 0 N"),
+    ('normal_force = "19.8N"', "normal_force = inf", r"#1 normal_force = inf is not allowed"),
+    ('sample_rate = "50Hz"', 'sample_rate = "-50Hz"', r"#1 sample_rate = -50.0 is not allowed"),
+    ('cant = 0.0', 'cant = 2.0', r"#1 cant = 2.0 is not allowed"),
+    ('sample_rate = "50Hz"', 'sample_rate = "50Hz"\nsteady_start = "-5s"', r"#1 steady_start = -5.0 is not allowed"),
+    ('sample_rate = "50Hz"', 'sample_rate = "50Hz"\nsteady_start = "7.99s"', r"#1: steady_start = 7.99 s is past the "
+                                                                          r"end of the record \(7.98 s long\)"),
+    ('swivel = "0deg"', 'swivel = true', r"#1 swivel: expected a number, got the boolean"),
+])
+def test_bad_manifest_values_are_one_error_naming_the_entry(rig, old, new, message):
+    _edit_manifest(rig, old, new)
+    if message is None:   # ids 5 and "5" are the same trial
+        _edit_manifest(rig, 'id = "c0.00-n39.3-s+000"', 'id = "5"')
+        message = r"#2: duplicate trial id '5' \(trial #1 has id 5\)"
+    with pytest.raises(DataError, match=message):
+        read_dataset(rig)
+
+
+@pytest.mark.parametrize("edit, match", [
+    (lambda t: t.replace("Fz [N]", "Fy [N]"), r"header column 4 'Fy \[N\]' repeats column 3 'Fy'"),
+    (lambda t: t.replace("0.10,1,2,60", "0.10,1,2,1e308"), r"column 'Fz', data row 6 \(file line 7\): 1e\+308 \[N\] "
+                                                            r"is beyond the plausible range of a force"),
+    (lambda t: t.replace("0.10,1,2,60", "0.10,1,2,inf"), r"column 'Fz', data row 6 .* beyond the plausible range"),
+    (lambda t: "\n".join(t.split("\n")[:2]) + "\n", r"t.csv: 1 data row; a trial needs at least 2"),
+    (lambda t: t.replace("Fx [N]", "Fx [N]", 1).replace(",1,2,", ",1,\x00,", 1), r"t.csv: a NUL character on line 2"),
+])
+def test_hostile_tables(tmp_path, edit, match):
+    path = tmp_path / "t.csv"
+    path.write_text(edit(GOOD))
+    with pytest.raises(DataError, match=match):
+        read_table(path, RIG_SCHEMA)
+
+
+@pytest.mark.parametrize("encode, match", [
+    (lambda t: t.replace("[N]", "[\u00b0]").encode("latin-1"), r"t.csv: not UTF-8 text \(byte 0xb0 on line 1\)"),
+    (lambda t: t.encode("utf-16"), "t.csv: the file is UTF-16 or UTF-32 text"),
+    (lambda t: bytes(range(256)) * 4, "t.csv: not UTF-8 text"),
+])
+def test_tables_that_are_not_utf8_text(tmp_path, encode, match):
+    path = tmp_path / "t.csv"
+    path.write_bytes(encode(GOOD))
+    with pytest.raises(DataError, match=match):
+        read_table(path, RIG_SCHEMA)
+
+
+def test_a_utf8_byte_order_mark_in_a_table_is_accepted(tmp_path):
+    path = tmp_path / "t.csv"
+    path.write_bytes(b"\xef\xbb\xbf" + GOOD.encode())
+    data, _ = read_table(path, RIG_SCHEMA)
+    assert data["time"][1] == pytest.approx(0.02)
+
+
+def test_negative_rope_force_is_refused(tmp_path):
+    from castorlab.trials.io import WHEELCHAIR_SCHEMA
+
+    names = list(WHEELCHAIR_SCHEMA)
+    units = {"time": "s", "rope_force": "N", "castor_normal_force": "N"}
+    lines = [",".join(f"{n} [{units.get(n, 'm')}]" for n in names)]
+    for i in range(20):
+        row = [f"{i * 0.05:.2f}", "4.5" if i != 7 else "-4.5", "49"] + ["1.0"] * (len(names) - 3)
+        lines.append(",".join(row))
+    (tmp_path / "w.csv").write_text("\n".join(lines) + "\n")
+    with pytest.raises(DataError, match=r"column 'rope_force', data row 8 \(file line 9\): -4.5 is negative"):
+        read_table(tmp_path / "w.csv", WHEELCHAIR_SCHEMA)
+
+
+def test_parquet_problems_are_data_errors(tmp_path):
+    pa = pytest.importorskip("pyarrow")
+    import pyarrow.parquet as pq
+
+    (tmp_path / "corrupt.parquet").write_bytes(b"PAR1 this is not parquet PAR1")
+    with pytest.raises(DataError, match="corrupt.parquet: not a readable Parquet file"):
+        read_table(tmp_path / "corrupt.parquet", RIG_SCHEMA)
+    names = [f"{k} [{'s' if k == 'time' else 'N m' if k.startswith('M') else 'N'}]" for k in RIG_SCHEMA]
+    pq.write_table(pa.table({n: pa.array([], pa.float64()) for n in names}), tmp_path / "empty.parquet")
+    with pytest.raises(DataError, match="empty.parquet: no data rows"):
+        read_table(tmp_path / "empty.parquet", RIG_SCHEMA)
+    columns = {n: [0.0, 0.02, 0.04] if n.startswith("time") else [1.0, 2.0, 3.0] for n in names}
+    columns[names[2]] = ["a", "b", "c"]
+    pq.write_table(pa.table(columns), tmp_path / "text.parquet")
+    with pytest.raises(DataError, match=r"text.parquet: column 'Fy \[N\]' holds string, not numbers"):
+        read_table(tmp_path / "text.parquet", RIG_SCHEMA)

@@ -39,8 +39,28 @@ def run(args) -> int:
     castor = Castor.preset(args.castor) if args.castor in PRESETS or not (
         args.castor.endswith(".toml") or os.path.exists(args.castor)) else Castor.from_toml(args.castor)
     vehicle = load_vehicle(args)
+    if args.data is not None:
+        _one_dataset_of_each_kind(args.data)
     data = report_data(castor, vehicle, args.data, handle=args.handle, say=say)
     path = write_report(data, args.out, say=say)
     say(f"wrote {path} ({len(data.summary)} summary rows)")
     print(path)
     return 0
+
+
+def _one_dataset_of_each_kind(folder) -> None:
+    """The report shows one castor-rig and one wheelchair dataset: refuse a --data folder with two of a kind
+    rather than showing the last one read."""
+    from castorlab._toml import read_toml
+    from castorlab.errors import DataError, ParameterError
+    from castorlab.report.data import find_datasets
+
+    by_kind = {}
+    for found in find_datasets(folder):
+        head = read_toml(found / "manifest.toml", DataError).get("dataset", {})
+        kind = head.get("kind") if isinstance(head, dict) else None
+        by_kind.setdefault(kind, []).append(found.name)
+    for kind, names in by_kind.items():
+        if len(names) > 1:
+            raise ParameterError(f"--data {folder}: {len(names)} {kind} datasets ({', '.join(names)}); the report "
+                                 f"shows one of each kind: pass the folder of the one to report")

@@ -312,7 +312,12 @@ def analyze_wheelchair(dataset: Dataset, conditions: tuple | None = None) -> Whe
         normal = trial.data["castor_normal_force"]
         start = int(np.searchsorted(time, time[0] + trial.meta["steady_start"])) if "steady_start" in trial.meta \
             else steady_window(time, pull, window=1.0)
+        if len(time) - start < 10:
+            raise DataError(f"{trial.path}: fewer than 10 samples remain after the start-up transient")
         pull_means, normal_means = _window_means(time, pull, start), _window_means(time, normal, start)
+        if len(pull_means) < 2:
+            raise DataError(f"{trial.path}: the steady part ({float(time[-1] - time[start]):.3g} s) holds fewer than "
+                            "two 1-s windows for the t-test")
         if condition in windows:
             windows[condition]["pull"].append(pull_means)
             windows[condition]["normal"].append(normal_means)
