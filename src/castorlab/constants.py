@@ -7,7 +7,7 @@ that the docs, the tests and the code agree on the limits.
 from __future__ import annotations
 
 __all__ = ["GRAVITY", "FLAT_WHEEL_TOL", "MOMENT_ARM_TOL", "MAX_LATERAL_FORCE_RATIO", "MAX_RANGE_SIZE", "MAX_STATES",
-           "MEASURED_LIMITS"]
+           "MAX_SWEEP_STATES", "WARN_OUTPUT_BYTES", "MEASURED_LIMITS"]
 
 #: m/s^2: standard gravity, ample for rehabilitation engineering
 GRAVITY = 9.81
@@ -32,6 +32,11 @@ MAX_RANGE_SIZE = 10_000_000
 #: states in one call of loads, kinematics or cosine_difference (about 3 GB of Loads results);
 #: the ``forces`` command streams larger sweeps in chunks
 MAX_STATES = 20_000_000
+#: states in one ``castorlab forces`` sweep (the outer product of its options): streamed with a
+#: progress bar, but 1e8 rows of all columns are about 30 GB of CSV and half an hour of work
+MAX_SWEEP_STATES = 100_000_000
+#: bytes of output above which ``castorlab forces`` warns before it starts writing
+WARN_OUTPUT_BYTES = 2_000_000_000
 
 # ---------------------------------------------------------------------- plausibility of measured data
 #: largest magnitude a measured value may have, by unit kind (SI); beyond it a dataset value is an

@@ -77,3 +77,45 @@ def test_report_refuses_two_datasets_of_one_kind(cli, tmp_path):
     status, out, err = cli("report", "--data", "data", "--out", "r")
     one_line_error(status, err, "--data data: 2 castor-rig datasets (rig-a, rig-b); the report shows one of each kind")
     assert not (tmp_path / "r").exists()
+
+
+# ---------------------------------------------------------------- flags are never ignored
+@pytest.mark.parametrize("columns", [",,,", "", " , "])
+def test_columns_without_names_is_an_error(cli, columns):
+    status, out, err = cli("forces", "--columns", columns)
+    one_line_error(status, err, "--columns")
+    assert "no column names" in err and out == ""
+
+
+def test_a_column_named_twice_is_an_error(cli):
+    status, _, err = cli("forces", "--columns", "swivel,swivel")
+    one_line_error(status, err, "--columns: column 'swivel' is named twice")
+
+
+@pytest.mark.parametrize("flag", ["--rake", "--any-castor"])
+def test_design_profile_flags_without_a_profile_are_errors(cli, flag):
+    status, out, err = cli("design", flag)
+    one_line_error(status, err, f"{flag} designs for a use profile: give --profile")
+    assert out == ""
+
+
+def test_simulate_compare_uses_the_cant_given(cli):
+    _, out, _ = cli("simulate", "--compare", "--cant", "0.2", "--start", "moving", "--duration", "2s",
+                    "--format", "csv", check=0)
+    table = rows(out)
+    assert [r["run"] for r in table] == ["vertical axis", "cant 0.2000 rad"]
+    assert [float(r["cant"]) for r in table] == [0.0, 0.2]
+
+
+def test_a_sweep_too_large_is_refused_with_its_size(cli):
+    status, _, err = cli("forces", "--swivel=0:360:1e-4deg", "--cant=0:0.5:0.001")
+    one_line_error(status, err, "the sweep has 1.8e+09 states (501 cant x 3,600,001 swivel), about")
+    assert "at most 100,000,000 states" in err
+
+
+def test_a_sweep_of_gigabytes_warns_first(cli, monkeypatch):
+    import castorlab.constants
+
+    monkeypatch.setattr(castorlab.constants, "WARN_OUTPUT_BYTES", 10_000)
+    status, out, err = cli("forces", "--swivel=0:90:1deg", "--format", "csv")
+    assert status == 0 and "warning: this sweep writes about" in err and len(rows(out)) == 91

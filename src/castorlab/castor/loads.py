@@ -108,21 +108,27 @@ BLOCK = 16384
 
 
 def _solve(design, swivel, fn, fr) -> tuple[dict, np.ndarray]:
-    """Closed-form equilibrium for one block; vectors as (x, y, z) component tuples."""
+    """Closed-form equilibrium for one block; vectors as (x, y, z) component tuples.
+
+    Every load is proportional to F_n, so the equilibrium is solved per newton of
+    normal force and scaled at the end: intermediate products (|F_C|^2, ...) cannot
+    overflow, and a result is infinite only if the load itself exceeds the float range.
+    """
     g = geometry(design, swivel)
     arm = moment_arm(design, g)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         ratio = lateral_force_ratio(design, g, arm, fr)
     bad = undefined_mask(design, g, arm, ratio)
-    ft, fl, mt, fc, mv = contact_wrench(design, g, arm, fn, fr, np.where(bad, np.nan, ratio))
+    ft, fl, mt, fc, mv = contact_wrench(design, g, arm, 1.0, fr, np.where(bad, np.nan, ratio))
     axial = dot(fc, g.s)
-    out = dict(
-        lateral_force=ft, longitudinal_force=fl, normal_force=fn, rolling_resistance_moment=mt,
-        contact_force=fc, force_on_vehicle=fc, moment_on_vehicle=mv,
-        swivel_bending_moment=np.sqrt(dot(mv, mv)),
-        wheel_bearing_axial_load=axial,
-        wheel_bearing_radial_load=np.sqrt(np.maximum(dot(fc, fc) - axial * axial, 0.0)),
-        camber=np.where(bad, np.nan, np.arcsin(np.clip(g.sin_camber, -1.0, 1.0))))
+    radial = np.sqrt(np.maximum(dot(fc, fc) - axial * axial, 0.0))
+    with np.errstate(over="ignore", invalid="ignore"):
+        out = dict(
+            lateral_force=fn * ft, longitudinal_force=fn * fl, normal_force=fn, rolling_resistance_moment=fn * mt,
+            contact_force=tuple(fn * c for c in fc), force_on_vehicle=tuple(fn * c for c in fc),
+            moment_on_vehicle=tuple(fn * m for m in mv), swivel_bending_moment=fn * np.sqrt(dot(mv, mv)),
+            wheel_bearing_axial_load=fn * axial, wheel_bearing_radial_load=fn * radial,
+            camber=np.where(bad, np.nan, np.arcsin(np.clip(g.sin_camber, -1.0, 1.0))))
     return out, bad
 
 
@@ -193,6 +199,13 @@ def loads(castor: Castor, swivel, normal_force, rolling_resistance=0.0, *,
                     out[name][part][..., axis] = value[axis]
             else:
                 out[name][part] = value
+    finite = np.isfinite(out["lateral_force"]) & np.isfinite(out["swivel_bending_moment"]) \
+        & np.isfinite(out["wheel_bearing_radial_load"]) & np.isfinite(out["moment_on_vehicle"]).all(axis=-1)
+    overflow = ~undefined & ~finite
+    if overflow.any():
+        first = float(np.broadcast_to(fn, shape)[np.unravel_index(int(np.argmax(overflow)), shape)]) if shape else fn
+        raise ParameterError(f"loads: the loads at normal_force = {first:.6g} N exceed the float range (about "
+                             "1.8e308); the normal force is too large")
     if on_undefined == "raise" and undefined.any():
         raise UndefinedStateError(
             describe_undefined(castor, undefined, {"swivel": swivel, "normal_force": fn,

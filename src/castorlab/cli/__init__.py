@@ -25,9 +25,16 @@ COMMANDS = {
 
 
 class _Parser(argparse.ArgumentParser):
-    """ArgumentParser whose errors are one line and exit status 2."""
+    """ArgumentParser whose errors are one line and exit status 2; options are never abbreviated."""
+
+    def __init__(self, *args, **kwargs):
+        kwargs.setdefault("allow_abbrev", False)
+        super().__init__(*args, **kwargs)
 
     def error(self, message):
+        if "--output" in message:
+            message += " (the output option is spelled --out, or -o)"
+        message = " ".join(message.split())
         sys.stderr.write(f"{self.prog}: error: {message} (see {self.prog} --help)\n")
         raise SystemExit(2)
 
@@ -49,29 +56,73 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _one_line(text) -> str:
+    return " ".join(str(text).split())
+
+
+def _quiet_stdout() -> None:
+    """After a broken pipe: point standard output at /dev/null so that the final flush stays quiet."""
+    import os
+
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError, AttributeError):  # not a real file (e.g. captured in tests)
+        pass
+
+
 def main(argv: list[str] | None = None) -> int:
-    """Run the command line; returns the exit status."""
+    """Run the command line; returns the exit status.
+
+    Errors a user can cause print one line and return 2; Ctrl-C returns 130 and
+    SIGTERM 143, both after removing temporary files; a closed pipe on standard
+    output (``castorlab design | head``) ends quietly with 141.
+    """
     parser = build_parser()
     args = parser.parse_args(argv)
     if not getattr(args, "command", None):
         parser.print_help()
         return 2
     import importlib
+    import signal
+    import threading
 
     from castorlab.errors import CastorlabError
 
+    from ._files import Terminated
+
+    def terminate(signum, frame):
+        raise Terminated()
+
+    previous = None
+    if threading.current_thread() is threading.main_thread():
+        previous = signal.signal(signal.SIGTERM, terminate)
     try:
-        return importlib.import_module(args._module).run(args) or 0
+        status = importlib.import_module(args._module).run(args) or 0
+        sys.stdout.flush()   # a closed pipe shows here, not at interpreter exit
+        return status
     except CastorlabError as error:
-        sys.stderr.write(f"castorlab {args.command}: error: {error}\n")
+        sys.stderr.write(f"castorlab {args.command}: error: {_one_line(error)}\n")
+        return 2
+    except BrokenPipeError:
+        _quiet_stdout()
+        return 141
+    except MemoryError:
+        sys.stderr.write(f"castorlab {args.command}: error: out of memory; ask for a smaller sweep or run\n")
         return 2
     except OSError as error:
-        sys.stderr.write(f"castorlab {args.command}: error: {error.strerror or error}: "
+        sys.stderr.write(f"castorlab {args.command}: error: {_one_line(error.strerror or error)}: "
                          f"{getattr(error, 'filename', '') or ''}\n")
         return 2
     except KeyboardInterrupt:
         sys.stderr.write(f"castorlab {args.command}: interrupted\n")
         return 130
+    except Terminated:
+        sys.stderr.write(f"castorlab {args.command}: terminated\n")
+        return 143
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
 
 
 if __name__ == "__main__":  # pragma: no cover

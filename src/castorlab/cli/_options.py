@@ -53,10 +53,26 @@ def build_castor(args, sweep: bool):
     return castor.replace(**changes) if changes else castor
 
 
-def add_format_argument(parser, default="table") -> None:
+def add_format_argument(parser, default="table", out: bool = True) -> None:
     parser.add_argument("--format", choices=("table", "csv", "json"), default=default,
                         help=f"output format (default: {default})")
-    parser.add_argument("--output", "-o", metavar="FILE", help="write to FILE instead of standard output")
+    if out:
+        parser.add_argument("--out", "-o", metavar="FILE", help="write to FILE instead of standard output (written "
+                                                                "whole, never through a symbolic link)")
+
+
+def figure_bytes(figure, path, option: str, dpi: int) -> bytes:
+    """``figure`` rendered as the format of ``path``'s suffix (.png or .svg), for an atomic write."""
+    import io
+
+    from castorlab.errors import ParameterError
+
+    suffix = str(path).lower().rsplit(".", 1)[-1] if "." in str(path) else ""
+    if suffix not in ("png", "svg"):
+        raise ParameterError(f"{option} = {str(path)!r}: the picture is written as .png or .svg")
+    buffer = io.BytesIO()
+    figure.savefig(buffer, format=suffix, dpi=dpi)
+    return buffer.getvalue()
 
 
 def add_vehicle_arguments(parser) -> None:

@@ -4,27 +4,21 @@ from __future__ import annotations
 
 import json
 import math
-import os
 import sys
-import tempfile
 from contextlib import contextmanager
 
 
 @contextmanager
-def open_output(path):
-    """Standard output, or a file written atomically (nothing is left behind on error)."""
-    if not path:
+def open_output(path, option: str = "--out"):
+    """Standard output (``path`` None), or a file written atomically beside its target, with the user's
+    umask, never through a symbolic link; nothing is left behind on an error or interruption."""
+    if path is None:
         yield sys.stdout
         return
-    directory = os.path.dirname(os.path.abspath(path))
-    handle, temporary = tempfile.mkstemp(dir=directory, prefix=".castorlab-", suffix=".tmp")
-    try:
-        with os.fdopen(handle, "w", newline="") as stream:
-            yield stream
-        os.replace(temporary, path)
-    except BaseException:
-        os.unlink(temporary)
-        raise
+    from ._files import atomic_file
+
+    with atomic_file(path, option) as stream:
+        yield stream
 
 
 def _cell(value, digits: int | None) -> str:
@@ -71,7 +65,7 @@ class Writer:
             self.stream.write(",".join(self.columns) + "\n")
         else:
             head = {"meta": self.meta, "units": {c: self.units.get(c, "1") for c in self.columns}}
-            self.stream.write(json.dumps(head)[:-1] + ', "states": [')
+            self.stream.write(json.dumps(head, allow_nan=False, default=str)[:-1] + ', "states": [')
 
     def write(self, data: dict) -> None:
         """Write the rows of ``data`` (column name -> 1-D array of equal length)."""
@@ -86,7 +80,15 @@ class Writer:
             else:
                 record = {c: (None if isinstance(v, float) and math.isnan(v) else v)
                           for c, v in zip(self.columns, row)}
-                lines.append(("" if self.rows_written == 0 and not lines else ", ") + json.dumps(record))
+                try:
+                    text = json.dumps(record, allow_nan=False)
+                except ValueError:
+                    from castorlab.errors import ParameterError
+
+                    column = next(c for c, v in record.items() if isinstance(v, float) and math.isinf(v))
+                    raise ParameterError(f"column {column!r} holds an infinite value, which JSON cannot hold "
+                                         "(use --format csv)") from None
+                lines.append(("" if self.rows_written == 0 and not lines else ", ") + text)
         self.rows_written += len(lines)
         self.stream.write(("\n".join(lines) + "\n") if self.fmt != "json" else "".join(lines))
 
@@ -95,13 +97,13 @@ class Writer:
             self.stream.write("]}\n")
 
 
-def write_rows(path, fmt: str, rows: dict, units: dict, meta: dict | None = None) -> None:
+def write_rows(path, fmt: str, rows: dict, units: dict, meta: dict | None = None, option: str = "--out") -> None:
     """Write a small table of rows (column -> list of numbers or strings) to ``path`` or standard output."""
     import numpy as np
 
     data = {k: np.array(v, dtype=object if v and isinstance(v[0], str) else float) if isinstance(v, list)
             else np.asarray(v) for k, v in rows.items()}
-    with open_output(path) as stream:
+    with open_output(path, option) as stream:
         writer = Writer(stream, fmt, list(data), units, meta)
         writer.begin(data)
         writer.write(data)

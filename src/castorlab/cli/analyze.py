@@ -1,7 +1,9 @@
 """``castorlab analyze DIR``: analyze a castor-rig or wheelchair dataset (a folder with manifest.toml).
 
 Prints the per-trial table (or CSV/JSON) and the dataset-level results; with
-``--out`` also writes them as CSV files.
+``--out DIR`` also writes them as CSV files into a folder (written whole; a
+folder holding other files needs ``--force``, and the dataset's own files are
+never replaced).
 """
 
 from __future__ import annotations
@@ -11,8 +13,10 @@ from ._options import add_format_argument
 
 def add_arguments(parser) -> None:
     parser.add_argument("directory", metavar="DIR", help="dataset folder (holds manifest.toml)")
-    add_format_argument(parser)
-    parser.add_argument("--out", metavar="DIR", help="also write trials.csv and results.csv into DIR")
+    add_format_argument(parser, out=False)
+    parser.add_argument("--out", "-o", metavar="DIR", help="also write trials.csv and results.csv into the folder DIR")
+    parser.add_argument("--force", action="store_true",
+                        help="write into --out even if it holds other files (they are kept)")
 
 
 def _results(result) -> dict:
@@ -44,9 +48,14 @@ def run(args) -> int:
     from castorlab.trials.io import read_dataset
     from castorlab.trials.analysis import analyze
 
+    from ._files import OutputFolder
     from ._output import Writer, write_rows
 
     dataset = read_dataset(args.directory)
+    folder = None
+    if args.out is not None:
+        protect = [dataset.directory / "manifest.toml", *(t.path for t in dataset.trials)]
+        folder = OutputFolder(args.out, "--out", force=args.force, protect=protect)
     result = analyze(dataset)
     table = result.trials
     units = {"cant": "rad", "swivel": "rad", "nominal_normal_force": "N", "normal_force": "N",
@@ -58,19 +67,19 @@ def run(args) -> int:
         k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in results.items()}}
     for i, note in enumerate(dataset.notes):
         meta[f"note {i + 1}"] = note
-    write_rows(args.output, args.format, data, units, meta)
-    if args.out:
-        out = Path(args.out)
-        out.mkdir(parents=True, exist_ok=True)
-        with (out / "trials.csv").open("w") as stream:
-            writer = Writer(stream, "csv", list(data), units)
-            writer.begin()
-            writer.write(data)
-        with (out / "results.csv").open("w") as stream:
-            stream.write("quantity,value\n")
-            for key, value in results.items():
-                stream.write(f'"{key}","{value}"\n')
-        sys.stderr.write(f"wrote {out / 'trials.csv'} and {out / 'results.csv'}\n")
+    write_rows(None, args.format, data, units, meta)
+    if folder is not None:
+        with folder as out:
+            with (out / "trials.csv").open("w", newline="") as stream:
+                writer = Writer(stream, "csv", list(data), units)
+                writer.begin()
+                writer.write(data)
+            with (out / "results.csv").open("w", newline="") as stream:
+                stream.write("quantity,value\n")
+                for key, value in results.items():
+                    stream.write(f'"{key}","{value}"\n')
+        final = Path(args.out)
+        sys.stderr.write(f"wrote {final / 'trials.csv'} and {final / 'results.csv'}\n")
     for note in dataset.notes:
         sys.stderr.write(f"note: {note}\n")
     return 0

@@ -44,6 +44,18 @@ def run(args) -> int:
 
     from ._output import write_rows
 
+    from castorlab.errors import ParameterError
+
+    from ._files import check_file_target
+
+    for flag_, given in (("--rake", args.rake), ("--any-castor", args.any_castor)):
+        if given and not args.profile:
+            raise ParameterError(f"{flag_} designs for a use profile: give --profile default or --profile FILE.toml "
+                                 "(straight motion alone designs the cant of one castor)")
+    if args.out is not None:
+        check_file_target(args.out, "--out")
+    if args.chart is not None:
+        check_file_target(args.chart, "--chart")
     vehicle = load_vehicle(args)
     handle = vehicle.handle(args.handle)
     bounds = _bounds(args.bounds)
@@ -83,29 +95,31 @@ def run(args) -> int:
         rows["swivel"].append(float(state.swivel[..., castor]))
     units = {"weight": "1", "push_force": "N", "free_moment": "N m", "free_moment_vertical_axis": "N m",
              "swivel": "rad"}
-    write_rows(args.output, args.format, rows, units, meta)
-    if args.chart:
+    write_rows(args.out, args.format, rows, units, meta)
+    if args.chart is not None:
         _write_chart(args, vehicle, handle, castor, bounds, design_chart)
     return 0
 
 
 def _write_chart(args, vehicle, handle, castor, bounds, design_chart) -> None:
     import sys
-    from pathlib import Path
 
     import numpy as np
 
     from castorlab.errors import ParameterError
     from castorlab.report.plots import plot_design_chart
 
-    path = Path(args.chart)
+    from ._files import atomic_file, check_file_target, write_bytes
+    from ._options import figure_bytes
+
+    path = check_file_target(args.chart, "--chart")
     if path.suffix.lower() not in (".png", ".svg"):
         raise ParameterError(f"--chart = {args.chart!r}: the chart is written as .png or .svg")
+    table = check_file_target(path.with_suffix(".csv"), "--chart (its CSV)")
     chart = design_chart(vehicle, np.linspace(0.05, 0.6, 50), np.linspace(0.05, 0.5, 10), handle,
                          castor=castor, bounds=bounds)
-    plot_design_chart(chart).savefig(path, dpi=130)
-    table = path.with_suffix(".csv")
-    with table.open("w") as stream:
+    write_bytes(path, figure_bytes(plot_design_chart(chart), path, "--chart", 130), "--chart")
+    with atomic_file(table, "--chart (its CSV)") as stream:
         stream.write("load_fraction," + ",".join(f"offset_{o:.4f}m" for o in chart.offset) + "\n")
         for fraction, row in zip(chart.load_fraction, chart.cant):
             stream.write(f"{fraction!r}," + ",".join(repr(float(c)) for c in row) + "\n")

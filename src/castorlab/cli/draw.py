@@ -20,6 +20,10 @@ def run(args) -> int:
     from castorlab.errors import ParameterError
     from castorlab.units import parse_quantity
 
+    from ._files import check_file_target, write_bytes
+    from ._options import figure_bytes
+
+    check_file_target(args.out, "--out")
     if not args.out.lower().endswith((".png", ".svg")):
         raise ParameterError(f"--out = {args.out!r}: the picture is written as .png or .svg")
     from castorlab.report.plots import draw_castor
@@ -29,6 +33,6 @@ def run(args) -> int:
                          normal_force=parse_quantity(args.normal_force, "force", "--normal-force"),
                          rolling_resistance=parse_quantity(args.rolling_resistance, "dimensionless",
                                                            "--rolling-resistance"))
-    figure.savefig(args.out, dpi=150)
+    write_bytes(args.out, figure_bytes(figure, args.out, "--out", 150), "--out")
     print(f"wrote {args.out}")
     return 0

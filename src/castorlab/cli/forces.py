@@ -68,8 +68,13 @@ def _columns(args, values) -> list[str]:
     from castorlab.errors import ParameterError
 
     available = list(values) + list(OUTPUTS) + (["undefined"] if args.on_undefined == "nan" else [])
-    if args.columns:
+    if args.columns is not None:
         chosen = [c.strip() for c in args.columns.split(",") if c.strip()]
+        if not chosen:
+            raise ParameterError(f"--columns {args.columns!r}: no column names; available: {', '.join(available)}")
+        repeated = [c for i, c in enumerate(chosen) if c in chosen[:i]]
+        if repeated:
+            raise ParameterError(f"--columns: column {repeated[0]!r} is named twice")
         unknown = [c for c in chosen if c not in available]
         if unknown:
             raise ParameterError(f"--columns: unknown column {unknown[0]!r}; available: {', '.join(available)}")
@@ -78,6 +83,31 @@ def _columns(args, values) -> list[str]:
         return available
     varying = [name for name, (array, _unit) in values.items() if array.size > 1] or ["swivel", "normal_force"]
     return varying + TABLE_OUTPUTS + (["undefined"] if args.on_undefined == "nan" else [])
+
+
+#: rough bytes per written cell, by format (for the size estimate)
+_CELL_BYTES = {"csv": 13, "table": 14, "json": 20}
+
+
+def _check_sweep(sizes, values, columns, fmt) -> int:
+    """The number of states; refuse a sweep above MAX_SWEEP_STATES, warn before writing more than a few GB."""
+    import math
+    import sys
+
+    from castorlab.constants import MAX_SWEEP_STATES, WARN_OUTPUT_BYTES
+    from castorlab.errors import ParameterError
+
+    total = math.prod(sizes)
+    per_row = sum(_CELL_BYTES[fmt] + (len(c) + 4 if fmt == "json" else 0) for c in columns)
+    size = total * per_row
+    if total > MAX_SWEEP_STATES:
+        shown = " x ".join(f"{n:,} {name}" for (name, _v), n in zip(values.items(), sizes) if n > 1)
+        raise ParameterError(f"the sweep has {total:.3g} states ({shown}), about {size / 1e9:.3g} GB of {fmt}; at "
+                             f"most {MAX_SWEEP_STATES:,} states are swept in one run (use larger steps or split it)")
+    if size > WARN_OUTPUT_BYTES:
+        sys.stderr.write(f"castorlab forces: warning: this sweep writes about {size / 1e9:.3g} GB ({total:,} rows of "
+                         f"{len(columns)} columns); --columns writes fewer\n")
+    return total
 
 
 def compute_chunk(values: dict, index, on_undefined: str) -> dict:
@@ -104,17 +134,21 @@ def run(args) -> int:
     from ._output import Writer, open_output
     from ._progress import Progress
 
+    from ._files import check_file_target
+
+    if args.out is not None:
+        check_file_target(args.out, "--out")
     castor, values = _inputs(args)
     columns = _columns(args, values)
     sizes = [array.size for array, _unit in values.values()]
-    total = int(np.prod(sizes))
+    total = _check_sweep(sizes, values, columns, args.format)
     units = {name: unit for name, (_array, unit) in values.items()} | OUTPUTS | {"undefined": ""}
     fixed = {name: f"{array[0]:.6g} {unit}".replace(" 1", "") for name, (array, unit) in values.items()
              if array.size == 1}
     meta = {"castor": castor.name or "custom", "fixed": ", ".join(f"{k}={v}" for k, v in fixed.items())}
     progress = Progress(total, "castorlab forces")
     first = compute_chunk(values, np.unravel_index(np.arange(min(CHUNK, total)), sizes), args.on_undefined)
-    with open_output(args.output) as stream:
+    with open_output(args.out, "--out") as stream:
         writer = Writer(stream, args.format, columns, units, meta)
         writer.begin()
         for start in range(0, total, CHUNK):

@@ -18,8 +18,11 @@ def add_arguments(parser) -> None:
                         help="vehicle preset or file (default proof-of-concept-3-wheel)")
     parser.add_argument("--handle", default="side-bar", metavar="NAME", help="side push handle (default side-bar)")
     parser.add_argument("--data", metavar="DIR", help="dataset folder, or a folder of dataset folders")
-    parser.add_argument("--out", default="castorlab-report", metavar="DIR",
-                        help="output folder (default ./castorlab-report)")
+    parser.add_argument("--out", "-o", default="castorlab-report", metavar="DIR",
+                        help="output folder (default ./castorlab-report), written whole: built beside it and moved "
+                             "into place when complete")
+    parser.add_argument("--force", action="store_true",
+                        help="write into --out even if it holds files castorlab did not write (they are kept)")
 
 
 def run(args) -> int:
@@ -27,8 +30,12 @@ def run(args) -> int:
     import sys
     import time
 
+    from pathlib import Path
+
     from castorlab.castor.design import PRESETS, Castor
     from castorlab.report.data import report_data, write_report
+
+    from ._files import OutputFolder
 
     started = time.perf_counter()
 
@@ -41,8 +48,11 @@ def run(args) -> int:
     vehicle = load_vehicle(args)
     if args.data is not None:
         _one_dataset_of_each_kind(args.data)
+    folder = OutputFolder(args.out, "--out", force=args.force)   # refuses a bad target before the work
     data = report_data(castor, vehicle, args.data, handle=args.handle, say=say)
-    path = write_report(data, args.out, say=say)
+    with folder as temporary:
+        written = write_report(data, temporary, say=say)
+    path = Path(args.out) / written.name
     say(f"wrote {path} ({len(data.summary)} summary rows)")
     print(path)
     return 0

@@ -15,7 +15,7 @@ def add_arguments(parser) -> None:
     parser.add_argument("--cant", metavar="X", help="cant of the chosen castor (rad or e.g. 6deg; default: as in the "
                                                     "vehicle)")
     parser.add_argument("--compare", action="store_true",
-                        help="run a vertical axis and the cant designed for straight motion side by side")
+                        help="run a vertical axis and the cant designed for straight motion (or --cant) side by side")
     parser.add_argument("--duration", default="60s", metavar="T", help="simulated time (default 60s)")
     parser.add_argument("--push", choices=("speed", "constant"), default="speed",
                         help="hold a speed (default) or push with a constant force")
@@ -49,6 +49,11 @@ def run(args) -> int:
 
     from ._output import write_rows
 
+    from ._files import check_file_target
+
+    for option, value in (("--out", args.out), ("--trajectory", args.trajectory), ("--plot", args.plot)):
+        if value is not None:
+            check_file_target(value, option)
     vehicle = load_vehicle(args)
     if not 0 <= args.castor < len(vehicle.castors):
         raise ParameterError(f"--castor {args.castor}: this vehicle has castors 0 to {len(vehicle.castors) - 1}")
@@ -60,11 +65,16 @@ def run(args) -> int:
     cross = parse_quantity(args.cross_slope, "angle", "--cross-slope")
     runs = {}
     if args.compare:
-        designed = float(zero_moment_cant(vehicle, args.handle, castor=args.castor).cant)
-        if not np.isfinite(designed):
-            raise ParameterError("--compare: no cant within (-0.5, 0.5) rad zeroes the free moment at this handle")
         runs["vertical axis"] = vehicle.with_castor(args.castor, cant=0.0, rake=0.0)
-        runs[f"cant {designed:.4f} rad (designed)"] = vehicle.with_castor(args.castor, cant=designed)
+        if args.cant is not None:   # compare the vertical axis with the cant asked for
+            cant = parse_quantity(args.cant, "angle", "--cant")
+            runs[f"cant {cant:.4f} rad"] = vehicle.with_castor(args.castor, cant=cant)
+        else:
+            designed = float(zero_moment_cant(vehicle, args.handle, castor=args.castor).cant)
+            if not np.isfinite(designed):
+                raise ParameterError("--compare: no cant within (-0.5, 0.5) rad zeroes the free moment at this "
+                                     "handle; give one with --cant")
+            runs[f"cant {designed:.4f} rad (designed)"] = vehicle.with_castor(args.castor, cant=designed)
     else:
         chosen = vehicle if args.cant is None else vehicle.with_castor(
             args.castor, cant=parse_quantity(args.cant, "angle", "--cant"))
@@ -101,12 +111,16 @@ def run(args) -> int:
              "heading_change": "rad", "lateral_offset": "m", "final_speed": "m/s"}
     meta = {"vehicle": vehicle.name or args.vehicle, "handle": args.handle, "push": args.push,
             "start": args.start, "duration": f"{duration:g} s"}
-    write_rows(args.output, args.format, summary, units, meta)
+    write_rows(args.out, args.format, summary, units, meta)
     if args.trajectory:
         _write_trajectories(args.trajectory, trajectories)
     if args.plot:
         from castorlab.report.plots import plot_trajectories
-        plot_trajectories(trajectories).savefig(args.plot, dpi=130)
+
+        from ._files import write_bytes
+        from ._options import figure_bytes
+
+        write_bytes(args.plot, figure_bytes(plot_trajectories(trajectories), args.plot, "--plot", 130), "--plot")
         sys.stderr.write(f"wrote {args.plot}\n")
     return 0
 
@@ -122,7 +136,7 @@ def _write_trajectories(path, trajectories) -> None:
     columns = ["run", *first.columns()]
     units = {"time": "s", "x": "m", "y": "m", "heading": "rad", "speed": "m/s", "yaw_rate": "rad/s",
              "push_force": "N", "free_moment": "N m", "rear_lateral_force": "N"}
-    with open_output(path) as stream:
+    with open_output(path, "--trajectory") as stream:
         writer = Writer(stream, "csv", columns, units)
         writer.begin()
         for label, run in trajectories.items():

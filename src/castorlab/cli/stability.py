@@ -47,5 +47,5 @@ def run(args) -> int:
     units = {"cant": "rad", "speed": "m/s", "max_real_part": "1/s"}
     meta = {"vehicle": vehicle.name or args.vehicle, "handle": args.handle,
             "model": "linearized about straight running, caregiver holds the speed, no heading feedback"}
-    write_rows(args.output, args.format, rows, units, meta)
+    write_rows(args.out, args.format, rows, units, meta)
     return 0
