@@ -7,7 +7,8 @@ that the docs, the tests and the code agree on the limits.
 from __future__ import annotations
 
 __all__ = ["GRAVITY", "FLAT_WHEEL_TOL", "MOMENT_ARM_TOL", "MAX_LATERAL_FORCE_RATIO", "MAX_RANGE_SIZE", "MAX_STATES",
-           "MAX_SWEEP_STATES", "WARN_OUTPUT_BYTES", "MEASURED_LIMITS"]
+           "MAX_SWEEP_STATES", "WARN_OUTPUT_BYTES", "MAX_SPEED", "MAX_DURATION", "MAX_SAMPLE_RATE",
+           "MAX_CAREGIVER_GAIN", "SIMULATION_METHODS", "MEASURED_LIMITS"]
 
 #: m/s^2: standard gravity, ample for rehabilitation engineering
 GRAVITY = 9.81
@@ -37,6 +38,21 @@ MAX_STATES = 20_000_000
 MAX_SWEEP_STATES = 100_000_000
 #: bytes of output above which ``castorlab forces`` warns before it starts writing
 WARN_OUTPUT_BYTES = 2_000_000_000
+
+# ---------------------------------------------------------------------- vehicle and simulation limits
+#: m/s: fastest maneuver (360 km/h, far beyond any castor vehicle; beyond it the centripetal terms
+#: overflow long before the physics means anything)
+MAX_SPEED = 100.0
+#: s: longest simulated run (an hour of pushing takes seconds to a minute and about 200 MB)
+MAX_DURATION = 3600.0
+#: Hz: densest output sampling of a simulation (the fastest castor mode relaxes in about 0.02 s)
+MAX_SAMPLE_RATE = 1000.0
+#: N m/rad, N m s/rad, N s/m: largest caregiver feedback gain (heading, heading damping, speed).
+#: A person twisting 100 N m per 0.01 rad is beyond any caregiver, and stiffer gains make the
+#: integration crawl (1e6 takes minutes per simulated minute, 1e12 never ends).
+MAX_CAREGIVER_GAIN = 1e4
+#: the solve_ivp methods :func:`castorlab.vehicle.simulate.simulate` accepts
+SIMULATION_METHODS = ("LSODA", "RK45", "RK23", "DOP853", "Radau", "BDF")
 
 # ---------------------------------------------------------------------- plausibility of measured data
 #: largest magnitude a measured value may have, by unit kind (SI); beyond it a dataset value is an

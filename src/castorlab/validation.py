@@ -14,7 +14,8 @@ import numpy as np
 
 from .errors import ParameterError, ParameterTypeError
 
-__all__ = ["check_array", "reject_unknown", "broadcast_shapes", "check_size"]
+__all__ = ["check_array", "reject_unknown", "broadcast_shapes", "check_size", "check_instance", "check_at_most",
+           "check_simulation", "check_caregiver"]
 
 #: check -> (what is allowed, with {quantity} and {unit} filled in from the unit kind)
 _ALLOWED = {
@@ -162,6 +163,104 @@ def check_size(what: str, shape: tuple[int, ...], limit: int | None = None) -> i
         raise ParameterError(f"{what}: {count:.3g} states requested (shape {shape}); at most {limit:,} are "
                              "computed in one call (split the request into blocks)")
     return count
+
+
+def check_instance(name: str, value, kind: type):
+    """``value`` if it is a ``kind``, else a :class:`ParameterTypeError` naming ``name``.
+
+    Parameters
+    ----------
+    name : str
+        Parameter name.
+    value : object
+        The argument.
+    kind : type
+        The expected class.
+
+    Returns
+    -------
+    object
+        ``value``.
+    """
+    if not isinstance(value, kind):
+        raise ParameterTypeError(f"{name}: expected a {kind.__name__}, got {type(value).__name__} {_short(value)}")
+    return value
+
+
+def check_at_most(name: str, value, limit: float, kind: str | None = None, check: str = "nonnegative",
+                  unit: str | None = None):
+    """:func:`check_array` and ``|value| <= limit`` (a documented limit of :mod:`castorlab.constants`).
+
+    Parameters
+    ----------
+    name : str
+        Parameter name.
+    value : array_like
+        The value.
+    limit : float
+        Largest allowed magnitude.
+    kind : str, optional
+        Unit kind for the message.
+    check : str, optional
+        The range check of :func:`check_array` (default ``'nonnegative'``).
+    unit : str, optional
+        The unit shown in the message when ``kind`` has none (e.g. ``'N m/rad'``).
+
+    Returns
+    -------
+    float or numpy.ndarray
+        As :func:`check_array`.
+    """
+    from .units import _SI_SYMBOL
+
+    checked = check_array(name, value, check, kind)
+    if np.any(np.abs(checked) > limit):
+        unit = unit or (_SI_SYMBOL.get(kind, "") if kind else "")
+        unit = "" if unit in ("", "1") else f" {unit}"
+        offending = float(np.max(np.abs(checked)))
+        raise ParameterError(f"{name} = {offending:g}{unit} is beyond the limit of {limit:g}{unit} "
+                             "(castorlab.constants, docs/limits.md)")
+    return checked
+
+
+def check_simulation(duration, sample_rate, method: str = "LSODA") -> tuple[float, float]:
+    """Check the size of a simulation before it starts: duration, sample rate and solver method.
+
+    Parameters
+    ----------
+    duration : float, s
+        Simulated time, ``0 < duration <= MAX_DURATION``.
+    sample_rate : float, Hz
+        Output samples per second, ``0 < sample_rate <= MAX_SAMPLE_RATE``.
+    method : str
+        One of :data:`~castorlab.constants.SIMULATION_METHODS`.
+
+    Returns
+    -------
+    (float, float)
+        Duration and sample rate.
+    """
+    from .constants import MAX_DURATION, MAX_SAMPLE_RATE, SIMULATION_METHODS
+
+    duration = float(check_at_most("duration", duration, MAX_DURATION, "time", "positive"))
+    sample_rate = float(check_at_most("sample_rate", sample_rate, MAX_SAMPLE_RATE, "frequency", "positive"))
+    if not isinstance(method, str) or method not in SIMULATION_METHODS:
+        raise ParameterError(f"method = {method!r} is not allowed; use one of {', '.join(SIMULATION_METHODS)}")
+    return duration, sample_rate
+
+
+def check_caregiver(caregiver) -> None:
+    """The caregiver's feedback gains within :data:`~castorlab.constants.MAX_CAREGIVER_GAIN`.
+
+    Parameters
+    ----------
+    caregiver : Caregiver
+        From :mod:`castorlab.vehicle.simulate`.
+    """
+    from .constants import MAX_CAREGIVER_GAIN
+
+    for name, unit in (("heading_gain", "N m/rad"), ("heading_damping", "N m s/rad"), ("speed_gain", "N s/m")):
+        check_at_most(name, getattr(caregiver, name), MAX_CAREGIVER_GAIN, unit=unit)
 
 
 def reject_unknown(table: dict, allowed, source: str, error=ParameterError) -> None:

@@ -119,3 +119,18 @@ def test_a_sweep_of_gigabytes_warns_first(cli, monkeypatch):
     monkeypatch.setattr(castorlab.constants, "WARN_OUTPUT_BYTES", 10_000)
     status, out, err = cli("forces", "--swivel=0:90:1deg", "--format", "csv")
     assert status == 0 and "warning: this sweep writes about" in err and len(rows(out)) == 91
+
+
+# ---------------------------------------------------------------- simulation size limits at the command line
+@pytest.mark.parametrize("args, message", [
+    (["--duration=1e9s"], "--duration = 1e+09 s is beyond the limit of 3600 s"),
+    (["--duration=1e6s"], "--duration = 1e+06 s is beyond the limit of 3600 s"),
+    (["--heading-gain=1e12"], "--heading-gain = 1e+12 N m/rad is beyond the limit of 10000 N m/rad"),
+    (["--heading-damping=1e7"], "--heading-damping = 1e+07 N m s/rad is beyond the limit"),
+    (["--speed=1e300"], "--speed = 1e+300 m/s is beyond the limit of 100 m/s"),
+    (["--duration=0s"], "--duration = 0.0 is not allowed; --duration must be a finite time > 0 s"),
+])
+def test_simulate_refuses_runs_beyond_the_limits(cli, args, message):
+    status, out, err = cli("simulate", *args)
+    one_line_error(status, err, message)
+    assert out == ""

@@ -59,8 +59,16 @@ def run(args) -> int:
         raise ParameterError(f"--castor {args.castor}: this vehicle has castors 0 to {len(vehicle.castors) - 1}")
     if args.plot and not args.plot.lower().endswith((".png", ".svg")):
         raise ParameterError(f"--plot = {args.plot!r}: the plot is written as .png or .svg")
-    speed = parse_quantity(args.speed, "speed", "--speed")
-    duration = parse_quantity(args.duration, "time", "--duration")
+    from castorlab.constants import MAX_CAREGIVER_GAIN, MAX_DURATION, MAX_SPEED
+    from castorlab.validation import check_at_most
+
+    speed = check_at_most("--speed", parse_quantity(args.speed, "speed", "--speed"), MAX_SPEED, "speed")
+    duration = check_at_most("--duration", parse_quantity(args.duration, "time", "--duration"), MAX_DURATION,
+                             "time", "positive")
+    gains = {name: check_at_most(flag_, parse_quantity(text, "dimensionless", flag_), MAX_CAREGIVER_GAIN, unit=unit)
+             for name, flag_, text, unit in (("heading_gain", "--heading-gain", args.heading_gain, "N m/rad"),
+                                             ("heading_damping", "--heading-damping", args.heading_damping,
+                                              "N m s/rad"))}
     grade = parse_quantity(args.grade, "angle", "--grade")
     cross = parse_quantity(args.cross_slope, "angle", "--cross-slope")
     runs = {}
@@ -89,9 +97,7 @@ def run(args) -> int:
                                        args.handle).push_force)
         caregiver = Caregiver(handle=args.handle, push=args.push, speed=speed,
                               force=parse_quantity(force, "force", "--force") if force is not None else 5.0,
-                              heading_gain=parse_quantity(args.heading_gain, "dimensionless", "--heading-gain"),
-                              heading_damping=parse_quantity(args.heading_damping, "dimensionless",
-                                                             "--heading-damping"))
+                              **gains)
         moving = args.start == "moving"
         started = time.perf_counter()
         sys.stderr.write(f"castorlab simulate: {label}, {duration:g} s ... ")

@@ -12,12 +12,14 @@ several castor load fractions.
 
 from __future__ import annotations
 
+import numbers
 from dataclasses import dataclass, replace
 
 import numpy as np
 
 from .._results import ResultMixin
 from ..errors import ParameterError, UndefinedStateError
+from ..validation import check_instance
 from .model import Handle, Vehicle
 from .steady import STRAIGHT, Maneuver, steady_state
 
@@ -67,12 +69,17 @@ class CantDesign(ResultMixin):
 
 
 def _check_castor(vehicle: Vehicle, castor) -> int:
-    if not isinstance(castor, (int, np.integer)) or not 0 <= castor < len(vehicle.castors):
+    check_instance("vehicle", vehicle, Vehicle)
+    if isinstance(castor, (bool, np.bool_)) or not isinstance(castor, (int, np.integer)) \
+            or not 0 <= castor < len(vehicle.castors):
         raise ParameterError(f"castor = {castor!r} is not allowed; use an index from 0 to {len(vehicle.castors) - 1}")
     return int(castor)
 
 
 def _check_bounds(bounds, name="bounds"):
+    if isinstance(bounds, (str, bytes)) or not hasattr(bounds, "__len__") or len(bounds) != 2 \
+            or any(isinstance(b, (bool, np.bool_)) or not isinstance(b, numbers.Real) for b in bounds):
+        raise ParameterError(f"{name} = {bounds!r} is not allowed; use (low, high) with -pi/2 < low < high < pi/2")
     low, high = (float(b) for b in bounds)
     if not (-np.pi / 2 < low < high < np.pi / 2):
         raise ParameterError(f"{name} = {bounds!r} is not allowed; use (low, high) with -pi/2 < low < high < pi/2")

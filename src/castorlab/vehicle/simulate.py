@@ -41,7 +41,7 @@ from ..castor.design import DESIGN_NAMES
 from ..castor.geometry import contact_wrench, geometry, moment_arm
 from ..constants import GRAVITY
 from ..errors import ParameterError
-from ..validation import check_array
+from ..validation import check_array, check_caregiver, check_instance, check_simulation
 from .model import Vehicle, affine_coefficients
 from .steady import Maneuver, steady_state
 
@@ -314,8 +314,10 @@ def simulate(vehicle: Vehicle, caregiver: Caregiver = Caregiver(), duration: flo
     """
     from scipy.integrate import solve_ivp
 
-    duration = float(check_array("duration", duration, "positive"))
-    sample_rate = float(check_array("sample_rate", sample_rate, "positive"))
+    # issue 8 guards (limits in castorlab.constants, docs/limits.md)
+    check_instance("vehicle", vehicle, Vehicle), check_instance("caregiver", caregiver, Caregiver)
+    duration, sample_rate = check_simulation(duration, sample_rate, method)
+    check_caregiver(caregiver)
     model = _Model(vehicle, caregiver, float(check_array("grade", grade, "angle")),
                    float(check_array("cross_slope", cross_slope, "angle")))
     start = model.initial_state(float(check_array("initial_speed", initial_speed, "nonnegative")))

@@ -12,7 +12,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._results import ResultMixin
-from ..validation import check_array
+from ..errors import ParameterError
+from ..validation import check_array, check_instance
 from .model import Vehicle
 from .simulate import Caregiver, _Model
 from .steady import Maneuver, steady_state
@@ -78,6 +79,7 @@ def linearize(vehicle: Vehicle, caregiver: Caregiver = Caregiver(), speed: float
     """
     from dataclasses import replace
 
+    check_instance("vehicle", vehicle, Vehicle), check_instance("caregiver", caregiver, Caregiver)
     speed = float(check_array("speed", speed, "positive"))
     care = replace(caregiver, push="speed", speed=speed, ramp_time=0.0)
     steady = steady_state(vehicle, Maneuver(speed=speed), vehicle.handle(care.handle),
@@ -146,6 +148,9 @@ def stability_map(vehicle: Vehicle, speeds, cants, *, castor: int = 0,
     """
     speeds = np.atleast_1d(check_array("speeds", speeds, "positive"))
     cants = np.atleast_1d(check_array("cants", cants, "angle"))
+    for name, values in (("speeds", speeds), ("cants", cants)):   # issue 8 guard
+        if values.size == 0 or values.ndim != 1:
+            raise ParameterError(f"{name}: give a 1-D list of one or more values, got shape {values.shape}")
     values = np.array([[linearize(vehicle.with_castor(castor, cant=float(c)), caregiver, float(v)).eigenvalues
                         for v in speeds] for c in cants])
     return StabilityMap(speed=speeds, cant=cants, eigenvalues=values, max_real=values.real.max(axis=-1))

@@ -29,9 +29,9 @@ from .._results import ResultMixin
 from ..castor.geometry import geometry
 from ..castor.loads import Loads, loads
 from ..castor.swivel import steady_swivel
-from ..constants import GRAVITY
+from ..constants import GRAVITY, MAX_SPEED
 from ..errors import ParameterError, UndefinedStateError
-from ..validation import check_array, reject_unknown
+from ..validation import check_array, check_at_most, check_instance, reject_unknown
 from .model import Vehicle, normal_forces
 
 __all__ = ["Maneuver", "SteadyState", "steady_state", "gravity_vector", "STRAIGHT", "DEFAULT_PROFILE", "read_profile"]
@@ -76,7 +76,7 @@ class Maneuver:
         object.__setattr__(self, "turn_radius", radius)
         if self.direction not in ("forward", "backward"):
             raise ParameterError(f"direction = {self.direction!r} is not allowed; use 'forward' or 'backward'")
-        object.__setattr__(self, "speed", check_array("speed", self.speed, "nonnegative"))
+        object.__setattr__(self, "speed", check_at_most("speed", self.speed, MAX_SPEED, "speed"))
         object.__setattr__(self, "grade", check_array("grade", self.grade, "angle"))
         object.__setattr__(self, "cross_slope", check_array("cross_slope", self.cross_slope, "angle"))
         object.__setattr__(self, "weight", check_array("weight", self.weight, "nonnegative"))
@@ -186,6 +186,7 @@ def steady_state(vehicle: Vehicle, maneuver: Maneuver = STRAIGHT, handle="side-b
     UndefinedStateError
         A wheel lifts off (negative normal force) or a castor has no steady orientation.
     """
+    check_instance("vehicle", vehicle, Vehicle), check_instance("maneuver", maneuver, Maneuver)
     handle = vehicle.handle(handle)
     alpha = check_array("push_direction", push_direction)
     if np.any(np.abs(np.cos(alpha)) < 1e-9):
