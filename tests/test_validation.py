@@ -1,11 +1,13 @@
 """Issue 8: every error names the parameter, the value and what is allowed, in the right unit."""
 
+import re
+
 import numpy as np
 import pytest
 
 from castorlab import Castor, cosine_difference
 from castorlab.constants import MAX_STATES
-from castorlab.errors import ParameterError, ParameterTypeError
+from castorlab.errors import CastorlabError, ParameterError, ParameterTypeError
 from castorlab import validation
 from castorlab.validation import check_array
 from castorlab.vehicle.model import CastorMount, Handle, RearAxle, Vehicle
@@ -87,6 +89,7 @@ def test_integers_too_large_for_a_float_are_parameter_errors_for_every_field(fie
      "handles[0]: expected a Handle"),
     (lambda: Vehicle.preset("proof-of-concept-3-wheel").replace(rear_axle=5), "rear_axle: expected a RearAxle"),
     (lambda: Handle(5, 0.0, 0.0), "handle name: expected a string"),
+    (lambda: Vehicle.preset("conventional-4-wheel").with_castor(True, cant=0.1), "castor index: expected an integer"),
     (lambda: Castor().steady_swivel(0.4, 0.0, turn_radius=2j), "turn_radius: expected a real number"),
     (lambda: Castor().steady_swivel(0.4, 0.0, direction=True), "direction: expected a number, got the boolean"),
     (lambda: __import__("castorlab").loads(5, 0.0, 60.0), "castor: expected a Castor, got int"),
@@ -99,10 +102,23 @@ def test_wrong_types_are_type_errors(make, message):
 def test_a_huge_track_width_is_blamed_not_the_normal_force():
     from castorlab.vehicle.steady import steady_state
 
-    chair = Vehicle.preset("proof-of-concept-3-wheel").replace(rear_axle=RearAxle(track_width=1e300))
-    with pytest.raises(ParameterError, match="wheel layout") as info:
+    with pytest.raises(ParameterError, match=r"track_width = 1e\+300 m is beyond the limit of 1000 m"):
+        RearAxle(track_width=1e300)
+    # a layout that overflows anyway (a castor wheel of 1e200 m) is blamed on the layout
+    chair = Vehicle.preset("proof-of-concept-3-wheel").with_castor(0, wheel_radius=1e200, cant=0.3)
+    with pytest.raises(CastorlabError) as info:
         steady_state(chair)
     assert "normal_force" not in str(info.value)
+
+
+@pytest.mark.parametrize("field, value, message", [
+    ("mass", 1e308, "mass = 1e+308 kg is beyond the limit of 1e+06 kg"),
+    ("yaw_inertia", 1e300, "yaw_inertia = 1e+300 kg m^2 is beyond the limit"),
+    ("center_of_mass", (1e200, 0.0, 0.4), "center_of_mass x = 1e+200 m is beyond the limit"),
+])
+def test_vehicle_sizes_have_a_documented_limit(field, value, message):
+    with pytest.raises(ParameterError, match=re.escape(message)):
+        Vehicle.preset("proof-of-concept-3-wheel").replace(**{field: value})
 
 
 def test_a_small_vehicle_is_not_on_one_line():

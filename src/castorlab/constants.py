@@ -7,7 +7,8 @@ that the docs, the tests and the code agree on the limits.
 from __future__ import annotations
 
 __all__ = ["GRAVITY", "FLAT_WHEEL_TOL", "MOMENT_ARM_TOL", "MAX_LATERAL_FORCE_RATIO", "MAX_RANGE_SIZE", "MAX_STATES",
-           "MAX_SWEEP_STATES", "WARN_OUTPUT_BYTES", "MAX_SPEED", "MAX_DURATION", "MAX_SAMPLE_RATE",
+           "MAX_SWEEP_STATES", "WARN_OUTPUT_BYTES", "MAX_SPEED", "MAX_VEHICLE_MASS", "MAX_VEHICLE_SIZE",
+           "MAX_DURATION", "MAX_SAMPLE_RATE",
            "MAX_CAREGIVER_GAIN", "SIMULATION_METHODS", "MEASURED_LIMITS"]
 
 #: m/s^2: standard gravity, ample for rehabilitation engineering
@@ -40,6 +41,11 @@ MAX_SWEEP_STATES = 100_000_000
 WARN_OUTPUT_BYTES = 2_000_000_000
 
 # ---------------------------------------------------------------------- vehicle and simulation limits
+#: kg: heaviest vehicle (a thousand tonnes; beyond it the weight overflows products of the balance)
+MAX_VEHICLE_MASS = 1e6
+#: m: largest vehicle dimension (track width, positions of castors, handles and the center of
+#: mass); the yaw inertia may be at most MAX_VEHICLE_MASS * MAX_VEHICLE_SIZE**2
+MAX_VEHICLE_SIZE = 1e3
 #: m/s: fastest maneuver (360 km/h, far beyond any castor vehicle; beyond it the centripetal terms
 #: overflow long before the physics means anything)
 MAX_SPEED = 100.0

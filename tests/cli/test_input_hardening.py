@@ -134,3 +134,9 @@ def test_simulate_refuses_runs_beyond_the_limits(cli, args, message):
     status, out, err = cli("simulate", *args)
     one_line_error(status, err, message)
     assert out == ""
+
+
+def test_draw_refuses_a_normal_force_beyond_the_plausible(cli):
+    """Found by the fuzz suite: the picture's arrow norm overflowed at 1e308 N."""
+    status, _, err = cli("draw", "--normal-force=1e308")
+    one_line_error(status, err, "--normal-force = 1e+308 N is beyond the limit of 1e+06 N")

@@ -132,3 +132,26 @@ def test_a_steady_start_near_the_end_is_an_error_not_nan(tmp_path):
                                                      'steady_start = "29.2s"', 1))
     with pytest.raises(DataError, match="control-1.csv: the steady part .* holds fewer than two 1-s windows"):
         analyze(read_dataset(tmp_path / "w"))
+
+
+def test_a_sample_no_castor_can_produce_is_an_error(tmp_path):
+    """Found by the fuzz suite: a normal-force cell of 1e-300 made F_t / F_n overflow into the means."""
+    import re
+    import shutil
+    from pathlib import Path
+
+    from castorlab.errors import DataError
+    from castorlab.trials.analysis import analyze
+    from castorlab.trials.io import read_dataset
+
+    source = Path(__file__).resolve().parents[2] / "examples" / "data" / "rig"
+    shutil.copytree(source, tmp_path / "rig")
+    trial = sorted((tmp_path / "rig" / "trials").glob("*.csv"))[0]
+    lines = trial.read_text().splitlines()
+    cells = lines[300].split(",")
+    cells[3] = "1e-300"   # Fz: the sensor's vertical axis is the vehicle's
+    lines[300] = ",".join(cells)
+    trial.write_text("\n".join(lines) + "\n")
+    with pytest.raises(DataError, match=rf"{re.escape(trial.name)}: data row 300 \(file line 301\): the lateral force is .* times "
+                                        r"the normal force, beyond the physical limit 10"):
+        analyze(read_dataset(tmp_path / "rig"))

@@ -281,3 +281,10 @@ def test_parquet_problems_are_data_errors(tmp_path):
     pq.write_table(pa.table(columns), tmp_path / "text.parquet")
     with pytest.raises(DataError, match=r"text.parquet: column 'Fy \[N\]' holds string, not numbers"):
         read_table(tmp_path / "text.parquet", RIG_SCHEMA)
+
+
+def test_a_kind_that_is_not_a_string_is_an_error(rig):
+    """Found by the fuzz suite: kind = [..] raised TypeError (unhashable list)."""
+    _edit_manifest(rig, 'kind = "castor-rig"', 'kind = ["castor-rig"]')
+    with pytest.raises(DataError, match=r"\[dataset\] kind = \['castor-rig'\]; use 'castor-rig' or 'wheelchair'"):
+        read_dataset(rig)

@@ -115,7 +115,7 @@ def undefined_mask(castor, g, arm, ratio=None) -> np.ndarray:
     :data:`~castorlab.constants.MAX_LATERAL_FORCE_RATIO`. All three tests are free of
     units and of the castor's size.
     """
-    reach = np.sqrt(dot(g.rC, g.rC))
+    reach = np.hypot(np.hypot(g.rC[0], g.rC[1]), g.rC[2])   # |r_C/D| without overflowing its square
     bad = g.flat | (np.abs(arm) <= MOMENT_ARM_TOL * reach)
     if ratio is not None:
         bad = bad | ~(np.abs(ratio) <= MAX_LATERAL_FORCE_RATIO)

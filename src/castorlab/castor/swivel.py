@@ -154,7 +154,7 @@ def steady_swivel(castor: Castor, mount_x, mount_y, turn_radius=math.inf, direct
     s0, s1 = slip[:-1], slip[1:]
     crosses = (np.sign(s0) != np.sign(s1)) | (s0 == 0)
     # stable root of d(swivel)/dt = -speed * slip / arm: slip rises where arm > 0
-    stable = (np.sign(s1 - s0) == np.sign(arm[:-1])) & (arm[:-1] * arm[1:] > 0)
+    stable = (np.sign(s1 - s0) == np.sign(arm[:-1])) & (np.sign(arm[:-1]) * np.sign(arm[1:]) > 0)
     candidate = crosses & stable
     score = np.where(candidate, rolling[:-1], -np.inf)
     k = np.argmax(score, axis=0)

@@ -58,7 +58,7 @@ def check_file_target(path, option: str) -> Path:
     file that is not writable (read-only files are not replaced), a missing parent folder.
     """
     if path is None or str(path) == "":
-        raise _error(f"{option}: an empty path; give a file name (or leave {option} out for standard output)")
+        raise _error(f"{option}: an empty path; give a file name (or omit {option} for standard output)")
     path = Path(path)
     if path.is_symlink():
         raise _error(f"{option} {path}: is a symbolic link; castorlab does not write through links (remove it or "

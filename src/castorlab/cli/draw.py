@@ -29,8 +29,14 @@ def run(args) -> int:
     from castorlab.report.plots import draw_castor
 
     castor = build_castor(args, sweep=False)
+    from castorlab.constants import MEASURED_LIMITS
+    from castorlab.validation import check_at_most
+
+    # the picture scales its force arrow, so any plausible load draws the same; beyond that its norm overflows
+    normal_force = check_at_most("--normal-force", parse_quantity(args.normal_force, "force", "--normal-force"),
+                                 MEASURED_LIMITS["force"], "force")
     figure = draw_castor(castor, parse_quantity(args.swivel, "angle", "--swivel"),
-                         normal_force=parse_quantity(args.normal_force, "force", "--normal-force"),
+                         normal_force=normal_force,
                          rolling_resistance=parse_quantity(args.rolling_resistance, "dimensionless",
                                                            "--rolling-resistance"))
     write_bytes(args.out, figure_bytes(figure, args.out, "--out", 150), "--out")

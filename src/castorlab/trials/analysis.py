@@ -165,6 +165,7 @@ def analyze_rig(dataset: Dataset, model_rolling_resistance: float | None = None)
         fn, ft, fl = forces["normal_force"][keep], forces["lateral_force"][keep], forces["longitudinal_force"][keep]
         if np.any(fn <= 0):
             raise DataError(f"{trial.path}: the measured normal force is not positive in the steady window")
+        _check_ratios(trial, start, fn, ft, fl)
         samples.append(dict(ft=ft, fn=fn, fl=fl, fr=-fl / fn, castor=forces["castor"]))
         rows.append(dict(id=trial.id, cant=trial.meta["cant"], swivel=trial.meta["swivel"],
                          nominal_normal_force=trial.meta["normal_force"], normal_force=fn.mean(),
@@ -216,6 +217,21 @@ def analyze_rig(dataset: Dataset, model_rolling_resistance: float | None = None)
     return RigAnalysis(trials=table, rolling_resistance_by_cant=by_cant, regression=regression,
                        rmse_by_condition=rmse, model_rolling_resistance=fr_model, castor_weight=weight,
                        notes=dataset.notes)
+
+
+def _check_ratios(trial, start: int, fn, ft, fl) -> None:
+    """Refuse samples no castor can produce: a lateral force beyond the conditioning limit
+    (MAX_LATERAL_FORCE_RATIO times the normal force) or a rolling resistance of 1 or more."""
+    from ..constants import MAX_LATERAL_FORCE_RATIO
+
+    for name, ratio, limit in (("lateral", np.abs(ft) / fn, MAX_LATERAL_FORCE_RATIO),
+                               ("longitudinal (rolling-resistance)", np.abs(fl) / fn, 1.0)):
+        bad = ~(ratio < limit)
+        if bad.any():
+            row = start + int(np.argmax(bad))
+            raise DataError(f"{trial.path}: data row {row + 1} (file line {row + 2}): the {name} force is "
+                            f"{float(ratio[bad][0]):.3g} times the normal force, beyond the physical limit {limit:g} "
+                            "(a glitch in the force channels?)")
 
 
 def _castor_weight(table: dict, stats) -> float:

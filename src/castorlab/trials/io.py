@@ -365,7 +365,7 @@ def read_dataset(directory) -> Dataset:
         raise DataError(f"{manifest}: unknown table {unknown[0]!r}; allowed: dataset, castor, sensor, trial")
     head = expect_table(data.get("dataset", {}), f"{manifest}: dataset", DataError)
     kind = head.get("kind")
-    if kind not in _TRIAL_KEYS:
+    if not isinstance(kind, str) or kind not in _TRIAL_KEYS:
         raise DataError(f"{manifest}: [dataset] kind = {kind!r}; use 'castor-rig' or 'wheelchair'")
     extra_head = [k for k in head if k not in ("name", "kind", "description")]
     if extra_head:

@@ -22,10 +22,10 @@ import numpy as np
 
 from .._toml import dumps_table, expect_string, expect_table, expect_tables, read_toml
 from ..castor.design import DESIGN_NAMES, Castor
-from ..constants import GRAVITY
+from ..constants import GRAVITY, MAX_VEHICLE_MASS, MAX_VEHICLE_SIZE
 from ..errors import ParameterError, ParameterTypeError
 from ..units import parse_quantity
-from ..validation import check_array, reject_unknown
+from ..validation import check_array, check_at_most, reject_unknown
 
 __all__ = ["RearAxle", "CastorMount", "Handle", "Vehicle", "VEHICLE_PRESETS", "vehicle_presets",
            "normal_forces", "affine_coefficients"]
@@ -68,7 +68,8 @@ class RearAxle:
     rolling_resistance: float = 0.007
 
     def __post_init__(self):
-        object.__setattr__(self, "track_width", check_array("track_width", self.track_width, "positive", "length"))
+        object.__setattr__(self, "track_width", check_at_most("track_width", self.track_width, MAX_VEHICLE_SIZE,
+                                                              "length", "positive"))
         object.__setattr__(self, "wheel_radius", check_array("rear wheel_radius", self.wheel_radius, "positive",
                                                              "length"))
         object.__setattr__(self, "rolling_resistance", check_array(
@@ -100,8 +101,8 @@ class CastorMount:
     def __post_init__(self):
         if not isinstance(self.castor, Castor):
             raise ParameterTypeError(f"castor: expected a Castor, got {type(self.castor).__name__}")
-        object.__setattr__(self, "x", check_array("castor x", self.x, "positive", "length"))
-        object.__setattr__(self, "y", check_array("castor y", self.y, kind="length"))
+        object.__setattr__(self, "x", check_at_most("castor x", self.x, MAX_VEHICLE_SIZE, "length", "positive"))
+        object.__setattr__(self, "y", check_at_most("castor y", self.y, MAX_VEHICLE_SIZE, "length", "finite"))
         object.__setattr__(self, "rolling_resistance", check_array(
             "castor rolling_resistance", self.rolling_resistance, "fraction"))
         if not isinstance(self.name, str):
@@ -132,7 +133,8 @@ class Handle:
         if not isinstance(self.name, str):
             raise ParameterTypeError(f"handle name: expected a string, got {self.name!r}")
         for key in ("x", "y", "z"):
-            object.__setattr__(self, key, check_array(f"handle {key}", getattr(self, key), kind="length"))
+            object.__setattr__(self, key, check_at_most(f"handle {key}", getattr(self, key), MAX_VEHICLE_SIZE, "length",
+                                                        "finite"))
 
 
 @dataclass(frozen=True, repr=False)
@@ -173,15 +175,17 @@ class Vehicle:
             raise ParameterError("castors: a vehicle needs at least one castor")
         object.__setattr__(self, "castors", castors)
         object.__setattr__(self, "handles", _sequence(self.handles, "handles", Handle))
-        object.__setattr__(self, "mass", check_array("mass", self.mass, "positive", "mass"))
-        object.__setattr__(self, "yaw_inertia", check_array("yaw_inertia", self.yaw_inertia, "positive", "inertia"))
+        object.__setattr__(self, "mass", check_at_most("mass", self.mass, MAX_VEHICLE_MASS, "mass", "positive"))
+        object.__setattr__(self, "yaw_inertia", check_at_most("yaw_inertia", self.yaw_inertia,
+                                                              MAX_VEHICLE_MASS * MAX_VEHICLE_SIZE ** 2, "inertia",
+                                                              "positive"))
         if isinstance(self.center_of_mass, (str, bytes)) or not hasattr(self.center_of_mass, "__len__") \
                 or len(self.center_of_mass) != 3:
             raise ParameterError(f"center_of_mass: expected (x, y, z), got {self.center_of_mass!r}")
         com = tuple(self.center_of_mass)
-        com = (check_array("center_of_mass x", com[0], kind="length"),
-               check_array("center_of_mass y", com[1], kind="length"),
-               check_array("center_of_mass z", com[2], "nonnegative", "length"))
+        com = (check_at_most("center_of_mass x", com[0], MAX_VEHICLE_SIZE, "length", "finite"),
+               check_at_most("center_of_mass y", com[1], MAX_VEHICLE_SIZE, "length", "finite"),
+               check_at_most("center_of_mass z", com[2], MAX_VEHICLE_SIZE, "length", "nonnegative"))
         if not isinstance(self.name, str):
             raise ParameterTypeError(f"vehicle name: expected a string, got {self.name!r}")
         object.__setattr__(self, "center_of_mass", com)
@@ -206,6 +210,8 @@ class Vehicle:
 
     def with_castor(self, index: int, **changes) -> "Vehicle":
         """A copy with castor ``index``'s design fields (cant, rake, ...) changed."""
+        if isinstance(index, (bool, np.bool_)) or not isinstance(index, (int, np.integer)):
+            raise ParameterTypeError(f"castor index: expected an integer, got {index!r}")
         if not 0 <= index < len(self.castors):
             raise ParameterError(f"castor index {index} is out of range; this vehicle has {len(self.castors)}")
         mounts = list(self.castors)
