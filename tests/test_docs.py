@@ -49,3 +49,30 @@ def test_castor_parameters_documented():
 def test_doctests(module):
     result = doctest.testmod(importlib.import_module(module), optionflags=doctest.ELLIPSIS)
     assert result.failed == 0
+
+
+def test_limits_page_states_every_limit_with_its_value():
+    """Issue 8: docs/limits.md names each limit of castorlab.constants with the value the code uses."""
+    from pathlib import Path
+
+    from castorlab import constants
+
+    page = (Path(__file__).resolve().parents[1] / "docs" / "limits.md").read_text()
+    rows = {}
+    for line in page.splitlines():
+        for name in constants.__all__:
+            if line.startswith("|") and f"`{name}`" in line:
+                rows[name] = line
+    for name in constants.__all__:
+        if name == "GRAVITY":
+            continue
+        assert name in rows, f"{name} is not in docs/limits.md"
+        value = getattr(constants, name)
+        if name == "MEASURED_LIMITS":
+            for kind, limit in value.items():
+                assert f"{limit:.0e}".replace("e+0", "e") in rows[name], kind
+        elif name == "SIMULATION_METHODS":
+            assert all(method in rows[name] for method in value)
+        else:
+            assert f"`{value!r}`" in rows[name], (name, value)
+    assert "(docs/limits.md)" in (Path(__file__).resolve().parents[1] / "README.md").read_text()
