@@ -25,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, event, given, settings
+from hypothesis import HealthCheck, assume, event, given, settings
 from hypothesis import strategies as st
 
 from castorlab import Castor
@@ -547,6 +547,7 @@ def test_fuzz_command_line_vehicle_commands(workdir, small_limits, args):
 @settings(FUZZ, max_examples=6 * SCALE)
 @given(args=argv(FAST))
 def test_fuzz_installed_command(workdir, castorlab_cmd, args):
+    assume(not any("\x00" in a for a in args))   # no operating system passes a NUL in an argument
     env = dict(os.environ, MPLBACKEND="Agg")
     result = subprocess.run([castorlab_cmd, *args], capture_output=True, text=True, cwd=workdir, env=env,
                             timeout=120)

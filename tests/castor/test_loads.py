@@ -232,3 +232,18 @@ def test_published_reference_range_is_well_inside_the_limit():
     loads = castor.loads(np.linspace(-np.pi, np.pi, 3601), 60.0, 0.025)
     assert not loads.undefined.any()
     assert np.max(np.abs(loads.lateral_force)) / 60.0 < 0.25
+
+
+def test_a_big_wheel_keeps_its_moment_exact():
+    """The closed form used to lose the moment on the vehicle to rounding in r_C/D x F_C for big wheels
+    (1 % off at 1e12 m, garbage at 1e100 m). Without rolling resistance the moment converges as the wheel
+    grows (the contact force passes ever closer through the wheel center), so all big wheels agree."""
+    design = dict(cant=0.5, rake=0.1, bank=0.05)
+    expected = Castor(wheel_radius=1e12, **design).loads(0.3, 1.0).moment_on_vehicle
+    assert np.all(np.isfinite(expected)) and np.max(np.abs(expected)) < 1.0
+    for radius in (1e50, 1e100, 1e300):
+        loads = Castor(wheel_radius=radius, **design).loads(0.3, 1.0)
+        assert np.allclose(loads.moment_on_vehicle, expected, rtol=1e-9, atol=1e-12), radius
+    # with rolling resistance the moment grows with the wheel (F_l acts at C, r_w below A): still finite
+    rolling = Castor(wheel_radius=1e300, **design).loads(0.3, 1.0, 0.025)
+    assert np.all(np.isfinite(rolling.moment_on_vehicle)) and np.isfinite(rolling.swivel_bending_moment)

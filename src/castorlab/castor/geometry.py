@@ -29,7 +29,8 @@ def geometry(castor, swivel) -> SimpleNamespace:
     ``castor`` is a :class:`~castorlab.castor.design.Castor` or any object with
     its design attributes (SciPy's elementwise solvers pass plain arrays).
 
-    Returns a namespace with ``w, f1, f2, s, l, t`` (unit vectors), ``rA, rC``
+    Returns a namespace with ``w, f1, f2, s, l, t`` (unit vectors), ``u`` (from C
+    to the wheel center A, in the wheel plane), ``rA, rC``
     (A and C relative to D), ``sin_camber, cos_camber`` and ``flat``, a bool
     array that is True where the wheel plane is parallel to the ground or the
     rolling direction is undefined. Arrays broadcast over the design and
@@ -66,7 +67,7 @@ def geometry(castor, swivel) -> SimpleNamespace:
     ux, uy, uz = (-sin_camber * s[0] / safe_cos, -sin_camber * s[1] / safe_cos,
                   (1.0 - sin_camber * s[2]) / safe_cos)
     rC = (rA[0] - rw * ux, rA[1] - rw * uy, rA[2] - rw * uz)
-    return SimpleNamespace(w=w, f1=f1, f2=f2, s=s, l=l, t=t, rA=rA, rC=rC,
+    return SimpleNamespace(w=w, f1=f1, f2=f2, s=s, l=l, t=t, u=(ux, uy, uz), rA=rA, rC=rC,
                            sin_camber=sin_camber, cos_camber=cos_camber, flat=flat)
 
 
@@ -115,7 +116,10 @@ def undefined_mask(castor, g, arm, ratio=None) -> np.ndarray:
     :data:`~castorlab.constants.MAX_LATERAL_FORCE_RATIO`. All three tests are free of
     units and of the castor's size.
     """
-    reach = np.hypot(np.hypot(g.rC[0], g.rC[1]), g.rC[2])   # |r_C/D| without overflowing its square
+    with np.errstate(over="ignore"):
+        reach = np.sqrt(dot(g.rC, g.rC))
+    if not np.all(np.isfinite(reach)):   # a design beyond 1e154 m: |r_C/D| without overflowing its square
+        reach = np.hypot(np.hypot(g.rC[0], g.rC[1]), g.rC[2])
     bad = g.flat | (np.abs(arm) <= MOMENT_ARM_TOL * reach)
     if ratio is not None:
         bad = bad | ~(np.abs(ratio) <= MAX_LATERAL_FORCE_RATIO)
@@ -130,13 +134,25 @@ def contact_wrench(design, g, arm, fn, fr, ratio=None):
     No validation: ``fr`` may be signed (a wheel rolling against l, as in the
     time-domain simulation).
     """
-    r, t, l = g.rC, g.t, g.l
+    t, l, w, s, u, ra = g.t, g.l, g.w, g.s, g.u, g.rA
+    rw = design.wheel_radius
     fl = -fr * fn
-    mt = -fl * design.wheel_radius
+    mt = -fl * rw
     ft = fn * (lateral_force_ratio(design, g, arm, fr) if ratio is None else ratio)
     fc = (ft * t[0] + fl * l[0], ft * t[1] + fl * l[1], fn + 0.0 * ft)
-    r_x_f = cross(r, fc)
-    mv = (mt * t[0] + r_x_f[0], mt * t[1] + r_x_f[1], r_x_f[2])
+    # Moment on the vehicle about D: M = M_t t + r_C/D x F_C = r_A/D x F_C + M_A, with M_A the moment
+    # about the wheel center A. In the wheel's frame (l, u, s), l x u = sigma s, t = sigma (cos s - sin u),
+    #     M_A = -r_w q l + r_w F_l sigma ((1 - cos) s + sin u),   q = F_t cos + sigma F_n sin,
+    # and q follows from the closed form with the large terms (r_w times O(1)) cancelled by hand, so a
+    # big wheel keeps its moment exact instead of losing it to rounding in r_C/D x F_C.
+    cos, sin = g.cos_camber, g.sin_camber
+    sigma = np.copysign(1.0, dot(cross(l, u), s))
+    a_t, a_l = dot(cross(ra, t), w), dot(cross(ra, l), w)
+    a_n = ra[1] * w[0] - ra[0] * w[1]
+    plane = ((1.0 - cos) * dot(s, w) + sin * dot(u, w))
+    q = fn * (-cos * a_n + fr * cos * a_l + sigma * sin * a_t + rw * fr * sigma * cos * plane) / arm
+    ra_x_f = cross(ra, fc)
+    mv = tuple(ra_x_f[i] - rw * q * l[i] + rw * fl * sigma * ((1.0 - cos) * s[i] + sin * u[i]) for i in range(3))
     return ft, fl, mt, fc, mv
 
 

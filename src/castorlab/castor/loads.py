@@ -119,17 +119,27 @@ def _solve(design, swivel, fn, fr) -> tuple[dict, np.ndarray]:
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         ratio = lateral_force_ratio(design, g, arm, fr)
     bad = undefined_mask(design, g, arm, ratio)
-    ft, fl, mt, fc, mv = contact_wrench(design, g, arm, 1.0, fr, np.where(bad, np.nan, ratio))
+    with np.errstate(divide="ignore", invalid="ignore"):   # undefined states (no arm) become NaN, masked
+        ft, fl, mt, fc, mv = contact_wrench(design, g, arm, 1.0, fr, np.where(bad, np.nan, ratio))
     axial = dot(fc, g.s)
     radial = np.sqrt(np.maximum(dot(fc, fc) - axial * axial, 0.0))
     with np.errstate(over="ignore", invalid="ignore"):
         out = dict(
             lateral_force=fn * ft, longitudinal_force=fn * fl, normal_force=fn, rolling_resistance_moment=fn * mt,
             contact_force=tuple(fn * c for c in fc), force_on_vehicle=tuple(fn * c for c in fc),
-            moment_on_vehicle=tuple(fn * m for m in mv), swivel_bending_moment=fn * np.sqrt(dot(mv, mv)),
+            moment_on_vehicle=tuple(fn * m for m in mv), swivel_bending_moment=fn * _norm(mv),
             wheel_bearing_axial_load=fn * axial, wheel_bearing_radial_load=fn * radial,
             camber=np.where(bad, np.nan, np.arcsin(np.clip(g.sin_camber, -1.0, 1.0))))
     return out, bad
+
+
+def _norm(v):
+    """|v| of an (x, y, z) tuple; hypot only where the square overflows (a design beyond about 1e150 m)."""
+    with np.errstate(over="ignore", invalid="ignore"):
+        norm = np.sqrt(dot(v, v))
+    if np.all(np.isfinite(norm) | np.isnan(norm)):
+        return norm
+    return np.hypot(np.hypot(v[0], v[1]), v[2])
 
 
 def _blocks(shape, inputs: dict):
@@ -199,13 +209,17 @@ def loads(castor: Castor, swivel, normal_force, rolling_resistance=0.0, *,
                     out[name][part][..., axis] = value[axis]
             else:
                 out[name][part] = value
-    finite = np.isfinite(out["lateral_force"]) & np.isfinite(out["swivel_bending_moment"]) \
-        & np.isfinite(out["wheel_bearing_radial_load"]) & np.isfinite(out["moment_on_vehicle"]).all(axis=-1)
-    overflow = ~undefined & ~finite
-    if overflow.any():
+    overflow = False
+    # every load is at most about 12 F_n max(1 m, castor size): check for overflow only where that can reach 1e308
+    size = np.max(castor.wheel_radius + castor.stem_length + castor.trail + np.abs(castor.lateral_trail), initial=1.0)
+    if np.max(fn, initial=0.0) > 1e290 / max(1.0, float(size)):
+        finite = np.isfinite(out["lateral_force"]) & np.isfinite(out["swivel_bending_moment"]) \
+            & np.isfinite(out["wheel_bearing_radial_load"]) & np.isfinite(out["moment_on_vehicle"]).all(axis=-1)
+        overflow = ~undefined & ~finite
+    if np.any(overflow):
         first = float(np.broadcast_to(fn, shape)[np.unravel_index(int(np.argmax(overflow)), shape)]) if shape else fn
-        raise ParameterError(f"loads: the loads at normal_force = {first:.6g} N exceed the float range (about "
-                             "1.8e308); the normal force is too large")
+        raise ParameterError(f"loads: the loads at normal_force = {first:.6g} N on a castor of size up to "
+                             f"{float(size):.3g} m exceed the float range (about 1.8e308)")
     if on_undefined == "raise" and undefined.any():
         raise UndefinedStateError(
             describe_undefined(castor, undefined, {"swivel": swivel, "normal_force": fn,
