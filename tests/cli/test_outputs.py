@@ -190,6 +190,13 @@ def test_report_refuses_a_link_or_a_file_as_its_folder(cli, tmp_path, fake_repor
     assert list((tmp_path / "real").iterdir()) == []
 
 
+@pytest.mark.parametrize("folder", [".", "..", "./", "sub/.."])
+def test_report_needs_a_named_folder(cli, tmp_path, fake_report, folder):
+    (tmp_path / "sub").mkdir()
+    status, _, err = cli("report", "--out", folder)
+    one_line_error(status, err, "give the output folder a name")
+
+
 def test_analyze_never_overwrites_the_dataset(cli, tmp_path):
     dataset = tmp_path / "w"
     shutil.copytree(EXAMPLES / "wheelchair", dataset)

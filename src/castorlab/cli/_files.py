@@ -153,6 +153,9 @@ class OutputFolder:
     def __init__(self, target, option: str, *, force: bool = False, protect=()):
         if target is None or str(target) == "":
             raise _error(f"{option}: an empty path; give a folder name")
+        if Path(target).name in ("", ".", "..") or Path(target).resolve() == Path.cwd().resolve():
+            raise _error(f"{option} {target}: give the output folder a name (it is moved into place as a whole, "
+                         "so it cannot be the current folder or its parent)")
         self.target, self.option, self.force = Path(target), option, force
         self.protect = {Path(p).resolve() for p in protect}
         self.temporary: Path | None = None
