@@ -6,14 +6,66 @@ that the docs, the tests and the code agree on the limits.
 
 from __future__ import annotations
 
-__all__ = ["GRAVITY", "FLAT_WHEEL_TOL", "MOMENT_ARM_TOL", "LIFT_OFF_TOL", "WHEEL_STIFFNESS"]
+__all__ = ["GRAVITY", "FLAT_WHEEL_TOL", "MOMENT_ARM_TOL", "MAX_LATERAL_FORCE_RATIO", "MAX_RANGE_SIZE", "MAX_STATES",
+           "MAX_SWEEP_STATES", "WARN_OUTPUT_BYTES", "MAX_SPEED", "MAX_VEHICLE_MASS", "MAX_VEHICLE_SIZE",
+           "MAX_DURATION", "MAX_SAMPLE_RATE",
+           "MAX_CAREGIVER_GAIN", "SIMULATION_METHODS", "MEASURED_LIMITS", "LIFT_OFF_TOL", "WHEEL_STIFFNESS"]
 
 #: m/s^2: standard gravity, ample for rehabilitation engineering
 GRAVITY = 9.81
 #: cos(camber) below this means the wheel lies flat: rolling direction undefined
 FLAT_WHEEL_TOL = 1e-9
-#: |(r_C/D x t).w| below this times the castor's size counts as "no moment arm"
-MOMENT_ARM_TOL = 1e-10
+#: |(r_C/D x t).w| below this times |r_C/D| counts as "no moment arm": the arm is then
+#: indistinguishable from rounding error (about 1e-16 |r_C/D|). Relative to the contact
+#: point's own distance, so it does not grow with the design's size beyond rounding: a
+#: 0.05 m arm on a wheel of radius 1e12 m is still resolved.
+MOMENT_ARM_TOL = 1e-14
+#: conditioning limit of the quasi-static equilibrium: where |F_t| / F_n exceeds this, the
+#: state is undefined. F_t / F_n is a ratio of lengths (the moment arm in the denominator), so
+#: the limit does not depend on size or load. No tire holds a lateral force of ten times its
+#: load without sliding (rubber on floors: friction coefficient about 1), so the no-slip
+#: model does not apply there, and the closed form divides by a vanishing moment arm. The
+#: published range (cant <= 0.2 rad) stays below 0.25.
+MAX_LATERAL_FORCE_RATIO = 10.0
+
+# ---------------------------------------------------------------------- size limits (docs/limits.md)
+#: elements in one ``start:stop:step`` range (80 MB as floats); a longer range is refused
+MAX_RANGE_SIZE = 10_000_000
+#: states in one call of loads, kinematics or cosine_difference (about 3 GB of Loads results);
+#: the ``forces`` command streams larger sweeps in chunks
+MAX_STATES = 20_000_000
+#: states in one ``castorlab forces`` sweep (the outer product of its options): streamed with a
+#: progress bar, but 1e8 rows of all columns are about 30 GB of CSV and half an hour of work
+MAX_SWEEP_STATES = 100_000_000
+#: bytes of output above which ``castorlab forces`` warns before it starts writing
+WARN_OUTPUT_BYTES = 2_000_000_000
+
+# ---------------------------------------------------------------------- vehicle and simulation limits
+#: kg: heaviest vehicle (a thousand tonnes; beyond it the weight overflows products of the balance)
+MAX_VEHICLE_MASS = 1e6
+#: m: largest vehicle dimension (track width, positions of castors, handles and the center of
+#: mass); the yaw inertia may be at most MAX_VEHICLE_MASS * MAX_VEHICLE_SIZE**2
+MAX_VEHICLE_SIZE = 1e3
+#: m/s: fastest maneuver (360 km/h, far beyond any castor vehicle; beyond it the centripetal terms
+#: overflow long before the physics means anything)
+MAX_SPEED = 100.0
+#: s: longest simulated run (an hour of pushing takes seconds to a minute and about 200 MB)
+MAX_DURATION = 3600.0
+#: Hz: densest output sampling of a simulation (the fastest castor mode relaxes in about 0.02 s)
+MAX_SAMPLE_RATE = 1000.0
+#: N m/rad, N m s/rad, N s/m: largest caregiver feedback gain (heading, heading damping, speed).
+#: A person twisting 100 N m per 0.01 rad is beyond any caregiver, and stiffer gains make the
+#: integration crawl (1e6 takes minutes per simulated minute, 1e12 never ends).
+MAX_CAREGIVER_GAIN = 1e4
+#: the solve_ivp methods :func:`castorlab.vehicle.simulate.simulate` accepts
+SIMULATION_METHODS = ("LSODA", "RK45", "RK23", "DOP853", "Radau", "BDF")
+
+# ---------------------------------------------------------------------- plausibility of measured data
+#: largest magnitude a measured value may have, by unit kind (SI); beyond it a dataset value is an
+#: error (a sensor glitch such as a single 1e308 cell, or a wrong unit), never averaged in: 1 MN is
+#: a hundred tonnes on one castor, 10 km a marker far outside any treadmill, 1e7 s four months
+MEASURED_LIMITS = {"force": 1e6, "moment": 1e6, "length": 1e4, "time": 1e7}
+
 #: a normal force below -LIFT_OFF_TOL times the vehicle's weight is a lift-off; between that
 #: and zero it is zero to rounding (reported as 0 N)
 LIFT_OFF_TOL = 1e-9

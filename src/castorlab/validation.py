@@ -14,18 +14,31 @@ import numpy as np
 
 from .errors import ParameterError, ParameterTypeError
 
-__all__ = ["check_array", "reject_unknown"]
+__all__ = ["check_array", "reject_unknown", "broadcast_shapes", "check_size", "check_instance", "check_at_most",
+           "check_simulation", "check_caregiver"]
 
+#: check -> (what is allowed, with {quantity} and {unit} filled in from the unit kind)
 _ALLOWED = {
     "angle": "a finite angle with |value| < pi/2 rad",
-    "positive": "a finite length > 0 m",
-    "nonnegative": "a finite length >= 0 m",
-    "finite": "a finite length in m",
-    "any": "a number (inf allowed), not NaN",
+    "positive": "a finite {quantity} > 0{unit}",
+    "nonnegative": "a finite {quantity} >= 0{unit}",
+    "finite": "a finite {quantity}{in_unit}",
+    "any": "a {quantity}{in_unit} (inf allowed), not NaN",
     "nonnegative_force": "a finite force >= 0 N",
     "nonnegative_coefficient": "a finite coefficient >= 0",
     "positive_stiffness": "a finite stiffness > 0 N/m",
+    "fraction": "a finite coefficient with 0 <= value < 1",
 }
+
+
+def _allowed(check: str, kind: str | None) -> str:
+    from .units import _SI_SYMBOL
+
+    symbol = _SI_SYMBOL.get(kind, "") if kind else ""
+    quantity = "number" if kind in (None, "dimensionless") else kind
+    unit = "" if symbol in ("", "1") else f" {symbol}"
+    return _ALLOWED.get(check, "a finite number").format(quantity=quantity, unit=unit,
+                                                          in_unit=f" in{unit}" if unit else "")
 
 
 def _as_float_array(name: str, value) -> np.ndarray:
@@ -57,7 +70,7 @@ def _short(value) -> str:
     return text if len(text) <= 40 else text[:20] + "..." + text[-8:]
 
 
-def check_array(name: str, value, check: str = "finite") -> np.ndarray | float:
+def check_array(name: str, value, check: str = "finite", kind: str | None = None) -> np.ndarray | float:
     """Return ``value`` as a float or read-only float array, or raise naming ``name``.
 
     Parameters
@@ -65,14 +78,19 @@ def check_array(name: str, value, check: str = "finite") -> np.ndarray | float:
     name : str
         Parameter name for the error message.
     value : array_like
-        The value to check, in the SI unit of the parameter.
-    check : {'finite', 'positive', 'nonnegative', 'angle', 'any', 'nonnegative_force', 'nonnegative_coefficient'}
-        The allowed range ('any': anything but NaN, infinities included).
+        The value to check.
+    check : {'finite', 'positive', 'nonnegative', 'angle', 'any', 'fraction', 'positive_stiffness'}
+        The allowed range ('any': anything but NaN, infinities included;
+        'fraction': 0 <= value < 1, e.g. a rolling-resistance coefficient).
+    kind : str, optional
+        The unit kind of :data:`castorlab.units.KINDS` (``'length'``, ``'mass'``,
+        ...), so that the message says what is allowed in the right unit; without
+        it the message speaks of a number.
 
     Returns
     -------
-    float or ndarray
-        A float for a scalar, else a read-only float copy, in the unit of ``value``.
+    float or numpy.ndarray
+        A float for a scalar, else a read-only float array.
     """
     array = _as_float_array(name, value)
     bad = np.isnan(array) if check == "any" else ~np.isfinite(array)
@@ -82,16 +100,168 @@ def check_array(name: str, value, check: str = "finite") -> np.ndarray | float:
         bad |= array <= 0
     elif check.startswith("nonnegative"):
         bad |= array < 0
+    elif check == "fraction":
+        bad |= (array < 0) | (array >= 1)
     if np.any(bad):
         offending = float(array[bad].ravel()[0]) if array.ndim else float(array)
         where = "" if array.ndim == 0 else f" (at {int(bad.sum())} of {array.size} entries)"
-        allowed = _ALLOWED.get(check, "a finite number")
-        raise ParameterError(f"{name} = {offending!r}{where} is not allowed; {name} must be {allowed}")
+        raise ParameterError(f"{name} = {offending!r}{where} is not allowed; {name} must be "
+                             f"{_allowed(check, kind)}")
     if array.ndim == 0:
         return float(array)
     array = array.copy()
     array.flags.writeable = False
     return array
+
+
+def broadcast_shapes(what: str, **arrays) -> tuple[int, ...]:
+    """The broadcast shape of ``arrays`` (name -> value), or a :class:`ParameterError` naming their shapes.
+
+    Parameters
+    ----------
+    what : str
+        The computation, for the message (e.g. ``'loads'``).
+    **arrays : array_like or tuple of int
+        The arguments by name; a tuple of ints is taken as a shape.
+
+    Returns
+    -------
+    tuple of int
+        The broadcast shape.
+    """
+    shapes = {k: (v if isinstance(v, tuple) and all(isinstance(n, int) for n in v) else np.shape(v))
+              for k, v in arrays.items()}
+    try:
+        return np.broadcast_shapes(*shapes.values())
+    except ValueError:
+        shown = ", ".join(f"{k} {v}" for k, v in shapes.items() if v)
+        raise ParameterError(f"{what}: the shapes of {shown} do not broadcast together "
+                             "(NumPy rules: trailing axes equal or 1)") from None
+
+
+def check_size(what: str, shape: tuple[int, ...], limit: int | None = None) -> int:
+    """Raise :class:`ParameterError` if ``shape`` holds more than ``limit`` states; return the count.
+
+    Parameters
+    ----------
+    what : str
+        The computation, for the message.
+    shape : tuple of int
+        The broadcast shape of the request.
+    limit : int, optional
+        Default :data:`castorlab.constants.MAX_STATES`.
+
+    Returns
+    -------
+    int
+        The number of states.
+    """
+    from .constants import MAX_STATES
+
+    limit = MAX_STATES if limit is None else limit
+    count = math.prod(shape)
+    if count > limit:
+        raise ParameterError(f"{what}: {count:.3g} states requested (shape {shape}); at most {limit:,} are "
+                             "computed in one call (split the request into blocks)")
+    return count
+
+
+def check_instance(name: str, value, kind: type):
+    """``value`` if it is a ``kind``, else a :class:`ParameterTypeError` naming ``name``.
+
+    Parameters
+    ----------
+    name : str
+        Parameter name.
+    value : object
+        The argument.
+    kind : type
+        The expected class.
+
+    Returns
+    -------
+    object
+        ``value``.
+    """
+    if not isinstance(value, kind):
+        raise ParameterTypeError(f"{name}: expected a {kind.__name__}, got {type(value).__name__} {_short(value)}")
+    return value
+
+
+def check_at_most(name: str, value, limit: float, kind: str | None = None, check: str = "nonnegative",
+                  unit: str | None = None):
+    """:func:`check_array` and ``|value| <= limit`` (a documented limit of :mod:`castorlab.constants`).
+
+    Parameters
+    ----------
+    name : str
+        Parameter name.
+    value : array_like
+        The value.
+    limit : float
+        Largest allowed magnitude.
+    kind : str, optional
+        Unit kind for the message.
+    check : str, optional
+        The range check of :func:`check_array` (default ``'nonnegative'``).
+    unit : str, optional
+        The unit shown in the message when ``kind`` has none (e.g. ``'N m/rad'``).
+
+    Returns
+    -------
+    float or numpy.ndarray
+        As :func:`check_array`.
+    """
+    from .units import _SI_SYMBOL
+
+    checked = check_array(name, value, check, kind)
+    if np.any(np.abs(checked) > limit):
+        unit = unit or (_SI_SYMBOL.get(kind, "") if kind else "")
+        unit = "" if unit in ("", "1") else f" {unit}"
+        offending = float(np.max(np.abs(checked)))
+        raise ParameterError(f"{name} = {offending:g}{unit} is beyond the limit of {limit:g}{unit} "
+                             "(castorlab.constants, docs/limits.md)")
+    return checked
+
+
+def check_simulation(duration, sample_rate, method: str = "LSODA") -> tuple[float, float]:
+    """Check the size of a simulation before it starts: duration, sample rate and solver method.
+
+    Parameters
+    ----------
+    duration : float, s
+        Simulated time, ``0 < duration <= MAX_DURATION``.
+    sample_rate : float, Hz
+        Output samples per second, ``0 < sample_rate <= MAX_SAMPLE_RATE``.
+    method : str
+        One of :data:`~castorlab.constants.SIMULATION_METHODS`.
+
+    Returns
+    -------
+    (float, float)
+        Duration and sample rate.
+    """
+    from .constants import MAX_DURATION, MAX_SAMPLE_RATE, SIMULATION_METHODS
+
+    duration = float(check_at_most("duration", duration, MAX_DURATION, "time", "positive"))
+    sample_rate = float(check_at_most("sample_rate", sample_rate, MAX_SAMPLE_RATE, "frequency", "positive"))
+    if not isinstance(method, str) or method not in SIMULATION_METHODS:
+        raise ParameterError(f"method = {method!r} is not allowed; use one of {', '.join(SIMULATION_METHODS)}")
+    return duration, sample_rate
+
+
+def check_caregiver(caregiver) -> None:
+    """The caregiver's feedback gains within :data:`~castorlab.constants.MAX_CAREGIVER_GAIN`.
+
+    Parameters
+    ----------
+    caregiver : Caregiver
+        From :mod:`castorlab.vehicle.simulate`.
+    """
+    from .constants import MAX_CAREGIVER_GAIN
+
+    for name, unit in (("heading_gain", "N m/rad"), ("heading_damping", "N m s/rad"), ("speed_gain", "N s/m")):
+        check_at_most(name, getattr(caregiver, name), MAX_CAREGIVER_GAIN, unit=unit)
 
 
 def reject_unknown(table: dict, allowed, source: str, error=ParameterError) -> None:

@@ -18,8 +18,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .._toml import dumps_table, read_toml
-from ..errors import ParameterError
+from .._toml import dumps_table, expect_string, expect_table, read_toml
+from ..errors import ParameterError, ParameterTypeError
 from ..units import format_quantity, parse_quantity
 from ..validation import check_array, reject_unknown
 
@@ -95,9 +95,10 @@ class Castor:
 
     def __post_init__(self):
         for spec in FIELDS:
-            object.__setattr__(self, spec.name, check_array(spec.name, getattr(self, spec.name), spec.check))
+            object.__setattr__(self, spec.name, check_array(spec.name, getattr(self, spec.name), spec.check,
+                                                            spec.kind))
         if not isinstance(self.name, str):
-            raise ParameterError(f"name: expected a string, got {self.name!r}")
+            raise ParameterTypeError(f"name: expected a string, got {self.name!r}")
         try:
             np.broadcast_shapes(*(np.shape(getattr(self, n)) for n in DESIGN_NAMES))
         except ValueError:
@@ -166,6 +167,9 @@ class Castor:
         Castor
             The preset design, named after it.
         """
+        if not isinstance(name, str):
+            raise ParameterTypeError(f"castor preset: expected a name (a string), got {name!r}; available: "
+                                     f"{', '.join(PRESETS)}")
         if name not in PRESETS:
             raise ParameterError(f"unknown castor preset {name!r}; available: {', '.join(PRESETS)}")
         values, _source = PRESETS[name]
@@ -188,13 +192,16 @@ class Castor:
         Castor
             The design; missing variables take the defaults.
         """
+        expect_table(table, source)
         reject_unknown(table, (*DESIGN_NAMES, "name"), source)
         kinds = {spec.name: spec.kind for spec in FIELDS}
         values = {}
         for key, value in table.items():
             if key == "name":
-                values[key] = value
+                values[key] = expect_string(value, f"{source}: name")
             elif isinstance(value, list):
+                if not value:
+                    raise ParameterError(f"{source}: {key} = [] is an empty list; give a value or a list of values")
                 values[key] = np.array([parse_quantity(v, kinds[key], f"{source}: {key}") for v in value])
             else:
                 values[key] = parse_quantity(value, kinds[key], f"{source}: {key}")
@@ -221,7 +228,7 @@ class Castor:
         reject_unknown(data, ("castor",), str(path))
         if "castor" not in data:
             raise ParameterError(f"{path}: no [castor] table")
-        return cls.from_dict(data["castor"], source=f"{path}: [castor]")
+        return cls.from_dict(expect_table(data["castor"], f"{path}: castor"), source=f"{path}: [castor]")
 
     def to_toml(self, path=None) -> str:
         """Write the design as TOML (SI units) to ``path`` if given; return the text.

@@ -16,10 +16,11 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from ..constants import FLAT_WHEEL_TOL, MOMENT_ARM_TOL
+from ..constants import FLAT_WHEEL_TOL, MAX_LATERAL_FORCE_RATIO, MOMENT_ARM_TOL
 from .design import DESIGN_NAMES
 
-__all__ = ["geometry", "moment_arm", "swivel_moment_terms", "contact_wrench", "undefined_mask", "design_args", "cross", "dot"]
+__all__ = ["geometry", "moment_arm", "lateral_force_ratio", "swivel_moment_terms", "contact_wrench", "undefined_mask",
+           "design_args", "cross", "dot"]
 
 
 def geometry(castor, swivel) -> SimpleNamespace:
@@ -28,21 +29,12 @@ def geometry(castor, swivel) -> SimpleNamespace:
     Arrays broadcast over the design and ``swivel``; no input validation
     (callers validate).
 
-    Parameters
-    ----------
-    castor : Castor or namespace
-        A :class:`~castorlab.castor.design.Castor` or any object with its design
-        attributes in SI units (SciPy's elementwise solvers pass plain arrays).
-    swivel : float or ndarray, rad
-        Swivel angle of the fork.
-
-    Returns
-    -------
-    types.SimpleNamespace
-        ``w, f1, f2, s, l, t``: unit vectors (dimensionless); ``rA, rC``: A and C
-        relative to D, m; ``sin_camber, cos_camber`` (dimensionless); ``flat``: bool,
-        True where the wheel plane is parallel to the ground or the rolling
-        direction is undefined.
+    Returns a namespace with ``w, f1, f2, s, l, t`` (unit vectors), ``u`` (from C
+    to the wheel center A, in the wheel plane), ``rA, rC``
+    (A and C relative to D), ``sin_camber, cos_camber`` and ``flat``, a bool
+    array that is True where the wheel plane is parallel to the ground or the
+    rolling direction is undefined. Arrays broadcast over the design and
+    ``swivel``; no input validation (callers validate).
     """
     cant, rake, bank = castor.cant, castor.rake, castor.bank
     cx, sx = np.cos(cant), np.sin(cant)
@@ -75,7 +67,7 @@ def geometry(castor, swivel) -> SimpleNamespace:
     ux, uy, uz = (-sin_camber * s[0] / safe_cos, -sin_camber * s[1] / safe_cos,
                   (1.0 - sin_camber * s[2]) / safe_cos)
     rC = (rA[0] - rw * ux, rA[1] - rw * uy, rA[2] - rw * uz)
-    return SimpleNamespace(w=w, f1=f1, f2=f2, s=s, l=l, t=t, rA=rA, rC=rC,
+    return SimpleNamespace(w=w, f1=f1, f2=f2, s=s, l=l, t=t, u=(ux, uy, uz), rA=rA, rC=rC,
                            sin_camber=sin_camber, cos_camber=cos_camber, flat=flat)
 
 
@@ -132,28 +124,6 @@ def moment_arm(castor, g) -> np.ndarray:
     return dot(cross(g.rC, g.t), g.w)
 
 
-def undefined_mask(castor, g, arm) -> np.ndarray:
-    """True where the equilibrium is undefined: no moment arm, or the wheel lies flat.
-
-    Parameters
-    ----------
-    castor : Castor or namespace
-        The design; its size (m) scales the moment-arm tolerance
-        :data:`~castorlab.constants.MOMENT_ARM_TOL`.
-    g : types.SimpleNamespace
-        From :func:`geometry`.
-    arm : float or ndarray, m
-        From :func:`moment_arm`.
-
-    Returns
-    -------
-    ndarray of bool
-        True where the state is undefined.
-    """
-    size = castor.wheel_radius + castor.stem_length + castor.trail + np.abs(castor.lateral_trail)
-    return g.flat | (np.abs(arm) <= MOMENT_ARM_TOL * size)
-
-
 def swivel_moment_terms(g):
     """Moments about the swivel axis w per unit normal force, longitudinal force and rolling moment.
 
@@ -177,40 +147,65 @@ def swivel_moment_terms(g):
     return r_n_w, r_l_w, t_w
 
 
-def contact_wrench(design, g, arm, fn, fr):
+def lateral_force_ratio(design, g, arm, fr):
+    """``F_t / F_n`` from the closed form: F_t is proportional to F_n, so this is a ratio of lengths.
+
+    ``arm`` is :func:`moment_arm`; ``fr`` the (possibly signed) rolling-resistance
+    coefficient. With ``M_t = f_r F_n r_w`` and ``F_l = -f_r F_n``::
+
+        F_t / F_n = -(f_r r_w (t.w) + (r x n).w - f_r (r x l).w) / (r x t).w
+    """
+    r_n_w, r_l_w, t_w = swivel_moment_terms(g)
+    return -(fr * (design.wheel_radius * t_w - r_l_w) + r_n_w) / arm
+
+
+def undefined_mask(castor, g, arm, ratio=None) -> np.ndarray:
+    """True where the equilibrium is undefined.
+
+    The wheel lies flat; or the lateral force has no moment arm about the swivel
+    axis (``|arm|`` at most :data:`~castorlab.constants.MOMENT_ARM_TOL` times
+    ``|r_C/D|``, i.e. rounding error); or, with ``ratio`` (:func:`lateral_force_ratio`),
+    the state is ill-conditioned: ``|F_t| / F_n`` above (or NaN)
+    :data:`~castorlab.constants.MAX_LATERAL_FORCE_RATIO`. All three tests are free of
+    units and of the castor's size.
+    """
+    with np.errstate(over="ignore"):
+        reach = np.sqrt(dot(g.rC, g.rC))
+    if not np.all(np.isfinite(reach)):   # a design beyond 1e154 m: |r_C/D| without overflowing its square
+        reach = np.hypot(np.hypot(g.rC[0], g.rC[1]), g.rC[2])
+    bad = g.flat | (np.abs(arm) <= MOMENT_ARM_TOL * reach)
+    if ratio is not None:
+        bad = bad | ~(np.abs(ratio) <= MAX_LATERAL_FORCE_RATIO)
+    return bad
+
+
+def contact_wrench(design, g, arm, fn, fr, ratio=None):
     """F_t, F_l, M_t, F_C and the moment on the vehicle about D, from the closed form.
 
+    Vectors are (x, y, z) component tuples; ``arm`` is :func:`moment_arm`;
+    ``ratio`` is :func:`lateral_force_ratio` if the caller has it already.
     No validation: ``fr`` may be signed (a wheel rolling against l, as in the
     time-domain simulation).
-
-    Parameters
-    ----------
-    design : Castor or namespace
-        The design (its wheel radius, m, sets M_t).
-    g : types.SimpleNamespace
-        From :func:`geometry`.
-    arm : float or ndarray, m
-        From :func:`moment_arm` (NaN where undefined, to propagate).
-    fn : float or ndarray, N
-        Normal force F_n of the ground on the wheel.
-    fr : float or ndarray
-        Rolling-resistance coefficient f_r (dimensionless, signed).
-
-    Returns
-    -------
-    tuple
-        ``(F_t, F_l, M_t, F_C, M)``: lateral and longitudinal force (N), rolling-resistance
-        moment (N m), the ground force on the castor (component tuple, N) and the moment
-        on the vehicle about D (component tuple, N m).
     """
-    r, t, l = g.rC, g.t, g.l
+    t, l, w, s, u, ra = g.t, g.l, g.w, g.s, g.u, g.rA
+    rw = design.wheel_radius
     fl = -fr * fn
-    mt = -fl * design.wheel_radius
-    r_n_w, r_l_w, t_w = swivel_moment_terms(g)
-    ft = -(mt * t_w + fn * r_n_w + fl * r_l_w) / arm
+    mt = -fl * rw
+    ft = fn * (lateral_force_ratio(design, g, arm, fr) if ratio is None else ratio)
     fc = (ft * t[0] + fl * l[0], ft * t[1] + fl * l[1], fn + 0.0 * ft)
-    r_x_f = cross(r, fc)
-    mv = (mt * t[0] + r_x_f[0], mt * t[1] + r_x_f[1], r_x_f[2])
+    # Moment on the vehicle about D: M = M_t t + r_C/D x F_C = r_A/D x F_C + M_A, with M_A the moment
+    # about the wheel center A. In the wheel's frame (l, u, s), l x u = sigma s, t = sigma (cos s - sin u),
+    #     M_A = -r_w q l + r_w F_l sigma ((1 - cos) s + sin u),   q = F_t cos + sigma F_n sin,
+    # and q follows from the closed form with the large terms (r_w times O(1)) cancelled by hand, so a
+    # big wheel keeps its moment exact instead of losing it to rounding in r_C/D x F_C.
+    cos, sin = g.cos_camber, g.sin_camber
+    sigma = np.copysign(1.0, dot(cross(l, u), s))
+    a_t, a_l = dot(cross(ra, t), w), dot(cross(ra, l), w)
+    a_n = ra[1] * w[0] - ra[0] * w[1]
+    plane = ((1.0 - cos) * dot(s, w) + sin * dot(u, w))
+    q = fn * (-cos * a_n + fr * cos * a_l + sigma * sin * a_t + rw * fr * sigma * cos * plane) / arm
+    ra_x_f = cross(ra, fc)
+    mv = tuple(ra_x_f[i] - rw * q * l[i] + rw * fl * sigma * ((1.0 - cos) * s[i] + sin * u[i]) for i in range(3))
     return ft, fl, mt, fc, mv
 
 

@@ -19,10 +19,11 @@ from types import SimpleNamespace
 import numpy as np
 
 from .._results import ResultMixin
-from ..errors import ParameterError, UndefinedStateError
-from ..validation import check_array
+from ..constants import MAX_LATERAL_FORCE_RATIO
+from ..errors import ParameterError, ParameterTypeError, UndefinedStateError
+from ..validation import broadcast_shapes, check_array, check_size
 from .design import DESIGN_NAMES, Castor
-from .geometry import contact_wrench, dot, geometry, moment_arm, undefined_mask
+from .geometry import contact_wrench, dot, geometry, lateral_force_ratio, moment_arm, undefined_mask
 
 __all__ = ["Loads", "loads", "describe_undefined", "check_on_undefined"]
 
@@ -107,8 +108,10 @@ def describe_undefined(castor: Castor, mask, states: dict, what: str) -> str:
                       for name, v in values.items())
     count = f"{int(mask.sum())} of {mask.size} states" if mask.ndim else "the state"
     return (f"{what} undefined at {count}, first at {shown} (SI units): the lateral force has no "
-            "moment arm about the swivel axis ((r_C/D x t).w = 0, e.g. zero trail) or the wheel "
-            "plane is parallel to the ground; pass on_undefined='nan' for NaN with a mask")
+            "moment arm about the swivel axis ((r_C/D x t).w = 0, e.g. zero trail), the wheel plane is "
+            f"parallel to the ground, or the state is ill-conditioned (|F_t| > {MAX_LATERAL_FORCE_RATIO:g} F_n: "
+            "the moment arm nearly vanishes, and no tire holds that without sliding); pass on_undefined='nan' "
+            "for NaN with a mask")
 
 
 def check_on_undefined(on_undefined: str) -> None:
@@ -129,20 +132,38 @@ BLOCK = 16384
 
 
 def _solve(design, swivel, fn, fr) -> tuple[dict, np.ndarray]:
-    """Closed-form equilibrium for one block; vectors as (x, y, z) component tuples."""
+    """Closed-form equilibrium for one block; vectors as (x, y, z) component tuples.
+
+    Every load is proportional to F_n, so the equilibrium is solved per newton of
+    normal force and scaled at the end: intermediate products (|F_C|^2, ...) cannot
+    overflow, and a result is infinite only if the load itself exceeds the float range.
+    """
     g = geometry(design, swivel)
     arm = moment_arm(design, g)
-    bad = undefined_mask(design, g, arm)
-    ft, fl, mt, fc, mv = contact_wrench(design, g, np.where(bad, np.nan, arm), fn, fr)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        ratio = lateral_force_ratio(design, g, arm, fr)
+    bad = undefined_mask(design, g, arm, ratio)
+    with np.errstate(divide="ignore", invalid="ignore"):   # undefined states (no arm) become NaN, masked
+        ft, fl, mt, fc, mv = contact_wrench(design, g, arm, 1.0, fr, np.where(bad, np.nan, ratio))
     axial = dot(fc, g.s)
-    out = dict(
-        lateral_force=ft, longitudinal_force=fl, normal_force=fn, rolling_resistance_moment=mt,
-        contact_force=fc, force_on_vehicle=fc, moment_on_vehicle=mv,
-        swivel_bending_moment=np.sqrt(dot(mv, mv)),
-        wheel_bearing_axial_load=axial,
-        wheel_bearing_radial_load=np.sqrt(np.maximum(dot(fc, fc) - axial * axial, 0.0)),
-        camber=np.where(bad, np.nan, np.arcsin(np.clip(g.sin_camber, -1.0, 1.0))))
+    radial = np.sqrt(np.maximum(dot(fc, fc) - axial * axial, 0.0))
+    with np.errstate(over="ignore", invalid="ignore"):
+        out = dict(
+            lateral_force=fn * ft, longitudinal_force=fn * fl, normal_force=fn, rolling_resistance_moment=fn * mt,
+            contact_force=tuple(fn * c for c in fc), force_on_vehicle=tuple(fn * c for c in fc),
+            moment_on_vehicle=tuple(fn * m for m in mv), swivel_bending_moment=fn * _norm(mv),
+            wheel_bearing_axial_load=fn * axial, wheel_bearing_radial_load=fn * radial,
+            camber=np.where(bad, np.nan, np.arcsin(np.clip(g.sin_camber, -1.0, 1.0))))
     return out, bad
+
+
+def _norm(v):
+    """|v| of an (x, y, z) tuple; hypot only where the square overflows (a design beyond about 1e150 m)."""
+    with np.errstate(over="ignore", invalid="ignore"):
+        norm = np.sqrt(dot(v, v))
+    if np.all(np.isfinite(norm) | np.isnan(norm)):
+        return norm
+    return np.hypot(np.hypot(v[0], v[1]), v[2])
 
 
 def _blocks(shape, inputs: dict):
@@ -172,11 +193,19 @@ def loads(castor: Castor, swivel, normal_force, rolling_resistance=0.0, *,
     normal_force : float or array_like, N
         Normal force F_n of the ground on the wheel, >= 0.
     rolling_resistance : float or array_like, optional
-        Rolling-resistance coefficient f_r >= 0 (dimensionless); default 0.
+        Rolling-resistance coefficient f_r, 0 <= f_r < 1 (dimensionless); default 0.
     on_undefined : {'raise', 'nan'}, optional
         What to do where the equilibrium is undefined: raise
         :class:`~castorlab.errors.UndefinedStateError` (default) naming the
         offending values, or return NaN there with ``undefined`` set.
+
+    Notes
+    -----
+    A state is undefined where the wheel lies flat, where the lateral force
+    has no moment arm about the swivel axis, or past the conditioning limit
+    ``|F_t| > MAX_LATERAL_FORCE_RATIO * F_n`` (:mod:`castorlab.constants`,
+    ``docs/limits.md``). At most :data:`~castorlab.constants.MAX_STATES` states
+    are solved in one call.
 
     Returns
     -------
@@ -184,10 +213,13 @@ def loads(castor: Castor, swivel, normal_force, rolling_resistance=0.0, *,
         Named fields, broadcast over design and state.
     """
     check_on_undefined(on_undefined)
-    swivel = check_array("swivel", swivel)
-    fn = check_array("normal_force", normal_force, "nonnegative_force")
-    fr = check_array("rolling_resistance", rolling_resistance, "nonnegative_coefficient")
-    shape = np.broadcast_shapes(np.shape(swivel), np.shape(fn), np.shape(fr), castor.shape)
+    if not isinstance(castor, Castor):
+        raise ParameterTypeError(f"castor: expected a Castor, got {type(castor).__name__}")
+    swivel = check_array("swivel", swivel, kind="angle")
+    fn = check_array("normal_force", normal_force, "nonnegative", kind="force")
+    fr = check_array("rolling_resistance", rolling_resistance, "fraction")
+    shape = broadcast_shapes("loads", castor=castor.shape, swivel=swivel, normal_force=fn, rolling_resistance=fr)
+    check_size("loads", shape)
     inputs = {**castor.as_dict(), "swivel": swivel, "fn": fn, "fr": fr}
     out = {name: np.empty((*shape, 3) if name in Loads._VECTORS else shape) for name in _OUTPUTS}
     undefined = np.empty(shape, dtype=bool)
@@ -201,6 +233,17 @@ def loads(castor: Castor, swivel, normal_force, rolling_resistance=0.0, *,
                     out[name][part][..., axis] = value[axis]
             else:
                 out[name][part] = value
+    overflow = False
+    # every load is at most about 12 F_n max(1 m, castor size): check for overflow only where that can reach 1e308
+    size = np.max(castor.wheel_radius + castor.stem_length + castor.trail + np.abs(castor.lateral_trail), initial=1.0)
+    if np.max(fn, initial=0.0) > 1e290 / max(1.0, float(size)):
+        finite = np.isfinite(out["lateral_force"]) & np.isfinite(out["swivel_bending_moment"]) \
+            & np.isfinite(out["wheel_bearing_radial_load"]) & np.isfinite(out["moment_on_vehicle"]).all(axis=-1)
+        overflow = ~undefined & ~finite
+    if np.any(overflow):
+        first = float(np.broadcast_to(fn, shape)[np.unravel_index(int(np.argmax(overflow)), shape)]) if shape else fn
+        raise ParameterError(f"loads: the loads at normal_force = {first:.6g} N on a castor of size up to "
+                             f"{float(size):.3g} m exceed the float range (about 1.8e308)")
     if on_undefined == "raise" and undefined.any():
         raise UndefinedStateError(
             describe_undefined(castor, undefined, {"swivel": swivel, "normal_force": fn,

@@ -91,19 +91,26 @@ def build_castor(args, sweep: bool):
     return castor.replace(**changes) if changes else castor
 
 
-def add_format_argument(parser, default="table") -> None:
-    """Add ``--format`` (table, csv, json) and ``--output``.
-
-    Parameters
-    ----------
-    parser : argparse.ArgumentParser
-        The command's subparser.
-    default : str, optional
-        The default format (``'table'``).
-    """
+def add_format_argument(parser, default="table", out: bool = True) -> None:
     parser.add_argument("--format", choices=("table", "csv", "json"), default=default,
                         help=f"output format (default: {default})")
-    parser.add_argument("--output", "-o", metavar="FILE", help="write to FILE instead of standard output")
+    if out:
+        parser.add_argument("--out", "-o", metavar="FILE", help="write to FILE instead of standard output (written "
+                                                                "whole, never through a symbolic link)")
+
+
+def figure_bytes(figure, path, option: str, dpi: int) -> bytes:
+    """``figure`` rendered as the format of ``path``'s suffix (.png or .svg), for an atomic write."""
+    import io
+
+    from castorlab.errors import ParameterError
+
+    suffix = str(path).lower().rsplit(".", 1)[-1] if "." in str(path) else ""
+    if suffix not in ("png", "svg"):
+        raise ParameterError(f"{option} = {str(path)!r}: the picture is written as .png or .svg")
+    buffer = io.BytesIO()
+    figure.savefig(buffer, format=suffix, dpi=dpi)
+    return buffer.getvalue()
 
 
 def add_vehicle_arguments(parser) -> None:
@@ -173,11 +180,21 @@ def load_vehicle(args):
     """
     import os
 
+    import numpy as np
+
+    from castorlab.errors import ParameterError
     from castorlab.vehicle.model import VEHICLE_PRESETS, Vehicle
 
     name = args.vehicle
     if name in VEHICLE_PRESETS:
         return Vehicle.preset(name)
-    if name.endswith(".toml") or os.path.exists(name):
-        return Vehicle.from_toml(name)
-    return Vehicle.preset(name)  # raises naming the presets
+    if not (name.endswith(".toml") or os.path.exists(name)):
+        return Vehicle.preset(name)  # raises naming the presets
+    vehicle = Vehicle.from_toml(name)
+    for index, mount in enumerate(vehicle.castors):
+        for field, value in mount.castor.as_dict().items():
+            if np.ndim(value):
+                raise ParameterError(f"--vehicle {name}: castor {index} ({mount.name or 'unnamed'}) has {np.size(value)} "
+                                     f"values of {field}; the command takes one value per field (sweep designs with "
+                                     "castorlab forces or the Python API)")
+    return vehicle

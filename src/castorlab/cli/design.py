@@ -35,13 +35,14 @@ def add_arguments(parser) -> None:
 
 def _bounds(text):
     from castorlab.errors import ParameterError
-    from castorlab.units import parse_quantity, split_unit
+    from castorlab.units import parse_elements
 
-    body, unit = split_unit(text)
-    parts = body.split(":")
+    if ":" not in text:
+        raise ParameterError(f"--bounds: expected LOW:HIGH, got {text!r}")
+    parts = parse_elements(text, ":", "angle", "--bounds")
     if len(parts) != 2:
         raise ParameterError(f"--bounds: expected LOW:HIGH, got {text!r}")
-    return tuple(parse_quantity(p + ("" if p.strip()[-1:].isalpha() else unit), "angle", "--bounds") for p in parts)
+    return tuple(parts)
 
 
 def run(args) -> int:
@@ -66,6 +67,18 @@ def run(args) -> int:
     from ._options import castor_index
     from ._output import write_rows
 
+    from castorlab.errors import ParameterError
+
+    from ._files import check_file_target
+
+    for flag_, given in (("--rake", args.rake), ("--any-castor", args.any_castor)):
+        if given and not args.profile:
+            raise ParameterError(f"{flag_} designs for a use profile: give --profile default or --profile FILE.toml "
+                                 "(straight motion alone designs the cant of one castor)")
+    if args.out is not None:
+        check_file_target(args.out, "--out")
+    if args.chart is not None:
+        check_file_target(args.chart, "--chart")
     vehicle = load_vehicle(args)
     handle = vehicle.handle(args.handle)
     bounds = _bounds(args.bounds)
@@ -112,8 +125,8 @@ def run(args) -> int:
             rows[f"normal_force_{i}"].append(float(state.normal_force[..., 2 + i]))
     units = {"weight": "1", "push_force": "N", "free_moment": "N m", "free_moment_vertical_axis": "N m",
              **{f"swivel_{i}": "rad" for i in indices}, **{f"normal_force_{i}": "N" for i in indices}}
-    write_rows(args.output, args.format, rows, units, meta)
-    if args.chart:
+    write_rows(args.out, args.format, rows, units, meta)
+    if args.chart is not None:
         _write_chart(args, vehicle, handle, castor_indices(vehicle, chosen), bounds, design_chart)
     return 0
 
@@ -134,21 +147,23 @@ def _angles(values) -> str:
 
 def _write_chart(args, vehicle, handle, indices, bounds, design_chart) -> None:
     import sys
-    from pathlib import Path
 
     import numpy as np
 
     from castorlab.errors import ParameterError
     from castorlab.report.plots import plot_design_chart
 
-    path = Path(args.chart)
+    from ._files import atomic_file, check_file_target, write_bytes
+    from ._options import figure_bytes
+
+    path = check_file_target(args.chart, "--chart")
     if path.suffix.lower() not in (".png", ".svg"):
         raise ParameterError(f"--chart = {args.chart!r}: the chart is written as .png or .svg")
+    table = check_file_target(path.with_suffix(".csv"), "--chart (its CSV)")
     chart = design_chart(vehicle, np.linspace(0.05, 0.6, 50), np.linspace(0.05, 0.5, 10), handle=handle,
                          castor_index=indices, bounds=bounds, on_undefined="nan")
-    plot_design_chart(chart).savefig(path, dpi=130)
-    table = path.with_suffix(".csv")
-    with table.open("w") as stream:
+    write_bytes(path, figure_bytes(plot_design_chart(chart), path, "--chart", 130), "--chart")
+    with atomic_file(table, "--chart (its CSV)") as stream:
         stream.write("load_fraction," + ",".join(f"offset_{o:.4f}m" for o in chart.offset) + "\n")
         for fraction, row in zip(chart.load_fraction, chart.cant):
             stream.write(f"{float(fraction)!r}," + ",".join(repr(float(c)) for c in row) + "\n")

@@ -27,8 +27,11 @@ def add_arguments(parser) -> None:
                         help="vehicle preset or file (default proof-of-concept-3-wheel)")
     parser.add_argument("--handle", default="side-bar", metavar="NAME", help="side push handle (default side-bar)")
     parser.add_argument("--data", metavar="DIR", help="dataset folder, or a folder of dataset folders")
-    parser.add_argument("--out", default="castorlab-report", metavar="DIR",
-                        help="output folder (default ./castorlab-report)")
+    parser.add_argument("--out", "-o", default="castorlab-report", metavar="DIR",
+                        help="output folder (default ./castorlab-report), written whole: built beside it and moved "
+                             "into place when complete")
+    parser.add_argument("--force", action="store_true",
+                        help="write into --out even if it holds files castorlab did not write (they are kept)")
 
 
 def run(args) -> int:
@@ -49,8 +52,12 @@ def run(args) -> int:
     import sys
     import time
 
+    from pathlib import Path
+
     from castorlab.castor.design import PRESETS, Castor
     from castorlab.report.document import report_data, write_report
+
+    from ._files import OutputFolder
 
     started = time.perf_counter()
 
@@ -61,8 +68,31 @@ def run(args) -> int:
     castor = Castor.preset(args.castor) if args.castor in PRESETS or not (
         args.castor.endswith(".toml") or os.path.exists(args.castor)) else Castor.from_toml(args.castor)
     vehicle = load_vehicle(args)
+    if args.data is not None:
+        _one_dataset_of_each_kind(args.data)
+    folder = OutputFolder(args.out, "--out", force=args.force)   # refuses a bad target before the work
     data = report_data(castor, vehicle, args.data, handle=args.handle, say=say)
-    path = write_report(data, args.out, say=say)
+    with folder as temporary:
+        written = write_report(data, temporary, say=say)
+    path = Path(args.out) / written.name
     say(f"wrote {path} ({len(data.rows)} summary rows)")
     print(path)
     return 0
+
+
+def _one_dataset_of_each_kind(folder) -> None:
+    """The report shows one castor-rig and one wheelchair dataset: refuse a --data folder with two of a kind
+    rather than showing the last one read."""
+    from castorlab._toml import read_toml
+    from castorlab.errors import DataError, ParameterError
+    from castorlab.report.data import find_datasets
+
+    by_kind = {}
+    for found in find_datasets(folder):
+        head = read_toml(found / "manifest.toml", DataError).get("dataset", {})
+        kind = head.get("kind") if isinstance(head, dict) else None
+        by_kind.setdefault(kind, []).append(found.name)
+    for kind, names in by_kind.items():
+        if len(names) > 1:
+            raise ParameterError(f"--data {folder}: {len(names)} {kind} datasets ({', '.join(names)}); the report "
+                                 f"shows one of each kind: pass the folder of the one to report")

@@ -24,7 +24,7 @@ def add_arguments(parser) -> None:
     parser.add_argument("--cant", metavar="X", help="cant of the chosen castor (rad or e.g. 6deg; default: as in the "
                                                     "vehicle)")
     parser.add_argument("--compare", action="store_true",
-                        help="run a vertical axis and the cant designed for straight motion side by side")
+                        help="run a vertical axis and the cant designed for straight motion (or --cant) side by side")
     parser.add_argument("--duration", default="60s", metavar="T", help="simulated time (default 60s)")
     parser.add_argument("--push", choices=("speed", "constant"), default="speed",
                         help="hold a speed (default) or push with a constant force")
@@ -72,14 +72,27 @@ def run(args) -> int:
     from ._options import castor_index
     from ._output import write_rows
 
+    from ._files import check_file_target
+
+    for option, value in (("--out", args.out), ("--trajectory", args.trajectory), ("--plot", args.plot)):
+        if value is not None:
+            check_file_target(value, option)
     vehicle = load_vehicle(args)
     chosen = castor_index(args, vehicle)
     indices = castor_indices(vehicle, chosen)
     if args.plot and not args.plot.lower().endswith((".png", ".svg")):
         raise ParameterError(f"--plot = {args.plot!r}: the plot is written as .png or .svg")
-    duration = parse_quantity(args.duration, "time", "--duration")
-    maneuver = Maneuver(speed=parse_quantity(args.speed, "speed", "--speed"),
-                        grade=parse_quantity(args.grade, "angle", "--grade"),
+    from castorlab.constants import MAX_CAREGIVER_GAIN, MAX_DURATION, MAX_SPEED
+    from castorlab.validation import check_at_most
+
+    speed = check_at_most("--speed", parse_quantity(args.speed, "speed", "--speed"), MAX_SPEED, "speed")
+    duration = check_at_most("--duration", parse_quantity(args.duration, "time", "--duration"), MAX_DURATION,
+                             "time", "positive")
+    gains = {name: check_at_most(flag_, parse_quantity(text, "dimensionless", flag_), MAX_CAREGIVER_GAIN, unit=unit)
+             for name, flag_, text, unit in (("heading_gain", "--heading-gain", args.heading_gain, "N m/rad"),
+                                             ("heading_damping", "--heading-damping", args.heading_damping,
+                                              "N m s/rad"))}
+    maneuver = Maneuver(speed=speed, grade=parse_quantity(args.grade, "angle", "--grade"),
                         cross_slope=parse_quantity(args.cross_slope, "angle", "--cross-slope"))
 
     def with_cant(cant, rake=None):
@@ -91,11 +104,16 @@ def run(args) -> int:
 
     runs = {}
     if args.compare:
-        designed = float(zero_moment_cant(vehicle, handle=args.handle, castor_index=chosen).cant)
-        if not np.isfinite(designed):
-            raise ParameterError("--compare: no cant within (-0.5, 0.5) rad zeroes the free moment at this handle")
         runs["vertical axis"] = with_cant(0.0, 0.0)
-        runs[f"cant {designed:.4f} rad (designed)"] = with_cant(designed)
+        if args.cant is not None:   # compare the vertical axis with the cant asked for
+            cant = parse_quantity(args.cant, "angle", "--cant")
+            runs[f"cant {cant:.4f} rad"] = with_cant(cant)
+        else:
+            designed = float(zero_moment_cant(vehicle, handle=args.handle, castor_index=chosen).cant)
+            if not np.isfinite(designed):
+                raise ParameterError("--compare: no cant within (-0.5, 0.5) rad zeroes the free moment at this "
+                                     "handle; give one with --cant")
+            runs[f"cant {designed:.4f} rad (designed)"] = with_cant(designed)
     else:
         chosen_vehicle = vehicle if args.cant is None else with_cant(parse_quantity(args.cant, "angle", "--cant"))
         runs[f"cant {float(np.asarray(chosen_vehicle.castors[indices[0]].castor.cant)):.4f} rad"] = chosen_vehicle
@@ -108,9 +126,7 @@ def run(args) -> int:
             force = float(steady_state(chair, maneuver, handle=args.handle).push_force)
         caregiver = Caregiver(push=args.push,
                               force=parse_quantity(force, "force", "--force") if force is not None else 5.0,
-                              heading_gain=parse_quantity(args.heading_gain, "dimensionless", "--heading-gain"),
-                              heading_damping=parse_quantity(args.heading_damping, "dimensionless",
-                                                             "--heading-damping"))
+                              **gains)
         moving = args.start == "moving"
         started = time.perf_counter()
         sys.stderr.write(f"castorlab simulate: {label}, {duration:g} s ... ")
@@ -130,12 +146,16 @@ def run(args) -> int:
              "heading_change": "rad", "lateral_offset": "m", "final_speed": "m/s"}
     meta = {"vehicle": vehicle.name or args.vehicle, "handle": args.handle, "push": args.push,
             "start": args.start, "duration": f"{duration:g} s"}
-    write_rows(args.output, args.format, summary, units, meta)
+    write_rows(args.out, args.format, summary, units, meta)
     if args.trajectory:
         _write_trajectories(args.trajectory, trajectories)
     if args.plot:
         from castorlab.report.plots import plot_trajectories
-        plot_trajectories(trajectories).savefig(args.plot, dpi=130)
+
+        from ._files import write_bytes
+        from ._options import figure_bytes
+
+        write_bytes(args.plot, figure_bytes(plot_trajectories(trajectories), args.plot, "--plot", 130), "--plot")
         sys.stderr.write(f"wrote {args.plot}\n")
     return 0
 
@@ -152,7 +172,7 @@ def _write_trajectories(path, trajectories) -> None:
     units = {"time": "s", "x": "m", "y": "m", "heading": "rad", "speed": "m/s", "yaw_rate": "rad/s",
              "push_force": "N", "free_moment": "N m", "rear_lateral_force": "N",
              **{name: "N" for name in first.columns() if name.startswith("normal_force_")}}
-    with open_output(path) as stream:
+    with open_output(path, "--trajectory") as stream:
         writer = Writer(stream, "csv", columns, units)
         writer.begin()
         for label, run in trajectories.items():

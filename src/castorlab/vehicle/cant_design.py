@@ -13,12 +13,14 @@ several castor load fractions.
 
 from __future__ import annotations
 
+import numbers
 from dataclasses import dataclass, replace
 
 import numpy as np
 
 from .._results import ResultMixin
 from ..errors import ParameterError, UndefinedStateError
+from ..validation import check_instance
 from .model import Handle, Vehicle
 from ._balance import check_on_undefined
 from .steady import STRAIGHT, Maneuver, solve_steady, steady_state
@@ -49,6 +51,7 @@ def castor_indices(vehicle: Vehicle, castor_index, name: str = "castor_index") -
     tuple of int
         Distinct indices in increasing order.
     """
+    check_instance("vehicle", vehicle, Vehicle)
     count = len(vehicle.castors)
     allowed = f"use an index from 0 to {count - 1}, a tuple of them or 'all'"
     if isinstance(castor_index, str):
@@ -119,6 +122,9 @@ class CantDesign(ResultMixin):
 
 
 def _check_bounds(bounds, name="bounds"):
+    if isinstance(bounds, (str, bytes)) or not hasattr(bounds, "__len__") or len(bounds) != 2 \
+            or any(isinstance(b, (bool, np.bool_)) or not isinstance(b, numbers.Real) for b in bounds):
+        raise ParameterError(f"{name} = {bounds!r} is not allowed; use (low, high) with -pi/2 < low < high < pi/2")
     low, high = (float(b) for b in bounds)
     if not (-np.pi / 2 < low < high < np.pi / 2):
         raise ParameterError(f"{name} = {bounds!r} is not allowed; use (low, high) with -pi/2 < low < high < pi/2")

@@ -22,16 +22,27 @@ from pathlib import Path
 
 import numpy as np
 
-from .._toml import dumps_table, read_toml
+from .._toml import dumps_table, expect_string, expect_table, expect_tables, read_toml
 from ..castor.design import DESIGN_NAMES, Castor
-from ..constants import GRAVITY, WHEEL_STIFFNESS
-from ..errors import ParameterError
+from ..constants import GRAVITY, MAX_VEHICLE_MASS, MAX_VEHICLE_SIZE, WHEEL_STIFFNESS
+from ..errors import ParameterError, ParameterTypeError
 from ..units import parse_quantity
-from ..validation import check_array, reject_unknown
+from ..validation import check_array, check_at_most, reject_unknown
 
 __all__ = ["RearAxle", "CastorMount", "Handle", "Vehicle", "VEHICLE_PRESETS", "vehicle_presets",
            "normal_forces", "affine_coefficients"]
 
+
+
+def _sequence(value, name: str, kind: type) -> tuple:
+    """``value`` as a tuple of ``kind`` objects, or a type error naming the first that is not."""
+    if isinstance(value, (str, bytes, dict)) or not hasattr(value, "__iter__"):
+        raise ParameterTypeError(f"{name}: expected a sequence of {kind.__name__}, got {type(value).__name__}")
+    items = tuple(value)
+    for i, item in enumerate(items):
+        if not isinstance(item, kind):
+            raise ParameterTypeError(f"{name}[{i}]: expected a {kind.__name__}, got {type(item).__name__} {item!r}")
+    return items
 
 
 def _require(table: dict, keys, source: str) -> None:
@@ -63,8 +74,10 @@ class RearAxle:
     vertical_stiffness: float = WHEEL_STIFFNESS
 
     def __post_init__(self):
-        object.__setattr__(self, "track_width", check_array("track_width", self.track_width, "positive"))
-        object.__setattr__(self, "wheel_radius", check_array("rear wheel_radius", self.wheel_radius, "positive"))
+        object.__setattr__(self, "track_width", check_at_most("track_width", self.track_width, MAX_VEHICLE_SIZE,
+                                                              "length", "positive"))
+        object.__setattr__(self, "wheel_radius", check_array("rear wheel_radius", self.wheel_radius, "positive",
+                                                             "length"))
         object.__setattr__(self, "rolling_resistance", check_array(
             "rear rolling_resistance", self.rolling_resistance, "nonnegative_coefficient"))
         object.__setattr__(self, "vertical_stiffness", check_array(
@@ -99,9 +112,9 @@ class CastorMount:
 
     def __post_init__(self):
         if not isinstance(self.castor, Castor):
-            raise ParameterError(f"castor: expected a Castor, got {type(self.castor).__name__}")
-        object.__setattr__(self, "x", check_array("castor x", self.x, "positive"))
-        object.__setattr__(self, "y", check_array("castor y", self.y))
+            raise ParameterTypeError(f"castor: expected a Castor, got {type(self.castor).__name__}")
+        object.__setattr__(self, "x", check_at_most("castor x", self.x, MAX_VEHICLE_SIZE, "length", "positive"))
+        object.__setattr__(self, "y", check_at_most("castor y", self.y, MAX_VEHICLE_SIZE, "length", "finite"))
         object.__setattr__(self, "rolling_resistance", check_array(
             "castor rolling_resistance", self.rolling_resistance, "nonnegative_coefficient"))
         object.__setattr__(self, "vertical_stiffness", check_array(
@@ -165,18 +178,26 @@ class Vehicle:
     name: str = ""
 
     def __post_init__(self):
-        castors = tuple(self.castors)
+        if not isinstance(self.rear_axle, RearAxle):
+            raise ParameterTypeError(f"rear_axle: expected a RearAxle, got {type(self.rear_axle).__name__}")
+        castors = _sequence(self.castors, "castors", CastorMount)
         if not castors:
             raise ParameterError("castors: a vehicle needs at least one castor")
         object.__setattr__(self, "castors", castors)
-        object.__setattr__(self, "handles", tuple(self.handles))
-        object.__setattr__(self, "mass", check_array("mass", self.mass, "positive"))
-        object.__setattr__(self, "yaw_inertia", check_array("yaw_inertia", self.yaw_inertia, "positive"))
-        com = tuple(self.center_of_mass)
-        if len(com) != 3:
+        object.__setattr__(self, "handles", _sequence(self.handles, "handles", Handle))
+        object.__setattr__(self, "mass", check_at_most("mass", self.mass, MAX_VEHICLE_MASS, "mass", "positive"))
+        object.__setattr__(self, "yaw_inertia", check_at_most("yaw_inertia", self.yaw_inertia,
+                                                              MAX_VEHICLE_MASS * MAX_VEHICLE_SIZE ** 2, "inertia",
+                                                              "positive"))
+        if isinstance(self.center_of_mass, (str, bytes)) or not hasattr(self.center_of_mass, "__len__") \
+                or len(self.center_of_mass) != 3:
             raise ParameterError(f"center_of_mass: expected (x, y, z), got {self.center_of_mass!r}")
-        com = (check_array("center_of_mass x", com[0]), check_array("center_of_mass y", com[1]),
-               check_array("center_of_mass z", com[2], "nonnegative"))
+        com = tuple(self.center_of_mass)
+        com = (check_at_most("center_of_mass x", com[0], MAX_VEHICLE_SIZE, "length", "finite"),
+               check_at_most("center_of_mass y", com[1], MAX_VEHICLE_SIZE, "length", "finite"),
+               check_at_most("center_of_mass z", com[2], MAX_VEHICLE_SIZE, "length", "nonnegative"))
+        if not isinstance(self.name, str):
+            raise ParameterTypeError(f"vehicle name: expected a string, got {self.name!r}")
         object.__setattr__(self, "center_of_mass", com)
         names = [h.name for h in self.handles]
         if len(set(names)) != len(names):
@@ -298,7 +319,7 @@ class Vehicle:
         source = str(path)
         reject_unknown(data, ("vehicle", "rear_axle", "castor", "handle"), source)
         _require(data, ("vehicle", "rear_axle", "castor"), source)
-        body = data["vehicle"]
+        body = expect_table(data["vehicle"], f"{source}: vehicle")
         reject_unknown(body, ("name", "mass", "center_of_mass", "yaw_inertia"), f"{source}: [vehicle]")
         _require(body, ("mass", "center_of_mass", "yaw_inertia"), f"{source}: [vehicle]")
         axle = data["rear_axle"]
@@ -307,18 +328,19 @@ class Vehicle:
         reject_unknown(axle, tuple(kinds), f"{source}: [rear_axle]")
         rear = RearAxle(**{k: parse_quantity(v, kinds[k], f"{source}: [rear_axle] {k}") for k, v in axle.items()})
         castors = tuple(_castor_from_table(t, f"{source}: [[castor]] #{i + 1}")
-                        for i, t in enumerate(_table_list(data["castor"], "castor", source)))
+                        for i, t in enumerate(expect_tables(data["castor"], f"{source}: castor")))
         handles = []
-        for i, table in enumerate(_table_list(data.get("handle", []), "handle", source)):
+        for i, table in enumerate(expect_tables(data.get("handle", []), f"{source}: handle")):
             where = f"{source}: [[handle]] #{i + 1}"
             reject_unknown(table, ("name", "x", "y", "z"), where)
             _require(table, ("name", "x", "y"), where)
-            handles.append(Handle(name=str(table["name"]), **{
+            handles.append(Handle(name=expect_string(table["name"], f"{where} name"), **{
                 k: parse_quantity(table[k], "length", f"{where} {k}") for k in ("x", "y", "z") if k in table}))
         com = body["center_of_mass"]
         if not isinstance(com, list) or len(com) != 3:
             raise ParameterError(f"{source}: [vehicle] center_of_mass: expected [x, y, z], got {com!r}")
-        return cls(rear_axle=rear, castors=castors, handles=tuple(handles), name=str(body.get("name", "")),
+        name = expect_string(body.get("name", ""), f"{source}: [vehicle] name")
+        return cls(rear_axle=rear, castors=castors, handles=tuple(handles), name=name,
                    mass=parse_quantity(body["mass"], "mass", f"{source}: [vehicle] mass"),
                    center_of_mass=tuple(parse_quantity(c, "length", f"{source}: [vehicle] center_of_mass")
                                         for c in com),
@@ -355,25 +377,17 @@ class Vehicle:
         return text
 
 
-def _table_list(value, name, source):
-    if isinstance(value, dict):
-        return [value]
-    if not isinstance(value, list) or not all(isinstance(v, dict) for v in value):
-        raise ParameterError(f"{source}: '{name}' must be an array of tables ([[{name}]])")
-    return value
-
-
 def _castor_from_table(table: dict, where: str) -> CastorMount:
     design_keys = DESIGN_NAMES
     reject_unknown(table, ("name", "x", "y", "rolling_resistance", "vertical_stiffness", "preset", *design_keys),
                    where)
     _require(table, ("x",), where)
-    castor = Castor.preset(table["preset"]) if "preset" in table else Castor()
+    castor = Castor.preset(expect_string(table["preset"], f"{where} preset")) if "preset" in table else Castor()
     design = {k: v for k, v in table.items() if k in design_keys}
     if design:
         castor = castor.replace(**Castor.from_dict(design, where).as_dict()) if not castor.name else \
             Castor.from_dict({**castor.as_dict(), **design}, where).replace(name=castor.name)
-    return CastorMount(castor=castor, name=str(table.get("name", "")),
+    return CastorMount(castor=castor, name=expect_string(table.get("name", ""), f"{where} name"),
                        x=parse_quantity(table["x"], "length", f"{where} x"),
                        y=parse_quantity(table.get("y", 0.0), "length", f"{where} y"),
                        rolling_resistance=parse_quantity(table.get("rolling_resistance", 0.025), "dimensionless",
@@ -401,9 +415,16 @@ def normal_forces(wheel_x, wheel_y, load, x_eff, y_eff) -> np.ndarray:
         Normal forces summing to ``load`` with their moment centerd at (x_eff, y_eff).
     """
     x, y = np.broadcast_arrays(np.asarray(wheel_x, dtype=float), np.asarray(wheel_y, dtype=float))
-    a, b, c = affine_coefficients(float(x.shape[-1]), x.sum(axis=-1), y.sum(axis=-1), (x * x).sum(axis=-1),
-                                  (x * y).sum(axis=-1), (y * y).sum(axis=-1), load, x_eff, y_eff)
-    return a[..., None] + b[..., None] * x + c[..., None] * y
+    with np.errstate(over="ignore", invalid="ignore"):
+        a, b, c = affine_coefficients(float(x.shape[-1]), x.sum(axis=-1), y.sum(axis=-1), (x * x).sum(axis=-1),
+                                      (x * y).sum(axis=-1), (y * y).sum(axis=-1), load, x_eff, y_eff)
+        normal = a[..., None] + b[..., None] * x + c[..., None] * y
+    if not np.all(np.isfinite(normal)):
+        reach = float(np.nanmax(np.abs(np.concatenate([x.ravel(), y.ravel()]))))
+        raise ParameterError(f"the wheel layout (contact points up to {reach:.3g} m from the rear axle, load "
+                             f"{float(np.max(load)):.3g} N) overflows the normal-force balance; check the track "
+                             "width, castor positions and center of mass")
+    return normal
 
 
 def affine_coefficients(n, sx, sy, sxx, sxy, syy, load, x_eff, y_eff, check: bool = True):
@@ -435,7 +456,11 @@ def affine_coefficients(n, sx, sy, sxx, sxy, syy, load, x_eff, y_eff, check: boo
     r0, r1, r2 = load, load * x_eff, load * y_eff
     c00, c01, c02 = sxx * syy - sxy * sxy, sxy * sy - sx * syy, sx * sxy - sxx * sy
     det = n * c00 + sx * c01 + sy * c02
-    if check and np.any(np.abs(det) < 1e-12):
+    if check and not np.all(np.isfinite(det)):
+        raise ParameterError(f"the wheel layout (position sums up to {float(np.nanmax(np.abs([sxx, syy]))):.3g} m^2) "
+                             "overflows the normal-force balance; check the track width and castor positions")
+    # relative to the scale of the Gram determinant, so that small and large vehicles are judged alike
+    if check and np.any(~(np.abs(det) > 1e-12 * n * np.abs(sxx) * np.abs(syy))):
         raise ParameterError("wheel contact points are on one line: the normal forces are undefined")
     a = (r0 * c00 + r1 * c01 + r2 * c02) / det
     b = (r0 * c01 + r1 * (n * syy - sy * sy) + r2 * (sy * sx - n * sxy)) / det

@@ -26,7 +26,7 @@ import numpy as np
 from .._results import ResultMixin
 from ..constants import GRAVITY, LIFT_OFF_TOL
 from ..errors import ParameterError
-from ..validation import check_array
+from ..validation import check_array, check_caregiver, check_instance, check_simulation
 from ._balance import Body, clip_rounding, lift_off, solve
 from .model import Vehicle
 from .steady import STRAIGHT, Maneuver, steady_state
@@ -390,8 +390,11 @@ def simulate(vehicle: Vehicle, maneuver: Maneuver = STRAIGHT, *, handle="side-ba
     """
     from scipy.integrate import solve_ivp
 
-    duration = float(check_array("duration", duration, "positive"))
-    sample_rate = float(check_array("sample_rate", sample_rate, "positive"))
+    # issue 8 guards (limits in castorlab.constants, docs/limits.md)
+    check_instance("vehicle", vehicle, Vehicle), check_instance("caregiver", caregiver, Caregiver)
+    check_instance("maneuver", maneuver, Maneuver)
+    duration, sample_rate = check_simulation(duration, sample_rate, method)
+    check_caregiver(caregiver)
     model = _Model(vehicle, maneuver, handle, caregiver)
     start = model.initial_state(float(check_array("initial_speed", initial_speed, "nonnegative")))
     start[4] = float(check_array("initial_yaw_rate", initial_yaw_rate))

@@ -13,7 +13,7 @@ import numpy as np
 
 from .._results import ResultMixin
 from ..errors import ParameterError
-from ..validation import check_array
+from ..validation import check_array, check_instance
 from .model import Vehicle
 from .simulate import Caregiver, _check_maneuver, _Model
 from .steady import STRAIGHT, Maneuver, steady_state
@@ -152,8 +152,12 @@ def stability_map(vehicle: Vehicle, speeds, cants, *, handle="side-bar", castor_
     from .cant_design import castor_indices
 
     indices = castor_indices(vehicle, castor_index)
+    check_instance("vehicle", vehicle, Vehicle), check_instance("caregiver", caregiver, Caregiver)
     speeds = np.atleast_1d(check_array("speeds", speeds, "positive"))
     cants = np.atleast_1d(check_array("cants", cants, "angle"))
+    for name, values in (("speeds", speeds), ("cants", cants)):   # issue 8 guard
+        if values.size == 0 or values.ndim != 1:
+            raise ParameterError(f"{name}: give a 1-D list of one or more values, got shape {values.shape}")
     values = []
     for cant in cants:
         chair = vehicle

@@ -29,9 +29,9 @@ import numpy as np
 from .._results import ResultMixin
 from ..castor.loads import Loads, loads
 from ..castor.swivel import steady_swivel
-from ..constants import GRAVITY
+from ..constants import GRAVITY, MAX_SPEED
 from ..errors import ParameterError, UndefinedStateError
-from ..validation import check_array, reject_unknown
+from ..validation import check_array, check_at_most, check_instance, reject_unknown
 from ._balance import Body, _stack, check_on_undefined, clip_rounding, lift_off, solve
 from .model import Vehicle
 
@@ -78,7 +78,7 @@ class Maneuver:
         object.__setattr__(self, "turn_radius", radius)
         if self.direction not in ("forward", "backward"):
             raise ParameterError(f"direction = {self.direction!r} is not allowed; use 'forward' or 'backward'")
-        object.__setattr__(self, "speed", check_array("speed", self.speed, "nonnegative"))
+        object.__setattr__(self, "speed", check_at_most("speed", self.speed, MAX_SPEED, "speed"))
         object.__setattr__(self, "grade", check_array("grade", self.grade, "angle"))
         object.__setattr__(self, "cross_slope", check_array("cross_slope", self.cross_slope, "angle"))
         object.__setattr__(self, "weight", check_array("weight", self.weight, "nonnegative"))
@@ -329,6 +329,7 @@ def solve_steady(vehicle: Vehicle, maneuver: Maneuver = STRAIGHT, *, handle="sid
         the balance takes them), ``shape``, ``undefined`` (castor states), ``normal`` (wheels
         first, N, zero to rounding clipped) and ``body``.
     """
+    check_instance("vehicle", vehicle, Vehicle), check_instance("maneuver", maneuver, Maneuver)
     handle = vehicle.handle(handle)
     alpha = check_array("push_direction", push_direction)
     vertical = check_array("push_vertical", push_vertical)
@@ -390,20 +391,20 @@ def read_profile(path) -> tuple[Maneuver, ...]:
     tuple of Maneuver
         The maneuvers, in order.
     """
-    from .._toml import read_toml
+    from .._toml import expect_string, expect_tables, read_toml
     from ..units import parse_quantity
 
     data = read_toml(path)
     if set(data) != {"maneuver"} or not isinstance(data["maneuver"], list):
         raise ParameterError(f"{path}: expected only [[maneuver]] tables, got keys {sorted(data)}")
     profile = []
-    for i, table in enumerate(data["maneuver"]):
+    for i, table in enumerate(expect_tables(data["maneuver"], f"{path}: maneuver")):
         where = f"{path}: [[maneuver]] #{i + 1}"
         reject_unknown(table, ("name", "direction", *_MANEUVER_KINDS), where)
         values = {}
         for key, value in table.items():
             if key in ("name", "direction"):
-                values[key] = str(value)
+                values[key] = expect_string(value, f"{where} {key}")
             elif key in ("grade", "cross_slope") and isinstance(value, str) and value.strip().endswith("%"):
                 values[key] = math.atan(parse_quantity(value, "dimensionless", f"{where} {key}"))
             else:
