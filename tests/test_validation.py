@@ -73,6 +73,14 @@ def test_requests_too_large_are_refused_with_their_size():
     assert validation.check_size("x", (10, 10)) == 100
 
 
+@pytest.mark.parametrize("field", ["wheel_radius", "stem_length", "trail", "lateral_trail"])
+def test_castor_lengths_stay_far_from_the_float_range(field):
+    """Found by the fuzz suite: a 1e308 m wheel overflowed the products inside the closed form."""
+    with pytest.raises(ParameterError, match=re.escape(f"{field} = 1e+308 m is beyond the limit of 1e+100 m")):
+        Castor(**{field: 1e308})
+    assert getattr(Castor(**{field: 1e100}), field) == 1e100
+
+
 @pytest.mark.parametrize("field", ["cant", "rake", "bank", "wheel_radius", "stem_length", "trail", "lateral_trail"])
 def test_integers_too_large_for_a_float_are_parameter_errors_for_every_field(field):
     with pytest.raises(ParameterError, match=f"{field} = .* is too large for a float"):
@@ -104,8 +112,8 @@ def test_a_huge_track_width_is_blamed_not_the_normal_force():
 
     with pytest.raises(ParameterError, match=r"track_width = 1e\+300 m is beyond the limit of 1000 m"):
         RearAxle(track_width=1e300)
-    # a layout that overflows anyway (a castor wheel of 1e200 m) is blamed on the layout
-    chair = Vehicle.preset("proof-of-concept-3-wheel").with_castor(0, wheel_radius=1e200, cant=0.3)
+    # a castor wheel of 1e100 m makes no steady layout: the error does not blame the normal force
+    chair = Vehicle.preset("proof-of-concept-3-wheel").with_castor(0, wheel_radius=1e100, cant=0.3)
     with pytest.raises(CastorlabError) as info:
         steady_state(chair)
     assert "normal_force" not in str(info.value)

@@ -6,7 +6,8 @@ that the docs, the tests and the code agree on the limits.
 
 from __future__ import annotations
 
-__all__ = ["GRAVITY", "FLAT_WHEEL_TOL", "MOMENT_ARM_TOL", "MAX_LATERAL_FORCE_RATIO", "MAX_RANGE_SIZE", "MAX_STATES",
+__all__ = ["GRAVITY", "FLAT_WHEEL_TOL", "MOMENT_ARM_TOL", "MAX_LATERAL_FORCE_RATIO", "MAX_CASTOR_SIZE",
+           "MAX_RANGE_SIZE", "MAX_STATES",
            "MAX_SWEEP_STATES", "WARN_OUTPUT_BYTES", "MAX_SPEED", "MAX_VEHICLE_MASS", "MAX_VEHICLE_SIZE",
            "MAX_DURATION", "MAX_SAMPLE_RATE",
            "MAX_CAREGIVER_GAIN", "SIMULATION_METHODS", "MEASURED_LIMITS"]
@@ -27,6 +28,11 @@ MOMENT_ARM_TOL = 1e-14
 #: model does not apply there, and the closed form divides by a vanishing moment arm. The
 #: published range (cant <= 0.2 rad) stays below 0.25.
 MAX_LATERAL_FORCE_RATIO = 10.0
+
+#: m: largest castor length (wheel radius, stem length, trail, |lateral trail|). Not physics: it keeps
+#: lengths so far from the float range (1.8e308) that their squares and sums cannot overflow, so a
+#: huge design is computed exactly (the conditioning tests are free of size) rather than as inf
+MAX_CASTOR_SIZE = 1e100
 
 # ---------------------------------------------------------------------- size limits (docs/limits.md)
 #: elements in one ``start:stop:step`` range (80 MB as floats); a longer range is refused

@@ -21,7 +21,8 @@ import numpy as np
 from .._toml import dumps_table, expect_string, expect_table, read_toml
 from ..errors import ParameterError, ParameterTypeError
 from ..units import format_quantity, parse_quantity
-from ..validation import check_array, reject_unknown
+from ..constants import MAX_CASTOR_SIZE
+from ..validation import check_array, check_at_most, reject_unknown
 
 __all__ = ["Castor", "FIELDS", "DESIGN_NAMES", "PRESETS", "presets"]
 
@@ -96,8 +97,10 @@ class Castor:
 
     def __post_init__(self):
         for spec in FIELDS:
-            object.__setattr__(self, spec.name, check_array(spec.name, getattr(self, spec.name), spec.check,
-                                                            spec.kind))
+            value = check_array(spec.name, getattr(self, spec.name), spec.check, spec.kind)
+            if spec.kind == "length":
+                value = check_at_most(spec.name, value, MAX_CASTOR_SIZE, "length", spec.check)
+            object.__setattr__(self, spec.name, value)
         if not isinstance(self.name, str):
             raise ParameterTypeError(f"name: expected a string, got {self.name!r}")
         try:

@@ -214,7 +214,8 @@ def loads(castor: Castor, swivel, normal_force, rolling_resistance=0.0, *,
     size = np.max(castor.wheel_radius + castor.stem_length + castor.trail + np.abs(castor.lateral_trail), initial=1.0)
     if np.max(fn, initial=0.0) > 1e290 / max(1.0, float(size)):
         finite = np.isfinite(out["lateral_force"]) & np.isfinite(out["swivel_bending_moment"]) \
-            & np.isfinite(out["wheel_bearing_radial_load"]) & np.isfinite(out["moment_on_vehicle"]).all(axis=-1)
+            & np.isfinite(out["wheel_bearing_radial_load"]) & np.isfinite(out["moment_on_vehicle"]).all(axis=-1) \
+            & np.isfinite(out["rolling_resistance_moment"]) & np.isfinite(out["contact_force"]).all(axis=-1)
         overflow = ~undefined & ~finite
     if np.any(overflow):
         first = float(np.broadcast_to(fn, shape)[np.unravel_index(int(np.argmax(overflow)), shape)]) if shape else fn
