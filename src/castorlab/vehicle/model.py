@@ -62,7 +62,7 @@ class RearAxle:
     wheel_radius : float, m
         Rear wheel radius, > 0 (for pictures and speed; rolling resistance is a coefficient).
     rolling_resistance : float
-        Rolling-resistance coefficient of each rear wheel, >= 0.
+        Rolling-resistance coefficient of each rear wheel, 0 <= value < 1.
     vertical_stiffness : float, N/m
         Vertical stiffness of each rear wheel (tyre and frame), > 0; it matters only with
         more than three wheels. Default :data:`~castorlab.constants.WHEEL_STIFFNESS`.
@@ -79,7 +79,7 @@ class RearAxle:
         object.__setattr__(self, "wheel_radius", check_array("rear wheel_radius", self.wheel_radius, "positive",
                                                              "length"))
         object.__setattr__(self, "rolling_resistance", check_array(
-            "rear rolling_resistance", self.rolling_resistance, "nonnegative_coefficient"))
+            "rear rolling_resistance", self.rolling_resistance, "fraction"))
         object.__setattr__(self, "vertical_stiffness", check_array(
             "rear vertical_stiffness", self.vertical_stiffness, "positive_stiffness"))
 
@@ -95,7 +95,7 @@ class CastorMount:
     x, y : float, m
         Mount point D in the vehicle frame; x > 0 (ahead of the rear axle).
     rolling_resistance : float
-        Rolling-resistance coefficient f_r of this castor wheel, >= 0.
+        Rolling-resistance coefficient f_r of this castor wheel, 0 <= value < 1.
     name : str
         A label, e.g. ``"front"`` or ``"left"``.
     vertical_stiffness : float, N/m
@@ -116,7 +116,9 @@ class CastorMount:
         object.__setattr__(self, "x", check_at_most("castor x", self.x, MAX_VEHICLE_SIZE, "length", "positive"))
         object.__setattr__(self, "y", check_at_most("castor y", self.y, MAX_VEHICLE_SIZE, "length", "finite"))
         object.__setattr__(self, "rolling_resistance", check_array(
-            "castor rolling_resistance", self.rolling_resistance, "nonnegative_coefficient"))
+            "castor rolling_resistance", self.rolling_resistance, "fraction"))
+        if not isinstance(self.name, str):
+            raise ParameterTypeError(f"castor name: expected a string, got {self.name!r}")
         object.__setattr__(self, "vertical_stiffness", check_array(
             "castor vertical_stiffness", self.vertical_stiffness, "positive_stiffness"))
 
@@ -143,8 +145,11 @@ class Handle:
     z: float = 1.0
 
     def __post_init__(self):
+        if not isinstance(self.name, str):
+            raise ParameterTypeError(f"handle name: expected a string, got {self.name!r}")
         for key, check in (("x", "finite"), ("y", "finite"), ("z", "nonnegative")):
-            object.__setattr__(self, key, check_array(f"handle {key}", getattr(self, key), check))
+            object.__setattr__(self, key, check_at_most(f"handle {key}", getattr(self, key), MAX_VEHICLE_SIZE,
+                                                        "length", check))
 
 
 @dataclass(frozen=True, repr=False)
@@ -255,6 +260,8 @@ class Vehicle:
         Vehicle
             The changed copy.
         """
+        if isinstance(index, (bool, np.bool_)) or not isinstance(index, (int, np.integer)):
+            raise ParameterTypeError(f"castor index: expected an integer, got {index!r}")
         if not 0 <= index < len(self.castors):
             raise ParameterError(f"castor index {index} is out of range; this vehicle has {len(self.castors)}")
         mounts = list(self.castors)
@@ -292,6 +299,9 @@ class Vehicle:
         Vehicle
             The preset vehicle.
         """
+        if not isinstance(name, str):
+            raise ParameterTypeError(f"vehicle preset: expected a name (a string), got {name!r}; available: "
+                                     f"{', '.join(VEHICLE_PRESETS)}")
         if name not in VEHICLE_PRESETS:
             raise ParameterError(f"unknown vehicle preset {name!r}; available: {', '.join(VEHICLE_PRESETS)}")
         builder, _source = VEHICLE_PRESETS[name]
@@ -322,7 +332,7 @@ class Vehicle:
         body = expect_table(data["vehicle"], f"{source}: vehicle")
         reject_unknown(body, ("name", "mass", "center_of_mass", "yaw_inertia"), f"{source}: [vehicle]")
         _require(body, ("mass", "center_of_mass", "yaw_inertia"), f"{source}: [vehicle]")
-        axle = data["rear_axle"]
+        axle = expect_table(data["rear_axle"], f"{source}: rear_axle")
         kinds = {"track_width": "length", "wheel_radius": "length", "rolling_resistance": "dimensionless",
                  "vertical_stiffness": "stiffness"}
         reject_unknown(axle, tuple(kinds), f"{source}: [rear_axle]")
