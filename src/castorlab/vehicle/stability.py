@@ -83,6 +83,9 @@ def linearize(vehicle: Vehicle, maneuver: Maneuver = STRAIGHT, *, handle="side-b
     """
     from dataclasses import replace
 
+    # issue 8 guards
+    check_instance("vehicle", vehicle, Vehicle), check_instance("caregiver", caregiver, Caregiver)
+    check_instance("maneuver", maneuver, Maneuver)
     _check_maneuver(maneuver)
     if float(maneuver.speed) <= 0:
         raise ParameterError(f"maneuver speed = {float(maneuver.speed)!r} is not allowed; straight running "
