@@ -37,12 +37,12 @@ def umask():
 @pytest.fixture
 def fake_report(monkeypatch):
     """Replace the (20 s) report computation by a stub that writes ``files`` into the folder it is given."""
-    import castorlab.report.data as report
+    import castorlab.report.document as report
 
     state = {"files": {"report.html": "<html>1</html>", "fig1.csv": "a\n1\n"}, "interrupt_after": None}
 
     def report_data(castor, vehicle, data=None, *, handle="side-bar", say=None):
-        return type("Data", (), {"summary": [1, 2]})()
+        return type("Data", (), {"rows": [1, 2]})()
 
     def write_report(data, out, *, say=None):
         out = Path(out)
