@@ -77,8 +77,14 @@ def run(args) -> int:
     from castorlab.errors import ParameterError
     from castorlab.units import parse_quantity, parse_values
 
+    from ._files import check_file_target, write_bytes
+    from ._options import figure_bytes
     from ._output import write_rows
 
+    # refuse a bad target (empty, a link, a folder) before the work, as the other commands do
+    for option, value in (("--out", args.out), ("--chart", args.chart), ("--run", args.run)):
+        if value is not None:
+            check_file_target(value, option)
     castor = build_castor(args, sweep=False)
     tire = _tire(args)
     loads = {name: parse_quantity(getattr(args, name), kind, "--" + name.replace("_", "-"))
@@ -99,7 +105,7 @@ def run(args) -> int:
             "required_damping": f"{needed:.4g} N m s/rad keeps it stable from 0.05 to 10 m/s",
             "verdict": ("no shimmy at these speeds" if unstable.size == 0 else
                         f"shimmies from {unstable.min():.3g} m/s (in this list)")}
-    write_rows(args.output, args.format, rows, {"speed": "m/s", "max_real_part": "1/s", "shimmy_frequency": "Hz"},
+    write_rows(args.out, args.format, rows, {"speed": "m/s", "max_real_part": "1/s", "shimmy_frequency": "Hz"},
                meta)
     if args.chart:
         from castorlab.report.plots import plot_shimmy_chart
@@ -107,7 +113,8 @@ def run(args) -> int:
         trails = np.atleast_1d(parse_values(args.trails, "length", "--trails"))
         chart_speeds = np.linspace(max(speeds.min() / 2, 0.05), speeds.max() * 2, 100)
         chart = shimmy_chart(castor, trails, chart_speeds, tire=tire, **loads)
-        plot_shimmy_chart(chart, design_trail=float(castor.trail)).savefig(args.chart, dpi=150)
+        figure = plot_shimmy_chart(chart, design_trail=float(castor.trail))
+        write_bytes(args.chart, figure_bytes(figure, args.chart, "--chart", 150), "--chart")
         print(f"wrote {args.chart}")
     if args.run:
         from castorlab.castor.shimmy import simulate_towed_castor
@@ -116,6 +123,6 @@ def run(args) -> int:
         speed = float(unstable.min()) if unstable.size else float(speeds.max())
         run = simulate_towed_castor(castor, speed, tire=tire, kick=parse_quantity(args.kick, "angle", "--kick"),
                                     duration=2.0, sample_rate=1000.0, **loads)
-        plot_towed_run(run, speed=speed).savefig(args.run, dpi=150)
+        write_bytes(args.run, figure_bytes(plot_towed_run(run, speed=speed), args.run, "--run", 150), "--run")
         print(f"wrote {args.run}")
     return 0
