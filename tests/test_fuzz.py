@@ -518,13 +518,13 @@ def check_outcome(args, status, out, err):
 def small_limits(monkeypatch):
     """Keep each generated run short: the size limits themselves are tested in tests/cli and tests/vehicle."""
     import castorlab.constants as constants
-    import castorlab.report.data as report
+    import castorlab.report.document as report
 
     monkeypatch.setattr(constants, "MAX_SWEEP_STATES", 2000)
     monkeypatch.setattr(constants, "MAX_DURATION", 2.0)
     monkeypatch.setattr(constants, "MAX_SAMPLE_RATE", 20.0)
     # the report's 20 s of computation are not what is fuzzed here: its arguments and output folder are
-    monkeypatch.setattr(report, "report_data", lambda *a, **k: type("Data", (), {"summary": []})())
+    monkeypatch.setattr(report, "report_data", lambda *a, **k: type("Data", (), {"rows": []})())
     monkeypatch.setattr(report, "write_report", lambda data, out, say=None: (Path(out) / "report.html").write_text(
         "<html></html>") and Path(out) / "report.html")
 
