@@ -54,7 +54,22 @@ def decode_text(raw: bytes, path, error=ParameterError) -> str:
 
 
 def read_bytes(path, error=ParameterError, what: str = "file") -> bytes:
-    """The content of ``path``; a missing file, a folder or an unreadable file is ``error`` naming it."""
+    """The content of ``path``; a missing file, a folder or an unreadable file is ``error`` naming it.
+
+    Parameters
+    ----------
+    path : path-like
+        The file.
+    error : type, optional
+        The exception raised (default :class:`~castorlab.errors.ParameterError`).
+    what : str, optional
+        What the file is, for the message (default ``'file'``, e.g. ``'manifest'``).
+
+    Returns
+    -------
+    bytes
+        The file's content.
+    """
     path = Path(path)
     try:
         return path.read_bytes()
@@ -96,14 +111,44 @@ def _type_name(value) -> str:
 
 
 def expect_table(value, where: str, error=ParameterError) -> dict:
-    """``value`` if it is a TOML table, else ``error`` naming where it is and what it is."""
+    """``value`` if it is a TOML table, else ``error`` naming where it is and what it is.
+
+    Parameters
+    ----------
+    value : object
+        A parsed TOML value.
+    where : str
+        The file and key, for the message (e.g. ``'v.toml: rear_axle'``).
+    error : type, optional
+        The exception raised (default :class:`~castorlab.errors.ParameterError`).
+
+    Returns
+    -------
+    dict
+        ``value``.
+    """
     if not isinstance(value, dict):
         raise error(f"{where} must be a table, got {_type_name(value)} {_short(value)}")
     return value
 
 
 def expect_tables(value, where: str, error=ParameterError) -> list:
-    """``value`` as a list of TOML tables (one table is accepted as a list of one)."""
+    """``value`` as a list of TOML tables (one table is accepted as a list of one).
+
+    Parameters
+    ----------
+    value : object
+        A parsed TOML value: an array of tables (``[[name]]``) or one table.
+    where : str
+        The file and key, for the message.
+    error : type, optional
+        The exception raised (default :class:`~castorlab.errors.ParameterError`).
+
+    Returns
+    -------
+    list of dict
+        The tables, in order.
+    """
     if isinstance(value, dict):
         return [value]
     if not isinstance(value, list) or not all(isinstance(v, dict) for v in value):
@@ -112,7 +157,22 @@ def expect_tables(value, where: str, error=ParameterError) -> list:
 
 
 def expect_string(value, where: str, error=ParameterError) -> str:
-    """``value`` if it is a string, else ``error`` naming where it is."""
+    """``value`` if it is a string, else ``error`` naming where it is.
+
+    Parameters
+    ----------
+    value : object
+        A parsed TOML value.
+    where : str
+        The file and key, for the message.
+    error : type, optional
+        The exception raised (default :class:`~castorlab.errors.ParameterError`).
+
+    Returns
+    -------
+    str
+        ``value``.
+    """
     if not isinstance(value, str):
         raise error(f"{where} must be a string, got {_type_name(value)} {_short(value)}")
     return value
@@ -142,7 +202,23 @@ def _value(value) -> str:
 
 
 def dumps_table(name: str, table: dict, comments: dict | None = None) -> str:
-    """Format ``table`` as the TOML table ``[name]`` with optional trailing comments."""
+    """Format ``table`` as the TOML table ``[name]`` with optional trailing comments.
+
+    Parameters
+    ----------
+    name : str
+        The table's name; ``'[castor]'`` gives an array-of-tables entry ``[[castor]]``.
+    table : dict
+        Key -> value: numbers (SI units, written as they are), strings, booleans or 1-D
+        number arrays.
+    comments : dict of str to str, optional
+        Key -> comment written after its value (e.g. the unit).
+
+    Returns
+    -------
+    str
+        The TOML text, ending in a newline.
+    """
     comments = comments or {}
     lines = [f"[{name}]"]
     for key, value in table.items():

@@ -77,8 +77,8 @@ def check_array(name: str, value, check: str = "finite", kind: str | None = None
     ----------
     name : str
         Parameter name for the error message.
-    value : array_like
-        The value to check.
+    value : array_like, SI units
+        The value to check, in the SI unit of ``kind`` (dimensionless without it).
     check : {'finite', 'positive', 'nonnegative', 'angle', 'any', 'fraction', 'positive_stiffness'}
         The allowed range ('any': anything but NaN, infinities included;
         'fraction': 0 <= value < 1, e.g. a rolling-resistance coefficient).
@@ -89,8 +89,8 @@ def check_array(name: str, value, check: str = "finite", kind: str | None = None
 
     Returns
     -------
-    float or numpy.ndarray
-        A float for a scalar, else a read-only float array.
+    float or numpy.ndarray, SI units
+        ``value`` in its unit as given: a float for a scalar, else a read-only float array.
     """
     array = _as_float_array(name, value)
     bad = np.isnan(array) if check == "any" else ~np.isfinite(array)
@@ -121,8 +121,9 @@ def broadcast_shapes(what: str, **arrays) -> tuple[int, ...]:
     ----------
     what : str
         The computation, for the message (e.g. ``'loads'``).
-    **arrays : array_like or tuple of int
-        The arguments by name; a tuple of ints is taken as a shape.
+    **arrays : array_like or tuple of int, any unit
+        The arguments by name; a tuple of ints is taken as a shape (only shapes are compared,
+        so units do not matter).
 
     Returns
     -------
@@ -196,10 +197,10 @@ def check_at_most(name: str, value, limit: float, kind: str | None = None, check
     ----------
     name : str
         Parameter name.
-    value : array_like
-        The value.
-    limit : float
-        Largest allowed magnitude.
+    value : array_like, SI units
+        The value, in the SI unit of ``kind`` (or ``unit``).
+    limit : float, SI units
+        Largest allowed magnitude, in the unit of ``value``.
     kind : str, optional
         Unit kind for the message.
     check : str, optional
@@ -209,8 +210,8 @@ def check_at_most(name: str, value, limit: float, kind: str | None = None, check
 
     Returns
     -------
-    float or numpy.ndarray
-        As :func:`check_array`.
+    float or numpy.ndarray, SI units
+        ``value`` in its unit, as :func:`check_array` returns it.
     """
     from .units import _SI_SYMBOL
 
@@ -238,8 +239,8 @@ def check_simulation(duration, sample_rate, method: str = "LSODA") -> tuple[floa
 
     Returns
     -------
-    (float, float)
-        Duration and sample rate.
+    (float, float), (s, Hz)
+        Duration (s) and sample rate (Hz).
     """
     from .constants import MAX_DURATION, MAX_SAMPLE_RATE, SIMULATION_METHODS
 

@@ -29,12 +29,22 @@ def geometry(castor, swivel) -> SimpleNamespace:
     Arrays broadcast over the design and ``swivel``; no input validation
     (callers validate).
 
-    Returns a namespace with ``w, f1, f2, s, l, t`` (unit vectors), ``u`` (from C
-    to the wheel center A, in the wheel plane), ``rA, rC``
-    (A and C relative to D), ``sin_camber, cos_camber`` and ``flat``, a bool
-    array that is True where the wheel plane is parallel to the ground or the
-    rolling direction is undefined. Arrays broadcast over the design and
-    ``swivel``; no input validation (callers validate).
+    Parameters
+    ----------
+    castor : Castor or namespace
+        A :class:`~castorlab.castor.design.Castor` or any object with its design
+        attributes in SI units (SciPy's elementwise solvers pass plain arrays).
+    swivel : float or ndarray, rad
+        Swivel angle of the fork.
+
+    Returns
+    -------
+    types.SimpleNamespace
+        ``w, f1, f2, s, l, t``: unit vectors (dimensionless); ``u``: unit vector from C
+        to the wheel center A, in the wheel plane (dimensionless); ``rA, rC``: A and C
+        relative to D, m; ``sin_camber, cos_camber`` (dimensionless); ``flat``: bool,
+        True where the wheel plane is parallel to the ground or the rolling
+        direction is undefined.
     """
     cant, rake, bank = castor.cant, castor.rake, castor.bank
     cx, sx = np.cos(cant), np.sin(cant)
@@ -154,6 +164,22 @@ def lateral_force_ratio(design, g, arm, fr):
     coefficient. With ``M_t = f_r F_n r_w`` and ``F_l = -f_r F_n``::
 
         F_t / F_n = -(f_r r_w (t.w) + (r x n).w - f_r (r x l).w) / (r x t).w
+
+    Parameters
+    ----------
+    design : Castor or namespace
+        The design (its wheel radius, m).
+    g : types.SimpleNamespace
+        From :func:`geometry`.
+    arm : float or ndarray, m
+        From :func:`moment_arm` (NaN where undefined, to propagate).
+    fr : float or ndarray
+        Rolling-resistance coefficient f_r (dimensionless, signed).
+
+    Returns
+    -------
+    float or ndarray
+        The ratio ``F_t / F_n`` (dimensionless); infinite or NaN where ``arm`` is zero.
     """
     r_n_w, r_l_w, t_w = swivel_moment_terms(g)
     return -(fr * (design.wheel_radius * t_w - r_l_w) + r_n_w) / arm
@@ -168,6 +194,23 @@ def undefined_mask(castor, g, arm, ratio=None) -> np.ndarray:
     the state is ill-conditioned: ``|F_t| / F_n`` above (or NaN)
     :data:`~castorlab.constants.MAX_LATERAL_FORCE_RATIO`. All three tests are free of
     units and of the castor's size.
+
+    Parameters
+    ----------
+    castor : Castor or namespace
+        The design (unused: the tolerance is relative to ``|r_C/D|``; kept so that every
+        kernel function takes the design first).
+    g : types.SimpleNamespace
+        From :func:`geometry`.
+    arm : float or ndarray, m
+        From :func:`moment_arm`.
+    ratio : float or ndarray, optional
+        From :func:`lateral_force_ratio` (dimensionless); None skips the conditioning test.
+
+    Returns
+    -------
+    ndarray of bool
+        True where the state is undefined.
     """
     with np.errstate(over="ignore"):
         reach = np.sqrt(dot(g.rC, g.rC))
@@ -186,6 +229,29 @@ def contact_wrench(design, g, arm, fn, fr, ratio=None):
     ``ratio`` is :func:`lateral_force_ratio` if the caller has it already.
     No validation: ``fr`` may be signed (a wheel rolling against l, as in the
     time-domain simulation).
+
+    Parameters
+    ----------
+    design : Castor or namespace
+        The design (its wheel radius, m, sets M_t).
+    g : types.SimpleNamespace
+        From :func:`geometry`.
+    arm : float or ndarray, m
+        From :func:`moment_arm` (NaN where undefined, to propagate).
+    fn : float or ndarray, N
+        Normal force F_n of the ground on the wheel.
+    fr : float or ndarray
+        Rolling-resistance coefficient f_r (dimensionless, signed).
+    ratio : float or ndarray, optional
+        ``F_t / F_n`` from :func:`lateral_force_ratio` (dimensionless), if the caller has
+        it already; None computes it.
+
+    Returns
+    -------
+    tuple
+        ``(F_t, F_l, M_t, F_C, M)``: lateral and longitudinal force (N), rolling-resistance
+        moment (N m), the ground force on the castor (component tuple, N) and the moment
+        on the vehicle about D (component tuple, N m).
     """
     t, l, w, s, u, ra = g.t, g.l, g.w, g.s, g.u, g.rA
     rw = design.wheel_radius

@@ -35,11 +35,26 @@ MARKER = ".castorlab-output"
 
 
 class Terminated(BaseException):
-    """SIGTERM arrived; raised like KeyboardInterrupt so that temporary files are cleaned up."""
+    """SIGTERM arrived; raised like KeyboardInterrupt so that temporary files are cleaned up.
+
+    A :class:`BaseException`, not an :class:`Exception`, so that no ``except Exception``
+    swallows it on the way out; :func:`castorlab.cli.main` turns it into exit status 143.
+
+    Parameters
+    ----------
+    *args : object
+        As for :class:`BaseException`; the SIGTERM handler passes none.
+    """
 
 
 def umask() -> int:
-    """The process umask (read without changing it for longer than the call)."""
+    """The process umask (read without changing it for longer than the call).
+
+    Returns
+    -------
+    int
+        The permission bits the umask clears, e.g. ``0o022``.
+    """
     mask = os.umask(0o022)
     os.umask(mask)
     return mask
@@ -56,6 +71,19 @@ def check_file_target(path, option: str) -> Path:
 
     Refused: an empty name, a folder, a symbolic link (never written through), a
     file that is not writable (read-only files are not replaced), a missing parent folder.
+    A terminal, ``/dev/null`` or a named pipe is allowed (written in place).
+
+    Parameters
+    ----------
+    path : path-like or None
+        The file to write.
+    option : str
+        The option that named it (e.g. ``'--out'``), for the message.
+
+    Returns
+    -------
+    pathlib.Path
+        ``path``.
     """
     if path is None or str(path) == "":
         raise _error(f"{option}: an empty path; give a file name (or omit {option} for standard output)")
@@ -89,7 +117,27 @@ def _is_special(path: Path) -> bool:
 
 @contextmanager
 def atomic_file(path, option: str, binary: bool = False):
-    """A stream to a temporary file beside ``path``, renamed onto ``path`` when the block ends without error."""
+    """A stream to a temporary file beside ``path``, renamed onto ``path`` when the block ends without error.
+
+    The temporary file has the user's file mode (``0o666 & ~umask``) and is removed on
+    any error, Ctrl-C or :class:`Terminated`; the target is checked again
+    (:func:`check_file_target`) just before the rename.
+
+    Parameters
+    ----------
+    path : path-like
+        The file to write.
+    option : str
+        The option that named it, for messages.
+    binary : bool, optional
+        A binary stream instead of a text stream (default False; text is written with
+        ``newline=''``).
+
+    Yields
+    ------
+    io.IOBase
+        The stream to write to.
+    """
     path = check_file_target(path, option)
     if _is_special(path):   # a terminal, /dev/null or a named pipe: written as it is, never replaced
         with open(path, "wb" if binary else "w", **({} if binary else {"newline": ""})) as stream:
@@ -112,7 +160,22 @@ def atomic_file(path, option: str, binary: bool = False):
 
 
 def write_bytes(path, data: bytes, option: str) -> Path:
-    """Write ``data`` to ``path`` atomically (see :func:`atomic_file`)."""
+    """Write ``data`` to ``path`` atomically (see :func:`atomic_file`).
+
+    Parameters
+    ----------
+    path : path-like
+        The file to write.
+    data : bytes
+        Its whole content (e.g. a rendered picture).
+    option : str
+        The option that named it, for messages.
+
+    Returns
+    -------
+    pathlib.Path
+        ``path``.
+    """
     with atomic_file(path, option, binary=True) as stream:
         stream.write(data)
     return Path(path)
@@ -180,7 +243,13 @@ class OutputFolder:
                 raise _error(f"{option} {target}: the folder is read-only")
 
     def foreign(self) -> list[str]:
-        """Entries of the existing target that no castorlab run wrote there."""
+        """Entries of the existing target that no castorlab run wrote there.
+
+        Returns
+        -------
+        list of str
+            Their names, sorted (the marker file :data:`MARKER` is not among them).
+        """
         ours = set()
         marker = self.target / MARKER
         if marker.is_file() and not marker.is_symlink():

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 
 __all__ = ["DESIGN_OPTIONS", "UNIT_HINT", "flag", "castor_index", "add_design_arguments", "build_castor", "add_format_argument",
-           "add_vehicle_arguments", "load_vehicle"]
+           "figure_bytes", "add_vehicle_arguments", "load_vehicle"]
 
 #: API name -> unit kind, in the spec's order (kept here so --help needs no NumPy)
 DESIGN_OPTIONS = {
@@ -92,6 +92,17 @@ def build_castor(args, sweep: bool):
 
 
 def add_format_argument(parser, default="table", out: bool = True) -> None:
+    """Add ``--format`` (table, csv, json) and ``--out`` (``-o``).
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The command's subparser.
+    default : str, optional
+        The default format (``'table'``).
+    out : bool, optional
+        Also add ``--out`` (default True; a command with its own output options passes False).
+    """
     parser.add_argument("--format", choices=("table", "csv", "json"), default=default,
                         help=f"output format (default: {default})")
     if out:
@@ -100,7 +111,25 @@ def add_format_argument(parser, default="table", out: bool = True) -> None:
 
 
 def figure_bytes(figure, path, option: str, dpi: int) -> bytes:
-    """``figure`` rendered as the format of ``path``'s suffix (.png or .svg), for an atomic write."""
+    """``figure`` rendered as the format of ``path``'s suffix (.png or .svg), for an atomic write.
+
+    Parameters
+    ----------
+    figure : matplotlib.figure.Figure
+        The figure to render.
+    path : path-like
+        The file it is for; its suffix picks the format (another suffix is a
+        :class:`~castorlab.errors.ParameterError`).
+    option : str
+        The option that named ``path``, for the message.
+    dpi : int
+        Resolution of a PNG, dots per inch.
+
+    Returns
+    -------
+    bytes
+        The rendered picture.
+    """
     import io
 
     from castorlab.errors import ParameterError

@@ -17,7 +17,10 @@ def open_output(path, option: str = "--out"):
     Parameters
     ----------
     path : str or None
-        The file; empty or None: standard output.
+        The file; None: standard output (an empty name is refused, see
+        :func:`~castorlab.cli._files.check_file_target`).
+    option : str, optional
+        The option that named ``path`` (default ``'--out'``), for messages.
 
     Yields
     ------
@@ -164,6 +167,8 @@ def write_rows(path, fmt: str, rows: dict, units: dict, meta: dict | None = None
         Column -> unit for the header.
     meta : dict, optional
         Header lines (table) or the JSON ``meta`` object.
+    option : str, optional
+        The option that named ``path`` (default ``'--out'``), for messages.
     """
     import numpy as np
 
