@@ -34,8 +34,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._results import ResultMixin
-from ..errors import ParameterError
-from ..validation import check_array
+from ..constants import MAX_SPEED
+from ..errors import ParameterError, ParameterTypeError, UndefinedStateError
+from ..validation import broadcast_shapes, check_array, check_at_most
 from .design import Castor
 from .geometry import geometry, moment_arm
 from .tire import Tire, camber_of, slip_terms, swivel_moment, tire_steady_state
@@ -47,6 +48,10 @@ __all__ = ["TowedCastorStability", "towed_castor_stability", "VerticalAxisLimits
 _STEP = 1e-3
 #: rad/s: Coulomb swivel friction ramps in as tanh(rate / this)
 FRICTION_SMOOTHING = 1e-3
+#: m/s: slowest towing speed of the stability analysis (below it the margin is rounding noise)
+MIN_TOWING_SPEED = 1e-3
+#: largest number of swivel periods (and relaxation times) a run may hold: a stiffer run is refused
+MAX_RUN_STIFFNESS = 1e6
 
 
 class _Towed:
@@ -104,19 +109,28 @@ class TowedCastorStability(ResultMixin):
 
 def _check_inputs(castor, tire, speed, normal_force, rolling_resistance, swivel_inertia, swivel_damping):
     if not isinstance(castor, Castor):
-        raise ParameterError(f"castor: expected a castorlab Castor, got {type(castor).__name__}")
+        raise ParameterTypeError(f"castor: expected a castorlab Castor, got {type(castor).__name__}")
     if not isinstance(tire, Tire):
-        raise ParameterError(f"tire: expected a castorlab Tire, got {type(tire).__name__}")
+        raise ParameterTypeError(f"tire: expected a castorlab Tire, got {type(tire).__name__}")
     if np.any(tire.rigid):
         raise ParameterError("tire: the shimmy model needs a finite cornering_coefficient (a rigid tire "
                              "gives the first-order no-slip swivel of castorlab.castor.swivel)")
     if np.any(np.asarray(tire.relaxation_length) <= 0):
         raise ParameterError("tire.relaxation_length must be > 0 m for the shimmy model (the slip lag is "
                              "what makes a castor shimmy)")
-    return (check_array("speed", speed, "positive"), check_array("normal_force", normal_force, "positive"),
-            check_array("rolling_resistance", rolling_resistance, "nonnegative"),
-            check_array("swivel_inertia", swivel_inertia, "positive"),
-            check_array("swivel_damping", swivel_damping, "nonnegative"))
+    speed = check_at_most("speed", speed, MAX_SPEED, "speed", "positive")
+    if np.any(np.asarray(speed) < MIN_TOWING_SPEED):
+        raise ParameterError(f"speed = {speed!r} is not allowed; the towed castor's eigenvalues are resolved from "
+                             f"{MIN_TOWING_SPEED} m/s up (at a crawl the slip lag vanishes and the stability margin "
+                             "falls below the linearization's accuracy)")
+    values = (speed, check_array("normal_force", normal_force, "positive", kind="force"),
+              check_array("rolling_resistance", rolling_resistance, "fraction"),
+              check_array("swivel_inertia", swivel_inertia, "positive", kind="inertia"),
+              check_array("swivel_damping", swivel_damping, "nonnegative", kind="damping"))
+    broadcast_shapes("towed castor", castor=castor.shape, speed=values[0], normal_force=values[1],
+                     rolling_resistance=values[2], swivel_inertia=values[3], swivel_damping=values[4],
+                     **tire.as_dict())
+    return values
 
 
 def towed_castor_stability(castor: Castor, speed, *, normal_force, tire: Tire, swivel_inertia,
@@ -164,7 +178,12 @@ def towed_castor_stability(castor: Castor, speed, *, normal_force, tire: Tire, s
     state = np.broadcast_arrays(swivel, 0.0 * swivel, alpha, speed, fn, fr, inertia, damping,
                                 tire.cornering_coefficient, tire.relaxation_length)[:3]
     jacobian = _jacobian(model, state)
-    undefined = np.broadcast_to(steady.undefined, jacobian.shape[:-2])
+    # a Jacobian that overflowed (absurd loads, stiffnesses or inertias) is undefined, not a verdict
+    undefined = np.broadcast_to(steady.undefined, jacobian.shape[:-2]) | ~np.all(np.isfinite(jacobian), axis=(-2, -1))
+    if np.any(undefined & ~np.broadcast_to(steady.undefined, undefined.shape)) and on_undefined == "raise":
+        raise UndefinedStateError("the towed castor's linearization overflows for these values (a force, "
+                                  "stiffness or inertia far outside any castor); pass on_undefined='nan'",
+                                  mask=undefined)
     jacobian = np.where(undefined[..., None, None], np.nan, jacobian)
     values = np.linalg.eigvals(np.where(undefined[..., None, None], 0.0, jacobian))
     values = np.where(undefined[..., None], np.nan, values)
@@ -244,7 +263,15 @@ def vertical_axis_limits(trail, *, normal_force, tire: Tire, swivel_inertia, swi
     -------
     VerticalAxisLimits
     """
-    e = check_array("trail", trail, "positive")
+    if not isinstance(tire, Tire):
+        raise ParameterTypeError(f"tire: expected a castorlab Tire, got {type(tire).__name__}")
+    if np.any(tire.rigid) or np.any(np.asarray(tire.relaxation_length) <= 0):
+        raise ParameterError("vertical_axis_limits: the tire needs a finite cornering_coefficient and a "
+                             "relaxation_length > 0 m (a tire without slip lag cannot shimmy)")
+    e = check_array("trail", trail, "positive", kind="length")
+    if np.any(e + np.asarray(tire.pneumatic_trail) <= 0):
+        raise ParameterError(f"trail + pneumatic_trail must be > 0 m, got trail = {trail!r} and pneumatic_trail = "
+                             f"{tire.pneumatic_trail!r}: the tire force would push the castor round")
     fn = check_array("normal_force", normal_force, "positive")
     inertia = check_array("swivel_inertia", swivel_inertia, "positive")
     c = check_array("swivel_damping", swivel_damping, "nonnegative")
@@ -336,37 +363,51 @@ def required_damping(castor: Castor, *, normal_force, tire: Tire, swivel_inertia
         geometrically spaced).
     rolling_resistance : float, optional
         Rolling-resistance coefficient (default 0).
-    tolerance : float, N m s/rad, optional
-        Bisection tolerance on the damping (default 1e-6).
+    tolerance : float, optional
+        Relative (dimensionless) bisection tolerance on the damping (default 1e-6, at least 1e-12).
 
     Returns
     -------
     ndarray, N m s/rad
         0 where the castor is stable without damping.
     """
-    speeds = np.geomspace(0.05, 10.0, 200) if speeds is None else np.atleast_1d(check_array("speeds", speeds, "positive"))
+    speeds = np.geomspace(0.05, 10.0, 200) if speeds is None else np.atleast_1d(
+        check_array("speeds", speeds, "positive", kind="speed"))
+    if speeds.ndim != 1 or speeds.size == 0:
+        raise ParameterError(f"speeds: give a 1-D list of one or more speeds, got shape {speeds.shape}")
     tolerance = float(check_array("tolerance", tolerance, "positive"))
+    if tolerance < 1e-12:
+        raise ParameterError(f"tolerance = {tolerance!r} is not allowed; the bisection is relative and floats "
+                             "resolve it to about 1e-12")
+    shape = broadcast_shapes("required_damping", castor=castor.shape, normal_force=normal_force,
+                             swivel_inertia=swivel_inertia, rolling_resistance=rolling_resistance, **tire.as_dict())
+
+    def axis(value):   # the speeds run along a new last axis
+        return np.asarray(value, dtype=float)[..., None]
+
+    castor = castor.replace(**{k: axis(v) for k, v in castor.as_dict().items()})
+    tire = tire.replace(**{k: axis(v) for k, v in tire.as_dict().items()})
 
     def worst(damping):
-        result = towed_castor_stability(castor, speeds, normal_force=np.asarray(normal_force)[..., None],
-                                        tire=tire, swivel_inertia=np.asarray(swivel_inertia)[..., None],
-                                        swivel_damping=np.asarray(damping)[..., None],
-                                        rolling_resistance=rolling_resistance)
-        return result.max_real.max(axis=-1)
+        result = towed_castor_stability(castor, speeds, normal_force=axis(normal_force), tire=tire,
+                                        swivel_inertia=axis(swivel_inertia), swivel_damping=axis(damping),
+                                        rolling_resistance=axis(rolling_resistance), on_undefined="nan")
+        return np.broadcast_to(result.max_real.max(axis=-1), shape)
 
-    shape = np.broadcast_shapes(castor.shape, np.shape(normal_force), np.shape(swivel_inertia))
-    castor = castor.replace(**{k: np.asarray(v)[..., None] for k, v in castor.as_dict().items()})
     low = np.zeros(shape)
     high = np.ones(shape) * 1e-3
     for _ in range(60):  # grow the bracket until stable
-        unstable = worst(high) >= 0
+        unstable = ~(worst(high) < 0)
         if not np.any(unstable):
             break
         high = np.where(unstable, high * 4, high)
     else:
-        raise ParameterError("required_damping: no damping up to 1e33 N m s/rad stabilizes this castor")
+        raise ParameterError("required_damping: no damping up to 1e33 N m s/rad stabilizes this castor (or it has "
+                             "no steady straight rolling at all)")
     stable_undamped = worst(low) < 0
-    while np.max(high - low) > tolerance:
+    for _ in range(200):   # relative bisection: at most about 40 halvings are ever needed
+        if np.all(high - low <= tolerance * high):
+            break
         mid = 0.5 * (low + high)
         ok = worst(mid) < 0
         high, low = np.where(ok, mid, high), np.where(ok, low, mid)
@@ -439,22 +480,34 @@ def simulate_towed_castor(castor: Castor, speed: float, *, normal_force: float, 
 
     if castor.shape != ():
         raise ParameterError(f"simulate_towed_castor: castor must be a single design, got shape {castor.shape}")
-    speed, fn, fr, inertia, damping = (float(v) for v in _check_inputs(
-        castor, tire, speed, normal_force, rolling_resistance, swivel_inertia, swivel_damping))
+    values = _check_inputs(castor, tire, speed, normal_force, rolling_resistance, swivel_inertia, swivel_damping)
+    for name, value in zip(("speed", "normal_force", "rolling_resistance", "swivel_inertia", "swivel_damping"), values):
+        if np.ndim(value):
+            raise ParameterError(f"simulate_towed_castor: {name} must be a single value (one run at a time), "
+                                 f"got shape {np.shape(value)}")
+    speed, fn, fr, inertia, damping = (float(v) for v in values)
     friction = float(check_array("swivel_friction", swivel_friction, "nonnegative"))
     kick = float(check_array("kick", kick, "angle"))
     duration = float(check_array("duration", duration, "positive"))
     sample_rate = float(check_array("sample_rate", sample_rate, "positive"))
+    if duration * sample_rate < 2:
+        raise ParameterError(f"duration = {duration} s at sample_rate = {sample_rate} Hz gives fewer than two samples")
     if duration > 600 or duration * sample_rate > 1e5:
         raise ParameterError(f"duration = {duration} s at sample_rate = {sample_rate} Hz asks for "
                              f"{duration * sample_rate:.3g} samples; the limits are 600 s and 1e5 samples")
-    if np.ndim(tire.cornering_coefficient) or np.ndim(tire.relaxation_length):
-        raise ParameterError("simulate_towed_castor: the tire must have scalar fields")
+    if any(np.ndim(v) for v in tire.as_dict().values()):
+        raise ParameterError("simulate_towed_castor: the tire must have scalar fields (one run at a time)")
     model = _Towed(castor, tire, speed, fn, fr, inertia, damping, friction)
     steady = float(tire_steady_state(castor, tire, fn, fr).swivel)
     g = geometry(castor, steady)
     v_t, v_l = slip_terms(g, moment_arm(castor, g), speed, 0.0)
     start = np.array([steady + kick, 0.0, float(-v_t / abs(v_l))])
+    fastest = np.max(np.abs(towed_castor_stability(castor, speed, normal_force=fn, tire=tire, swivel_inertia=inertia,
+                                                   swivel_damping=damping, rolling_resistance=fr).eigenvalues))
+    if fastest * duration > MAX_RUN_STIFFNESS:
+        raise ParameterError(f"the run is too stiff: its fastest mode ({fastest:.3g} 1/s) would take about "
+                             f"{fastest * duration:.2g} steps in {duration} s (at most {MAX_RUN_STIFFNESS:.0e}); raise "
+                             "swivel_inertia or shorten the run")
 
     def rhs(_t, y):
         return np.array(model.rates(y[0], y[1], y[2]), dtype=float)

@@ -36,8 +36,8 @@ from types import SimpleNamespace
 import numpy as np
 
 from .._results import ResultMixin
-from ..errors import ParameterError, UndefinedStateError
-from ..validation import check_array, reject_unknown
+from ..errors import ParameterError, ParameterTypeError, UndefinedStateError
+from ..validation import broadcast_shapes, check_array, reject_unknown
 from .design import DESIGN_NAMES, Castor
 from .geometry import design_args, dot, geometry, moment_arm, swivel_moment_terms
 
@@ -381,16 +381,22 @@ def tire_steady_state(castor: Castor, tire: Tire, normal_force, rolling_resistan
 
     from .swivel import steady_swivel
 
+    if not isinstance(castor, Castor):
+        raise ParameterTypeError(f"castor: expected a castorlab Castor, got {type(castor).__name__}")
     if not isinstance(tire, Tire):
         raise ParameterError(f"tire: expected a castorlab Tire, got {type(tire).__name__}")
     if on_undefined not in ("raise", "nan"):
         raise ParameterError(f"on_undefined = {on_undefined!r} is not allowed; use 'raise' or 'nan'")
     fn = check_array("normal_force", normal_force, "positive")
     fr = check_array("rolling_resistance", rolling_resistance, "nonnegative")
+    if np.any(np.asarray(fr) >= np.asarray(tire.friction_coefficient)):
+        raise ParameterError(f"rolling_resistance = {rolling_resistance!r} must be below the tire's "
+                             f"friction_coefficient = {tire.friction_coefficient!r}: friction leaves no lateral force")
     rigid = tire.rigid
     stiffness = np.where(rigid, 1.0, tire.cornering_coefficient)  # rigid: solved by the loads below
     params = (fn, fr, stiffness, tire.camber_coefficient, tire.pneumatic_trail, tire.friction_coefficient)
-    shape = np.broadcast_shapes(castor.shape, *(np.shape(p) for p in params))
+    shape = broadcast_shapes("tire_steady_state", castor=castor.shape, normal_force=fn, rolling_resistance=fr,
+                             **tire.as_dict())
     no_slip = np.broadcast_to(steady_swivel(castor, 0.0, 0.0, on_undefined="nan"), shape)
     if np.any(np.isnan(no_slip)) and on_undefined == "raise":
         steady_swivel(castor, 0.0, 0.0)  # raises naming the design that does not trail

@@ -93,7 +93,8 @@ def main(argv: list[str] | None = None) -> int:
     -------
     int
         Exit status: 0 on success, 2 for a user's error (one line on standard error) or no
-        command, 130 when interrupted.
+        command, 130 on Ctrl-C and 143 on SIGTERM (both after removing temporary files),
+        141 when standard output is a closed pipe (``castorlab design | head``, quietly).
     """
     parser = build_parser()
     args = parser.parse_args(argv)

@@ -647,6 +647,7 @@ SHIMMY_CASE = dict(normal_force=60.0, swivel_inertia=0.0025, rolling_resistance=
 def _shimmy(context: ReportContext) -> ShimmyData:
     from ..castor.shimmy import required_damping, shimmy_chart, towed_castor_stability
     from ..castor.tire import Tire
+    from ..errors import CastorlabError
 
     castor, tire = context.castor, Tire.preset("solid-castor")
     trails, speeds = np.linspace(0.004, 0.08, 39), np.linspace(0.1, 3.0, 59)
@@ -655,7 +656,10 @@ def _shimmy(context: ReportContext) -> ShimmyData:
     for j, speed in enumerate(chart.speed):
         table[f"max_real_part_speed_{speed:.2f}"] = chart.max_real[:, j]
     at_walking = towed_castor_stability(castor, SPEED, tire=tire, on_undefined="nan", **SHIMMY_CASE)
-    needed = required_damping(castor, tire=tire, **SHIMMY_CASE)
+    try:
+        needed = required_damping(castor, tire=tire, **SHIMMY_CASE)
+    except CastorlabError:   # a castor with no steady straight rolling: the chart shows it, the row says NaN
+        needed = np.nan
     rows = (SummaryRow(f"largest real part of the swivel eigenvalues, towed at {SPEED:g} m/s", at_walking.max_real,
                        "1/s", "towed_castor_stability (solid-castor tire; < 0: no shimmy)"),
             SummaryRow("swivel damping needed for no shimmy from 0.05 to 10 m/s", needed, "N m s/rad",
