@@ -11,7 +11,7 @@ from castorlab.castor.shimmy import (_Towed, required_damping, shimmy_chart, sim
                                      towed_castor_stability, vertical_axis_limits)
 from castorlab.castor.swivel import swivel_rate
 from castorlab.castor.tire import Tire, slip_terms
-from castorlab.errors import ParameterError
+from castorlab.errors import CastorlabError, ParameterError, UndefinedStateError
 
 VERTICAL = Castor.preset("reference-treadmill-vertical")
 SOFT = Tire(relaxation_length=0.08, pneumatic_trail=0.005)  # longer than the 0.05 m trail: can shimmy
@@ -56,7 +56,7 @@ def test_vertical_axis_critical_speeds_and_required_damping():
     k = 0.055 * SOFT.cornering_coefficient * LOAD
     assert needed == pytest.approx(np.sqrt(INERTIA * k) * (1 - np.sqrt(0.05 / 0.08)), rel=1e-12)
     found = required_damping(VERTICAL, normal_force=LOAD, tire=SOFT, swivel_inertia=INERTIA,
-                             speeds=np.geomspace(0.01, 1000, 600), tolerance=1e-9)
+                             speeds=np.geomspace(0.01, 100, 600), tolerance=1e-9)
     assert found == pytest.approx(needed, rel=1e-3)  # the speed grid only brackets the worst speed
     just_enough = vertical_axis_limits(0.05, normal_force=LOAD, tire=SOFT, swivel_inertia=INERTIA,
                                        swivel_damping=needed * 1.001)
@@ -191,7 +191,7 @@ def test_large_kick_is_bounded_by_sliding():
 ])
 def test_bad_arguments_are_named(kwargs, match):
     arguments = {**dict(normal_force=LOAD, tire=SOFT, swivel_inertia=INERTIA), **kwargs}
-    with pytest.raises(ParameterError, match=match):
+    with pytest.raises(CastorlabError, match=match):
         towed_castor_stability(VERTICAL, 1.0, **arguments)
 
 
@@ -199,3 +199,47 @@ def test_run_size_is_limited():
     with pytest.raises(ParameterError, match="the limits are 600 s and 1e5 samples"):
         simulate_towed_castor(VERTICAL, 1.0, normal_force=LOAD, tire=SOFT, swivel_inertia=INERTIA,
                               duration=500.0, sample_rate=1000.0)
+
+
+@pytest.mark.parametrize("call, error, match", [
+    (lambda: towed_castor_stability(VERTICAL, [1.0, 2.0, 3.0], normal_force=[60.0, 70.0], tire=SOFT,
+                                    swivel_inertia=INERTIA), ParameterError, "do not broadcast"),
+    (lambda: towed_castor_stability(VERTICAL, 1e200, normal_force=LOAD, tire=SOFT, swivel_inertia=INERTIA),
+     ParameterError, "beyond the limit of 100 m/s"),
+    (lambda: towed_castor_stability(VERTICAL, 1e-20, normal_force=LOAD, tire=SOFT, swivel_inertia=INERTIA),
+     ParameterError, "resolved from 0.001 m/s up"),
+    (lambda: towed_castor_stability(VERTICAL, 1.0, normal_force=1e308, tire=SOFT, swivel_inertia=INERTIA),
+     ParameterError, "normal_force = 1e\\+308 N is beyond the limit"),
+    (lambda: towed_castor_stability(VERTICAL, 1.0, normal_force=LOAD, tire=SOFT, swivel_damping=1e308,
+                                    swivel_inertia=INERTIA), UndefinedStateError, "linearization overflows"),
+    (lambda: required_damping(VERTICAL, normal_force=LOAD, tire=SOFT, swivel_inertia=INERTIA, tolerance=1e-20),
+     ParameterError, "tolerance = 1e-20 is not allowed"),
+    (lambda: required_damping(VERTICAL, normal_force=LOAD, tire=SOFT, swivel_inertia=INERTIA, speeds=[[1, 2], [3, 4]]),
+     ParameterError, "1-D list"),
+    (lambda: vertical_axis_limits(0.05, normal_force=LOAD, tire=Tire.preset("rigid"), swivel_inertia=INERTIA),
+     ParameterError, "finite cornering_coefficient"),
+    (lambda: vertical_axis_limits(0.01, normal_force=LOAD, tire=SOFT.replace(pneumatic_trail=-0.02),
+                                  swivel_inertia=INERTIA), ParameterError, "trail \\+ pneumatic_trail must be > 0"),
+    (lambda: simulate_towed_castor(VERTICAL, 1.0, normal_force=LOAD, tire=SOFT, swivel_inertia=1e-12,
+                                   duration=0.01), ParameterError, "the run is too stiff"),
+    (lambda: simulate_towed_castor(VERTICAL, 1.0, normal_force=LOAD, tire=SOFT, swivel_inertia=INERTIA,
+                                   duration=1e-300), ParameterError, "fewer than two samples"),
+    (lambda: simulate_towed_castor(VERTICAL, [1.0], normal_force=LOAD, tire=SOFT, swivel_inertia=INERTIA),
+     ParameterError, "speed must be a single value"),
+])
+def test_hostile_shimmy_inputs_are_clear_errors(call, error, match):
+    # found by a hostile tester: each of these hung, overflowed into a LinAlgError or printed noise as a verdict
+    with pytest.raises(error, match=match):
+        call()
+
+
+def test_required_damping_is_relative_and_takes_tire_arrays():
+    # a light castor on a light load needs little damping: the bisection is relative, not absolute
+    tiny = required_damping(VERTICAL, normal_force=0.01, tire=SOFT, swivel_inertia=1e-6, tolerance=1e-6,
+                            speeds=np.geomspace(0.01, 100, 400))
+    exact = float(vertical_axis_limits(0.05, normal_force=0.01, tire=SOFT, swivel_inertia=1e-6).required_damping)
+    assert exact < 1e-4
+    assert tiny == pytest.approx(exact, rel=2e-3)
+    both = required_damping(VERTICAL, normal_force=LOAD, tire=SOFT.replace(relaxation_length=[0.04, 0.08]),
+                            swivel_inertia=INERTIA)
+    assert both.shape == (2,) and both[0] == 0.0 and both[1] > 0

@@ -131,3 +131,8 @@ def test_a_slippery_floor_cannot_hold_the_canted_castor_trailing():
         tire_steady_state(REFERENCE, Tire(friction_coefficient=floors), 60.0)
     steady = tire_steady_state(REFERENCE, Tire(friction_coefficient=floors), 60.0, on_undefined="nan")
     assert steady.undefined.tolist() == [True, False]
+
+
+def test_a_floor_whose_friction_is_below_the_rolling_resistance_is_named():
+    with pytest.raises(ParameterError, match="rolling_resistance = 0.025 must be below the tire's friction_coefficient"):
+        tire_steady_state(REFERENCE, Tire(friction_coefficient=0.01), 60.0, 0.025)

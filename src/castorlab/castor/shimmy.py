@@ -34,7 +34,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._results import ResultMixin
-from ..constants import MAX_SPEED
+from ..constants import MAX_SPEED, MEASURED_LIMITS
 from ..errors import ParameterError, ParameterTypeError, UndefinedStateError
 from ..validation import broadcast_shapes, check_array, check_at_most
 from .design import Castor
@@ -50,8 +50,9 @@ _STEP = 1e-3
 FRICTION_SMOOTHING = 1e-3
 #: m/s: slowest towing speed of the stability analysis (below it the margin is rounding noise)
 MIN_TOWING_SPEED = 1e-3
-#: largest number of swivel periods (and relaxation times) a run may hold: a stiffer run is refused
-MAX_RUN_STIFFNESS = 1e6
+#: largest product of the fastest eigenvalue (1/s) and the duration (s) of a run: about the number of
+#: integration steps; a stiffer run (a tiny swivel inertia) would take minutes and is refused
+MAX_RUN_STIFFNESS = 1e4
 
 
 class _Towed:
@@ -123,7 +124,7 @@ def _check_inputs(castor, tire, speed, normal_force, rolling_resistance, swivel_
         raise ParameterError(f"speed = {speed!r} is not allowed; the towed castor's eigenvalues are resolved from "
                              f"{MIN_TOWING_SPEED} m/s up (at a crawl the slip lag vanishes and the stability margin "
                              "falls below the linearization's accuracy)")
-    values = (speed, check_array("normal_force", normal_force, "positive", kind="force"),
+    values = (speed, check_at_most("normal_force", normal_force, MEASURED_LIMITS["force"], "force", "positive"),
               check_array("rolling_resistance", rolling_resistance, "fraction"),
               check_array("swivel_inertia", swivel_inertia, "positive", kind="inertia"),
               check_array("swivel_damping", swivel_damping, "nonnegative", kind="damping"))
@@ -177,7 +178,8 @@ def towed_castor_stability(castor: Castor, speed, *, normal_force, tire: Tire, s
     alpha = -v_t / np.abs(v_l)
     state = np.broadcast_arrays(swivel, 0.0 * swivel, alpha, speed, fn, fr, inertia, damping,
                                 tire.cornering_coefficient, tire.relaxation_length)[:3]
-    jacobian = _jacobian(model, state)
+    with np.errstate(over="ignore", invalid="ignore"):   # overflow is caught just below as undefined
+        jacobian = _jacobian(model, state)
     # a Jacobian that overflowed (absurd loads, stiffnesses or inertias) is undefined, not a verdict
     undefined = np.broadcast_to(steady.undefined, jacobian.shape[:-2]) | ~np.all(np.isfinite(jacobian), axis=(-2, -1))
     if np.any(undefined & ~np.broadcast_to(steady.undefined, undefined.shape)) and on_undefined == "raise":
