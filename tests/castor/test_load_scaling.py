@@ -17,6 +17,7 @@ from hypothesis import assume, given
 from hypothesis import strategies as st
 
 from castorlab import Castor
+from castorlab.castor.loads import loads
 
 from reference import point_geometry
 from strategies import designs, rolling
@@ -59,6 +60,8 @@ def test_default_is_frictionless_and_lateral_force_is_the_virtual_work_value(des
     assume(not result.undefined)
     assert result.longitudinal_force == 0.0
     assert result.rolling_resistance_moment == 0.0
+    function = loads(castor, swivel, fn)                           # the function's own default
+    assert function.longitudinal_force == 0.0 and function.lateral_force == result.lateral_force
     h = 1e-6
     ahead = point_geometry(**design, swivel=swivel + h)
     behind = point_geometry(**design, swivel=swivel - h)
