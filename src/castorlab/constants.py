@@ -10,7 +10,8 @@ __all__ = ["GRAVITY", "FLAT_WHEEL_TOL", "MOMENT_ARM_TOL", "MAX_LATERAL_FORCE_RAT
            "MAX_RANGE_SIZE", "MAX_STATES",
            "MAX_SWEEP_STATES", "WARN_OUTPUT_BYTES", "MAX_SPEED", "MAX_VEHICLE_MASS", "MAX_VEHICLE_SIZE",
            "MAX_DURATION", "MAX_SAMPLE_RATE",
-           "MAX_CAREGIVER_GAIN", "SIMULATION_METHODS", "MEASURED_LIMITS", "LIFT_OFF_TOL", "WHEEL_STIFFNESS"]
+           "MAX_CAREGIVER_GAIN", "SIMULATION_METHODS", "MEASURED_LIMITS", "LIFT_OFF_TOL", "WHEEL_STIFFNESS",
+           "MAX_WEDGE_SIZE", "MAX_BOLT_HOLES", "MESH_TOLERANCE_RANGE"]
 
 #: m/s^2: standard gravity, ample for rehabilitation engineering
 GRAVITY = 9.81
@@ -79,3 +80,13 @@ LIFT_OFF_TOL = 1e-9
 #: under 100 N, a plausible value for a manual wheelchair, not measured. It only matters with
 #: more than three wheels (three are statically determinate).
 WHEEL_STIFFNESS = 50e3
+
+# ---------------------------------------------------------------------- the wedge adapter (castorlab.cad)
+#: m: largest diameter, thickness, bolt-pattern size or counterbore depth of a wedge adapter (a
+#: castor's wedge is a few centimeters; beyond a meter OpenCascade's integers overflow)
+MAX_WEDGE_SIZE = 1.0
+#: most holes in one bolt pattern
+MAX_BOLT_HOLES = 64
+#: m: (finest, coarsest) linear tolerance of an exported mesh: finer meshes run out of memory,
+#: coarser ones have no triangles on the holes
+MESH_TOLERANCE_RANGE = (1e-6, 1e-3)

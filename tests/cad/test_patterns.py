@@ -55,3 +55,13 @@ def test_bad_options():
     with pytest.raises(ParameterError, match="size = 0.0 is not allowed"):
         BoltPattern(4, "M8", "rectangle", (0.0, 0.06))
     assert set(METRIC_BOLTS) >= {"M4", "M6", "M8", "M10"}
+
+
+def test_absurd_patterns_are_refused_before_any_cad_work():
+    # a hostile tester's finds: 1e11 holes asked for 745 GiB, a 1e308 counterbore overflowed OpenCascade
+    from castorlab.errors import ParameterError
+
+    with pytest.raises(ParameterError, match="at most 64 holes"):
+        parse_pattern("99999999999x M6 on 70mm circle", "--plate")
+    with pytest.raises(ParameterError, match="counterbore_depth = 1e\\+308 m is not allowed; at most 1.0 m"):
+        BoltPattern(4, "M6", "circle", (0.07,), counterbore_depth=1e308)

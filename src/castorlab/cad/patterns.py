@@ -14,6 +14,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from ..constants import MAX_BOLT_HOLES, MAX_WEDGE_SIZE
 from ..errors import ParameterError, ParameterTypeError
 from ..units import KINDS, parse_quantity
 from ..validation import check_array
@@ -93,6 +94,10 @@ class BoltPattern:
             raise ParameterError(f"count = {self.count} is not allowed for a rectangle; a rectangle has 4 holes")
         if self.layout == "circle" and self.count < 2:
             raise ParameterError(f"count = {self.count} is not allowed on a circle; use 2 or more holes")
+        if self.count > MAX_BOLT_HOLES:
+            raise ParameterError(f"count = {self.count} is not allowed; a bolt pattern has at most {MAX_BOLT_HOLES} holes")
+        if any(s > MAX_WEDGE_SIZE for s in size):
+            raise ParameterError(f"size = {self.size!r} is not allowed; a bolt pattern is at most {MAX_WEDGE_SIZE} m")
         object.__setattr__(self, "size", size)
         object.__setattr__(self, "rotation", float(check_array("rotation", self.rotation)))
         clearance, counterbore, head = METRIC_BOLTS[self.bolt]
@@ -101,6 +106,8 @@ class BoltPattern:
         for name, default in defaults.items():
             value = getattr(self, name)
             value = default if value is None else float(check_array(name, value, "nonnegative"))
+            if value > MAX_WEDGE_SIZE:
+                raise ParameterError(f"{name} = {value!r} m is not allowed; at most {MAX_WEDGE_SIZE} m")
             object.__setattr__(self, name, value)
         if self.clearance <= 0:
             raise ParameterError(f"clearance = {self.clearance!r} is not allowed; clearance must be > 0 m")

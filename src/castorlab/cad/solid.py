@@ -34,7 +34,8 @@ import numpy as np
 
 from ..castor.wedge import Wedge, wedge
 from ..errors import MissingDependencyError, ParameterError, ParameterTypeError
-from ..validation import check_array
+from ..constants import MAX_WEDGE_SIZE, MESH_TOLERANCE_RANGE
+from ..validation import check_array, check_at_most
 from .patterns import BoltPattern, parse_pattern
 
 __all__ = ["WedgeModel", "wedge_model", "FORMATS", "MIN_WALL", "MIN_THICKNESS", "export_format", "read_solid",
@@ -208,7 +209,12 @@ class WedgeModel:
         from OCP.BRepMesh import BRepMesh_IncrementalMesh
         from OCP.BRepTools import BRepTools
 
-        tolerance = float(check_array("tolerance", tolerance, "positive")) * 1e3
+        tolerance = float(check_array("tolerance", tolerance, "positive", kind="length"))
+        finest, coarsest = MESH_TOLERANCE_RANGE
+        if not finest <= tolerance <= coarsest:
+            raise ParameterError(f"tolerance = {tolerance!r} m is not allowed; a mesh tolerance is from {finest} m "
+                                 f"to {coarsest} m")
+        tolerance *= 1e3
         angular_tolerance = float(check_array("angular_tolerance", angular_tolerance, "positive"))
         BRepTools.Clean_s(self.solid.wrapped)
         BRepMesh_IncrementalMesh(self.solid.wrapped, tolerance, False, angular_tolerance, True)
@@ -449,9 +455,9 @@ def wedge_model(cant, rake=0.0, *, plate, mount=None, mount_rotation=MOUNT_ROTAT
 
     # size: given, or the least that fits (the radius and the thickness depend on each other)
     if diameter is not None:
-        radius = float(check_array("diameter", diameter, "positive")) / 2
+        radius = float(check_at_most("diameter", diameter, MAX_WEDGE_SIZE, "length", "positive")) / 2
     if min_thickness is not None:
-        thickness = float(check_array("min_thickness", min_thickness, "positive"))
+        thickness = float(check_at_most("min_thickness", min_thickness, MAX_WEDGE_SIZE, "length", "positive"))
     guess_radius = radius if diameter is not None else 0.05
     for _ in range(20):
         t = thickness if min_thickness is not None else \
