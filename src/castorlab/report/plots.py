@@ -322,7 +322,10 @@ def plot_shimmy_chart(chart, *, design_trail=None, figure=None):
         ax.axhline(design_trail * 1e3, color="0.2", linestyle="--", linewidth=1)
         ax.annotate("this castor's trail", (chart.speed[0], design_trail * 1e3), xytext=(4, 4),
                     textcoords="offset points", fontsize=8)
-    fig.colorbar(mesh, ax=ax, label="largest real part of the eigenvalues [1/s] (> 0: shimmy)")
+    # ticks on both sides of zero: the two slopes differ, so the default ticks can leave one side bare
+    ticks = np.unique(np.r_[np.linspace(norm.vmin, 0.0, 4), np.linspace(0.0, norm.vmax, 4)])
+    bar = fig.colorbar(mesh, ax=ax, ticks=ticks, label="largest real part of the eigenvalues [1/s] (> 0: shimmy)")
+    bar.ax.set_yticklabels([f"{v:.3g}" for v in ticks])
     ax.set_xlabel("speed [m/s]"), ax.set_ylabel("trail [mm]")
     ax.set_title("Where the towed castor shimmies (black line: the stability boundary)", fontsize=10)
     return fig
