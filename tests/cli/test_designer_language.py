@@ -113,7 +113,7 @@ def test_chair_flags_reach_the_vehicle_of_the_report(cli, monkeypatch):
     (["--handle-offset=-0.1"], "--handle-offset -0.1: a distance from the center line"),
     (["--vehicle", "conventional-4-wheel", "--castor", "all", "--castor-y", "0.2"], "--castor-y places one castor"),
     (["--handle", "nope", "--handle-z", "1"], "unknown handle 'nope'"),
-    (["--handle-z=-1"], "handle z"),
+    (["--handle-z=-1"], "--handle-z=-1 is not allowed; must be a finite length >= 0 m"),   # not the API's "handle z"
 ])
 def test_chair_flag_errors_are_one_line(cli, args, message):
     status, _, err = cli("design", *args)
@@ -204,7 +204,7 @@ def test_plausible_numbers_and_defaults_get_no_warning(cli, args):
 def test_a_warning_joins_the_one_line_of_the_error_it_explains(cli):
     status, out, err = cli("forces", "--cant", "2")
     assert status == 2 and out == "" and len(err.strip().splitlines()) == 1
-    assert "cant = 2.0 is not allowed" in err and "warning: --cant 2: 2 rad; did you mean 2deg?" in err
+    assert "--cant 2 is not allowed" in err and "warning: --cant 2: 2 rad; did you mean 2deg?" in err
 
 
 # ---------------------------------------------------------------- 5. simulate shows what the design does

@@ -104,8 +104,8 @@ def test_design_file_and_override(run, tmp_path):
 
 @pytest.mark.parametrize("args, message", [
     (["--cant", "5kg"], "--cant: unknown or wrong unit 'kg'"),
-    (["--trail", "-1"], "trail = -1.0 is not allowed"),
-    (["--cant", "2"], "cant = 2.0 is not allowed"),
+    (["--trail", "-1"], "--trail=-1 is not allowed; must be a finite length >= 0 m"),   # as typed, not "trail = -1.0"
+    (["--cant", "2"], "--cant 2 is not allowed; must be a finite angle"),
     (["--preset", "nope"], "unknown castor preset 'nope'"),
     (["--design", "missing.toml"], "missing.toml: file not found"),
     (["--swivel", "0:1"], "a range is start:stop:step"),

@@ -127,13 +127,13 @@ def test_a_sweep_of_gigabytes_warns_first(cli, monkeypatch):
 
 
 # ---------------------------------------------------------------- simulation size limits at the command line
-@pytest.mark.parametrize("args, message", [
-    (["--duration=1e9s"], "--duration = 1e+09 s is beyond the limit of 3600 s"),
-    (["--duration=1e6s"], "--duration = 1e+06 s is beyond the limit of 3600 s"),
-    (["--heading-gain=1e12"], "--heading-gain = 1e+12 N m/rad is beyond the limit of 10000 N m/rad"),
-    (["--heading-damping=1e7"], "--heading-damping = 1e+07 N m s/rad is beyond the limit"),
-    (["--speed=1e300"], "--speed = 1e+300 m/s is beyond the limit of 100 m/s"),
-    (["--duration=0s"], "--duration = 0.0 is not allowed; --duration must be a finite time > 0 s"),
+@pytest.mark.parametrize("args, message", [   # the option as typed, the value in SI, the limit
+    (["--duration=1e9s"], "--duration 1e9s (1e+09 s) is beyond the limit of 3600 s"),
+    (["--duration=1e6s"], "--duration 1e6s (1e+06 s) is beyond the limit of 3600 s"),
+    (["--heading-gain=1e12"], "--heading-gain 1e12 (1e+12 N m/rad) is beyond the limit of 10000 N m/rad"),
+    (["--heading-damping=1e7"], "--heading-damping 1e7 (1e+07 N m s/rad) is beyond the limit"),
+    (["--speed=1e300"], "--speed 1e300 (1e+300 m/s) is beyond the limit of 100 m/s"),
+    (["--duration=0s"], "--duration 0s is not allowed; must be a finite time > 0 s"),
 ])
 def test_simulate_refuses_runs_beyond_the_limits(cli, args, message):
     status, out, err = cli("simulate", *args)
@@ -144,4 +144,4 @@ def test_simulate_refuses_runs_beyond_the_limits(cli, args, message):
 def test_draw_refuses_a_normal_force_beyond_the_plausible(cli):
     """Found by the fuzz suite: the picture's arrow norm overflowed at 1e308 N."""
     status, _, err = cli("draw", "--normal-force=1e308")
-    one_line_error(status, err, "--normal-force = 1e+308 N is beyond the limit of 1e+06 N")
+    one_line_error(status, err, "--normal-force 1e308 (1e+308 N) is beyond the limit of 1e+06 N")

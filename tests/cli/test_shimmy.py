@@ -32,9 +32,9 @@ def test_chart_and_run_pictures(run, tmp_path):
 
 
 def test_bad_input_is_one_line(run):
-    for args, message in ((("--swivel-damping=-1",), "swivel_damping = -1.0"),
+    for args, message in ((("--swivel-damping=-1",), "--swivel-damping=-1 is not allowed; must be a finite damping"),
                           (("--tire", "soft"), "unknown tire preset 'soft'"),
-                          (("--relaxation-length", "0"), "relaxation_length must be > 0"),
+                          (("--relaxation-length", "0"), "--relaxation-length 0: must be > 0"),
                           (("--chart", "c.pdf"), "--chart = 'c.pdf': the picture is written as .png or .svg")):
         result = run("shimmy", *args, check=2)
         assert message in result.stderr and len(result.stderr.strip().splitlines()) == 1

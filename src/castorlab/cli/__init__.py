@@ -109,6 +109,21 @@ def _one_line(text) -> str:
     return " ".join(str(text).split())
 
 
+def _cli_words(parser, args, error) -> str:
+    """The one line of a core error in the words of the command line: options, not API names."""
+    import importlib
+
+    from castorlab.errors import UndefinedStateError
+
+    from ._messages import rephrase, typed_options, undefined_advice
+
+    message = rephrase(_one_line(error), typed_options(parser, args))
+    if isinstance(error, UndefinedStateError):
+        advice = getattr(importlib.import_module(args._module), "UNDEFINED_ADVICE", None)
+        message = undefined_advice(message, advice)
+    return message
+
+
 def _quiet_stdout() -> None:
     """After a broken pipe: point standard output at /dev/null so that the final flush stays quiet."""
     import os
@@ -163,7 +178,14 @@ def main(argv: list[str] | None = None) -> int:
     except CastorlabError as error:
         hints = take_warnings()   # an implausible bare number is likely the cause: one line says both
         hint = "".join(f"; warning: {h}" for h in hints)
-        sys.stderr.write(f"castorlab {args.command}: error: {_one_line(error)}{hint}\n")
+        sys.stderr.write(f"castorlab {args.command}: error: {_cli_words(parser, args, error)}{hint}\n")
+        return 2
+    except ValueError as error:   # numpy.linalg.LinAlgError: a singular balance the core did not catch
+        if type(error).__name__ != "LinAlgError":
+            raise
+        hint = "".join(f"; warning: {h}" for h in take_warnings())
+        sys.stderr.write(f"castorlab {args.command}: error: the balance of the vehicle cannot be solved for these "
+                         f"values ({_one_line(error).lower()}): a value is far outside any chair or castor{hint}\n")
         return 2
     except BrokenPipeError:
         _quiet_stdout()

@@ -116,6 +116,20 @@ def _is_special(path: Path) -> bool:
 
 
 @contextmanager
+def _named(path, option: str):
+    """An OSError about the temporary file beside ``path`` as an error about ``path``, the file the user named.
+
+    Without it ``--out /proc/x`` said "No such file or directory: /proc/.x.castorlab-1a2b.tmp".
+    """
+    try:
+        yield
+    except OSError as error:
+        why = (error.strerror or str(error)).rstrip(".")
+        raise _error(f"{option} {path}: cannot write there ({why[0].lower() + why[1:] if why else 'refused'})") \
+            from None
+
+
+@contextmanager
 def atomic_file(path, option: str, binary: bool = False):
     """A stream to a temporary file beside ``path``, renamed onto ``path`` when the block ends without error.
 
@@ -143,14 +157,16 @@ def atomic_file(path, option: str, binary: bool = False):
         with open(path, "wb" if binary else "w", **({} if binary else {"newline": ""})) as stream:
             yield stream
         return
-    handle, temporary = tempfile.mkstemp(dir=path.parent if str(path.parent) else ".",
-                                         prefix=f".{path.name}.castorlab-", suffix=".tmp")
+    with _named(path, option):
+        handle, temporary = tempfile.mkstemp(dir=path.parent if str(path.parent) else ".",
+                                             prefix=f".{path.name}.castorlab-", suffix=".tmp")
     try:
         os.fchmod(handle, 0o666 & ~umask())
         with os.fdopen(handle, "wb" if binary else "w", **({} if binary else {"newline": ""})) as stream:
             yield stream
         check_file_target(path, option)   # nothing planted a link meanwhile
-        os.replace(temporary, path)
+        with _named(path, option):
+            os.replace(temporary, path)
     except BaseException:
         try:
             os.unlink(temporary)
@@ -223,6 +239,9 @@ class OutputFolder:
         self.protect = {Path(p).resolve() for p in protect}
         self.temporary: Path | None = None
         self._check()
+        parent = self.target.parent if str(self.target.parent) else Path(".")
+        with _named(self.target, option):   # can a folder be made there? (before the work, not after it)
+            os.rmdir(tempfile.mkdtemp(dir=parent, prefix=f".{self.target.name}.castorlab-", suffix=".tmp"))
 
     def _check(self) -> None:
         target, option = self.target, self.option
@@ -258,7 +277,9 @@ class OutputFolder:
 
     def __enter__(self) -> Path:
         parent = self.target.parent if str(self.target.parent) else Path(".")
-        self.temporary = Path(tempfile.mkdtemp(dir=parent, prefix=f".{self.target.name}.castorlab-", suffix=".tmp"))
+        with _named(self.target, self.option):
+            self.temporary = Path(tempfile.mkdtemp(dir=parent, prefix=f".{self.target.name}.castorlab-",
+                                                   suffix=".tmp"))
         return self.temporary
 
     def __exit__(self, kind, value, traceback) -> bool:

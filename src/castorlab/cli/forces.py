@@ -12,6 +12,9 @@ from ._options import DESIGN_OPTIONS, UNIT_HINT, add_design_arguments, add_forma
 
 __all__ = ["add_arguments", "run", "compute_chunk"]
 
+#: what an undefined state's error advises (instead of the Python API's ``on_undefined='nan'``)
+UNDEFINED_ADVICE = "--on-undefined nan writes nan there, with an undefined column, and goes on"
+
 CHUNK = 65536
 STATE_OPTIONS = {
     "swivel": ("angle", "swivel angle of the fork", "0"),
