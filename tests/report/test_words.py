@@ -68,3 +68,16 @@ def test_sentence_for_several_castors():
     for bad in (0, True, 1.5):
         with pytest.raises(ParameterError, match="castors"):
             tilt_sentence(0.1, castors=bad)
+
+
+def test_large_angles_and_values_are_written_out_not_in_exponent_notation():
+    # a chair that circles turns 38.2 rad: "2.19e+03 deg" before, which a designer reads poorly
+    from castorlab.report.html import value_text
+    from castorlab.report.words import number_text
+
+    assert angle_text(38.2) == "2190 deg (38.2 rad)"
+    assert angle_text(-38.2) == "-2190 deg (-38.2 rad)"
+    assert value_text(38.2, "rad") == "2190 deg (38.2 rad)"
+    assert value_text(12346.0, "N") == "12350 N"
+    assert number_text(5.1437) == "5.14" and number_text(999.4) == "999" and number_text(999.6) == "1000"
+    assert number_text(2.5e7) == "2.5e+07" and number_text(0.0) == "0"

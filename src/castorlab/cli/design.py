@@ -75,13 +75,21 @@ class _Design:
 
 
 def _bounds(text, units):
+    import numpy as np
+
     from castorlab.errors import ParameterError
     from castorlab.units import parse_elements
 
     if text.count(":") != 1:
         raise ParameterError(f"--bounds: expected LOW:HIGH, got {text!r}")
-    return tuple(units.read(text, "angle", "--bounds", default=_DEFAULT_BOUNDS, plausible=1.6, column="cant",
-                            parse=lambda t, kind, name: parse_elements(t, ":", kind, name)))
+    low, high = (float(v) for v in units.read(text, "angle", "--bounds", default=_DEFAULT_BOUNDS, plausible=1.6,
+                                              column="cant",
+                                              parse=lambda t, kind, name: parse_elements(t, ":", kind, name)))
+    if not -np.pi / 2 < low < high < np.pi / 2:
+        shown = f"--bounds={text}" if text.startswith("-") else f"--bounds {text}"
+        raise ParameterError(f"{shown}: use LOW:HIGH with -pi/2 < LOW < HIGH < pi/2 rad (-90 to 90 deg, "
+                             "e.g. -20:20deg)")
+    return low, high
 
 
 def _check(args) -> None:
@@ -190,8 +198,10 @@ def _figure(value, unit="") -> str:
     """A figure to 3 significant digits, rounding noise shown as 0."""
     from ._units import NOISE
 
+    from castorlab.report.words import number_text
+
     value = 0.0 if abs(value) < NOISE else float(value)
-    return f"{value:.3g}{' ' + unit if unit else ''}"
+    return f"{number_text(value, 3)}{' ' + unit if unit else ''}"
 
 
 def _answer(vehicle, handle, design, rows) -> list[str]:
@@ -230,6 +240,8 @@ def _answer(vehicle, handle, design, rows) -> list[str]:
 def _meta(args, vehicle, handle, design, units) -> dict:
     import numpy as np
 
+    from castorlab.report.words import number_text
+
     from ._output import Quantity
 
     def angle(values, column):
@@ -238,7 +250,8 @@ def _meta(args, vehicle, handle, design, units) -> dict:
         if isinstance(shown.value, float):
             other = np.degrees(values[0]) if shown.unit == "rad" else float(values[0])
             other_unit = "deg" if shown.unit == "rad" else "rad"
-            text = f"{shown.value:.6g} {shown.unit} ({other:.3g} {other_unit})" if shown.value else f"0 {shown.unit}"
+            text = (f"{shown.value:.6g} {shown.unit} ({number_text(other, 3)} {other_unit})" if shown.value
+                    else f"0 {shown.unit}")
             return Quantity(shown.value, shown.unit, text)
         return shown
 

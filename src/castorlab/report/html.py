@@ -17,7 +17,7 @@ import math
 import re
 
 from .data import PARTS, ReportContext
-from .words import ANGLE_NOISE, GLOSSARY, NO_UNIT, angle_text, tilt_sentence
+from .words import ANGLE_NOISE, GLOSSARY, NO_UNIT, angle_text, number_text, tilt_sentence
 
 __all__ = ["html_page", "value_text", "inline_svg", "answer_sentence", "PART_TITLES"]
 
@@ -51,10 +51,10 @@ def value_text(value: float, unit: str) -> str:
     if unit == "rad":
         return angle_text(value)
     if unit == "m" and abs(value) < 1.0:
-        return f"{1000 * value:.3g} mm"
+        return f"{number_text(1000 * value, 3)} mm"
     if unit == NO_UNIT:
-        return f"{value:.4g}"
-    return f"{value:.4g} {unit}"
+        return number_text(value, 4)
+    return f"{number_text(value, 4)} {unit}"
 
 
 def answer_sentence(context: ReportContext) -> str:

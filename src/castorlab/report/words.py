@@ -12,7 +12,7 @@ import math
 
 from ..errors import ParameterError, ParameterTypeError
 
-__all__ = ["angle_text", "side_of", "tilt_sentence", "ANGLE_NOISE", "GLOSSARY", "PER_LOAD", "NO_UNIT"]
+__all__ = ["number_text", "angle_text", "side_of", "tilt_sentence", "ANGLE_NOISE", "GLOSSARY", "PER_LOAD", "NO_UNIT"]
 
 #: the unit of a force (or moment) per newton of the castor's load, e.g. F_t/F_n (not "1")
 PER_LOAD = "N per newton of load"
@@ -31,6 +31,34 @@ def _finite(name: str, value) -> float:
     if not math.isfinite(value):
         raise ParameterError(f"{name}: expected a finite number, got {value!r}")
     return value
+
+
+def number_text(value, digits: int = 3) -> str:
+    """A number to ``digits`` significant digits, written out in full up to a million.
+
+    ``format(2190.0, ".3g")`` is ``"2.19e+03"``, which a designer reads poorly next to a unit; this
+    gives ``"2190"`` (the same digits, written out), and keeps the exponent only from a million
+    on or below 1e-4.
+
+    Parameters
+    ----------
+    value : float
+        The number (finite).
+    digits : int, optional
+        Significant digits (default 3).
+
+    Returns
+    -------
+    str
+        E.g. ``"5.14"``, ``"2190"``, ``"-38.2"``, ``"1.5e+07"``.
+    """
+    value = float(value)
+    if value == 0.0:
+        return "0"
+    text = f"{value:.{digits}g}"
+    if "e" in text and 1.0 <= abs(value) < 1e6:   # rounded to the digits, written out: 2188.7 -> "2190"
+        return f"{round(value, digits - 1 - math.floor(math.log10(abs(value)))):.0f}"
+    return text
 
 
 def angle_text(angle, *, digits: int = 3) -> str:
@@ -53,7 +81,7 @@ def angle_text(angle, *, digits: int = 3) -> str:
         raise ParameterError(f"digits: expected an integer from 1 to 15, got {digits!r}")
     if abs(angle) < ANGLE_NOISE:
         return "0 deg (0 rad)"
-    return f"{math.degrees(angle):.{digits}g} deg ({angle:.{digits}g} rad)"
+    return f"{number_text(math.degrees(angle), digits)} deg ({number_text(angle, digits)} rad)"
 
 
 def side_of(y) -> str:
