@@ -22,7 +22,8 @@ from pathlib import Path
 import numpy as np
 
 from ..castor.design import PRESETS, Castor
-from ..constants import MAX_APP_POPULATION_SAMPLES, MAX_UPLOAD_BYTES
+from ..constants import (MAX_APP_POPULATION_SAMPLES, MAX_UPLOAD_BYTES, MAX_VEHICLE_MASS, MAX_VEHICLE_SIZE,
+                         MEASURED_LIMITS)
 from ..errors import CastorlabError, ParameterError
 from ..units import parse_quantity
 
@@ -102,7 +103,11 @@ def one_line(error) -> str:
     str
         Its text with every run of white space made one space.
     """
-    return " ".join(str(error).split())
+    return _API_ADVICE.sub("", " ".join(str(error).split()))
+
+
+#: the Python API's advice on undefined states (``pass on_undefined='nan' ...``), which a page cannot follow
+_API_ADVICE = re.compile(r";?\s*pass on_undefined='nan'(?: for [^;]*?)?(?=;|$)")
 
 
 def _json(values):
@@ -184,9 +189,12 @@ def castor_from_query(query: dict) -> tuple:
     """
     values = {name: _value(query, name, kind, default) for name, (kind, default, *_rest) in CASTOR_INPUTS.items()}
     castor = Castor(**{name: values[name] for name in _DESIGN}, name=str(query.get("name", "") or ""))
-    from ..validation import check_array
+    from ..validation import check_array, check_at_most
 
-    state = {"normal_force": float(check_array("normal_force", values["normal_force"], "nonnegative", "force")),
+    # the limit castorlab draw --normal-force has (the 3D view draws the same picture); beyond it the
+    # force arrow's norm overflows, and no castor carries a thousand tonnes
+    state = {"normal_force": float(check_at_most("normal_force", values["normal_force"], MEASURED_LIMITS["force"],
+                                                 "force")),
              "rolling_resistance": float(check_array("rolling_resistance", values["rolling_resistance"], "fraction")),
              "swivel": float(check_array("swivel", values["swivel"], "finite", "angle"))}
     return castor, state
@@ -409,8 +417,13 @@ def chair_from_query(query: dict) -> tuple:
     cx, cy, cz = (float(c) for c in vehicle.center_of_mass)
     values = {"handle_offset": abs(float(base.y)), "handle_height": float(base.z), "castor_x": float(mount.x),
               "castor_y": float(mount.y), "mass": float(vehicle.mass), "com_x": cx, "com_y": cy, "com_z": cz}
+    from ..validation import check_at_most
+
     for name, (kind, *_rest) in CHAIR_INPUTS.items():
         values[name] = _value(query, name, kind, values[name])
+        # the vehicle's limits, named by the query's key (the vehicle would say "handle y" for handle_offset)
+        limit = MAX_VEHICLE_MASS if kind == "mass" else MAX_VEHICLE_SIZE
+        values[name] = float(check_at_most(name, values[name], limit, kind, "finite"))
     if values["handle_offset"] < 0:
         raise ParameterError(f"handle_offset = {values['handle_offset']!r} m: give the distance from the centerline "
                              "(>= 0) and pick the side with handle_side")

@@ -1,0 +1,63 @@
+"""The app refuses what the command line refuses, with the same one-line message (not a number past the limits).
+
+Each request here was answered with 200 and numbers of 1e300 before (normal_force), or named the
+vehicle's internal ``handle y`` for the page's ``handle_offset``, or advised the Python API's
+``on_undefined='nan'``, which a page cannot pass.
+"""
+
+from __future__ import annotations
+
+import re
+
+import pytest
+
+from castorlab.app import api
+
+from .conftest import call
+
+
+def cli_message(cli, *argv):
+    status, _, err = cli(*argv)
+    assert status == 2 and len(err.strip().splitlines()) == 1, err
+    return err.strip().split(": error: ", 1)[1]
+
+
+@pytest.mark.parametrize("key, value, command", [
+    ("normal_force", "1e300", ["draw", "-o", "c.png", "--normal-force", "1e300"]),
+    ("normal_force", "2000kN", ["draw", "-o", "c.png", "--normal-force", "2000kN"]),
+])
+def test_the_castor_view_refuses_a_load_past_the_limit_as_castorlab_draw_does(app, cli, key, value, command):
+    status, error, _ = call(app, f"/api/castor?{key}={value}")
+    assert status == 400
+    expected = "is beyond the limit of 1e+06 N"
+    assert error["error"].startswith(f"{key} = ") and expected in error["error"]
+    assert expected in cli_message(cli, *command)
+    with pytest.raises(api.ParameterError, match=re.escape(expected)):
+        api.castor_view({key: value})
+
+
+@pytest.mark.parametrize("key, value, option", [
+    ("handle_offset", "2km", "--handle-offset"),
+    ("handle_height", "1e9", "--handle-z"),
+    ("castor_x", "1e9", "--castor-x"),
+    ("castor_y", "-2km", "--castor-y"),
+])
+def test_the_chair_view_names_its_own_key_at_the_vehicle_limit(app, cli, key, value, option):
+    status, error, _ = call(app, f"/api/chair?{key}={value}")
+    assert status == 400 and error["error"].startswith(f"{key} = "), error
+    assert "is beyond the limit of 1000 m" in error["error"]
+    for internal in ("handle y", "handle z", "castor x", "castor y"):
+        assert internal not in error["error"]
+    line = cli_message(cli, "design", f"{option}={value}")
+    assert line.startswith(f"{option}={value}" if value.startswith("-") else f"{option} {value}") and "is beyond the limit of 1000 m" in line
+
+
+def test_the_chair_view_refuses_an_absurd_mass(app):
+    status, error, _ = call(app, "/api/chair?mass=1e300")
+    assert status == 400 and error["error"].startswith("mass = 1e+300 kg is beyond the limit of 1e+06 kg")
+
+
+def test_an_undefined_state_in_the_page_gives_no_api_advice(app):
+    status, error, _ = call(app, "/api/castor?wheel_radius=1e50")
+    assert status == 400 and "equilibrium undefined" in error["error"]
+    assert "on_undefined" not in error["error"]
