@@ -91,3 +91,17 @@ def test_undefined_advice_replaces_each_spelling_of_the_api_advice():
         assert undefined_advice("undefined at x" + tail, None) == "undefined at x"
         assert undefined_advice("undefined at x" + tail, "use --on-undefined nan") == \
             "undefined at x; use --on-undefined nan"
+
+
+def test_simulate_takes_a_grade_in_percent_as_the_report_gives_slopes(cli):
+    import json
+    import math
+
+    _, percent, _ = cli("simulate", "--grade", "2%", "--duration", "3s", "--format", "json", check=0)
+    _, angle, _ = cli("simulate", f"--grade={math.degrees(math.atan(0.02))!r}deg", "--duration", "3s",
+                      "--units", "si", "--format", "json", check=0)
+    percent, angle = json.loads(percent), json.loads(angle)
+    assert percent["meta"]["grade"] == pytest.approx(math.atan(0.02), rel=1e-12)
+    assert percent["states"][0]["heading_change"] == pytest.approx(angle["states"][0]["heading_change"], rel=1e-9)
+    _, table, _ = cli("simulate", "--grade=-2%", "--duration", "3s", check=0)
+    assert "# grade: -2 % (-1.15 deg, -0.0199973 rad)" in table

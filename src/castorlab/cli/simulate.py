@@ -50,11 +50,26 @@ def add_arguments(parser) -> None:
                         help="start at speed with the castors trailing (default: shows the design), or from rest "
                              "with each castor in its neutral, sideways orientation (the start-up swings the chair "
                              "round while it gathers speed)")
-    parser.add_argument("--grade", default="0", metavar="A", help="grade (rad or e.g. 2deg)")
-    parser.add_argument("--cross-slope", dest="cross_slope", default="0", metavar="A", help="cross slope")
+    parser.add_argument("--grade", default="0", metavar="A",
+                        help="grade, uphill positive: an angle (rad or e.g. 1.15deg) or a slope in percent (2%%: "
+                             "2 m up per 100 m, as the report's slope rows; write --grade=-2%% downhill); the "
+                             "outputs give angles")
+    parser.add_argument("--cross-slope", dest="cross_slope", default="0", metavar="A",
+                        help="cross slope, left side up positive: an angle or a slope in percent, as --grade")
     add_format_argument(parser)
     parser.add_argument("--trajectory", metavar="FILE.csv", help="write the sampled trajectories as CSV")
     parser.add_argument("--plot", metavar="FILE.png|svg", help="write paths, headings and free moments")
+
+
+def _slope(text, kind, option) -> float:
+    """A slope as an angle (rad): ``2deg`` as typed, ``2%`` (rise per run) as ``atan(0.02)``."""
+    import math
+
+    from castorlab.units import parse_quantity
+
+    if isinstance(text, str) and text.strip().endswith("%"):
+        return math.atan(parse_quantity(text, "dimensionless", option))
+    return parse_quantity(text, kind, option)
 
 
 def run(args) -> int:
@@ -105,9 +120,10 @@ def run(args) -> int:
              for name, flag_, text, unit in (("heading_gain", "--heading-gain", args.heading_gain, "N m/rad"),
                                              ("heading_damping", "--heading-damping", args.heading_damping,
                                               "N m s/rad"))}
-    maneuver = Maneuver(speed=speed, grade=units.read(args.grade, "angle", "--grade", default="0", plausible=TILT),
+    maneuver = Maneuver(speed=speed,
+                        grade=units.read(args.grade, "angle", "--grade", default="0", plausible=TILT, parse=_slope),
                         cross_slope=units.read(args.cross_slope, "angle", "--cross-slope", default="0",
-                                               plausible=TILT))
+                                               plausible=TILT, parse=_slope))
     cant = None if args.cant is None else units.read(args.cant, "angle", "--cant", plausible=TILT)
 
     def with_cant(value, rake=None):
@@ -164,6 +180,15 @@ def run(args) -> int:
              "final_speed": "speed"}
     meta = {"vehicle": vehicle.name or args.vehicle, "handle": handle.name, "push": args.push,
             "start": args.start, "duration": units.quantity(duration, "time")}
+    import math
+
+    from ._output import Quantity
+
+    for key in ("grade", "cross_slope"):   # slopes in both of the ways they are typed
+        angle = float(getattr(maneuver, key))
+        if angle:
+            meta[key] = Quantity(angle, "rad", f"{100 * math.tan(angle):.3g} % ({math.degrees(angle):.3g} deg, "
+                                               f"{angle:.6g} rad)")
     if not moving:
         meta["note"] = REST_NOTE
     data, shown = units.show(summary, kinds)
