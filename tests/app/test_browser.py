@@ -442,3 +442,34 @@ def test_population_view_is_the_apis(page, tmp_path):
     page.press("#n-samples", "Enter")
     wait(page, "!document.getElementById('error').hidden")
     assert "samples = '2.5' is not allowed" in page.text_content("#error")
+
+
+def _boxes_overlap(a, b) -> bool:
+    return a["left"] < b["right"] and b["left"] < a["right"] and a["top"] < b["bottom"] and b["top"] < a["bottom"]
+
+
+#: the legend's and the x-axis title's boxes in a Plotly plot, in page pixels
+_LEGEND_AND_TITLE = """(id) => {
+  const box = (el) => { const r = el.getBoundingClientRect(); return {left: r.left, right: r.right, top: r.top,
+                                                                       bottom: r.bottom}; };
+  const root = document.getElementById(id);
+  return {legend: box(root.querySelector("g.legend")), title: box(root.querySelector("g.g-xtitle")),
+          ticks: box(root.querySelector("g.xaxislayer-above"))};
+}"""
+
+
+@pytest.mark.parametrize("viewport", [DESKTOP, PHONE])
+def test_the_design_charts_legend_clears_its_x_axis_label(browser, app, tmp_path, viewport):
+    """The legend sat at y = -0.2 of the plot, on top of the x-axis label "push-bar offset ... [mm]"."""
+    context = browser.new_context(viewport=viewport)
+    context.route("**/*", lambda r: r.continue_() if urllib.parse.urlsplit(r.request.url).hostname == "127.0.0.1"
+                  else r.abort())
+    tab = context.new_page()
+    tab.goto(f"{app.url}?view=chair")
+    wait(tab, "window.castorlab && window.castorlab.rendered.chart >= 1")
+    boxes = tab.evaluate(_LEGEND_AND_TITLE, "plot-chart")
+    screenshot(tab, tmp_path, f"chair-chart-legend-{viewport['width']}x{viewport['height']}")
+    context.close()
+    assert boxes["legend"]["bottom"] > boxes["legend"]["top"] and boxes["title"]["bottom"] > boxes["title"]["top"]
+    assert not _boxes_overlap(boxes["legend"], boxes["title"]), boxes
+    assert not _boxes_overlap(boxes["legend"], boxes["ticks"]), boxes

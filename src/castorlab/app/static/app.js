@@ -186,9 +186,12 @@ function summary(dl, rows) {
     dl.appendChild(div);
   }
 }
+// the legend goes above the plot (Plotly widens the top margin to fit its rows): below it, at a
+// fraction of the plot's height, it landed on the x-axis label whenever the legend wrapped
 function lineLayout(xTitle, yTitle, extra = {}) {
   return Object.assign({ margin: { l: 58, r: 16, t: 10, b: 40 }, xaxis: { title: { text: xTitle }, zeroline: false },
-    yaxis: { title: { text: yTitle } }, legend: { orientation: "h", y: -0.2, yanchor: "top" }, uirevision: "keep",
+    yaxis: { title: { text: yTitle } }, legend: { orientation: "h", x: 0, xanchor: "left", y: 1.02, yanchor: "bottom" },
+    uirevision: "keep",
     font: { size: 12 } }, extra);
 }
 // a small SVG line chart for the castor view: redrawn on every slider move in a few milliseconds
