@@ -42,8 +42,8 @@ def number_text(value, digits: int = 3) -> str:
 
     Parameters
     ----------
-    value : float
-        The number (finite).
+    value : float, any unit
+        The number (finite), in the unit the text goes with.
     digits : int, optional
         Significant digits (default 3).
 
