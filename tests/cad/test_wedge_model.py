@@ -293,7 +293,7 @@ def test_cli_design_file_to_step_stl_and_3mf(run, tmp_path):
     (["--plate", "4x M8 on 80x60"], "castorlab wedge: error: --plate = '4x M8 on 80x60': write the unit"),
     (["--plate", "four M8"], "allowed forms: '4x M8 on 80x60mm'"),
     (["--plate", "4x M8 on 80x60mm", "-o", "w.obj"], "unknown format '.obj'"),
-    (["--plate", "4x M8 on 80x60mm", "--cant", "2rad"], "cant = 2.0 is not allowed"),
+    (["--plate", "4x M8 on 80x60mm", "--cant", "2rad"], "--cant 2rad is not allowed"),
     (["--plate", "4x M8 on 80x60mm", "--diameter", "50mm"], "diameter = 0.05 m is too small"),
     ([], "the following arguments are required: --plate"),
 ])

@@ -3,7 +3,9 @@
 Designers sweep: a design grid, a dense swivel circle (the command line takes steps down to
 0.0001 deg), both at once. castorlab broadcasts every field and argument, and solves large
 requests block by block; whatever the request's shape, each entry must equal the same state
-asked alone, and the independent formulation of :mod:`reference` at sampled entries.
+asked alone to rounding (the kernels' matrix products may add in another order, and a grid of
+designs takes the general kernel where one design takes the polynomial one), and the independent
+formulation of :mod:`reference` at sampled entries.
 """
 
 import numpy as np
@@ -15,6 +17,11 @@ from reference import point_geometry, point_loads
 
 FIELDS = ("lateral_force", "longitudinal_force", "rolling_resistance_moment", "contact_force",
           "moment_on_vehicle", "wheel_bearing_axial_load", "camber")
+
+
+def same_to_rounding(a, b, scale, name):
+    """Equal to a few units in the last place of the load scale (the kernels agree to rounding)."""
+    assert np.allclose(a, b, rtol=1e-13, atol=1e-13 * scale), name
 
 
 def check_against_reference(castor_fields: dict, swivel, result, index, fn, fr):
@@ -35,7 +42,7 @@ def test_a_dense_swivel_circle_in_one_request():
     for start in (0, 16_000, 39_000):                      # the same states, asked in small pieces
         piece = castor.loads(swivel[start:start + 1000], 60.0, 0.025)
         for name in FIELDS:
-            assert np.array_equal(getattr(whole, name)[start:start + 1000], getattr(piece, name)), name
+            same_to_rounding(getattr(whole, name)[start:start + 1000], getattr(piece, name), 60.0, name)
     for index in (0, 12_345, 39_999):
         check_against_reference(castor.as_dict(), swivel, whole, (index,), 60.0, 0.025)
 
@@ -51,7 +58,7 @@ def test_a_design_sweep_times_a_dense_circle(leading):
     for row in range(leading):
         alone = castor.replace(cant=float(cant[row, 0]), trail=0.05).loads(swivel[0], 50.0, 0.02)
         for name in FIELDS:
-            assert np.array_equal(getattr(whole, name)[row], getattr(alone, name)), name
+            same_to_rounding(getattr(whole, name)[row], getattr(alone, name), 50.0, name)
         check_against_reference(castor.as_dict(), swivel, whole, (row, 7_777), 50.0, 0.02)
 
 

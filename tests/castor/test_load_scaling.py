@@ -41,7 +41,8 @@ def test_every_load_is_proportional_to_the_normal_force(design, swivel, fr):
         scale = PUBLISHED_LOADS if np.ndim(value) == 1 else PUBLISHED_LOADS[:, None]
         assert np.allclose(value, scale * unit, rtol=1e-12, atol=1e-12 * PUBLISHED_LOADS.max()), name
     assert np.array_equal(many.normal_force, PUBLISHED_LOADS)
-    assert np.all(many.camber == one.camber)              # geometry does not depend on the load
+    assert np.ptp(many.camber) == 0.0                      # geometry does not depend on the load
+    assert many.camber[0] == pytest.approx(float(one.camber), abs=1e-15)   # one state vs a block: to rounding
 
 
 def test_normalized_lateral_force_at_the_published_loads_is_one_number():

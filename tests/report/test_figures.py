@@ -110,7 +110,7 @@ def test_lateral_force_vs_swivel_against_the_model_and_the_published_check(repor
     swivel = data.table["swivel"]
     assert swivel[0] == pytest.approx(-math.pi) and swivel[-1] == pytest.approx(math.pi) and len(swivel) == 361
     full = CASTOR.replace(cant=0.15).loads(swivel, 1.0, fr).lateral_force
-    np.testing.assert_array_equal(data.table["full_cant_0.15"], full)
+    np.testing.assert_allclose(data.table["full_cant_0.15"], full, rtol=1e-13, atol=1e-15)   # a grid vs one design
     # the cosine approximation is cant cos(swivel) (spec section 4), and the full model is close to it
     np.testing.assert_allclose(data.table["cosine_cant_0.15"], 0.15 * np.cos(swivel), atol=1e-15)
     assert np.max(np.abs(data.table["full_cant_0.15"] - data.table["cosine_cant_0.15"])) < 0.01

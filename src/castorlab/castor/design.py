@@ -116,6 +116,14 @@ class Castor:
         except ValueError:
             shapes = ", ".join(f"{n}{np.shape(getattr(self, n))}" for n in DESIGN_NAMES if np.ndim(getattr(self, n)))
             raise ParameterError(f"Castor fields do not broadcast together: {shapes}") from None
+        values = tuple(getattr(self, n) for n in DESIGN_NAMES)
+        # for the loads core, which asks for them at every call: the design in DESIGN_NAMES order, and
+        # whether it is a single design of plain floats
+        object.__setattr__(self, "_values", values)
+        object.__setattr__(self, "_single", all(type(v) is float for v in values))
+        # at least the castor's size and 1 m: every load is at most about 12 F_n times this
+        size = self.wheel_radius + self.stem_length + self.trail + np.abs(self.lateral_trail)
+        object.__setattr__(self, "_size", max(1.0, float(np.max(size))) if np.size(size) else 1.0)
 
     # ------------------------------------------------------------------ basics
     @property

@@ -12,35 +12,43 @@ puts ``-F_D = F_C`` and ``-M_D`` (about D) on the vehicle.
 
 How it is computed (the speed matters: root finders and the web designer ask for one state at a
 time, sweeps for millions). For a fixed design every vector of spec section 2 that does not
-involve the rolling direction is *linear* in ``(1, cos(swivel), sin(swivel))``: the spin axis
-``s``, the wheel center ``r_A/D`` and the few products with the constant swivel axis ``w`` that
-the closed form needs. Those eleven "rows" are one small coefficient table per design
-(:func:`_coefficients`, cached for single designs), expanded over a block of states in four
-stacked NumPy passes; what is left per state is a short chain of products with ``cos(camber)``
-and the sign of the rolling direction, written with ``out=`` buffers into the result arrays
-(:func:`_kernel`). The algebra (``docs/model.md``, "How the loads are computed") uses only
-identities of the orthonormal frames, e.g. ``s.w = sin(bank)``, ``r_A/D.s = l_s - l_w sin(bank)``
-and ``(r_C/D - r_A/D) x s`` vertical, and keeps the big-wheel care of the moment on the vehicle
-(the term ``r_w q l`` is formed from wheel-center quantities only). A single state takes the same
-operations in plain floats (:func:`_scalar_kernel`); both give bit-identical numbers, and
-``tests/castor/test_loads_kernel.py`` checks them against the component formulation of
-:mod:`castorlab.castor.geometry` and the ten-unknown linear solve to 1e-12.
+involve the rolling direction is *linear* in ``(1, cos(swivel), sin(swivel))``, so a design is a
+small coefficient table and a block of states its product with the powers of ``cos(swivel)`` and
+``sin(swivel)``. Two kernels use that (``docs/model.md``, "How the loads are computed"):
+
+- :mod:`~castorlab.castor.loads_polynomial`: one design, one rolling resistance and one normal
+  force (the common request). Every load per newton is ``(cos P0 + Q) / (cos d)`` with
+  trigonometric polynomials of degree four, ``cos`` the camber's cosine; one matrix product and a
+  few stacked operations give them all, written straight into the result.
+- :mod:`~castorlab.castor.loads_kernel`: anything else (a grid of designs, arrays of load or
+  rolling resistance, a bank that turns the rolling direction over): the linear rows from one
+  product, then a short chain of ``out=`` operations per state. One state takes its algebra in
+  plain floats (:func:`~castorlab.castor.loads_kernel.loads_point`).
+
+The result is one packed array, its fields are views of it. Blocks of up to :data:`BLOCK` states
+keep the scratch space in cache; which kernel answers depends on the request alone, and the ways
+of batching agree to a few units in the last place (to 1e-12 of the load scale where the moment
+arm nearly vanishes and each loses digits its own way; ``tests/castor/test_loads_kernel.py``,
+``tests/castor/test_loads_polynomial.py``, against the component formulation of
+:mod:`castorlab.castor.geometry` and the ten-unknown linear solve to 1e-12).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 import math
+import operator
 from types import SimpleNamespace
 
 import numpy as np
 
 from .._results import ResultMixin
-from ..constants import FLAT_WHEEL_TOL, MAX_LATERAL_FORCE_RATIO, MOMENT_ARM_TOL
+from ..constants import FLAT_WHEEL_TOL, MAX_LATERAL_FORCE_RATIO, MAX_STATES, MOMENT_ARM_TOL
 from ..errors import ParameterError, ParameterTypeError, UndefinedStateError
 from ..validation import broadcast_shapes, check_array, check_size
 from .design import DESIGN_NAMES, Castor
-from .geometry import WORK_ROWS, design_coefficients, load_coefficients, loads_block, loads_point
+from .loads_kernel import UNIT_ROWS, design_coefficients, load_coefficients, loads_block, loads_point, workspace
+from .loads_polynomial import loads_block_polynomial, polynomial_coefficients
 
 __all__ = ["Loads", "loads", "describe_undefined", "check_on_undefined"]
 
@@ -144,13 +152,27 @@ def check_on_undefined(on_undefined: str) -> None:
 
 
 #: states per block: large requests are solved block by block so that the scratch space (about
-#: 45 rows of the block's length) stays in the processor's cache; blocks run along whichever axis
-#: makes them large enough (a (1, N) or (2, N/2) request is blocked like an (N,) one)
+#: 58 rows of the block's length) stays in the processor's cache; a block is a contiguous run of the
+#: request's states in C order, whatever its shape (a (1, N) or (2, N/2) request is blocked like an (N,) one)
 BLOCK = 8192
 
 _VECTOR_FIELDS = ("contact_force", "force_on_vehicle", "moment_on_vehicle")
 _SCALAR_FIELDS = ("lateral_force", "longitudinal_force", "normal_force", "rolling_resistance_moment",
                   "swivel_bending_moment", "wheel_bearing_axial_load", "wheel_bearing_radial_load", "camber")
+_UNIT = len(UNIT_ROWS)
+#: rows of the packed result: the loads (:data:`~castorlab.castor.loads_kernel.UNIT_ROWS`, scaled by
+#: the normal force), the camber and a copy of the contact force (the force on the vehicle)
+_PACKED = _UNIT + 4
+_CAMBER = _UNIT
+_SCALAR_ROWS = {name: UNIT_ROWS.index(name) for name in _SCALAR_FIELDS if name != "camber"} | {"camber": _CAMBER}
+_VECTOR_ROWS = {"moment_on_vehicle": UNIT_ROWS.index("moment_x"), "contact_force": UNIT_ROWS.index("contact_x"),
+                "force_on_vehicle": _UNIT + 1}
+#: normal forces (N) the polynomial kernel takes: it squares loads in newtons (the bending moment),
+#: which must neither underflow nor overflow; the general kernel squares loads per newton
+_POLYNOMIAL_LOADS = (1e-100, 1e100)
+_PICK_SCALARS = operator.itemgetter(*_SCALAR_ROWS.values())
+#: the packed rows set to NaN where a state is undefined (all but the normal force)
+_NAN_ROWS = np.array([i for i in range(_PACKED) if i != _SCALAR_ROWS["normal_force"]])
 
 
 def _coefficients(design: dict) -> SimpleNamespace:
@@ -194,7 +216,7 @@ def _block_of(value, shape, prefix, axis, start, stop, size):
 
 
 def _solve_point(design: dict, swivel: float, fn: float, fr: float, shape: tuple) -> tuple[dict, np.ndarray]:
-    """One state in plain floats (:func:`~castorlab.castor.geometry.loads_point`), as result arrays of ``shape``."""
+    """One state in plain floats (:func:`~castorlab.castor.loads_kernel.loads_point`), as result arrays of ``shape``."""
     lateral, contact, moment, bending, axial, radial, camber, bad = loads_point(_coefficients(design), swivel,
                                                                                 fn, fr)
     rw = design["wheel_radius"]
@@ -216,48 +238,86 @@ def _solve_point(design: dict, swivel: float, fn: float, fr: float, shape: tuple
     return result, np.full(shape, bad)
 
 
-def _solve_blocks(design: dict, swivel, fn, fr, shape: tuple) -> tuple[dict, np.ndarray]:
-    """Every state, block by block (:func:`~castorlab.castor.geometry.loads_block`), into result arrays."""
-    out = {name: np.empty(shape) for name in _SCALAR_FIELDS}
-    for name in _VECTOR_FIELDS[::2]:
-        out[name] = np.empty((*shape, 3))
-    undefined = np.empty(shape, dtype=bool)
-    plan = _plan(shape, BLOCK)
-    work = np.empty((WORK_ROWS, next(plan)))
-    inputs = {**design, "swivel": swivel, "fn": fn, "fr": fr}
-    for prefix, axis, start, stop in plan:
-        m = (stop - start) * math.prod(shape[axis + 1:])
-        part = {k: _block_of(v, shape, prefix, axis, start, stop, m) for k, v in inputs.items()}
-        sw = part.pop("swivel")
-        sw = np.full(m, sw) if isinstance(sw, float) else sw
-        block_fn, block_fr = part.pop("fn"), part.pop("fr")
-        where = (*prefix, slice(start, stop))
-        flat = {name: out[name][where].reshape(m) for name in _SCALAR_FIELDS}
-        vectors = {name: out[name][where].reshape(m, 3).T for name in _VECTOR_FIELDS[::2]}
-        views = SimpleNamespace(lateral=flat["lateral_force"], bending=flat["swivel_bending_moment"],
-                                axial=flat["wheel_bearing_axial_load"], radial=flat["wheel_bearing_radial_load"],
-                                camber=flat["camber"], contact=vectors["contact_force"],
-                                moment=vectors["moment_on_vehicle"])
-        bad = loads_block(_coefficients(part), sw, block_fn, block_fr, views, work[:, :m])
-        flat["normal_force"][...] = block_fn
-        np.multiply(-block_fr, block_fn, out=flat["longitudinal_force"])
-        np.multiply(block_fr * part["wheel_radius"], block_fn, out=flat["rolling_resistance_moment"])
-        undefined[where].reshape(m)[...] = bad
-        if bad.any():
-            for name, value in flat.items():
-                if name != "normal_force":
-                    value[bad] = np.nan
-            for value in vectors.values():
-                value[:, bad] = np.nan
-    out["force_on_vehicle"] = out["contact_force"].copy()
-    return out, undefined
+def _solve_run(values, swivel, fn, fr, packed, undefined, first: int, single: bool) -> bool:
+    """States ``first`` to ``first + len(swivel)`` of the flat ``packed`` result, with one kernel call.
+
+    ``values`` are the design variables (:data:`DESIGN_NAMES` order), all floats if ``single`` (a
+    single design, not a grid). A single design with one rolling resistance and one normal force
+    (within :data:`_POLYNOMIAL_LOADS`) takes the polynomial kernel (:mod:`~castorlab.castor.loads_polynomial`) when the rolling
+    direction keeps its orientation over the swivel circle; anything else the general one. Both
+    agree to 1e-12 of the load scale; the choice depends on the request only. Returns whether a state is undefined."""
+    m = swivel.shape[0]
+    where = slice(first, first + m)
+    ws = workspace(m)
+    poly = None
+    if single and type(fr) is float and type(fn) is float and _POLYNOMIAL_LOADS[0] < fn < _POLYNOMIAL_LOADS[1]:
+        poly = polynomial_coefficients(values, fr)
+    if poly is not None:
+        bad = loads_block_polynomial(poly, swivel, fn, packed[:_UNIT, where], packed[_CAMBER, where], ws.poly)
+    else:
+        bad = loads_block(_coefficients(dict(zip(DESIGN_NAMES, values))), swivel, fr, packed[_CAMBER, where], ws)
+        np.multiply(ws.unit, fn if isinstance(fn, np.ndarray) else np.array(fn), packed[:_UNIT, where])
+    if bad is None:
+        return False
+    undefined[where] = bad
+    rows = packed[:, where]
+    rows[_NAN_ROWS[:, None], np.flatnonzero(bad)] = np.nan
+    return True
+
+
+def _solve_blocks(design: dict, swivel, fn, fr, shape: tuple, floats: bool) -> tuple[dict, np.ndarray, bool]:
+    """Every state, block by block (:mod:`~castorlab.castor.loads_kernel`), into one packed array.
+
+    The result's fields are views of that array (the vectors with their trailing axis of length 3);
+    also returns the mask of undefined states and whether any is.
+    """
+    size = math.prod(shape)
+    packed = np.empty((_PACKED, *shape))
+    flat = packed.reshape(_PACKED, size)
+    undefined = np.zeros(size, dtype=bool)
+    if floats and type(fn) is float and type(fr) is float and swivel.shape == shape and size <= BLOCK:
+        # the common request: one design, one block
+        any_bad = _solve_run(tuple(design.values()), swivel.reshape(size), fn, fr, flat, undefined, 0, True)
+    else:
+        any_bad = False
+        plan = _plan(shape, BLOCK)
+        next(plan)
+        inputs = {**design, "swivel": swivel, "fn": fn, "fr": fr}
+        for prefix, axis, start, stop in plan:
+            inner = math.prod(shape[axis + 1:])
+            m = (stop - start) * inner
+            part = {k: _block_of(v, shape, prefix, axis, start, stop, m) for k, v in inputs.items()}
+            sw, block_fn, block_fr = part.pop("swivel"), part.pop("fn"), part.pop("fr")
+            sw = np.full(m, sw) if isinstance(sw, float) else sw
+            first = (int(np.ravel_multi_index(prefix, shape[:axis])) * math.prod(shape[axis:]) if prefix else 0) \
+                + start * inner
+            values = tuple(part[name] for name in DESIGN_NAMES)
+            any_bad |= _solve_run(values, sw, block_fn, block_fr, flat, undefined, first, floats)
+    contact = _VECTOR_ROWS["contact_force"]
+    flat[_UNIT + 1:] = flat[contact:contact + 3]
+    out = dict(zip(_SCALAR_ROWS, _PICK_SCALARS(tuple(packed))))
+    if len(shape) == 1:
+        for name, row in _VECTOR_ROWS.items():
+            out[name] = packed[row:row + 3].T
+    else:
+        axes = (*range(1, len(shape) + 1), 0)
+        for name, row in _VECTOR_ROWS.items():
+            out[name] = packed[row:row + 3].transpose(axes)
+    return out, undefined.reshape(shape), any_bad
 
 
 def _as_state(name: str, value, check: str, kind: str | None):
-    """A state argument checked like :func:`~castorlab.validation.check_array`, with a fast path for floats."""
-    if type(value) is float and math.isfinite(value):
-        if check == "finite" or (check == "nonnegative" and value >= 0.0) or \
-                (check == "fraction" and 0.0 <= value < 1.0):
+    """A state argument checked like :func:`~castorlab.validation.check_array`, with fast paths for floats and
+    float arrays (a finite sum means every entry is finite; anything else takes the full check and its message)."""
+    if type(value) is float:
+        if math.isfinite(value) and (check == "finite" or (check == "nonnegative" and value >= 0.0) or
+                                     (check == "fraction" and 0.0 <= value < 1.0)):
+            return value
+    elif type(value) is np.ndarray and value.dtype == np.float64 and value.size:
+        with np.errstate(over="ignore", invalid="ignore"):
+            total = float(np.add.reduce(value, axis=None))
+        if math.isfinite(total) and (check == "finite" or (check == "nonnegative" and value.min() >= 0.0) or
+                                     (check == "fraction" and value.min() >= 0.0 and value.max() < 1.0)):
             return value
     return check_array(name, value, check, kind=kind)
 
@@ -300,10 +360,14 @@ def loads(castor: Castor, swivel, normal_force, rolling_resistance=0.0, *,
     swivel = _as_state("swivel", swivel, "finite", "angle")
     fn = _as_state("normal_force", normal_force, "nonnegative", "force")
     fr = _as_state("rolling_resistance", rolling_resistance, "fraction", None)
-    design = castor.as_dict()
-    floats = all(type(v) is float for v in design.values())
-    if floats and type(swivel) is float and type(fn) is float and type(fr) is float:
+    design = dict(zip(DESIGN_NAMES, castor._values))
+    floats = castor._single
+    if floats and type(fn) is float and type(fr) is float and type(swivel) is float:
         shape = ()
+    elif floats and type(fn) is float and type(fr) is float:     # one design over an array of swivel angles
+        shape = swivel.shape
+        if swivel.size > MAX_STATES:
+            check_size("loads", shape)
     else:
         shape = broadcast_shapes("loads", castor=(() if floats else castor.shape), swivel=swivel, normal_force=fn,
                                  rolling_resistance=fr)
@@ -313,19 +377,16 @@ def loads(castor: Castor, swivel, normal_force, rolling_resistance=0.0, *,
         def one(v):
             return v if isinstance(v, float) else float(v.reshape(-1)[0])
         out, undefined = _solve_point({k: one(v) for k, v in design.items()}, one(swivel), one(fn), one(fr), shape)
+        any_bad = bool(undefined.any())
     elif size == 0:
         out = {name: np.empty((*shape, 3) if name in _VECTOR_FIELDS else shape) for name in _OUTPUTS}
         undefined = np.zeros(shape, dtype=bool)
+        any_bad = False
     else:
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-            out, undefined = _solve_blocks(design, swivel, fn, fr, shape)
+            out, undefined, any_bad = _solve_blocks(design, swivel, fn, fr, shape, floats)
     # every load is at most about 12 F_n max(1 m, castor size): check for overflow only where that can reach 1e308
-    if floats:
-        size = max(1.0, design["wheel_radius"] + design["stem_length"] + design["trail"]
-                   + abs(design["lateral_trail"]))
-    else:
-        size = max(1.0, float(np.max(castor.wheel_radius + castor.stem_length + castor.trail
-                                     + np.abs(castor.lateral_trail))))
+    size = castor._size
     if (fn if type(fn) is float else np.max(fn, initial=0.0)) > 1e290 / size:
         finite = np.isfinite(out["lateral_force"]) & np.isfinite(out["swivel_bending_moment"]) \
             & np.isfinite(out["wheel_bearing_radial_load"]) & np.isfinite(out["moment_on_vehicle"]).all(axis=-1) \
@@ -336,12 +397,14 @@ def loads(castor: Castor, swivel, normal_force, rolling_resistance=0.0, *,
                 if shape else fn
             raise ParameterError(f"loads: the loads at normal_force = {first:.6g} N on a castor of size up to "
                                  f"{size:.3g} m exceed the float range (about 1.8e308)")
-    if on_undefined == "raise" and undefined.any():
+    if on_undefined == "raise" and any_bad:
         raise UndefinedStateError(
             describe_undefined(castor, undefined, {"swivel": swivel, "normal_force": fn,
                                                    "rolling_resistance": fr}, "equilibrium"),
             mask=undefined)
-    return Loads(**out, undefined=undefined)
+    result = object.__new__(Loads)     # the fields as they are: the checks of a constructor are done above
+    result.__dict__.update(out, undefined=undefined)
+    return result
 
 
 _OUTPUTS = tuple(f for f in Loads.__dataclass_fields__ if f != "undefined")
