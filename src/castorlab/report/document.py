@@ -35,6 +35,8 @@ __all__ = ["ReportData", "report_data", "compute_report", "write_report", "make_
 
 #: dots per inch of the PNG files
 PNG_DPI = 100
+#: zlib level of the PNG files: 3 makes them 3 % larger than the default 6 in a third less time
+PNG_COMPRESSION = 3
 
 
 @dataclass(frozen=True, eq=False)
@@ -216,10 +218,11 @@ def draw_figure(spec: FigureSpec, data, out) -> str:
     import matplotlib
 
     out = Path(out)
-    with matplotlib.rc_context({"svg.hashsalt": spec.name}):
+    with matplotlib.rc_context({"svg.hashsalt": spec.name, "svg.fonttype": "none"}):
         figure = spec.draw(data)
         png = io.BytesIO()
-        figure.savefig(png, format="png", dpi=PNG_DPI, metadata={"Software": None})
+        figure.savefig(png, format="png", dpi=PNG_DPI, metadata={"Software": None},
+                       pil_kwargs={"compress_level": PNG_COMPRESSION})
         if figure.get_layout_engine() is not None:
             figure.set_layout_engine("none")   # the SVG reuses the PNG's layout
         svg = io.StringIO()
