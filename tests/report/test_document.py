@@ -70,3 +70,44 @@ def test_the_given_castor_goes_on_every_mount():
     assert context.published_castor and context.designed == (0, 1)
     own = ReportContext(castor=None, vehicle=chair)
     assert own.castor.as_dict() == chair.castors[0].castor.as_dict() and not own.published_castor
+
+
+@pytest.mark.parametrize("above", ["top axis", "offset text"])
+def test_a_title_stays_above_what_stands_above_its_axes(tmp_path, above):
+    # the report puts 2-D titles at the top of their axes without looking (faster); a figure with
+    # tick labels or an offset text above an axes is drawn again with Matplotlib's own placement
+    from types import SimpleNamespace
+
+    from castorlab.report.document import draw_figure
+    from castorlab.report.plots import require_matplotlib
+
+    drawn = []
+
+    def draw(data):
+        figure = require_matplotlib()(figsize=(4, 3), layout="constrained")
+        ax = figure.add_subplot()
+        if above == "top axis":
+            ax.plot([0, 1], [0, 1])
+            ax.secondary_xaxis("top", functions=(np.radians, np.degrees)).set_xlabel("[rad]")
+        else:
+            ax.plot([0, 1], [1000.0, 1000.001])   # ticks labeled against an offset above the axes
+        ax.set_title("a title as wide as the axes, or nearly so", fontsize=10)
+        drawn.append((figure, ax))
+        return figure
+
+    spec = SimpleNamespace(name="figX", draw=draw, csv_tables=lambda data: {})
+    draw_figure(spec, None, tmp_path)
+    figure, ax = drawn[-1]
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    canvas = FigureCanvasAgg(figure)   # the layout of the files (fixed after the PNG), drawn once more
+    canvas.draw()
+    renderer = canvas.get_renderer()
+    title = ax.title.get_window_extent(renderer)
+    if above == "top axis":
+        top = ax.child_axes[0].get_tightbbox(renderer)
+    else:
+        top = ax.yaxis.get_offset_text().get_window_extent(renderer)
+        assert ax.yaxis.get_offset_text().get_text()
+    assert title.y0 >= top.y1 - 0.5 or title.x0 >= top.x1 or title.x1 <= top.x0, (title, top)
+    assert (tmp_path / "figX.png").stat().st_size > 1000 and (tmp_path / "figX.svg").exists()

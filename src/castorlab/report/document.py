@@ -10,7 +10,10 @@ Both steps run in forked worker processes when the machine has more than one cor
 simulations of figure 6) as tasks of their own, the costliest ready task always next; the drawing
 step draws the figures, slowest first. The workers inherit what the parent has (the imported
 modules, the context, the computed data), so only results travel back. Each figure is laid out
-once: the SVG reuses the layout of the PNG. The summary is also in ``summary.csv`` so that scripts
+once: the SVG reuses the layout of the PNG; the SVG's text is ``<text>`` (``svg.fonttype`` none), not
+glyph outlines; the titles of 2-D axes sit at the top of their axes without a search for what may
+stand above them, unless the drawn figure has tick labels, a label or an offset text there (it is
+then drawn again with Matplotlib's placement). The summary is also in ``summary.csv`` so that scripts
 (and the end-to-end test) can check it against the API.
 """
 
@@ -146,7 +149,6 @@ def write_csv(path, table) -> None:
             stream.write(",".join(repr(float(v)) if not isinstance(v, str) else f'"{v}"' for v in
                                   (x.item() if hasattr(x, "item") else x for x in row)) + "\n")
 
-
 def write_summary(path, rows) -> None:
     """Write the summary table as CSV: quantity, value, unit, how, vertical_axis, part.
 
@@ -219,10 +221,12 @@ def draw_figure(spec: FigureSpec, data, out) -> str:
 
     out = Path(out)
     with matplotlib.rc_context({"svg.hashsalt": spec.name, "svg.fonttype": "none"}):
-        figure = spec.draw(data)
-        png = io.BytesIO()
-        figure.savefig(png, format="png", dpi=PNG_DPI, metadata={"Software": None},
-                       pil_kwargs={"compress_level": PNG_COMPRESSION})
+        with matplotlib.rc_context(_TITLES_AT_THE_TOP):
+            figure = spec.draw(data)
+        png = _png(figure)
+        if _above_an_axes(figure):    # something may stand where a title is: let Matplotlib place them
+            figure = spec.draw(data)
+            png = _png(figure)
         if figure.get_layout_engine() is not None:
             figure.set_layout_engine("none")   # the SVG reuses the PNG's layout
         svg = io.StringIO()
@@ -233,6 +237,33 @@ def draw_figure(spec: FigureSpec, data, out) -> str:
     for stem, table in spec.csv_tables(data).items():
         write_csv(out / f"{stem}.csv", table)
     return text
+
+
+# 2-D axes made under these settings put their titles at their top (plus the usual pad) instead of
+# searching, at every layout pass and draw, for tick labels or an offset text above the axes (a tenth
+# of the drawing time); where the drawn figure has any such thing, it is drawn again without them
+_TITLES_AT_THE_TOP = {"axes.titley": 1.0}
+
+
+def _png(figure) -> io.BytesIO:
+    png = io.BytesIO()
+    figure.savefig(png, format="png", dpi=PNG_DPI, metadata={"Software": None},
+                   pil_kwargs={"compress_level": PNG_COMPRESSION})
+    return png
+
+
+def _above_an_axes(figure) -> bool:
+    """Whether a drawn figure has, on some 2-D axes, tick labels, a label or an offset text at the top."""
+    every = list(figure.axes)
+    every += [child for ax in figure.axes for child in ax.child_axes]
+    for ax in every:
+        if ax.name == "3d":
+            continue
+        offset = ax.yaxis.get_offset_text()
+        if (ax.xaxis.get_ticks_position() in ("top", "unknown") or ax.xaxis.get_label_position() == "top"
+                or (offset.get_visible() and offset.get_text())):
+            return True
+    return False
 
 
 def _page(report: ReportData, svgs: dict, out: Path) -> Path:

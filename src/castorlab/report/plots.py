@@ -128,6 +128,14 @@ def draw_castor(castor: Castor, swivel: float = 0.0, *, normal_force: float = 60
     """
     if castor.shape != ():
         raise ParameterError(f"draw_castor draws one design; this Castor has shape {castor.shape}")
+    require_matplotlib()
+    import matplotlib
+
+    with matplotlib.rc_context({"axes.titley": None}):   # a 3-D axes places its own title
+        return _draw_castor(castor, swivel, normal_force, rolling_resistance, figure)
+
+
+def _draw_castor(castor, swivel, normal_force, rolling_resistance, figure):
     Figure = require_matplotlib()
     from matplotlib.lines import Line2D
     from matplotlib.ticker import MaxNLocator
