@@ -142,12 +142,21 @@ def write_csv(path, table) -> None:
         Column name -> equal-length values (SI units).
     """
     names = list(table)
-    columns = [np.asarray(table[n]) for n in names]
+    cells = [_cells(np.asarray(table[n])) for n in names]
     with Path(path).open("w") as stream:
         stream.write(",".join(names) + "\n")
-        for row in zip(*columns):
-            stream.write(",".join(repr(float(v)) if not isinstance(v, str) else f'"{v}"' for v in
-                                  (x.item() if hasattr(x, "item") else x for x in row)) + "\n")
+        stream.writelines(",".join(row) + "\n" for row in zip(*cells))
+
+
+def _cells(column) -> list:
+    """One column's CSV cells: numbers as the shortest repr of the float, text in double quotes."""
+    if column.dtype.kind in "US":
+        return [f'"{v}"' for v in column.tolist()]
+    if column.dtype.kind != "O":
+        return [repr(float(v)) for v in column.tolist()]   # tolist: Python numbers, fast
+    values = (v.item() if hasattr(v, "item") else v for v in column.tolist())
+    return [f'"{v}"' if isinstance(v, str) else repr(float(v)) for v in values]
+
 
 def write_summary(path, rows) -> None:
     """Write the summary table as CSV: quantity, value, unit, how, vertical_axis, part.
