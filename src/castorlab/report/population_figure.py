@@ -13,11 +13,15 @@ here: the report adds it.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
-from ..vehicle.population import RobustDesign, robust_design
 from .data import FigureData, SummaryRow
 from .spec import FigureSpec
+
+if TYPE_CHECKING:   # the population model is imported only when a report has a population
+    from ..vehicle.population import RobustDesign
 
 __all__ = ["population_data", "draw_population", "POPULATION_FIGURE", "BINS"]
 
@@ -104,6 +108,8 @@ def draw_population(data: FigureData):
 
 
 def _compute(context) -> FigureData:
+    from ..vehicle.population import robust_design
+
     return population_data(robust_design(context.vehicle, getattr(context, "population"), handle=context.handle))
 
 
