@@ -63,6 +63,20 @@ def test_every_figure_and_csv_is_there(report_default):
     assert f"{TRAJECTORIES.name}: {TRAJECTORIES.title}" in result.stderr   # says what it is doing
 
 
+def test_the_figures_text_is_text_with_a_generic_fallback_font(report_default):
+    folder, _ = report_default
+    for svg in folder.glob("*.svg"):
+        content = svg.read_text()
+        # words as <text>, which a reader can select and search, not glyph outlines
+        assert "<text " in content and 'id="DejaVuSans-' not in content, svg.name
+        # a browser without DejaVu still draws every word in a font of its kind
+        families = re.findall(r"font-family: ([^;\"]*)", content)
+        assert families and all(f.rstrip().endswith(("sans-serif", "monospace")) for f in families), \
+            (svg.name, {f for f in families if not f.rstrip().endswith(("sans-serif", "monospace"))})
+    page = (folder / "report.html").read_text()
+    assert "caregiver holds heading" in page   # a legend entry of figure 6, found in the page
+
+
 def test_the_page_is_one_file_with_inline_svg_and_relative_links(report_default):
     folder, _ = report_default
     page = (folder / "report.html").read_text()

@@ -240,7 +240,8 @@ def draw_figure(spec: FigureSpec, data, out) -> str:
             figure.set_layout_engine("none")   # the SVG reuses the PNG's layout
         svg = io.StringIO()
         figure.savefig(svg, format="svg", metadata={"Date": None, "Creator": None})
-    text = svg.getvalue()
+    # Matplotlib names only the font of a math text (the 10^n of a log axis): give it the fallback too
+    text = svg.getvalue().replace("font-family: 'DejaVu Sans'\"", "font-family: 'DejaVu Sans', sans-serif\"")
     (out / f"{spec.name}.png").write_bytes(png.getvalue())
     (out / f"{spec.name}.svg").write_text(text)
     for stem, table in spec.csv_tables(data).items():
