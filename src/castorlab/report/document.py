@@ -344,9 +344,13 @@ def _pool(workers: int, schedule, finished, wait_for=None):
     ``schedule`` is a list of (cost, function, args) that grows as ``finished(answer)`` returns
     new tasks; ``wait_for`` runs in the parent once the workers have started (e.g. an import).
     """
+    import gc
     import multiprocessing
     import time
 
+    # what the workers inherit is never garbage they must look through (a twentieth of the drawing
+    # time), and their collections then do not touch, and so copy, the inherited memory
+    gc.freeze()
     pool = multiprocessing.get_context("fork").Pool(workers, initializer=_worker_start)
     try:
         flying = []
@@ -376,6 +380,7 @@ def _pool(workers: int, schedule, finished, wait_for=None):
     finally:
         pool.terminate()
         pool.join()
+        gc.unfreeze()
 
 
 def _import_matplotlib():
