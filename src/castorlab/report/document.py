@@ -383,8 +383,16 @@ def _pool(workers: int, schedule, finished, wait_for=None):
         gc.unfreeze()
 
 
+_WARM = []
+
+
 def _import_matplotlib():
-    """Import what drawing needs and load its fonts (in the parent, before the drawing workers fork)."""
+    """Import what drawing needs and load its fonts (in the parent, before the drawing workers fork).
+
+    Once per process: the compute step does it while its workers compute, the drawing step finds it done.
+    """
+    if _WARM:
+        return
     import matplotlib
 
     matplotlib.use("Agg", force=False)
@@ -398,6 +406,7 @@ def _import_matplotlib():
     small.text(0.5, 0.5, "F_t 0.1 deg", fontsize=10)
     small.text(0.5, 0.2, "w", fontsize=11, fontweight="bold")
     small.savefig(io.BytesIO(), format="png", dpi=PNG_DPI)
+    _WARM.append(True)
 
 
 def _compute(context, sections, workers, say) -> dict:
