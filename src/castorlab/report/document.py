@@ -10,7 +10,10 @@ Both steps run in forked worker processes when the machine has more than one cor
 simulations of figure 6) as tasks of their own, the costliest ready task always next; the drawing
 step draws the figures, slowest first. The workers inherit what the parent has (the imported
 modules, the context, the computed data), so only results travel back. Each figure is laid out
-once: the SVG reuses the layout of the PNG. The summary is also in ``summary.csv`` so that scripts
+once: the SVG reuses the layout of the PNG; the SVG's text is ``<text>`` (``svg.fonttype`` none), not
+glyph outlines; the titles of 2-D axes sit at the top of their axes without a search for what may
+stand above them, unless the drawn figure has tick labels, a label or an offset text there (it is
+then drawn again with Matplotlib's placement). The summary is also in ``summary.csv`` so that scripts
 (and the end-to-end test) can check it against the API.
 """
 
@@ -35,6 +38,8 @@ __all__ = ["ReportData", "report_data", "compute_report", "write_report", "make_
 
 #: dots per inch of the PNG files
 PNG_DPI = 100
+#: zlib level of the PNG files: 3 makes them 3 % larger than the default 6 in a third less time
+PNG_COMPRESSION = 3
 
 
 @dataclass(frozen=True, eq=False)
@@ -137,12 +142,20 @@ def write_csv(path, table) -> None:
         Column name -> equal-length values (SI units).
     """
     names = list(table)
-    columns = [np.asarray(table[n]) for n in names]
+    cells = [_cells(np.asarray(table[n])) for n in names]
     with Path(path).open("w") as stream:
         stream.write(",".join(names) + "\n")
-        for row in zip(*columns):
-            stream.write(",".join(repr(float(v)) if not isinstance(v, str) else f'"{v}"' for v in
-                                  (x.item() if hasattr(x, "item") else x for x in row)) + "\n")
+        stream.writelines(",".join(row) + "\n" for row in zip(*cells))
+
+
+def _cells(column) -> list:
+    """One column's CSV cells: numbers as the shortest repr of the float, text in double quotes."""
+    if column.dtype.kind in "US":
+        return [f'"{v}"' for v in column.tolist()]
+    if column.dtype.kind != "O":
+        return [repr(float(v)) for v in column.tolist()]   # tolist: Python numbers, fast
+    values = (v.item() if hasattr(v, "item") else v for v in column.tolist())
+    return [f'"{v}"' if isinstance(v, str) else repr(float(v)) for v in values]
 
 
 def write_summary(path, rows) -> None:
@@ -216,20 +229,51 @@ def draw_figure(spec: FigureSpec, data, out) -> str:
     import matplotlib
 
     out = Path(out)
-    with matplotlib.rc_context({"svg.hashsalt": spec.name}):
-        figure = spec.draw(data)
-        png = io.BytesIO()
-        figure.savefig(png, format="png", dpi=PNG_DPI, metadata={"Software": None})
+    with matplotlib.rc_context({"svg.hashsalt": spec.name, "svg.fonttype": "none"}):
+        with matplotlib.rc_context(_TITLES_AT_THE_TOP):
+            figure = spec.draw(data)
+        png = _png(figure)
+        if _above_an_axes(figure):    # something may stand where a title is: let Matplotlib place them
+            figure = spec.draw(data)
+            png = _png(figure)
         if figure.get_layout_engine() is not None:
             figure.set_layout_engine("none")   # the SVG reuses the PNG's layout
         svg = io.StringIO()
         figure.savefig(svg, format="svg", metadata={"Date": None, "Creator": None})
-    text = svg.getvalue()
+    # Matplotlib names only the font of a math text (the 10^n of a log axis): give it the fallback too
+    text = svg.getvalue().replace("font-family: 'DejaVu Sans'\"", "font-family: 'DejaVu Sans', sans-serif\"")
     (out / f"{spec.name}.png").write_bytes(png.getvalue())
     (out / f"{spec.name}.svg").write_text(text)
     for stem, table in spec.csv_tables(data).items():
         write_csv(out / f"{stem}.csv", table)
     return text
+
+
+# 2-D axes made under these settings put their titles at their top (plus the usual pad) instead of
+# searching, at every layout pass and draw, for tick labels or an offset text above the axes (a tenth
+# of the drawing time); where the drawn figure has any such thing, it is drawn again without them
+_TITLES_AT_THE_TOP = {"axes.titley": 1.0}
+
+
+def _png(figure) -> io.BytesIO:
+    png = io.BytesIO()
+    figure.savefig(png, format="png", dpi=PNG_DPI, metadata={"Software": None},
+                   pil_kwargs={"compress_level": PNG_COMPRESSION})
+    return png
+
+
+def _above_an_axes(figure) -> bool:
+    """Whether a drawn figure has, on some 2-D axes, tick labels, a label or an offset text at the top."""
+    every = list(figure.axes)
+    every += [child for ax in figure.axes for child in ax.child_axes]
+    for ax in every:
+        if ax.name == "3d":
+            continue
+        offset = ax.yaxis.get_offset_text()
+        if (ax.xaxis.get_ticks_position() in ("top", "unknown") or ax.xaxis.get_label_position() == "top"
+                or (offset.get_visible() and offset.get_text())):
+            return True
+    return False
 
 
 def _page(report: ReportData, svgs: dict, out: Path) -> Path:
@@ -300,9 +344,13 @@ def _pool(workers: int, schedule, finished, wait_for=None):
     ``schedule`` is a list of (cost, function, args) that grows as ``finished(answer)`` returns
     new tasks; ``wait_for`` runs in the parent once the workers have started (e.g. an import).
     """
+    import gc
     import multiprocessing
     import time
 
+    # what the workers inherit is never garbage they must look through (a twentieth of the drawing
+    # time), and their collections then do not touch, and so copy, the inherited memory
+    gc.freeze()
     pool = multiprocessing.get_context("fork").Pool(workers, initializer=_worker_start)
     try:
         flying = []
@@ -332,10 +380,19 @@ def _pool(workers: int, schedule, finished, wait_for=None):
     finally:
         pool.terminate()
         pool.join()
+        gc.unfreeze()
+
+
+_WARM = []
 
 
 def _import_matplotlib():
-    """Import what drawing needs and load its fonts (in the parent, before the drawing workers fork)."""
+    """Import what drawing needs and load its fonts (in the parent, before the drawing workers fork).
+
+    Once per process: the compute step does it while its workers compute, the drawing step finds it done.
+    """
+    if _WARM:
+        return
     import matplotlib
 
     matplotlib.use("Agg", force=False)
@@ -349,6 +406,7 @@ def _import_matplotlib():
     small.text(0.5, 0.5, "F_t 0.1 deg", fontsize=10)
     small.text(0.5, 0.2, "w", fontsize=11, fontweight="bold")
     small.savefig(io.BytesIO(), format="png", dpi=PNG_DPI)
+    _WARM.append(True)
 
 
 def _compute(context, sections, workers, say) -> dict:
