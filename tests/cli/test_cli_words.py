@@ -52,7 +52,7 @@ def test_an_error_names_the_option_and_the_text_typed(cli, argv, expected):
 
 def test_a_singular_balance_is_one_line_not_a_traceback(cli):
     status, _, err = cli("design", "--wheel-radius", "1e9")
-    assert one_line(status, err).startswith("castorlab design: error: the balance of the vehicle cannot be solved")
+    assert one_line(status, err).startswith("castorlab design: error: the whole-body balance has no unique solution")
 
 
 @pytest.mark.parametrize("argv", [["forces", "--cant", "86deg", "--swivel", "180deg"],

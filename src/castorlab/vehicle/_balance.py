@@ -351,7 +351,14 @@ def solve(body: Body, *, speed, yaw_rate, swivel, gravity, handle, push_directio
     matrix[..., 0], matrix[..., 1], matrix[..., 1, 2], matrix[..., 3:] = first, second, 1.0, springs
     rhs = np.empty((*shape, 6, 1))
     rhs[..., 0] = known
-    solution = np.linalg.solve(matrix, -rhs)[..., 0]
+    try:
+        solution = np.linalg.solve(matrix, -rhs)[..., 0]
+    except np.linalg.LinAlgError:
+        singular = np.abs(np.linalg.det(matrix)) == 0.0
+        raise UndefinedStateError(
+            f"the whole-body balance has no unique solution at {int(singular.sum())} of {singular.size} states "
+            "(a singular matrix): the wheels cannot carry the loads as placed, or a value is far outside any "
+            "vehicle (e.g. a wheel radius of 1e9 m)", mask=singular) from None
     values = dict(given)
     values[unknown[0]], values[unknown[1]] = solution[..., 0], solution[..., 1]
     rear_lateral = solution[..., 2]
