@@ -143,3 +143,52 @@ def test_zero_normal_force_and_array_rolling_resistance_take_the_general_kernel(
     mixed = castor.loads(SWIVEL[:, None], 60.0, np.array([0.0, 0.025]))
     alone = castor.loads(SWIVEL, 60.0, 0.025)
     assert np.allclose(mixed.moment_on_vehicle[:, 1], alone.moment_on_vehicle, rtol=1e-13, atol=1e-13 * 60.0)
+
+
+# ---------------------------------------------------------------------- found by an attack on the kernels
+@pytest.mark.parametrize("delta", [1e-2, 1e-4, 1e-6])
+def test_a_nearly_flat_wheel_keeps_its_digits(delta):
+    """cos(camber) = delta at swivel 0: the loads lose no more than eps / cos(camber) (1 - s_z^2 lost eps / cos^2)."""
+    design = dict(cant=1.0, rake=0.0, bank=math.pi / 2 - 1.0 - delta, wheel_radius=0.095, stem_length=0.175,
+                  trail=0.05, lateral_trail=0.02)
+    castor = Castor(**design)
+    ref = point_loads(**design, swivel=0.0, normal_force=60.0, rolling_resistance=0.02)["lateral_force"]
+    for got in (float(castor.loads(0.0, 60.0, 0.02).lateral_force),                 # one state
+                float(castor.loads(np.zeros(3), 60.0, 0.02).lateral_force[0])):      # a block
+        assert abs(got - ref) <= 1e-14 / delta * abs(ref)
+
+
+def test_a_block_with_no_undefined_state_raises_nothing():
+    castor = Castor(cant=1.0, bank=math.pi / 2 - 1.0 - 1e-6)     # the flat-wheel tests run on every block
+    swivel = np.array([2.0, 2.5])
+    assert not castor.loads(swivel, 60.0, on_undefined="nan").undefined.any()
+    assert castor.loads(swivel, 60.0).lateral_force.shape == (2,)
+
+
+def test_a_small_moment_arm_leaves_the_block_to_the_general_kernel():
+    """Where the arm is 4e-8 of the reach the polynomials' numerators cancel; the general kernel divides early."""
+    design = dict(cant=-1.13578, bank=0.286626, rake=0.0, wheel_radius=1.0, stem_length=1e-4, trail=1e-6,
+                  lateral_trail=0.0455275)
+    got = Castor(**design).loads(np.array([math.pi, 0.0]), 60.0).moment_on_vehicle[0]
+    ref = point_loads(**design, swivel=math.pi, normal_force=60.0, rolling_resistance=0.0)["moment_on_vehicle"]
+    assert np.all(np.abs(got - ref) <= 1e-12 * 60.0 * 1.05)
+
+
+def test_a_huge_castor_keeps_a_finite_bending_moment():
+    castor = Castor(cant=0.1, wheel_radius=1e100, stem_length=0.0, trail=1e99)
+    one = castor.loads(np.array([0.0, 0.5]), 1e60).swivel_bending_moment
+    per_state = castor.loads(np.array([0.0, 0.5]), np.array([1e60, 1e60])).swivel_bending_moment   # general kernel
+    assert np.all(np.isfinite(one)) and np.allclose(one, per_state, rtol=1e-12)
+
+
+@pytest.mark.parametrize("first, second", [(0.0, -0.0), (-0.0, 0.0)])
+def test_the_sign_of_a_zero_does_not_depend_on_what_came_first(first, second):
+    castor = Castor.preset("reference-treadmill").replace(cant=0.0731)
+    poly.polynomial_coefficients.cache_clear()
+    a = castor.loads(SWIVEL, 60.0, first)
+    b = castor.loads(SWIVEL, 60.0, second)
+    poly.polynomial_coefficients.cache_clear()
+    c = castor.loads(SWIVEL, 60.0, second)
+    for name in FIELDS:
+        assert np.array_equal(np.signbit(getattr(b, name)), np.signbit(getattr(c, name))), name
+        assert np.array_equal(getattr(a, name), getattr(b, name)), name

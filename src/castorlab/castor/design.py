@@ -116,8 +116,9 @@ class Castor:
         except ValueError:
             shapes = ", ".join(f"{n}{np.shape(getattr(self, n))}" for n in DESIGN_NAMES if np.ndim(getattr(self, n)))
             raise ParameterError(f"Castor fields do not broadcast together: {shapes}") from None
-        values = tuple(getattr(self, n) for n in DESIGN_NAMES)
-        # for the loads core, which asks for them at every call: the design in DESIGN_NAMES order, and
+        values = tuple(v + 0.0 if type(v) is float else v for v in (getattr(self, n) for n in DESIGN_NAMES))
+        # for the loads core, which asks for them at every call: the design in DESIGN_NAMES order (-0.0
+        # as 0.0, so that cached coefficients never depend on which sign of zero came first), and
         # whether it is a single design of plain floats
         object.__setattr__(self, "_values", values)
         object.__setattr__(self, "_single", all(type(v) is float for v in values))

@@ -59,7 +59,7 @@ def geometry(castor, swivel) -> SimpleNamespace:
     f2 = tuple(cd * a2[i] - sd * a1[i] for i in range(3))
     s = tuple(cb * f2[i] + sb * w[i] for i in range(3))
     sin_camber = s[2]
-    cos_camber = np.sqrt(np.maximum(1.0 - sin_camber * sin_camber, 0.0))
+    cos_camber = np.sqrt(s[0] * s[0] + s[1] * s[1])   # |s x n|: keeps its digits near a flat wheel
     flat = cos_camber < FLAT_WHEEL_TOL
     safe_cos = np.maximum(cos_camber, FLAT_WHEEL_TOL)  # flat states are flagged, not used
     # l = +-unit(s x n) with l.f1 > 0; s x n = (s_y, -s_x, 0)

@@ -48,7 +48,7 @@ from ..errors import ParameterError, ParameterTypeError, UndefinedStateError
 from ..validation import broadcast_shapes, check_array, check_size
 from .design import DESIGN_NAMES, Castor
 from .loads_kernel import UNIT_ROWS, design_coefficients, load_coefficients, loads_block, loads_point, workspace
-from .loads_polynomial import loads_block_polynomial, polynomial_coefficients
+from .loads_polynomial import DECLINED, loads_block_polynomial, polynomial_coefficients
 
 __all__ = ["Loads", "loads", "describe_undefined", "check_on_undefined"]
 
@@ -167,8 +167,9 @@ _CAMBER = _UNIT
 _SCALAR_ROWS = {name: UNIT_ROWS.index(name) for name in _SCALAR_FIELDS if name != "camber"} | {"camber": _CAMBER}
 _VECTOR_ROWS = {"moment_on_vehicle": UNIT_ROWS.index("moment_x"), "contact_force": UNIT_ROWS.index("contact_x"),
                 "force_on_vehicle": _UNIT + 1}
-#: normal forces (N) the polynomial kernel takes: it squares loads in newtons (the bending moment),
-#: which must neither underflow nor overflow; the general kernel squares loads per newton
+#: normal force times the castor's reach (N m) the polynomial kernel takes: it squares moments in
+#: newton metres (the bending moment), which must neither underflow nor overflow; the general kernel
+#: squares loads per newton
 _POLYNOMIAL_LOADS = (1e-100, 1e100)
 _PICK_SCALARS = operator.itemgetter(*_SCALAR_ROWS.values())
 #: the packed rows set to NaN where a state is undefined (all but the normal force)
@@ -249,15 +250,15 @@ def _solve_run(values, swivel, fn, fr, packed, undefined, first: int, single: bo
     m = swivel.shape[0]
     where = slice(first, first + m)
     ws = workspace(m)
-    poly = None
-    if single and type(fr) is float and type(fn) is float and _POLYNOMIAL_LOADS[0] < fn < _POLYNOMIAL_LOADS[1]:
+    bad = DECLINED
+    if single and type(fr) is float and type(fn) is float:
         poly = polynomial_coefficients(values, fr)
-    if poly is not None:
-        bad = loads_block_polynomial(poly, swivel, fn, packed[:_UNIT, where], packed[_CAMBER, where], ws.poly)
-    else:
+        if poly is not None and _POLYNOMIAL_LOADS[0] < fn * poly.reach_bound < _POLYNOMIAL_LOADS[1]:
+            bad = loads_block_polynomial(poly, swivel, fn, packed[:_UNIT, where], packed[_CAMBER, where], ws.poly)
+    if bad is DECLINED:
         bad = loads_block(_coefficients(dict(zip(DESIGN_NAMES, values))), swivel, fr, packed[_CAMBER, where], ws)
         np.multiply(ws.unit, fn if isinstance(fn, np.ndarray) else np.array(fn), packed[:_UNIT, where])
-    if bad is None:
+    if bad is None or not bad.any():
         return False
     undefined[where] = bad
     rows = packed[:, where]
@@ -360,6 +361,8 @@ def loads(castor: Castor, swivel, normal_force, rolling_resistance=0.0, *,
     swivel = _as_state("swivel", swivel, "finite", "angle")
     fn = _as_state("normal_force", normal_force, "nonnegative", "force")
     fr = _as_state("rolling_resistance", rolling_resistance, "fraction", None)
+    if type(fr) is float:
+        fr += 0.0     # -0.0 as 0.0: a cached table must not depend on which sign of zero came first
     design = dict(zip(DESIGN_NAMES, castor._values))
     floats = castor._single
     if floats and type(fn) is float and type(fr) is float and type(swivel) is float:

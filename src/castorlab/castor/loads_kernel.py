@@ -185,10 +185,11 @@ def loads_point(coef: SimpleNamespace, swivel: float, fn: float, fr: float):
         True where the state is undefined (the numbers are then not meaningful).
     """
     cd, sd = math.cos(swivel), math.sin(swivel)
-    basis = (1.0, cd, sd, cd * cd, cd * sd)
-    (s_x, s_y, s_z, _, ns_x, ra_y, nra_x, rws_y, nrws_x, ra_x, _, ra_z, r_n, x1, rw_p, e, mm, cos2,
-     szrwp) = (sum(c * b for c, b in zip(row, basis)) for row in coef.rows)
-    cos = math.sqrt(max(cos2, 0.0))
+    (s_x, s_y, s_z, _, ns_x, ra_y, nra_x, rws_y, nrws_x, ra_x, _, ra_z, r_n, x1, rw_p, e, mm, _,
+     szrwp) = coef.table.dot((1.0, cd, sd, cd * cd, cd * sd)).tolist()
+    # cos(camber) = |s x n| from the horizontal part of s: accurate to eps / cos near a flat wheel
+    # (1 - s_z^2 would lose eps / cos^2)
+    cos = math.hypot(s_x, s_y)
     q = 1.0 / max(cos, FLAT_WHEEL_TOL)
     sign = math.copysign(1.0, e)
     k, sc, cr = sign * q, sign * cos, cos * r_n
@@ -375,7 +376,7 @@ def loads_block(coef: SimpleNamespace, swivel: np.ndarray, fr, camber: np.ndarra
             for c in range(2, 3 if j < 16 else _B):
                 np.multiply(row[c], basis[c], t)
                 np.add(rows[j], t, rows[j])
-    (s_x, s_y, s_z, _, _, _, _, _, _, ra_x, ra_y, ra_z, r_n, x1, rw_p, e, mm, cos2, szrwp) = ws.row
+    (s_x, s_y, s_z, _, _, _, _, _, _, ra_x, ra_y, ra_z, r_n, x1, rw_p, e, mm, _, szrwp) = ws.row
     s_xy, s_yx, ra_yx, rws_yx, ra_xy = ws.pairs
     unit = ws.unit_rows
     ratio, axial, radial, bending = unit[0], unit[1], unit[2], unit[12]
@@ -383,7 +384,9 @@ def loads_block(coef: SimpleNamespace, swivel: np.ndarray, fr, camber: np.ndarra
     held = getattr(coef, "arrays", None)
     rw, rw_sb = (held.rw, held.rw_sb) if held is not None else (coef.rw, coef.rw_sb)
     fr = fr if isinstance(fr, np.ndarray) else np.array(fr)
-    np.maximum(cos2, _ZERO, out=t)
+    np.multiply(s_x, s_x, t)                    # cos(camber) = |s x n| (see loads_point)
+    np.multiply(s_y, s_y, q)
+    np.add(t, q, t)
     np.sqrt(t, cos)
     np.maximum(cos, _TOL, out=q)
     np.divide(_ONE, q, q)

@@ -32,7 +32,8 @@ import numpy as np
 from ..constants import FLAT_WHEEL_TOL, MAX_LATERAL_FORCE_RATIO, MOMENT_ARM_TOL
 from .loads_kernel import load_coefficients
 
-__all__ = ["MONOMIALS", "OUTPUT_ROWS", "polynomial_coefficients", "loads_block_polynomial"]
+__all__ = ["MONOMIALS", "OUTPUT_ROWS", "MIN_COS_CAMBER", "MIN_ARM", "DECLINED", "polynomial_coefficients",
+           "loads_block_polynomial"]
 
 #: the functions of the swivel angle ``d`` the polynomials are linear in: ``cos(d)^i`` and ``sin(d) cos(d)^i``
 MONOMIALS = ("1", "c", "c^2", "c^3", "c^4", "s", "s c", "s c^2", "s c^3")
@@ -41,6 +42,11 @@ OUTPUT_ROWS = ("lateral_force", "wheel_bearing_axial_load", "radial (before the 
                "moment_z", "contact_x", "contact_y")
 _DEGREE = 4
 _K = len(OUTPUT_ROWS)
+#: the smallest cos(camber) over the swivel circle for which a design takes the polynomials
+MIN_COS_CAMBER = 0.05
+#: the smallest moment arm, relative to the castor's reach, at which a block takes the polynomials:
+#: their numerators cancel where the arm is small, losing about eps * 0.04 * reach / arm
+MIN_ARM = 1e-3
 
 
 class _Poly:
@@ -202,7 +208,11 @@ def polynomial_coefficients(design: tuple, fr: float) -> SimpleNamespace | None:
     coef = load_coefficients(*design)
     rows = [tuple(float(c) for c in row[:3]) for row in coef.rows]
     sign = _orientation(rows[15])
-    if sign == 0.0:
+    # cos(camber)^2 comes from a polynomial to an absolute rounding error, which costs cos(camber) a
+    # relative eps / cos^2: the wheel must stay away from flat (camber < 87 deg) on the whole circle
+    sz0, sz1, sz2 = rows[2]
+    sz_high = min(abs(sz0) + math.hypot(sz1, sz2), 1.0)
+    if sign == 0.0 or 1.0 - sz_high * sz_high < MIN_COS_CAMBER ** 2:
         return None
     (s_x, s_y, s_z, _, _, _, _, _, _, ra_x, ra_y, ra_z, r_n, x1, rw_p, e) = (_Poly.linear(*r) for r in rows[:16])
     rw, rw_sb = float(coef.rw), float(coef.rw_sb)
@@ -234,16 +244,14 @@ def polynomial_coefficients(design: tuple, fr: float) -> SimpleNamespace | None:
     q0 = [cos2 * out.terms.get(1, _Poly(None)) + out.terms.get(-1, _Poly(None)) for out in outputs]
     numerators = [p.row() for p in p0] + [p.row() for p in q0]
     table = np.array(numerators + [cos2.row(), mm_poly.row(), rw_p.row(), s_z.row()])
-    # bounds over the whole swivel circle that make two of the four undefined-state tests idle
-    sz0, sz1, sz2 = rows[2]
+    # a bound over the whole swivel circle that makes the |l.f1| test idle (the flat-wheel test is, by
+    # the camber bound above)
     e0, e1, e2 = rows[15]
-    sz_high = min(abs(sz0) + math.hypot(sz1, sz2), 1.0)
-    check_flat = not (math.sqrt(1.0 - sz_high * sz_high) > 1e3 * FLAT_WHEEL_TOL
-                      and abs(e0) - math.hypot(e1, e2) > 1e3 * FLAT_WHEEL_TOL)
-    result = SimpleNamespace(table=table, numerators=len(numerators), sign=sign, rw=rw, fr=fr,
-                             reach_bound=float(coef.reach_bound), linear=np.array(rows[:16]),
-                             arm=float(np.nextafter(MOMENT_ARM_TOL * float(coef.reach_bound), np.inf)),
-                             check_flat=check_flat)
+    check_flat = not abs(e0) - math.hypot(e1, e2) > 1e3 * FLAT_WHEEL_TOL
+    reach = float(coef.reach_bound)
+    result = SimpleNamespace(table=table, numerators=len(numerators), sign=sign, rw=rw, fr=fr, reach_bound=reach,
+                             linear=np.array(rows[:16]), arm=float(np.nextafter(MOMENT_ARM_TOL * reach, np.inf)),
+                             well_conditioned=MIN_ARM * reach, check_flat=check_flat)
     result.constants = np.array([[1.0], [1.0], [-fr], [fr * rw]])    # contact z, normal, longitudinal, rolling
     for array in (result.table, result.linear, result.constants):
         array.flags.writeable = False
@@ -260,6 +268,9 @@ def _quadratic(row):
 
 
 _ONE, _ZERO, _MINUS_ONE, _TOL = (np.array(v) for v in (1.0, 0.0, -1.0, FLAT_WHEEL_TOL))
+
+#: what :func:`loads_block_polynomial` returns for a block it leaves to the general kernel
+DECLINED = "declined"
 
 
 def loads_block_polynomial(coef: SimpleNamespace, swivel: np.ndarray, fn: float, out: np.ndarray,
@@ -283,9 +294,11 @@ def loads_block_polynomial(coef: SimpleNamespace, swivel: np.ndarray, fn: float,
 
     Returns
     -------
-    ndarray of bool (m,) or None
+    ndarray of bool (m,) or None or str
         True where the state is undefined (the numbers there are not meaningful); None when no
-        state is.
+        state is; :data:`DECLINED` when a state's moment arm is below :data:`MIN_ARM` of the
+        castor's reach, where the polynomials lose digits to cancellation (the general kernel,
+        which divides early, keeps them): ``out`` is then not written.
     """
     power_rows = ws.power_rows
     cos, d, t = ws.cos, ws.d, ws.t
@@ -300,16 +313,13 @@ def loads_block_polynomial(coef: SimpleNamespace, swivel: np.ndarray, fn: float,
     _product_in_chunks(coef.table, ws.powers, ws.values)
     n0, n1 = ws.numerators
     cos2, mm, rw_p, s_z = ws.value_rows
-    if coef.check_flat:
-        np.maximum(cos2, _ZERO, out=t)
-        np.sqrt(t, cos)
-    else:                                          # cos(camber) is bounded away from 0 on the whole circle
-        np.sqrt(cos2, cos)
+    np.sqrt(cos2, cos)                                 # >= MIN_COS_CAMBER on the whole circle
     np.multiply(rw_p, cos, t)
     np.subtract(mm, t, d)
     absd = ws.absd
     np.abs(d, absd)
-    arm_low = float(absd.min()) < coef.arm          # the arm |d| / cos >= |d|
+    if float(absd.min()) < coef.well_conditioned:   # the arm |d| / cos >= |d|
+        return DECLINED
     np.multiply(d, cos, d)
     np.divide(fn, d, d)                                # F_n / (cos d) from here on: the loads come out in newtons
     outputs = out[0:8]
@@ -319,8 +329,10 @@ def loads_block_polynomial(coef: SimpleNamespace, swivel: np.ndarray, fn: float,
     lateral = out[0]
     np.abs(lateral, t)
     bad = None
-    if arm_low or coef.check_flat or not float(t.max()) <= MAX_LATERAL_FORCE_RATIO * fn:
+    if coef.check_flat or not float(t.max()) <= MAX_LATERAL_FORCE_RATIO * fn:
         bad = _undefined(coef, ws, t, fn)
+        if not bad.any():
+            bad = None
     moment, squares = out[3:6], ws.squares
     np.multiply(moment, moment, squares)
     np.add.reduce(squares, 0, out=t)
