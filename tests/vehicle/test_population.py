@@ -154,6 +154,7 @@ def test_reproducible_and_the_seed_matters(chair, population):
     (dict(bounds=(0.3, 0.1)), "bounds"),
 ])
 def test_bad_arguments(chair, population, kwargs, match):
+    kwargs = dict(kwargs)              # the parameter's dict is shared between runs of the test
     profile = kwargs.pop("profile", PROFILE)
     with pytest.raises(ParameterError, match=match):
         robust_design(chair, population, profile, samples=10, **kwargs)
@@ -163,3 +164,44 @@ def test_the_default_profile_runs(chair, population):
     design = robust_design(chair, population, DEFAULT_PROFILE, samples=50)
     assert len(design.maneuvers) == len(DEFAULT_PROFILE)
     assert 0.0 <= design.share_above <= 1.0
+
+
+def test_an_array_cant_on_a_designed_castor_is_refused_naming_it(chair, population):
+    """robust_design chooses the cant: an array of cants on the vehicle would be replaced silently."""
+    sweep = chair.with_castor(0, cant=np.array([0.0, 0.1]))
+    with pytest.raises(ParameterError, match=r"castor 0 .*cant is an array of shape \(2,\); robust_design chooses "
+                                             r"the cant of castor_index \(0,\)"):
+        robust_design(sweep, population, PROFILE, samples=10)
+
+
+@pytest.mark.parametrize("change, match", [
+    (lambda v: v.with_castor(1, cant=np.array([0.0, 0.1])), r"castor 1 .*cant is an array of shape \(2,\); it takes"),
+    (lambda v: v.with_castor(0, rake=np.array([0.0, 0.1])), r"castor 0 .*rake is an array"),
+    (lambda v: replace(v, rear_axle=replace(v.rear_axle, track_width=np.array([0.5, 0.6]))),
+     r"rear axle track_width is an array"),
+    (lambda v: replace(v, yaw_inertia=np.array([3.0, 4.0])), r"yaw_inertia is an array"),
+])
+def test_other_array_fields_of_the_nominal_vehicle_are_refused_naming_them(population, change, match):
+    four = Vehicle.preset("conventional-4-wheel")
+    with pytest.raises(ParameterError, match=match):
+        robust_design(change(four), population, PROFILE, samples=10, castor_index=0)
+
+
+@pytest.mark.parametrize("kind", [np.float32, np.float64, np.int64, np.int32])
+def test_numpy_scalars_are_numbers_in_a_distribution(chair, kind):
+    """A mean, std or bound read from an array (np.float32, np.int64) is as good as a Python number."""
+    plain = Distribution("normal", 70.0, 8.0, 40.0, 100.0)
+    numpy = Distribution("normal", kind(70), kind(8), kind(40), kind(100))
+    assert numpy == plain and all(type(getattr(numpy, n)) is float for n in ("mean", "std", "low", "high"))
+    rng = np.random.default_rng(3)
+    assert np.array_equal(numpy.draw(rng, 50, 0.0), plain.draw(np.random.default_rng(3), 50, 0.0))
+    assert Distribution("uniform", low=kind(1), high=kind(2)) == Distribution("uniform", low=1.0, high=2.0)
+    population = Population({"mass": Distribution("fixed", kind(60))}, samples=kind(5) if kind is np.int64 else 5)
+    assert np.all(population.sample(chair).mass == 60.0)
+
+
+@pytest.mark.parametrize("value", [np.float32("nan"), np.float64("inf"), np.bool_(True), True, np.array([1.0]),
+                                   "70", np.array(70.0)])
+def test_a_distribution_refuses_what_is_not_one_finite_number(value):
+    with pytest.raises(ParameterError, match=r"mean = .* is not allowed; use a finite number"):
+        Distribution("fixed", value)

@@ -37,6 +37,7 @@ from dataclasses import dataclass, field, fields, replace
 import numpy as np
 
 from .._results import ResultMixin
+from ..castor.design import DESIGN_NAMES
 from ..constants import LIFT_OFF_TOL, MAX_POPULATION_SAMPLES
 from ..errors import ParameterError, ParameterTypeError, UndefinedStateError
 from ..validation import check_instance, reject_unknown
@@ -95,7 +96,8 @@ class Distribution:
             value = getattr(self, name)
             if value is None:
                 continue
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+            # any real scalar, NumPy's too (np.float32, np.int64): a value read from an array is one
+            if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real) or not math.isfinite(value):
                 raise ParameterError(f"{name} = {value!r} is not allowed; use a finite number")
             object.__setattr__(self, name, float(value))
         if self.std < 0:
@@ -492,6 +494,7 @@ def robust_design(vehicle: Vehicle, population: Population, profile=DEFAULT_PROF
         raise ParameterError("profile: the maneuver weights sum to zero")
     low, high = _check_bounds(bounds)
     indices = castor_indices(vehicle, castor_index)
+    _check_single_vehicle(vehicle, indices)
     base = vehicle.handle(handle)
     sample = population.sample(vehicle, base, indices[0], n=samples, seed=seed)
     moved, where = _sampled_vehicle(vehicle, sample, indices, base)
@@ -550,6 +553,42 @@ def robust_design(vehicle: Vehicle, population: Population, profile=DEFAULT_PROF
                         vertical_share_above=shares[2], profile_free_moment=r, cants=cants, samples=len(sample),
                         seed=sample_seed, undefined=int(bad.sum()),
                         surrogate_error=error, maneuvers=tuple(m.label for m in profile))
+
+
+def _check_single_vehicle(vehicle: Vehicle, indices) -> None:
+    """Refuse array fields of the nominal vehicle's castors and rear axle, naming the parameter.
+
+    The population varies the vehicle itself; an array (a design sweep) would broadcast against the
+    sample or, for the cant of a designed castor, be replaced by the robust cant without a word.
+    """
+    for i, mount in enumerate(vehicle.castors):
+        label = f"castor {i}" + (f" ({mount.name})" if mount.name else "")
+        for name in DESIGN_NAMES:
+            value = getattr(mount.castor, name)
+            if not np.ndim(value):
+                continue
+            if name == "cant" and i in indices:
+                raise ParameterError(
+                    f"robust_design: the vehicle's {label} cant is an array of shape {np.shape(value)}; robust_design "
+                    f"chooses the cant of castor_index {indices}, so give the nominal vehicle a single cant "
+                    "(for a sweep of cants, call robust_design once per vehicle)")
+            raise ParameterError(f"robust_design: the nominal vehicle's {label} {name} is an array of shape "
+                                 f"{np.shape(value)}; it takes a single vehicle (scalar fields)")
+        fields_of = [(f"{label} {n}", getattr(mount, n)) for n in ("x", "y", "rolling_resistance",
+                                                                     "vertical_stiffness")]
+        fields_of += [(f"{label} {n}", v) for n, v in mount.castor.mass.as_dict().items()]
+        for name, value in fields_of:
+            if np.ndim(value):
+                raise ParameterError(f"robust_design: the nominal vehicle's {name} is an array of shape "
+                                     f"{np.shape(value)}; it takes a single vehicle (scalar fields)")
+    for name in ("track_width", "wheel_radius", "rolling_resistance", "vertical_stiffness"):
+        value = getattr(vehicle.rear_axle, name)
+        if np.ndim(value):
+            raise ParameterError(f"robust_design: the nominal vehicle's rear axle {name} is an array of shape "
+                                 f"{np.shape(value)}; it takes a single vehicle (scalar fields)")
+    if np.ndim(vehicle.yaw_inertia):
+        raise ParameterError(f"robust_design: the nominal vehicle's yaw_inertia is an array of shape "
+                             f"{np.shape(vehicle.yaw_inertia)}; it takes a single vehicle (scalar fields)")
 
 
 def _subset(vehicle: Vehicle, where: Handle, sample: PopulationSample, rows, indices):
