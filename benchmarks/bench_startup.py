@@ -4,20 +4,33 @@ Run: ``python benchmarks/bench_startup.py [--check]``. Target of the issue, on o
 start-up design of the proof-of-concept chair in under 10 s. Baselines in the same run: one
 simulated start-up (the unit the design is made of) and the cheap screen of the candidates
 (steady states, height ranges and bearing loads of the 25 x 25 grid, no simulation), so that the
-design's time reads as ``screen + simulations x one start-up``.
+design's time reads as ``screen + simulations x one start-up``. Times are CPU seconds of this
+process (best of a few runs).
 """
 
-from _timing import best_time, print_rows  # first: pins one core before NumPy loads
+from _timing import print_rows  # first: pins one core before NumPy loads
 
 import argparse
 import math
 import sys
+import time
 
 import numpy as np
 
 from castorlab.vehicle.model import Vehicle
 from castorlab.vehicle.startup import DEFAULT_STARTUP_PROFILE, StartUp, run_startups, startup_design
 from castorlab.vehicle.cant_design import zero_moment_cant
+
+
+def best_time(function, repeat=5):
+    """The fastest of ``repeat`` runs of ``function()`` in CPU seconds of this process (the machines are
+    shared: wall time counts the other jobs too)."""
+    times = []
+    for _ in range(repeat):
+        start = time.process_time()
+        function()
+        times.append(time.process_time() - start)
+    return min(times)
 
 
 def main(argv=None):

@@ -240,3 +240,42 @@ def test_worst_start_is_no_better_than_the_neutral_start():
     start = float(worst.start_swivel[0])
     assert start == pytest.approx(float(neutral.start_swivel[0])) or np.isclose(
         np.abs(np.array(START_ORIENTATIONS) - start), 0).any()
+
+
+# ---------------------------------------------------------------------- the loop of start-ups and the batch
+METRIC_FIELDS = ("heading_excursion", "heading_change", "lateral_offset", "peak_free_moment", "free_moment_impulse",
+                 "trailing_distance", "trailing_time", "extra_work", "distance", "time")
+
+
+def _largest_difference(a, b):
+    worst = 0.0
+    for name in METRIC_FIELDS:
+        x, y = getattr(a, name), getattr(b, name)
+        assert np.isfinite(x) == np.isfinite(y), name
+        if np.isfinite(x):
+            worst = max(worst, abs(x - y))
+    return worst
+
+
+def test_a_batch_of_start_ups_measures_as_the_same_runs_alone_with_the_same_steps():
+    """Why run_startups keeps its loop: the batched simulation (RK45 steps, each run its own) measures
+    like runs alone with ``method='RK45'`` to 1e-9, but the loop integrates with LSODA (the faster
+    method for one run), and the two agree only to the integration tolerance."""
+    from castorlab.vehicle.simulate import simulate
+
+    startup = StartUp(distance=3.0, caregiver="holds-heading")
+    points = [(0.0, 0.0), (0.1, -0.05), (-0.15, 0.1)]
+    vehicles = [_canted(rake, bank) for rake, bank in points]
+    cants = np.array([float(v.castors[0].castor.cant) for v in vehicles])
+    batch_vehicle = CHAIR.with_castor(0, cant=cants, rake=np.array([p[0] for p in points]),
+                                      bank=np.array([p[1] for p in points]))
+    options = dict(caregiver=startup.caregiver_model(), duration=startup.duration)
+    batch = simulate(batch_vehicle, startup.maneuver(), **options)
+    looped = run_startups(vehicles, startup)
+    for k, vehicle in enumerate(vehicles):
+        member = startup_metrics(batch.member(k), vehicle, startup)
+        alone = startup_metrics(simulate(vehicle, startup.maneuver(), method="RK45", **options), vehicle, startup)
+        assert _largest_difference(member, alone) < 1e-9
+        assert np.array_equal(member.start_swivel, alone.start_swivel)
+        difference = _largest_difference(member, looped[k].metrics)
+        assert difference < 1e-3 * max(1.0, abs(looped[k].metrics.extra_work))
