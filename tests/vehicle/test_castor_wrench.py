@@ -227,3 +227,15 @@ def _residual_angled(chair, state, handle, direction):
     total[:3] += angled - along
     total[3:] += np.cross(h, angled - along)
     return total
+
+
+@pytest.mark.xfail(strict=True, reason="SteadyState.castor_loads are the massless loads() at the ground's normal "
+                                       "force: a castor's weight (its lateral force about a tilted axis) is left out "
+                                       "of them, though the balance and castor_yaw_moment include it (steady.py)")
+def test_the_reported_castor_loads_of_a_castor_with_mass_are_those_of_the_balance():
+    chair = CHAIRS["three wheels"]
+    maneuver = Maneuver(grade=0.05)
+    reported = steady_state(chair, maneuver).castor_loads[0]
+    balance = solve_steady(chair, maneuver).result
+    assert np.asarray(reported.force_on_vehicle) == pytest.approx(
+        np.array([_float(c[0]) for c in balance.castor_force]), rel=1e-9)
