@@ -106,6 +106,11 @@ def test_the_castor_passes_its_contact_wrench_and_no_moment_about_its_swivel_axi
         reported_moment = np.array([_float(c[k]) for c in result.castor_moment])
         assert reported_force == pytest.approx(force, rel=1e-10, abs=1e-10)
         assert reported_moment == pytest.approx(moment, rel=1e-10, abs=1e-10)
+        # its yaw moment about the origin O, as the steady state reports it (castors off the centerline)
+        mount = chair.castors[k]
+        height = -point_geometry(*[_float(getattr(mount.castor, n)) for n in NAMES], _float(state.swivels[k]))["r_c"][2]
+        yaw = (np.cross(np.array([float(mount.x), float(mount.y), height]), force) + moment)[2]
+        assert _float(result.castor_yaw[k]) == pytest.approx(yaw, rel=1e-10, abs=1e-10)
         # the frictionless bearing: the moment about w of everything on the castor but the mount is zero
         assert (reported_moment + weight_moment) @ w == pytest.approx(0.0, abs=1e-10)
         # and the weight's moment is not negligible here: without it the bearing would carry it
