@@ -112,3 +112,16 @@ def test_a_push_at_the_middle_of_a_symmetric_vehicle_needs_no_cant(preset):
     design = castorlab.zero_moment_cant(vehicle, handle="rear-center", castor_index="all")
     assert bool(design.found) and float(design.cant) == 0.0
     assert abs(float(design.free_moment)) < 1e-9
+
+
+def test_a_batch_in_which_one_designed_cant_tips_names_it_and_counts_it():
+    # the same pull back downhill, from a 1 m and a 3 m high handle: only the high one's design tips
+    handle = castorlab.Handle("bar", x=0.0, y=-0.4, z=np.array([1.0, 3.0]))
+    downhill = Maneuver(grade=-0.03)
+    with pytest.raises(UndefinedStateError, match=r"the cant 0\.351\d* rad .* undefined in the maneuver "
+                                                  r"\(at 1 of 2 states\): a wheel lifts off"):
+        castorlab.zero_moment_cant(VEHICLE, downhill, handle=handle)
+    design = castorlab.zero_moment_cant(VEHICLE, downhill, handle=handle, on_undefined="nan")
+    assert design.found.tolist() == [True, False] and design.undefined.tolist() == [False, True]
+    low = castorlab.zero_moment_cant(VEHICLE, downhill, handle=castorlab.Handle("bar", x=0.0, y=-0.4, z=1.0))
+    assert design.cant[0] == pytest.approx(float(low.cant), abs=1e-11) and np.isnan(design.cant[1])
