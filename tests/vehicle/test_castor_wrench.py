@@ -126,9 +126,9 @@ def _residual(chair, maneuver, state, wrenches, handle, push_vertical):
     h = np.array([float(handle.x), float(handle.y), float(handle.z)])
     total = np.zeros(6)
 
-    def add(force, point, moment=np.zeros(3)):
+    def add(force, point, moment=None):
         total[:3] += force
-        total[3:] += np.cross(point, force) + moment
+        total[3:] += np.cross(point, force) + (0.0 if moment is None else moment)
 
     add(np.array([_float(state.result.push), 0.0, push_vertical]), h)
     total[5] += _float(state.result.free_moment)
