@@ -31,6 +31,7 @@ in some maneuver are left out of the statistics and counted.
 from __future__ import annotations
 
 import math
+import os
 import numbers
 from dataclasses import dataclass, field, fields, replace
 
@@ -106,6 +107,16 @@ class Distribution:
             raise ParameterError("a uniform distribution needs low and high")
         if self.low is not None and self.high is not None and not self.low <= self.high:
             raise ParameterError(f"low = {self.low!r} and high = {self.high!r}: low must not exceed high")
+        if self.kind == "uniform" and not math.isfinite(self.high - self.low):
+            raise ParameterError(f"low = {self.low!r} and high = {self.high!r}: the range high - low must be a finite "
+                                 "number (below about 1.8e308)")
+        # what a kind does not use is refused, not dropped (a std given to a fixed value was ignored)
+        unused = {"fixed": ("std", "low", "high"), "uniform": ("mean", "std")}.get(self.kind, ())
+        given = [name for name in unused if getattr(self, name) not in (None, 0.0)]
+        if given:
+            raise ParameterError(f"{', '.join(given)} given to a {self.kind} distribution, which does not use "
+                                 f"{'it' if len(given) == 1 else 'them'}; a {self.kind} distribution takes "
+                                 f"{'mean' if self.kind == 'fixed' else 'low and high'}")
         if self.kind == "normal" and self.mean is not None and self.std == 0 and not self._inside(self.mean):
             raise ParameterError(f"mean = {self.mean!r} lies outside [low, high]")
 
@@ -289,6 +300,8 @@ def read_population(path) -> Population:
     from .._toml import expect_string, expect_table, read_toml
     from ..units import parse_quantity
 
+    if not isinstance(path, (str, os.PathLike)):
+        raise ParameterTypeError(f"path: expected a file name or path, got {type(path).__name__}")
     data = read_toml(path)
     reject_unknown(data, ("population",), str(path))
     if "population" not in data:
