@@ -182,7 +182,8 @@ class Activity:
     def __enter__(self) -> "Activity":
         from ._units import flush_warnings
 
-        flush_warnings(self.stream)
+        if self.tty:   # a person watching sees a warning before the long run; a pipe gets it with the outcome,
+            flush_warnings(self.stream)   # so that an error stays one line (warning included)
         self.start = time.perf_counter()
         if self.tty:
             self._thread = threading.Thread(target=self._run, name="castorlab-progress", daemon=True)
