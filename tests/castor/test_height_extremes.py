@@ -159,3 +159,15 @@ def test_design_sweep_equals_one_design_at_a_time():
             assert same_angle(sweep.max_swivel[i, j], highest, 1e-7)
             assert sweep.min_height[i, j] == pytest.approx(low, abs=1e-13)
             assert sweep.max_height[i, j] == pytest.approx(high, abs=1e-13)
+
+
+def test_pure_rake_finds_one_of_its_two_wells_not_the_bump_between():
+    """Found by Hypothesis: with rake alone the height has two level wells beside swivel 0 and a bump at 0;
+    the grid point between them was returned unrefined (5 degrees, with a slope of 1.7e-6)."""
+    design = {"cant": 0.0, "rake": 0.298828125, "bank": 0.0, "wheel_radius": 0.11648357430735644,
+              "stem_length": 0.0, "trail": 0.034107452050081574, "lateral_trail": 0.0}
+    extremes = Castor(**design).height_range()
+    swivel = np.linspace(-np.pi, np.pi, 200_001)
+    dense = Castor(**design).kinematics(swivel).height
+    assert float(extremes.min_height) <= dense.min() + 1e-15
+    assert abs(abs(float(extremes.neutral_swivel)) - abs(swivel[np.argmin(dense)])) < 1e-4

@@ -170,8 +170,9 @@ def _height_slope(swivel, *design):
 def _extreme(castor: Castor, sign: float, samples: int = 72, candidates: int = 3):
     """Global extreme of ``sign * height`` over the circle, per design (vectorized).
 
-    The ``candidates`` lowest grid points are each refined (two basins can be
-    nearly level, e.g. with cant and rake together) and the lowest is kept.
+    The ``candidates`` lowest grid points are each refined on either side (two basins can be
+    nearly level, e.g. with cant and rake together, or pure rake's two wells beside swivel 0)
+    and the lowest of those and the grid points is kept.
     """
     from scipy.optimize import elementwise
 
@@ -183,12 +184,17 @@ def _extreme(castor: Castor, sign: float, samples: int = 72, candidates: int = 3
     center = grid[np.argsort(values, axis=0)[:candidates]]          # (candidates, *shape)
     # A vertical axis has constant height: any angle is extreme, report 0.
     flat_profile = np.ptp(values, axis=0) <= 1e-15 * (1 + np.abs(values).max(axis=0))
-    design = design_args(castor, (candidates, *shape))
-    low, high = center - step, center + step
-    bracketed = np.sign(_height_slope(low, *design)) != np.sign(_height_slope(high, *design))
+    # each side of a candidate on its own: a grid point between two nearly level wells (pure rake) has
+    # a root on one side and a stationary bump on the other, and the whole bracket would find the bump
+    design = design_args(castor, (2 * candidates, *shape))
+    low = np.concatenate([center - step, center])
+    high = np.concatenate([center, center + step])
+    slope_low, slope_high = _height_slope(low, *design), _height_slope(high, *design)
+    bracketed = np.sign(slope_low) * np.sign(slope_high) < 0
     result = elementwise.find_root(_height_slope, (low, high), args=design,
                                    tolerances=dict(xatol=1e-15, xrtol=0.0, fatol=0.0, frtol=0.0))
-    refined = np.where(bracketed, result.x, center)
+    # the grid points themselves stay candidates, so the answer is never worse than the grid's
+    refined = np.concatenate([center, np.where(bracketed, result.x, np.concatenate([center, center]))])
     best = np.argmin(sign * _height(refined, castor), axis=0)
     swivel = np.take_along_axis(refined, best[None], axis=0)[0]
     swivel = np.angle(np.exp(1j * np.where(flat_profile, 0.0, swivel)))
