@@ -121,3 +121,34 @@ def test_four_wheel_chart_no_longer_trips_on_a_zero_to_rounding_load(run, tmp_pa
 def test_report_on_the_four_wheel_chair(run, tmp_path):
     result = run("report", "--vehicle", "conventional-4-wheel", "--out", "r", check=0)
     assert "wrote" in result.stderr and (tmp_path / "r" / "fig5c_push_height.csv").exists()
+
+
+@pytest.mark.parametrize("preset", ["shopping-trolley", "rollator", "differential-drive-robot"])
+def test_commands_without_handle_push_where_the_report_does(cli, preset):
+    """A vehicle without a side bar: design, simulate and stability push the handle the report picks
+    (castorlab.report.data.push_handle), not a 'side-bar' the vehicle lacks."""
+    from castorlab.report.data import push_handle
+
+    name = push_handle(Vehicle.preset(preset))
+    assert name != "side-bar"
+    status, out, err = cli("design", "--vehicle", preset, "--format", "json")
+    assert status == 0, err
+    data = json.loads(out)
+    assert data["meta"]["handle"] == name
+    api = zero_moment_cant(Vehicle.preset(preset), handle=name, castor_index="all")
+    assert data["meta"]["cant"] == pytest.approx(float(api.cant), abs=1e-12)
+    for command in (("simulate", "--duration", "2s"), ("stability", "--speeds", "0.5:1:0.5")):
+        status, out, err = cli(*command, "--vehicle", preset)
+        assert status == 0, err
+        assert f"# handle: {name}" in out.splitlines()
+    # a named handle still wins, and a wrong one is still refused naming the handles
+    status, out, err = cli("design", "--vehicle", preset, "--handle", "side-bar")
+    assert status == 2 and "unknown handle 'side-bar'" in err
+
+
+def test_handle_help_states_the_rule_not_side_bar(cli):
+    for command in ("design", "simulate", "stability", "report"):
+        status, out, err = cli(command, "--help")
+        text = " ".join(out.split())
+        assert "default: side-bar)" not in text
+        assert "default: side-bar, else the vehicle's handle farthest from the center line" in text, command

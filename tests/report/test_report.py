@@ -239,3 +239,11 @@ def test_every_vehicle_preset_makes_a_report(preset, tmp_path):
             assert (tmp_path / f"{spec.name}.png").stat().st_size > 1000, spec.name
     # a push off the center line twists a vertical-axis chair (the robot's drive pushes at the middle)
     assert (rows["free moment the caregiver adds, straight"].vertical != 0.0) == (abs(float(handle.y)) > 1e-3)
+
+
+def test_push_handle_of_a_vehicle_without_handles_is_a_parameter_error():
+    from castorlab.errors import ParameterError
+    from castorlab.report.data import push_handle
+
+    with pytest.raises(ParameterError, match="rollator: no \\[\\[handle\\]\\]"):
+        push_handle(Vehicle.preset("rollator").replace(handles=()))

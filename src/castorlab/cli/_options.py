@@ -153,6 +153,11 @@ def figure_bytes(figure, path, option: str, dpi: int) -> bytes:
     return buffer.getvalue()
 
 
+#: --help of --handle, the same rule for every command (castorlab.report.data.push_handle)
+HANDLE_HELP = ("push handle of the vehicle (default: side-bar, else the vehicle's handle farthest from the "
+               "center line, as castorlab report picks; 'castorlab presets show NAME' lists a preset's handles)")
+
+
 def add_vehicle_arguments(parser) -> None:
     """Add ``--vehicle``, ``--handle`` and ``--castor`` (the castor's index).
 
@@ -165,8 +170,8 @@ def add_vehicle_arguments(parser) -> None:
     group.add_argument("--vehicle", default="proof-of-concept-3-wheel", metavar="PRESET|FILE.toml",
                        help="vehicle preset or TOML file (default: proof-of-concept-3-wheel; "
                             "see 'castorlab presets --vehicles')")
-    group.add_argument("--handle", default="side-bar", metavar="NAME",
-                       help="push handle of the vehicle (default: side-bar)")
+    group.add_argument("--handle", metavar="NAME",
+                       help=HANDLE_HELP)
     group.add_argument("--castor", default="all", metavar="N|all|I,J",
                        help="castor(s) to design or override: an index, a list I,J or 'all' (default: all, every "
                             "castor at one cant, as the report does)")
@@ -374,7 +379,11 @@ def build_chair(args, units=None):
     """
     from castorlab.vehicle.cant_design import castor_indices
 
+    from castorlab.report.data import push_handle
+
     vehicle = load_vehicle(args)
     chosen = castor_index(args, vehicle)
+    if args.handle is None:   # before the chair options, which move the handle picked
+        args.handle = push_handle(vehicle)
     vehicle = apply_chair(args, vehicle, castor_indices(vehicle, chosen), units)
     return vehicle, vehicle.handle(args.handle), chosen

@@ -8,7 +8,7 @@ e.g. ``examples/data``).
 
 from __future__ import annotations
 
-from ._options import add_chair_arguments, load_vehicle
+from ._options import HANDLE_HELP, add_chair_arguments, load_vehicle
 
 #: s the report usually takes (7 s on an idle core, 20 s on a shared one), for the progress bar's estimate
 EXPECTED_SECONDS = 12.0
@@ -28,9 +28,7 @@ def add_arguments(parser) -> None:
                         help="castor preset or design file: the castor on the chair (default: the chair's own)")
     parser.add_argument("--vehicle", default="proof-of-concept-3-wheel", metavar="PRESET|FILE.toml",
                         help="vehicle preset or file (default proof-of-concept-3-wheel)")
-    parser.add_argument("--handle", metavar="NAME",
-                        help="side push handle (default: side-bar, else the vehicle's handle farthest from the center "
-                             "line)")
+    parser.add_argument("--handle", metavar="NAME", help=HANDLE_HELP)
     parser.add_argument("--data", metavar="DIR", help="dataset folder, or a folder of dataset folders")
     parser.add_argument("--out", "-o", default="castorlab-report", metavar="DIR",
                         help="output folder (default ./castorlab-report), written whole: built beside it and moved "

@@ -253,11 +253,21 @@ def push_handle(vehicle: Vehicle, handle: str | None = None) -> str:
     -------
     str
         The handle's name.
+
+    Raises
+    ------
+    ParameterError
+        If ``handle`` is not one of the vehicle's, or the vehicle has no handle.
     """
     if handle is not None:
         vehicle.handle(handle)            # refuses an unknown name, listing the vehicle's handles
         return handle
     names = [h.name for h in vehicle.handles]
+    if not names:
+        from ..errors import ParameterError
+
+        raise ParameterError(f"vehicle {vehicle.name or '(unnamed)'}: no [[handle]] to push it from; add one "
+                             "(name, x, y, z)")
     if "side-bar" in names:
         return "side-bar"
     return max(vehicle.handles, key=lambda h: float(np.max(np.abs(h.y)))).name
