@@ -43,7 +43,8 @@ def add_arguments(parser) -> None:
     add_vehicle_arguments(parser)
     group = parser.add_argument_group("what to design for")
     group.add_argument("--profile", metavar="FILE.toml|default",
-                       help="design for a use profile of maneuvers (default: straight motion only)")
+                       help="design for a use profile of maneuvers (default: straight motion only; with "
+                            "--population the built-in everyday profile, 'default')")
     group.add_argument("--rake", action="store_true", help="design cant and rake together (with --profile)")
     group.add_argument("--any-castor", action="store_true",
                        help="with --profile: try every castor and keep the best")

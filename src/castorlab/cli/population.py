@@ -22,13 +22,17 @@ def add_arguments(parser) -> None:
     """
     group = parser.add_argument_group("robust design over a population")
     group.add_argument("--population", metavar="FILE.toml",
-                       help="design one cant for a population of occupants, caregivers and floors")
+                       help="design one cant for a population of occupants, caregivers and floors, over the "
+                            "use profile --profile (default: the built-in everyday profile, 'default'; the "
+                            "output's '# profile:' line names it)")
     group.add_argument("--statistic", default=None, choices=("mean_square", "quantile"),
                        help="what to minimize over the population (default mean_square)")
-    group.add_argument("--quantile", default=None, help="with --statistic quantile: which one (default 0.9)")
-    group.add_argument("--threshold", default=None, help="free moment counted in the share above (default 1Nm)")
-    group.add_argument("--samples", default=None, help="sample size (default: the file's)")
-    group.add_argument("--seed", default=None, help="seed of the sample (default: the file's)")
+    group.add_argument("--quantile", default=None, metavar="Q",
+                       help="with --statistic quantile: which one, between 0 and 1 (default 0.9)")
+    group.add_argument("--threshold", default=None, metavar="MOMENT",
+                       help="profile free moment the share above counts (default 1Nm; e.g. 2Nm)")
+    group.add_argument("--samples", default=None, metavar="N", help="sample size, a count (default: the file's)")
+    group.add_argument("--seed", default=None, metavar="S", help="seed of the sample, an integer (default: the file's)")
 
 
 def _count(text, option):
@@ -74,7 +78,7 @@ def run(args, vehicle, handle, castor_index, bounds) -> int:
 
     from ._files import atomic_file, check_file_target, write_bytes
     from ._options import figure_bytes
-    from ._output import write_rows
+    from ._output import Quantity, write_rows
     from ._progress import Activity
 
     if getattr(args, "rake", False) or getattr(args, "any_castor", False):
@@ -103,10 +107,13 @@ def run(args, vehicle, handle, castor_index, bounds) -> int:
     columns = design.columns()
     rows = {"design": list(columns["design"]), "cant": columns["cant"], what: columns["value"],
             "share_above": columns["share_above"]}
+    kept = design.samples - design.undefined
+    why = "a wheel lifts off or a castor state is undefined in some maneuver of the profile"
     meta = {"vehicle": vehicle.name or args.vehicle, "handle": handle.name, "population": str(args.population),
-            "samples": str(design.samples), "seed": str(design.seed), "threshold": f"{design.threshold:g} N m",
-            "left_out": f"{design.undefined} samples (a wheel lifts off or a castor state is undefined)",
-            "surrogate_error": f"{design.surrogate_error:.3g} N m"}
+            "profile": args.profile or "default", "samples": design.samples, "seed": design.seed,
+            "threshold": Quantity(design.threshold, "N m", f"{design.threshold:g} N m"),
+            "left_out": Quantity(design.undefined, "", f"{design.undefined} of the {design.samples} samples ({why})"),
+            "surrogate_error": Quantity(design.surrogate_error, "N m", f"{design.surrogate_error:.3g} N m")}
     from castorlab.report.words import tilt_sentence
 
     robust, nominal, vertical = (float(v) for v in columns["share_above"][:3])
@@ -115,8 +122,9 @@ def run(args, vehicle, handle, castor_index, bounds) -> int:
             f"{design.threshold:g} N m of twist (RMS over the profile); with the nominal cant {100 * nominal:.1f} %, "
             f"with a vertical swivel axis {100 * vertical:.1f} %."]
     if design.undefined:
-        lead.append(f"{design.undefined} of {design.samples + design.undefined} samples are left out: in them a "
-                    "wheel lifts off or a castor state is undefined.")
+        lead.append(f"{design.undefined} of the {design.samples} sampled chairs ({100 * design.undefined / design.samples:.2g} %) "
+                    f"are left out, not replaced: in them {why}; the shares and the statistic count the other "
+                    f"{kept}.")
     if min(robust, nominal, vertical) > 0.95:
         lead.append(f"Nearly every chair needs more than {design.threshold:g} N m somewhere in the profile (its turns "
                     "need it at any cant): raise --threshold, or give a --profile without turns, to tell the cants "
@@ -129,8 +137,9 @@ def run(args, vehicle, handle, castor_index, bounds) -> int:
         table = check_file_target(chart.with_suffix(".csv"), "--chart (its CSV)")
         write_bytes(chart, figure_bytes(draw_population(data), chart, "--chart", 130), "--chart")
         with atomic_file(table, "--chart (its CSV)") as stream:
-            names = list(data.table)
-            stream.write(",".join(names) + "\n")
+            names = list(data.table)   # headers carry units, as every CSV of the CLI
+            units = {"free_moment": "N m"}
+            stream.write(",".join(f"{n} [{units.get(n, '1/(N m)')}]" for n in names) + "\n")
             for values in zip(*(np.asarray(data.table[n]) for n in names)):
                 stream.write(",".join(repr(float(v)) for v in values) + "\n")
         sys.stderr.write(f"wrote {chart} and {table}\n")
