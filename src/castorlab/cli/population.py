@@ -9,7 +9,7 @@ distribution figure and its CSV.
 
 from __future__ import annotations
 
-__all__ = ["add_arguments", "run"]
+__all__ = ["add_arguments", "add_statistic_arguments", "statistic_options", "run"]
 
 
 def add_arguments(parser) -> None:
@@ -25,14 +25,48 @@ def add_arguments(parser) -> None:
                        help="design one cant for a population of occupants, caregivers and floors, over the "
                             "use profile --profile (default: the built-in everyday profile, 'default'; the "
                             "output's '# profile:' line names it)")
+    add_statistic_arguments(group)
+    group.add_argument("--samples", default=None, metavar="N", help="sample size, a count (default: the file's)")
+    group.add_argument("--seed", default=None, metavar="S", help="seed of the sample, an integer (default: the file's)")
+
+
+def add_statistic_arguments(group) -> None:
+    """Add ``--statistic``, ``--quantile`` and ``--threshold`` (of ``design --population`` and ``report --population``).
+
+    Parameters
+    ----------
+    group : argparse._ArgumentGroup or argparse.ArgumentParser
+        Where to add them.
+    """
     group.add_argument("--statistic", default=None, choices=("mean_square", "quantile"),
                        help="what to minimize over the population (default mean_square)")
     group.add_argument("--quantile", default=None, metavar="Q",
                        help="with --statistic quantile: which one, between 0 and 1 (default 0.9)")
     group.add_argument("--threshold", default=None, metavar="MOMENT",
                        help="profile free moment the share above counts (default 1Nm; e.g. 2Nm)")
-    group.add_argument("--samples", default=None, metavar="N", help="sample size, a count (default: the file's)")
-    group.add_argument("--seed", default=None, metavar="S", help="seed of the sample, an integer (default: the file's)")
+
+
+def statistic_options(args) -> dict:
+    """The keywords of :func:`~castorlab.vehicle.population.robust_design` the statistic options give.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Parsed options of :func:`add_statistic_arguments`.
+
+    Returns
+    -------
+    dict
+        ``statistic``, ``quantile`` (dimensionless) and ``threshold`` (N m).
+    """
+    from castorlab.errors import ParameterError
+    from castorlab.units import parse_quantity
+
+    statistic = args.statistic or "mean_square"
+    if args.quantile is not None and statistic != "quantile":
+        raise ParameterError(f"--quantile {args.quantile} goes with --statistic quantile (the statistic is {statistic})")
+    return {"statistic": statistic, "quantile": parse_quantity(args.quantile or "0.9", "dimensionless", "--quantile"),
+            "threshold": parse_quantity(args.threshold or "1Nm", "moment", "--threshold")}
 
 
 def _count(text, option):
@@ -72,7 +106,6 @@ def run(args, vehicle, handle, castor_index, bounds) -> int:
     import numpy as np
 
     from castorlab.errors import ParameterError
-    from castorlab.units import parse_quantity
     from castorlab.vehicle.population import read_population, robust_design
     from castorlab.vehicle.steady import DEFAULT_PROFILE, read_profile
 
@@ -85,11 +118,7 @@ def run(args, vehicle, handle, castor_index, bounds) -> int:
         raise ParameterError("--population designs one cant for the chosen castors: drop --rake and --any-castor")
     population = read_population(args.population)
     profile = DEFAULT_PROFILE if args.profile in (None, "default") else read_profile(args.profile)
-    statistic = args.statistic or "mean_square"
-    if args.quantile is not None and statistic != "quantile":
-        raise ParameterError(f"--quantile {args.quantile} goes with --statistic quantile (the statistic is {statistic})")
-    quantile = parse_quantity(args.quantile or "0.9", "dimensionless", "--quantile")
-    threshold = parse_quantity(args.threshold or "1Nm", "moment", "--threshold")
+    options = statistic_options(args)
     chart = None
     if args.chart is not None:
         chart = check_file_target(args.chart, "--chart")
@@ -100,7 +129,7 @@ def run(args, vehicle, handle, castor_index, bounds) -> int:
     expected = 0.5 + 4.4e-5 * (samples if samples is not None else population.samples)
     with Activity("castorlab design --population: solving the sample", expected=expected):
         design = robust_design(vehicle, population, profile, handle=handle, castor_index=castor_index,
-                               statistic=statistic, quantile=quantile, threshold=threshold, bounds=bounds,
+                               **options, bounds=bounds,
                                samples=samples, seed=_count(args.seed, "--seed"))
     unit = "(N m)^2" if design.statistic == "mean_square" else "N m"
     what = "mean_square" if design.statistic == "mean_square" else f"quantile_{design.quantile:g}"

@@ -41,6 +41,9 @@ def add_arguments(parser) -> None:
     parser.add_argument("--population", metavar="FILE.toml",
                         help="add the robust design for this population of occupants, caregivers and floors "
                              "(examples/population.toml)")
+    from .population import add_statistic_arguments
+
+    add_statistic_arguments(parser.add_argument_group("with --population: the robust design's statistic"))
     add_chair_arguments(parser, castor="every castor of the vehicle (and of --castor)")
 
 
@@ -62,6 +65,7 @@ def run(args) -> int:
 
     from pathlib import Path
 
+    from castorlab.errors import ParameterError
     from castorlab.report.document import report_data, write_report
 
     from ._files import OutputFolder
@@ -69,10 +73,16 @@ def run(args) -> int:
 
     started = time.perf_counter()
     castor, vehicle = _castor_and_vehicle(args)
-    population = None
+    from .population import statistic_options
+
+    population, options = None, None
+    for flag in ("statistic", "quantile", "threshold"):
+        if args.population is None and getattr(args, flag) is not None:
+            raise ParameterError(f"--{flag} goes with --population FILE; without it the option would be ignored")
     if args.population is not None:
         from castorlab.vehicle.population import read_population
 
+        options = statistic_options(args)
         population = read_population(args.population)
     if args.data is not None:
         _one_dataset_of_each_kind(args.data)
@@ -82,7 +92,7 @@ def run(args) -> int:
             activity.say(f"[{time.perf_counter() - started:5.1f} s] {message}")
 
         data = report_data(castor, vehicle, args.data, handle=args.handle, say=say, startup=args.startup,
-                           population=population)
+                           population=population, population_options=options)
         with folder as temporary:
             written = write_report(data, temporary, say=say)
         path = Path(args.out) / written.name

@@ -21,7 +21,7 @@ from ..castor.design import Castor
 from ..errors import DataError
 from ..vehicle.model import Vehicle
 
-__all__ = ["REPORT_CANTS", "DEFAULT_ROLLING_RESISTANCE", "SWIVEL_DEGREES", "PARTS", "REFERENCE_CASTOR",
+__all__ = ["REPORT_CANTS", "POPULATION_OPTIONS", "DEFAULT_ROLLING_RESISTANCE", "SWIVEL_DEGREES", "PARTS", "REFERENCE_CASTOR",
            "SummaryRow", "ReportContext", "FigureData", "MeasuredPoints", "report_context", "find_datasets", "push_handle"]
 
 #: rad: the cants of the published experiments, swept in the castor figures
@@ -33,6 +33,8 @@ SWIVEL_DEGREES = np.linspace(-180, 180, 361)
 #: the parts of the summary, in the order of the page: the design of this chair, what measured data
 #: show, and the checks of the model against the paper and itself
 PARTS = ("design", "data", "check")
+#: keywords of robust_design a report's population figure takes (ReportContext.population_options)
+POPULATION_OPTIONS = ("statistic", "quantile", "threshold")
 #: the castor of the published experiments; the published numbers apply where its geometry is in use
 REFERENCE_CASTOR = "reference-treadmill"
 
@@ -143,6 +145,10 @@ class ReportContext:
         Add the start-up figures (a start-up-aware design of rake and bank; a few seconds).
     population : castorlab.vehicle.population.Population, optional
         Add the robust-design figure for this population (default None: no such figure).
+    population_options : mapping, optional
+        Keywords of :func:`~castorlab.vehicle.population.robust_design` for that figure:
+        ``statistic``, ``quantile`` (dimensionless) and ``threshold`` (N m, the free moment the
+        shares count); default none: its defaults (mean square, 1 N m).
 
     Attributes
     ----------
@@ -167,8 +173,20 @@ class ReportContext:
     prepared: dict = field(default_factory=dict, repr=False)
     startup: bool = False
     population: object = None
+    population_options: Mapping = field(default_factory=dict)
 
     def __post_init__(self):
+        unknown = sorted(set(self.population_options) - set(POPULATION_OPTIONS))
+        if unknown:
+            from ..errors import ParameterError
+
+            raise ParameterError(f"population_options: unknown key(s) {', '.join(unknown)}; allowed: "
+                                 f"{', '.join(POPULATION_OPTIONS)}")
+        if self.population_options and self.population is None:
+            from ..errors import ParameterError
+
+            raise ParameterError("population_options go with a population; without it they would be ignored")
+        object.__setattr__(self, "population_options", dict(self.population_options))
         if not isinstance(self.vehicle, Vehicle):
             raise DataError(f"vehicle: expected a Vehicle, got {type(self.vehicle).__name__}")
         if self.castor is None:
@@ -274,7 +292,7 @@ def push_handle(vehicle: Vehicle, handle: str | None = None) -> str:
 
 
 def report_context(castor: Castor, vehicle: Vehicle, data=None, *, handle: str | None = None,
-                   say=None, startup: bool = False, population=None) -> ReportContext:
+                   say=None, startup: bool = False, population=None, population_options=None) -> ReportContext:
     """Read and analyze the datasets, if any, and gather what the figures need.
 
     Parameters
@@ -293,6 +311,9 @@ def report_context(castor: Castor, vehicle: Vehicle, data=None, *, handle: str |
         Add the start-up figures (default False).
     population : castorlab.vehicle.population.Population, optional
         Add the robust-design figure for this population (default None).
+    population_options : mapping, optional
+        ``statistic``, ``quantile`` and ``threshold`` (N m) of that figure's robust design (see
+        :class:`ReportContext`).
 
     Returns
     -------
@@ -313,5 +334,6 @@ def report_context(castor: Castor, vehicle: Vehicle, data=None, *, handle: str |
             else:
                 wheelchair = analyze(dataset)
     return ReportContext(castor=castor, vehicle=vehicle, handle=handle, rig=rig, wheelchair=wheelchair,
-                         startup=bool(startup), population=population)
+                         startup=bool(startup), population=population,
+                         population_options=dict(population_options or {}))
 

@@ -99,7 +99,7 @@ def compute_report(context: ReportContext, *, sections=SECTIONS, say=None, worke
 
 
 def report_data(castor, vehicle: Vehicle, data=None, *, handle: str | None = None, say=None,
-                workers=None, startup: bool = False, population=None) -> ReportData:
+                workers=None, startup: bool = False, population=None, population_options=None) -> ReportData:
     """Compute the report's figures' data and summary from the API.
 
     Parameters
@@ -121,13 +121,17 @@ def report_data(castor, vehicle: Vehicle, data=None, *, handle: str | None = Non
         Add the start-up figures (a start-up-aware design of rake and bank; default False).
     population : castorlab.vehicle.population.Population, optional
         Add the robust-design figure for this population (default None).
+    population_options : mapping, optional
+        ``statistic``, ``quantile`` and ``threshold`` (N m) of that figure's robust design
+        (:class:`~castorlab.report.data.ReportContext`).
 
     Returns
     -------
     ReportData
         The figures' data and the summary rows.
     """
-    context = report_context(castor, vehicle, data, handle=handle, say=say, startup=startup, population=population)
+    context = report_context(castor, vehicle, data, handle=handle, say=say, startup=startup, population=population,
+                             population_options=population_options)
     return compute_report(context, say=say, workers=default_workers() if workers is None else workers)
 
 

@@ -110,7 +110,8 @@ def draw_population(data: FigureData):
 def _compute(context) -> FigureData:
     from ..vehicle.population import robust_design
 
-    return population_data(robust_design(context.vehicle, getattr(context, "population"), handle=context.handle))
+    return population_data(robust_design(context.vehicle, getattr(context, "population"), handle=context.handle,
+                                         **getattr(context, "population_options", {})))
 
 
 def _applies(context) -> bool:
