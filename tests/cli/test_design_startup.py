@@ -16,9 +16,10 @@ def test_design_startup_json(cli):
     assert "move the rest position from -90 deg to" in meta["answer"]
     assert meta["binding"] == "max_height_change"
     assert "simulated start-ups" in meta["design_time"]
-    assert abs(float(meta["straight_free_moment"].split()[0])) < 1e-9
+    # the straight free moment is designed to zero: its 1e-15 N m of rounding shows as 0, as in design
+    assert meta["straight_free_moment"] == "0 N m"
     states = data["states"]
-    assert states[0]["case"] == "straight" and abs(states[0]["designed"]) < 1e-9
+    assert states[0]["case"] == "straight" and states[0]["designed"] == 0.0 and states[0]["cant_only"] == 0.0
     swing = states[-1]
     assert swing["quantity"] == "heading_excursion" and swing["unit"] == "rad"
     assert swing["designed"] < 0.6 * swing["cant_only"]

@@ -103,7 +103,8 @@ def run(args) -> int:
     rows = {"case": [], "weight": [], "quantity": [], "unit": [], "designed": [], "cant_only": []}
 
     def add(case, weight, quantity, unit, designed, cant_only):
-        finite = [v if math.isfinite(v) else math.nan for v in (designed, cant_only)]
+        # rounding noise below the model's precision shows as 0, as in design and simulate
+        finite = [_noiseless(v) if math.isfinite(v) else math.nan for v in (designed, cant_only)]
         for key, value in zip(rows, (case, weight, quantity, unit, *finite)):
             rows[key].append(value)
 
@@ -116,7 +117,7 @@ def run(args) -> int:
     meta = {"vehicle": vehicle.name or args.vehicle, "handle": handle.name, "castor": str(index),
             "cant": f"{design.cant:.6g} rad (cant only: {base['cant']:.6g} rad)",
             "rake": f"{design.rake:.6g} rad", "bank": f"{design.bank:.6g} rad", "trail": f"{design.trail:.6g} m",
-            "straight_free_moment": f"{design.straight_free_moment:.3g} N m",
+            "straight_free_moment": f"{_noiseless(design.straight_free_moment):.3g} N m",
             "neutral_swivel": f"{design.neutral_swivel:.4g} rad ({math.degrees(design.neutral_swivel):.1f} deg; "
                               f"cant only: {math.degrees(base['neutral_swivel']):.1f} deg)",
             "height_change": f"{design.height_change:.4g} m (cant only: {base['height_change']:.4g} m)",
@@ -127,3 +128,10 @@ def run(args) -> int:
             design.explanation]
     write_rows(args.out, args.format, rows, {"weight": "1", "designed": "SI", "cant_only": "SI"}, meta, lead=lead)
     return 0
+
+
+def _noiseless(value: float) -> float:
+    """``value`` with rounding noise below the model's precision (:data:`~castorlab.cli._units.NOISE`) as 0."""
+    from ._units import NOISE
+
+    return 0.0 if abs(value) < NOISE else float(value)
