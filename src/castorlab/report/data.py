@@ -59,6 +59,11 @@ class SummaryRow:
         ``unit``; NaN (default) where there is none.
     part : str, optional
         Which part of the summary the row is in, one of :data:`PARTS` (default ``'check'``).
+    floor : float, optional
+        In ``unit``: a nonzero magnitude below it shows on the page as ``< floor`` (e.g. the tail of
+        a decaying transient, real but too small to be worth its digits); ``summary.csv`` keeps the
+        value. Default 0: every value shows (magnitudes below 1e-9 show as 0, see
+        :func:`~castorlab.report.html.value_text`).
     """
 
     quantity: str
@@ -67,6 +72,7 @@ class SummaryRow:
     how: str
     vertical: float = float("nan")
     part: str = "check"
+    floor: float = 0.0
 
     def __post_init__(self):
         object.__setattr__(self, "value", float(self.value))

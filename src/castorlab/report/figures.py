@@ -554,6 +554,9 @@ FREE_MOMENT_VS_TURN_RADIUS = FigureSpec(
 
 
 # ---------------------------------------------------------------------- figure 6
+#: N m: the RMS free moment of a held heading below this shows as "< 1e-06 N m" (a transient's tail)
+HELD_FLOOR = 1e-6
+
 def _trajectories(context: ReportContext) -> RunsData:
     chair, handle = context.chair, context.handle
     vertical_eig, canted_eig = (largest_eigenvalue_real_part(vehicle, handle)
@@ -566,8 +569,12 @@ def _trajectories(context: ReportContext) -> RunsData:
     rows += [SummaryRow(f"heading change in {DURATION:g} s of constant side push, no correction",
                         canted_free.heading[-1], "rad", "simulate, started at speed with the castors trailing",
                         vertical_free.heading[-1], "design"),
+             # at the designed cant this is the tail of the start-up swing (about 1e-7 N m on the default chair,
+             # decaying some 100-fold every 5 s; 100 times tighter integrator tolerances leave it as it is, so
+             # it is no rounding): real, far below anything a caregiver feels, shown as "< 1e-06 N m"
              SummaryRow("RMS free moment after 20 s, caregiver holds the heading", rms_free_moment(canted_held, 20.0),
-                        "N m", "simulate from rest, PD heading hold", rms_free_moment(vertical_held, 20.0), "design")]
+                        "N m", "simulate from rest, PD heading hold (below 1e-6 N m: what is left of the start-up "
+                        "swing, still decaying)", rms_free_moment(vertical_held, 20.0), "design", floor=HELD_FLOOR)]
     table = {"time": vertical_free.time}
     for index, run in enumerate(runs.values()):
         for key in ("x", "y", "heading", "free_moment"):

@@ -27,7 +27,7 @@ PART_TITLES = {"design": "What the designed cant does on this chair",
                "check": "Checks of the model (the paper's numbers first)"}
 
 
-def value_text(value: float, unit: str) -> str:
+def value_text(value: float, unit: str, floor: float = 0.0) -> str:
     """A summary value in the designer's units: angles in deg and rad, lengths below 1 m in mm.
 
     Parameters
@@ -36,18 +36,24 @@ def value_text(value: float, unit: str) -> str:
         The value in SI units (``unit``).
     unit : str
         Its unit, as in :class:`~castorlab.report.data.SummaryRow`.
+    floor : float, optional
+        In ``unit``: a nonzero magnitude below it shows as ``"< floor"`` (the row's
+        :attr:`~castorlab.report.data.SummaryRow.floor`; default 0, none).
 
     Returns
     -------
     str
-        E.g. ``"5.14 deg (0.0898 rad)"``, ``"9.98 mm"``, ``"4.56 N"``, ``"n/a"`` for NaN; a
-        magnitude below 1e-9 (numerical noise far below the model's precision) shows as 0.
+        E.g. ``"5.14 deg (0.0898 rad)"``, ``"9.98 mm"``, ``"4.56 N"``, ``"n/a"`` for NaN,
+        ``"< 1e-06 N m"`` below a floor of 1e-6; a magnitude below 1e-9 (numerical noise far below
+        the model's precision) shows as 0.
     """
     value = float(value)
     if not math.isfinite(value):
         return "n/a"
     if unit != NO_UNIT and abs(value) < ANGLE_NOISE:
         value = 0.0
+    if 0.0 < abs(value) < floor:
+        return f"< {value_text(floor, unit)}"
     if unit == "rad":
         return angle_text(value)
     if unit == "m" and abs(value) < 1.0:
@@ -121,10 +127,10 @@ def _castor_text(castor) -> str:
 
 
 def _row(row) -> str:
-    vertical = (f"<td class='num vertical' data-vertical='{row.vertical!r}'>{html.escape(value_text(row.vertical, row.unit))}</td>"
+    vertical = (f"<td class='num vertical' data-vertical='{row.vertical!r}'>{html.escape(value_text(row.vertical, row.unit, row.floor))}</td>"
                 if math.isfinite(row.vertical) else "<td class='num vertical'></td>")
     return (f"<tr><td>{html.escape(row.quantity)}</td><td class='num' data-value='{row.value!r}' "
-            f"data-unit='{html.escape(row.unit, quote=True)}'>{html.escape(value_text(row.value, row.unit))}</td>"
+            f"data-unit='{html.escape(row.unit, quote=True)}'>{html.escape(value_text(row.value, row.unit, row.floor))}</td>"
             f"{vertical}<td class='how'>{html.escape(row.how)}</td></tr>")
 
 
