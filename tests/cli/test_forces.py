@@ -140,3 +140,16 @@ def test_large_sweep_streams_in_chunks_with_progress(run, tmp_path):
     lines = (tmp_path / "big.csv").read_text().splitlines()
     assert len(lines) == 1 + 3 * 360001
     assert "castorlab forces:" in result.stderr and "100%" in result.stderr
+
+
+def test_a_range_prints_clean_values(cli):
+    """0:0.2:0.05 is 0, 0.05, 0.1, 0.15, 0.2 in the CSV, not 0.15000000000000002 (start + 3 * step)."""
+    status, out, err = cli("forces", "--cant", "0:0.2:0.05", "--swivel", "0", "--format", "csv")
+    assert status == 0, err
+    cants = [line.split(",")[0] for line in out.splitlines()[1:]]
+    assert cants == ["0.0", "0.05", "0.1", "0.15", "0.2"]
+    status, out, err = cli("forces", "--normal-force", "10:70:20", "--format", "csv")
+    assert status == 0, err
+    header = out.splitlines()[0].split(",")
+    column = header.index("normal_force [N]")
+    assert [line.split(",")[column] for line in out.splitlines()[1:]] == ["10.0", "30.0", "50.0", "70.0"]

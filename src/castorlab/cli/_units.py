@@ -137,6 +137,8 @@ class Units:
         from castorlab.units import KINDS, parse_quantity, parse_values, si_unit, typed_unit
 
         value = (parse or (parse_values if sweep else parse_quantity))(text, kind, option)
+        if sweep and isinstance(text, str) and ":" in text and np.size(value):
+            value = _clean_range(value, KINDS.get(kind, {}).get(typed_unit(text, kind), 1.0))
         if text is None or (default is not None and str(text) == str(default)):
             return value
         unit = typed_unit(text, kind)
@@ -265,3 +267,17 @@ class Units:
         array = np.where(np.abs(array) < NOISE, 0.0, array)
         shown = from_si(array, unit, kind) if kind in KINDS else array
         return Quantity(shown.tolist() if np.ndim(shown) else float(shown), unit)
+
+
+def _clean_range(values, factor: float = 1.0):
+    """A range's values (SI) rounded at 12 significant digits of its largest, in the typed unit (SI per
+    typed unit ``factor``): ``start + i * step`` accumulates binary rounding (0.05 * 3 is
+    0.15000000000000002), which the CSV's exact numbers would show."""
+    import numpy as np
+
+    typed = np.asarray(values, dtype=float) / factor
+    largest = float(np.max(np.abs(typed)))
+    if largest == 0.0 or not math.isfinite(largest):
+        return np.asarray(values, dtype=float)
+    rounded = np.round(typed, 12 - math.floor(math.log10(largest)))
+    return rounded if factor == 1.0 else rounded * factor
