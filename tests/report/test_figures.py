@@ -491,3 +491,14 @@ def test_the_shimmy_damping_shortcut_is_required_damping():
     castor = CASTOR.replace(cant=context.chair.designed_cant)
     assert row == float(required_damping(castor, tire=Tire.preset("solid-castor"), speeds=SHIMMY_SPEEDS,
                                          **SHIMMY_CASE)) == 0.0
+
+
+def test_draw_castor_title_gives_angles_in_deg_and_rad():
+    """castorlab draw --cant 0.2 titled "cant 11.5 deg": a cant typed in rad is now found as typed."""
+    pytest.importorskip("matplotlib")
+    from castorlab.castor.design import Castor
+    from castorlab.report.plots import draw_castor
+
+    figure = draw_castor(Castor.preset("reference-treadmill").replace(cant=0.2), 0.5)
+    title = figure.axes[0].get_title()
+    assert "cant 11.5 deg (0.2 rad)" in title and "swivel 28.6 deg (0.5 rad)" in title

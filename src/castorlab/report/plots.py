@@ -136,6 +136,8 @@ def draw_castor(castor: Castor, swivel: float = 0.0, *, normal_force: float = 60
 
 
 def _draw_castor(castor, swivel, normal_force, rolling_resistance, figure):
+    from .words import angle_text
+
     Figure = require_matplotlib()
     from matplotlib.lines import Line2D
     from matplotlib.ticker import MaxNLocator
@@ -199,8 +201,9 @@ def _draw_castor(castor, swivel, normal_force, rolling_resistance, figure):
     lateral = float(loads.lateral_force)
     lateral = 0.0 if abs(lateral) < 1e-9 * max(normal_force, 1.0) else lateral   # below the model's precision
     ax.set_title(
-        f"{name}: cant {np.degrees(castor.cant):.1f} deg, rake {np.degrees(castor.rake):.1f} deg, "
-        f"swivel {np.degrees(swivel):.1f} deg\n"
+        # deg and rad, as the report writes angles: a cant typed in rad is found as typed
+        f"{name}: cant {angle_text(float(castor.cant))}, rake {angle_text(float(castor.rake))}, "
+        f"swivel {angle_text(float(swivel))}\n"
         f"F_n {normal_force:.4g} N, f_r {rolling_resistance:.3g}: F_t = {lateral:.4g} N "
         f"(along t), camber {np.degrees(float(loads.camber)):.2f} deg, D {1000 * float(kin.height):.1f} mm high",
         fontsize=10)
