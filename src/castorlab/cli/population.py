@@ -9,7 +9,7 @@ distribution figure and its CSV.
 
 from __future__ import annotations
 
-__all__ = ["add_arguments", "run"]
+__all__ = ["add_arguments", "add_statistic_arguments", "statistic_options", "run"]
 
 
 def add_arguments(parser) -> None:
@@ -22,13 +22,51 @@ def add_arguments(parser) -> None:
     """
     group = parser.add_argument_group("robust design over a population")
     group.add_argument("--population", metavar="FILE.toml",
-                       help="design one cant for a population of occupants, caregivers and floors")
+                       help="design one cant for a population of occupants, caregivers and floors, over the "
+                            "use profile --profile (default: the built-in everyday profile, 'default'; the "
+                            "output's '# profile:' line names it)")
+    add_statistic_arguments(group)
+    group.add_argument("--samples", default=None, metavar="N", help="sample size, a count (default: the file's)")
+    group.add_argument("--seed", default=None, metavar="S", help="seed of the sample, an integer (default: the file's)")
+
+
+def add_statistic_arguments(group) -> None:
+    """Add ``--statistic``, ``--quantile`` and ``--threshold`` (of ``design --population`` and ``report --population``).
+
+    Parameters
+    ----------
+    group : argparse._ArgumentGroup or argparse.ArgumentParser
+        Where to add them.
+    """
     group.add_argument("--statistic", default=None, choices=("mean_square", "quantile"),
                        help="what to minimize over the population (default mean_square)")
-    group.add_argument("--quantile", default=None, help="with --statistic quantile: which one (default 0.9)")
-    group.add_argument("--threshold", default=None, help="free moment counted in the share above (default 1Nm)")
-    group.add_argument("--samples", default=None, help="sample size (default: the file's)")
-    group.add_argument("--seed", default=None, help="seed of the sample (default: the file's)")
+    group.add_argument("--quantile", default=None, metavar="Q",
+                       help="with --statistic quantile: which one, between 0 and 1 (default 0.9)")
+    group.add_argument("--threshold", default=None, metavar="MOMENT",
+                       help="profile free moment the share above counts (default 1Nm; e.g. 2Nm)")
+
+
+def statistic_options(args) -> dict:
+    """The keywords of :func:`~castorlab.vehicle.population.robust_design` the statistic options give.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Parsed options of :func:`add_statistic_arguments`.
+
+    Returns
+    -------
+    dict
+        ``statistic``, ``quantile`` (dimensionless) and ``threshold`` (N m).
+    """
+    from castorlab.errors import ParameterError
+    from castorlab.units import parse_quantity
+
+    statistic = args.statistic or "mean_square"
+    if args.quantile is not None and statistic != "quantile":
+        raise ParameterError(f"--quantile {args.quantile} goes with --statistic quantile (the statistic is {statistic})")
+    return {"statistic": statistic, "quantile": parse_quantity(args.quantile or "0.9", "dimensionless", "--quantile"),
+            "threshold": parse_quantity(args.threshold or "1Nm", "moment", "--threshold")}
 
 
 def _count(text, option):
@@ -68,24 +106,19 @@ def run(args, vehicle, handle, castor_index, bounds) -> int:
     import numpy as np
 
     from castorlab.errors import ParameterError
-    from castorlab.units import parse_quantity
     from castorlab.vehicle.population import read_population, robust_design
     from castorlab.vehicle.steady import DEFAULT_PROFILE, read_profile
 
     from ._files import atomic_file, check_file_target, write_bytes
     from ._options import figure_bytes
-    from ._output import write_rows
+    from ._output import Quantity, write_rows
     from ._progress import Activity
 
     if getattr(args, "rake", False) or getattr(args, "any_castor", False):
         raise ParameterError("--population designs one cant for the chosen castors: drop --rake and --any-castor")
     population = read_population(args.population)
     profile = DEFAULT_PROFILE if args.profile in (None, "default") else read_profile(args.profile)
-    statistic = args.statistic or "mean_square"
-    if args.quantile is not None and statistic != "quantile":
-        raise ParameterError(f"--quantile {args.quantile} goes with --statistic quantile (the statistic is {statistic})")
-    quantile = parse_quantity(args.quantile or "0.9", "dimensionless", "--quantile")
-    threshold = parse_quantity(args.threshold or "1Nm", "moment", "--threshold")
+    options = statistic_options(args)
     chart = None
     if args.chart is not None:
         chart = check_file_target(args.chart, "--chart")
@@ -96,17 +129,20 @@ def run(args, vehicle, handle, castor_index, bounds) -> int:
     expected = 0.5 + 4.4e-5 * (samples if samples is not None else population.samples)
     with Activity("castorlab design --population: solving the sample", expected=expected):
         design = robust_design(vehicle, population, profile, handle=handle, castor_index=castor_index,
-                               statistic=statistic, quantile=quantile, threshold=threshold, bounds=bounds,
+                               **options, bounds=bounds,
                                samples=samples, seed=_count(args.seed, "--seed"))
     unit = "(N m)^2" if design.statistic == "mean_square" else "N m"
     what = "mean_square" if design.statistic == "mean_square" else f"quantile_{design.quantile:g}"
     columns = design.columns()
     rows = {"design": list(columns["design"]), "cant": columns["cant"], what: columns["value"],
             "share_above": columns["share_above"]}
+    kept = design.samples - design.undefined
+    why = "a wheel lifts off or a castor state is undefined in some maneuver of the profile"
     meta = {"vehicle": vehicle.name or args.vehicle, "handle": handle.name, "population": str(args.population),
-            "samples": str(design.samples), "seed": str(design.seed), "threshold": f"{design.threshold:g} N m",
-            "left_out": f"{design.undefined} samples (a wheel lifts off or a castor state is undefined)",
-            "surrogate_error": f"{design.surrogate_error:.3g} N m"}
+            "profile": args.profile or "default", "samples": design.samples, "seed": design.seed,
+            "threshold": Quantity(design.threshold, "N m", f"{design.threshold:g} N m"),
+            "left_out": Quantity(design.undefined, "", f"{design.undefined} of the {design.samples} samples ({why})"),
+            "surrogate_error": Quantity(design.surrogate_error, "N m", f"{design.surrogate_error:.3g} N m")}
     from castorlab.report.words import tilt_sentence
 
     robust, nominal, vertical = (float(v) for v in columns["share_above"][:3])
@@ -115,8 +151,9 @@ def run(args, vehicle, handle, castor_index, bounds) -> int:
             f"{design.threshold:g} N m of twist (RMS over the profile); with the nominal cant {100 * nominal:.1f} %, "
             f"with a vertical swivel axis {100 * vertical:.1f} %."]
     if design.undefined:
-        lead.append(f"{design.undefined} of {design.samples + design.undefined} samples are left out: in them a "
-                    "wheel lifts off or a castor state is undefined.")
+        lead.append(f"{design.undefined} of the {design.samples} sampled chairs ({100 * design.undefined / design.samples:.2g} %) "
+                    f"are left out, not replaced: in them {why}; the shares and the statistic count the other "
+                    f"{kept}.")
     if min(robust, nominal, vertical) > 0.95:
         lead.append(f"Nearly every chair needs more than {design.threshold:g} N m somewhere in the profile (its turns "
                     "need it at any cant): raise --threshold, or give a --profile without turns, to tell the cants "
@@ -129,8 +166,9 @@ def run(args, vehicle, handle, castor_index, bounds) -> int:
         table = check_file_target(chart.with_suffix(".csv"), "--chart (its CSV)")
         write_bytes(chart, figure_bytes(draw_population(data), chart, "--chart", 130), "--chart")
         with atomic_file(table, "--chart (its CSV)") as stream:
-            names = list(data.table)
-            stream.write(",".join(names) + "\n")
+            names = list(data.table)   # headers carry units, as every CSV of the CLI
+            units = {"free_moment": "N m"}
+            stream.write(",".join(f"{n} [{units.get(n, '1/(N m)')}]" for n in names) + "\n")
             for values in zip(*(np.asarray(data.table[n]) for n in names)):
                 stream.write(",".join(repr(float(v)) for v in values) + "\n")
         sys.stderr.write(f"wrote {chart} and {table}\n")

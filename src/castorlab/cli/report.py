@@ -8,7 +8,7 @@ e.g. ``examples/data``).
 
 from __future__ import annotations
 
-from ._options import add_chair_arguments, load_vehicle
+from ._options import HANDLE_HELP, add_chair_arguments, load_vehicle
 
 #: s the report usually takes (7 s on an idle core, 20 s on a shared one), for the progress bar's estimate
 EXPECTED_SECONDS = 12.0
@@ -28,9 +28,7 @@ def add_arguments(parser) -> None:
                         help="castor preset or design file: the castor on the chair (default: the chair's own)")
     parser.add_argument("--vehicle", default="proof-of-concept-3-wheel", metavar="PRESET|FILE.toml",
                         help="vehicle preset or file (default proof-of-concept-3-wheel)")
-    parser.add_argument("--handle", metavar="NAME",
-                        help="side push handle (default: side-bar, else the vehicle's handle farthest from the center "
-                             "line)")
+    parser.add_argument("--handle", metavar="NAME", help=HANDLE_HELP)
     parser.add_argument("--data", metavar="DIR", help="dataset folder, or a folder of dataset folders")
     parser.add_argument("--out", "-o", default="castorlab-report", metavar="DIR",
                         help="output folder (default ./castorlab-report), written whole: built beside it and moved "
@@ -43,6 +41,9 @@ def add_arguments(parser) -> None:
     parser.add_argument("--population", metavar="FILE.toml",
                         help="add the robust design for this population of occupants, caregivers and floors "
                              "(examples/population.toml)")
+    from .population import add_statistic_arguments
+
+    add_statistic_arguments(parser.add_argument_group("with --population: the robust design's statistic"))
     add_chair_arguments(parser, castor="every castor of the vehicle (and of --castor)")
 
 
@@ -64,6 +65,7 @@ def run(args) -> int:
 
     from pathlib import Path
 
+    from castorlab.errors import ParameterError
     from castorlab.report.document import report_data, write_report
 
     from ._files import OutputFolder
@@ -71,10 +73,16 @@ def run(args) -> int:
 
     started = time.perf_counter()
     castor, vehicle = _castor_and_vehicle(args)
-    population = None
+    from .population import statistic_options
+
+    population, options = None, None
+    for flag in ("statistic", "quantile", "threshold"):
+        if args.population is None and getattr(args, flag) is not None:
+            raise ParameterError(f"--{flag} goes with --population FILE; without it the option would be ignored")
     if args.population is not None:
         from castorlab.vehicle.population import read_population
 
+        options = statistic_options(args)
         population = read_population(args.population)
     if args.data is not None:
         _one_dataset_of_each_kind(args.data)
@@ -84,7 +92,7 @@ def run(args) -> int:
             activity.say(f"[{time.perf_counter() - started:5.1f} s] {message}")
 
         data = report_data(castor, vehicle, args.data, handle=args.handle, say=say, startup=args.startup,
-                           population=population)
+                           population=population, population_options=options)
         with folder as temporary:
             written = write_report(data, temporary, say=say)
         path = Path(args.out) / written.name
