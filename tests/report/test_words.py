@@ -107,3 +107,12 @@ def test_held_heading_row_shows_below_the_floor_not_its_digits():
     assert 0 < row.value < 1e-6 and row.vertical > 1.0
     cell = _row(row)
     assert "&lt; 1e-06 N m" in cell and "e-08 N m" not in cell and f"data-value='{row.value!r}'" in cell
+
+
+def test_a_handle_named_after_its_side_is_not_said_twice():
+    from castorlab.report.words import tilt_sentence
+
+    sentence = tilt_sentence(0.05, handle_y=0.25, handle_name="rear-left")
+    assert "the left rear handle" in sentence and "left rear left" not in sentence
+    assert "the left handle" in tilt_sentence(-0.05, handle_y=0.25, handle_name="left")
+    assert "the right side bar" in tilt_sentence(0.05, handle_y=-0.4, handle_name="side-bar")

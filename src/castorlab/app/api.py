@@ -389,8 +389,8 @@ def chair_from_query(query: dict) -> tuple:
     Parameters
     ----------
     query : dict of str to str
-        :func:`vehicle_from_query`'s keys, ``handle`` (the handle's name, default ``side-bar`` if the
-        vehicle has one), ``handle_side`` (``left`` or ``right``), and the values of
+        :func:`vehicle_from_query`'s keys, ``handle`` (the handle's name; default as the report picks:
+        the side bar, else the side-most handle), ``handle_side`` (``left`` or ``right``), and the values of
         :data:`CHAIR_INPUTS` (m, kg), each defaulting to the vehicle's.
 
     Returns
@@ -408,8 +408,9 @@ def chair_from_query(query: dict) -> tuple:
     names = [h.name for h in vehicle.handles]
     if not names:
         raise ParameterError("the vehicle has no [[handle]]; add one to push it from")
-    default = "side-bar" if "side-bar" in names else names[0]
-    base = vehicle.handle(str(query.get("handle") or default))
+    from ..report.data import push_handle
+
+    base = vehicle.handle(str(query.get("handle") or push_handle(vehicle, None)))   # the CLI's and the report's rule
     side = str(query.get("handle_side") or ("left" if float(base.y) > 0 else "right"))
     if side not in ("left", "right"):
         raise ParameterError(f"handle_side = {side!r}: use 'left' or 'right'")

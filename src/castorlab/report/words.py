@@ -145,6 +145,9 @@ def tilt_sentence(cant, rake=0.0, *, handle_y=None, handle_name=None, castors: i
         if handle_y is not None:
             side = side_of(handle_y)
             label = f" {handle_name.replace('-', ' ')}" if handle_name else " handle"
+            words = handle_name.replace("-", " ").split() if handle_name else []
+            if side in words:   # a name that says the side ("rear-left") is not said twice ("the left rear left")
+                label = " " + " ".join([w for w in words if w != side] + ["handle"])
             if side == "middle":
                 where += f" (the caregiver pushes at the middle{label})"
             else:
