@@ -490,7 +490,8 @@ def write_report(report: ReportData, out, *, say=None, workers=None) -> Path:
         svgs[spec.name] = svg
         return []
 
-    schedule = [(spec.cost, _draw, (i, str(out))) for i, (spec, _) in enumerate(report.figures)]
+    schedule = [(spec.cost if spec.draw_cost is None else spec.draw_cost, _draw, (i, str(out)))
+                for i, (spec, _) in enumerate(report.figures)]
     _JOB = (report,)
     try:
         _pool(min(workers, len(schedule)), schedule, finished)

@@ -234,7 +234,7 @@ CASTOR_PICTURE = FigureSpec(
     compute=_castor_picture,
     draw=lambda data: plots.draw_castor(data.castor, data.swivel, normal_force=data.normal_force,
                                         rolling_resistance=data.rolling_resistance),
-    cost=0.8)
+    cost=0.8, draw_cost=0.32)
 
 
 # ---------------------------------------------------------------------- figure 1
@@ -305,7 +305,8 @@ LATERAL_FORCE_VS_SWIVEL = FigureSpec(
         + (", with the measured means and spread at cant 0.1 rad and 60.3 N" if data.measured is not None else "")
         + ". Read off the side force a cant gives at each orientation of the fork (largest when the wheel trails "
           "straight, swivel 0) and, in the box, how far the simple formula is off."),
-    compute=_lateral_force_vs_swivel, draw=_draw_lateral_force_vs_swivel, cost=0.35)
+    compute=_lateral_force_vs_swivel, draw=_draw_lateral_force_vs_swivel, cost=0.35,
+    draw_cost=0.19)
 
 
 # ---------------------------------------------------------------------- figure 2
@@ -364,7 +365,7 @@ LATERAL_FORCE_VS_LOAD = FigureSpec(
     name="fig2_lateral_force_vs_load",
     title="lateral force at swivel 0 against normal force",
     caption=_lateral_force_vs_load_caption,
-    compute=_lateral_force_vs_load, draw=_draw_lateral_force_vs_load, cost=0.3)
+    compute=_lateral_force_vs_load, draw=_draw_lateral_force_vs_load, cost=0.3, draw_cost=0.155)
 
 
 # ---------------------------------------------------------------------- figure 3
@@ -425,7 +426,7 @@ HEIGHT_VS_SWIVEL = FigureSpec(
             "castor stem) over a full turn of the fork, for cants 0 to 0.2 rad and the designed cant (black). Read off "
             "how far the front of the chair rises and falls when the castor turns round: a vertical axis keeps it "
             "level, a tilted one lifts it most with the wheel on the side the top of the axis leans to.",
-    compute=_height_vs_swivel, draw=_draw_height_vs_swivel, cost=0.3)
+    compute=_height_vs_swivel, draw=_draw_height_vs_swivel, cost=0.3, draw_cost=0.17)
 
 
 # ---------------------------------------------------------------------- figure 4
@@ -460,7 +461,7 @@ BENDING_MOMENT = FigureSpec(
     caption="Bending moment in the swivel bearing per newton of load on the castor, against the swivel angle, for "
             "cants 0 to 0.2 rad (the same unit as the summary). Multiply by the castor's load (summary) for the "
             "moment the bearing must carry. Read off how much more a tilted axis asks of it than a vertical one.",
-    compute=_bending_moment, draw=_draw_bending_moment, cost=0.3)
+    compute=_bending_moment, draw=_draw_bending_moment, cost=0.3, draw_cost=0.18)
 
 
 # ---------------------------------------------------------------------- figure 5a
@@ -507,7 +508,8 @@ DESIGN_CHART = FigureSpec(
         "5 % to 50 % of the load at rest (color). The star is this chair's design, on the dashed line of its own "
         f"load share ({100 * data.point['load_fraction']:.0f} %). Read off the cant for another push-bar position or "
         "seat position: more offset or less load on the castors needs more cant."),
-    compute=_design_chart, draw=lambda data: plots.plot_design_chart(data.chart, point=data.point), cost=0.45)
+    compute=_design_chart, draw=lambda data: plots.plot_design_chart(data.chart, point=data.point), cost=0.45,
+    draw_cost=0.33)
 
 
 # ---------------------------------------------------------------------- figure 5b
@@ -550,7 +552,8 @@ FREE_MOMENT_VS_TURN_RADIUS = FigureSpec(
             "vertical axis (gray) and the designed cant (red); left turns solid, right turns dashed. Read off how "
             "tight a turn stays easy: on long radii the designed cant needs almost no twist, in tight turns both "
             "need some.",
-    compute=_free_moment_vs_turn_radius, draw=_draw_free_moment_vs_turn_radius, cost=0.35)
+    compute=_free_moment_vs_turn_radius, draw=_draw_free_moment_vs_turn_radius, cost=0.35,
+    draw_cost=0.22)
 
 
 # ---------------------------------------------------------------------- figure 6
@@ -606,7 +609,7 @@ TRAJECTORIES = FigureSpec(
             "without correction the vertical axis turns the chair into circles while the designed cant runs "
             "straight, and that holding the heading costs a constant twist with the vertical axis and almost none "
             "with the cant.",
-    compute=_trajectories, draw=lambda data: plots.plot_trajectories(data.runs), cost=0.9,
+    compute=_trajectories, draw=lambda data: plots.plot_trajectories(data.runs), cost=0.9, draw_cost=0.46,
     jobs=_trajectory_jobs)
 
 
@@ -726,7 +729,7 @@ PUSH_HEIGHT = FigureSpec(
             "handle's height (whole-body balance: a push high on the chair pitches it onto its castors). Read off "
             "in the box the cant that zeroes the free moment at each height: the higher the push, the more load on "
             "the castor and the less cant it needs.",
-    compute=_push_height, draw=_draw_push_height, cost=0.3)
+    compute=_push_height, draw=_draw_push_height, cost=0.3, draw_cost=0.16)
 
 
 def _tipping_rows(context: ReportContext) -> tuple:
@@ -825,7 +828,8 @@ SHIMMY = FigureSpec(
             "disturbances die out) against speed and trail, for this castor at the designed cant on a solid castor "
             "tire (relaxation length 15 mm), 60 N and no swivel damping. Read off how much trail keeps it out of "
             "the red at the speeds you push; the dashed line is this castor's trail.",
-    compute=_shimmy, draw=lambda data: plots.plot_shimmy_chart(data.chart, design_trail=data.trail), cost=0.7)
+    compute=_shimmy, draw=lambda data: plots.plot_shimmy_chart(data.chart, design_trail=data.trail), cost=0.7,
+    draw_cost=0.24)
 
 
 from .population_figure import POPULATION_FIGURE  # noqa: E402  (they use FigureSpec from .spec)

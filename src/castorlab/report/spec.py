@@ -42,8 +42,11 @@ class FigureSpec:
     applies : callable, optional
         ``applies(context) -> bool``: whether the report has this figure (default: always).
     cost : float, s, optional
-        Rough time to compute and draw it, to start the slow figures first when they are made
-        in parallel (default 0.3).
+        Rough time to compute it, to start the slow ones first when they are made in parallel
+        (default 0.3).
+    draw_cost : float, s, optional
+        Rough time to draw it and save its files, for the same in the drawing step (default: ``cost``);
+        the drawing workers end together only if the slow figures go first.
     jobs : callable, optional
         ``jobs(context) -> dict of key -> callable()``: independent parts of ``compute`` (e.g. one
         simulation each) that the report may run in parallel before it; their results reach
@@ -65,6 +68,7 @@ class FigureSpec:
     applies: Callable[[ReportContext], bool] = _always
     cost: float = 0.3
     jobs: Callable | None = None
+    draw_cost: float | None = None
 
     @property
     def number(self) -> str:
