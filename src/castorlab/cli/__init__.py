@@ -155,6 +155,11 @@ def main(argv: list[str] | None = None) -> int:
     if not getattr(args, "command", None):
         parser.print_help()
         return 2
+    empty = sorted(name for name, value in vars(args).items() if isinstance(value, str) and not value.strip())
+    if empty:   # an option given as "" would otherwise take its default without a word
+        sys.stderr.write(f"castorlab {args.command}: error: --{empty[0].replace('_', '-')} is empty; give a value "
+                         "or leave the option out\n")
+        return 2
     import importlib
     import signal
     import threading
