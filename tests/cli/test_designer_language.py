@@ -94,7 +94,7 @@ def test_chair_flags_reach_the_vehicle_of_the_report(cli, monkeypatch):
 
     seen = {}
 
-    def report_data(castor, vehicle, data=None, *, handle=None, say=None, startup=False, population=None):
+    def report_data(castor, vehicle, data=None, *, handle=None, say=None, startup=False, population=None, population_options=None):
         seen.update(castor=castor, vehicle=vehicle, handle=handle)
         raise KeyboardInterrupt   # stop before drawing anything
 
