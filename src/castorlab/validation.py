@@ -49,6 +49,10 @@ def _as_float_array(name: str, value) -> np.ndarray:
     """``value`` as a float array; booleans, complex numbers and non-numbers are type errors."""
     if isinstance(value, (str, bytes)):
         raise ParameterTypeError(f"{name}: expected a number or array of numbers, got the string {value!r}")
+    if isinstance(value, np.ma.MaskedArray) and np.ma.getmaskarray(value).any():
+        raise ParameterTypeError(f"{name}: a masked array with {int(np.ma.getmaskarray(value).sum())} masked entries; "
+                                 "its mask would be dropped and the masked values used: pass the entries to compute "
+                                 "(e.g. value.compressed()) or value.filled(...)")
     raw = np.asarray(value) if not isinstance(value, np.ndarray) else value
     kind = raw.dtype.kind
     if kind == "b":
