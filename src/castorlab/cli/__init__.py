@@ -135,6 +135,10 @@ def _quiet_stdout() -> None:
         pass
 
 
+#: options that explain an empty value themselves (an empty path, no column names)
+_OWN_EMPTY_MESSAGE = frozenset({"out", "trajectory", "chart", "columns"})
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the command line.
 
@@ -155,7 +159,9 @@ def main(argv: list[str] | None = None) -> int:
     if not getattr(args, "command", None):
         parser.print_help()
         return 2
-    empty = sorted(name for name, value in vars(args).items() if isinstance(value, str) and not value.strip())
+    # (the output paths and --columns say more about their own empty values)
+    empty = sorted(name for name, value in vars(args).items() if isinstance(value, str) and not value.strip()
+                   and name not in _OWN_EMPTY_MESSAGE)
     if empty:   # an option given as "" would otherwise take its default without a word
         sys.stderr.write(f"castorlab {args.command}: error: --{empty[0].replace('_', '-')} is empty; give a value "
                          "or leave the option out\n")
