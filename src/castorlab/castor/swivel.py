@@ -176,7 +176,9 @@ def steady_swivel(castor: Castor, mount_x, mount_y, turn_radius=math.inf, direct
     crosses = (np.sign(s0) != np.sign(s1)) | (s0 == 0)
     # stable root of d(swivel)/dt = -speed * slip / arm: slip rises where arm > 0
     stable = (np.sign(s1 - s0) == np.sign(arm[:-1])) & (np.sign(arm[:-1]) * np.sign(arm[1:]) > 0)
-    candidate = crosses & stable
+    # and trailing: the wheel rolls along the motion (l.v > 0, the wheel behind D); a stable leading
+    # orientation (an extreme cant, rake and bank with a lateral trail have one) is not a castor's
+    candidate = crosses & stable & (rolling[:-1] > 0)
     score = np.where(candidate, rolling[:-1], -np.inf)
     k = np.argmax(score, axis=0)
     found = np.take_along_axis(candidate, k[None], axis=0)[0]
