@@ -10,6 +10,10 @@ from hypothesis import HealthCheck, settings
 
 settings.register_profile("ci", max_examples=150, deadline=None,
                           suppress_health_check=[HealthCheck.too_slow])
+# the same 150 examples at every run: a landing does not hang on what Hypothesis happens to try that
+# day (the random "ci" profile, the default, keeps exploring and has found bugs; .ci/run uses this one)
+settings.register_profile("ci-fixed", max_examples=150, deadline=None, derandomize=True,
+                          suppress_health_check=[HealthCheck.too_slow])
 settings.register_profile("dev", max_examples=60, deadline=None)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
 
