@@ -176,8 +176,8 @@ _PICK_SCALARS = operator.itemgetter(*_SCALAR_ROWS.values())
 _NAN_ROWS = np.array([i for i in range(_PACKED) if i != _SCALAR_ROWS["normal_force"]])
 
 
-def _coefficients(design: dict) -> SimpleNamespace:
-    values = tuple(design[name] for name in DESIGN_NAMES)
+def _coefficients(values: tuple) -> SimpleNamespace:
+    """The general kernel's coefficients of the design variables ``values`` (:data:`DESIGN_NAMES` order)."""
     if all(isinstance(v, float) for v in values):
         return design_coefficients(values)
     return load_coefficients(*values)
@@ -218,7 +218,7 @@ def _block_of(value, shape, prefix, axis, start, stop, size):
 
 def _solve_point(design: dict, swivel: float, fn: float, fr: float, shape: tuple) -> tuple[dict, np.ndarray]:
     """One state in plain floats (:func:`~castorlab.castor.loads_kernel.loads_point`), as result arrays of ``shape``."""
-    lateral, contact, moment, bending, axial, radial, camber, bad = loads_point(_coefficients(design), swivel,
+    lateral, contact, moment, bending, axial, radial, camber, bad = loads_point(_coefficients(tuple(design.values())), swivel,
                                                                                 fn, fr)
     rw = design["wheel_radius"]
     out = dict(lateral_force=lateral, longitudinal_force=-fr * fn, normal_force=fn,
@@ -256,7 +256,7 @@ def _solve_run(values, swivel, fn, fr, packed, undefined, first: int, single: bo
         if poly is not None and _POLYNOMIAL_LOADS[0] < fn * poly.reach_bound < _POLYNOMIAL_LOADS[1]:
             bad = loads_block_polynomial(poly, swivel, fn, packed[:_UNIT, where], packed[_CAMBER, where], ws.poly)
     if bad is DECLINED:
-        bad = loads_block(_coefficients(dict(zip(DESIGN_NAMES, values))), swivel, fr, packed[_CAMBER, where], ws)
+        bad = loads_block(_coefficients(values), swivel, fr, packed[_CAMBER, where], ws)
         np.multiply(ws.unit, fn if isinstance(fn, np.ndarray) else np.array(fn), packed[:_UNIT, where])
     if bad is None or not bad.any():
         return False

@@ -30,7 +30,7 @@ from types import SimpleNamespace
 import numpy as np
 
 from ..constants import FLAT_WHEEL_TOL, MAX_LATERAL_FORCE_RATIO, MOMENT_ARM_TOL
-from .loads_kernel import load_coefficients
+from .loads_kernel import _reach, load_coefficients
 
 __all__ = ["MONOMIALS", "OUTPUT_ROWS", "MIN_COS_CAMBER", "MIN_ARM", "DECLINED", "polynomial_coefficients",
            "loads_block_polynomial"]
@@ -41,7 +41,6 @@ MONOMIALS = ("1", "c", "c^2", "c^3", "c^4", "s", "s c", "s c^2", "s c^3")
 OUTPUT_ROWS = ("lateral_force", "wheel_bearing_axial_load", "radial (before the root)", "moment_x", "moment_y",
                "moment_z", "contact_x", "contact_y")
 _DEGREE = 4
-_K = len(OUTPUT_ROWS)
 #: the smallest cos(camber) over the swivel circle for which a design takes the polynomials
 MIN_COS_CAMBER = 0.05
 #: the smallest moment arm, relative to the castor's reach, at which a block takes the polynomials:
@@ -203,7 +202,9 @@ def polynomial_coefficients(design: tuple, fr: float) -> SimpleNamespace | None:
         ``rw``, ``reach_bound`` (m); ``constants``: the read-only (4, 1) unit rows of the contact's
         z, the normal force, the longitudinal force and the rolling moment; ``linear``: the
         (16, 3) linear rows of :func:`~castorlab.castor.loads_kernel.load_coefficients`;
-        ``thresholds`` (the read-only (4, 1) thresholds of the margins); ``fr``: ``f_r^2`` (0-d).
+        ``numerators`` (the count of numerator rows); ``fr`` (dimensionless); ``arm`` (m, the
+        undefined-arm threshold); ``well_conditioned`` (m, :data:`MIN_ARM` times the reach);
+        ``check_flat`` (bool: whether the ``|l.f1|`` test can fire on this design).
     """
     coef = load_coefficients(*design)
     rows = [tuple(float(c) for c in row[:3]) for row in coef.rows]
@@ -266,8 +267,6 @@ def _quadratic(row):
     a[0], a[1], a[2], b[0], b[1] = c0, c1, c3, c2, c4
     return a, b
 
-
-_ONE, _ZERO, _MINUS_ONE, _TOL = (np.array(v) for v in (1.0, 0.0, -1.0, FLAT_WHEEL_TOL))
 
 #: what :func:`loads_block_polynomial` returns for a block it leaves to the general kernel
 DECLINED = "declined"
@@ -372,7 +371,5 @@ def _undefined(coef, ws, abs_lateral, fn):
     bad = (cos < FLAT_WHEEL_TOL) | (np.abs(e) * q < FLAT_WHEEL_TOL) | ~(abs_lateral <= MAX_LATERAL_FORCE_RATIO * fn)
     if (arm < coef.arm).any():   # an arm within the bound: compare it with |r_C/D| itself (the documented tolerance)
         s_x, s_y, s_z, ra_x, ra_y, ra_z = (lin[j, 0] + lin[j, 1] * cd + lin[j, 2] * sd for j in (0, 1, 2, 9, 10, 11))
-        lift = coef.rw * s_z * q
-        reach = np.sqrt((ra_x + lift * s_x) ** 2 + (ra_y + lift * s_y) ** 2 + (ra_z - coef.rw * cos) ** 2)
-        bad |= arm <= MOMENT_ARM_TOL * reach
+        bad |= arm <= MOMENT_ARM_TOL * _reach(coef.rw, s_x, s_y, s_z, ra_x, ra_y, ra_z, q, cos)
     return bad
