@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import fields
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -20,6 +21,9 @@ class ResultMixin:
     _VECTORS : tuple of str
         Names of the fields that hold vectors (optional; default none).
     """
+
+    # set by @dataclass on the classes that mix this in; declared so that fields(self) type-checks
+    __dataclass_fields__: ClassVar[dict[str, Any]]
 
     def as_dict(self) -> dict[str, np.ndarray]:
         """The fields as a dict (vectors keep their trailing axis of length 3).

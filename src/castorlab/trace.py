@@ -22,6 +22,7 @@ from __future__ import annotations
 import math
 import threading
 from types import SimpleNamespace
+from typing import Any
 
 import numpy as np
 
@@ -51,8 +52,8 @@ class _Recorder:
 
     def __init__(self, inputs: int):
         self.inputs = inputs
-        self.ops = []
-        self.seen = {}
+        self.ops: list[tuple[int, str, tuple[Any, ...]]] = []
+        self.seen: dict[tuple[Any, ...], Traced] = {}
 
     def op(self, name, *args):
         if not any(isinstance(a, Traced) for a in args):
@@ -204,7 +205,8 @@ class Traced:
     def __bool__(self):
         raise TracingError("a traced function branched on a value that depends on its inputs; use xp.where")
 
-    __hash__ = None
+    # unhashable, as a value that overrides == must be; typeshed types object.__hash__ as a method
+    __hash__ = None  # type: ignore[assignment]
 
 
 def _recorded(name):
@@ -290,7 +292,7 @@ def _array_source(recorder, outputs, name: str) -> tuple:
     any more, so that a block's temporaries stay few and in the processor's cache. Returns the
     source and the buffer count.
     """
-    first = {}
+    first: dict[int, int] = {}
     for k, o in enumerate(outputs):
         if isinstance(o, Traced):
             first.setdefault(o.index, k)
@@ -299,7 +301,11 @@ def _array_source(recorder, outputs, name: str) -> tuple:
         for a in args:
             if isinstance(a, Traced):
                 last[a.index] = position
-    register, boolean, free, count, lines = {}, set(), [], 0, []
+    register: dict[int, str] = {}
+    boolean: set[int] = set()
+    free: list[str] = []
+    lines: list[str] = []
+    count = 0
 
     def text(value):
         return register[value.index] if isinstance(value, Traced) and value.index in register else _text(value)
@@ -383,6 +389,7 @@ def compile_function(function, count: int, name: str = "traced", target: str = "
         raise ValueError(f"target = {target!r}: use 'floats' or 'arrays'")
     recorder = _Recorder(count)
     outputs = function(TRACED, [Traced(recorder, i) for i in range(count)])
+    namespace: dict[str, Any]
     if target == "floats":
         source, namespace = _float_source(recorder, outputs, name), {"math": math}
     else:

@@ -12,6 +12,7 @@ profile). :func:`maneuver_table` is the answer in other maneuvers (the table of 
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -22,6 +23,9 @@ from ..vehicle.steady import STRAIGHT, Maneuver
 from .maneuvers import TABLE
 from .request import Chair
 from .words import number_text, tilt_sentence
+
+if TYPE_CHECKING:
+    from ..vehicle.model import Vehicle
 
 __all__ = ["DesignAnswer", "ManeuverTable", "ChartAnswer", "NoDesignError", "design_answer", "answer_for",
            "design_sentence", "wheel_names", "maneuver_table", "design_chart_answer", "CHART_OFFSETS",
@@ -152,8 +156,8 @@ class DesignAnswer(ResultMixin):
     swivel: tuple
     pitch: float
     roll: float
-    designed: object
-    vertical: object
+    designed: Vehicle
+    vertical: Vehicle
 
     @property
     def cant(self) -> float:

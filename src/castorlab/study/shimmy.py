@@ -26,6 +26,7 @@ more with the caregiver holding the heading (:data:`HOLDING`) when a mode other 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -35,6 +36,10 @@ from ..errors import ParameterError, ParameterTypeError
 from .answer import DesignAnswer
 from .words import (castor_margin_sentence, chair_margin_sentence, mode_sentences, shimmy_conditions,
                     shimmy_verdict)
+
+if TYPE_CHECKING:
+    from ..castor.shimmy_margin import ShimmyMargin
+    from ..vehicle.shimmy_margin import ChairShimmyMargin
 
 __all__ = ["DEFAULT_TIRE", "DEFAULT_SWIVEL_INERTIA", "TOP_SPEED", "SPEEDS", "HOLDING", "MODELS", "ShimmyAnswer",
            "shimmy_answer", "tire_of"]
@@ -116,7 +121,7 @@ class ShimmyAnswer(ResultMixin):
     speeds: np.ndarray
     castor_loads: tuple
     towed: tuple
-    margin: object
+    margin: ShimmyMargin | ChairShimmyMargin
     modes: tuple
     held_modes: tuple
     margin_sentence: str
@@ -212,7 +217,7 @@ def tire_of(tire=DEFAULT_TIRE, relaxation_length=None) -> tuple:
         preset = TIRE_PRESETS.get(tire.name)
         same = preset is not None and all(np.array_equal(np.asarray(getattr(tire, k)), np.asarray(v))
                                           for k, v in preset[0].items())
-        basis = preset[1] if same else "a tire given with its own numbers"
+        basis = preset[1] if preset is not None and same else "a tire given with its own numbers"
     else:
         raise ParameterTypeError(f"tire: expected a tire preset's name or a Tire, got {type(tire).__name__}")
     if relaxation_length is not None:
@@ -247,7 +252,7 @@ def _inertias(vehicle) -> tuple:
     return values, basis
 
 
-def _worst(margins) -> object:
+def _worst(margins) -> ShimmyMargin:
     """The castors' towed margins as one: the shortest relaxation length, the most damping (closed form each)."""
     from ..castor.shimmy_margin import ShimmyMargin
 
@@ -309,7 +314,8 @@ def shimmy_answer(answer: DesignAnswer, *, tire=DEFAULT_TIRE, relaxation_length=
                                       swivel_damping=damping, rolling_resistance=float(mount.rolling_resistance),
                                       top_speed=TOP_SPEED)
                   for mount, load, i in zip(vehicle.castors, loads, inertia))
-    common = dict(tire=tire, swivel_inertia=list(inertia), swivel_damping=damping, handle=handle)
+    common: dict[str, Any] = dict(tire=tire, swivel_inertia=list(inertia), swivel_damping=damping, handle=handle)
+    margin: ShimmyMargin | ChairShimmyMargin
     if model == "chair":
         from ..vehicle.shimmy_margin import chair_shimmy_margin
 
