@@ -88,7 +88,7 @@ def _join_negative_values(parser, argv: list[str]) -> list[str]:
     sub = None
     for action in parser._actions:
         if isinstance(action, argparse._SubParsersAction):
-            sub = action.choices.get(command)
+            sub = action.choices.get(command) if command is not None else None
     if sub is None:
         return argv
     options = {string: action for action in sub._actions for string in action.option_strings}
@@ -176,7 +176,7 @@ def main(argv: list[str] | None = None) -> int:
 
     # while an error is being reported (out of memory, say), a further Ctrl-C or SIGTERM only sets the
     # exit status: it must not interrupt the one line with a traceback
-    late = []
+    late: list[int | None] = []
 
     def signalled(signum, frame):
         if late:

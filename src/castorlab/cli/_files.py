@@ -37,6 +37,7 @@ import sys
 import tempfile
 from contextlib import contextmanager
 from pathlib import Path
+from typing import Any, Literal
 
 __all__ = ["Terminated", "check_file_target", "check_outputs", "atomic_file", "atomic_path", "write_bytes",
            "OutputFolder", "MARKER", "OUTPUT_OPTIONS", "FOLDER_COMMANDS", "umask"]
@@ -159,7 +160,7 @@ def check_outputs(args) -> None:
             OutputFolder(value, option, force=bool(getattr(args, "force", False)))
             continue
         path = check_file_target(value, option, probe=True)
-        companion = _COMPANIONS.get((command, dest))
+        companion = _COMPANIONS.get((command, dest)) if command is not None else None
         if companion:
             check_file_target(path.with_suffix(companion), f"{option} (its {companion[1:].upper()})")
 
@@ -297,6 +298,7 @@ def atomic_file(path, option: str, binary: bool = False):
     io.IOBase
         The stream to write to.
     """
+    text: dict[str, Any]
     mode, text = ("wb", {}) if binary else ("w", {"newline": ""})
     path = check_file_target(path, option)
     if _is_special(path):   # a terminal, /dev/null or a named pipe: written as it is, streamed, never replaced
@@ -422,7 +424,7 @@ class OutputFolder:
                                                    suffix=".tmp"))
         return self.temporary
 
-    def __exit__(self, kind, value, traceback) -> bool:
+    def __exit__(self, kind, value, traceback) -> Literal[False]:
         try:
             if kind is None:
                 self._commit()
@@ -433,6 +435,7 @@ class OutputFolder:
 
     def _commit(self) -> None:
         temporary, target = self.temporary, self.target
+        assert temporary is not None, "committed outside the with block"
         names = sorted(entry.name for entry in temporary.iterdir())
         for name in names:
             entry = temporary / name

@@ -56,7 +56,8 @@ def typed_options(parser, args) -> dict:
     for action in parser._actions:
         if not isinstance(action, argparse._SubParsersAction):
             continue
-        sub = action.choices.get(getattr(args, "command", None))
+        command = getattr(args, "command", None)
+        sub = action.choices.get(command) if command is not None else None
         for option in (sub._actions if sub is not None else ()):
             strings = [s for s in option.option_strings if s.startswith("--")]
             if not strings or option.nargs == 0 or not isinstance(getattr(args, option.dest, None), str):

@@ -173,7 +173,9 @@ class Writer:
         """Split the columns into blocks no wider than TABLE_WIDTH, the key columns in each."""
         keys = list(range(self.keys))
         key_width = sum(self.widths[i] + 2 for i in keys)
-        blocks, current, width = [], [], key_width
+        blocks: list[list[int]] = []
+        current: list[int] = []
+        width = key_width
         for i in range(self.keys, len(self.columns)):
             if current and width + self.widths[i] > TABLE_WIDTH:
                 blocks.append(keys + current)

@@ -13,6 +13,7 @@ import os
 import sys
 import threading
 import time
+from typing import Literal
 
 __all__ = ["Progress", "Activity", "is_terminal", "colour"]
 
@@ -170,9 +171,9 @@ class Activity:
         self.start = time.perf_counter()
         self._stop = threading.Event()
         self._lock = threading.Lock()
-        self._thread = None
+        self._thread: threading.Thread | None = None
         self._drawn = False
-        self._ended = None
+        self._ended: float | None = None
 
     @property
     def elapsed(self) -> float:
@@ -226,7 +227,7 @@ class Activity:
                 self.stream.write(self._line())
             self.stream.flush()
 
-    def __exit__(self, kind, value, traceback) -> bool:
+    def __exit__(self, kind, value, traceback) -> Literal[False]:
         self._ended = time.perf_counter()
         self._stop.set()
         if self._thread is not None:

@@ -138,7 +138,8 @@ class Units:
 
         value = (parse or (parse_values if sweep else parse_quantity))(text, kind, option)
         if sweep and isinstance(text, str) and ":" in text and np.size(value):
-            value = _clean_range(value, KINDS.get(kind, {}).get(typed_unit(text, kind), 1.0))
+            unit = typed_unit(text, kind)
+            value = _clean_range(value, KINDS.get(kind, {}).get(unit, 1.0) if unit is not None else 1.0)
         if text is None or (default is not None and str(text) == str(default)):
             return value
         unit = typed_unit(text, kind)

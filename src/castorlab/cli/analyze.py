@@ -31,7 +31,7 @@ def add_arguments(parser) -> None:
                         help="write into --out even if it holds other files (they are kept)")
 
 
-def _results(result) -> dict:
+def _results(result) -> dict[str, object]:
     from castorlab.trials.analysis import RigAnalysis
     from castorlab.trials.kick_test import KickTestAnalysis
 
@@ -44,7 +44,7 @@ def _results(result) -> dict:
                 "margin": result.margin.sentence()}
 
     if isinstance(result, RigAnalysis):
-        out = {"castor_weight [N]": result.castor_weight,
+        out: dict[str, object] = {"castor_weight [N]": result.castor_weight,
                "model_rolling_resistance": result.model_rolling_resistance}
         for key, value in result.regression.items():
             out[f"regression_of_rolling_resistance_on_cant_{key}"] = value

@@ -210,6 +210,7 @@ def run(args) -> int:
                 writer.begin()
             writer.write(data)
             progress.update(stop - start)
+        assert writer is not None, "the first chunk makes the writer"
         writer.end()
     progress.close()
     return 0

@@ -127,7 +127,7 @@ def _one_dataset_of_each_kind(folder) -> None:
     from castorlab.errors import DataError, ParameterError
     from castorlab.report.data import find_datasets
 
-    by_kind = {}
+    by_kind: dict[object, list[str]] = {}
     for found in find_datasets(folder):
         head = read_toml(found / "manifest.toml", DataError).get("dataset", {})
         kind = head.get("kind") if isinstance(head, dict) else None

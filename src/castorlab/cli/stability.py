@@ -74,7 +74,7 @@ def run(args) -> int:
     else:
         cants = np.atleast_1d(units.read(args.cants, "angle", "--cants", sweep=True, plausible=TILT, column="cant"))
     result = stability_map(chair.vehicle, speeds, cants, handle=chair.handle, castor_index=chair.castor_index)
-    rows = {"cant": [], "speed": [], "max_real_part": [], "straight_running": [], "free_moment_held": [],
+    rows: dict[str, list] = {"cant": [], "speed": [], "max_real_part": [], "straight_running": [], "free_moment_held": [],
             "without_twist": [], "eigenvalues": []}
     for i, cant in enumerate(result.cant):
         held = steady_state(answer_for(chair, float(cant)).designed, Maneuver(speed=result.speed),

@@ -93,7 +93,7 @@ def run(args) -> int:
                                 cant_bounds=_bounds(args.bounds, units))
     elapsed = activity.elapsed
     base = design.cant_only
-    rows = {"case": [], "weight": [], "quantity": [], "unit": [], "designed": [], "cant_only": []}
+    rows: dict[str, list] = {"case": [], "weight": [], "quantity": [], "unit": [], "designed": [], "cant_only": []}
 
     def add(case, weight, quantity, unit, designed, cant_only):
         # rounding noise below the model's precision shows as 0, as in design and simulate
