@@ -128,7 +128,7 @@ def _sketch(ax, castor, kin, loads) -> _Sketch:
     rim = A + castor.wheel_radius * (np.cos(theta)[:, None] * radial + np.sin(theta)[:, None] * across)
     ax.plot(*rim.T, color="black", linewidth=2)
     force = loads.contact_force
-    scale = unit / max(np.linalg.norm(force), 1e-12)
+    scale = unit / max(float(np.linalg.norm(force)), 1e-12)
     arrows = {"w": (D, w, unit), "s": (A, kin.s, unit), "l": (C, kin.l, unit), "t": (C, kin.t, unit),
               "F_C": (C, force, scale)}
     for label, (origin, vector, length) in arrows.items():

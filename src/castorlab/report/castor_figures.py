@@ -181,7 +181,8 @@ def _lateral_force_vs_swivel(context: ReportContext) -> CosineComparison:
 
 def _draw_lateral_force_vs_swivel(data: CosineComparison):
     # one legend entry per cant (its color); the title says solid is the full model, dashed the cosine
-    curves, styles = {}, {}
+    curves: dict[str, np.ndarray] = {}
+    styles: dict[str, dict[str, object]] = {}
     for cant, color in zip(data.cants, COLORS):
         curves[f"{cant:g}"] = data.table[_column("full", cant)]
         curves[f"_cosine, cant {cant:g}"] = data.table[_column("cosine", cant)]
@@ -248,12 +249,12 @@ def _draw_lateral_force_vs_load(data: CantCurves):
             measured = data.measured[cant]
             points[f"measured, cant {cant:g}"] = (measured.x, measured.y, measured.spread)
             styles[f"measured, cant {cant:g}"] = dict(color=color)
-    measured = bool(data.measured)
+    any_measured = bool(data.measured)
     return plots.plot_curves(data.table["normal_force"], curves, styles=styles, points=points or None,
-                             xlabel="normal force F_n" + (" (as measured)" if measured else "") + " [N]",
+                             xlabel="normal force F_n" + (" (as measured)" if any_measured else "") + " [N]",
                              ylabel="F_t / F_n at swivel 0 [N per newton of load]", legend_title="cant [rad]",
                              title="Lateral force per newton of load against load" +
-                                   ("" if measured else " (model only: no measured data given)"))
+                                   ("" if any_measured else " (model only: no measured data given)"))
 
 
 def _lateral_force_vs_load_caption(data: CantCurves) -> str:

@@ -87,6 +87,7 @@ class TurnData(FigureData):
 
 def _free_moment_vs_turn_radius(context: ReportContext) -> TurnData:
     chair, handle = context.chair, context.handle
+    assert handle is not None, "ReportContext chooses the handle when none is given"
     radii = np.geomspace(1.0, 50.0, 40)
     table = {"turn_radius": radii}
     for label, vehicle in (("vertical", chair.vertical), ("designed", chair.canted)):
@@ -117,6 +118,7 @@ FREE_MOMENT_VS_TURN_RADIUS = FigureSpec(
 
 # ---------------------------------------------------------------------- figure 5c
 def _push_height(context: ReportContext) -> FigureData:
+    assert context.handle is not None, "ReportContext chooses the handle when none is given"
     effect = push_height_effect(context.chair.canted, context.handle, castor_index=context.designed)
     heights = effect["handle_height"]
     middle = int(np.argmin(np.abs(heights - float(context.vehicle.handle(context.handle).z))))
@@ -155,6 +157,7 @@ PUSH_HEIGHT = FigureSpec(
 
 
 def _tipping_rows(context: ReportContext) -> tuple:
+    assert context.handle is not None, "ReportContext chooses the handle when none is given"
     limits = tipping(context.chair.canted, context.handle)
     rows = []
     for label, name, unit in (("grade", "grade", "rad"), ("push force", "push_force", "N")):

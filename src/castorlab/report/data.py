@@ -13,7 +13,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
-from typing import Mapping
+from typing import TYPE_CHECKING, Mapping
 
 import numpy as np
 
@@ -21,6 +21,10 @@ from ..castor.design import Castor
 from ..errors import DataError
 from ..study.rules import push_handle
 from ..vehicle.model import Vehicle
+
+if TYPE_CHECKING:   # the analyses and the population model are imported only when a report has them
+    from ..trials.analysis import RigAnalysis, WheelchairAnalysis
+    from ..vehicle.population import Population
 
 __all__ = ["REPORT_CANTS", "POPULATION_OPTIONS", "DEFAULT_ROLLING_RESISTANCE", "SWIVEL_DEGREES", "PARTS", "REFERENCE_CASTOR",
            "SummaryRow", "ReportContext", "FigureData", "MeasuredPoints", "report_context", "find_datasets"]
@@ -177,12 +181,12 @@ class ReportContext:
     castor: Castor
     vehicle: Vehicle
     handle: str | None = None
-    rig: object = None
-    wheelchair: object = None
+    rig: RigAnalysis | None = None
+    wheelchair: WheelchairAnalysis | None = None
     cants: tuple = REPORT_CANTS
     prepared: dict = field(default_factory=dict, repr=False)
     startup: bool = False
-    population: object = None
+    population: Population | None = None
     population_options: Mapping = field(default_factory=dict)
 
     def __post_init__(self):

@@ -52,6 +52,7 @@ def design_rows(context: ReportContext) -> tuple:
     """
     answer = context.chair.answer
     chair, handle, castor = context.chair, context.handle, context.castor
+    assert handle is not None, "ReportContext chooses the handle when none is given"
     cant = answer.cant
 
     def row(quantity, value, unit, how, against=np.nan):

@@ -20,7 +20,9 @@ from __future__ import annotations
 
 import os
 import sys
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 from pathlib import Path
 
 import numpy as np
@@ -245,7 +247,7 @@ def _page(report: ReportData, svgs: dict, out: Path, png: bool) -> Path:
 
 # ---------------------------------------------------------------------- the worker processes
 # what the forked workers work on: set before a pool forks, so that they inherit it
-_JOB = None
+_JOB: Any = None   # (context, sections) while the sections are computed, (report,) while the figures are drawn
 
 
 def _worker_start():
@@ -317,7 +319,7 @@ def _pool(workers: int, schedule, finished, wait_for=None):
     forked = max(1, workers - 1)
     pool = multiprocessing.get_context("fork").Pool(forked, initializer=_worker_start)
     try:
-        flying = []
+        flying: list = []
 
         def fill():
             schedule.sort(key=lambda item: -item[0])
@@ -365,8 +367,8 @@ def _compute(context, sections, workers, say) -> dict:
             results[i] = sections[i].compute(context)
         return results
     parts = {i: list(sections[i].jobs(context)) for i in chosen if getattr(sections[i], "jobs", None)}
-    prepared = {i: {} for i in parts}
-    schedule = [(sections[i].cost + 10.0, _part, (i, key)) for i, keys in parts.items() for key in keys]
+    prepared: dict[int, dict] = {i: {} for i in parts}
+    schedule: list[tuple[float, Callable[..., Any], tuple]] = [(sections[i].cost + 10.0, _part, (i, key)) for i, keys in parts.items() for key in keys]
     schedule += [(sections[i].cost, _section, (i,)) for i in chosen if i not in parts]
     results = {}
 

@@ -22,6 +22,10 @@ from __future__ import annotations
 import io
 from contextlib import contextmanager
 from functools import cache
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from matplotlib.typing import RcKeyType
 
 __all__ = ["drawn_svg", "figure_svg", "figure_png", "prepare_drawing", "PNG_DPI", "PNG_COMPRESSION"]
 
@@ -33,7 +37,7 @@ PNG_COMPRESSION = 3
 # 2-D axes made under these settings put their titles at their top (plus the usual pad) instead of
 # searching, at every layout pass and draw, for tick labels or an offset text above the axes (a tenth
 # of the drawing time); where the laid-out figure has any such thing, it is drawn again without them
-_TITLES_AT_THE_TOP = {"axes.titley": 1.0}
+_TITLES_AT_THE_TOP: dict[RcKeyType, Any] = {"axes.titley": 1.0}
 #: what the SVG files leave out, so that they are the same from run to run
 _SVG_METADATA = {"Date": None, "Creator": None}
 
@@ -64,6 +68,7 @@ def drawn_svg(draw, salt: str):
         if text is None:   # something stands where a title is: let Matplotlib place the titles
             figure = draw()
             text = figure_svg(figure)
+    assert text is not None, "without redraw_if the SVG is always drawn"
     # Matplotlib names only the font of a math text (the 10^n of a log axis): give it the fallback too
     return figure, text.replace("font-family: 'DejaVu Sans'\"", "font-family: 'DejaVu Sans', sans-serif\"")
 
@@ -176,7 +181,7 @@ def _above_an_axes(figure) -> bool:
     return False
 
 
-_WARM = []
+_WARM: list[bool] = []
 
 
 def prepare_drawing() -> None:

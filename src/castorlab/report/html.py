@@ -210,6 +210,7 @@ def html_page(context: ReportContext, rows, figures, *, png: bool = False) -> st
     notes = f"<h2>Notes from the data</h2><ul>{notes}</ul>" if notes else ""
     glossary = "\n".join(f"<dt>{html.escape(term)}</dt><dd>{html.escape(meaning)}</dd>"
                          for term, meaning in GLOSSARY.items())
+    assert context.handle is not None, "ReportContext chooses the handle when none is given"
     handle = vehicle.handle(context.handle)
     castors = ", ".join(f"{m.name or i} at x = {float(m.x):.3g} m, y = {float(m.y):.3g} m"
                         for i, m in enumerate(vehicle.castors))

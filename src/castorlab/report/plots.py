@@ -8,6 +8,8 @@ design at one swivel angle in the vehicle frame, with a legend of its symbols.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+
 import numpy as np
 
 from ..errors import MissingDependencyError
@@ -263,7 +265,7 @@ def plot_curves(x, curves: dict, *, xlabel: str, ylabel: str, title: str, styles
     return fig
 
 
-def plot_conditions(values: dict, *, ylabel: str, title: str, note: str | None = None, figure=None):
+def plot_conditions(values: Mapping, *, ylabel: str, title: str, note: str | None = None, figure=None):
     """Per-trial values of two or more conditions as points with the condition means.
 
     Parameters

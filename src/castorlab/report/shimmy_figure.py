@@ -82,10 +82,10 @@ def _shimmy(context: ReportContext) -> ShimmyData:
         needed = 0.0
     else:
         try:
-            needed = required_damping(castor, tire=tire, speeds=SHIMMY_SPEEDS, **SHIMMY_CASE)
+            needed = float(required_damping(castor, tire=tire, speeds=SHIMMY_SPEEDS, **SHIMMY_CASE))
         except CastorlabError:   # a castor with no steady straight rolling: the chart shows it, the row says NaN
             needed = np.nan
-    rows = (SummaryRow(f"largest real part of the swivel eigenvalues, towed at {SPEED:g} m/s", at_walking.max_real,
+    rows = (SummaryRow(f"largest real part of the swivel eigenvalues, towed at {SPEED:g} m/s", float(at_walking.max_real),
                        "1/s", "towed_castor_stability (solid-castor tire; < 0: no shimmy)", part="design"),
             SummaryRow("swivel damping needed for no shimmy from 0.05 to 10 m/s", needed, "N m s/rad",
                        "required_damping (0: stable undamped; tire relaxation length "

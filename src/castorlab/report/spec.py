@@ -8,7 +8,7 @@ specifications that :mod:`~castorlab.report.figures` then lists, without an impo
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Callable
+from typing import Any, Callable
 
 from .data import FigureData, ReportContext
 
@@ -62,7 +62,7 @@ class FigureSpec:
 
     name: str
     title: str
-    caption: object
+    caption: str | Callable[[Any], str]   # each figure's caption reads its own FigureData subclass
     compute: Callable[[ReportContext], FigureData]
     draw: Callable
     applies: Callable[[ReportContext], bool] = _always

@@ -16,11 +16,15 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from .data import FigureData, ReportContext, SummaryRow
 from .spec import FigureSpec
+
+if TYPE_CHECKING:   # the start-up model is imported only when a report has the start-up figures
+    from ..vehicle.startup import NeutralMap, StartupDesign
 
 __all__ = ["StartupFigureData", "NeutralMapData", "startup_cases", "STARTUP_COMPARISON", "NEUTRAL_MAP",
            "MAP_POINTS"]
@@ -31,7 +35,7 @@ MAP_POINTS = 61
 _CHAIRS = (("vertical_axis", "vertical axis", "tab:gray"), ("cant_only", "cant only", "tab:blue"),
            ("startup_aware", "start-up-aware", "tab:green"))
 
-_last_design = []      # [(vehicle, handle, design)]: the one design the two figures share
+_last_design: list[tuple[Any, Any, StartupDesign]] = []      # [(vehicle, handle, design)]: the one design the two figures share
 
 
 def startup_cases(context: ReportContext):
@@ -78,7 +82,7 @@ class StartupFigureData(FigureData):
 
     uncorrected: dict
     holding: dict
-    design: object
+    design: StartupDesign
 
 
 @dataclass(frozen=True, eq=False, kw_only=True)
@@ -93,8 +97,8 @@ class NeutralMapData(FigureData):
         The design marked on the map.
     """
 
-    map: object
-    design: object
+    map: NeutralMap
+    design: StartupDesign
 
 
 def _chairs(context: ReportContext, design) -> dict:

@@ -52,6 +52,7 @@ def _held_row(canted: float, vertical: float) -> SummaryRow:
 
 def _trajectories(context: ReportContext) -> RunsData:
     chair, handle = context.chair, context.handle
+    assert handle is not None, "ReportContext chooses the handle when none is given"
     vertical_eig, canted_eig = (largest_eigenvalue_real_part(vehicle, handle)
                                 for vehicle in (chair.vertical, chair.canted))
     rows = [SummaryRow(f"largest eigenvalue real part of straight running at {SPEED:g} m/s", canted_eig, "1/s",

@@ -22,6 +22,7 @@ __all__ = ["RIG_ANALYSIS", "ConditionsData", "WHEELCHAIR_PULL_FORCE"]
 # ---------------------------------------------------------------------- the rig analysis (no figure)
 def _rig_rows(context: ReportContext) -> tuple:
     rig = context.rig
+    assert rig is not None, "the rows are made only with a rig dataset"
     worst = int(np.argmax(rig.rmse_by_condition["rmse"]))
     return (
         SummaryRow("castor weight missed by the sensor (estimate)", rig.castor_weight, "N", "analyze_rig", part="data"),
@@ -65,6 +66,7 @@ class ConditionsData(FigureData):
 
 def _wheelchair_pull_force(context: ReportContext) -> ConditionsData:
     analysis = context.wheelchair
+    assert analysis is not None, "the figure is made only with a wheelchair dataset"
     test, normal = analysis.pull_force_test, analysis.castor_normal_force_test
     a, b = analysis.conditions
     rows = (SummaryRow(f"pull force, {a}", test["mean_0"], "N", "analyze_wheelchair (projected on travel)",

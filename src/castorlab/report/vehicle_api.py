@@ -10,11 +10,15 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ..study.answer import CHART_LOAD_FRACTIONS, CHART_OFFSETS
 from ..vehicle.model import Vehicle
+
+if TYPE_CHECKING:
+    from ..study.answer import DesignAnswer
 
 __all__ = ["ChairCases", "chair_cases", "steady", "design_chart_for", "largest_eigenvalue_real_part",
            "side_push_runs", "run_labels", "rms_free_moment", "push_height_effect", "tipping", "castor_loads", "SPEED",
@@ -58,7 +62,7 @@ class ChairCases:
         The vehicle with the designed castors at the designed cant.
     """
 
-    answer: object
+    answer: DesignAnswer
 
     @property
     def vehicle(self) -> Vehicle:
@@ -246,7 +250,7 @@ def side_push_runs(cases: ChairCases, only=None) -> dict:
     constant = Caregiver(push="constant", force=push)
     holding = Caregiver(heading_gain=20.0, heading_damping=10.0)
     designed = f"designed cant {math.degrees(cases.designed_cant):.2f} deg"
-    plan = {}
+    plan: dict[str, tuple[Vehicle, dict[str, Any]]] = {}
     for label, chair in (("vertical axis", cases.vertical), (designed, cases.canted)):
         plan[f"{label}, no correction"] = (chair, dict(caregiver=constant, initial_speed=SPEED,
                                                        initial_swivel=[0.0] * len(chair.castors)))
