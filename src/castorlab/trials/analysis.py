@@ -17,6 +17,7 @@ and for the castor normal force.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -163,6 +164,7 @@ def rig_trial_forces(dataset: Dataset, trial) -> dict:
         it), N, and ``moment_z`` (about D), N m: arrays per sample; ``castor``: the
         trial's :class:`~castorlab.castor.design.Castor`.
     """
+    assert dataset.castor is not None, "a castor-rig dataset has its castor"
     rotation, offset = trial.meta["rotation"], trial.meta["offset"]
     d = trial.data
     force = np.column_stack([d["Fx"], d["Fy"], d["Fz"]]) @ rotation.T
@@ -243,6 +245,7 @@ def analyze_rig(dataset: Dataset, model_rolling_resistance: float | None = None)
 
     if dataset.kind != "castor-rig":
         raise DataError(f"{dataset.directory}: kind is {dataset.kind!r}, not 'castor-rig'")
+    assert dataset.castor is not None, "a castor-rig dataset has its castor"
     rows, samples = [], []
     for trial in dataset.trials:
         forces = rig_trial_forces(dataset, trial)
@@ -269,7 +272,7 @@ def analyze_rig(dataset: Dataset, model_rolling_resistance: float | None = None)
     if not at_largest.any():
         at_largest = np.isclose(table["nominal_normal_force"], largest)
     cants = np.unique(table["cant"][at_largest])
-    by_cant = {"cant": cants, "mean": [], "std": []}
+    by_cant: dict[str, Any] = {"cant": cants, "mean": [], "std": []}
     for cant in cants:
         pooled = np.concatenate([samples[i]["fr"] for i in np.nonzero(at_largest & (table["cant"] == cant))[0]])
         by_cant["mean"].append(pooled.mean())
@@ -298,7 +301,7 @@ def analyze_rig(dataset: Dataset, model_rolling_resistance: float | None = None)
             float(castor_weight_deviation(s["castor"], sw, s["fn"].mean(), fr_model).deviation) + m
             for s, sw, m in zip(samples, table["swivel"], model)])
     conditions = sorted({(c, n) for c, n in zip(table["cant"], table["nominal_normal_force"])})
-    rmse = {"cant": [], "nominal_normal_force": [], "rmse": [], "samples": [], **({"rmse_with_mass": []} if heavy else {})}
+    rmse: dict[str, Any] = {"cant": [], "nominal_normal_force": [], "rmse": [], "samples": [], **({"rmse_with_mass": []} if heavy else {})}
     for cant, load in conditions:
         members = np.nonzero((table["cant"] == cant) & (table["nominal_normal_force"] == load))[0]
         errors = np.concatenate([samples[i]["ft"] / samples[i]["fn"] - model[i] for i in members])
@@ -310,9 +313,10 @@ def analyze_rig(dataset: Dataset, model_rolling_resistance: float | None = None)
             rmse["rmse_with_mass"].append(float(np.sqrt(np.mean(corrected ** 2))))
     rmse = {k: np.asarray(v) for k, v in rmse.items()}
     # the ground carries the castor's weight too, so f_r = -F_l / (F_n,measured + W)
-    corrected = [np.concatenate([-samples[i]["fl"] / (samples[i]["fn"] + weight)
-                                 for i in np.nonzero(at_largest & (table["cant"] == cant))[0]]) for cant in cants]
-    by_cant["corrected_mean"] = np.array([c.mean() for c in corrected])
+    corrected_by_cant = [np.concatenate([-samples[i]["fl"] / (samples[i]["fn"] + weight)
+                                         for i in np.nonzero(at_largest & (table["cant"] == cant))[0]])
+                         for cant in cants]
+    by_cant["corrected_mean"] = np.array([c.mean() for c in corrected_by_cant])
     return RigAnalysis(trials=table, rolling_resistance_by_cant=by_cant, regression=regression,
                        rmse_by_condition=rmse, model_rolling_resistance=fr_model, castor_weight=weight,
                        notes=dataset.notes,
@@ -432,7 +436,8 @@ def analyze_wheelchair(dataset: Dataset, conditions: tuple | None = None) -> Whe
     conditions = tuple(conditions) if conditions else present
     if len(conditions) != 2 or any(c not in present for c in conditions):
         raise DataError(f"{dataset.directory}: compare two conditions; the manifest has: {', '.join(present)}")
-    rows, windows = [], {c: {"pull": [], "normal": []} for c in conditions}
+    rows: list[dict] = []
+    windows: dict[str, dict[str, list]] = {c: {"pull": [], "normal": []} for c in conditions}
     for trial in dataset.trials:
         condition = str(trial.meta["condition"])
         time, pull = trial.data["time"], projected_pull_force(trial.data)

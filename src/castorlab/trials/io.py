@@ -37,6 +37,7 @@ import math
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -172,7 +173,7 @@ def read_table(path, schema: dict) -> tuple[dict, list[str]]:
     if len(values) < 2:
         raise DataError(f"{path}: {len(values)} data row{'s' if len(values) != 1 else ''}; a trial needs at least 2 "
                         "(a time step), and its analysis 10 after the start-up")
-    parsed = {}
+    parsed: dict[str, tuple[int, str]] = {}
     for position, text in enumerate(header):
         match = _HEADER.match(text)
         if not match:
@@ -280,7 +281,7 @@ def _trial_meta(table: dict, kind: str, where: str) -> dict:
     missing = [k for k in _REQUIRED[kind] if k not in table]
     if missing:
         raise DataError(f"{where}: missing key {missing[0]!r} (required: {', '.join(_REQUIRED[kind])})")
-    meta = {}
+    meta: dict[str, Any] = {}
     for key, value in table.items():
         unit_kind = allowed[key]
         if key == "id":
@@ -312,7 +313,7 @@ def _transform(table: dict, where: str):
               and all(isinstance(row, list) and len(row) == 3 for row in given)
               and all(isinstance(v, (int, float)) and not isinstance(v, bool) for row in given for v in row))
     rotation = np.array(given, dtype=float) if proper else None
-    if not proper or not np.all(np.isfinite(rotation)) \
+    if rotation is None or not np.all(np.isfinite(rotation)) \
             or not np.allclose(rotation.T @ rotation, np.eye(3), atol=1e-6) or np.linalg.det(rotation) < 0:
         raise DataError(f"{where}: rotation must be a proper 3 x 3 rotation matrix of numbers (columns: sensor "
                         f"axes), got {_quote(repr(given))}")
@@ -403,12 +404,15 @@ def read_dataset(directory) -> Dataset:
         rotation, offset = _transform(expect_table(data.get("sensor", {}), f"{manifest}: sensor", DataError),
                                       f"{manifest}: [sensor]")
     else:
-        for table in ("castor", "sensor") if kind == "wheelchair" else ("sensor",):
-            if table in data:
-                raise DataError(f"{manifest}: a [{table}] table belongs to castor-rig datasets; this one is "
+        for name in ("castor", "sensor") if kind == "wheelchair" else ("sensor",):
+            if name in data:
+                raise DataError(f"{manifest}: a [{name}] table belongs to castor-rig datasets; this one is "
                                 f"{kind!r}")
     schema = _SCHEMAS[kind]
-    trials, notes, seen, files = [], [], {}, {}
+    trials: list[Trial] = []
+    notes: list[str] = []
+    seen: dict[str, int] = {}
+    files: dict[Path, int] = {}
     for i, table in enumerate(trials_table):
         where = f"{manifest}: [[trial]] #{i + 1}"
         meta = _trial_meta(table, kind, where)
@@ -426,6 +430,7 @@ def read_dataset(directory) -> Dataset:
                             "own file")
         files[path.resolve()] = i
         if kind == "castor-rig":
+            assert rotation is not None and offset is not None, "a castor-rig dataset has its sensor transform"
             meta["rotation"], meta["offset"] = _transform(
                 {"rotation": meta.get("rotation", rotation.tolist()),
                  "offset": meta.get("offset", offset.tolist())}, where)

@@ -71,6 +71,7 @@ def analyze_kick_test(dataset: Dataset) -> KickTestAnalysis:
     """
     if dataset.kind != "kick-test":
         raise DataError(f"{dataset.directory}: kind is {dataset.kind!r}, not 'kick-test'")
+    assert dataset.castor is not None, "a kick-test dataset has its castor"
     load = _one(dataset, "normal_force", "N")
     inertia = _one(dataset, "swivel_inertia", "kg m^2")
     runs = [{"id": t.id, "speed": float(t.meta["speed"]), "time": t.data["time"], "swivel": t.data["swivel"]}
