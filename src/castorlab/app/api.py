@@ -78,7 +78,7 @@ def plot_csv(plot: str, query: dict) -> str:
         if plot == "height":
             return _csv({"swivel [rad]": swivel, "height_of_D [m]": view["height"]})
         p = view["picture"]
-        rows = {"point": [], "x [m]": [], "y [m]": [], "z [m]": []}
+        rows: dict[str, list] = {"point": [], "x [m]": [], "y [m]": [], "z [m]": []}
         for label in ("D", "elbow", "A", "C"):
             rows["point"].append(label)
             for axis, value in zip("xyz", p[label]):

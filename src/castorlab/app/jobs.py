@@ -21,6 +21,7 @@ import time
 import uuid
 import zipfile
 from pathlib import Path
+from typing import Any
 
 from ..errors import ParameterError
 
@@ -68,7 +69,8 @@ def _kill_spare() -> None:
             _SPARE.kill()
             _SPARE.wait(timeout=5)
             for stream in (_SPARE.stdin, _SPARE.stdout):
-                stream.close()
+                if stream is not None:   # never: the workers run with pipes
+                    stream.close()
             _SPARE = None
 
 
@@ -173,6 +175,7 @@ def _worker_main() -> None:
         send("say", str(message))
 
     try:
+        result: dict | str
         if job["kind"] == "simulate":
             result = run_simulation(job["query"], say)
         else:
@@ -208,18 +211,20 @@ class Job:
         self.state = "running"       # running, done, error, cancelled
         self.messages: list[str] = []
         self.error: str | None = None
-        self.result = None
+        self.result: Any = None      # the run's JSON answer, or the report zip's path
         self.started = time.monotonic()
         self.finished: float | None = None
         self.folder = tempfile.mkdtemp(prefix=f"castorlab-app-{kind}-")
         self._lock = threading.Lock()
         self._process = _take_worker()
+        assert self._process.stdin is not None and self._process.stdout is not None, "the workers run with pipes"
         self._process.stdin.write(json.dumps({"kind": kind, "query": self.query, "folder": self.folder}) + "\n")
         self._process.stdin.close()
         self._reader = threading.Thread(target=self._read, daemon=True)
         self._reader.start()
 
     def _read(self) -> None:
+        assert self._process.stdout is not None, "the workers run with pipes"
         try:
             for line in self._process.stdout:
                 message = json.loads(line)

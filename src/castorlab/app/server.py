@@ -99,6 +99,7 @@ def _host_name(header: str) -> str:
 class _Handler(BaseHTTPRequestHandler):
     server_version = "castorlab-app"
     protocol_version = "HTTP/1.1"
+    server: AppServer   # the server that made the handler (its jobs, slots and static files)
     #: bytes of the request body not read yet (True: of unknown length); answered with the connection closed
     _unread = 0
 
@@ -329,7 +330,7 @@ class _Handler(BaseHTTPRequestHandler):
                 return self._attachment(Path(job.result).read_bytes(), "castorlab-report.zip", "application/zip")
             if action == "result":
                 return self._json(job.result)
-            columns = {"run": [], "time [s]": [], "x [m]": [], "y [m]": [], "heading [rad]": [],
+            columns: dict[str, list] = {"run": [], "time [s]": [], "x [m]": [], "y [m]": [], "heading [rad]": [],
                        "free_moment [N m]": [], "push_force [N]": []}
             for label, run in job.result["runs"].items():
                 columns["run"] += [label] * len(run["time"])
@@ -437,6 +438,7 @@ class AppServer(ThreadingHTTPServer):
     def url(self) -> str:
         """The page's address, e.g. ``http://127.0.0.1:8050/``."""
         host, port = self.server_address[:2]
+        assert isinstance(host, str), "an IP socket's address is text"
         host = f"[{host}]" if ":" in host else host
         return f"http://{host}:{port}/"
 
@@ -503,7 +505,9 @@ def serve(host: str = "127.0.0.1", port: int = 8050, *, open_browser: bool = Tru
     server = make_server(host, port, verbose=verbose)
     say(f"castorlab app: serving {server.url} (Ctrl-C stops it)")
     if not server.loopback:
-        say(f"castorlab app: bound to {server.server_address[0]}: other computers on the network can open the page")
+        bound = server.server_address[0]
+        assert isinstance(bound, str), "an IP socket's address is text"
+        say(f"castorlab app: bound to {bound}: other computers on the network can open the page")
     if open_browser:
         import webbrowser
 

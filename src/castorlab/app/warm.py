@@ -12,18 +12,20 @@ answers at once and the page, a second or two later, finds the views warm.
 from __future__ import annotations
 
 import threading
+from collections.abc import Callable
 
 from . import api
 
 __all__ = ["warm_up", "WARM_QUERIES", "WARM_IMPORTS"]
 
 #: view of :mod:`castorlab.app.api` -> the query of its warming call (the page's defaults), in the page's order
-WARM_QUERIES = {"castor_view": {}, "chair_view": {}, "margin_view": {}, "chair_chart": {}, "shimmy_view": {}}
+WARM_QUERIES: dict[str, dict[str, str]] = {"castor_view": {}, "chair_view": {}, "margin_view": {}, "chair_chart": {}, "shimmy_view": {}}
 #: what the population view imports (its call is not made: it takes a second, and the page shows it last)
 WARM_IMPORTS = ("castorlab.vehicle.population", "castorlab.report.population_figure")
 # the calls, bound when this module loads (before a server starts it): a view of api replaced later, in
 # a test, is never called by the warm-up
-_CALLS = ((api.inputs_spec, None),) + tuple((getattr(api, view), query) for view, query in WARM_QUERIES.items())
+_CALLS: tuple[tuple[Callable[..., object], dict[str, str] | None], ...] = ((api.inputs_spec, None),) + tuple(
+    (getattr(api, view), query) for view, query in WARM_QUERIES.items())
 
 _DONE = threading.Event()
 _LOCK = threading.Lock()
