@@ -21,8 +21,12 @@ import sys
 import threading
 from dataclasses import dataclass
 from functools import cache
+from typing import TYPE_CHECKING, Any, Callable
 
 from ..errors import MissingDependencyError
+
+if TYPE_CHECKING:   # build123d's enums, for their members; imported for real only by _kernel
+    from build123d import build_enums as _enums
 
 __all__ = ["Kernel", "load"]
 
@@ -48,10 +52,10 @@ class Kernel:
     Pos: type
     Polygon: type
     Text: type
-    Keep: type
-    GeomType: type
-    Unit: type
-    extrude: object
+    Keep: type[_enums.Keep]
+    GeomType: type[_enums.GeomType]
+    Unit: type[_enums.Unit]
+    extrude: Callable[..., Any]
 
     def export_step(self, shape, path: str) -> bool:
         """Write ``shape`` (mm) as a STEP file with build123d's exporter.

@@ -87,7 +87,8 @@ def hole_axes(shape, radius: float):
     bd = load("measuring a solid")
     from OCP.BRepAdaptor import BRepAdaptor_Surface
 
-    points, directions = [], []
+    points: list[np.ndarray] = []
+    directions: list[np.ndarray] = []
     for face in shape.faces():
         if face.geom_type != bd.GeomType.CYLINDER:
             continue

@@ -122,6 +122,7 @@ class BoltPattern:
     @property
     def has_counterbore(self) -> bool:
         """True when the holes are counterbored."""
+        assert self.counterbore_depth is not None, "__post_init__ sets the bolt's default"
         return self.counterbore_depth > 0
 
     def positions(self) -> np.ndarray:
@@ -212,6 +213,7 @@ def parse_pattern(text: str, name: str = "pattern", **options) -> BoltPattern:
     if bolt not in METRIC_BOLTS:
         raise ParameterError(f"{name} = {text!r}: unknown bolt size {bolt!r}; allowed: {', '.join(METRIC_BOLTS)}")
     rect, circle = _RECT.match(where), _CIRCLE.match(where)
+    size: tuple[float, ...]
     if rect:
         first_unit, second_unit = rect.group(2), rect.group(4)
         size = (_length(rect.group(1), first_unit or second_unit, name, text),

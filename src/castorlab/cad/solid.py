@@ -32,12 +32,16 @@ import importlib.util
 import math
 import os
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..castor.wedge import Wedge
 from ..errors import ParameterError
 from ..validation import check_array
+
+if TYPE_CHECKING:   # build123d is imported only when a solid is built
+    from build123d.topology import Solid
 from .kernel import load
 from .layout import (ENGRAVING_DEPTH, MIN_THICKNESS, MIN_WALL, MOUNT_ROTATION, WedgePlan,  # noqa: F401
                      default_label, frames, plan_wedge)
@@ -121,7 +125,7 @@ class WedgeModel:
     analytic_volume: float
     mount_points: np.ndarray
     plate_points: np.ndarray
-    solid: object = field(repr=False)
+    solid: Solid = field(repr=False)
 
     def __repr__(self) -> str:
         w = self.wedge

@@ -452,8 +452,8 @@ def push(model, *, handle: str, speed: float = 0.83, duration: float = 5.0, hold
     castors = _joints(mujoco, model, "swivel-")
     swivel_adr = np.array([model.jnt_qposadr[j] for _name_, j in castors], dtype=int)
     steps = max(1, round(float(check_array("duration", duration, "positive", "time")) / caregiver.dt))
-    record = {k: [] for k in ("time", "position", "heading", "speed", "push_force", "free_moment", "normal_force",
-                              "lateral_force", "swivel")}
+    record: dict[str, list] = {k: [] for k in ("time", "position", "heading", "speed", "push_force", "free_moment",
+                                               "normal_force", "lateral_force", "swivel")}
     for _ in range(steps):
         data.xfrc_applied[:] = 0.0
         if rolling is not None:
