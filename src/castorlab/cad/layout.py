@@ -116,8 +116,10 @@ def holes(w: Wedge, plate: BoltPattern, mount: BoltPattern, radius: float, min_t
     bottom = np.array([0.0, 0.0, -center])
     found = []
     # BoltPattern replaces a size left None by the bolt's default
-    assert mount.clearance is not None and mount.counterbore_diameter is not None and mount.counterbore_depth is not None
-    assert plate.clearance is not None and plate.counterbore_diameter is not None and plate.counterbore_depth is not None
+    assert (mount.clearance is not None and mount.counterbore_diameter is not None
+            and mount.counterbore_depth is not None)
+    assert (plate.clearance is not None and plate.counterbore_diameter is not None
+            and plate.counterbore_depth is not None)
     for x, y in mount.positions():
         thickness = center + (axis[0] * x + axis[1] * y) / axis[2]
         found.append(Hole("mount", np.array([x, y, -thickness]), np.array([0.0, 0.0, 1.0]), thickness,
