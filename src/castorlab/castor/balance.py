@@ -185,6 +185,7 @@ def castor_balance(xp, design, mass, mount, rolling_resistance, damping, frictio
         accel = (0.0, 0.0, 0.0, 0.0)
         if heavy:
             # d(omega)/dt = a_v dv/dt + a_r dr/dt + (d omega / d swivel) omega
+            assert g_d is not None, "a rigid heavy castor has its frames on dual numbers"
             rc_d, t_d = g_d.r_c, g_d.t
             arm_d = dot(lateral_moment(design, g_d), g_d.w)
             omega_d = -(v * t_d[0] + r * ((mount[0] + rc_d[0]) * t_d[1] - (mount[1] + rc_d[1]) * t_d[0])) / arm_d

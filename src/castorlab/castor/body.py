@@ -224,11 +224,12 @@ def inertial_wrench(xp, mass, design, frames: Frames, mount, v, yaw_rate, omega,
                       + d_i * spin_s * (omega_x_s[i] + omega * w_x_s[i])) for i in range(3))
     yaw_m = tuple(-(i_d * (1.0 if i == 2 else 0.0) + d_i * s[2] * s[i] + i_f * w[2] * w[i]) for i in range(3))
     swivel_m = tuple(-(i_d * w[i] + d_i * sin_bank * s[i] + i_f * w[i]) for i in range(3))
-    add = (known_m, None, yaw_m, swivel_m)
+    add: tuple[tuple | None, ...] = (known_m, None, yaw_m, swivel_m)
     out = []
     for k in range(4):
         force, moment = total[k]
-        if add[k] is not None:
-            moment = tuple(moment[i] + add[k][i] for i in range(3))
+        extra = add[k]
+        if extra is not None:
+            moment = tuple(moment[i] + extra[i] for i in range(3))
         out.append((force, moment))
     return BodyWrench(*out)

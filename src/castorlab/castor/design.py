@@ -15,6 +15,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
 
@@ -108,6 +109,14 @@ class Castor:
     mass: CastorMass = field(default_factory=lambda: MASSLESS)
     rolling_law: str = "paper"
 
+    # set per instance by __post_init__ for the loads core, which reads them at every call; declared for the
+    # type check only (ClassVar: not dataclass fields, and at run time not even annotations)
+    if TYPE_CHECKING:
+        _free_axle: ClassVar[float]
+        _values: ClassVar[tuple]
+        _single: ClassVar[bool]
+        _size: ClassVar[float]
+
     def __post_init__(self):
         for spec in FIELDS:
             value = check_array(spec.name, getattr(self, spec.name), spec.check, spec.kind)
@@ -196,7 +205,8 @@ class Castor:
         return self.name == other.name and self.mass == other.mass and self.rolling_law == other.rolling_law and all(
             np.array_equal(getattr(self, n), getattr(other, n)) for n in DESIGN_NAMES)
 
-    __hash__ = None
+    # unhashable, as a value that overrides == must be; typeshed types object.__hash__ as a method
+    __hash__ = None  # type: ignore[assignment]
 
     # ------------------------------------------------------------------ presets and files
     @classmethod
@@ -246,7 +256,7 @@ class Castor:
         expect_table(table, source)
         reject_unknown(table, (*DESIGN_NAMES, "name", "rolling_law", *MASS_NAMES), source)
         kinds = {**{spec.name: spec.kind for spec in FIELDS}, **MASS_KINDS}
-        values = {}
+        values: dict[str, Any] = {}
         for key, value in table.items():
             if key in ("name", "rolling_law"):
                 values[key] = expect_string(value, f"{source}: {key}")

@@ -15,7 +15,7 @@ its input: callers do.
 
 from __future__ import annotations
 
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 from ..constants import FLAT_WHEEL_TOL
 
@@ -53,10 +53,11 @@ class Frames(NamedTuple):
     u: tuple
     r_a: tuple
     r_c: tuple
-    sin_camber: object
-    cos_camber: object
-    orientation: object
-    flat: object
+    # numbers of the namespace xp that computed them: floats, arrays or traced values
+    sin_camber: Any
+    cos_camber: Any
+    orientation: Any
+    flat: Any
 
 
 def cross(a, b):

@@ -245,7 +245,7 @@ COMPILE_SIZE = 65536
 _KERNELS: dict = register_cache({})
 
 
-def kernel(values: tuple, free_axle: bool, rolling: float, size: int, normal_force=None):
+def kernel(values: tuple, free_axle: float, rolling: float, size: int, normal_force=None):
     """:func:`unit_loads` of one design compiled (:mod:`castorlab.trace`), or None while not worth it.
 
     The design's trigonometry folds into constants, so the compiled code does only the work that
@@ -257,8 +257,8 @@ def kernel(values: tuple, free_axle: bool, rolling: float, size: int, normal_for
     ----------
     values : tuple of float
         The design variables in the order of :data:`~castorlab.castor.design.DESIGN_NAMES` (rad, m).
-    free_axle : bool
-        The rolling law's flag.
+    free_axle : float
+        The rolling law's flag (1.0 free axle, 0.0 the paper's).
     rolling : float
         Rolling-resistance coefficient (dimensionless).
     size : int
@@ -434,6 +434,7 @@ def loads(castor: Castor, swivel, normal_force, rolling_resistance=0.0, *,
         fr += 0.0     # -0.0 as 0.0: a cached table must not depend on which sign of zero came first
     design = dict(zip(DESIGN_NAMES, castor._values))
     floats = castor._single
+    shape: tuple[int, ...]
     if floats and type(fn) is float and type(fr) is float and type(swivel) is float:
         shape = ()
     elif floats and type(fn) is float and type(fr) is float:     # one design over an array of swivel angles
@@ -459,8 +460,8 @@ def loads(castor: Castor, swivel, normal_force, rolling_resistance=0.0, *,
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             out, undefined, any_bad = _solve_blocks(castor, design, swivel, fn, fr, shape)
     # every load is at most about 12 F_n max(1 m, castor size): check for overflow only where that can reach 1e308
-    size = castor._size
-    if (fn if type(fn) is float else np.max(fn, initial=0.0)) > 1e290 / size:
+    reach = castor._size
+    if (fn if type(fn) is float else np.max(fn, initial=0.0)) > 1e290 / reach:
         finite = np.isfinite(out["lateral_force"]) & np.isfinite(out["swivel_bending_moment"]) \
             & np.isfinite(out["wheel_bearing_radial_load"]) & np.isfinite(out["moment_on_vehicle"]).all(axis=-1) \
             & np.isfinite(out["rolling_resistance_moment"]) & np.isfinite(out["contact_force"]).all(axis=-1)
@@ -469,7 +470,7 @@ def loads(castor: Castor, swivel, normal_force, rolling_resistance=0.0, *,
             first = float(np.broadcast_to(fn, shape)[np.unravel_index(int(np.argmax(overflow)), shape)]) \
                 if shape else fn
             raise ParameterError(f"loads: the loads at normal_force = {first:.6g} N on a castor of size up to "
-                                 f"{size:.3g} m exceed the float range (about 1.8e308)")
+                                 f"{reach:.3g} m exceed the float range (about 1.8e308)")
     if on_undefined == "raise" and any_bad:
         raise UndefinedStateError(
             describe_undefined(castor, undefined, {"swivel": swivel, "normal_force": fn,

@@ -132,7 +132,8 @@ class CastorMass:
             return NotImplemented
         return all(np.array_equal(getattr(self, n), getattr(other, n)) for n in MASS_NAMES)
 
-    __hash__ = None
+    # unhashable, as a value that overrides == must be; typeshed types object.__hash__ as a method
+    __hash__ = None  # type: ignore[assignment]
 
     def __repr__(self) -> str:
         body = ", ".join(f"{n}={np.array2string(np.asarray(v), precision=4)}" for n, v in self.as_dict().items())

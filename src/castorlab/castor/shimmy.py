@@ -256,7 +256,7 @@ def towed_castor_stability(castor: Castor, speed, *, normal_force, tire: Tire, s
                                   "stiffness or inertia far outside any castor); pass on_undefined='nan'",
                                   mask=undefined)
     jacobian = np.where(undefined[..., None, None], np.nan, jacobian)
-    values = np.linalg.eigvals(np.where(undefined[..., None, None], 0.0, jacobian))
+    values: np.ndarray = np.linalg.eigvals(np.where(undefined[..., None, None], 0.0, jacobian))
     values = np.where(undefined[..., None], np.nan, values)
     values = np.take_along_axis(values, np.argsort(-values.real, axis=-1), axis=-1)
     oscillating = np.where(np.abs(values.imag) > 0, values.real, -np.inf)

@@ -125,7 +125,7 @@ def swivel_rate(castor: Castor, swivel, mount_x, mount_y, velocity_x, velocity_y
 
 
 def steady_swivel(castor: Castor, mount_x, mount_y, turn_radius=math.inf, direction="forward", *,
-                  center_x=0.0, on_undefined: str = "raise") -> np.ndarray:
+                  center_x=0.0, on_undefined: str = "raise") -> np.ndarray | float:
     """Steady (trailing) swivel angle for straight motion or a constant-radius turn.
 
     Parameters

@@ -25,7 +25,7 @@ bearing's balance about w (:func:`balancing_lateral_force`) is the closed form o
 
 from __future__ import annotations
 
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 from ..constants import MAX_LATERAL_FORCE_RATIO, MOMENT_ARM_TOL
 from .frames import Frames, cross, dot
@@ -61,8 +61,8 @@ class UnitWrenches(NamedTuple):
     normal_moment: tuple
     lateral_force: tuple
     lateral_moment: tuple
-    normal_swivel: object
-    arm: object
+    normal_swivel: Any   # numbers of the namespace xp: floats, arrays or traced values
+    arm: Any
 
 
 def lateral_moment(design, frames: Frames, pneumatic_trail=0.0) -> tuple:
