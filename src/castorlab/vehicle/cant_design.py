@@ -373,6 +373,7 @@ def design_for_profile(vehicle: Vehicle, profile, *, handle="side-bar", variable
             success=bool(fit.success), message=str(fit.message), undefined=False)
         if best is None or best.undefined or design.rms_free_moment < best.rms_free_moment:
             best = design
+    assert best is not None, "every castor choice gives a design"
     return best
 
 

@@ -11,6 +11,7 @@ body of its own (:mod:`castorlab.castor.body`).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 from types import SimpleNamespace
 
 import numpy as np
@@ -21,6 +22,9 @@ from ..castor.mass import MASS_NAMES
 from ..castor.body import center_of_mass, rotor_of
 from ..errors import ParameterError
 from ..numbers import ARRAYS, FLOATS
+
+if TYPE_CHECKING:
+    from ..castor.tire import Tire
 
 __all__ = ["CastorPart", "Chair", "per_castor"]
 
@@ -76,13 +80,13 @@ class CastorPart:
 
     design: SimpleNamespace
     mass: SimpleNamespace | None
-    x: object
-    y: object
-    height: object
-    rolling_resistance: object
-    stiffness: object
-    damping: object
-    friction: object
+    x: float | np.ndarray
+    y: float | np.ndarray
+    height: float | np.ndarray
+    rolling_resistance: float | np.ndarray
+    stiffness: float | np.ndarray
+    damping: float | np.ndarray
+    friction: float | np.ndarray
 
 
 @dataclass(frozen=True)
@@ -116,16 +120,16 @@ class Chair:
         :data:`~castorlab.numbers.ARRAYS`).
     """
 
-    mass: object
+    mass: float | np.ndarray
     com: tuple
-    yaw_inertia: object
-    half: object
-    rear_radius: object
-    rear_rolling_resistance: object
-    rear_stiffness: object
-    mean_stiffness: object
+    yaw_inertia: float | np.ndarray
+    half: float | np.ndarray
+    rear_radius: float | np.ndarray
+    rear_rolling_resistance: float | np.ndarray
+    rear_stiffness: float | np.ndarray
+    mean_stiffness: float | np.ndarray
     castors: tuple
-    tire: object
+    tire: Tire | None
     names: tuple
     xp: SimpleNamespace
 

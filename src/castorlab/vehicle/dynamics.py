@@ -62,23 +62,23 @@ class Parameters:
         True: hold the speed; False: a constant force.
     """
 
-    hx: object
-    hy: object
-    hz: object
-    target_speed: object
-    slope0: object
-    slope1: object
-    feedforward: object
-    free_moment_offset: object
-    start_speed: object
-    speed_gain: object
-    ramp_time: object
-    max_force: object
-    force: object
-    push_direction: object
-    push_vertical: object
-    heading_gain: object
-    heading_damping: object
+    hx: float | np.ndarray
+    hy: float | np.ndarray
+    hz: float | np.ndarray
+    target_speed: float | np.ndarray
+    slope0: float | np.ndarray
+    slope1: float | np.ndarray
+    feedforward: float | np.ndarray
+    free_moment_offset: float | np.ndarray
+    start_speed: float | np.ndarray
+    speed_gain: float | np.ndarray
+    ramp_time: float | np.ndarray
+    max_force: float | np.ndarray
+    force: float | np.ndarray
+    push_direction: float | np.ndarray
+    push_vertical: float | np.ndarray
+    heading_gain: float | np.ndarray
+    heading_damping: float | np.ndarray
     speed_mode: bool
 
 
@@ -176,7 +176,7 @@ def compiled_rates(chair: Chair, p: Parameters):
     def f(t, y):
         return np.array(compiled(t, *y.tolist()))
 
-    f.source = compiled.source
+    f.source = compiled.source  # type: ignore[attr-defined]  # a function takes attributes; mypy's has none
     return f
 
 

@@ -231,7 +231,7 @@ class ChairShimmy(ResultMixin):
     states: tuple
     jacobian: np.ndarray
     equilibrium: np.ndarray
-    mode_kinds: np.ndarray = None
+    mode_kinds: np.ndarray | None = None
     unstable_modes: tuple = ()
 
     _VECTORS = ()

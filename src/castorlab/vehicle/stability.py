@@ -53,7 +53,7 @@ class Linearization(ResultMixin):
     equilibrium: np.ndarray
     free_moment: float
     mode_kinds: tuple = ()
-    swivel_share: np.ndarray = None
+    swivel_share: np.ndarray | None = None
 
     @property
     def stable(self) -> bool:
@@ -145,7 +145,7 @@ class StabilityMap(ResultMixin):
     cant: np.ndarray
     eigenvalues: np.ndarray
     max_real: np.ndarray
-    mode_kinds: np.ndarray = None
+    mode_kinds: np.ndarray | None = None
     unstable_modes: tuple = ()
 
 
@@ -182,16 +182,18 @@ def stability_map(vehicle: Vehicle, speeds, cants, *, handle="side-bar", castor_
     for name, values in (("speeds", speeds), ("cants", cants)):   # issue 8 guard
         if values.size == 0 or values.ndim != 1:
             raise ParameterError(f"{name}: give a 1-D list of one or more values, got shape {values.shape}")
-    values, kinds, shares = [], [], []
+    values_by_cant: list[list[np.ndarray]] = []
+    kinds_by_cant: list[list[tuple]] = []
+    shares_by_cant: list[list[np.ndarray | None]] = []
     for cant in cants:
         chair = vehicle
         for index in indices:
             chair = chair.with_castor(index, cant=float(cant))
         lines = [linearize(chair, Maneuver(speed=float(v)), handle=handle, caregiver=caregiver) for v in speeds]
-        values.append([line.eigenvalues for line in lines])
-        kinds.append([line.mode_kinds for line in lines])
-        shares.append([line.swivel_share for line in lines])
-    values, kinds, shares = np.array(values), np.array(kinds), np.array(shares)
+        values_by_cant.append([line.eigenvalues for line in lines])
+        kinds_by_cant.append([line.mode_kinds for line in lines])
+        shares_by_cant.append([line.swivel_share for line in lines])
+    values, kinds, shares = np.array(values_by_cant), np.array(kinds_by_cant), np.array(shares_by_cant)
     order = np.argsort(speeds)
     return StabilityMap(speed=speeds, cant=cants, eigenvalues=values, max_real=values.real.max(axis=-1),
                         mode_kinds=kinds, unstable_modes=tuple(unstable_modes(speeds[order], v[order], k[order], s[order])

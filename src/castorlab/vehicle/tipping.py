@@ -85,7 +85,7 @@ class TippingLimits(ResultMixin):
     push_force_wheel: np.ndarray
     push_vertical: np.ndarray
     push_vertical_wheel: np.ndarray
-    resting: "RestingLimits" = None
+    resting: RestingLimits | None = None
 
 
 def _per_wheel(normal, shape) -> np.ndarray:
