@@ -404,9 +404,9 @@ def read_dataset(directory) -> Dataset:
         rotation, offset = _transform(expect_table(data.get("sensor", {}), f"{manifest}: sensor", DataError),
                                       f"{manifest}: [sensor]")
     else:
-        for name in ("castor", "sensor") if kind == "wheelchair" else ("sensor",):
-            if name in data:
-                raise DataError(f"{manifest}: a [{name}] table belongs to castor-rig datasets; this one is "
+        for section in ("castor", "sensor") if kind == "wheelchair" else ("sensor",):
+            if section in data:
+                raise DataError(f"{manifest}: a [{section}] table belongs to castor-rig datasets; this one is "
                                 f"{kind!r}")
     schema = _SCHEMAS[kind]
     trials: list[Trial] = []
