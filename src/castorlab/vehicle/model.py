@@ -479,8 +479,12 @@ def affine_coefficients(n, sx, sy, sxx, sxy, syy, load, x_eff, y_eff, check: boo
 
 
 # ---------------------------------------------------------------------- presets
-#: published figures of the proof of concept (spec section 7) the preset is calibrated to
-PUBLISHED_CASTOR_LOAD, PUBLISHED_PULL = 48.9, 4.55
+#: N: the proof of concept's published castor load (spec section 7), to which the preset's centre
+#: of mass is placed
+PUBLISHED_CASTOR_LOAD = 48.9
+#: N: the proof of concept's published pull with a vertical axis pushed at the rear centre (spec
+#: section 7), to which the preset's rear rolling resistance is calibrated
+PUBLISHED_PULL = 4.55
 #: the proof-of-concept preset's rear rolling resistance (dimensionless): the value with which the
 #: control condition pulls the published 4.55 N. :func:`calibrate_rear_rolling_resistance` solves for
 #: it (a root search over the whole-body balance, 0.1 s: too slow for every process that opens the
