@@ -1,4 +1,4 @@
-"""Benchmark of the robust design over a population (issue 12, item 4): 1e5 vehicles x the default
+"""Benchmark of the robust design over a population: 1e5 vehicles x the default
 use profile in under 5 s, against a per-vehicle loop of the public steady state in the same run.
 
 The baseline solves each sampled vehicle alone (``steady_state`` per maneuver, scalar fields) at

@@ -1,6 +1,6 @@
-"""Benchmark of the start-up-aware design (issue 15): an optimization over simulated start-ups.
+"""Benchmark of the start-up-aware design: an optimization over simulated start-ups.
 
-Run: ``python benchmarks/bench_startup.py [--check]``. Target of the issue, on one core: the
+Run: ``python benchmarks/bench_startup.py [--check]``. Target, on one core: the
 start-up design of the proof-of-concept chair in under 10 s. Baselines in the same run: one
 simulated start-up (the unit the design is made of) and the cheap screen of the candidates
 (steady states, height ranges and bearing loads of the 25 x 25 grid, no simulation), so that the

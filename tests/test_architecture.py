@@ -1,6 +1,6 @@
 """The import graph of the package, read with ``ast`` (nothing is imported or executed).
 
-Rules of issue 7 ("one house with rooms"):
+Rules of the layering ("one house with rooms"):
 
 (a) no module-level import cycle (imports inside functions are lazy and may close a loop);
 (b) no module imports a private (``_name``) module or name that belongs to another subpackage

@@ -308,7 +308,7 @@ def test_doctests(module):
 
 
 def test_limits_page_states_every_limit_with_its_value():
-    """Issue 8: docs/limits.md names each limit of castorlab.constants with the value the code uses."""
+    """docs/limits.md names each limit of castorlab.constants with the value the code uses."""
     from pathlib import Path
 
     from castorlab import constants

@@ -1,4 +1,4 @@
-"""Issue 8: files that are not UTF-8 TOML give one error naming the file; a UTF-8 BOM is fine."""
+"""Files that are not UTF-8 TOML give one error naming the file; a UTF-8 BOM is fine."""
 
 import codecs
 import math

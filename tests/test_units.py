@@ -59,7 +59,7 @@ def test_every_unit_converts_to_si():
             assert parse_quantity(f"2.5{unit}", kind, "x") == pytest.approx(2.5 * SI_VALUE[unit], rel=1e-15), unit
 
 
-# ---------------------------------------------------------------- issue 8: exponents, shared units, limits
+# ---------------------------------------------------------------- exponents, shared units, limits
 import math
 import re
 

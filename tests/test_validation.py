@@ -1,4 +1,4 @@
-"""Issue 8: every error names the parameter, the value and what is allowed, in the right unit."""
+"""Every error names the parameter, the value and what is allowed, in the right unit."""
 
 import re
 

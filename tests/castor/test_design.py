@@ -117,7 +117,7 @@ def test_toml_with_units_and_errors(tmp_path):
         Castor.from_toml(tmp_path / "missing.toml")
 
 
-# ---------------------------------------------------------------- issue 8: design files with wrong types
+# ---------------------------------------------------------------- design files with wrong types
 @pytest.mark.parametrize("text, message", [
     ("castor = 5\n", r"d.toml: castor must be a table, got an integer 5"),
     ('castor = "reference"\n', r"d.toml: castor must be a table, got a string"),

@@ -193,7 +193,7 @@ def test_blocked_solution_equals_one_block(monkeypatch):
     assert info.value.mask.shape == (3000, 4)
 
 
-# ---------------------------------------------------------------- issue 8: conditioning limit
+# ---------------------------------------------------------------- conditioning limit
 def test_near_singular_state_is_undefined_not_a_huge_number():
     castor = Castor(cant=np.radians(89.9999))
     with pytest.raises(UndefinedStateError, match=r"ill-conditioned \(\|F_t\| > 10 F_n"):

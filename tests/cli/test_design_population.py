@@ -1,4 +1,4 @@
-"""``castorlab design --population FILE`` (issue 12, item 4)."""
+"""``castorlab design --population FILE``."""
 
 import json
 from pathlib import Path

@@ -1,4 +1,4 @@
-"""``castorlab design --startup`` (issue 15): the start-up-aware design from the command line."""
+"""``castorlab design --startup``: the start-up-aware design from the command line."""
 
 from __future__ import annotations
 

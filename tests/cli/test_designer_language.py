@@ -1,4 +1,4 @@
-"""Issue 11 at the command line: the designer's chair, the answer first in words, units as typed,
+"""The designer at the command line: the designer's chair, the answer first in words, units as typed,
 warnings for implausible bare numbers, a default simulation that shows the design, and progress."""
 
 import io

@@ -1,4 +1,4 @@
-"""Issue 8 at the command line: nothing wrong gets through (in-process through ``castorlab.cli.main``)."""
+"""Bad input at the command line: nothing wrong gets through (in-process through ``castorlab.cli.main``)."""
 
 import csv
 import io

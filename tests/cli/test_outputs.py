@@ -1,4 +1,4 @@
-"""Issue 8: outputs are whole, touch nothing outside, have the user's file mode, survive signals and pipes."""
+"""Outputs are whole, touch nothing outside, have the user's file mode, survive signals and pipes."""
 
 import json
 import os

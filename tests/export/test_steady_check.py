@@ -37,7 +37,7 @@ from .conftest import DURATION, HANDLES, SETTLED, pushed, vehicle
 
 pytestmark = pytest.mark.slow
 
-#: the issue's tolerance, relative to the scales above
+#: the agreement asked of the export, relative to the scales above
 TOLERANCE = 5e-3
 CASES = [("proof-of-concept-3-wheel", 0.0), ("proof-of-concept-3-wheel", "designed"),
          ("conventional-4-wheel", 0.0), ("conventional-4-wheel", "designed"),

@@ -368,7 +368,7 @@ def test_the_wedge_rows_tilt_a_vertical_mount_to_the_designed_axis():
     assert rows["wedge: thick side from forward, counter-clockwise from above"] == pytest.approx(-np.pi / 2)
 
 
-# ---------------------------------------------------------------------- what the figures say (issue 11)
+# ---------------------------------------------------------------------- what the figures say
 @pytest.fixture(scope="module")
 def plain():
     """Every section computed without data (what a designer without a rig sees)."""

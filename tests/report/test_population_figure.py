@@ -1,4 +1,4 @@
-"""The population figure computes from the public API and draws (issue 12, item 4)."""
+"""The population figure computes from the public API and draws."""
 
 from types import SimpleNamespace
 

@@ -1,4 +1,4 @@
-"""The start-up figures: computed from the public API, drawn, and their tables (issue 15, item 3)."""
+"""The start-up figures: computed from the public API, drawn, and their tables."""
 
 from __future__ import annotations
 

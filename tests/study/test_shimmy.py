@@ -139,7 +139,7 @@ def test_a_negative_rake_divergence_is_named_with_its_speed_range(raked):
                          handle=raked.chair.handle).unstable_modes
     assert [(m.kind, m.low, m.high) for m in answer.modes] == [(m.kind, m.low, m.high) for m in modes]
     divergence = next(m for m in answer.modes if m.kind == "divergence")
-    assert divergence.from_lowest and 0.3 < divergence.high < 0.8       # at a walk, the 0.28 to 0.72 m/s
+    assert divergence.from_lowest and 0.3 < divergence.high < 0.8       # at a walk, 0.28 to 0.72 m/s
     assert not answer.shimmies and answer.stable                        # the towed castor holds: shimmy is not it
     said = answer.mode_sentences[answer.modes.index(divergence)]
     assert said.startswith(f"The castors swing away from trailing below {divergence.high:.3g} m/s (a divergence, ")

@@ -117,7 +117,7 @@ def test_t_test_is_calibrated_under_the_null():
 
 
 def test_a_steady_start_near_the_end_is_an_error_not_nan(tmp_path):
-    """Issue 8: a steady window of less than two 1-s windows cannot feed the t-test."""
+    """A steady window of less than two 1-s windows cannot feed the t-test."""
     import shutil
     from pathlib import Path
 

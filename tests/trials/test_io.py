@@ -148,7 +148,7 @@ def test_write_table_reads_back(tmp_path):
     assert np.allclose(back["Fx"], columns["Fx"])
 
 
-# ---------------------------------------------------------------- issue 8: hostile datasets
+# ---------------------------------------------------------------- hostile datasets
 def _edit_manifest(folder: Path, old: str, new: str, count: int = 1) -> None:
     manifest = folder / "manifest.toml"
     text = manifest.read_text()

@@ -1,4 +1,4 @@
-"""Issue 8: the vehicle API refuses bad input with one clear error (guards at the top of each function).
+"""The vehicle API refuses bad input with one clear error (guards at the top of each function).
 
 Kept in a file of its own so that the rewrite of the four vehicle modules merges without conflicts;
 the calls follow the keyword-only signatures of the rewritten vehicle API.

@@ -127,7 +127,7 @@ def test_with_castor_and_replace():
     assert "conventional-4-wheel" in repr(vehicle) and "kg" in repr(vehicle)
 
 
-# ---------------------------------------------------------------- issue 8: vehicle files with wrong types
+# ---------------------------------------------------------------- vehicle files with wrong types
 def _drop_table(text, header):
     """``text`` without the table that starts with the line ``header``."""
     start = text.index(header + "\n")

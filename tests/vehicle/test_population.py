@@ -1,4 +1,4 @@
-"""Robust design over a population (issue 12, item 4).
+"""Robust design over a population.
 
 - sampling: seeded and reproducible, distributions inside their bounds, strict TOML with units;
 - the vectorized population path equals the steady state of each sampled vehicle built on its

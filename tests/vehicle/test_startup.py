@@ -1,4 +1,4 @@
-"""Start-up metrics from rest, the neutral orientation and the mirror (issue 15, items 1 and 4)."""
+"""Start-up metrics from rest, the neutral orientation and the mirror."""
 
 from __future__ import annotations
 
@@ -34,7 +34,7 @@ def _canted(rake=0.0, bank=0.0, vehicle=CHAIR):
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(st.fixed_dictionaries(DESIGN))
 def test_neutral_orientation_is_the_independently_minimized_height_of_D(design):
-    """Item 4: height_range's neutral orientation against a brute-force minimization of D's height."""
+    """height_range's neutral orientation against a brute-force minimization of D's height."""
     from scipy.optimize import minimize_scalar
 
     castor = Castor(**design)
@@ -73,7 +73,7 @@ def test_neutral_orientation_follows_the_first_harmonic_of_the_height(cant, rake
 
 
 def test_rake_equal_to_the_cant_turns_the_rest_position_to_minus_45_degrees():
-    """The issue's observation: cant alone rests at -90 deg; a rake equal to the cant at about -45 deg,
+    """The observation: cant alone rests at -90 deg; a rake equal to the cant at about -45 deg,
     with a larger height change of D."""
     found = neutral_map(REFERENCE, [0.0, 0.1], [0.0])
     assert math.degrees(float(found.neutral_swivel[0, 0])) == pytest.approx(-90.0, abs=1e-6)
@@ -186,7 +186,7 @@ def test_startups_of_the_proof_of_concept_chair(three_chairs):
 
 
 def test_starting_trailing_hardly_helps_the_cant_only_chair():
-    """What the simulation shows beyond the issue's reading: the swing is not the castor turning round from
+    """What the simulation shows beyond the first reading: the swing is not the castor turning round from
     its start angle. Started trailing, the cant-only chair still swings nearly as far, because at low speed
     D's height draws the castor (and the chair's front) toward its neutral orientation."""
     canted = _canted()
@@ -196,7 +196,7 @@ def test_starting_trailing_hardly_helps_the_cant_only_chair():
 
 
 def test_swing_falls_monotonically_as_the_neutral_orientation_approaches_trailing():
-    """Item 4: on a sweep of rake (cant re-zeroed for straight pushing each time) the neutral orientation
+    """On a sweep of rake (cant re-zeroed for straight pushing each time) the neutral orientation
     turns from -90 deg toward trailing and the swing from rest falls at every step."""
     chairs = [_canted(rake=rake) for rake in (0.0, 0.05, 0.1, 0.15, 0.2, 0.3)]
     offsets = [abs(float(c.castors[0].castor.height_range().neutral_swivel)) for c in chairs]
@@ -208,7 +208,7 @@ def test_swing_falls_monotonically_as_the_neutral_orientation_approaches_trailin
 
 
 def test_a_left_side_push_mirrors_cant_bank_and_the_start_up():
-    """Item 4: pushed from the left (the chair mirrored in its b1-b3 plane), the design mirrors as it should:
+    """Pushed from the left (the chair mirrored in its b1-b3 plane), the design mirrors as it should:
     cant and bank change sign, rake does not; the start-up mirrors (heading and lateral offset change sign,
     their magnitudes do not)."""
     chair = _canted(rake=0.125, bank=-0.02)

@@ -1,4 +1,4 @@
-"""The start-up-aware design of cant, rake and bank and its profile file (issue 15, items 2 and 4)."""
+"""The start-up-aware design of cant, rake and bank and its profile file."""
 
 from __future__ import annotations
 
@@ -25,7 +25,7 @@ def design():
 
 @pytest.mark.slow
 def test_the_design_zeroes_the_straight_line_free_moment(design):
-    """Item 4: the start-up design's straight-line free moment is zero to 1e-9 N m (by the design's own
+    """The start-up design's straight-line free moment is zero to 1e-9 N m (by the design's own
     number and by an independent steady solve of the designed vehicle)."""
     assert abs(design.straight_free_moment) < 1e-9
     assert abs(float(steady_state(design.designed, handle="side-bar").free_moment)) < 1e-9
@@ -95,7 +95,7 @@ def test_relaxing_the_height_limit_buys_a_smaller_swing(design):
 
 @pytest.mark.slow
 def test_a_left_side_push_mirrors_the_design(design):
-    """Item 4: the same chair pushed from the left gets the mirrored design: cant and bank change sign,
+    """The same chair pushed from the left gets the mirrored design: cant and bank change sign,
     rake does not, and the start-up costs the same."""
     left = startup_design(mirror_vehicle(CHAIR))
     assert left.cant == pytest.approx(-design.cant, abs=1e-6)

@@ -174,7 +174,7 @@ def test_errors():
     ("[[maneuver]]\ndirection = 5\n", r"\[\[maneuver\]\] #1 direction must be a string"),
 ])
 def test_profile_file_with_wrong_types(tmp_path, text, message):
-    """Issue 8: wrong TOML types in a use profile are one error naming file, table and key."""
+    """Wrong TOML types in a use profile are one error naming file, table and key."""
     from castorlab.errors import CastorlabError
     from castorlab.vehicle.steady import read_profile
 

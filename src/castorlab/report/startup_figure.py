@@ -1,4 +1,4 @@
-"""The start-up figures of the report (issue 15): starting from rest, and where the castor rests.
+"""The start-up figures of the report: starting from rest, and where the castor rests.
 
 - :data:`STARTUP_COMPARISON`: the vertical axis, the cant-only design and the start-up-aware
   design (:func:`castorlab.vehicle.startup.startup_design`) pushed from rest at the side handle,

@@ -1,4 +1,4 @@
-"""Robust cant design over a population of occupants, caregivers and floors (issue 12).
+"""Robust cant design over a population of occupants, caregivers and floors.
 
 Occupants differ (mass, center of mass), caregivers push at different heights and places, floors
 range from tiles to carpet (rolling resistance of the rear wheels and of the castors). A

@@ -92,7 +92,7 @@ def linearize(vehicle: Vehicle, maneuver: Maneuver = STRAIGHT, *, handle="side-b
     """
     from dataclasses import replace
 
-    # issue 8 guards
+    # guards
     check_instance("vehicle", vehicle, Vehicle), check_instance("caregiver", caregiver, Caregiver)
     check_instance("maneuver", maneuver, Maneuver)
     _check_maneuver(maneuver)
@@ -179,7 +179,7 @@ def stability_map(vehicle: Vehicle, speeds, cants, *, handle="side-bar", castor_
     check_instance("vehicle", vehicle, Vehicle), check_instance("caregiver", caregiver, Caregiver)
     speeds = np.atleast_1d(check_array("speeds", speeds, "positive"))
     cants = np.atleast_1d(check_array("cants", cants, "angle"))
-    for name, values in (("speeds", speeds), ("cants", cants)):   # issue 8 guard
+    for name, values in (("speeds", speeds), ("cants", cants)):   # guard
         if values.size == 0 or values.ndim != 1:
             raise ParameterError(f"{name}: give a 1-D list of one or more values, got shape {values.shape}")
     values, kinds, shares = [], [], []

@@ -1,4 +1,4 @@
-"""Starting from rest: start-up metrics and a start-up-aware design of cant, rake and bank (issue 15).
+"""Starting from rest: start-up metrics and a start-up-aware design of cant, rake and bank.
 
 A canted castor at rest settles in its neutral orientation, where its mount point D is lowest
 (:meth:`castorlab.castor.design.Castor.height_range`): with cant alone that is a swivel of -90 deg,
