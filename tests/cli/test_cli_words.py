@@ -1,8 +1,7 @@
 """Errors at the command line name what the user typed (the option and its text), not the API's names.
 
-The core says ``n = 0 is not allowed``; the command line says ``--samples 0 is not allowed``. Each
-case here printed the API's words before :mod:`castorlab.cli._messages` (in-process through
-``castorlab.cli.main``).
+The core says ``n = 0 is not allowed``; the command line says ``--samples 0 is not allowed``. The
+rewording is :mod:`castorlab.cli._messages` (in-process through ``castorlab.cli.main``).
 """
 
 from pathlib import Path

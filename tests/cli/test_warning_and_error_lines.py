@@ -1,5 +1,5 @@
-"""A warning about a bare number and a later error make one line on a pipe, not two (the long-run progress
-used to print the warning first, so the error was a second line)."""
+"""A warning about a bare number and a later error make one line on a pipe, not two: the error
+line is the one line a script reads."""
 
 
 def test_an_implausible_bare_number_and_the_error_it_causes_are_one_line(cli):

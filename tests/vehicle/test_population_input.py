@@ -1,4 +1,4 @@
-"""Population files and distributions refuse what they cannot use (found by an attack on the robust design)."""
+"""Population files and distributions refuse what they cannot use."""
 
 import pytest
 
