@@ -66,14 +66,16 @@ class MissingDependencyError(CastorlabError, ImportError):
     ----------
     package : str
         The import name that failed (e.g. ``'matplotlib'``).
-    extra : str
-        The castorlab extra that installs it (``pip install "castorlab[extra]"``).
+    extra : str or None
+        The castorlab extra that installs it (``pip install "castorlab[extra]"``); None for a
+        dependency of castorlab itself (Matplotlib), which a plain ``pip install`` restores.
     needed_for : str
         What the user asked for that needs it.
     """
 
-    def __init__(self, package: str, extra: str, needed_for: str):
-        super().__init__(f"{needed_for} needs {package}, which is not installed; "
-                         f"install it with: pip install \"castorlab[{extra}]\" (or pip install {package})",
+    def __init__(self, package: str, extra: str | None, needed_for: str):
+        how = (f"pip install {package} (a dependency of castorlab)" if extra is None
+               else f"pip install \"castorlab[{extra}]\" (or pip install {package})")
+        super().__init__(f"{needed_for} needs {package}, which is not installed; install it with: {how}",
                          name=package)
         self.extra = extra

@@ -54,7 +54,7 @@ def draw_wedge(model, *, tolerance: float = 0.05e-3, figure=None):
         matplotlib.use("Agg", force=False)
         from matplotlib.figure import Figure
     except ImportError:
-        raise MissingDependencyError("matplotlib", "plot", "drawing the wedge") from None
+        raise MissingDependencyError("matplotlib", None, "drawing the wedge") from None
     vertices, triangles = model.mesh(tolerance, 0.2)
     vertices = vertices * 1e3
     figure = figure or Figure(figsize=(12, 4.2))

@@ -32,7 +32,7 @@ def require_matplotlib():
         matplotlib.use("Agg", force=False)
         from matplotlib.figure import Figure
     except ImportError:
-        raise MissingDependencyError("matplotlib", "plot", "drawing figures") from None
+        raise MissingDependencyError("matplotlib", None, "drawing figures") from None
     return Figure
 
 
