@@ -1,4 +1,5 @@
-"""The README's command-line examples print what the commands print (stdout, line by line)."""
+"""The command-line examples of the README and the CLI page print what the commands print (stdout,
+line by line), so a changed result fails here instead of leaving a stale page."""
 
 import re
 import shlex
@@ -6,14 +7,16 @@ from pathlib import Path
 
 import pytest
 
-README = (Path(__file__).resolve().parents[2] / "README.md").read_text()
+ROOT = Path(__file__).resolve().parents[2]
+PAGES = [ROOT / "README.md", ROOT / "docs" / "cli.md"]
 _NUMBER = re.compile(r"^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$")
 
 
 def examples():
     """(command, expected stdout lines) of every console block command that shows its output."""
     found = []
-    for block in re.findall(r"```console\n(.*?)```", README, flags=re.S):
+    blocks = [b for page in PAGES for b in re.findall(r"```console\n(.*?)```", page.read_text(), flags=re.S)]
+    for block in blocks:
         command, lines = None, []
         for line in block.splitlines():
             if line.startswith("$ "):
@@ -41,7 +44,7 @@ def same(expected: str, got: str) -> bool:
     return True
 
 
-def test_the_readme_shows_the_design_forces_and_simulate_examples():
+def test_the_pages_show_the_design_forces_and_simulate_examples():
     commands = [command.split()[1] for command, _lines in examples()]
     assert {"design", "forces", "simulate"} <= set(commands)
 
@@ -53,4 +56,4 @@ def test_readme_example_prints_what_the_command_prints(run, command, lines):
     out = run(*argv[1:], check=0).stdout.splitlines()
     assert len(out) == len(lines), "\n".join(out)
     for expected, got in zip(lines, out):
-        assert same(expected, got), f"README: {expected!r}\ncommand: {got!r}"
+        assert same(expected, got), f"page: {expected!r}\ncommand: {got!r}"
