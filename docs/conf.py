@@ -116,7 +116,7 @@ html_context = {"default_mode": "light"}
 
 # pages without subpages get no (empty) section navigation on the left, so their text has the room
 html_sidebars = {page: [] for page in (
-    "index", "getting-started", "tutorial", "theory", "checking", "conventions", "model", "castor-model",
+    "index", "getting-started", "tutorial", "theory", "checking",
     "vehicle", "shimmy", "wedge", "cli", "data-format", "report", "limits", "changelog", "development")}
 
 # ---------------------------------------------------------------- docstrings as reStructuredText

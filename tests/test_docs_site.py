@@ -140,7 +140,7 @@ def site(tmp_path_factory):
 
 PAGES = ["index", "getting-started", "tutorial", "theory", "data-format", "cli", "api/index", "api/castor",
          "api/vehicle", "api/trials", "api/report", "api/cad", "api/core", "checking", "changelog", "development",
-         "conventions", "model", "castor-model", "vehicle", "shimmy", "wedge", "report", "limits",
+         "vehicle", "startup", "shimmy", "wedge", "report", "limits",
          "auto_examples/index"]
 
 

@@ -2,7 +2,7 @@
 
 Kinematics, quasi-static loads, the cosine approximation and steady turning
 of a castor whose swivel axis is tilted by cant and rake (see
-``docs/conventions.md`` for frames and signs). The numeric core needs only
+``docs/theory.md`` for frames and signs). The numeric core needs only
 NumPy and SciPy; plotting and the CLI live at the edges. Attributes load on
 first use, so ``import castorlab`` (and ``castorlab --help``) stays instant.
 
