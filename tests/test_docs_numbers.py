@@ -43,3 +43,272 @@ def test_the_examples_print_what_the_page_says(page, tmp_path, monkeypatch):
 
 def test_the_readme_example_is_run():
     assert ROOT / "README.md" in DOCTEST_PAGES
+
+
+# ====================================================================== the numbers, as the pages write them
+import functools  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+
+def _deg(angle) -> float:
+    return float(np.degrees(angle))
+
+
+def _g(value, digits=3) -> str:
+    """``value`` to ``digits`` significant digits, trailing zeros kept, never in exponent form."""
+    return np.format_float_positional(float(value), precision=digits, unique=False, fractional=False, trim="k").rstrip(".")
+
+
+def _signed(value, digits=3) -> str:
+    return ("+" if float(value) > 0 else "") + _g(value, digits)
+
+
+@functools.cache
+def _poc():
+    """The proof-of-concept chair: as published, with a vertical axis and with its designed cant."""
+    from castorlab import Vehicle, zero_moment_cant
+
+    chair = Vehicle.preset("proof-of-concept-3-wheel")
+    cant = float(zero_moment_cant(chair, handle="side-bar").cant)
+    return chair, chair.with_castor(0, cant=0.0), chair.with_castor(0, cant=cant), cant
+
+
+def _steady(vehicle, **maneuver):
+    from castorlab import Maneuver, steady_state
+
+    return steady_state(vehicle, Maneuver(**maneuver), handle="side-bar")
+
+
+def theory_claims() -> list[str]:
+    import castorlab
+
+    chair, _vertical, designed, cant = _poc()
+    castor = castorlab.Castor.preset("reference-treadmill")
+    steady = _steady(designed)
+    y_h = abs(chair.handle("side-bar").y)
+    mount = chair.castors[0]
+    estimate = float(steady.push_force) * y_h / (float(steady.normal_force[2]) * (mount.x - mount.castor.trail))
+    return [f"({castor.height_range().peak_to_peak * 1e3:.0f} mm peak to peak for the reference castor at cant 0.1 rad)",
+            f"this estimate gives {estimate:.3f} rad; the full balance, which `zero_moment_cant` solves, gives "
+            f"{cant:.4f} rad"]
+
+
+def theory_tables() -> list[str]:
+    import castorlab
+
+    castor = castorlab.Castor.preset("reference-treadmill")
+    cants = np.array([0.05, 0.1, 0.2, 0.3])
+    frictionless = castorlab.cosine_difference(castor.replace(cant=cants)).max_difference
+    rolling = castorlab.cosine_difference(castor.replace(cant=cants), rolling_resistance=0.025).max_difference
+    published = {0.1: "0.0045", 0.2: "0.0089"}
+    rows = ["| cant [rad] | $f_r = 0$ | $f_r = 0.025$ | published ($f_r = 0.025$) |", "|---|---|---|---|"]
+    for c, a, b in zip(cants, frictionless, rolling):
+        rows.append(f"| {c:g} | {_g(a, 2)} | {_g(b, 2)} | {published.get(float(c), '')} |".replace(" |  |", " | |"))
+    return ["\n".join(rows)]
+
+
+def vehicle_tables() -> list[str]:
+    from castorlab.report.vehicle_api import push_height_effect
+
+    chair, vertical, designed, cant = _poc()
+    rest = float(_steady(chair, speed=0.0).normal_force[2])
+
+    def row(label, s, push_note="", moment_note="", load=None):
+        moment = "0" if abs(float(s.free_moment)) < 1e-9 else f"{_signed(s.free_moment)} N m"
+        load = load or f"{_g(s.normal_force[2])} N"
+        return f"| {label} | {moment}{moment_note} | {_g(s.push_force)} N{push_note} | {load} |"
+
+    straight_v, straight = _steady(vertical), _steady(designed)
+    pushed = f"{_g(straight.normal_force[2])} N ({_g(rest)} N)"
+    y_h = abs(chair.handle("side-bar").y)
+    left, right = _steady(designed, turn_radius=2.0), _steady(designed, turn_radius=-2.0)
+    turns = (f"| the same, left turn R = 2 m / right turn R = -2 m | {_signed(left.free_moment)} / "
+             f"{_signed(right.free_moment)} N m | {_g(left.push_force)} / {_g(right.push_force)} N | "
+             f"{_g(left.normal_force[2])} / {_g(right.normal_force[2])} N |")
+    steady = "\n".join([
+        "| | free moment | push | castor load (at rest) |", "|---|---|---|---|",
+        row("vertical axis, straight", straight_v, load=pushed,
+            moment_note=f" (the push, {_g(straight_v.push_force)} N at {y_h:.2f} m, turns the chair left)"),
+        row(f"designed cant {_g(cant)} rad, straight", straight, load=pushed),
+        row("the same, uphill 2 %", _steady(designed, grade=0.02)),
+        row("the same, downhill 2 %", _steady(designed, grade=-0.02), push_note=" (the caregiver holds back)"),
+        row("the same, cross slope 2 %, right side low", _steady(designed, cross_slope=0.02)),
+        turns])
+    effect = push_height_effect(chair)
+    heights = effect["handle_height"]
+    height = "\n".join([
+        "| handle height | " + " | ".join(f"{h:.1f} m" for h in heights) + " |",
+        "|---" * (len(heights) + 1) + "|",
+        f"| castor load pushed (at rest {_g(rest)} N) | " + " | ".join(f"{_g(n)} N" for n in effect["castor_load_pushed"])
+        + " |",
+        "| cant for zero free moment | " + " | ".join(_g(c) for c in effect["zero_moment_cant"][:-1])
+        + f" | {_g(effect['zero_moment_cant'][-1])} rad |"])
+    return [steady, height]
+
+
+@functools.cache
+def _four_wheel():
+    from castorlab import Vehicle, zero_moment_cant
+    from castorlab.constants import GRAVITY
+    from castorlab.vehicle.chair import Chair
+    from castorlab.vehicle.equations import Motion, solve_balance
+
+    chair = Vehicle.preset("conventional-4-wheel")
+    one = {m: float(zero_moment_cant(chair.replace(mass=m), handle="side-bar", castor_index=0).cant) for m in (50, 90, 160)}
+    both = float(zero_moment_cant(chair, handle="side-bar").cant)
+    canted = chair.with_castor(0, cant=one[90])
+
+    def castor_loads(swivel):
+        motion = Motion(speed=0.0, yaw_rate=0.0, gravity=(0.0, 0.0, -GRAVITY), handle=(0.0, 0.0, 0.0),
+                        push_direction=0.0, push_vertical=0.0, swivel=(swivel, 0.0), swivel_rate=None, slip=None,
+                        rolling_sign=np.sign)
+        normal = solve_balance(Chair.of(canted), motion, forward_acceleration=0.0, yaw_acceleration=0.0).normal
+        return float(normal[2]), float(normal[3])
+
+    return one, both, canted.castors[0].castor.height_range(), castor_loads(np.pi / 2), castor_loads(0.0)
+
+
+@functools.cache
+def _startups():
+    """The start-ups of docs/startup.md and docs/vehicle.md: vertical axis, cant only, start-up-aware design."""
+    from castorlab.vehicle.startup import StartUp, run_startups, startup_design
+
+    chair, vertical, cant_only, _cant = _poc()
+    design = startup_design(chair)
+    vehicles = (vertical, cant_only, design.designed)
+    return dict(design=design, vehicles=vehicles, uncorrected=run_startups(vehicles),
+                held=run_startups(vehicles, StartUp(caregiver="holds-heading")),
+                worst=run_startups(vehicles, StartUp(start="worst")),
+                trailing=run_startups(cant_only, StartUp(start=0.0))[0])
+
+
+def vehicle_claims() -> list[str]:
+    from castorlab import linearize, simulate, zero_moment_cant
+    from castorlab.constants import GRAVITY
+    from castorlab.vehicle.tipping import tipping_limits
+
+    chair, _vertical, designed, cant = _poc()
+    rest, pushed = float(_steady(chair, speed=0.0).normal_force[2]), float(_steady(chair).normal_force[2])
+    masses = {f"{float(zero_moment_cant(chair.replace(mass=m), handle='side-bar').cant):.8f}" for m in (40, 54, 120, 200)}
+    assert len(masses) == 1, masses
+    one, both, height, turned, trailing = _four_wheel()
+    four = {f"{c:.8f}" for c in one.values()}
+    assert len(four) == 1, four
+    assert abs(abs(_deg(height.max_swivel)) - 90.0) < 1.0       # "highest at a quarter turn"
+    limits, at_design = tipping_limits(chair, handle="side-bar"), tipping_limits(designed, handle="side-bar")
+    grade, cross, push = np.degrees(limits.grade), np.degrees(limits.cross_slope), limits.push_force
+    slow, fast = sorted(linearize(designed).eigenvalues, key=lambda e: -e.real)[0], min(
+        linearize(designed).eigenvalues, key=lambda e: e.real)
+    com = chair.center_of_mass
+    runs = _startups()
+    run = simulate(designed, handle="side-bar", duration=60.0)
+    settled = _deg(abs(run.heading[-1] - run.heading[np.searchsorted(run.time, 20.0)]))
+    front = float(_steady(designed, speed=0.0).normal_force[2]) / (float(chair.mass) * GRAVITY)
+    return [
+        f"pitches forward onto its castor: {_g(pushed)} N instead of the {_g(rest)} N a scale shows at rest, "
+        f"+{(pushed / rest - 1) * 100:.0f} %",
+        f"For masses 40, 54, 120 and 200 kg the designed cant is {masses.pop()} rad to all printed digits",
+        f"({four.pop()} rad for 50, 90 and 160 kg on the `conventional-4-wheel`, one castor canted; both castors "
+        f"together need {both:.4f} rad)",
+        f"({height.peak_to_peak * 1e3:.1f} mm peak to peak at cant {one[90]:.3f} rad, highest at a quarter turn)",
+        f"At rest with the canted castor turned a quarter, it carries {turned[0]:.0f} N and the other {turned[1]:.0f} N "
+        f"instead of {trailing[0]:.0f} N and {trailing[1]:.0f} N trailing",
+        f"(center of mass {com[0] * 100:.1f} cm ahead of the axle, {com[2] * 100:.0f} cm up)",
+        f"downhill grade of about {abs(grade[0]):.0f} degrees",
+        f"grades from {grade[0]:.1f} degrees (held back downhill, the castor lifts) to {grade[1]:+.0f} degrees, cross "
+        f"slopes within about +-{min(abs(cross)):.0f} degrees, a push from {push[0]:.0f} N (braking at the handle "
+        f"lifts the castor) to {push[1]:+.0f} N",
+        f"at the designed cant of {cant:.4f} rad, shows {np.degrees(at_design.grade[1]):+.1f} degrees and "
+        f"{at_design.push_force[1]:+.0f} N",
+        f"{slow.real:.2f} +- {abs(slow.imag):.2f}i and {fast.real:.1f} 1/s: stable",
+        f"the front carries only {front * 100:.0f} % of the weight at rest",
+        f"swings the chair round (about {round(_deg(runs['uncorrected'][1].metrics.heading_excursion), -2):.0f} degrees)",
+        f"({settled:.1g} degrees from 20 s to 60 s)",
+        f"the cant-only chair still swings {_deg(runs['trailing'].metrics.heading_excursion):.0f} degrees",
+    ]
+
+
+
+
+def startup_tables() -> list[str]:
+    runs = _startups()
+    design, vehicles = runs["design"], runs["vehicles"]
+    castors = [v.castors[0].castor for v in vehicles]
+    unc, held, worst = runs["uncorrected"], runs["held"], runs["worst"]
+
+    def cells(values):
+        return " | ".join(values)
+
+    def trails(m):
+        return "never" if not np.isfinite(m.trailing_distance) else f"{m.trailing_distance:.1f} m, {m.trailing_time:.1f} s"
+
+    heights = [c.height_range() for c in castors]
+    limit = " (the limit)" if "max_height_change" in design.binding else ""
+    turns = [(_steady(v, turn_radius=2.0).free_moment, _steady(v, turn_radius=-2.0).free_moment) for v in vehicles[1:]]
+    rows = [
+        "| | vertical axis | cant only | start-up-aware |", "|---|---|---|---|",
+        "| cant / rake / bank | 0 / 0 / 0 | " + cells(f"{_g(c.cant)} / {_g(c.rake) if c.rake else 0} / "
+                                              f"{_g(c.bank) if c.bank else 0} rad" for c in castors[1:]) + " |",
+        "| rest orientation | (any) | " + cells(f"{_deg(h.neutral_swivel):.0f} deg" for h in heights[1:]) + " |",
+        "| D rises and falls | 0 | " + f"{heights[1].peak_to_peak * 1e3:.1f} mm | {heights[2].peak_to_peak * 1e3:.1f} mm"
+        + limit + " |",
+        "| swing in 8 m, uncorrected | " + cells([f"{_deg(unc[0].metrics.heading_excursion):.0f} deg (circles)"]
+                                               + [f"{_deg(r.metrics.heading_excursion):.0f} deg" for r in unc[1:]]) + " |",
+        "| trails after | " + cells(trails(r.metrics) for r in unc) + " |",
+        "| extra work, uncorrected | " + cells(f"{_g(r.metrics.extra_work, 2)} J" for r in unc) + " |",
+        "| peak free moment holding the heading | " + cells(f"{_g(r.metrics.peak_free_moment)} N m" for r in held) + " |",
+        "| free-moment impulse holding the heading | " + cells(f"{_g(r.metrics.free_moment_impulse)} N m s" for r in held)
+        + " |",
+        "| worst start (of 13), uncorrected swing | " + cells(f"{_deg(r.metrics.heading_excursion):.0f} deg"
+                                                          for r in worst) + " |",
+        "| free moment in a 2 m turn, left / right | | " + cells(f"{_signed(a)} / {_signed(b)} N m" for a, b in turns)
+        + " |",
+    ]
+    return ["\n".join(rows)]
+
+
+def startup_claims() -> list[str]:
+    runs = _startups()
+    unc = runs["uncorrected"]
+    cant_only = runs["vehicles"][1].castors[0].castor.height_range().peak_to_peak * 1e3
+    scaled = ", ".join(f"{_g(cant_only / abs(np.sin(np.radians(a))), 2)} mm at {a} deg" for a in (-90, -45, -30, -10))
+    return [
+        f"swings round by **{_deg(unc[1].metrics.heading_excursion):.0f} deg** in the first 8 m",
+        f"the vertical axis never stops turning ({_deg(unc[0].metrics.heading_excursion):.0f} deg in 8 m, and on)",
+        f"Started trailing, the cant-only chair still swings {_deg(runs['trailing'].metrics.heading_excursion):.0f} deg",
+        scaled + " for the reference castor",
+        "> " + runs["design"].explanation,
+    ]
+
+
+CLAIMS = {"theory.md": theory_claims, "vehicle.md": vehicle_claims, "startup.md": startup_claims}
+TABLES = {"theory.md": theory_tables, "vehicle.md": vehicle_tables, "startup.md": startup_tables}
+
+
+def _flat(text: str) -> str:
+    """Whitespace collapsed and a block quote's line marks dropped, so that wrapping a line changes nothing."""
+    return " ".join(text.replace("\n> ", "\n").split())
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("page", sorted(CLAIMS), ids=sorted(CLAIMS))
+def test_the_numbers_in_the_text_are_the_codes(page):
+    text = _flat((ROOT / "docs" / page).read_text())
+    for fragment in CLAIMS[page]():
+        assert _flat(fragment) in text, f"docs/{page} does not say, as the code computes it:\n{fragment}"
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("page", sorted(TABLES), ids=sorted(TABLES))
+def test_the_tables_are_the_codes(page):
+    text = (ROOT / "docs" / page).read_text()
+    for table in TABLES[page]():
+        assert table in text, f"docs/{page} does not hold this table, as the code writes it:\n{table}"
+
+
+if __name__ == "__main__":      # print what the pages must say, to paste after a change of the physics
+    for name in sorted(CLAIMS):
+        print(f"# ---- docs/{name}")
+        for item in TABLES.get(name, lambda: [])() + CLAIMS[name]():
+            print(item, end="\n\n")
