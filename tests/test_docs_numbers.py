@@ -178,6 +178,7 @@ def _startups():
     design = startup_design(chair)
     vehicles = (vertical, cant_only, design.designed)
     return dict(design=design, vehicles=vehicles, uncorrected=run_startups(vehicles),
+                with_trail=startup_design(chair, variables=("rake", "bank", "trail")),
                 held=run_startups(vehicles, StartUp(caregiver="holds-heading")),
                 worst=run_startups(vehicles, StartUp(start="worst")),
                 trailing=run_startups(cant_only, StartUp(start=0.0))[0])
@@ -202,6 +203,7 @@ def vehicle_claims() -> list[str]:
         linearize(designed).eigenvalues, key=lambda e: e.real)
     com = chair.center_of_mass
     runs = _startups()
+    start = runs["uncorrected"][1].trajectory
     run = simulate(designed, handle="side-bar", duration=60.0)
     settled = _deg(abs(run.heading[-1] - run.heading[np.searchsorted(run.time, 20.0)]))
     front = float(_steady(designed, speed=0.0).normal_force[2]) / (float(chair.mass) * GRAVITY)
@@ -226,6 +228,9 @@ def vehicle_claims() -> list[str]:
         f"swings the chair round (about {round(_deg(runs['uncorrected'][1].metrics.heading_excursion), -2):.0f} degrees)",
         f"({settled:.1g} degrees from 20 s to 60 s)",
         f"the cant-only chair still swings {_deg(runs['trailing'].metrics.heading_excursion):.0f} degrees",
+        f"(up to {_g(start.push_force.max(), 2)} N while the speed ramps up)",
+        f"castor carries up to {start.normal_force[start.time <= 1.0, 2].max():.0f} N in the first second, against "
+        f"{_g(_steady(designed).normal_force[2])} N pushing steadily and {_g(rest)} N at rest",
     ]
 
 
@@ -272,6 +277,12 @@ def startup_claims() -> list[str]:
     runs = _startups()
     unc = runs["uncorrected"]
     cant_only = runs["vehicles"][1].castors[0].castor.height_range().peak_to_peak * 1e3
+    from castorlab import zero_moment_cant
+
+    chair = _poc()[0]
+    raked_cant = float(zero_moment_cant(chair.with_castor(0, rake=0.1, bank=-0.3), handle="side-bar").cant)
+    start = unc[1].trajectory
+    peak = float(start.normal_force[start.time <= 1.0, 2].max())
     scaled = ", ".join(f"{_g(cant_only / abs(np.sin(np.radians(a))), 2)} mm at {a} deg" for a in (-90, -45, -30, -10))
     return [
         f"swings round by **{_deg(unc[1].metrics.heading_excursion):.0f} deg** in the first 8 m",
@@ -279,6 +290,10 @@ def startup_claims() -> list[str]:
         f"Started trailing, the cant-only chair still swings {_deg(runs['trailing'].metrics.heading_excursion):.0f} deg",
         scaled + " for the reference castor",
         "> " + runs["design"].explanation,
+        "> " + runs["with_trail"].explanation,
+        f"force with little cant (rake 0.1, bank -0.3: cant {_g(raked_cant, 2)} rad)",
+        f"(up to {peak:.0f} N on this chair, against {_g(_steady(runs['vehicles'][1]).normal_force[2], 2)} N pushing "
+        "steadily)",
     ]
 
 
