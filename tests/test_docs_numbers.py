@@ -201,7 +201,14 @@ def vehicle_claims() -> list[str]:
     grade, cross, push = np.degrees(limits.grade), np.degrees(limits.cross_slope), limits.push_force
     slow, fast = sorted(linearize(designed).eigenvalues, key=lambda e: -e.real)[0], min(
         linearize(designed).eigenvalues, key=lambda e: e.real)
+    from castorlab import Maneuver
+    from castorlab.vehicle.population import read_population, robust_design
+
     com = chair.center_of_mass
+    axle, loads = chair.rear_axle, _steady(designed).normal_force
+    rear_pitch = axle.rolling_resistance * float(loads[0] + loads[1]) * axle.wheel_radius
+    at_walk = max(linearize(designed, Maneuver(speed=0.3)).eigenvalues, key=lambda e: e.real)
+    robust = robust_design(chair, read_population(ROOT / "examples" / "population.toml"))
     runs = _startups()
     start = runs["uncorrected"][1].trajectory
     run = simulate(designed, handle="side-bar", duration=60.0)
@@ -229,6 +236,15 @@ def vehicle_claims() -> list[str]:
         f"({settled:.1g} degrees from 20 s to 60 s)",
         f"the cant-only chair still swings {_deg(runs['trailing'].metrics.heading_excursion):.0f} degrees",
         f"(up to {_g(start.push_force.max(), 2)} N while the speed ramps up)",
+        f"pitches the chair back by about {rear_pitch:.1f} N m",
+        f"the published pull of the test condition (cant 0.1 at the side bar): {_g(_steady(chair).push_force)} N",
+        f"({_g(_steady(designed, grade=0.02).normal_force[2])} N on a 2 % grade, not less)",
+        f"the castor unloads ({_g(_steady(designed, grade=-0.02).normal_force[2])} N)",
+        f"(free moment -/+{_g(abs(_steady(designed, grade=0.02).free_moment))} N m on a 2 % grade)",
+        f"(the slowest mode of the canted chair is a damped oscillation of yaw and swivel, {at_walk.real:.2f} +- "
+        f"{abs(at_walk.imag):.2f}i at 0.3 m/s)",
+        f"(`free_moment_held`, {_g(abs(_steady(_vertical).free_moment))} N m for the vertical axis",
+        f"needs more cant than the nominal design ({robust.cant:.3f} against {robust.nominal_cant:.3f} rad)",
         f"castor carries up to {start.normal_force[start.time <= 1.0, 2].max():.0f} N in the first second, against "
         f"{_g(_steady(designed).normal_force[2])} N pushing steadily and {_g(rest)} N at rest",
     ]
@@ -303,7 +319,7 @@ TABLES = {"theory.md": theory_tables, "vehicle.md": vehicle_tables, "startup.md"
 
 def _flat(text: str) -> str:
     """Whitespace collapsed and a block quote's line marks dropped, so that wrapping a line changes nothing."""
-    return " ".join(text.replace("\n> ", "\n").split())
+    return " ".join(re.sub(r"^> ", "", text, flags=re.M).split())
 
 
 @pytest.mark.slow
