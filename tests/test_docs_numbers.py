@@ -313,8 +313,37 @@ def startup_claims() -> list[str]:
     ]
 
 
-CLAIMS = {"theory.md": theory_claims, "vehicle.md": vehicle_claims, "startup.md": startup_claims}
-TABLES = {"theory.md": theory_tables, "vehicle.md": vehicle_tables, "startup.md": startup_tables}
+def wedge_claims() -> list[str]:
+    from castorlab.castor.wedge import wedge, wedge_rotation
+    from castorlab.errors import ParameterError
+
+    theta = float(wedge(0.1, 0.1).wedge_angle)
+    with pytest.raises(ParameterError, match=r"need a wedge angle of (\d\.\d+)") as refused:
+        wedge_rotation(0.1, cant=0.2, rake=0.05)
+    needed = float(re.search(r"need a wedge angle of (\d\.\d+)", str(refused.value)).group(1))
+    return [f"(`theta = {theta:.6f}` rad for cant = rake = 0.1, not {np.hypot(0.1, 0.1):.6f})",
+            f"needs a wedge angle of {_g(needed)} rad"]
+
+
+def wedge_tables() -> list[str]:
+    from castorlab.castor.wedge import wedge
+
+    made = wedge(0.1)
+
+    def angle(x):
+        return "0" if abs(x) < 1e-12 else _g(x).rstrip("0").rstrip(".") if abs(abs(x) - 0.1) < 1e-12 else _g(x)
+
+    rows = ["| turn alpha | cant [rad] | rake [rad] | thick side |", "|---:|---:|---:|---:|"]
+    for turn in (0, 30, 45, 60, 90, 180):
+        w = made.rotated(np.radians(turn))
+        rows.append(f"| {turn}° | {angle(w.cant)} | {angle(w.rake)} | {_deg(w.thick_side):.0f}° |")
+    return ["\n".join(rows)]
+
+
+CLAIMS = {"theory.md": theory_claims, "vehicle.md": vehicle_claims, "startup.md": startup_claims,
+          "wedge.md": wedge_claims}
+TABLES = {"theory.md": theory_tables, "vehicle.md": vehicle_tables, "startup.md": startup_tables,
+          "wedge.md": wedge_tables}
 
 
 def _flat(text: str) -> str:
