@@ -313,6 +313,22 @@ def startup_claims() -> list[str]:
     ]
 
 
+def shimmy_claims() -> list[str]:
+    """The numbers of docs/shimmy.md's prose (its quoted sentences are checked in tests/study/test_shimmy.py)."""
+    from dataclasses import replace
+
+    from castorlab import Castor, zero_moment_cant
+
+    chair, _vertical, _designed, cant = _poc()
+    mount = chair.castors[0]
+    heavy = chair.replace(castors=(replace(mount, castor=Castor.preset("reference-treadmill", with_mass=True).replace(
+        cant=mount.castor.cant)),))
+    mass = heavy.castors[0].castor.mass
+    heavy_cant = float(zero_moment_cant(heavy, handle="side-bar").cant)
+    return [f"estimated {mass.fork_mass + mass.wheel_mass:.2f} kg castor, the cant for zero free moment rises from "
+            f"{cant:.4f} to **{heavy_cant:.4f} rad**"]
+
+
 def wedge_claims() -> list[str]:
     from castorlab.castor.wedge import wedge, wedge_rotation
     from castorlab.errors import ParameterError
@@ -341,7 +357,7 @@ def wedge_tables() -> list[str]:
 
 
 CLAIMS = {"theory.md": theory_claims, "vehicle.md": vehicle_claims, "startup.md": startup_claims,
-          "wedge.md": wedge_claims}
+          "wedge.md": wedge_claims, "shimmy.md": shimmy_claims}
 TABLES = {"theory.md": theory_tables, "vehicle.md": vehicle_tables, "startup.md": startup_tables,
           "wedge.md": wedge_tables}
 
