@@ -329,6 +329,24 @@ def shimmy_claims() -> list[str]:
             f"{cant:.4f} to **{heavy_cant:.4f} rad**"]
 
 
+def data_format_claims() -> list[str]:
+    """What the analyses of the shipped example datasets give (examples/data)."""
+    from castorlab.constants import GRAVITY
+    from castorlab.trials.analysis import analyze, analyze_rig, analyze_wheelchair
+    from castorlab.trials.examples import RIG_TRUTH
+    from castorlab.trials.io import read_dataset
+
+    data = ROOT / "examples" / "data"
+    fit = analyze(read_dataset(data / "kick-test")).fit
+    rig = analyze_rig(read_dataset(data / "rig"))
+    pull = analyze_wheelchair(read_dataset(data / "wheelchair")).pull_force_test
+    return [f"fits {fit.cornering_coefficient:.2f} /rad, {fit.relaxation_length * 1e3:.1f} mm and "
+            f"{_g(fit.swivel_damping)} N m s/rad",
+            f"the castor weight ({rig.castor_weight:.1f} N against {RIG_TRUTH['castor_mass'] * GRAVITY:.2f} N)",
+            f"happens to give p = {pull['p']:.3f} for the pull force (means {pull['mean_0']:.3f} and "
+            f"{pull['mean_1']:.3f} N)"]
+
+
 def wedge_claims() -> list[str]:
     from castorlab.castor.wedge import wedge, wedge_rotation
     from castorlab.errors import ParameterError
@@ -357,7 +375,7 @@ def wedge_tables() -> list[str]:
 
 
 CLAIMS = {"theory.md": theory_claims, "vehicle.md": vehicle_claims, "startup.md": startup_claims,
-          "wedge.md": wedge_claims, "shimmy.md": shimmy_claims}
+          "wedge.md": wedge_claims, "shimmy.md": shimmy_claims, "data-format.md": data_format_claims}
 TABLES = {"theory.md": theory_tables, "vehicle.md": vehicle_tables, "startup.md": startup_tables,
           "wedge.md": wedge_tables}
 
