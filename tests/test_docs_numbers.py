@@ -313,22 +313,6 @@ def startup_claims() -> list[str]:
     ]
 
 
-def shimmy_claims() -> list[str]:
-    """The numbers of docs/shimmy.md's prose (its quoted sentences are checked in tests/study/test_shimmy.py)."""
-    from dataclasses import replace
-
-    from castorlab import Castor, zero_moment_cant
-
-    chair, _vertical, _designed, cant = _poc()
-    mount = chair.castors[0]
-    heavy = chair.replace(castors=(replace(mount, castor=Castor.preset("reference-treadmill", with_mass=True).replace(
-        cant=mount.castor.cant)),))
-    mass = heavy.castors[0].castor.mass
-    heavy_cant = float(zero_moment_cant(heavy, handle="side-bar").cant)
-    return [f"estimated {mass.fork_mass + mass.wheel_mass:.2f} kg castor, the cant for zero free moment rises from "
-            f"{cant:.4f} to **{heavy_cant:.4f} rad**"]
-
-
 def data_format_claims() -> list[str]:
     """What the analyses of the shipped example datasets give (examples/data)."""
     from castorlab.constants import GRAVITY
@@ -345,6 +329,88 @@ def data_format_claims() -> list[str]:
             f"the castor weight ({rig.castor_weight:.1f} N against {RIG_TRUTH['castor_mass'] * GRAVITY:.2f} N)",
             f"happens to give p = {pull['p']:.3f} for the pull force (means {pull['mean_0']:.3f} and "
             f"{pull['mean_1']:.3f} N)"]
+
+
+@functools.cache
+def _chair_shimmy():
+    """docs/shimmy.md's whole-chair table: towed castor and whole chair, vertical and canted, with and
+    without the castor's estimated mass, on the solid-castor tire with an 80 mm relaxation length."""
+    import dataclasses
+
+    from castorlab import Tire
+    from castorlab.castor.design import PRESET_MASSES
+    from castorlab.castor.mass import CastorMass
+    from castorlab.castor.shimmy import towed_castor_stability
+    from castorlab.roots import find_root
+    from castorlab.vehicle.shimmy import chair_shimmy
+    from castorlab.vehicle.simulate import Caregiver
+
+    chair = _poc()[0]
+    tire = Tire.preset("solid-castor").replace(relaxation_length=0.08)
+    mass = CastorMass(**PRESET_MASSES["reference-treadmill"][0])
+    load = float(_steady(chair).normal_force[2])
+    speeds = np.linspace(0.8, 1.6, 81)
+    rows = []
+    for massive in (False, True):
+        for cant in (0.0, 0.1):
+            vehicle = chair.with_castor(0, cant=cant)
+            castor = vehicle.castors[0].castor.replace(mass=mass) if massive else vehicle.castors[0].castor
+            vehicle = vehicle.replace(castors=(dataclasses.replace(vehicle.castors[0], castor=castor),))
+            inertia = None if massive else 0.0025
+
+            def towed_real(speed, castor=castor, inertia=inertia):
+                return towed_castor_stability(castor, speed, normal_force=load, tire=tire, swivel_inertia=inertia,
+                                              swivel_damping=0.02).max_real
+
+            scan = np.asarray(towed_real(speeds))
+            k = int(np.argmax(scan > 0))
+            towed = float(find_root(towed_real, speeds[k - 1], speeds[k], xtol=1e-9))
+            options = dict(tire=tire, swivel_inertia=inertia, swivel_damping=0.02)
+            (critical,) = chair_shimmy(vehicle, speeds, **options).critical_speeds
+            held = chair_shimmy(vehicle, speeds, caregiver=Caregiver(heading_gain=5.0, heading_damping=2.0),
+                                **options).critical_speeds[0]
+            frequency = chair_shimmy(vehicle, [critical], **options).shimmy_frequency[0]
+            rows.append(dict(cant=cant, massive=massive, towed=towed, chair=float(critical), held=float(held),
+                             frequency=float(frequency)))
+    return rows, load
+
+
+def shimmy_tables() -> list[str]:
+    rows, _load = _chair_shimmy()
+    lines = ["| castor | towed castor shimmies from | whole chair shimmies from |", "|---|---|---|"]
+    for row in rows:
+        name = ("vertical axis" if row["cant"] == 0 else f"cant {row['cant']:g} rad") + (
+            ", estimated mass" if row["massive"] else "")
+        closed = " (the closed form)" if row["cant"] == 0 and not row["massive"] else ""
+        lines.append(f"| {name} | {row['towed']:.3f} m/s{closed} | {row['chair']:.3f} m/s |")
+    return ["\n".join(lines)]
+
+
+def shimmy_claims() -> list[str]:
+    """The numbers of docs/shimmy.md's prose (its quoted sentences are checked in tests/study/test_shimmy.py)."""
+    from dataclasses import replace
+
+    from castorlab import Castor, zero_moment_cant
+
+    chair, _vertical, _designed, cant = _poc()
+    mount = chair.castors[0]
+    heavy = chair.replace(castors=(replace(mount, castor=Castor.preset("reference-treadmill", with_mass=True).replace(
+        cant=mount.castor.cant)),))
+    mass = heavy.castors[0].castor.mass
+    heavy_cant = float(zero_moment_cant(heavy, handle="side-bar").cant)
+    rows, load = _chair_shimmy()
+    held = max(abs(r["held"] - r["chair"]) for r in rows)
+    frequencies = [r["frequency"] for r in rows]
+    raised = [100 * (r["chair"] / r["towed"] - 1) for r in rows]
+    vertical, canted, vertical_mass, _canted_mass = rows
+    return [f"estimated {mass.fork_mass + mass.wheel_mass:.2f} kg castor, the cant for zero free moment rises from "
+            f"{cant:.4f} to **{heavy_cant:.4f} rad**",
+            f"0.0025 kg m^2, castor load {_g(load)} N):",
+            f"changes these by less than {np.ceil(held * 1000) / 1000:.3f} m/s",
+            f"The frequency is {min(frequencies):.1f} to {max(frequencies):.1f} Hz",
+            f"raises the critical speed by {min(raised):.0f} to {max(raised):.0f} %",
+            f"Cant lowers the boundary a little (about {100 * (1 - canted['chair'] / vertical['chair']):.0f} %)",
+            f"shimmies about {100 * (1 - vertical_mass['chair'] / vertical['chair']):.0f} % earlier"]
 
 
 def wedge_claims() -> list[str]:
@@ -377,7 +443,7 @@ def wedge_tables() -> list[str]:
 CLAIMS = {"theory.md": theory_claims, "vehicle.md": vehicle_claims, "startup.md": startup_claims,
           "wedge.md": wedge_claims, "shimmy.md": shimmy_claims, "data-format.md": data_format_claims}
 TABLES = {"theory.md": theory_tables, "vehicle.md": vehicle_tables, "startup.md": startup_tables,
-          "wedge.md": wedge_tables}
+          "wedge.md": wedge_tables, "shimmy.md": shimmy_tables}
 
 
 def _flat(text: str) -> str:
