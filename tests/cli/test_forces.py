@@ -12,7 +12,7 @@ from castorlab import Castor
 from .helpers import csv_rows, csv_units, si_rows
 
 
-def test_issue_example_json_matches_api(run):
+def test_a_swivel_sweep_in_json_matches_the_api(run):
     result = run("forces", "--preset", "reference-treadmill", "--cant", "0.1", "--swivel=-180:180:45deg",
                  "--format", "json", check=0)
     data = json.loads(result.stdout)
