@@ -1,7 +1,7 @@
 """Benchmark of the vehicle layer: cant design, design chart, 60 s of simulation.
 
-Run: ``python benchmarks/bench_vehicle.py [--check]``. Targets of the vehicle
-issue, on one core: straight-line cant design < 50 ms, 50 x 50 design chart
+Run: ``python benchmarks/bench_vehicle.py [--check]``. Targets, on one
+core: straight-line cant design < 50 ms, 50 x 50 design chart
 < 2 s, 60 s of simulated pushing < 0.5 s. Baselines in the same run: the
 chart against 50 scalar designs (extrapolated to 2500), and the simulation
 against real time.

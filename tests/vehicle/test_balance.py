@@ -448,8 +448,8 @@ def test_mirror_symmetry_of_the_whole_body_balance(maneuver):
     assert b.normal_force == pytest.approx(a.normal_force[[1, 0, 3, 2]], rel=1e-9)
 
 
-def test_the_figures_the_issue_quotes_under_its_assumption():
-    """Issue: 'the castor carries close to 59 N while pushed, not 48.9 N, and the zero-moment cant drops from
+def test_the_planar_calibration_gives_the_first_estimate_of_the_push_height_effect():
+    """The first estimate: 'the castor carries close to 59 N while pushed, not 48.9 N, and the zero-moment cant drops from
     0.107 rad to about 0.092 rad'. That holds with the rear rolling resistance of the planar calibration
     kept (0.00692): push 4.73 N, castor 58.65 N, cant 0.0925 rad. The preset is instead re-calibrated to
     the published control pull with load transfer (rear 0.00658): castor 58.34 N, cant 0.0898 rad."""
