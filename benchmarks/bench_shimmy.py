@@ -28,7 +28,8 @@ from pathlib import Path
 import numpy as np
 
 from castorlab.castor.design import Castor
-from castorlab.castor.shimmy import shimmy_chart, towed_castor_stability
+from castorlab.castor.shimmy import towed_castor_stability
+from castorlab.castor.shimmy_design import shimmy_chart
 from castorlab.castor.tire import Tire
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -5,7 +5,8 @@ from pathlib import Path
 import numpy as np
 
 from castorlab import Castor
-from castorlab.castor.shimmy import shimmy_chart, simulate_towed_castor
+from castorlab.castor.shimmy import simulate_towed_castor
+from castorlab.castor.shimmy_design import shimmy_chart
 from castorlab.castor.tire import Tire
 from castorlab.report.plots import draw_castor, plot_shimmy_chart, plot_towed_run
 

@@ -185,7 +185,7 @@ def test_csv_of_each_plot_has_units_and_the_plotted_numbers():
 
 
 def test_shimmy_view_is_the_shimmy_chart():
-    from castorlab.castor.shimmy import shimmy_chart
+    from castorlab.castor.shimmy_design import shimmy_chart
     from castorlab.castor.tire import Tire
 
     view = api.shimmy_view({"swivel_damping": "0.05"})

@@ -1,4 +1,4 @@
-"""Shimmy of the towed castor: closed forms, kicks against expm, energy, limits."""
+"""Shimmy of the towed castor: the vertical axis's polynomial, kicks against expm, energy, limits."""
 
 import numpy as np
 import pytest
@@ -6,9 +6,9 @@ from scipy.integrate import solve_ivp
 from scipy.linalg import expm
 
 from castorlab import Castor
-from castor_frames import geometry, moment_arm
-from castorlab.castor.shimmy import (_Towed, required_damping, shimmy_chart, simulate_towed_castor,
-                                     towed_castor_stability, vertical_axis_limits)
+from castor_frames import geometry
+from castorlab.castor.shimmy import _Towed, simulate_towed_castor, towed_castor_stability
+from castorlab.castor.shimmy_design import required_damping, vertical_axis_limits
 from castorlab.castor.swivel import swivel_rate
 from castorlab.castor.tire import Tire, slip_terms
 from castorlab.errors import CastorlabError, ParameterError, UndefinedStateError
@@ -33,44 +33,6 @@ def test_vertical_axis_characteristic_polynomial(speed, damping):
     assert np.poly(result.jacobian) == pytest.approx(exact / exact[0], rel=1e-9)
     roots = np.sort_complex(np.roots(exact))
     assert np.sort_complex(result.eigenvalues) == pytest.approx(roots, rel=1e-9)
-
-
-def test_vertical_axis_critical_speeds_and_required_damping():
-    damping = 0.02
-    limits = vertical_axis_limits(0.05, normal_force=LOAD, tire=SOFT, swivel_inertia=INERTIA,
-                                  swivel_damping=damping)
-    low, high = float(limits.lower_critical_speed), float(limits.upper_critical_speed)
-    assert 0 < low < high
-    # at the critical speeds a pair of eigenvalues sits on the imaginary axis
-    for speed in (low, high):
-        result = towed_castor_stability(VERTICAL, speed, normal_force=LOAD, tire=SOFT, swivel_inertia=INERTIA,
-                                        swivel_damping=damping)
-        assert abs(result.max_real) < 1e-9 * np.abs(result.eigenvalues).max()
-    inside = towed_castor_stability(VERTICAL, np.sqrt(low * high), normal_force=LOAD, tire=SOFT,
-                                    swivel_inertia=INERTIA, swivel_damping=damping)
-    outside = towed_castor_stability(VERTICAL, np.array([low / 2, 2 * high]), normal_force=LOAD, tire=SOFT,
-                                     swivel_inertia=INERTIA, swivel_damping=damping)
-    assert not inside.stable and inside.frequency > 0 and np.all(outside.stable)
-    # the closed-form damping, and the bisection over speeds that only uses eigenvalues, agree
-    needed = float(limits.required_damping)
-    k = 0.055 * SOFT.cornering_coefficient * LOAD
-    assert needed == pytest.approx(np.sqrt(INERTIA * k) * (1 - np.sqrt(0.05 / 0.08)), rel=1e-12)
-    found = required_damping(VERTICAL, normal_force=LOAD, tire=SOFT, swivel_inertia=INERTIA,
-                             speeds=np.geomspace(0.01, 100, 600), tolerance=1e-9)
-    assert found == pytest.approx(needed, rel=1e-3)  # the speed grid only brackets the worst speed
-    just_enough = vertical_axis_limits(0.05, normal_force=LOAD, tire=SOFT, swivel_inertia=INERTIA,
-                                       swivel_damping=needed * 1.001)
-    assert np.isnan(just_enough.lower_critical_speed)
-
-
-def test_without_damping_a_trail_longer_than_the_relaxation_length_is_stable_at_every_speed():
-    speeds = np.geomspace(0.05, 50, 30)
-    for trail, stable in ((0.07, False), (0.09, True)):
-        result = towed_castor_stability(VERTICAL.replace(trail=trail), speeds, normal_force=LOAD, tire=SOFT,
-                                        swivel_inertia=INERTIA)
-        assert np.all(result.stable == stable)
-    assert float(vertical_axis_limits(0.09, normal_force=LOAD, tire=SOFT, swivel_inertia=INERTIA)
-                 .required_damping) == 0.0
 
 
 @pytest.mark.parametrize("cant, rake", [(0.0, 0.0), (0.1, 0.0), (0.1, 0.08)])
@@ -149,29 +111,6 @@ def test_massless_rigid_limit_is_the_no_slip_swivel(cant, rake):
     assert slowest.real == pytest.approx(expected, rel=1e-3) and abs(slowest.imag) < 1e-6
 
 
-def test_cant_and_rake_move_the_boundary():
-    # explained in docs/shimmy.md: positive rake shortens the ground trail, negative rake lengthens it
-    base = dict(normal_force=LOAD, tire=SOFT, swivel_inertia=INERTIA)
-    needed = {rake: float(required_damping(VERTICAL.replace(rake=rake), **base)) for rake in (-0.1, 0.0, 0.1)}
-    assert needed[-0.1] < needed[0.0] < needed[0.1]
-    canted = float(required_damping(VERTICAL.replace(cant=0.2), **base))
-    assert canted > needed[0.0]
-    mirrored = towed_castor_stability(VERTICAL.replace(cant=np.array([0.15, -0.15])), 1.0, **base)
-    assert mirrored.max_real[0] == pytest.approx(mirrored.max_real[1], rel=1e-9)
-
-
-def test_chart_is_one_batched_call_equal_to_pointwise_calls():
-    trails, speeds = np.array([0.03, 0.06, 0.1]), np.array([0.5, 2.0])
-    chart = shimmy_chart(VERTICAL, trails, speeds, normal_force=LOAD, tire=SOFT, swivel_inertia=INERTIA,
-                         swivel_damping=0.01)
-    assert chart.max_real.shape == (3, 2)
-    for i, trail in enumerate(trails):
-        for j, speed in enumerate(speeds):
-            point = towed_castor_stability(VERTICAL.replace(trail=trail), speed, normal_force=LOAD, tire=SOFT,
-                                           swivel_inertia=INERTIA, swivel_damping=0.01)
-            assert chart.max_real[i, j] == pytest.approx(point.max_real, rel=1e-12)
-
-
 def test_large_kick_is_bounded_by_sliding():
     # past the boundary the linear model grows without bound; the friction limit bounds the swing
     run = simulate_towed_castor(VERTICAL, 2.0, normal_force=LOAD, tire=SOFT, swivel_inertia=INERTIA,
@@ -233,18 +172,6 @@ def test_hostile_shimmy_inputs_are_clear_errors(call, error, match):
         call()
 
 
-def test_required_damping_is_relative_and_takes_tire_arrays():
-    # a light castor on a light load needs little damping: the bisection is relative, not absolute
-    tiny = required_damping(VERTICAL, normal_force=0.01, tire=SOFT, swivel_inertia=1e-6, tolerance=1e-6,
-                            speeds=np.geomspace(0.01, 100, 400))
-    exact = float(vertical_axis_limits(0.05, normal_force=0.01, tire=SOFT, swivel_inertia=1e-6).required_damping)
-    assert exact < 1e-4
-    assert tiny == pytest.approx(exact, rel=2e-3)
-    both = required_damping(VERTICAL, normal_force=LOAD, tire=SOFT.replace(relaxation_length=[0.04, 0.08]),
-                            swivel_inertia=INERTIA)
-    assert both.shape == (2,) and both[0] == 0.0 and both[1] > 0
-
-
 def test_towed_castor_with_mass_properties():
     """swivel_inertia=None takes the inertia from castor.mass; the weight's moment moves the steady swivel."""
     from castorlab.castor.design import Castor as _Castor
@@ -279,7 +206,7 @@ def test_coulomb_swivel_friction_takes_energy_out():
     d/dt (I w^2/2 + U(a)) = -c w^2 - F_c w tanh(w / w_0) - F_t V t_x - F_t |v.l| a for a vertical axis
     without rolling resistance or camber; a friction that pushed along the rate would add energy.
     """
-    from castorlab.castor.shimmy import FRICTION_SMOOTHING
+    from castorlab.castor.balance import FRICTION_SMOOTHING
 
     tire = SOFT.replace(camber_coefficient=0.0, pneumatic_trail=0.0)
     speed, damping, friction = 0.6, 0.002, 0.02

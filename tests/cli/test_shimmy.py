@@ -59,16 +59,16 @@ def test_overrides_are_echoed_and_the_margin_is_said(cli):
 
 
 def test_the_chart_spans_the_speeds_given(cli, tmp_path, monkeypatch):
-    import castorlab.castor.shimmy as shimmy
+    import castorlab.castor.shimmy_design as shimmy_design
 
     seen = {}
-    original = shimmy.shimmy_chart
+    original = shimmy_design.shimmy_chart
 
     def spy(castor, trails, speeds, **kw):
         seen["speeds"] = speeds
         return original(castor, trails, speeds, **kw)
 
-    monkeypatch.setattr(shimmy, "shimmy_chart", spy)
+    monkeypatch.setattr(shimmy_design, "shimmy_chart", spy)
     cli("shimmy", "--speeds", "0.2:3:0.4", "--chart", str(tmp_path / "c.svg"), "--trails", "20:80:20mm", check=0)
     assert seen["speeds"].min() == 0.2 and abs(seen["speeds"].max() - 3.0) < 1e-12
 

@@ -494,7 +494,7 @@ def test_every_symbol_of_the_report_is_in_the_glossary(plain):
 
 
 def test_the_shimmy_damping_shortcut_is_required_damping():
-    from castorlab.castor.shimmy import required_damping
+    from castorlab.castor.shimmy_design import required_damping
     from castorlab.castor.tire import Tire
     from castorlab.report.figures import SHIMMY, SHIMMY_CASE, SHIMMY_SPEEDS
 

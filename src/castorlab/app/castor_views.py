@@ -138,7 +138,7 @@ def castor_view(query: dict) -> dict:
 
 
 def shimmy_view(query: dict) -> dict:
-    """The towed castor's stability over trail and speed (:func:`castorlab.castor.shimmy.shimmy_chart`).
+    """The towed castor's stability over trail and speed (:func:`castorlab.castor.shimmy_design.shimmy_chart`).
 
     Parameters
     ----------
@@ -154,7 +154,7 @@ def shimmy_view(query: dict) -> dict:
         None if stable at every speed shown), ``design_trail`` (m) and ``castor`` (the design and
         state the chart is for, SI).
     """
-    from ..castor.shimmy import shimmy_chart
+    from ..castor.shimmy_design import shimmy_chart
     from ..castor.tire import Tire
 
     castor, state = castor_from_query(query)

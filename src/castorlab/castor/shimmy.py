@@ -19,18 +19,16 @@ at C. With a tilted axis, ``M_w`` holds the normal force's centering moment
 ``-F_n dh/d(swivel)`` (the castor seeks its lowest mount point) and the
 camber thrust, so cant and rake move the stability boundary.
 
-For a vertical axis (trail e, pneumatic trail t_p, k = (e + t_p) C_alpha) the
-characteristic polynomial is ``I sigma s^3 + (c sigma + I V) s^2 + (c V + k e) s
-+ k V``; Routh-Hurwitz gives the closed forms of :func:`vertical_axis_limits`,
-which the tests reproduce from the eigenvalues. Without damping the castor is
-stable at every speed exactly when the trail exceeds the relaxation length.
+:func:`towed_castor_stability` linearizes it about steady straight rolling;
+:func:`simulate_towed_castor` integrates it after a kick. The closed forms of a vertical axis, the
+stability chart over trail and speed and the damping that keeps a castor stable are
+:mod:`castorlab.castor.shimmy_design`.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from types import SimpleNamespace
 
 import numpy as np
 
@@ -38,17 +36,17 @@ from .._results import ResultMixin
 from ..constants import GRAVITY, MAX_SPEED, MEASURED_LIMITS
 from ..errors import ParameterError, ParameterTypeError, UndefinedStateError
 from ..validation import broadcast_shapes, check_array, check_at_most
-from .design import Castor
 from ..numbers import ARRAYS
-from .balance import FRICTION_SMOOTHING, castor_balance
+from .balance import castor_balance
 from .body import rotor_of
+from .design import Castor
 from .frames import castor_frames
+from .tire import Tire, camber_of, slip_terms, swivel_moment
+from .tire_steady import tire_steady_state
 from .weight import swivel_inertia as _mass_swivel_inertia
 from .weight import weight_swivel_moment
-from .tire import Tire, camber_of, slip_terms, swivel_moment, tire_steady_state
 
-__all__ = ["TowedCastorStability", "towed_castor_stability", "VerticalAxisLimits", "vertical_axis_limits",
-           "ShimmyChart", "shimmy_chart", "required_damping", "TowedCastorRun", "simulate_towed_castor",
+__all__ = ["TowedCastorStability", "towed_castor_stability", "TowedCastorRun", "simulate_towed_castor",
            "steady_swivel_with_weight"]
 
 #: relative step of the finite-difference Jacobian (a 5-point stencil: error ~ step^4)
@@ -119,7 +117,7 @@ def steady_swivel_with_weight(castor: Castor, tire: Tire, normal_force, rolling_
                               on_undefined: str = "raise"):
     """Steady straight-rolling swivel on a compliant tire, with the castor's weight (rad).
 
-    :func:`~castorlab.castor.tire.tire_steady_state` balances the ground's moment about the
+    :func:`~castorlab.castor.tire_steady.tire_steady_state` balances the ground's moment about the
     swivel axis; a castor with mass (``castor.mass``) adds its weight's moment about a tilted
     axis, which moves the steady swivel a little. Newton steps from the massless root
     (vectorized; the weight's moment is small against the tire's restoring stiffness).
@@ -135,7 +133,7 @@ def steady_swivel_with_weight(castor: Castor, tire: Tire, normal_force, rolling_
     rolling_resistance : float or array_like, optional
         Rolling-resistance coefficient.
     on_undefined : {'raise', 'nan'}, optional
-        As for :func:`~castorlab.castor.tire.tire_steady_state`.
+        As for :func:`~castorlab.castor.tire_steady.tire_steady_state`.
 
     Returns
     -------
@@ -228,7 +226,7 @@ def towed_castor_stability(castor: Castor, speed, *, normal_force, tire: Tire, s
         Rolling-resistance coefficient (default 0).
     on_undefined : {'raise', 'nan'}, optional
         Where no steady straight rolling exists (see
-        :func:`~castorlab.castor.tire.tire_steady_state`): raise (default) or
+        :func:`~castorlab.castor.tire_steady.tire_steady_state`): raise (default) or
         give NaN with ``undefined`` set.
 
     Returns
@@ -238,10 +236,9 @@ def towed_castor_stability(castor: Castor, speed, *, normal_force, tire: Tire, s
     """
     speed, fn, fr, inertia, damping = _check_inputs(castor, tire, speed, normal_force, rolling_resistance,
                                                     swivel_inertia, swivel_damping)
-    steady_value, steady_undefined = steady_swivel_with_weight(castor, tire, fn, fr, on_undefined=on_undefined)
-    steady = SimpleNamespace(swivel=steady_value, undefined=steady_undefined)
+    steady_swivel, steady_undefined = steady_swivel_with_weight(castor, tire, fn, fr, on_undefined=on_undefined)
     model = _Towed(castor, tire, speed, fn, fr, inertia, damping)
-    swivel = np.where(steady.undefined, 0.0, steady.swivel)  # NaN-free; masked below
+    swivel = np.where(steady_undefined, 0.0, steady_swivel)  # NaN-free; masked below
     g = castor_frames(ARRAYS, castor, swivel)
     v_t, v_l = slip_terms(g, speed, 0.0)
     alpha = -v_t / np.abs(v_l)
@@ -250,8 +247,8 @@ def towed_castor_stability(castor: Castor, speed, *, normal_force, tire: Tire, s
     with np.errstate(over="ignore", invalid="ignore"):   # overflow is caught just below as undefined
         jacobian = _jacobian(model, state)
     # a Jacobian that overflowed (absurd loads, stiffnesses or inertias) is undefined, not a verdict
-    undefined = np.broadcast_to(steady.undefined, jacobian.shape[:-2]) | ~np.all(np.isfinite(jacobian), axis=(-2, -1))
-    if np.any(undefined & ~np.broadcast_to(steady.undefined, undefined.shape)) and on_undefined == "raise":
+    undefined = np.broadcast_to(steady_undefined, jacobian.shape[:-2]) | ~np.all(np.isfinite(jacobian), axis=(-2, -1))
+    if np.any(undefined & ~np.broadcast_to(steady_undefined, undefined.shape)) and on_undefined == "raise":
         raise UndefinedStateError("the towed castor's linearization overflows for these values (a force, "
                                   "stiffness or inertia far outside any castor); pass on_undefined='nan'",
                                   mask=undefined)
@@ -289,228 +286,6 @@ def _jacobian(model: _Towed, state) -> np.ndarray:
                      for i in range(3)], axis=-2)
 
 
-def _hurwitz(jacobian) -> np.ndarray:
-    """Routh-Hurwitz test of 3 x 3 linearizations, without their eigenvalues.
-
-    With ``s^3 + a2 s^2 + a1 s + a0`` the characteristic polynomial of each matrix (``a2 =
-    -trace``, ``a1`` the sum of the principal 2 x 2 minors, ``a0 = -det``), every eigenvalue has
-    a negative real part exactly when ``a2 > 0``, ``a0 > 0`` and ``a2 a1 - a0 > 0``. Returns the
-    smallest of the three (mixed units: only its sign means anything): positive where stable.
-    """
-    m = np.asarray(jacobian, dtype=float)
-    a2 = -(m[..., 0, 0] + m[..., 1, 1] + m[..., 2, 2])
-    a1 = (m[..., 0, 0] * m[..., 1, 1] - m[..., 0, 1] * m[..., 1, 0] + m[..., 0, 0] * m[..., 2, 2]
-          - m[..., 0, 2] * m[..., 2, 0] + m[..., 1, 1] * m[..., 2, 2] - m[..., 1, 2] * m[..., 2, 1])
-    a0 = -(m[..., 0, 0] * (m[..., 1, 1] * m[..., 2, 2] - m[..., 1, 2] * m[..., 2, 1])
-           - m[..., 0, 1] * (m[..., 1, 0] * m[..., 2, 2] - m[..., 1, 2] * m[..., 2, 0])
-           + m[..., 0, 2] * (m[..., 1, 0] * m[..., 2, 1] - m[..., 1, 1] * m[..., 2, 0]))
-    return np.minimum(np.minimum(a2 * a1 - a0, a0), a2)
-
-
-# ---------------------------------------------------------------------------- closed forms (vertical axis)
-@dataclass(frozen=True, repr=False)
-class VerticalAxisLimits(ResultMixin):
-    """Closed-form stability limits of a towed castor with a vertical swivel axis.
-
-    Attributes
-    ----------
-    required_damping : ndarray, N m s/rad
-        Smallest swivel damping that keeps the castor stable at every speed:
-        ``sqrt(I k) (1 - sqrt(e / sigma))`` when the trail e is shorter than
-        the relaxation length sigma, else 0 (k = (e + t_p) C_alpha).
-    lower_critical_speed, upper_critical_speed : ndarray, m/s
-        The band of speeds in which the castor shimmies with the given damping
-        (NaN where it is stable at every speed; 0 and inf without damping).
-    """
-
-    required_damping: np.ndarray
-    lower_critical_speed: np.ndarray
-    upper_critical_speed: np.ndarray
-
-
-def vertical_axis_limits(trail, *, normal_force, tire: Tire, swivel_inertia, swivel_damping=0.0) -> VerticalAxisLimits:
-    """Routh-Hurwitz limits of the towed castor with a vertical axis (no cant, rake or bank).
-
-    With ``a3 = I sigma, a2 = c sigma + I V, a1 = c V + k e, a0 = k V`` the
-    castor is stable when ``a2 a1 > a3 a0``, i.e. when
-    ``I c V^2 + (c^2 sigma - I k (sigma - e)) V + c sigma k e > 0``.
-
-    Parameters
-    ----------
-    trail : float or array_like, m
-        Trail e > 0.
-    normal_force : float or array_like, N
-        Normal force.
-    tire : Tire
-        The tire (cornering stiffness, relaxation length, pneumatic trail).
-    swivel_inertia : float or array_like, kg m^2
-        Inertia about the swivel axis.
-    swivel_damping : float or array_like, N m s/rad, optional
-        Viscous swivel damping c.
-
-    Returns
-    -------
-    VerticalAxisLimits
-    """
-    if not isinstance(tire, Tire):
-        raise ParameterTypeError(f"tire: expected a castorlab Tire, got {type(tire).__name__}")
-    if np.any(tire.rigid) or np.any(np.asarray(tire.relaxation_length) <= 0):
-        raise ParameterError("vertical_axis_limits: the tire needs a finite cornering_coefficient and a "
-                             "relaxation_length > 0 m (a tire without slip lag cannot shimmy)")
-    e = check_array("trail", trail, "positive", kind="length")
-    if np.any(e + np.asarray(tire.pneumatic_trail) <= 0):
-        raise ParameterError(f"trail + pneumatic_trail must be > 0 m, got trail = {trail!r} and pneumatic_trail = "
-                             f"{tire.pneumatic_trail!r}: the tire force would push the castor round")
-    fn = check_array("normal_force", normal_force, "positive")
-    inertia = check_array("swivel_inertia", swivel_inertia, "positive")
-    c = check_array("swivel_damping", swivel_damping, "nonnegative")
-    sigma = tire.relaxation_length
-    k = (e + tire.pneumatic_trail) * tire.cornering_coefficient * fn
-    required = np.where(e < sigma, np.sqrt(inertia * k) * (1.0 - np.sqrt(e / sigma)), 0.0)
-    b = c * c * sigma - inertia * k * (sigma - e)
-    disc = b * b - 4.0 * inertia * c * c * sigma * k * e
-    band = (c < required) & (e < sigma)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        root = np.sqrt(np.where(band, disc, 0.0))
-        # the smaller root written without cancellation (V1 V2 = sigma k e / I)
-        low = np.where(c > 0, 2 * c * sigma * k * e / np.where(band, -b + root, 1.0), 0.0)
-        high = np.where(c > 0, (-b + root) / (2 * inertia * np.where(c > 0, c, 1.0)), np.inf)
-    return VerticalAxisLimits(required_damping=required * np.ones(np.shape(b)),
-                              lower_critical_speed=np.where(band, low, np.nan),
-                              upper_critical_speed=np.where(band, high, np.nan))
-
-
-# ---------------------------------------------------------------------------- charts and design
-@dataclass(frozen=True, repr=False)
-class ShimmyChart(ResultMixin):
-    """Largest real part of the towed castor's eigenvalues over trail and speed.
-
-    Attributes
-    ----------
-    trail : ndarray (n_trails,), m
-    speed : ndarray (n_speeds,), m/s
-    max_real : ndarray (n_trails, n_speeds), 1/s
-        Negative: stable; NaN where the tire cannot hold the castor trailing
-        at all (no steady straight rolling).
-    frequency : ndarray (n_trails, n_speeds), Hz
-        Frequency of the least stable oscillatory mode.
-    """
-
-    trail: np.ndarray
-    speed: np.ndarray
-    max_real: np.ndarray
-    frequency: np.ndarray
-
-
-def shimmy_chart(castor: Castor, trails, speeds, *, normal_force, tire: Tire, swivel_inertia,
-                 swivel_damping=0.0, rolling_resistance=0.0) -> ShimmyChart:
-    """Stability of the towed castor over a grid of trails and speeds (one batched call).
-
-    Parameters
-    ----------
-    castor : Castor
-        A single design; its trail is replaced by ``trails``.
-    trails : array_like, m
-        Trails (> 0).
-    speeds : array_like, m/s
-        Speeds (> 0).
-    normal_force, tire, swivel_inertia, swivel_damping, rolling_resistance
-        As for :func:`towed_castor_stability` (scalars).
-
-    Returns
-    -------
-    ShimmyChart
-    """
-    if castor.shape != ():
-        raise ParameterError(f"shimmy_chart: castor must be a single design, got shape {castor.shape}")
-    trails = np.atleast_1d(check_array("trails", trails, "positive"))
-    speeds = np.atleast_1d(check_array("speeds", speeds, "positive"))
-    if trails.ndim != 1 or speeds.ndim != 1 or not trails.size or not speeds.size:
-        raise ParameterError("trails and speeds must be non-empty 1-D lists")
-    result = towed_castor_stability(castor.replace(trail=trails[:, None]), speeds[None, :], normal_force=normal_force,
-                                    tire=tire, swivel_inertia=swivel_inertia, swivel_damping=swivel_damping,
-                                    rolling_resistance=rolling_resistance, on_undefined="nan")
-    return ShimmyChart(trail=trails, speed=speeds, max_real=result.max_real, frequency=result.frequency)
-
-
-def required_damping(castor: Castor, *, normal_force, tire: Tire, swivel_inertia, speeds=None,
-                     rolling_resistance=0.0, tolerance=1e-6) -> np.ndarray:
-    """Smallest swivel damping that keeps the towed castor stable at every speed of ``speeds``.
-
-    One batched linearization over the speeds: viscous damping enters the Jacobian linearly
-    (``J(c) = J(0) + c dJ``, both from one :func:`towed_castor_stability` call), so the
-    bisection on the damping, vectorized over the design and the speeds, needs only the
-    eigenvalues of the 3 x 3 matrices ``J(c)`` at each step, not new steady states or
-    finite differences.
-
-    Parameters
-    ----------
-    castor : Castor
-        The design(s).
-    normal_force : float or array_like, N
-    tire : Tire
-    swivel_inertia : float or array_like, kg m^2
-    speeds : array_like, m/s, optional
-        Speeds to hold stability at (default 0.05 to 10 m/s, 200 points,
-        geometrically spaced).
-    rolling_resistance : float, optional
-        Rolling-resistance coefficient (default 0).
-    tolerance : float, optional
-        Relative (dimensionless) bisection tolerance on the damping (default 1e-6, at least 1e-12).
-
-    Returns
-    -------
-    ndarray, N m s/rad
-        0 where the castor is stable without damping.
-    """
-    speeds = np.geomspace(0.05, 10.0, 200) if speeds is None else np.atleast_1d(
-        check_array("speeds", speeds, "positive", kind="speed"))
-    if speeds.ndim != 1 or speeds.size == 0:
-        raise ParameterError(f"speeds: give a 1-D list of one or more speeds, got shape {speeds.shape}")
-    tolerance = float(check_array("tolerance", tolerance, "positive"))
-    if tolerance < 1e-12:
-        raise ParameterError(f"tolerance = {tolerance!r} is not allowed; the bisection is relative and floats "
-                             "resolve it to about 1e-12")
-    shape = broadcast_shapes("required_damping", castor=castor.shape, normal_force=normal_force,
-                             swivel_inertia=swivel_inertia, rolling_resistance=rolling_resistance, **tire.as_dict())
-
-    def axis(value, extra=2):   # a damping axis (0 and 1 N m s/rad), then the speeds, trail the design's axes
-        return np.asarray(value, dtype=float).reshape(np.shape(value) + (1,) * extra)
-
-    castor = castor.replace(**{k: axis(v) for k, v in castor.as_dict().items()})
-    tire = tire.replace(**{k: axis(v) for k, v in tire.as_dict().items()})
-    inertia = None if swivel_inertia is None else axis(swivel_inertia)
-    both = towed_castor_stability(castor, speeds, normal_force=axis(normal_force), tire=tire, swivel_inertia=inertia,
-                                  swivel_damping=np.array([0.0, 1.0])[:, None], rolling_resistance=axis(rolling_resistance),
-                                  on_undefined="nan")
-    jacobian = np.broadcast_to(both.jacobian, (*shape, 2, speeds.size, 3, 3))
-    base, slope = jacobian[..., 0, :, :, :], jacobian[..., 1, :, :, :] - jacobian[..., 0, :, :, :]
-    undefined = ~np.all(np.isfinite(base), axis=(-3, -2, -1))
-
-    def worst(damping):   # > 0 where some speed is unstable (the Routh-Hurwitz test of a cubic)
-        matrices = base + np.asarray(damping)[..., None, None, None] * slope
-        return np.where(undefined, np.nan, -_hurwitz(matrices).min(axis=-1))
-
-    low = np.zeros(shape)
-    high = np.ones(shape) * 1e-3
-    for _ in range(60):  # grow the bracket until stable
-        unstable = ~(worst(high) < 0)
-        if not np.any(unstable):
-            break
-        high = np.where(unstable, high * 4, high)
-    else:
-        raise ParameterError("required_damping: no damping up to 1e33 N m s/rad stabilizes this castor (or it has "
-                             "no steady straight rolling at all)")
-    stable_undamped = worst(low) < 0
-    for _ in range(200):   # relative bisection: at most about 40 halvings are ever needed
-        if np.all(high - low <= tolerance * high):
-            break
-        mid = 0.5 * (low + high)
-        ok = worst(mid) < 0
-        high, low = np.where(ok, mid, high), np.where(ok, low, mid)
-    return np.where(stable_undamped, 0.0, high)
-
-
 # ---------------------------------------------------------------------------- nonlinear runs
 @dataclass(frozen=True, repr=False)
 class TowedCastorRun(ResultMixin):
@@ -546,7 +321,8 @@ def simulate_towed_castor(castor: Castor, speed: float, *, normal_force: float, 
     (:meth:`~castorlab.castor.tire.Tire.lateral_force`, the same law the
     linearization uses), so a small kick follows the linearization and a large
     oscillation is bounded by sliding; Coulomb swivel friction
-    ``swivel_friction`` (N m) acts as ``tanh(rate / FRICTION_SMOOTHING)``.
+    ``swivel_friction`` (N m) acts as ``tanh(rate / FRICTION_SMOOTHING)``
+    (:data:`castorlab.castor.balance.FRICTION_SMOOTHING`).
 
     Parameters
     ----------

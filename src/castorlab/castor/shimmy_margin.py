@@ -22,7 +22,7 @@ linearization. With ``c' = c - K_w`` the characteristic polynomial is::
     I s x^3 + (c' s + I V a) x^2 + (c' V a + K_a q - K_d s) x + V (K_a p - K_d a)
 
 For a vertical axis (trail e, pneumatic trail t_p) ``a = p = 1``, ``q = e``, ``K_d = 0``,
-``K_a = (e + t_p) C_alpha``: the polynomial of :func:`castorlab.castor.shimmy.vertical_axis_limits`.
+``K_a = (e + t_p) C_alpha``: the polynomial of :func:`castorlab.castor.shimmy_design.vertical_axis_limits`.
 Routh-Hurwitz: the castor is stable exactly when ``K_a p > K_d a`` (else it diverges: no tire
 or damping holds it trailing) and::
 

@@ -160,7 +160,8 @@ def _common(args, units):
 def _towed(args) -> int:
     import math
 
-    from castorlab.castor.shimmy import required_damping, towed_castor_stability
+    from castorlab.castor.shimmy import towed_castor_stability
+    from castorlab.castor.shimmy_design import required_damping
     from castorlab.castor.shimmy_margin import towed_shimmy_margin
     from castorlab.units import from_si
 
@@ -215,7 +216,7 @@ def _chart(args, castor, speeds, tire, values) -> None:
     """The trail-speed chart over the range of --speeds (a single speed: half to twice it)."""
     import numpy as np
 
-    from castorlab.castor.shimmy import shimmy_chart
+    from castorlab.castor.shimmy_design import shimmy_chart
     from castorlab.report.plots import plot_shimmy_chart
     from castorlab.units import parse_values
 

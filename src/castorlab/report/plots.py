@@ -298,8 +298,8 @@ def plot_shimmy_chart(chart, *, design_trail=None, figure=None):
 
     Parameters
     ----------
-    chart : castorlab.castor.shimmy.ShimmyChart
-        From :func:`castorlab.castor.shimmy.shimmy_chart`.
+    chart : castorlab.castor.shimmy_design.ShimmyChart
+        From :func:`castorlab.castor.shimmy_design.shimmy_chart`.
     design_trail : float, m, optional
         Marks this trail (the design's) with a line.
     figure : matplotlib.figure.Figure, optional

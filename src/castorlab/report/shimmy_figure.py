@@ -20,7 +20,7 @@ class ShimmyData(FigureData):
 
     Parameters
     ----------
-    chart : castorlab.castor.shimmy.ShimmyChart
+    chart : castorlab.castor.shimmy_design.ShimmyChart
         Largest real part of the towed castor's eigenvalues (1/s) over trail (m) and speed (m/s).
     trail : float, m
         The castor's own trail.
@@ -37,7 +37,8 @@ SHIMMY_SPEEDS = np.geomspace(0.05, 10.0, 200)
 
 
 def _shimmy(context: ReportContext) -> ShimmyData:
-    from ..castor.shimmy import required_damping, shimmy_chart, towed_castor_stability
+    from ..castor.shimmy import towed_castor_stability
+    from ..castor.shimmy_design import required_damping, shimmy_chart
     from ..castor.tire import Tire
     from ..errors import CastorlabError
 
