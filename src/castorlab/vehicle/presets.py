@@ -3,22 +3,31 @@
 :meth:`Vehicle.preset(name) <castorlab.vehicle.model.Vehicle.preset>` builds one;
 :func:`vehicle_presets` lists them with their sources. The proof-of-concept chair is calibrated to
 the published figures (spec section 7): its center of mass to the castor load at rest, its rear
-rolling resistance to the pull of the control condition (a steady solve, done once).
+rolling resistance to the pull of the control condition
+(:data:`CALIBRATED_REAR_ROLLING_RESISTANCE`, the root :func:`calibrate_rear_rolling_resistance` finds).
 """
 
 from __future__ import annotations
-
-import functools
 
 from ..castor.design import Castor
 from ..constants import GRAVITY
 from .model import CastorMount, Handle, RearAxle, Vehicle
 
-__all__ = ["VEHICLE_PRESETS", "vehicle_presets"]
+__all__ = ["VEHICLE_PRESETS", "vehicle_presets", "PUBLISHED_CASTOR_LOAD", "PUBLISHED_PULL",
+           "CALIBRATED_REAR_ROLLING_RESISTANCE", "calibrate_rear_rolling_resistance"]
 
 
-#: published figures of the proof of concept (spec section 7) the preset is calibrated to
-PUBLISHED_CASTOR_LOAD, PUBLISHED_PULL = 48.9, 4.55
+#: the proof of concept's published castor load at rest (N, spec section 7), the preset's center of
+#: mass is calibrated to
+PUBLISHED_CASTOR_LOAD = 48.9
+#: the proof of concept's published pull of the control condition (N, spec section 7), the preset's rear rolling
+#: resistance is calibrated to
+PUBLISHED_PULL = 4.55
+#: the proof-of-concept preset's rear rolling resistance (dimensionless): the value with which the
+#: control condition pulls the published 4.55 N. :func:`calibrate_rear_rolling_resistance` solves for
+#: it (a root search over the whole-body balance, 0.1 s: too slow for every process that opens the
+#: preset), and a test holds this number to that solution
+CALIBRATED_REAR_ROLLING_RESISTANCE = 0.006583426606435996
 
 
 def _proof_of_concept(rear_fr=None) -> Vehicle:
@@ -33,7 +42,7 @@ def _proof_of_concept(rear_fr=None) -> Vehicle:
     com_x = PUBLISHED_CASTOR_LOAD / (mass * GRAVITY) * (mount_x - trail)
     chair = Vehicle(
         rear_axle=RearAxle(track_width=0.55, wheel_radius=0.3,
-                           rolling_resistance=_calibrated_rear_fr() if rear_fr is None else rear_fr),
+                           rolling_resistance=CALIBRATED_REAR_ROLLING_RESISTANCE if rear_fr is None else rear_fr),
         castors=(CastorMount(castor, x=mount_x, y=0.0, rolling_resistance=castor_fr, name="front"),),
         mass=mass, center_of_mass=(com_x, 0.0, 0.45), yaw_inertia=4.0,
         handles=(Handle("rear-left", -0.05, 0.22, 0.95), Handle("rear-right", -0.05, -0.22, 0.95),
@@ -42,9 +51,17 @@ def _proof_of_concept(rear_fr=None) -> Vehicle:
     return chair
 
 
-@functools.lru_cache(maxsize=1)
-def _calibrated_rear_fr() -> float:
-    """Rear rolling resistance that makes the control pull the published 4.55 N (solved once)."""
+def calibrate_rear_rolling_resistance() -> float:
+    """The rear rolling resistance with which the proof-of-concept chair's control pulls the published 4.55 N.
+
+    The control condition: the castor vertical, pulled at the rear handles 0.95 m up, the
+    whole-body balance (the pull itself loads the castor).
+
+    Returns
+    -------
+    float
+        The coefficient (dimensionless); :data:`CALIBRATED_REAR_ROLLING_RESISTANCE` holds it.
+    """
     from ..roots import find_root
     from .steady import steady_state
 

@@ -47,7 +47,8 @@ from ..validation import check_array, check_at_most, check_caregiver, check_inst
 from ._batch import integrate_batch
 from .caregiver import _CAREGIVER_NUMBERS, Caregiver
 from .chair import Chair, per_castor
-from .dynamics import ACCUMULATORS, Parameters, compiled_rates, flatten_chair, rates, state_size, take_chair
+from .dynamics import (ACCUMULATORS, Parameters, batch_rates, compiled_rates, flatten_chair, rates, state_size,
+                       take_chair)
 from .lift_off import check_on_undefined
 from .model import Handle, Vehicle
 from .maneuver import STRAIGHT, Maneuver
@@ -369,7 +370,11 @@ def _simulate(vehicle, maneuver=STRAIGHT, *, handle="side-bar", caregiver=Caregi
                                         (n, *model.shape)).reshape(n, -1)
         start = np.vstack([start, np.zeros((len(ACCUMULATORS), model.size))])
 
+        compiled_batch = batch_rates(model.chair, model.params) if compiled else None
+
         def make_fun(index):
+            if compiled_batch is not None:
+                return compiled_batch(index)
             part = model.take(index)
             return lambda t, y: part.rhs(t, y)
 
