@@ -768,7 +768,7 @@ def output_folder(draw, folder: Path):
 @settings(FUZZ, max_examples=100 * SCALE)
 @given(data=st.data(), force=st.booleans())
 def test_fuzz_output_folders_lose_only_what_castorlab_can_show_it_wrote(tmp_path_factory, data, force):
-    from castorlab.cli._files import OutputFolder
+    from castorlab.cli._folder import OutputFolder
 
     folder = Path(tempfile.mkdtemp(dir=tmp_path_factory.getbasetemp()))
     target, contents, proved = data.draw(output_folder(folder))

@@ -18,7 +18,8 @@ from pathlib import Path
 import pytest
 
 from castorlab.cli import build_parser
-from castorlab.cli._files import FOLDER_COMMANDS, MARKER, OUTPUT_OPTIONS, OutputFolder, _remove_ours
+from castorlab.cli._files import FOLDER_COMMANDS, OUTPUT_OPTIONS
+from castorlab.cli._folder import MARKER, OutputFolder, _remove_ours
 from castorlab.constants import MAX_INPUT_FILE_BYTES
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples" / "data"
@@ -307,7 +308,7 @@ def test_a_rerun_replaces_only_what_castorlab_wrote(tmp_path):
 
 
 def _proven_names(folder):
-    from castorlab.cli._files import _proven
+    from castorlab.cli._folder import _proven
 
     return sorted(_proven(folder))
 

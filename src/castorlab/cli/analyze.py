@@ -86,7 +86,7 @@ def run(args) -> int:
     from castorlab.trials.analysis import analyze
     from castorlab.trials.io import read_dataset
 
-    from ._files import OutputFolder
+    from ._folder import OutputFolder
     from ._output import Writer, write_rows
     from ._units import Units
 

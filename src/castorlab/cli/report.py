@@ -70,7 +70,7 @@ def run(args) -> int:
     from castorlab.errors import ParameterError
     from castorlab.report.document import report_data, write_report
 
-    from ._files import OutputFolder
+    from ._folder import OutputFolder
     from ._progress import Activity
 
     started = time.perf_counter()
