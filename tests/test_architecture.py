@@ -10,7 +10,10 @@ Rules of issue 7 ("one house with rooms"):
     lazy: the core never imports the report, the CLI, the trials, the study or Matplotlib; the trials
     never import the report or the CLI; the study (the request layer and the design answer, which
     every front end renders) imports only the core, and the report, the CLI and the app import it. Optional heavy dependencies (Matplotlib, pyarrow) are imported
-    only inside the functions that need them.
+    only inside the functions that need them;
+(d) every module stays under :data:`MAX_MODULE_LINES` lines, but for the few listed in
+    :data:`LONG_MODULES`, each with the reason it is not split yet;
+(e) every subpackage's docstring names each of its public modules: it says what the room owns.
 
 The checker is a function of a source tree, so the tests below run it on the real package, on a
 copy of it with one bad import added, and on small synthetic trees with known faults.
@@ -54,6 +57,16 @@ FORBIDDEN_THIRD_PARTY = {
 }
 #: optional or slow dependencies: only ever imported inside the function that needs them
 LAZY_ONLY = {"matplotlib", "pyarrow", "pandas", "build123d", "OCP", "mujoco"}
+
+
+#: the line budget of one module (the developers' guide: "modules under about 500 lines")
+MAX_MODULE_LINES = 500
+#: module (path under the package) -> why it may exceed :data:`MAX_MODULE_LINES`, for now
+LONG_MODULES = {
+    "app/server.py": "one HTTP request handler class (about 250 lines) and the server that owns its "
+                     "state; the app's owner is changing it (the shimmy margin view), so it is split "
+                     "after that lands",
+}
 
 
 @dataclass(frozen=True)
@@ -194,9 +207,61 @@ def check_tree(root: Path) -> list[str]:
     return problems
 
 
+def long_modules(root: Path, limit: int = MAX_MODULE_LINES) -> dict[str, int]:
+    """Module (path under ``root``, with ``/``) -> its line count, for every module longer than ``limit``."""
+    counts = {path.relative_to(root).as_posix(): len(path.read_text().splitlines()) for path in root.rglob("*.py")}
+    return {name: count for name, count in sorted(counts.items()) if count > limit}
+
+
+def budget_problems(root: Path, exceptions: dict[str, str], limit: int = MAX_MODULE_LINES) -> list[str]:
+    """Modules over the line budget that no exception names, and exceptions no longer needed."""
+    long = long_modules(root, limit)
+    problems = [f"{name}: {count} lines, over {limit} (split it by the concepts it holds)"
+                for name, count in long.items() if name not in exceptions]
+    problems += [f"{name}: listed in LONG_MODULES but {'gone' if not (root / name).exists() else 'within budget'}; "
+                 "remove the exception" for name in sorted(exceptions) if name not in long]
+    return problems
+
+
+def docstring_problems(root: Path) -> list[str]:
+    """Public modules a subpackage's docstring does not name, and names in it of modules that do not exist.
+
+    A subpackage's docstring says what the room owns: it names each public module (no leading
+    ``_``) and each subpackage in it as ``castorlab.<package>.<module>`` (as in ``:mod:`` roles).
+    """
+    import re
+
+    problems = []
+    for init in sorted(root.glob("*/__init__.py")):
+        package = init.parent.name
+        doc = ast.get_docstring(ast.parse(init.read_text())) or ""
+        if not doc.strip():
+            problems.append(f"{PACKAGE}.{package}: no docstring (say what the subpackage owns)")
+            continue
+        owned = {p.stem for p in init.parent.glob("*.py") if not p.stem.startswith("_")}
+        owned |= {p.name for p in init.parent.iterdir() if (p / "__init__.py").is_file()}
+        named = set(re.findall(rf"\b{PACKAGE}\.{package}\.(\w+)", doc))
+        problems += [f"{PACKAGE}.{package}: its docstring does not name {PACKAGE}.{package}.{m}"
+                     for m in sorted(owned - named)]
+        existing = owned | {p.stem for p in init.parent.glob("_*.py")}
+        problems += [f"{PACKAGE}.{package}: its docstring names {PACKAGE}.{package}.{m}, which does not exist"
+                     for m in sorted(named - existing)]
+    return problems
+
+
 # ---------------------------------------------------------------------- the real package
 def test_the_package_follows_the_layering():
     problems = check_tree(SOURCE)
+    assert not problems, "\n".join(problems)
+
+
+def test_every_module_is_within_the_line_budget():
+    problems = budget_problems(SOURCE, LONG_MODULES)
+    assert not problems, "\n".join(problems)
+
+
+def test_every_subpackage_says_what_it_owns():
+    problems = docstring_problems(SOURCE)
     assert not problems, "\n".join(problems)
 
 
@@ -291,3 +356,28 @@ def test_a_faulty_synthetic_tree_reports_each_fault(tmp_path):
     assert len(problems) == len(expected), problems
     for problem, start in zip(sorted(problems), expected):
         assert problem.startswith(start), problems
+
+
+def test_the_line_budget_reports_a_long_module_and_a_stale_exception(tmp_path):
+    root = _tree(tmp_path, {"__init__.py": "", "castor/__init__.py": "", "castor/short.py": "x = 1\n" * 500,
+                            "castor/long.py": "x = 1\n" * 501, "castor/listed.py": "x = 1\n" * 900})
+    exceptions = {"castor/listed.py": "a reason", "castor/short.py": "a reason", "castor/gone.py": "a reason"}
+    assert budget_problems(root, exceptions) == [
+        "castor/long.py: 501 lines, over 500 (split it by the concepts it holds)",
+        "castor/gone.py: listed in LONG_MODULES but gone; remove the exception",
+        "castor/short.py: listed in LONG_MODULES but within budget; remove the exception",
+    ]
+
+
+def test_a_subpackage_docstring_that_misses_or_invents_a_module_is_reported(tmp_path):
+    root = _tree(tmp_path, {
+        "__init__.py": "",
+        "castor/__init__.py": '"""The castor: :mod:`castorlab.castor.loads` and :mod:`castorlab.castor.gone`."""\n',
+        "castor/loads.py": "", "castor/swivel.py": "", "castor/_kernel.py": "",
+        "vehicle/__init__.py": "", "vehicle/model.py": "",
+    })
+    assert docstring_problems(root) == [
+        "castorlab.castor: its docstring does not name castorlab.castor.swivel",
+        "castorlab.castor: its docstring names castorlab.castor.gone, which does not exist",
+        "castorlab.vehicle: no docstring (say what the subpackage owns)",
+    ]

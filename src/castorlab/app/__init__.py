@@ -5,6 +5,12 @@ a JSON API for what castorlab's core computes (:mod:`castorlab.app.api`); simula
 run as jobs that show progress and can be cancelled (:mod:`castorlab.app.jobs`). The page loads
 nothing from outside the app: plotly.js is vendored in ``castorlab/app/static``. The core never
 imports this package.
+
+- :mod:`~castorlab.app.query`: the page's inputs, how their text is read, and the chair it describes.
+- :mod:`~castorlab.app.castor_views`: one castor's loads over the swivel circle, its shimmy chart and margin.
+- :mod:`~castorlab.app.chair_views`: the design answer, its design chart and the robust design.
+- :mod:`~castorlab.app.uploads`: design files uploaded to the app, read with the project's readers.
+- :mod:`~castorlab.app.warm`: the views warmed at server start, so the first request is as fast as the next.
 """
 
 from __future__ import annotations

@@ -3,6 +3,19 @@
 Only argparse is imported at start-up so that ``castorlab --help`` answers at
 once; each command imports the numeric core (and Matplotlib) when it runs.
 Every error a user can cause prints one line and exits with status 2.
+
+One module per command, each with its ``add_arguments`` and ``run``:
+:mod:`~castorlab.cli.forces` (loads for a state or a sweep), :mod:`~castorlab.cli.draw` (a castor's
+picture), :mod:`~castorlab.cli.presets` (castor and vehicle presets), :mod:`~castorlab.cli.design`
+(the cant that lets the vehicle be pushed from a handle, with :mod:`~castorlab.cli.population` for
+``--population`` and :mod:`~castorlab.cli.startup` for ``--startup``), :mod:`~castorlab.cli.simulate`
+(pushing over time), :mod:`~castorlab.cli.stability` (straight running's eigenvalues),
+:mod:`~castorlab.cli.shimmy` (up to what speed a castor runs without shimmy),
+:mod:`~castorlab.cli.wedge` (the wedge adapter as a solid), :mod:`~castorlab.cli.export` (MJCF and
+URDF), :mod:`~castorlab.cli.report` (the report), :mod:`~castorlab.cli.analyze` (a dataset) and
+:mod:`~castorlab.cli.app` (the browser app). The private modules are what they share: options and
+units, the output writers, progress, messages, and the safe files and folders every output goes
+through (``_files``, ``_folder``).
 """
 
 from __future__ import annotations
