@@ -11,8 +11,8 @@ Rules of issue 7 ("one house with rooms"):
     never import the report or the CLI; the study (the request layer and the design answer, which
     every front end renders) imports only the core, and the report, the CLI and the app import it. Optional heavy dependencies (Matplotlib, pyarrow) are imported
     only inside the functions that need them;
-(d) every module stays under :data:`MAX_MODULE_LINES` lines, but for the few listed in
-    :data:`LONG_MODULES`, each with the reason it is not split yet;
+(d) every module stays under :data:`MAX_MODULE_LINES` lines, but for any listed in
+    :data:`LONG_MODULES`, each with the reason it is not split yet (none is, today);
 (e) every subpackage's docstring names each of its public modules: it says what the room owns.
 
 The checker is a function of a source tree, so the tests below run it on the real package, on a
@@ -62,11 +62,7 @@ LAZY_ONLY = {"matplotlib", "pyarrow", "pandas", "build123d", "OCP", "mujoco"}
 #: the line budget of one module (the developers' guide: "modules under about 500 lines")
 MAX_MODULE_LINES = 500
 #: module (path under the package) -> why it may exceed :data:`MAX_MODULE_LINES`, for now
-LONG_MODULES = {
-    "app/server.py": "one HTTP request handler class (about 250 lines) and the server that owns its "
-                     "state; the app's owner is changing it (the shimmy margin view), so it is split "
-                     "after that lands",
-}
+LONG_MODULES: dict[str, str] = {}
 
 
 @dataclass(frozen=True)

@@ -19,7 +19,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from castorlab.app import api, server as app_server
-from castorlab.app.server import CONTENT_SECURITY_POLICY, is_loopback, make_server
+from castorlab.app.guard import is_loopback
+from castorlab.app.server import CONTENT_SECURITY_POLICY, make_server
 from castorlab.constants import MAX_APP_CONNECTIONS, MAX_APP_JOBS, MAX_APP_VIEWS
 from castorlab.vehicle.model import Vehicle
 

@@ -6,6 +6,7 @@ run as jobs that show progress and can be cancelled (:mod:`castorlab.app.jobs`).
 nothing from outside the app: plotly.js is vendored in ``castorlab/app/static``. The core never
 imports this package.
 
+- :mod:`~castorlab.app.guard`: who may ask the app (loopback addresses, the request's host, site and origin).
 - :mod:`~castorlab.app.query`: the page's inputs, how their text is read, and the chair it describes.
 - :mod:`~castorlab.app.castor_views`: one castor's loads over the swivel circle, its shimmy chart and margin.
 - :mod:`~castorlab.app.chair_views`: the design answer, its design chart and the robust design.

@@ -25,7 +25,6 @@ The server is reachable from every web page the user's browser opens, so it guar
 
 from __future__ import annotations
 
-import ipaddress
 import json
 import socket
 import sys
@@ -41,9 +40,10 @@ from .. import constants
 from ..constants import MAX_APP_CONNECTIONS, MAX_APP_VIEWS, MAX_UPLOAD_BYTES
 from ..errors import CastorlabError, ParameterError
 from . import api
+from .guard import host_is_loopback, is_loopback, same_origin
 from .jobs import BusyError, JobManager
 
-__all__ = ["AppServer", "make_server", "serve", "is_loopback", "STATIC", "CONTENT_SECURITY_POLICY"]
+__all__ = ["AppServer", "make_server", "serve", "STATIC", "CONTENT_SECURITY_POLICY"]
 
 #: the folder of the page, its script, style and the vendored plotly.js
 STATIC = Path(__file__).resolve().parent / "static"
@@ -58,42 +58,6 @@ _TYPES = {".html": "text/html; charset=utf-8", ".js": "text/javascript; charset=
 _EXPENSIVE = frozenset({"/api/population", "/api/chart", "/api/margin", "/api/shimmy", "/api/csv"})
 #: s: how long an expensive view waits for a free slot before it is answered 503
 _VIEW_WAIT = 60.0
-#: what a request for the API may say about where it comes from (absent: not a browser's fetch)
-_SAME_SITE = frozenset({"same-origin", "none"})
-
-
-def is_loopback(address: str) -> bool:
-    """Whether ``address`` (an IP address as text, or ``localhost``) is this computer only.
-
-    Parameters
-    ----------
-    address : str
-        An address as a socket reports it (``127.0.0.1``, ``::1``, ``::ffff:127.0.0.1``) or a host
-        name from a request's ``Host`` header (only ``localhost`` counts as a name).
-
-    Returns
-    -------
-    bool
-        True for ``localhost`` (any case) and for every loopback address (127.0.0.0/8, ::1,
-        IPv4-mapped 127.x); False for names, other addresses and text that is neither.
-    """
-    text = address.strip().strip("[]").split("%", 1)[0]
-    if text.lower() == "localhost":
-        return True
-    try:
-        ip = ipaddress.ip_address(text)
-    except ValueError:
-        return False
-    mapped = getattr(ip, "ipv4_mapped", None)
-    return (mapped or ip).is_loopback
-
-
-def _host_name(header: str) -> str:
-    """The name of a ``Host`` header without its port: ``[::1]:8050`` -> ``::1``, ``a:80`` -> ``a``."""
-    header = header.strip()
-    if header.startswith("["):
-        return header[1:].split("]", 1)[0]
-    return header.rsplit(":", 1)[0] if header.count(":") == 1 else header
 
 
 class _Handler(BaseHTTPRequestHandler):
@@ -145,24 +109,11 @@ class _Handler(BaseHTTPRequestHandler):
 
     def _host_allowed(self) -> bool:
         """Refuse a page of another site that reaches the app by renaming itself (DNS rebinding)."""
-        if not self.server.loopback:
-            return True
-        return is_loopback(_host_name(self.headers.get("Host") or ""))
+        return not self.server.loopback or host_is_loopback(self.headers.get("Host") or "")
 
     def _same_origin(self) -> bool:
-        """Whether a request for the API comes from the app's own page (or from no page at all).
-
-        A browser marks what another site's page asks for (an ``<img>``, a form, a fetch) with
-        ``Sec-Fetch-Site: cross-site`` or ``same-site`` and, for fetches and POSTs, its ``Origin``.
-        """
-        site = self.headers.get("Sec-Fetch-Site")
-        if site is not None and site.strip().lower() not in _SAME_SITE:
-            return False
-        origin = self.headers.get("Origin")
-        if origin is None:
-            return True
-        host = (self.headers.get("Host") or "").strip().lower()
-        return bool(host) and origin.strip().lower() == f"http://{host}"
+        """Whether a request for the API comes from the app's own page (:func:`~castorlab.app.guard.same_origin`)."""
+        return same_origin(self.headers.get("Sec-Fetch-Site"), self.headers.get("Origin"), self.headers.get("Host"))
 
     def _body(self):
         """The declared length of the request body: 0 for none, None for one of unknown length."""
