@@ -768,7 +768,7 @@ def output_folder(draw, folder: Path):
 @settings(FUZZ, max_examples=100 * SCALE)
 @given(data=st.data(), force=st.booleans())
 def test_fuzz_output_folders_lose_only_what_castorlab_can_show_it_wrote(tmp_path_factory, data, force):
-    from castorlab.cli._files import OutputFolder
+    from castorlab.cli._folder import OutputFolder
 
     folder = Path(tempfile.mkdtemp(dir=tmp_path_factory.getbasetemp()))
     target, contents, proved = data.draw(output_folder(folder))
@@ -1006,8 +1006,9 @@ WRONG = st.sampled_from([None, 5, 1.5, "x", b"x", {}, [], (), {"rake": 5}, {"rak
 @given(function=st.sampled_from(["robust_design profile", "startup_design variables", "startup_design bounds"]),
        value=WRONG)
 def test_fuzz_design_functions_refuse_wrong_types_in_words(function, value):
-    from castorlab.vehicle.population import Population, robust_design
-    from castorlab.vehicle.startup import startup_design
+    from castorlab.vehicle.population import Population
+    from castorlab.vehicle.robust_design import robust_design
+    from castorlab.vehicle.startup_design import startup_design
 
     vehicle = Vehicle.preset("proof-of-concept-3-wheel")
     # None and {} are valid bounds (the defaults): they would start the (seconds long) search

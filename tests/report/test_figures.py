@@ -253,7 +253,7 @@ def test_design_rows_answer_first_beside_the_vertical_axis(report):
 
 
 def castorlab_maneuver(**fields):
-    from castorlab.vehicle.steady import Maneuver
+    from castorlab.vehicle.maneuver import Maneuver
 
     return Maneuver(**fields)
 
@@ -494,7 +494,7 @@ def test_every_symbol_of_the_report_is_in_the_glossary(plain):
 
 
 def test_the_shimmy_damping_shortcut_is_required_damping():
-    from castorlab.castor.shimmy import required_damping
+    from castorlab.castor.shimmy_design import required_damping
     from castorlab.castor.tire import Tire
     from castorlab.report.figures import SHIMMY, SHIMMY_CASE, SHIMMY_SPEEDS
 

@@ -4,11 +4,14 @@
 import numpy as np
 import pytest
 
-from castorlab.vehicle.simulate import Caregiver, Effort, simulate
+from castorlab.vehicle.caregiver import Caregiver
+from castorlab.vehicle.simulate import simulate
+from castorlab.vehicle.trajectory import Effort
 
 from castorlab.vehicle.stability import linearize
 from castorlab.errors import ParameterError, UndefinedStateError
-from castorlab.vehicle.steady import Maneuver, steady_state
+from castorlab.vehicle.maneuver import Maneuver
+from castorlab.vehicle.steady import steady_state
 from castorlab.vehicle.model import Vehicle
 from castorlab.vehicle.cant_design import zero_moment_cant
 

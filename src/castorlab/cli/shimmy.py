@@ -158,7 +158,8 @@ def _common(args, units):
 def _towed(args) -> int:
     import math
 
-    from castorlab.castor.shimmy import required_damping, towed_castor_stability
+    from castorlab.castor.shimmy import towed_castor_stability
+    from castorlab.castor.shimmy_design import required_damping
     from castorlab.castor.shimmy_margin import towed_shimmy_margin
     from castorlab.units import from_si
 
@@ -213,7 +214,7 @@ def _chart(args, castor, speeds, tire, values) -> None:
     """The trail-speed chart over the range of --speeds (a single speed: half to twice it)."""
     import numpy as np
 
-    from castorlab.castor.shimmy import shimmy_chart
+    from castorlab.castor.shimmy_design import shimmy_chart
     from castorlab.report.plots import plot_shimmy_chart
     from castorlab.units import parse_values
 
@@ -268,7 +269,7 @@ def _chair(args) -> int:
     from castorlab.vehicle.modes import describe_modes
     from castorlab.vehicle.shimmy import chair_shimmy
     from castorlab.vehicle.shimmy_margin import chair_shimmy_margin
-    from castorlab.vehicle.simulate import Caregiver
+    from castorlab.vehicle.caregiver import Caregiver
 
     from ._output import write_rows
     from ._units import Units

@@ -1,4 +1,4 @@
-"""Starting from rest: start-up metrics and a start-up-aware design of cant, rake and bank.
+"""Starting from rest: a start-up, its simulation and its metrics.
 
 A canted castor at rest settles in its neutral orientation, where its mount point D is lowest
 (:meth:`castorlab.castor.design.Castor.height_range`): with cant alone that is a swivel of -90 deg,
@@ -14,39 +14,33 @@ as far. What moves the swing is where the neutral orientation lies, and rake and
   integrated free moment of a caregiver who holds the heading, distance and time until the castor
   trails within :data:`TRAILING_TOLERANCE`, and the extra work. It is the one place that runs
   simulations here, so a batched simulation can replace its loop.
-- :func:`startup_design` chooses rake and bank (and optionally trail) of one castor, with the cant
-  solved at every candidate for zero free moment in straight pushing, to minimize one objective
-  over the maneuvers and the start-ups of a :class:`StartupProfile` (weights in the profile file),
-  subject to :class:`StartupLimits` (height change of D, free moment in turns and on slopes,
-  bearing loads). Its :attr:`StartupDesign.explanation` says the trade-off in words.
 - :func:`neutral_map` gives the neutral orientation and the height range over rake and bank.
 - :func:`mirror_vehicle` reflects a vehicle in its b1-b3 plane (a push from the other side).
 
-The trade-off in one line: the straight-line lateral force is set by the slope of D's height at the
-trailing orientation, which the push fixes; the neutral orientation is where that slope is zero.
-Moving the neutral orientation toward trailing therefore makes the height profile steeper, so D
-rises and falls more: roughly ``peak_to_peak = (cant-only peak to peak) / |sin(neutral)|``.
+A use profile with start-ups and the limits of a design are :mod:`castorlab.vehicle.startup_profile`;
+the start-up-aware design of cant, rake and bank that weighs them is
+:mod:`castorlab.vehicle.startup_design`.
 """
 
 from __future__ import annotations
 
 import math
 import numbers
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from .._results import ResultMixin
 from ..castor.design import Castor
-from ..errors import ParameterError, ParameterTypeError, UndefinedStateError
-from ..validation import check_array, check_instance, reject_unknown
-from .model import CastorMount, Handle, Vehicle
-from .steady import DEFAULT_PROFILE, STRAIGHT, Maneuver, solve_steady, steady_state
+from ..errors import ParameterError, ParameterTypeError
+from ..validation import check_array, check_instance
+from .model import Handle, Vehicle
+from .maneuver import Maneuver
+from .steady import steady_state
 
-__all__ = ["StartUp", "StartupMetrics", "StartupRun", "StartupLimits", "StartupProfile", "StartupDesign",
-           "NeutralMap", "run_startups", "startup_metrics", "startup_design", "neutral_map", "mirror_vehicle",
-           "read_startup_profile", "METRICS", "CAREGIVERS", "TRAILING_TOLERANCE", "STARTUP_DISTANCE",
-           "START_ORIENTATIONS", "DEFAULT_STARTUPS", "DEFAULT_STARTUP_PROFILE", "DEFAULT_VARIABLE_BOUNDS"]
+__all__ = ["StartUp", "StartupMetrics", "StartupRun", "NeutralMap", "run_startups", "startup_metrics", "neutral_map",
+           "mirror_vehicle", "METRICS", "CAREGIVERS", "TRAILING_TOLERANCE", "STARTUP_DISTANCE", "START_ORIENTATIONS",
+           "DEFAULT_STARTUPS"]
 
 #: rad: the castor trails when its swivel is within this of its straight-running orientation (5 deg)
 TRAILING_TOLERANCE = math.radians(5.0)
@@ -69,10 +63,6 @@ METRICS = {
 #: the caregiver models of a start-up: 'uncorrected' holds the speed only; 'holds-heading' also
 #: holds the heading with a PD free moment
 CAREGIVERS = ("uncorrected", "holds-heading")
-#: rad or m: default search intervals of the start-up design's variables (trail: a factor of the castor's own)
-DEFAULT_VARIABLE_BOUNDS = {"rake": (-0.3, 0.3), "bank": (-0.3, 0.3), "trail": (0.5, 1.5)}
-#: grid points per variable of the design's screen, by the number of variables
-_SCREEN_POINTS = {1: 49, 2: 25, 3: 11}
 #: the trailing metrics are capped at this many window lengths in the objective (a castor that never
 #: trails would make it infinite)
 _NEVER_TRAILS = 2.0
@@ -99,7 +89,7 @@ class StartUp:
     speed : float, m/s
         Target speed of the caregiver (default 0.83), > 0.
     grade, cross_slope : float, rad
-        Slope of the ground at the start heading (as in :class:`~castorlab.vehicle.steady.Maneuver`).
+        Slope of the ground at the start heading (as in :class:`~castorlab.vehicle.maneuver.Maneuver`).
     distance : float, m
         Length of the window the metrics are taken over (default :data:`STARTUP_DISTANCE`).
     metric : str
@@ -182,10 +172,10 @@ class StartUp:
 
         Returns
         -------
-        castorlab.vehicle.simulate.Caregiver
+        castorlab.vehicle.caregiver.Caregiver
             A speed-holding push (and, for ``'holds-heading'``, the PD free moment).
         """
-        from .simulate import Caregiver
+        from .caregiver import Caregiver
 
         if self.caregiver == "holds-heading":
             return Caregiver(heading_gain=self.heading_gain, heading_damping=self.heading_damping)
@@ -282,7 +272,7 @@ class StartupRun(ResultMixin):
     ----------
     metrics : StartupMetrics
         The metrics over the window.
-    trajectory : castorlab.vehicle.simulate.Trajectory
+    trajectory : castorlab.vehicle.trajectory.Trajectory
         The simulated run (for ``start='worst'``: the worst one).
     startup : StartUp
         What was run.
@@ -304,7 +294,7 @@ def startup_metrics(trajectory, vehicle: Vehicle, startup: StartUp = StartUp(), 
 
     Parameters
     ----------
-    trajectory : castorlab.vehicle.simulate.Trajectory
+    trajectory : castorlab.vehicle.trajectory.Trajectory
         A run of ``vehicle`` from rest (any simulation that gives a ``Trajectory``).
     vehicle : Vehicle
         The vehicle that was run (for its steady push, trailing and neutral orientations).
@@ -489,654 +479,3 @@ def mirror_vehicle(vehicle: Vehicle) -> Vehicle:
     return replace(vehicle, castors=mounts, handles=handles, center_of_mass=(x, -y, z))
 
 
-# ---------------------------------------------------------------------- limits and the profile
-@dataclass(frozen=True)
-class StartupLimits:
-    """Limits a start-up-aware design must keep (None: no limit). Plausible defaults, not a standard.
-
-    Parameters
-    ----------
-    max_height_change : float or None, m
-        Largest peak-to-peak height change of D over a turn of the fork (default 0.015: 15 mm,
-        one and a half times the reference castor's at cant 0.1).
-    max_turn_free_moment : float or None, N m
-        Largest magnitude of the free moment in the profile's turns (default 2.5).
-    max_slope_free_moment : float or None, N m
-        Largest magnitude of the free moment in the profile's straight maneuvers on slopes (default
-        5; on a grade the push changes by the weight's component, whatever the castor).
-    max_bending_moment : float or None, N m
-        Largest swivel-bearing bending moment over a turn of the fork under the castor's largest
-        steady load in the profile (default 10).
-    max_axial_load : float or None, N
-        Largest wheel-bearing axial load in the same states (default 30).
-    """
-
-    max_height_change: float | None = 0.015
-    max_turn_free_moment: float | None = 2.5
-    max_slope_free_moment: float | None = 5.0
-    max_bending_moment: float | None = 10.0
-    max_axial_load: float | None = 30.0
-
-    def __post_init__(self):
-        for name in _LIMIT_NAMES:
-            value = getattr(self, name)
-            if value is not None:
-                value = check_array(name, value, "positive")
-                if np.ndim(value):
-                    raise ParameterError(f"{name}: a limit is a single value, got shape {np.shape(value)}")
-                object.__setattr__(self, name, float(value))
-
-
-#: the fields of StartupLimits, the quantity each bounds and its unit
-_LIMIT_NAMES = ("max_height_change", "max_turn_free_moment", "max_slope_free_moment", "max_bending_moment",
-                "max_axial_load")
-_LIMIT_TEXT = {"max_height_change": ("height change of D", "m", "length"),
-               "max_turn_free_moment": ("free moment in turns", "N m", "moment"),
-               "max_slope_free_moment": ("free moment on slopes", "N m", "moment"),
-               "max_bending_moment": ("swivel-bearing bending moment", "N m", "moment"),
-               "max_axial_load": ("wheel-bearing axial load", "N", "force")}
-
-
-@dataclass(frozen=True)
-class StartupProfile:
-    """A use profile with start-ups: what a start-up-aware design weighs and the limits it keeps.
-
-    Parameters
-    ----------
-    maneuvers : tuple of Maneuver
-        Steady maneuvers; each one's weight weighs its squared free moment (as in
-        :func:`~castorlab.vehicle.cant_design.design_for_profile`).
-    startups : tuple of StartUp
-        Start-ups; each one's weight weighs its squared ``metric / scale``.
-    limits : StartupLimits
-        The limits of the design.
-    """
-
-    maneuvers: tuple = DEFAULT_PROFILE
-    startups: tuple = DEFAULT_STARTUPS
-    limits: StartupLimits = field(default_factory=StartupLimits)
-
-    def __post_init__(self):
-        maneuvers, startups = tuple(self.maneuvers), tuple(self.startups)
-        if not all(isinstance(m, Maneuver) for m in maneuvers):
-            raise ParameterTypeError("maneuvers: give Maneuver objects")
-        if not all(isinstance(s, StartUp) for s in startups):
-            raise ParameterTypeError("startups: give StartUp objects")
-        if not startups:
-            raise ParameterError("startups: a start-up-aware design needs at least one StartUp")
-        check_instance("limits", self.limits, StartupLimits)
-        for m in maneuvers:
-            if any(np.ndim(getattr(m, k)) for k in ("turn_radius", "speed", "grade", "cross_slope", "weight")):
-                raise ParameterError(f"maneuver {m.label!r}: a profile takes single values, not arrays")
-        total = sum(float(m.weight) for m in maneuvers) + sum(s.weight for s in startups)
-        if total <= 0:
-            raise ParameterError("profile: the weights of the maneuvers and start-ups sum to zero")
-        object.__setattr__(self, "maneuvers", maneuvers)
-        object.__setattr__(self, "startups", startups)
-
-
-#: the default profile of the start-up-aware design: the everyday maneuvers, the uncorrected start-up
-#: from rest and the default limits
-DEFAULT_STARTUP_PROFILE = StartupProfile()
-
-_STARTUP_KINDS = {"speed": "speed", "grade": "angle", "cross_slope": "angle", "distance": "length",
-                  "weight": "dimensionless", "heading_gain": None, "heading_damping": "damping"}
-
-
-def read_startup_profile(path) -> StartupProfile:
-    """Read a start-up profile: ``[[maneuver]]``, ``[[startup]]`` and ``[limits]`` tables in TOML.
-
-    ``[[maneuver]]`` tables are read as :func:`~castorlab.vehicle.steady.read_profile` reads
-    them (none: :data:`~castorlab.vehicle.steady.DEFAULT_PROFILE`). ``[[startup]]`` keys: ``name``,
-    ``caregiver``, ``start`` (``"neutral"``, ``"worst"`` or an angle such as ``"90deg"``),
-    ``speed``, ``grade``, ``cross_slope`` (``"2%"`` is a slope ratio), ``distance``, ``metric``,
-    ``scale`` (in the metric's SI unit), ``weight``, ``heading_gain`` (N m/rad),
-    ``heading_damping``; none: :data:`DEFAULT_STARTUPS`. ``[limits]`` keys are the fields of
-    :class:`StartupLimits` (a value, or ``"none"`` for no limit). Unknown keys are errors naming
-    the file.
-
-    Parameters
-    ----------
-    path : path-like
-        The TOML file.
-
-    Returns
-    -------
-    StartupProfile
-        The maneuvers, start-ups and limits.
-    """
-    from .._toml import expect_string, expect_table, expect_tables, read_toml
-    from ..units import parse_quantity
-    from .steady import read_maneuver_tables
-
-    data = read_toml(path)
-    reject_unknown(data, ("maneuver", "startup", "limits"), f"{path}")
-    maneuvers = read_maneuver_tables(data["maneuver"], path) if "maneuver" in data else DEFAULT_PROFILE
-    startups = []
-    for i, table in enumerate(expect_tables(data.get("startup", []), f"{path}: startup")):
-        where = f"{path}: [[startup]] #{i + 1}"
-        reject_unknown(table, ("name", "caregiver", "start", "metric", "scale", *_STARTUP_KINDS), where)
-        values = {}
-        for key, value in table.items():
-            if key in ("name", "caregiver", "metric"):
-                values[key] = expect_string(value, f"{where} {key}")
-            elif key == "start":
-                values[key] = value if value in ("neutral", "worst") else parse_quantity(value, "angle", f"{where} start")
-            elif key == "scale":
-                metric = table.get("metric", "heading_excursion")
-                kind = {"rad": "angle", "m": "length", "N m": "moment", "s": "time"}.get(
-                    METRICS.get(metric, ("1",))[0], "dimensionless")
-                values[key] = parse_quantity(value, kind, f"{where} scale")
-            elif key in ("grade", "cross_slope") and isinstance(value, str) and value.strip().endswith("%"):
-                values[key] = math.atan(parse_quantity(value, "dimensionless", f"{where} {key}"))
-            elif key == "heading_gain":
-                values[key] = parse_quantity(value, "dimensionless", f"{where} heading_gain")
-            else:
-                values[key] = parse_quantity(value, _STARTUP_KINDS[key], f"{where} {key}")
-        try:
-            startups.append(StartUp(**values))
-        except (ParameterError, ParameterTypeError) as error:
-            raise ParameterError(f"{where}: {error}") from None
-    limits = {}
-    if "limits" in data:
-        table = expect_table(data["limits"], f"{path}: [limits]")
-        reject_unknown(table, _LIMIT_NAMES, f"{path}: [limits]")
-        for key, value in table.items():
-            limits[key] = None if value == "none" else parse_quantity(value, _LIMIT_TEXT[key][2],
-                                                                         f"{path}: [limits] {key}")
-    try:
-        return StartupProfile(maneuvers=maneuvers, startups=tuple(startups) or DEFAULT_STARTUPS,
-                              limits=StartupLimits(**limits))
-    except (ParameterError, ParameterTypeError) as error:
-        raise ParameterError(f"{path}: {error}") from None
-
-
-# ---------------------------------------------------------------------- the design
-@dataclass(frozen=True, repr=False)
-class StartupDesign(ResultMixin):
-    """A start-up-aware design of one castor, with the cant-only design it improves on.
-
-    Attributes
-    ----------
-    castor_index : int
-        The designed castor.
-    variables : tuple of str
-        The designed variables besides the cant (``'rake'``, ``'bank'``, ``'trail'``).
-    cant, rake, bank : float, rad
-        The design; the cant zeroes the free moment in straight pushing.
-    trail : float, m
-        The design's trail.
-    straight_free_moment : float, N m
-        Free moment in straight pushing at the design (zero to rounding).
-    neutral_swivel : float, rad
-        The designed castor's neutral (lowest-D) orientation, where it rests.
-    height_change : float, m
-        Peak-to-peak height change of D over a turn of the fork.
-    free_moment : ndarray (n_maneuvers,), N m
-        Free moment in each maneuver of the profile.
-    metrics : tuple of StartupMetrics
-        Each start-up of the profile at the design.
-    objective : float
-        Square root of the weighted mean of the squared maneuver free moments (in N m) and squared
-        start-up terms (``metric / scale``), dimensionless (N m-equivalent).
-    limit_values : dict of str to float
-        Each limit's quantity at the design (SI units), keyed by the :class:`StartupLimits` field.
-    binding : tuple of str
-        The limits the design is within 2 % of (what holds it back).
-    cant_only : dict
-        The cant-only design (rake and bank 0, the castor's own trail) in the same terms: ``cant``
-        (rad), ``neutral_swivel`` (rad), ``height_change`` (m), ``free_moment`` (N m per maneuver),
-        ``metrics``, ``objective`` and ``limit_values``.
-    maneuvers : tuple of str
-        Labels of the maneuvers, in order.
-    startups : tuple of StartUp
-        The start-ups, in order.
-    limits : StartupLimits
-        The limits the design keeps.
-    designed : Vehicle
-        The vehicle with the designed castor.
-    simulations : int
-        Number of simulated start-ups the search took (the cant-only design's included).
-    explanation : str
-        The trade-off in words.
-    """
-
-    castor_index: int
-    variables: tuple
-    cant: float
-    rake: float
-    bank: float
-    trail: float
-    straight_free_moment: float
-    neutral_swivel: float
-    height_change: float
-    free_moment: np.ndarray
-    metrics: tuple
-    objective: float
-    limit_values: dict
-    binding: tuple
-    cant_only: dict
-    maneuvers: tuple
-    startups: tuple
-    limits: StartupLimits
-    designed: Vehicle
-    simulations: int
-    explanation: str
-
-
-class _Problem:
-    """The start-up-aware design of one castor: cheap screens of candidate designs, and their start-ups."""
-
-    def __init__(self, vehicle, profile, handle, index, variables, bounds, cant_bounds):
-        self.vehicle, self.profile, self.handle, self.index = vehicle, profile, handle, index
-        self.variables, self.bounds, self.cant_bounds = variables, bounds, cant_bounds
-        self.castor = vehicle.castors[index].castor
-        self.weights = np.array([float(m.weight) for m in profile.maneuvers] + [s.weight for s in profile.startups])
-        self.total = float(self.weights.sum())
-        self.cache = {}          # point -> (costs per start-up, metrics)
-        self.origin = np.array([{"rake": 0.0, "bank": 0.0, "trail": float(self.castor.trail)}[v] for v in variables])
-        self.simulations = 0
-
-    # -------------------------------------------------------------- cheap part
-    def designs(self, points: np.ndarray, cant) -> Vehicle:
-        changes = {name: points[:, k] for k, name in enumerate(self.variables)}
-        return self.vehicle.with_castor(self.index, cant=cant, **changes)
-
-    def steady(self, points, cant, maneuver, broken):
-        """The steady state of the candidates; where a castor has no trailing orientation at all (which
-        ``on_undefined='nan'`` cannot mask in straight motion) the candidate is marked in ``broken`` (in
-        place) and solved as the cant-only design instead."""
-        for _attempt in range(8):
-            safe = np.where(broken[:, None], self.origin, points)
-            try:
-                return solve_steady(self.designs(safe, np.where(broken, float(np.asarray(self.castor.cant)), cant)),
-                                    maneuver, handle=self.handle, on_undefined="nan")
-            except UndefinedStateError as error:
-                mask = None if error.mask is None else np.broadcast_to(error.mask, broken.shape)
-                if mask is None or not np.any(mask & ~broken):
-                    raise
-                broken |= mask
-        raise UndefinedStateError("the screen could not set the candidates without a trailing orientation aside")
-
-    def straight_cant(self, points: np.ndarray, broken) -> tuple[np.ndarray, np.ndarray]:
-        """The cant of zero straight-line free moment at each point (secant, vectorized), and the moment."""
-        def moment(cant):
-            state = self.steady(points, cant, STRAIGHT, broken)
-            value = np.where(state.undefined, np.nan, np.broadcast_to(state.balance.free_moment, cant.shape))
-            return np.where(broken, np.nan, value)
-
-        n = points.shape[0]
-        start = float(np.asarray(self.castor.cant))
-        c0, c1 = np.full(n, start), np.full(n, start + 0.02)
-        f0, f1 = moment(c0), moment(c1)
-        for _ in range(30):
-            with np.errstate(divide="ignore", invalid="ignore"):
-                step = f1 * (c1 - c0) / (f1 - f0)
-            step = np.where(np.isfinite(step) & (f1 != 0), step, 0.0)
-            if not np.any(np.abs(step) > 1e-14):
-                break
-            c0, f0 = c1, f1
-            c1 = np.clip(c1 - step, -1.4, 1.4)
-            f1 = moment(c1)
-        low, high = self.cant_bounds
-        ok = np.isfinite(f1) & (np.abs(f1) < 1e-9) & (c1 >= low) & (c1 <= high) & ~broken
-        return np.where(ok, c1, np.nan), f1
-
-    def screen(self, points: np.ndarray) -> dict:
-        """Everything but the start-ups at each point: cant, neutral, limits, maneuver costs, feasibility."""
-        from .cant_design import LIFT_MARGIN
-
-        points = np.atleast_2d(np.asarray(points, dtype=float))
-        n = points.shape[0]
-        broken = np.zeros(n, dtype=bool)
-        cant, straight = self.straight_cant(points, broken)
-        found = np.isfinite(cant)
-        cant_or_own = np.where(found, cant, float(np.asarray(self.castor.cant)))
-        moments, loads, lifted = [], np.zeros(n), np.zeros(n, dtype=bool)
-        turn, slope = np.zeros(n), np.zeros(n)
-        for maneuver in self.profile.maneuvers:
-            state = self.steady(points, cant_or_own, maneuver, broken)
-            moment = np.broadcast_to(np.where(state.undefined, np.nan, state.balance.free_moment), (n,))
-            normal = np.broadcast_to(state.normal, (state.normal.shape[0], n))
-            lifted |= np.broadcast_to(state.undefined, (n,)) | np.any(
-                normal < LIFT_MARGIN * np.abs(normal).sum(axis=0), axis=0)
-            loads = np.maximum(loads, normal[2 + self.index])
-            moments.append(moment)
-            if np.isfinite(float(maneuver.turn_radius)):
-                turn = np.maximum(turn, np.abs(moment))
-            elif float(maneuver.grade) or float(maneuver.cross_slope):
-                slope = np.maximum(slope, np.abs(moment))
-        found &= ~broken
-        lifted |= broken
-        trailing = np.broadcast_to(self.steady(points, cant_or_own, STRAIGHT, broken).swivels[self.index], (n,))
-        vehicle = self.designs(np.where(broken[:, None], self.origin, points),
-                               np.where(broken, float(np.asarray(self.castor.cant)), cant_or_own))
-        castor = vehicle.castors[self.index].castor
-        ranges = castor.height_range()
-        moments = np.array(moments).reshape(len(self.profile.maneuvers), n)
-        circle = np.linspace(-math.pi, math.pi, 73)[:, None]
-        fr = float(np.asarray(self.vehicle.castors[self.index].rolling_resistance))
-        bearing = castor.loads(circle, np.maximum(loads, 1e-9), fr, on_undefined="nan")
-        values = {"max_height_change": np.broadcast_to(ranges.peak_to_peak, (n,)),
-                  "max_turn_free_moment": turn, "max_slope_free_moment": slope,
-                  "max_bending_moment": np.nanmax(bearing.swivel_bending_moment, axis=0),
-                  "max_axial_load": np.nanmax(np.abs(bearing.wheel_bearing_axial_load), axis=0)}
-        feasible = found & ~lifted & np.all(np.isfinite(moments), axis=0)
-        excess = np.zeros(n)
-        for name in _LIMIT_NAMES:
-            limit = getattr(self.profile.limits, name)
-            if limit is not None:
-                feasible &= values[name] <= limit
-                excess = np.maximum(excess, values[name] / limit - 1.0)
-        weights = self.weights[:len(self.profile.maneuvers), None]
-        neutral = np.broadcast_to(ranges.neutral_swivel, (n,))
-        return {"points": points, "cant": cant, "straight": straight, "neutral": neutral,
-                "offset": np.abs(_angle(neutral - trailing)), "values": values, "feasible": feasible,
-                "excess": np.where(found & ~lifted, excess, np.inf),
-                "maneuver_cost": np.sum(weights * moments ** 2, axis=0), "free_moment": moments}
-
-    # -------------------------------------------------------------- the start-ups
-    def startups(self, points, cants) -> list:
-        """Start-up costs (one row per point) and metrics, simulating only the points not seen before."""
-        keys = [tuple(np.round(p, 12)) for p in points]
-        todo = [k for k, key in enumerate(keys) if key not in self.cache]
-        if todo:
-            vehicles = [self.vehicle.with_castor(self.index, cant=float(cants[k]),
-                                                 **{name: float(points[k][j]) for j, name in enumerate(self.variables)})
-                        for k in todo]
-            columns = []
-            for startup in self.profile.startups:
-                runs = run_startups(vehicles, startup, handle=self.handle)
-                self.simulations += len(vehicles) * len(_start_swivels(vehicles[0], startup))
-                columns.append(runs)
-            for row, k in enumerate(todo):
-                metrics = tuple(column[row].metrics for column in columns)
-                costs = np.array([m.cost(s) for m, s in zip(metrics, self.profile.startups)])
-                self.cache[keys[k]] = (costs, metrics)
-        return [self.cache[key] for key in keys]
-
-    def objective(self, maneuver_cost, costs) -> float:
-        weights = self.weights[len(self.profile.maneuvers):]
-        return math.sqrt((float(maneuver_cost) + float(np.sum(weights * costs ** 2))) / self.total)
-
-
-def _check_variables(variables) -> tuple:
-    if isinstance(variables, str):
-        variables = (variables,)
-    variables = tuple(variables)
-    allowed = ("rake", "bank", "trail")
-    if not variables or any(v not in allowed for v in variables) or len(set(variables)) != len(variables):
-        raise ParameterError(f"variables = {variables!r} is not allowed; use one or more of {', '.join(allowed)}, "
-                             "each once (the cant is always solved for zero straight-line free moment)")
-    return tuple(v for v in allowed if v in variables)
-
-
-def _variable_bounds(castor: Castor, variables, bounds) -> dict:
-    bounds = dict(bounds or {})
-    reject_unknown(bounds, variables, "bounds")
-    out = {}
-    for name in variables:
-        low, high = bounds.get(name, DEFAULT_VARIABLE_BOUNDS[name] if name != "trail" else
-                               tuple(f * float(castor.trail) for f in DEFAULT_VARIABLE_BOUNDS["trail"]))
-        low, high = float(low), float(high)
-        limit = (0.0, math.inf) if name == "trail" else (-math.pi / 2, math.pi / 2)
-        if not (limit[0] <= low < high < limit[1]) or (name == "trail" and low <= 0):
-            raise ParameterError(f"bounds[{name!r}] = {(low, high)!r} is not allowed; use (low, high) with "
-                                 + ("0 < low < high (m)" if name == "trail" else "-pi/2 < low < high < pi/2 (rad)"))
-        out[name] = (low, high)
-    return out
-
-
-def startup_design(vehicle: Vehicle, profile: StartupProfile = DEFAULT_STARTUP_PROFILE, *, handle="side-bar",
-                   castor_index: int = 0, variables=("rake", "bank"), bounds=None,
-                   cant_bounds=(-0.5, 0.5)) -> StartupDesign:
-    """Rake and bank (and optionally trail) of one castor for starting from rest, cant for straight pushing.
-
-    At every candidate the cant is solved for zero free moment in straight pushing (to 1e-9 N m
-    and better), so the straight-line balance is a constraint, not a weight. The objective is the
-    weighted mean of the squared free moments of the profile's maneuvers and the squared start-up
-    terms (``metric / scale``); the design keeps the profile's limits. The search:
-
-    1. a screen: a grid over the variables (25 x 25 for two), every candidate's cant, neutral
-       orientation, height range, maneuver free moments and bearing loads in a few vectorized
-       steady solves; candidates beyond a limit (or tipping a maneuver) are dropped;
-    2. start-ups simulated for the cant-only design and three candidates spread over how far the
-       neutral orientation lies from trailing and how much D's height changes (the farthest
-       points in those two features); from those, every candidate's start-up costs are
-       estimated (a linear fit over that offset and the height change of D: the swing falls as
-       the neutral orientation approaches trailing and as D's height change grows) and the two
-       best estimated candidates are simulated;
-    3. three rounds of a compass search around the best simulated candidate (steps of half the
-       grid's, halved when no move improves), simulating the two best estimated moves that keep
-       the limits.
-
-    About a dozen start-ups are simulated in all (:attr:`StartupDesign.simulations`); each costs
-    one run of :func:`~castorlab.vehicle.simulate.simulate`, so the design follows its speed.
-
-    Parameters
-    ----------
-    vehicle : Vehicle
-        A single vehicle (scalar fields).
-    profile : StartupProfile, optional
-        Maneuvers, start-ups (with weights) and limits (default :data:`DEFAULT_STARTUP_PROFILE`).
-    handle : str or Handle, optional
-        Where the caregiver pushes (default ``"side-bar"``).
-    castor_index : int, optional
-        The designed castor (default 0).
-    variables : sequence of str, optional
-        Designed besides the cant: ``'rake'``, ``'bank'``, ``'trail'`` (default rake and bank).
-    bounds : dict of str to (float, float), optional
-        Search interval of each variable, rad (trail: m); default :data:`DEFAULT_VARIABLE_BOUNDS`
-        (the trail's as a factor of the castor's own).
-    cant_bounds : (float, float), rad, optional
-        Allowed cants (default -0.5 to 0.5).
-
-    Returns
-    -------
-    StartupDesign
-        The design, the cant-only design it is compared with and the trade-off in words.
-    """
-    from .cant_design import _check_bounds, castor_indices, zero_moment_cant
-
-    check_instance("vehicle", vehicle, Vehicle), check_instance("profile", profile, StartupProfile)
-    if not isinstance(variables, (str, tuple, list)):
-        raise ParameterTypeError(f"variables: expected a name or a sequence of names (rake, bank, trail), got "
-                                 f"{type(variables).__name__} {variables!r}"[:200])
-    if bounds is not None and not (isinstance(bounds, dict) and all(
-            isinstance(pair, (tuple, list)) and len(pair) == 2
-            and all(isinstance(v, numbers.Real) and not isinstance(v, bool) for v in pair) for pair in bounds.values())):
-        raise ParameterTypeError(f"bounds: expected a dict of variable -> (low, high) numbers, got "
-                                 f"{type(bounds).__name__} {bounds!r}"[:200])
-    (index,) = castor_indices(vehicle, castor_index)
-    for name, value in (("mass", vehicle.mass), ("yaw_inertia", vehicle.yaw_inertia)):
-        if np.ndim(value):
-            raise ParameterError(f"startup_design takes a single vehicle; {name} is an array")
-    if any(m.castor.shape != () for m in vehicle.castors):
-        raise ParameterError("startup_design takes one design per castor; this vehicle holds a design sweep")
-    handle = vehicle.handle(handle)
-    variables = _check_variables(variables)
-    castor = vehicle.castors[index].castor
-    limits = _variable_bounds(castor, variables, bounds)
-    cant_bounds = _check_bounds(cant_bounds, "cant_bounds")
-    problem = _Problem(vehicle, profile, handle, index, variables, limits, cant_bounds)
-
-    # the cant-only design: rake and bank 0, the castor's own trail
-    plain = vehicle.with_castor(index, rake=0.0, bank=0.0)
-    baseline_cant = zero_moment_cant(plain, handle=handle, castor_index=index, bounds=cant_bounds,
-                                     on_undefined="nan")
-    if not baseline_cant.found:
-        raise ParameterError(f"no cant within cant_bounds {cant_bounds} zeroes the straight-line free moment of "
-                             "this vehicle with rake and bank 0; widen cant_bounds")
-    origin = np.array([[{"rake": 0.0, "bank": 0.0, "trail": float(castor.trail)}[v] for v in variables]])
-    base = problem.screen(origin)
-
-    # 1. the screen
-    count = _SCREEN_POINTS[len(variables)]
-    axes = [np.linspace(*limits[v], count) for v in variables]
-    grid = np.stack([a.ravel() for a in np.meshgrid(*axes, indexing="ij")], axis=-1)
-    screen = problem.screen(grid)
-    feasible = np.flatnonzero(screen["feasible"])
-    if feasible.size == 0:
-        worst = int(np.argmin(screen["excess"]))
-        values = {name: float(screen["values"][name][worst]) for name in _LIMIT_NAMES}
-        over = [f"{_LIMIT_TEXT[n][0]} {values[n]:.4g} {_LIMIT_TEXT[n][1]} > {getattr(profile.limits, n):.4g}"
-                for n in _LIMIT_NAMES if getattr(profile.limits, n) is not None and values[n] > getattr(profile.limits, n)]
-        raise ParameterError("no design within the bounds keeps the limits; the closest has "
-                             + ("; ".join(over) or "a wheel lifting off in a maneuver") + ": relax the limits")
-
-    samples = {}        # point key -> (features: 1, neutral offset from trailing, height change; start-up costs)
-
-    def features(found: dict, rows) -> np.ndarray:
-        return np.stack([np.ones(len(rows)), found["offset"][rows],
-                         found["values"]["max_height_change"][rows] / 0.01], axis=-1)
-
-    def simulate(found: dict, rows) -> list:
-        """True objective of the screened candidates ``rows`` of ``found`` (their start-ups simulated)."""
-        results = problem.startups(found["points"][rows], found["cant"][rows])
-        for row, x, (costs, _metrics) in zip(rows, features(found, rows), results):
-            samples[tuple(np.round(found["points"][row], 12))] = (x, costs)
-        return [problem.objective(found["maneuver_cost"][row], costs) for row, (costs, _m) in zip(rows, results)]
-
-    def estimate(found: dict, rows) -> np.ndarray:
-        """Objective of candidates estimated from the simulated ones: each start-up cost fitted as a
-        linear function of the neutral orientation's offset from trailing and the height change of D
-        (the swing falls as the neutral orientation approaches trailing and as the height change grows)."""
-        xs = np.array([x for x, _c in samples.values()])
-        ys = np.array([c for _x, c in samples.values()])
-        coefficients = np.linalg.lstsq(xs, ys, rcond=None)[0]
-        costs = np.maximum(features(found, rows) @ coefficients, 0.0).T
-        weights = problem.weights[len(profile.maneuvers):, None]
-        return np.sqrt((found["maneuver_cost"][rows] + np.sum(weights * costs ** 2, axis=0)) / problem.total)
-
-    # 2. the cant-only design and three candidates spread over the features of the fit (farthest
-    #    points, scaled to the feasible range), then the two best estimated ones
-    simulate(base, [0])
-    spread = features(screen, feasible)[:, 1:]
-    scale = np.maximum(np.ptp(spread, axis=0), 1e-12)
-    chosen = [features(base, [0])[0, 1:]]
-    first = []
-    for _pick in range(3):
-        distance = np.min([np.linalg.norm((spread - c) / scale, axis=1) for c in chosen], axis=0)
-        k = int(np.argmax(distance))
-        if distance[k] <= 0:
-            break
-        first.append(int(feasible[k]))
-        chosen.append(spread[k])
-    scores = dict(zip(first, simulate(screen, first)))
-    guess = estimate(screen, feasible)
-    second = [int(k) for k in feasible[np.argsort(guess, kind="stable")] if int(k) not in scores][:2]
-    scores.update(zip(second, simulate(screen, second)))
-    best_row = min(scores, key=lambda k: (scores[k], k))
-    best_point, best_score = screen["points"][best_row].copy(), scores[best_row]
-
-    # 3. compass search within the limits: of the moves that keep them, the two best estimated are simulated
-    steps = np.array([(limits[v][1] - limits[v][0]) / (count - 1) / 2 for v in variables])
-    for _round in range(3):
-        moves = []
-        for k in range(len(variables)):
-            for sign in (1.0, -1.0):
-                point = best_point.copy()
-                point[k] = np.clip(point[k] + sign * steps[k], *limits[variables[k]])
-                if not np.allclose(point, best_point):
-                    moves.append(point)
-        improved = False
-        trial = problem.screen(np.array(moves)) if moves else None
-        ok = np.flatnonzero(trial["feasible"]) if moves else np.array([], dtype=int)
-        if ok.size:
-            picks = [int(j) for j in ok[np.argsort(estimate(trial, ok), kind="stable")][:2]]
-            for j, score in zip(picks, simulate(trial, picks)):
-                if score < best_score - 1e-12:
-                    best_point, best_score, improved = trial["points"][j].copy(), score, True
-        if not improved:
-            steps = steps / 2
-
-    # the design, its cant polished to the straight-line zero, and the cant-only design in the same terms
-    final = problem.screen(best_point[None, :])
-    values = {name: float(final["values"][name][0]) for name in _LIMIT_NAMES}
-    designed = vehicle.with_castor(index, cant=float(final["cant"][0]),
-                                   **{name: float(best_point[k]) for k, name in enumerate(variables)})
-    straight = float(steady_state(designed, STRAIGHT, handle=handle).free_moment)
-    (costs, metrics), = problem.startups(best_point[None, :], final["cant"])
-    base_costs, base_metrics = problem.startups(origin, base["cant"])[0]
-    for startup, metric, metric0 in zip(profile.startups, metrics, base_metrics):
-        if startup.weight > 0 and startup.metric in ("trailing_distance", "trailing_time") and not (
-                np.isfinite(getattr(metric, startup.metric)) or np.isfinite(getattr(metric0, startup.metric))):
-            raise UndefinedStateError(
-                f"startup_design: in start-up {startup.label!r} the castor does not trail within the window "
-                f"({metric.distance:g} m) for the cant-only design nor for the design found, so its "
-                f"{startup.metric} cannot rank the candidates: lengthen the start-up's distance or duration")
-    base_values = {name: float(base["values"][name][0]) for name in _LIMIT_NAMES}
-    cant_only = {"cant": float(base["cant"][0]), "neutral_swivel": float(base["neutral"][0]),
-                 "height_change": base_values["max_height_change"], "free_moment": base["free_moment"][:, 0].copy(),
-                 "metrics": base_metrics, "objective": problem.objective(base["maneuver_cost"][0], base_costs),
-                 "limit_values": base_values}
-    binding = tuple(name for name in _LIMIT_NAMES if getattr(profile.limits, name) is not None
-                    and values[name] >= 0.98 * getattr(profile.limits, name))
-    mount = designed.castors[index].castor
-    result = dict(castor_index=index, variables=variables, cant=float(final["cant"][0]), rake=float(mount.rake),
-                  bank=float(mount.bank), trail=float(mount.trail), straight_free_moment=straight,
-                  neutral_swivel=float(final["neutral"][0]), height_change=values["max_height_change"],
-                  free_moment=final["free_moment"][:, 0].copy(), metrics=metrics,
-                  objective=problem.objective(final["maneuver_cost"][0], costs), limit_values=values,
-                  binding=binding, cant_only=cant_only, maneuvers=tuple(m.label for m in profile.maneuvers),
-                  startups=profile.startups, limits=profile.limits, designed=designed,
-                  simulations=problem.simulations)
-    return StartupDesign(**result, explanation=_explain(result, castor))
-
-
-def _degrees(angle: float) -> str:
-    return f"{math.degrees(angle):.0f} deg"
-
-
-def _metric_text(name: str, value: float) -> str:
-    unit = METRICS[name][0]
-    if not math.isfinite(value):
-        return "never (within the window)"
-    if unit == "rad":
-        return _degrees(value)
-    return f"{value:.3g} {unit}"
-
-
-def _explain(result: dict, castor: Castor) -> str:
-    """The trade-off in words, e.g. 'rake 0.10 rad moves the rest position from -90 deg to -45 deg; ...'."""
-    base = result["cant_only"]
-    changed = []
-    for name in result["variables"]:
-        value = result[name]
-        if name == "trail":
-            if abs(value - float(castor.trail)) > 1e-6:
-                changed.append(f"trail {1000 * value:.0f} mm (was {1000 * float(castor.trail):.0f} mm)")
-        elif abs(value) >= 5e-4:
-            changed.append(f"{name} {value:.3g} rad ({math.degrees(value):.1f} deg)")
-    if not changed:
-        return (f"Within these limits the cant-only design is the best: cant {base['cant']:.4g} rad, the castor rests "
-                f"at {_degrees(base['neutral_swivel'])}; rake and bank would buy no better start-up.")
-    first = result["startups"][0]
-    before, after = getattr(base["metrics"][0], first.metric), getattr(result["metrics"][0], first.metric)
-    what = {"heading_excursion": "the start-up swing", "heading_change": "the heading change at start-up",
-            "lateral_offset": "the sideways drift at start-up",
-            "peak_free_moment": "the peak free moment at start-up",
-            "free_moment_impulse": "the free-moment impulse at start-up",
-            "trailing_distance": "the distance until the castor trails",
-            "trailing_time": "the time until the castor trails",
-            "extra_work": "the extra work of the start-up"}[first.metric]
-    text = (f"{' and '.join(changed)} (cant re-zeroed for straight pushing: {result['cant']:.4g} rad, was "
-            f"{base['cant']:.4g} rad) {'moves' if len(changed) == 1 else 'move'} the rest position from {_degrees(base['neutral_swivel'])} to "
-            f"{_degrees(result['neutral_swivel'])}; {what} ({first.caregiver} caregiver, first "
-            f"{first.distance:g} m) falls from {_metric_text(first.metric, before)} to "
-            f"{_metric_text(first.metric, after)}; D now rises and falls {1000 * result['height_change']:.1f} mm "
-            f"(was {1000 * base['height_change']:.1f} mm)")
-    turn, turn0 = result["limit_values"]["max_turn_free_moment"], base["limit_values"]["max_turn_free_moment"]
-    if turn or turn0:
-        text += f"; in turns the caregiver holds up to {turn:.2f} N m (was {turn0:.2f} N m)"
-    text += "."
-    if result["binding"]:
-        held = ", ".join(f"{_LIMIT_TEXT[n][0]} ({_limit_value(n, getattr(result['limits'], n))})"
-                         for n in result["binding"])
-        text += f" The limit on the {held} holds it back: relax it to turn the castor further toward trailing."
-    return text
-
-
-def _limit_value(name: str, value: float) -> str:
-    unit = _LIMIT_TEXT[name][1]
-    return f"{1000 * value:.3g} mm" if unit == "m" else f"{value:.3g} {unit}"
