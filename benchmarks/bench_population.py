@@ -5,13 +5,18 @@ The baseline solves each sampled vehicle alone (``steady_state`` per maneuver, s
 the three exact cants of the design, on a subsample, and is scaled to the whole sample.
 Times are process CPU time (the machine may be shared).
 
-Run: ``python benchmarks/bench_population.py [--check] [--samples N]``; ``--check`` exits 1 when
-the design takes 5 s or more.
+The command a designer waits for, ``castorlab design --population examples/population.toml``, is
+timed whole (fresh processes) against the floor of any Python tool here, ``python -c "import
+numpy"``, in turns in the same run (``_floor.py``); its budget is 12 times the floor's CPU.
+
+Run: ``python benchmarks/bench_population.py [--check] [--samples N] [--repeat N]``; ``--check``
+exits 1 when the design takes 5 s or more, or the command more than 12 times the floor.
 """
 
 from _timing import print_rows  # first: pins one core before NumPy loads
 
 import argparse
+import os
 import sys
 import time
 from dataclasses import replace
@@ -26,6 +31,8 @@ from castorlab.vehicle.maneuver import DEFAULT_PROFILE
 from castorlab.vehicle.steady import steady_state
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "population.toml"
+#: budget: CPU of ``castorlab design --population`` / CPU of the NumPy floor
+CLI_RATIO = 12.0
 
 
 def main(argv=None):
@@ -33,6 +40,7 @@ def main(argv=None):
     parser.add_argument("--check", action="store_true", help="exit 1 if a target is missed")
     parser.add_argument("--samples", type=int, default=100_000)
     parser.add_argument("--loop", type=int, default=100, help="vehicles solved one by one for the baseline")
+    parser.add_argument("--repeat", type=int, default=3, help="pairs of command and floor runs (default 3)")
     args = parser.parse_args(argv)
     chair = Vehicle.preset("proof-of-concept-3-wheel")
     population = read_population(EXAMPLE)
@@ -65,7 +73,19 @@ def main(argv=None):
     rows.append((f"baseline: per-vehicle steady_state loop, 3 cants x {len(DEFAULT_PROFILE)} maneuvers",
                  f"{loop:.1f} s CPU (scaled)", f"{per_vehicle * 1e3:.2f} ms a vehicle"))
     rows.append(("ratio, loop / robust design (mean square)", f"{loop / times['mean_square']:.0f}x", ""))
-    targets = [(times["mean_square"] < 5.0 and times["quantile"] < 5.0, "1e5 x default profile < 5 s")]
+    from _floor import against_floor
+
+    source = Path(__file__).resolve().parents[1] / "src"
+    env = dict(os.environ, PYTHONPATH=str(source))
+    command = [sys.executable, "-m", "castorlab", "design", "--population", str(EXAMPLE)]
+    waits = against_floor({"design --population": command}, args.repeat, env=env)
+    cli = waits["design --population"]
+    rows.append(("floor: python -c 'import numpy'", f"{waits['floor']['cpu']:.3f} s CPU",
+                 f"load average {waits['load']:.1f}"))
+    rows.append(("castorlab design --population examples/population.toml", f"{cli['cpu']:.2f} s CPU "
+                 f"({cli['ratio']:.1f}x floor)", f"{cli['wall']:.2f} s wall"))
+    targets = [(times["mean_square"] < 5.0 and times["quantile"] < 5.0, "1e5 x default profile < 5 s"),
+               (cli["ratio"] <= CLI_RATIO, f"design --population CPU <= {CLI_RATIO:g}x the floor")]
     return print_rows(rows, targets, args.check)
 
 

@@ -61,3 +61,23 @@ def test_a_cant_design_needs_no_scipy():
     result = subprocess.run([sys.executable, "-c", DESIGN_CODE], capture_output=True, text=True)
     assert result.returncode == 0, result.stderr
     assert 0.0 < float(result.stdout) < 0.2
+
+
+ROBUST_CODE = """
+import sys
+for name in ("scipy", "matplotlib"):
+    sys.modules[name] = None          # importing them now raises ImportError
+from castorlab.vehicle.model import Vehicle
+from castorlab.vehicle.population import Population
+from castorlab.vehicle.robust_design import robust_design
+design = robust_design(Vehicle.preset("proof-of-concept-3-wheel"), Population(samples=2000, seed=3))
+print(design.cant, design.nominal_cant)
+"""
+
+
+def test_a_robust_design_needs_no_scipy():
+    """The robust cant over a population (mean square) and its nominal design run on NumPy alone."""
+    result = subprocess.run([sys.executable, "-c", ROBUST_CODE], capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    robust, nominal = map(float, result.stdout.split())
+    assert 0.0 < nominal < robust < 0.3

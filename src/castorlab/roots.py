@@ -17,7 +17,7 @@ import numpy as np
 
 from .errors import ParameterError
 
-__all__ = ["find_root", "MAX_ITERATIONS"]
+__all__ = ["find_root", "minimize_bounded", "MAX_ITERATIONS"]
 
 #: iterations after which a root search stops; bisection alone halves the bracket each time, so
 #: 200 reach any float bracket's resolution
@@ -95,3 +95,79 @@ def find_root(f, lower, upper, *, xtol: float = 1e-14, args=()):
         fa = np.where(done, fx, fa)
         fb = np.where(done, fx, fb)
     return float(x) if scalar else x
+
+
+def minimize_bounded(f, lower: float, upper: float, *, xtol: float = 1e-12, max_iterations: int = 500):
+    """The minimum of a scalar function on ``[lower, upper]`` (Brent's method, as ``fminbound``).
+
+    Golden-section steps with parabolic interpolation where it is safe (Brent 1973, *Algorithms for
+    Minimization without Derivatives*, ch. 5): a local minimum of a unimodal ``f`` to within
+    ``xtol`` plus ``sqrt(eps)`` relative, without SciPy's import.
+
+    Parameters
+    ----------
+    f : callable
+        ``f(x)`` for a float ``x``: returns a float (any unit).
+    lower, upper : float
+        The interval (unit of x), ``lower < upper``.
+    xtol : float, optional
+        Absolute tolerance on x (unit of x; default 1e-12).
+    max_iterations : int, optional
+        Evaluations of ``f`` after which the search stops (default 500).
+
+    Returns
+    -------
+    (float, float)
+        The minimizing x (unit of x) and ``f`` there.
+    """
+    if not lower < upper:
+        raise ParameterError(f"minimize_bounded: the interval [{lower!r}, {upper!r}] is empty")
+    golden = 0.5 * (3.0 - 5.0 ** 0.5)
+    sqrt_eps = np.finfo(float).eps ** 0.5
+    a, b = float(lower), float(upper)
+    x = w = v = a + golden * (b - a)
+    fx = fw = fv = float(f(x))
+    d = e = 0.0
+    for _ in range(max_iterations):
+        middle = 0.5 * (a + b)
+        tol1 = sqrt_eps * abs(x) + xtol / 3.0
+        tol2 = 2.0 * tol1
+        if abs(x - middle) <= tol2 - 0.5 * (b - a):
+            break
+        parabolic = False
+        if abs(e) > tol1:
+            # a parabola through x, w and v
+            r = (x - w) * (fx - fv)
+            q = (x - v) * (fx - fw)
+            p = (x - v) * q - (x - w) * r
+            q = 2.0 * (q - r)
+            if q > 0.0:
+                p = -p
+            q = abs(q)
+            if abs(p) < abs(0.5 * q * e) and q * (a - x) < p < q * (b - x):
+                e, d = d, p / q
+                u = x + d
+                parabolic = True
+                if u - a < tol2 or b - u < tol2:
+                    d = tol1 if x < middle else -tol1
+        if not parabolic:
+            e = (b - x) if x < middle else (a - x)
+            d = golden * e
+        u = x + (d if abs(d) >= tol1 else (tol1 if d > 0 else -tol1))
+        fu = float(f(u))
+        if fu <= fx:
+            if u < x:
+                b = x
+            else:
+                a = x
+            v, fv, w, fw, x, fx = w, fw, x, fx, u, fu
+        else:
+            if u < x:
+                a = u
+            else:
+                b = u
+            if fu <= fw or w == x:
+                v, fv, w, fw = w, fw, u, fu
+            elif fu <= fv or v == x or v == w:
+                v, fv = u, fu
+    return float(x), float(fx)

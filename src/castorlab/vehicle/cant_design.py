@@ -3,9 +3,10 @@
 :func:`zero_moment_cant` finds the one cant of the castors (all of them by default) that makes
 the caregiver's free moment zero in a maneuver (straight motion by default),
 vectorized over any array-valued vehicle parameters with castorlab's bracketing root finder
-(:func:`castorlab.roots.find_root`, NumPy only: a design needs no SciPy import). :func:`design_for_profile` minimizes the weighted RMS
-free moment over a use profile with :func:`scipy.optimize.least_squares`,
-with bounds, for cant or cant and rake, on a chosen castor, the best one, or several
+(:func:`castorlab.roots.find_root`, NumPy only: a design needs no SciPy import).
+:func:`design_for_profile` minimizes the weighted RMS free moment over a use profile, with
+bounds (a cant alone with :func:`castorlab.roots.minimize_bounded`, cant and rake with
+:func:`scipy.optimize.least_squares`), for cant or cant and rake, on a chosen castor, the best one, or several
 castors together (one design for all or each its own).
 :func:`design_chart` gives the required cant against push-bar offset for
 several castor load fractions.
@@ -20,7 +21,7 @@ import numpy as np
 
 from .._results import ResultMixin
 from ..errors import ParameterError, UndefinedStateError
-from ..roots import find_root
+from ..roots import find_root, minimize_bounded
 from ..validation import check_instance
 from .model import Handle, Vehicle
 from .lift_off import check_on_undefined
@@ -308,8 +309,6 @@ def design_for_profile(vehicle: Vehicle, profile, *, handle="side-bar", variable
     ProfileDesign
         The design, its RMS free moment and the residual per maneuver.
     """
-    from scipy.optimize import least_squares
-
     check_on_undefined(on_undefined)
     profile = tuple(profile)
     if not profile or not all(isinstance(m, Maneuver) for m in profile):
@@ -360,21 +359,41 @@ def design_for_profile(vehicle: Vehicle, profile, *, handle="side-bar", variable
             if not np.all(np.isfinite(moments)):
                 best = best or _undefined_design(indices, profile)
                 continue
-            fit = least_squares(residuals, start, bounds=(lows, highs), xtol=1e-12, ftol=1e-12, gtol=1e-12)
-            moments, pushes = evaluate(fit.x, policy=on_undefined)
+            x, success, message = _least_squares(residuals, start, lows, highs)
+            moments, pushes = evaluate(x, policy=on_undefined)
         except UndefinedStateError as error:
             raise UndefinedStateError(f"castor_index {indices}: {error}") from None
-        final = designed(fit.x)
+        final = designed(x)
         design = ProfileDesign(
             castor_index=indices,
             cant=np.array([float(np.asarray(final.castors[i].castor.cant)) for i in indices]),
             rake=np.array([float(np.asarray(final.castors[i].castor.rake)) for i in indices]),
             rms_free_moment=float(np.sqrt(np.sum(weights * moments ** 2) / weights.sum())),
             free_moment=moments, push_force=pushes, maneuvers=tuple(m.label for m in profile),
-            success=bool(fit.success), message=str(fit.message), undefined=False)
+            success=success, message=message, undefined=False)
         if best is None or best.undefined or design.rms_free_moment < best.rms_free_moment:
             best = design
     return best
+
+
+def _least_squares(residuals, start, lows, highs) -> tuple:
+    """The bounded least-squares minimum of ``residuals``: ``(x, success, message)``.
+
+    One variable (a cant) is searched by :func:`~castorlab.roots.minimize_bounded` on the sum of
+    squares, which needs no SciPy import; more (cants and rakes) go to
+    :func:`scipy.optimize.least_squares`.
+    """
+    if len(start) == 1:
+        def objective(c):
+            r = residuals(np.array([c]))
+            return float(np.dot(r, r))
+
+        best, _ = minimize_bounded(objective, lows[0], highs[0], xtol=1e-12)
+        return np.array([best]), True, "bounded scalar minimization converged"
+    from scipy.optimize import least_squares
+
+    fit = least_squares(residuals, start, bounds=(lows, highs), xtol=1e-12, ftol=1e-12, gtol=1e-12)
+    return fit.x, bool(fit.success), str(fit.message)
 
 
 def _undefined_design(indices, profile) -> ProfileDesign:

@@ -36,6 +36,7 @@ from .._results import ResultMixin
 from ..castor.design import DESIGN_NAMES
 from ..constants import LIFT_OFF_TOL
 from ..errors import ParameterError, ParameterTypeError, UndefinedStateError
+from ..roots import minimize_bounded
 from ..validation import check_instance
 from .cant_design import DEFAULT_BOUNDS, castor_indices, design_for_profile
 from .maneuver import DEFAULT_PROFILE, Maneuver
@@ -205,8 +206,6 @@ def robust_design(vehicle: Vehicle, population: Population, profile=DEFAULT_PROF
         The robust cant, its statistic and share above the threshold, the same at the nominal
         cant and with a vertical axis, and each sample's profile free moment at the three.
     """
-    from scipy.optimize import minimize_scalar
-
     profile, weights, (low, high), indices = _checked(vehicle, population, profile, castor_index, statistic, quantile,
                                                       threshold, bounds)
     base = vehicle.handle(handle)
@@ -214,7 +213,10 @@ def robust_design(vehicle: Vehicle, population: Population, profile=DEFAULT_PROF
     moved, where = _sampled_vehicle(vehicle, sample, indices, base)
 
     nominal = float(design_for_profile(vehicle, profile, handle=base, castor_index=indices, bounds=(low, high)).cant[0])
+    sample_seed = population.seed if seed is None else int(seed)
     nodes = _nodes(nominal, low, high)
+    nodes = _presearched_nodes(moved, where, sample, sample_seed, profile, indices, nodes, weights, statistic,
+                               quantile, (low, high), nominal)
     solved = {}
     bad = np.zeros(len(sample), dtype=bool)
     for cant in nodes:
@@ -225,9 +227,8 @@ def robust_design(vehicle: Vehicle, population: Population, profile=DEFAULT_PROF
             f"robust_design: every sample ({len(sample)} of {len(sample)}) leaves the vehicle undefined in some "
             "maneuver of the profile (a wheel lifts off or a castor state is undefined): check the population's "
             "centers of mass and handle positions")
-    sample_seed = population.seed if seed is None else int(seed)
     cant, error = _robust_cant(moved, where, sample, sample_seed, profile, indices, nodes, solved, bad, weights,
-                               statistic, quantile, (low, high), nominal, minimize_scalar)
+                               statistic, quantile, (low, high), nominal)
     return _result(cant, nominal, solved, bad, weights, profile, indices, statistic, quantile, threshold, sample_seed,
                    error)
 
@@ -272,8 +273,35 @@ def _nodes(nominal: float, low: float, high: float) -> list:
     return nodes
 
 
+def _presearched_nodes(moved, where, sample, sample_seed, profile, indices, nodes, weights, statistic, quantile,
+                       bounds, nominal) -> list:
+    """The surrogate's nodes with the robust cant of a subsample as the third one.
+
+    The robust cant of the whole sample lies close to the subsample's, so a quadratic through the
+    vertical axis, the nominal cant and the subsample's robust cant is accurate where it is needed,
+    and the whole sample is solved at three cants, not four.
+    """
+    check = np.random.default_rng([sample_seed, 2]).permutation(len(sample))[:CHECK_SAMPLES]
+    if check.size == len(sample):
+        return nodes
+    check.sort()
+    part, part_where = _subset(moved, where, sample, check, indices)
+    solved, bad = {}, np.zeros(check.size, dtype=bool)
+    for cant in nodes:
+        solved[cant], mask = _free_moments(part, part_where, profile, indices, cant)
+        bad |= mask
+    if bad.all():
+        return nodes
+    cant, _ = _robust_cant(part, part_where, PopulationSample(**{k: v[check] for k, v in sample.as_dict().items()}),
+                           sample_seed, profile, indices, list(nodes), solved, bad, weights, statistic, quantile,
+                           bounds, nominal)
+    if min(abs(cant - c) for c in nodes[:2]) < 1e-3 * max(1.0, abs(nominal)):
+        return nodes
+    return [nodes[0], nodes[1], float(cant)]
+
+
 def _robust_cant(moved, where, sample, sample_seed, profile, indices, nodes, solved, bad, weights, statistic,
-                 quantile, bounds, nominal, minimize_scalar) -> tuple:
+                 quantile, bounds, nominal) -> tuple:
     """The robust cant on the surrogate, checked exactly on a subsample (all of it when the check fails).
 
     Returns ``(cant, error)``, the surrogate's largest error at the cant (N m); adds the cant's free
@@ -283,7 +311,7 @@ def _robust_cant(moved, where, sample, sample_seed, profile, indices, nodes, sol
     check = np.random.default_rng([sample_seed, 1]).permutation(len(sample))[:CHECK_SAMPLES]
     check.sort()
     for attempt in range(2):
-        cant, _ = _minimize(nodes, solved, weights, bad, statistic, quantile, low, high, minimize_scalar)
+        cant, _ = _minimize(nodes, solved, weights, bad, statistic, quantile, low, high)
         if cant in solved:
             error = 0.0
             break
@@ -379,7 +407,7 @@ def _surrogate(nodes, solved, cant):
     return sum(w * solved[c] for w, c in zip(_lagrange(nodes, cant), nodes))
 
 
-def _minimize(nodes, solved, weights, bad, statistic, quantile, low, high, minimize_scalar):
+def _minimize(nodes, solved, weights, bad, statistic, quantile, low, high):
     """The statistic's minimum on the quadratic surrogate: r_i^2 is a quartic in the cant."""
     keep = ~bad
     # monomial coefficients of each M_im(cant) = a + b c + d c^2 from the three nodes
@@ -410,6 +438,6 @@ def _minimize(nodes, solved, weights, bad, statistic, quantile, low, high, minim
     scores = np.quantile(np.sqrt(squares), quantile, axis=1)
     i = int(np.argmin(scores))
     lo, hi = grid[max(i - 1, 0)], grid[min(i + 1, grid.size - 1)]
-    fit = minimize_scalar(objective, bounds=(lo, hi), method="bounded", options=dict(xatol=1e-6))
-    best = float(fit.x) if fit.fun <= scores[i] else float(grid[i])
+    x, value = minimize_bounded(objective, lo, hi, xtol=1e-6)
+    best = float(x) if value <= scores[i] else float(grid[i])
     return best, math.nan
