@@ -184,10 +184,6 @@ def _about_o(point, force, moment):
     return [force[0], force[1], force[2], m[0] + moment[0], m[1] + moment[1], m[2] + moment[2]]
 
 
-def _six(force, moment):
-    return [force[0], force[1], force[2], moment[0], moment[1], moment[2]]
-
-
 class _Castor(NamedTuple):
     """A castor's part of the chair's equations: its balance, and its spring."""
 
