@@ -14,7 +14,8 @@ from castorlab.errors import ParameterError
 from castorlab.study.words import tilt_sentence
 from castorlab.vehicle.cant_design import zero_moment_cant
 from castorlab.vehicle.model import Vehicle
-from castorlab.vehicle.steady import Maneuver, steady_state
+from castorlab.vehicle.maneuver import Maneuver
+from castorlab.vehicle.steady import steady_state
 
 
 def test_castor_view_is_the_core_for_the_same_design():
@@ -184,7 +185,7 @@ def test_csv_of_each_plot_has_units_and_the_plotted_numbers():
 
 
 def test_shimmy_view_is_the_shimmy_chart():
-    from castorlab.castor.shimmy import shimmy_chart
+    from castorlab.castor.shimmy_design import shimmy_chart
     from castorlab.castor.tire import Tire
 
     view = api.shimmy_view({"swivel_damping": "0.05"})
@@ -202,7 +203,8 @@ def test_shimmy_view_is_the_shimmy_chart():
 # ---------------------------------------------------------------------- population view
 def test_population_view_is_robust_design_for_the_same_population():
     from castorlab.vehicle.model import Vehicle
-    from castorlab.vehicle.population import Distribution, Population, robust_design
+    from castorlab.vehicle.population import Distribution, Population
+    from castorlab.vehicle.robust_design import robust_design
 
     query = {"mass_std": "12kg", "handle_height_std": "4cm", "floor_rr_low": "0.005", "floor_rr_high": "0.03",
              "samples": "800", "seed": "7", "threshold": "1.5Nm"}

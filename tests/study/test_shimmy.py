@@ -23,7 +23,7 @@ from castorlab.study.shimmy import (DEFAULT_SWIVEL_INERTIA, DEFAULT_TIRE, HOLDIN
                                     tire_of)
 from castorlab.vehicle.model import Vehicle
 from castorlab.vehicle.shimmy import chair_shimmy
-from castorlab.vehicle.simulate import Caregiver
+from castorlab.vehicle.caregiver import Caregiver
 
 CHAIRS = Path(__file__).resolve().parents[1] / "chairs"
 

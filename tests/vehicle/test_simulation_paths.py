@@ -14,16 +14,17 @@ from castorlab.castor.design import PRESET_MASSES
 from castorlab.castor.mass import CastorMass
 from castorlab.errors import UndefinedStateError
 from castorlab.vehicle import simulate as sim
+from castorlab.vehicle.caregiver import Caregiver
 from castorlab.vehicle.dynamics import batch_rates
 from castorlab.vehicle.model import Vehicle
-from castorlab.vehicle.steady import Maneuver
+from castorlab.vehicle.maneuver import Maneuver
 
 POC = Vehicle.preset("proof-of-concept-3-wheel")
 FOUR = Vehicle.preset("conventional-4-wheel")
 MASS = CastorMass(**PRESET_MASSES["reference-treadmill"][0])
 
 
-def _model(chair, maneuver=Maneuver(), caregiver=sim.Caregiver(), swivel=(None, 0.0, 0.0), batch=False):
+def _model(chair, maneuver=Maneuver(), caregiver=Caregiver(), swivel=(None, 0.0, 0.0), batch=False):
     return sim._Model(chair, maneuver, "side-bar" if chair is not FOUR else "rear-left", caregiver, swivel=swivel,
                       batch=batch)
 
@@ -45,7 +46,7 @@ def test_compiled_rates_equal_the_rates_on_arrays(layout, cant, rake, bank, head
     wheels, tilted axes, slopes, both push models, with and without castor mass and swivel inertia."""
     chair = POC if layout == "three" else FOUR
     chair = chair.with_castor(0, cant=cant, rake=rake, bank=bank, **({"mass": MASS} if heavy else {}))
-    caregiver = sim.Caregiver(push="constant" if constant else "speed", force=7.0, heading_gain=5.0,
+    caregiver = Caregiver(push="constant" if constant else "speed", force=7.0, heading_gain=5.0,
                               heading_damping=2.0, push_direction=0.05, push_vertical=-3.0)
     swivel = ([5e-3] * chair_n(chair), 0.01, 0.03) if second_order else (None, 0.0, 0.0)
     try:
@@ -81,7 +82,7 @@ def test_a_batch_on_arrays_equals_its_runs_compiled(second_order):
     gains, inertias = rng.uniform(20.0, 80.0, size), rng.uniform(1e-4, 3e-3, size)
     swivel = (inertias, 0.02, [0.0, 0.04]) if second_order else (None, 0.0, 0.0)
     chair = FOUR.with_castor(0, cant=cants, rake=rakes).replace(mass=masses)
-    model = sim._Model(chair, Maneuver(grade=0.02), "rear-left", sim.Caregiver(speed_gain=gains, ramp_time=3.0),
+    model = sim._Model(chair, Maneuver(grade=0.02), "rear-left", Caregiver(speed_gain=gains, ramp_time=3.0),
                        swivel=swivel, batch=True)
     state = np.vstack([model.initial_state(rng.uniform(0.0, 1.0, size)), np.zeros((6, size))])
     state[2], state[4] = rng.uniform(-1, 1, size), rng.uniform(-0.5, 0.5, size)
@@ -92,7 +93,7 @@ def test_a_batch_on_arrays_equals_its_runs_compiled(second_order):
         one_chair = FOUR.with_castor(0, cant=float(cants[i]), rake=float(rakes[i])).replace(mass=float(masses[i]))
         one_swivel = (float(inertias[i]), 0.02, [0.0, 0.04]) if second_order else (None, 0.0, 0.0)
         one = sim._Model(one_chair, Maneuver(grade=0.02), "rear-left",
-                         sim.Caregiver(speed_gain=float(gains[i]), ramp_time=3.0), swivel=one_swivel)
+                         Caregiver(speed_gain=float(gains[i]), ramp_time=3.0), swivel=one_swivel)
         one.initial_state(float(model.values["start_speed"][i]))
         assert one.rhs(float(t[i]), state[:, i]) == pytest.approx(batch[:, i], rel=1e-11, abs=1e-11)
     # the batch's compiled rates (the parameters that vary as inputs, the rest folded) are the same numbers
@@ -109,7 +110,7 @@ def test_a_batch_run_on_compiled_rates_equals_one_on_evaluated_rates():
     """A batch of 60 s start-ups integrated on its compiled rates and on the evaluated ones: the same runs."""
     rng = np.random.default_rng(5)
     chair = POC.with_castor(0, cant=rng.uniform(0.0, 0.12, 6)).replace(mass=rng.uniform(45.0, 75.0, 6))
-    caregiver = sim.Caregiver(speed_gain=rng.uniform(30.0, 90.0, 6), ramp_time=3.0)
+    caregiver = Caregiver(speed_gain=rng.uniform(30.0, 90.0, 6), ramp_time=3.0)
     compiled = sim.simulate(chair, caregiver=caregiver, duration=20.0)
     evaluated = sim._simulate(chair, caregiver=caregiver, duration=20.0, compiled=False)
     for name in ("heading", "speed", "swivel", "free_moment", "normal_force"):

@@ -7,7 +7,8 @@ import pytest
 
 from castorlab.errors import ParameterError, UndefinedStateError
 from castorlab.vehicle.model import Handle, Vehicle
-from castorlab.vehicle.steady import Maneuver, steady_state
+from castorlab.vehicle.maneuver import Maneuver
+from castorlab.vehicle.steady import steady_state
 from castorlab.vehicle.tipping import describe, tipping_limits
 
 POC = Vehicle.preset("proof-of-concept-3-wheel")
@@ -61,7 +62,8 @@ def test_the_rear_heavy_chair_tips_back_downhill_and_forward_when_braked_hard():
 
 def test_push_limits_by_the_simulation():
     """The push limit is the braking force at which the simulated chair lifts its castor."""
-    from castorlab.vehicle.simulate import Caregiver, simulate
+    from castorlab.vehicle.caregiver import Caregiver
+    from castorlab.vehicle.simulate import simulate
 
     limit = float(tipping_limits(POC).push_force[0])
     simulate(POC, caregiver=Caregiver(push="constant", force=0.97 * limit), duration=0.3, initial_speed=0.83,

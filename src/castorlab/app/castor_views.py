@@ -138,7 +138,7 @@ def castor_view(query: dict) -> dict:
 
 
 def shimmy_view(query: dict) -> dict:
-    """The towed castor's stability over trail and speed (:func:`castorlab.castor.shimmy.shimmy_chart`).
+    """The towed castor's stability over trail and speed (:func:`castorlab.castor.shimmy_design.shimmy_chart`).
 
     Parameters
     ----------
@@ -156,7 +156,7 @@ def shimmy_view(query: dict) -> dict:
         (:func:`~castorlab.castor.shimmy_margin.towed_shimmy_margin`): ``margin`` (its sentence),
         ``max_relaxation_length`` (m) and ``required_damping`` (N m s/rad; None where infinite).
     """
-    from ..castor.shimmy import shimmy_chart
+    from ..castor.shimmy_design import shimmy_chart
     from ..castor.shimmy_margin import towed_shimmy_margin
     from ..castor.tire import Tire
 

@@ -166,7 +166,7 @@ def plot_trajectories(runs: dict, *, figure=None):
 
     Parameters
     ----------
-    runs : dict of str to castorlab.vehicle.simulate.Trajectory
+    runs : dict of str to castorlab.vehicle.trajectory.Trajectory
         Label -> trajectory.
     figure : matplotlib.figure.Figure, optional
         Draw into this figure.
@@ -300,8 +300,8 @@ def plot_shimmy_chart(chart, *, design_trail=None, figure=None):
 
     Parameters
     ----------
-    chart : castorlab.castor.shimmy.ShimmyChart
-        From :func:`castorlab.castor.shimmy.shimmy_chart`.
+    chart : castorlab.castor.shimmy_design.ShimmyChart
+        From :func:`castorlab.castor.shimmy_design.shimmy_chart`.
     design_trail : float, m, optional
         Marks this trail (the design's) with a line.
     figure : matplotlib.figure.Figure, optional

@@ -27,7 +27,7 @@ class ShimmyData(FigureData):
 
     Parameters
     ----------
-    chart : castorlab.castor.shimmy.ShimmyChart
+    chart : castorlab.castor.shimmy_design.ShimmyChart
         Largest real part of the towed castor's eigenvalues (1/s) over trail (m) and speed (m/s).
     trail : float, m
         The castor's own trail.
@@ -65,7 +65,8 @@ SHIMMY_MARGIN = SummarySpec(name="shimmy margin", title="the designed chair's sh
 
 
 def _shimmy(context: ReportContext) -> ShimmyData:
-    from ..castor.shimmy import required_damping, shimmy_chart, towed_castor_stability
+    from ..castor.shimmy import towed_castor_stability
+    from ..castor.shimmy_design import required_damping, shimmy_chart
     from ..castor.tire import Tire
     from ..errors import CastorlabError
 

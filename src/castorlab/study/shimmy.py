@@ -237,7 +237,7 @@ def tire_of(tire=DEFAULT_TIRE, relaxation_length=None) -> tuple:
 
 def _inertias(vehicle) -> tuple:
     """Each castor's swivel inertia (kg m^2) and where they come from."""
-    from ..castor.mass import swivel_inertia
+    from ..castor.weight import swivel_inertia
 
     massive = [not m.castor.mass.massless for m in vehicle.castors]
     values = tuple(float(swivel_inertia(m.castor)) if heavy else DEFAULT_SWIVEL_INERTIA
@@ -297,7 +297,7 @@ def shimmy_answer(answer: DesignAnswer, *, tire=DEFAULT_TIRE, relaxation_length=
     from ..castor.shimmy_margin import towed_shimmy_margin
     from ..validation import check_array
     from ..vehicle.shimmy import chair_shimmy
-    from ..vehicle.simulate import Caregiver
+    from ..vehicle.caregiver import Caregiver
 
     if not isinstance(answer, DesignAnswer):
         raise ParameterTypeError(f"answer: expected a DesignAnswer, got {type(answer).__name__}")
