@@ -24,7 +24,8 @@ from .data import FigureData, ReportContext, SummaryRow
 from .spec import FigureSpec
 
 if TYPE_CHECKING:   # the start-up model is imported only when a report has the start-up figures
-    from ..vehicle.startup import NeutralMap, StartupDesign
+    from ..vehicle.startup import NeutralMap
+    from ..vehicle.startup_design import StartupDesign
 
 __all__ = ["StartupFigureData", "NeutralMapData", "startup_cases", "STARTUP_COMPARISON", "NEUTRAL_MAP",
            "MAP_POINTS"]
