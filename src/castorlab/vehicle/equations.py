@@ -36,7 +36,7 @@ rates are left out (it is quasi-static), and so is the chassis' heave.
 
 from __future__ import annotations
 
-from typing import NamedTuple
+from typing import Any, Callable, NamedTuple
 
 import numpy as np
 
@@ -86,16 +86,17 @@ class Motion(NamedTuple):
         Maps a rolling speed (m/s) to the direction factor of rolling resistance (dimensionless).
     """
 
-    speed: object
-    yaw_rate: object
+    # numbers of the namespace xp the balance is solved in: floats, arrays or traced values
+    speed: Any
+    yaw_rate: Any
     gravity: tuple
     handle: tuple
-    push_direction: object
-    push_vertical: object
+    push_direction: Any
+    push_vertical: Any
     swivel: tuple
     swivel_rate: tuple | None
     slip: tuple | None
-    rolling_sign: object
+    rolling_sign: Callable[[Any], Any]
 
 
 class Balance(NamedTuple):
@@ -142,11 +143,12 @@ class Balance(NamedTuple):
         True where a castor is undefined (flat wheel, no moment arm).
     """
 
-    push: object
-    free_moment: object
-    forward_acceleration: object
-    yaw_acceleration: object
-    rear_lateral: object
+    # numbers of the namespace xp the balance is solved in: floats, arrays or traced values
+    push: Any
+    free_moment: Any
+    forward_acceleration: Any
+    yaw_acceleration: Any
+    rear_lateral: Any
     normal: tuple
     lateral: tuple
     castor_force: tuple
@@ -157,15 +159,15 @@ class Balance(NamedTuple):
     slip_rate: tuple | None
     contact: tuple
     rolling: tuple
-    pitch: object
-    roll: object
+    pitch: Any
+    roll: Any
     mounts: tuple
     chassis_com: tuple
     frames: tuple
     ground_force: tuple
     rolling_moment: tuple
     powers: dict
-    undefined: object
+    undefined: Any
 
 
 # ---------------------------------------------------------------------------- affine wrenches

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -27,30 +28,30 @@ class Maneuver:
 
     Parameters
     ----------
-    turn_radius : float, m
+    turn_radius : float or ndarray, m
         Signed radius of the path of the rear-axle midpoint; positive turns
         left when moving forward; ``inf`` (default) is straight.
     direction : {'forward', 'backward'}
         Direction of travel.
-    speed : float, m/s
+    speed : float or ndarray, m/s
         Speed of the rear-axle midpoint, >= 0 (default 0.83, 3 km/h).
-    grade : float, rad
+    grade : float or ndarray, rad
         Slope along b1: positive when the vehicle faces uphill.
-    cross_slope : float, rad
+    cross_slope : float or ndarray, rad
         Slope along b2: positive when the left side (+b2) is higher, so that
         gravity pulls to the right.
-    weight : float
+    weight : float or ndarray
         Dimensionless weight of this maneuver in a use profile, >= 0.
     name : str
         A label for tables.
     """
 
-    turn_radius: float = math.inf
+    turn_radius: float | np.ndarray = math.inf
     direction: str = "forward"
-    speed: float = 0.83
-    grade: float = 0.0
-    cross_slope: float = 0.0
-    weight: float = 1.0
+    speed: float | np.ndarray = 0.83
+    grade: float | np.ndarray = 0.0
+    cross_slope: float | np.ndarray = 0.0
+    weight: float | np.ndarray = 1.0
     name: str = ""
 
     def __post_init__(self):
@@ -199,7 +200,7 @@ def read_maneuver_tables(tables, path) -> tuple[Maneuver, ...]:
     for i, table in enumerate(expect_tables(tables, f"{path}: maneuver")):
         where = f"{path}: [[maneuver]] #{i + 1}"
         reject_unknown(table, ("name", "direction", *_MANEUVER_KINDS), where)
-        values = {}
+        values: dict[str, Any] = {}
         for key, value in table.items():
             if key in ("name", "direction"):
                 values[key] = expect_string(value, f"{where} {key}")

@@ -59,7 +59,7 @@ class RearAxle:
         Distance between the two rear contact points, > 0.
     wheel_radius : float, m
         Rear wheel radius, > 0 (for pictures and speed; rolling resistance is a coefficient).
-    rolling_resistance : float
+    rolling_resistance : float or ndarray
         Rolling-resistance coefficient of each rear wheel, 0 <= value < 1.
     vertical_stiffness : float, N/m
         Vertical stiffness of each rear wheel (tyre and frame), > 0; it matters only with
@@ -68,7 +68,7 @@ class RearAxle:
 
     track_width: float = 0.55
     wheel_radius: float = 0.3
-    rolling_resistance: float = 0.007
+    rolling_resistance: float | np.ndarray = 0.007
     vertical_stiffness: float = WHEEL_STIFFNESS
 
     def __post_init__(self):
@@ -138,9 +138,9 @@ class Handle:
     """
 
     name: str
-    x: float
-    y: float
-    z: float = 1.0
+    x: float | np.ndarray
+    y: float | np.ndarray
+    z: float | np.ndarray = 1.0
 
     def __post_init__(self):
         if not isinstance(self.name, str):
@@ -174,9 +174,9 @@ class Vehicle:
 
     rear_axle: RearAxle
     castors: tuple
-    mass: float
+    mass: float | np.ndarray
     center_of_mass: tuple
-    yaw_inertia: float
+    yaw_inertia: float | np.ndarray
     handles: tuple = ()
     name: str = ""
 

@@ -116,6 +116,7 @@ class Distribution:
         if self.kind == "fixed":
             return np.full(n, mean)
         if self.kind == "uniform":
+            assert self.low is not None and self.high is not None, "__post_init__ checks a uniform's range"
             return rng.uniform(self.low, self.high, n)
         values = rng.normal(mean, self.std, n)
         for _ in range(100):                     # truncation: draw the outsiders again

@@ -244,10 +244,13 @@ def _checked(vehicle, population, profile, castor_index, statistic, quantile, th
                                  f"{profile!r}"[:200])
     if statistic not in STATISTICS:
         raise ParameterError(f"statistic = {statistic!r} is not allowed; use one of {', '.join(STATISTICS)}")
-    if isinstance(quantile, bool) or not isinstance(quantile, numbers.Real) or not 0 < quantile < 1:
+    # typeshed's numbers.Real declares __lt__ and __le__ but not __gt__, so "0 < real" does not type-check
+    if (isinstance(quantile, bool) or not isinstance(quantile, numbers.Real)
+            or not 0 < quantile < 1):  # type: ignore[operator]
         raise ParameterError(f"quantile = {quantile!r} is not allowed; use a number in (0, 1)")
-    if isinstance(threshold, bool) or not isinstance(threshold, numbers.Real) or not threshold > 0 \
-            or not math.isfinite(threshold):
+    if (isinstance(threshold, bool) or not isinstance(threshold, numbers.Real)
+            or not threshold > 0  # type: ignore[operator]
+            or not math.isfinite(threshold)):
         raise ParameterError(f"threshold = {threshold!r} N m is not allowed; use a finite moment > 0 N m")
     profile = tuple(profile)
     if not profile or not all(isinstance(m, Maneuver) for m in profile):

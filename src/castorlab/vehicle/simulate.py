@@ -36,6 +36,7 @@ from __future__ import annotations
 
 import copy
 import functools
+from typing import Any
 
 import numpy as np
 
@@ -143,7 +144,7 @@ class _Model:
         self.vehicle, self.caregiver, self.maneuver, self.handle = vehicle, caregiver, maneuver, handle
         # the wheel layout is checked once here
         steady_state(vehicle, Maneuver(), handle=handle)
-        feedforward = 0.0
+        feedforward: float | np.ndarray = 0.0
         if caregiver.push == "speed":
             steady = steady_state(vehicle, maneuver, handle=handle, push_direction=caregiver.push_direction,
                                   on_undefined="nan" if batch and on_undefined == "nan" else "raise")
@@ -157,7 +158,7 @@ class _Model:
                          swivel_damping=damping, swivel_friction=friction)
         if batch:
             self.chair = flatten_chair(chair, shape)
-            self.values = {k: np.broadcast_to(np.asarray(v, dtype=float), shape).reshape(-1).copy()
+            self.values: dict[str, Any] = {k: np.broadcast_to(np.asarray(v, dtype=float), shape).reshape(-1).copy()
                            for k, v in values.items()}
         else:
             self.chair = chair

@@ -109,7 +109,7 @@ class StartUp:
     """
 
     caregiver: str = "uncorrected"
-    start: object = "neutral"
+    start: str | float = "neutral"
     speed: float = 0.83
     grade: float = 0.0
     cross_slope: float = 0.0
@@ -383,15 +383,18 @@ def run_startups(vehicles, startup: StartUp = StartUp(), *, handle="side-bar") -
     for i, vehicle in enumerate(vehicles):
         check_instance(f"vehicles[{i}]", vehicle, Vehicle)
     check_instance("startup", startup, StartUp)
-    owners, swivels = [], []
+    owners: list[int] = []
+    swivels: list = []
     for i, vehicle in enumerate(vehicles):
         for swivel in _start_swivels(vehicle, startup):
-            owners.append(i), swivels.append(swivel)
+            owners.append(i)
+            swivels.append(swivel)
     trajectories = _simulate_set([vehicles[i] for i in owners], swivels, startup, handle)
-    best = [None] * len(vehicles)
+    best: list[StartupRun | None] = [None] * len(vehicles)
     for i, trajectory in zip(owners, trajectories):
         metrics = startup_metrics(trajectory, vehicles[i], startup, handle=handle)
-        if best[i] is None or metrics.cost(startup) > best[i].metrics.cost(startup):
+        current = best[i]
+        if current is None or metrics.cost(startup) > current.metrics.cost(startup):
             best[i] = StartupRun(metrics=metrics, trajectory=trajectory, startup=startup)
     return tuple(best)
 

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -151,7 +152,7 @@ def read_startup_profile(path) -> StartupProfile:
     for i, table in enumerate(expect_tables(data.get("startup", []), f"{path}: startup")):
         where = f"{path}: [[startup]] #{i + 1}"
         reject_unknown(table, ("name", "caregiver", "start", "metric", "scale", *_STARTUP_KINDS), where)
-        values = {}
+        values: dict[str, Any] = {}
         for key, value in table.items():
             if key in ("name", "caregiver", "metric"):
                 values[key] = expect_string(value, f"{where} {key}")
@@ -167,7 +168,9 @@ def read_startup_profile(path) -> StartupProfile:
             elif key == "heading_gain":
                 values[key] = parse_quantity(value, "dimensionless", f"{where} heading_gain")
             else:
-                values[key] = parse_quantity(value, _STARTUP_KINDS[key], f"{where} {key}")
+                unit_kind = _STARTUP_KINDS[key]
+                assert unit_kind is not None, "heading_gain, the one key without a kind, has its own branch"
+                values[key] = parse_quantity(value, unit_kind, f"{where} {key}")
         try:
             startups.append(StartUp(**values))
         except (ParameterError, ParameterTypeError) as error:

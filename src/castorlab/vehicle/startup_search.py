@@ -99,7 +99,8 @@ class _Problem:
         cant, straight = self.straight_cant(points, broken)
         found = np.isfinite(cant)
         cant_or_own = np.where(found, cant, float(np.asarray(self.castor.cant)))
-        moments, loads, lifted = [], np.zeros(n), np.zeros(n, dtype=bool)
+        moment_rows: list[np.ndarray] = []
+        loads, lifted = np.zeros(n), np.zeros(n, dtype=bool)
         turn, slope = np.zeros(n), np.zeros(n)
         for maneuver in self.profile.maneuvers:
             state = self.steady(points, cant_or_own, maneuver, broken)
@@ -108,7 +109,7 @@ class _Problem:
             lifted |= np.broadcast_to(state.undefined, (n,)) | np.any(
                 normal < LIFT_MARGIN * np.abs(normal).sum(axis=0), axis=0)
             loads = np.maximum(loads, normal[2 + self.index])
-            moments.append(moment)
+            moment_rows.append(moment)
             if np.isfinite(float(maneuver.turn_radius)):
                 turn = np.maximum(turn, np.abs(moment))
             elif float(maneuver.grade) or float(maneuver.cross_slope):
@@ -120,7 +121,7 @@ class _Problem:
                                np.where(broken, float(np.asarray(self.castor.cant)), cant_or_own))
         castor = vehicle.castors[self.index].castor
         ranges = castor.height_range()
-        moments = np.array(moments).reshape(len(self.profile.maneuvers), n)
+        moments = np.array(moment_rows).reshape(len(self.profile.maneuvers), n)
         circle = np.linspace(-math.pi, math.pi, 73)[:, None]
         fr = float(np.asarray(self.vehicle.castors[self.index].rolling_resistance))
         bearing = castor.loads(circle, np.maximum(loads, 1e-9), fr, on_undefined="nan")
@@ -196,7 +197,7 @@ class _Problem:
 def _screen(problem: _Problem) -> tuple[dict, np.ndarray]:
     """Step 1, the screen of a grid over the variables, and its feasible rows (none: an error naming the limits)."""
     count = _SCREEN_POINTS[len(problem.variables)]
-    axes = [np.linspace(*problem.bounds[v], count) for v in problem.variables]
+    axes = [np.linspace(problem.bounds[v][0], problem.bounds[v][1], count) for v in problem.variables]
     grid = np.stack([a.ravel() for a in np.meshgrid(*axes, indexing="ij")], axis=-1)
     screen = problem.screen(grid)
     feasible = np.flatnonzero(screen["feasible"])
@@ -251,8 +252,9 @@ def _compass_search(problem: _Problem, best_point: np.ndarray, best_score: float
                     moves.append(point)
         improved = False
         trial = problem.screen(np.array(moves)) if moves else None
-        ok = np.flatnonzero(trial["feasible"]) if moves else np.array([], dtype=int)
+        ok = np.flatnonzero(trial["feasible"]) if trial is not None else np.array([], dtype=int)
         if ok.size:
+            assert trial is not None, "points were screened"
             picks = [int(j) for j in ok[np.argsort(problem.estimate(trial, ok), kind="stable")][:2]]
             for j, score in zip(picks, problem.simulate(trial, picks)):
                 if score < best_score - 1e-12:

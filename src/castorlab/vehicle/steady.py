@@ -14,6 +14,7 @@ being a body of its own) enter all of them. The maneuvers and use profiles are
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from typing import Any
 
 import numpy as np
 
@@ -96,7 +97,7 @@ class SteadyState(ResultMixin):
 
 def _label_at(maneuver: Maneuver, shape, index: int) -> str:
     """The label of state ``index`` (flat, in ``shape``) of a maneuver with array fields."""
-    values = {name: float(np.broadcast_to(getattr(maneuver, name), shape).reshape(-1)[index])
+    values: dict[str, Any] = {name: float(np.broadcast_to(getattr(maneuver, name), shape).reshape(-1)[index])
               for name in ("turn_radius", "speed", "grade", "cross_slope")}
     return replace(maneuver, **values).label
 
@@ -134,7 +135,8 @@ def _castor_loads(balance: Balance, k: int, shape, undefined) -> Loads:
 
 def _steady_swivels(vehicle: Vehicle, maneuver: Maneuver, nan: bool):
     """Each castor's steady swivel with the chassis level, and the mask of states where it has none (with ``nan``)."""
-    swivels, masks = [], []
+    swivels: list = []
+    masks: list[np.ndarray | bool] = []
     for mount in vehicle.castors:
         if not nan:
             swivels.append(steady_swivel(mount.castor, mount.x, mount.y, maneuver.turn_radius, maneuver.direction))

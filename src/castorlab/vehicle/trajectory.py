@@ -258,10 +258,10 @@ def _trajectory(model, samples, states, failed, on_undefined) -> Trajectory:
             index = tuple(int(i) for i in np.unravel_index(run, model.shape))
             raise ParameterError(f"the integration failed for run {index} of the batch "
                                  "(a step below rounding or a non-finite derivative)")
-        first = float(samples[np.argmax(lifted[run])])
+        lifted_at = float(samples[np.argmax(lifted[run])])
         member = f" (run {tuple(int(i) for i in np.unravel_index(run, model.shape))} of the batch)" if model.batch else ""
         lift_off(model.chair.names, normal[:, run], lambda i: f"{model.maneuver.label}, pushed at {model.handle.name}"
-                 f"{member}, from t = {first:.4g} s of the run (worst at {samples[i]:.4g} s)", count=False)
+                 f"{member}, from t = {lifted_at:.4g} s of the run (worst at {samples[i]:.4g} s)", count=False)
     v, r = states[3], states[4]
     accumulators = states[moving:]
     push_work, free_work, gravity_work, loss, lift, swivel_loss = accumulators[:6]
