@@ -92,26 +92,43 @@ def _imports_of(name: str, path: Path, modules: dict) -> list[Import]:
 
     def visit(node, lazy):
         for child in ast.iter_child_nodes(node):
-            inner = lazy or isinstance(child, (ast.FunctionDef, ast.AsyncFunctionDef, ast.Lambda))
-            if isinstance(child, ast.Import):
-                for alias in child.names:
-                    found.append(Import(name, alias.name, None, lazy, child.lineno))
-            elif isinstance(child, ast.ImportFrom):
-                if child.level:
-                    base = package.split(".")
-                    base = base[: len(base) - (child.level - 1)]
-                    target = ".".join(base + ([child.module] if child.module else []))
+            take(child, lazy)
+
+    def take(child, lazy):
+        if _type_checking_only(child):   # its body is read only by the type checker; an else branch runs
+            for statement in child.body:
+                take(statement, True)
+            for statement in child.orelse:
+                take(statement, lazy)
+            return
+        # a function's body runs when the function is called
+        inner = lazy or isinstance(child, (ast.FunctionDef, ast.AsyncFunctionDef, ast.Lambda))
+        if isinstance(child, ast.Import):
+            for alias in child.names:
+                found.append(Import(name, alias.name, None, lazy, child.lineno))
+        elif isinstance(child, ast.ImportFrom):
+            if child.level:
+                base = package.split(".")
+                base = base[: len(base) - (child.level - 1)]
+                target = ".".join(base + ([child.module] if child.module else []))
+            else:
+                target = child.module
+            for alias in child.names:
+                if f"{target}.{alias.name}" in modules:      # ``from pkg import submodule``
+                    found.append(Import(name, f"{target}.{alias.name}", None, lazy, child.lineno))
                 else:
-                    target = child.module
-                for alias in child.names:
-                    if f"{target}.{alias.name}" in modules:      # ``from pkg import submodule``
-                        found.append(Import(name, f"{target}.{alias.name}", None, lazy, child.lineno))
-                    else:
-                        found.append(Import(name, target, alias.name, lazy, child.lineno))
-            visit(child, inner)
+                    found.append(Import(name, target, alias.name, lazy, child.lineno))
+        visit(child, inner)
 
     visit(tree, False)
     return found
+
+
+def _type_checking_only(node) -> bool:
+    """``if TYPE_CHECKING:`` (or ``typing.TYPE_CHECKING``), whose imports never run."""
+    test = getattr(node, "test", None) if isinstance(node, ast.If) else None
+    return (isinstance(test, ast.Name) and test.id == "TYPE_CHECKING") or (
+        isinstance(test, ast.Attribute) and test.attr == "TYPE_CHECKING")
 
 
 def group(module: str, packages: set) -> str:
@@ -330,6 +347,15 @@ CLEAN = {
 def test_a_clean_synthetic_tree_passes(tmp_path):
     # a lazy loop (simulate -> stability at call time, stability -> simulate on import) is allowed
     assert check_tree(_tree(tmp_path, CLEAN)) == []
+
+
+def test_a_heavy_import_for_the_type_checker_only_is_allowed(tmp_path):
+    tree = dict(CLEAN)
+    tree["report/html.py"] = "from typing import TYPE_CHECKING\nif TYPE_CHECKING:\n    import matplotlib.figure\n"
+    assert check_tree(_tree(tmp_path, tree)) == []
+    tree["report/html.py"] += "else:\n    import matplotlib.pyplot\n"    # the else branch runs
+    assert [p.split(": ", 1)[1] for p in check_tree(_tree(tmp_path, tree))] == [
+        "matplotlib imported at module level (import it where it is used)"]
 
 
 def test_a_faulty_synthetic_tree_reports_each_fault(tmp_path):
