@@ -6,7 +6,8 @@ import argparse
 
 __all__ = ["DESIGN_OPTIONS", "UNIT_HINT", "CANT_SIGN", "HANDLE_HELP", "CHAIR_OPTIONS", "CHAIR_FIELDS", "flag",
            "add_design_arguments", "build_castor", "add_format_argument", "figure_bytes", "add_vehicle_arguments",
-           "add_chair_arguments", "load_vehicle", "castor_index", "build_chair", "start_chair_command", "chair_meta"]
+           "add_chair_arguments", "load_vehicle", "castor_index", "build_chair", "start_chair_command", "chair_meta",
+           "DEFAULT_CANT_BOUNDS", "cant_bounds"]
 
 #: API name -> unit kind, in the spec's order (kept here so --help needs no NumPy)
 DESIGN_OPTIONS = {
@@ -355,3 +356,39 @@ def chair_meta(args, chair) -> dict:
         ``vehicle`` (its name, else as given) and ``handle`` (the handle's name).
     """
     return {"vehicle": chair.vehicle.name or args.vehicle, "handle": chair.handle.name}
+
+
+#: ``castorlab design --bounds``' default, rad
+DEFAULT_CANT_BOUNDS = "-0.5:0.5"
+
+
+def cant_bounds(text: str, units) -> tuple[float, float]:
+    """``--bounds LOW:HIGH`` of ``castorlab design``, the cant's search interval.
+
+    Parameters
+    ----------
+    text : str
+        The option's text, e.g. ``"-20:20deg"`` (radians without a unit).
+    units : Units
+        The command's unit reader (:func:`start_chair_command`).
+
+    Returns
+    -------
+    (float, float)
+        ``(low, high)``, rad, with ``-pi/2 < low < high < pi/2``.
+    """
+    import numpy as np
+
+    from castorlab.errors import ParameterError
+    from castorlab.units import parse_elements
+
+    if text.count(":") != 1:
+        raise ParameterError(f"--bounds: expected LOW:HIGH, got {text!r}")
+    low, high = (float(v) for v in units.read(text, "angle", "--bounds", default=DEFAULT_CANT_BOUNDS, plausible=1.6,
+                                              column="cant",
+                                              parse=lambda t, kind, name: parse_elements(t, ":", kind, name)))
+    if not -np.pi / 2 < low < high < np.pi / 2:
+        shown = f"--bounds={text}" if text.startswith("-") else f"--bounds {text}"
+        raise ParameterError(f"{shown}: use LOW:HIGH with -pi/2 < LOW < HIGH < pi/2 rad (-90 to 90 deg, "
+                             "e.g. -20:20deg)")
+    return low, high

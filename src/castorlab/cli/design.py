@@ -23,12 +23,11 @@ The command is a pipeline, one function a step, so that a new way of designing
 
 from __future__ import annotations
 
-from ._options import CANT_SIGN, add_format_argument, add_vehicle_arguments
+from ._options import CANT_SIGN, DEFAULT_CANT_BOUNDS, add_format_argument, add_vehicle_arguments, cant_bounds
 
 __all__ = ["add_arguments", "run"]
 
 #: the default of --bounds, rad
-_DEFAULT_BOUNDS = "-0.5:0.5"
 #: the options of the shimmy answer (argparse destinations)
 _SHIMMY_FLAGS = ("tire", "relaxation_length", "swivel_damping", "shimmy_margin")
 
@@ -51,7 +50,7 @@ def add_arguments(parser) -> None:
     group.add_argument("--rake", action="store_true", help="design cant and rake together (with --profile)")
     group.add_argument("--any-castor", action="store_true",
                        help="with --profile: try every castor and keep the best")
-    group.add_argument("--bounds", default=_DEFAULT_BOUNDS, metavar="LOW:HIGH",
+    group.add_argument("--bounds", default=DEFAULT_CANT_BOUNDS, metavar="LOW:HIGH",
                        help="bounds of the designed angles (rad or e.g. -20:20deg, which also shows the angles "
                             "in degrees; default -0.5:0.5); negative cants tilt the top of the axis to the left")
     add_format_argument(parser)
@@ -74,24 +73,6 @@ def add_arguments(parser) -> None:
     from . import startup
 
     startup.add_arguments(parser)
-
-
-def _bounds(text, units):
-    import numpy as np
-
-    from castorlab.errors import ParameterError
-    from castorlab.units import parse_elements
-
-    if text.count(":") != 1:
-        raise ParameterError(f"--bounds: expected LOW:HIGH, got {text!r}")
-    low, high = (float(v) for v in units.read(text, "angle", "--bounds", default=_DEFAULT_BOUNDS, plausible=1.6,
-                                              column="cant",
-                                              parse=lambda t, kind, name: parse_elements(t, ":", kind, name)))
-    if not -np.pi / 2 < low < high < np.pi / 2:
-        shown = f"--bounds={text}" if text.startswith("-") else f"--bounds {text}"
-        raise ParameterError(f"{shown}: use LOW:HIGH with -pi/2 < LOW < HIGH < pi/2 rad (-90 to 90 deg, "
-                             "e.g. -20:20deg)")
-    return low, high
 
 
 def _check(args) -> None:
@@ -280,7 +261,7 @@ def run(args) -> int:
 
     _check(args)
     units, chair = start_chair_command(args, "design", outputs=("out", "chart"))
-    bounds = _bounds(args.bounds, units)
+    bounds = cant_bounds(args.bounds, units)
     if args.population:
         from . import population
         return population.run(args, chair, bounds, units)

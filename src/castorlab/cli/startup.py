@@ -67,7 +67,7 @@ def run(args) -> int:
 
     from castorlab.study.answer import design_sentence
 
-    from ._options import chair_meta, start_chair_command
+    from ._options import cant_bounds, chair_meta, start_chair_command
     from ._output import write_rows
     from ._progress import Activity
 
@@ -75,8 +75,6 @@ def run(args) -> int:
         if given:
             raise ParameterError(f"{flag} does not go with --startup (the start-up design always designs rake; "
                                  "give --variables to choose what it designs)")
-    from .design import _bounds
-
     units, chair = start_chair_command(args, "design")
     vehicle, handle = chair.vehicle, chair.handle
     if len(chair.castor_index) != 1:
@@ -91,7 +89,7 @@ def run(args) -> int:
     # about 12 simulated start-ups; measured 3-4 s on an idle core (benchmarks/bench_startup.py)
     with Activity("castorlab design --startup: simulating start-ups", expected=4.0) as activity:
         design = startup_design(vehicle, profile, handle=handle, castor_index=index, variables=variables,
-                                cant_bounds=_bounds(args.bounds, units))
+                                cant_bounds=cant_bounds(args.bounds, units))
     elapsed = activity.elapsed
     base = design.cant_only
     rows: dict[str, list] = {"case": [], "weight": [], "quantity": [], "unit": [], "designed": [], "cant_only": []}

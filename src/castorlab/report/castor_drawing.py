@@ -58,7 +58,7 @@ def draw_castor(castor: Castor, swivel: float = 0.0, *, normal_force: float = 60
     """
     if castor.shape != ():
         raise ParameterError(f"draw_castor draws one design; this Castor has shape {castor.shape}")
-    from .plots import require_matplotlib
+    from .backend import require_matplotlib
 
     require_matplotlib()
     import matplotlib
@@ -80,7 +80,7 @@ class _Sketch:
 
 
 def _draw_castor(castor, swivel, normal_force, rolling_resistance, figure):
-    from .plots import require_matplotlib
+    from .backend import require_matplotlib
 
     Figure = require_matplotlib()
     kin = castor.kinematics(swivel)

@@ -12,31 +12,11 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from ..errors import MissingDependencyError
+from .backend import require_matplotlib
 from .castor_drawing import CASTOR_SYMBOLS, draw_castor  # noqa: F401  (importable from here, as before)
 
 __all__ = ["draw_castor", "require_matplotlib", "plot_curves", "plot_conditions", "plot_design_chart",
            "plot_free_moment_vs_radius", "plot_trajectories", "plot_shimmy_chart", "plot_towed_run"]
-
-
-def require_matplotlib():
-    """Import Matplotlib's Figure class, or raise a clear error naming the install step.
-
-    Matplotlib is set to its non-interactive Agg backend unless one is chosen already.
-
-    Returns
-    -------
-    type
-        :class:`matplotlib.figure.Figure`.
-    """
-    try:
-        import matplotlib
-        matplotlib.use("Agg", force=False)
-        from matplotlib.figure import Figure
-    except ImportError:
-        raise MissingDependencyError("matplotlib", None, "drawing figures") from None
-    return Figure
-
 
 
 def _figure(size=(7.5, 5)):

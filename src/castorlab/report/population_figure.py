@@ -83,7 +83,7 @@ def draw_population(data: FigureData):
     -------
     matplotlib.figure.Figure
     """
-    from .plots import require_matplotlib
+    from .backend import require_matplotlib
 
     Figure = require_matplotlib()
     figure = Figure(figsize=(7.0, 4.2))

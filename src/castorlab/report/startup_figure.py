@@ -146,7 +146,7 @@ def _distance(trajectory) -> np.ndarray:
 
 
 def _draw_startup_comparison(data: StartupFigureData):
-    from .plots import require_matplotlib
+    from .backend import require_matplotlib
 
     Figure = require_matplotlib()
     figure = Figure(figsize=(15, 5), layout="constrained")
@@ -211,7 +211,7 @@ def _neutral_map(context: ReportContext) -> NeutralMapData:
 
 
 def _draw_neutral_map(data: NeutralMapData):
-    from .plots import require_matplotlib
+    from .backend import require_matplotlib
 
     Figure = require_matplotlib()
     figure = Figure(figsize=(12, 5), layout="constrained")
