@@ -126,3 +126,31 @@ MAX_APP_VIEWS = 2
 MAX_APP_CONNECTIONS = 32
 #: s: a connection that sends nothing for this long (a half-sent request, an idle keep-alive) is closed
 APP_IDLE_TIMEOUT = 10.0
+
+# ---------------------------------------------------------------------- bounds of physical parameters (castorlab.bounds)
+__all__ += ["MIN_VEHICLE_MASS", "MIN_YAW_INERTIA", "MAX_INERTIA", "MIN_CASTOR_MASS", "MIN_INERTIA",
+            "MAX_SWIVEL_DAMPING", "MAX_SWIVEL_FRICTION", "MIN_SWIVEL_LOSS", "MIN_DURATION", "MAX_RATE_EVALUATIONS"]
+#: kg: lightest vehicle (a 100 g toy robot); a chair of 5e-324 kg has no weight to balance and its
+#: equations of motion lose every digit
+MIN_VEHICLE_MASS = 0.1
+#: kg m^2: smallest yaw inertia of a vehicle (0.1 kg at a radius of gyration of 3 mm)
+MIN_YAW_INERTIA = 1e-6
+#: kg m^2: largest moment of inertia (yaw, swivel, fork, wheel): MAX_VEHICLE_MASS * MAX_VEHICLE_SIZE**2
+MAX_INERTIA = 1e12
+#: kg: lightest fork or wheel that has a mass at all (0 is massless): a tenth of a gram
+MIN_CASTOR_MASS = 1e-4
+#: kg m^2: smallest nonzero inertia of a fork, a wheel or a castor about its swivel axis (1 g at 1 mm);
+#: below it the swivel mode's time constant is far below a microsecond and the eigenproblem and the
+#: integration lose every digit (5e-324 makes the Jacobian infinite)
+MIN_INERTIA = 1e-9
+#: N m s/rad: largest viscous swivel damping (a castor practically locked; 1e20 breaks the integration)
+MAX_SWIVEL_DAMPING = 1e6
+#: N m: largest Coulomb friction moment of a swivel bearing (far above what any tire holds)
+MAX_SWIVEL_FRICTION = 1e6
+#: N m s/rad and N m: smallest nonzero swivel damping or friction (0 is none)
+MIN_SWIVEL_LOSS = 1e-9
+#: s: shortest simulated run (one sample at MAX_SAMPLE_RATE); LSODA hangs on a run far shorter than a step
+MIN_DURATION = 1e-3
+#: evaluations of the equations of motion in one integration (a 600-s push takes about 3000); past
+#: it the run ends with an error naming the time reached, never a hang
+MAX_RATE_EVALUATIONS = 1_000_000
