@@ -273,7 +273,7 @@ def check_simulation(duration, sample_rate, method: str = "LSODA") -> tuple[floa
     Parameters
     ----------
     duration : float, s
-        Simulated time, ``0 < duration <= MAX_DURATION``.
+        Simulated time, ``MIN_DURATION <= duration <= MAX_DURATION``.
     sample_rate : float, Hz
         Output samples per second, ``0 < sample_rate <= MAX_SAMPLE_RATE``.
     method : str
@@ -284,13 +284,16 @@ def check_simulation(duration, sample_rate, method: str = "LSODA") -> tuple[floa
     (float, float), (s, Hz)
         Duration (s) and sample rate (Hz).
     """
-    from .constants import MAX_DURATION, MAX_SAMPLE_RATE, SIMULATION_METHODS
+    from .constants import MAX_DURATION, MAX_SAMPLE_RATE, MIN_DURATION, SIMULATION_METHODS
 
     for name, value in (("duration", duration), ("sample_rate", sample_rate)):
         if np.ndim(value) != 0:
             raise ParameterError(f"{name}: one value for the whole run, got an array of shape {np.shape(value)} "
                                  "(a batch varies the vehicle, caregiver or maneuver, not the time grid)")
     duration = float(check_at_most("duration", duration, MAX_DURATION, "time", "positive"))
+    if duration < MIN_DURATION:
+        raise ParameterError(f"duration = {duration:g} s is below the lower bound of {MIN_DURATION:g} s "
+                             "(castorlab.constants, docs/limits.md): a run needs at least a step of the solver")
     sample_rate = float(check_at_most("sample_rate", sample_rate, MAX_SAMPLE_RATE, "frequency", "positive"))
     if not isinstance(method, str) or method not in SIMULATION_METHODS:
         raise ParameterError(f"method = {method!r} is not allowed; use one of {', '.join(SIMULATION_METHODS)}")

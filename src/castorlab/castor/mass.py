@@ -30,6 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._results import ResultMixin
+from ..bounds import check_bounded
 from ..constants import GRAVITY
 from ..errors import ParameterError, ParameterTypeError
 from ..validation import check_array, reject_unknown
@@ -84,8 +85,9 @@ class CastorMass:
 
     def __post_init__(self):
         for name, kind in MASS_KINDS.items():
-            check = "finite" if name.startswith("fork_com") else "nonnegative"
-            object.__setattr__(self, name, check_array(name, getattr(self, name), check, kind))
+            value = getattr(self, name)
+            object.__setattr__(self, name, check_array(name, value, "finite", kind) if name.startswith("fork_com")
+                               else check_bounded(name, value, f"castor_{kind}"))
         try:
             np.broadcast_shapes(*(np.shape(getattr(self, n)) for n in MASS_NAMES))
         except ValueError:

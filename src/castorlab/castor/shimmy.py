@@ -37,6 +37,8 @@ import numpy as np
 from .._results import ResultMixin
 from ..constants import GRAVITY, MAX_SPEED, MEASURED_LIMITS
 from ..errors import ParameterError, ParameterTypeError, UndefinedStateError
+from ..bounds import check_bounded
+from ..solver_guard import solve_ivp_guarded
 from ..validation import broadcast_shapes, check_array, check_at_most
 from .design import Castor
 from ..numbers import ARRAYS
@@ -192,8 +194,8 @@ def _check_inputs(castor, tire, speed, normal_force, rolling_resistance, swivel_
                              "falls below the linearization's accuracy)")
     values = (speed, check_at_most("normal_force", normal_force, MEASURED_LIMITS["force"], "force", "positive"),
               check_array("rolling_resistance", rolling_resistance, "fraction"),
-              check_array("swivel_inertia", swivel_inertia, "positive", kind="inertia"),
-              check_array("swivel_damping", swivel_damping, "nonnegative", kind="damping"))
+              check_bounded("swivel_inertia", swivel_inertia, "swivel_inertia"),
+              check_bounded("swivel_damping", swivel_damping, "swivel_damping"))
     broadcast_shapes("towed castor", castor=castor.shape, speed=values[0], normal_force=values[1],
                      rolling_resistance=values[2], swivel_inertia=values[3], swivel_damping=values[4],
                      **tire.as_dict())
@@ -362,8 +364,8 @@ def vertical_axis_limits(trail, *, normal_force, tire: Tire, swivel_inertia, swi
         raise ParameterError(f"trail + pneumatic_trail must be > 0 m, got trail = {trail!r} and pneumatic_trail = "
                              f"{tire.pneumatic_trail!r}: the tire force would push the castor round")
     fn = check_array("normal_force", normal_force, "positive")
-    inertia = check_array("swivel_inertia", swivel_inertia, "positive")
-    c = check_array("swivel_damping", swivel_damping, "nonnegative")
+    inertia = check_bounded("swivel_inertia", swivel_inertia, "swivel_inertia")
+    c = check_bounded("swivel_damping", swivel_damping, "swivel_damping")
     sigma = tire.relaxation_length
     k = (e + tire.pneumatic_trail) * tire.cornering_coefficient * fn
     required = np.where(e < sigma, np.sqrt(inertia * k) * (1.0 - np.sqrt(e / sigma)), 0.0)
@@ -573,7 +575,6 @@ def simulate_towed_castor(castor: Castor, speed: float, *, normal_force: float, 
     -------
     TowedCastorRun
     """
-    from scipy.integrate import solve_ivp
 
     if castor.shape != ():
         raise ParameterError(f"simulate_towed_castor: castor must be a single design, got shape {castor.shape}")
@@ -583,7 +584,7 @@ def simulate_towed_castor(castor: Castor, speed: float, *, normal_force: float, 
             raise ParameterError(f"simulate_towed_castor: {name} must be a single value (one run at a time), "
                                  f"got shape {np.shape(value)}")
     speed, fn, fr, inertia, damping = (float(v) for v in values)
-    friction = float(check_array("swivel_friction", swivel_friction, "nonnegative"))
+    friction = float(check_bounded("swivel_friction", swivel_friction, "swivel_friction"))
     kick = float(check_array("kick", kick, "angle"))
     duration = float(check_array("duration", duration, "positive"))
     sample_rate = float(check_array("sample_rate", sample_rate, "positive"))
@@ -610,9 +611,8 @@ def simulate_towed_castor(castor: Castor, speed: float, *, normal_force: float, 
         return np.array(model.rates(y[0], y[1], y[2]), dtype=float)
 
     samples = np.linspace(0.0, duration, int(round(duration * sample_rate)) + 1)
-    solution = solve_ivp(rhs, (0.0, duration), start, method="LSODA", t_eval=samples, rtol=1e-8, atol=1e-10)
-    if not solution.success:
-        raise ParameterError(f"the integration failed: {solution.message}")
+    solution = solve_ivp_guarded(rhs, (0.0, duration), start, what="simulate_towed_castor", method="LSODA",
+                                 t_eval=samples, rtol=1e-8, atol=1e-10)
     swivel, rate, alpha = solution.y
     force = model.force(castor_frames(ARRAYS, castor, swivel), alpha)
     return TowedCastorRun(time=solution.t, swivel=swivel, swivel_rate=rate, slip_angle=alpha,

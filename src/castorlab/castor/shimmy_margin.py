@@ -48,6 +48,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._results import ResultMixin
+from ..bounds import check_bounded
 from ..errors import ParameterError
 from ..validation import check_array
 from .design import Castor
@@ -328,7 +329,7 @@ def towed_shimmy_margin(castor: Castor, *, normal_force, tire: Tire, swivel_iner
     -------
     ShimmyMargin
     """
-    damping = check_array("swivel_damping", swivel_damping, "nonnegative", kind="damping")
+    damping = check_bounded("swivel_damping", swivel_damping, "swivel_damping")
     top = np.asarray(check_array("top_speed", top_speed, "any", kind="speed"), dtype=float)
     if np.any(~(top > 0)):
         raise ParameterError(f"top_speed = {top_speed!r} is not allowed; give a speed > 0 m/s (inf: any speed)")

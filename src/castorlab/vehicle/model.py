@@ -22,8 +22,9 @@ from pathlib import Path
 import numpy as np
 
 from .._toml import dumps_table, expect_string, expect_table, expect_tables, read_toml
+from ..bounds import check_bounded
 from ..castor.design import DESIGN_NAMES, Castor
-from ..constants import GRAVITY, MAX_VEHICLE_MASS, MAX_VEHICLE_SIZE, WHEEL_STIFFNESS
+from ..constants import GRAVITY, MAX_VEHICLE_SIZE, WHEEL_STIFFNESS
 from ..errors import ParameterError, ParameterTypeError
 from ..units import parse_quantity
 from ..validation import check_array, check_at_most, reject_unknown
@@ -190,10 +191,8 @@ class Vehicle:
             raise ParameterError("castors: a vehicle needs at least one castor")
         object.__setattr__(self, "castors", castors)
         object.__setattr__(self, "handles", _sequence(self.handles, "handles", Handle))
-        object.__setattr__(self, "mass", check_at_most("mass", self.mass, MAX_VEHICLE_MASS, "mass", "positive"))
-        object.__setattr__(self, "yaw_inertia", check_at_most("yaw_inertia", self.yaw_inertia,
-                                                              MAX_VEHICLE_MASS * MAX_VEHICLE_SIZE ** 2, "inertia",
-                                                              "positive"))
+        object.__setattr__(self, "mass", check_bounded("mass", self.mass, "vehicle_mass"))
+        object.__setattr__(self, "yaw_inertia", check_bounded("yaw_inertia", self.yaw_inertia, "yaw_inertia"))
         if isinstance(self.center_of_mass, (str, bytes)) or not hasattr(self.center_of_mass, "__len__") \
                 or len(self.center_of_mass) != 3:
             raise ParameterError(f"center_of_mass: expected (x, y, z), got {self.center_of_mass!r}")

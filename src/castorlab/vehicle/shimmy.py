@@ -33,6 +33,8 @@ from ..castor.tire import Tire, camber_of, slip_terms
 from ..constants import MAX_SPEED
 from ..errors import ParameterError, ParameterTypeError, UndefinedStateError
 from ..numbers import ARRAYS
+from ..bounds import check_bounded
+from ..solver_guard import eigen_guarded, solve_ivp_guarded
 from ..validation import check_array, check_at_most, check_instance
 from .chair import Chair
 from .dynamics import Parameters, rates, state_size
@@ -48,8 +50,9 @@ __all__ = ["ChairShimmy", "chair_shimmy", "ChairShimmyRun", "simulate_chair_shim
 _STEP = 1e-3
 
 
-def _per_castor(name, value, n, check, kind):
-    array = np.atleast_1d(np.asarray(check_array(name, value, check, kind), dtype=float))
+def _per_castor(name, value, n, check=None):
+    checked = check_bounded(name, value, name) if check is None else check_array(name, value, check, check)
+    array = np.atleast_1d(np.asarray(checked, dtype=float))
     if array.ndim != 1 or array.size not in (1, n):
         raise ParameterError(f"{name}: give one value or one per castor ({n}), got shape {array.shape}")
     return np.broadcast_to(array, (n,)).copy()
@@ -262,9 +265,9 @@ def _setup(vehicle, speeds, tire, swivel_inertia, swivel_damping, swivel_frictio
             raise ParameterError("swivel_inertia: give it (kg m^2), or give every castor mass properties")
         inertia = [None] * n
     else:
-        inertia = list(_per_castor("swivel_inertia", swivel_inertia, n, "positive", "inertia"))
-    damping = _per_castor("swivel_damping", swivel_damping, n, "nonnegative", "damping")
-    friction = _per_castor("swivel_friction", swivel_friction, n, "nonnegative", "moment")
+        inertia = list(_per_castor("swivel_inertia", swivel_inertia, n))
+    damping = _per_castor("swivel_damping", swivel_damping, n)
+    friction = _per_castor("swivel_friction", swivel_friction, n)
     care = replace(caregiver, push="speed", ramp_time=0.0) if caregiver.push == "speed" else caregiver
     return _Chair(vehicle, speeds, tire, inertia, damping, friction, handle, care), speeds, inertia, damping
 
@@ -307,7 +310,7 @@ def chair_shimmy(vehicle: Vehicle, speeds, *, tire: Tire, swivel_inertia=None, s
     if model.caregiver.heading_gain == 0:
         keep = keep[1:]          # the heading is neutral: it only integrates the yaw rate
     jac = jac[:, keep][:, :, keep]
-    values, vectors = np.linalg.eig(jac)
+    values, vectors = eigen_guarded("chair_shimmy", jac)
     order = np.argsort(-values.real, axis=-1)
     values = np.take_along_axis(values, order, axis=-1)
     vectors = np.take_along_axis(vectors, order[:, None, :], axis=-1)
@@ -406,14 +409,13 @@ def simulate_chair_shimmy(vehicle: Vehicle, speed: float, *, tire: Tire, swivel_
     -------
     ChairShimmyRun
     """
-    from scipy.integrate import solve_ivp
 
     if np.ndim(speed):
         raise ParameterError(f"simulate_chair_shimmy: one speed at a time, got shape {np.shape(speed)}")
     model, _speeds, _inertia, _damping = _setup(vehicle, speed, tire, swivel_inertia, swivel_damping,
                                                 swivel_friction, handle, caregiver)
     n = model.n
-    kick = _per_castor("kick", kick, n, "angle", "angle")
+    kick = _per_castor("kick", kick, n, "angle")
     duration = float(check_array("duration", duration, "positive", "time"))
     sample_rate = float(check_array("sample_rate", sample_rate, "positive", "frequency"))
     if duration > 600 or duration * sample_rate > 1e5 or duration * sample_rate < 2:
@@ -428,10 +430,8 @@ def simulate_chair_shimmy(vehicle: Vehicle, speed: float, *, tire: Tire, swivel_
         return model.rates(y[:, None, None])[:, 0, 0]
 
     samples = np.linspace(0.0, duration, int(round(duration * sample_rate)) + 1)
-    solution = solve_ivp(rhs, (0.0, duration), start, method="LSODA", t_eval=samples, rtol=rtol,
-                         atol=rtol * 1e-3)
-    if not solution.success:
-        raise ParameterError(f"the integration failed: {solution.message}")
+    solution = solve_ivp_guarded(rhs, (0.0, duration), start, what="simulate_chair_shimmy", method="LSODA",
+                                 t_eval=samples, rtol=rtol, atol=rtol * 1e-3)
     y = solution.y
     states = [np.zeros_like(y[0]), np.zeros_like(y[0]), *y]
     with np.errstate(divide="ignore", invalid="ignore"):

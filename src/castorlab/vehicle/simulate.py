@@ -45,6 +45,8 @@ from ..castor.design import DESIGN_NAMES, Castor
 from ..constants import LIFT_OFF_TOL, MAX_SPEED
 from ..errors import ParameterError
 from ..numbers import ARRAYS
+from ..bounds import check_bounded
+from ..solver_guard import check_finite_states, guard_rates, solve_ivp_guarded
 from ..validation import check_array, check_at_most, check_caregiver, check_instance, check_simulation, check_size
 from ._batch import integrate_batch
 from .chair import Chair, per_castor
@@ -358,8 +360,8 @@ def _checked_swivel(swivel, n: int) -> tuple:
     for (name, kind), value in zip((("swivel_inertia", "inertia"), ("swivel_damping", "damping"),
                                     ("swivel_friction", "moment")), swivel):
         values = per_castor(name, value, n)
-        checked = [None if v is None else check_array(name if len(values) == 1 else f"{name}[{i}]", v,
-                                                      "nonnegative", kind) for i, v in enumerate(values)]
+        checked = [None if v is None else check_bounded(name if len(values) == 1 else f"{name}[{i}]", v, name,
+                                                        zero=True) for i, v in enumerate(values)]
         out.append(checked)
     return tuple(out)
 
@@ -576,8 +578,6 @@ def _simulate(vehicle, maneuver=STRAIGHT, *, handle="side-bar", caregiver=Caregi
               sample_rate=20.0, initial_speed=0.0, initial_yaw_rate=0.0, initial_swivel=None, method=None,
               swivel=(None, 0.0, 0.0), on_undefined="raise", compiled: bool = True) -> Trajectory:
     """:func:`simulate`; ``compiled=False`` integrates one run on the rates evaluated on arrays (for tests)."""
-    from scipy.integrate import solve_ivp
-
     check_instance("vehicle", vehicle, Vehicle), check_instance("caregiver", caregiver, Caregiver)
     check_instance("maneuver", maneuver, Maneuver)
     check_on_undefined(on_undefined)
@@ -613,9 +613,8 @@ def _simulate(vehicle, maneuver=STRAIGHT, *, handle="side-bar", caregiver=Caregi
             start[5:] = swivel_start
         start = np.concatenate([start, np.zeros(len(ACCUMULATORS))])            # energy accumulators
         fun = model.rhs if compiled else (lambda t, y: model.rhs(t, y[:, None])[:, 0])
-        solution = solve_ivp(fun, (0.0, duration), start, method=method, t_eval=samples, rtol=RTOL, atol=atol)
-        if not solution.success:
-            raise ParameterError(f"the integration failed: {solution.message}")
+        solution = solve_ivp_guarded(fun, (0.0, duration), start, what="simulate", method=method, t_eval=samples,
+                                     rtol=RTOL, atol=atol)
         states, failed = solution.y[:, None, :], None
     else:
         if method not in (None, "RK45"):
@@ -637,7 +636,13 @@ def _simulate(vehicle, maneuver=STRAIGHT, *, handle="side-bar", caregiver=Caregi
             part = model.take(index)
             return lambda t, y: part.rhs(t, y)
 
-        states, _steps, failed = integrate_batch(make_fun, duration, start, samples, RTOL, atol)
+        guarded = guard_rates(lambda _t, call: call(), "simulate (batch)")   # counts the batch's rates
+
+        def make_guarded(index):
+            fun = make_fun(index)
+            return lambda t, y: guarded(t, lambda: fun(t, y))
+
+        states, _steps, failed = integrate_batch(make_guarded, duration, start, samples, RTOL, atol)
     return _trajectory(model, samples, states, failed, on_undefined)
 
 
@@ -667,6 +672,12 @@ def _trajectory(model: _Model, samples, states, failed, on_undefined) -> Traject
         kinetic[runs] = np.broadcast_to(energy, shape).reshape(runs.size, m)
         pitch[runs] = np.broadcast_to(result.pitch, shape).reshape(runs.size, m)
         roll[runs] = np.broadcast_to(result.roll, shape).reshape(runs.size, m)
+    # a run whose states or forces are not finite failed, however it reached them (never NaN samples
+    # with ``undefined`` False); a single run ends here with the time it happened
+    nonfinite = ~np.all(np.isfinite(normal), axis=(0, 2)) | ~np.all(np.isfinite(states[:moving]), axis=(0, 2))
+    if not model.batch:
+        check_finite_states("simulate", samples, np.concatenate([normal[:, 0], states[:moving, 0]]))
+    failed = nonfinite if failed is None else failed | nonfinite
     total = np.abs(normal).sum(axis=0)
     lifted = np.any(normal < -LIFT_OFF_TOL * total, axis=0)               # (size, m)
     undefined = np.any(lifted, axis=1) | (np.zeros(size, bool) if failed is None else failed)
@@ -693,7 +704,7 @@ def _trajectory(model: _Model, samples, states, failed, on_undefined) -> Traject
     if on_undefined == "nan" and np.any(undefined):
         bad = np.cumsum(lifted, axis=1) > 0
         if failed is not None:
-            bad |= failed[:, None] & ~np.all(np.isfinite(states), axis=0)
+            bad |= failed[:, None] & ~(np.all(np.isfinite(states), axis=0) & np.all(np.isfinite(normal), axis=0))
         for group in (values, energy):
             for key in group:
                 group[key] = np.where(bad, np.nan, group[key])

@@ -13,6 +13,7 @@ import numpy as np
 
 from .._results import ResultMixin
 from ..errors import ParameterError
+from ..solver_guard import eigen_guarded
 from ..validation import check_array, check_instance
 from .model import Vehicle
 from .modes import mode_kinds, swivel_share, unstable_modes
@@ -109,7 +110,7 @@ def linearize(vehicle: Vehicle, maneuver: Maneuver = STRAIGHT, *, handle="side-b
         keep = [2, *keep]
     model.values["start_speed"] = speed
     jacobian = model.jacobian(np.inf, np.concatenate([state, np.zeros(6)]))[np.ix_(keep, keep)]
-    values, vectors = np.linalg.eig(jacobian)
+    values, vectors = eigen_guarded("stability", jacobian)
     order = np.argsort(-values.real)
     names = ("x", "y", "heading", "speed", "yaw_rate", *(f"swivel_{i}" for i in range(model.n)))
     states = tuple(names[i] for i in keep)
