@@ -17,8 +17,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .constants import (MAX_INERTIA, MAX_SWIVEL_DAMPING, MAX_SWIVEL_FRICTION, MAX_VEHICLE_MASS, MIN_CASTOR_MASS,
-                        MIN_INERTIA, MIN_SWIVEL_LOSS, MIN_VEHICLE_MASS, MIN_YAW_INERTIA)
+from .constants import (MAX_INERTIA, MAX_PROFILE_WEIGHT, MAX_SWIVEL_DAMPING, MAX_SWIVEL_FRICTION, MAX_VEHICLE_MASS,
+                        MIN_CASTOR_MASS, MIN_INERTIA, MIN_SWIVEL_LOSS, MIN_VEHICLE_MASS, MIN_YAW_INERTIA)
 from .errors import ParameterError
 from .validation import check_array
 
@@ -62,6 +62,7 @@ PARAMETER_BOUNDS = {
                             "smaller, the swivel mode is too fast to resolve"),
     "swivel_damping": Bound("damping", MIN_SWIVEL_LOSS, MAX_SWIVEL_DAMPING, True, "0 is none"),
     "swivel_friction": Bound("moment", MIN_SWIVEL_LOSS, MAX_SWIVEL_FRICTION, True, "0 is none"),
+    "profile_weight": Bound("dimensionless", 0.0, MAX_PROFILE_WEIGHT, True, "0 leaves it out"),
 }
 
 

@@ -129,7 +129,8 @@ APP_IDLE_TIMEOUT = 10.0
 
 # ---------------------------------------------------------------------- bounds of physical parameters (castorlab.bounds)
 __all__ += ["MIN_VEHICLE_MASS", "MIN_YAW_INERTIA", "MAX_INERTIA", "MIN_CASTOR_MASS", "MIN_INERTIA",
-            "MAX_SWIVEL_DAMPING", "MAX_SWIVEL_FRICTION", "MIN_SWIVEL_LOSS", "MIN_DURATION", "MAX_RATE_EVALUATIONS"]
+            "MAX_SWIVEL_DAMPING", "MAX_SWIVEL_FRICTION", "MIN_SWIVEL_LOSS", "MIN_DURATION", "MAX_RATE_EVALUATIONS",
+            "MAX_PROFILE_WEIGHT", "MAX_STARTUPS", "MAX_STABILITY_STATES"]
 #: kg: lightest vehicle (a 100 g toy robot); a chair of 5e-324 kg has no weight to balance and its
 #: equations of motion lose every digit
 MIN_VEHICLE_MASS = 0.1
@@ -154,3 +155,11 @@ MIN_DURATION = 1e-3
 #: evaluations of the equations of motion in one integration (a 600-s push takes about 3000); past
 #: it the run ends with an error naming the time reached, never a hang
 MAX_RATE_EVALUATIONS = 1_000_000
+#: largest weight of a maneuver or start-up in a use profile (only ratios of weights matter; 1e308
+#: overflows the weighted sum to inf and the objective to NaN)
+MAX_PROFILE_WEIGHT = 1e6
+#: most start-ups in one start-up profile: every candidate design simulates each of them
+MAX_STARTUPS = 10
+#: states in one call of towed_castor_stability or shimmy_chart (a 3 x 3 eigenproblem each): a
+#: million take about a minute and 1.3 GB; MAX_STATES of them would take 25 GB
+MAX_STABILITY_STATES = 1_000_000

@@ -163,10 +163,12 @@ def shimmy_view(query: dict) -> dict:
     castor, state = castor_from_query(query)
     tire = Tire.preset(str(query.get("tire") or "solid-castor"))
     values = {name: _value(query, name, kind, default) for name, (kind, default, *_rest) in SHIMMY_INPUTS.items()}
-    if not 0 < values["max_speed"] <= 20:
-        raise ParameterError(f"max_speed = {values['max_speed']!r} m/s: use a speed in (0, 20] m/s")
+    lowest = 0.1   # m/s: the chart's first speed; a highest speed below it would run the axis backwards
+    if not lowest < values["max_speed"] <= 20:
+        raise ParameterError(f"max_speed = {values['max_speed']!r} m/s: use a speed above {lowest:g} m/s (the "
+                             "chart's first speed) and at most 20 m/s")
     trails = np.linspace(0.005, 0.1, 39)
-    speeds = np.linspace(0.1, values["max_speed"], 40)
+    speeds = np.linspace(lowest, values["max_speed"], 40)
     chart = shimmy_chart(castor, trails, speeds, normal_force=state["normal_force"], tire=tire,
                          swivel_inertia=values["swivel_inertia"], swivel_damping=values["swivel_damping"],
                          rolling_resistance=state["rolling_resistance"])

@@ -35,11 +35,11 @@ from types import SimpleNamespace
 import numpy as np
 
 from .._results import ResultMixin
-from ..constants import GRAVITY, MAX_SPEED, MEASURED_LIMITS
+from ..constants import GRAVITY, MAX_SPEED, MAX_STABILITY_STATES, MEASURED_LIMITS
 from ..errors import ParameterError, ParameterTypeError, UndefinedStateError
 from ..bounds import check_bounded
 from ..solver_guard import solve_ivp_guarded
-from ..validation import broadcast_shapes, check_array, check_at_most
+from ..validation import broadcast_shapes, check_array, check_at_most, check_size
 from .design import Castor
 from ..numbers import ARRAYS
 from .balance import FRICTION_SMOOTHING, castor_balance
@@ -196,9 +196,10 @@ def _check_inputs(castor, tire, speed, normal_force, rolling_resistance, swivel_
               check_array("rolling_resistance", rolling_resistance, "fraction"),
               check_bounded("swivel_inertia", swivel_inertia, "swivel_inertia"),
               check_bounded("swivel_damping", swivel_damping, "swivel_damping"))
-    broadcast_shapes("towed castor", castor=castor.shape, speed=values[0], normal_force=values[1],
-                     rolling_resistance=values[2], swivel_inertia=values[3], swivel_damping=values[4],
-                     **tire.as_dict())
+    shape = broadcast_shapes("towed castor", castor=castor.shape, speed=values[0], normal_force=values[1],
+                             rolling_resistance=values[2], swivel_inertia=values[3], swivel_damping=values[4],
+                             **tire.as_dict())
+    check_size("towed castor stability", shape, MAX_STABILITY_STATES)
     return values
 
 
@@ -429,6 +430,7 @@ def shimmy_chart(castor: Castor, trails, speeds, *, normal_force, tire: Tire, sw
     speeds = np.atleast_1d(check_array("speeds", speeds, "positive"))
     if trails.ndim != 1 or speeds.ndim != 1 or not trails.size or not speeds.size:
         raise ParameterError("trails and speeds must be non-empty 1-D lists")
+    check_size("shimmy_chart (trails x speeds)", (trails.size, speeds.size), MAX_STABILITY_STATES)
     result = towed_castor_stability(castor.replace(trail=trails[:, None]), speeds[None, :], normal_force=normal_force,
                                     tire=tire, swivel_inertia=swivel_inertia, swivel_damping=swivel_damping,
                                     rolling_resistance=rolling_resistance, on_undefined="nan")

@@ -38,6 +38,8 @@ import numpy as np
 
 from .._results import ResultMixin
 from ..castor.design import Castor
+from ..bounds import check_bounded
+from ..constants import MAX_STARTUPS
 from ..errors import ParameterError, ParameterTypeError, UndefinedStateError
 from ..validation import check_array, check_instance, reject_unknown
 from .model import CastorMount, Handle, Vehicle
@@ -144,9 +146,10 @@ class StartUp:
         if self.metric not in METRICS:
             raise ParameterError(f"metric = {self.metric!r} is not allowed; use one of {', '.join(METRICS)}")
         for name, check in (("speed", "positive"), ("distance", "positive"), ("scale", "positive"),
-                            ("weight", "nonnegative"), ("heading_gain", "nonnegative"),
+                            ("weight", "profile_weight"), ("heading_gain", "nonnegative"),
                             ("heading_damping", "nonnegative"), ("grade", "angle"), ("cross_slope", "angle")):
-            value = check_array(name, getattr(self, name), check)
+            value = check_bounded(name, getattr(self, name), check) if check == "profile_weight" else \
+                check_array(name, getattr(self, name), check)
             if np.ndim(value):
                 raise ParameterError(f"{name}: a start-up takes a single value, got shape {np.shape(value)}")
             object.__setattr__(self, name, float(value))
@@ -564,6 +567,9 @@ class StartupProfile:
             raise ParameterTypeError("startups: give StartUp objects")
         if not startups:
             raise ParameterError("startups: a start-up-aware design needs at least one StartUp")
+        if len(startups) > MAX_STARTUPS:
+            raise ParameterError(f"startups: {len(startups)} start-ups given; at most {MAX_STARTUPS} (MAX_STARTUPS, "
+                                 "docs/limits.md): every candidate design simulates each of them")
         check_instance("limits", self.limits, StartupLimits)
         for m in maneuvers:
             if any(np.ndim(getattr(m, k)) for k in ("turn_radius", "speed", "grade", "cross_slope", "weight")):
@@ -613,7 +619,11 @@ def read_startup_profile(path) -> StartupProfile:
     reject_unknown(data, ("maneuver", "startup", "limits"), f"{path}")
     maneuvers = read_maneuver_tables(data["maneuver"], path) if "maneuver" in data else DEFAULT_PROFILE
     startups = []
-    for i, table in enumerate(expect_tables(data.get("startup", []), f"{path}: startup")):
+    tables = expect_tables(data.get("startup", []), f"{path}: startup")
+    if len(tables) > MAX_STARTUPS:
+        raise ParameterError(f"{path}: {len(tables)} [[startup]] tables; at most {MAX_STARTUPS} (MAX_STARTUPS, "
+                             "docs/limits.md): every candidate design simulates each of them")
+    for i, table in enumerate(tables):
         where = f"{path}: [[startup]] #{i + 1}"
         reject_unknown(table, ("name", "caregiver", "start", "metric", "scale", *_STARTUP_KINDS), where)
         values = {}
@@ -1081,6 +1091,10 @@ def startup_design(vehicle: Vehicle, profile: StartupProfile = DEFAULT_STARTUP_P
                   binding=binding, cant_only=cant_only, maneuvers=tuple(m.label for m in profile.maneuvers),
                   startups=profile.startups, limits=profile.limits, designed=designed,
                   simulations=problem.simulations)
+    for which, objective in (("the design found", result["objective"]), ("the cant-only design", cant_only["objective"])):
+        if not math.isfinite(objective):   # a design ranked by a NaN or infinite objective is no design
+            raise ParameterError(f"startup_design: the objective of {which} is {objective!r}, so no design can be "
+                                 "ranked; the profile's weights and start-up scales overflow (see docs/limits.md)")
     return StartupDesign(**result, explanation=_explain(result, castor))
 
 

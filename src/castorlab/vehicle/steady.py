@@ -21,6 +21,7 @@ from .._results import ResultMixin
 from ..castor.design import Castor
 from ..castor.frames import castor_frames
 from ..castor.loads import Loads, loads
+from ..bounds import check_bounded
 from ..castor.swivel import steady_swivel
 from ..constants import GRAVITY, MAX_SPEED
 from ..errors import ParameterError, UndefinedStateError
@@ -78,7 +79,7 @@ class Maneuver:
         object.__setattr__(self, "speed", check_at_most("speed", self.speed, MAX_SPEED, "speed"))
         object.__setattr__(self, "grade", check_array("grade", self.grade, "angle"))
         object.__setattr__(self, "cross_slope", check_array("cross_slope", self.cross_slope, "angle"))
-        object.__setattr__(self, "weight", check_array("weight", self.weight, "nonnegative"))
+        object.__setattr__(self, "weight", check_bounded("weight", self.weight, "profile_weight"))
         if np.any(np.sin(self.grade) ** 2 + np.sin(self.cross_slope) ** 2 >= 1):
             raise ParameterError(f"grade = {self.grade!r} and cross_slope = {self.cross_slope!r} together "
                                  "tilt the ground past vertical")
