@@ -8,6 +8,8 @@ e.g. ``examples/data``).
 
 from __future__ import annotations
 
+import sys
+
 from ._options import HANDLE_HELP, add_chair_arguments
 
 #: s the report usually takes (7 s on an idle core, 20 s on a shared one), for the progress bar's estimate
@@ -99,6 +101,10 @@ def run(args) -> int:
             written = write_report(data, temporary, say=say, png=args.png)
         path = Path(args.out) / written.name
         say(f"wrote {path} ({len(data.rows)} summary rows)")
+    reasons = {getattr(figure, "reason", "") for _spec, figure in data.figures} - {""}
+    for reason in sorted(reasons):   # the report is written; its start-up section says why it has no design
+        print(f"castorlab report: note: no start-up-aware design for this vehicle (the report says why): {reason}",
+              file=sys.stderr)
     print(path)
     return 0
 

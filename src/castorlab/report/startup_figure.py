@@ -62,6 +62,36 @@ def _asked(context) -> bool:
     return context.startup
 
 
+def _design_or_reason(context: ReportContext):
+    """``(design, "")``, or ``(None, why)`` where the vehicle has no start-up-aware design (no design keeps
+    the limits, a wheel lifts off): the report is written all the same, the section saying why."""
+    from ..errors import CastorlabError
+
+    try:
+        return startup_cases(context), ""
+    except CastorlabError as error:
+        return None, " ".join(str(error).split())
+
+
+def _no_design_figure(title: str, reason: str):
+    """A figure that says, in words, why the section has no design."""
+    import textwrap
+
+    from .plots import require_matplotlib
+
+    Figure = require_matplotlib()
+    figure = Figure(figsize=(10, 2.5), layout="constrained")
+    ax = figure.subplots()
+    ax.set_axis_off()
+    ax.text(0.5, 0.5, f"{title}\n\n" + textwrap.fill(f"No start-up-aware design for this vehicle: {reason}", 110),
+            ha="center", va="center", fontsize=10, wrap=True)
+    return figure
+
+
+def _no_design_table(reason: str) -> dict:
+    return {"reason": np.array([f"no start-up-aware design: {reason}"])}
+
+
 @dataclass(frozen=True, eq=False, kw_only=True)
 class StartupFigureData(FigureData):
     """The start-up comparison's data.
@@ -72,13 +102,16 @@ class StartupFigureData(FigureData):
         Chair key -> start-up with a caregiver who only holds the speed.
     holding : dict of str to castorlab.vehicle.startup.StartupRun
         Chair key -> start-up with a caregiver who also holds the heading.
-    design : castorlab.vehicle.startup.StartupDesign
-        The start-up-aware design.
+    design : castorlab.vehicle.startup.StartupDesign or None
+        The start-up-aware design; None where the vehicle has none.
+    reason : str, optional
+        Why there is no design (the design's error, on one line), else empty.
     """
 
     uncorrected: dict
     holding: dict
     design: object
+    reason: str = ""
 
 
 @dataclass(frozen=True, eq=False, kw_only=True)
@@ -91,10 +124,13 @@ class NeutralMapData(FigureData):
         Neutral orientation (rad) and height change of D (m) over rake and bank (rad).
     design : castorlab.vehicle.startup.StartupDesign
         The design marked on the map.
+    reason : str, optional
+        Why there is no design (``design`` and ``map`` None), else empty.
     """
 
     map: object
     design: object
+    reason: str = ""
 
 
 def _chairs(context: ReportContext, design) -> dict:
@@ -107,7 +143,10 @@ def _chairs(context: ReportContext, design) -> dict:
 def _startup_comparison(context: ReportContext) -> StartupFigureData:
     from ..vehicle.startup import StartUp, run_startups
 
-    design = startup_cases(context)
+    design, reason = _design_or_reason(context)
+    if design is None:
+        return StartupFigureData(table=_no_design_table(reason), uncorrected={}, holding={}, design=None,
+                                 reason=reason)
     chairs = _chairs(context, design)
     free, held = StartUp(), StartUp(caregiver="holds-heading")
     uncorrected = dict(zip(chairs, run_startups(list(chairs.values()), free, handle=context.handle)))
@@ -143,6 +182,8 @@ def _distance(trajectory) -> np.ndarray:
 def _draw_startup_comparison(data: StartupFigureData):
     from .plots import require_matplotlib
 
+    if data.design is None:
+        return _no_design_figure("Start-up from rest at the side handle", data.reason)
     Figure = require_matplotlib()
     figure = Figure(figsize=(15, 5), layout="constrained")
     paths, headings, moments = figure.subplots(1, 3)
@@ -174,23 +215,36 @@ def _draw_startup_comparison(data: StartupFigureData):
     return figure
 
 
+_COMPARISON_CAPTION = (
+    "Pushing from rest at the side handle, the castor starting in its neutral (lowest-D) orientation. "
+    "Left and middle: a caregiver who holds the speed and lets the chair turn; the cant-only chair swings "
+    "round before it runs straight, the start-up-aware design (rake and bank move the neutral orientation "
+    "toward trailing) swings less; the vertical axis never stops turning. Right: the free moment a caregiver "
+    "needs to hold the heading instead.")
+#: the caption of either start-up figure where the vehicle has no start-up-aware design
+_NO_DESIGN_CAPTION = ("This vehicle has no start-up-aware design, so this part shows none: {reason}. The rest of the "
+                      "report does not depend on it.")
+
+
+def _caption(text: str):
+    return lambda data: _NO_DESIGN_CAPTION.format(reason=data.reason.rstrip(".")) if data.design is None else text
+
+
 #: the start-up comparison: vertical axis, cant-only and start-up-aware design pushed from rest
 STARTUP_COMPARISON = FigureSpec(
     applies=_asked,
     name="fig6b_startup",
     title="start-up from rest: vertical axis, cant only and the start-up-aware design",
-    caption="Pushing from rest at the side handle, the castor starting in its neutral (lowest-D) orientation. "
-            "Left and middle: a caregiver who holds the speed and lets the chair turn; the cant-only chair swings "
-            "round before it runs straight, the start-up-aware design (rake and bank move the neutral orientation "
-            "toward trailing) swings less; the vertical axis never stops turning. Right: the free moment a caregiver "
-            "needs to hold the heading instead.",
+    caption=_caption(_COMPARISON_CAPTION),
     compute=_startup_comparison, draw=_draw_startup_comparison)
 
 
 def _neutral_map(context: ReportContext) -> NeutralMapData:
     from ..vehicle.startup import DEFAULT_VARIABLE_BOUNDS, neutral_map
 
-    design = startup_cases(context)
+    design, reason = _design_or_reason(context)
+    if design is None:
+        return NeutralMapData(table=_no_design_table(reason), map=None, design=None, reason=reason)
     castor = design.designed.castors[design.castor_index].castor
     rakes = np.linspace(*DEFAULT_VARIABLE_BOUNDS["rake"], MAP_POINTS)
     banks = np.linspace(*DEFAULT_VARIABLE_BOUNDS["bank"], MAP_POINTS)
@@ -207,6 +261,8 @@ def _neutral_map(context: ReportContext) -> NeutralMapData:
 def _draw_neutral_map(data: NeutralMapData):
     from .plots import require_matplotlib
 
+    if data.design is None:
+        return _no_design_figure("Neutral orientation and height change of D over rake and bank", data.reason)
     Figure = require_matplotlib()
     figure = Figure(figsize=(12, 5), layout="constrained")
     left, right = figure.subplots(1, 2)
@@ -245,8 +301,8 @@ NEUTRAL_MAP = FigureSpec(
     applies=_asked,
     name="fig6c_neutral_map",
     title="neutral orientation and height change of D over rake and bank",
-    caption="Where the castor rests (its neutral, lowest-D orientation; 0 deg is trailing) and how far its mount "
-            "point D rises and falls over a turn of the fork, over rake and bank at the start-up-aware design's cant. "
-            "Turning the rest position toward trailing costs height change: the star is the design, the dashed line "
-            "the height limit it keeps.",
+    caption=_caption("Where the castor rests (its neutral, lowest-D orientation; 0 deg is trailing) and how far its "
+                     "mount point D rises and falls over a turn of the fork, over rake and bank at the start-up-aware "
+                     "design's cant. Turning the rest position toward trailing costs height change: the star is the "
+                     "design, the dashed line the height limit it keeps."),
     compute=_neutral_map, draw=_draw_neutral_map)
