@@ -124,8 +124,8 @@ def eigen_guarded(what: str, matrix, vectors: bool = True):
 
     Returns
     -------
-    ndarray or (ndarray, ndarray)
-        Eigenvalues (and eigenvectors in the columns), as NumPy gives them.
+    ndarray or (ndarray, ndarray), unit of ``matrix``
+        Eigenvalues (and eigenvectors in the columns, dimensionless), as NumPy gives them.
     """
     matrix = np.asarray(matrix)
     if not np.all(np.isfinite(matrix)):
