@@ -1,0 +1,71 @@
+"""Use and start-up profiles within their bounds, and values that once passed a check and crashed later."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from castorlab.constants import MAX_PROFILE_WEIGHT, MAX_STARTUPS
+from castorlab.errors import ParameterError, ParameterTypeError
+from castorlab.vehicle.model import Vehicle
+from castorlab.vehicle.population import Distribution, Population, robust_design
+from castorlab.vehicle.startup import StartUp, StartupProfile, read_startup_profile, startup_design
+from castorlab.vehicle.steady import Maneuver
+
+CHAIR = Vehicle.preset("proof-of-concept-3-wheel")
+
+
+@pytest.mark.parametrize("weight", [1e308, 1e7, math.inf, math.nan, -1.0])
+def test_maneuver_and_start_up_weights_are_bounded(weight):
+    for make in (Maneuver, StartUp):
+        with pytest.raises(ParameterError, match=r"^weight = ") as caught:
+            make(weight=weight)
+        assert "\n" not in str(caught.value)
+
+
+def test_the_largest_weight_and_zero_are_allowed():
+    assert Maneuver(weight=MAX_PROFILE_WEIGHT).weight == MAX_PROFILE_WEIGHT
+    assert StartUp(weight=0.0).weight == 0.0
+
+
+def test_a_profile_holds_at_most_max_startups():
+    StartupProfile(startups=(StartUp(),) * MAX_STARTUPS)
+    with pytest.raises(ParameterError, match=f"{MAX_STARTUPS + 1} start-ups given; at most {MAX_STARTUPS}"):
+        StartupProfile(startups=(StartUp(),) * (MAX_STARTUPS + 1))
+
+
+def test_a_profile_file_with_sixty_startups_is_refused_naming_it(tmp_path):
+    path = tmp_path / "many.toml"
+    path.write_text("[[startup]]\nname = \"again\"\n" * 60)
+    with pytest.raises(ParameterError, match=r"many.toml: 60 \[\[startup\]\] tables; at most 10"):
+        read_startup_profile(path)
+
+
+@pytest.mark.slow
+@pytest.mark.filterwarnings("ignore:overflow encountered:RuntimeWarning")   # on the way to the refusal
+def test_a_non_finite_start_up_objective_is_refused_not_printed():
+    # a scale of 1e-300 rad makes each start-up's squared cost overflow: no design can be ranked
+    profile = StartupProfile(startups=(StartUp(scale=1e-300),))
+    with pytest.raises(ParameterError, match=r"the objective of .* is inf, so no design can be ranked"):
+        startup_design(CHAIR, profile)
+
+
+@pytest.mark.parametrize("call", [
+    lambda: robust_design(CHAIR, Population(samples=10), profile=None),
+    lambda: startup_design(CHAIR, variables=None),
+    lambda: startup_design(CHAIR, bounds=5),
+])
+def test_wrong_arguments_are_clear_type_errors(call):
+    with pytest.raises(ParameterTypeError) as caught:
+        call()
+    assert "\n" not in str(caught.value)
+
+
+def test_a_negative_zero_standard_deviation_samples_like_zero():
+    distribution = Distribution("normal", std=-0.0)
+    assert math.copysign(1.0, distribution.std) == 1.0
+    sample = Population({"mass": distribution}, samples=20).sample(CHAIR)
+    assert np.all(sample.mass == CHAIR.mass)
+
