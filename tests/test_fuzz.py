@@ -1024,3 +1024,196 @@ def test_fuzz_design_functions_refuse_wrong_types_in_words(function, value):
         event(f"{function}: {type(error).__name__}")
         return
     raise AssertionError(f"{function} accepted {value!r}")
+
+
+# ---------------------------------------------------------------------- bounds of physical parameters and the solver guard
+#: values a hostile tester tries on a physical parameter: zeros, subnormals, huge, non-finite, negative,
+#: and the floats in between
+HOSTILE_FLOATS = st.one_of(st.sampled_from([0.0, -0.0, 5e-324, 1e-310, 1e-12, 1e-9, 1e6, 1e12, 1e20, 1e300, 1.8e308,
+                                            math.nan, math.inf, -math.inf, -1.0, -5e-324]),
+                           st.floats(allow_nan=True, allow_infinity=True),
+                           st.floats(1e-12, 1e13).map(lambda v: float(f"{v:.2g}")))
+#: parameter of the simulation -> how it enters (a Vehicle field, a CastorMass field or a keyword of simulate)
+SIMULATION_PARAMETERS = {"mass": "vehicle", "yaw_inertia": "vehicle", "fork_mass": "castor", "wheel_mass": "castor",
+                         "fork_inertia": "castor", "wheel_inertia": "castor", "swivel_inertia": "simulate",
+                         "swivel_damping": "simulate", "swivel_friction": "simulate", "initial_speed": "simulate",
+                         "initial_yaw_rate": "simulate", "duration": "simulate"}
+HEAVY_CASTOR = dict(fork_mass=0.25, fork_com_behind=0.025, fork_com_below=0.1, wheel_mass=0.45, fork_inertia=1e-4,
+                    wheel_inertia=1e-3)
+
+
+@pytest.fixture
+def small_budget(monkeypatch):
+    """A small evaluation budget, so that a run the guard must stop stops within seconds."""
+    import castorlab.constants as constants
+
+    monkeypatch.setattr(constants, "MAX_RATE_EVALUATIONS", 20_000)
+
+
+def _hostile_chair(name: str, value: float):
+    """The chair and the keywords of simulate with ``name`` set to ``value``."""
+    vehicle = Vehicle.preset("proof-of-concept-3-wheel")
+    where = SIMULATION_PARAMETERS[name]
+    keywords = {"duration": 0.5}
+    if where == "vehicle":
+        vehicle = vehicle.replace(**{name: value})
+    elif where == "castor":
+        vehicle = vehicle.with_castor(0, **{**HEAVY_CASTOR, name: value})
+    else:
+        keywords[name] = value
+    return vehicle, keywords
+
+
+@settings(FUZZ, max_examples=60 * SCALE)
+@given(name=st.sampled_from(sorted(SIMULATION_PARAMETERS)), value=HOSTILE_FLOATS)
+def test_fuzz_physical_parameters_of_a_simulation_are_bounded_and_guarded(small_budget, name, value):
+    from castorlab.bounds import PARAMETER_BOUNDS
+    from castorlab.vehicle.simulate import simulate
+
+    try:
+        vehicle, keywords = _hostile_chair(name, value)
+        run = simulate(vehicle, **keywords)
+    except CastorlabError as error:
+        assert "\n" not in str(error) and str(error), error
+        event(f"{name}: refused")
+        return
+    event(f"{name}: simulated")
+    assert math.isfinite(value)
+    quantity = {"mass": "vehicle_mass", "fork_mass": "castor_mass", "wheel_mass": "castor_mass",
+                "fork_inertia": "castor_inertia", "wheel_inertia": "castor_inertia"}.get(name, name)
+    if quantity in PARAMETER_BOUNDS:
+        bound = PARAMETER_BOUNDS[quantity]
+        assert value == 0 or bound.lower <= value <= bound.upper, (name, value)
+    assert not np.any(run.undefined)
+    for field in ("x", "y", "heading", "speed", "yaw_rate", "swivel", "push_force", "free_moment"):
+        assert np.all(np.isfinite(getattr(run, field))), field
+
+
+@settings(FUZZ, max_examples=60 * SCALE)
+@given(name=st.sampled_from(["swivel_inertia", "swivel_damping", "mass", "yaw_inertia", "normal_force"]),
+       value=HOSTILE_FLOATS, towed=st.booleans())
+def test_fuzz_physical_parameters_of_the_shimmy_models_are_bounded(name, value, towed):
+    from castorlab.castor.shimmy import towed_castor_stability
+    from castorlab.castor.tire import Tire
+    from castorlab.vehicle.shimmy import chair_shimmy
+
+    given_values = {"swivel_inertia": 2e-3, "swivel_damping": 0.0}
+    assume(towed or name != "normal_force")            # the chair's normal forces come from its balance
+    assume(not towed or name not in ("mass", "yaw_inertia"))
+    try:
+        if towed:
+            given_values["normal_force"] = 60.0
+            given_values[name] = value
+            result = towed_castor_stability(Castor.preset("reference-treadmill-vertical"), 1.0,
+                                            tire=Tire(relaxation_length=0.08, pneumatic_trail=0.005), **given_values)
+            values = result.eigenvalues
+        else:
+            vehicle = Vehicle.preset("proof-of-concept-3-wheel")
+            if name in ("mass", "yaw_inertia"):
+                vehicle = vehicle.replace(**{name: value})
+            elif name in given_values:
+                given_values[name] = value
+            values = chair_shimmy(vehicle, [0.5, 1.5], tire=Tire.preset("solid-castor"), **given_values).eigenvalues
+    except CastorlabError as error:
+        assert "\n" not in str(error) and str(error), error
+        event(f"{'towed' if towed else 'chair'} {name}: refused")
+        return
+    event(f"{'towed' if towed else 'chair'} {name}: solved")
+    assert math.isfinite(value) and np.all(np.isfinite(values))
+
+
+# ---------------------------------------------------------------------- values past a stated limit (profiles, sizes, views)
+@settings(FUZZ, max_examples=100 * SCALE)
+@given(weight=HOSTILE_FLOATS, scale=st.one_of(st.just(1.0), HOSTILE_FLOATS), count=st.integers(1, 60),
+       startup=st.booleans())
+def test_fuzz_profile_weights_and_sizes_stay_within_their_limits(weight, scale, count, startup):
+    from castorlab.constants import MAX_PROFILE_WEIGHT, MAX_STARTUPS
+    from castorlab.vehicle.startup import StartUp, StartupProfile
+    from castorlab.vehicle.steady import Maneuver
+
+    try:
+        if startup:
+            profile = StartupProfile(startups=(StartUp(weight=weight, scale=scale),) * count)
+            weights = [s.weight for s in profile.startups]
+        else:
+            weights = [Maneuver(weight=weight).weight]
+    except CastorlabError as error:
+        assert "\n" not in str(error) and str(error), error
+        event("refused")
+        return
+    event("accepted")
+    assert all(0 <= w <= MAX_PROFILE_WEIGHT for w in weights)
+    assert not startup or count <= MAX_STARTUPS
+    # the weighted sum of the objective cannot overflow: at most MAX_STARTUPS weights of at most MAX_PROFILE_WEIGHT
+    assert math.isfinite(sum(weights) * 1e100)
+
+
+@settings(FUZZ, max_examples=60 * SCALE)
+@given(speeds=st.integers(1, 10**5), loads=st.integers(1, 10**4), chart=st.booleans())
+def test_fuzz_stability_requests_past_the_size_limit_are_refused_at_once(speeds, loads, chart):
+    from castorlab.castor.shimmy import shimmy_chart, towed_castor_stability
+    from castorlab.castor.tire import Tire
+    from castorlab.constants import MAX_STABILITY_STATES
+
+    assume(speeds * loads > MAX_STABILITY_STATES or speeds * loads <= 2000)   # big ones refused, small ones solved
+    castor, tire = Castor.preset("reference-treadmill-vertical"), Tire(relaxation_length=0.08, pneumatic_trail=0.005)
+    try:
+        if chart:
+            result = shimmy_chart(castor, np.linspace(0.01, 0.1, loads), np.linspace(0.1, 5.0, speeds),
+                                  normal_force=60.0, tire=tire, swivel_inertia=2e-3)
+        else:
+            result = towed_castor_stability(castor, np.linspace(0.1, 5.0, speeds)[:, None],
+                                            normal_force=np.linspace(10.0, 100.0, loads)[None, :], tire=tire,
+                                            swivel_inertia=2e-3)
+    except CastorlabError as error:
+        assert speeds * loads > MAX_STABILITY_STATES and "states requested" in str(error)
+        event("refused")
+        return
+    event("solved")
+    assert speeds * loads <= MAX_STABILITY_STATES and result.max_real.size == speeds * loads
+
+
+@settings(FUZZ, max_examples=60 * SCALE)
+@given(max_speed=st.one_of(st.floats(allow_nan=True, allow_infinity=True), st.floats(0.0, 0.2), st.floats(0.1, 25.0)))
+def test_fuzz_the_shimmy_view_speed_axis_never_runs_backwards(monkeypatch, max_speed):
+    import castorlab.app.castor_views as views
+
+    seen = {}
+
+    def chart(castor, trails, speeds, **keywords):
+        seen["speeds"] = np.asarray(speeds)
+        raise CastorlabError("stop: the axis is what is tested")
+
+    monkeypatch.setattr("castorlab.castor.shimmy.shimmy_chart", chart)
+    try:
+        views.shimmy_view({"max_speed": repr(max_speed)})
+    except CastorlabError as error:
+        assert "\n" not in str(error)
+    if "speeds" in seen:
+        event("charted")
+        assert np.all(np.diff(seen["speeds"]) > 0) and seen["speeds"][-1] == max_speed
+    else:
+        event("refused")
+
+
+# ---------------------------------------------------------------------- an optional section does not kill the report
+@settings(FUZZ, max_examples=40 * SCALE)
+@given(message=st.text(min_size=1, max_size=200), kind=st.sampled_from(["ParameterError", "UndefinedStateError"]))
+def test_fuzz_a_start_up_design_that_fails_leaves_a_section_that_says_why(monkeypatch, message, kind):
+    import castorlab.errors as errors
+    import castorlab.report.startup_figure as startup
+
+    assume(message.strip())
+    error = getattr(errors, kind)
+
+    def failing(context):
+        raise error(message)
+
+    monkeypatch.setattr(startup, "startup_cases", failing)
+    context = type("Context", (), {"vehicle": None, "handle": "side-bar", "startup": True})()
+    for spec in (startup.STARTUP_COMPARISON, startup.NEUTRAL_MAP):
+        data = spec.compute(context)
+        assert data.design is None and data.reason == " ".join(message.split())
+        caption = spec.caption_for(data)
+        assert caption.startswith("This vehicle has no start-up-aware design") and "\n" not in caption
+        assert list(data.table) == ["reason"]
