@@ -94,7 +94,7 @@ def check_bounded(name: str, value, quantity: str, *, zero: bool | None = None):
     array = np.asarray(checked)
     symbol = _SI_SYMBOL.get(bound.kind, "")
     unit = "" if symbol in ("", "1") else f" {symbol}"
-    allowed = f"{'0 or ' if zero else ''}from {bound.lower:g} to {bound.upper:g}{unit}"
+    allowed = f"{'0 or ' if zero and bound.lower > 0 else ''}from {bound.lower:g} to {bound.upper:g}{unit}"
     high = array > bound.upper
     low = (array < bound.lower) & ((array != 0) | (not zero))
     for bad, text in ((high, f"beyond the limit of {bound.upper:g}{unit}"),
@@ -103,6 +103,6 @@ def check_bounded(name: str, value, quantity: str, *, zero: bool | None = None):
             offending = float(array[bad].ravel()[0]) if array.ndim else float(array)
             count = "" if array.ndim == 0 else f" (at {int(bad.sum())} of {array.size} entries)"
             why = "" if bad is high else f"; {bound.why}"
-            raise ParameterError(f"{name} = {offending:g}{unit}{count} is {text}: {name} must be {allowed} "
+            raise ParameterError(f"{name} = {offending:g}{unit}{count} is {text}; {name} must be {allowed} "
                                  f"(castorlab.constants, docs/limits.md){why}")
     return checked

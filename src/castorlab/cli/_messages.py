@@ -30,7 +30,7 @@ ALIASES = {
 #: about the counterbore depth, not the plate, and is left as the core says it)
 _VALUE = re.compile(r"^(?P<name>[A-Za-z_][\w. ]*?|--[\w-]+) = (?P<value>(?:(?! = ).)+?)"
                     r"(?P<entries> \(at \d+ of \d+ entries\))? "
-                    r"(?P<verb>is not allowed|is beyond the limit of)(?P<rest>.*)$", re.S)
+                    r"(?P<verb>is not allowed|is beyond the limit of|is below the lower bound of)(?P<rest>.*)$", re.S)
 #: ``tire.relaxation_length must be > 0 m ...``
 _MUST = re.compile(r"^(?:[a-z]+\.)?(?P<name>[a-z_]+) (?P<rest>must .*)$", re.S)
 
@@ -110,7 +110,7 @@ def rephrase(message: str, typed: dict) -> str:
         entries = match["entries"] or ""
         if entries and not re.search(r"\(at 1 of 1 entries\)", entries):
             return f"{head}: {match['value']}{entries} {match['verb']}{rest}"
-        if match["verb"] == "is beyond the limit of" and match["value"] != typed[option]:
+        if match["verb"] != "is not allowed" and match["value"] != typed[option]:
             head += f" ({match['value']})"
         return f"{head} {match['verb']}{rest}"
     match = _MUST.match(message)
