@@ -284,7 +284,12 @@ def check_simulation(duration, sample_rate, method: str = "LSODA") -> tuple[floa
     (float, float), (s, Hz)
         Duration (s) and sample rate (Hz).
     """
-    from .constants import MAX_DURATION, MAX_SAMPLE_RATE, MIN_DURATION, SIMULATION_METHODS
+    from .constants import (
+        MAX_DURATION,
+        MAX_SAMPLE_RATE,
+        MIN_DURATION,
+        SIMULATION_METHODS,
+    )
 
     for name, value in (("duration", duration), ("sample_rate", sample_rate)):
         if np.ndim(value) != 0:

@@ -33,6 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._results import ResultMixin
+from ..bounds import check_bounded
 from ..constants import MAX_SPEED
 from ..errors import ParameterError, ParameterTypeError
 from ..validation import check_array, check_at_most
@@ -325,7 +326,7 @@ def fit_towed_castor(runs, *, castor: Castor, normal_force, swivel_inertia, tire
         if castor.mass.massless:
             raise ParameterError("swivel_inertia: give it (kg m^2), or give the castor mass properties")
         swivel_inertia = from_mass(castor)
-    inertia = float(check_array("swivel_inertia", swivel_inertia, "positive", kind="inertia"))
+    inertia = float(check_bounded("swivel_inertia", swivel_inertia, "swivel_inertia"))
     fr = float(check_array("rolling_resistance", rolling_resistance, "fraction"))
     problem = _Problem(castor, tire, fn, inertia, fr, kick_run_checks(runs))
     x = _start(problem)

@@ -289,8 +289,8 @@ def shimmy_answer(answer: DesignAnswer, *, tire=DEFAULT_TIRE, relaxation_length=
     ShimmyAnswer
         The margin, the verdict and the modes, in numbers and words.
     """
+    from ..bounds import check_bounded
     from ..castor.shimmy_margin import towed_shimmy_margin
-    from ..validation import check_array
     from ..vehicle.shimmy import chair_shimmy
     from ..vehicle.simulate import Caregiver
 
@@ -298,7 +298,7 @@ def shimmy_answer(answer: DesignAnswer, *, tire=DEFAULT_TIRE, relaxation_length=
         raise ParameterTypeError(f"answer: expected a DesignAnswer, got {type(answer).__name__}")
     if model not in MODELS:
         raise ParameterError(f"model = {model!r}: use one of {', '.join(MODELS)}")
-    damping = float(check_array("swivel_damping", swivel_damping, "nonnegative", kind="damping"))
+    damping = float(check_bounded("swivel_damping", swivel_damping, "swivel_damping"))
     if not np.isfinite(damping):
         raise ParameterError(f"swivel_damping = {swivel_damping!r}: give a finite damping >= 0 N m s/rad")
     tire, basis = tire_of(tire, relaxation_length)

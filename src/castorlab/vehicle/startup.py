@@ -37,8 +37,8 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from .._results import ResultMixin
-from ..castor.design import Castor
 from ..bounds import check_bounded
+from ..castor.design import Castor
 from ..constants import MAX_STARTUPS
 from ..errors import ParameterError, ParameterTypeError, UndefinedStateError
 from ..validation import check_array, check_instance, reject_unknown
