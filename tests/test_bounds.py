@@ -17,7 +17,11 @@ from castorlab import bounds, constants
 from castorlab.bounds import PARAMETER_BOUNDS, check_bounded
 from castorlab.castor.design import Castor
 from castorlab.castor.mass import CastorMass
-from castorlab.castor.shimmy import shimmy_chart, simulate_towed_castor, towed_castor_stability
+from castorlab.castor.shimmy import (
+    shimmy_chart,
+    simulate_towed_castor,
+    towed_castor_stability,
+)
 from castorlab.castor.tire import Tire
 from castorlab.errors import CastorlabError, ParameterError
 from castorlab.solver_guard import check_finite_states, eigen_guarded, guard_rates
@@ -30,8 +34,8 @@ TIRE = Tire.preset("solid-castor")
 TOWED = Castor.preset("reference-treadmill-vertical")
 SOFT = Tire(relaxation_length=0.08, pneumatic_trail=0.005)
 HOSTILE = [0.0, 5e-324, 1e20, 1e300, math.nan, math.inf, -1.0]
-MASS = dict(fork_mass=0.25, fork_com_behind=0.025, fork_com_below=0.1, wheel_mass=0.45, fork_inertia=1e-4,
-            wheel_inertia=1e-3)
+MASS = {"fork_mass": 0.25, "fork_com_behind": 0.025, "fork_com_below": 0.1, "wheel_mass": 0.45, "fork_inertia": 1e-4,
+        "wheel_inertia": 1e-3}
 
 
 def one_line_error(call) -> str:

@@ -9,7 +9,11 @@ import pytest
 
 from castorlab.errors import CastorlabError
 from castorlab.report.data import ReportContext
-from castorlab.report.startup_figure import NEUTRAL_MAP, STARTUP_COMPARISON, startup_cases
+from castorlab.report.startup_figure import (
+    NEUTRAL_MAP,
+    STARTUP_COMPARISON,
+    startup_cases,
+)
 from castorlab.vehicle.model import Vehicle
 
 pytest.importorskip("matplotlib")

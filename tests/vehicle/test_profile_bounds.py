@@ -11,7 +11,12 @@ from castorlab.constants import MAX_PROFILE_WEIGHT, MAX_STARTUPS
 from castorlab.errors import ParameterError, ParameterTypeError
 from castorlab.vehicle.model import Vehicle
 from castorlab.vehicle.population import Distribution, Population, robust_design
-from castorlab.vehicle.startup import StartUp, StartupProfile, read_startup_profile, startup_design
+from castorlab.vehicle.startup import (
+    StartUp,
+    StartupProfile,
+    read_startup_profile,
+    startup_design,
+)
 from castorlab.vehicle.steady import Maneuver
 
 CHAIR = Vehicle.preset("proof-of-concept-3-wheel")
