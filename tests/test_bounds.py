@@ -206,3 +206,11 @@ def test_the_shimmy_view_refuses_a_highest_speed_below_its_first(monkeypatch):
 
     with pytest.raises(ParameterError, match=r"max_speed = 0.05 m/s: use a speed above 0.1 m/s"):
         shimmy_view({"max_speed": "0.05"})
+
+
+@pytest.mark.filterwarnings("ignore::RuntimeWarning")   # the batch stepper overflows on its way to the failure
+@pytest.mark.parametrize("name, value", [("swivel_inertia", 1e20), ("swivel_damping", 1e308)])
+def test_a_batch_run_that_turns_non_finite_is_flagged_undefined(unbounded, name, value):
+    run = simulate(CHAIR, duration=1.0, on_undefined="nan", **{name: np.array([value, 0.0])})
+    assert run.undefined.tolist() == [True, False]
+    assert np.isnan(run.speed[0]).any() and np.all(np.isfinite(run.speed[1]))
