@@ -138,8 +138,9 @@ MIN_VEHICLE_MASS = 0.1
 MIN_YAW_INERTIA = 1e-6
 #: kg m^2: largest moment of inertia (yaw, swivel, fork, wheel): MAX_VEHICLE_MASS * MAX_VEHICLE_SIZE**2
 MAX_INERTIA = 1e12
-#: kg: lightest fork or wheel that has a mass at all (0 is massless): a tenth of a gram
-MIN_CASTOR_MASS = 1e-4
+#: kg: lightest fork or wheel that has a mass at all (0 is massless): a milligram (the quasi-static
+#: weight loads tend to the massless ones linearly down to it)
+MIN_CASTOR_MASS = 1e-6
 #: kg m^2: smallest nonzero inertia of a fork, a wheel or a castor about its swivel axis (1 g at 1 mm);
 #: below it the swivel mode's time constant is far below a microsecond and the eigenproblem and the
 #: integration lose every digit (5e-324 makes the Jacobian infinite)

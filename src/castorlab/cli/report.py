@@ -101,7 +101,7 @@ def run(args) -> int:
             written = write_report(data, temporary, say=say, png=args.png)
         path = Path(args.out) / written.name
         say(f"wrote {path} ({len(data.rows)} summary rows)")
-    reasons = {getattr(figure, "reason", "") for _spec, figure in data.figures} - {""}
+    reasons = {getattr(figure, "reason", "") for _spec, figure in getattr(data, "figures", ())} - {""}
     for reason in sorted(reasons):   # the report is written; its start-up section says why it has no design
         print(f"castorlab report: note: no start-up-aware design for this vehicle (the report says why): {reason}",
               file=sys.stderr)
