@@ -33,9 +33,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._results import ResultMixin
-from ..constants import GRAVITY, MAX_SPEED, MEASURED_LIMITS
+from ..constants import GRAVITY, MAX_SPEED, MAX_STABILITY_STATES, MEASURED_LIMITS
 from ..errors import ParameterError, ParameterTypeError, UndefinedStateError
-from ..validation import broadcast_shapes, check_array, check_at_most
+from ..bounds import check_bounded
+from ..solver_guard import solve_ivp_guarded
+from ..validation import broadcast_shapes, check_array, check_at_most, check_size
 from ..numbers import ARRAYS
 from .balance import castor_balance
 from .body import rotor_of
@@ -190,11 +192,12 @@ def _check_inputs(castor, tire, speed, normal_force, rolling_resistance, swivel_
                              "falls below the linearization's accuracy)")
     values = (speed, check_at_most("normal_force", normal_force, MEASURED_LIMITS["force"], "force", "positive"),
               check_array("rolling_resistance", rolling_resistance, "fraction"),
-              check_array("swivel_inertia", swivel_inertia, "positive", kind="inertia"),
-              check_array("swivel_damping", swivel_damping, "nonnegative", kind="damping"))
-    broadcast_shapes("towed castor", castor=castor.shape, speed=values[0], normal_force=values[1],
-                     rolling_resistance=values[2], swivel_inertia=values[3], swivel_damping=values[4],
-                     **tire.as_dict())
+              check_bounded("swivel_inertia", swivel_inertia, "swivel_inertia"),
+              check_bounded("swivel_damping", swivel_damping, "swivel_damping"))
+    shape = broadcast_shapes("towed castor", castor=castor.shape, speed=values[0], normal_force=values[1],
+                             rolling_resistance=values[2], swivel_inertia=values[3], swivel_damping=values[4],
+                             **tire.as_dict())
+    check_size("towed castor stability", shape, MAX_STABILITY_STATES)
     return values
 
 
@@ -349,8 +352,6 @@ def simulate_towed_castor(castor: Castor, speed: float, *, normal_force: float, 
     -------
     TowedCastorRun
     """
-    from scipy.integrate import solve_ivp
-
     if castor.shape != ():
         raise ParameterError(f"simulate_towed_castor: castor must be a single design, got shape {castor.shape}")
     values = _check_inputs(castor, tire, speed, normal_force, rolling_resistance, swivel_inertia, swivel_damping)
@@ -359,7 +360,7 @@ def simulate_towed_castor(castor: Castor, speed: float, *, normal_force: float, 
             raise ParameterError(f"simulate_towed_castor: {name} must be a single value (one run at a time), "
                                  f"got shape {np.shape(value)}")
     speed, fn, fr, inertia, damping = (float(v) for v in values)
-    friction = float(check_array("swivel_friction", swivel_friction, "nonnegative"))
+    friction = float(check_bounded("swivel_friction", swivel_friction, "swivel_friction"))
     kick = float(check_array("kick", kick, "angle"))
     duration = float(check_array("duration", duration, "positive"))
     sample_rate = float(check_array("sample_rate", sample_rate, "positive"))
@@ -386,9 +387,8 @@ def simulate_towed_castor(castor: Castor, speed: float, *, normal_force: float, 
         return np.array(model.rates(y[0], y[1], y[2]), dtype=float)
 
     samples = np.linspace(0.0, duration, int(round(duration * sample_rate)) + 1)
-    solution = solve_ivp(rhs, (0.0, duration), start, method="LSODA", t_eval=samples, rtol=1e-8, atol=1e-10)
-    if not solution.success:
-        raise ParameterError(f"the integration failed: {solution.message}")
+    solution = solve_ivp_guarded(rhs, (0.0, duration), start, what="simulate_towed_castor", method="LSODA",
+                                 t_eval=samples, rtol=1e-8, atol=1e-10)
     swivel, rate, alpha = solution.y
     force = model.force(castor_frames(ARRAYS, castor, swivel), alpha)
     return TowedCastorRun(time=solution.t, swivel=swivel, swivel_rate=rate, slip_angle=alpha,

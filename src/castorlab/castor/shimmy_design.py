@@ -17,8 +17,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._results import ResultMixin
+from ..bounds import check_bounded
+from ..constants import MAX_STABILITY_STATES
 from ..errors import ParameterError, ParameterTypeError
-from ..validation import broadcast_shapes, check_array
+from ..validation import broadcast_shapes, check_array, check_size
 from .design import Castor
 from .shimmy import towed_castor_stability
 from .tire import Tire
@@ -98,8 +100,8 @@ def vertical_axis_limits(trail, *, normal_force, tire: Tire, swivel_inertia, swi
         raise ParameterError(f"trail + pneumatic_trail must be > 0 m, got trail = {trail!r} and pneumatic_trail = "
                              f"{tire.pneumatic_trail!r}: the tire force would push the castor round")
     fn = check_array("normal_force", normal_force, "positive")
-    inertia = check_array("swivel_inertia", swivel_inertia, "positive")
-    c = check_array("swivel_damping", swivel_damping, "nonnegative")
+    inertia = check_bounded("swivel_inertia", swivel_inertia, "swivel_inertia")
+    c = check_bounded("swivel_damping", swivel_damping, "swivel_damping")
     sigma = tire.relaxation_length
     k = (e + tire.pneumatic_trail) * tire.cornering_coefficient * fn
     required = np.where(e < sigma, np.sqrt(inertia * k) * (1.0 - np.sqrt(e / sigma)), 0.0)
@@ -163,6 +165,7 @@ def shimmy_chart(castor: Castor, trails, speeds, *, normal_force, tire: Tire, sw
     speeds = np.atleast_1d(check_array("speeds", speeds, "positive"))
     if trails.ndim != 1 or speeds.ndim != 1 or not trails.size or not speeds.size:
         raise ParameterError("trails and speeds must be non-empty 1-D lists")
+    check_size("shimmy_chart (trails x speeds)", (trails.size, speeds.size), MAX_STABILITY_STATES)
     result = towed_castor_stability(castor.replace(trail=trails[:, None]), speeds[None, :], normal_force=normal_force,
                                     tire=tire, swivel_inertia=swivel_inertia, swivel_damping=swivel_damping,
                                     rolling_resistance=rolling_resistance, on_undefined="nan")

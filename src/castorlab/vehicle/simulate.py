@@ -44,6 +44,8 @@ from ..castor.design import DESIGN_NAMES, Castor
 from ..constants import MAX_SPEED
 from ..errors import ParameterError
 from ..numbers import ARRAYS
+from ..bounds import check_bounded
+from ..solver_guard import guard_rates, solve_ivp_guarded
 from ..validation import check_array, check_at_most, check_caregiver, check_instance, check_simulation, check_size
 from ._batch import integrate_batch
 from .caregiver import _CAREGIVER_NUMBERS, Caregiver
@@ -100,8 +102,8 @@ def _checked_swivel(swivel, n: int) -> tuple:
     for (name, kind), value in zip((("swivel_inertia", "inertia"), ("swivel_damping", "damping"),
                                     ("swivel_friction", "moment")), swivel):
         values = per_castor(name, value, n)
-        checked = [None if v is None else check_array(name if len(values) == 1 else f"{name}[{i}]", v,
-                                                      "nonnegative", kind) for i, v in enumerate(values)]
+        checked = [None if v is None else check_bounded(name if len(values) == 1 else f"{name}[{i}]", v, name,
+                                                        zero=True) for i, v in enumerate(values)]
         out.append(checked)
     return tuple(out)
 
@@ -318,8 +320,6 @@ def _simulate(vehicle, maneuver=STRAIGHT, *, handle="side-bar", caregiver=Caregi
               sample_rate=20.0, initial_speed=0.0, initial_yaw_rate=0.0, initial_swivel=None, method=None,
               swivel=(None, 0.0, 0.0), on_undefined="raise", compiled: bool = True) -> Trajectory:
     """:func:`simulate`; ``compiled=False`` integrates one run on the rates evaluated on arrays (for tests)."""
-    from scipy.integrate import solve_ivp
-
     check_instance("vehicle", vehicle, Vehicle), check_instance("caregiver", caregiver, Caregiver)
     check_instance("maneuver", maneuver, Maneuver)
     check_on_undefined(on_undefined)
@@ -355,9 +355,8 @@ def _simulate(vehicle, maneuver=STRAIGHT, *, handle="side-bar", caregiver=Caregi
             start[5:] = swivel_start
         start = np.concatenate([start, np.zeros(len(ACCUMULATORS))])            # energy accumulators
         fun = model.rhs if compiled else (lambda t, y: model.rhs(t, y[:, None])[:, 0])
-        solution = solve_ivp(fun, (0.0, duration), start, method=method, t_eval=samples, rtol=RTOL, atol=atol)
-        if not solution.success:
-            raise ParameterError(f"the integration failed: {solution.message}")
+        solution = solve_ivp_guarded(fun, (0.0, duration), start, what="simulate", method=method, t_eval=samples,
+                                     rtol=RTOL, atol=atol)
         states, failed = solution.y[:, None, :], None
     else:
         if method not in (None, "RK45"):
@@ -379,7 +378,12 @@ def _simulate(vehicle, maneuver=STRAIGHT, *, handle="side-bar", caregiver=Caregi
             part = model.take(index)
             return lambda t, y: part.rhs(t, y)
 
-        states, _steps, failed = integrate_batch(make_fun, duration, start, samples, RTOL, atol)
-    return _trajectory(model, samples, states, failed, on_undefined)
+        guarded = guard_rates(lambda _t, call: call(), "simulate (batch)")   # counts the batch's rates
 
+        def make_guarded(index):
+            fun = make_fun(index)
+            return lambda t, y: guarded(t, lambda: fun(t, y))
+
+        states, _steps, failed = integrate_batch(make_guarded, duration, start, samples, RTOL, atol)
+    return _trajectory(model, samples, states, failed, on_undefined)
 

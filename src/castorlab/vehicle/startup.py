@@ -31,6 +31,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from .._results import ResultMixin
+from ..bounds import check_bounded
 from ..castor.design import Castor
 from ..errors import ParameterError, ParameterTypeError
 from ..validation import check_array, check_instance
@@ -134,9 +135,10 @@ class StartUp:
         if self.metric not in METRICS:
             raise ParameterError(f"metric = {self.metric!r} is not allowed; use one of {', '.join(METRICS)}")
         for name, check in (("speed", "positive"), ("distance", "positive"), ("scale", "positive"),
-                            ("weight", "nonnegative"), ("heading_gain", "nonnegative"),
+                            ("weight", "profile_weight"), ("heading_gain", "nonnegative"),
                             ("heading_damping", "nonnegative"), ("grade", "angle"), ("cross_slope", "angle")):
-            value = check_array(name, getattr(self, name), check)
+            value = check_bounded(name, getattr(self, name), check) if check == "profile_weight" else \
+                check_array(name, getattr(self, name), check)
             if np.ndim(value):
                 raise ParameterError(f"{name}: a start-up takes a single value, got shape {np.shape(value)}")
             object.__setattr__(self, name, float(value))
@@ -480,5 +482,4 @@ def mirror_vehicle(vehicle: Vehicle) -> Vehicle:
     handles = tuple(Handle(h.name, h.x, -h.y, h.z) for h in vehicle.handles)
     x, y, z = vehicle.center_of_mass
     return replace(vehicle, castors=mounts, handles=handles, center_of_mass=(x, -y, z))
-
 

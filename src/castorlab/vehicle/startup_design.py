@@ -266,6 +266,10 @@ def _design(problem: _Problem, best_point: np.ndarray, base: dict) -> StartupDes
                   binding=binding, cant_only=cant_only, maneuvers=tuple(m.label for m in profile.maneuvers),
                   startups=profile.startups, limits=profile.limits, designed=designed,
                   simulations=problem.simulations)
+    for which, objective in (("the design found", result["objective"]), ("the cant-only design", cant_only["objective"])):
+        if not math.isfinite(objective):   # a design ranked by a NaN or infinite objective is no design
+            raise ParameterError(f"startup_design: the objective of {which} is {objective!r}, so no design can be "
+                                 "ranked; the profile's weights and start-up scales overflow (see docs/limits.md)")
     return StartupDesign(**result, explanation=_explain(result, problem.castor))
 
 

@@ -15,6 +15,7 @@ from typing import Any
 
 import numpy as np
 
+from ..constants import MAX_STARTUPS
 from ..errors import ParameterError, ParameterTypeError
 from ..validation import check_array, check_instance, reject_unknown
 from .startup import DEFAULT_STARTUPS, METRICS, StartUp
@@ -99,6 +100,9 @@ class StartupProfile:
             raise ParameterTypeError("startups: give StartUp objects")
         if not startups:
             raise ParameterError("startups: a start-up-aware design needs at least one StartUp")
+        if len(startups) > MAX_STARTUPS:
+            raise ParameterError(f"startups: {len(startups)} start-ups given; at most {MAX_STARTUPS} (MAX_STARTUPS, "
+                                 "docs/limits.md): every candidate design simulates each of them")
         check_instance("limits", self.limits, StartupLimits)
         for m in maneuvers:
             if any(np.ndim(getattr(m, k)) for k in ("turn_radius", "speed", "grade", "cross_slope", "weight")):
@@ -149,7 +153,11 @@ def read_startup_profile(path) -> StartupProfile:
     reject_unknown(data, ("maneuver", "startup", "limits"), f"{path}")
     maneuvers = read_maneuver_tables(data["maneuver"], path) if "maneuver" in data else DEFAULT_PROFILE
     startups = []
-    for i, table in enumerate(expect_tables(data.get("startup", []), f"{path}: startup")):
+    tables = expect_tables(data.get("startup", []), f"{path}: startup")
+    if len(tables) > MAX_STARTUPS:
+        raise ParameterError(f"{path}: {len(tables)} [[startup]] tables; at most {MAX_STARTUPS} (MAX_STARTUPS, "
+                             "docs/limits.md): every candidate design simulates each of them")
+    for i, table in enumerate(tables):
         where = f"{path}: [[startup]] #{i + 1}"
         reject_unknown(table, ("name", "caregiver", "start", "metric", "scale", *_STARTUP_KINDS), where)
         values: dict[str, Any] = {}

@@ -17,6 +17,7 @@ from .._results import ResultMixin
 from ..constants import LIFT_OFF_TOL
 from ..errors import ParameterError
 from ..numbers import ARRAYS
+from ..solver_guard import check_finite_states
 from .dynamics import kinetic_energy
 from .lift_off import clip_rounding, lift_off
 
@@ -249,6 +250,12 @@ def _trajectory(model, samples, states, failed, on_undefined) -> Trajectory:
         kinetic[runs] = np.broadcast_to(energy, shape).reshape(runs.size, m)
         pitch[runs] = np.broadcast_to(result.pitch, shape).reshape(runs.size, m)
         roll[runs] = np.broadcast_to(result.roll, shape).reshape(runs.size, m)
+    # a run whose states or forces are not finite failed, however it reached them (never NaN samples
+    # with ``undefined`` False); a single run ends here with the time it happened
+    nonfinite = ~np.all(np.isfinite(normal), axis=(0, 2)) | ~np.all(np.isfinite(states[:moving]), axis=(0, 2))
+    if not model.batch:
+        check_finite_states("simulate", samples, np.concatenate([normal[:, 0], states[:moving, 0]]))
+    failed = nonfinite if failed is None else failed | nonfinite
     total = np.abs(normal).sum(axis=0)
     lifted = np.any(normal < -LIFT_OFF_TOL * total, axis=0)               # (size, m)
     undefined = np.any(lifted, axis=1) | (np.zeros(size, bool) if failed is None else failed)
@@ -275,7 +282,7 @@ def _trajectory(model, samples, states, failed, on_undefined) -> Trajectory:
     if on_undefined == "nan" and np.any(undefined):
         bad = np.cumsum(lifted, axis=1) > 0
         if failed is not None:
-            bad |= failed[:, None] & ~np.all(np.isfinite(states), axis=0)
+            bad |= failed[:, None] & ~(np.all(np.isfinite(states), axis=0) & np.all(np.isfinite(normal), axis=0))
         for group in (values, energy):
             for key in group:
                 group[key] = np.where(bad, np.nan, group[key])
