@@ -17,11 +17,8 @@ from castorlab import bounds, constants
 from castorlab.bounds import PARAMETER_BOUNDS, check_bounded
 from castorlab.castor.design import Castor
 from castorlab.castor.mass import CastorMass
-from castorlab.castor.shimmy import (
-    shimmy_chart,
-    simulate_towed_castor,
-    towed_castor_stability,
-)
+from castorlab.castor.shimmy import simulate_towed_castor, towed_castor_stability
+from castorlab.castor.shimmy_design import shimmy_chart
 from castorlab.castor.tire import Tire
 from castorlab.errors import CastorlabError, ParameterError
 from castorlab.solver_guard import check_finite_states, eigen_guarded, guard_rates

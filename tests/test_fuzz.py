@@ -1129,8 +1129,9 @@ def test_fuzz_physical_parameters_of_the_shimmy_models_are_bounded(name, value, 
        startup=st.booleans())
 def test_fuzz_profile_weights_and_sizes_stay_within_their_limits(weight, scale, count, startup):
     from castorlab.constants import MAX_PROFILE_WEIGHT, MAX_STARTUPS
-    from castorlab.vehicle.startup import StartUp, StartupProfile
-    from castorlab.vehicle.steady import Maneuver
+    from castorlab.vehicle.maneuver import Maneuver
+    from castorlab.vehicle.startup import StartUp
+    from castorlab.vehicle.startup_profile import StartupProfile
 
     try:
         if startup:
@@ -1152,7 +1153,8 @@ def test_fuzz_profile_weights_and_sizes_stay_within_their_limits(weight, scale, 
 @settings(FUZZ, max_examples=60 * SCALE)
 @given(speeds=st.integers(1, 10**5), loads=st.integers(1, 10**4), chart=st.booleans())
 def test_fuzz_stability_requests_past_the_size_limit_are_refused_at_once(speeds, loads, chart):
-    from castorlab.castor.shimmy import shimmy_chart, towed_castor_stability
+    from castorlab.castor.shimmy import towed_castor_stability
+    from castorlab.castor.shimmy_design import shimmy_chart
     from castorlab.castor.tire import Tire
     from castorlab.constants import MAX_STABILITY_STATES
 

@@ -10,14 +10,12 @@ import pytest
 from castorlab.constants import MAX_PROFILE_WEIGHT, MAX_STARTUPS
 from castorlab.errors import ParameterError, ParameterTypeError
 from castorlab.vehicle.model import Vehicle
-from castorlab.vehicle.population import Distribution, Population, robust_design
-from castorlab.vehicle.startup import (
-    StartUp,
-    StartupProfile,
-    read_startup_profile,
-    startup_design,
-)
-from castorlab.vehicle.steady import Maneuver
+from castorlab.vehicle.maneuver import Maneuver
+from castorlab.vehicle.population import Distribution, Population
+from castorlab.vehicle.robust_design import robust_design
+from castorlab.vehicle.startup import StartUp
+from castorlab.vehicle.startup_design import startup_design
+from castorlab.vehicle.startup_profile import StartupProfile, read_startup_profile
 
 CHAIR = Vehicle.preset("proof-of-concept-3-wheel")
 
