@@ -30,7 +30,6 @@ import os
 import random
 import shutil
 import signal
-import subprocess
 import sys
 import tempfile
 import time
@@ -213,8 +212,8 @@ def _warm() -> None:
         if info.name.split(".")[1] in ("castor", "vehicle", "numbers", "trace", "validation", "units"):
             try:
                 importlib.import_module(info.name)
-            except Exception:   # a module that needs an optional extra: imported by the tests if at all
-                pass
+            except ImportError as error:   # a module that needs an optional extra: the tests import it if at all
+                print(f"(not preloaded: {info.name}: {error})", file=sys.stderr)
     for name in [name for name in sys.modules if name == "castorlab" or name.startswith("castorlab.")]:
         del sys.modules[name]
     sys.path.remove(str(ROOT / "src"))
