@@ -46,7 +46,8 @@ _CASTOR = ["tests/castor/test_frames.py", "tests/castor/test_loads.py", "tests/c
            "--deselect", "tests/castor/test_loads.py::test_no_defined_state_exceeds_the_conditioning_limit"]
 _VEHICLE = ["tests/vehicle/test_castor_wrench.py", "tests/vehicle/test_steady.py", "tests/vehicle/test_balance.py",
             "tests/vehicle/test_balance_singular.py", "tests/vehicle/test_tipping_physics.py",
-            "tests/vehicle/test_simulate.py", "tests/vehicle/test_shimmy.py",
+            "tests/vehicle/test_simulate.py", "tests/vehicle/test_shimmy.py", "tests/vehicle/test_chassis_split.py",
+            "tests/vehicle/test_lift_work.py",
             "--deselect", "tests/vehicle/test_shimmy.py::test_eigenvalues_against_a_small_kick"]
 _SWIVEL = ["tests/vehicle/test_simulate_swivel.py", "tests/castor/test_shimmy.py"]
 SELECTIONS = {
