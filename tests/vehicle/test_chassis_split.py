@@ -7,6 +7,8 @@ the castors' geometry by rotation matrices (``tests/reference.py``) and their in
 come back: its mass, its center of mass and its yaw inertia about that center.
 """
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -30,6 +32,8 @@ def _heavy(preset, designs):
 CASES = {
     "3 wheels, canted and raked": _heavy("proof-of-concept-3-wheel", [dict(cant=0.12, rake=0.07)]),
     "4 wheels, cant either way": _heavy("conventional-4-wheel", [dict(cant=0.1, rake=-0.05), dict(cant=-0.08)]),
+    "4 wheels, center of mass off the centerline": replace(
+        _heavy("conventional-4-wheel", [dict(cant=0.1), dict(cant=0.1)]), center_of_mass=(0.15, 0.04, 0.5)),
 }
 
 
