@@ -47,13 +47,13 @@ _CASTOR = ["tests/castor/test_frames.py", "tests/castor/test_loads.py", "tests/c
 _VEHICLE = ["tests/vehicle/test_castor_wrench.py", "tests/vehicle/test_steady.py", "tests/vehicle/test_balance.py",
             "tests/vehicle/test_balance_singular.py", "tests/vehicle/test_tipping_physics.py",
             "tests/vehicle/test_simulate.py", "tests/vehicle/test_shimmy.py", "tests/vehicle/test_chassis_split.py",
-            "tests/vehicle/test_lift_work.py",
+            "tests/vehicle/test_lift_work.py", "tests/vehicle/test_heavy_castor_energy.py",
             "--deselect", "tests/vehicle/test_shimmy.py::test_eigenvalues_against_a_small_kick"]
 _SWIVEL = ["tests/vehicle/test_simulate_swivel.py", "tests/castor/test_shimmy.py"]
 SELECTIONS = {
     "castor/frames.py": _CASTOR, "castor/wrench.py": _CASTOR, "castor/loads.py": _CASTOR,
     "castor/body.py": _VEHICLE + _SWIVEL + ["tests/castor/test_mass.py"], "castor/balance.py": _VEHICLE + _SWIVEL,
-    "vehicle/chair.py": _VEHICLE, "vehicle/equations.py": _VEHICLE, "vehicle/dynamics.py": _VEHICLE + _SWIVEL,
+    "vehicle/chair.py": _VEHICLE, "vehicle/equations.py": _VEHICLE, "vehicle/dynamics.py": _VEHICLE + _SWIVEL[:1] + ["tests/vehicle/test_simulate_batch.py"],
 }
 
 _SWAP = {ast.Add: ast.Sub, ast.Sub: ast.Add, ast.Mult: ast.Div, ast.Div: ast.Mult, ast.Pow: ast.Mult,
