@@ -11,12 +11,11 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+from reference import point_geometry
 
 import castorlab
 from castorlab.vehicle.chair import Chair
 from castorlab.vehicle.model import Vehicle
-
-from reference import point_geometry
 
 MASS = castorlab.Castor.preset("reference-treadmill", with_mass=True).mass
 FIELDS = ("cant", "rake", "bank", "wheel_radius", "stem_length", "trail", "lateral_trail")
@@ -30,10 +29,10 @@ def _heavy(preset, designs):
 
 
 CASES = {
-    "3 wheels, canted and raked": _heavy("proof-of-concept-3-wheel", [dict(cant=0.12, rake=0.07)]),
-    "4 wheels, cant either way": _heavy("conventional-4-wheel", [dict(cant=0.1, rake=-0.05), dict(cant=-0.08)]),
+    "3 wheels, canted and raked": _heavy("proof-of-concept-3-wheel", [{"cant": 0.12, "rake": 0.07}]),
+    "4 wheels, cant either way": _heavy("conventional-4-wheel", [{"cant": 0.1, "rake": -0.05}, {"cant": -0.08}]),
     "4 wheels, center of mass off the centerline": replace(
-        _heavy("conventional-4-wheel", [dict(cant=0.1), dict(cant=0.1)]), center_of_mass=(0.15, 0.04, 0.5)),
+        _heavy("conventional-4-wheel", [{"cant": 0.1}, {"cant": 0.1}]), center_of_mass=(0.15, 0.04, 0.5)),
 }
 
 

@@ -8,12 +8,11 @@ from ``tests/reference.py``'s rotation matrices, not from castorlab's kinematics
 
 import numpy as np
 import pytest
+from reference import point_geometry
 
 from castorlab.vehicle.model import Vehicle
 from castorlab.vehicle.simulate import Caregiver, simulate
 from castorlab.vehicle.steady import Maneuver
-
-from reference import point_geometry
 
 POC = Vehicle.preset("proof-of-concept-3-wheel")
 
