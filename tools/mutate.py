@@ -43,6 +43,7 @@ PACKAGE = ROOT / "src" / "castorlab"
 _CASTOR = ["tests/castor/test_frames.py", "tests/castor/test_loads.py", "tests/castor/test_load_scaling.py",
            "tests/castor/test_undefined_states.py", "tests/castor/test_kinematics.py", "tests/castor/test_swivel.py",
            "tests/vehicle/test_castor_wrench.py", "tests/vehicle/test_steady.py", "tests/castor/test_mass.py",
+           "tests/castor/test_batch_independence.py",
            "--deselect", "tests/castor/test_loads.py::test_no_defined_state_exceeds_the_conditioning_limit"]
 _VEHICLE = ["tests/vehicle/test_castor_wrench.py", "tests/vehicle/test_steady.py", "tests/vehicle/test_balance.py",
             "tests/vehicle/test_balance_singular.py", "tests/vehicle/test_tipping_physics.py",
@@ -277,7 +278,7 @@ def main(argv=None) -> int:
     parser.add_argument("--sample", type=int, default=0, help="test a random sample of this many mutants (0: all)")
     parser.add_argument("--seed", type=int, default=1, help="the sample's random seed")
     parser.add_argument("--only", type=int, nargs="+", help="test only these mutant numbers")
-    parser.add_argument("--timeout", type=float, default=0, help="seconds per mutant (default 3x the clean run + 30)")
+    parser.add_argument("--timeout", type=float, default=0, help="seconds per mutant (default 5x the clean run + 120)")
     parser.add_argument("--list", action="store_true", help="list the mutants and exit")
     parser.add_argument("--show", type=int, help="print one mutant's diff against the unparsed module and exit")
     parser.add_argument("--json", type=Path, help="write every result here")
@@ -312,7 +313,7 @@ def main(argv=None) -> int:
         if status != "survived":
             print(f"the unmutated module fails its tests ({status}): {detail}")
             return 1
-        timeout = args.timeout or 3 * clean + 30
+        timeout = args.timeout or 5 * clean + 120      # the machine's load changes during a run
         print(f"{module}: {len(found)} mutants, testing {len(chosen)}; clean run {clean:.1f} s, timeout {timeout:.0f} s",
               flush=True)
         for m in chosen:
