@@ -54,7 +54,7 @@ _VEHICLE = ["tests/vehicle/test_castor_wrench.py", "tests/vehicle/test_steady.py
 _SWIVEL = ["tests/vehicle/test_simulate_swivel.py", "tests/castor/test_shimmy.py"]
 SELECTIONS = {
     "castor/frames.py": _CASTOR, "castor/wrench.py": _CASTOR, "castor/loads.py": _CASTOR,
-    "castor/body.py": _VEHICLE + _SWIVEL + ["tests/castor/test_mass.py"], "castor/balance.py": _VEHICLE + _SWIVEL,
+    "castor/body.py": _VEHICLE + _SWIVEL + ["tests/castor/test_mass.py", "tests/castor/test_body_rotor.py"], "castor/balance.py": _VEHICLE + _SWIVEL,
     "vehicle/chair.py": _VEHICLE, "vehicle/equations.py": _VEHICLE, "vehicle/dynamics.py": _VEHICLE + _SWIVEL[:1] + ["tests/vehicle/test_simulate_batch.py"],
 }
 
