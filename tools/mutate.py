@@ -43,7 +43,7 @@ PACKAGE = ROOT / "src" / "castorlab"
 _CASTOR = ["tests/castor/test_frames.py", "tests/castor/test_loads.py", "tests/castor/test_load_scaling.py",
            "tests/castor/test_undefined_states.py", "tests/castor/test_kinematics.py", "tests/castor/test_swivel.py",
            "tests/vehicle/test_castor_wrench.py", "tests/vehicle/test_steady.py", "tests/castor/test_mass.py",
-           "tests/castor/test_batch_independence.py",
+           "tests/castor/test_batch_independence.py", "tests/castor/test_loads_input_checks.py",
            "--deselect", "tests/castor/test_loads.py::test_no_defined_state_exceeds_the_conditioning_limit"]
 _VEHICLE = ["tests/vehicle/test_castor_wrench.py", "tests/vehicle/test_steady.py", "tests/vehicle/test_balance.py",
             "tests/vehicle/test_balance_singular.py", "tests/vehicle/test_tipping_physics.py",

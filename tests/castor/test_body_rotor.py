@@ -14,6 +14,7 @@ from reference import point_geometry
 import castorlab
 from castorlab.castor.body import inertial_wrench
 from castorlab.castor.frames import castor_frames
+from castorlab.errors import ParameterError
 from castorlab.numbers import FLOATS
 
 FIELDS = ("cant", "rake", "bank", "wheel_radius", "stem_length", "trail", "lateral_trail")
@@ -41,3 +42,15 @@ def test_the_rotors_wrench_is_eulers(cant, rake, bank, swivel, yaw_rate, omega):
     assert np.allclose(body.forward[1], 0.0, atol=1e-15)
     # the gyroscopic part is not negligible beside the rest
     assert np.linalg.norm(np.cross(spin, tensor @ spin)) > 1e-3 * np.linalg.norm(tensor @ spin)
+
+
+def test_a_swivel_inertia_below_the_castors_own_is_refused():
+    """A rotor about w adds inertia; asking for less than the fork and wheel already have is an error."""
+    from castorlab.castor.body import rotor_of, swivel_inertia_of
+
+    castor = castorlab.Castor.preset("reference-treadmill", with_mass=True)
+    own = float(swivel_inertia_of(FLOATS, castor.mass, castor))
+    assert own > 0
+    assert rotor_of(FLOATS, castor.mass, castor, own) is not None                 # exactly its own: fine
+    with pytest.raises(ParameterError, match="swivel_inertia"):
+        rotor_of(FLOATS, castor.mass, castor, 0.9 * own)
