@@ -172,7 +172,8 @@ def _four_wheel():
 @functools.cache
 def _startups():
     """The start-ups of docs/startup.md and docs/vehicle.md: vertical axis, cant only, start-up-aware design."""
-    from castorlab.vehicle.startup import StartUp, run_startups, startup_design
+    from castorlab.vehicle.startup import StartUp, run_startups
+    from castorlab.vehicle.startup_design import startup_design
 
     chair, vertical, cant_only, _cant = _poc()
     design = startup_design(chair)
@@ -202,7 +203,8 @@ def vehicle_claims() -> list[str]:
     slow, fast = sorted(linearize(designed).eigenvalues, key=lambda e: -e.real)[0], min(
         linearize(designed).eigenvalues, key=lambda e: e.real)
     from castorlab import Maneuver
-    from castorlab.vehicle.population import read_population, robust_design
+    from castorlab.vehicle.population import read_population
+    from castorlab.vehicle.robust_design import robust_design
 
     com = chair.center_of_mass
     axle, loads = chair.rear_axle, _steady(designed).normal_force
