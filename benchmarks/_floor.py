@@ -50,14 +50,21 @@ def against_floor(commands: dict, repeat: int, env=None, cwd=None) -> dict:
         loads.append(os.getloadavg()[0])
         for label, (command, own) in commands.items():
             runs[label].append(run_once(command, own, cwd))
-            floor.append(run_once(FLOOR, env, cwd))   # a floor run beside each run: a pair
-    out = {"floor": {"wall": statistics.median(w for w, _ in floor), "cpu": statistics.median(c for _, c in floor),
-                     "ratio": 1.0}}
+            floor.append(run_once(FLOOR, env, cwd))  # a floor run beside each run: a pair
+    out = {
+        "floor": {
+            "wall": statistics.median(w for w, _ in floor),
+            "cpu": statistics.median(c for _, c in floor),
+            "ratio": 1.0,
+        }
+    }
     for label, samples in runs.items():
-        partners = floor[list(commands).index(label)::len(commands)]
-        out[label] = {"wall": statistics.median(w for w, _ in samples),
-                      "cpu": statistics.median(c for _, c in samples),
-                      "ratio": statistics.median(c / f for (_, c), (_, f) in zip(samples, partners))}
+        partners = floor[list(commands).index(label) :: len(commands)]
+        out[label] = {
+            "wall": statistics.median(w for w, _ in samples),
+            "cpu": statistics.median(c for _, c in samples),
+            "ratio": statistics.median(c / f for (_, c), (_, f) in zip(samples, partners)),
+        }
     out["load"] = statistics.median(loads)
     return out
 

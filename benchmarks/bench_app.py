@@ -26,8 +26,6 @@ import os
 # the commands run as a user runs them: not pinned to one thread, as _timing pins this process
 USER_ENVIRONMENT = dict(os.environ)
 
-from _timing import print_rows  # noqa: E402
-
 import argparse
 import io
 import json
@@ -43,6 +41,7 @@ import urllib.request
 from pathlib import Path
 
 from _floor import FLOOR, run_once
+from _timing import print_rows
 
 ROOT = Path(__file__).resolve().parents[1]
 #: budgets: a view's first request / the same request warm; a slider move to the redrawn view (ms)
@@ -63,8 +62,13 @@ def _extract(revision: str, where: Path) -> Path:
 def _start(source: Path):
     """A fresh app on a free port: (process, page address, time its serving line was read)."""
     env = dict(USER_ENVIRONMENT, PYTHONPATH=str(source))
-    process = subprocess.Popen([sys.executable, "-m", "castorlab", "app", "--no-browser", "--port", "0"], env=env,
-                               stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    process = subprocess.Popen(
+        [sys.executable, "-m", "castorlab", "app", "--no-browser", "--port", "0"],
+        env=env,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     line = process.stderr.readline()
     found = re.search(r"serving (http://\S+)", line)
     if not found:
@@ -94,8 +98,11 @@ def _get(url: str) -> float:
 
 def _page_query(spec: dict) -> str:
     """The page's query for its first views: every default of its inputs, as the page sends it."""
-    query = {name: repr(entry["default"]) for table in ("castor", "shimmy", "population")
-             for name, entry in spec[table].items()}
+    query = {
+        name: repr(entry["default"])
+        for table in ("castor", "shimmy", "population")
+        for name, entry in spec[table].items()
+    }
     query.update(vehicle="proof-of-concept-3-wheel", tire="solid-castor")
     return urllib.parse.urlencode(query)
 
@@ -109,9 +116,8 @@ def first_and_warm(source: Path, delay: float, settle: float = 2.0, warm_repeat:
         with urllib.request.urlopen(url + "api/spec", timeout=120) as response:
             query = _page_query(json.load(response))
         first = {view: _get(f"{url}api/{view}?{query}") for view in VIEWS}
-        time.sleep(settle)   # whatever the app still does in the background is done: the warm figure is the floor
-        warm = {view: statistics.median(_get(f"{url}api/{view}?{query}") for _ in range(warm_repeat))
-                for view in VIEWS}
+        time.sleep(settle)  # whatever the app still does in the background is done: the warm figure is the floor
+        warm = {view: statistics.median(_get(f"{url}api/{view}?{query}") for _ in range(warm_repeat)) for view in VIEWS}
     finally:
         _stop(process)
     return {"page": at_once, "first": first, "warm": warm}
@@ -155,16 +161,23 @@ def _wait(page, script: str, timeout: float = 60.0):
 
 def _summary(runs: list) -> dict:
     ratios = {view: statistics.median(r["first"][view] / r["warm"][view] for r in runs) for view in VIEWS}
-    return {"ratio": ratios, "page": statistics.median(r["page"] for r in runs),
-            "first": {v: statistics.median(r["first"][v] for r in runs) for v in VIEWS},
-            "warm": {v: statistics.median(r["warm"][v] for r in runs) for v in VIEWS}}
+    return {
+        "ratio": ratios,
+        "page": statistics.median(r["page"] for r in runs),
+        "first": {v: statistics.median(r["first"][v] for r in runs) for v in VIEWS},
+        "warm": {v: statistics.median(r["warm"][v] for r in runs) for v in VIEWS},
+    }
 
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=5, help="app starts; the medians count (default 5)")
-    parser.add_argument("--delay", type=float, default=1.0,
-                        help="seconds from the serving line to the page's first API request (default 1)")
+    parser.add_argument(
+        "--delay",
+        type=float,
+        default=1.0,
+        help="seconds from the serving line to the page's first API request (default 1)",
+    )
     parser.add_argument("--browser", action="store_true", help="also time slider moves in headless Chromium")
     parser.add_argument("--baseline", metavar="REV", help="also time the app of this git revision")
     parser.add_argument("--check", action="store_true", help="exit 1 if a target is missed")
@@ -186,15 +199,25 @@ def main(argv=None):
     for name, s in summaries.items():
         rows.append((f"{name}: the page, fetched at once", f"{1000 * s['page']:.1f} ms", ""))
         for view in VIEWS:
-            rows.append((f"{name}: /api/{view} first, {args.delay:g} s after start",
-                         f"{1000 * s['first'][view]:.1f} ms", f"warm {1000 * s['warm'][view]:.1f} ms, "
-                                                              f"ratio {s['ratio'][view]:.2f}x"))
+            rows.append(
+                (
+                    f"{name}: /api/{view} first, {args.delay:g} s after start",
+                    f"{1000 * s['first'][view]:.1f} ms",
+                    f"warm {1000 * s['warm'][view]:.1f} ms, ratio {s['ratio'][view]:.2f}x",
+                )
+            )
     if sliders:
         for view, median in sliders.items():
-            rows.append((f"browser: {view} slider move to the redrawn view (median of 20)", f"{median:.0f} ms",
-                         f"budget {SLIDER_MS[view]:g} ms"))
-    rows.append(("load average (1 min) during the runs", f"{statistics.median(loads):.1f}",
-                 f"on {os.cpu_count()} cores"))
+            rows.append(
+                (
+                    f"browser: {view} slider move to the redrawn view (median of 20)",
+                    f"{median:.0f} ms",
+                    f"budget {SLIDER_MS[view]:g} ms",
+                )
+            )
+    rows.append(
+        ("load average (1 min) during the runs", f"{statistics.median(loads):.1f}", f"on {os.cpu_count()} cores")
+    )
     mine = summaries["this tree"]
     targets = [(mine["ratio"][view] <= FIRST_RATIO, f"/api/{view} first <= {FIRST_RATIO:g}x warm") for view in VIEWS]
     if sliders:

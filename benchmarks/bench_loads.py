@@ -14,8 +14,6 @@ when a target is missed: loads within 2x of the floor at 1e6 states and 3x at 1e
 under 30 us, (1, N) and (2, N/2) shapes within 1.2x of (N,), and < 1 KB peak memory per state.
 """
 
-from _timing import print_rows  # first: pins one core before NumPy loads
-
 import argparse
 import math
 import statistics
@@ -25,11 +23,12 @@ import tracemalloc
 from pathlib import Path
 
 import numpy as np
+from _timing import print_rows  # first: pins one core before NumPy loads
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
-from reference import point_loads  # noqa: E402  (the independent baseline)
+from reference import point_loads
 
-from castorlab import Castor  # noqa: E402
+from castorlab import Castor
 
 CHUNK = 65536
 
@@ -81,19 +80,24 @@ def main(argv=None):
     small = swivel[:: n // 1000][:1000].copy()
     castor.loads(small, 60.0, 0.025)  # warm-up
 
-    big = cpu_times({"loads": lambda: castor.loads(swivel, 60.0, 0.025), "floor": lambda: floor(swivel)},
-                    args.repeat)
-    tiny = cpu_times({"loads": lambda: castor.loads(small, 60.0, 0.025), "floor": lambda: floor(small)},
-                     args.repeat, 200)
+    big = cpu_times({"loads": lambda: castor.loads(swivel, 60.0, 0.025), "floor": lambda: floor(swivel)}, args.repeat)
+    tiny = cpu_times(
+        {"loads": lambda: castor.loads(small, 60.0, 0.025), "floor": lambda: floor(small)}, args.repeat, 200
+    )
     one = cpu_times({"loads": lambda: castor.loads(0.3, 60.0, 0.025)}, args.repeat, 2000)
     half = n // 2 * 2
-    shapes = cpu_times({"(N,)": lambda: castor.loads(swivel[:half], 60.0, 0.025),
-                        "(1, N)": lambda: castor.loads(swivel[None, :half], 60.0, 0.025),
-                        "(2, N/2)": lambda: castor.loads(swivel[:half].reshape(2, -1), 60.0, 0.025)},
-                       max(3, args.repeat // 2))
+    shapes = cpu_times(
+        {
+            "(N,)": lambda: castor.loads(swivel[:half], 60.0, 0.025),
+            "(1, N)": lambda: castor.loads(swivel[None, :half], 60.0, 0.025),
+            "(2, N/2)": lambda: castor.loads(swivel[:half].reshape(2, -1), 60.0, 0.025),
+        },
+        max(3, args.repeat // 2),
+    )
 
-    grid = castor.replace(cant=np.linspace(0.0, 0.2, 50)[:, None, None],
-                          trail=np.linspace(0.03, 0.07, 20)[None, :, None])
+    grid = castor.replace(
+        cant=np.linspace(0.0, 0.2, 50)[:, None, None], trail=np.linspace(0.03, 0.07, 20)[None, :, None]
+    )
     grid_swivel = np.linspace(-math.pi, math.pi, max(n // 1000, 1))
     grid_states = 50 * 20 * grid_swivel.size
     t_grid = cpu_times({"grid": lambda: grid.loads(grid_swivel, 60.0, 0.025)}, 3)["grid"]
@@ -113,25 +117,38 @@ def main(argv=None):
     row, two = shapes["(1, N)"] / shapes["(N,)"], shapes["(2, N/2)"] / shapes["(N,)"]
     rows = [
         (f"loads, {n} states", f"{n / big['loads']:,.0f} states/s", f"{big['loads'] * 1e3:.1f} ms"),
-        (f"floor, {n} states (cos, sin, write the outputs)", f"{n / big['floor']:,.0f} states/s",
-         f"{big['floor'] * 1e3:.1f} ms"),
+        (
+            f"floor, {n} states (cos, sin, write the outputs)",
+            f"{n / big['floor']:,.0f} states/s",
+            f"{big['floor'] * 1e3:.1f} ms",
+        ),
         (f"ratio loads / floor at {n}", f"{ratio_big:.2f}x", "target <= 2"),
         ("loads, 1000 states", f"{tiny['loads'] * 1e6:.1f} us", f"floor {tiny['floor'] * 1e6:.1f} us"),
         ("ratio loads / floor at 1000", f"{ratio_small:.2f}x", "target <= 3"),
         ("one state (fixed cost of a call)", f"{one['loads'] * 1e6:.1f} us", "target < 30"),
         (f"shape (1, N) / (N,), N = {half}", f"{row:.2f}x", "target <= 1.2"),
-        (f"shape (2, N/2) / (N,)", f"{two:.2f}x", "target <= 1.2"),
-        (f"broadcast grid 50 cant x 20 trail x {grid_swivel.size} swivel", f"{grid_states / t_grid:,.0f} states/s",
-         f"{t_grid * 1e3:.1f} ms"),
-        ("baseline: per-point 10x10 numpy.linalg.solve", f"{rate_point:,.0f} states/s",
-         f"loads {n / big['loads'] / rate_point:,.0f}x faster"),
+        ("shape (2, N/2) / (N,)", f"{two:.2f}x", "target <= 1.2"),
+        (
+            f"broadcast grid 50 cant x 20 trail x {grid_swivel.size} swivel",
+            f"{grid_states / t_grid:,.0f} states/s",
+            f"{t_grid * 1e3:.1f} ms",
+        ),
+        (
+            "baseline: per-point 10x10 numpy.linalg.solve",
+            f"{rate_point:,.0f} states/s",
+            f"loads {n / big['loads'] / rate_point:,.0f}x faster",
+        ),
         (f"peak memory per state, one chunk of {CHUNK}", f"{peak_chunk / CHUNK:,.0f} B/state", "target < 1024"),
         (f"peak memory per state, shape (1, {half})", f"{peak_row / half:,.0f} B/state", ""),
         (f"peak memory per state, shape (2, {half // 2})", f"{peak_two / half:,.0f} B/state", ""),
     ]
-    targets = [(ratio_big <= 2.0, "loads/floor <= 2 at 1e6"), (ratio_small <= 3.0, "loads/floor <= 3 at 1e3"),
-               (one["loads"] < 30e-6, "one state < 30 us"), (row <= 1.2 and two <= 1.2, "any shape blocks"),
-               (max(peak_chunk / CHUNK, peak_row / half, peak_two / half) < 1024, "peak memory < 1 KB/state")]
+    targets = [
+        (ratio_big <= 2.0, "loads/floor <= 2 at 1e6"),
+        (ratio_small <= 3.0, "loads/floor <= 3 at 1e3"),
+        (one["loads"] < 30e-6, "one state < 30 us"),
+        (row <= 1.2 and two <= 1.2, "any shape blocks"),
+        (max(peak_chunk / CHUNK, peak_row / half, peak_two / half) < 1024, "peak memory < 1 KB/state"),
+    ]
     return print_rows(rows, targets, args.check)
 
 

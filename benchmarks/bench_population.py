@@ -13,8 +13,6 @@ Run: ``python benchmarks/bench_population.py [--check] [--samples N] [--repeat N
 exits 1 when the design takes 5 s or more, or the command more than 12 times the floor.
 """
 
-from _timing import print_rows  # first: pins one core before NumPy loads
-
 import argparse
 import os
 import sys
@@ -22,12 +20,12 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
-import numpy as np
+from _timing import print_rows  # first: pins one core before NumPy loads
 
+from castorlab.vehicle.maneuver import DEFAULT_PROFILE
 from castorlab.vehicle.model import Handle, Vehicle
 from castorlab.vehicle.population import read_population
 from castorlab.vehicle.robust_design import robust_design
-from castorlab.vehicle.maneuver import DEFAULT_PROFILE
 from castorlab.vehicle.steady import steady_state
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "population.toml"
@@ -44,25 +42,34 @@ def main(argv=None):
     args = parser.parse_args(argv)
     chair = Vehicle.preset("proof-of-concept-3-wheel")
     population = read_population(EXAMPLE)
-    robust_design(chair, population, samples=200)                 # warm-up (imports, caches)
+    robust_design(chair, population, samples=200)  # warm-up (imports, caches)
 
     rows, times = [], {}
     for statistic in ("mean_square", "quantile"):
         start, wall = time.process_time(), time.perf_counter()
         design = robust_design(chair, population, statistic=statistic, samples=args.samples)
         times[statistic] = time.process_time() - start
-        rows.append((f"robust design, {statistic}, {args.samples} vehicles x {len(DEFAULT_PROFILE)} maneuvers",
-                     f"{times[statistic]:.2f} s CPU", f"{time.perf_counter() - wall:.2f} s wall, "
-                     f"cant {design.cant:.4f} rad, {100 * design.share_above:.1f} % above 1 N m"))
+        rows.append(
+            (
+                f"robust design, {statistic}, {args.samples} vehicles x {len(DEFAULT_PROFILE)} maneuvers",
+                f"{times[statistic]:.2f} s CPU",
+                f"{time.perf_counter() - wall:.2f} s wall, "
+                f"cant {design.cant:.4f} rad, {100 * design.share_above:.1f} % above 1 N m",
+            )
+        )
 
     sample = population.sample(chair, n=args.loop)
     cants = (0.0, float(design.nominal_cant), float(design.cant))
     start = time.process_time()
     for i in range(args.loop):
         mount = replace(chair.castors[0], rolling_resistance=float(sample.castor_rolling_resistance[i]))
-        alone = replace(chair, mass=float(sample.mass[i]), castors=(mount,),
-                        center_of_mass=(float(sample.com_x[i]), float(sample.com_y[i]), float(sample.com_z[i])),
-                        rear_axle=replace(chair.rear_axle, rolling_resistance=float(sample.rear_rolling_resistance[i])))
+        alone = replace(
+            chair,
+            mass=float(sample.mass[i]),
+            castors=(mount,),
+            center_of_mass=(float(sample.com_x[i]), float(sample.com_y[i]), float(sample.com_z[i])),
+            rear_axle=replace(chair.rear_axle, rolling_resistance=float(sample.rear_rolling_resistance[i])),
+        )
         where = Handle("h", float(sample.handle_x[i]), float(sample.handle_y[i]), float(sample.handle_z[i]))
         for cant in cants:
             designed = alone.with_castor(0, cant=cant)
@@ -70,8 +77,13 @@ def main(argv=None):
                 steady_state(designed, maneuver, handle=where, on_undefined="nan")
     per_vehicle = (time.process_time() - start) / args.loop
     loop = per_vehicle * args.samples
-    rows.append((f"baseline: per-vehicle steady_state loop, 3 cants x {len(DEFAULT_PROFILE)} maneuvers",
-                 f"{loop:.1f} s CPU (scaled)", f"{per_vehicle * 1e3:.2f} ms a vehicle"))
+    rows.append(
+        (
+            f"baseline: per-vehicle steady_state loop, 3 cants x {len(DEFAULT_PROFILE)} maneuvers",
+            f"{loop:.1f} s CPU (scaled)",
+            f"{per_vehicle * 1e3:.2f} ms a vehicle",
+        )
+    )
     rows.append(("ratio, loop / robust design (mean square)", f"{loop / times['mean_square']:.0f}x", ""))
     from _floor import against_floor
 
@@ -80,12 +92,20 @@ def main(argv=None):
     command = [sys.executable, "-m", "castorlab", "design", "--population", str(EXAMPLE)]
     waits = against_floor({"design --population": command}, args.repeat, env=env)
     cli = waits["design --population"]
-    rows.append(("floor: python -c 'import numpy'", f"{waits['floor']['cpu']:.3f} s CPU",
-                 f"load average {waits['load']:.1f}"))
-    rows.append(("castorlab design --population examples/population.toml", f"{cli['cpu']:.2f} s CPU "
-                 f"({cli['ratio']:.1f}x floor)", f"{cli['wall']:.2f} s wall"))
-    targets = [(times["mean_square"] < 5.0 and times["quantile"] < 5.0, "1e5 x default profile < 5 s"),
-               (cli["ratio"] <= CLI_RATIO, f"design --population CPU <= {CLI_RATIO:g}x the floor")]
+    rows.append(
+        ("floor: python -c 'import numpy'", f"{waits['floor']['cpu']:.3f} s CPU", f"load average {waits['load']:.1f}")
+    )
+    rows.append(
+        (
+            "castorlab design --population examples/population.toml",
+            f"{cli['cpu']:.2f} s CPU ({cli['ratio']:.1f}x floor)",
+            f"{cli['wall']:.2f} s wall",
+        )
+    )
+    targets = [
+        (times["mean_square"] < 5.0 and times["quantile"] < 5.0, "1e5 x default profile < 5 s"),
+        (cli["ratio"] <= CLI_RATIO, f"design --population CPU <= {CLI_RATIO:g}x the floor"),
+    ]
     return print_rows(rows, targets, args.check)
 
 

@@ -17,15 +17,13 @@ import os
 # the commands run as a user runs them: not pinned to one thread, as _timing pins this process
 USER_ENVIRONMENT = dict(os.environ)
 
-from _timing import print_rows  # noqa: E402
-
 import argparse
-import subprocess
 import sys
 import tempfile
 from pathlib import Path
 
 from _floor import against_floor, extract_revision
+from _timing import print_rows
 
 ROOT = Path(__file__).resolve().parents[1]
 #: budgets: CPU of the report / CPU of the floor, and wall seconds
@@ -49,9 +47,11 @@ def main(argv=None):
     with tempfile.TemporaryDirectory() as scratch:
         scratch = Path(scratch)
         src = ROOT / "src"
-        commands = {"report": _report(src, scratch / "new"),
-                    "report, one process": _report(src, scratch / "one", workers=1),
-                    "report --png": _report(src, scratch / "png", "--png")}
+        commands = {
+            "report": _report(src, scratch / "new"),
+            "report, one process": _report(src, scratch / "one", workers=1),
+            "report --png": _report(src, scratch / "png", "--png"),
+        }
         if args.baseline:
             old = extract_revision(args.baseline, scratch / "old")
             commands[f"report of {args.baseline}"] = _report(old, scratch / "old-out")
@@ -63,8 +63,10 @@ def main(argv=None):
         rows.append((label, f"{t['cpu']:.2f} s CPU ({t['ratio']:.1f}x floor)", f"{t['wall']:.2f} s wall"))
     rows.append(("load average (1 min) during the runs", f"{times['load']:.1f}", f"on {os.cpu_count()} cores"))
     report = times["report"]
-    targets = [(report["ratio"] <= CPU_RATIO, f"report CPU <= {CPU_RATIO:g}x the floor"),
-               (report["wall"] <= WALL, f"report wall <= {WALL:g} s")]
+    targets = [
+        (report["ratio"] <= CPU_RATIO, f"report CPU <= {CPU_RATIO:g}x the floor"),
+        (report["wall"] <= WALL, f"report wall <= {WALL:g} s"),
+    ]
     return print_rows(rows, targets, args.check)
 
 

@@ -13,8 +13,6 @@ Run: ``python benchmarks/bench_shimmy.py [--baseline REV] [--repeat N] [--check]
   CPU is user + system time of each child process, the best of ``N`` runs.
 """
 
-from _timing import best_time, print_rows  # first: pins one core before NumPy loads
-
 import argparse
 import io
 import os
@@ -26,6 +24,7 @@ import tempfile
 from pathlib import Path
 
 import numpy as np
+from _timing import best_time, print_rows  # first: pins one core before NumPy loads
 
 from castorlab.castor.design import Castor
 from castorlab.castor.shimmy import towed_castor_stability
@@ -63,12 +62,16 @@ def main(argv=None):
     shimmy_chart(castor, trails[:2], speeds[:2], **options)  # warm-up (imports)
     t_chart = best_time(lambda: shimmy_chart(castor, trails, speeds, **options), 5)
     sample = [(e, v) for e in trails[::10] for v in speeds[::10]]
-    t_point = best_time(lambda: [towed_castor_stability(castor.replace(trail=e), v, on_undefined="nan", **options)
-                                 for e, v in sample], 1) / len(sample)
+    t_point = best_time(
+        lambda: [towed_castor_stability(castor.replace(trail=e), v, on_undefined="nan", **options) for e, v in sample],
+        1,
+    ) / len(sample)
 
     table = [sys.executable, "-m", "castorlab", "shimmy"]
-    commands = {"numpy": [sys.executable, "-c", "import numpy"],
-                "scipy.optimize": [sys.executable, "-c", "import numpy, scipy.optimize"]}
+    commands = {
+        "numpy": [sys.executable, "-c", "import numpy"],
+        "scipy.optimize": [sys.executable, "-c", "import numpy, scipy.optimize"],
+    }
     with tempfile.TemporaryDirectory() as scratch:
         old = _extract(args.baseline, Path(scratch))
         times = {"numpy": [], "table": [], "old table": [], "scipy.optimize": []}
@@ -87,16 +90,24 @@ def main(argv=None):
         ("  ratio, batched / per-point loop", f"{1e4 * t_point / t_chart:.0f}x"),
         ("python -c 'import numpy' (CPU)", f"{cpu['numpy']:.3f} s"),
         ("castorlab shimmy, this tree (CPU)", f"{cpu['table']:.3f} s", f"{ratio:.1f}x numpy"),
-        (f"castorlab shimmy at {args.baseline} (CPU)", f"{cpu['old table']:.3f} s",
-         f"{cpu['old table'] / cpu['numpy']:.1f}x numpy"),
-        ("python -c 'import numpy, scipy.optimize' (CPU)", f"{cpu['scipy.optimize']:.3f} s",
-         f"{cpu['scipy.optimize'] / cpu['numpy']:.1f}x numpy"),
-        ("  the table without the scipy.optimize import", f"{cpu['table'] - cpu['scipy.optimize'] + cpu['numpy']:.3f} s",
-         f"{(cpu['table'] - cpu['scipy.optimize']) / cpu['numpy'] + 1:.1f}x numpy"),
+        (
+            f"castorlab shimmy at {args.baseline} (CPU)",
+            f"{cpu['old table']:.3f} s",
+            f"{cpu['old table'] / cpu['numpy']:.1f}x numpy",
+        ),
+        (
+            "python -c 'import numpy, scipy.optimize' (CPU)",
+            f"{cpu['scipy.optimize']:.3f} s",
+            f"{cpu['scipy.optimize'] / cpu['numpy']:.1f}x numpy",
+        ),
+        (
+            "  the table without the scipy.optimize import",
+            f"{cpu['table'] - cpu['scipy.optimize'] + cpu['numpy']:.3f} s",
+            f"{(cpu['table'] - cpu['scipy.optimize']) / cpu['numpy'] + 1:.1f}x numpy",
+        ),
         ("load average (1 min) during the runs", f"{np.median(loads):.1f}", f"on {os.cpu_count()} cores"),
     ]
-    return print_rows(rows, [(t_chart < 0.5, "chart < 0.5 s"), (ratio <= 4.0, "shimmy table <= 4x numpy")],
-                      args.check)
+    return print_rows(rows, [(t_chart < 0.5, "chart < 0.5 s"), (ratio <= 4.0, "shimmy table <= 4x numpy")], args.check)
 
 
 if __name__ == "__main__":

@@ -16,8 +16,6 @@ exits 1 when a target is missed: one 60 s run within 2x the baseline's CPU (when
 1,000 runs under 10 s. Times are CPU seconds (the machine may be shared); wall seconds beside them.
 """
 
-from _timing import print_rows  # first: pins one core before NumPy loads
-
 import argparse
 import os
 import statistics
@@ -28,8 +26,8 @@ import time
 from pathlib import Path
 
 import numpy as np
-
 from _floor import extract_revision
+from _timing import print_rows  # first: pins one core before NumPy loads
 
 from castorlab.numbers import ARRAYS, FLOATS
 from castorlab.vehicle import simulate as sim
@@ -87,9 +85,11 @@ def baseline_rows(revision: str, repeat: int = 3) -> tuple:
         old = extract_revision(revision, Path(scratch))
         pairs = [(one_run_of(here), one_run_of(old)) for _ in range(repeat)]
     ratio = statistics.median(new / base for new, base in pairs)
-    rows = [(f"60 s run, this tree (fresh process)", f"{statistics.median(p[0] for p in pairs):.3f} s cpu", ""),
-            (f"60 s run, {revision} (fresh process)", f"{statistics.median(p[1] for p in pairs):.3f} s cpu", ""),
-            (f"  ratio this tree / {revision}", f"{ratio:.2f}x", "target <= 2")]
+    rows = [
+        ("60 s run, this tree (fresh process)", f"{statistics.median(p[0] for p in pairs):.3f} s cpu", ""),
+        (f"60 s run, {revision} (fresh process)", f"{statistics.median(p[1] for p in pairs):.3f} s cpu", ""),
+        (f"  ratio this tree / {revision}", f"{ratio:.2f}x", "target <= 2"),
+    ]
     return rows, ratio
 
 
@@ -112,21 +112,30 @@ def main(argv=None):
     t_floats, _ = best_cpu(lambda: [rates(FLOATS, model.chair, model.params, 1.0, listed) for _ in range(calls // 10)])
     column = state[:, None]
     array_chair = sim._Model(poc, sim.STRAIGHT, "side-bar", sim.Caregiver(), batch=True)
-    t_arrays, _ = best_cpu(lambda: [rates(ARRAYS, array_chair.chair, array_chair.params, 1.0, list(column))
-                                    for _ in range(calls // 10)])
+    t_arrays, _ = best_cpu(
+        lambda: [rates(ARRAYS, array_chair.chair, array_chair.params, 1.0, list(column)) for _ in range(calls // 10)]
+    )
     per = {"compiled": t_compiled / calls, "floats": t_floats / (calls // 10), "arrays": t_arrays / (calls // 10)}
 
     # ---- one 60 s run from rest with LSODA: compiled rates against the evaluated ones
     sim.simulate(poc, duration=1.0)
     rows_run, ratios = [], []
-    for label, chair, handle in (("3-wheel chair, side push", poc, "side-bar"),
-                                 ("4-wheel chair, two castors", four, "rear-left")):
-        slow_cpu, slow_wall = best_cpu(lambda: sim._simulate(chair, handle=handle, duration=60.0, compiled=False))
-        fast_cpu, fast_wall = best_cpu(lambda: sim.simulate(chair, handle=handle, duration=60.0))
+    for label, chair, handle in (
+        ("3-wheel chair, side push", poc, "side-bar"),
+        ("4-wheel chair, two castors", four, "rear-left"),
+    ):
+        slow_cpu, slow_wall = best_cpu(
+            lambda chair=chair, handle=handle: sim._simulate(chair, handle=handle, duration=60.0, compiled=False)
+        )
+        fast_cpu, fast_wall = best_cpu(
+            lambda chair=chair, handle=handle: sim.simulate(chair, handle=handle, duration=60.0)
+        )
         ratios.append(slow_cpu / fast_cpu)
-        rows_run += [(f"60 s run, {label}: rates evaluated", f"{slow_cpu:.3f} s cpu", f"(wall {slow_wall:.3f} s)"),
-                     (f"60 s run, {label}: rates compiled", f"{fast_cpu:.3f} s cpu", f"(wall {fast_wall:.3f} s)"),
-                     (f"  ratio evaluated / compiled, {label}", f"{slow_cpu / fast_cpu:.1f}x", "")]
+        rows_run += [
+            (f"60 s run, {label}: rates evaluated", f"{slow_cpu:.3f} s cpu", f"(wall {slow_wall:.3f} s)"),
+            (f"60 s run, {label}: rates compiled", f"{fast_cpu:.3f} s cpu", f"(wall {fast_wall:.3f} s)"),
+            (f"  ratio evaluated / compiled, {label}", f"{slow_cpu / fast_cpu:.1f}x", ""),
+        ]
     targets = []
     if args.baseline:
         more, ratio = baseline_rows(args.baseline)
@@ -135,27 +144,39 @@ def main(argv=None):
 
     # ---- a batch of 60 s start-ups, against the same runs one by one
     chair, handle, caregiver = population(poc, args.runs)
-    batch_cpu, batch_wall = best_cpu(lambda: sim.simulate(chair, handle=handle, caregiver=caregiver, duration=60.0),
-                                     repeat=1)
+    batch_cpu, batch_wall = best_cpu(
+        lambda: sim.simulate(chair, handle=handle, caregiver=caregiver, duration=60.0), repeat=1
+    )
     sample = min(10, args.runs)
     small = population(poc, sample)
 
     def loop():
         for i in range(sample):
-            sim.simulate(small[0].with_castor(0, cant=float(small[0].castors[0].castor.cant[i]))
-                         .replace(mass=float(small[0].mass[i])),
-                         handle=Handle("bar", 0.0, -0.40, z=float(small[1].z[i])),
-                         caregiver=sim.Caregiver(speed_gain=float(small[2].speed_gain[i]),
-                                                 ramp_time=float(small[2].ramp_time[i])), duration=60.0)
+            sim.simulate(
+                small[0]
+                .with_castor(0, cant=float(small[0].castors[0].castor.cant[i]))
+                .replace(mass=float(small[0].mass[i])),
+                handle=Handle("bar", 0.0, -0.40, z=float(small[1].z[i])),
+                caregiver=sim.Caregiver(
+                    speed_gain=float(small[2].speed_gain[i]), ramp_time=float(small[2].ramp_time[i])
+                ),
+                duration=60.0,
+            )
 
     loop_cpu, _ = best_cpu(loop, repeat=1)
     per_single = loop_cpu / sample
     rows = [
         ("rates of one state: compiled", f"{per['compiled'] * 1e6:.1f} us", ""),
-        ("rates of one state: evaluated on floats", f"{per['floats'] * 1e6:.1f} us",
-         f"{per['floats'] / per['compiled']:.1f}x the compiled"),
-        ("rates of one state: evaluated on arrays", f"{per['arrays'] * 1e6:.1f} us",
-         f"{per['arrays'] / per['compiled']:.1f}x the compiled"),
+        (
+            "rates of one state: evaluated on floats",
+            f"{per['floats'] * 1e6:.1f} us",
+            f"{per['floats'] / per['compiled']:.1f}x the compiled",
+        ),
+        (
+            "rates of one state: evaluated on arrays",
+            f"{per['arrays'] * 1e6:.1f} us",
+            f"{per['arrays'] / per['compiled']:.1f}x the compiled",
+        ),
         *rows_run,
         (f"{args.runs} runs of 60 s, one batch", f"{batch_cpu:.2f} s cpu", f"(wall {batch_wall:.2f} s)"),
         (f"  baseline: {args.runs} single runs (from {sample})", f"{args.runs * per_single:.1f} s cpu", ""),

@@ -8,20 +8,19 @@ design's time reads as ``screen + simulations x one start-up``. Times are CPU se
 process (best of a few runs).
 """
 
-from _timing import print_rows  # first: pins one core before NumPy loads
-
 import argparse
 import math
 import sys
 import time
 
 import numpy as np
+from _timing import print_rows  # first: pins one core before NumPy loads
 
+from castorlab.vehicle.cant_design import zero_moment_cant
 from castorlab.vehicle.model import Vehicle
 from castorlab.vehicle.startup import StartUp, run_startups
 from castorlab.vehicle.startup_design import startup_design
 from castorlab.vehicle.startup_profile import DEFAULT_STARTUP_PROFILE
-from castorlab.vehicle.cant_design import zero_moment_cant
 
 
 def best_time(function, repeat=5):
@@ -42,13 +41,12 @@ def main(argv=None):
     args = parser.parse_args(argv)
     chair = Vehicle.preset("proof-of-concept-3-wheel")
     canted = chair.with_castor(0, cant=float(zero_moment_cant(chair).cant))
-    run_startups(canted)   # warm-up (imports)
+    run_startups(canted)  # warm-up (imports)
     t_one = best_time(lambda: run_startups(canted), 3)
 
-    from castorlab.vehicle.startup_search import _Problem   # the design's screen, timed on its own
+    from castorlab.vehicle.startup_search import _Problem  # the design's screen, timed on its own
 
-    problem = _Problem(chair, DEFAULT_STARTUP_PROFILE, chair.handle("side-bar"), 0, ("rake", "bank"),
-                       None, (-0.5, 0.5))
+    problem = _Problem(chair, DEFAULT_STARTUP_PROFILE, chair.handle("side-bar"), 0, ("rake", "bank"), None, (-0.5, 0.5))
     axes = [np.linspace(-0.3, 0.3, 25)] * 2
     grid = np.stack([a.ravel() for a in np.meshgrid(*axes, indexing="ij")], axis=-1)
     t_screen = best_time(lambda: problem.screen(grid), 3)
@@ -57,7 +55,10 @@ def main(argv=None):
     design = designs[-1]
     vertical = run_startups(chair.with_castor(0, cant=0.0))[0].metrics
     held = run_startups([chair.with_castor(0, cant=0.0), canted, design.designed], StartUp(caregiver="holds-heading"))
-    swing = lambda value: f"{math.degrees(value):.0f} deg"
+
+    def swing(value):
+        return f"{math.degrees(value):.0f} deg"
+
     rows = [
         ("one start-up simulated (8 m from rest)", f"{t_one:.3f} s"),
         ("screen of 625 candidates (no simulation)", f"{t_screen:.3f} s"),
@@ -67,12 +68,18 @@ def main(argv=None):
         ("swing from rest, cant only", swing(design.cant_only["metrics"][0].heading_excursion)),
         ("swing from rest, start-up-aware", swing(design.metrics[0].heading_excursion)),
         ("design cant / rake / bank", f"{design.cant:.4f} / {design.rake:.4f} / {design.bank:.4f} rad"),
-        ("rest orientation, cant only -> design", f"{math.degrees(design.cant_only['neutral_swivel']):.0f} -> "
-                                                  f"{math.degrees(design.neutral_swivel):.0f} deg"),
-        ("height change of D, cant only -> design", f"{1000 * design.cant_only['height_change']:.1f} -> "
-                                                    f"{1000 * design.height_change:.1f} mm"),
-        ("peak free moment holding the heading", " / ".join(f"{h.metrics.peak_free_moment:.2f}" for h in held)
-         + " N m (vertical / cant only / design)"),
+        (
+            "rest orientation, cant only -> design",
+            f"{math.degrees(design.cant_only['neutral_swivel']):.0f} -> {math.degrees(design.neutral_swivel):.0f} deg",
+        ),
+        (
+            "height change of D, cant only -> design",
+            f"{1000 * design.cant_only['height_change']:.1f} -> {1000 * design.height_change:.1f} mm",
+        ),
+        (
+            "peak free moment holding the heading",
+            " / ".join(f"{h.metrics.peak_free_moment:.2f}" for h in held) + " N m (vertical / cant only / design)",
+        ),
     ]
     targets = [(t_design < 10.0, "start-up design < 10 s")]
     return print_rows(rows, targets, args.check)

@@ -7,16 +7,15 @@ chart against 50 scalar designs (extrapolated to 2500), and the simulation
 against real time.
 """
 
-from _timing import best_time, print_rows  # first: pins one core before NumPy loads
-
 import argparse
 import sys
 
 import numpy as np
+from _timing import best_time, print_rows  # first: pins one core before NumPy loads
 
-from castorlab.vehicle.simulate import simulate
-from castorlab.vehicle.model import Handle, Vehicle
 from castorlab.vehicle.cant_design import design_chart, zero_moment_cant
+from castorlab.vehicle.model import Handle, Vehicle
+from castorlab.vehicle.simulate import simulate
 
 
 def main(argv=None):

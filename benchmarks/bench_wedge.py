@@ -20,8 +20,6 @@ import os
 # the commands run as a user runs them: not pinned to one thread, as _timing pins this process
 USER_ENVIRONMENT = dict(os.environ)
 
-from _timing import print_rows  # noqa: E402
-
 import argparse
 import io
 import statistics
@@ -33,6 +31,7 @@ import time
 from pathlib import Path
 
 from _floor import against_floor
+from _timing import print_rows
 
 ROOT = Path(__file__).resolve().parents[1]
 #: budgets: CPU of the command / CPU of the floor; reading the mesh / making it
@@ -73,7 +72,7 @@ def _reading(repeat: int) -> dict:
         vertices, triangles = read_triangulation(shape)
         samples["read"].append(time.process_time() - start)
         start = time.process_time()
-        model.solid.tessellate(tolerance, 0.1)                      # reuses the mesh
+        model.solid.tessellate(tolerance, 0.1)  # reuses the mesh
         samples["tessellate"].append(time.process_time() - start)
     out = {key: statistics.median(values) for key, values in samples.items()}
     out["points"], out["triangles"] = len(vertices), len(triangles)
@@ -90,8 +89,9 @@ def main(argv=None):
         scratch = Path(scratch)
         commands = {"castorlab wedge -o x.stl": _command(ROOT / "src", scratch / "x.stl")}
         if args.baseline:
-            commands[f"the same, {args.baseline}"] = _command(_extract(args.baseline, scratch / "old"),
-                                                                scratch / "old.stl")
+            commands[f"the same, {args.baseline}"] = _command(
+                _extract(args.baseline, scratch / "old"), scratch / "old.stl"
+            )
         times = against_floor(commands, args.repeat, env=USER_ENVIRONMENT, cwd=scratch)
     reading = _reading(args.repeat)
     floor = times["floor"]
@@ -100,16 +100,29 @@ def main(argv=None):
         t = times[label]
         rows.append((label, f"{t['cpu']:.2f} s CPU ({t['ratio']:.1f}x floor)", f"{t['wall']:.2f} s wall"))
     read_ratio = reading["read"] / reading["mesh"]
-    rows += [(f"OpenCascade meshes the wedge ({reading['points']} points, {reading['triangles']} triangles)",
-              f"{reading['mesh'] * 1e3:.0f} ms", ""),
-             ("reading the mesh into arrays (castorlab.cad.mesh.read_triangulation)", f"{reading['read'] * 1e3:.0f} ms",
-              f"{read_ratio:.2f}x the meshing"),
-             ("reading it through build123d's tessellate (previous path)", f"{reading['tessellate'] * 1e3:.0f} ms",
-              f"{reading['tessellate'] / reading['read']:.1f}x the arrays"),
-             ("load average (1 min) during the runs", f"{times['load']:.1f}", f"on {os.cpu_count()} cores")]
+    rows += [
+        (
+            f"OpenCascade meshes the wedge ({reading['points']} points, {reading['triangles']} triangles)",
+            f"{reading['mesh'] * 1e3:.0f} ms",
+            "",
+        ),
+        (
+            "reading the mesh into arrays (castorlab.cad.mesh.read_triangulation)",
+            f"{reading['read'] * 1e3:.0f} ms",
+            f"{read_ratio:.2f}x the meshing",
+        ),
+        (
+            "reading it through build123d's tessellate (previous path)",
+            f"{reading['tessellate'] * 1e3:.0f} ms",
+            f"{reading['tessellate'] / reading['read']:.1f}x the arrays",
+        ),
+        ("load average (1 min) during the runs", f"{times['load']:.1f}", f"on {os.cpu_count()} cores"),
+    ]
     command = times["castorlab wedge -o x.stl"]
-    targets = [(command["ratio"] <= CPU_RATIO, f"wedge CPU <= {CPU_RATIO:g}x the floor"),
-               (read_ratio <= READ_RATIO, f"reading the mesh <= {READ_RATIO:g}x making it")]
+    targets = [
+        (command["ratio"] <= CPU_RATIO, f"wedge CPU <= {CPU_RATIO:g}x the floor"),
+        (read_ratio <= READ_RATIO, f"reading the mesh <= {READ_RATIO:g}x making it"),
+    ]
     return print_rows(rows, targets, args.check)
 
 

@@ -46,8 +46,17 @@ source_suffix = {".md": "markdown", ".rst": "restructuredtext"}
 root_doc = "index"
 # "--option" stays two hyphens (no typographic dashes or quotes in a technical reference)
 smartquotes = False
-exclude_patterns = ["_build", "README.md", "sg_execution_times.rst", "auto_examples/*.ipynb", "auto_examples/*.py", "auto_examples/*.zip",
-                    "auto_examples/*.json", "auto_examples/*.md5", "auto_examples/*.codeobj.json"]
+exclude_patterns = [
+    "_build",
+    "README.md",
+    "sg_execution_times.rst",
+    "auto_examples/*.ipynb",
+    "auto_examples/*.py",
+    "auto_examples/*.zip",
+    "auto_examples/*.json",
+    "auto_examples/*.md5",
+    "auto_examples/*.codeobj.json",
+]
 # the spec is a copy of the shared model specification; the older pages link each other as files
 suppress_warnings = ["myst.header"]
 
@@ -79,13 +88,13 @@ os.environ.setdefault("MPLBACKEND", "Agg")
 sphinx_gallery_conf = {
     "examples_dirs": str(ROOT / "examples" / "gallery"),
     "gallery_dirs": "auto_examples",
-    "filename_pattern": r".*\.py$",          # every script runs (and makes its figures)
+    "filename_pattern": r".*\.py$",  # every script runs (and makes its figures)
     "ignore_pattern": r"(__init__|_helpers)\.py$",
     "download_all_examples": False,
     "remove_config_comments": True,
     "within_subsection_order": "FileNameSortKey",
     "abort_on_example_error": True,
-    "run_stale_examples": True,               # figures always from the current code
+    "run_stale_examples": True,  # figures always from the current code
     "matplotlib_animations": False,
     "image_scrapers": ("matplotlib",),
     "reset_modules": ("matplotlib",),
@@ -115,9 +124,25 @@ html_theme_options = {
 html_context = {"default_mode": "light"}
 
 # pages without subpages get no (empty) section navigation on the left, so their text has the room
-html_sidebars = {page: [] for page in (
-    "index", "getting-started", "tutorial", "theory", "checking",
-    "vehicle", "shimmy", "wedge", "cli", "data-format", "report", "limits", "changelog", "development")}
+html_sidebars = {
+    page: []
+    for page in (
+        "index",
+        "getting-started",
+        "tutorial",
+        "theory",
+        "checking",
+        "vehicle",
+        "shimmy",
+        "wedge",
+        "cli",
+        "data-format",
+        "report",
+        "limits",
+        "changelog",
+        "development",
+    )
+}
 
 # ---------------------------------------------------------------- docstrings as reStructuredText
 _LITERAL = re.compile(r"(``.*?``|`[^`]*`)")
@@ -128,11 +153,15 @@ def _escape_bars(app, what, name, obj, options, lines):
     escape the bars outside literals (grid-table rows and line blocks stay)."""
     for i, line in enumerate(lines):
         text = line.strip()
-        if "|" not in line or text.startswith(("+", "| ")) or (text.startswith("|") and text.endswith("|")
-                                                                and text.count("|") >= 3):
+        if (
+            "|" not in line
+            or text.startswith(("+", "| "))
+            or (text.startswith("|") and text.endswith("|") and text.count("|") >= 3)
+        ):
             continue
-        lines[i] = "".join(part if _LITERAL.fullmatch(part) else part.replace("|", "\\|")
-                           for part in _LITERAL.split(line))
+        lines[i] = "".join(
+            part if _LITERAL.fullmatch(part) else part.replace("|", "\\|") for part in _LITERAL.split(line)
+        )
 
 
 def setup(app):

@@ -36,7 +36,9 @@ def startup_figures():
     from castorlab.report.startup_figure import NEUTRAL_MAP, STARTUP_COMPARISON
     from castorlab.vehicle.model import Vehicle
 
-    context = ReportContext(castor=Castor.preset("reference-treadmill"), vehicle=Vehicle.preset("proof-of-concept-3-wheel"))
+    context = ReportContext(
+        castor=Castor.preset("reference-treadmill"), vehicle=Vehicle.preset("proof-of-concept-3-wheel")
+    )
     for spec, name in ((STARTUP_COMPARISON, "startup.png"), (NEUTRAL_MAP, "startup_map.png")):
         spec.draw(spec.compute(context)).savefig(HERE / name, dpi=90)
         print(f"wrote {HERE / name}")

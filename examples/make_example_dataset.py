@@ -1,6 +1,6 @@
 """Write the example datasets shipped in examples/data (simulated, see castorlab.trials.examples).
 
-    python examples/make_example_dataset.py [OUTPUT_DIR]
+python examples/make_example_dataset.py [OUTPUT_DIR]
 """
 
 import sys

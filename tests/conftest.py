@@ -5,15 +5,14 @@ import sys
 from pathlib import Path
 
 import pytest
-
 from hypothesis import HealthCheck, settings
 
-settings.register_profile("ci", max_examples=150, deadline=None,
-                          suppress_health_check=[HealthCheck.too_slow])
+settings.register_profile("ci", max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 # the same 150 examples at every run: a landing does not hang on what Hypothesis happens to try that
 # day (the random "ci" profile, the default, keeps exploring and has found bugs; .ci/run uses this one)
-settings.register_profile("ci-fixed", max_examples=150, deadline=None, derandomize=True,
-                          suppress_health_check=[HealthCheck.too_slow])
+settings.register_profile(
+    "ci-fixed", max_examples=150, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow]
+)
 settings.register_profile("dev", max_examples=60, deadline=None)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci"))
 
@@ -55,11 +54,13 @@ def castorlab_cmd():
 def run(castorlab_cmd, tmp_path):
     def _run(*args, check=None):
         env = dict(os.environ, MPLBACKEND="Agg")
-        result = subprocess.run([castorlab_cmd, *args], capture_output=True, text=True, cwd=tmp_path,
-                                env=env, timeout=120)
+        result = subprocess.run(
+            [castorlab_cmd, *args], capture_output=True, text=True, cwd=tmp_path, env=env, timeout=120
+        )
         if check is not None:
             assert result.returncode == check, result.stderr
         return result
+
     return _run
 
 
@@ -81,4 +82,5 @@ def cli(capsys, tmp_path, monkeypatch):
         if check is not None:
             assert status == check, err
         return status, out, err
+
     return _cli

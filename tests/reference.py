@@ -45,8 +45,20 @@ def point_geometry(cant, rake, bank, wheel_radius, stem_length, trail, lateral_t
     return dict(n=n, f1=f1, f2=f2, w=w, s=s, l=l, t=t, r_a=r_a, r_c=r_c)
 
 
-def point_loads(cant, rake, bank, wheel_radius, stem_length, trail, lateral_trail, swivel,
-                normal_force, rolling_resistance, turn=None, free_axle=False):
+def point_loads(
+    cant,
+    rake,
+    bank,
+    wheel_radius,
+    stem_length,
+    trail,
+    lateral_trail,
+    swivel,
+    normal_force,
+    rolling_resistance,
+    turn=None,
+    free_axle=False,
+):
     """Solve the ten equations of spec section 3 for one state.
 
     Unknowns: x = [F_t, F_n, F_l, M_t, F_D (3), M_D (3)]; ``turn`` (3 x 3) turns the chassis;
@@ -63,21 +75,29 @@ def point_loads(cant, rake, bank, wheel_radius, stem_length, trail, lateral_trai
     A[3:6, 0], A[3:6, 1], A[3:6, 2] = np.cross(r, t), np.cross(r, n), np.cross(r, l)
     A[3:6, 3] = t
     A[3:6, 7:10] = np.eye(3)
-    A[6, 1], b[6] = 1.0, normal_force                               # F_n given
+    A[6, 1], b[6] = 1.0, normal_force  # F_n given
     # F_l = -f_r F_n (the paper), or -f_r F_n cos(camber) for a wheel on a free bearing
     A[7, 2], A[7, 1] = 1.0, rolling_resistance * (np.linalg.norm(np.cross(g["s"], n)) if free_axle else 1.0)
-    A[8, 3], A[8, 1] = 1.0, -rolling_resistance * wheel_radius     # M_t = f_r F_n r_w
-    A[9, 7:10] = w                                                 # M_D . w = 0
+    A[8, 3], A[8, 1] = 1.0, -rolling_resistance * wheel_radius  # M_t = f_r F_n r_w
+    A[9, 7:10] = w  # M_D . w = 0
     x = np.linalg.solve(A, b)
     F_D, M_D = x[4:7], x[7:10]
     F_C = x[0] * t + x[1] * n + x[2] * l
-    return dict(lateral_force=x[0], normal_force=x[1], longitudinal_force=x[2],
-                rolling_resistance_moment=x[3], force_on_vehicle=-F_D, moment_on_vehicle=-M_D,
-                contact_force=F_C, swivel_bending_moment=np.linalg.norm(M_D - (M_D @ w) * w),
-                wheel_bearing_axial_load=F_C @ g["s"],
-                wheel_bearing_radial_load=np.linalg.norm(F_C - (F_C @ g["s"]) * g["s"]),
-                camber=np.arcsin(g["s"] @ n), moment_arm=np.cross(r, t) @ w,
-                height=-r[2])
+    return dict(
+        lateral_force=x[0],
+        normal_force=x[1],
+        longitudinal_force=x[2],
+        rolling_resistance_moment=x[3],
+        force_on_vehicle=-F_D,
+        moment_on_vehicle=-M_D,
+        contact_force=F_C,
+        swivel_bending_moment=np.linalg.norm(M_D - (M_D @ w) * w),
+        wheel_bearing_axial_load=F_C @ g["s"],
+        wheel_bearing_radial_load=np.linalg.norm(F_C - (F_C @ g["s"]) * g["s"]),
+        camber=np.arcsin(g["s"] @ n),
+        moment_arm=np.cross(r, t) @ w,
+        height=-r[2],
+    )
 
 
 def vehicle_residual(run, chair, keep, loads, swivel, handle="side-bar", gravity=9.81):
@@ -95,8 +115,9 @@ def vehicle_residual(run, chair, keep, loads, swivel, handle="side-bar", gravity
     ax, ay = v_dot - r_dot * yc - r * r * xc, v * r + r_dot * xc - r * r * yc
     axle, mount = chair.rear_axle, chair.castors[0]
     half, f, radius = axle.track_width / 2, axle.rolling_resistance, axle.wheel_radius
-    d = np.stack([np.full(v.shape, mount.x), np.full(v.shape, mount.y), mount.castor.kinematics(swivel).height],
-                 axis=-1)
+    d = np.stack(
+        [np.full(v.shape, mount.x), np.full(v.shape, mount.y), mount.castor.kinematics(swivel).height], axis=-1
+    )
     total = np.zeros((v.size, 6))
     push = np.stack([run.push_force[keep], 0 * v, 0 * v], axis=-1)
     point = chair.handle(handle)

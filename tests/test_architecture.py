@@ -43,7 +43,7 @@ ALLOWED = {
     "study": {"base", "castor", "vehicle", "study"},
     "report": {"base", "castor", "vehicle", "trials", "study", "report", "cad"},
     "cad": {"base", "castor", "cad"},  # an edge beside report: the wedge's solid model
-    "export": {"base", "castor", "vehicle", "export"},   # an edge beside report: MJCF and URDF of a vehicle
+    "export": {"base", "castor", "vehicle", "export"},  # an edge beside report: MJCF and URDF of a vehicle
     "cli": {"base", "castor", "vehicle", "trials", "study", "report", "cad", "export", "cli", "app"},
     # an edge above the CLI: the app imports the core and the report, the core never imports it
     "app": {"base", "castor", "vehicle", "trials", "study", "report", "cad", "app"},
@@ -67,10 +67,10 @@ LONG_MODULES: dict[str, str] = {}
 
 @dataclass(frozen=True)
 class Import:
-    importer: str          # dotted module name of the importing file
-    target: str            # dotted name of the imported module (inside or outside the package)
-    name: str | None       # the name taken from it (``from target import name``), if not a module
-    lazy: bool             # inside a function body: runs when called, not on import
+    importer: str  # dotted module name of the importing file
+    target: str  # dotted name of the imported module (inside or outside the package)
+    name: str | None  # the name taken from it (``from target import name``), if not a module
+    lazy: bool  # inside a function body: runs when called, not on import
     line: int
 
 
@@ -95,7 +95,7 @@ def _imports_of(name: str, path: Path, modules: dict) -> list[Import]:
             take(child, lazy)
 
     def take(child, lazy):
-        if _type_checking_only(child):   # its body is read only by the type checker; an else branch runs
+        if _type_checking_only(child):  # its body is read only by the type checker; an else branch runs
             for statement in child.body:
                 take(statement, True)
             for statement in child.orelse:
@@ -114,7 +114,7 @@ def _imports_of(name: str, path: Path, modules: dict) -> list[Import]:
             else:
                 target = child.module
             for alias in child.names:
-                if f"{target}.{alias.name}" in modules:      # ``from pkg import submodule``
+                if f"{target}.{alias.name}" in modules:  # ``from pkg import submodule``
                     found.append(Import(name, f"{target}.{alias.name}", None, lazy, child.lineno))
                 else:
                     found.append(Import(name, target, alias.name, lazy, child.lineno))
@@ -128,14 +128,15 @@ def _type_checking_only(node) -> bool:
     """``if TYPE_CHECKING:`` (or ``typing.TYPE_CHECKING``), whose imports never run."""
     test = getattr(node, "test", None) if isinstance(node, ast.If) else None
     return (isinstance(test, ast.Name) and test.id == "TYPE_CHECKING") or (
-        isinstance(test, ast.Attribute) and test.attr == "TYPE_CHECKING")
+        isinstance(test, ast.Attribute) and test.attr == "TYPE_CHECKING"
+    )
 
 
 def group(module: str, packages: set) -> str:
     """The room a module lives in: its subpackage, ``'base'`` for the top-level modules."""
     parts = module.split(".")
     if len(parts) == 1 or (len(parts) == 2 and module not in packages):
-        return "cli" if parts[1:] == ["__main__"] else "base"   # ``python -m castorlab`` is the CLI
+        return "cli" if parts[1:] == ["__main__"] else "base"  # ``python -m castorlab`` is the CLI
     return parts[1]
 
 
@@ -146,7 +147,7 @@ def _private_owner(full: str, modules: dict, packages: set) -> str | None:
         if part.startswith("_") and not (part.startswith("__") and part.endswith("__")):
             owner = ".".join(parts[:i])
             if owner == PACKAGE and full.startswith(f"{owner}.{part}") and f"{owner}.{part}" in modules:
-                return "*"      # a top-level private module: shared internals of the package
+                return "*"  # a top-level private module: shared internals of the package
             return group(owner, packages)
     return None
 
@@ -208,8 +209,9 @@ def check_tree(root: Path) -> list[str]:
         target_group = group(imp.target, packages)
         if target_group not in ALLOWED.get(source, ()):
             kind = "lazily imports" if imp.lazy else "imports"
-            problems.append(f"{where}{source} {kind} {target_group} ({full}): against castor <- vehicle <- "
-                            "trials <- report <- cli")
+            problems.append(
+                f"{where}{source} {kind} {target_group} ({full}): against castor <- vehicle <- trials <- report <- cli"
+            )
         owner = _private_owner(full, modules, packages)
         if owner not in (None, "*") and owner != source:
             problems.append(f"{where}private {full} belongs to {owner}, not to {source}")
@@ -229,10 +231,17 @@ def long_modules(root: Path, limit: int = MAX_MODULE_LINES) -> dict[str, int]:
 def budget_problems(root: Path, exceptions: dict[str, str], limit: int = MAX_MODULE_LINES) -> list[str]:
     """Modules over the line budget that no exception names, and exceptions no longer needed."""
     long = long_modules(root, limit)
-    problems = [f"{name}: {count} lines, over {limit} (split it by the concepts it holds)"
-                for name, count in long.items() if name not in exceptions]
-    problems += [f"{name}: listed in LONG_MODULES but {'gone' if not (root / name).exists() else 'within budget'}; "
-                 "remove the exception" for name in sorted(exceptions) if name not in long]
+    problems = [
+        f"{name}: {count} lines, over {limit} (split it by the concepts it holds)"
+        for name, count in long.items()
+        if name not in exceptions
+    ]
+    problems += [
+        f"{name}: listed in LONG_MODULES but {'gone' if not (root / name).exists() else 'within budget'}; "
+        "remove the exception"
+        for name in sorted(exceptions)
+        if name not in long
+    ]
     return problems
 
 
@@ -254,11 +263,14 @@ def docstring_problems(root: Path) -> list[str]:
         owned = {p.stem for p in init.parent.glob("*.py") if not p.stem.startswith("_")}
         owned |= {p.name for p in init.parent.iterdir() if (p / "__init__.py").is_file()}
         named = set(re.findall(rf"\b{PACKAGE}\.{package}\.(\w+)", doc))
-        problems += [f"{PACKAGE}.{package}: its docstring does not name {PACKAGE}.{package}.{m}"
-                     for m in sorted(owned - named)]
+        problems += [
+            f"{PACKAGE}.{package}: its docstring does not name {PACKAGE}.{package}.{m}" for m in sorted(owned - named)
+        ]
         existing = owned | {p.stem for p in init.parent.glob("_*.py")}
-        problems += [f"{PACKAGE}.{package}: its docstring names {PACKAGE}.{package}.{m}, which does not exist"
-                     for m in sorted(named - existing)]
+        problems += [
+            f"{PACKAGE}.{package}: its docstring names {PACKAGE}.{package}.{m}, which does not exist"
+            for m in sorted(named - existing)
+        ]
     return problems
 
 
@@ -281,27 +293,36 @@ def test_every_subpackage_says_what_it_owns():
 def test_the_checker_sees_the_whole_package():
     # guards against a checker that passes because it parsed nothing
     modules = module_names(SOURCE)
-    assert {"castorlab.castor.loads", "castorlab.vehicle.steady", "castorlab.report.figures",
-            "castorlab.cli", "castorlab.__main__"} <= set(modules)
+    assert {
+        "castorlab.castor.loads",
+        "castorlab.vehicle.steady",
+        "castorlab.report.figures",
+        "castorlab.cli",
+        "castorlab.__main__",
+    } <= set(modules)
     imports = [i for n, p in modules.items() for i in _imports_of(n, p, modules)]
-    assert any(i.importer == "castorlab.castor.loads" and i.target == "castorlab.castor.frames" and not i.lazy
-               for i in imports)
+    assert any(
+        i.importer == "castorlab.castor.loads" and i.target == "castorlab.castor.frames" and not i.lazy for i in imports
+    )
     assert any(i.importer == "castorlab.cli.report" and i.lazy for i in imports)
     packages = {n for n, p in modules.items() if p.name == "__init__.py"}
     assert {group(m, packages) for m in modules} == set(ALLOWED)
 
 
-@pytest.mark.parametrize("module, line, expected", [
-    ("castor/loads.py", "from ..report import figures", "castor imports report"),
-    ("vehicle/steady.py", "from ..trials.io import read_dataset", "vehicle imports trials"),
-    ("trials/analysis.py", "from ..cli import main", "trials imports cli"),
-    ("castor/kinematics.py", "import matplotlib.pyplot as plt", "castor must not import matplotlib"),
-    ("report/html.py", "import matplotlib", "matplotlib imported at module level"),
-    ("cli/design.py", "from castorlab.units import _split_unit", "private castorlab.units._split_unit"),
-    ("castor/design.py", "from .loads import Loads", "module-level import cycle"),
-    ("vehicle/cant_design.py", "from ..study.rules import push_handle", "vehicle imports study"),
-    ("study/answer.py", "from ..report.data import SummaryRow", "study imports report"),
-])
+@pytest.mark.parametrize(
+    "module, line, expected",
+    [
+        ("castor/loads.py", "from ..report import figures", "castor imports report"),
+        ("vehicle/steady.py", "from ..trials.io import read_dataset", "vehicle imports trials"),
+        ("trials/analysis.py", "from ..cli import main", "trials imports cli"),
+        ("castor/kinematics.py", "import matplotlib.pyplot as plt", "castor must not import matplotlib"),
+        ("report/html.py", "import matplotlib", "matplotlib imported at module level"),
+        ("cli/design.py", "from castorlab.units import _split_unit", "private castorlab.units._split_unit"),
+        ("castor/design.py", "from .loads import Loads", "module-level import cycle"),
+        ("vehicle/cant_design.py", "from ..study.rules import push_handle", "vehicle imports study"),
+        ("study/answer.py", "from ..report.data import SummaryRow", "study imports report"),
+    ],
+)
 def test_a_bad_import_in_a_copy_of_the_package_is_caught(tmp_path, module, line, expected):
     copy = tmp_path / PACKAGE
     shutil.copytree(SOURCE, copy, ignore=shutil.ignore_patterns("__pycache__"))
@@ -329,17 +350,24 @@ def _tree(root: Path, files: dict[str, str]) -> Path:
 
 
 CLEAN = {
-    "__init__.py": "", "errors.py": "", "_toml.py": "",
-    "castor/__init__.py": "", "castor/_kernel.py": "from .._toml import x\n",
+    "__init__.py": "",
+    "errors.py": "",
+    "_toml.py": "",
+    "castor/__init__.py": "",
+    "castor/_kernel.py": "from .._toml import x\n",
     "castor/loads.py": "from ._kernel import geometry\nfrom ..errors import E\nimport numpy as np\n",
-    "vehicle/__init__.py": "", "vehicle/model.py": "from ..castor.loads import loads\n",
+    "vehicle/__init__.py": "",
+    "vehicle/model.py": "from ..castor.loads import loads\n",
     "vehicle/steady.py": "from .model import Vehicle\n",
     "vehicle/simulate.py": "from . import steady\n\ndef f():\n    from . import stability\n",
     "vehicle/stability.py": "from .simulate import simulate\n",
-    "trials/__init__.py": "", "trials/io.py": "def read():\n    import pyarrow\n    from ..vehicle import model\n",
-    "report/__init__.py": "", "report/plots.py": "def draw():\n    import matplotlib\n",
+    "trials/__init__.py": "",
+    "trials/io.py": "def read():\n    import pyarrow\n    from ..vehicle import model\n",
+    "report/__init__.py": "",
+    "report/plots.py": "def draw():\n    import matplotlib\n",
     "report/figures.py": "from ..trials.io import read\n\ndef draw():\n    from .plots import draw\n",
-    "cli/__init__.py": "from ._options import flag\n", "cli/_options.py": "from castorlab import __version__\n",
+    "cli/__init__.py": "from ._options import flag\n",
+    "cli/_options.py": "from castorlab import __version__\n",
     "__main__.py": "from .cli import main\n",
 }
 
@@ -353,19 +381,20 @@ def test_a_heavy_import_for_the_type_checker_only_is_allowed(tmp_path):
     tree = dict(CLEAN)
     tree["report/html.py"] = "from typing import TYPE_CHECKING\nif TYPE_CHECKING:\n    import matplotlib.figure\n"
     assert check_tree(_tree(tmp_path, tree)) == []
-    tree["report/html.py"] += "else:\n    import matplotlib.pyplot\n"    # the else branch runs
+    tree["report/html.py"] += "else:\n    import matplotlib.pyplot\n"  # the else branch runs
     assert [p.split(": ", 1)[1] for p in check_tree(_tree(tmp_path, tree))] == [
-        "matplotlib imported at module level (import it where it is used)"]
+        "matplotlib imported at module level (import it where it is used)"
+    ]
 
 
 def test_a_faulty_synthetic_tree_reports_each_fault(tmp_path):
     faulty = dict(CLEAN)
     faulty["vehicle/steady.py"] = "from .model import Vehicle\nfrom .simulate import simulate\n"  # cycle
-    faulty["vehicle/model.py"] = "from ..castor._kernel import geometry\n"                      # private
-    faulty["castor/loads.py"] = "from ..vehicle.model import Vehicle\n"                         # direction
-    faulty["trials/io.py"] = "def read():\n    from ..report import figures\n"                   # lazy, direction
-    faulty["report/html.py"] = "import matplotlib.pyplot\n"                                     # heavy at import
-    faulty["cli/_options.py"] = "from castorlab.errors import _hidden\n"                        # private name
+    faulty["vehicle/model.py"] = "from ..castor._kernel import geometry\n"  # private
+    faulty["castor/loads.py"] = "from ..vehicle.model import Vehicle\n"  # direction
+    faulty["trials/io.py"] = "def read():\n    from ..report import figures\n"  # lazy, direction
+    faulty["report/html.py"] = "import matplotlib.pyplot\n"  # heavy at import
+    faulty["cli/_options.py"] = "from castorlab.errors import _hidden\n"  # private name
     problems = check_tree(_tree(tmp_path, faulty))
     expected = [
         "castorlab.castor.loads line 1: castor imports vehicle (castorlab.vehicle.model.Vehicle)",
@@ -381,8 +410,16 @@ def test_a_faulty_synthetic_tree_reports_each_fault(tmp_path):
 
 
 def test_the_line_budget_reports_a_long_module_and_a_stale_exception(tmp_path):
-    root = _tree(tmp_path, {"__init__.py": "", "castor/__init__.py": "", "castor/short.py": "x = 1\n" * 500,
-                            "castor/long.py": "x = 1\n" * 501, "castor/listed.py": "x = 1\n" * 900})
+    root = _tree(
+        tmp_path,
+        {
+            "__init__.py": "",
+            "castor/__init__.py": "",
+            "castor/short.py": "x = 1\n" * 500,
+            "castor/long.py": "x = 1\n" * 501,
+            "castor/listed.py": "x = 1\n" * 900,
+        },
+    )
     exceptions = {"castor/listed.py": "a reason", "castor/short.py": "a reason", "castor/gone.py": "a reason"}
     assert budget_problems(root, exceptions) == [
         "castor/long.py: 501 lines, over 500 (split it by the concepts it holds)",
@@ -392,12 +429,18 @@ def test_the_line_budget_reports_a_long_module_and_a_stale_exception(tmp_path):
 
 
 def test_a_subpackage_docstring_that_misses_or_invents_a_module_is_reported(tmp_path):
-    root = _tree(tmp_path, {
-        "__init__.py": "",
-        "castor/__init__.py": '"""The castor: :mod:`castorlab.castor.loads` and :mod:`castorlab.castor.gone`."""\n',
-        "castor/loads.py": "", "castor/swivel.py": "", "castor/_kernel.py": "",
-        "vehicle/__init__.py": "", "vehicle/model.py": "",
-    })
+    root = _tree(
+        tmp_path,
+        {
+            "__init__.py": "",
+            "castor/__init__.py": '"""The castor: :mod:`castorlab.castor.loads` and :mod:`castorlab.castor.gone`."""\n',
+            "castor/loads.py": "",
+            "castor/swivel.py": "",
+            "castor/_kernel.py": "",
+            "vehicle/__init__.py": "",
+            "vehicle/model.py": "",
+        },
+    )
     assert docstring_problems(root) == [
         "castorlab.castor: its docstring does not name castorlab.castor.swivel",
         "castorlab.castor: its docstring names castorlab.castor.gone, which does not exist",

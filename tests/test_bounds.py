@@ -31,8 +31,14 @@ TIRE = Tire.preset("solid-castor")
 TOWED = Castor.preset("reference-treadmill-vertical")
 SOFT = Tire(relaxation_length=0.08, pneumatic_trail=0.005)
 HOSTILE = [0.0, 5e-324, 1e20, 1e300, math.nan, math.inf, -1.0]
-MASS = {"fork_mass": 0.25, "fork_com_behind": 0.025, "fork_com_below": 0.1, "wheel_mass": 0.45, "fork_inertia": 1e-4,
-        "wheel_inertia": 1e-3}
+MASS = {
+    "fork_mass": 0.25,
+    "fork_com_behind": 0.025,
+    "fork_com_below": 0.1,
+    "wheel_mass": 0.45,
+    "fork_inertia": 1e-4,
+    "wheel_inertia": 1e-3,
+}
 
 
 def one_line_error(call) -> str:
@@ -49,9 +55,21 @@ def test_every_bound_is_ordered_and_in_the_limits_page():
     page = (Path(__file__).resolve().parents[1] / "docs" / "limits.md").read_text()
     for name, bound in PARAMETER_BOUNDS.items():
         assert 0 <= bound.lower < bound.upper < math.inf, name
-    for constant in ("MIN_VEHICLE_MASS", "MIN_YAW_INERTIA", "MAX_INERTIA", "MIN_CASTOR_MASS", "MIN_INERTIA",
-                     "MAX_SWIVEL_DAMPING", "MAX_SWIVEL_FRICTION", "MIN_SWIVEL_LOSS", "MIN_DURATION",
-                     "MAX_RATE_EVALUATIONS", "MAX_PROFILE_WEIGHT", "MAX_STARTUPS", "MAX_STABILITY_STATES"):
+    for constant in (
+        "MIN_VEHICLE_MASS",
+        "MIN_YAW_INERTIA",
+        "MAX_INERTIA",
+        "MIN_CASTOR_MASS",
+        "MIN_INERTIA",
+        "MAX_SWIVEL_DAMPING",
+        "MAX_SWIVEL_FRICTION",
+        "MIN_SWIVEL_LOSS",
+        "MIN_DURATION",
+        "MAX_RATE_EVALUATIONS",
+        "MAX_PROFILE_WEIGHT",
+        "MAX_STARTUPS",
+        "MAX_STABILITY_STATES",
+    ):
         assert f"`{constant}` | `{getattr(constants, constant)!r}`" in page, constant
 
 
@@ -65,7 +83,8 @@ def test_a_vehicle_out_of_bounds_is_refused_before_anything_is_computed(field, v
 def test_the_bounds_name_the_range_and_allow_zero_only_where_it_means_none():
     assert "below the lower bound of 0.1 kg" in one_line_error(lambda: check_bounded("mass", 5e-324, "vehicle_mass"))
     assert "must be 0 or from 1e-09 to 1e+06 N m s/rad" in one_line_error(
-        lambda: check_bounded("swivel_damping", 1e-12, "swivel_damping"))
+        lambda: check_bounded("swivel_damping", 1e-12, "swivel_damping")
+    )
     assert check_bounded("swivel_damping", 0.0, "swivel_damping") == 0.0
     assert check_bounded("swivel_inertia", 0.0, "swivel_inertia", zero=True) == 0.0
     one_line_error(lambda: check_bounded("swivel_inertia", 0.0, "swivel_inertia"))
@@ -76,7 +95,7 @@ def test_the_bounds_name_the_range_and_allow_zero_only_where_it_means_none():
 @pytest.mark.parametrize("field", ["fork_mass", "wheel_mass", "fork_inertia", "wheel_inertia"])
 def test_castor_mass_fields_are_bounded(field, value):
     if value == 0.0:
-        assert getattr(CastorMass(**{**MASS, field: 0.0}), field) == 0.0      # 0: none, allowed
+        assert getattr(CastorMass(**{**MASS, field: 0.0}), field) == 0.0  # 0: none, allowed
         return
     one_line_error(lambda: CastorMass(**{**MASS, field: value}))
 
@@ -84,7 +103,7 @@ def test_castor_mass_fields_are_bounded(field, value):
 @pytest.mark.parametrize("value", HOSTILE)
 @pytest.mark.parametrize("name", ["swivel_inertia", "swivel_damping", "swivel_friction"])
 def test_simulate_swivel_values_are_bounded(name, value):
-    if value == 0.0:       # 0 is allowed in a simulation (inertia: the massless castor's quasi-static swivel)
+    if value == 0.0:  # 0 is allowed in a simulation (inertia: the massless castor's quasi-static swivel)
         run = simulate(CHAIR, duration=0.5, **{name: value})
         assert np.all(np.isfinite(run.speed)) and not np.any(run.undefined)
         return
@@ -142,20 +161,27 @@ def unbounded(monkeypatch):
     monkeypatch.setattr(constants, "MAX_RATE_EVALUATIONS", 20_000)
 
 
-@pytest.mark.parametrize("call, words", [
-    (lambda: simulate(CHAIR.replace(mass=5e-324), duration=2.0), "took 20,000 evaluations"),       # hung
-    (lambda: simulate(CHAIR, duration=1e-300), "took 20,000 evaluations"),                          # hung in LSODA
-    (lambda: simulate(CHAIR, duration=2.0, swivel_inertia=1e20), "cannot be evaluated at t ="),    # ZeroDivisionError
-    (lambda: simulate(CHAIR, duration=2.0, swivel_damping=1e20), "Unexpected istate in LSODA"),
-    (lambda: simulate(CHAIR, duration=2.0, swivel_friction=1e300), "the integration failed at t ="),
-    (lambda: chair_shimmy(CHAIR, [0.5, 1.0], tire=TIRE, swivel_inertia=5e-324), "linearized equations are not finite"),
-], ids=["tiny-mass", "tiny-duration", "huge-inertia", "huge-damping", "huge-friction", "tiny-shimmy-inertia"])
+@pytest.mark.parametrize(
+    "call, words",
+    [
+        (lambda: simulate(CHAIR.replace(mass=5e-324), duration=2.0), "took 20,000 evaluations"),  # hung
+        (lambda: simulate(CHAIR, duration=1e-300), "took 20,000 evaluations"),  # hung in LSODA
+        (lambda: simulate(CHAIR, duration=2.0, swivel_inertia=1e20), "cannot be evaluated at t ="),  # ZeroDivisionError
+        (lambda: simulate(CHAIR, duration=2.0, swivel_damping=1e20), "Unexpected istate in LSODA"),
+        (lambda: simulate(CHAIR, duration=2.0, swivel_friction=1e300), "the integration failed at t ="),
+        (
+            lambda: chair_shimmy(CHAIR, [0.5, 1.0], tire=TIRE, swivel_inertia=5e-324),
+            "linearized equations are not finite",
+        ),
+    ],
+    ids=["tiny-mass", "tiny-duration", "huge-inertia", "huge-damping", "huge-friction", "tiny-shimmy-inertia"],
+)
 def test_the_solver_guard_ends_each_case_in_one_line(unbounded, call, words):
     message = one_line_error(call)
     assert words in message and "docs/limits.md" in message
 
 
-@pytest.mark.filterwarnings("ignore::RuntimeWarning")   # the batch stepper overflows on its way to the failure
+@pytest.mark.filterwarnings("ignore::RuntimeWarning")  # the batch stepper overflows on its way to the failure
 def test_the_guard_counts_a_batch_too(unbounded):
     message = one_line_error(lambda: simulate(CHAIR.replace(mass=[5e-324, 54.0]), duration=2.0))
     assert "run (0,)" in message or "evaluations" in message
@@ -172,8 +198,9 @@ def test_guard_rates_passes_values_through_and_stops_at_the_budget():
 def test_non_finite_states_and_matrices_are_errors():
     check_finite_states("test", [0.0, 1.0], [[1.0, 2.0]])
     assert "from t = 1 s" in one_line_error(lambda: check_finite_states("test", [0.0, 1.0], [[1.0, math.nan]]))
-    assert "not finite (at 1 of 4 entries)" in one_line_error(lambda: eigen_guarded("test", [[1.0, math.inf],
-                                                                                              [0.0, 1.0]]))
+    assert "not finite (at 1 of 4 entries)" in one_line_error(
+        lambda: eigen_guarded("test", [[1.0, math.inf], [0.0, 1.0]])
+    )
     values, _vectors = eigen_guarded("test", np.diag([1.0, 2.0]))
     assert sorted(values.real) == [1.0, 2.0]
 
@@ -183,18 +210,27 @@ def test_non_finite_states_and_matrices_are_errors():
 
 def test_towed_castor_stability_and_the_shimmy_chart_hold_the_stability_limit():
     speeds = np.linspace(0.1, 5.0, 3000)[:, None]
-    loads = np.linspace(10.0, 100.0, 10_000)[None, :]        # 3e7 states, never allocated
+    loads = np.linspace(10.0, 100.0, 10_000)[None, :]  # 3e7 states, never allocated
     assert "3e+07 states requested" in one_line_error(
-        lambda: towed_castor_stability(TOWED, speeds, normal_force=loads, tire=SOFT, swivel_inertia=2e-3))
-    assert "shimmy_chart" in one_line_error(lambda: shimmy_chart(TOWED, np.linspace(0.01, 0.1, 2000),
-                                                                 np.linspace(0.1, 5.0, 2000), normal_force=60.0,
-                                                                 tire=SOFT, swivel_inertia=2e-3))
+        lambda: towed_castor_stability(TOWED, speeds, normal_force=loads, tire=SOFT, swivel_inertia=2e-3)
+    )
+    assert "shimmy_chart" in one_line_error(
+        lambda: shimmy_chart(
+            TOWED,
+            np.linspace(0.01, 0.1, 2000),
+            np.linspace(0.1, 5.0, 2000),
+            normal_force=60.0,
+            tire=SOFT,
+            swivel_inertia=2e-3,
+        )
+    )
 
 
 def test_simulate_towed_castor_is_guarded(monkeypatch):
     monkeypatch.setattr(constants, "MAX_RATE_EVALUATIONS", 5)
-    message = one_line_error(lambda: simulate_towed_castor(TOWED, 1.0, normal_force=60.0, tire=SOFT,
-                                                           swivel_inertia=2e-3, duration=1.0))
+    message = one_line_error(
+        lambda: simulate_towed_castor(TOWED, 1.0, normal_force=60.0, tire=SOFT, swivel_inertia=2e-3, duration=1.0)
+    )
     assert message.startswith("simulate_towed_castor: the integration took 5 evaluations")
 
 
@@ -205,7 +241,7 @@ def test_the_shimmy_view_refuses_a_highest_speed_below_its_first(monkeypatch):
         shimmy_view({"max_speed": "0.05"})
 
 
-@pytest.mark.filterwarnings("ignore::RuntimeWarning")   # the batch stepper overflows on its way to the failure
+@pytest.mark.filterwarnings("ignore::RuntimeWarning")  # the batch stepper overflows on its way to the failure
 @pytest.mark.parametrize("name, value", [("swivel_inertia", 1e20), ("swivel_damping", 1e308)])
 def test_a_batch_run_that_turns_non_finite_is_flagged_undefined(unbounded, name, value):
     run = simulate(CHAIR, duration=1.0, on_undefined="nan", **{name: np.array([value, 0.0])})

@@ -36,7 +36,10 @@ def test_core_without_matplotlib(tmp_path):
     data = Path(__file__).resolve().parents[1] / "examples" / "data" / "rig"
     result = subprocess.run([sys.executable, "-c", CODE, str(data)], capture_output=True, text=True)
     assert result.returncode == 0, result.stderr
-    assert "clear error: drawing figures needs matplotlib, which is not installed; install it with: pip install matplotlib (a dependency of castorlab)" in result.stdout
+    assert (
+        "clear error: drawing figures needs matplotlib, which is not installed; install it with: pip install matplotlib (a dependency of castorlab)"
+        in result.stdout
+    )
 
 
 DESIGN_CODE = """

@@ -33,14 +33,43 @@ import castorlab
 MODULES = sorted(m.name for m in pkgutil.walk_packages(castorlab.__path__, "castorlab."))
 
 #: unit symbols that may close an entry's type line or open its description
-UNITS = ("rad", "deg", "m", "mm", "N", "N m", "m/s", "s", "Hz", "1/s", "kg", "kg m^2", "rad/s", "m/s^2",
-         "N s/m", "N m/rad", "N m s/rad", "1/rad", "1/m", "W", "1", "SI", "m^2", "m^3", "N/m", "J")
+UNITS = (
+    "rad",
+    "deg",
+    "m",
+    "mm",
+    "N",
+    "N m",
+    "m/s",
+    "s",
+    "Hz",
+    "1/s",
+    "kg",
+    "kg m^2",
+    "rad/s",
+    "m/s^2",
+    "N s/m",
+    "N m/rad",
+    "N m s/rad",
+    "1/rad",
+    "1/m",
+    "W",
+    "1",
+    "SI",
+    "m^2",
+    "m^3",
+    "N/m",
+    "J",
+)
 #: words that say an entry has no unit (or speak of its unit)
-UNITLESS = re.compile(r"\b(dimensionless|coefficients?|fractions?|shares?|ratios?|counts?|number of|index|statistic|"
-                      r"p-value|bool|units?|rotation)\b")
+UNITLESS = re.compile(
+    r"\b(dimensionless|coefficients?|fractions?|shares?|ratios?|counts?|number of|index|statistic|"
+    r"p-value|bool|units?|rotation)\b"
+)
 _NUMERIC = re.compile(r"\b(float|array_like|ndarray)\b")
-_UNIT = re.compile(r"(?:^|[\s,(\[])(" + "|".join(re.escape(u) for u in sorted(UNITS, key=len, reverse=True))
-                   + r")(?=$|[\s,.;:)\]])")
+_UNIT = re.compile(
+    r"(?:^|[\s,(\[])(" + "|".join(re.escape(u) for u in sorted(UNITS, key=len, reverse=True)) + r")(?=$|[\s,.;:)\]])"
+)
 
 
 def sections(doc: str) -> dict[str, list[str]]:
@@ -63,7 +92,7 @@ def entries(lines: list[str]) -> list[tuple[list[str], str, str]]:
         if line and not line[0].isspace():
             head, _, kind = line.partition(" : ")
             names = [n.strip() for n in head.split(",")]
-            out.append((names, kind if " : " in line else line, ""))   # a Returns entry may be a bare type
+            out.append((names, kind if " : " in line else line, ""))  # a Returns entry may be a bare type
         elif out and line.strip():
             names, kind, description = out[-1]
             out[-1] = (names, kind, f"{description} {line.strip()}".strip())
@@ -99,8 +128,11 @@ def _returns_something(function) -> bool:
                 continue
             if isinstance(child, (ast.Yield, ast.YieldFrom)):
                 return True
-            if isinstance(child, ast.Return) and child.value is not None and not (
-                    isinstance(child.value, ast.Constant) and child.value.value is None):
+            if (
+                isinstance(child, ast.Return)
+                and child.value is not None
+                and not (isinstance(child.value, ast.Constant) and child.value.value is None)
+            ):
                 return True
             if walk(child):
                 return True
@@ -140,12 +172,18 @@ def class_problems(name: str, cls) -> list[str]:
     found = sections(doc)
     own_init = "__init__" in vars(cls) and not dataclasses.is_dataclass(cls)
     if issubclass(cls, Exception) and not own_init:
-        return []   # raised with a message only; the docstring says when
+        return []  # raised with a message only; the docstring says when
     if "Parameters" not in found and "Attributes" not in found:
         return [f"{name}: no Parameters or Attributes section"]
     # a field may be documented by the class that introduces it
-    listed = {n for klass in cls.__mro__ if klass.__doc__ for s in ("Parameters", "Attributes")
-              for names, _k, _d in entries(sections(inspect.cleandoc(klass.__doc__)).get(s, [])) for n in names}
+    listed = {
+        n
+        for klass in cls.__mro__
+        if klass.__doc__
+        for s in ("Parameters", "Attributes")
+        for names, _k, _d in entries(sections(inspect.cleandoc(klass.__doc__)).get(s, []))
+        for n in names
+    }
     problems = []
     if dataclasses.is_dataclass(cls):
         for field in dataclasses.fields(cls):
@@ -177,8 +215,9 @@ def _constant_comments(module) -> set[str]:
     source = inspect.getsource(module).splitlines()
     documented = set()
     for node in ast.parse("\n".join(source)).body:
-        targets = node.targets if isinstance(node, ast.Assign) else [node.target] if isinstance(
-            node, ast.AnnAssign) else []
+        targets = (
+            node.targets if isinstance(node, ast.Assign) else [node.target] if isinstance(node, ast.AnnAssign) else []
+        )
         line = node.lineno - 1
         above = source[line - 1].strip() if line > 0 else ""
         if above.startswith("#:") or "#:" in source[line]:
@@ -195,7 +234,7 @@ def object_problems(module_name: str, name: str) -> list[str]:
     if inspect.isfunction(obj):
         return function_problems(label, obj)
     if callable(obj) and not isinstance(obj, type):
-        return []   # e.g. a functools.partial; documented where it is built
+        return []  # e.g. a functools.partial; documented where it is built
     if name not in _constant_comments(module):
         return [f"{label}: constant without a '#:' comment above it"]
     return []
@@ -217,8 +256,11 @@ def public_names():
 
 def _public_definitions(module) -> list[str]:
     """Public functions and classes defined in ``module`` itself."""
-    return [n for n, v in vars(module).items()
-            if not n.startswith("_") and (inspect.isfunction(v) or inspect.isclass(v)) and v.__module__ == module.__name__]
+    return [
+        n
+        for n, v in vars(module).items()
+        if not n.startswith("_") and (inspect.isfunction(v) or inspect.isclass(v)) and v.__module__ == module.__name__
+    ]
 
 
 @pytest.mark.parametrize("module_name", MODULES)
@@ -269,9 +311,11 @@ def _sample(a, b=1.0, *, c=None):
 
 def test_the_checker_finds_what_is_missing():
     problems = function_problems("sample", _sample)
-    assert problems == ["sample: parameter 'c' not in Parameters",
-                        "sample: Parameters entry 'b' (float) has no unit",
-                        "sample: Returns entry 'float' (float) has no unit"]
+    assert problems == [
+        "sample: parameter 'c' not in Parameters",
+        "sample: Parameters entry 'b' (float) has no unit",
+        "sample: Returns entry 'float' (float) has no unit",
+    ]
 
     def quiet(x):
         """Nothing else."""
@@ -297,8 +341,10 @@ def test_the_checker_finds_what_is_missing():
         def total(self):
             return self.force
 
-    assert class_problems("Result", Result) == ["Result: field 'moment' not in Parameters or Attributes",
-                                                "Result.total: no docstring"]
+    assert class_problems("Result", Result) == [
+        "Result: field 'moment' not in Parameters or Attributes",
+        "Result.total: no docstring",
+    ]
 
 
 @pytest.mark.parametrize("module", MODULES)

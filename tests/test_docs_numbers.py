@@ -57,7 +57,9 @@ def _deg(angle) -> float:
 
 def _g(value, digits=3) -> str:
     """``value`` to ``digits`` significant digits, trailing zeros kept, never in exponent form."""
-    return np.format_float_positional(float(value), precision=digits, unique=False, fractional=False, trim="k").rstrip(".")
+    return np.format_float_positional(float(value), precision=digits, unique=False, fractional=False, trim="k").rstrip(
+        "."
+    )
 
 
 def _signed(value, digits=3) -> str:
@@ -89,9 +91,11 @@ def theory_claims() -> list[str]:
     y_h = abs(chair.handle("side-bar").y)
     mount = chair.castors[0]
     estimate = float(steady.push_force) * y_h / (float(steady.normal_force[2]) * (mount.x - mount.castor.trail))
-    return [f"({castor.height_range().peak_to_peak * 1e3:.0f} mm peak to peak for the reference castor at cant 0.1 rad)",
-            f"this estimate gives {estimate:.3f} rad; the full balance, which `zero_moment_cant` solves, gives "
-            f"{cant:.4f} rad"]
+    return [
+        f"({castor.height_range().peak_to_peak * 1e3:.0f} mm peak to peak for the reference castor at cant 0.1 rad)",
+        f"this estimate gives {estimate:.3f} rad; the full balance, which `zero_moment_cant` solves, gives "
+        f"{cant:.4f} rad",
+    ]
 
 
 def theory_tables() -> list[str]:
@@ -123,27 +127,42 @@ def vehicle_tables() -> list[str]:
     pushed = f"{_g(straight.normal_force[2])} N ({_g(rest)} N)"
     y_h = abs(chair.handle("side-bar").y)
     left, right = _steady(designed, turn_radius=2.0), _steady(designed, turn_radius=-2.0)
-    turns = (f"| the same, left turn R = 2 m / right turn R = -2 m | {_signed(left.free_moment)} / "
-             f"{_signed(right.free_moment)} N m | {_g(left.push_force)} / {_g(right.push_force)} N | "
-             f"{_g(left.normal_force[2])} / {_g(right.normal_force[2])} N |")
-    steady = "\n".join([
-        "| | free moment | push | castor load (at rest) |", "|---|---|---|---|",
-        row("vertical axis, straight", straight_v, load=pushed,
-            moment_note=f" (the push, {_g(straight_v.push_force)} N at {y_h:.2f} m, turns the chair left)"),
-        row(f"designed cant {_g(cant)} rad, straight", straight, load=pushed),
-        row("the same, uphill 2 %", _steady(designed, grade=0.02)),
-        row("the same, downhill 2 %", _steady(designed, grade=-0.02), push_note=" (the caregiver holds back)"),
-        row("the same, cross slope 2 %, right side low", _steady(designed, cross_slope=0.02)),
-        turns])
+    turns = (
+        f"| the same, left turn R = 2 m / right turn R = -2 m | {_signed(left.free_moment)} / "
+        f"{_signed(right.free_moment)} N m | {_g(left.push_force)} / {_g(right.push_force)} N | "
+        f"{_g(left.normal_force[2])} / {_g(right.normal_force[2])} N |"
+    )
+    steady = "\n".join(
+        [
+            "| | free moment | push | castor load (at rest) |",
+            "|---|---|---|---|",
+            row(
+                "vertical axis, straight",
+                straight_v,
+                load=pushed,
+                moment_note=f" (the push, {_g(straight_v.push_force)} N at {y_h:.2f} m, turns the chair left)",
+            ),
+            row(f"designed cant {_g(cant)} rad, straight", straight, load=pushed),
+            row("the same, uphill 2 %", _steady(designed, grade=0.02)),
+            row("the same, downhill 2 %", _steady(designed, grade=-0.02), push_note=" (the caregiver holds back)"),
+            row("the same, cross slope 2 %, right side low", _steady(designed, cross_slope=0.02)),
+            turns,
+        ]
+    )
     effect = push_height_effect(chair)
     heights = effect["handle_height"]
-    height = "\n".join([
-        "| handle height | " + " | ".join(f"{h:.1f} m" for h in heights) + " |",
-        "|---" * (len(heights) + 1) + "|",
-        f"| castor load pushed (at rest {_g(rest)} N) | " + " | ".join(f"{_g(n)} N" for n in effect["castor_load_pushed"])
-        + " |",
-        "| cant for zero free moment | " + " | ".join(_g(c) for c in effect["zero_moment_cant"][:-1])
-        + f" | {_g(effect['zero_moment_cant'][-1])} rad |"])
+    height = "\n".join(
+        [
+            "| handle height | " + " | ".join(f"{h:.1f} m" for h in heights) + " |",
+            "|---" * (len(heights) + 1) + "|",
+            f"| castor load pushed (at rest {_g(rest)} N) | "
+            + " | ".join(f"{_g(n)} N" for n in effect["castor_load_pushed"])
+            + " |",
+            "| cant for zero free moment | "
+            + " | ".join(_g(c) for c in effect["zero_moment_cant"][:-1])
+            + f" | {_g(effect['zero_moment_cant'][-1])} rad |",
+        ]
+    )
     return [steady, height]
 
 
@@ -155,14 +174,25 @@ def _four_wheel():
     from castorlab.vehicle.equations import Motion, solve_balance
 
     chair = Vehicle.preset("conventional-4-wheel")
-    one = {m: float(zero_moment_cant(chair.replace(mass=m), handle="side-bar", castor_index=0).cant) for m in (50, 90, 160)}
+    one = {
+        m: float(zero_moment_cant(chair.replace(mass=m), handle="side-bar", castor_index=0).cant) for m in (50, 90, 160)
+    }
     both = float(zero_moment_cant(chair, handle="side-bar").cant)
     canted = chair.with_castor(0, cant=one[90])
 
     def castor_loads(swivel):
-        motion = Motion(speed=0.0, yaw_rate=0.0, gravity=(0.0, 0.0, -GRAVITY), handle=(0.0, 0.0, 0.0),
-                        push_direction=0.0, push_vertical=0.0, swivel=(swivel, 0.0), swivel_rate=None, slip=None,
-                        rolling_sign=np.sign)
+        motion = Motion(
+            speed=0.0,
+            yaw_rate=0.0,
+            gravity=(0.0, 0.0, -GRAVITY),
+            handle=(0.0, 0.0, 0.0),
+            push_direction=0.0,
+            push_vertical=0.0,
+            swivel=(swivel, 0.0),
+            swivel_rate=None,
+            slip=None,
+            rolling_sign=np.sign,
+        )
         normal = solve_balance(Chair.of(canted), motion, forward_acceleration=0.0, yaw_acceleration=0.0).normal
         return float(normal[2]), float(normal[3])
 
@@ -178,11 +208,15 @@ def _startups():
     chair, vertical, cant_only, _cant = _poc()
     design = startup_design(chair)
     vehicles = (vertical, cant_only, design.designed)
-    return dict(design=design, vehicles=vehicles, uncorrected=run_startups(vehicles),
-                with_trail=startup_design(chair, variables=("rake", "bank", "trail")),
-                held=run_startups(vehicles, StartUp(caregiver="holds-heading")),
-                worst=run_startups(vehicles, StartUp(start="worst")),
-                trailing=run_startups(cant_only, StartUp(start=0.0))[0])
+    return dict(
+        design=design,
+        vehicles=vehicles,
+        uncorrected=run_startups(vehicles),
+        with_trail=startup_design(chair, variables=("rake", "bank", "trail")),
+        held=run_startups(vehicles, StartUp(caregiver="holds-heading")),
+        worst=run_startups(vehicles, StartUp(start="worst")),
+        trailing=run_startups(cant_only, StartUp(start=0.0))[0],
+    )
 
 
 def vehicle_claims() -> list[str]:
@@ -192,16 +226,20 @@ def vehicle_claims() -> list[str]:
 
     chair, _vertical, designed, cant = _poc()
     rest, pushed = float(_steady(chair, speed=0.0).normal_force[2]), float(_steady(chair).normal_force[2])
-    masses = {f"{float(zero_moment_cant(chair.replace(mass=m), handle='side-bar').cant):.8f}" for m in (40, 54, 120, 200)}
+    masses = {
+        f"{float(zero_moment_cant(chair.replace(mass=m), handle='side-bar').cant):.8f}" for m in (40, 54, 120, 200)
+    }
     assert len(masses) == 1, masses
     one, both, height, turned, trailing = _four_wheel()
     four = {f"{c:.8f}" for c in one.values()}
     assert len(four) == 1, four
-    assert abs(abs(_deg(height.max_swivel)) - 90.0) < 1.0       # "highest at a quarter turn"
+    assert abs(abs(_deg(height.max_swivel)) - 90.0) < 1.0  # "highest at a quarter turn"
     limits, at_design = tipping_limits(chair, handle="side-bar"), tipping_limits(designed, handle="side-bar")
     grade, cross, push = np.degrees(limits.grade), np.degrees(limits.cross_slope), limits.push_force
-    slow, fast = sorted(linearize(designed).eigenvalues, key=lambda e: -e.real)[0], min(
-        linearize(designed).eigenvalues, key=lambda e: e.real)
+    slow, fast = (
+        sorted(linearize(designed).eigenvalues, key=lambda e: -e.real)[0],
+        min(linearize(designed).eigenvalues, key=lambda e: e.real),
+    )
     from castorlab import Maneuver
     from castorlab.vehicle.population import read_population
     from castorlab.vehicle.robust_design import robust_design
@@ -252,8 +290,6 @@ def vehicle_claims() -> list[str]:
     ]
 
 
-
-
 def startup_tables() -> list[str]:
     runs = _startups()
     design, vehicles = runs["design"], runs["vehicles"]
@@ -264,28 +300,45 @@ def startup_tables() -> list[str]:
         return " | ".join(values)
 
     def trails(m):
-        return "never" if not np.isfinite(m.trailing_distance) else f"{m.trailing_distance:.1f} m, {m.trailing_time:.1f} s"
+        return (
+            "never" if not np.isfinite(m.trailing_distance) else f"{m.trailing_distance:.1f} m, {m.trailing_time:.1f} s"
+        )
 
     heights = [c.height_range() for c in castors]
     limit = " (the limit)" if "max_height_change" in design.binding else ""
     turns = [(_steady(v, turn_radius=2.0).free_moment, _steady(v, turn_radius=-2.0).free_moment) for v in vehicles[1:]]
     rows = [
-        "| | vertical axis | cant only | start-up-aware |", "|---|---|---|---|",
-        "| cant / rake / bank | 0 / 0 / 0 | " + cells(f"{_g(c.cant)} / {_g(c.rake) if c.rake else 0} / "
-                                              f"{_g(c.bank) if c.bank else 0} rad" for c in castors[1:]) + " |",
+        "| | vertical axis | cant only | start-up-aware |",
+        "|---|---|---|---|",
+        "| cant / rake / bank | 0 / 0 / 0 | "
+        + cells(
+            f"{_g(c.cant)} / {_g(c.rake) if c.rake else 0} / {_g(c.bank) if c.bank else 0} rad" for c in castors[1:]
+        )
+        + " |",
         "| rest orientation | (any) | " + cells(f"{_deg(h.neutral_swivel):.0f} deg" for h in heights[1:]) + " |",
-        "| D rises and falls | 0 | " + f"{heights[1].peak_to_peak * 1e3:.1f} mm | {heights[2].peak_to_peak * 1e3:.1f} mm"
-        + limit + " |",
-        "| swing in 8 m, uncorrected | " + cells([f"{_deg(unc[0].metrics.heading_excursion):.0f} deg (circles)"]
-                                               + [f"{_deg(r.metrics.heading_excursion):.0f} deg" for r in unc[1:]]) + " |",
+        "| D rises and falls | 0 | "
+        + f"{heights[1].peak_to_peak * 1e3:.1f} mm | {heights[2].peak_to_peak * 1e3:.1f} mm"
+        + limit
+        + " |",
+        "| swing in 8 m, uncorrected | "
+        + cells(
+            [f"{_deg(unc[0].metrics.heading_excursion):.0f} deg (circles)"]
+            + [f"{_deg(r.metrics.heading_excursion):.0f} deg" for r in unc[1:]]
+        )
+        + " |",
         "| trails after | " + cells(trails(r.metrics) for r in unc) + " |",
         "| extra work, uncorrected | " + cells(f"{_g(r.metrics.extra_work, 2)} J" for r in unc) + " |",
-        "| peak free moment holding the heading | " + cells(f"{_g(r.metrics.peak_free_moment)} N m" for r in held) + " |",
-        "| free-moment impulse holding the heading | " + cells(f"{_g(r.metrics.free_moment_impulse)} N m s" for r in held)
+        "| peak free moment holding the heading | "
+        + cells(f"{_g(r.metrics.peak_free_moment)} N m" for r in held)
         + " |",
-        "| worst start (of 13), uncorrected swing | " + cells(f"{_deg(r.metrics.heading_excursion):.0f} deg"
-                                                          for r in worst) + " |",
-        "| free moment in a 2 m turn, left / right | | " + cells(f"{_signed(a)} / {_signed(b)} N m" for a, b in turns)
+        "| free-moment impulse holding the heading | "
+        + cells(f"{_g(r.metrics.free_moment_impulse)} N m s" for r in held)
+        + " |",
+        "| worst start (of 13), uncorrected swing | "
+        + cells(f"{_deg(r.metrics.heading_excursion):.0f} deg" for r in worst)
+        + " |",
+        "| free moment in a 2 m turn, left / right | | "
+        + cells(f"{_signed(a)} / {_signed(b)} N m" for a, b in turns)
         + " |",
     ]
     return ["\n".join(rows)]
@@ -326,11 +379,13 @@ def data_format_claims() -> list[str]:
     fit = analyze(read_dataset(data / "kick-test")).fit
     rig = analyze_rig(read_dataset(data / "rig"))
     pull = analyze_wheelchair(read_dataset(data / "wheelchair")).pull_force_test
-    return [f"fits {fit.cornering_coefficient:.2f} /rad, {fit.relaxation_length * 1e3:.1f} mm and "
-            f"{_g(fit.swivel_damping)} N m s/rad",
-            f"the castor weight ({rig.castor_weight:.1f} N against {RIG_TRUTH['castor_mass'] * GRAVITY:.2f} N)",
-            f"happens to give p = {pull['p']:.3f} for the pull force (means {pull['mean_0']:.3f} and "
-            f"{pull['mean_1']:.3f} N)"]
+    return [
+        f"fits {fit.cornering_coefficient:.2f} /rad, {fit.relaxation_length * 1e3:.1f} mm and "
+        f"{_g(fit.swivel_damping)} N m s/rad",
+        f"the castor weight ({rig.castor_weight:.1f} N against {RIG_TRUTH['castor_mass'] * GRAVITY:.2f} N)",
+        f"happens to give p = {pull['p']:.3f} for the pull force (means {pull['mean_0']:.3f} and "
+        f"{pull['mean_1']:.3f} N)",
+    ]
 
 
 @functools.cache
@@ -361,19 +416,29 @@ def _chair_shimmy():
             inertia = None if massive else 0.0025
 
             def towed_real(speed, castor=castor, inertia=inertia):
-                return towed_castor_stability(castor, speed, normal_force=load, tire=tire, swivel_inertia=inertia,
-                                              swivel_damping=0.02).max_real
+                return towed_castor_stability(
+                    castor, speed, normal_force=load, tire=tire, swivel_inertia=inertia, swivel_damping=0.02
+                ).max_real
 
             scan = np.asarray(towed_real(speeds))
             k = int(np.argmax(scan > 0))
             towed = float(find_root(towed_real, speeds[k - 1], speeds[k], xtol=1e-9))
             options = dict(tire=tire, swivel_inertia=inertia, swivel_damping=0.02)
             (critical,) = chair_shimmy(vehicle, speeds, **options).critical_speeds
-            held = chair_shimmy(vehicle, speeds, caregiver=Caregiver(heading_gain=5.0, heading_damping=2.0),
-                                **options).critical_speeds[0]
+            held = chair_shimmy(
+                vehicle, speeds, caregiver=Caregiver(heading_gain=5.0, heading_damping=2.0), **options
+            ).critical_speeds[0]
             frequency = chair_shimmy(vehicle, [critical], **options).shimmy_frequency[0]
-            rows.append(dict(cant=cant, massive=massive, towed=towed, chair=float(critical), held=float(held),
-                             frequency=float(frequency)))
+            rows.append(
+                dict(
+                    cant=cant,
+                    massive=massive,
+                    towed=towed,
+                    chair=float(critical),
+                    held=float(held),
+                    frequency=float(frequency),
+                )
+            )
     return rows, load
 
 
@@ -382,7 +447,8 @@ def shimmy_tables() -> list[str]:
     lines = ["| castor | towed castor shimmies from | whole chair shimmies from |", "|---|---|---|"]
     for row in rows:
         name = ("vertical axis" if row["cant"] == 0 else f"cant {row['cant']:g} rad") + (
-            ", estimated mass" if row["massive"] else "")
+            ", estimated mass" if row["massive"] else ""
+        )
         closed = " (the closed form)" if row["cant"] == 0 and not row["massive"] else ""
         lines.append(f"| {name} | {row['towed']:.3f} m/s{closed} | {row['chair']:.3f} m/s |")
     return ["\n".join(lines)]
@@ -396,8 +462,11 @@ def shimmy_claims() -> list[str]:
 
     chair, _vertical, _designed, cant = _poc()
     mount = chair.castors[0]
-    heavy = chair.replace(castors=(replace(mount, castor=Castor.preset("reference-treadmill", with_mass=True).replace(
-        cant=mount.castor.cant)),))
+    heavy = chair.replace(
+        castors=(
+            replace(mount, castor=Castor.preset("reference-treadmill", with_mass=True).replace(cant=mount.castor.cant)),
+        )
+    )
     mass = heavy.castors[0].castor.mass
     heavy_cant = float(zero_moment_cant(heavy, handle="side-bar").cant)
     rows, load = _chair_shimmy()
@@ -405,14 +474,16 @@ def shimmy_claims() -> list[str]:
     frequencies = [r["frequency"] for r in rows]
     raised = [100 * (r["chair"] / r["towed"] - 1) for r in rows]
     vertical, canted, vertical_mass, _canted_mass = rows
-    return [f"estimated {mass.fork_mass + mass.wheel_mass:.2f} kg castor, the cant for zero free moment rises from "
-            f"{cant:.4f} to **{heavy_cant:.4f} rad**",
-            f"0.0025 kg m^2, castor load {_g(load)} N):",
-            f"changes these by less than {np.ceil(held * 1000) / 1000:.3f} m/s",
-            f"The frequency is {min(frequencies):.1f} to {max(frequencies):.1f} Hz",
-            f"raises the critical speed by {min(raised):.0f} to {max(raised):.0f} %",
-            f"Cant lowers the boundary a little (about {100 * (1 - canted['chair'] / vertical['chair']):.0f} %)",
-            f"shimmies about {100 * (1 - vertical_mass['chair'] / vertical['chair']):.0f} % earlier"]
+    return [
+        f"estimated {mass.fork_mass + mass.wheel_mass:.2f} kg castor, the cant for zero free moment rises from "
+        f"{cant:.4f} to **{heavy_cant:.4f} rad**",
+        f"0.0025 kg m^2, castor load {_g(load)} N):",
+        f"changes these by less than {np.ceil(held * 1000) / 1000:.3f} m/s",
+        f"The frequency is {min(frequencies):.1f} to {max(frequencies):.1f} Hz",
+        f"raises the critical speed by {min(raised):.0f} to {max(raised):.0f} %",
+        f"Cant lowers the boundary a little (about {100 * (1 - canted['chair'] / vertical['chair']):.0f} %)",
+        f"shimmies about {100 * (1 - vertical_mass['chair'] / vertical['chair']):.0f} % earlier",
+    ]
 
 
 def wedge_claims() -> list[str]:
@@ -423,8 +494,10 @@ def wedge_claims() -> list[str]:
     with pytest.raises(ParameterError, match=r"need a wedge angle of (\d\.\d+)") as refused:
         wedge_rotation(0.1, cant=0.2, rake=0.05)
     needed = float(re.search(r"need a wedge angle of (\d\.\d+)", str(refused.value)).group(1))
-    return [f"(`theta = {theta:.6f}` rad for cant = rake = 0.1, not {np.hypot(0.1, 0.1):.6f})",
-            f"needs a wedge angle of {_g(needed)} rad"]
+    return [
+        f"(`theta = {theta:.6f}` rad for cant = rake = 0.1, not {np.hypot(0.1, 0.1):.6f})",
+        f"needs a wedge angle of {_g(needed)} rad",
+    ]
 
 
 def wedge_tables() -> list[str]:
@@ -442,10 +515,21 @@ def wedge_tables() -> list[str]:
     return ["\n".join(rows)]
 
 
-CLAIMS = {"theory.md": theory_claims, "vehicle.md": vehicle_claims, "startup.md": startup_claims,
-          "wedge.md": wedge_claims, "shimmy.md": shimmy_claims, "data-format.md": data_format_claims}
-TABLES = {"theory.md": theory_tables, "vehicle.md": vehicle_tables, "startup.md": startup_tables,
-          "wedge.md": wedge_tables, "shimmy.md": shimmy_tables}
+CLAIMS = {
+    "theory.md": theory_claims,
+    "vehicle.md": vehicle_claims,
+    "startup.md": startup_claims,
+    "wedge.md": wedge_claims,
+    "shimmy.md": shimmy_claims,
+    "data-format.md": data_format_claims,
+}
+TABLES = {
+    "theory.md": theory_tables,
+    "vehicle.md": vehicle_tables,
+    "startup.md": startup_tables,
+    "wedge.md": wedge_tables,
+    "shimmy.md": shimmy_tables,
+}
 
 
 def _flat(text: str) -> str:
@@ -469,7 +553,7 @@ def test_the_tables_are_the_codes(page):
         assert table in text, f"docs/{page} does not hold this table, as the code writes it:\n{table}"
 
 
-if __name__ == "__main__":      # print what the pages must say, to paste after a change of the physics
+if __name__ == "__main__":  # print what the pages must say, to paste after a change of the physics
     for name in sorted(CLAIMS):
         print(f"# ---- docs/{name}")
         for item in TABLES.get(name, lambda: [])() + CLAIMS[name]():

@@ -34,8 +34,14 @@ BUILD_COMMAND = "python -m sphinx -W -b html docs docs/_build/html"
 # ---------------------------------------------------------------------- the gallery
 def test_the_gallery_has_the_examples_the_issue_asks_for():
     names = {p.stem for p in EXAMPLES}
-    for topic in ("reference_castor", "proof_of_concept_chair", "four_wheel_conversion", "trolley_and_rollator",
-                  "robot_castor_flip", "rig_dataset"):
+    for topic in (
+        "reference_castor",
+        "proof_of_concept_chair",
+        "four_wheel_conversion",
+        "trolley_and_rollator",
+        "robot_castor_flip",
+        "rig_dataset",
+    ):
         assert any(topic in n for n in names), topic
     assert (GALLERY / "GALLERY_HEADER.rst").exists()
 
@@ -45,7 +51,7 @@ def test_gallery_example_runs_and_draws(script, tmp_path, monkeypatch):
     plt = pytest.importorskip("matplotlib.pyplot")
     plt.switch_backend("Agg")
     plt.close("all")
-    monkeypatch.chdir(tmp_path)               # a script must not depend on where it is run from
+    monkeypatch.chdir(tmp_path)  # a script must not depend on where it is run from
     out = io.StringIO()
     with contextlib.redirect_stdout(out):
         runpy.run_path(str(script), run_name="__main__")
@@ -98,8 +104,9 @@ def test_tutorial_code_runs_as_written(tmp_path, monkeypatch):
     assert (tmp_path / "my-chair.toml").exists()
     # the design is the one the tutorial states, and it zeroes the free moment it claims to
     from castorlab import steady_state
+
     assert float(steady_state(namespace["canted"], handle="side-bar").free_moment) == pytest.approx(0.0, abs=1e-9)
-    assert len(re.findall(r"^\| \d \|", (DOCS / "tutorial.md").read_text(), flags=re.M)) == 6   # six numbers
+    assert len(re.findall(r"^\| \d \|", (DOCS / "tutorial.md").read_text(), flags=re.M)) == 6  # six numbers
 
 
 def test_getting_started_code_runs_as_written(tmp_path, monkeypatch):
@@ -111,8 +118,12 @@ def test_tutorial_commands_run(tmp_path, monkeypatch):
     from castorlab.cli import main
 
     _run_page(DOCS / "tutorial.md", tmp_path, monkeypatch)
-    commands = [line[2:] for block in _blocks(DOCS / "tutorial.md", "console")
-                for line in block.splitlines() if line.startswith("$ ")]
+    commands = [
+        line[2:]
+        for block in _blocks(DOCS / "tutorial.md", "console")
+        for line in block.splitlines()
+        if line.startswith("$ ")
+    ]
     assert any("wedge" in c for c in commands) and any("design" in c for c in commands)
     for command in commands:
         argv = shlex.split(command)
@@ -129,19 +140,61 @@ def test_tutorial_commands_run(tmp_path, monkeypatch):
 def site(tmp_path_factory):
     pytest.importorskip("sphinx")
     out = tmp_path_factory.mktemp("site")
-    env = {**os.environ, "MPLBACKEND": "Agg", "PYTHONPATH": os.pathsep.join(
-        [str(ROOT / "src"), *filter(None, [os.environ.get("PYTHONPATH")])])}
-    result = subprocess.run([sys.executable, "-m", "sphinx", "-W", "--keep-going", "-q", "-b", "html", str(DOCS),
-                             str(out / "html"), "-d", str(out / "doctrees")], cwd=ROOT, env=env,
-                            capture_output=True, text=True, timeout=540)
+    env = {
+        **os.environ,
+        "MPLBACKEND": "Agg",
+        "PYTHONPATH": os.pathsep.join([str(ROOT / "src"), *filter(None, [os.environ.get("PYTHONPATH")])]),
+    }
+    result = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "sphinx",
+            "-W",
+            "--keep-going",
+            "-q",
+            "-b",
+            "html",
+            str(DOCS),
+            str(out / "html"),
+            "-d",
+            str(out / "doctrees"),
+        ],
+        cwd=ROOT,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=540,
+    )
     assert result.returncode == 0, f"the site does not build:\n{result.stderr[-6000:]}"
     return out / "html"
 
 
-PAGES = ["index", "getting-started", "tutorial", "theory", "data-format", "cli", "api/index", "api/castor",
-         "api/vehicle", "api/trials", "api/report", "api/cad", "api/core", "checking", "changelog", "development",
-         "vehicle", "startup", "shimmy", "wedge", "report", "limits",
-         "auto_examples/index"]
+PAGES = [
+    "index",
+    "getting-started",
+    "tutorial",
+    "theory",
+    "data-format",
+    "cli",
+    "api/index",
+    "api/castor",
+    "api/vehicle",
+    "api/trials",
+    "api/report",
+    "api/cad",
+    "api/core",
+    "checking",
+    "changelog",
+    "development",
+    "vehicle",
+    "startup",
+    "shimmy",
+    "wedge",
+    "report",
+    "limits",
+    "auto_examples/index",
+]
 
 
 @pytest.mark.slow
@@ -157,12 +210,15 @@ def test_every_page_is_built(site):
 @pytest.mark.slow
 def test_nothing_is_fetched_from_the_network(site):
     """No script, style sheet, font or image from an http(s) URL; math by the vendored MathJax."""
-    remote = re.compile(r"""<(?:script|img|iframe|source)\b[^>]*\bsrc\s*=\s*["']?(?:https?:)?//|"""
-                        r"""<link\b[^>]*\bhref\s*=\s*["']?(?:https?:)?//""", re.I)
+    remote = re.compile(
+        r"""<(?:script|img|iframe|source)\b[^>]*\bsrc\s*=\s*["']?(?:https?:)?//|"""
+        r"""<link\b[^>]*\bhref\s*=\s*["']?(?:https?:)?//""",
+        re.I,
+    )
     for page in site.rglob("*.html"):
         text = page.read_text(errors="replace")
         for match in remote.finditer(text):
-            tag = text[match.start():text.find(">", match.start()) + 1]
+            tag = text[match.start() : text.find(">", match.start()) + 1]
             # a plain hyperlink in <link rel="canonical"> would be fine; none of these is allowed
             assert re.search(r'rel="(canonical|alternate)"', tag), f"{page.relative_to(site)} loads {tag}"
     css_remote = re.compile(r"""(?:url\(\s*["']?|@import\s+["']?)(?:https?:)?//""", re.I)
@@ -171,7 +227,7 @@ def test_nothing_is_fetched_from_the_network(site):
     theory = (site / "theory.html").read_text()
     assert re.search(r'<script[^>]*src="_static/mathjax/tex-svg\.js', theory), "MathJax is not the vendored one"
     assert (site / "_static" / "mathjax" / "tex-svg.js").stat().st_size > 1_000_000
-    assert "\\varphi_x" in theory or "varphi" in theory       # the equations are there, as TeX for MathJax
+    assert "\\varphi_x" in theory or "varphi" in theory  # the equations are there, as TeX for MathJax
 
 
 @pytest.mark.slow
@@ -228,6 +284,7 @@ def test_citation_cites_the_software_and_the_paper():
     assert 'doi: "10.1371/journal.pone.0307759"' in text and "slanted castor wheel" in text
     assert re.search(r"^version: \"?0\.1\.0", text, flags=re.M)
     import castorlab
+
     assert castorlab.__version__ in text
 
 

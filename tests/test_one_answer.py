@@ -32,9 +32,9 @@ import numpy as np
 import pytest
 
 from castorlab.vehicle.cant_design import design_chart, zero_moment_cant
+from castorlab.vehicle.maneuver import Maneuver
 from castorlab.vehicle.model import Vehicle
 from castorlab.vehicle.presets import VEHICLE_PRESETS
-from castorlab.vehicle.maneuver import Maneuver
 from castorlab.vehicle.steady import steady_state
 
 CHAIRS = Path(__file__).resolve().parent / "chairs"
@@ -57,15 +57,21 @@ def _python(source) -> dict:
     """The Python API with its defaults: every castor canted, pushed straight at the handle."""
     vehicle = _vehicle(source)
     handle = _handle(vehicle)
-    design = zero_moment_cant(vehicle, handle=handle)      # the default castor_index: all castors
+    design = zero_moment_cant(vehicle, handle=handle)  # the default castor_index: all castors
     cant = float(design.cant)
     designed = vehicle
     for index in range(len(vehicle.castors)):
         designed = designed.with_castor(index, cant=cant)
     state = steady_state(designed, handle=handle)
-    return {"vehicle": vehicle, "handle": handle, "cant": cant, "push_force": float(design.push_force),
-            "twist": float(state.free_moment), "loads": np.asarray(state.normal_force, dtype=float),
-            "designed": designed}
+    return {
+        "vehicle": vehicle,
+        "handle": handle,
+        "cant": cant,
+        "push_force": float(design.push_force),
+        "twist": float(state.free_moment),
+        "loads": np.asarray(state.normal_force, dtype=float),
+        "designed": designed,
+    }
 
 
 @pytest.fixture(scope="module", params=SOURCES)
@@ -94,7 +100,7 @@ def test_the_python_api_designs_every_castor_by_default(case):
 def test_the_command_line_gives_the_same_design(case, cli):
     source, python = case
     vehicle = str(CHAIRS / source) if source.endswith(".toml") else source
-    _status, out, err = cli("design", "--vehicle", vehicle, "--format", "json", check=0)
+    _status, out, _err = cli("design", "--vehicle", vehicle, "--format", "json", check=0)
     data = json.loads(out)
     state = data["states"][0]
     assert data["meta"]["handle"] == python["handle"]
@@ -102,8 +108,11 @@ def test_the_command_line_gives_the_same_design(case, cli):
     assert state["push_force"] == pytest.approx(python["push_force"], abs=TOL)
     assert state["free_moment"] == pytest.approx(python["twist"], abs=TOL)
     castors = len(python["vehicle"].castors)
-    loads = [state["normal_force_rear_left"], state["normal_force_rear_right"],
-             *(state[f"normal_force_{i}"] for i in range(castors))]
+    loads = [
+        state["normal_force_rear_left"],
+        state["normal_force_rear_right"],
+        *(state[f"normal_force_{i}"] for i in range(castors)),
+    ]
     np.testing.assert_allclose(loads, python["loads"], rtol=0, atol=TOL)
 
 
@@ -128,10 +137,12 @@ def test_the_report_gives_the_same_design(case):
     for name, row in rows.items():
         if name.startswith("free moment, "):
             app = table[name.removeprefix("free moment, ")]
-            assert row.value == pytest.approx(app["design"], abs=TOL) or (app["design"] is None
-                                                                           and math.isnan(row.value))
-            assert row.vertical == pytest.approx(app["vertical"], abs=TOL) or (app["vertical"] is None
-                                                                                and math.isnan(row.vertical))
+            assert row.value == pytest.approx(app["design"], abs=TOL) or (
+                app["design"] is None and math.isnan(row.value)
+            )
+            assert row.vertical == pytest.approx(app["vertical"], abs=TOL) or (
+                app["vertical"] is None and math.isnan(row.vertical)
+            )
 
 
 def test_the_app_chair_view_gives_the_same_design(case):
@@ -146,12 +157,13 @@ def test_the_app_chair_view_gives_the_same_design(case):
     assert answer["twist"] == pytest.approx(python["twist"], abs=TOL)
     np.testing.assert_allclose(answer["wheel_loads"], python["loads"], rtol=0, atol=TOL)
     straight = view["free_moments"][0]
-    assert straight["maneuver"] == "straight" and abs(straight["design"]) < TOL     # the designed twist is 0
+    assert straight["maneuver"] == "straight" and abs(straight["design"]) < TOL  # the designed twist is 0
     assert straight["push_force_design"] == pytest.approx(python["push_force"], abs=TOL)
     # every other row is the core's steady state of the chair canted as the answer says
     uphill = next(row for row in view["free_moments"] if row["maneuver"] == "uphill, 2 % grade")
-    expected = steady_state(python["designed"], Maneuver(grade=math.atan(0.02)), handle=python["handle"],
-                            on_undefined="nan").free_moment
+    expected = steady_state(
+        python["designed"], Maneuver(grade=math.atan(0.02)), handle=python["handle"], on_undefined="nan"
+    ).free_moment
     assert uphill["design"] == pytest.approx(float(expected), abs=TOL) or math.isnan(float(expected))
 
 
@@ -194,9 +206,14 @@ def test_the_app_castor_and_shimmy_views_show_the_designed_castor(case):
     from castorlab.castor.tire import Tire
 
     mount = python["designed"].castors[0]
-    towed = towed_shimmy_margin(mount.castor, normal_force=python["loads"][2], tire=Tire.preset("solid-castor"),
-                                swivel_inertia=0.0025, rolling_resistance=float(mount.rolling_resistance),
-                                top_speed=2.0)
+    towed = towed_shimmy_margin(
+        mount.castor,
+        normal_force=python["loads"][2],
+        tire=Tire.preset("solid-castor"),
+        swivel_inertia=0.0025,
+        rolling_resistance=float(mount.rolling_resistance),
+        top_speed=2.0,
+    )
     assert shimmy["margin"] == towed.sentence()
     assert shimmy["max_relaxation_length"] == pytest.approx(float(towed.max_relaxation_length), abs=TOL)
 
@@ -227,14 +244,25 @@ def _shimmy_python(python) -> dict:
 
     tire = Tire.preset(SHIMMY_TIRE)
     designed = python["designed"]
-    margins = [towed_shimmy_margin(m.castor, normal_force=python["loads"][2 + i], tire=tire,
-                                   swivel_inertia=SHIMMY_INERTIA, rolling_resistance=float(m.rolling_resistance),
-                                   top_speed=TOP_SPEED) for i, m in enumerate(designed.castors)]
-    modes = chair_shimmy(designed, np.geomspace(0.05, TOP_SPEED, 48), tire=tire, swivel_inertia=SHIMMY_INERTIA,
-                         handle=python["handle"]).unstable_modes
-    return {"max_relaxation_length": min(float(m.max_relaxation_length) for m in margins),
-            "required_damping": max(float(m.required_damping) for m in margins),
-            "modes": [(m.kind, m.low, m.high) for m in modes]}
+    margins = [
+        towed_shimmy_margin(
+            m.castor,
+            normal_force=python["loads"][2 + i],
+            tire=tire,
+            swivel_inertia=SHIMMY_INERTIA,
+            rolling_resistance=float(m.rolling_resistance),
+            top_speed=TOP_SPEED,
+        )
+        for i, m in enumerate(designed.castors)
+    ]
+    modes = chair_shimmy(
+        designed, np.geomspace(0.05, TOP_SPEED, 48), tire=tire, swivel_inertia=SHIMMY_INERTIA, handle=python["handle"]
+    ).unstable_modes
+    return {
+        "max_relaxation_length": min(float(m.max_relaxation_length) for m in margins),
+        "required_damping": max(float(m.required_damping) for m in margins),
+        "modes": [(m.kind, m.low, m.high) for m in modes],
+    }
 
 
 def _page_shimmy(context, rows) -> dict:
@@ -247,9 +275,11 @@ def _page_shimmy(context, rows) -> dict:
     page = html_page(context, rows, [])
     text = lambda pattern: markup.unescape(re.search(pattern, page, re.S).group(1))  # noqa: E731
     modes = text(r"<ul id='unstable-modes'>(.*?)</ul>")
-    return {"margin": text(r"<p class='margin' id='shimmy-margin'>(.*?)</p>"),
-            "verdict": text(r"<p id='shimmy-verdict'>(.*?)</p>"),
-            "modes": [markup.unescape(m) for m in re.findall(r"<li>(.*?)</li>", modes)]}
+    return {
+        "margin": text(r"<p class='margin' id='shimmy-margin'>(.*?)</p>"),
+        "verdict": text(r"<p id='shimmy-verdict'>(.*?)</p>"),
+        "modes": [markup.unescape(m) for m in re.findall(r"<li>(.*?)</li>", modes)],
+    }
 
 
 def _shimmy_case(source, python, cli):
@@ -284,11 +314,11 @@ def test_every_front_end_says_the_same_shimmy_answer(shimmy_case):
     assert app["max_relaxation_length"] == pytest.approx(limit, abs=TOL)
     assert rows[0].value == pytest.approx(limit, abs=TOL) and rows[0].unit == "m"
     assert meta["required_damping"] == pytest.approx(needed, abs=TOL) == app["required_damping"] == rows[1].value
-    assert f"under {1000 * limit:.3g} mm" in meta["shimmy_margin"]      # the words carry the number
+    assert f"under {1000 * limit:.3g} mm" in meta["shimmy_margin"]  # the words carry the number
     # every unstable mode of the whole chair, by kind and speed range
     assert [(m["kind"], m["low"], m["high"]) for m in app["modes"]] == core["modes"]
     assert len(app["mode_sentences"]) == max(1, len(core["modes"]))
-    for (kind, low, high), said in zip(core["modes"], app["mode_sentences"]):
+    for (_kind, low, high), said in zip(core["modes"], app["mode_sentences"]):
         assert f"{high:.3g} m/s" in said or f"{low:.3g} m/s" in said
 
 
@@ -301,4 +331,6 @@ def test_the_negative_rake_chair_diverges_in_every_front_end(cli):
     assert "divergence" in kinds
     _kind, _low, high = core["modes"][kinds.index("divergence")]
     said = f"The castors swing away from trailing below {high:.3g} m/s (a divergence, "
-    assert said in meta["unstable_modes"] and any(m.startswith(said) for m in margin_view(_query(source))["mode_sentences"])
+    assert said in meta["unstable_modes"] and any(
+        m.startswith(said) for m in margin_view(_query(source))["mode_sentences"]
+    )

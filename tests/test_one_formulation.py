@@ -12,11 +12,11 @@ import numpy as np
 from castorlab import Castor
 from castorlab.castor import frames as frames_module
 from castorlab.castor import loads as loads_module
+from castorlab.trace import clear_caches
 from castorlab.vehicle import simulate as sim
+from castorlab.vehicle.maneuver import Maneuver
 from castorlab.vehicle.model import Vehicle
 from castorlab.vehicle.stability import linearize
-from castorlab.trace import clear_caches
-from castorlab.vehicle.maneuver import Maneuver
 from castorlab.vehicle.steady import steady_state
 
 CHAIR = Vehicle.preset("proof-of-concept-3-wheel")
@@ -25,7 +25,7 @@ CASTOR = Castor.preset("reference-treadmill")
 
 def _every_path():
     swivel = np.linspace(-np.pi, np.pi, 1000)
-    many = np.linspace(-np.pi, np.pi, 100_000)     # blocks of the array path
+    many = np.linspace(-np.pi, np.pi, 100_000)  # blocks of the array path
     model = sim._Model(CHAIR, sim.STRAIGHT, "side-bar", sim.Caregiver())
     state = np.concatenate([model.initial_state(0.0), np.zeros(6)])
     state[3], state[4], state[5] = 0.6, 0.05, -0.4
@@ -33,7 +33,7 @@ def _every_path():
         "loads, one state": float(CASTOR.loads(0.3, 60.0, 0.025).lateral_force),
         "loads, 1e3 states": CASTOR.loads(swivel, 60.0, 0.025).moment_on_vehicle.copy(),
     }
-    for _ in range(loads_module.COMPILE_AFTER):       # a design asked for again runs compiled
+    for _ in range(loads_module.COMPILE_AFTER):  # a design asked for again runs compiled
         CASTOR.loads(0.3, 60.0, 0.025), CASTOR.loads(swivel, 60.0, 0.025)
     assert loads_module.kernel(CASTOR._values, False, 0.025, 1) is not None
     return {
@@ -56,7 +56,7 @@ def test_a_change_in_the_formulation_reaches_every_path(monkeypatch):
         return original(xp, cant * 1.01, rake)
 
     monkeypatch.setattr(frames_module, "axis_frame", changed)
-    clear_caches()                         # compiled code is kept per design, as the code was
+    clear_caches()  # compiled code is kept per design, as the code was
     after = _every_path()
     for name, value in before.items():
         difference = np.max(np.abs(np.asarray(after[name]) - np.asarray(value)))
@@ -64,5 +64,5 @@ def test_a_change_in_the_formulation_reaches_every_path(monkeypatch):
     monkeypatch.undo()
     clear_caches()
     again = _every_path()
-    for name, value in before.items():     # and nothing was cached across the change
+    for name, value in before.items():  # and nothing was cached across the change
         assert np.array_equal(np.asarray(again[name]), np.asarray(value)), name

@@ -22,7 +22,7 @@ def test_the_readme_is_short_and_shows_one_python_and_one_command_example():
     assert len(README.splitlines()) <= 150
     assert len(re.findall(r"^```pycon$", README, flags=re.M)) == 1
     assert len(re.findall(r"^```console$", README, flags=re.M)) == 1
-    assert "```python" not in README          # an unexecuted example could drift
+    assert "```python" not in README  # an unexecuted example could drift
 
 
 def test_every_page_the_readme_links_exists():

@@ -19,7 +19,7 @@ def test_find_root_finds_cube_roots_elementwise(targets, width):
     """x^3 = t in brackets around each t's cube root: every element to 1e-12."""
     t = np.array(targets)
     exact = np.cbrt(t)
-    x = find_root(lambda x, t: x ** 3 - t, exact - width, exact + 0.5 * width, args=(t,))
+    x = find_root(lambda x, t: x**3 - t, exact - width, exact + 0.5 * width, args=(t,))
     np.testing.assert_allclose(x, exact, rtol=0, atol=1e-12 * max(1.0, float(np.max(np.abs(exact)))))
 
 
@@ -44,7 +44,7 @@ def test_minimize_bounded_finds_a_parabola_vertex_or_the_nearer_bound(center, cu
     flat = math.sqrt(4 * eps * f(expected) / curvature)
     assert abs(x - expected) <= tol + flat
     assert value == f(x)
-    slope = abs(2 * curvature * (expected - center))       # nonzero when the minimum is at a bound
+    slope = abs(2 * curvature * (expected - center))  # nonzero when the minimum is at a bound
     assert value <= f(expected) * (1 + 4 * eps) + slope * tol + curvature * tol * tol
     assert low <= x <= high
 

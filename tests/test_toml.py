@@ -4,6 +4,8 @@ import codecs
 import math
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from castorlab import Castor
 from castorlab.errors import CastorlabError, ParameterError
@@ -18,13 +20,16 @@ def test_a_utf8_byte_order_mark_is_accepted(tmp_path):
     assert Castor.from_toml(path) == Castor(cant=5.7 * (math.pi / 180), trail=0.05)
 
 
-@pytest.mark.parametrize("content, message", [
-    (DESIGN.replace('"5.7deg"', '"5.7\u00b0"').encode("latin-1"), r"not UTF-8 text \(byte 0xb0 on line 2\)"),
-    (DESIGN.encode("utf-16"), "the file is UTF-16 or UTF-32 text; save it as UTF-8"),
-    (bytes(range(128, 256)) * 3, "not UTF-8 text"),
-    (b"[castor]\ncant = 0.1\x00\n", "a NUL character on line 2"),
-    (b"[castor]\ncant = " + b"[" * 5000 + b"]" * 5000 + b"\n", "not valid TOML"),
-])
+@pytest.mark.parametrize(
+    "content, message",
+    [
+        (DESIGN.replace('"5.7deg"', '"5.7\u00b0"').encode("latin-1"), r"not UTF-8 text \(byte 0xb0 on line 2\)"),
+        (DESIGN.encode("utf-16"), "the file is UTF-16 or UTF-32 text; save it as UTF-8"),
+        (bytes(range(128, 256)) * 3, "not UTF-8 text"),
+        (b"[castor]\ncant = 0.1\x00\n", "a NUL character on line 2"),
+        (b"[castor]\ncant = " + b"[" * 5000 + b"]" * 5000 + b"\n", "not valid TOML"),
+    ],
+)
 def test_text_that_is_not_utf8_toml_is_one_error_naming_the_file(tmp_path, content, message):
     path = tmp_path / "bad.toml"
     path.write_bytes(content)
@@ -36,9 +41,6 @@ def test_text_that_is_not_utf8_toml_is_one_error_naming_the_file(tmp_path, conte
 def test_a_folder_is_not_a_file(tmp_path):
     with pytest.raises(ParameterError, match="is a folder, not a file"):
         Castor.from_toml(tmp_path)
-
-
-from hypothesis import given, settings, strategies as st  # noqa: E402
 
 
 @settings(max_examples=60, deadline=None)

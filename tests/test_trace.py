@@ -61,8 +61,12 @@ def _apply(xp, op, a, b):
 
 
 # no zero constant: a product with one is dropped, which may change the sign of a zero (tested below)
-_STEP = st.tuples(st.sampled_from(_UNARY + _BINARY), st.integers(0, 1000), st.integers(0, 1000),
-                  st.sampled_from([None, 1.0, -1.0, -0.5, 2.5]))
+_STEP = st.tuples(
+    st.sampled_from(_UNARY + _BINARY),
+    st.integers(0, 1000),
+    st.integers(0, 1000),
+    st.sampled_from([None, 1.0, -1.0, -0.5, 2.5]),
+)
 _PROGRAM = st.lists(_STEP, min_size=1, max_size=25)
 
 
@@ -90,8 +94,9 @@ def test_compiled_floats_are_the_float_evaluation(steps, x, y):
     got = compiled(x, y)
     assert len(got) == len(expected)
     for e, g in zip(expected, got):
-        assert (math.isnan(e) and math.isnan(g)) or (e == g and math.copysign(1, e) == math.copysign(1, g)), \
+        assert (math.isnan(e) and math.isnan(g)) or (e == g and math.copysign(1, e) == math.copysign(1, g)), (
             compiled.source
+        )
 
 
 @settings(max_examples=150, deadline=None)
@@ -111,15 +116,15 @@ def test_compiled_arrays_are_the_array_evaluation(steps, n, seed):
 
 def test_array_code_reuses_buffers_and_keeps_outputs():
     def function(xp, inputs):
-        x, = inputs
+        (x,) = inputs
         a = x * 2.0
-        b = a + 1.0          # a dies here: b may take its buffer
+        b = a + 1.0  # a dies here: b may take its buffer
         c = xp.cos(b)
-        d = c * c            # c dies
+        d = c * c  # c dies
         return b, d, x
 
     compiled = compile_function(function, 1, target="arrays")
-    assert compiled.buffers == 1            # a, then c in one buffer; b and d in the outputs' arrays
+    assert compiled.buffers == 1  # a, then c in one buffer; b and d in the outputs' arrays
     x = np.linspace(0, 1, 7)
     b, d, same = compiled(x)
     np.testing.assert_array_equal(b, x * 2.0 + 1.0)
@@ -154,12 +159,12 @@ def test_a_product_with_a_zero_constant_is_dropped_and_only_the_sign_of_a_zero_m
     compiled = compile_function(lambda xp, v: (v[0] * 0.0 + v[1], v[0] * 0.0), 2)
     assert compiled.source.count("\n") == 2
     assert compiled(-3.0, 2.0) == (2.0, 0.0)
-    assert math.copysign(1.0, compiled(-3.0, 2.0)[1]) == 1.0     # the evaluation gives -0.0 there
+    assert math.copysign(1.0, compiled(-3.0, 2.0)[1]) == 1.0  # the evaluation gives -0.0 there
 
 
 def test_constants_fold_and_simplify():
     compiled = compile_function(lambda xp, v: (v[0] * xp.cos(0.0) + 0.0 * v[0], xp.sin(0.5) + 1.0), 1)
-    assert compiled.source.count("\n") == 2          # the header and the return: nothing left to compute
+    assert compiled.source.count("\n") == 2  # the header and the return: nothing left to compute
     assert compiled(2.0) == (2.0, math.sin(0.5) + 1.0)
 
 

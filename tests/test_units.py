@@ -1,38 +1,60 @@
 """Parsing of values with units at the edges."""
 
+import math
+import re
+
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
+from castorlab.constants import MAX_RANGE_SIZE
 from castorlab.errors import ParameterError
 from castorlab.units import parse_quantity, parse_values
 
 
-@pytest.mark.parametrize("text, kind, expected", [
-    ("5.7deg", "angle", np.radians(5.7)), ("0.1", "angle", 0.1), ("100mrad", "angle", 0.1),
-    ("95mm", "length", 0.095), ("9.5cm", "length", 0.095), ("60N", "force", 60.0),
-    ("1.2kN", "force", 1200.0), ("3km/h", "speed", 3 / 3.6), ("2.5%", "dimensionless", 0.025),
-    ("-1e-3", "length", -1e-3), (0.5, "angle", 0.5), ("2.5 N m", "moment", 2.5), ("2.5N m", "moment", 2.5),
-    ("3 km/h", "speed", 3 / 3.6),
-])
+@pytest.mark.parametrize(
+    "text, kind, expected",
+    [
+        ("5.7deg", "angle", np.radians(5.7)),
+        ("0.1", "angle", 0.1),
+        ("100mrad", "angle", 0.1),
+        ("95mm", "length", 0.095),
+        ("9.5cm", "length", 0.095),
+        ("60N", "force", 60.0),
+        ("1.2kN", "force", 1200.0),
+        ("3km/h", "speed", 3 / 3.6),
+        ("2.5%", "dimensionless", 0.025),
+        ("-1e-3", "length", -1e-3),
+        (0.5, "angle", 0.5),
+        ("2.5 N m", "moment", 2.5),
+        ("2.5N m", "moment", 2.5),
+        ("3 km/h", "speed", 3 / 3.6),
+    ],
+)
 def test_single_values(text, kind, expected):
     assert parse_quantity(text, kind, "x") == pytest.approx(expected)
 
 
 def test_ranges_include_stop_and_share_the_unit():
     assert np.allclose(parse_values("-180:180:45deg", "angle", "swivel"), np.radians(np.arange(-180, 181, 45)))
-    assert np.allclose(parse_values("-180deg:180deg:45deg", "angle", "swivel"),
-                       parse_values("-180:180:45deg", "angle", "swivel"))
+    assert np.allclose(
+        parse_values("-180deg:180deg:45deg", "angle", "swivel"), parse_values("-180:180:45deg", "angle", "swivel")
+    )
     assert np.allclose(parse_values("0:0.2:0.05", "angle", "cant"), [0, 0.05, 0.1, 0.15, 0.2])
     assert np.allclose(parse_values("0,50,95mm", "length", "r"), [0, 0.05, 0.095])
 
 
-@pytest.mark.parametrize("text, match", [
-    ("5kg", "cant: unknown or wrong unit 'kg' in '5kg'; cant is an angle, allowed units: 'rad'"),
-    ("abc", "cant: cannot read 'abc' as an angle"),
-    ("0:1", "a range is start:stop:step"),
-    ("0:1:0", "step must be > 0"),
-    ("1:0:0.1", "stop must be >= start"),
-])
+@pytest.mark.parametrize(
+    "text, match",
+    [
+        ("5kg", "cant: unknown or wrong unit 'kg' in '5kg'; cant is an angle, allowed units: 'rad'"),
+        ("abc", "cant: cannot read 'abc' as an angle"),
+        ("0:1", "a range is start:stop:step"),
+        ("0:1:0", "step must be > 0"),
+        ("1:0:0.1", "stop must be >= start"),
+    ],
+)
 def test_errors_name_the_parameter(text, match):
     with pytest.raises(ParameterError, match=match):
         parse_values(text, "angle", "cant")
@@ -40,12 +62,41 @@ def test_errors_name_the_parameter(text, match):
 
 #: every unit symbol castorlab accepts -> its value in SI, written out independently of KINDS
 SI_VALUE = {
-    "rad": 1.0, "mrad": 1e-3, "deg": 0.017453292519943295, "°": 0.017453292519943295,
-    "m": 1.0, "cm": 0.01, "mm": 0.001, "km": 1000.0, "in": 0.0254,
-    "N": 1.0, "kN": 1000.0, "mN": 0.001, "kg": 1.0, "g": 0.001,
-    "m/s": 1.0, "km/h": 1000.0 / 3600.0, "s": 1.0, "ms": 0.001, "min": 60.0, "Hz": 1.0, "kHz": 1000.0,
-    "Nm": 1.0, "N*m": 1.0, "N.m": 1.0, "N m": 1.0, "kg*m^2": 1.0, "kgm2": 1.0, "": 1.0, "%": 0.01,
-    "N*m*s/rad": 1.0, "Nms/rad": 1.0, "Nms": 1.0, "N/m": 1.0, "kN/m": 1000.0, "N/mm": 1000.0,
+    "rad": 1.0,
+    "mrad": 1e-3,
+    "deg": 0.017453292519943295,
+    "°": 0.017453292519943295,
+    "m": 1.0,
+    "cm": 0.01,
+    "mm": 0.001,
+    "km": 1000.0,
+    "in": 0.0254,
+    "N": 1.0,
+    "kN": 1000.0,
+    "mN": 0.001,
+    "kg": 1.0,
+    "g": 0.001,
+    "m/s": 1.0,
+    "km/h": 1000.0 / 3600.0,
+    "s": 1.0,
+    "ms": 0.001,
+    "min": 60.0,
+    "Hz": 1.0,
+    "kHz": 1000.0,
+    "Nm": 1.0,
+    "N*m": 1.0,
+    "N.m": 1.0,
+    "N m": 1.0,
+    "kg*m^2": 1.0,
+    "kgm2": 1.0,
+    "": 1.0,
+    "%": 0.01,
+    "N*m*s/rad": 1.0,
+    "Nms/rad": 1.0,
+    "Nms": 1.0,
+    "N/m": 1.0,
+    "kN/m": 1000.0,
+    "N/mm": 1000.0,
 }
 
 
@@ -53,28 +104,25 @@ def test_every_unit_converts_to_si():
     from castorlab.units import KINDS, format_quantity
 
     for kind, units in KINDS.items():
-        format_quantity(1.0, kind)   # every kind has an SI symbol to show
+        format_quantity(1.0, kind)  # every kind has an SI symbol to show
         for unit in units:
             assert unit in SI_VALUE, f"{unit!r} ({kind}) has no test value"
             assert parse_quantity(f"2.5{unit}", kind, "x") == pytest.approx(2.5 * SI_VALUE[unit], rel=1e-15), unit
 
 
 # ---------------------------------------------------------------- exponents, shared units, limits
-import math
-import re
-
-from hypothesis import given, strategies as st
-
-from castorlab.constants import MAX_RANGE_SIZE
 
 
-@pytest.mark.parametrize("text, expected", [
-    ("0:1:1e-1", [i / 10 for i in range(11)]),
-    ("0.1,2e-1", [0.1, 0.2]),
-    ("10:100:1e1", [10.0 * i for i in range(1, 11)]),
-    ("1E1,2e+1,3.0e0", [10.0, 20.0, 3.0]),
-    ("-1e-3:1e-3:1e-3", [-1e-3, 0.0, 1e-3]),
-])
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        ("0:1:1e-1", [i / 10 for i in range(11)]),
+        ("0.1,2e-1", [0.1, 0.2]),
+        ("10:100:1e1", [10.0 * i for i in range(1, 11)]),
+        ("1E1,2e+1,3.0e0", [10.0, 20.0, 3.0]),
+        ("-1e-3:1e-3:1e-3", [-1e-3, 0.0, 1e-3]),
+    ],
+)
 def test_an_exponent_belongs_to_its_number(text, expected):
     assert np.allclose(parse_values(text, "dimensionless", "x"), expected, rtol=1e-12, atol=1e-15)
 
@@ -94,8 +142,7 @@ _ELEMENT = st.floats(allow_nan=False, allow_infinity=False, min_value=-1e12, max
 _FORMATS = st.sampled_from(["{!r}", "{:e}", "{:E}", "{:.3e}", "{:g}", "{:.17g}", "{:f}"])
 
 
-@given(st.lists(st.tuples(_ELEMENT, _FORMATS), min_size=1, max_size=6),
-       st.sampled_from(["", "deg", "mm", " rad", "%"]))
+@given(st.lists(st.tuples(_ELEMENT, _FORMATS), min_size=1, max_size=6), st.sampled_from(["", "deg", "mm", " rad", "%"]))
 def test_lists_parse_like_float_on_every_element(elements, unit):
     texts = [fmt.format(value) for value, fmt in elements]
     kind = {"": "length", "deg": "angle", "mm": "length", " rad": "angle", "%": "dimensionless"}[unit]
@@ -117,24 +164,34 @@ def test_ranges_parse_like_float_on_every_element(start, step, count, fmt):
     parsed = parse_values(":".join(texts), "length", "x")
     assert np.array_equal(parsed, first + delta * np.arange(len(parsed)))
     slack = 1e-9 * (abs(stop) + abs(first) + delta)
-    assert parsed[-1] <= stop + slack and parsed[-1] + delta > stop - slack   # the stop is within the last step
+    assert parsed[-1] <= stop + slack and parsed[-1] + delta > stop - slack  # the stop is within the last step
 
 
 @pytest.mark.parametrize("text", ["0:1e12:1", "0:1e308:1e-308", "0:1:1e-300"])
 def test_huge_ranges_are_refused_with_their_size(text):
-    with pytest.raises(ParameterError, match=rf"--swivel: the range {re.escape(text)!s} has (about|more than) .* elements; "
-                                             rf"at most {MAX_RANGE_SIZE:,}"):
+    with pytest.raises(
+        ParameterError,
+        match=rf"--swivel: the range {re.escape(text)!s} has (about|more than) .* elements; "
+        rf"at most {MAX_RANGE_SIZE:,}",
+    ):
         parse_values(text, "angle", "--swivel")
 
 
-@pytest.mark.parametrize("value", [10 ** 400, -10 ** 400], ids=["1e400", "-1e400"])
+@pytest.mark.parametrize("value", [10**400, -(10**400)], ids=["1e400", "-1e400"])
 def test_huge_integers_are_parameter_errors(value):
     with pytest.raises(ParameterError, match="too large"):
         parse_quantity(value, "length", "x")
 
 
-@pytest.mark.parametrize("value, kind", [(["x"], "ParameterTypeError"), ({"a": 1}, "ParameterTypeError"),
-                                         (None, "ParameterTypeError"), (1j, "ParameterTypeError")])
+@pytest.mark.parametrize(
+    "value, kind",
+    [
+        (["x"], "ParameterTypeError"),
+        ({"a": 1}, "ParameterTypeError"),
+        (None, "ParameterTypeError"),
+        (1j, "ParameterTypeError"),
+    ],
+)
 def test_non_numbers_are_type_errors(value, kind):
     from castorlab import errors
 
@@ -143,24 +200,44 @@ def test_non_numbers_are_type_errors(value, kind):
 
 
 # ---------------------------------------------------------------- the unit a user typed, and back from SI
-@pytest.mark.parametrize("text, kind, expected", [
-    ("-180:180:45deg", "angle", "deg"), ("0,5,10deg", "angle", "deg"), ("5.7deg", "angle", "deg"),
-    ("0.1", "angle", None), (0.1, "angle", None), ("95mm", "length", "mm"), ("3 km/h", "speed", "km/h"),
-    ("1.2kN", "force", "kN"), ("abc", "angle", None), ("5kg", "angle", None), ("2.5%", "dimensionless", "%"),
-])
+@pytest.mark.parametrize(
+    "text, kind, expected",
+    [
+        ("-180:180:45deg", "angle", "deg"),
+        ("0,5,10deg", "angle", "deg"),
+        ("5.7deg", "angle", "deg"),
+        ("0.1", "angle", None),
+        (0.1, "angle", None),
+        ("95mm", "length", "mm"),
+        ("3 km/h", "speed", "km/h"),
+        ("1.2kN", "force", "kN"),
+        ("abc", "angle", None),
+        ("5kg", "angle", None),
+        ("2.5%", "dimensionless", "%"),
+    ],
+)
 def test_typed_unit_is_the_unit_of_the_last_element(text, kind, expected):
     from castorlab.units import typed_unit
 
     assert typed_unit(text, kind) == expected
 
 
-@pytest.mark.parametrize("text, kind", [("95mm", "length"), ("5.7deg", "angle"), ("3km/h", "speed"),
-                                        ("1.2kN", "force"), ("12in", "length"), ("40%", "dimensionless")])
+@pytest.mark.parametrize(
+    "text, kind",
+    [
+        ("95mm", "length"),
+        ("5.7deg", "angle"),
+        ("3km/h", "speed"),
+        ("1.2kN", "force"),
+        ("12in", "length"),
+        ("40%", "dimensionless"),
+    ],
+)
 def test_from_si_reads_back_what_was_typed(text, kind):
     from castorlab.units import from_si, typed_unit
 
     unit = typed_unit(text, kind)
-    number = float(text[:-len(unit)])
+    number = float(text[: -len(unit)])
     assert from_si(parse_quantity(text, kind, "x"), unit, kind) == pytest.approx(number, rel=1e-14)
     assert np.allclose(from_si(np.array([parse_quantity(text, kind, "x")] * 2), unit, kind), number, rtol=1e-14)
 

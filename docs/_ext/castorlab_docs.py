@@ -34,8 +34,11 @@ def _subcommands(parser: argparse.ArgumentParser) -> dict[str, argparse.Argument
 def _help_text(parser: argparse.ArgumentParser, action: argparse.Action) -> str:
     formatter = parser._get_formatter()
     text = formatter._expand_help(action) if action.help else ""
-    if action.default not in (None, argparse.SUPPRESS, False, True) and "default" not in text.lower() \
-            and action.option_strings:
+    if (
+        action.default not in (None, argparse.SUPPRESS, False, True)
+        and "default" not in text.lower()
+        and action.option_strings
+    ):
         text = f"{text} (default: {action.default})".strip()
     return " ".join(text.split())
 
@@ -110,17 +113,19 @@ def public_modules(package: str, recursive: bool = True) -> list[str]:
     import pkgutil
 
     root = importlib.import_module(package)
-    walk = pkgutil.walk_packages(root.__path__, f"{package}.") if recursive else \
-        (m for m in pkgutil.iter_modules(root.__path__, f"{package}.") if not m.ispkg)
-    return sorted(m.name for m in walk
-                  if not any(part.startswith("_") for part in m.name.split(".")))
+    walk = (
+        pkgutil.walk_packages(root.__path__, f"{package}.")
+        if recursive
+        else (m for m in pkgutil.iter_modules(root.__path__, f"{package}.") if not m.ispkg)
+    )
+    return sorted(m.name for m in walk if not any(part.startswith("_") for part in m.name.split(".")))
 
 
 class CastorlabModules(Directive):
     """``automodule`` for each public module of a package, one section each."""
 
     required_arguments = 1
-    option_spec = {"flat": lambda value: True}
+    option_spec = {"flat": lambda value: True}  # noqa: RUF012 - docutils reads it from the class
 
     def run(self):
         from docutils.statemachine import StringList

@@ -15,9 +15,9 @@ import numpy as np
 import castorlab
 
 castor = castorlab.Castor.preset("reference-treadmill")
-cants = np.array([0.0, 0.05, 0.1, 0.15, 0.2])[:, None]      # rad, the published conditions
-swivel = np.linspace(-np.pi, np.pi, 361)                    # rad
-normal_force, rolling_resistance = 60.0, 0.025              # N, published mean f_r
+cants = np.array([0.0, 0.05, 0.1, 0.15, 0.2])[:, None]  # rad, the published conditions
+swivel = np.linspace(-np.pi, np.pi, 361)  # rad
+normal_force, rolling_resistance = 60.0, 0.025  # N, published mean f_r
 
 # %%
 # Lateral force: the full model and the cosine approximation
@@ -29,17 +29,17 @@ approx = castorlab.cosine_lateral_force(cants, swivel, normal_force)
 
 fig, ax = plt.subplots(figsize=(7, 4))
 for i, cant in enumerate(cants[:, 0]):
-    line, = ax.plot(np.degrees(swivel), loads.lateral_force[i] / normal_force, label=f"cant {cant:.2f} rad")
+    (line,) = ax.plot(np.degrees(swivel), loads.lateral_force[i] / normal_force, label=f"cant {cant:.2f} rad")
     ax.plot(np.degrees(swivel), approx[i] / normal_force, ls="--", color=line.get_color(), lw=0.8)
 ax.set(xlabel="swivel [deg]", ylabel="F_t / F_n", title="normalized lateral force (dashed: cant cos(swivel))")
 ax.set_xticks(range(-180, 181, 90))
 ax.legend(fontsize=8)
 ax.grid(alpha=0.3)
 
-difference = castorlab.cosine_difference(castor.replace(cant=np.array([0.1, 0.2])),
-                                         rolling_resistance=rolling_resistance)
-print("largest difference from the cosine law:", np.round(difference.max_difference, 4),
-      "(published: 0.0045, 0.0089)")
+difference = castorlab.cosine_difference(
+    castor.replace(cant=np.array([0.1, 0.2])), rolling_resistance=rolling_resistance
+)
+print("largest difference from the cosine law:", np.round(difference.max_difference, 4), "(published: 0.0045, 0.0089)")
 
 # %%
 # Bearing loads
@@ -70,8 +70,11 @@ for i, cant in enumerate(cants[:, 0]):
     ax.plot(np.degrees(swivel), 1000 * (heights[i] - heights[i].min()), label=f"cant {cant:.2f} rad")
 rest = castor.height_range()
 ax.axvline(np.degrees(rest.neutral_swivel), color="k", lw=0.8, ls=":")
-ax.set(xlabel="swivel [deg]", ylabel="height of D above its lowest [mm]",
-       title=f"peak to peak at cant 0.1 rad: {1000 * rest.peak_to_peak:.1f} mm")
+ax.set(
+    xlabel="swivel [deg]",
+    ylabel="height of D above its lowest [mm]",
+    title=f"peak to peak at cant 0.1 rad: {1000 * rest.peak_to_peak:.1f} mm",
+)
 ax.set_xticks(range(-180, 181, 90))
 ax.legend(fontsize=8)
 ax.grid(alpha=0.3)

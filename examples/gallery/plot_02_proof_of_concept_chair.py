@@ -17,8 +17,10 @@ from castorlab import Caregiver, Maneuver, Vehicle, simulate, steady_state, zero
 chair = Vehicle.preset("proof-of-concept-3-wheel")
 design = zero_moment_cant(chair, handle="side-bar")
 canted = chair.with_castor(0, cant=float(design.cant))
-print(f"designed cant {float(design.cant):.4f} rad (the published chair ran straight at 0.1 rad), "
-      f"push {float(design.push_force):.2f} N")
+print(
+    f"designed cant {float(design.cant):.4f} rad (the published chair ran straight at 0.1 rad), "
+    f"push {float(design.push_force):.2f} N"
+)
 
 # %%
 # The design: free moment against cant
@@ -39,7 +41,7 @@ ax.grid(alpha=0.3)
 # Turns
 # -----
 # In a turn the caregiver twists anyway, to turn the chair; the cant shifts that twist.
-curvature = np.linspace(-1 / 1.5, 1 / 1.5, 40)       # 1/m, an even count: no straight line (R = inf) among them
+curvature = np.linspace(-1 / 1.5, 1 / 1.5, 40)  # 1/m, an even count: no straight line (R = inf) among them
 radii = 1 / curvature
 fig, ax = plt.subplots(figsize=(6.5, 3.6))
 for vehicle, label in ((chair, "vertical axis"), (canted, "designed cant")):
@@ -57,8 +59,11 @@ ax.grid(alpha=0.3)
 slopes = np.linspace(-0.04, 0.04, 41)
 fig, ax = plt.subplots(figsize=(6.5, 3.6))
 ax.plot(slopes, steady_state(canted, Maneuver(grade=slopes), handle="side-bar").free_moment, label="grade")
-ax.plot(slopes, steady_state(canted, Maneuver(cross_slope=slopes), handle="side-bar").free_moment,
-        label="cross slope (left side higher)")
+ax.plot(
+    slopes,
+    steady_state(canted, Maneuver(cross_slope=slopes), handle="side-bar").free_moment,
+    label="cross slope (left side higher)",
+)
 ax.set(xlabel="slope [rad]", ylabel="free moment [N m]", title="designed cant on slopes")
 ax.legend()
 ax.grid(alpha=0.3)

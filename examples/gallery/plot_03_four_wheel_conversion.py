@@ -47,11 +47,16 @@ ax.grid(alpha=0.3)
 # %%
 # What each design leaves in turns
 # --------------------------------
-curvature = np.linspace(-1 / 1.5, 1 / 1.5, 40)       # 1/m, down to 1.5 m radius either way
+curvature = np.linspace(-1 / 1.5, 1 / 1.5, 40)  # 1/m, down to 1.5 m radius either way
 radii = 1 / curvature
 fig, ax = plt.subplots(figsize=(6.5, 3.6))
-ax.plot(curvature, steady_state(chair, Maneuver(turn_radius=radii), handle="side-bar").free_moment,
-        color="k", ls=":", label="vertical castors")
+ax.plot(
+    curvature,
+    steady_state(chair, Maneuver(turn_radius=radii), handle="side-bar").free_moment,
+    color="k",
+    ls=":",
+    label="vertical castors",
+)
 for label, vehicle in designs.items():
     ax.plot(curvature, steady_state(vehicle, Maneuver(turn_radius=radii), handle="side-bar").free_moment, label=label)
 ax.set(xlabel="curvature 1/R [1/m] (positive: left)", ylabel="free moment [N m]", title="steady turns")

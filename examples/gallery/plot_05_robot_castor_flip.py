@@ -23,8 +23,8 @@ from castorlab import Maneuver, Vehicle, steady_state
 
 robot = Vehicle.preset("differential-drive-robot")
 mount = robot.castors[0]
-speed = 0.3                       # m/s, backward
-normal_force = float(steady_state(robot, Maneuver(speed=speed), handle="drive").normal_force[2])   # N
+speed = 0.3  # m/s, backward
+normal_force = float(steady_state(robot, Maneuver(speed=speed), handle="drive").normal_force[2])  # N
 rolling_resistance = float(mount.rolling_resistance)
 print(f"castor load {normal_force:.1f} N, mount point {mount.x:.2f} m ahead of the drive axle")
 
@@ -33,6 +33,7 @@ castors = {"vertical castor": mount.castor, "slanted castor, cant 0.1 rad": moun
 
 def flip(castor, duration=3.0, start=0.01):
     """Swivel angle over time after the robot starts backward at ``speed`` (held straight)."""
+
     def rate(_t, swivel):
         return castorlab.swivel_rate(castor, swivel, mount.x, mount.y, -speed, 0.0, 0.0)
 
@@ -96,8 +97,9 @@ fig, ax = plt.subplots(figsize=(6.5, 3.6))
 for label, castor in castors.items():
     lateral = castor.loads(swivel, normal_force, rolling_resistance=rolling_resistance).force_on_vehicle[:, 1]
     ax.plot(np.degrees(swivel), lateral, label=label)
-ax.set(xlabel="castor swivel [deg]", ylabel="sideways force on the robot [N]",
-       title="castor force along b2 over the flip")
+ax.set(
+    xlabel="castor swivel [deg]", ylabel="sideways force on the robot [N]", title="castor force along b2 over the flip"
+)
 ax.set_xticks(range(0, 181, 45))
 ax.legend(fontsize=8)
 ax.grid(alpha=0.3)

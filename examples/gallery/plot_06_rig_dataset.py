@@ -20,13 +20,15 @@ import castorlab
 
 try:
     here = Path(__file__).resolve().parent
-except NameError:          # run cell by cell in an interactive session
+except NameError:  # run cell by cell in an interactive session
     here = Path.cwd()
 dataset = castorlab.read_dataset(here.parent / "data" / "rig")
 analysis = castorlab.analyze(dataset)
 trials = analysis.trials
-print(f"{len(trials['id'])} trials; model rolling resistance {analysis.model_rolling_resistance:.4f}; "
-      f"castor weight below the sensor {analysis.castor_weight:.1f} N")
+print(
+    f"{len(trials['id'])} trials; model rolling resistance {analysis.model_rolling_resistance:.4f}; "
+    f"castor weight below the sensor {analysis.castor_weight:.1f} N"
+)
 
 # %%
 # Rolling resistance per cant
@@ -39,8 +41,13 @@ fig, ax = plt.subplots(figsize=(6.5, 3.6))
 ax.errorbar(by_cant["cant"], by_cant["mean"], yerr=by_cant["std"], fmt="o", capsize=3, label="measured, plain")
 ax.plot(by_cant["cant"], by_cant["corrected_mean"], "s", label="weight-corrected")
 line = np.linspace(0.0, 0.2, 2)
-ax.plot(line, fit["intercept"] + fit["slope"] * line, "k--", lw=0.8,
-        label=f"regression: slope {fit['slope']:.3f}/rad, p = {fit['pvalue']:.2f}")
+ax.plot(
+    line,
+    fit["intercept"] + fit["slope"] * line,
+    "k--",
+    lw=0.8,
+    label=f"regression: slope {fit['slope']:.3f}/rad, p = {fit['pvalue']:.2f}",
+)
 ax.set(xlabel="cant [rad]", ylabel="f_r", title="rolling resistance at the largest load")
 ax.legend(fontsize=8)
 ax.grid(alpha=0.3)
@@ -55,8 +62,14 @@ sweep = (np.isclose(trials["cant"], 0.1)) & (np.isclose(trials["nominal_normal_f
 swivel = np.linspace(-np.pi, np.pi, 361)
 model = castor.loads(swivel, 60.3, rolling_resistance=analysis.model_rolling_resistance)
 fig, ax = plt.subplots(figsize=(6.5, 3.6))
-ax.errorbar(np.degrees(trials["swivel"][sweep]), trials["normalized_lateral_force"][sweep],
-            yerr=trials["normalized_lateral_force_std"][sweep], fmt="o", capsize=3, label="trials")
+ax.errorbar(
+    np.degrees(trials["swivel"][sweep]),
+    trials["normalized_lateral_force"][sweep],
+    yerr=trials["normalized_lateral_force_std"][sweep],
+    fmt="o",
+    capsize=3,
+    label="trials",
+)
 ax.plot(np.degrees(swivel), model.lateral_force / model.normal_force, label="model")
 ax.set(xlabel="swivel [deg]", ylabel="F_t / F_n", title="cant 0.1 rad, 60.3 N")
 ax.set_xticks(range(-180, 181, 90))

@@ -13,13 +13,13 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from castorlab import Vehicle, zero_moment_cant
-from castorlab.vehicle.startup import StartUp, neutral_map, run_startups
+from castorlab.vehicle.startup import neutral_map, run_startups
 from castorlab.vehicle.startup_design import startup_design
 
 chair = Vehicle.preset("proof-of-concept-3-wheel")
 vertical = chair.with_castor(0, cant=0.0)
 cant_only = chair.with_castor(0, cant=float(zero_moment_cant(chair).cant))
-design = startup_design(chair)          # a dozen simulated start-ups, a few seconds
+design = startup_design(chair)  # a dozen simulated start-ups, a few seconds
 print(design.explanation)
 
 designs = {"vertical axis": vertical, "cant only": cant_only, "start-up-aware": design.designed}

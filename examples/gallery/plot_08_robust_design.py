@@ -20,19 +20,23 @@ from castorlab.vehicle.robust_design import robust_design
 
 try:
     here = Path(__file__).resolve().parent
-except NameError:                       # the gallery's build, or cell by cell: run from examples/gallery
+except NameError:  # the gallery's build, or cell by cell: run from examples/gallery
     here = Path.cwd()
 population = read_population(here.parent / "population.toml")
 chair = Vehicle.preset("proof-of-concept-3-wheel")
 robust = robust_design(chair, population, samples=5000)
-print(f"robust cant {robust.cant:.4f} rad, nominal {robust.nominal_cant:.4f} rad ({robust.samples} samples, "
-      f"{robust.undefined} left out)")
+print(
+    f"robust cant {robust.cant:.4f} rad, nominal {robust.nominal_cant:.4f} rad ({robust.samples} samples, "
+    f"{robust.undefined} left out)"
+)
 
 labels = ["robust", "nominal", "vertical axis"]
 for label, cant, moments in zip(labels, robust.cants, robust.profile_free_moment):
     moments = moments[np.isfinite(moments)]
-    print(f"{label:14s} cant {cant:.4f} rad: median {np.median(moments):.2f} N m, "
-          f"90 % below {np.quantile(moments, 0.9):.2f} N m, RMS {np.sqrt(np.mean(moments ** 2)):.2f} N m")
+    print(
+        f"{label:14s} cant {cant:.4f} rad: median {np.median(moments):.2f} N m, "
+        f"90 % below {np.quantile(moments, 0.9):.2f} N m, RMS {np.sqrt(np.mean(moments**2)):.2f} N m"
+    )
 
 # %%
 # The population's free moment at the three cants

@@ -15,19 +15,20 @@ import numpy as np
 from castorlab import Castor, Vehicle, chair_shimmy, steady_state, towed_castor_stability
 from castorlab.castor.tire import Tire
 
-tire = Tire.preset("solid-castor").replace(relaxation_length=0.08)   # 80 mm, as in the shimmy chart
-damping = 0.02                          # N m s/rad in the swivel bearing
-inertia = 0.0025                        # kg m^2 about the swivel axis, for the massless castor
+tire = Tire.preset("solid-castor").replace(relaxation_length=0.08)  # 80 mm, as in the shimmy chart
+damping = 0.02  # N m s/rad in the swivel bearing
+inertia = 0.0025  # kg m^2 about the swivel axis, for the massless castor
 chair = Vehicle.preset("proof-of-concept-3-wheel").with_castor(0, cant=0.1)
-speeds = np.linspace(0.3, 2.0, 35)      # m/s
+speeds = np.linspace(0.3, 2.0, 35)  # m/s
 
 whole = chair_shimmy(chair, speeds, tire=tire, swivel_inertia=inertia, swivel_damping=damping)
-load = float(steady_state(chair, handle="side-bar").normal_force[-1])     # the castor's normal force, N
-towed = towed_castor_stability(chair.castors[0].castor, speeds, normal_force=load, tire=tire,
-                               swivel_inertia=inertia, swivel_damping=damping)
+load = float(steady_state(chair, handle="side-bar").normal_force[-1])  # the castor's normal force, N
+towed = towed_castor_stability(
+    chair.castors[0].castor, speeds, normal_force=load, tire=tire, swivel_inertia=inertia, swivel_damping=damping
+)
 print(f"states of the chair: {', '.join(whole.states)}; castor load {load:.1f} N")
-k = int(np.argmax(towed.max_real > 0))                                  # first unstable speed of the grid
-towed_critical = np.interp(0.0, towed.max_real[k - 1:k + 1], speeds[k - 1:k + 1])
+k = int(np.argmax(towed.max_real > 0))  # first unstable speed of the grid
+towed_critical = np.interp(0.0, towed.max_real[k - 1 : k + 1], speeds[k - 1 : k + 1])
 print(f"towed castor shimmies from {towed_critical:.3f} m/s, whole chair from {whole.critical_speeds[0]:.3f} m/s")
 
 # %%
@@ -71,12 +72,22 @@ for cant, style in ((0.0, ":"), (0.1, "-")):
     for label, changes, swivel_inertia in (("massless", {}, inertia), ("estimated mass", {"mass": mass}, None)):
         vehicle = chair.with_castor(0, cant=cant, **changes)
         result = chair_shimmy(vehicle, speeds, tire=tire, swivel_inertia=swivel_inertia, swivel_damping=damping)
-        ax.plot(speeds, result.shimmy_eigenvalue.real, style, color="C0" if changes else "C1",
-                label=f"cant {cant} rad, {label}")
+        ax.plot(
+            speeds,
+            result.shimmy_eigenvalue.real,
+            style,
+            color="C0" if changes else "C1",
+            label=f"cant {cant} rad, {label}",
+        )
         print(f"cant {cant} rad, {label:14s}: the chair shimmies from {result.critical_speeds[0]:.3f} m/s")
 ax.axhline(0, color="k", lw=0.6)
-ax.set(xlabel="speed [m/s]", ylabel="real part of the shimmy mode [1/s]", xlim=(0.8, 1.5), ylim=(-3, 3),
-       title="whole chair, with and without the castor's mass")
+ax.set(
+    xlabel="speed [m/s]",
+    ylabel="real part of the shimmy mode [1/s]",
+    xlim=(0.8, 1.5),
+    ylim=(-3, 3),
+    title="whole chair, with and without the castor's mass",
+)
 ax.legend(fontsize=8)
 ax.grid(alpha=0.3)
 fig.tight_layout()

@@ -20,9 +20,9 @@ from castorlab.vehicle.model import Handle
 
 chair = Vehicle.preset("proof-of-concept-3-wheel")
 cant = float(zero_moment_cant(chair).cant)
-rng = np.random.default_rng(12)                       # the same numbers on every run
-masses = np.clip(rng.normal(chair.mass, 9.0, 50), 35.0, 110.0)       # kg, chair and occupant
-heights = rng.uniform(0.85, 1.15, 50)                                 # m, where the side bar is held
+rng = np.random.default_rng(12)  # the same numbers on every run
+masses = np.clip(rng.normal(chair.mass, 9.0, 50), 35.0, 110.0)  # kg, chair and occupant
+heights = rng.uniform(0.85, 1.15, 50)  # m, where the side bar is held
 
 # a (2, 50) batch: the castor's cant (vertical axis, cant only) times the fifty masses; the center
 # of mass and the yaw inertia stay the preset's
@@ -30,7 +30,7 @@ batch = dataclasses.replace(chair.with_castor(0, cant=np.array([0.0, cant])[:, N
 start = time.perf_counter()
 runs = simulate(batch, handle="side-bar", duration=12.0)
 print(f"{runs.shape} runs of 12 s in {time.perf_counter() - start:.2f} s")
-swing = np.degrees(np.max(np.abs(runs.heading), axis=-1))           # deg, per run
+swing = np.degrees(np.max(np.abs(runs.heading), axis=-1))  # deg, per run
 for label, row in zip(("vertical axis", "cant only"), swing):
     print(f"{label:13s} swing in 12 s: {row.min():.0f} to {row.max():.0f} deg, median {np.median(row):.0f} deg")
 
@@ -71,8 +71,12 @@ fig.tight_layout()
 # points lie on smooth curves because every run of the batch is integrated to the same tolerance.
 side_bar = chair.handle("side-bar")
 care = Caregiver(heading_gain=20.0, heading_damping=10.0)
-held = simulate(chair.with_castor(0, cant=cant), caregiver=care,
-                handle=Handle("side-bar", side_bar.x, side_bar.y, z=heights), duration=12.0)
+held = simulate(
+    chair.with_castor(0, cant=cant),
+    caregiver=care,
+    handle=Handle("side-bar", side_bar.x, side_bar.y, z=heights),
+    duration=12.0,
+)
 whole, cruising = held.effort(0.0), held.effort(5.0)
 fig, (ax_moment, ax_push) = plt.subplots(1, 2, figsize=(9.5, 3.6))
 ax_moment.scatter(heights, whole.peak_free_moment, s=10, label="peak")
@@ -84,6 +88,8 @@ ax_push.set(xlabel="handle height [m]", ylabel="mean push force after 5 s [N]", 
 for ax in (ax_moment, ax_push):
     ax.grid(alpha=0.3)
 fig.tight_layout()
-print(f"peak free moment {whole.peak_free_moment.min():.2f} to {whole.peak_free_moment.max():.2f} N m, "
-      f"push {cruising.mean_push_force.min():.2f} to {cruising.mean_push_force.max():.2f} N")
+print(
+    f"peak free moment {whole.peak_free_moment.min():.2f} to {whole.peak_free_moment.max():.2f} N m, "
+    f"push {cruising.mean_push_force.min():.2f} to {cruising.mean_push_force.max():.2f} N"
+)
 plt.show()

@@ -15,7 +15,7 @@ contact settings (``docs/export.md`` says why each is what it is).
 
 import os
 
-os.environ.setdefault("MUJOCO_GL", "egl")   # offscreen rendering without a display
+os.environ.setdefault("MUJOCO_GL", "egl")  # offscreen rendering without a display
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -25,10 +25,12 @@ from castorlab.export.runtime import load_model, push
 
 chair = Vehicle.preset("proof-of-concept-3-wheel")
 design = zero_moment_cant(chair, handle="side-bar")
-chairs = {f"designed cant {float(design.cant):.3f} rad": chair.with_castor(0, cant=float(design.cant)),
-          "vertical castor (cant 0)": chair.with_castor(0, cant=0.0)}
-HOLD = 3.0                         # s of held heading, then the twist is let go
-DURATION = HOLD + 4.0 / 0.83       # and 4 m more
+chairs = {
+    f"designed cant {float(design.cant):.3f} rad": chair.with_castor(0, cant=float(design.cant)),
+    "vertical castor (cant 0)": chair.with_castor(0, cant=0.0),
+}
+HOLD = 3.0  # s of held heading, then the twist is let go
+DURATION = HOLD + 4.0 / 0.83  # and 4 m more
 
 runs, models = {}, {}
 for label, vehicle in chairs.items():
@@ -36,9 +38,11 @@ for label, vehicle in chairs.items():
     runs[label] = push(models[label], handle="side-bar", duration=DURATION, hold_heading=HOLD)
     held = runs[label].time < HOLD
     state = steady_state(vehicle, handle="side-bar")
-    print(f"{label}: twist held {np.mean(runs[label].free_moment[held][-500:]):+.4f} N m in MuJoCo, "
-          f"{float(state.free_moment):+.4f} N m by castorlab; heading change over 4 m let go "
-          f"{runs[label].heading[-1] - runs[label].heading[held][-1]:+.4f} rad")
+    print(
+        f"{label}: twist held {np.mean(runs[label].free_moment[held][-500:]):+.4f} N m in MuJoCo, "
+        f"{float(state.free_moment):+.4f} N m by castorlab; heading change over 4 m let go "
+        f"{runs[label].heading[-1] - runs[label].heading[held][-1]:+.4f} rad"
+    )
 
 # %%
 # The chair in MuJoCo
@@ -57,7 +61,7 @@ try:
     run = push(model, handle="side-bar", duration=1.0, data=data)
     camera = mujoco.MjvCamera()
     camera.lookat[:] = data.xpos[model.body("chassis").id] + np.array([0.2, -0.05, 0.35])
-    camera.distance, camera.azimuth, camera.elevation = 2.0, 140.0, -18.0   # from the front, on the right
+    camera.distance, camera.azimuth, camera.elevation = 2.0, 140.0, -18.0  # from the front, on the right
     with mujoco.Renderer(model, 480, 640) as renderer:
         renderer.update_scene(data, camera=camera)
         image = renderer.render()
@@ -65,7 +69,7 @@ try:
     ax.imshow(image)
     ax.set_axis_off()
     ax.set_title(f"{label}, pushed at the side bar at 0.83 m/s")
-except Exception as error:          # no OpenGL here: say so, the trajectories follow
+except Exception as error:  # no OpenGL here: say so, the trajectories follow
     print(f"no MuJoCo picture ({type(error).__name__}: {error})")
 
 # %%

@@ -16,8 +16,7 @@ import numpy as np
 
 from .errors import ParameterError
 
-__all__ = ["read_toml", "read_bytes", "decode_text", "expect_table", "expect_tables", "expect_string",
-           "dumps_table"]
+__all__ = ["read_toml", "read_bytes", "decode_text", "expect_table", "expect_tables", "expect_string", "dumps_table"]
 
 
 def decode_text(raw: bytes, path, error=ParameterError) -> str:
@@ -38,17 +37,19 @@ def decode_text(raw: bytes, path, error=ParameterError) -> str:
         The text.
     """
     if raw.startswith(codecs.BOM_UTF8):
-        raw = raw[len(codecs.BOM_UTF8):]
+        raw = raw[len(codecs.BOM_UTF8) :]
     elif raw.startswith((codecs.BOM_UTF16_LE, codecs.BOM_UTF16_BE, codecs.BOM_UTF32_LE, codecs.BOM_UTF32_BE)):
         raise error(f"{path}: the file is UTF-16 or UTF-32 text; save it as UTF-8")
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as problem:
-        line = raw[:problem.start].count(b"\n") + 1
-        raise error(f"{path}: not UTF-8 text (byte 0x{raw[problem.start]:02x} on line {line}); save the file as "
-                    "UTF-8 (a Latin-1 degree sign is a common cause)") from None
+        line = raw[: problem.start].count(b"\n") + 1
+        raise error(
+            f"{path}: not UTF-8 text (byte 0x{raw[problem.start]:02x} on line {line}); save the file as "
+            "UTF-8 (a Latin-1 degree sign is a common cause)"
+        ) from None
     if "\x00" in text:
-        line = text[:text.index("\x00")].count("\n") + 1
+        line = text[: text.index("\x00")].count("\n") + 1
         raise error(f"{path}: a NUL character on line {line}: not a text file")
     return text
 
@@ -107,8 +108,10 @@ def read_bytes(path, error=ParameterError, what: str = "file", limit: int | None
         except OSError as problem:
             raise error(f"{path}: cannot read the {what}: {problem.strerror or problem}") from None
     if len(data) > limit:
-        raise error(f"{path}: the {what} is larger than {limit:,} bytes, the most castorlab reads "
-                    "(docs/limits.md); is it the right file?")
+        raise error(
+            f"{path}: the {what} is larger than {limit:,} bytes, the most castorlab reads "
+            "(docs/limits.md); is it the right file?"
+        )
     return data
 
 
@@ -118,9 +121,17 @@ def _regular(path, mode: int, error, what: str) -> None:
 
     if stat.S_ISREG(mode):
         return
-    kind = ("a folder" if stat.S_ISDIR(mode) else "a named pipe (FIFO)" if stat.S_ISFIFO(mode)
-            else "a device" if stat.S_ISCHR(mode) or stat.S_ISBLK(mode) else "a socket" if stat.S_ISSOCK(mode)
-            else "not a regular file")
+    kind = (
+        "a folder"
+        if stat.S_ISDIR(mode)
+        else "a named pipe (FIFO)"
+        if stat.S_ISFIFO(mode)
+        else "a device"
+        if stat.S_ISCHR(mode) or stat.S_ISBLK(mode)
+        else "a socket"
+        if stat.S_ISSOCK(mode)
+        else "not a regular file"
+    )
     raise error(f"{path}: is {kind}, not a {what}; give a regular file")
 
 
@@ -149,8 +160,14 @@ def read_toml(path, error=ParameterError) -> dict:
 
 
 def _type_name(value) -> str:
-    return {dict: "a table", list: "an array", str: "a string", bool: "a boolean", int: "an integer",
-            float: "a float"}.get(type(value), type(value).__name__)
+    return {
+        dict: "a table",
+        list: "an array",
+        str: "a string",
+        bool: "a boolean",
+        int: "an integer",
+        float: "a float",
+    }.get(type(value), type(value).__name__)
 
 
 def expect_table(value, where: str, error=ParameterError) -> dict:
@@ -232,8 +249,11 @@ _ESCAPES = {"\\": "\\\\", '"': '\\"', "\b": "\\b", "\t": "\\t", "\n": "\\n", "\f
 
 def _string(value: str) -> str:
     """``value`` as a TOML basic string that reads back as itself (control characters escaped)."""
-    return '"' + "".join(_ESCAPES.get(c, f"\\u{ord(c):04X}" if ord(c) < 0x20 or ord(c) == 0x7F else c)
-                         for c in value) + '"'
+    return (
+        '"'
+        + "".join(_ESCAPES.get(c, f"\\u{ord(c):04X}" if ord(c) < 0x20 or ord(c) == 0x7F else c) for c in value)
+        + '"'
+    )
 
 
 def _value(value) -> str:

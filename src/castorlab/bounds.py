@@ -17,8 +17,18 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .constants import (MAX_INERTIA, MAX_PROFILE_WEIGHT, MAX_SWIVEL_DAMPING, MAX_SWIVEL_FRICTION, MAX_VEHICLE_MASS,
-                        MIN_CASTOR_MASS, MIN_INERTIA, MIN_SWIVEL_LOSS, MIN_VEHICLE_MASS, MIN_YAW_INERTIA)
+from .constants import (
+    MAX_INERTIA,
+    MAX_PROFILE_WEIGHT,
+    MAX_SWIVEL_DAMPING,
+    MAX_SWIVEL_FRICTION,
+    MAX_VEHICLE_MASS,
+    MIN_CASTOR_MASS,
+    MIN_INERTIA,
+    MIN_SWIVEL_LOSS,
+    MIN_VEHICLE_MASS,
+    MIN_YAW_INERTIA,
+)
 from .errors import ParameterError
 from .validation import check_array
 
@@ -52,14 +62,17 @@ class Bound:
 
 #: parameter -> its bound (the names :func:`check_bounded` takes as ``quantity``)
 PARAMETER_BOUNDS = {
-    "vehicle_mass": Bound("mass", MIN_VEHICLE_MASS, MAX_VEHICLE_MASS, False,
-                          "lighter, the equations of motion lose their digits"),
-    "yaw_inertia": Bound("inertia", MIN_YAW_INERTIA, MAX_INERTIA, False,
-                         "smaller, the yaw mode is too fast to integrate"),
+    "vehicle_mass": Bound(
+        "mass", MIN_VEHICLE_MASS, MAX_VEHICLE_MASS, False, "lighter, the equations of motion lose their digits"
+    ),
+    "yaw_inertia": Bound(
+        "inertia", MIN_YAW_INERTIA, MAX_INERTIA, False, "smaller, the yaw mode is too fast to integrate"
+    ),
     "castor_mass": Bound("mass", MIN_CASTOR_MASS, MAX_VEHICLE_MASS, True, "0 is massless"),
     "castor_inertia": Bound("inertia", MIN_INERTIA, MAX_INERTIA, True, "0 is none"),
-    "swivel_inertia": Bound("inertia", MIN_INERTIA, MAX_INERTIA, False,
-                            "smaller, the swivel mode is too fast to resolve"),
+    "swivel_inertia": Bound(
+        "inertia", MIN_INERTIA, MAX_INERTIA, False, "smaller, the swivel mode is too fast to resolve"
+    ),
     "swivel_damping": Bound("damping", MIN_SWIVEL_LOSS, MAX_SWIVEL_DAMPING, True, "0 is none"),
     "swivel_friction": Bound("moment", MIN_SWIVEL_LOSS, MAX_SWIVEL_FRICTION, True, "0 is none"),
     "profile_weight": Bound("dimensionless", 0.0, MAX_PROFILE_WEIGHT, True, "0 leaves it out"),
@@ -97,12 +110,16 @@ def check_bounded(name: str, value, quantity: str, *, zero: bool | None = None):
     allowed = f"{'0 or ' if zero and bound.lower > 0 else ''}from {bound.lower:g} to {bound.upper:g}{unit}"
     high = array > bound.upper
     low = (array < bound.lower) & ((array != 0) | (not zero))
-    for bad, text in ((high, f"beyond the limit of {bound.upper:g}{unit}"),
-                      (low, f"below the lower bound of {bound.lower:g}{unit}")):
+    for bad, text in (
+        (high, f"beyond the limit of {bound.upper:g}{unit}"),
+        (low, f"below the lower bound of {bound.lower:g}{unit}"),
+    ):
         if np.any(bad):
             offending = float(array[bad].ravel()[0]) if array.ndim else float(array)
             count = "" if array.ndim == 0 else f" (at {int(bad.sum())} of {array.size} entries)"
             why = "" if bad is high else f"; {bound.why}"
-            raise ParameterError(f"{name} = {offending:g}{unit}{count} is {text}; {name} must be {allowed} "
-                                 f"(castorlab.constants, docs/limits.md){why}")
+            raise ParameterError(
+                f"{name} = {offending:g}{unit}{count} is {text}; {name} must be {allowed} "
+                f"(castorlab.constants, docs/limits.md){why}"
+            )
     return checked

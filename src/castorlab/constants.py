@@ -6,13 +6,33 @@ that the docs, the tests and the code agree on the limits.
 
 from __future__ import annotations
 
-__all__ = ["GRAVITY", "FLAT_WHEEL_TOL", "MOMENT_ARM_TOL", "MAX_LATERAL_FORCE_RATIO", "MAX_CASTOR_SIZE",
-           "MAX_RANGE_SIZE", "MAX_STATES", "MAX_POPULATION_SAMPLES",
-           "MAX_SWEEP_STATES", "WARN_OUTPUT_BYTES", "MAX_SPEED", "MAX_VEHICLE_MASS", "MAX_VEHICLE_SIZE",
-           "MAX_DURATION", "MAX_SAMPLE_RATE",
-           "MAX_CAREGIVER_GAIN", "SIMULATION_METHODS", "MEASURED_LIMITS", "LIFT_OFF_TOL", "WHEEL_STIFFNESS",
-           "MAX_WEDGE_SIZE", "MAX_BOLT_HOLES", "MESH_TOLERANCE_RANGE", "MAX_UPLOAD_BYTES",
-           "MAX_APP_POPULATION_SAMPLES"]
+__all__ = [
+    "GRAVITY",
+    "FLAT_WHEEL_TOL",
+    "MOMENT_ARM_TOL",
+    "MAX_LATERAL_FORCE_RATIO",
+    "MAX_CASTOR_SIZE",
+    "MAX_RANGE_SIZE",
+    "MAX_STATES",
+    "MAX_POPULATION_SAMPLES",
+    "MAX_SWEEP_STATES",
+    "WARN_OUTPUT_BYTES",
+    "MAX_SPEED",
+    "MAX_VEHICLE_MASS",
+    "MAX_VEHICLE_SIZE",
+    "MAX_DURATION",
+    "MAX_SAMPLE_RATE",
+    "MAX_CAREGIVER_GAIN",
+    "SIMULATION_METHODS",
+    "MEASURED_LIMITS",
+    "LIFT_OFF_TOL",
+    "WHEEL_STIFFNESS",
+    "MAX_WEDGE_SIZE",
+    "MAX_BOLT_HOLES",
+    "MESH_TOLERANCE_RANGE",
+    "MAX_UPLOAD_BYTES",
+    "MAX_APP_POPULATION_SAMPLES",
+]
 
 #: m/s^2: standard gravity, ample for rehabilitation engineering
 GRAVITY = 9.81
@@ -108,8 +128,14 @@ MAX_UPLOAD_BYTES = 32768
 MAX_APP_POPULATION_SAMPLES = 50_000
 
 # ---------------------------------------------------------------------- files castorlab reads, and the app's server
-__all__ += ["MAX_INPUT_FILE_BYTES", "MAX_TABLE_FILE_BYTES", "MAX_APP_JOBS", "MAX_APP_VIEWS", "MAX_APP_CONNECTIONS",
-            "APP_IDLE_TIMEOUT"]
+__all__ += [
+    "MAX_INPUT_FILE_BYTES",
+    "MAX_TABLE_FILE_BYTES",
+    "MAX_APP_JOBS",
+    "MAX_APP_VIEWS",
+    "MAX_APP_CONNECTIONS",
+    "APP_IDLE_TIMEOUT",
+]
 #: bytes: largest design, vehicle, profile, population or manifest file (TOML) and output marker
 #: read; such a file is a few kilobytes, and ``/dev/zero`` or a 12 GB file is refused after this much
 MAX_INPUT_FILE_BYTES = 1_048_576
@@ -128,9 +154,21 @@ MAX_APP_CONNECTIONS = 32
 APP_IDLE_TIMEOUT = 10.0
 
 # ---------------------------------------------------------------------- bounds of physical parameters (castorlab.bounds)
-__all__ += ["MIN_VEHICLE_MASS", "MIN_YAW_INERTIA", "MAX_INERTIA", "MIN_CASTOR_MASS", "MIN_INERTIA",
-            "MAX_SWIVEL_DAMPING", "MAX_SWIVEL_FRICTION", "MIN_SWIVEL_LOSS", "MIN_DURATION", "MAX_RATE_EVALUATIONS",
-            "MAX_PROFILE_WEIGHT", "MAX_STARTUPS", "MAX_STABILITY_STATES"]
+__all__ += [
+    "MIN_VEHICLE_MASS",
+    "MIN_YAW_INERTIA",
+    "MAX_INERTIA",
+    "MIN_CASTOR_MASS",
+    "MIN_INERTIA",
+    "MAX_SWIVEL_DAMPING",
+    "MAX_SWIVEL_FRICTION",
+    "MIN_SWIVEL_LOSS",
+    "MIN_DURATION",
+    "MAX_RATE_EVALUATIONS",
+    "MAX_PROFILE_WEIGHT",
+    "MAX_STARTUPS",
+    "MAX_STABILITY_STATES",
+]
 #: kg: lightest vehicle (a 100 g toy robot); a chair of 5e-324 kg has no weight to balance and its
 #: equations of motion lose every digit
 MIN_VEHICLE_MASS = 0.1

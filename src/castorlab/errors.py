@@ -18,8 +18,14 @@ The CLI prints the message of any of them as one line and exits with status 2.
 
 from __future__ import annotations
 
-__all__ = ["CastorlabError", "ParameterError", "ParameterTypeError", "UndefinedStateError", "DataError",
-           "MissingDependencyError"]
+__all__ = [
+    "CastorlabError",
+    "ParameterError",
+    "ParameterTypeError",
+    "UndefinedStateError",
+    "DataError",
+    "MissingDependencyError",
+]
 
 
 class CastorlabError(Exception):
@@ -74,8 +80,10 @@ class MissingDependencyError(CastorlabError, ImportError):
     """
 
     def __init__(self, package: str, extra: str | None, needed_for: str):
-        how = (f"pip install {package} (a dependency of castorlab)" if extra is None
-               else f"pip install \"castorlab[{extra}]\" (or pip install {package})")
-        super().__init__(f"{needed_for} needs {package}, which is not installed; install it with: {how}",
-                         name=package)
+        how = (
+            f"pip install {package} (a dependency of castorlab)"
+            if extra is None
+            else f'pip install "castorlab[{extra}]" (or pip install {package})'
+        )
+        super().__init__(f"{needed_for} needs {package}, which is not installed; install it with: {how}", name=package)
         self.extra = extra

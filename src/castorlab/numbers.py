@@ -34,16 +34,47 @@ def _clip_float(value, low, high):
 
 #: the operations the physics uses, on Python floats (:mod:`math`); ``where`` picks by a bool
 FLOATS = SimpleNamespace(
-    name="floats", cos=math.cos, sin=math.sin, sqrt=math.sqrt, tanh=math.tanh, hypot=math.hypot,
-    copysign=math.copysign, abs=abs, asin=math.asin, atan2=math.atan2, maximum=max, minimum=min,
-    where=_where_float, clip=_clip_float, any=bool, logical_or=lambda a, b: a or b,
-    logical_not=lambda a: not a, sign=lambda x: math.copysign(1.0, x) if x else 0.0)
+    name="floats",
+    cos=math.cos,
+    sin=math.sin,
+    sqrt=math.sqrt,
+    tanh=math.tanh,
+    hypot=math.hypot,
+    copysign=math.copysign,
+    abs=abs,
+    asin=math.asin,
+    atan2=math.atan2,
+    maximum=max,
+    minimum=min,
+    where=_where_float,
+    clip=_clip_float,
+    any=bool,
+    logical_or=lambda a, b: a or b,
+    logical_not=lambda a: not a,
+    sign=lambda x: math.copysign(1.0, x) if x else 0.0,
+)
 
 #: the same operations on NumPy arrays, elementwise with broadcasting
 ARRAYS = SimpleNamespace(
-    name="arrays", cos=np.cos, sin=np.sin, sqrt=np.sqrt, tanh=np.tanh, hypot=np.hypot, copysign=np.copysign,
-    abs=np.abs, asin=np.arcsin, atan2=np.arctan2, maximum=np.maximum, minimum=np.minimum, where=np.where,
-    clip=np.clip, any=np.any, logical_or=np.logical_or, logical_not=np.logical_not, sign=np.sign)
+    name="arrays",
+    cos=np.cos,
+    sin=np.sin,
+    sqrt=np.sqrt,
+    tanh=np.tanh,
+    hypot=np.hypot,
+    copysign=np.copysign,
+    abs=np.abs,
+    asin=np.arcsin,
+    atan2=np.arctan2,
+    maximum=np.maximum,
+    minimum=np.minimum,
+    where=np.where,
+    clip=np.clip,
+    any=np.any,
+    logical_or=np.logical_or,
+    logical_not=np.logical_not,
+    sign=np.sign,
+)
 
 
 def namespace_of(*values) -> SimpleNamespace:
@@ -76,8 +107,8 @@ class Dual:
         Its derivative along the seeded direction (unit of ``value`` per unit of the seed).
     """
 
-    __slots__ = ("value", "derivative")
-    __array_priority__ = 1000          # NumPy arrays defer to Dual's reflected operators
+    __slots__ = ("derivative", "value")
+    __array_priority__ = 1000  # NumPy arrays defer to Dual's reflected operators
 
     def __init__(self, value, derivative=0.0):
         self.value, self.derivative = value, derivative
@@ -106,8 +137,10 @@ class Dual:
 
     def __truediv__(self, other):
         if isinstance(other, Dual):
-            return Dual(self.value / other.value,
-                        (self.derivative * other.value - self.value * other.derivative) / (other.value * other.value))
+            return Dual(
+                self.value / other.value,
+                (self.derivative * other.value - self.value * other.derivative) / (other.value * other.value),
+            )
         return Dual(self.value / other, self.derivative / other)
 
     def __rtruediv__(self, other):
@@ -117,7 +150,7 @@ class Dual:
         return Dual(-self.value, -self.derivative)
 
     def __pow__(self, exponent):
-        return Dual(self.value ** exponent, exponent * self.value ** (exponent - 1) * self.derivative)
+        return Dual(self.value**exponent, exponent * self.value ** (exponent - 1) * self.derivative)
 
     def __lt__(self, other):
         return self.value < _value(other)
@@ -156,11 +189,13 @@ def dual_namespace(base: SimpleNamespace) -> SimpleNamespace:
     types.SimpleNamespace
         A namespace with the same functions.
     """
+
     def lift(f, df):
         def g(x):
             if not isinstance(x, Dual):
                 return f(x)
             return Dual(f(x.value), df(x.value) * x.derivative)
+
         return g
 
     def where(condition, a, b):
@@ -182,18 +217,33 @@ def dual_namespace(base: SimpleNamespace) -> SimpleNamespace:
         return Dual(root, 0.5 * x.derivative / root)
 
     def copysign(a, b):
-        return Dual(base.copysign(_value(a), _value(b)), base.copysign(1.0, _value(a)) * base.copysign(1.0, _value(b))
-                    * _derivative(a))
+        return Dual(
+            base.copysign(_value(a), _value(b)),
+            base.copysign(1.0, _value(a)) * base.copysign(1.0, _value(b)) * _derivative(a),
+        )
 
     def atan2(y, x):
         yv, xv = _value(y), _value(x)
         return Dual(base.atan2(yv, xv), (xv * _derivative(y) - yv * _derivative(x)) / (xv * xv + yv * yv))
 
     return SimpleNamespace(
-        name=f"duals of {base.name}", cos=lift(base.cos, lambda v: -base.sin(v)), sin=lift(base.sin, base.cos),
-        sqrt=sqrt, tanh=lift(base.tanh, lambda v: 1.0 - base.tanh(v) ** 2), hypot=hypot, copysign=copysign,
+        name=f"duals of {base.name}",
+        cos=lift(base.cos, lambda v: -base.sin(v)),
+        sin=lift(base.sin, base.cos),
+        sqrt=sqrt,
+        tanh=lift(base.tanh, lambda v: 1.0 - base.tanh(v) ** 2),
+        hypot=hypot,
+        copysign=copysign,
         abs=lambda x: where(_value(x) >= 0, x, -x) if isinstance(x, Dual) else base.abs(x),
-        asin=lift(base.asin, lambda v: 1.0 / base.sqrt(1.0 - v * v)), atan2=atan2, maximum=maximum, minimum=minimum,
-        where=where, clip=lambda x, low, high: minimum(maximum(x, low), high), any=lambda x: base.any(_value(x)),
-        logical_or=base.logical_or, logical_not=base.logical_not, sign=lambda x: base.sign(_value(x)),
-        base=base)
+        asin=lift(base.asin, lambda v: 1.0 / base.sqrt(1.0 - v * v)),
+        atan2=atan2,
+        maximum=maximum,
+        minimum=minimum,
+        where=where,
+        clip=lambda x, low, high: minimum(maximum(x, low), high),
+        any=lambda x: base.any(_value(x)),
+        logical_or=base.logical_or,
+        logical_not=base.logical_not,
+        sign=lambda x: base.sign(_value(x)),
+        base=base,
+    )

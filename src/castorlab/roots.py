@@ -52,7 +52,10 @@ def find_root(f, lower, upper, *, xtol: float = 1e-14, args=()):
     scalar = np.ndim(lower) == 0 and np.ndim(upper) == 0
     a, b = np.broadcast_arrays(np.asarray(lower, dtype=float), np.asarray(upper, dtype=float))
     a, b = a.astype(float, copy=True), b.astype(float, copy=True)
-    fa, fb = np.asarray(f(a, *args), dtype=float) * np.ones_like(a), np.asarray(f(b, *args), dtype=float) * np.ones_like(a)
+    fa, fb = (
+        np.asarray(f(a, *args), dtype=float) * np.ones_like(a),
+        np.asarray(f(b, *args), dtype=float) * np.ones_like(a),
+    )
     if np.any((np.sign(fa) * np.sign(fb) > 0) & (a != b)):
         raise ParameterError("find_root: a bracket holds no sign change")
     # the Chandrupatla state: b the newest point, a the other end of the bracket, c the previous a
@@ -84,9 +87,9 @@ def find_root(f, lower, upper, *, xtol: float = 1e-14, args=()):
             xi = (a - b) / (c - b)
             phi = (fa - fb) / (fc - fb)
             quadratic = (phi * phi < xi) & ((1 - phi) ** 2 < 1 - xi)
-            t_new = np.where(quadratic,
-                             fa / (fb - fa) * fc / (fb - fc) + (c - a) / (b - a) * fa / (fc - fa) * fb / (fc - fb),
-                             0.5)
+            t_new = np.where(
+                quadratic, fa / (fb - fa) * fc / (fb - fc) + (c - a) / (b - a) * fa / (fc - fa) * fb / (fc - fb), 0.5
+            )
         t = np.clip(np.where(np.isfinite(t_new), t_new, 0.5), tlim, 1 - tlim)
         t = np.where(np.isfinite(t), t, 0.5)
         # converged elements keep their point: freeze the bracket at it
@@ -122,7 +125,7 @@ def minimize_bounded(f, lower: float, upper: float, *, xtol: float = 1e-12, max_
     """
     if not lower < upper:
         raise ParameterError(f"minimize_bounded: the interval [{lower!r}, {upper!r}] is empty")
-    golden = 0.5 * (3.0 - 5.0 ** 0.5)
+    golden = 0.5 * (3.0 - 5.0**0.5)
     sqrt_eps = np.finfo(float).eps ** 0.5
     a, b = float(lower), float(upper)
     x = w = v = a + golden * (b - a)
@@ -168,6 +171,6 @@ def minimize_bounded(f, lower: float, upper: float, *, xtol: float = 1e-12, max_
                 b = u
             if fu <= fw or w == x:
                 v, fv, w, fw = w, fw, u, fu
-            elif fu <= fv or v == x or v == w:
+            elif fu <= fv or v in (x, w):
                 v, fv = u, fu
     return float(x), float(fx)

@@ -45,14 +45,18 @@ def guard_rates(fun, what: str, budget: int | None = None):
     def guarded(t, y):
         calls[0] += 1
         if calls[0] > budget:
-            raise ParameterError(f"{what}: the integration took {budget:,} evaluations of the equations of motion "
-                                 f"and reached only t = {float(np.min(t)):.4g} s (at most MAX_RATE_EVALUATIONS); "
-                                 f"{_ADVICE}, or shorten the run")
+            raise ParameterError(
+                f"{what}: the integration took {budget:,} evaluations of the equations of motion "
+                f"and reached only t = {float(np.min(t)):.4g} s (at most MAX_RATE_EVALUATIONS); "
+                f"{_ADVICE}, or shorten the run"
+            )
         try:
             return fun(t, y)
         except ArithmeticError as error:
-            raise ParameterError(f"{what}: the equations of motion cannot be evaluated at t = {float(np.min(t)):.4g} s "
-                                 f"({type(error).__name__}: {error}); {_ADVICE}") from None
+            raise ParameterError(
+                f"{what}: the equations of motion cannot be evaluated at t = {float(np.min(t)):.4g} s "
+                f"({type(error).__name__}: {error}); {_ADVICE}"
+            ) from None
 
     return guarded
 
@@ -104,8 +108,9 @@ def solve_ivp_guarded(fun, t_span, y0, *, what: str, budget: int | None = None, 
     solution = solve_ivp(guard_rates(fun, what, budget), t_span, y0, **options)
     if not solution.success:
         reached = float(solution.t[-1]) if np.size(solution.t) else float(t_span[0])
-        raise ParameterError(f"{what}: the integration failed at t = {reached:.4g} s ({' '.join(solution.message.split())}); "
-                             f"{_ADVICE}")
+        raise ParameterError(
+            f"{what}: the integration failed at t = {reached:.4g} s ({' '.join(solution.message.split())}); {_ADVICE}"
+        )
     check_finite_states(what, solution.t, solution.y)
     return solution
 
@@ -129,6 +134,8 @@ def eigen_guarded(what: str, matrix, vectors: bool = True):
     """
     matrix = np.asarray(matrix)
     if not np.all(np.isfinite(matrix)):
-        raise ParameterError(f"{what}: the linearized equations are not finite (at "
-                             f"{int(np.sum(~np.isfinite(matrix)))} of {matrix.size} entries); {_ADVICE}")
+        raise ParameterError(
+            f"{what}: the linearized equations are not finite (at "
+            f"{int(np.sum(~np.isfinite(matrix)))} of {matrix.size} entries); {_ADVICE}"
+        )
     return np.linalg.eig(matrix) if vectors else np.linalg.eigvals(matrix)

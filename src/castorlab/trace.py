@@ -33,18 +33,58 @@ class TracingError(TypeError):
     """A traced function branched on a value that depends on its inputs."""
 
 
-_BINARY = {"add": "+", "sub": "-", "mul": "*", "truediv": "/", "pow": "**", "lt": "<", "le": "<=", "gt": ">",
-           "ge": ">=", "eq": "=="}
-_EVAL = {"add": lambda a, b: a + b, "sub": lambda a, b: a - b, "mul": lambda a, b: a * b,
-         "truediv": lambda a, b: a / b, "pow": lambda a, b: a ** b, "lt": lambda a, b: a < b,
-         "le": lambda a, b: a <= b, "gt": lambda a, b: a > b, "ge": lambda a, b: a >= b, "eq": lambda a, b: a == b,
-         "neg": lambda a: -a, "abs": abs, "cos": math.cos, "sin": math.sin, "sqrt": math.sqrt, "tanh": math.tanh,
-         "asin": math.asin, "atan2": math.atan2, "hypot": math.hypot, "copysign": math.copysign, "max": max,
-         "min": min, "or": lambda a, b: a or b, "not": lambda a: not a,
-         "where": lambda c, a, b: a if c else b}
-_CALL = {"cos": "math.cos", "sin": "math.sin", "sqrt": "math.sqrt", "tanh": "math.tanh", "asin": "math.asin",
-         "atan2": "math.atan2", "hypot": "math.hypot", "copysign": "math.copysign", "max": "max", "min": "min",
-         "abs": "abs"}
+_BINARY = {
+    "add": "+",
+    "sub": "-",
+    "mul": "*",
+    "truediv": "/",
+    "pow": "**",
+    "lt": "<",
+    "le": "<=",
+    "gt": ">",
+    "ge": ">=",
+    "eq": "==",
+}
+_EVAL = {
+    "add": lambda a, b: a + b,
+    "sub": lambda a, b: a - b,
+    "mul": lambda a, b: a * b,
+    "truediv": lambda a, b: a / b,
+    "pow": lambda a, b: a**b,
+    "lt": lambda a, b: a < b,
+    "le": lambda a, b: a <= b,
+    "gt": lambda a, b: a > b,
+    "ge": lambda a, b: a >= b,
+    "eq": lambda a, b: a == b,
+    "neg": lambda a: -a,
+    "abs": abs,
+    "cos": math.cos,
+    "sin": math.sin,
+    "sqrt": math.sqrt,
+    "tanh": math.tanh,
+    "asin": math.asin,
+    "atan2": math.atan2,
+    "hypot": math.hypot,
+    "copysign": math.copysign,
+    "max": max,
+    "min": min,
+    "or": lambda a, b: a or b,
+    "not": lambda a: not a,
+    "where": lambda c, a, b: a if c else b,
+}
+_CALL = {
+    "cos": "math.cos",
+    "sin": "math.sin",
+    "sqrt": "math.sqrt",
+    "tanh": "math.tanh",
+    "asin": "math.asin",
+    "atan2": "math.atan2",
+    "hypot": "math.hypot",
+    "copysign": "math.copysign",
+    "max": "max",
+    "min": "min",
+    "abs": "abs",
+}
 
 
 class _Recorder:
@@ -57,7 +97,7 @@ class _Recorder:
 
     def op(self, name, *args):
         if not any(isinstance(a, Traced) for a in args):
-            return _EVAL[name](*args)                    # constant folding
+            return _EVAL[name](*args)  # constant folding
         simple = _simplified(name, args)
         if simple is not _NONE:
             return simple
@@ -92,9 +132,9 @@ def _simplified(name, args):
         for a, b in (args, args[::-1]):
             if not isinstance(b, Traced) and b == 0.0:
                 return a
-    elif name == "sub" and not isinstance(args[1], Traced) and args[1] == 0.0:
-        return args[0]
-    elif name == "truediv" and not isinstance(args[1], Traced) and args[1] == 1.0:
+    elif (name == "sub" and not isinstance(args[1], Traced) and args[1] == 0.0) or (
+        name == "truediv" and not isinstance(args[1], Traced) and args[1] == 1.0
+    ):
         return args[0]
     elif name == "where" and not isinstance(args[0], Traced):
         return args[1] if args[0] else args[2]
@@ -143,7 +183,7 @@ class Traced:
         Its variable's number in the generated code (a count).
     """
 
-    __slots__ = ("recorder", "index")
+    __slots__ = ("index", "recorder")
     # NumPy must not take a traced number into an object array (each element traced alone): an
     # array among a traced function's constants is an error, not a silent slow path
     __array_ufunc__ = None
@@ -154,7 +194,7 @@ class Traced:
     def _op(self, name, *args):
         for a in args:
             if not isinstance(a, (Traced, float, int, bool)):
-                return NotImplemented        # a number of another kind (a Dual) takes the operation
+                return NotImplemented  # a number of another kind (a Dual) takes the operation
         return self.recorder.op(name, *args)
 
     def __add__(self, other):
@@ -215,6 +255,7 @@ def _recorded(name):
             if isinstance(a, Traced):
                 return a.recorder.op(name, *args)
         return _EVAL[name](*args)
+
     return function
 
 
@@ -230,11 +271,25 @@ def _any(x):
 
 #: the operations of :data:`~castorlab.numbers.FLOATS`, recorded on :class:`Traced` numbers
 TRACED = SimpleNamespace(
-    name="traced floats", cos=_recorded("cos"), sin=_recorded("sin"), sqrt=_recorded("sqrt"), tanh=_recorded("tanh"),
-    hypot=_recorded("hypot"), copysign=_recorded("copysign"), abs=_recorded("abs"), asin=_recorded("asin"),
-    atan2=_recorded("atan2"), maximum=_recorded("max"), minimum=_recorded("min"), where=_recorded("where"),
-    clip=_clip, any=_any, logical_or=_recorded("or"), logical_not=_recorded("not"),
-    sign=lambda x: _recorded("where")(x > 0, 1.0, _recorded("where")(x < 0, -1.0, 0.0)))
+    name="traced floats",
+    cos=_recorded("cos"),
+    sin=_recorded("sin"),
+    sqrt=_recorded("sqrt"),
+    tanh=_recorded("tanh"),
+    hypot=_recorded("hypot"),
+    copysign=_recorded("copysign"),
+    abs=_recorded("abs"),
+    asin=_recorded("asin"),
+    atan2=_recorded("atan2"),
+    maximum=_recorded("max"),
+    minimum=_recorded("min"),
+    where=_recorded("where"),
+    clip=_clip,
+    any=_any,
+    logical_or=_recorded("or"),
+    logical_not=_recorded("not"),
+    sign=lambda x: _recorded("where")(x > 0, 1.0, _recorded("where")(x < 0, -1.0, 0.0)),
+)
 
 
 _CACHES: list = []
@@ -268,12 +323,33 @@ def clear_caches() -> None:
 
 
 #: NumPy ufuncs of the recorded operations, for code over arrays (all but ``where`` write ``out=``)
-_UFUNC = {"add": "np.add", "sub": "np.subtract", "mul": "np.multiply", "truediv": "np.divide", "pow": "np.power",
-          "lt": "np.less", "le": "np.less_equal", "gt": "np.greater", "ge": "np.greater_equal", "eq": "np.equal",
-          "neg": "np.negative", "abs": "np.abs", "cos": "np.cos", "sin": "np.sin", "sqrt": "np.sqrt",
-          "tanh": "np.tanh", "asin": "np.arcsin", "atan2": "np.arctan2", "hypot": "np.hypot",
-          "copysign": "np.copysign", "max": "np.maximum", "min": "np.minimum", "or": "np.logical_or",
-          "not": "np.logical_not", "where": "np.where"}
+_UFUNC = {
+    "add": "np.add",
+    "sub": "np.subtract",
+    "mul": "np.multiply",
+    "truediv": "np.divide",
+    "pow": "np.power",
+    "lt": "np.less",
+    "le": "np.less_equal",
+    "gt": "np.greater",
+    "ge": "np.greater_equal",
+    "eq": "np.equal",
+    "neg": "np.negative",
+    "abs": "np.abs",
+    "cos": "np.cos",
+    "sin": "np.sin",
+    "sqrt": "np.sqrt",
+    "tanh": "np.tanh",
+    "asin": "np.arcsin",
+    "atan2": "np.arctan2",
+    "hypot": "np.hypot",
+    "copysign": "np.copysign",
+    "max": "np.maximum",
+    "min": "np.minimum",
+    "or": "np.logical_or",
+    "not": "np.logical_not",
+    "where": "np.where",
+}
 _BOOLEAN = frozenset({"lt", "le", "gt", "ge", "eq", "or", "not"})
 
 
@@ -312,12 +388,19 @@ def _array_source(recorder, outputs, name: str) -> tuple:
 
     for position, (index, op, args) in enumerate(recorder.ops):
         arguments = [text(a) for a in args]
-        for a in args:         # a value used for the last time frees its buffer, which may take the result
-            if (isinstance(a, Traced) and last[a.index] == position and a.index in register
-                    and register[a.index].startswith("w[") and register[a.index] not in free):
+        for a in args:  # a value used for the last time frees its buffer, which may take the result
+            if (
+                isinstance(a, Traced)
+                and last[a.index] == position
+                and a.index in register
+                and register[a.index].startswith("w[")
+                and register[a.index] not in free
+            ):
                 free.append(register[a.index])
-        is_boolean = op in _BOOLEAN or (op == "where" and all(
-            isinstance(b, bool) or (isinstance(b, Traced) and b.index in boolean) for b in args[1:]))
+        is_boolean = op in _BOOLEAN or (
+            op == "where"
+            and all(isinstance(b, bool) or (isinstance(b, Traced) and b.index in boolean) for b in args[1:])
+        )
         if op == "where" or is_boolean:
             register[index] = f"v{index}"
             lines.append(f"    v{index} = {_UFUNC[op]}({', '.join(arguments)})")
@@ -351,8 +434,7 @@ class _ArrayFunction:
         if space is None:
             if len(spaces) > 4:
                 spaces.clear()
-            space = spaces[n] = ([np.empty(n) for _ in range(self.buffers)],
-                                 [np.empty(n) for _ in range(self.outputs)])
+            space = spaces[n] = ([np.empty(n) for _ in range(self.buffers)], [np.empty(n) for _ in range(self.outputs)])
         return self.function(space[0], space[1] if out is None else out, *arrays)
 
 
@@ -395,7 +477,6 @@ def compile_function(function, count: int, name: str = "traced", target: str = "
     else:
         (source, buffers), namespace = _array_source(recorder, outputs, name), {"math": math, "np": np}
     exec(compile(source, f"<castorlab traced {name}>", "exec"), namespace)
-    compiled = (namespace[name] if target == "floats"
-                else _ArrayFunction(namespace[name], source, buffers, len(outputs)))
+    compiled = namespace[name] if target == "floats" else _ArrayFunction(namespace[name], source, buffers, len(outputs))
     compiled.source = source
     return compiled

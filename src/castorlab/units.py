@@ -16,8 +16,16 @@ import numpy as np
 from .constants import MAX_RANGE_SIZE
 from .errors import ParameterError, ParameterTypeError
 
-__all__ = ["KINDS", "parse_quantity", "parse_values", "parse_elements", "format_quantity", "si_unit",
-           "typed_unit", "from_si"]
+__all__ = [
+    "KINDS",
+    "parse_quantity",
+    "parse_values",
+    "parse_elements",
+    "format_quantity",
+    "si_unit",
+    "typed_unit",
+    "from_si",
+]
 
 #: unit symbol -> factor to SI, for each kind of quantity
 KINDS: dict[str, dict[str, float]] = {
@@ -35,9 +43,20 @@ KINDS: dict[str, dict[str, float]] = {
     "dimensionless": {"": 1.0, "%": 1e-2},
 }
 
-_SI_SYMBOL = {"angle": "rad", "length": "m", "force": "N", "mass": "kg", "speed": "m/s",
-              "time": "s", "frequency": "Hz", "moment": "N m", "inertia": "kg m^2",
-              "damping": "N m s/rad", "stiffness": "N/m", "dimensionless": "1"}
+_SI_SYMBOL = {
+    "angle": "rad",
+    "length": "m",
+    "force": "N",
+    "mass": "kg",
+    "speed": "m/s",
+    "time": "s",
+    "frequency": "Hz",
+    "moment": "N m",
+    "inertia": "kg m^2",
+    "damping": "N m s/rad",
+    "stiffness": "N/m",
+    "dimensionless": "1",
+}
 
 #: a number as float() reads it (finite or inf; NaN is not a value): the exponent belongs to it
 _NUMBER = r"[+-]?(?:(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?|[iI][nN][fF](?:[iI][nN][iI][tT][yY])?)"
@@ -54,7 +73,8 @@ def _factor(unit: str, kind: str, name: str, text: str) -> float:
     allowed = ", ".join(repr(u) for u in units if u) or "no unit"
     raise ParameterError(
         f"{name}: unknown or wrong unit {unit!r} in {text!r}; {name} is {_article(kind)} {kind}, "
-        f"allowed units: {allowed} (a bare number is SI, {_SI_SYMBOL[kind]})")
+        f"allowed units: {allowed} (a bare number is SI, {_SI_SYMBOL[kind]})"
+    )
 
 
 def _number(value, name: str) -> float:
@@ -63,13 +83,15 @@ def _number(value, name: str) -> float:
         raise ParameterTypeError(f"{name}: expected a number, got the boolean {value!r}")
     if not isinstance(value, numbers.Real):
         shown = repr(value) if len(repr(value)) <= 40 else repr(value)[:37] + "..."
-        raise ParameterTypeError(f"{name}: expected a number or a string with a unit, got "
-                                 f"{type(value).__name__} {shown}")
+        raise ParameterTypeError(
+            f"{name}: expected a number or a string with a unit, got {type(value).__name__} {shown}"
+        )
     try:
         return float(value)
     except OverflowError:
-        raise ParameterError(f"{name}: the integer {str(value)[:12]}... ({len(str(abs(value)))} digits) is too "
-                             "large for a float") from None
+        raise ParameterError(
+            f"{name}: the integer {str(value)[:12]}... ({len(str(abs(value)))} digits) is too large for a float"
+        ) from None
 
 
 def _split(text: str, kind: str, name: str, whole: str | None = None) -> tuple[str, str]:
@@ -78,7 +100,8 @@ def _split(text: str, kind: str, name: str, whole: str | None = None) -> tuple[s
     if not match:
         raise ParameterError(
             f"{name}: cannot read {text.strip()!r}{'' if whole is None else f' in {whole!r}'} as "
-            f"{_article(kind)} {kind}; write a number with an optional unit, e.g. {_example(kind)}")
+            f"{_article(kind)} {kind}; write a number with an optional unit, e.g. {_example(kind)}"
+        )
     return match.group(1), match.group(2)
 
 
@@ -117,8 +140,12 @@ def _article(kind: str) -> str:
 
 
 def _example(kind: str) -> str:
-    return {"angle": "'0.1', '5.7deg'", "length": "'0.095', '95mm'", "force": "'60', '60N'",
-            "speed": "'0.83', '3km/h'"}.get(kind, "'1.0'")
+    return {
+        "angle": "'0.1', '5.7deg'",
+        "length": "'0.095', '95mm'",
+        "force": "'60', '60N'",
+        "speed": "'0.83', '3km/h'",
+    }.get(kind, "'1.0'")
 
 
 def parse_elements(text: str, separator: str, kind: str, name: str) -> list[float]:
@@ -150,8 +177,10 @@ def parse_elements(text: str, separator: str, kind: str, name: str) -> list[floa
     split = [_split(part, kind, name, text) for part in parts]
     shared = split[-1][1]
     if not shared and any(unit for _number_text, unit in split):
-        raise ParameterError(f"{name}: {text!r} gives a unit to some elements but not to the last; write the unit "
-                             "on every element, or once at the end for all")
+        raise ParameterError(
+            f"{name}: {text!r} gives a unit to some elements but not to the last; write the unit "
+            "on every element, or once at the end for all"
+        )
     return [float(number) * _factor(unit or shared, kind, name, text) for number, unit in split]
 
 
@@ -195,8 +224,10 @@ def parse_values(text: str | float, kind: str, name: str) -> np.ndarray | float:
         span = (stop - start) / step
         if not span < MAX_RANGE_SIZE:  # also inf
             size = f"about {span + 1:.3g}" if math.isfinite(span) else "more than 1e308"
-            raise ParameterError(f"{name}: the range {text} has {size} elements; at most {MAX_RANGE_SIZE:,} "
-                                 "are allowed in one range (use a larger step or split the sweep)")
+            raise ParameterError(
+                f"{name}: the range {text} has {size} elements; at most {MAX_RANGE_SIZE:,} "
+                "are allowed in one range (use a larger step or split the sweep)"
+            )
         count = math.floor(span * (1 + 1e-12) + 1e-9) + 1
         return start + step * np.arange(count)
     if "," in text:
@@ -298,8 +329,10 @@ def from_si(value, unit: str, kind: str):
     elif unit in KINDS[kind]:
         factor = KINDS[kind][unit]
     else:
-        raise ParameterError(f"unknown unit {unit!r} for {_article(kind)} {kind}; allowed: "
-                             f"{', '.join(repr(u) for u in KINDS[kind] if u)}")
+        raise ParameterError(
+            f"unknown unit {unit!r} for {_article(kind)} {kind}; allowed: "
+            f"{', '.join(repr(u) for u in KINDS[kind] if u)}"
+        )
     if np.ndim(value):
         return np.asarray(value, dtype=float) / factor
     return float(value) / factor

@@ -14,8 +14,16 @@ import numpy as np
 
 from .errors import ParameterError, ParameterTypeError
 
-__all__ = ["check_array", "reject_unknown", "broadcast_shapes", "check_size", "check_instance", "check_at_most",
-           "check_simulation", "check_caregiver"]
+__all__ = [
+    "check_array",
+    "reject_unknown",
+    "broadcast_shapes",
+    "check_size",
+    "check_instance",
+    "check_at_most",
+    "check_simulation",
+    "check_caregiver",
+]
 
 #: check -> (what is allowed, with {quantity} and {unit} filled in from the unit kind)
 _ALLOWED = {
@@ -41,8 +49,9 @@ def _allowed(check: str, kind: str | None) -> str:
     symbol = _SI_SYMBOL.get(kind, "") if kind else ""
     quantity = "number" if kind in (None, "dimensionless") else kind
     unit = "" if symbol in ("", "1") else f" {symbol}"
-    return _ALLOWED.get(check, "a finite number").format(quantity=quantity, unit=unit,
-                                                          in_unit=f" in{unit}" if unit else "")
+    return _ALLOWED.get(check, "a finite number").format(
+        quantity=quantity, unit=unit, in_unit=f" in{unit}" if unit else ""
+    )
 
 
 def _as_float_array(name: str, value) -> np.ndarray:
@@ -50,30 +59,45 @@ def _as_float_array(name: str, value) -> np.ndarray:
     if isinstance(value, (str, bytes)):
         raise ParameterTypeError(f"{name}: expected a number or array of numbers, got the string {_short(value)}")
     if isinstance(value, np.ma.MaskedArray) and np.ma.getmaskarray(value).any():
-        raise ParameterTypeError(f"{name}: a masked array with {int(np.ma.getmaskarray(value).sum())} masked entries; "
-                                 "its mask would be dropped and the masked values used: pass the entries to compute "
-                                 "(e.g. value.compressed()) or value.filled(...)")
+        raise ParameterTypeError(
+            f"{name}: a masked array with {int(np.ma.getmaskarray(value).sum())} masked entries; "
+            "its mask would be dropped and the masked values used: pass the entries to compute "
+            "(e.g. value.compressed()) or value.filled(...)"
+        )
     try:
         raw = np.asarray(value) if not isinstance(value, np.ndarray) else value
-    except ValueError:   # a ragged list: NumPy refuses to make an array of it
-        raise ParameterTypeError(f"{name}: expected a number or a regular array of numbers, got the ragged "
-                                 f"sequence {_short(value)} (rows of different lengths)") from None
+    except ValueError:  # a ragged list: NumPy refuses to make an array of it
+        raise ParameterTypeError(
+            f"{name}: expected a number or a regular array of numbers, got the ragged "
+            f"sequence {_short(value)} (rows of different lengths)"
+        ) from None
     kind = raw.dtype.kind
     array = isinstance(value, np.ndarray) and value.ndim > 0
     if kind == "b":
-        raise ParameterTypeError(f"{name}: expected a number, got " + (
-            f"a boolean array of shape {raw.shape}" if array else f"the boolean {_short(value)}"))
+        raise ParameterTypeError(
+            f"{name}: expected a number, got "
+            + (f"a boolean array of shape {raw.shape}" if array else f"the boolean {_short(value)}")
+        )
     if kind == "c":
-        raise ParameterTypeError(f"{name}: expected a real number, got " + (
-            f"a complex array of shape {raw.shape}" + _first(raw, raw.imag != 0) if array
-            else f"the complex value {_short(value)}"))
+        raise ParameterTypeError(
+            f"{name}: expected a real number, got "
+            + (
+                f"a complex array of shape {raw.shape}" + _first(raw, raw.imag != 0)
+                if array
+                else f"the complex value {_short(value)}"
+            )
+        )
     if kind not in "iuf":
         items = raw.ravel().tolist() if kind == "O" else None
         if items is None or not all(isinstance(v, numbers.Real) and not isinstance(v, bool) for v in items):
             where = ""
             if items is not None and raw.ndim:
-                where = _first(raw, np.array([not isinstance(v, numbers.Real) or isinstance(v, bool) for v in items])
-                               .reshape(raw.shape))
+                where = _first(
+                    raw,
+                    np.array([not isinstance(v, numbers.Real) or isinstance(v, bool) for v in items]).reshape(
+                        raw.shape
+                    ),
+                )
             raise ParameterTypeError(f"{name}: expected a number or array of numbers, got {_short(value)}{where}")
         try:
             raw = raw.astype(float)
@@ -89,8 +113,15 @@ def _short(value) -> str:
     """``value`` for a message, on one line: an array by its shape and type (NumPy's text of an array
     runs over several lines), anything else by its repr, cut to 40 characters."""
     if isinstance(value, np.ndarray) and value.ndim:
-        kind = "boolean" if value.dtype.kind == "b" else "complex" if value.dtype.kind == "c" else \
-            "object" if value.dtype.kind == "O" else str(value.dtype)
+        kind = (
+            "boolean"
+            if value.dtype.kind == "b"
+            else "complex"
+            if value.dtype.kind == "c"
+            else "object"
+            if value.dtype.kind == "O"
+            else str(value.dtype)
+        )
         return f"an array of shape {value.shape} ({kind})"
     text = " ".join(repr(value).split())
     return text if len(text) <= 40 else text[:20] + "..." + text[-8:]
@@ -130,8 +161,9 @@ def check_array(name: str, value, check: str = "finite", kind: str | None = None
         ``value`` in its unit as given: a float for a scalar, else a read-only float array.
     """
     if check not in CHECKS:
-        raise ParameterError(f"check_array: unknown check {check!r} for {name}; expected one of "
-                             f"{', '.join(sorted(CHECKS))}")
+        raise ParameterError(
+            f"check_array: unknown check {check!r} for {name}; expected one of {', '.join(sorted(CHECKS))}"
+        )
     array = _as_float_array(name, value)
     bad = np.isnan(array) if check == "any" else ~np.isfinite(array)
     if check == "angle":
@@ -145,8 +177,7 @@ def check_array(name: str, value, check: str = "finite", kind: str | None = None
     if np.any(bad):
         offending = float(array[bad].ravel()[0]) if array.ndim else float(array)
         where = "" if array.ndim == 0 else f" (at {int(bad.sum())} of {array.size} entries)"
-        raise ParameterError(f"{name} = {offending!r}{where} is not allowed; {name} must be "
-                             f"{_allowed(check, kind)}")
+        raise ParameterError(f"{name} = {offending!r}{where} is not allowed; {name} must be {_allowed(check, kind)}")
     if array.ndim == 0:
         return float(array)
     array = array.copy()
@@ -170,14 +201,17 @@ def broadcast_shapes(what: str, **arrays) -> tuple[int, ...]:
     tuple of int
         The broadcast shape.
     """
-    shapes = {k: (v if isinstance(v, tuple) and all(isinstance(n, int) for n in v) else np.shape(v))
-              for k, v in arrays.items()}
+    shapes = {
+        k: (v if isinstance(v, tuple) and all(isinstance(n, int) for n in v) else np.shape(v))
+        for k, v in arrays.items()
+    }
     try:
         return np.broadcast_shapes(*shapes.values())
     except ValueError:
         shown = ", ".join(f"{k} {v}" for k, v in shapes.items() if v)
-        raise ParameterError(f"{what}: the shapes of {shown} do not broadcast together "
-                             "(NumPy rules: trailing axes equal or 1)") from None
+        raise ParameterError(
+            f"{what}: the shapes of {shown} do not broadcast together (NumPy rules: trailing axes equal or 1)"
+        ) from None
 
 
 def check_size(what: str, shape: tuple[int, ...], limit: int | None = None) -> int:
@@ -202,8 +236,10 @@ def check_size(what: str, shape: tuple[int, ...], limit: int | None = None) -> i
     limit = MAX_STATES if limit is None else limit
     count = math.prod(shape)
     if count > limit:
-        raise ParameterError(f"{what}: {count:.3g} states requested (shape {shape}); at most {limit:,} are "
-                             "computed in one call (split the request into blocks)")
+        raise ParameterError(
+            f"{what}: {count:.3g} states requested (shape {shape}); at most {limit:,} are "
+            "computed in one call (split the request into blocks)"
+        )
     return count
 
 
@@ -225,14 +261,16 @@ def check_instance(name: str, value, kind: type):
         ``value``.
     """
     if not isinstance(value, kind):
-        shown = _short(value) if isinstance(value, np.ndarray) and value.ndim else \
-            f"{type(value).__name__} {_short(value)}"
+        shown = (
+            _short(value) if isinstance(value, np.ndarray) and value.ndim else f"{type(value).__name__} {_short(value)}"
+        )
         raise ParameterTypeError(f"{name}: expected a {kind.__name__}, got {shown}")
     return value
 
 
-def check_at_most(name: str, value, limit: float, kind: str | None = None, check: str = "nonnegative",
-                  unit: str | None = None):
+def check_at_most(
+    name: str, value, limit: float, kind: str | None = None, check: str = "nonnegative", unit: str | None = None
+):
     """:func:`check_array` and ``|value| <= limit`` (a documented limit of :mod:`castorlab.constants`).
 
     Parameters
@@ -262,8 +300,9 @@ def check_at_most(name: str, value, limit: float, kind: str | None = None, check
         unit = unit or (_SI_SYMBOL.get(kind, "") if kind else "")
         unit = "" if unit in ("", "1") else f" {unit}"
         offending = float(np.max(np.abs(checked)))
-        raise ParameterError(f"{name} = {offending:g}{unit} is beyond the limit of {limit:g}{unit} "
-                             "(castorlab.constants, docs/limits.md)")
+        raise ParameterError(
+            f"{name} = {offending:g}{unit} is beyond the limit of {limit:g}{unit} (castorlab.constants, docs/limits.md)"
+        )
     return checked
 
 
@@ -293,12 +332,16 @@ def check_simulation(duration, sample_rate, method: str = "LSODA") -> tuple[floa
 
     for name, value in (("duration", duration), ("sample_rate", sample_rate)):
         if np.ndim(value) != 0:
-            raise ParameterError(f"{name}: one value for the whole run, got an array of shape {np.shape(value)} "
-                                 "(a batch varies the vehicle, caregiver or maneuver, not the time grid)")
+            raise ParameterError(
+                f"{name}: one value for the whole run, got an array of shape {np.shape(value)} "
+                "(a batch varies the vehicle, caregiver or maneuver, not the time grid)"
+            )
     duration = float(check_at_most("duration", duration, MAX_DURATION, "time", "positive"))
     if duration < MIN_DURATION:
-        raise ParameterError(f"duration = {duration:g} s is below the lower bound of {MIN_DURATION:g} s "
-                             "(castorlab.constants, docs/limits.md): a run needs at least a step of the solver")
+        raise ParameterError(
+            f"duration = {duration:g} s is below the lower bound of {MIN_DURATION:g} s "
+            "(castorlab.constants, docs/limits.md): a run needs at least a step of the solver"
+        )
     sample_rate = float(check_at_most("sample_rate", sample_rate, MAX_SAMPLE_RATE, "frequency", "positive"))
     if not isinstance(method, str) or method not in SIMULATION_METHODS:
         raise ParameterError(f"method = {method!r} is not allowed; use one of {', '.join(SIMULATION_METHODS)}")

@@ -6,6 +6,7 @@ import json
 import os
 import threading
 import urllib.error
+import urllib.parse
 import urllib.request
 from pathlib import Path
 
@@ -13,8 +14,15 @@ import pytest
 
 #: the launch arguments of HELPERS.md: the system's Chromium, no network of its own
 CHROMIUM = "/usr/bin/chromium"
-CHROMIUM_ARGS = ["--no-sandbox", "--headless", "--disable-gpu", "--disable-background-networking",
-                 "--disable-component-update", "--disable-sync", "--no-first-run"]
+CHROMIUM_ARGS = [
+    "--no-sandbox",
+    "--headless",
+    "--disable-gpu",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--no-first-run",
+]
 #: screenshots for the note: the repository's test-output/app (git-ignored)
 OUTPUT = Path(__file__).resolve().parents[2] / "test-output" / "app"
 
@@ -34,8 +42,9 @@ def app():
 
 def call(server, path, *, method="GET", data=None, headers=None):
     """(status, parsed JSON or bytes, headers) of one request to the app."""
-    request = urllib.request.Request(server.url.rstrip("/") + path, data=data, method=method,
-                                     headers={"X-Castorlab": "1", **(headers or {})})
+    request = urllib.request.Request(
+        server.url.rstrip("/") + path, data=data, method=method, headers={"X-Castorlab": "1", **(headers or {})}
+    )
     try:
         with urllib.request.urlopen(request, timeout=60) as response:
             status, body, head = response.status, response.read(), response.headers
@@ -64,3 +73,38 @@ def browser():
         chromium = playwright.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
         yield chromium
         chromium.close()
+
+
+#: the desktop viewport of the browser tests
+DESKTOP = {"width": 1280, "height": 800}
+
+
+@pytest.fixture
+def page(browser, app, request):
+    context = browser.new_context(viewport=DESKTOP, accept_downloads=True)
+    outside, errors = [], []
+
+    def route(route_):
+        host = urllib.parse.urlsplit(route_.request.url).hostname
+        if route_.request.url.startswith(("data:", "blob:")) or host == "127.0.0.1":
+            route_.continue_()
+        else:
+            outside.append(route_.request.url)
+            route_.abort()
+
+    context.route("**/*", route)
+    tab = context.new_page()
+    tab.on("pageerror", lambda error: errors.append(str(error)))
+    tab.on(
+        "console",
+        lambda message: (
+            errors.append(message.text)
+            if message.type == "error" and "status of 400" not in message.text and "status of 413" not in message.text
+            else None
+        ),
+    )
+    tab.app = app
+    yield tab
+    context.close()
+    assert outside == [], f"the page requested outside 127.0.0.1: {outside}"
+    assert errors == [], f"errors in the page: {errors}"

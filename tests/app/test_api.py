@@ -9,22 +9,29 @@ import pytest
 
 from castorlab import Castor
 from castorlab.app import api
+from castorlab.app.castor_views import SWIVEL_SAMPLES
 from castorlab.castor.cosine import cosine_lateral_force
 from castorlab.errors import ParameterError
 from castorlab.study.words import tilt_sentence
 from castorlab.vehicle.cant_design import zero_moment_cant
-from castorlab.vehicle.model import Vehicle
 from castorlab.vehicle.maneuver import Maneuver
+from castorlab.vehicle.model import Vehicle
 from castorlab.vehicle.steady import steady_state
 
 
 def test_castor_view_is_the_core_for_the_same_design():
-    query = {"cant": "7deg", "rake": "0.03", "trail": "45mm", "normal_force": "80", "rolling_resistance": "0.02",
-             "swivel": "30deg"}
+    query = {
+        "cant": "7deg",
+        "rake": "0.03",
+        "trail": "45mm",
+        "normal_force": "80",
+        "rolling_resistance": "0.02",
+        "swivel": "30deg",
+    }
     view = api.castor_view(query)
     castor = Castor(cant=math.radians(7), rake=0.03, trail=0.045)
     swivel = np.array(view["swivel"])
-    assert swivel[0] == -math.pi and swivel[-1] == math.pi and swivel.size == api.SWIVEL_SAMPLES
+    assert swivel[0] == -math.pi and swivel[-1] == math.pi and swivel.size == SWIVEL_SAMPLES
     loads = castor.loads(swivel, 80.0, 0.02)
     # normalized by the load: the model is linear in F_n, so 80 N and 1 N give the same ratio
     np.testing.assert_allclose(view["lateral"]["full"], loads.lateral_force / 80.0, rtol=1e-12, atol=1e-15)
@@ -38,7 +45,7 @@ def test_castor_view_is_the_core_for_the_same_design():
     assert view["summary"]["height_peak_to_peak"] == pytest.approx(float(castor.height_range().peak_to_peak))
     from castorlab.castor.cosine import cosine_difference
 
-    fine = float(cosine_difference(castor, 0.02).max_difference)       # 3600 samples
+    fine = float(cosine_difference(castor, 0.02).max_difference)  # 3600 samples
     assert view["summary"]["cosine_max_difference"] == pytest.approx(fine, rel=1e-4)
     assert Castor.from_dict(__import__("tomllib").loads(view["toml"])["castor"]) == castor
 
@@ -65,12 +72,13 @@ def test_chair_view_answers_with_the_designed_cant_in_words():
     assert "5.14 deg" in view["answer"]["sentence"] and "right" in view["answer"]["sentence"]
     straight = view["free_moments"][0]
     assert straight["maneuver"] == "straight"
-    assert straight["design"] == pytest.approx(0.0, abs=1e-9)          # the design's own condition
-    assert straight["vertical"] == pytest.approx(-1.82, abs=0.01)     # the README's vertical-axis figure
+    assert straight["design"] == pytest.approx(0.0, abs=1e-9)  # the design's own condition
+    assert straight["vertical"] == pytest.approx(-1.82, abs=0.01)  # the README's vertical-axis figure
     uphill = view["free_moments"][3]
-    assert uphill["maneuver"] == "uphill, 2 % grade"                  # the report's and the CLI's 2 %, not 2 deg
-    expected = steady_state(chair.with_castor(0, cant=float(design.cant)), Maneuver(grade=math.atan(0.02)),
-                            handle="side-bar").free_moment
+    assert uphill["maneuver"] == "uphill, 2 % grade"  # the report's and the CLI's 2 %, not 2 deg
+    expected = steady_state(
+        chair.with_castor(0, cant=float(design.cant)), Maneuver(grade=math.atan(0.02)), handle="side-bar"
+    ).free_moment
     assert uphill["design"] == pytest.approx(float(expected), rel=1e-12)
 
 
@@ -97,32 +105,46 @@ def test_the_chair_lies_on_its_own_curve_of_the_design_chart():
 
 
 def test_chair_inputs_change_the_vehicle():
-    chair, handle, inputs = api.chair_from_query({"castor_x": "0.5", "castor_y": "0.02", "mass": "80",
-                                                  "com_z": "0.6", "handle_height": "0.9", "handle_offset": "0.3",
-                                                  "handle_side": "left"})
+    chair, handle, inputs = api.chair_from_query(
+        {
+            "castor_x": "0.5",
+            "castor_y": "0.02",
+            "mass": "80",
+            "com_z": "0.6",
+            "handle_height": "0.9",
+            "handle_offset": "0.3",
+            "handle_side": "left",
+        }
+    )
     assert (float(chair.castors[0].x), float(chair.castors[0].y)) == (0.5, 0.02)
     assert float(chair.mass) == 80 and float(chair.center_of_mass[2]) == 0.6
     assert (float(handle.y), float(handle.z)) == (0.3, 0.9) and chair.handle("side-bar") == handle
     assert inputs["handle_side"] == "left"
 
 
-@pytest.mark.parametrize("query, start", [
-    ({"cant": "2rad"}, "cant = 2.0 is not allowed"),
-    ({"trail": "5 parsecs"}, "trail"),
-    ({"normal_force": "-3"}, "normal_force"),
-    ({"rolling_resistance": "1.5"}, "rolling_resistance"),
-])
+@pytest.mark.parametrize(
+    "query, start",
+    [
+        ({"cant": "2rad"}, "cant = 2.0 is not allowed"),
+        ({"trail": "5 parsecs"}, "trail"),
+        ({"normal_force": "-3"}, "normal_force"),
+        ({"rolling_resistance": "1.5"}, "rolling_resistance"),
+    ],
+)
 def test_bad_castor_values_name_the_parameter(query, start):
     with pytest.raises(ParameterError, match="^" + start.split()[0]):
         api.castor_view(query)
 
 
-@pytest.mark.parametrize("query, text", [
-    ({"handle_side": "up"}, "handle_side = 'up'"),
-    ({"vehicle": "bus"}, "unknown vehicle preset 'bus'"),
-    ({"handle": "tow-bar"}, "unknown handle 'tow-bar'"),
-    ({"mass": "-4"}, "mass"),
-])
+@pytest.mark.parametrize(
+    "query, text",
+    [
+        ({"handle_side": "up"}, "handle_side = 'up'"),
+        ({"vehicle": "bus"}, "unknown vehicle preset 'bus'"),
+        ({"handle": "tow-bar"}, "unknown handle 'tow-bar'"),
+        ({"mass": "-4"}, "mass"),
+    ],
+)
 def test_bad_chair_values_are_one_line_errors(query, text):
     with pytest.raises(ParameterError) as caught:
         api.chair_view(query)
@@ -149,7 +171,7 @@ def test_a_bad_vehicle_file_gives_the_command_lines_message(cli, tmp_path, name)
 
 
 def test_a_bad_castor_file_gives_the_command_lines_message(cli, tmp_path):
-    raw = b"[castor]\ncant = \"5.7 degrees\"\n"
+    raw = b'[castor]\ncant = "5.7 degrees"\n'
     with pytest.raises(ParameterError) as caught:
         api.read_design_file("castor", "../../etc/my design.toml", raw)
     (tmp_path / "my_design.toml").write_bytes(raw)
@@ -173,9 +195,9 @@ def test_csv_of_each_plot_has_units_and_the_plotted_numbers():
     query = {"cant": "0.12"}
     lines = api.plot_csv("lateral", query).splitlines()
     assert lines[0] == "swivel [rad],normalized_lateral_force [1],cosine_approximation [1]"
-    assert len(lines) == 1 + api.SWIVEL_SAMPLES
+    assert len(lines) == 1 + SWIVEL_SAMPLES
     view = api.castor_view(query)
-    middle = [float(v) for v in lines[1 + api.SWIVEL_SAMPLES // 2].split(",")]
+    middle = [float(v) for v in lines[1 + SWIVEL_SAMPLES // 2].split(",")]
     assert middle == [view["swivel"][90], view["lateral"]["full"][90], view["lateral"]["cosine"][90]]
     assert api.plot_csv("chart", {}).startswith("offset [m],cant at load fraction")
     assert api.plot_csv("free_moments", {}).splitlines()[1].startswith('"straight",')
@@ -189,15 +211,22 @@ def test_shimmy_view_is_the_shimmy_chart():
     from castorlab.castor.tire import Tire
 
     view = api.shimmy_view({"swivel_damping": "0.05"})
-    chart = shimmy_chart(Castor.preset("reference-treadmill"), view["trail"], view["speed"], normal_force=60.0,
-                         tire=Tire.preset("solid-castor"), swivel_inertia=0.0025, swivel_damping=0.05,
-                         rolling_resistance=0.025)
+    chart = shimmy_chart(
+        Castor.preset("reference-treadmill"),
+        view["trail"],
+        view["speed"],
+        normal_force=60.0,
+        tire=Tire.preset("solid-castor"),
+        swivel_inertia=0.0025,
+        swivel_damping=0.05,
+        rolling_resistance=0.025,
+    )
     np.testing.assert_allclose(np.array(view["max_real"], dtype=float), chart.max_real, equal_nan=True)
-    for trail, critical, row in zip(view["trail"], view["critical_speed"], chart.max_real):
+    for _trail, critical, row in zip(view["trail"], view["critical_speed"], chart.max_real):
         if critical is None:
             assert not np.any(row > 0)
         else:
-            assert row[view["speed"].index(critical)] > 0 and not np.any(row[:view["speed"].index(critical)] > 0)
+            assert row[view["speed"].index(critical)] > 0 and not np.any(row[: view["speed"].index(critical)] > 0)
 
 
 # ---------------------------------------------------------------------- population view
@@ -206,24 +235,40 @@ def test_population_view_is_robust_design_for_the_same_population():
     from castorlab.vehicle.population import Distribution, Population
     from castorlab.vehicle.robust_design import robust_design
 
-    query = {"mass_std": "12kg", "handle_height_std": "4cm", "floor_rr_low": "0.005", "floor_rr_high": "0.03",
-             "samples": "800", "seed": "7", "threshold": "1.5Nm"}
+    query = {
+        "mass_std": "12kg",
+        "handle_height_std": "4cm",
+        "floor_rr_low": "0.005",
+        "floor_rr_high": "0.03",
+        "samples": "800",
+        "seed": "7",
+        "threshold": "1.5Nm",
+    }
     view = api.population_view(query)
     # the same population written out by hand around the preset chair (54 kg, side bar 1 m high)
     chair = Vehicle.preset("proof-of-concept-3-wheel")
     mass = float(chair.mass)
-    population = Population({"mass": Distribution("normal", std=12.0, low=0.5 * mass, high=1.5 * mass),
-                             "handle_z": Distribution("normal", std=0.04, low=0.0),
-                             "rear_rolling_resistance": Distribution("uniform", low=0.005, high=0.03)},
-                            samples=800, seed=7)
+    population = Population(
+        {
+            "mass": Distribution("normal", std=12.0, low=0.5 * mass, high=1.5 * mass),
+            "handle_z": Distribution("normal", std=0.04, low=0.0),
+            "rear_rolling_resistance": Distribution("uniform", low=0.005, high=0.03),
+        },
+        samples=800,
+        seed=7,
+    )
     design = robust_design(chair, population, handle="side-bar", castor_index="all", threshold=1.5)
     assert view["answer"]["cant"] == design.cant and view["answer"]["nominal_cant"] == design.nominal_cant
-    assert view["shares"] == {"robust": design.share_above, "nominal": design.nominal_share_above,
-                              "vertical": design.vertical_share_above}
+    assert view["shares"] == {
+        "robust": design.share_above,
+        "nominal": design.nominal_share_above,
+        "vertical": design.vertical_share_above,
+    }
     assert view["values"]["robust"] == design.value and view["samples"] == 800 and view["threshold"] == 1.5
     handle = chair.handle("side-bar")
-    assert view["answer"]["sentence"] == tilt_sentence(design.cant, handle_y=float(handle.y), handle_name="side-bar",
-                                                       castors=len(design.castor_index))
+    assert view["answer"]["sentence"] == tilt_sentence(
+        design.cant, handle_y=float(handle.y), handle_name="side-bar", castors=len(design.castor_index)
+    )
     # the robust cant is no worse than the nominal one for the statistic it minimizes
     assert design.value <= design.nominal_value + 1e-12 and design.value < design.vertical_value
     # the histogram is a density of the robust cant's profile free moments
@@ -236,14 +281,17 @@ def test_population_view_is_robust_design_for_the_same_population():
     assert csv[0].startswith("free_moment [N m],density_robust [1/(N m)]") and len(csv) == 1 + len(centers)
 
 
-@pytest.mark.parametrize("query, match", [
-    ({"samples": "1000000"}, "samples = 1e\\+06 is not allowed"),
-    ({"samples": "2.5"}, "samples = '2.5' is not allowed; use a whole number"),
-    ({"mass_std": "-1kg"}, "mass_std = -1.0"),
-    ({"floor_rr_low": "0.05", "floor_rr_high": "0.01"}, "floor_rr_low = 0.05, floor_rr_high = 0.01"),
-    ({"threshold": "0Nm"}, "threshold = 0.0 N m"),
-    ({"handle_height_std": "3deg"}, "handle_height_std"),
-])
+@pytest.mark.parametrize(
+    "query, match",
+    [
+        ({"samples": "1000000"}, "samples = 1e\\+06 is not allowed"),
+        ({"samples": "2.5"}, "samples = '2.5' is not allowed; use a whole number"),
+        ({"mass_std": "-1kg"}, "mass_std = -1.0"),
+        ({"floor_rr_low": "0.05", "floor_rr_high": "0.01"}, "floor_rr_low = 0.05, floor_rr_high = 0.01"),
+        ({"threshold": "0Nm"}, "threshold = 0.0 N m"),
+        ({"handle_height_std": "3deg"}, "handle_height_std"),
+    ],
+)
 def test_population_view_refuses_bad_values_naming_them(query, match):
     with pytest.raises(ParameterError, match=match):
         api.population_view(query)

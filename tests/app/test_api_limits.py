@@ -22,10 +22,13 @@ def cli_message(cli, *argv):
     return err.strip().split(": error: ", 1)[1]
 
 
-@pytest.mark.parametrize("key, value, command", [
-    ("normal_force", "1e300", ["draw", "-o", "c.png", "--normal-force", "1e300"]),
-    ("normal_force", "2000kN", ["draw", "-o", "c.png", "--normal-force", "2000kN"]),
-])
+@pytest.mark.parametrize(
+    "key, value, command",
+    [
+        ("normal_force", "1e300", ["draw", "-o", "c.png", "--normal-force", "1e300"]),
+        ("normal_force", "2000kN", ["draw", "-o", "c.png", "--normal-force", "2000kN"]),
+    ],
+)
 def test_the_castor_view_refuses_a_load_past_the_limit_as_castorlab_draw_does(app, cli, key, value, command):
     status, error, _ = call(app, f"/api/castor?{key}={value}")
     assert status == 400
@@ -36,12 +39,15 @@ def test_the_castor_view_refuses_a_load_past_the_limit_as_castorlab_draw_does(ap
         api.castor_view({key: value})
 
 
-@pytest.mark.parametrize("key, value, option", [
-    ("handle_offset", "2km", "--handle-offset"),
-    ("handle_height", "1e9", "--handle-z"),
-    ("castor_x", "1e9", "--castor-x"),
-    ("castor_y", "-2km", "--castor-y"),
-])
+@pytest.mark.parametrize(
+    "key, value, option",
+    [
+        ("handle_offset", "2km", "--handle-offset"),
+        ("handle_height", "1e9", "--handle-z"),
+        ("castor_x", "1e9", "--castor-x"),
+        ("castor_y", "-2km", "--castor-y"),
+    ],
+)
 def test_the_chair_view_names_its_own_key_at_the_vehicle_limit(app, cli, key, value, option):
     status, error, _ = call(app, f"/api/chair?{key}={value}")
     assert status == 400 and error["error"].startswith(f"{key} = "), error
@@ -49,7 +55,10 @@ def test_the_chair_view_names_its_own_key_at_the_vehicle_limit(app, cli, key, va
     for internal in ("handle y", "handle z", "castor x", "castor y"):
         assert internal not in error["error"]
     line = cli_message(cli, "design", f"{option}={value}")
-    assert line.startswith(f"{option}={value}" if value.startswith("-") else f"{option} {value}") and "is beyond the limit of 1000 m" in line
+    assert (
+        line.startswith(f"{option}={value}" if value.startswith("-") else f"{option} {value}")
+        and "is beyond the limit of 1000 m" in line
+    )
 
 
 def test_the_chair_view_refuses_an_absurd_mass(app):

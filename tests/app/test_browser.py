@@ -11,7 +11,6 @@ import math
 import shutil
 import time
 import urllib.parse
-from pathlib import Path
 
 import pytest
 
@@ -20,37 +19,11 @@ from castorlab.app import api
 from castorlab.report.words import tilt_sentence
 from castorlab.vehicle.model import Vehicle
 
-from .conftest import OUTPUT
+from .conftest import DESKTOP, OUTPUT
 
-DESKTOP = {"width": 1280, "height": 800}
 PHONE = {"width": 390, "height": 844}
 #: slider moves in the tests of what a move redraws (how fast it redraws: benchmarks/bench_app.py --browser)
 MOVES = 5
-
-
-@pytest.fixture
-def page(browser, app, request):
-    context = browser.new_context(viewport=DESKTOP, accept_downloads=True)
-    outside, errors = [], []
-
-    def route(route_):
-        host = urllib.parse.urlsplit(route_.request.url).hostname
-        if route_.request.url.startswith(("data:", "blob:")) or host == "127.0.0.1":
-            route_.continue_()
-        else:
-            outside.append(route_.request.url)
-            route_.abort()
-
-    context.route("**/*", route)
-    tab = context.new_page()
-    tab.on("pageerror", lambda error: errors.append(str(error)))
-    tab.on("console", lambda message: errors.append(message.text) if message.type == "error"
-           and "status of 400" not in message.text and "status of 413" not in message.text else None)
-    tab.app = app
-    yield tab
-    context.close()
-    assert outside == [], f"the page requested outside 127.0.0.1: {outside}"
-    assert errors == [], f"errors in the page: {errors}"
 
 
 def wait(page, script, timeout=30.0):
@@ -109,9 +82,13 @@ def test_castor_slider_redraws_and_numbers_are_the_apis(page, tmp_path):
     query = page_query(page)
     assert float(query["cant"]) > 0.1
     view = api.castor_view(query)
-    for key, field in (("#sum-lateral-0", "normalized_lateral_force_at_0"), ("#sum-cosine", "cosine_max_difference"),
-                       ("#sum-lateral", "lateral_force"), ("#sum-height", "height_peak_to_peak"),
-                       ("#sum-bending", "max_swivel_bending_moment")):
+    for key, field in (
+        ("#sum-lateral-0", "normalized_lateral_force_at_0"),
+        ("#sum-cosine", "cosine_max_difference"),
+        ("#sum-lateral", "lateral_force"),
+        ("#sum-height", "height_peak_to_peak"),
+        ("#sum-bending", "max_swivel_bending_moment"),
+    ):
         assert si(page, key) == pytest.approx(view["summary"][field], rel=1e-12)
     # and the plotted curve is the API's
     plotted = page.evaluate("document.getElementById('plot-lateral').chartData.series[0].y")
@@ -122,19 +99,22 @@ def test_castor_slider_redraws_and_numbers_are_the_apis(page, tmp_path):
 def test_typed_values_with_units_and_the_deg_rad_toggle(page):
     open_page(page)
     before = rendered(page, "castor")
-    page.fill("#n-trail", "40")                       # mm
+    page.fill("#n-trail", "40")  # mm
     page.press("#n-trail", "Enter")
     wait(page, f"window.castorlab.rendered.castor > {before}")
-    page.fill("#n-cant", "8")                         # deg
+    page.fill("#n-cant", "8")  # deg
     page.press("#n-cant", "Enter")
     # the render of the typed value (a request already in flight draws first)
-    wait(page, f"Math.abs(window.castorlab.last.castor.inputs.cant - {math.radians(8)!r}) < 1e-12 && "
-               "Math.abs(window.castorlab.last.castor.inputs.trail - 0.04) < 1e-12")
+    wait(
+        page,
+        f"Math.abs(window.castorlab.last.castor.inputs.cant - {math.radians(8)!r}) < 1e-12 && "
+        "Math.abs(window.castorlab.last.castor.inputs.trail - 0.04) < 1e-12",
+    )
     query = page_query(page)
     assert float(query["trail"]) == pytest.approx(0.040) and float(query["cant"]) == pytest.approx(math.radians(8))
     castor = Castor(cant=math.radians(8), trail=0.04)
     expected = float(castor.loads(0.0, 60.0, 0.025).lateral_force)
-    text = page.inner_text("#sum-lateral")          # swivel 0: the lateral force at 60 N
+    text = page.inner_text("#sum-lateral")  # swivel 0: the lateral force at 60 N
     assert float(text.split()[0]) == pytest.approx(expected, rel=1e-3)
     assert page.inner_text("#u-cant") == "deg"
     before = rendered(page, "castor")
@@ -234,10 +214,17 @@ def test_chair_answer_in_words_and_numbers(page, tmp_path):
         assert si(page, f"#fm-vertical-{i}") == pytest.approx(row["vertical"], rel=1e-12)
         assert si(page, f"#fm-design-{i}") == pytest.approx(row["design"], rel=1e-9, abs=1e-12)
     # the chair is marked on the chart at its offset and cant (the chart is asked after the answer)
-    wait(page, f"window.castorlab.last.chart && Math.abs(window.castorlab.last.chart.chair.cant - "
-               f"{view['answer']['cant']!r}) < 1e-12")
-    marker = page.evaluate("(() => { const d = document.getElementById('plot-chart').data; return d[d.length - 1]; })()")
-    assert marker["x"][0] == pytest.approx(400.0) and marker["y"][0] == pytest.approx(math.degrees(view["answer"]["cant"]))
+    wait(
+        page,
+        f"window.castorlab.last.chart && Math.abs(window.castorlab.last.chart.chair.cant - "
+        f"{view['answer']['cant']!r}) < 1e-12",
+    )
+    marker = page.evaluate(
+        "(() => { const d = document.getElementById('plot-chart').data; return d[d.length - 1]; })()"
+    )
+    assert marker["x"][0] == pytest.approx(400.0) and marker["y"][0] == pytest.approx(
+        math.degrees(view["answer"]["cant"])
+    )
     screenshot(page, tmp_path, "chair-1280x800")
 
 
@@ -311,7 +298,7 @@ def test_simulated_trajectories_with_progress_time_slider_and_csv(page, tmp_path
     job = wait(page, "document.body.dataset.trajectory", timeout=120)
     assert not page.is_visible("#simulate-cancel")
     traces = page.evaluate("document.getElementById('plot-trajectory').data.length")
-    assert traces == 4                                 # two paths and two chairs at the slider's time
+    assert traces == 4  # two paths and two chairs at the slider's time
     page.locator("#time-slider").fill("10")
     assert page.inner_text("#time-value") == "10.0 s"
     chair_at = page.evaluate("document.getElementById('plot-trajectory').data[3].x[0]")
@@ -328,7 +315,7 @@ def test_simulated_trajectories_with_progress_time_slider_and_csv(page, tmp_path
 def test_the_report_shows_progress_and_can_be_cancelled(page):
     open_page(page)
     page.click("#report-start")
-    wait(page, "document.getElementById('report-status').textContent.includes('(')")   # a progress message
+    wait(page, "document.getElementById('report-status').textContent.includes('(')")  # a progress message
     assert page.is_visible("#report-progress")
     page.click("#report-cancel")
     wait(page, "document.getElementById('report-status').textContent === 'cancelled'")
@@ -380,8 +367,14 @@ def test_keyboard_reaches_every_view_and_control(page, tmp_path):
 def test_each_view_fits_a_phone_screen(browser, app, tmp_path, view):
     context = browser.new_context(viewport=PHONE, device_scale_factor=2, is_mobile=True, has_touch=True)
     outside = []
-    context.route("**/*", lambda r: r.continue_() if urllib.parse.urlsplit(r.request.url).hostname == "127.0.0.1"
-                  else (outside.append(r.request.url), r.abort()))
+    context.route(
+        "**/*",
+        lambda r: (
+            r.continue_()
+            if urllib.parse.urlsplit(r.request.url).hostname == "127.0.0.1"
+            else (outside.append(r.request.url), r.abort())
+        ),
+    )
     phone = context.new_page()
     phone.goto(f"{app.url}?view={view}")
     wait(phone, f"window.castorlab && window.castorlab.rendered.{view} >= 1")
@@ -448,8 +441,9 @@ _LEGEND_AND_TITLE = """(id) => {
 def test_the_design_charts_legend_clears_its_x_axis_label(browser, app, tmp_path, viewport):
     """The legend sat at y = -0.2 of the plot, on top of the x-axis label "push-bar offset ... [mm]"."""
     context = browser.new_context(viewport=viewport)
-    context.route("**/*", lambda r: r.continue_() if urllib.parse.urlsplit(r.request.url).hostname == "127.0.0.1"
-                  else r.abort())
+    context.route(
+        "**/*", lambda r: r.continue_() if urllib.parse.urlsplit(r.request.url).hostname == "127.0.0.1" else r.abort()
+    )
     tab = context.new_page()
     tab.goto(f"{app.url}?view=chair")
     wait(tab, "window.castorlab && window.castorlab.rendered.chart >= 1")

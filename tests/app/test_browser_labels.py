@@ -25,7 +25,7 @@ def test_no_label_of_the_castor_picture_overlaps_another(app, browser):
         page.close()
     assert any(label.startswith("F_C ") for label, *_ in boxes) and any(label == "b3" for label, *_ in boxes)
     for i, (a, ax0, ay0, ax1, ay1) in enumerate(boxes):
-        for b, bx0, by0, bx1, by1 in boxes[i + 1:]:
+        for b, bx0, by0, bx1, by1 in boxes[i + 1 :]:
             apart = ax1 <= bx0 or bx1 <= ax0 or ay1 <= by0 or by1 <= ay0
             assert apart, f"{a!r} overlaps {b!r}"
         assert ax0 >= 0 and ay0 >= 0 and ax1 <= 440 and ay1 <= 360, f"{a!r} is cut off"

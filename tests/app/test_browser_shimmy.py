@@ -13,21 +13,25 @@ from pathlib import Path
 
 from castorlab.app import api
 
-from .test_browser import open_page, page, page_query, rendered, screenshot, wait  # noqa: F401 - page is a fixture
+from .test_browser import open_page, page_query, rendered, screenshot, wait
 
 CHAIRS = Path(__file__).resolve().parents[1] / "chairs"
 
 
 def _shown(page) -> dict:
-    return {"margin": page.inner_text("#margin-sentence"), "verdict": page.inner_text("#margin-verdict"),
-            "modes": page.locator("#margin-modes li").all_inner_texts(),
-            "conditions": page.inner_text("#margin-conditions")}
+    return {
+        "margin": page.inner_text("#margin-sentence"),
+        "verdict": page.inner_text("#margin-verdict"),
+        "modes": page.locator("#margin-modes li").all_inner_texts(),
+        "conditions": page.inner_text("#margin-conditions"),
+    }
 
 
 def test_the_chair_view_says_the_shimmy_answer_of_the_command_line(page, tmp_path, cli):
     chair = CHAIRS / "negative-rake.toml"
-    query = urllib.parse.urlencode({"view": "chair", "vehicle_toml": api.encode_file(chair.read_text()),
-                                    "vehicle_file": chair.name})
+    query = urllib.parse.urlencode(
+        {"view": "chair", "vehicle_toml": api.encode_file(chair.read_text()), "vehicle_file": chair.name}
+    )
     open_page(page, "?" + query, "chair")
     wait(page, "window.castorlab.rendered.margin >= 1")
     view = api.margin_view(page_query(page))
@@ -39,7 +43,10 @@ def test_the_chair_view_says_the_shimmy_answer_of_the_command_line(page, tmp_pat
     _status, out, _err = cli("design", "--vehicle", str(chair), "--format", "json", check=0)
     meta = json.loads(out)["meta"]
     assert (meta["shimmy_margin"], meta["shimmy_verdict"], meta["unstable_modes"]) == (
-        shown["margin"], shown["verdict"], " ".join(shown["modes"]))
+        shown["margin"],
+        shown["verdict"],
+        " ".join(shown["modes"]),
+    )
     assert page.locator("#chair-margin").is_visible()
     screenshot(page, tmp_path, "chair-shimmy-1280x800")
     # a heavier occupant loads the castors: the answer follows (the castors' loads are in its words)

@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 import io
-import json
-import os
 import time
 import urllib.parse
 import zipfile
@@ -65,8 +63,9 @@ def test_the_guards(app):
     status, error, _ = call(app, "/api/castor", headers={"Host": f"evil.example:{app.server_address[1]}"})
     assert status == 403
     # an upload over the limit is refused before it is read
-    status, error, _ = call(app, "/api/upload?kind=vehicle&name=big.toml", method="POST",
-                            data=b"#" * (MAX_UPLOAD_BYTES + 1))
+    status, error, _ = call(
+        app, "/api/upload?kind=vehicle&name=big.toml", method="POST", data=b"#" * (MAX_UPLOAD_BYTES + 1)
+    )
     assert status == 413 and f"up to {MAX_UPLOAD_BYTES} bytes" in error["error"]
     assert call(app, "/static/../server.py")[0] == 404
 
@@ -77,8 +76,7 @@ def test_upload_save_and_load_round_trip(app):
     text = Vehicle.preset("conventional-4-wheel").to_toml()
     status, answer, _ = call(app, "/api/upload?kind=vehicle&name=four.toml", method="POST", data=text.encode())
     assert status == 200 and answer["vehicle_file"] == "four.toml"
-    query = urllib.parse.urlencode({"vehicle_toml": answer["vehicle_toml"], "vehicle_file": "four.toml",
-                                    "mass": "95"})
+    query = urllib.parse.urlencode({"vehicle_toml": answer["vehicle_toml"], "vehicle_file": "four.toml", "mass": "95"})
     status, saved, head = call(app, f"/api/vehicle.toml?{query}")
     assert status == 200 and 'filename="vehicle.toml"' in head["Content-Disposition"]
     status, again, _ = call(app, "/api/upload?kind=vehicle&name=saved.toml", method="POST", data=saved)
@@ -120,7 +118,7 @@ def test_cancel_stops_the_report_at_once_and_leaves_no_files(app):
     cancelled = call(app, f"/api/jobs/{job['id']}/cancel", method="POST")[1]
     # at once: the answer comes with the worker already gone (how soon is not a test's to say)
     assert cancelled["state"] == "cancelled"
-    assert process.poll() is not None            # the worker is gone, not left computing
+    assert process.poll() is not None  # the worker is gone, not left computing
     assert not folder.exists()
     status, error, _ = call(app, f"/api/jobs/{job['id']}/result")
     assert status == 400 and "cancelled" in error["error"]
@@ -129,10 +127,10 @@ def test_cancel_stops_the_report_at_once_and_leaves_no_files(app):
 @pytest.mark.slow
 def test_the_report_job_zips_what_castorlab_report_writes(app, cli, tmp_path):
     query = {"trail": "0.045", "mass": "60"}
-    status, job, _ = call(app, "/api/jobs?kind=report&" + urllib.parse.urlencode(query), method="POST")
+    _status, job, _ = call(app, "/api/jobs?kind=report&" + urllib.parse.urlencode(query), method="POST")
     done = _wait(app, job["id"], timeout=300)
     assert done["state"] == "done", done
-    status, body, head = call(app, f"/api/jobs/{job['id']}/result")
+    _status, body, head = call(app, f"/api/jobs/{job['id']}/result")
     assert head["Content-Type"] == "application/zip"
     archive = zipfile.ZipFile(io.BytesIO(body))
     assert {"castorlab-report/report.html", "castorlab-report/summary.csv"} <= set(archive.namelist())
@@ -145,7 +143,7 @@ def test_the_report_job_zips_what_castorlab_report_writes(app, cli, tmp_path):
 
 
 def test_a_failed_job_gives_the_message(app):
-    status, job, _ = call(app, "/api/jobs?kind=simulate&mass=-3", method="POST")
+    _status, job, _ = call(app, "/api/jobs?kind=simulate&mass=-3", method="POST")
     done = _wait(app, job["id"])
     assert done["state"] == "error" and done["error"].startswith("mass") and "Traceback" not in done["error"]
 
@@ -196,8 +194,13 @@ def test_unknown_and_repeated_query_keys_are_refused(app):
     from castorlab.app import api
 
     spec = api.inputs_spec()
-    design = {key: field["default"] for table in spec.values() if isinstance(table, dict)
-              for key, field in table.items() if isinstance(field, dict) and "default" in field}
+    design = {
+        key: field["default"]
+        for table in spec.values()
+        if isinstance(table, dict)
+        for key, field in table.items()
+        if isinstance(field, dict) and "default" in field
+    }
     assert design, spec.keys()
     status, _view, _ = call(app, "/api/castor?" + urlencode({**design, "view": "castor", "angles": "deg"}))
     assert status == 200

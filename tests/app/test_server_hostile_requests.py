@@ -18,7 +18,8 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from castorlab.app import api, server as app_server
+from castorlab.app import api
+from castorlab.app import server as app_server
 from castorlab.app.guard import is_loopback
 from castorlab.app.server import CONTENT_SECURITY_POLICY, make_server
 from castorlab.constants import MAX_APP_CONNECTIONS, MAX_APP_JOBS, MAX_APP_VIEWS
@@ -73,8 +74,9 @@ def statuses(answer: bytes) -> list[int]:
         head, _, rest = rest.partition(b"\r\n\r\n")
         lines = head.decode("latin-1").split("\r\n")
         found.append(int(lines[0].split()[1]))
-        length = next((int(line.split(":", 1)[1]) for line in lines[1:] if line.lower().startswith("content-length:")),
-                      0)
+        length = next(
+            (int(line.split(":", 1)[1]) for line in lines[1:] if line.lower().startswith("content-length:")), 0
+        )
         rest = rest[length:]
     assert rest == b"", f"bytes after the last response: {rest[:80]!r}"
     return found
@@ -89,8 +91,9 @@ def test_every_spelling_of_loopback_keeps_the_rebinding_guard(host):
     with serving(host) as server:
         assert server.loopback, server.server_address
         port = server.server_address[1]
-        assert statuses(exchange(server, request(port=port, headers={"Host": f"evil.example:{port}",
-                                                                     "Connection": "close"}))) == [403]
+        assert statuses(
+            exchange(server, request(port=port, headers={"Host": f"evil.example:{port}", "Connection": "close"}))
+        ) == [403]
         assert statuses(exchange(server, request(port=port, headers={"Connection": "close"}))) == [200]
 
 
@@ -111,9 +114,28 @@ def _host_headers():
         st.tuples(st.sampled_from(["localhost", "LOCALHOST", "Localhost"]), st.just(True)),
         st.tuples(st.builds(lambda a, b, c: f"127.{a}.{b}.{c}", *(st.integers(0, 255),) * 3), st.just(True)),
         st.tuples(st.sampled_from(["[::1]", "[0:0:0:0:0:0:0:1]", "[::ffff:127.0.0.1]"]), st.just(True)),
-        st.tuples(st.sampled_from(["evil.example", "localhost.evil.example", "127.0.0.1.evil.example", "localhost.",
-                                   "evil-localhost", "0.0.0.0", "10.0.0.1", "192.168.1.2", "[::]", "[fe80::1]",
-                                   "[::ffff:10.0.0.1]", "", "127.0.0.256", "128.0.0.1", "1.2.3.4"]), st.just(False)),
+        st.tuples(
+            st.sampled_from(
+                [
+                    "evil.example",
+                    "localhost.evil.example",
+                    "127.0.0.1.evil.example",
+                    "localhost.",
+                    "evil-localhost",
+                    "0.0.0.0",
+                    "10.0.0.1",
+                    "192.168.1.2",
+                    "[::]",
+                    "[fe80::1]",
+                    "[::ffff:10.0.0.1]",
+                    "",
+                    "127.0.0.256",
+                    "128.0.0.1",
+                    "1.2.3.4",
+                ]
+            ),
+            st.just(False),
+        ),
         st.tuples(st.from_regex(r"\A[a-z][a-z0-9-]{0,20}(\.[a-z][a-z0-9-]{0,10}){1,3}\Z"), st.just(False)),
     )
     return st.builds(lambda n, p: (n[0] + (p if n[0] else ""), n[1]), names, port)
@@ -140,8 +162,7 @@ def counted(monkeypatch):
     """Count the population views computed (a cross-site request must compute none)."""
     calls = []
     real = api.population_view
-    monkeypatch.setattr(api, "population_view", lambda query: calls.append(query) or real(
-        {**query, "samples": "200"}))
+    monkeypatch.setattr(api, "population_view", lambda query: calls.append(query) or real({**query, "samples": "200"}))
     return calls
 
 
@@ -149,8 +170,19 @@ def _origins():
     """(headers, allowed) for a GET of the API, with the rule written out here: same-origin or none, and
     an Origin (if any) equal to the app's own."""
     site = st.sampled_from([None, "same-origin", "none", "SAME-ORIGIN", "cross-site", "same-site", "Cross-Site", "x"])
-    origin = st.sampled_from([None, "own", "OWN", "http://evil.example", "null", "http://127.0.0.1", "https://own",
-                              "http://localhost:1", "own/"])
+    origin = st.sampled_from(
+        [
+            None,
+            "own",
+            "OWN",
+            "http://evil.example",
+            "null",
+            "http://127.0.0.1",
+            "https://own",
+            "http://localhost:1",
+            "own/",
+        ]
+    )
     return st.tuples(site, origin)
 
 
@@ -159,12 +191,22 @@ def _origins():
 def test_generated_cross_site_gets_are_refused_before_any_work(app, counted, case):
     site, origin = case
     own = f"127.0.0.1:{app.server_address[1]}"
-    shown = {"own": f"http://{own}", "OWN": f"HTTP://{own}", "https://own": f"https://{own}",
-             "own/": f"http://{own}/"}.get(origin, origin)
+    shown = {
+        "own": f"http://{own}",
+        "OWN": f"HTTP://{own}",
+        "https://own": f"https://{own}",
+        "own/": f"http://{own}/",
+    }.get(origin, origin)
     allowed = (site is None or site.lower() in ("same-origin", "none")) and (origin in (None, "own", "OWN"))
     before = len(counted)
-    answer = exchange(app, request(path="/api/population?samples=50000&seed=3", port=app.server_address[1],
-                                   headers={"Sec-Fetch-Site": site, "Origin": shown, "Connection": "close"}))
+    answer = exchange(
+        app,
+        request(
+            path="/api/population?samples=50000&seed=3",
+            port=app.server_address[1],
+            headers={"Sec-Fetch-Site": site, "Origin": shown, "Connection": "close"},
+        ),
+    )
     assert statuses(answer) == ([200] if allowed else [403]), (case, answer[:300])
     assert len(counted) - before == (1 if allowed else 0)
     if not allowed:
@@ -173,34 +215,56 @@ def test_generated_cross_site_gets_are_refused_before_any_work(app, counted, cas
 
 def test_an_img_tag_on_another_site_burns_no_cpu(app, counted):
     # what Chromium sends for <img src="http://127.0.0.1:PORT/api/population?samples=50000&seed=N">
-    headers = {"Sec-Fetch-Site": "cross-site", "Sec-Fetch-Mode": "no-cors", "Sec-Fetch-Dest": "image",
-               "Connection": "close"}
+    headers = {
+        "Sec-Fetch-Site": "cross-site",
+        "Sec-Fetch-Mode": "no-cors",
+        "Sec-Fetch-Dest": "image",
+        "Connection": "close",
+    }
     for seed in range(8):
-        answer = exchange(app, request(path=f"/api/population?samples=50000&seed={seed}", port=app.server_address[1],
-                                       headers=headers))
+        answer = exchange(
+            app, request(path=f"/api/population?samples=50000&seed={seed}", port=app.server_address[1], headers=headers)
+        )
         assert statuses(answer) == [403]
     assert counted == []
 
 
 def test_a_shared_link_opened_from_another_site_still_opens_the_page(app):
     # a link clicked in a mail or a chat: a cross-site navigation to the page itself
-    answer = exchange(app, request(path="/?view=chair&mass=90", port=app.server_address[1], headers={
-        "Sec-Fetch-Site": "cross-site", "Sec-Fetch-Mode": "navigate", "Sec-Fetch-Dest": "document",
-        "Connection": "close"}))
+    answer = exchange(
+        app,
+        request(
+            path="/?view=chair&mass=90",
+            port=app.server_address[1],
+            headers={
+                "Sec-Fetch-Site": "cross-site",
+                "Sec-Fetch-Mode": "navigate",
+                "Sec-Fetch-Dest": "document",
+                "Connection": "close",
+            },
+        ),
+    )
     assert statuses(answer) == [200] and b"castorlab designer" in answer
 
 
-@pytest.mark.parametrize("headers", [
-    {"Origin": "http://evil.example", "X-Castorlab": "1"},
-    {"Sec-Fetch-Site": "cross-site", "X-Castorlab": "1"},
-    {"Origin": "null", "X-Castorlab": "1"},
-    {"X-Castorlab": "0"},
-    {},
-])
+@pytest.mark.parametrize(
+    "headers",
+    [
+        {"Origin": "http://evil.example", "X-Castorlab": "1"},
+        {"Sec-Fetch-Site": "cross-site", "X-Castorlab": "1"},
+        {"Origin": "null", "X-Castorlab": "1"},
+        {"X-Castorlab": "0"},
+        {},
+    ],
+)
 def test_a_cross_site_post_starts_no_job(app, headers):
     before = len(app.jobs._jobs)
-    answer = exchange(app, request("POST", "/api/jobs?kind=report", port=app.server_address[1],
-                                   headers={**headers, "Connection": "close"}))
+    answer = exchange(
+        app,
+        request(
+            "POST", "/api/jobs?kind=report", port=app.server_address[1], headers={**headers, "Connection": "close"}
+        ),
+    )
     assert statuses(answer) == [403]
     assert len(app.jobs._jobs) == before
 
@@ -241,8 +305,10 @@ def test_expensive_views_run_at_most_the_cap_at_once(app, monkeypatch):
     monkeypatch.setattr(api, "population_view", slow)
     monkeypatch.setattr(api, "chair_chart", slow)
     answers = []
-    threads = [threading.Thread(target=lambda path=path: answers.append(call(app, path)[0]))
-               for path in ["/api/population", "/api/chart"] * 4]
+    threads = [
+        threading.Thread(target=lambda path=path: answers.append(call(app, path)[0]))
+        for path in ["/api/population", "/api/chart"] * 4
+    ]
     for thread in threads:
         thread.start()
     for thread in threads:
@@ -262,8 +328,8 @@ def quick_timeout(monkeypatch):
 def test_a_half_sent_request_is_closed_after_the_idle_timeout(quick_timeout):
     with serving() as server:
         with closing(socket.create_connection(server.server_address[:2], timeout=20)) as connection:
-            connection.sendall(b"GET /api/spec HTTP/1.1\r\nHost: 127.0.0.1\r\n")   # and never the blank line
-            assert connection.recv(1024) == b""   # closed by the server, not by our 20 s
+            connection.sendall(b"GET /api/spec HTTP/1.1\r\nHost: 127.0.0.1\r\n")  # and never the blank line
+            assert connection.recv(1024) == b""  # closed by the server, not by our 20 s
         # an idle keep-alive connection too, after one answer
         with closing(socket.create_connection(server.server_address[:2], timeout=20)) as connection:
             connection.sendall(request(port=server.server_address[1]))
@@ -279,7 +345,7 @@ def test_a_half_sent_request_is_closed_after_the_idle_timeout(quick_timeout):
 def test_many_half_sent_requests_hold_at_most_the_cap_of_threads(monkeypatch):
     import castorlab.constants
 
-    monkeypatch.setattr(castorlab.constants, "APP_IDLE_TIMEOUT", 30.0)   # they stay open for the whole test
+    monkeypatch.setattr(castorlab.constants, "APP_IDLE_TIMEOUT", 30.0)  # they stay open for the whole test
     with serving() as server:
         before = threading.active_count()
         sockets = []
@@ -298,8 +364,9 @@ def test_many_half_sent_requests_hold_at_most_the_cap_of_threads(monkeypatch):
         # once they are gone the app answers again
         deadline = time.monotonic() + 20
         while time.monotonic() < deadline:
-            if statuses(exchange(server, request(port=server.server_address[1], headers={"Connection": "close"}))) \
-                    == [200]:
+            if statuses(exchange(server, request(port=server.server_address[1], headers={"Connection": "close"}))) == [
+                200
+            ]:
                 break
             time.sleep(0.1)
         else:
@@ -313,13 +380,15 @@ def test_a_client_that_hangs_up_leaves_no_traceback(app, capfd):
         connection = socket.create_connection(app.server_address[:2], timeout=10)
         connection.setsockopt(socket.SOL_SOCKET, socket.SO_LINGER, b"\x01\x00\x00\x00\x00\x00\x00\x00")
         connection.sendall(request(path=path, port=port))
-        connection.close()   # a reset, before the answer
+        connection.close()  # a reset, before the answer
     # and one that hangs up in the middle of its request
     connection = socket.create_connection(app.server_address[:2], timeout=10)
-    connection.sendall(b"POST /api/upload?kind=vehicle HTTP/1.1\r\nHost: 127.0.0.1\r\nX-Castorlab: 1\r\n"
-                       b"Content-Length: 500\r\n\r\n[vehicle]")
+    connection.sendall(
+        b"POST /api/upload?kind=vehicle HTTP/1.1\r\nHost: 127.0.0.1\r\nX-Castorlab: 1\r\n"
+        b"Content-Length: 500\r\n\r\n[vehicle]"
+    )
     connection.close()
-    time.sleep(1.5)   # the population view finishes and meets the closed socket
+    time.sleep(1.5)  # the population view finishes and meets the closed socket
     assert statuses(exchange(app, request(port=port, headers={"Connection": "close"}))) == [200]
     err = capfd.readouterr().err
     assert "Traceback" not in err and "BrokenPipe" not in err and "ConnectionReset" not in err, err
@@ -329,16 +398,19 @@ def test_a_client_that_hangs_up_leaves_no_traceback(app, capfd):
 SMUGGLED = b"GET /api/spec HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n"
 
 
-@pytest.mark.parametrize("method, path, headers", [
-    ("POST", "/api/jobs/nothing/cancel", {"X-Castorlab": "1"}),
-    ("POST", "/api/jobs?kind=nothing", {"X-Castorlab": "1"}),
-    ("POST", "/api/nowhere", {"X-Castorlab": "1"}),
-    ("POST", "/api/jobs?kind=report", {}),                          # refused: no X-Castorlab
-    ("POST", "/api/jobs?kind=report", {"Host": "evil.example", "X-Castorlab": "1"}),
-    ("GET", "/api/spec", {}),
-    ("GET", "/", {}),
-    ("POST", "/api/upload?kind=castor", {"X-Castorlab": "1", "Content-Length": "999999"}),
-])
+@pytest.mark.parametrize(
+    "method, path, headers",
+    [
+        ("POST", "/api/jobs/nothing/cancel", {"X-Castorlab": "1"}),
+        ("POST", "/api/jobs?kind=nothing", {"X-Castorlab": "1"}),
+        ("POST", "/api/nowhere", {"X-Castorlab": "1"}),
+        ("POST", "/api/jobs?kind=report", {}),  # refused: no X-Castorlab
+        ("POST", "/api/jobs?kind=report", {"Host": "evil.example", "X-Castorlab": "1"}),
+        ("GET", "/api/spec", {}),
+        ("GET", "/", {}),
+        ("POST", "/api/upload?kind=castor", {"X-Castorlab": "1", "Content-Length": "999999"}),
+    ],
+)
 def test_an_unread_body_is_never_parsed_as_the_next_request(app, method, path, headers):
     answer = exchange(app, request(method, path, port=app.server_address[1], headers=headers, body=SMUGGLED))
     assert len(statuses(answer)) == 1, answer[:400]
@@ -347,36 +419,63 @@ def test_an_unread_body_is_never_parsed_as_the_next_request(app, method, path, h
 
 def test_a_chunked_body_is_not_read_and_closes_the_connection(app):
     body = b"5\r\nhello\r\n0\r\n\r\n" + SMUGGLED
-    answer = exchange(app, request("POST", "/api/jobs/x/cancel", port=app.server_address[1],
-                                   headers={"X-Castorlab": "1", "Transfer-Encoding": "chunked"}, body=body))
+    answer = exchange(
+        app,
+        request(
+            "POST",
+            "/api/jobs/x/cancel",
+            port=app.server_address[1],
+            headers={"X-Castorlab": "1", "Transfer-Encoding": "chunked"},
+            body=body,
+        ),
+    )
     assert len(statuses(answer)) == 1
 
 
 def test_an_upload_read_whole_keeps_the_connection(app):
     text = Vehicle.preset("rollator").to_toml().encode()
     port = app.server_address[1]
-    both = request("POST", "/api/upload?kind=vehicle&name=r.toml", port=port, headers={"X-Castorlab": "1"},
-                   body=text) + request(port=port, headers={"Connection": "close"})
+    both = request(
+        "POST", "/api/upload?kind=vehicle&name=r.toml", port=port, headers={"X-Castorlab": "1"}, body=text
+    ) + request(port=port, headers={"Connection": "close"})
     assert statuses(exchange(app, both)) == [200, 200]
 
 
 @ATTACK
-@given(method=st.sampled_from(["GET", "POST", "HEAD"]),
-       path=st.sampled_from(["/", "/api/spec", "/api/jobs/x/cancel", "/api/jobs?kind=x", "/api/castor?cant=9",
-                             "/api/nowhere", "/static/app.css"]),
-       post_header=st.booleans(), body=st.binary(min_size=1, max_size=200),
-       framing=st.sampled_from(["length", "short", "long", "chunked", "both", "twice", "bad"]))
+@given(
+    method=st.sampled_from(["GET", "POST", "HEAD"]),
+    path=st.sampled_from(
+        [
+            "/",
+            "/api/spec",
+            "/api/jobs/x/cancel",
+            "/api/jobs?kind=x",
+            "/api/castor?cant=9",
+            "/api/nowhere",
+            "/static/app.css",
+        ]
+    ),
+    post_header=st.booleans(),
+    body=st.binary(min_size=1, max_size=200),
+    framing=st.sampled_from(["length", "short", "long", "chunked", "both", "twice", "bad"]),
+)
 def test_generated_requests_with_bodies_get_one_answer_each(app, method, path, post_header, body, framing):
     port = app.server_address[1]
     headers = {"X-Castorlab": "1" if post_header else None}
-    headers.update({"length": {"Content-Length": str(len(body))}, "short": {"Content-Length": str(max(1, len(body) // 2))},
-                    "long": {"Content-Length": str(len(body) + 5)}, "chunked": {"Transfer-Encoding": "chunked"},
-                    "both": {"Content-Length": "3", "Transfer-Encoding": "chunked"},
-                    "twice": {"Content-Length": f"{len(body)}\r\nContent-Length: 1"},
-                    "bad": {"Content-Length": "x1"}}[framing])
+    headers.update(
+        {
+            "length": {"Content-Length": str(len(body))},
+            "short": {"Content-Length": str(max(1, len(body) // 2))},
+            "long": {"Content-Length": str(len(body) + 5)},
+            "chunked": {"Transfer-Encoding": "chunked"},
+            "both": {"Content-Length": "3", "Transfer-Encoding": "chunked"},
+            "twice": {"Content-Length": f"{len(body)}\r\nContent-Length: 1"},
+            "bad": {"Content-Length": "x1"},
+        }[framing]
+    )
     data = request(method, path, port=port, headers=headers, body=body + SMUGGLED)
     answer = exchange(app, data, wait=3.0 if framing == "long" else 10.0)
-    if method == "HEAD":   # no bodies: only the status lines can be counted
+    if method == "HEAD":  # no bodies: only the status lines can be counted
         assert answer.count(b"HTTP/1.1 ") == 1, answer[:300]
     else:
         assert len(statuses(answer)) == 1, (framing, answer[:300])
@@ -414,9 +513,14 @@ def _wait(page, script, timeout=30.0):
 
 
 def test_markup_in_a_shared_link_stays_text(browser, app):
-    text = Vehicle.preset("proof-of-concept-3-wheel").to_toml().replace('name = "side-bar"', f"name = {json.dumps(MARKUP)}")
-    query = urllib.parse.urlencode({"view": "chair", "vehicle_toml": api.encode_file(text), "vehicle_file": MARKUP,
-                                    "handle": MARKUP})
+    text = (
+        Vehicle.preset("proof-of-concept-3-wheel")
+        .to_toml()
+        .replace('name = "side-bar"', f"name = {json.dumps(MARKUP)}")
+    )
+    query = urllib.parse.urlencode(
+        {"view": "chair", "vehicle_toml": api.encode_file(text), "vehicle_file": MARKUP, "handle": MARKUP}
+    )
     context, page, problems = _open(browser, f"{app.url}?{query}")
     try:
         _wait(page, "document.body.dataset.chairRendered >= 1")
@@ -437,8 +541,12 @@ def test_no_inline_style_applies_in_the_page(browser, app):
     try:
         _wait(page, "document.body.dataset.castorRendered >= 1")
         # the page's own script writes no style attribute (plotly.js sets style properties on its plots)
-        assert page.evaluate("Array.from(document.querySelectorAll('[style]')).filter("
-                             "e => !e.closest('.js-plotly-plot')).length") == 0
+        assert (
+            page.evaluate(
+                "Array.from(document.querySelectorAll('[style]')).filter(e => !e.closest('.js-plotly-plot')).length"
+            )
+            == 0
+        )
         assert problems == [], problems
         colors = page.evaluate("""() => {
             const attr = document.createElement('div');
@@ -451,7 +559,7 @@ def test_no_inline_style_applies_in_the_page(browser, app):
             return [getComputedStyle(attr).color, getComputedStyle(target).color];
         }""")
         assert "rgb(255, 0, 0)" not in colors, colors
-        assert any("Content Security Policy" in p for p in problems), problems   # the browser refused them
+        assert any("Content Security Policy" in p for p in problems), problems  # the browser refused them
     finally:
         context.close()
 
@@ -467,8 +575,9 @@ def test_the_vendored_plotly_css_holds_every_rule_plotly_inserts(browser):
         page.set_content('<html><head></head><body><div id="p"></div></body></html>')
         page.add_script_tag(content=library)
         page.evaluate("Plotly.newPlot('p', [{x: [1, 2], y: [1, 2]}], {}, {displaylogo: false})")
-        inserted = page.evaluate("Array.from(document.getElementById('plotly.js-style-global').sheet.cssRules)"
-                                 ".map(r => r.cssText)")
+        inserted = page.evaluate(
+            "Array.from(document.getElementById('plotly.js-style-global').sheet.cssRules).map(r => r.cssText)"
+        )
         page.set_content("<html><head></head><body></body></html>")
         page.add_style_tag(content=css)
         vendored = page.evaluate("Array.from(document.styleSheets[0].cssRules).map(r => r.cssText)")

@@ -61,5 +61,11 @@ def test_a_failing_view_does_not_stop_the_warm_up(monkeypatch):
 def test_the_warm_up_calls_the_views_the_page_asks_for_first():
     from castorlab.app import api, warm
 
-    assert [view for view, _ in warm._CALLS] == [api.inputs_spec, api.castor_view, api.chair_view, api.margin_view,
-                                                  api.chair_chart, api.shimmy_view]
+    assert [view for view, _ in warm._CALLS] == [
+        api.inputs_spec,
+        api.castor_view,
+        api.chair_view,
+        api.margin_view,
+        api.chair_chart,
+        api.shimmy_view,
+    ]

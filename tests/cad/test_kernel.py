@@ -37,7 +37,7 @@ def test_the_wedge_imports_only_what_it_uses_and_writes_the_same_file(tmp_path):
     partial = tmp_path / "partial.stl"
     result = subprocess.run([sys.executable, "-c", SCRIPT, str(partial)], capture_output=True, text=True, timeout=600)
     assert result.returncode == 0, result.stderr
-    assert result.stdout.strip() == "unused imported:"   # none of them
+    assert result.stdout.strip() == "unused imported:"  # none of them
     # in this process the whole of build123d is imported (a package castorlab registered completes on
     # the first name asked for): the wedge uses it as it is, and writes the same file
     import build123d

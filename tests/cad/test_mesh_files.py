@@ -7,16 +7,16 @@ import numpy as np
 from castorlab.cad.solid import merge_vertices, read_stl, write_3mf, write_stl
 
 TETRA = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]])
-FACES = np.array([[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]])   # outward
+FACES = np.array([[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]])  # outward
 
 
 def test_merge_vertices_joins_near_points_and_drops_collapsed_triangles():
     vertices = np.concatenate([TETRA, TETRA[[1]] + 1e-12, TETRA[[2]] + 1e-3])
     triangles = np.array([[0, 2, 1], [0, 4, 3], [0, 3, 2], [1, 2, 3], [1, 4, 0], [4, 1, 2]])
     merged, kept = merge_vertices(vertices, triangles)
-    assert len(merged) == 5                               # the 1e-12 copy joined, the 1e-3 one did not
+    assert len(merged) == 5  # the 1e-12 copy joined, the 1e-3 one did not
     np.testing.assert_array_equal(kept[1], [0, 1, 3])
-    assert len(kept) == 4                                 # [1, 4, 0] and [4, 1, 2] collapsed and were dropped
+    assert len(kept) == 4  # [1, 4, 0] and [4, 1, 2] collapsed and were dropped
 
 
 def test_stl_round_trip(tmp_path):

@@ -31,15 +31,18 @@ def test_circle_positions_turn_and_options():
     assert parse_pattern("6x M5 on 50mm bolt circle").count == 6
 
 
-@pytest.mark.parametrize("text, message", [
-    ("4x M8 on 80x60", "write the unit of the sizes"),
-    ("4 M8 on 80x60mm", "cannot read this bolt pattern; allowed forms: '4x M8 on 80x60mm'"),
-    ("4x M9 on 80x60mm", "unknown bolt size 'M9'; allowed: M3, M4"),
-    ("3x M8 on 80x60mm", "a rectangle has 4 holes, not 3"),
-    ("1x M8 on 80mm circle", "a bolt circle needs 2 or more holes"),
-    ("4x M8 on 80mm square", "cannot read the layout '80mm square'"),
-    ("4x M8 on 80x60furlong", "unknown or wrong unit 'furlong'"),
-])
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ("4x M8 on 80x60", "write the unit of the sizes"),
+        ("4 M8 on 80x60mm", "cannot read this bolt pattern; allowed forms: '4x M8 on 80x60mm'"),
+        ("4x M9 on 80x60mm", "unknown bolt size 'M9'; allowed: M3, M4"),
+        ("3x M8 on 80x60mm", "a rectangle has 4 holes, not 3"),
+        ("1x M8 on 80mm circle", "a bolt circle needs 2 or more holes"),
+        ("4x M8 on 80mm square", "cannot read the layout '80mm square'"),
+        ("4x M8 on 80x60furlong", "unknown or wrong unit 'furlong'"),
+    ],
+)
 def test_bad_text_names_value_and_forms(text, message):
     with pytest.raises(ParameterError) as info:
         parse_pattern(text, "--plate")

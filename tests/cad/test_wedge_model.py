@@ -17,8 +17,7 @@ from castorlab.errors import MissingDependencyError, ParameterError
 
 pytest.importorskip("build123d", reason="the CAD checks need build123d (pip install -e '.[test]')")
 
-from castorlab.cad.solid import (  # noqa: E402
-    hole_axes, measure_faces, read_solid, read_stl, wedge_model)
+from castorlab.cad.solid import hole_axes, measure_faces, read_solid, read_stl, wedge_model
 
 pytestmark = pytest.mark.slow
 
@@ -33,8 +32,15 @@ def engraved():
 @pytest.fixture(scope="module")
 def blank():
     """No engraving, different patterns for plate and mount, given sizes: every volume term analytic."""
-    return wedge_model(-0.08, 0.12, plate="4x M6 on 70x50mm", mount="3x M8 on 110mm circle", diameter=0.14,
-                       min_thickness=0.012, engrave=False)
+    return wedge_model(
+        -0.08,
+        0.12,
+        plate="4x M6 on 70x50mm",
+        mount="3x M8 on 110mm circle",
+        diameter=0.14,
+        min_thickness=0.012,
+        engrave=False,
+    )
 
 
 def mesh_volume(vertices, triangles):
@@ -49,20 +55,26 @@ def analytic_volume(model):
     radius = model.diameter / 2
     center = model.min_thickness + radius * math.tan(w.wedge_angle)
     assert center == pytest.approx(model.center_thickness, rel=1e-15)
-    volume = math.pi * radius ** 2 * center             # a cylinder cut by a plane: mean height times area
+    volume = math.pi * radius**2 * center  # a cylinder cut by a plane: mean height times area
     cx, sx, cy, sy = math.cos(w.cant), math.sin(w.cant), math.cos(w.rake), math.sin(w.rake)
     a1, a2 = np.array([cy, sx * sy, -cx * sy]), np.array([0.0, cx, sx])
-    for x, y in model.mount.positions():                 # vertical holes: area times the height at the axis
+    for x, y in model.mount.positions():  # vertical holes: area times the height at the axis
         length = center + (axis[0] * x + axis[1] * y) / axis[2]
         volume -= math.pi * (model.mount.clearance / 2) ** 2 * length
-        volume -= math.pi * ((model.mount.counterbore_diameter / 2) ** 2 - (model.mount.clearance / 2) ** 2) \
+        volume -= (
+            math.pi
+            * ((model.mount.counterbore_diameter / 2) ** 2 - (model.mount.clearance / 2) ** 2)
             * model.mount.counterbore_depth
-    for u, v in model.plate.positions():                 # holes along w, from the bottom face to z = 0
+        )
+    for u, v in model.plate.positions():  # holes along w, from the bottom face to z = 0
         point = np.array([0.0, 0.0, -center]) + u * a1 + v * a2
         length = -point[2] / axis[2]
         volume -= math.pi * (model.plate.clearance / 2) ** 2 * length
-        volume -= math.pi * ((model.plate.counterbore_diameter / 2) ** 2 - (model.plate.clearance / 2) ** 2) \
+        volume -= (
+            math.pi
+            * ((model.plate.counterbore_diameter / 2) ** 2 - (model.plate.clearance / 2) ** 2)
             * model.plate.counterbore_depth
+        )
     return volume - model.engraving_area * model.engraving_depth
 
 
@@ -154,8 +166,10 @@ def test_step_round_trip_gives_the_same_angles(engraved, tmp_path):
 def test_hole_axes_are_where_they_should_be(blank, engraved):
     for model in (blank, engraved):
         axis = model.wedge.axis
-        for pattern, direction, points in ((model.plate, axis, model.plate_points),
-                                           (model.mount, np.array([0.0, 0.0, 1.0]), model.mount_points)):
+        for pattern, direction, points in (
+            (model.plate, axis, model.plate_points),
+            (model.mount, np.array([0.0, 0.0, 1.0]), model.mount_points),
+        ):
             for radius in (pattern.clearance / 2, pattern.counterbore_diameter / 2):
                 found_points, found_directions = hole_axes(model.solid, radius)
                 mine = np.abs(found_directions - direction).max(axis=1) < 1e-9
@@ -168,11 +182,16 @@ def test_hole_axes_are_where_they_should_be(blank, engraved):
         # the plate's pattern, measured in the bottom face, is the one asked for
         in_plane = model.plate_points - np.array([0.0, 0.0, -model.center_thickness])
         assert np.abs(in_plane @ axis).max() < 1e-15
-        cx, sx, cy, sy = (math.cos(model.wedge.cant), math.sin(model.wedge.cant), math.cos(model.wedge.rake),
-                          math.sin(model.wedge.rake))
+        cx, sx, cy, sy = (
+            math.cos(model.wedge.cant),
+            math.sin(model.wedge.cant),
+            math.cos(model.wedge.rake),
+            math.sin(model.wedge.rake),
+        )
         a1, a2 = np.array([cy, sx * sy, -cx * sy]), np.array([0.0, cx, sx])
-        np.testing.assert_allclose(np.stack([in_plane @ a1, in_plane @ a2], axis=1), model.plate.positions(),
-                                   atol=1e-15)
+        np.testing.assert_allclose(
+            np.stack([in_plane @ a1, in_plane @ a2], axis=1), model.plate.positions(), atol=1e-15
+        )
         np.testing.assert_allclose(model.mount_points[:, :2], model.mount.positions(), atol=1e-15)
         np.testing.assert_allclose(model.mount_points[:, 2], 0.0, atol=1e-15)
 
@@ -198,23 +217,23 @@ def test_engraved_arrow_points_forward(engraved):
     corners = vertices[triangles]
     normals = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
     normals /= np.linalg.norm(normals, axis=1, keepdims=True)
-    height = corners.mean(axis=1) @ axis + engraved.center_thickness * axis[2]   # above the bottom plane
+    height = corners.mean(axis=1) @ axis + engraved.center_thickness * axis[2]  # above the bottom plane
     floor = (np.abs(normals @ axis + 1) < 1e-6) & (np.abs(height - engraved.engraving_depth) < 1e-9)
     from scipy.sparse import coo_matrix
     from scipy.sparse.csgraph import connected_components
 
-    used = triangles[floor]                            # the floor's pieces: the arrow and each glyph
+    used = triangles[floor]  # the floor's pieces: the arrow and each glyph
     edges = np.concatenate([used[:, [0, 1]], used[:, [1, 2]]])
     graph = coo_matrix((np.ones(len(edges)), (edges[:, 0], edges[:, 1])), shape=(len(vertices),) * 2)
     _, piece = connected_components(graph, directed=False)
     forward = np.array([1.0, 0.0, -axis[0] / axis[2]])
     forward /= np.linalg.norm(forward)
-    side = np.cross(-axis, forward)                   # the sketch's y: the arrow lies above the text
+    side = np.cross(-axis, forward)  # the sketch's y: the arrow lies above the text
     index = np.unique(used)
     top = index[np.argmax(vertices[index] @ side)]
     arrow = index[piece[index] == piece[top]]
     x, y = vertices[arrow] @ forward, vertices[arrow] @ side
-    assert x.max() - x.min() > 0.02                    # an arrow several cm long
+    assert x.max() - x.min() > 0.02  # an arrow several cm long
     head = y[x > x.min() + 0.7 * (x.max() - x.min())]
     tail = y[x < x.min() + 0.2 * (x.max() - x.min())]
     assert np.ptp(head) > 2.5 * np.ptp(tail)
@@ -222,7 +241,7 @@ def test_engraved_arrow_points_forward(engraved):
 
 
 def test_3mf_is_a_valid_closed_mesh(engraved, tmp_path):
-    lib3mf = pytest.importorskip("lib3mf")              # the 3MF library build123d's Mesher uses
+    lib3mf = pytest.importorskip("lib3mf")  # the 3MF library build123d's Mesher uses
 
     path = tmp_path / "wedge.3mf"
     assert engraved.export(path) == "3mf"
@@ -251,13 +270,16 @@ def test_flat_spacer_and_summary():
     assert rows[("wedge: wedge angle", "rad")] == 0.0
 
 
-@pytest.mark.parametrize("options, message", [
-    (dict(diameter=0.08), "diameter = 0.08 m is too small for the bolt patterns; it must be >= 0.1"),
-    (dict(min_thickness=0.005), "min_thickness = 0.005 m is too thin for the"),
-    (dict(mount_rotation=0.0), "overlap; turn the mount's pattern"),
-    (dict(plate="4x M6 on 30mm circle", mount="4x M6 on 80mm circle"), "no room for the engraving"),
-    (dict(mount="4x M8 on 80x60furlong"), "mount = '4x M8 on 80x60furlong': unknown or wrong unit 'furlong'"),
-])
+@pytest.mark.parametrize(
+    "options, message",
+    [
+        (dict(diameter=0.08), "diameter = 0.08 m is too small for the bolt patterns; it must be >= 0.1"),
+        (dict(min_thickness=0.005), "min_thickness = 0.005 m is too thin for the"),
+        (dict(mount_rotation=0.0), "overlap; turn the mount's pattern"),
+        (dict(plate="4x M6 on 30mm circle", mount="4x M6 on 80mm circle"), "no room for the engraving"),
+        (dict(mount="4x M8 on 80x60furlong"), "mount = '4x M8 on 80x60furlong': unknown or wrong unit 'furlong'"),
+    ],
+)
 def test_layout_errors_are_clear(options, message):
     arguments = dict(plate="4x M8 on 80x60mm") | options
     with pytest.raises(ParameterError, match=message.replace("(", r"\(").replace(")", r"\)")):
@@ -272,11 +294,13 @@ def test_bad_suffix_and_arrays(engraved, tmp_path):
 
 
 def test_missing_build123d_names_the_extra():
-    code = ("import sys\nsys.modules['build123d'] = None\n"
-            "from castorlab.cad.solid import wedge_model\nfrom castorlab.cli import main\n"
-            "try:\n    wedge_model(0.1, plate='4x M8 on 80x60mm')\n"
-            "except ImportError as error:\n    print(type(error).__name__, error)\n"
-            "sys.exit(main(['wedge', '--plate', '4x M8 on 80x60mm', '-o', 'x.stl']))\n")
+    code = (
+        "import sys\nsys.modules['build123d'] = None\n"
+        "from castorlab.cad.solid import wedge_model\nfrom castorlab.cli import main\n"
+        "try:\n    wedge_model(0.1, plate='4x M8 on 80x60mm')\n"
+        "except ImportError as error:\n    print(type(error).__name__, error)\n"
+        "sys.exit(main(['wedge', '--plate', '4x M8 on 80x60mm', '-o', 'x.stl']))\n"
+    )
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert result.returncode == 2
     assert result.stdout.startswith("MissingDependencyError the wedge's solid model needs build123d")
@@ -294,20 +318,38 @@ def test_cli_design_file_to_step_stl_and_3mf(run, tmp_path):
     assert (measured.cant, measured.rake) == (pytest.approx(0.1, abs=1e-9), pytest.approx(0.03, abs=1e-9))
     run("wedge", "--cant", "4deg", "--plate", "4x M6 on 70mm circle", "--no-engrave", "-o", "w.stl", check=0)
     assert read_stl(tmp_path / "w.stl")[1].shape[0] > 100
-    run("wedge", "--preset", "reference-treadmill", "--rake", "2deg", "--plate", "4x M6 on 70mm circle",
-        "--mount", "4x M6 on 110mm circle", "--diameter", "130mm", "--no-engrave", "-o", "w.3mf", check=0)
+    run(
+        "wedge",
+        "--preset",
+        "reference-treadmill",
+        "--rake",
+        "2deg",
+        "--plate",
+        "4x M6 on 70mm circle",
+        "--mount",
+        "4x M6 on 110mm circle",
+        "--diameter",
+        "130mm",
+        "--no-engrave",
+        "-o",
+        "w.3mf",
+        check=0,
+    )
     assert zipfile.is_zipfile(tmp_path / "w.3mf")
     assert sorted(p.name for p in tmp_path.iterdir() if p.name.startswith(".castorlab-")) == []
 
 
-@pytest.mark.parametrize("args, message", [
-    (["--plate", "4x M8 on 80x60"], "castorlab wedge: error: --plate = '4x M8 on 80x60': write the unit"),
-    (["--plate", "four M8"], "allowed forms: '4x M8 on 80x60mm'"),
-    (["--plate", "4x M8 on 80x60mm", "-o", "w.obj"], "unknown format '.obj'"),
-    (["--plate", "4x M8 on 80x60mm", "--cant", "2rad"], "--cant 2rad is not allowed"),
-    (["--plate", "4x M8 on 80x60mm", "--diameter", "50mm"], "diameter = 0.05 m is too small"),
-    ([], "the following arguments are required: --plate"),
-])
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["--plate", "4x M8 on 80x60"], "castorlab wedge: error: --plate = '4x M8 on 80x60': write the unit"),
+        (["--plate", "four M8"], "allowed forms: '4x M8 on 80x60mm'"),
+        (["--plate", "4x M8 on 80x60mm", "-o", "w.obj"], "unknown format '.obj'"),
+        (["--plate", "4x M8 on 80x60mm", "--cant", "2rad"], "--cant 2rad is not allowed"),
+        (["--plate", "4x M8 on 80x60mm", "--diameter", "50mm"], "diameter = 0.05 m is too small"),
+        ([], "the following arguments are required: --plate"),
+    ],
+)
 def test_cli_bad_input_is_one_line_and_exit_2(run, args, message):
     result = run("wedge", *args, check=2)
     lines = [line for line in result.stderr.strip().splitlines() if not line.startswith("Fontconfig")]

@@ -10,13 +10,19 @@ formulation of :mod:`reference` at sampled entries.
 
 import numpy as np
 import pytest
+from reference import point_geometry, point_loads
 
 from castorlab import Castor
 
-from reference import point_geometry, point_loads
-
-FIELDS = ("lateral_force", "longitudinal_force", "rolling_resistance_moment", "contact_force",
-          "moment_on_vehicle", "wheel_bearing_axial_load", "camber")
+FIELDS = (
+    "lateral_force",
+    "longitudinal_force",
+    "rolling_resistance_moment",
+    "contact_force",
+    "moment_on_vehicle",
+    "wheel_bearing_axial_load",
+    "camber",
+)
 
 
 def same_to_rounding(a, b, scale, name):
@@ -25,10 +31,15 @@ def same_to_rounding(a, b, scale, name):
 
 
 def check_against_reference(castor_fields: dict, swivel, result, index, fn, fr):
-    design = {name: float(np.broadcast_to(value, result.lateral_force.shape)[index])
-              for name, value in castor_fields.items()}
-    ref = point_loads(**design, swivel=float(np.broadcast_to(swivel, result.lateral_force.shape)[index]),
-                      normal_force=fn, rolling_resistance=fr)
+    design = {
+        name: float(np.broadcast_to(value, result.lateral_force.shape)[index]) for name, value in castor_fields.items()
+    }
+    ref = point_loads(
+        **design,
+        swivel=float(np.broadcast_to(swivel, result.lateral_force.shape)[index]),
+        normal_force=fn,
+        rolling_resistance=fr,
+    )
     for name in FIELDS:
         assert np.allclose(getattr(result, name)[index], ref[name], rtol=1e-9, atol=1e-9 * fn), name
 
@@ -39,10 +50,10 @@ def test_a_dense_swivel_circle_in_one_request():
     swivel = np.linspace(-np.pi, np.pi, 40_000, endpoint=False)
     whole = castor.loads(swivel, 60.0, 0.025)
     assert whole.lateral_force.shape == (40_000,)
-    for start in (0, 16_000, 39_000):                      # the same states, asked in small pieces
-        piece = castor.loads(swivel[start:start + 1000], 60.0, 0.025)
+    for start in (0, 16_000, 39_000):  # the same states, asked in small pieces
+        piece = castor.loads(swivel[start : start + 1000], 60.0, 0.025)
         for name in FIELDS:
-            same_to_rounding(getattr(whole, name)[start:start + 1000], getattr(piece, name), 60.0, name)
+            same_to_rounding(getattr(whole, name)[start : start + 1000], getattr(piece, name), 60.0, name)
     for index in (0, 12_345, 39_999):
         check_against_reference(castor.as_dict(), swivel, whole, (index,), 60.0, 0.025)
 
@@ -52,7 +63,7 @@ def test_a_design_sweep_times_a_dense_circle(leading):
     """Designs along a short leading axis, 20 000 swivels along the other (several blocks)."""
     cant = np.array([0.05, 0.2])[:leading, None]
     castor = Castor.preset("reference-treadmill").replace(cant=cant, trail=np.full((leading, 1), 0.05))
-    swivel = np.linspace(-np.pi, np.pi, 20_000, endpoint=False)[None, :]   # leading length 1
+    swivel = np.linspace(-np.pi, np.pi, 20_000, endpoint=False)[None, :]  # leading length 1
     whole = castor.loads(swivel, 50.0, 0.02)
     assert whole.lateral_force.shape == (leading, 20_000)
     for row in range(leading):

@@ -21,8 +21,10 @@ FIELDS = ("cant", "rake", "bank", "wheel_radius", "stem_length", "trail", "later
 ROTORS = castorlab.CastorMass(fork_inertia=3e-3, wheel_inertia=7e-3)
 
 
-@pytest.mark.parametrize("cant, rake, bank, swivel, yaw_rate, omega", [
-    (0.12, 0.05, 0.0, 0.7, 0.6, 3.0), (-0.1, -0.08, 0.06, 2.4, -1.3, -5.0), (0.0, 0.15, -0.04, -1.9, 0.9, 7.0)])
+@pytest.mark.parametrize(
+    "cant, rake, bank, swivel, yaw_rate, omega",
+    [(0.12, 0.05, 0.0, 0.7, 0.6, 3.0), (-0.1, -0.08, 0.06, 2.4, -1.3, -5.0), (0.0, 0.15, -0.04, -1.9, 0.9, 7.0)],
+)
 def test_the_rotors_wrench_is_eulers(cant, rake, bank, swivel, yaw_rate, omega):
     castor = castorlab.Castor.preset("reference-treadmill").replace(cant=cant, rake=rake, bank=bank)
     frames = castor_frames(FLOATS, castor, swivel)
@@ -37,8 +39,8 @@ def test_the_rotors_wrench_is_eulers(cant, rake, bank, swivel, yaw_rate, omega):
     for force, _ in (body.known, body.forward, body.yaw, body.swivel):
         assert np.allclose(force, 0.0, atol=1e-15)
     assert np.allclose(body.known[1], known, rtol=1e-12, atol=1e-15)
-    assert np.allclose(body.yaw[1], -tensor @ b3, rtol=1e-12, atol=1e-15)        # per unit dr/dt
-    assert np.allclose(body.swivel[1], -tensor @ w, rtol=1e-12, atol=1e-15)      # per unit d(omega)/dt
+    assert np.allclose(body.yaw[1], -tensor @ b3, rtol=1e-12, atol=1e-15)  # per unit dr/dt
+    assert np.allclose(body.swivel[1], -tensor @ w, rtol=1e-12, atol=1e-15)  # per unit d(omega)/dt
     assert np.allclose(body.forward[1], 0.0, atol=1e-15)
     # the gyroscopic part is not negligible beside the rest
     assert np.linalg.norm(np.cross(spin, tensor @ spin)) > 1e-3 * np.linalg.norm(tensor @ spin)
@@ -51,6 +53,6 @@ def test_a_swivel_inertia_below_the_castors_own_is_refused():
     castor = castorlab.Castor.preset("reference-treadmill", with_mass=True)
     own = float(swivel_inertia_of(FLOATS, castor.mass, castor))
     assert own > 0
-    assert rotor_of(FLOATS, castor.mass, castor, own) is not None                 # exactly its own: fine
+    assert rotor_of(FLOATS, castor.mass, castor, own) is not None  # exactly its own: fine
     with pytest.raises(ParameterError, match="swivel_inertia"):
         rotor_of(FLOATS, castor.mass, castor, 0.9 * own)

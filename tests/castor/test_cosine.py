@@ -39,7 +39,7 @@ def test_small_angle_limit_is_third_order(angle):
         full = castor.loads(swivel, 1.0).lateral_force
         approx = cosine_lateral_force(castor.cant, swivel, 1.0, rake=castor.rake)
         errors.append(np.abs(full - approx).max())
-    assert errors[0] < 0.05 * 1e-2        # small against the force itself
+    assert errors[0] < 0.05 * 1e-2  # small against the force itself
     assert errors[0] / errors[1] == pytest.approx(1000, rel=0.05)  # O(tilt^3)
 
 
@@ -61,7 +61,7 @@ def test_difference_against_a_direct_sweep(cant, rake):
     result = cosine_difference(castor, 0.025)
     worst = np.argmax(np.abs(difference))
     assert float(result.max_difference) == pytest.approx(abs(difference[worst]), rel=1e-12)
-    assert float(result.rms_difference) == pytest.approx(np.sqrt(np.mean(difference ** 2)), rel=1e-12)
+    assert float(result.rms_difference) == pytest.approx(np.sqrt(np.mean(difference**2)), rel=1e-12)
     assert float(result.swivel_of_max) == pytest.approx(swivel[worst], abs=1e-12)
 
 
@@ -76,12 +76,15 @@ def test_difference_broadcasts_and_validates():
         cosine_lateral_force(2.0, 0.0, 1.0)
 
 
-@pytest.mark.parametrize("kwargs, name", [
-    (dict(cant=1.6, swivel=0.0, normal_force=10.0), "cant"),
-    (dict(cant=0.1, swivel=0.0, normal_force=10.0, rake=-1.6), "rake"),
-    (dict(cant=0.1, swivel=float("nan"), normal_force=10.0), "swivel"),
-    (dict(cant=0.1, swivel=0.0, normal_force=-1.0), "normal_force"),
-])
+@pytest.mark.parametrize(
+    "kwargs, name",
+    [
+        (dict(cant=1.6, swivel=0.0, normal_force=10.0), "cant"),
+        (dict(cant=0.1, swivel=0.0, normal_force=10.0, rake=-1.6), "rake"),
+        (dict(cant=0.1, swivel=float("nan"), normal_force=10.0), "swivel"),
+        (dict(cant=0.1, swivel=0.0, normal_force=-1.0), "normal_force"),
+    ],
+)
 def test_cosine_lateral_force_refuses_what_the_model_does_not_define(kwargs, name):
     with pytest.raises(ParameterError, match=name):
         cosine_lateral_force(**kwargs)
@@ -90,5 +93,8 @@ def test_cosine_lateral_force_refuses_what_the_model_does_not_define(kwargs, nam
 def test_cosine_rake_term_is_the_cant_term_turned_a_quarter_swivel():
     # spec section 5: a small rake acts like a cant rotated by 90 degrees of swivel
     swivel = np.linspace(-np.pi, np.pi, 37)
-    assert np.allclose(cosine_lateral_force(0.0, swivel + np.pi / 2, 50.0, rake=0.1),
-                       cosine_lateral_force(0.1, swivel, 50.0), atol=1e-12)
+    assert np.allclose(
+        cosine_lateral_force(0.0, swivel + np.pi / 2, 50.0, rake=0.1),
+        cosine_lateral_force(0.1, swivel, 50.0),
+        atol=1e-12,
+    )

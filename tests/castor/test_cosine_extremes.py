@@ -19,10 +19,9 @@ over the swivel circle, the swivel angle where it occurs and the RMS over the ci
 
 import numpy as np
 import pytest
+from reference import point_loads
 
 from castorlab import Castor, cosine_difference, cosine_lateral_force
-
-from reference import point_loads
 
 FR = 0.025  # spec section 4: the published comparison
 
@@ -30,15 +29,21 @@ FR = 0.025  # spec section 4: the published comparison
 def reference_difference(castor: Castor, swivel: float, rolling_resistance: float) -> float:
     """Full model (independent solve) minus cosine approximation, normalized by F_n."""
     design = castor.as_dict()
-    full = point_loads(**design, swivel=swivel, normal_force=1.0,
-                       rolling_resistance=rolling_resistance)["lateral_force"]
+    full = point_loads(**design, swivel=swivel, normal_force=1.0, rolling_resistance=rolling_resistance)[
+        "lateral_force"
+    ]
     return full - (design["cant"] * np.cos(swivel) + design["rake"] * np.sin(swivel))
 
 
 #: designs whose F_t is defined over the whole circle; the last two break every symmetry
 DESIGNS = [
-    dict(cant=0.05), dict(cant=0.1), dict(cant=0.15), dict(cant=0.2), dict(cant=-0.1),
-    dict(cant=0.1, rake=0.05), dict(cant=0.08, rake=-0.04, bank=0.03, lateral_trail=0.01),
+    dict(cant=0.05),
+    dict(cant=0.1),
+    dict(cant=0.15),
+    dict(cant=0.2),
+    dict(cant=-0.1),
+    dict(cant=0.1, rake=0.05),
+    dict(cant=0.08, rake=-0.04, bank=0.03, lateral_trail=0.01),
 ]
 
 
@@ -105,8 +110,7 @@ def test_cosine_law_is_the_small_cant_limit_of_the_full_model():
     """No rake given: F_t ~ cant F_n cos(swivel), also at +-90 deg where it vanishes."""
     swivel = np.linspace(-np.pi, np.pi, 73)
     cant, fn = 1e-3, 60.0
-    full = np.array([point_loads(cant, 0.0, 0.0, 0.095, 0.175, 0.05, 0.0, x, fn, 0.0)["lateral_force"]
-                     for x in swivel])
+    full = np.array([point_loads(cant, 0.0, 0.0, 0.095, 0.175, 0.05, 0.0, x, fn, 0.0)["lateral_force"] for x in swivel])
     approx = cosine_lateral_force(cant, swivel, fn)
     assert np.max(np.abs(approx - full)) < 1e-6 * cant * fn
     # rake acts like a cant turned by 90 deg of swivel

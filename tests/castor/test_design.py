@@ -7,30 +7,36 @@ from castorlab import Castor, presets
 from castorlab.errors import CastorlabError, ParameterError, ParameterTypeError
 
 
-@pytest.mark.parametrize("field, value, match", [
-    ("wheel_radius", 0.0, r"wheel_radius = 0.0 is not allowed; wheel_radius must be a finite length > 0 m"),
-    ("wheel_radius", -0.1, "wheel_radius = -0.1"),
-    ("stem_length", -1e-3, "stem_length = -0.001"),
-    ("trail", -0.01, "trail = -0.01"),
-    ("cant", np.pi / 2, r"cant = 1.57\d* is not allowed; cant must be a finite angle with \|value\| < pi/2"),
-    ("rake", -2.0, "rake = -2.0"),
-    ("bank", np.nan, "bank = nan"),
-    ("lateral_trail", np.inf, "lateral_trail = inf"),
-])
+@pytest.mark.parametrize(
+    "field, value, match",
+    [
+        ("wheel_radius", 0.0, r"wheel_radius = 0.0 is not allowed; wheel_radius must be a finite length > 0 m"),
+        ("wheel_radius", -0.1, "wheel_radius = -0.1"),
+        ("stem_length", -1e-3, "stem_length = -0.001"),
+        ("trail", -0.01, "trail = -0.01"),
+        ("cant", np.pi / 2, r"cant = 1.57\d* is not allowed; cant must be a finite angle with \|value\| < pi/2"),
+        ("rake", -2.0, "rake = -2.0"),
+        ("bank", np.nan, "bank = nan"),
+        ("lateral_trail", np.inf, "lateral_trail = inf"),
+    ],
+)
 def test_invalid_fields_name_parameter_value_and_range(field, value, match):
     with pytest.raises(ParameterError, match=match):
         Castor(**{field: value})
 
 
-@pytest.mark.parametrize("value, match", [
-    ("abc", "cant: expected a number or array of numbers, got the string 'abc'"),
-    ("0.1", "got the string '0.1'"),
-    (True, "cant: expected a number, got the boolean True"),
-    (np.array([True, False]), "got a boolean array"),
-    (0.1 + 0.2j, "cant: expected a real number, got the complex value"),
-    ([0.1, None], "cant: expected a number or array of numbers"),
-    (object(), "cant: expected a number"),
-])
+@pytest.mark.parametrize(
+    "value, match",
+    [
+        ("abc", "cant: expected a number or array of numbers, got the string 'abc'"),
+        ("0.1", "got the string '0.1'"),
+        (True, "cant: expected a number, got the boolean True"),
+        (np.array([True, False]), "got a boolean array"),
+        (0.1 + 0.2j, "cant: expected a real number, got the complex value"),
+        ([0.1, None], "cant: expected a number or array of numbers"),
+        (object(), "cant: expected a number"),
+    ],
+)
 def test_wrong_types_are_type_errors_naming_the_parameter(value, match):
     with pytest.raises(ParameterTypeError, match=match) as info:
         Castor(cant=value)
@@ -39,7 +45,7 @@ def test_wrong_types_are_type_errors_naming_the_parameter(value, match):
 
 def test_a_number_too_large_for_a_float_is_a_parameter_error():
     with pytest.raises(ParameterError, match=r"cant = 10000000000000000000\.\.\.00000000 is too large for a float"):
-        Castor(cant=10 ** 400)
+        Castor(cant=10**400)
 
 
 def test_array_error_says_how_many_entries():
@@ -104,7 +110,7 @@ def test_toml_with_units_and_errors(tmp_path):
     path.write_text("[castor]\ncant = 0.1\ncamber = 0.2\n")
     with pytest.raises(ParameterError, match=r"c.toml: \[castor\]: unknown key 'camber'"):
         Castor.from_toml(path)
-    path.write_text("[castor]\ncant = \"5kg\"\n")
+    path.write_text('[castor]\ncant = "5kg"\n')
     with pytest.raises(ParameterError, match="c.toml: \\[castor\\]: cant: unknown or wrong unit 'kg'"):
         Castor.from_toml(path)
     path.write_text("[castr]\ncant = 0.1\n")
@@ -118,17 +124,29 @@ def test_toml_with_units_and_errors(tmp_path):
 
 
 # ---------------------------------------------------------------- design files with wrong types
-@pytest.mark.parametrize("text, message", [
-    ("castor = 5\n", r"d.toml: castor must be a table, got an integer 5"),
-    ('castor = "reference"\n', r"d.toml: castor must be a table, got a string"),
-    ("[castor]\ncant = []\n", r"d.toml: \[castor\]: cant = \[\] is an empty list"),
-    ("[castor]\ncant = {a = 1}\n", r"d.toml: \[castor\]: cant: expected a number or a string with a unit, got dict"),
-    ("[castor]\ncant = true\n", r"d.toml: \[castor\]: cant: expected a number, got the boolean True"),
-    ("[castor]\ncant = [[0.1]]\n", r"d.toml: \[castor\]: cant: expected a number or a string with a unit, got list"),
-    ("[castor]\ncant = 1979-05-27\n", r"d.toml: \[castor\]: cant: expected a number or a string with a unit, got date"),
-    ("[castor]\nname = 5\n", r"d.toml: \[castor\]: name must be a string, got an integer 5"),
-    ("[castor]\ntrail = 1e400\n", r"trail = inf is not allowed"),
-])
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ("castor = 5\n", r"d.toml: castor must be a table, got an integer 5"),
+        ('castor = "reference"\n', r"d.toml: castor must be a table, got a string"),
+        ("[castor]\ncant = []\n", r"d.toml: \[castor\]: cant = \[\] is an empty list"),
+        (
+            "[castor]\ncant = {a = 1}\n",
+            r"d.toml: \[castor\]: cant: expected a number or a string with a unit, got dict",
+        ),
+        ("[castor]\ncant = true\n", r"d.toml: \[castor\]: cant: expected a number, got the boolean True"),
+        (
+            "[castor]\ncant = [[0.1]]\n",
+            r"d.toml: \[castor\]: cant: expected a number or a string with a unit, got list",
+        ),
+        (
+            "[castor]\ncant = 1979-05-27\n",
+            r"d.toml: \[castor\]: cant: expected a number or a string with a unit, got date",
+        ),
+        ("[castor]\nname = 5\n", r"d.toml: \[castor\]: name must be a string, got an integer 5"),
+        ("[castor]\ntrail = 1e400\n", r"trail = inf is not allowed"),
+    ],
+)
 def test_design_file_with_wrong_types_is_one_error_naming_file_table_and_key(tmp_path, text, message):
     path = tmp_path / "d.toml"
     path.write_text(text)

@@ -11,11 +11,10 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from reference import point_geometry, point_loads, tilt
 
 from castorlab import Castor
 from castorlab.castor.frames import tilted_castor
-
-from reference import point_geometry, point_loads, tilt
 
 DESIGN = Castor.preset("reference-treadmill").replace(cant=0.09, rake=0.07, bank=0.05, lateral_trail=0.003)
 

@@ -27,11 +27,10 @@ import numpy as np
 import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
-
-from castorlab import Castor
-
 from reference import point_geometry
 from strategies import designs
+
+from castorlab import Castor
 
 
 def reference_height(design: dict, swivel: float) -> float:
@@ -50,8 +49,7 @@ def tilted_axis_closed_form(cant, rake, wheel_radius, stem_length, trail):
     cos_theta = np.cos(cant) * np.cos(rake)
     swivel_0 = np.arctan2(np.cos(cant) * np.sin(rake), np.sin(cant))
     middle = stem_length * cos_theta + wheel_radius
-    return (swivel_0 - np.pi / 2, swivel_0 + np.pi / 2,
-            middle - trail * sin_theta, middle + trail * sin_theta)
+    return (swivel_0 - np.pi / 2, swivel_0 + np.pi / 2, middle - trail * sin_theta, middle + trail * sin_theta)
 
 
 @pytest.mark.parametrize("cant", [0.05, 0.1, 0.2, 0.5, -0.1, -0.3])
@@ -66,13 +64,17 @@ def test_cant_alone_lowest_at_minus_90_and_highest_at_plus_90_deg(cant):
     assert extremes.max_height == pytest.approx(reference_height(castor.as_dict(), side * np.pi / 2), abs=1e-14)
 
 
-@given(cant=st.floats(-0.6, 0.6), rake=st.floats(-0.6, 0.6), wheel_radius=st.floats(0.02, 0.3),
-       stem_length=st.floats(0.0, 0.3), trail=st.floats(0.01, 0.2))
-def test_extremes_match_the_closed_form_without_bank_or_lateral_trail(cant, rake, wheel_radius,
-                                                                    stem_length, trail):
+@given(
+    cant=st.floats(-0.6, 0.6),
+    rake=st.floats(-0.6, 0.6),
+    wheel_radius=st.floats(0.02, 0.3),
+    stem_length=st.floats(0.0, 0.3),
+    trail=st.floats(0.01, 0.2),
+)
+def test_extremes_match_the_closed_form_without_bank_or_lateral_trail(cant, rake, wheel_radius, stem_length, trail):
     sin_theta = np.sqrt(np.sin(cant) ** 2 + (np.cos(cant) * np.sin(rake)) ** 2)
-    assume(sin_theta > 1e-3)                            # a tilted axis (vertical: constant height)
-    assume(wheel_radius * sin_theta < 0.9 * trail)     # only the two upright stationary points
+    assume(sin_theta > 1e-3)  # a tilted axis (vertical: constant height)
+    assume(wheel_radius * sin_theta < 0.9 * trail)  # only the two upright stationary points
     castor = Castor(cant=cant, rake=rake, wheel_radius=wheel_radius, stem_length=stem_length, trail=trail)
     neutral, highest, low, high = tilted_axis_closed_form(cant, rake, wheel_radius, stem_length, trail)
     extremes = castor.height_range()
@@ -120,7 +122,7 @@ def test_extremes_are_stationary_points_of_the_work_of_the_load(design):
     for swivel, curvature_sign in ((extremes.neutral_swivel, 1.0), (extremes.max_swivel, -1.0)):
         ahead, here, behind = (reference_height(design, float(swivel) + k * h) for k in (1, 0, -1))
         slope = (ahead - behind) / (2 * h)
-        curvature = (ahead - 2 * here + behind) / h ** 2
+        curvature = (ahead - 2 * here + behind) / h**2
         assert abs(slope) <= 1e-6 * spread + 1e-12
         assert curvature_sign * curvature > 0
 
@@ -164,8 +166,15 @@ def test_design_sweep_equals_one_design_at_a_time():
 def test_pure_rake_finds_one_of_its_two_wells_not_the_bump_between():
     """Found by Hypothesis: with rake alone the height has two level wells beside swivel 0 and a bump at 0;
     the grid point between them was returned unrefined (5 degrees, with a slope of 1.7e-6)."""
-    design = {"cant": 0.0, "rake": 0.298828125, "bank": 0.0, "wheel_radius": 0.11648357430735644,
-              "stem_length": 0.0, "trail": 0.034107452050081574, "lateral_trail": 0.0}
+    design = {
+        "cant": 0.0,
+        "rake": 0.298828125,
+        "bank": 0.0,
+        "wheel_radius": 0.11648357430735644,
+        "stem_length": 0.0,
+        "trail": 0.034107452050081574,
+        "lateral_trail": 0.0,
+    }
     extremes = Castor(**design).height_range()
     swivel = np.linspace(-np.pi, np.pi, 200_001)
     dense = Castor(**design).kinematics(swivel).height

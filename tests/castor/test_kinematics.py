@@ -4,10 +4,9 @@ import numpy as np
 import pytest
 from hypothesis import assume, given
 from hypothesis import strategies as st
+from strategies import designs
 
 from castorlab import Castor, UndefinedStateError
-
-from strategies import designs
 
 
 @given(design=designs, swivel=st.floats(-3.15, 3.15))
@@ -15,7 +14,7 @@ def test_unit_vectors_are_orthonormal_where_the_spec_says(design, swivel):
     kin = Castor(**design).kinematics(swivel)
     for name in ("w", "s", "l", "t", "f1", "f2"):
         assert np.linalg.norm(getattr(kin, name)) == pytest.approx(1.0, abs=1e-12)
-    assert kin.l @ kin.f1 > 0           # the wheel trails
+    assert kin.l @ kin.f1 > 0  # the wheel trails
     assert kin.l @ kin.s == pytest.approx(0.0, abs=1e-12)
     assert np.allclose(kin.t, np.cross(kin.l, kin.n), atol=1e-12)
     # C is the lowest point of the rim (the circle of radius r_w about A, normal to s), and it

@@ -5,24 +5,35 @@ import pytest
 from hypothesis import assume, given
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
+from reference import point_geometry, point_loads
+from strategies import designs, normal_forces, rolling
 
 from castorlab import Castor, UndefinedStateError
 from castorlab.constants import MAX_LATERAL_FORCE_RATIO
 from castorlab.errors import ParameterError
 
-from reference import point_geometry, point_loads
-from strategies import designs, normal_forces, rolling
-
-FIELDS = ["lateral_force", "longitudinal_force", "normal_force", "rolling_resistance_moment",
-          "contact_force", "force_on_vehicle", "moment_on_vehicle", "swivel_bending_moment",
-          "wheel_bearing_axial_load", "wheel_bearing_radial_load", "camber"]
+FIELDS = [
+    "lateral_force",
+    "longitudinal_force",
+    "normal_force",
+    "rolling_resistance_moment",
+    "contact_force",
+    "force_on_vehicle",
+    "moment_on_vehicle",
+    "swivel_bending_moment",
+    "wheel_bearing_axial_load",
+    "wheel_bearing_radial_load",
+    "camber",
+]
 STATES = 24
 
 
-@given(design=designs,
-       swivel=arrays(float, STATES, elements=st.floats(-3.15, 3.15)),
-       normal_force=arrays(float, STATES, elements=st.floats(0.0, 2000.0)),
-       fr=rolling)
+@given(
+    design=designs,
+    swivel=arrays(float, STATES, elements=st.floats(-3.15, 3.15)),
+    normal_force=arrays(float, STATES, elements=st.floats(0.0, 2000.0)),
+    fr=rolling,
+)
 def test_matches_point_by_point_linear_solve(design, swivel, normal_force, fr):
     refs = []
     for d, fn in zip(swivel, normal_force):
@@ -30,9 +41,14 @@ def test_matches_point_by_point_linear_solve(design, swivel, normal_force, fr):
         refs.append(ref)
     arms = np.array([r["moment_arm"] for r in refs])
     assume(np.all(np.abs(arms) > 2e-3))  # keep the comparison well conditioned
-    ratios = np.array([abs(r["lateral_force"]) / r["normal_force"] if r["normal_force"] > 0 else abs(
-        point_loads(**design, swivel=d, normal_force=1.0, rolling_resistance=fr)["lateral_force"])
-        for r, d in zip(refs, swivel)])
+    ratios = np.array(
+        [
+            abs(r["lateral_force"]) / r["normal_force"]
+            if r["normal_force"] > 0
+            else abs(point_loads(**design, swivel=d, normal_force=1.0, rolling_resistance=fr)["lateral_force"])
+            for r, d in zip(refs, swivel)
+        ]
+    )
     assume(np.all(np.abs(ratios - MAX_LATERAL_FORCE_RATIO) > 1e-6 * MAX_LATERAL_FORCE_RATIO))
     got = Castor(**design).loads(swivel, normal_force, fr, on_undefined="nan")
     # undefined exactly past the conditioning limit, defined (and equal to the reference) elsewhere
@@ -57,11 +73,10 @@ def test_broadcast_design_grid_equals_points(design, fr):
     assert got.contact_force.shape == (3, 7, 3)
     for i, cant in enumerate(cants[:, 0]):
         for j, d in enumerate(swivel):
-            ref = point_loads(**{**design, "cant": cant}, swivel=d, normal_force=50.0,
-                              rolling_resistance=fr)
+            ref = point_loads(**{**design, "cant": cant}, swivel=d, normal_force=50.0, rolling_resistance=fr)
             if abs(ref["moment_arm"]) < 2e-3:
                 continue
-            if got.undefined[i, j]:   # only past the conditioning limit
+            if got.undefined[i, j]:  # only past the conditioning limit
                 assert abs(ref["lateral_force"]) / 50.0 > 0.999999 * MAX_LATERAL_FORCE_RATIO
                 continue
             assert got.lateral_force[i, j] == pytest.approx(ref["lateral_force"], abs=1e-9 * 51)
@@ -102,8 +117,9 @@ def test_mirror_symmetry(design, swivel, fn, fr):
     assert b.wheel_bearing_radial_load == pytest.approx(a.wheel_bearing_radial_load, abs=tol)
 
 
-@given(swivel=st.floats(-3.15, 3.15), fn=normal_forces, fr=rolling,
-       trail=st.floats(0.01, 0.2), radius=st.floats(0.02, 0.3))
+@given(
+    swivel=st.floats(-3.15, 3.15), fn=normal_forces, fr=rolling, trail=st.floats(0.01, 0.2), radius=st.floats(0.02, 0.3)
+)
 def test_vertical_axis_limit(swivel, fn, fr, trail, radius):
     loads = Castor(wheel_radius=radius, trail=trail).loads(swivel, fn, fr)
     assert abs(loads.lateral_force) <= 1e-12 * (1 + fn)
@@ -152,13 +168,16 @@ def test_undefined_state_nan_with_mask():
         castor.loads(0.3, 10.0)
 
 
-@pytest.mark.parametrize("kwargs, match", [
-    (dict(normal_force=-1.0), "normal_force = -1.0 is not allowed"),
-    (dict(normal_force=np.nan), "normal_force"),
-    (dict(rolling_resistance=-0.1), "rolling_resistance = -0.1"),
-    (dict(swivel=np.inf), "swivel = inf"),
-    (dict(on_undefined="ignore"), "on_undefined = 'ignore'"),
-])
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        (dict(normal_force=-1.0), "normal_force = -1.0 is not allowed"),
+        (dict(normal_force=np.nan), "normal_force"),
+        (dict(rolling_resistance=-0.1), "rolling_resistance = -0.1"),
+        (dict(swivel=np.inf), "swivel = inf"),
+        (dict(on_undefined="ignore"), "on_undefined = 'ignore'"),
+    ],
+)
 def test_bad_state_arguments(kwargs, match):
     args = dict(swivel=0.0, normal_force=10.0, rolling_resistance=0.0) | kwargs
     on_undefined = args.pop("on_undefined", "raise")
@@ -251,14 +270,23 @@ def test_a_free_axle_passes_no_moment_about_the_spin_axis(bank):
     """Spec section 10: the paper's pair (drag -f F_n, moment f F_n r_w along t) leaves f F_n r_w (1 - cos camber)
     about the axle; a wheel on a free bearing has drag -f F_n cos(camber) and none. Both against the
     independent ten-unknown solve."""
-    design = dict(cant=0.12, rake=0.03, bank=bank, wheel_radius=0.095, stem_length=0.175, trail=0.05, lateral_trail=0.01)
+    design = dict(
+        cant=0.12, rake=0.03, bank=bank, wheel_radius=0.095, stem_length=0.175, trail=0.05, lateral_trail=0.01
+    )
     swivel, fn, fr = np.linspace(-3.0, 3.0, 13), 60.0, 0.025
     for law, free in (("paper", False), ("free-axle", True)):
         got = Castor(**design, rolling_law=law).loads(swivel, fn, fr)
         for i, d in enumerate(swivel):
             ref = point_loads(**design, swivel=d, normal_force=fn, rolling_resistance=fr, free_axle=free)
-            for name in ("lateral_force", "longitudinal_force", "moment_on_vehicle", "contact_force",
-                         "swivel_bending_moment", "wheel_bearing_axial_load", "wheel_bearing_radial_load"):
+            for name in (
+                "lateral_force",
+                "longitudinal_force",
+                "moment_on_vehicle",
+                "contact_force",
+                "swivel_bending_moment",
+                "wheel_bearing_axial_load",
+                "wheel_bearing_radial_load",
+            ):
                 assert np.allclose(np.asarray(getattr(got, name))[i], ref[name], rtol=1e-10, atol=1e-11), (law, name)
             # the moment the ground's wrench leaves about the wheel's axle (through A, along s)
             g = point_geometry(**design, swivel=d)
@@ -277,8 +305,9 @@ def test_the_free_axle_law_lowers_the_designed_cant_by_about_a_tenth_of_a_percen
     from castorlab.vehicle.model import Vehicle
 
     chair = Vehicle.preset("proof-of-concept-3-wheel")
-    free = chair.replace(castors=tuple(dataclasses.replace(m, castor=m.castor.replace(rolling_law="free-axle"))
-                                       for m in chair.castors))
+    free = chair.replace(
+        castors=tuple(dataclasses.replace(m, castor=m.castor.replace(rolling_law="free-axle")) for m in chair.castors)
+    )
     paper, axle = zero_moment_cant(chair), zero_moment_cant(free)
     assert float(axle.cant) / float(paper.cant) - 1.0 == pytest.approx(-0.0011, abs=2e-4)
     assert f"{float(paper.push_force):.4f}" == "4.5619"

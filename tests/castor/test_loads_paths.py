@@ -13,16 +13,25 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
+from reference import point_loads
+from strategies import designs, normal_forces, rolling
 
 import castorlab.castor.loads as module
 from castorlab import Castor
 
-from reference import point_loads
-from strategies import designs, normal_forces, rolling
-
-FIELDS = ("lateral_force", "longitudinal_force", "normal_force", "rolling_resistance_moment", "contact_force",
-          "force_on_vehicle", "moment_on_vehicle", "swivel_bending_moment", "wheel_bearing_axial_load",
-          "wheel_bearing_radial_load", "camber")
+FIELDS = (
+    "lateral_force",
+    "longitudinal_force",
+    "normal_force",
+    "rolling_resistance_moment",
+    "contact_force",
+    "force_on_vehicle",
+    "moment_on_vehicle",
+    "swivel_bending_moment",
+    "wheel_bearing_axial_load",
+    "wheel_bearing_radial_load",
+    "camber",
+)
 
 
 #: agreement between two ways of evaluating the same states, in units of the load scale times the
@@ -80,7 +89,7 @@ def test_any_shape_blocks_like_a_flat_request(monkeypatch, shape):
     castor = Castor.preset("reference-treadmill").replace(cant=0.15, rake=0.05, bank=0.02, lateral_trail=0.01)
     swivel = np.linspace(-np.pi, np.pi, 5000)
     flat = castor.loads(swivel, 60.0, 0.025)
-    monkeypatch.setattr(module, "BLOCK", 300)          # many blocks, split along different axes
+    monkeypatch.setattr(module, "BLOCK", 300)  # many blocks, split along different axes
     shaped = castor.loads(swivel.reshape(shape), 60.0, 0.025)
     for name in FIELDS:
         value = getattr(shaped, name)
@@ -99,7 +108,8 @@ def test_design_grid_blocks_equal_one_design_at_a_time(monkeypatch):
     for i in range(3):
         for j in range(2):
             alone = Castor(cant=float(cant[i, 0, 0]), trail=float(trail[0, j, 0]), rake=0.04).loads(
-                swivel, np.linspace(10, 90, 700), 0.02)
+                swivel, np.linspace(10, 90, 700), 0.02
+            )
             for name in FIELDS:
                 agree(getattr(whole, name)[i, j], getattr(alone, name), 91.0, name)
 
@@ -130,17 +140,26 @@ def test_an_undefined_state_in_a_block_leaves_its_neighbours_alone():
 @pytest.mark.parametrize("delta", [1e-2, 1e-4, 1e-6])
 def test_a_nearly_flat_wheel_keeps_its_digits(delta):
     """cos(camber) = delta at swivel 0: the loads lose no more than eps / cos(camber) (1 - s_z^2 lost eps / cos^2)."""
-    design = dict(cant=1.0, rake=0.0, bank=math.pi / 2 - 1.0 - delta, wheel_radius=0.095, stem_length=0.175,
-                  trail=0.05, lateral_trail=0.02)
+    design = dict(
+        cant=1.0,
+        rake=0.0,
+        bank=math.pi / 2 - 1.0 - delta,
+        wheel_radius=0.095,
+        stem_length=0.175,
+        trail=0.05,
+        lateral_trail=0.02,
+    )
     castor = Castor(**design)
     ref = point_loads(**design, swivel=0.0, normal_force=60.0, rolling_resistance=0.02)["lateral_force"]
-    for got in (float(castor.loads(0.0, 60.0, 0.02).lateral_force),                 # one state
-                float(castor.loads(np.zeros(3), 60.0, 0.02).lateral_force[0])):      # a block
+    for got in (
+        float(castor.loads(0.0, 60.0, 0.02).lateral_force),  # one state
+        float(castor.loads(np.zeros(3), 60.0, 0.02).lateral_force[0]),
+    ):  # a block
         assert abs(got - ref) <= 1e-14 / delta * abs(ref)
 
 
 def test_a_block_with_no_undefined_state_raises_nothing():
-    castor = Castor(cant=1.0, bank=math.pi / 2 - 1.0 - 1e-6)     # the flat-wheel tests run on every block
+    castor = Castor(cant=1.0, bank=math.pi / 2 - 1.0 - 1e-6)  # the flat-wheel tests run on every block
     swivel = np.array([2.0, 2.5])
     assert not castor.loads(swivel, 60.0, on_undefined="nan").undefined.any()
     assert castor.loads(swivel, 60.0).lateral_force.shape == (2,)
@@ -148,8 +167,9 @@ def test_a_block_with_no_undefined_state_raises_nothing():
 
 def test_a_small_moment_arm_keeps_the_moment_to_the_reference():
     """Where the arm is 4e-8 of the reach the moment still agrees with the ten-unknown solve."""
-    design = dict(cant=-1.13578, bank=0.286626, rake=0.0, wheel_radius=1.0, stem_length=1e-4, trail=1e-6,
-                  lateral_trail=0.0455275)
+    design = dict(
+        cant=-1.13578, bank=0.286626, rake=0.0, wheel_radius=1.0, stem_length=1e-4, trail=1e-6, lateral_trail=0.0455275
+    )
     got = Castor(**design).loads(np.array([math.pi, 0.0]), 60.0).moment_on_vehicle[0]
     ref = point_loads(**design, swivel=math.pi, normal_force=60.0, rolling_resistance=0.0)["moment_on_vehicle"]
     assert np.all(np.abs(got - ref) <= 1e-12 * 60.0 * 1.05)
@@ -158,7 +178,7 @@ def test_a_small_moment_arm_keeps_the_moment_to_the_reference():
 def test_a_huge_castor_keeps_a_finite_bending_moment():
     castor = Castor(cant=0.1, wheel_radius=1e100, stem_length=0.0, trail=1e99)
     one = castor.loads(np.array([0.0, 0.5]), 1e60).swivel_bending_moment
-    per_state = castor.loads(np.array([0.0, 0.5]), np.array([1e60, 1e60])).swivel_bending_moment   # per-state loads
+    per_state = castor.loads(np.array([0.0, 0.5]), np.array([1e60, 1e60])).swivel_bending_moment  # per-state loads
     assert np.all(np.isfinite(one)) and np.allclose(one, per_state, rtol=1e-12)
 
 
@@ -173,11 +193,11 @@ def test_compiled_code_gives_the_evaluated_numbers(design, swivel, fn, fr):
         module._KERNELS.clear()
         many = castor.loads(swivel, fn, fr, on_undefined="nan")
         one = castor.loads(float(swivel[0]), fn, fr, on_undefined="nan")
-        assert all(set(entry) == {"calls"} for entry in module._KERNELS.values())     # nothing compiled
+        assert all(set(entry) == {"calls"} for entry in module._KERNELS.values())  # nothing compiled
         patch.setattr(module, "COMPILE_AFTER", 0)
         compiled_many = castor.loads(swivel, fn, fr, on_undefined="nan")
         compiled_one = castor.loads(float(swivel[0]), fn, fr, on_undefined="nan")
-        assert sum("code" in entry for entry in module._KERNELS.values()) == 2     # one state, one block
+        assert sum("code" in entry for entry in module._KERNELS.values()) == 2  # one state, one block
     for name in (*FIELDS, "undefined"):
         # equal, NaN where NaN (a zero's sign may differ: the compiled code drops products with zero)
         np.testing.assert_array_equal(getattr(compiled_many, name), getattr(many, name), err_msg=name)

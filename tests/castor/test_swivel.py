@@ -4,11 +4,10 @@ import numpy as np
 import pytest
 from hypothesis import assume, example, given
 from hypothesis import strategies as st
+from strategies import designs
 
 from castorlab import Castor, UndefinedStateError, steady_swivel, swivel_rate
 from castorlab.errors import ParameterError
-
-from strategies import designs
 
 radii = st.one_of(st.just(np.inf), st.floats(0.8, 20.0), st.floats(-20.0, -0.8))
 
@@ -26,10 +25,22 @@ def test_straight_forward_and_backward():
     assert abs(castor.steady_swivel(0.45, 0.0, direction="backward")) == pytest.approx(np.pi, abs=1e-12)
 
 
-@given(design=designs, x=st.floats(0.2, 0.8), y=st.floats(-0.4, 0.4), radius=radii,
-       backward=st.booleans())
-@example(design={"cant": 0.5, "rake": 0.5, "bank": -0.5, "wheel_radius": 0.03125, "stem_length": 0.0,
-                 "trail": 0.01171875, "lateral_trail": -0.046875}, x=0.5, y=0.0, radius=np.inf, backward=False)
+@given(design=designs, x=st.floats(0.2, 0.8), y=st.floats(-0.4, 0.4), radius=radii, backward=st.booleans())
+@example(
+    design={
+        "cant": 0.5,
+        "rake": 0.5,
+        "bank": -0.5,
+        "wheel_radius": 0.03125,
+        "stem_length": 0.0,
+        "trail": 0.01171875,
+        "lateral_trail": -0.046875,
+    },
+    x=0.5,
+    y=0.0,
+    radius=np.inf,
+    backward=False,
+)
 def test_solution_rolls_without_slip_and_trails(design, x, y, radius, backward):
     castor = Castor(**design)
     direction = "backward" if backward else "forward"
@@ -85,11 +96,14 @@ def test_contact_point_at_center_of_rotation_is_undefined():
         castor.steady_swivel(0.45, 1.0, turn_radius=1.0, center_x=0.45 + castor.trail)
 
 
-@pytest.mark.parametrize("kwargs, match", [
-    (dict(turn_radius=0.0), "turn_radius"),
-    (dict(direction="sideways"), "direction = 'sideways'"),
-    (dict(mount_x=np.nan), "mount_x"),
-])
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        (dict(turn_radius=0.0), "turn_radius"),
+        (dict(direction="sideways"), "direction = 'sideways'"),
+        (dict(mount_x=np.nan), "mount_x"),
+    ],
+)
 def test_bad_arguments(kwargs, match):
     args = dict(mount_x=0.45, mount_y=0.0) | kwargs
     with pytest.raises(ParameterError, match=match):
@@ -99,8 +113,9 @@ def test_bad_arguments(kwargs, match):
 def test_a_stable_leading_orientation_is_not_a_trailing_solution():
     """Found by Hypothesis: with extreme cant, rake and bank and a lateral trail the only stable no-slip
     orientation leads (the wheel ahead of D, rolling against the motion); it used to be returned."""
-    castor = Castor(cant=0.5, rake=0.5, bank=-0.5, wheel_radius=0.03125, stem_length=0.0, trail=0.01171875,
-                    lateral_trail=-0.046875)
+    castor = Castor(
+        cant=0.5, rake=0.5, bank=-0.5, wheel_radius=0.03125, stem_length=0.0, trail=0.01171875, lateral_trail=-0.046875
+    )
     with pytest.raises(UndefinedStateError, match="no stable trailing no-slip orientation"):
         castor.steady_swivel(0.5, 0.0)
     assert np.isnan(steady_swivel(castor, 0.5, 0.0, on_undefined="nan"))

@@ -20,20 +20,24 @@ import numpy as np
 import pytest
 from hypothesis import assume, given
 from hypothesis import strategies as st
+from reference import point_geometry
+from strategies import designs
 
 from castorlab import Castor, swivel_rate
 from castorlab.castor.swivel import unit_velocity
 
-from reference import point_geometry
-from strategies import designs
 
-
-@given(x=st.floats(-1, 1), y=st.floats(-1, 1), radius=st.floats(0.5, 20) | st.floats(-20, -0.5),
-       center_x=st.floats(-0.5, 0.5), backward=st.booleans())
+@given(
+    x=st.floats(-1, 1),
+    y=st.floats(-1, 1),
+    radius=st.floats(0.5, 20) | st.floats(-20, -0.5),
+    center_x=st.floats(-0.5, 0.5),
+    backward=st.booleans(),
+)
 def test_unit_velocity_is_a_rigid_rotation_about_the_center(x, y, radius, center_x, backward):
     sign = -1.0 if backward else 1.0
     vx, vy = unit_velocity(x, y, 1.0 / radius, sign, center_x)
-    rx, ry = x - center_x, y - radius                     # from the center to the point
+    rx, ry = x - center_x, y - radius  # from the center to the point
     assume(np.hypot(rx, ry) > 1e-3)
     assert vx * rx + vy * ry == pytest.approx(0.0, abs=1e-12 * (1 + abs(radius)))
     assert np.hypot(vx, vy) == pytest.approx(np.hypot(rx, ry) / abs(radius), rel=1e-12)
@@ -57,29 +61,44 @@ def test_vertical_axis_castor_equation():
     assert rate == pytest.approx(-(speed / trail) * np.sin(swivel), abs=1e-12)
 
 
-@given(swivel=st.floats(-3.2, 3.2), x=st.floats(-0.5, 1.0), y=st.floats(-0.5, 0.5),
-       vx=st.floats(-2, 2), vy=st.floats(-1, 1), yaw_rate=st.floats(-3, 3), trail=st.floats(0.01, 0.2))
+@given(
+    swivel=st.floats(-3.2, 3.2),
+    x=st.floats(-0.5, 1.0),
+    y=st.floats(-0.5, 0.5),
+    vx=st.floats(-2, 2),
+    vy=st.floats(-1, 1),
+    yaw_rate=st.floats(-3, 3),
+    trail=st.floats(0.01, 0.2),
+)
 def test_vertical_axis_castor_equation_with_yaw(swivel, x, y, vx, vy, yaw_rate, trail):
     castor = Castor(trail=trail)
     f2 = np.array([-np.sin(swivel), np.cos(swivel)])
     velocity_of_d = np.array([vx - yaw_rate * y, vy + yaw_rate * x])
     expected = velocity_of_d @ f2 / trail - yaw_rate
     assert swivel_rate(castor, swivel, x, y, vx, vy, yaw_rate) == pytest.approx(
-        expected, abs=1e-12 * (1 + abs(expected)))
+        expected, abs=1e-12 * (1 + abs(expected))
+    )
 
 
-@given(design=designs, swivel=st.floats(-3.1, 3.1), x=st.floats(-0.2, 0.8), y=st.floats(-0.4, 0.4),
-       vx=st.floats(-2, 2), vy=st.floats(-0.5, 0.5), yaw_rate=st.floats(-2, 2))
+@given(
+    design=designs,
+    swivel=st.floats(-3.1, 3.1),
+    x=st.floats(-0.2, 0.8),
+    y=st.floats(-0.4, 0.4),
+    vx=st.floats(-2, 2),
+    vy=st.floats(-0.5, 0.5),
+    yaw_rate=st.floats(-2, 2),
+)
 def test_contact_point_track_has_no_lateral_component(design, swivel, x, y, vx, vy, yaw_rate):
     h = 1e-6
     here = point_geometry(**design, swivel=swivel)
     ahead = point_geometry(**design, swivel=swivel + h)["r_c"]
     behind = point_geometry(**design, swivel=swivel - h)["r_c"]
-    dcontact = (ahead - behind) / (2 * h)                # geometric motion of C per unit swivel
+    dcontact = (ahead - behind) / (2 * h)  # geometric motion of C per unit swivel
     lateral_travel = dcontact @ here["t"]
     assume(abs(lateral_travel) > 2e-3)
     cx, cy = x + here["r_c"][0], y + here["r_c"][1]
-    carried = np.array([vx - yaw_rate * cy, vy + yaw_rate * cx, 0.0])   # vehicle point at C
+    carried = np.array([vx - yaw_rate * cy, vy + yaw_rate * cx, 0.0])  # vehicle point at C
     rate = swivel_rate(Castor(**design), swivel, x, y, vx, vy, yaw_rate)
     track = carried + rate * dcontact
     assert track @ here["t"] == pytest.approx(0.0, abs=1e-7 * (1 + np.linalg.norm(carried)))
@@ -94,12 +113,12 @@ def vertical_axis_turn(x, y, radius, direction, center_x, trail):
 
 def test_vertical_axis_turns_closed_form_broadcast_over_every_argument():
     """Mount x, mount y, radius, direction and center x each vary along their own axis."""
-    castor = Castor(trail=np.array([0.03, 0.06]))                         # axis -1
-    x = np.array([0.3, 0.6])[:, None]                                     # axis -2
-    y = np.array([-0.2, 0.15])[:, None, None]                             # axis -3
-    radius = np.array([1.0, -1.5, 4.0])[:, None, None, None]              # axis -4
-    direction = np.array([1.0, -1.0])[:, None, None, None, None]          # axis -5
-    center_x = np.array([0.0, -0.3])[:, None, None, None, None, None]     # axis -6
+    castor = Castor(trail=np.array([0.03, 0.06]))  # axis -1
+    x = np.array([0.3, 0.6])[:, None]  # axis -2
+    y = np.array([-0.2, 0.15])[:, None, None]  # axis -3
+    radius = np.array([1.0, -1.5, 4.0])[:, None, None, None]  # axis -4
+    direction = np.array([1.0, -1.0])[:, None, None, None, None]  # axis -5
+    center_x = np.array([0.0, -0.3])[:, None, None, None, None, None]  # axis -6
     swivel = castor.steady_swivel(x, y, radius, direction, center_x=center_x)
     assert swivel.shape == (2, 2, 3, 2, 2, 2)
     expected = vertical_axis_turn(x, y, radius, direction, center_x, castor.trail)
@@ -119,20 +138,21 @@ def test_trailing_root_is_chosen_when_a_leading_orientation_is_also_stable():
     """A steeply raked, large-wheeled castor has two orientations that the no-slip swivel
     dynamics holds: one trailing (wheel rolls along l, l.b1 > 0 going forward) and one
     leading (rolling against l). The spec's physical solution is the trailing one."""
-    castor = Castor(cant=-0.271, rake=-0.591, bank=0.146, wheel_radius=0.222, stem_length=0.251,
-                    trail=0.0636, lateral_trail=-0.0285)
+    castor = Castor(
+        cant=-0.271, rake=-0.591, bank=0.146, wheel_radius=0.222, stem_length=0.251, trail=0.0636, lateral_trail=-0.0285
+    )
     x, y = 0.584, 0.244
     from scipy.optimize import brentq
 
     def rate(swivel):
         return float(swivel_rate(castor, swivel, x, y, 1.0, 0.0, 0.0))
 
-    leading = brentq(rate, -3.1, -2.95)              # a stable zero of the swivel rate ...
+    leading = brentq(rate, -3.1, -2.95)  # a stable zero of the swivel rate ...
     assert rate(leading - 1e-3) > 0 > rate(leading + 1e-3)
-    assert castor.kinematics(leading).l[0] < 0       # ... with the wheel rolling backwards
+    assert castor.kinematics(leading).l[0] < 0  # ... with the wheel rolling backwards
     for radius in (np.inf, 1.0, -1.0, 5.0, -5.0):
         swivel = castor.steady_swivel(x, y, radius)
         kin = castor.kinematics(swivel)
         curvature = 0.0 if np.isinf(radius) else 1.0 / radius
         vx, vy = unit_velocity(x + kin.C[0], y + kin.C[1], curvature, 1.0)
-        assert vx * kin.l[0] + vy * kin.l[1] > 0.5   # rolls forward along l: trailing
+        assert vx * kin.l[0] + vy * kin.l[1] > 0.5  # rolls forward along l: trailing

@@ -1,6 +1,5 @@
 """The compliant tire (castorlab.castor.tire): its law, its checks; its steady state is test_tire_steady.py."""
 
-
 import numpy as np
 import pytest
 
@@ -12,13 +11,16 @@ from castorlab.errors import ParameterError
 REFERENCE = Castor.preset("reference-treadmill")
 
 
-@pytest.mark.parametrize("changes, match", [
-    (dict(cornering_coefficient=0.0), "cornering_coefficient = 0.0 is not allowed"),
-    (dict(cornering_coefficient=-1.0), "must be > 0 per rad"),
-    (dict(relaxation_length=-0.01), "relaxation_length = -0.01"),
-    (dict(friction_coefficient=0.0), "friction_coefficient = 0.0"),
-    (dict(camber_coefficient=np.nan), "camber_coefficient = nan"),
-])
+@pytest.mark.parametrize(
+    "changes, match",
+    [
+        (dict(cornering_coefficient=0.0), "cornering_coefficient = 0.0 is not allowed"),
+        (dict(cornering_coefficient=-1.0), "must be > 0 per rad"),
+        (dict(relaxation_length=-0.01), "relaxation_length = -0.01"),
+        (dict(friction_coefficient=0.0), "friction_coefficient = 0.0"),
+        (dict(camber_coefficient=np.nan), "camber_coefficient = nan"),
+    ],
+)
 def test_bad_tires_are_named(changes, match):
     with pytest.raises(ParameterError, match=match):
         Tire(**changes)
@@ -37,9 +39,10 @@ def test_tire_law_is_linear_for_small_slip_and_bounded_by_friction():
 def test_unknown_tire_fields_and_presets_are_errors():
     with pytest.raises(ParameterError, match="unknown key 'stiffness'"):
         Tire().replace(stiffness=1.0)
-    with pytest.raises(ParameterError, match="unknown tire preset 'x'; available: solid-castor, solid-polyurethane, soft-roll, pneumatic, rigid"):
+    with pytest.raises(
+        ParameterError,
+        match="unknown tire preset 'x'; available: solid-castor, solid-polyurethane, soft-roll, pneumatic, rigid",
+    ):
         Tire.preset("x")
     with pytest.raises(ParameterError, match="tire: expected a castorlab Tire"):
         tire_steady_state(REFERENCE, "soft", 60.0)
-
-

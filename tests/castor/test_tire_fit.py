@@ -11,14 +11,26 @@ from castorlab.castor.tire import Tire
 from castorlab.castor.tire_fit import fit_towed_castor
 from castorlab.errors import ParameterError, ParameterTypeError
 
-VERTICAL = Castor.preset("reference-treadmill-vertical")           # trail 50 mm
+VERTICAL = Castor.preset("reference-treadmill-vertical")  # trail 50 mm
 TRUE = dict(cornering=6.0, relaxation=0.05, damping=0.02)
 INERTIA, LOAD, MU = 0.0025, 60.0, 0.8
 BASE = Tire(camber_coefficient=0.0, pneumatic_trail=0.0, friction_coefficient=MU)
 
 
-def towed_run(speed, *, cornering, relaxation, damping, trail=0.05, kick=0.05, duration=3.0, sample_rate=400.0,
-              noise=2e-4, seed=0, offset=0.0):
+def towed_run(
+    speed,
+    *,
+    cornering,
+    relaxation,
+    damping,
+    trail=0.05,
+    kick=0.05,
+    duration=3.0,
+    sample_rate=400.0,
+    noise=2e-4,
+    seed=0,
+    offset=0.0,
+):
     """A vertical-axis castor towed at ``speed``: swivel d, rate w, lagged slip a, a tire that saturates.
 
     The contact point trails the axis by ``trail``; its velocity across the wheel is V sin d + trail w and
@@ -29,8 +41,11 @@ def towed_run(speed, *, cornering, relaxation, damping, trail=0.05, kick=0.05, d
     def rhs(_t, y):
         d, w, a = y
         force = limit * np.tanh(stiffness * a / limit)
-        return [w, (trail * force - damping * w) / INERTIA,
-                (-(speed * np.sin(d) + trail * w) - abs(speed * np.cos(d)) * a) / relaxation]
+        return [
+            w,
+            (trail * force - damping * w) / INERTIA,
+            (-(speed * np.sin(d) + trail * w) - abs(speed * np.cos(d)) * a) / relaxation,
+        ]
 
     time = np.arange(0.0, duration, 1.0 / sample_rate)
     solution = solve_ivp(rhs, (0.0, time[-1]), [kick, 0.0, 0.0], t_eval=time, rtol=1e-10, atol=1e-12, method="LSODA")
@@ -55,10 +70,12 @@ def test_the_fit_recovers_an_independent_towed_castor(seed):
     assert fit.relaxation_length == pytest.approx(TRUE["relaxation"], rel=0.05)
     assert fit.swivel_damping == pytest.approx(TRUE["damping"], rel=0.10)
     # the uncertainties are honest: each error within four of its standard uncertainties
-    for value, std, true in ((fit.cornering_coefficient, fit.cornering_coefficient_std, TRUE["cornering"]),
-                             (fit.relaxation_length, fit.relaxation_length_std, TRUE["relaxation"]),
-                             (fit.swivel_damping, fit.swivel_damping_std, TRUE["damping"])):
-        assert 0 < std and abs(value - true) < 4 * std + 0.01 * true
+    for value, std, true in (
+        (fit.cornering_coefficient, fit.cornering_coefficient_std, TRUE["cornering"]),
+        (fit.relaxation_length, fit.relaxation_length_std, TRUE["relaxation"]),
+        (fit.swivel_damping, fit.swivel_damping_std, TRUE["damping"]),
+    ):
+        assert std > 0 and abs(value - true) < 4 * std + 0.01 * true
     assert fit.noise == pytest.approx(2e-4, rel=0.1)
     assert [r.residual for r in fit.runs] == pytest.approx([2e-4] * 4, rel=0.15)
     # the 0.05 rad kick is beyond the linear range: each record is used from where the swing is small
@@ -76,17 +93,26 @@ def test_a_fitted_tire_works_where_a_tire_does():
 
     fit = _fit(_runs(0, speeds=(0.3, 1.2), duration=2.0))
     assert isinstance(fit.tire, Tire)
-    direct = towed_castor_stability(VERTICAL, 1.0, normal_force=LOAD, tire=fit.tire, swivel_inertia=INERTIA,
-                                    swivel_damping=fit.swivel_damping)
-    same = towed_castor_stability(VERTICAL, 1.0, normal_force=LOAD, swivel_inertia=INERTIA,
-                                  swivel_damping=fit.swivel_damping,
-                                  tire=BASE.replace(cornering_coefficient=fit.cornering_coefficient,
-                                                    relaxation_length=fit.relaxation_length))
+    direct = towed_castor_stability(
+        VERTICAL, 1.0, normal_force=LOAD, tire=fit.tire, swivel_inertia=INERTIA, swivel_damping=fit.swivel_damping
+    )
+    same = towed_castor_stability(
+        VERTICAL,
+        1.0,
+        normal_force=LOAD,
+        swivel_inertia=INERTIA,
+        swivel_damping=fit.swivel_damping,
+        tire=BASE.replace(cornering_coefficient=fit.cornering_coefficient, relaxation_length=fit.relaxation_length),
+    )
     np.testing.assert_array_equal(direct.eigenvalues, same.eigenvalues)
     margin = towed_shimmy_margin(VERTICAL, normal_force=LOAD, tire=fit.tire, swivel_inertia=INERTIA)
     assert float(margin.max_relaxation_length) == pytest.approx(0.05, rel=1e-9)
-    assert chair_shimmy(Vehicle.preset("proof-of-concept-3-wheel"), [0.5, 1.0], tire=fit.tire,
-                        swivel_inertia=INERTIA).eigenvalues.shape[0] == 2
+    assert (
+        chair_shimmy(
+            Vehicle.preset("proof-of-concept-3-wheel"), [0.5, 1.0], tire=fit.tire, swivel_inertia=INERTIA
+        ).eigenvalues.shape[0]
+        == 2
+    )
     assert fit.tire.replace(pneumatic_trail=0.002).relaxation_length == fit.relaxation_length
     assert "kick test" in repr(fit.tire)
 
@@ -98,13 +124,23 @@ def test_a_canted_castor_is_fitted_with_its_own_geometry():
     tire = Tire.preset("solid-castor").replace(cornering_coefficient=6.0, relaxation_length=0.05)
     runs = []
     for i, speed in enumerate((0.3, 0.8, 2.0)):
-        run = simulate_towed_castor(canted, speed, normal_force=LOAD, tire=tire, swivel_inertia=INERTIA,
-                                    swivel_damping=0.02, rolling_resistance=0.02, kick=0.015, duration=2.5,
-                                    sample_rate=400)
+        run = simulate_towed_castor(
+            canted,
+            speed,
+            normal_force=LOAD,
+            tire=tire,
+            swivel_inertia=INERTIA,
+            swivel_damping=0.02,
+            rolling_resistance=0.02,
+            kick=0.015,
+            duration=2.5,
+            sample_rate=400,
+        )
         noise = np.random.default_rng(i).standard_normal(run.time.size) * 1e-4
         runs.append({"speed": speed, "time": run.time, "swivel": run.swivel + noise})
-    fit = fit_towed_castor(runs, castor=canted, normal_force=LOAD, swivel_inertia=INERTIA, tire=tire,
-                           rolling_resistance=0.02)
+    fit = fit_towed_castor(
+        runs, castor=canted, normal_force=LOAD, swivel_inertia=INERTIA, tire=tire, rolling_resistance=0.02
+    )
     assert fit.cornering_coefficient == pytest.approx(6.0, rel=0.02)
     assert fit.relaxation_length == pytest.approx(0.05, rel=0.02)
     assert fit.swivel_damping == pytest.approx(0.02, rel=0.05)
@@ -115,7 +151,7 @@ def test_one_speed_cannot_determine_the_tire():
     with pytest.raises(ParameterError, match="two or more speeds"):
         _fit(runs)
     with pytest.raises(ParameterError, match="two or more speeds"):
-        _fit(runs + [dict(runs[0], swivel=runs[0]["swivel"] * 0.5)])    # another kick, the same speed
+        _fit(runs + [dict(runs[0], swivel=runs[0]["swivel"] * 0.5)])  # another kick, the same speed
 
 
 def test_a_record_that_does_not_decay_is_refused():
@@ -145,14 +181,17 @@ def test_noise_that_hides_a_parameter_is_said():
         _fit(noisy)
 
 
-@pytest.mark.parametrize("runs, error, match", [
-    ("a.csv", ParameterTypeError, "runs: expected a sequence"),
-    ([{"speed": 1.0, "time": [0, 1], "swivel": [0, 1], "rate": 1}], ParameterError, "unknown key 'rate'"),
-    ([{"speed": 1.0, "time": np.arange(30.0)}], ParameterError, "missing key 'swivel'"),
-    ([{"speed": -1.0, "time": np.arange(30.0), "swivel": np.zeros(30)}], ParameterError, "speed"),
-    ([{"speed": 1.0, "time": np.arange(10.0), "swivel": np.arange(10.0) % 2}], ParameterError, "at least 20"),
-    ([{"speed": 1.0, "time": -np.arange(30.0), "swivel": np.arange(30.0) % 2}], ParameterError, "must increase"),
-])
+@pytest.mark.parametrize(
+    "runs, error, match",
+    [
+        ("a.csv", ParameterTypeError, "runs: expected a sequence"),
+        ([{"speed": 1.0, "time": [0, 1], "swivel": [0, 1], "rate": 1}], ParameterError, "unknown key 'rate'"),
+        ([{"speed": 1.0, "time": np.arange(30.0)}], ParameterError, "missing key 'swivel'"),
+        ([{"speed": -1.0, "time": np.arange(30.0), "swivel": np.zeros(30)}], ParameterError, "speed"),
+        ([{"speed": 1.0, "time": np.arange(10.0), "swivel": np.arange(10.0) % 2}], ParameterError, "at least 20"),
+        ([{"speed": 1.0, "time": -np.arange(30.0), "swivel": np.arange(30.0) % 2}], ParameterError, "must increase"),
+    ],
+)
 def test_bad_runs_are_named(runs, error, match):
     with pytest.raises(error, match=match):
         _fit(runs)

@@ -22,8 +22,10 @@ def _brush(hardness, thickness, width, radius=0.095, load=60.0):
     return e, a, 2 * (e / 3) * width / thickness * a * a / load
 
 
-@pytest.mark.parametrize("name, hardness, thickness, width, modulus_mpa, half_length_mm", [
-    ("solid-polyurethane", 95, 0.012, 0.025, 44, 4.5), ("soft-roll", 75, 0.015, 0.030, 7, 8.5)])
+@pytest.mark.parametrize(
+    "name, hardness, thickness, width, modulus_mpa, half_length_mm",
+    [("solid-polyurethane", 95, 0.012, 0.025, 44, 4.5), ("soft-roll", 75, 0.015, 0.030, 7, 8.5)],
+)
 def test_solid_estimates_are_what_their_sources_say(name, hardness, thickness, width, modulus_mpa, half_length_mm):
     e, a, cornering = _brush(hardness, thickness, width)
     values, source = TIRE_PRESETS[name]
@@ -34,8 +36,9 @@ def test_solid_estimates_are_what_their_sources_say(name, hardness, thickness, w
     assert f"{half_length_mm} mm" in source and round(a * 1000, 1) == half_length_mm
     assert shore_a_modulus(hardness) == pytest.approx(e, rel=1e-12)
     # the estimate's load law: the half-length grows as F^(1/3), so the coefficient falls as F^(-1/3)
-    light = solid_tire_estimate(youngs_modulus=e, tread_thickness=thickness, width=width, radius=0.095,
-                                normal_force=60.0 / 8)
+    light = solid_tire_estimate(
+        youngs_modulus=e, tread_thickness=thickness, width=width, radius=0.095, normal_force=60.0 / 8
+    )
     assert light["cornering_coefficient"] == pytest.approx(2 * cornering, rel=1e-12)
 
 
@@ -47,9 +50,9 @@ def test_fork_compliance_figure_in_the_source():
 
 def test_pneumatic_estimate_is_the_middle_of_the_bicycle_data():
     values, source = TIRE_PRESETS["pneumatic"]
-    assert values["cornering_coefficient"] == round(0.25 * 180 / math.pi)          # 0.25 per degree
+    assert values["cornering_coefficient"] == round(0.25 * 180 / math.pi)  # 0.25 per degree
     assert values["camber_coefficient"] == round(0.5 * (0.0075 + 0.015) * 180 / math.pi, 2)
-    bicycle_radius = 0.34                                                            # a 700c wheel
+    bicycle_radius = 0.34  # a 700c wheel
     low, high = 0.100 / bicycle_radius, 0.300 / bicycle_radius
     assert (round(low, 1), round(high, 1)) == (0.3, 0.9) and "(0.3 to 0.9)" in source
     assert values["relaxation_length"] == pytest.approx(0.1 * 0.5 * (round(low, 1) + round(high, 1)), rel=1e-12)

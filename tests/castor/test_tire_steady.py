@@ -5,11 +5,11 @@ import math
 
 import numpy as np
 import pytest
+from castor_frames import geometry
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from castorlab import Castor
-from castor_frames import geometry
 from castorlab.castor.tire import Tire, swivel_moment
 from castorlab.castor.tire_steady import tire_steady_state
 from castorlab.errors import ParameterError, UndefinedStateError
@@ -36,7 +36,7 @@ def test_the_tire_force_is_in_equilibrium_and_made_by_slip_and_camber():
     assert np.max(np.abs(moment)) < 1e-10
     # the force is the tire law at the slip and camber found: linear, saturating at the friction limit
     slip = np.tan(steady.slip_angle)
-    limit = 60 * np.sqrt(0.8 ** 2 - 0.02 ** 2)
+    limit = 60 * np.sqrt(0.8**2 - 0.02**2)
     linear = 5.0 * 60 * slip + 0.8 * 60 * steady.camber
     assert steady.lateral_force == pytest.approx(limit * np.tanh(linear / limit), rel=1e-12)
     assert np.all(np.abs(steady.lateral_force) < np.abs(linear))
@@ -105,5 +105,7 @@ def test_a_slippery_floor_cannot_hold_the_canted_castor_trailing():
 
 
 def test_a_floor_whose_friction_is_below_the_rolling_resistance_is_named():
-    with pytest.raises(ParameterError, match="rolling_resistance = 0.025 must be below the tire's friction_coefficient"):
+    with pytest.raises(
+        ParameterError, match="rolling_resistance = 0.025 must be below the tire's friction_coefficient"
+    ):
         tire_steady_state(REFERENCE, Tire(friction_coefficient=0.01), 60.0, 0.025)

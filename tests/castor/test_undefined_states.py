@@ -27,8 +27,8 @@ def test_loads_mark_zero_trail_states_and_return_no_numbers_there():
     for name, value in result.as_dict().items():
         if name in ("undefined", "normal_force"):
             continue
-        assert np.all(np.isnan(value[1])), name           # nothing is invented for the bad state
-        assert np.all(np.isfinite(value[[0, 2]])), name   # and the good ones are untouched
+        assert np.all(np.isnan(value[1])), name  # nothing is invented for the bad state
+        assert np.all(np.isfinite(value[[0, 2]])), name  # and the good ones are untouched
     with pytest.raises(UndefinedStateError, match=r"1 of 3 states, first at cant=0, .*trail=0, ") as info:
         castor.loads(0.7, 60.0, 0.025)
     assert info.value.mask.tolist() == [False, True, False]
@@ -48,7 +48,7 @@ def test_vertical_castor_whose_contact_point_would_sit_at_the_center():
     """Center of rotation one trail from D: the no-slip root is the tangency C = O."""
     castor = Castor(trail=0.05)
     mount_y = np.array([0.0, 0.3, 0.0])
-    center_x = np.array([0.0, 0.45 + 0.05, 0.0])[:, None]        # only (row 1, col 1) degenerates
+    center_x = np.array([0.0, 0.45 + 0.05, 0.0])[:, None]  # only (row 1, col 1) degenerates
     radius = 0.3
     with pytest.raises(UndefinedStateError, match="steady swivel undefined") as info:
         castor.steady_swivel(0.45, mount_y, radius, center_x=center_x)

@@ -6,11 +6,11 @@ import sys
 
 import numpy as np
 import pytest
+from castor_frames import geometry
 from hypothesis import given
 from hypothesis import strategies as st
 
 from castorlab import Castor, Wedge, wedge, wedge_from_angle, wedge_rotation
-from castor_frames import geometry
 from castorlab.errors import ParameterError, ParameterTypeError
 
 angles = st.floats(-1.5, 1.5)
@@ -30,7 +30,7 @@ def normal_from(wedge_angle, thick_side):
     """The bottom face's normal rebuilt from the two numbers: b3 tilted by the wedge angle
     toward the thick side (a rotation about the horizontal axis b3 x thick-side direction)."""
     toward = np.array([math.cos(thick_side), math.sin(thick_side), 0.0])
-    hinge = np.cross([0.0, 0.0, 1.0], toward)          # right-hand rotation about it tips b3 toward `toward`
+    hinge = np.cross([0.0, 0.0, 1.0], toward)  # right-hand rotation about it tips b3 toward `toward`
     k = np.array([[0, -hinge[2], hinge[1]], [hinge[2], 0, -hinge[0]], [-hinge[1], hinge[0], 0]])
     rotation = np.eye(3) + math.sin(wedge_angle) * k + (1 - math.cos(wedge_angle)) * k @ k
     return rotation @ np.array([0.0, 0.0, 1.0])
@@ -38,7 +38,7 @@ def normal_from(wedge_angle, thick_side):
 
 @given(cant=angles, rake=angles)
 def test_bottom_normal_rebuilt_from_angle_and_direction_is_the_swivel_axis(cant, rake):
-    w_spec = rx(cant) @ ry(rake) @ np.array([0.0, 0.0, 1.0])       # spec: w = Rx(cant) Ry(rake) b3
+    w_spec = rx(cant) @ ry(rake) @ np.array([0.0, 0.0, 1.0])  # spec: w = Rx(cant) Ry(rake) b3
     result = wedge(cant, rake)
     assert np.abs(normal_from(result.wedge_angle, result.thick_side) - w_spec).max() < 1e-12
     assert np.abs(result.axis - w_spec).max() < 1e-15
@@ -93,13 +93,14 @@ def test_published_wedges_and_signs():
 @given(cant=angles, rake=angles)
 def test_mirror_symmetries(cant, rake):
     base = wedge(cant, rake)
-    mirror_lr = wedge(-cant, rake)          # mirror in the b1-b3 plane
-    mirror_fb = wedge(cant, -rake)          # mirror in the b2-b3 plane
+    mirror_lr = wedge(-cant, rake)  # mirror in the b1-b3 plane
+    mirror_fb = wedge(cant, -rake)  # mirror in the b2-b3 plane
     assert mirror_lr.wedge_angle == base.wedge_angle == mirror_fb.wedge_angle
     if base.wedge_angle > 1e-9:
         assert math.remainder(mirror_lr.thick_side + base.thick_side, 2 * math.pi) == pytest.approx(0, abs=1e-12)
-        assert math.remainder(mirror_fb.thick_side - (math.pi - base.thick_side), 2 * math.pi) == \
-            pytest.approx(0, abs=1e-12)
+        assert math.remainder(mirror_fb.thick_side - (math.pi - base.thick_side), 2 * math.pi) == pytest.approx(
+            0, abs=1e-12
+        )
 
 
 @pytest.mark.parametrize("tilt", [1e-2, 1e-3, 1e-4])
@@ -107,12 +108,12 @@ def test_small_angle_limit(tilt):
     """For small tilts the wedge angle is the length of (cant, rake), to third order."""
     cant, rake = 0.6 * tilt, -0.8 * tilt
     result = wedge(cant, rake)
-    assert abs(result.wedge_angle - tilt) < 0.5 * tilt ** 3
-    assert result.thick_side == pytest.approx(math.atan2(-cant, rake), abs=2 * tilt ** 2)
+    assert abs(result.wedge_angle - tilt) < 0.5 * tilt**3
+    assert result.thick_side == pytest.approx(math.atan2(-cant, rake), abs=2 * tilt**2)
     turned = wedge_from_angle(tilt, np.radians(np.arange(-180, 180, 15)))
-    alpha = turned.thick_side + math.pi / 2      # turn from the pure-cant orientation
-    assert np.abs(turned.cant - tilt * np.cos(alpha)).max() < tilt ** 3
-    assert np.abs(turned.rake - tilt * np.sin(alpha)).max() < tilt ** 3
+    alpha = turned.thick_side + math.pi / 2  # turn from the pure-cant orientation
+    assert np.abs(turned.cant - tilt * np.cos(alpha)).max() < tilt**3
+    assert np.abs(turned.rake - tilt * np.sin(alpha)).max() < tilt**3
 
 
 def test_one_wedge_turned_the_papers_trick():
@@ -167,8 +168,9 @@ def test_broadcasting_and_validation():
 
 def test_summary_rows():
     rows = wedge(0.1, 0.05).summary_rows()
-    assert all(isinstance(label, str) and isinstance(value, float) and unit in ("rad", "deg")
-               for label, value, unit in rows)
+    assert all(
+        isinstance(label, str) and isinstance(value, float) and unit in ("rad", "deg") for label, value, unit in rows
+    )
     table = {(label, unit): value for label, value, unit in rows}
     assert table[("wedge: wedge angle", "rad")] == pytest.approx(math.acos(math.cos(0.1) * math.cos(0.05)))
     assert table[("wedge: cant", "deg")] == pytest.approx(math.degrees(0.1))
@@ -177,9 +179,11 @@ def test_summary_rows():
 
 
 def test_core_wedge_needs_no_cad_or_plotting():
-    code = ("import sys\n"
-            "for name in ('build123d', 'OCP', 'matplotlib'):\n    sys.modules[name] = None\n"
-            "import castorlab\nprint(round(float(castorlab.wedge(0.1, 0.1).wedge_angle), 6))\n")
+    code = (
+        "import sys\n"
+        "for name in ('build123d', 'OCP', 'matplotlib'):\n    sys.modules[name] = None\n"
+        "import castorlab\nprint(round(float(castorlab.wedge(0.1, 0.1).wedge_angle), 6))\n"
+    )
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert result.returncode == 0, result.stderr
     assert result.stdout.strip() == "0.141303"

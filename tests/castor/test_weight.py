@@ -4,11 +4,11 @@ import math
 
 import numpy as np
 import pytest
+from castor_frames import geometry
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from castorlab.castor.design import Castor
-from castor_frames import geometry
 from castorlab.castor.mass import MASSLESS, CastorMass
 from castorlab.castor.weight import mass_properties, neutral_swivel, swivel_inertia, weight_loads, weight_swivel_moment
 from castorlab.constants import GRAVITY
@@ -28,18 +28,36 @@ def test_massless_castor_gives_the_massless_loads_exactly():
 def test_weight_loads_tend_to_massless_as_the_mass_vanishes():
     swivel = np.linspace(-3, 3, 7)
     base = HEAVY.replace(mass=MASSLESS).loads(swivel, 50.0, 0.025).lateral_force
-    errors = [np.max(np.abs(weight_loads(HEAVY.replace(fork_mass=0.25 * s, wheel_mass=0.45 * s), swivel, 50.0,
-                                         0.025).lateral_force - base)) for s in (1e-2, 1e-4)]
-    assert errors[1] == pytest.approx(errors[0] * 1e-2, rel=1e-6)   # linear in the mass
+    errors = [
+        np.max(
+            np.abs(
+                weight_loads(HEAVY.replace(fork_mass=0.25 * s, wheel_mass=0.45 * s), swivel, 50.0, 0.025).lateral_force
+                - base
+            )
+        )
+        for s in (1e-2, 1e-4)
+    ]
+    assert errors[1] == pytest.approx(errors[0] * 1e-2, rel=1e-6)  # linear in the mass
 
 
 @settings(deadline=None, max_examples=40)
-@given(cant=st.floats(-0.3, 0.3), rake=st.floats(-0.3, 0.3), bank=st.floats(-0.2, 0.2),
-       swivel=st.floats(-3.1, 3.1), behind=st.floats(-0.02, 0.05), below=st.floats(0.0, 0.2))
+@given(
+    cant=st.floats(-0.3, 0.3),
+    rake=st.floats(-0.3, 0.3),
+    bank=st.floats(-0.2, 0.2),
+    swivel=st.floats(-3.1, 3.1),
+    behind=st.floats(-0.02, 0.05),
+    below=st.floats(0.0, 0.2),
+)
 def test_weight_loads_balance_the_castor(cant, rake, bank, swivel, behind, below):
     """Force and moment balance of the castor with its weight, and no moment about the swivel axis."""
-    castor = Castor(cant=cant, rake=rake, bank=bank, lateral_trail=0.01,
-                    mass=CastorMass(fork_mass=0.3, fork_com_behind=behind, fork_com_below=below, wheel_mass=0.5))
+    castor = Castor(
+        cant=cant,
+        rake=rake,
+        bank=bank,
+        lateral_trail=0.01,
+        mass=CastorMass(fork_mass=0.3, fork_com_behind=behind, fork_com_below=below, wheel_mass=0.5),
+    )
     result = weight_loads(castor, swivel, 40.0, 0.02)
     kin = castor.kinematics(swivel)
     # the ground's force on the castor, from the result, and the castor's weight at G
@@ -82,11 +100,12 @@ def test_weight_moment_is_minus_the_slope_of_its_potential():
 def test_swivel_inertia_parallel_axis():
     m = CastorMass(fork_mass=0.2, fork_com_behind=0.03, fork_inertia=1e-4, wheel_mass=0.4, wheel_inertia=2e-3)
     castor = Castor(trail=0.05, mass=m)
-    assert swivel_inertia(castor) == pytest.approx(1e-4 + 0.2 * 0.03 ** 2 + 1e-3 + 0.4 * 0.05 ** 2, rel=1e-14)
+    assert swivel_inertia(castor) == pytest.approx(1e-4 + 0.2 * 0.03**2 + 1e-3 + 0.4 * 0.05**2, rel=1e-14)
     # a banked wheel turns partly about its spin axis
     banked = castor.replace(bank=0.3)
-    assert swivel_inertia(banked) == pytest.approx(1e-4 + 0.2 * 0.03 ** 2 + 2e-3 * (math.sin(0.3) ** 2
-                                                    + 0.5 * math.cos(0.3) ** 2) + 0.4 * 0.05 ** 2, rel=1e-14)
+    assert swivel_inertia(banked) == pytest.approx(
+        1e-4 + 0.2 * 0.03**2 + 2e-3 * (math.sin(0.3) ** 2 + 0.5 * math.cos(0.3) ** 2) + 0.4 * 0.05**2, rel=1e-14
+    )
     assert swivel_inertia(Castor()) == 0.0
 
 

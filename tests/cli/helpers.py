@@ -22,8 +22,23 @@ def csv_rows(text: str) -> list[dict]:
 
 def to_si(value, unit: str) -> float:
     """A CSV cell in ``unit`` back in SI (an independent table of factors, not castorlab.units)."""
-    factors = {"": 1.0, "rad": 1.0, "deg": 0.017453292519943295, "m": 1.0, "mm": 1e-3, "cm": 1e-2, "N": 1.0,
-               "kN": 1e3, "N m": 1.0, "m/s": 1.0, "km/h": 1 / 3.6, "s": 1.0, "1/s": 1.0, "Hz": 1.0, "J": 1.0}
+    factors = {
+        "": 1.0,
+        "rad": 1.0,
+        "deg": 0.017453292519943295,
+        "m": 1.0,
+        "mm": 1e-3,
+        "cm": 1e-2,
+        "N": 1.0,
+        "kN": 1e3,
+        "N m": 1.0,
+        "m/s": 1.0,
+        "km/h": 1 / 3.6,
+        "s": 1.0,
+        "1/s": 1.0,
+        "Hz": 1.0,
+        "J": 1.0,
+    }
     return float(value) * factors[unit]
 
 

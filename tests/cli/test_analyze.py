@@ -1,13 +1,11 @@
 """``castorlab analyze`` through the installed command."""
 
-import csv
-import io
 import json
 import shutil
 from pathlib import Path
 
-from castorlab.trials.io import read_dataset
 from castorlab.trials.analysis import analyze
+from castorlab.trials.io import read_dataset
 
 from .helpers import csv_rows, csv_units  # noqa: F401
 
@@ -20,7 +18,7 @@ def test_analyze_rig_json_matches_api(run, tmp_path):
     api = analyze(read_dataset(EXAMPLES / "rig"))
     assert len(data["states"]) == len(api.trials["id"])
     assert [s["rolling_resistance"] for s in data["states"]] == list(api.trials["rolling_resistance"])
-    assert data["meta"]["castor_weight [N]"] == api.castor_weight     # a number, not its text
+    assert data["meta"]["castor_weight [N]"] == api.castor_weight  # a number, not its text
     assert (tmp_path / "out" / "trials.csv").exists() and (tmp_path / "out" / "results.csv").exists()
 
 

@@ -7,9 +7,11 @@ from castorlab import Castor
 
 
 def test_help_is_fast_and_imports_no_numpy():
-    code = ("import sys, castorlab.cli as cli\n"
-            "try:\n    cli.main(['--help'])\nexcept SystemExit:\n    pass\n"
-            "print('numpy' in sys.modules, 'matplotlib' in sys.modules, 'scipy' in sys.modules)")
+    code = (
+        "import sys, castorlab.cli as cli\n"
+        "try:\n    cli.main(['--help'])\nexcept SystemExit:\n    pass\n"
+        "print('numpy' in sys.modules, 'matplotlib' in sys.modules, 'scipy' in sys.modules)"
+    )
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert result.stdout.strip().splitlines()[-1] == "False False False"
 
@@ -41,12 +43,18 @@ def test_draw_png_and_svg(run, tmp_path):
 
 def test_python_dash_m_runs_the_command(tmp_path):
     # the module form must behave as the installed script: same output and exit status
-    version = subprocess.run([sys.executable, "-m", "castorlab", "--version"], capture_output=True, text=True,
-                             cwd=tmp_path)
+    version = subprocess.run(
+        [sys.executable, "-m", "castorlab", "--version"], capture_output=True, text=True, cwd=tmp_path
+    )
     assert version.returncode == 0 and version.stdout.startswith("castorlab ")
-    shown = subprocess.run([sys.executable, "-m", "castorlab", "presets", "show", "reference-treadmill"],
-                           capture_output=True, text=True, cwd=tmp_path)
+    shown = subprocess.run(
+        [sys.executable, "-m", "castorlab", "presets", "show", "reference-treadmill"],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+    )
     assert shown.returncode == 0 and "[castor]" in shown.stdout
-    wrong = subprocess.run([sys.executable, "-m", "castorlab", "presets", "show", "x"], capture_output=True,
-                           text=True, cwd=tmp_path)
+    wrong = subprocess.run(
+        [sys.executable, "-m", "castorlab", "presets", "show", "x"], capture_output=True, text=True, cwd=tmp_path
+    )
     assert wrong.returncode == 2 and "unknown castor or vehicle preset 'x'" in wrong.stderr

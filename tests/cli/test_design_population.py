@@ -16,13 +16,30 @@ def test_design_for_a_population_prints_the_three_designs(run, tmp_path):
 
 
 def test_a_quantile_and_the_figure(run, tmp_path):
-    result = run("design", "--population", str(EXAMPLE), "--samples", "200", "--statistic", "quantile",
-                 "--quantile", "0.8", "--threshold", "2Nm", "--chart", "pop.png", "--format", "csv", check=0)
+    result = run(
+        "design",
+        "--population",
+        str(EXAMPLE),
+        "--samples",
+        "200",
+        "--statistic",
+        "quantile",
+        "--quantile",
+        "0.8",
+        "--threshold",
+        "2Nm",
+        "--chart",
+        "pop.png",
+        "--format",
+        "csv",
+        check=0,
+    )
     assert "quantile_0.8" in result.stdout.splitlines()[0] or "quantile_0.8" in result.stdout
     assert (tmp_path / "pop.png").stat().st_size > 1000
     header = (tmp_path / "pop.csv").read_text().splitlines()[0]
-    assert header == ("free_moment [N m],density_robust [1/(N m)],density_nominal [1/(N m)],"
-                      "density_vertical [1/(N m)]")   # headers carry units
+    assert header == (
+        "free_moment [N m],density_robust [1/(N m)],density_nominal [1/(N m)],density_vertical [1/(N m)]"
+    )  # headers carry units
 
 
 def test_a_bad_population_file_is_one_line(run, tmp_path):
@@ -57,8 +74,19 @@ def test_population_output_names_the_profile_and_the_left_out_share(cli, tmp_pat
 
 
 def test_population_json_meta_is_numbers_with_units(cli):
-    status, out, err = cli("design", "--population", str(EXAMPLE), "--samples", "300", "--threshold", "2Nm",
-                           "--seed", "3", "--format", "json")
+    status, out, err = cli(
+        "design",
+        "--population",
+        str(EXAMPLE),
+        "--samples",
+        "300",
+        "--threshold",
+        "2Nm",
+        "--seed",
+        "3",
+        "--format",
+        "json",
+    )
     assert status == 0, err
     data = json.loads(out)
     meta, units = data["meta"], data["meta_units"]
@@ -68,7 +96,7 @@ def test_population_json_meta_is_numbers_with_units(cli):
 
 
 def test_population_help_metavars_are_descriptive(cli):
-    status, out, err = cli("design", "--help")
+    _status, out, _err = cli("design", "--help")
     for vague in ("QUANTILE", "THRESHOLD", "SAMPLES", "SEED"):
         assert vague not in out
     assert "[--threshold MOMENT]" in " ".join(out.split())

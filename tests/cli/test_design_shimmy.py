@@ -26,7 +26,8 @@ def _meta(cli, *args):
 
 def _header(out: str) -> dict:
     """The table's ``# key: value`` lines (wrapped onto ``#   `` lines), in order."""
-    header = {}
+    header: dict[str, str] = {}
+    key = ""
     for line in out.splitlines():
         if line.startswith("#   "):
             header[key] += " " + line[4:]
@@ -45,20 +46,19 @@ def test_the_table_says_the_margin_after_the_design(cli):
     assert header["unstable_modes"] == " ".join(expected.mode_sentences)
     assert header["tire_basis"] == expected.tire_basis
     keys = list(header)
-    assert keys[keys.index("shimmy_margin") - 1] == "cant"     # right after the design's numbers
+    assert keys[keys.index("shimmy_margin") - 1] == "cant"  # right after the design's numbers
 
 
 def test_the_tire_damping_and_model_the_user_gives_reach_the_answer(cli):
     meta = _meta(cli, "--tire", "pneumatic", "--relaxation-length", "80mm", "--swivel-damping", "0.01")
-    answer = shimmy_answer(design_answer(build_chair()), tire="pneumatic", relaxation_length=0.08,
-                           swivel_damping=0.01)
+    answer = shimmy_answer(design_answer(build_chair()), tire="pneumatic", relaxation_length=0.08, swivel_damping=0.01)
     assert meta["shimmy_margin"] == answer.margin_sentence and "with 80 mm it needs" in meta["shimmy_margin"]
     assert meta["shimmy_verdict"] == answer.verdict
     assert meta["shimmy_conditions"].startswith("Tire pneumatic (relaxation length 80 mm")
     assert meta["tire_basis"].endswith("its relaxation length set to 80 mm")
     assert meta["max_relaxation_length"] == pytest.approx(answer.max_relaxation_length * 1000, rel=1e-12)
     units = json.loads(cli("design", "--relaxation-length", "80mm", "--format", "json", check=0)[1])["meta_units"]
-    assert units["max_relaxation_length"] == "mm"               # in the unit typed
+    assert units["max_relaxation_length"] == "mm"  # in the unit typed
     assert meta["required_damping"] == pytest.approx(answer.required_damping, rel=1e-12)
 
 
@@ -76,20 +76,30 @@ def test_a_use_profile_design_has_its_shimmy_answer_too(cli):
 
 
 @pytest.mark.parametrize("mode", [("--population", str(EXAMPLE)), ("--startup",)])
-@pytest.mark.parametrize("option", [("--tire", "soft-roll"), ("--relaxation-length", "80mm"),
-                                    ("--swivel-damping", "0.01"), ("--shimmy-margin", "chair")])
+@pytest.mark.parametrize(
+    "option",
+    [
+        ("--tire", "soft-roll"),
+        ("--relaxation-length", "80mm"),
+        ("--swivel-damping", "0.01"),
+        ("--shimmy-margin", "chair"),
+    ],
+)
 def test_options_the_other_designs_would_ignore_are_refused(cli, mode, option):
     status, _out, err = cli("design", *mode, *option)
     assert status == 2 and f"{option[0]} goes with the straight or use-profile design" in err
     assert err.count("\n") == 1 and "Traceback" not in err
 
 
-@pytest.mark.parametrize("args, said", [
-    (("--tire", "slick"), "--tire slick: not a tire preset; use one of solid-castor"),
-    (("--relaxation-length", "0"), "--relaxation-length 0 is not allowed"),
-    (("--swivel-damping", "-1"), "--swivel-damping=-1 is not allowed"),
-    (("--tire", "rigid"), "tire rigid: a rigid tire (infinite cornering coefficient) cannot shimmy"),
-])
+@pytest.mark.parametrize(
+    "args, said",
+    [
+        (("--tire", "slick"), "--tire slick: not a tire preset; use one of solid-castor"),
+        (("--relaxation-length", "0"), "--relaxation-length 0 is not allowed"),
+        (("--swivel-damping", "-1"), "--swivel-damping=-1 is not allowed"),
+        (("--tire", "rigid"), "tire rigid: a rigid tire (infinite cornering coefficient) cannot shimmy"),
+    ],
+)
 def test_bad_shimmy_options_are_one_line(cli, args, said):
     status, _out, err = cli("design", *args)
     assert status == 2 and said in err and err.count("\n") == 1

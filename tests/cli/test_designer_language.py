@@ -61,16 +61,37 @@ def test_push_side_mirrors_the_design(cli):
 
 
 def test_a_new_handle_is_placed_by_the_flags(cli):
-    data, _ = design_json(cli, "--handle", "my-bar", "--handle-x", "0.05", "--push-side", "right",
-                          "--handle-offset", "0.35", "--handle-z", "0.9")
+    data, _ = design_json(
+        cli,
+        "--handle",
+        "my-bar",
+        "--handle-x",
+        "0.05",
+        "--push-side",
+        "right",
+        "--handle-offset",
+        "0.35",
+        "--handle-z",
+        "0.9",
+    )
     chair = Vehicle.preset(POC)
     chair = chair.replace(handles=(*chair.handles, Handle("my-bar", 0.05, -0.35, 0.9)))
     assert data["meta"]["cant"] == pytest.approx(float(zero_moment_cant(chair, handle="my-bar").cant), rel=1e-12)
 
 
 def test_castor_position_and_wheel_radius_on_design(cli):
-    data, _ = design_json(cli, "--vehicle", "conventional-4-wheel", "--castor", "1", "--castor-x", "450mm",
-                          "--castor-y=-0.25", "--wheel-radius", "75mm")
+    data, _ = design_json(
+        cli,
+        "--vehicle",
+        "conventional-4-wheel",
+        "--castor",
+        "1",
+        "--castor-x",
+        "450mm",
+        "--castor-y=-0.25",
+        "--wheel-radius",
+        "75mm",
+    )
     chair = Vehicle.preset("conventional-4-wheel")
     mounts = list(chair.castors)
     mounts[1] = replace(mounts[1], x=0.45, y=-0.25, castor=mounts[1].castor.replace(wheel_radius=0.075))
@@ -82,8 +103,9 @@ def test_castor_position_and_wheel_radius_on_design(cli):
 
 
 def test_chair_flags_on_simulate_and_stability(cli):
-    _, out, _ = cli("simulate", "--handle-y=-0.3", "--wheel-radius", "0.08", "--duration", "5s", "--format", "json",
-                    check=0)
+    _, out, _ = cli(
+        "simulate", "--handle-y=-0.3", "--wheel-radius", "0.08", "--duration", "5s", "--format", "json", check=0
+    )
     moved = json.loads(out)["states"][0]
     _, out, _ = cli("simulate", "--duration", "5s", "--format", "json", check=0)
     preset = json.loads(out)["states"][0]
@@ -97,28 +119,44 @@ def test_chair_flags_reach_the_vehicle_of_the_report(cli, monkeypatch):
 
     seen = {}
 
-    def report_data(castor, vehicle, data=None, *, handle=None, say=None, startup=False, population=None, population_options=None):
+    def report_data(
+        castor, vehicle, data=None, *, handle=None, say=None, startup=False, population=None, population_options=None
+    ):
         seen.update(castor=castor, vehicle=vehicle, handle=handle)
-        raise KeyboardInterrupt   # stop before drawing anything
+        raise KeyboardInterrupt  # stop before drawing anything
 
     monkeypatch.setattr(document, "report_data", report_data)
-    status, _, _ = cli("report", "--out", "r", "--handle-z", "0.9", "--push-side", "left", "--castor-x", "0.4",
-                       "--wheel-radius", "80mm")
+    status, _, _ = cli(
+        "report",
+        "--out",
+        "r",
+        "--handle-z",
+        "0.9",
+        "--push-side",
+        "left",
+        "--castor-x",
+        "0.4",
+        "--wheel-radius",
+        "80mm",
+    )
     assert status == 130
     chair = seen["vehicle"]
     assert (float(chair.handle("side-bar").z), float(chair.handle("side-bar").y)) == pytest.approx((0.9, 0.4))
     assert float(chair.castors[0].x) == 0.4 and float(chair.castors[0].castor.wheel_radius) == pytest.approx(0.08)
-    assert seen["castor"] is None and seen["handle"] == "side-bar"   # the report draws the chair's own castor
+    assert seen["castor"] is None and seen["handle"] == "side-bar"  # the report draws the chair's own castor
 
 
-@pytest.mark.parametrize("args, named", [
-    (["--handle-y=-0.3", "--push-side", "left"], ("--handle-y", "--push-side")),
-    (["--handle-offset=-0.1"], ("--handle-offset", "-0.1")),
-    (["--vehicle", "conventional-4-wheel", "--castor", "all", "--castor-y", "0.2"], ("--castor-y", "0.2")),
-    (["--vehicle", "conventional-4-wheel", "--castor-x", "0.4,0.5,0.6"], ("--castor-x", "0.4,0.5,0.6")),
-    (["--handle", "nope", "--handle-z", "1"], ("handle", "nope")),
-    (["--handle-z=-1"], ("--handle-z", "-1", " m")),        # the option typed, not the API's "handle z"
-])
+@pytest.mark.parametrize(
+    "args, named",
+    [
+        (["--handle-y=-0.3", "--push-side", "left"], ("--handle-y", "--push-side")),
+        (["--handle-offset=-0.1"], ("--handle-offset", "-0.1")),
+        (["--vehicle", "conventional-4-wheel", "--castor", "all", "--castor-y", "0.2"], ("--castor-y", "0.2")),
+        (["--vehicle", "conventional-4-wheel", "--castor-x", "0.4,0.5,0.6"], ("--castor-x", "0.4,0.5,0.6")),
+        (["--handle", "nope", "--handle-z", "1"], ("handle", "nope")),
+        (["--handle-z=-1"], ("--handle-z", "-1", " m")),  # the option typed, not the API's "handle z"
+    ],
+)
 def test_chair_flag_errors_are_one_line_naming_the_option_and_value(cli, args, named):
     status, out, err = cli("design", *args)
     assert status == 2 and out == "" and len(err.strip().splitlines()) == 1, err
@@ -130,8 +168,9 @@ def test_design_opens_with_the_tilt_sentence(cli):
     _, out, _ = cli("design", check=0)
     api = zero_moment_cant(Vehicle.preset(POC))
     sentence = tilt_sentence(float(api.cant), handle_y=-0.40, handle_name="side-bar")
-    assert sentence.startswith("Tilt the top of the swivel axis 5.14 deg (0.0898 rad) to the right, toward the "
-                               "caregiver at the right side bar")
+    assert sentence.startswith(
+        "Tilt the top of the swivel axis 5.14 deg (0.0898 rad) to the right, toward the caregiver at the right side bar"
+    )
     assert out.startswith(textwrap.fill(sentence, 100, break_on_hyphens=False) + "\n")
     second = out.split("\n#")[0].split(".\n", 1)[1]
     assert "4.56 N" in second and "1.82 N m" in second and "twist of 0 N m" in second
@@ -150,7 +189,7 @@ def test_design_csv_has_the_cant_with_units_in_headers(cli):
     assert units["cant_0"] == "rad" and units["push_force"] == "N" and units["free_moment"] == "N m"
     row = csv_rows(out)[0]
     assert float(row["cant_0"]) == float(zero_moment_cant(Vehicle.preset(POC)).cant)
-    assert row["free_moment"] == "0.0"            # 7.5e-14 N m of rounding in the API
+    assert row["free_moment"] == "0.0"  # 7.5e-14 N m of rounding in the API
     assert abs(float(zero_moment_cant(Vehicle.preset(POC)).free_moment)) > 0
 
 
@@ -171,14 +210,17 @@ def test_simulate_shows_units_as_typed(cli):
 
 
 # ---------------------------------------------------------------- 4. implausible bare numbers
-@pytest.mark.parametrize("args, suggested", [
-    (["forces", "--wheel-radius", "95", "--columns", "wheel_radius"], "95mm"),
-    (["design", "--handle-z", "95"], "95cm"),
-    (["forces", "--swivel", "400"], "400deg"),
-    (["forces", "--swivel=-180:180:45", "--columns", "swivel"], "--swivel=-180:180:45deg"),
-    (["simulate", "--speed", "3", "--duration", "1s"], "3km/h"),
-    (["design", "--bounds=-20:20"], "--bounds=-20:20deg"),
-])
+@pytest.mark.parametrize(
+    "args, suggested",
+    [
+        (["forces", "--wheel-radius", "95", "--columns", "wheel_radius"], "95mm"),
+        (["design", "--handle-z", "95"], "95cm"),
+        (["forces", "--swivel", "400"], "400deg"),
+        (["forces", "--swivel=-180:180:45", "--columns", "swivel"], "--swivel=-180:180:45deg"),
+        (["simulate", "--speed", "3", "--duration", "1s"], "3km/h"),
+        (["design", "--bounds=-20:20"], "--bounds=-20:20deg"),
+    ],
+)
 def test_an_implausible_bare_number_gets_a_one_line_warning(cli, args, suggested):
     """One warning line, naming the option, the unit the bare number was read in, and the likely spelling."""
     status, out, err = cli(*args)
@@ -186,12 +228,21 @@ def test_an_implausible_bare_number_gets_a_one_line_warning(cli, args, suggested
     assert len(lines) == 1 and suggested in lines[0] and args[1].split("=")[0] in lines[0], err
     # its own line before the output, or joined to the one line of the error the number caused
     assert lines[0].startswith(f"castorlab {args[0]}: warning: ") or (
-        status == 2 and lines[0].startswith(f"castorlab {args[0]}: error: ") and "; warning: " in lines[0])
+        status == 2 and lines[0].startswith(f"castorlab {args[0]}: error: ") and "; warning: " in lines[0]
+    )
     assert "warning" not in out
 
 
-@pytest.mark.parametrize("args", [["design", "--wheel-radius", "95mm"], ["design", "--wheel-radius", "0.095"],
-                                  ["forces", "--swivel", "3"], ["design"], ["shimmy", "--speeds", "1,4"]])
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["design", "--wheel-radius", "95mm"],
+        ["design", "--wheel-radius", "0.095"],
+        ["forces", "--swivel", "3"],
+        ["design"],
+        ["shimmy", "--speeds", "1,4"],
+    ],
+)
 def test_plausible_numbers_and_defaults_get_no_warning(cli, args):
     _, _, err = cli(*args, check=0)
     assert "warning" not in err
@@ -214,7 +265,7 @@ def test_the_default_run_starts_moving_and_the_designed_cant_runs_straight(cli):
 
 def test_a_run_from_rest_says_that_the_swing_is_the_castor_turning_round(cli):
     _, out, _ = cli("simulate", "--start", "rest", "--duration", "20s", check=0)
-    assert "# note:" in out and "neutral orientation" in " ".join(out.split())   # the output says why it swings
+    assert "# note:" in out and "neutral orientation" in " ".join(out.split())  # the output says why it swings
     assert max(len(line) for line in out.splitlines()) <= 100
 
 
@@ -244,21 +295,38 @@ def test_analyze_takes_the_folder_report_data_takes(cli, tmp_path):
     assert "# dataset: example-castor-rig" in out and "# dataset: example-wheelchair" in out
     _, out, _ = cli("analyze", str(EXAMPLES), "--format", "json", check=0)
     assert [d["meta"]["dataset"].split()[0] for d in json.loads(out)["datasets"]] == [
-        "example-kick-test", "example-castor-rig", "example-wheelchair"]
+        "example-kick-test",
+        "example-castor-rig",
+        "example-wheelchair",
+    ]
     cli("analyze", str(EXAMPLES), "--out", "both", check=0)
     assert sorted(p.name for p in (tmp_path / "both").iterdir() if not p.name.startswith(".")) == [
-        "kick-test-results.csv", "kick-test-trials.csv", "rig-results.csv", "rig-trials.csv",
-        "wheelchair-results.csv", "wheelchair-trials.csv"]
+        "kick-test-results.csv",
+        "kick-test-trials.csv",
+        "rig-results.csv",
+        "rig-trials.csv",
+        "wheelchair-results.csv",
+        "wheelchair-trials.csv",
+    ]
     status, _, err = cli("analyze", str(EXAMPLES), "--format", "csv")
     assert status == 2 and len(err.strip().splitlines()) == 1 and "--out" in err, err
 
 
-@pytest.mark.parametrize("args", [
-    ["design"], ["design", "--profile", "default"], ["design", "--vehicle", "conventional-4-wheel", "--castor", "all"],
-    ["forces", "--swivel=-90:90:90deg", "--cant", "0,0.1"], ["simulate", "--compare", "--duration", "5s"],
-    ["stability", "--speeds", "1,2"], ["shimmy", "--speeds", "1,2"], ["analyze", str(EXAMPLES / "rig")],
-    ["presets"], ["presets", "--vehicles"],
-])
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["design"],
+        ["design", "--profile", "default"],
+        ["design", "--vehicle", "conventional-4-wheel", "--castor", "all"],
+        ["forces", "--swivel=-90:90:90deg", "--cant", "0,0.1"],
+        ["simulate", "--compare", "--duration", "5s"],
+        ["stability", "--speeds", "1,2"],
+        ["shimmy", "--speeds", "1,2"],
+        ["analyze", str(EXAMPLES / "rig")],
+        ["presets"],
+        ["presets", "--vehicles"],
+    ],
+)
 def test_tables_fit_100_columns(cli, args):
     _, out, _ = cli(*args, check=0)
     assert max(len(line) for line in out.splitlines()) <= 100, out
@@ -267,7 +335,7 @@ def test_tables_fit_100_columns(cli, args):
 def test_a_wide_table_wraps_into_blocks_that_repeat_the_key_column(cli):
     _, out, _ = cli("design", "--profile", "default", check=0)
     table = out.split("\n")
-    table = "\n".join(table[max(i for i, line in enumerate(table) if line.startswith("#")) + 1:])
+    table = "\n".join(table[max(i for i, line in enumerate(table) if line.startswith("#")) + 1 :])
     blocks = [block.splitlines() for block in table.strip().split("\n\n")]
     assert len(blocks) > 1
     labels = [line.split("  ")[0].strip() for line in blocks[0][1:]]
@@ -296,7 +364,7 @@ def test_activity_draws_a_bar_with_the_time_left_on_a_terminal(monkeypatch):
         time.sleep(0.5)
         activity.say("a line of news")
     text = stream.getvalue()
-    assert "\r" in text and "left" in text and "\033[36m#" in text            # a coloured bar with an ETA
+    assert "\r" in text and "left" in text and "\033[36m#" in text  # a coloured bar with an ETA
     assert "a line of news\n" in text and "done" in text and text.endswith("\n")
 
 
@@ -330,8 +398,9 @@ def _stderr_of(argv, cwd):
     # the simulation is fast now: draw the bar from the start rather than after half a second
     env = dict(os.environ, MPLBACKEND="Agg", TERM="xterm", CASTORLAB_PROGRESS_AFTER="0")
     env.pop("NO_COLOR", None)
-    process = subprocess.Popen([sys.executable, "-m", "castorlab", *argv], stdout=subprocess.PIPE, stderr=slave,
-                               cwd=cwd, env=env)
+    process = subprocess.Popen(
+        [sys.executable, "-m", "castorlab", *argv], stdout=subprocess.PIPE, stderr=slave, cwd=cwd, env=env
+    )
     os.close(slave)
     chunks = []
     while True:
@@ -351,7 +420,7 @@ def _stderr_of(argv, cwd):
 def test_a_long_simulation_shows_a_bar_on_a_terminal_and_plain_text_in_a_pipe(tmp_path, run):
     err, out = _stderr_of(["simulate", "--duration", "900s", "--format", "csv"], tmp_path)
     assert "\r" in err and "castorlab simulate:" in err and "done" in err
-    assert "\r" not in out and "\033" not in out      # standard output stays plain
+    assert "\r" not in out and "\033" not in out  # standard output stays plain
     piped = run("simulate", "--duration", "30s", check=0).stderr
     assert "castorlab simulate:" in piped and "done" in piped and "\r" not in piped
 

@@ -1,7 +1,5 @@
 """``castorlab forces`` through the installed command: outputs, units, errors."""
 
-import csv
-import io
 import json
 
 import numpy as np
@@ -13,14 +11,23 @@ from .helpers import csv_rows, csv_units, si_rows
 
 
 def test_a_swivel_sweep_in_json_matches_the_api(run):
-    result = run("forces", "--preset", "reference-treadmill", "--cant", "0.1", "--swivel=-180:180:45deg",
-                 "--format", "json", check=0)
+    result = run(
+        "forces",
+        "--preset",
+        "reference-treadmill",
+        "--cant",
+        "0.1",
+        "--swivel=-180:180:45deg",
+        "--format",
+        "json",
+        check=0,
+    )
     data = json.loads(result.stdout)
     states = data["states"]
     assert len(states) == 9
     # the swivel was typed in degrees: it (and the camber, an angle) come back in degrees
     assert data["units"]["lateral_force"] == "N" and data["units"]["swivel"] == "deg"
-    assert data["units"]["camber"] == "deg" and data["units"]["cant"] == "rad"   # --cant 0.1 was typed in rad
+    assert data["units"]["camber"] == "deg" and data["units"]["cant"] == "rad"  # --cant 0.1 was typed in rad
     assert [s["swivel"] for s in states] == list(range(-180, 181, 45))
     swivel = np.radians([s["swivel"] for s in states])
     api = Castor.preset("reference-treadmill").loads(swivel, 60.0, 0.025)
@@ -30,8 +37,9 @@ def test_a_swivel_sweep_in_json_matches_the_api(run):
 
 
 def test_units_si_shows_everything_in_si(run):
-    result = run("forces", "--swivel=-180:180:45deg", "--wheel-radius", "95mm", "--units", "si", "--format", "json",
-                 check=0)
+    result = run(
+        "forces", "--swivel=-180:180:45deg", "--wheel-radius", "95mm", "--units", "si", "--format", "json", check=0
+    )
     data = json.loads(result.stdout)
     assert data["units"]["swivel"] == "rad" and data["units"]["wheel_radius"] == "m"
     assert np.allclose([s["swivel"] for s in data["states"]], np.radians(np.arange(-180, 181, 45)))
@@ -39,18 +47,32 @@ def test_units_si_shows_everything_in_si(run):
 
 def test_noise_below_the_model_precision_is_zero(run):
     """At 90 deg the lateral force is zero; the closed form leaves 3.5e-16 N of rounding, shown as 0."""
-    result = run("forces", "--swivel", "90deg,-90deg", "--format", "csv", "--columns", "swivel,lateral_force,camber",
-                 check=0)
+    result = run(
+        "forces", "--swivel", "90deg,-90deg", "--format", "csv", "--columns", "swivel,lateral_force,camber", check=0
+    )
     rows = csv_rows(result.stdout)
     assert [r["lateral_force"] for r in rows] == ["0.0", "0.0"] and [r["camber"] for r in rows] == ["0.0", "0.0"]
     api = Castor.preset("reference-treadmill").loads(np.radians([90.0, -90.0]), 60.0, 0.025)
-    assert 0 < np.max(np.abs(api.lateral_force)) < 1e-12      # the API keeps what it computed
+    assert 0 < np.max(np.abs(api.lateral_force)) < 1e-12  # the API keeps what it computed
     table = run("forces", "--swivel", "90deg", "--columns", "swivel,lateral_force", check=0).stdout
     assert table.splitlines()[-1].split() == ["90", "0"]
 
+
 def test_csv_sweep_over_design_and_state_with_units(run):
-    result = run("forces", "--cant", "0:0.2:0.1", "--wheel-radius", "95mm", "--swivel", "0,90deg",
-                 "--normal-force", "0.06kN", "--format", "csv", check=0)
+    result = run(
+        "forces",
+        "--cant",
+        "0:0.2:0.1",
+        "--wheel-radius",
+        "95mm",
+        "--swivel",
+        "0,90deg",
+        "--normal-force",
+        "0.06kN",
+        "--format",
+        "csv",
+        check=0,
+    )
     units = csv_units(result.stdout)
     # each column in the unit typed for it, outputs of a kind in the unit typed for that kind
     assert (units["wheel_radius"], units["swivel"], units["normal_force"], units["cant"]) == ("mm", "deg", "kN", "rad")
@@ -61,8 +83,11 @@ def test_csv_sweep_over_design_and_state_with_units(run):
     for row in rows:
         assert float(row["wheel_radius"]) == pytest.approx(0.095)
         assert float(row["normal_force"]) == pytest.approx(60.0)
-        expected = Castor.preset("reference-treadmill").replace(cant=float(row["cant"])).loads(
-            float(row["swivel"]), 60.0, 0.025)
+        expected = (
+            Castor.preset("reference-treadmill")
+            .replace(cant=float(row["cant"]))
+            .loads(float(row["swivel"]), 60.0, 0.025)
+        )
         assert float(row["lateral_force"]) == pytest.approx(float(expected.lateral_force), rel=1e-10, abs=1e-12)
         # F_t/F_n is dimensionless and close to the cosine approximation cant cos(swivel) (spec section 4)
         cosine = float(row["cant"]) * np.cos(float(row["swivel"]))
@@ -102,17 +127,23 @@ def test_design_file_and_override(run, tmp_path):
     assert "trail=0.04 m" in table and "stem_length=0.2 m" in table and "cant=0.0872665 rad" in table
 
 
-@pytest.mark.parametrize("args, message", [
-    (["--cant", "5kg"], "--cant: unknown or wrong unit 'kg'"),
-    (["--trail", "-1"], "--trail=-1 is not allowed; must be a finite length >= 0 m"),   # as typed, not "trail = -1.0"
-    (["--cant", "2"], "--cant 2 is not allowed; must be a finite angle"),
-    (["--preset", "nope"], "unknown castor preset 'nope'"),
-    (["--design", "missing.toml"], "missing.toml: file not found"),
-    (["--swivel", "0:1"], "a range is start:stop:step"),
-    (["--cant", "0", "--trail", "0"], "equilibrium undefined"),
-    (["--format", "xml"], "invalid choice: 'xml'"),
-    (["--cnat", "0.1"], "unrecognized arguments: --cnat"),
-])
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["--cant", "5kg"], "--cant: unknown or wrong unit 'kg'"),
+        (
+            ["--trail", "-1"],
+            "--trail=-1 is not allowed; must be a finite length >= 0 m",
+        ),  # as typed, not "trail = -1.0"
+        (["--cant", "2"], "--cant 2 is not allowed; must be a finite angle"),
+        (["--preset", "nope"], "unknown castor preset 'nope'"),
+        (["--design", "missing.toml"], "missing.toml: file not found"),
+        (["--swivel", "0:1"], "a range is start:stop:step"),
+        (["--cant", "0", "--trail", "0"], "equilibrium undefined"),
+        (["--format", "xml"], "invalid choice: 'xml'"),
+        (["--cnat", "0.1"], "unrecognized arguments: --cnat"),
+    ],
+)
 def test_errors_are_one_line_and_exit_2(run, args, message):
     result = run("forces", *args, check=2)
     assert message in result.stderr
@@ -136,8 +167,19 @@ def test_undefined_as_nan_on_request(run):
 
 @pytest.mark.slow
 def test_large_sweep_streams_in_chunks_with_progress(run, tmp_path):
-    result = run("forces", "--swivel=-180:180:0.001deg", "--cant", "0:0.2:0.1", "--format", "csv",
-                 "--columns", "cant,swivel,lateral_force", "-o", "big.csv", check=0)
+    result = run(
+        "forces",
+        "--swivel=-180:180:0.001deg",
+        "--cant",
+        "0:0.2:0.1",
+        "--format",
+        "csv",
+        "--columns",
+        "cant,swivel,lateral_force",
+        "-o",
+        "big.csv",
+        check=0,
+    )
     lines = (tmp_path / "big.csv").read_text().splitlines()
     assert len(lines) == 1 + 3 * 360001
     assert "castorlab forces:" in result.stderr and "100%" in result.stderr

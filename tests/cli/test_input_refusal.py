@@ -1,7 +1,5 @@
 """Bad input at the command line: nothing wrong gets through (in-process through ``castorlab.cli.main``)."""
 
-import csv
-import io
 import json
 
 import numpy as np
@@ -22,12 +20,15 @@ def one_line_error(status, err, message):
 
 
 # ---------------------------------------------------------------- exponents in lists and ranges
-@pytest.mark.parametrize("option, text, expected", [
-    ("--swivel", "0:1:1e-1", np.arange(11) / 10),
-    ("--swivel", "0.1,2e-1", [0.1, 0.2]),
-    ("--normal-force", "10:100:1e1", np.arange(1, 11) * 10.0),
-    ("--cant", "0,1e-1", [0.0, 0.1]),
-])
+@pytest.mark.parametrize(
+    "option, text, expected",
+    [
+        ("--swivel", "0:1:1e-1", np.arange(11) / 10),
+        ("--swivel", "0.1,2e-1", [0.1, 0.2]),
+        ("--normal-force", "10:100:1e1", np.arange(1, 11) * 10.0),
+        ("--cant", "0,1e-1", [0.0, 0.1]),
+    ],
+)
 def test_forces_reads_exponents_as_part_of_the_number(cli, option, text, expected):
     name = option[2:].replace("-", "_")
     _, out, _ = cli("forces", f"{option}={text}", "--format", "csv", "--columns", name, check=0)
@@ -48,8 +49,9 @@ def test_design_bounds_read_exponents(cli):
     _, degrees, _ = cli("design", "--bounds=-20:20deg", "--format", "json", check=0)
     # bounds typed in degrees: the cant comes back in degrees, the same angle
     assert json.loads(degrees)["meta_units"]["cant"] == "deg"
-    assert np.radians(json.loads(degrees)["meta"]["cant"]) == pytest.approx(json.loads(plain)["meta"]["cant"],
-                                                                            rel=1e-12)
+    assert np.radians(json.loads(degrees)["meta"]["cant"]) == pytest.approx(
+        json.loads(plain)["meta"]["cant"], rel=1e-12
+    )
 
 
 def test_huge_range_is_refused_with_its_size(cli):
@@ -66,9 +68,16 @@ def test_a_vehicle_file_with_a_cant_list_is_refused(cli, tmp_path, command):
 
     text = Vehicle.preset("proof-of-concept-3-wheel").to_toml().replace("cant = 0.1\n", "cant = [0.0, 0.1]\n")
     (tmp_path / "v.toml").write_text(text)
-    status, out, err = cli(*command, "--vehicle", "v.toml", "--out" if command == ["report"] else "--format",
-                           "r" if command == ["report"] else "csv")
-    one_line_error(status, err, "--vehicle v.toml: castor 0 (front) has 2 values of cant; a chair takes one value per field")
+    status, out, err = cli(
+        *command,
+        "--vehicle",
+        "v.toml",
+        "--out" if command == ["report"] else "--format",
+        "r" if command == ["report"] else "csv",
+    )
+    one_line_error(
+        status, err, "--vehicle v.toml: castor 0 (front) has 2 values of cant; a chair takes one value per field"
+    )
     assert out == ""
 
 
@@ -79,7 +88,7 @@ def test_report_refuses_two_datasets_of_one_kind(cli, tmp_path):
     examples = Path(__file__).resolve().parents[2] / "examples" / "data"
     shutil.copytree(examples / "rig", tmp_path / "data" / "rig-a")
     shutil.copytree(examples / "rig", tmp_path / "data" / "rig-b")
-    status, out, err = cli("report", "--data", "data", "--out", "r")
+    status, _out, err = cli("report", "--data", "data", "--out", "r")
     one_line_error(status, err, "--data data: 2 castor-rig datasets (rig-a, rig-b); the report shows one of each kind")
     assert not (tmp_path / "r").exists()
 
@@ -105,8 +114,9 @@ def test_design_profile_flags_without_a_profile_are_errors(cli, flag):
 
 
 def test_simulate_compare_uses_the_cant_given(cli):
-    _, out, _ = cli("simulate", "--compare", "--cant", "0.2", "--start", "moving", "--duration", "2s",
-                    "--format", "csv", check=0)
+    _, out, _ = cli(
+        "simulate", "--compare", "--cant", "0.2", "--start", "moving", "--duration", "2s", "--format", "csv", check=0
+    )
     table = rows(out)
     assert [r["run"] for r in table] == ["vertical axis", "cant 0.2 rad"]
     assert [float(r["cant"]) for r in table] == [0.0, 0.2]
@@ -127,14 +137,17 @@ def test_a_sweep_of_gigabytes_warns_first(cli, monkeypatch):
 
 
 # ---------------------------------------------------------------- simulation size limits at the command line
-@pytest.mark.parametrize("args, message", [   # the option as typed, the value in SI, the limit
-    (["--duration=1e9s"], "--duration 1e9s (1e+09 s) is beyond the limit of 3600 s"),
-    (["--duration=1e6s"], "--duration 1e6s (1e+06 s) is beyond the limit of 3600 s"),
-    (["--heading-gain=1e12"], "--heading-gain 1e12 (1e+12 N m/rad) is beyond the limit of 10000 N m/rad"),
-    (["--heading-damping=1e7"], "--heading-damping 1e7 (1e+07 N m s/rad) is beyond the limit"),
-    (["--speed=1e300"], "--speed 1e300 (1e+300 m/s) is beyond the limit of 100 m/s"),
-    (["--duration=0s"], "--duration 0s is not allowed; must be a finite time > 0 s"),
-])
+@pytest.mark.parametrize(
+    "args, message",
+    [  # the option as typed, the value in SI, the limit
+        (["--duration=1e9s"], "--duration 1e9s (1e+09 s) is beyond the limit of 3600 s"),
+        (["--duration=1e6s"], "--duration 1e6s (1e+06 s) is beyond the limit of 3600 s"),
+        (["--heading-gain=1e12"], "--heading-gain 1e12 (1e+12 N m/rad) is beyond the limit of 10000 N m/rad"),
+        (["--heading-damping=1e7"], "--heading-damping 1e7 (1e+07 N m s/rad) is beyond the limit"),
+        (["--speed=1e300"], "--speed 1e300 (1e+300 m/s) is beyond the limit of 100 m/s"),
+        (["--duration=0s"], "--duration 0s is not allowed; must be a finite time > 0 s"),
+    ],
+)
 def test_simulate_refuses_runs_beyond_the_limits(cli, args, message):
     status, out, err = cli("simulate", *args)
     one_line_error(status, err, message)

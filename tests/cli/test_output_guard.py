@@ -26,8 +26,12 @@ EXAMPLES = Path(__file__).resolve().parents[2] / "examples" / "data"
 #: options that name a file or folder castorlab reads (every other FILE or DIR option is an output)
 INPUTS = {"design", "vehicle", "profile", "population", "castor", "directory", "data"}
 #: what each command needs besides the option under test
-EXTRA = {"wedge": ["--plate", "4x M8 on 80x60mm"], "analyze": [str(EXAMPLES / "wheelchair")],
-         "simulate": ["--duration", "1s"], "stability": ["--speeds", "1"]}
+EXTRA = {
+    "wedge": ["--plate", "4x M8 on 80x60mm"],
+    "analyze": [str(EXAMPLES / "wheelchair")],
+    "simulate": ["--duration", "1s"],
+    "stability": ["--speeds", "1"],
+}
 
 
 def _subparsers():
@@ -63,8 +67,11 @@ def no_work(monkeypatch):
     from castorlab.cli import COMMANDS
 
     for module, _summary in COMMANDS.values():
-        monkeypatch.setattr(importlib.import_module(module), "run",
-                            lambda args: pytest.fail(f"{args.command} ran although its output is refused"))
+        monkeypatch.setattr(
+            importlib.import_module(module),
+            "run",
+            lambda args: pytest.fail(f"{args.command} ran although its output is refused"),
+        )
 
 
 def _target(tmp_path, kind, suffix):
@@ -107,8 +114,14 @@ TARGETS = ["link", "folder", "read-only", "missing folder", "file as folder", "n
 @pytest.mark.parametrize("command, option", file_outputs())
 @pytest.mark.parametrize("kind", TARGETS)
 def test_every_output_is_refused_before_the_command_runs(cli, tmp_path, no_work, command, option, kind):
-    suffix = {"wedge": ".stl", "draw": ".png", "--chart": ".png", "--plot": ".png", "--run": ".png",
-              "--trajectory": ".csv"}
+    suffix = {
+        "wedge": ".stl",
+        "draw": ".png",
+        "--chart": ".png",
+        "--plot": ".png",
+        "--run": ".png",
+        "--trajectory": ".csv",
+    }
     name, words, untouched = _target(tmp_path, kind, suffix.get(option, suffix.get(command, ".csv")))
     status, _out, err = cli(command, *EXTRA.get(command, []), f"{option}={name}")
     assert status == 2, err
@@ -127,8 +140,10 @@ def test_folder_outputs_are_refused_before_the_command_runs(cli, tmp_path, no_wo
 
 def test_a_full_disk_names_the_file(cli):
     status, _out, err = cli("forces", "--out", "/dev/full")
-    assert status == 2 and err.strip() == "castorlab forces: error: --out /dev/full: cannot write there (no space " \
-                                          "left on device)"
+    assert (
+        status == 2
+        and err.strip() == "castorlab forces: error: --out /dev/full: cannot write there (no space left on device)"
+    )
 
 
 def test_the_wedge_is_refused_before_the_kernel_loads(cli, tmp_path, monkeypatch):
@@ -148,7 +163,7 @@ def test_the_wedge_is_refused_before_the_kernel_loads(cli, tmp_path, monkeypatch
     for args, words in cases:
         status, _out, err = cli("wedge", *args)
         assert status == 2 and words in err and len(err.strip().splitlines()) == 1, (args, err)
-        assert "--plate" not in err or args[1].endswith(("1000x1000mm", "circle")), err   # blames its own option
+        assert "--plate" not in err or args[1].endswith(("1000x1000mm", "circle")), err  # blames its own option
 
 
 @pytest.mark.slow
@@ -162,9 +177,9 @@ def test_the_wedge_writes_a_device_and_a_fifo_in_place(cli, tmp_path):
     status, _out, err = cli("wedge", "--plate", "4x M8 on 80x60mm", "--out", "w.stl", "--tolerance", "0.1mm")
     reader.join(timeout=60)
     assert status == 0, err
-    assert stat.S_ISFIFO(os.lstat(fifo).st_mode)   # still the pipe, not replaced by a file
+    assert stat.S_ISFIFO(os.lstat(fifo).st_mode)  # still the pipe, not replaced by a file
     assert received and len(received[0]) > 84 and received[0][:8] == b"castorla"
-    try:   # the null device under a name with a suffix (as `mknod w.stl c 1 3`): written into, not replaced
+    try:  # the null device under a name with a suffix (as `mknod w.stl c 1 3`): written into, not replaced
         os.mknod(tmp_path / "null.stl", stat.S_IFCHR | 0o666, os.makedev(1, 3))
     except PermissionError:
         pytest.skip("mknod needs root")
@@ -194,8 +209,16 @@ def _input(tmp_path, kind):
     raise AssertionError(kind)
 
 
-READERS = [("forces", "--design"), ("design", "--vehicle"), ("design", "--population"), ("design", "--profile"),
-           ("simulate", "--vehicle"), ("report", "--castor"), ("report", "--population"), ("wedge", "--design")]
+READERS = [
+    ("forces", "--design"),
+    ("design", "--vehicle"),
+    ("design", "--population"),
+    ("design", "--profile"),
+    ("simulate", "--vehicle"),
+    ("report", "--castor"),
+    ("report", "--population"),
+    ("wedge", "--design"),
+]
 
 
 @pytest.mark.parametrize("command, option", READERS)
@@ -217,9 +240,12 @@ def test_a_dataset_with_a_device_a_nul_and_a_big_trial_is_refused(cli, tmp_path)
     shutil.copytree(EXAMPLES / "rig", rig)
     manifest = (rig / "manifest.toml").read_text()
     first = next(line for line in manifest.splitlines() if line.startswith("file = "))
-    cases = [(first.replace('"', '"\\u0000', 1).replace('\\u0000', "a\\u0000", 1), "NUL character"),
-             ('file = "pipe.csv"', "is a named pipe"), ('file = "big.csv"', "larger than")]
-    os.mkfifo(rig / "pipe.csv")   # a named pipe inside the dataset: refused, never waited on
+    cases = [
+        (first.replace('"', '"\\u0000', 1).replace("\\u0000", "a\\u0000", 1), "NUL character"),
+        ('file = "pipe.csv"', "is a named pipe"),
+        ('file = "big.csv"', "larger than"),
+    ]
+    os.mkfifo(rig / "pipe.csv")  # a named pipe inside the dataset: refused, never waited on
     with open(rig / "big.csv", "wb") as stream:
         stream.truncate(MAX_TABLE_FILE_BYTES + 1)
     for line, words in cases:
@@ -248,7 +274,7 @@ def test_a_signal_while_an_error_is_reported_leaves_no_traceback(cli, monkeypatc
 
     class Killing:
         def write(self, text):
-            os.kill(os.getpid(), signal.SIGTERM)   # arrives while the message is written
+            os.kill(os.getpid(), signal.SIGTERM)  # arrives while the message is written
             os.kill(os.getpid(), signal.SIGINT)
             return real(text)
 
@@ -257,7 +283,7 @@ def test_a_signal_while_an_error_is_reported_leaves_no_traceback(cli, monkeypatc
 
     monkeypatch.setattr(sys, "stderr", Killing())
     status, _out, _err = cli("presets")
-    assert status == 143   # the process was asked to end: its status says so, and no traceback escaped
+    assert status == 143  # the process was asked to end: its status says so, and no traceback escaped
 
 
 # ---------------------------------------------------------------------- the output marker
@@ -281,10 +307,10 @@ def test_a_forged_marker_empties_nothing(tmp_path):
     (target / "sub").mkdir(parents=True)
     (target / "sub" / "chapter.tex").write_text("mine")
     (target / "thesis.tex").write_text("my thesis")
-    (target / MARKER).write_text("sub\nthesis.tex\n")              # the old format: names, no proof
+    (target / MARKER).write_text("sub\nthesis.tex\n")  # the old format: names, no proof
     with pytest.raises(Exception, match="did not write"):
         OutputFolder(target, "--out")
-    _marker(target, ["thesis.tex"])                                 # even a marker with the right hash ...
+    _marker(target, ["thesis.tex"])  # even a marker with the right hash ...
     (target / MARKER).write_text((target / MARKER).read_text() + "0" * 64 + " 4096 sub\n")
     with pytest.raises(Exception, match=r"did not write \(sub\)"):  # ... never proves a folder
         OutputFolder(target, "--out")
@@ -301,7 +327,7 @@ def test_a_rerun_replaces_only_what_castorlab_wrote(tmp_path):
     _write(target, {"report.html": "2"})
     assert sorted(p.name for p in target.iterdir()) == [MARKER, "report.html"]
     # a file the user changed after the run is theirs
-    (target / "report.html").write_text("3")   # same size: only the hash tells
+    (target / "report.html").write_text("3")  # same size: only the hash tells
     assert _proven_names(target) == []
     with pytest.raises(Exception, match=r"did not write \(report.html\)"):
         OutputFolder(target, "--out")
@@ -329,7 +355,7 @@ def test_a_file_that_appears_during_the_swap_is_kept(tmp_path, monkeypatch, caps
     def check_then_race(self):
         real(self)
         calls.append(1)
-        if len(calls) == 2:   # the check just before the swap: the user saves a file into the folder now
+        if len(calls) == 2:  # the check just before the swap: the user saves a file into the folder now
             (self.target / "notes.txt").write_text("mine")
 
     monkeypatch.setattr(OutputFolder, "_check", check_then_race)

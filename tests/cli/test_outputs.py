@@ -41,8 +41,9 @@ def fake_report(monkeypatch):
 
     state = {"files": {"report.html": "<html>1</html>", "fig1.csv": "a\n1\n"}, "interrupt_after": None}
 
-    def report_data(castor, vehicle, data=None, *, handle=None, say=None, startup=False, population=None,
-                    population_options=None):
+    def report_data(
+        castor, vehicle, data=None, *, handle=None, say=None, startup=False, population=None, population_options=None
+    ):
         return type("Data", (), {"rows": [1, 2]})()
 
     def write_report(data, out, *, say=None, png=False):
@@ -63,24 +64,33 @@ def leftovers(folder: Path) -> list[str]:
 
 
 # ---------------------------------------------------------------- one spelling, no empty paths
-@pytest.mark.parametrize("args", [
-    ["forces", "--out", ""], ["design", "--out", ""], ["stability", "--speeds", "1", "--out", ""],
-    ["draw", "--out", ""], ["report", "--out", ""], ["analyze", str(EXAMPLES / "wheelchair"), "--out", ""],
-    ["simulate", "--duration", "1s", "--trajectory", ""], ["design", "--chart", ""],
-])
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["forces", "--out", ""],
+        ["design", "--out", ""],
+        ["stability", "--speeds", "1", "--out", ""],
+        ["draw", "--out", ""],
+        ["report", "--out", ""],
+        ["analyze", str(EXAMPLES / "wheelchair"), "--out", ""],
+        ["simulate", "--duration", "1s", "--trajectory", ""],
+        ["design", "--chart", ""],
+    ],
+)
 def test_an_empty_output_path_is_an_error(cli, tmp_path, args):
     status, _, err = cli(*args)
     one_line_error(status, err, "an empty path")
     assert [p.name for p in tmp_path.iterdir()] == []
 
 
-@pytest.mark.parametrize("command", ["forces", "design", "stability", "simulate", "analyze", "report", "draw",
-                                     "wedge", "shimmy"])
+@pytest.mark.parametrize(
+    "command", ["forces", "design", "stability", "simulate", "analyze", "report", "draw", "wedge", "shimmy"]
+)
 def test_the_output_option_is_spelled_out_and_nothing_else(cli, command):
     extra = {"analyze": [str(EXAMPLES / "wheelchair")], "wedge": ["--plate", "4x M8 on 80x60mm"]}.get(command, [])
     status, _, err = cli(command, *extra, "--output", "x")
     one_line_error(status, err, "unrecognized arguments: --output x (the output option is spelled --out, or -o)")
-    status, _, err = cli(command, *extra, "--ou", "x")   # no abbreviations either
+    status, _, err = cli(command, *extra, "--ou", "x")  # no abbreviations either
     one_line_error(status, err, "unrecognized arguments: --ou x")
 
 
@@ -159,8 +169,11 @@ def test_a_folder_with_other_files_needs_force(cli, tmp_path, fake_report):
     folder.mkdir()
     (folder / "notes.txt").write_text("mine")
     status, _, err = cli("report", "--out", "r")
-    one_line_error(status, err, "the folder holds files castorlab did not write (notes.txt); give an empty or new "
-                                "folder, or --force")
+    one_line_error(
+        status,
+        err,
+        "the folder holds files castorlab did not write (notes.txt); give an empty or new folder, or --force",
+    )
     assert sorted(p.name for p in folder.iterdir()) == ["notes.txt"]
     cli("report", "--out", "r", "--force", check=0)
     assert (folder / "notes.txt").read_text() == "mine" and (folder / "report.html").exists()
@@ -213,8 +226,11 @@ def test_analyze_never_overwrites_the_dataset(cli, tmp_path):
     assert (dataset / "results.csv").read_bytes() == original
     assert leftovers(tmp_path) == [] and leftovers(dataset) == []
     cli("analyze", "w", "--out", "results", check=0)
-    assert sorted(p.name for p in (tmp_path / "results").iterdir()) == [".castorlab-output", "results.csv",
-                                                                        "trials.csv"]
+    assert sorted(p.name for p in (tmp_path / "results").iterdir()) == [
+        ".castorlab-output",
+        "results.csv",
+        "trials.csv",
+    ]
 
 
 # ---------------------------------------------------------------- JSON, pipes and signals (real processes)
@@ -224,28 +240,56 @@ def test_json_is_always_valid(cli):
 
     _, out, _ = cli("forces", "--normal-force", "1e308", "--format", "json", check=0)
     assert strict(out)["states"][0]["wheel_bearing_radial_load"] > 1e307
-    status, out, err = cli("forces", "--normal-force", "1e308", "--cant", "0.5", "--trail", "0.001",
-                           "--swivel=0:360:90deg", "--format", "json")
+    status, out, err = cli(
+        "forces",
+        "--normal-force",
+        "1e308",
+        "--cant",
+        "0.5",
+        "--trail",
+        "0.001",
+        "--swivel=0:360:90deg",
+        "--format",
+        "json",
+    )
     assert (status == 0 and strict(out)) or (status == 2 and "exceed the float range" in err)
 
 
 def test_a_closed_pipe_ends_quietly(castorlab_cmd, tmp_path):
-    result = subprocess.run(f"'{castorlab_cmd}' forces --swivel=0:360:0.01deg | head -n 2", shell=True,
-                            capture_output=True, text=True, cwd=tmp_path, timeout=120,
-                            executable="/bin/bash")
+    result = subprocess.run(
+        f"'{castorlab_cmd}' forces --swivel=0:360:0.01deg | head -n 2",
+        shell=True,
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+        timeout=120,
+        executable="/bin/bash",
+    )
     assert result.stdout.count("\n") == 2
     assert result.stderr == ""
-    status = subprocess.run(f"set -o pipefail; '{castorlab_cmd}' design | head -n 1 > /dev/null", shell=True,
-                            capture_output=True, text=True, cwd=tmp_path, timeout=120, executable="/bin/bash")
+    status = subprocess.run(
+        f"set -o pipefail; '{castorlab_cmd}' design | head -n 1 > /dev/null",
+        shell=True,
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+        timeout=120,
+        executable="/bin/bash",
+    )
     assert status.stderr == "" and status.returncode in (0, 141)
 
 
-@pytest.mark.parametrize("signum, status, word", [(signal.SIGTERM, 143, "terminated"),
-                                                   (signal.SIGINT, 130, "interrupted")])
+@pytest.mark.parametrize(
+    "signum, status, word", [(signal.SIGTERM, 143, "terminated"), (signal.SIGINT, 130, "interrupted")]
+)
 def test_a_signal_removes_the_temporary_file(castorlab_cmd, tmp_path, signum, status, word):
     (tmp_path / "big.csv").write_text("old")
-    process = subprocess.Popen([castorlab_cmd, "forces", "--swivel=-180:180:0.0001deg", "--format", "csv",
-                                "-o", "big.csv"], cwd=tmp_path, stderr=subprocess.PIPE, text=True)
+    process = subprocess.Popen(
+        [castorlab_cmd, "forces", "--swivel=-180:180:0.0001deg", "--format", "csv", "-o", "big.csv"],
+        cwd=tmp_path,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     deadline = time.monotonic() + 60
     while not leftovers(tmp_path) and time.monotonic() < deadline and process.poll() is None:
         time.sleep(0.05)

@@ -1,8 +1,5 @@
 """``castorlab shimmy`` through the installed command."""
 
-import csv
-import io
-
 from castorlab import Castor
 from castorlab.castor.shimmy import towed_castor_stability
 from castorlab.castor.tire import Tire
@@ -11,31 +8,73 @@ from .helpers import csv_rows, csv_units  # noqa: F401
 
 
 def test_table_matches_the_api_and_says_the_verdict(run):
-    out = run("shimmy", "--preset", "reference-treadmill-vertical", "--relaxation-length", "80mm",
-              "--swivel-damping", "0.02", "--speeds", "1,2", "--format", "csv", check=0).stdout
+    out = run(
+        "shimmy",
+        "--preset",
+        "reference-treadmill-vertical",
+        "--relaxation-length",
+        "80mm",
+        "--swivel-damping",
+        "0.02",
+        "--speeds",
+        "1,2",
+        "--format",
+        "csv",
+        check=0,
+    ).stdout
     rows = csv_rows(out)
-    api = towed_castor_stability(Castor.preset("reference-treadmill-vertical"), [1.0, 2.0], normal_force=60.0,
-                                 tire=Tire.preset("solid-castor").replace(relaxation_length=0.08),
-                                 swivel_inertia=0.0025, swivel_damping=0.02, rolling_resistance=0.025)
+    api = towed_castor_stability(
+        Castor.preset("reference-treadmill-vertical"),
+        [1.0, 2.0],
+        normal_force=60.0,
+        tire=Tire.preset("solid-castor").replace(relaxation_length=0.08),
+        swivel_inertia=0.0025,
+        swivel_damping=0.02,
+        rolling_resistance=0.025,
+    )
     assert [float(r["max_real_part"]) for r in rows] == api.max_real.tolist()
     assert [r["stable"] for r in rows] == ["yes" if s else "NO" for s in api.stable] == ["yes", "NO"]
-    table = run("shimmy", "--preset", "reference-treadmill-vertical", "--relaxation-length", "80mm",
-                "--swivel-damping", "0.02", "--speeds", "1,2", check=0).stdout
+    table = run(
+        "shimmy",
+        "--preset",
+        "reference-treadmill-vertical",
+        "--relaxation-length",
+        "80mm",
+        "--swivel-damping",
+        "0.02",
+        "--speeds",
+        "1,2",
+        check=0,
+    ).stdout
     assert "# verdict: shimmies from 2 m/s" in table and "# required_damping: 0.04" in table
 
 
 def test_chart_and_run_pictures(run, tmp_path):
-    out = run("shimmy", "--relaxation-length", "60mm", "--speeds", "1:2:1", "--chart", str(tmp_path / "c.png"),
-              "--trails", "20:80:20mm", "--run", str(tmp_path / "r.svg"), check=0).stdout
+    out = run(
+        "shimmy",
+        "--relaxation-length",
+        "60mm",
+        "--speeds",
+        "1:2:1",
+        "--chart",
+        str(tmp_path / "c.png"),
+        "--trails",
+        "20:80:20mm",
+        "--run",
+        str(tmp_path / "r.svg"),
+        check=0,
+    ).stdout
     assert (tmp_path / "c.png").stat().st_size > 10_000 and (tmp_path / "r.svg").stat().st_size > 10_000
     assert "wrote" in out
 
 
 def test_bad_input_is_one_line(run):
-    for args, message in ((("--swivel-damping=-1",), "--swivel-damping=-1 is not allowed; must be a finite damping"),
-                          (("--tire", "soft"), "unknown tire preset 'soft'"),
-                          (("--relaxation-length", "0"), "--relaxation-length 0: must be > 0"),
-                          (("--chart", "c.pdf"), "--chart = 'c.pdf': the picture is written as .png or .svg")):
+    for args, message in (
+        (("--swivel-damping=-1",), "--swivel-damping=-1 is not allowed; must be a finite damping"),
+        (("--tire", "soft"), "unknown tire preset 'soft'"),
+        (("--relaxation-length", "0"), "--relaxation-length 0: must be > 0"),
+        (("--chart", "c.pdf"), "--chart = 'c.pdf': the picture is written as .png or .svg"),
+    ):
         result = run("shimmy", *args, check=2)
         assert message in result.stderr and len(result.stderr.strip().splitlines()) == 1
 
@@ -43,19 +82,42 @@ def test_bad_input_is_one_line(run):
 def test_overrides_are_echoed_and_the_margin_is_said(cli):
     from castorlab.castor.shimmy_margin import towed_shimmy_margin
 
-    status, out, err = cli("shimmy", "--preset", "reference-treadmill-vertical", "--cant", "5deg", "--trail", "30mm",
-                           "--wheel-radius", "90mm", "--stem-length", "150mm", "--relaxation-length", "80mm",
-                           "--speeds", "1,2", check=0)
+    _status, out, _err = cli(
+        "shimmy",
+        "--preset",
+        "reference-treadmill-vertical",
+        "--cant",
+        "5deg",
+        "--trail",
+        "30mm",
+        "--wheel-radius",
+        "90mm",
+        "--stem-length",
+        "150mm",
+        "--relaxation-length",
+        "80mm",
+        "--speeds",
+        "1,2",
+        check=0,
+    )
     said = " ".join(line.lstrip("#").strip() for line in out.splitlines() if line.startswith("#"))
-    assert ("castor: reference-treadmill-vertical, changed by --cant 5deg, --wheel-radius 90mm, --stem-length 150mm, "
-            "--trail 30mm") in said
+    assert (
+        "castor: reference-treadmill-vertical, changed by --cant 5deg, --wheel-radius 90mm, --stem-length 150mm, "
+        "--trail 30mm"
+    ) in said
     assert "tire: solid-castor, changed by --relaxation-length 80mm" in said
-    castor = Castor.preset("reference-treadmill-vertical").replace(cant=5 * 3.141592653589793 / 180, trail=0.03,
-                                                                    wheel_radius=0.09, stem_length=0.15)
-    margin = towed_shimmy_margin(castor, normal_force=60.0, tire=Tire.preset("solid-castor").replace(
-        relaxation_length=0.08), swivel_inertia=0.0025, rolling_resistance=0.025)
+    castor = Castor.preset("reference-treadmill-vertical").replace(
+        cant=5 * 3.141592653589793 / 180, trail=0.03, wheel_radius=0.09, stem_length=0.15
+    )
+    margin = towed_shimmy_margin(
+        castor,
+        normal_force=60.0,
+        tire=Tire.preset("solid-castor").replace(relaxation_length=0.08),
+        swivel_inertia=0.0025,
+        rolling_resistance=0.025,
+    )
     assert f"margin: {margin.sentence()}" in said
-    assert "under 29.7 mm" in said   # the trail, a little shortened by the cant's ground trail
+    assert "under 29.7 mm" in said  # the trail, a little shortened by the cant's ground trail
 
 
 def test_the_chart_spans_the_speeds_given(cli, tmp_path, monkeypatch):
@@ -78,8 +140,17 @@ def test_whole_chair_lists_every_unstable_mode_and_its_margin(cli):
     from castorlab.vehicle.model import Vehicle
     from castorlab.vehicle.shimmy_margin import chair_shimmy_margin
 
-    status, out, err = cli("shimmy", "--vehicle", "conventional-4-wheel", "--rake=-0.1", "--speeds", "0.1:1.5:0.2",
-                           "--format", "json", check=0)
+    _status, out, _err = cli(
+        "shimmy",
+        "--vehicle",
+        "conventional-4-wheel",
+        "--rake=-0.1",
+        "--speeds",
+        "0.1:1.5:0.2",
+        "--format",
+        "json",
+        check=0,
+    )
     import json
 
     document = json.loads(out)
@@ -88,7 +159,7 @@ def test_whole_chair_lists_every_unstable_mode_and_its_margin(cli):
     assert "the castors swing away from trailing below 0.5" in meta["unstable_modes"]
     held = meta["unstable_modes_heading_held"]
     assert "with the caregiver holding the heading (5 N m/rad, 2 N m s/rad)" in held
-    assert "the castors swing away from trailing below 0." in held    # holding the heading narrows it only
+    assert "the castors swing away from trailing below 0." in held  # holding the heading narrows it only
     chair = Vehicle.preset("conventional-4-wheel").with_castor(0, rake=-0.1).with_castor(1, rake=-0.1)
     margin = chair_shimmy_margin(chair, tire=_Tire.preset("solid-castor"), swivel_inertia=0.0025, top_speed=1.5)
     assert meta["margin"] == margin.sentence()
@@ -97,11 +168,12 @@ def test_whole_chair_lists_every_unstable_mode_and_its_margin(cli):
 
 
 def test_whole_chair_refuses_what_does_not_apply(run):
-    for args, message in ((("--vehicle", "conventional-4-wheel", "--normal-force", "50"), "--normal-force 50: on a "
-                                                                                          "vehicle"),
-                          (("--vehicle", "conventional-4-wheel", "--preset", "reference-treadmill"), "--preset"),
-                          (("--vehicle", "conventional-4-wheel", "--chart", "c.png"), "--chart and --run draw"),
-                          (("--heading-gain", "5"), "--heading-gain 5: it belongs to the whole chair")):
+    for args, message in (
+        (("--vehicle", "conventional-4-wheel", "--normal-force", "50"), "--normal-force 50: on a vehicle"),
+        (("--vehicle", "conventional-4-wheel", "--preset", "reference-treadmill"), "--preset"),
+        (("--vehicle", "conventional-4-wheel", "--chart", "c.png"), "--chart and --run draw"),
+        (("--heading-gain", "5"), "--heading-gain 5: it belongs to the whole chair"),
+    ):
         result = run("shimmy", *args, check=2)
         assert message in result.stderr and len(result.stderr.strip().splitlines()) == 1
 
@@ -112,8 +184,18 @@ def test_stability_output_names_the_negative_rake_divergence_with_its_range(cli,
 
     chair = Vehicle.preset("conventional-4-wheel").with_castor(0, rake=-0.1).with_castor(1, rake=-0.1)
     (tmp_path / "raked.toml").write_text(chair.to_toml())
-    status, out, err = cli("stability", "--vehicle", str(tmp_path / "raked.toml"), "--speeds", "0.1:1:0.1",
-                           "--cants", "0", "--format", "json", check=0)
+    _status, out, _err = cli(
+        "stability",
+        "--vehicle",
+        str(tmp_path / "raked.toml"),
+        "--speeds",
+        "0.1:1:0.1",
+        "--cants",
+        "0",
+        "--format",
+        "json",
+        check=0,
+    )
     import json
 
     meta = json.loads(out)["meta"]

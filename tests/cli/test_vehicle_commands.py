@@ -1,15 +1,13 @@
 """``castorlab design`` and ``castorlab simulate`` through the installed command."""
 
-import csv
-import io
 import json
 
 import numpy as np
 import pytest
 
+from castorlab.vehicle.cant_design import design_for_profile, zero_moment_cant
 from castorlab.vehicle.maneuver import DEFAULT_PROFILE
 from castorlab.vehicle.model import Vehicle
-from castorlab.vehicle.cant_design import design_for_profile, zero_moment_cant
 
 from .helpers import csv_rows, csv_units  # noqa: F401
 
@@ -18,10 +16,10 @@ def test_design_straight_matches_api(run):
     result = run("design", "--format", "json", check=0)
     data = json.loads(result.stdout)
     api = zero_moment_cant(Vehicle.preset("proof-of-concept-3-wheel"))
-    assert data["meta"]["cant"] == float(api.cant) and data["meta_units"]["cant"] == "rad"   # a number
+    assert data["meta"]["cant"] == float(api.cant) and data["meta_units"]["cant"] == "rad"  # a number
     assert data["states"][0]["cant_0"] == float(api.cant)
     assert data["meta"]["answer"].startswith("Tilt the top of the swivel axis 5.14 deg (0.0898 rad) to the right")
-    assert data["states"][0]["free_moment"] == 0.0     # 7.5e-14 N m of rounding, below the model's precision
+    assert data["states"][0]["free_moment"] == 0.0  # 7.5e-14 N m of rounding, below the model's precision
     assert data["states"][0]["free_moment_vertical_axis"] < -1.0
 
 
@@ -31,7 +29,7 @@ def test_design_default_profile_and_chart(run, tmp_path):
     assert len(rows) == len(DEFAULT_PROFILE)
     api = design_for_profile(Vehicle.preset("proof-of-concept-3-wheel"), DEFAULT_PROFILE)
     assert np.allclose([float(r["free_moment"]) for r in rows], api.free_moment, atol=1e-9)
-    assert [float(r["cant_0"]) for r in rows] == [float(api.cant[0])] * len(rows)   # the designed cant is there
+    assert [float(r["cant_0"]) for r in rows] == [float(api.cant[0])] * len(rows)  # the designed cant is there
     assert "<svg" in (tmp_path / "chart.svg").read_text()[:500]
     lines = (tmp_path / "chart.csv").read_text().splitlines()
     assert lines[0].startswith("load_fraction,offset_0.0500m") and len(lines) == 11
@@ -39,21 +37,36 @@ def test_design_default_profile_and_chart(run, tmp_path):
 
 @pytest.mark.slow
 def test_design_profile_file_and_errors(run, tmp_path):
-    (tmp_path / "p.toml").write_text('[[maneuver]]\nname = "ramp"\ngrade = "2%"\nweight = 2\n'
-                                     '[[maneuver]]\nturn_radius = "3m"\nspeed = "4km/h"\n')
+    (tmp_path / "p.toml").write_text(
+        '[[maneuver]]\nname = "ramp"\ngrade = "2%"\nweight = 2\n[[maneuver]]\nturn_radius = "3m"\nspeed = "4km/h"\n'
+    )
     result = run("design", "--profile", "p.toml", "--rake", "--format", "json", check=0)
-    assert [s["maneuver"] for s in json.loads(result.stdout)["states"]][0] == "ramp"
+    assert next(s["maneuver"] for s in json.loads(result.stdout)["states"]) == "ramp"
     (tmp_path / "bad.toml").write_text("[[maneuver]]\nradius = 3\n")
     assert "bad.toml: [[maneuver]] #1: unknown key 'radius'" in run("design", "--profile", "bad.toml", check=2).stderr
     assert "unknown vehicle preset 'nope'" in run("design", "--vehicle", "nope", check=2).stderr
     assert "unknown handle 'front'" in run("design", "--handle", "front", check=2).stderr
-    assert "no cant within (0, 0.01) rad makes the free moment zero" in run("design", "--bounds", "0:0.01",
-                                                                            check=2).stderr
+    assert (
+        "no cant within (0, 0.01) rad makes the free moment zero" in run("design", "--bounds", "0:0.01", check=2).stderr
+    )
 
 
 def test_simulate_compare_writes_trajectories_and_plot(run, tmp_path):
-    result = run("simulate", "--compare", "--start", "moving", "--duration", "20s", "--format", "csv",
-                 "--trajectory", "runs.csv", "--plot", "runs.png", check=0)
+    result = run(
+        "simulate",
+        "--compare",
+        "--start",
+        "moving",
+        "--duration",
+        "20s",
+        "--format",
+        "csv",
+        "--trajectory",
+        "runs.csv",
+        "--plot",
+        "runs.png",
+        check=0,
+    )
     rows = csv_rows(result.stdout)
     assert rows[0]["run"] == "vertical axis" and abs(float(rows[0]["heading_change"])) > 1.0
     assert abs(float(rows[1]["heading_change"])) < 1e-4
@@ -66,10 +79,22 @@ def test_simulate_compare_writes_trajectories_and_plot(run, tmp_path):
 @pytest.mark.slow
 def test_simulate_vehicle_file_and_errors(run, tmp_path):
     (tmp_path / "v.toml").write_text(Vehicle.preset("conventional-4-wheel").to_toml())
-    result = run("simulate", "--vehicle", "v.toml", "--cant", "3deg", "--castor", "1", "--duration", "5",
-                 "--format", "json", check=0)
+    result = run(
+        "simulate",
+        "--vehicle",
+        "v.toml",
+        "--cant",
+        "3deg",
+        "--castor",
+        "1",
+        "--duration",
+        "5",
+        "--format",
+        "json",
+        check=0,
+    )
     data = json.loads(result.stdout)
-    assert data["states"][0]["cant"] == pytest.approx(3) and data["units"]["cant"] == "deg"   # as typed
+    assert data["states"][0]["cant"] == pytest.approx(3) and data["units"]["cant"] == "deg"  # as typed
     assert "--castor 4" in run("simulate", "--castor", "4", check=2).stderr
     assert "--speed: unknown or wrong unit 'kg'" in run("simulate", "--speed", "3kg", check=2).stderr
     assert "written as .png or .svg" in run("simulate", "--plot", "x.pdf", check=2).stderr
@@ -106,12 +131,24 @@ def test_design_both_castors_of_a_four_wheel_chair(run):
     assert data["meta"]["cant"] == pytest.approx(float(api.cant), rel=1e-12)
     state = data["states"][0]
     assert abs(state["free_moment"]) < 1e-9 and state["normal_force_0"] > 100 and state["normal_force_1"] > 100
-    profile = run("design", "--vehicle", "conventional-4-wheel", "--castor", "0,1", "--profile", "default",
-                  "--format", "json", check=0)
+    profile = run(
+        "design",
+        "--vehicle",
+        "conventional-4-wheel",
+        "--castor",
+        "0,1",
+        "--profile",
+        "default",
+        "--format",
+        "json",
+        check=0,
+    )
     api = design_for_profile(Vehicle.preset("conventional-4-wheel"), DEFAULT_PROFILE, castor_index=(0, 1))
     assert json.loads(profile.stdout)["meta"]["cant"] == pytest.approx(float(api.cant[0]), rel=1e-9)
-    assert "--castor 2,5: this vehicle has castors 0 to 1" in run("design", "--vehicle", "conventional-4-wheel",
-                                                                   "--castor", "2,5", check=2).stderr
+    assert (
+        "--castor 2,5: this vehicle has castors 0 to 1"
+        in run("design", "--vehicle", "conventional-4-wheel", "--castor", "2,5", check=2).stderr
+    )
     assert "--castor x: use an index" in run("design", "--castor", "x", check=2).stderr
 
 
@@ -119,7 +156,7 @@ def test_four_wheel_chart_no_longer_trips_on_a_zero_to_rounding_load(run, tmp_pa
     """At a load fraction of 50 % per castor the rear wheels carry nothing: -5.7e-14 N used to be a lift-off."""
     run("design", "--vehicle", "conventional-4-wheel", "--castor", "0", "--chart", "c.png", check=0)
     rows = [line.split(",") for line in (tmp_path / "c.csv").read_text().splitlines()[1:]]
-    assert len(rows) == 10 and float(rows[0][0]) == 0.05            # plain numbers, not np.float64(...)
+    assert len(rows) == 10 and float(rows[0][0]) == 0.05  # plain numbers, not np.float64(...)
     cants = np.array([[float(v) for v in row[1:]] for row in rows])
     # NaN where the bounds hold no root, or where the pushed chair would lift its rear wheels (at 45 and 50 %
     # on one castor of four, the other castor carries as much: the rear wheels carry 10 and 0 % at rest)
@@ -157,7 +194,7 @@ def test_commands_without_handle_push_where_the_report_does(cli, preset):
 
 def test_handle_help_states_the_rule_not_side_bar(cli):
     for command in ("design", "simulate", "stability", "report"):
-        status, out, err = cli(command, "--help")
+        _status, out, _err = cli(command, "--help")
         text = " ".join(out.split())
         assert "default: side-bar)" not in text
         assert "default: side-bar, else the vehicle's handle farthest from the center line" in text, command
@@ -171,9 +208,10 @@ def test_simulate_refuses_a_chair_it_cannot_push_before_any_run(cli):
 
 
 def test_simulate_compares_every_castor_at_the_designed_cant(cli):
-    status, out, err = cli("simulate", "--vehicle", "conventional-4-wheel", "--compare", "--duration", "2s",
-                           "--format", "json")
+    status, out, err = cli(
+        "simulate", "--vehicle", "conventional-4-wheel", "--compare", "--duration", "2s", "--format", "json"
+    )
     assert status == 0, err
     rows = json.loads(out)["states"]
-    api = zero_moment_cant(Vehicle.preset("conventional-4-wheel"))   # every castor, the default
+    api = zero_moment_cant(Vehicle.preset("conventional-4-wheel"))  # every castor, the default
     assert rows[1]["cant"] == pytest.approx(float(api.cant), abs=1e-12) and abs(rows[1]["heading_change"]) < 1e-6

@@ -42,5 +42,6 @@ def test_every_name_in_the_names_table_is_in_the_model():
         prefix, kind = pattern
         example = {"castor": "front", "wheel": "front", "handle": "side-bar"}[kind]
         assert f'"{prefix}-{example}"' in text or f'"{prefix}-{example}"' in castorlab.export_urdf(
-            castorlab.Vehicle.preset("proof-of-concept-3-wheel")), prefix
+            castorlab.Vehicle.preset("proof-of-concept-3-wheel")
+        ), prefix
     assert model.body("chassis") and model.geom("floor")

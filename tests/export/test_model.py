@@ -20,19 +20,28 @@ from castorlab.export.geometry import assembly, rotation_rpy
 from castorlab.vehicle.model import CastorMount, Handle, RearAxle
 
 #: a castor with every design variable nonzero (rad, m)
-SLANTED = Castor(cant=0.12, rake=-0.07, bank=0.09, wheel_radius=0.08, stem_length=0.13, trail=0.045,
-                 lateral_trail=0.012)
-MASSES = CastorMass(fork_mass=0.3, fork_com_behind=0.02, fork_com_below=0.09, fork_inertia=2e-4, wheel_mass=0.4,
-                    wheel_inertia=2e-3)
+SLANTED = Castor(
+    cant=0.12, rake=-0.07, bank=0.09, wheel_radius=0.08, stem_length=0.13, trail=0.045, lateral_trail=0.012
+)
+MASSES = CastorMass(
+    fork_mass=0.3, fork_com_behind=0.02, fork_com_below=0.09, fork_inertia=2e-4, wheel_mass=0.4, wheel_inertia=2e-3
+)
 
 
 def _trolley(castor=SLANTED, mass=None) -> Vehicle:
     castor = castor if mass is None else castor.replace(mass=mass)
-    return Vehicle(rear_axle=RearAxle(track_width=0.5, wheel_radius=0.1, rolling_resistance=0.01),
-                   castors=(CastorMount(castor, x=0.6, y=0.18, name="left"),
-                            CastorMount(castor.replace(cant=-0.05), x=0.6, y=-0.18, name="right")),
-                   mass=40.0, center_of_mass=(0.3, 0.01, 0.5), yaw_inertia=3.0,
-                   handles=(Handle("side-bar", 0.1, -0.35, 0.9), Handle("rear", -0.1, 0.0, 1.0)), name="test-trolley")
+    return Vehicle(
+        rear_axle=RearAxle(track_width=0.5, wheel_radius=0.1, rolling_resistance=0.01),
+        castors=(
+            CastorMount(castor, x=0.6, y=0.18, name="left"),
+            CastorMount(castor.replace(cant=-0.05), x=0.6, y=-0.18, name="right"),
+        ),
+        mass=40.0,
+        center_of_mass=(0.3, 0.01, 0.5),
+        yaw_inertia=3.0,
+        handles=(Handle("side-bar", 0.1, -0.35, 0.9), Handle("rear", -0.1, 0.0, 1.0)),
+        name="test-trolley",
+    )
 
 
 def _model(chair, **options):
@@ -87,8 +96,9 @@ def test_the_wheel_touches_the_floor_at_castorlabs_contact_point():
         for mount in chair.castors:
             now = kinematics(mount.castor, swivel)
             geom = _id(model, mujoco.mjtObj.mjOBJ_GEOM, f"wheel-{mount.name}")
-            contacts = [data.contact[i] for i in range(data.ncon) if geom in (data.contact[i].geom1,
-                                                                               data.contact[i].geom2)]
+            contacts = [
+                data.contact[i] for i in range(data.ncon) if geom in (data.contact[i].geom1, data.contact[i].geom2)
+            ]
             assert len(contacts) == 1, (swivel, mount.name)
             C = np.array([mount.x, mount.y, 0.0]) + (now.C - now.D) + np.array([0.0, 0.0, now.height])
             np.testing.assert_allclose(contacts[0].pos[:2], C[:2], atol=5e-5)
@@ -98,12 +108,16 @@ def test_rear_wheels_and_handles_sit_where_the_vehicle_puts_them():
     chair = _trolley()
     model, data = _model(chair)
     for name, y in (("rear-left", 0.25), ("rear-right", -0.25)):
-        np.testing.assert_allclose(data.xpos[_id(model, mujoco.mjtObj.mjOBJ_BODY, f"wheel-{name}")], [0, y, 0.1],
-                                   atol=1e-12)
+        np.testing.assert_allclose(
+            data.xpos[_id(model, mujoco.mjtObj.mjOBJ_BODY, f"wheel-{name}")], [0, y, 0.1], atol=1e-12
+        )
         np.testing.assert_allclose(data.xaxis[_id(model, mujoco.mjtObj.mjOBJ_JOINT, f"spin-{name}")], [0, 1, 0])
     for handle in chair.handles:
-        np.testing.assert_allclose(data.site_xpos[_id(model, mujoco.mjtObj.mjOBJ_SITE, f"handle-{handle.name}")],
-                                   [handle.x, handle.y, handle.z], atol=1e-12)
+        np.testing.assert_allclose(
+            data.site_xpos[_id(model, mujoco.mjtObj.mjOBJ_SITE, f"handle-{handle.name}")],
+            [handle.x, handle.y, handle.z],
+            atol=1e-12,
+        )
 
 
 # ---------------------------------------------------------------------- mass
@@ -116,7 +130,7 @@ def test_the_bodies_together_have_the_vehicles_mass_centre_and_yaw_inertia(mass)
     centre = (masses[:, None] * data.xipos[1:]).sum(axis=0) / masses.sum()
     np.testing.assert_allclose(centre, chair.center_of_mass, atol=1e-12)
     yaw = 0.0
-    for b in range(1, model.nbody):      # each body's inertia about the vertical through the whole's centre
+    for b in range(1, model.nbody):  # each body's inertia about the vertical through the whole's centre
         rotation = data.ximat[b].reshape(3, 3)
         tensor = rotation @ np.diag(model.body_inertia[b]) @ rotation.T
         r = data.xipos[b][:2] - centre[:2]
@@ -147,8 +161,7 @@ def test_the_springs_stand_the_chassis_level_under_castorlabs_loads():
     parts = assembly(chair)
     for k, wheel in enumerate(parts.wheels):
         joint = _id(model, mujoco.mjtObj.mjOBJ_JOINT, f"suspension-{wheel.name}")
-        below = sum(model.body_mass[b] for b in range(model.nbody)
-                    if _in_subtree(model, b, model.jnt_bodyid[joint]))
+        below = sum(model.body_mass[b] for b in range(model.nbody) if _in_subtree(model, b, model.jnt_bodyid[joint]))
         spring = -model.jnt_stiffness[joint] * (0.0 - model.qpos_spring[model.jnt_qposadr[joint]])
         assert -spring == pytest.approx(float(state.normal_force[k]) - below * 9.81, rel=1e-9)
         assert model.jnt_stiffness[joint] == pytest.approx(50e3)
@@ -167,25 +180,36 @@ def test_the_documented_names_are_there():
     chair = Vehicle.preset("proof-of-concept-3-wheel")
     text = export_mjcf(chair)
     model = mujoco.MjModel.from_xml_string(text)
-    names = {kind: {mujoco.mj_id2name(model, kind, i) for i in range(count)} for kind, count in (
-        (mujoco.mjtObj.mjOBJ_BODY, model.nbody), (mujoco.mjtObj.mjOBJ_JOINT, model.njnt),
-        (mujoco.mjtObj.mjOBJ_SITE, model.nsite), (mujoco.mjtObj.mjOBJ_PAIR, model.npair),
-        (mujoco.mjtObj.mjOBJ_NUMERIC, model.nnumeric))}
-    assert {"chassis", "fork-front", "wheel-front", "hub-front", "wheel-rear-left", "wheel-rear-right"} \
-        <= names[mujoco.mjtObj.mjOBJ_BODY]
-    assert {"chassis", "swivel-front", "spin-front", "suspension-front", "spin-rear-left"} \
-        <= names[mujoco.mjtObj.mjOBJ_JOINT]
+    names = {
+        kind: {mujoco.mj_id2name(model, kind, i) for i in range(count)}
+        for kind, count in (
+            (mujoco.mjtObj.mjOBJ_BODY, model.nbody),
+            (mujoco.mjtObj.mjOBJ_JOINT, model.njnt),
+            (mujoco.mjtObj.mjOBJ_SITE, model.nsite),
+            (mujoco.mjtObj.mjOBJ_PAIR, model.npair),
+            (mujoco.mjtObj.mjOBJ_NUMERIC, model.nnumeric),
+        )
+    }
+    assert {"chassis", "fork-front", "wheel-front", "hub-front", "wheel-rear-left", "wheel-rear-right"} <= names[
+        mujoco.mjtObj.mjOBJ_BODY
+    ]
+    assert {"chassis", "swivel-front", "spin-front", "suspension-front", "spin-rear-left"} <= names[
+        mujoco.mjtObj.mjOBJ_JOINT
+    ]
     assert {f"handle-{h.name}" for h in chair.handles} == names[mujoco.mjtObj.mjOBJ_SITE]
     assert names[mujoco.mjtObj.mjOBJ_PAIR] == {"contact-rear-left", "contact-rear-right", "contact-front"}
-    assert names[mujoco.mjtObj.mjOBJ_NUMERIC] == {"rolling-resistance-rear-left", "rolling-resistance-rear-right",
-                                                  "rolling-resistance-front"}
+    assert names[mujoco.mjtObj.mjOBJ_NUMERIC] == {
+        "rolling-resistance-rear-left",
+        "rolling-resistance-rear-right",
+        "rolling-resistance-front",
+    }
     assert model.jnt_type[0] == mujoco.mjtJoint.mjJNT_FREE
     # only the pairs collide: every geom has contype = conaffinity = 0
     assert not np.any(model.geom_contype) and not np.any(model.geom_conaffinity)
     # the castor's rolling resistance and radius as castorlab has them
     index = _id(model, mujoco.mjtObj.mjOBJ_NUMERIC, "rolling-resistance-front")
     start = model.numeric_adr[index]
-    np.testing.assert_allclose(model.numeric_data[start:start + 2], [0.025, 0.095])
+    np.testing.assert_allclose(model.numeric_data[start : start + 2], [0.025, 0.095])
 
 
 def test_unnamed_castors_get_their_index():
@@ -203,7 +227,7 @@ def test_a_file_is_written_when_a_path_is_given(tmp_path):
 # ---------------------------------------------------------------------- URDF
 def test_the_urdf_has_the_mjcfs_bodies_axes_and_masses():
     chair = _trolley(mass=MASSES)
-    urdf = mujoco.MjModel.from_xml_string(export_urdf(chair))   # MuJoCo reads URDF (the chassis fixed)
+    urdf = mujoco.MjModel.from_xml_string(export_urdf(chair))  # MuJoCo reads URDF (the chassis fixed)
     mjcf, data_mjcf = _model(chair)
     data_urdf = mujoco.MjData(urdf)
     mujoco.mj_forward(urdf, data_urdf)
@@ -213,8 +237,10 @@ def test_the_urdf_has_the_mjcfs_bodies_axes_and_masses():
         np.testing.assert_allclose(data_urdf.xpos[b], data_mjcf.xpos[other], atol=1e-12, err_msg=name)
         np.testing.assert_allclose(data_urdf.xipos[b], data_mjcf.xipos[other], atol=1e-12, err_msg=name)
         assert urdf.body_mass[b] == pytest.approx(mjcf.body_mass[other], rel=1e-12)
-        tensors = [d.ximat[i].reshape(3, 3) @ np.diag(m.body_inertia[i]) @ d.ximat[i].reshape(3, 3).T
-                   for m, d, i in ((urdf, data_urdf, b), (mjcf, data_mjcf, other))]
+        tensors = [
+            d.ximat[i].reshape(3, 3) @ np.diag(m.body_inertia[i]) @ d.ximat[i].reshape(3, 3).T
+            for m, d, i in ((urdf, data_urdf, b), (mjcf, data_mjcf, other))
+        ]
         np.testing.assert_allclose(tensors[0], tensors[1], atol=1e-12, err_msg=name)
     for j in range(urdf.njnt):
         name = mujoco.mj_id2name(urdf, mujoco.mjtObj.mjOBJ_JOINT, j)
@@ -272,19 +298,32 @@ from hypothesis import strategies as st  # noqa: E402
 
 
 @settings(max_examples=40, deadline=None)
-@given(cant=st.floats(-0.4, 0.4), rake=st.floats(-0.3, 0.3), bank=st.floats(-0.3, 0.3),
-       radius=st.floats(0.02, 0.15), stem=st.floats(0.0, 0.2), trail=st.floats(0.01, 0.08),
-       lateral=st.floats(-0.03, 0.03), swivel=st.floats(-3.1, 3.1))
+@given(
+    cant=st.floats(-0.4, 0.4),
+    rake=st.floats(-0.3, 0.3),
+    bank=st.floats(-0.3, 0.3),
+    radius=st.floats(0.02, 0.15),
+    stem=st.floats(0.0, 0.2),
+    trail=st.floats(0.01, 0.08),
+    lateral=st.floats(-0.03, 0.03),
+    swivel=st.floats(-3.1, 3.1),
+)
 def test_any_castor_design_is_castorlabs_in_mujoco(cant, rake, bank, radius, stem, trail, lateral, swivel):
     from hypothesis import assume
 
     from castorlab import UndefinedStateError
 
-    castor = Castor(cant=cant, rake=rake, bank=bank, wheel_radius=radius, stem_length=stem, trail=trail,
-                    lateral_trail=lateral)
-    chair = Vehicle(rear_axle=RearAxle(track_width=0.5, wheel_radius=0.1), castors=(CastorMount(castor, x=0.5, y=0.05,
-                                                                                                name="c"),),
-                    mass=30.0, center_of_mass=(0.2, 0.0, 0.4), yaw_inertia=2.0, name="any")
+    castor = Castor(
+        cant=cant, rake=rake, bank=bank, wheel_radius=radius, stem_length=stem, trail=trail, lateral_trail=lateral
+    )
+    chair = Vehicle(
+        rear_axle=RearAxle(track_width=0.5, wheel_radius=0.1),
+        castors=(CastorMount(castor, x=0.5, y=0.05, name="c"),),
+        mass=30.0,
+        center_of_mass=(0.2, 0.0, 0.4),
+        yaw_inertia=2.0,
+        name="any",
+    )
     try:
         text = export_mjcf(chair, level_handle=None)
     except UndefinedStateError:
@@ -310,8 +349,13 @@ def test_any_castor_design_is_castorlabs_in_mujoco(cant, rake, bank, radius, ste
 
 def test_a_castor_that_does_not_trail_is_reported_not_exported():
     castor = Castor(cant=0.0, rake=0.25, wheel_radius=0.125, stem_length=0.0, trail=0.015625)
-    chair = Vehicle(rear_axle=RearAxle(), castors=(CastorMount(castor, x=0.5, name="c"),), mass=30.0,
-                    center_of_mass=(0.2, 0.0, 0.4), yaw_inertia=2.0)
+    chair = Vehicle(
+        rear_axle=RearAxle(),
+        castors=(CastorMount(castor, x=0.5, name="c"),),
+        mass=30.0,
+        center_of_mass=(0.2, 0.0, 0.4),
+        yaw_inertia=2.0,
+    )
     from castorlab import UndefinedStateError
 
     with pytest.raises(UndefinedStateError, match="does not trail"):

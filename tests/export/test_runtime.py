@@ -18,7 +18,7 @@ def _rolling(chair, speed):
     data = mujoco.MjData(model)
     mujoco.mj_forward(model, data)
     _roll_straight(mujoco, model, data, model.body("chassis").id, speed)
-    mujoco.mj_step(model, data, nstep=100)   # 0.02 s: every wheel settled on the floor
+    mujoco.mj_step(model, data, nstep=100)  # 0.02 s: every wheel settled on the floor
     return model, data
 
 
@@ -35,7 +35,7 @@ def test_the_law_is_castorlabs_drag_and_moment_on_every_wheel(speed):
     c, s = x_axis[:2] / np.hypot(*x_axis[:2])
     turn = np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
     f_rear, r_rear = float(chair.rear_axle.rolling_resistance), float(chair.rear_axle.wheel_radius)
-    for k in (0, 1):   # spec section 9: a rear wheel rolling forward, -f N b1 and -f N r b2
+    for k in (0, 1):  # spec section 9: a rear wheel rolling forward, -f N b1 and -f N r b2
         np.testing.assert_allclose(force[k], turn @ [-sign * f_rear * normal[k], 0, 0], atol=1e-7)
         np.testing.assert_allclose(moment[k], turn @ [0, -sign * f_rear * normal[k] * r_rear, 0], atol=1e-7)
     kin = kinematics(chair.castors[0].castor, float(data.qpos[model.jnt_qposadr[model.joint("swivel-front").id]]))
@@ -54,8 +54,10 @@ def test_the_wrench_acts_on_the_wheels_carrier_unless_free_axle():
         rolling = RollingResistance(model, free_axle=free_axle)
         data.xfrc_applied[:] = 0.0
         rolling.apply(data)
-        loaded = {mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, b)
-                  for b in np.nonzero(np.any(data.xfrc_applied != 0, axis=1))[0]}
+        loaded = {
+            mujoco.mj_id2name(model, mujoco.mjtObj.mjOBJ_BODY, b)
+            for b in np.nonzero(np.any(data.xfrc_applied != 0, axis=1))[0]
+        }
         assert loaded == {p + w for p, w in zip(prefix, ("rear-left", "rear-right", "front"))}
 
 

@@ -39,9 +39,14 @@ pytestmark = pytest.mark.slow
 
 #: the agreement asked of the export, relative to the scales above
 TOLERANCE = 5e-3
-CASES = [("proof-of-concept-3-wheel", 0.0), ("proof-of-concept-3-wheel", "designed"),
-         ("conventional-4-wheel", 0.0), ("conventional-4-wheel", "designed"),
-         ("differential-drive-robot", 0.0), ("differential-drive-robot", 0.1)]
+CASES = [
+    ("proof-of-concept-3-wheel", 0.0),
+    ("proof-of-concept-3-wheel", "designed"),
+    ("conventional-4-wheel", 0.0),
+    ("conventional-4-wheel", "designed"),
+    ("differential-drive-robot", 0.0),
+    ("differential-drive-robot", 0.1),
+]
 DOCS = Path(__file__).resolve().parents[2] / "docs" / "export.md"
 
 
@@ -52,13 +57,21 @@ def comparison(name: str, cant, with_mass: bool = False) -> list[tuple[str, floa
     state = steady_state(chair, handle=handle)
     push = float(state.push_force)
     lever = abs(float(handle.y)) or float(chair.rear_axle.track_width) / 2
-    rows = [("push force [N]", push, float(run.mean("push_force", SETTLED)), push),
-            ("free moment [N m]", float(state.free_moment), float(run.mean("free_moment", SETTLED)), push * lever)]
+    rows = [
+        ("push force [N]", push, float(run.mean("push_force", SETTLED)), push),
+        ("free moment [N m]", float(state.free_moment), float(run.mean("free_moment", SETTLED)), push * lever),
+    ]
     normal = run.mean("normal_force", SETTLED)
     lateral = run.mean("lateral_force", SETTLED)
     # the ground's force along b2 on the rear axle; a rear wheel's t (to the right of rolling) is -b2
-    rows.append(("lateral force rear axle [N]", float(state.rear_lateral_force), float(-lateral[0] - lateral[1]),
-                 float(state.normal_force[0] + state.normal_force[1])))
+    rows.append(
+        (
+            "lateral force rear axle [N]",
+            float(state.rear_lateral_force),
+            float(-lateral[0] - lateral[1]),
+            float(state.normal_force[0] + state.normal_force[1]),
+        )
+    )
     for k, wheel in enumerate(run.wheels):
         reference = float(state.normal_force[k])
         rows.append((f"normal force {wheel} [N]", reference, float(normal[k]), reference))
@@ -66,8 +79,9 @@ def comparison(name: str, cant, with_mass: bool = False) -> list[tuple[str, floa
         n = float(state.normal_force[2 + k])
         # with its mass the castor's weight about the tilted axis asks for more lateral force: the
         # ground's F_t is weight_loads' (steady_state's castor_loads are the massless part at F_n)
-        lateral_ref = float(weight_loads(mount.castor, float(state.swivel[k]), n, float(mount.rolling_resistance))
-                            .lateral_force)
+        lateral_ref = float(
+            weight_loads(mount.castor, float(state.swivel[k]), n, float(mount.rolling_resistance)).lateral_force
+        )
         rows.append((f"lateral force {run.wheels[2 + k]} [N]", lateral_ref, float(lateral[2 + k]), n))
     return [(q, ref, got, scale, (got - ref) / scale) for q, ref, got, scale in rows]
 
@@ -76,8 +90,9 @@ def comparison(name: str, cant, with_mass: bool = False) -> list[tuple[str, floa
 def test_the_exported_model_pushed_at_its_handle_has_castorlabs_steady_loads(name, cant):
     rows = comparison(name, cant)
     bad = [row for row in rows if not abs(row[4]) <= TOLERANCE]
-    assert not bad, "\n".join(f"{q}: castorlab {ref:.6g}, MuJoCo {got:.6g}, {diff:+.2e} of {scale:.4g}"
-                              for q, ref, got, scale, diff in bad)
+    assert not bad, "\n".join(
+        f"{q}: castorlab {ref:.6g}, MuJoCo {got:.6g}, {diff:+.2e} of {scale:.4g}" for q, ref, got, scale, diff in bad
+    )
 
 
 @pytest.mark.parametrize("name", ["proof-of-concept-3-wheel", "conventional-4-wheel"])
@@ -89,9 +104,14 @@ def test_castors_with_mass_agree_as_well_in_straight_steady_motion(name):
     assert not bad, bad
 
 
-@pytest.mark.parametrize("name, cant, stiffer, tolerance", [("proof-of-concept-3-wheel", "designed", 1.0, 0.05),
-                                                           ("conventional-4-wheel", "designed", 1.0, 0.05),
-                                                           ("conventional-4-wheel", 0.0, 10.0, 0.005)])
+@pytest.mark.parametrize(
+    "name, cant, stiffer, tolerance",
+    [
+        ("proof-of-concept-3-wheel", "designed", 1.0, 0.05),
+        ("conventional-4-wheel", "designed", 1.0, 0.05),
+        ("conventional-4-wheel", 0.0, 10.0, 0.005),
+    ],
+)
 def test_the_push_moves_load_as_castorlab_says_up_to_the_chassis_pitch(name, cant, stiffer, tolerance):
     # Levelled at rest instead, the springs hold the loads at rest, and the load the push moves
     # between the wheels is MuJoCo's own: the push at the handle's height pitches the chair, the
@@ -105,8 +125,10 @@ def test_the_push_moves_load_as_castorlab_says_up_to_the_chassis_pitch(name, can
     from castorlab.vehicle.model import Handle
 
     chair = vehicle(name, cant)
-    chair = chair.replace(rear_axle=replace(chair.rear_axle, vertical_stiffness=stiffer * 50e3),
-                          castors=tuple(replace(m, vertical_stiffness=stiffer * 50e3) for m in chair.castors))
+    chair = chair.replace(
+        rear_axle=replace(chair.rear_axle, vertical_stiffness=stiffer * 50e3),
+        castors=tuple(replace(m, vertical_stiffness=stiffer * 50e3) for m in chair.castors),
+    )
     run = push(load_model(export_mjcf(chair, level_handle=None)), handle="side-bar", duration=DURATION)
     rest = steady_state(chair, Maneuver(speed=0.0), handle=Handle("rest", 0.0, 0.0, 0.0)).normal_force
     moved = steady_state(chair, handle="side-bar").normal_force - rest
@@ -130,8 +152,14 @@ def _let_go(name: str, cant):
     return float(run.heading[end] - run.heading[start])
 
 
-@pytest.mark.parametrize("name, cant", [("proof-of-concept-3-wheel", "designed"), ("conventional-4-wheel", "designed"),
-                                        ("differential-drive-robot", "designed")])
+@pytest.mark.parametrize(
+    "name, cant",
+    [
+        ("proof-of-concept-3-wheel", "designed"),
+        ("conventional-4-wheel", "designed"),
+        ("differential-drive-robot", "designed"),
+    ],
+)
 def test_the_designed_vehicle_runs_straight_without_the_torque(name, cant):
     assert abs(_let_go(name, cant)) < 0.01
 
@@ -178,8 +206,10 @@ def _rows() -> list[tuple[str, str, str, float, float, float]]:
 
 
 def _table(rows) -> str:
-    lines = ["| vehicle | cant [rad] | quantity | castorlab | MuJoCo | difference / scale |",
-             "|---|---|---|---|---|---|"]
+    lines = [
+        "| vehicle | cant [rad] | quantity | castorlab | MuJoCo | difference / scale |",
+        "|---|---|---|---|---|---|",
+    ]
     lines += [f"| {n} | {c} | {q} | {_shown(ref)} | {_shown(got)} | {diff:+.0e} |" for n, c, q, ref, got, diff in rows]
     return "\n".join(lines)
 

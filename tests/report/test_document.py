@@ -1,7 +1,5 @@
 """The report's two steps in worker processes give what one process gives."""
 
-import os
-
 import numpy as np
 import pytest
 
@@ -16,10 +14,10 @@ from castorlab.report.figures import SECTIONS, TRAJECTORIES
 def test_parallel_equals_serial(tmp_path):
     context = ReportContext(castor=None, vehicle=Vehicle.preset("proof-of-concept-3-wheel"))
     serial = compute_report(context, workers=1)
-    parallel = compute_report(ReportContext(castor=None, vehicle=Vehicle.preset("proof-of-concept-3-wheel")),
-                              workers=2)
-    assert [(r.quantity, repr(r.value), repr(r.vertical), r.part) for r in serial.rows] == \
-        [(r.quantity, repr(r.value), repr(r.vertical), r.part) for r in parallel.rows]
+    parallel = compute_report(ReportContext(castor=None, vehicle=Vehicle.preset("proof-of-concept-3-wheel")), workers=2)
+    assert [(r.quantity, repr(r.value), repr(r.vertical), r.part) for r in serial.rows] == [
+        (r.quantity, repr(r.value), repr(r.vertical), r.part) for r in parallel.rows
+    ]
     # figure 6's simulations ran as parts of their own and came back in the order of the section
     runs = dict(parallel.figures)[TRAJECTORIES].runs
     assert list(runs) == list(dict(serial.figures)[TRAJECTORIES].runs)
@@ -52,7 +50,7 @@ def test_workers_from_the_environment(monkeypatch):
     monkeypatch.setenv("CASTORLAB_WORKERS", "1")
     assert default_workers() == 1
     monkeypatch.setenv("CASTORLAB_WORKERS", "3")
-    assert default_workers() in (1, 3)   # 1 where processes cannot be forked
+    assert default_workers() in (1, 3)  # 1 where processes cannot be forked
     for bad in ("0", "-2", "two"):
         monkeypatch.setenv("CASTORLAB_WORKERS", bad)
         with pytest.raises(ParameterError, match="CASTORLAB_WORKERS"):
@@ -90,7 +88,7 @@ def test_a_title_stays_above_what_stands_above_its_axes(tmp_path, above):
             ax.plot([0, 1], [0, 1])
             ax.secondary_xaxis("top", functions=(np.radians, np.degrees)).set_xlabel("[rad]")
         else:
-            ax.plot([0, 1], [1000.0, 1000.001])   # ticks labeled against an offset above the axes
+            ax.plot([0, 1], [1000.0, 1000.001])  # ticks labeled against an offset above the axes
         ax.set_title("a title as wide as the axes, or nearly so", fontsize=10)
         drawn.append((figure, ax))
         return figure
@@ -100,7 +98,7 @@ def test_a_title_stays_above_what_stands_above_its_axes(tmp_path, above):
     figure, ax = drawn[-1]
     from matplotlib.backends.backend_agg import FigureCanvasAgg
 
-    canvas = FigureCanvasAgg(figure)   # the layout of the files (fixed by the SVG's), drawn once more
+    canvas = FigureCanvasAgg(figure)  # the layout of the files (fixed by the SVG's), drawn once more
     canvas.draw()
     renderer = canvas.get_renderer()
     title = ax.title.get_window_extent(renderer)

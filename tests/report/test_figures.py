@@ -14,10 +14,23 @@ import pytest
 from castorlab import Castor, steady_state, zero_moment_cant
 from castorlab.report.data import REPORT_CANTS, ReportContext, SummaryRow, report_context
 from castorlab.report.document import compute_report
-from castorlab.report.figures import (BENDING_MOMENT, CASTOR_PICTURE, DESIGN, DESIGN_CHART, FIGURES,
-                                      FREE_MOMENT_VS_TURN_RADIUS, HEIGHT_VS_SWIVEL, LATERAL_FORCE_VS_LOAD,
-                                      LATERAL_FORCE_VS_SWIVEL, RIG_ANALYSIS, SECTIONS, TRAJECTORIES, WEDGE,
-                                      WHEELCHAIR_PULL_FORCE, FigureSpec, SummarySpec)
+from castorlab.report.figures import (
+    BENDING_MOMENT,
+    CASTOR_PICTURE,
+    DESIGN_CHART,
+    FIGURES,
+    FREE_MOMENT_VS_TURN_RADIUS,
+    HEIGHT_VS_SWIVEL,
+    LATERAL_FORCE_VS_LOAD,
+    LATERAL_FORCE_VS_SWIVEL,
+    RIG_ANALYSIS,
+    SECTIONS,
+    TRAJECTORIES,
+    WEDGE,
+    WHEELCHAIR_PULL_FORCE,
+    FigureSpec,
+    SummarySpec,
+)
 from castorlab.trials.analysis import analyze
 from castorlab.trials.io import read_dataset
 from castorlab.vehicle.model import Vehicle
@@ -65,8 +78,9 @@ def test_each_figure_name_is_written_once_in_the_package():
 def test_sections_apply_to_the_data_they_need():
     plain = ReportContext(castor=CASTOR, vehicle=CHAIR)
     optional = {"fig6b_startup", "fig6c_neutral_map", "fig9_population_free_moment", "fig8_wheelchair_pull_force"}
-    assert ([s.name for s in SECTIONS if s.applies(plain) and isinstance(s, FigureSpec)]
-            == [s.name for s in FIGURES if s.name not in optional])
+    assert [s.name for s in SECTIONS if s.applies(plain) and isinstance(s, FigureSpec)] == [
+        s.name for s in FIGURES if s.name not in optional
+    ]
     assert WEDGE.applies(plain)
     assert not RIG_ANALYSIS.applies(plain) and not WHEELCHAIR_PULL_FORCE.applies(plain)
     assert plain.rolling_resistance == 0.025
@@ -78,13 +92,16 @@ def test_the_summary_is_the_sections_rows_in_order(report):
     expected = []
     for section in SECTIONS:
         if section.applies(report.context):
-            expected.extend(section.compute(report.context) if isinstance(section, SummarySpec) else
-                            dict(report.figures)[section].rows)
+            expected.extend(
+                section.compute(report.context)
+                if isinstance(section, SummarySpec)
+                else dict(report.figures)[section].rows
+            )
     by_part = [row for part in ("design", "data", "check") for row in expected if row.part == part]
     assert [row.quantity for row in report.rows] == [row.quantity for row in by_part]
     assert [row.part for row in report.rows][:1] == ["design"] and report.rows[-1].part == "check"
     assert all(isinstance(row, SummaryRow) and type(row.value) is float and row.unit for row in report.rows)
-    assert len({row.quantity for row in report.rows}) == len(report.rows)   # no quantity twice
+    assert len({row.quantity for row in report.rows}) == len(report.rows)  # no quantity twice
 
 
 def test_csv_tables_are_named_after_the_figure(computed):
@@ -93,7 +110,7 @@ def test_csv_tables_are_named_after_the_figure(computed):
     for spec in FIGURES:
         table = computed[spec.name].table
         lengths = {len(np.asarray(column)) for column in table.values()}
-        assert len(lengths) == 1, spec.name   # a CSV needs columns of one length
+        assert len(lengths) == 1, spec.name  # a CSV needs columns of one length
 
 
 def test_a_castor_array_is_refused():
@@ -107,18 +124,18 @@ def test_a_castor_array_is_refused():
 def test_lateral_force_vs_swivel_against_the_model_and_the_published_check(report, computed):
     data = computed[LATERAL_FORCE_VS_SWIVEL.name]
     fr = report.context.rolling_resistance
-    assert fr != 0.025 and fr == report.context.rig.model_rolling_resistance   # from the data
+    assert fr != 0.025 and fr == report.context.rig.model_rolling_resistance  # from the data
     swivel = data.table["swivel"]
     assert swivel[0] == pytest.approx(-math.pi) and swivel[-1] == pytest.approx(math.pi) and len(swivel) == 361
     full = CASTOR.replace(cant=0.15).loads(swivel, 1.0, fr).lateral_force
-    np.testing.assert_allclose(data.table["full_cant_0.15"], full, rtol=1e-13, atol=1e-15)   # a grid vs one design
+    np.testing.assert_allclose(data.table["full_cant_0.15"], full, rtol=1e-13, atol=1e-15)  # a grid vs one design
     # the cosine approximation is cant cos(swivel) (spec section 4), and the full model is close to it
     np.testing.assert_allclose(data.table["cosine_cant_0.15"], 0.15 * np.cos(swivel), atol=1e-15)
     assert np.max(np.abs(data.table["full_cant_0.15"] - data.table["cosine_cant_0.15"])) < 0.01
     values = rows_of(data)
     assert round(values[PAPER.format(0.1)], 4) == 0.0045
     assert round(values[PAPER.format(0.2)], 4) == 0.0089
-    assert data.measured is not None and len(data.measured.x) == 8   # 8 swivel angles at cant 0.1, 60.3 N
+    assert data.measured is not None and len(data.measured.x) == 8  # 8 swivel angles at cant 0.1, 60.3 N
     assert set(np.round(data.measured.x)) == set(range(-180, 180, 45))
 
 
@@ -127,37 +144,42 @@ def test_lateral_force_vs_load_with_the_castor_weight(report, computed):
     weight = report.context.rig.castor_weight
     load = data.table["normal_force"]
     model = data.table["model_cant_0.2"]
-    assert np.ptp(model) == 0.0   # the massless model does not depend on the load
+    assert np.ptp(model) == 0.0  # the massless model does not depend on the load
     with_weight = data.table["model_with_castor_weight_cant_0.2"]
     np.testing.assert_allclose(with_weight * load / (load + weight), model, rtol=1e-13)
-    assert with_weight[0] > with_weight[-1] > model[-1]   # the deviation fades with load
+    assert with_weight[0] > with_weight[-1] > model[-1]  # the deviation fades with load
     assert sorted(data.measured) == list(REPORT_CANTS) and len(data.measured[0.2].x) == 4
 
 
 def test_height_vs_swivel_neutral_orientation_and_range(computed):
     data = computed[HEIGHT_VS_SWIVEL.name]
     neutral = data.extra_tables["neutral"]
-    assert np.ptp(data.table["height_cant_0"]) < 1e-12   # a vertical axis keeps D at one height
+    assert np.ptp(data.table["height_cant_0"]) < 1e-12  # a vertical axis keeps D at one height
     # cant alone puts the neutral (lowest-D) orientation at a swivel of -90 deg (spec section 8)
     np.testing.assert_allclose(neutral["neutral_swivel"][1:], -math.pi / 2, atol=1e-9)
     # the grid includes -90 deg, so its lowest point is the refined minimum
-    np.testing.assert_allclose(neutral["min_height"], [data.table[f"height_cant_{c:g}"].min() for c in REPORT_CANTS],
-                               rtol=0, atol=1e-12)
-    assert np.all(np.diff(neutral["peak_to_peak"]) > 0)   # the height swing grows with cant
+    np.testing.assert_allclose(
+        neutral["min_height"], [data.table[f"height_cant_{c:g}"].min() for c in REPORT_CANTS], rtol=0, atol=1e-12
+    )
+    assert np.all(np.diff(neutral["peak_to_peak"]) > 0)  # the height swing grows with cant
     values = rows_of(data)
     assert values["paper check: height change of D over a turn, cant 0.1 rad"] == pytest.approx(0.010, abs=0.001)
     # the designed cant's curve is drawn too, and it lies between the report's cants around it
     designed = data.designed_cant
     assert 0.05 < designed < 0.1
-    assert np.ptp(data.table["height_cant_0.05"]) < np.ptp(data.table["height_designed"]) < \
-        np.ptp(data.table["height_cant_0.1"])
+    assert (
+        np.ptp(data.table["height_cant_0.05"])
+        < np.ptp(data.table["height_designed"])
+        < np.ptp(data.table["height_cant_0.1"])
+    )
 
 
 def test_bending_moment_grows_with_cant(report, computed):
     data = computed[BENDING_MOMENT.name]
-    maxima = [rows_of(data)[f"max swivel-bearing bending moment per newton of load, cant {c:g} rad"]
-              for c in REPORT_CANTS]
-    assert np.all(np.diff(maxima) > 0)   # spec section 6
+    maxima = [
+        rows_of(data)[f"max swivel-bearing bending moment per newton of load, cant {c:g} rad"] for c in REPORT_CANTS
+    ]
+    assert np.all(np.diff(maxima) > 0)  # spec section 6
     # vertical axis: F_n at the trail, F_l = -f_r F_n at the height of D and M_t = f_r F_n r_w all bend
     # the stem about t, so per newton the moment is trail + f_r * stem_length at every swivel angle
     flat = data.table["bending_per_newton_cant_0"]
@@ -169,14 +191,14 @@ def test_design_chart_marks_this_chair(report, computed):
     data = computed[DESIGN_CHART.name]
     cant = float(zero_moment_cant(CHAIR, handle="side-bar").cant)
     point = data.point
-    assert point["cant"] == cant and point["offset"] == pytest.approx(0.40)   # the side bar, 40 cm to the right
+    assert point["cant"] == cant and point["offset"] == pytest.approx(0.40)  # the side bar, 40 cm to the right
     assert point["side"] == "right"
     # the chart's line at this chair's load share passes through its design at its offset (a grid point)
     at = list(data.chart.offset).index(point["offset"])
     assert point["line"][at] == pytest.approx(cant, abs=1e-9)
     rest = steady_state(CHAIR, castorlab_maneuver(speed=0.0), handle="side-bar").normal_force
     assert point["load_fraction"] == pytest.approx(rest[2] / rest.sum(), rel=1e-12)
-    assert data.chart.cant.shape == (10, 51) and len(data.table) == 12     # 50 offsets and this chair's
+    assert data.chart.cant.shape == (10, 51) and len(data.table) == 12  # 50 offsets and this chair's
     assert np.all(np.diff(data.chart.cant, axis=1)[np.isfinite(np.diff(data.chart.cant, axis=1))] > 0)  # more offset
     # the plot: a star at the design, lines colored by a sequential map, offset named on the handle's side
     figure = DESIGN_CHART.draw(data)
@@ -204,7 +226,7 @@ def test_design_chart_follows_a_handle_on_the_left():
     assert context.chair.designed_cant == pytest.approx(-float(zero_moment_cant(CHAIR).cant), rel=1e-9)  # mirror
     ax = DESIGN_CHART.draw(data).get_axes()[0]
     assert "left of the centerline" in ax.get_xlabel()
-    star = [line for line in ax.get_lines() if line.get_marker() == "*"][0]
+    star = next(line for line in ax.get_lines() if line.get_marker() == "*")
     assert star.get_xdata()[0] == pytest.approx(40.0) and star.get_ydata()[0] < 0
     assert "left" in DESIGN_CHART.caption_for(data)
 
@@ -216,17 +238,27 @@ def test_design_rows_answer_first_beside_the_vertical_axis(report):
     assert first.quantity.startswith("cant for zero free moment") and first.unit == "rad"
     assert first.value == float(zero_moment_cant(CHAIR, handle="side-bar").cant) and first.vertical == 0.0
     names = [row.quantity for row in rows]
-    order = ["push force", "free moment the caregiver adds, straight", "load F_n on the rear left wheel",
-             "load F_n on the rear right wheel", "load F_n on the front castor", "swivel-bearing bending moment",
-             "height change of D", "neutral orientation", "free moment, turn left, R = 2 m", "free moment, uphill",
-             "free moment, cross slope 2 %"]
+    order = [
+        "push force",
+        "free moment the caregiver adds, straight",
+        "load F_n on the rear left wheel",
+        "load F_n on the rear right wheel",
+        "load F_n on the front castor",
+        "swivel-bearing bending moment",
+        "height change of D",
+        "neutral orientation",
+        "free moment, turn left, R = 2 m",
+        "free moment, uphill",
+        "free moment, cross slope 2 %",
+    ]
     found = [next(i for i, name in enumerate(names) if name.startswith(prefix)) for prefix in order]
     assert found == sorted(found), names
     values = {row.quantity: row for row in rows}
     # with the designed cant the chair needs no free moment in straight motion, the vertical axis does
     straight = values["free moment the caregiver adds, straight"]
     assert abs(straight.value) < 1e-6 and straight.vertical == pytest.approx(
-        float(steady_state(CHAIR.with_castor(0, cant=0.0), handle="side-bar").free_moment), rel=1e-12)
+        float(steady_state(CHAIR.with_castor(0, cant=0.0), handle="side-bar").free_moment), rel=1e-12
+    )
     assert abs(straight.vertical) > 0.1
     # uphill and downhill the push changes but the castor's force hardly does: opposite free moments
     up, down = (values[f"free moment, {w}, 2 % grade"].value for w in ("uphill", "downhill"))
@@ -239,13 +271,16 @@ def test_design_rows_answer_first_beside_the_vertical_axis(report):
     for k, wheel in enumerate(("rear left wheel", "rear right wheel", "front castor")):
         load = values[f"load F_n on the {wheel}, pushed straight"]
         assert load.value == pytest.approx(float(pushed[k]), rel=1e-12) and load.vertical > 0
-    assert sum(values[f"load F_n on the {w}, pushed straight"].value
-               for w in ("rear left wheel", "rear right wheel", "front castor")) == pytest.approx(
-        float(CHAIR.mass) * 9.81, rel=2e-3)
+    assert sum(
+        values[f"load F_n on the {w}, pushed straight"].value
+        for w in ("rear left wheel", "rear right wheel", "front castor")
+    ) == pytest.approx(float(CHAIR.mass) * 9.81, rel=2e-3)
     # the height of D: the designed cant's castor rises and falls, the vertical one does not
     height = values["height change of D over a turn of the fork"]
-    assert height.value == float(CASTOR.replace(cant=first.value).height_range().peak_to_peak) and height.vertical < 1e-12
-    assert "(published" not in height.how   # the paper's 10 mm is at cant 0.1, not at the designed cant
+    assert (
+        height.value == float(CASTOR.replace(cant=first.value).height_range().peak_to_peak) and height.vertical < 1e-12
+    )
+    assert "(published" not in height.how  # the paper's 10 mm is at cant 0.1, not at the designed cant
     # at rest the wheel of a castor canted to the right sits on the left of the axis (spec section 8)
     assert values["neutral orientation: swivel angle the castor turns to at rest"].value == pytest.approx(-math.pi / 2)
     assert "left of the swivel axis" in values["neutral orientation: swivel angle the castor turns to at rest"].how
@@ -268,7 +303,6 @@ def test_free_moment_in_turns_tends_to_the_straight_value(computed, report):
 
 def test_simulated_runs_veer_with_the_vertical_axis_only(computed):
     data = computed[TRAJECTORIES.name]
-    values = rows_of(data)
     rows = {row.quantity: row for row in data.rows}
     turned = rows["heading change in 60 s of constant side push, no correction"]
     vertical, designed = turned.vertical, turned.value
@@ -276,10 +310,11 @@ def test_simulated_runs_veer_with_the_vertical_axis_only(computed):
     held = rows["RMS free moment after 20 s, caregiver holds the heading"]
     assert held.value < 0.2 * held.vertical
     stable = rows["largest eigenvalue real part of straight running at 0.83 m/s"]
-    assert stable.value < 0 and stable.vertical < 0   # both run straight stably
-    labels = list(data.extra_tables["runs"]["label"])   # run1..run4 of the CSV, vertical first
-    assert [label.split(",")[0] for label in labels] == ["vertical axis"] * 2 + \
-        [f"designed cant {values_cant(data)} deg"] * 2
+    assert stable.value < 0 and stable.vertical < 0  # both run straight stably
+    labels = list(data.extra_tables["runs"]["label"])  # run1..run4 of the CSV, vertical first
+    assert [label.split(",")[0] for label in labels] == ["vertical axis"] * 2 + [
+        f"designed cant {values_cant(data)} deg"
+    ] * 2
     assert data.table["time"][-1] == pytest.approx(60.0)
 
 
@@ -294,7 +329,7 @@ def test_rig_and_wheelchair_rows_equal_the_analysis(report, computed):
     assert [len(v) for v in data.values.values()] == [3, 3]
     assert (data.t, data.p) == (wheelchair.pull_force_test["t"], wheelchair.pull_force_test["p"])
     pull = [rows_of(data)[f"pull force, {c}"] for c in ("control", "test")]
-    assert pull[1] == pytest.approx(pull[0], rel=0.05)   # published: 4.55 N and 4.56 N
+    assert pull[1] == pytest.approx(pull[0], rel=0.05)  # published: 4.55 N and 4.56 N
 
 
 @pytest.mark.parametrize("spec", FIGURES, ids=lambda spec: spec.name)
@@ -317,20 +352,25 @@ def test_figure_one_prints_its_differences(computed):
 
 
 def test_computing_needs_no_matplotlib():
-    code = ("import sys\nsys.modules['matplotlib'] = None\n"
-            "from castorlab import Castor, Vehicle\n"
-            "from castorlab.report.data import ReportContext\n"
-            "from castorlab.report.figures import HEIGHT_VS_SWIVEL, LATERAL_FORCE_VS_SWIVEL\n"
-            "context = ReportContext(Castor.preset('reference-treadmill'),\n"
-            "                        Vehicle.preset('proof-of-concept-3-wheel'))\n"
-            "print(len(LATERAL_FORCE_VS_SWIVEL.compute(context).rows), len(HEIGHT_VS_SWIVEL.compute(context).rows))\n")
+    code = (
+        "import sys\nsys.modules['matplotlib'] = None\n"
+        "from castorlab import Castor, Vehicle\n"
+        "from castorlab.report.data import ReportContext\n"
+        "from castorlab.report.figures import HEIGHT_VS_SWIVEL, LATERAL_FORCE_VS_SWIVEL\n"
+        "context = ReportContext(Castor.preset('reference-treadmill'),\n"
+        "                        Vehicle.preset('proof-of-concept-3-wheel'))\n"
+        "print(len(LATERAL_FORCE_VS_SWIVEL.compute(context).rows), len(HEIGHT_VS_SWIVEL.compute(context).rows))\n"
+    )
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert result.returncode == 0, result.stderr
     assert result.stdout.split() == ["10", "2"]
     # nor does the report's answer: the design rows and the sentence
-    code = code.replace("print(len(", "from castorlab.report.figures import DESIGN\n"
-                        "from castorlab.report.html import answer_sentence\n"
-                        "print(len(DESIGN.compute(context)), answer_sentence(context))\nprint(len(")
+    code = code.replace(
+        "print(len(",
+        "from castorlab.report.figures import DESIGN\n"
+        "from castorlab.report.html import answer_sentence\n"
+        "print(len(DESIGN.compute(context)), answer_sentence(context))\nprint(len(",
+    )
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert result.returncode == 0, result.stderr
     assert "Tilt the top of the swivel axis 5.14 deg (0.0898 rad) to the right" in result.stdout
@@ -343,16 +383,21 @@ def test_a_new_figure_is_one_more_spec(tmp_path):
     from castorlab.report.plots import plot_curves
 
     extra = FigureSpec(
-        name="fig9_trail", title="trail", caption="A made-up figure.",
-        compute=lambda context: FigureData(table={"x": np.arange(3.0)},
-                                           rows=(SummaryRow("trail", context.castor.trail, "m", "Castor.trail"),)),
-        draw=lambda data: plot_curves(data.table["x"], {"x": data.table["x"]}, xlabel="x", ylabel="y", title="t"))
+        name="fig9_trail",
+        title="trail",
+        caption="A made-up figure.",
+        compute=lambda context: FigureData(
+            table={"x": np.arange(3.0)}, rows=(SummaryRow("trail", context.castor.trail, "m", "Castor.trail"),)
+        ),
+        draw=lambda data: plot_curves(data.table["x"], {"x": data.table["x"]}, xlabel="x", ylabel="y", title="t"),
+    )
     done = compute_report(ReportContext(castor=CASTOR, vehicle=CHAIR), sections=(extra,))
     page = write_report(done, tmp_path).read_text()
     assert "A made-up figure." in page and "data-value='0.05'" in page
     assert (tmp_path / "fig9_trail.csv").read_text() == "x\n0.0\n1.0\n2.0\n"
-    assert (tmp_path / "summary.csv").read_text() == ('quantity,value,unit,how,vertical_axis,part\n'
-                                                      '"trail",0.05,"m","Castor.trail",,"check"\n')
+    assert (tmp_path / "summary.csv").read_text() == (
+        'quantity,value,unit,how,vertical_axis,part\n"trail",0.05,"m","Castor.trail",,"check"\n'
+    )
     assert "Figure 9: Trail" in page
 
 
@@ -383,9 +428,9 @@ def plain_computed(plain):
 def test_headings_are_titles_and_captions_say_what_to_read(plain):
     for spec, data in plain.figures:
         assert spec.heading.startswith(f"Figure {spec.number[3:]}: ") and spec.name not in spec.heading
-        assert "_" not in spec.heading.replace("F_n", "").replace("F_t", "")   # no file names
+        assert "_" not in spec.heading.replace("F_n", "").replace("F_t", "")  # no file names
         caption = spec.caption_for(data)
-        assert "Read" in caption, spec.name   # what to read from it
+        assert "Read" in caption, spec.name  # what to read from it
 
 
 def all_text(figure) -> str:
@@ -414,7 +459,7 @@ def test_figure_three_defines_d_and_has_no_neutral_dot(plain_computed):
     assert "mount point D (where the swivel axis meets the chair" in HEIGHT_VS_SWIVEL.caption_for(data)
     figure = HEIGHT_VS_SWIVEL.draw(data)
     ax = figure.get_axes()[0]
-    assert not ax.containers and "neutral" not in all_text(figure)   # no error-bar dots
+    assert not ax.containers and "neutral" not in all_text(figure)  # no error-bar dots
     assert any("designed" in line.get_label() for line in ax.get_lines())
 
 
@@ -424,7 +469,7 @@ def test_figure_four_is_in_the_summarys_units(plain, plain_computed):
     row = next(r for r in data.rows if r.quantity.endswith("cant 0.2 rad"))
     assert f"[{row.unit}]" in ax.get_ylabel()
     line = next(line for line in ax.get_lines() if line.get_label() == "cant 0.2")
-    assert np.max(line.get_ydata()) == row.value   # the plotted number is the summary's number
+    assert np.max(line.get_ydata()) == row.value  # the plotted number is the summary's number
 
 
 def test_figure_5b_labels_its_log_axis(plain_computed):
@@ -460,8 +505,9 @@ def test_the_castor_drawing_has_a_legend_and_no_colliding_labels(plain_computed)
     from castorlab.report.plots import CASTOR_SYMBOLS, draw_castor
 
     # a short stem crowds F_C onto A and s onto D: labelled at their anchors they would collide
-    cases = [(CASTOR.replace(cant=0.2), s) for s in (0.0, 30.0, -140.0, 90.0, 180.0)] + \
-        [(CASTOR.replace(stem_length=0.05, cant=c), s) for c in (0.0, 0.2) for s in (0.0, -60.0, 120.0)]
+    cases = [(CASTOR.replace(cant=0.2), s) for s in (0.0, 30.0, -140.0, 90.0, 180.0)] + [
+        (CASTOR.replace(stem_length=0.05, cant=c), s) for c in (0.0, 0.2) for s in (0.0, -60.0, 120.0)
+    ]
     for castor, swivel in cases:
         figure = draw_castor(castor, math.radians(swivel))
         legend = figure.legends[0]
@@ -473,8 +519,11 @@ def test_the_castor_drawing_has_a_legend_and_no_colliding_labels(plain_computed)
         boxes = [t.get_window_extent(renderer) for t in labels] + [legend.get_window_extent(renderer)]
         for i in range(len(boxes)):
             for j in range(i + 1, len(boxes)):
-                assert not boxes[i].overlaps(boxes[j]), (swivel, labels[i].get_text(),
-                                                         labels[j].get_text() if j < len(labels) else "legend")
+                assert not boxes[i].overlaps(boxes[j]), (
+                    swivel,
+                    labels[i].get_text(),
+                    labels[j].get_text() if j < len(labels) else "legend",
+                )
     # in the report: the castor on the chair at the designed cant, loaded as pushed
     data = plain_computed[CASTOR_PICTURE.name]
     assert data.castor.cant == pytest.approx(float(zero_moment_cant(CHAIR).cant))
@@ -485,8 +534,11 @@ def test_every_symbol_of_the_report_is_in_the_glossary(plain):
     from castorlab.report.plots import CASTOR_SYMBOLS
     from castorlab.report.words import GLOSSARY
 
-    text = " ".join([row.quantity for row in plain.rows] + [spec.caption_for(data) for spec, data in plain.figures]
-                    + [all_text(spec.draw(data)) for spec, data in plain.figures if spec is not CASTOR_PICTURE])
+    text = " ".join(
+        [row.quantity for row in plain.rows]
+        + [spec.caption_for(data) for spec, data in plain.figures]
+        + [all_text(spec.draw(data)) for spec, data in plain.figures if spec is not CASTOR_PICTURE]
+    )
     used = set(re.findall(r"\b[Ff]_[A-Za-z]+\b", text)) | set(CASTOR_SYMBOLS)
     assert used <= set(GLOSSARY) | {"F_t/F_n"}, used - set(GLOSSARY)
     for word in ("swivel", "trail", "cant", "free moment", "f_r", "F_t/F_n", "D", "neutral orientation"):
@@ -501,8 +553,11 @@ def test_the_shimmy_damping_shortcut_is_required_damping():
     context = ReportContext(castor=CASTOR, vehicle=CHAIR)
     row = rows_of(SHIMMY.compute(context))["swivel damping needed for no shimmy from 0.05 to 10 m/s"]
     castor = CASTOR.replace(cant=context.chair.designed_cant)
-    assert row == float(required_damping(castor, tire=Tire.preset("solid-castor"), speeds=SHIMMY_SPEEDS,
-                                         **SHIMMY_CASE)) == 0.0
+    assert (
+        row
+        == float(required_damping(castor, tire=Tire.preset("solid-castor"), speeds=SHIMMY_SPEEDS, **SHIMMY_CASE))
+        == 0.0
+    )
 
 
 def test_draw_castor_title_gives_angles_in_deg_and_rad():

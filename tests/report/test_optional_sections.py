@@ -57,8 +57,11 @@ def test_population_figure_takes_the_threshold_and_statistic(tmp_path):
     assert any("above 2 N m" in q for q in quantities) and not any("above 1 N m" in q for q in quantities)
     direct = robust_design(vehicle, population, handle=context.handle, **options)
     assert data.extra_tables["designs"]["threshold"][0] == 2.0
-    assert list(data.extra_tables["designs"]["share_above"]) == [direct.share_above, direct.nominal_share_above,
-                                                                 direct.vertical_share_above]
+    assert list(data.extra_tables["designs"]["share_above"]) == [
+        direct.share_above,
+        direct.nominal_share_above,
+        direct.vertical_share_above,
+    ]
     with pytest.raises(ParameterError, match="unknown key"):
         report_context(None, vehicle, population=population, population_options={"treshold": 2.0})
     with pytest.raises(ParameterError, match="go with a population"):
@@ -83,14 +86,24 @@ def test_report_cli_passes_threshold_and_refuses_it_without_population(cli, monk
 
     monkeypatch.setattr(document, "report_data", report_data)
     with pytest.raises(Stop):
-        cli("report", "--population", str(EXAMPLE), "--threshold", "2Nm", "--statistic", "quantile",
-            "--quantile", "0.8", "--out", str(tmp_path / "r"))
+        cli(
+            "report",
+            "--population",
+            str(EXAMPLE),
+            "--threshold",
+            "2Nm",
+            "--statistic",
+            "quantile",
+            "--quantile",
+            "0.8",
+            "--out",
+            str(tmp_path / "r"),
+        )
     assert seen["population_options"] == {"statistic": "quantile", "quantile": 0.8, "threshold": 2.0}
 
 
 def test_docs_report_lists_every_figure_file():
     """docs/report.md's file table names every figure the report can write (it once lacked 6b, 6c and 9)."""
     text = (Path(__file__).parents[2] / "docs" / "report.md").read_text()
-    rows = {line.split("|")[1].strip().split()[0].strip("`") for line in text.splitlines()
-            if line.startswith("| `fig")}
+    rows = {line.split("|")[1].strip().split()[0].strip("`") for line in text.splitlines() if line.startswith("| `fig")}
     assert {spec.name for spec in figures.FIGURES} <= rows

@@ -9,16 +9,22 @@ import numpy as np
 import pytest
 
 from castorlab import Castor, cosine_difference
-from castorlab.trials.io import read_dataset
+from castorlab.report.figures import (
+    FIGURES,
+    NEUTRAL_MAP,
+    POPULATION_FIGURE,
+    STARTUP_COMPARISON,
+    TRAJECTORIES,
+    WHEELCHAIR_PULL_FORCE,
+)
 from castorlab.trials.analysis import analyze
-from castorlab.report.figures import (FIGURES, NEUTRAL_MAP, POPULATION_FIGURE, STARTUP_COMPARISON, TRAJECTORIES,
-                                      WHEELCHAIR_PULL_FORCE)
+from castorlab.trials.io import read_dataset
+from castorlab.vehicle.cant_design import zero_moment_cant
+from castorlab.vehicle.model import Vehicle
+from castorlab.vehicle.steady import steady_state
 
 #: figures that need data or options the default report does not have
 NOT_BY_DEFAULT = (WHEELCHAIR_PULL_FORCE, STARTUP_COMPARISON, NEUTRAL_MAP, POPULATION_FIGURE)
-from castorlab.vehicle.steady import steady_state
-from castorlab.vehicle.model import Vehicle
-from castorlab.vehicle.cant_design import zero_moment_cant
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples" / "data"
 
@@ -33,8 +39,9 @@ def report_default(tmp_path_factory, castorlab_cmd):
     import subprocess
 
     folder = tmp_path_factory.mktemp("report")
-    result = subprocess.run([castorlab_cmd, "report", "--out", str(folder)], capture_output=True, text=True,
-                            timeout=300)
+    result = subprocess.run(
+        [castorlab_cmd, "report", "--out", str(folder)], capture_output=True, text=True, timeout=300
+    )
     assert result.returncode == 0, result.stderr
     return folder, result
 
@@ -44,24 +51,28 @@ def report_with_data(tmp_path_factory, castorlab_cmd):
     import subprocess
 
     folder = tmp_path_factory.mktemp("report-data")
-    result = subprocess.run([castorlab_cmd, "report", "--data", str(EXAMPLES), "--out", str(folder), "--png"],
-                            capture_output=True, text=True, timeout=300)
+    result = subprocess.run(
+        [castorlab_cmd, "report", "--data", str(EXAMPLES), "--out", str(folder), "--png"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert result.returncode == 0, result.stderr
     return folder, result
 
 
 def test_every_figure_and_csv_is_there(report_default):
     folder, result = report_default
-    drawn = [spec for spec in FIGURES if spec not in NOT_BY_DEFAULT]   # figure 8 needs wheelchair data
+    drawn = [spec for spec in FIGURES if spec not in NOT_BY_DEFAULT]  # figure 8 needs wheelchair data
     for spec in drawn:
         for suffix in (".svg", ".csv"):
             assert (folder / f"{spec.name}{suffix}").stat().st_size > 0, spec.name + suffix
     assert (folder / "fig3_neutral.csv").exists() and (folder / "fig6_runs.csv").exists()
     assert not (folder / f"{WHEELCHAIR_PULL_FORCE.name}.svg").exists()
-    assert not list(folder.glob("*.png"))   # the page inlines the SVG: PNGs only with --png
+    assert not list(folder.glob("*.png"))  # the page inlines the SVG: PNGs only with --png
     page = (folder / "report.html").read_text()
-    assert page.index('id="answer"') < page.index('id="summary"') < page.index("<figure")   # the answer first
-    assert f"{TRAJECTORIES.name}: {TRAJECTORIES.title}" in result.stderr   # says what it is doing
+    assert page.index('id="answer"') < page.index('id="summary"') < page.index("<figure")  # the answer first
+    assert f"{TRAJECTORIES.name}: {TRAJECTORIES.title}" in result.stderr  # says what it is doing
 
 
 def test_the_figures_text_is_text_with_a_generic_fallback_font(report_default):
@@ -72,10 +83,12 @@ def test_the_figures_text_is_text_with_a_generic_fallback_font(report_default):
         assert "<text " in content and 'id="DejaVuSans-' not in content, svg.name
         # a browser without DejaVu still draws every word in a font of its kind
         families = re.findall(r"font-family: ([^;\"]*)", content)
-        assert families and all(f.rstrip().endswith(("sans-serif", "monospace")) for f in families), \
-            (svg.name, {f for f in families if not f.rstrip().endswith(("sans-serif", "monospace"))})
+        assert families and all(f.rstrip().endswith(("sans-serif", "monospace")) for f in families), (
+            svg.name,
+            {f for f in families if not f.rstrip().endswith(("sans-serif", "monospace"))},
+        )
     page = (folder / "report.html").read_text()
-    assert "caregiver holds heading" in page   # a legend entry of figure 6, found in the page
+    assert "caregiver holds heading" in page  # a legend entry of figure 6, found in the page
 
 
 def test_the_page_is_one_file_with_inline_svg_and_relative_links(report_default):
@@ -85,15 +98,15 @@ def test_the_page_is_one_file_with_inline_svg_and_relative_links(report_default)
     # every figure inline as SVG, nothing the page loads from elsewhere: it can be e-mailed alone
     assert page.count("<svg ") == len(drawn) and not re.search(r"<img\b", page)
     # the only embedded pictures are rasterized color maps and color bars, inside their SVG
-    assert page.count("data:image/png") == page.count('<image ') <= 4
+    assert page.count("data:image/png") == page.count("<image ") <= 4
     assert not re.search(r"""(?<![\w:])(src|href)=['"](?!#|[\w.-]+\.(csv|svg|png)['"])""", page)
     assert all(v.startswith(("#", "data:image/png")) for v in re.findall(r'xlink:href="([^"]*)"', page))
     assert "<?xml" not in page
     links = re.findall(r"(?<![\w:])href='([^']+)'", page) + re.findall(r'(?<![\w:])href="([^"#]+)"', page)
     assert {"summary.csv", "fig1_lateral_force_vs_swivel.csv", "fig6_trajectories.svg"} <= set(links)
-    assert not any(link.endswith(".png") for link in links)   # none written, none linked
+    assert not any(link.endswith(".png") for link in links)  # none written, none linked
     for link in links:
-        assert not link.startswith(("/", "http")) and (folder / link).is_file(), link   # relative to the page
+        assert not link.startswith(("/", "http")) and (folder / link).is_file(), link  # relative to the page
     # SVG ids are unique across the inlined figures (a shared id would draw one figure's clip in another)
     ids = re.findall(r'\sid="([^"]+)"', page)
     assert len(ids) == len(set(ids))
@@ -112,14 +125,16 @@ def test_summary_numbers_equal_the_api(report_default):
     assert values[paper.format(0.2)] == published[1]
     assert f"{published[0]:.4f}" == "0.0045" and f"{published[1]:.4f}" == "0.0089"
     assert values["paper check: height change of D over a turn, cant 0.1 rad"] == float(
-        castor.height_range().peak_to_peak)
+        castor.height_range().peak_to_peak
+    )
     design = zero_moment_cant(chair)
     assert values["cant for zero free moment (castor front), pushed at the side bar"] == float(design.cant)
     vertical = steady_state(chair.with_castor(0, cant=0.0), handle="side-bar")
     assert verticals(folder)["free moment the caregiver adds, straight"] == float(vertical.free_moment)
     bending = castor.replace(cant=0.2).loads(np.radians(np.linspace(-180, 180, 361)), 1.0, 0.025)
     assert values["max swivel-bearing bending moment per newton of load, cant 0.2 rad"] == float(
-        bending.swivel_bending_moment.max())
+        bending.swivel_bending_moment.max()
+    )
     # the HTML shows the same numbers as summary.csv
     page = (folder / "report.html").read_text()
     shown = dict(re.findall(r"<tr><td>(.*?)</td><td class='num' data-value='([^']*)'", page))
@@ -139,23 +154,29 @@ def test_the_summary_opens_with_the_answer_in_words_and_both_units(report_defaul
     chair = Vehicle.preset("proof-of-concept-3-wheel")
     cant = float(zero_moment_cant(chair).cant)
     sentence = tilt_sentence(cant, handle_y=-0.40, handle_name="side-bar")
-    assert sentence == ("Tilt the top of the swivel axis 5.14 deg (0.0898 rad) to the right, toward the caregiver "
-                        "at the right side bar, to cancel the twist of the push.")
+    assert sentence == (
+        "Tilt the top of the swivel axis 5.14 deg (0.0898 rad) to the right, toward the caregiver "
+        "at the right side bar, to cancel the twist of the push."
+    )
     answer = re.search(r'<p class="answer" id="answer">(.*?)</p>', page).group(1)
     assert html.unescape(answer) == sentence
     # the first rows: the cant in both units, then the push force and what else a designer asks
-    cells = re.findall(r"<tr><td>(.*?)</td><td class='num'[^>]*>(.*?)</td><td class='num vertical'[^>]*>(.*?)</td>",
-                       page)
+    cells = re.findall(
+        r"<tr><td>(.*?)</td><td class='num'[^>]*>(.*?)</td><td class='num vertical'[^>]*>(.*?)</td>", page
+    )
     first = cells[0]
     assert first[0].startswith("cant for zero free moment") and first[1] == "5.14 deg (0.0898 rad)"
-    assert first[2] == "0 deg (0 rad)"   # the vertical axis beside it
+    assert first[2] == "0 deg (0 rad)"  # the vertical axis beside it
     assert cells[1][0].startswith("push force") and cells[1][1].endswith(" N")
-    assert cells[2][1] == "0 N m"   # numerical noise below the model's precision shows as 0
+    assert cells[2][1] == "0 N m"  # numerical noise below the model's precision shows as 0
     # paper checks come after every design row; no unit is '1'
     text = html.unescape(page)
     assert text.index("Checks of the model") > text.index("free moment, cross slope 2 %, right side higher")
-    assert "per newton of load" in text and "<td>1</td>" not in page and ",\"1\"," not in (
-        folder / "summary.csv").read_text()
+    assert (
+        "per newton of load" in text
+        and "<td>1</td>" not in page
+        and ',"1",' not in (folder / "summary.csv").read_text()
+    )
     # a glossary explains every symbol
     glossary = re.search(r'<dl id="glossary">(.*?)</dl>', page, re.S).group(1)
     for term in ("F_t/F_n", "F_t", "F_n", "D", "f_r", "swivel", "trail", "cant", "free moment"):
@@ -165,8 +186,9 @@ def test_the_summary_opens_with_the_answer_in_words_and_both_units(report_defaul
 @pytest.mark.slow
 def test_the_given_castor_is_the_castor_on_the_chair(run, tmp_path):
     # the user's castor: a shorter trail; the vehicle rows must use it, the published notes must go
-    (tmp_path / "mine.toml").write_text('[castor]\ncant = "0deg"\nwheel_radius = "75mm"\nstem_length = 0.15\n'
-                                        'trail = "35mm"\n')
+    (tmp_path / "mine.toml").write_text(
+        '[castor]\ncant = "0deg"\nwheel_radius = "75mm"\nstem_length = 0.15\ntrail = "35mm"\n'
+    )
     out = tmp_path / "mine"
     run("report", "--castor", "mine.toml", "--out", str(out), check=0)
     values = summary(out)
@@ -175,14 +197,16 @@ def test_the_given_castor_is_the_castor_on_the_chair(run, tmp_path):
     design = zero_moment_cant(chair)
     assert values["cant for zero free moment (castor front), pushed at the side bar"] == float(design.cant)
     assert values["cant for zero free moment (castor front), pushed at the side bar"] != float(
-        zero_moment_cant(Vehicle.preset("proof-of-concept-3-wheel")).cant)
+        zero_moment_cant(Vehicle.preset("proof-of-concept-3-wheel")).cant
+    )
     pushed = steady_state(chair.with_castor(0, cant=float(design.cant)), handle="side-bar")
     assert values["load F_n on the front castor, pushed straight"] == float(pushed.normal_force[2])
     assert values["height change of D over a turn of the fork"] == float(
-        mine.replace(cant=float(design.cant)).height_range().peak_to_peak)
+        mine.replace(cant=float(design.cant)).height_range().peak_to_peak
+    )
     text = (out / "summary.csv").read_text() + (out / "report.html").read_text()
     assert "published: about 10 mm" not in text and "paper check: height" not in text
-    assert "stem length 150 mm, trail 35 mm" in html.unescape((out / "report.html").read_text())   # the user's castor
+    assert "stem length 150 mm, trail 35 mm" in html.unescape((out / "report.html").read_text())  # the user's castor
 
 
 def test_the_published_castor_gets_the_published_note(report_default):
@@ -248,9 +272,10 @@ def test_every_vehicle_preset_makes_a_report(preset, tmp_path):
     canted = chair
     for index in range(count):
         canted = canted.with_castor(index, cant=answer.value)
-    assert abs(float(steady_state(canted, handle=name).free_moment)) < 1e-6   # the answer is right
-    assert all(np.isfinite(row.value) for row in report.rows if row.part == "design"), \
-        [row.quantity for row in report.rows if not np.isfinite(row.value)]
+    assert abs(float(steady_state(canted, handle=name).free_moment)) < 1e-6  # the answer is right
+    assert all(np.isfinite(row.value) for row in report.rows if row.part == "design"), [
+        row.quantity for row in report.rows if not np.isfinite(row.value)
+    ]
     for spec in FIGURES:
         if spec not in NOT_BY_DEFAULT:
             assert (tmp_path / f"{spec.name}.svg").stat().st_size > 1000, spec.name

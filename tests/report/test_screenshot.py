@@ -15,8 +15,15 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 CHROMIUM = "/usr/bin/chromium"
-ARGS = ["--no-sandbox", "--headless", "--disable-gpu", "--disable-background-networking",
-        "--disable-component-update", "--disable-sync", "--no-first-run"]
+ARGS = [
+    "--no-sandbox",
+    "--headless",
+    "--disable-gpu",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--no-first-run",
+]
 SCREEN = {"width": 1280, "height": 800}
 
 
@@ -53,15 +60,17 @@ def test_the_first_screen_shows_the_answer(tmp_path):
             try:
                 page = browser.new_page(viewport=SCREEN)
                 page.goto(page_path.as_uri())
-                page.screenshot(path=str(shot))   # the first screen only, as a reader sees it on opening
+                page.screenshot(path=str(shot))  # the first screen only, as a reader sees it on opening
                 answer = page.locator("#answer")
                 assert answer.inner_text().strip() == sentence
                 assert answer.is_visible()
                 box = answer.bounding_box()
                 assert box is not None and box["y"] >= 0 and box["y"] + box["height"] <= SCREEN["height"], box
                 # and it is not covered: the element at its center is the answer itself
-                on_top = page.evaluate("([x, y]) => document.elementFromPoint(x, y).id",
-                                       [box["x"] + box["width"] / 2, box["y"] + box["height"] / 2])
+                on_top = page.evaluate(
+                    "([x, y]) => document.elementFromPoint(x, y).id",
+                    [box["x"] + box["width"] / 2, box["y"] + box["height"] / 2],
+                )
                 assert on_top == "answer"
                 # the summary starts on the same screen, the first row the cant in both units
                 first = page.locator("#summary td.num").first

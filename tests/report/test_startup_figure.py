@@ -19,7 +19,9 @@ pytest.importorskip("matplotlib")
 
 @pytest.fixture(scope="module")
 def context():
-    return ReportContext(castor=Castor.preset("reference-treadmill"), vehicle=Vehicle.preset("proof-of-concept-3-wheel"))
+    return ReportContext(
+        castor=Castor.preset("reference-treadmill"), vehicle=Vehicle.preset("proof-of-concept-3-wheel")
+    )
 
 
 @pytest.mark.slow
@@ -33,10 +35,10 @@ def test_startup_comparison_computes_and_draws(context):
             assert f"{key}_{column}" in data.table
     swings = {row.quantity: row.value for row in data.rows if "swing" in row.quantity}
     vertical, cant_only, aware = swings.values()
-    assert vertical > cant_only > aware                      # the figure's message
+    assert vertical > cant_only > aware  # the figure's message
     assert math.degrees(cant_only) == pytest.approx(400, abs=10)
     design = startup_cases(context)
-    assert data.design is design and startup_cases(context) is design        # one design for both figures
+    assert data.design is design and startup_cases(context) is design  # one design for both figures
     assert data.uncorrected["startup_aware"].metrics.heading_excursion == pytest.approx(aware)
     figure = STARTUP_COMPARISON.draw(data)
     assert len(figure.axes) == 3
@@ -51,7 +53,7 @@ def test_neutral_map_computes_and_draws(context):
     data = NEUTRAL_MAP.compute(context)
     design = data.design
     assert data.map.cant == pytest.approx(design.cant)
-    assert len(data.table["rake"]) == MAP_POINTS ** 2
+    assert len(data.table["rake"]) == MAP_POINTS**2
     # the design's own neutral orientation and height change are on the map (nearest grid point)
     distance = np.hypot(data.table["rake"] - design.rake, data.table["bank"] - design.bank)
     nearest = int(np.argmin(distance))
@@ -60,7 +62,7 @@ def test_neutral_map_computes_and_draws(context):
     # rake and bank 0 at this cant: the castor rests across the chair
     assert math.degrees(data.rows[0].value) == pytest.approx(-90.0, abs=1e-6)
     figure = NEUTRAL_MAP.draw(data)
-    assert len(figure.axes) == 4        # two maps and their color bars
+    assert len(figure.axes) == 4  # two maps and their color bars
     buffer = io.BytesIO()
     figure.savefig(buffer, format="svg")
     assert b"<svg" in buffer.getvalue()[:500]

@@ -23,8 +23,11 @@ WITHOUT_DESIGN = ("conventional-4-wheel", "shopping-trolley", "rollator")
 
 
 def _handle(vehicle: Vehicle) -> str:
-    return "side-bar" if any(h.name == "side-bar" for h in vehicle.handles) else \
-        max(vehicle.handles, key=lambda h: abs(float(h.y))).name
+    return (
+        "side-bar"
+        if any(h.name == "side-bar" for h in vehicle.handles)
+        else max(vehicle.handles, key=lambda h: abs(float(h.y))).name
+    )
 
 
 @pytest.mark.slow
@@ -32,7 +35,7 @@ def _handle(vehicle: Vehicle) -> str:
 def test_the_start_up_figures_say_why_there_is_no_design(name):
     vehicle = Vehicle.preset(name)
     context = ReportContext(castor=None, vehicle=vehicle, handle=_handle(vehicle), startup=True)
-    with pytest.raises(CastorlabError) as caught:      # the design itself fails for these vehicles
+    with pytest.raises(CastorlabError) as caught:  # the design itself fails for these vehicles
         startup_cases(context)
     why = " ".join(str(caught.value).split())
     for spec in (STARTUP_COMPARISON, NEUTRAL_MAP):

@@ -17,7 +17,7 @@ def test_a_row_floor_shows_a_transient_tail_as_below_it():
     assert value_text(8.9e-08, "N m", 1e-6) == "< 1e-06 N m"
     assert value_text(-8.9e-08, "N m", 1e-6) == "< 1e-06 N m"
     assert value_text(0.0, "N m", 1e-6) == "0 N m" and value_text(1.82, "N m", 1e-6) == "1.82 N m"
-    assert value_text(8.9e-08, "N m") == "8.9e-08 N m"       # no floor: the number
+    assert value_text(8.9e-08, "N m") == "8.9e-08 N m"  # no floor: the number
 
 
 def test_the_held_heading_note_speaks_of_a_tail_only_below_the_floor():

@@ -7,12 +7,19 @@ import math
 import numpy as np
 import pytest
 
-from castorlab.study.answer import (NoDesignError, answer_for, design_answer, design_chart_answer, design_sentence,
-                                    maneuver_table, wheel_names)
+from castorlab.study.answer import (
+    NoDesignError,
+    answer_for,
+    design_answer,
+    design_chart_answer,
+    design_sentence,
+    maneuver_table,
+    wheel_names,
+)
 from castorlab.study.maneuvers import SLOPE, TABLE
 from castorlab.study.request import Chair, build_chair
-from castorlab.vehicle.model import Vehicle
 from castorlab.vehicle.maneuver import Maneuver
+from castorlab.vehicle.model import Vehicle
 from castorlab.vehicle.steady import steady_state
 
 FOUR = "conventional-4-wheel"
@@ -26,11 +33,15 @@ def _canted(vehicle, cant, indices):
 
 def test_the_answer_of_the_proof_of_concept_chair():
     answer = design_answer(build_chair())
-    assert f"{answer.cant:.4f}" == "0.0898"           # the README's figure, to its printed digits
-    assert answer.sentence == ("Tilt the top of the swivel axis 5.14 deg (0.0898 rad) to the right, toward the "
-                               "caregiver at the right side bar, to cancel the twist of the push.")
-    assert answer.effect == ("With it the caregiver at the side bar pushes 4.56 N (straight, forward) and holds a "
-                             "twist of 0 N m; with a vertical swivel axis the twist is 1.82 N m.")
+    assert f"{answer.cant:.4f}" == "0.0898"  # the README's figure, to its printed digits
+    assert answer.sentence == (
+        "Tilt the top of the swivel axis 5.14 deg (0.0898 rad) to the right, toward the "
+        "caregiver at the right side bar, to cancel the twist of the push."
+    )
+    assert answer.effect == (
+        "With it the caregiver at the side bar pushes 4.56 N (straight, forward) and holds a "
+        "twist of 0 N m; with a vertical swivel axis the twist is 1.82 N m."
+    )
     assert answer.wheels == ("rear left wheel", "rear right wheel", "front castor")
     assert abs(answer.twist) < 1e-9 and answer.twist_vertical == pytest.approx(-1.82, abs=0.005)
 
@@ -78,12 +89,15 @@ def test_the_sentence_names_the_castors_when_not_all_are_tilted():
     assert design_sentence(four, 0.0) == "Keep both castors' swivel axes vertical: the push does not twist the vehicle."
     raked = answer_for(build_chair(), 0.05, 0.02)
     assert "forward" in raked.sentence and raked.rakes == (0.02,)
-    assert "forward" not in answer_for(build_chair(), 0.05).sentence   # the castor's own rake is not said
+    assert "forward" not in answer_for(build_chair(), 0.05).sentence  # the castor's own rake is not said
 
 
 def test_no_cant_within_the_bounds_is_said_so():
-    with pytest.raises(NoDesignError, match=r"no cant within \(0, 0.01\) rad makes the free moment zero at handle "
-                                            r"side-bar \(y = -0.4 m\)"):
+    with pytest.raises(
+        NoDesignError,
+        match=r"no cant within \(0, 0.01\) rad makes the free moment zero at handle "
+        r"side-bar \(y = -0.4 m\)",
+    ):
         design_answer(build_chair(), bounds=(0.0, 0.01))
 
 
@@ -91,8 +105,8 @@ def test_the_maneuver_table_is_each_maneuvers_steady_state():
     answer = design_answer(build_chair(FOUR))
     table = maneuver_table(answer)
     assert table.maneuver == tuple(m.label for m in TABLE) and table.maneuver[3] == "uphill, 2 % grade"
-    assert SLOPE == math.atan(0.02)
-    for k, maneuver in enumerate(TABLE):   # one maneuver at a time: the vectorized table must agree
+    assert math.atan(0.02) == SLOPE
+    for k, maneuver in enumerate(TABLE):  # one maneuver at a time: the vectorized table must agree
         state = steady_state(answer.designed, maneuver, handle=answer.chair.handle, on_undefined="nan")
         upright = steady_state(answer.vertical, maneuver, handle=answer.chair.handle, on_undefined="nan")
         assert table.free_moment[k] == pytest.approx(float(state.free_moment), abs=1e-12)

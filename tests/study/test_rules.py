@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 import pytest
-from hypothesis import given, strategies as st
+from hypothesis import given
+from hypothesis import strategies as st
 
 from castorlab.errors import ParameterError
 from castorlab.study.rules import caregiver_side, push_handle, toward_caregiver
@@ -11,13 +12,20 @@ from castorlab.vehicle.model import Handle, Vehicle
 from castorlab.vehicle.presets import VEHICLE_PRESETS
 
 
-@pytest.mark.parametrize("preset, expected", [("proof-of-concept-3-wheel", "side-bar"),
-                                              ("conventional-4-wheel", "side-bar"), ("shopping-trolley", "side"),
-                                              ("rollator", "rear-left"), ("differential-drive-robot", "drive")])
+@pytest.mark.parametrize(
+    "preset, expected",
+    [
+        ("proof-of-concept-3-wheel", "side-bar"),
+        ("conventional-4-wheel", "side-bar"),
+        ("shopping-trolley", "side"),
+        ("rollator", "rear-left"),
+        ("differential-drive-robot", "drive"),
+    ],
+)
 def test_the_side_bar_else_the_side_most_handle(preset, expected):
     vehicle = Vehicle.preset(preset)
     assert push_handle(vehicle) == expected
-    if expected != "side-bar":   # the side-most: no handle lies farther from the center line
+    if expected != "side-bar":  # the side-most: no handle lies farther from the center line
         assert all(abs(h.y) <= abs(vehicle.handle(expected).y) for h in vehicle.handles)
 
 

@@ -4,7 +4,8 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, strategies as st
+from hypothesis import given
+from hypothesis import strategies as st
 
 import castorlab
 from castorlab.errors import ParameterError, ParameterTypeError
@@ -51,8 +52,9 @@ def test_designed_cant_tilts_toward_the_caregiver(handle):
     assert "toward the caregiver" in text, text
 
 
-@pytest.mark.parametrize("bad, error", [("x", ParameterTypeError), (math.nan, ParameterError),
-                                        (None, ParameterTypeError)])
+@pytest.mark.parametrize(
+    "bad, error", [("x", ParameterTypeError), (math.nan, ParameterError), (None, ParameterTypeError)]
+)
 def test_bad_angles_are_named(bad, error):
     with pytest.raises(error, match="cant"):
         tilt_sentence(bad)
@@ -62,9 +64,12 @@ def test_bad_angles_are_named(bad, error):
 
 def test_sentence_for_several_castors():
     assert tilt_sentence(0.0453, handle_y=-0.4, handle_name="side-bar", castors=2).startswith(
-        "Tilt the tops of both castors' swivel axes 2.6 deg (0.0453 rad) to the right, toward the caregiver")
+        "Tilt the tops of both castors' swivel axes 2.6 deg (0.0453 rad) to the right, toward the caregiver"
+    )
     assert "all 3 castors' swivel axes" in tilt_sentence(0.1, castors=3)
-    assert tilt_sentence(0.0, castors=2) == "Keep both castors' swivel axes vertical: the push does not twist the vehicle."
+    assert (
+        tilt_sentence(0.0, castors=2) == "Keep both castors' swivel axes vertical: the push does not twist the vehicle."
+    )
     for bad in (0, True, 1.5):
         with pytest.raises(ParameterError, match="castors"):
             tilt_sentence(0.1, castors=bad)

@@ -6,12 +6,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from castorlab.trials.io import read_dataset
-from castorlab.trials.examples import RIG_TRUTH, WHEELCHAIR_TRUTH, make_rig_dataset, make_wheelchair_dataset
-from castorlab.trials.analysis import analyze, analyze_rig, analyze_wheelchair, steady_window
-from castorlab.vehicle.steady import steady_state
 from castorlab.constants import GRAVITY
+from castorlab.trials.analysis import analyze, analyze_rig, analyze_wheelchair, steady_window
+from castorlab.trials.examples import RIG_TRUTH, WHEELCHAIR_TRUTH, make_rig_dataset, make_wheelchair_dataset
+from castorlab.trials.io import read_dataset
 from castorlab.vehicle.model import Vehicle
+from castorlab.vehicle.steady import steady_state
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples" / "data"
 
@@ -52,11 +52,11 @@ def test_recovers_rolling_resistance_per_trial(rig):
 
 
 def test_regression_of_rolling_resistance_on_cant(rig):
-    made, result = rig
+    _made, result = rig
     reg = result.regression
     assert set(reg) == {"slope", "intercept", "rvalue", "pvalue", "stderr"}
     # the truth has no dependence on cant: zero lies inside the 99 % interval
-    assert abs(reg["slope"]) < 4.6 * reg["stderr"]   # t(0.995, 3 dof) = 5.84; stricter here
+    assert abs(reg["slope"]) < 4.6 * reg["stderr"]  # t(0.995, 3 dof) = 5.84; stricter here
 
 
 def test_start_up_transient_dropped_and_reported(rig):
@@ -74,7 +74,7 @@ def test_model_comparison_shows_castor_weight_deviation(rig):
         rows = np.nonzero(np.isclose(rmse["cant"], cant) & np.isin(rmse["nominal_normal_force"], RIG_TRUTH["loads"]))[0]
         loads = rmse["nominal_normal_force"][rows]
         errors = rmse["rmse"][rows]
-        assert np.all(np.diff(errors[np.argsort(loads)]) < 0)   # fits better at higher loads
+        assert np.all(np.diff(errors[np.argsort(loads)]) < 0)  # fits better at higher loads
         # the bias is cant * W / F_n,measured (lateral force grows with the true load)
         low = rows[np.argmin(loads)]
         assert rmse["rmse"][low] == pytest.approx(cant * weight / loads.min(), rel=0.15)
@@ -96,8 +96,7 @@ def test_wheelchair_pull_force_matches_the_vehicle_model():
         model = steady_state(chair.with_castor(0, cant=setup["cant"]), handle=setup["handle"])
         rows = result.trials["condition"] == condition
         assert result.trials["pull_force"][rows].mean() == pytest.approx(float(model.push_force), abs=0.08)
-        assert result.trials["castor_normal_force"][rows].mean() == pytest.approx(float(model.normal_force[2]),
-                                                                                   abs=0.3)
+        assert result.trials["castor_normal_force"][rows].mean() == pytest.approx(float(model.normal_force[2]), abs=0.3)
     assert result.conditions == ("control", "test")
     assert set(result.pull_force_test) == {"t", "p", "mean_0", "mean_1"}
 
@@ -128,8 +127,9 @@ def test_a_steady_start_near_the_end_is_an_error_not_nan(tmp_path):
     source = Path(__file__).resolve().parents[2] / "examples" / "data" / "wheelchair"
     shutil.copytree(source, tmp_path / "w")
     manifest = tmp_path / "w" / "manifest.toml"
-    manifest.write_text(manifest.read_text().replace('sample_rate = "20Hz"', 'sample_rate = "20Hz"\n'
-                                                     'steady_start = "29.2s"', 1))
+    manifest.write_text(
+        manifest.read_text().replace('sample_rate = "20Hz"', 'sample_rate = "20Hz"\nsteady_start = "29.2s"', 1)
+    )
     with pytest.raises(DataError, match="control-1.csv: the steady part .* holds fewer than two 1-s windows"):
         analyze(read_dataset(tmp_path / "w"))
 
@@ -149,11 +149,14 @@ def test_a_sample_no_castor_can_produce_is_an_error(tmp_path):
     trial = sorted((tmp_path / "rig" / "trials").glob("*.csv"))[0]
     lines = trial.read_text().splitlines()
     cells = lines[300].split(",")
-    cells[3] = "1e-300"   # Fz: the sensor's vertical axis is the vehicle's
+    cells[3] = "1e-300"  # Fz: the sensor's vertical axis is the vehicle's
     lines[300] = ",".join(cells)
     trial.write_text("\n".join(lines) + "\n")
-    with pytest.raises(DataError, match=rf"{re.escape(trial.name)}: data row 300 \(file line 301\): the lateral force is .* times "
-                                        r"the normal force, beyond the physical limit 10"):
+    with pytest.raises(
+        DataError,
+        match=rf"{re.escape(trial.name)}: data row 300 \(file line 301\): the lateral force is .* times "
+        r"the normal force, beyond the physical limit 10",
+    ):
         analyze(read_dataset(tmp_path / "rig"))
 
 
@@ -171,8 +174,9 @@ def test_castor_weight_explains_little_of_the_published_low_load_deviation():
     assert float(d.on_axis_deviation) < 0.178 / 2
     # a weight on the axis that explained all of it would be 1.8 kg
     needed = CastorMass(fork_mass=0.178 * 19.8 / 0.2 / GRAVITY)
-    assert float(castor_weight_deviation(castor.replace(mass=needed), 0.0, 19.8, 0.025).deviation) == \
-        pytest.approx(0.178, rel=0.05)
+    assert float(castor_weight_deviation(castor.replace(mass=needed), 0.0, 19.8, 0.025).deviation) == pytest.approx(
+        0.178, rel=0.05
+    )
     # a massless castor explains nothing
     assert float(castor_weight_deviation(castor.replace(mass=CastorMass()), 0.0, 19.8, 0.025).deviation) == 0.0
 

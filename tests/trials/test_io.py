@@ -7,12 +7,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from castorlab.trials.io import RIG_SCHEMA, read_dataset, read_table, write_table
 from castorlab.errors import DataError, MissingDependencyError
+from castorlab.trials.io import RIG_SCHEMA, read_dataset, read_table, write_table
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples" / "data"
 GOOD = "time [s],Fx [N],Fy [N],Fz [N],Mx [N m],My [N m],Mz [N m]\n" + "".join(
-    f"{i * 0.02:.2f},1,2,60,0.1,0.2,0.3\n" for i in range(20))
+    f"{i * 0.02:.2f},1,2,60,0.1,0.2,0.3\n" for i in range(20)
+)
 
 
 @pytest.fixture
@@ -46,19 +47,29 @@ def test_units_in_the_header_are_converted(tmp_path):
     assert extra == []
 
 
-@pytest.mark.parametrize("edit, match", [
-    (lambda t: "\n".join(",".join(f for k, f in enumerate(line.split(",")) if k != 2) for line in t.split("\n")),
-     r"t.csv: missing column 'Fy'"),
-    (lambda t: t.replace("Fz [N]", "Fz [m]"), r"t.csv: column 'Fz': unit \[m\] is not a force unit"),
-    (lambda t: t.replace("Mz [N m]", "Mz"), r"t.csv: column 'Mz' has no unit; write e.g. 'Mz \[N m\]'"),
-    (lambda t: t.replace("0.10,1,2,60", "0.10,1,,60").replace("0.12,1,2,60", "0.12,1,nan,60"),
-     r"t.csv: column 'Fy': NaN in data rows 6 to 7 \(file lines 7 to 8\)"),
-    (lambda t: t.replace("0.20,1,2", "0.10,1,2"), r"t.csv: column 'time': time does not increase at data row 11"),
-    (lambda t: t.replace("0.06,1,2", "0.06,1,two"), r"t.csv: column 'Fy \[N\]', data row 4 \(file line 5\): "
-                                                     r"cannot read 'two'"),
-    (lambda t: t.replace("0.08,1,2,60,0.1,0.2,0.3", "0.08,1,2,60"), r"data row 5 \(file line 6\) has 4 fields"),
-    (lambda t: t.split("\n")[0] + "\n", "t.csv: no data rows"),
-])
+@pytest.mark.parametrize(
+    "edit, match",
+    [
+        (
+            lambda t: "\n".join(",".join(f for k, f in enumerate(line.split(",")) if k != 2) for line in t.split("\n")),
+            r"t.csv: missing column 'Fy'",
+        ),
+        (lambda t: t.replace("Fz [N]", "Fz [m]"), r"t.csv: column 'Fz': unit \[m\] is not a force unit"),
+        (lambda t: t.replace("Mz [N m]", "Mz"), r"t.csv: column 'Mz' has no unit; write e.g. 'Mz \[N m\]'"),
+        (
+            lambda t: t.replace("0.10,1,2,60", "0.10,1,,60").replace("0.12,1,2,60", "0.12,1,nan,60"),
+            r"t.csv: column 'Fy': NaN in data rows 6 to 7 \(file lines 7 to 8\)",
+        ),
+        (lambda t: t.replace("0.20,1,2", "0.10,1,2"), r"t.csv: column 'time': time does not increase at data row 11"),
+        (
+            lambda t: t.replace("0.06,1,2", "0.06,1,two"),
+            r"t.csv: column 'Fy \[N\]', data row 4 \(file line 5\): "
+            r"cannot read 'two'",
+        ),
+        (lambda t: t.replace("0.08,1,2,60,0.1,0.2,0.3", "0.08,1,2,60"), r"data row 5 \(file line 6\) has 4 fields"),
+        (lambda t: t.split("\n")[0] + "\n", "t.csv: no data rows"),
+    ],
+)
 def test_broken_tables(tmp_path, edit, match):
     path = tmp_path / "t.csv"
     path.write_text(edit(GOOD))
@@ -121,7 +132,9 @@ def test_parquet_without_pyarrow_is_a_clear_error(tmp_path, monkeypatch):
     path.write_bytes(b"PAR1")
     monkeypatch.setitem(sys.modules, "pyarrow", None)
     monkeypatch.setitem(sys.modules, "pyarrow.parquet", None)
-    with pytest.raises(MissingDependencyError, match=r"t.parquet: reading Parquet needs pyarrow.*castorlab\[parquet\]") as info:
+    with pytest.raises(
+        MissingDependencyError, match=r"t.parquet: reading Parquet needs pyarrow.*castorlab\[parquet\]"
+    ) as info:
         read_table(path, RIG_SCHEMA)
     assert isinstance(info.value, ImportError)
 
@@ -163,10 +176,13 @@ FIRST_FILE = 'file = "trials/c0.00-n19.8-s+000.csv"'
 def test_manifest_paths_must_stay_inside_the_dataset(rig, file):
     (rig.parent / "outside.csv").write_text("root:x:0:0:root:/root:/bin/bash\n")
     _edit_manifest(rig, FIRST_FILE, f'file = "{file}"')
-    with pytest.raises(DataError, match=r"\[\[trial\]\] #1: file .* (is an absolute path|leads outside the dataset "
-                                        r"folder)") as info:
+    with pytest.raises(
+        DataError,
+        match=r"\[\[trial\]\] #1: file .* (is an absolute path|leads outside the dataset "
+        r"folder)",
+    ) as info:
         read_dataset(rig)
-    assert "root:" not in str(info.value)          # names the entry, never the content
+    assert "root:" not in str(info.value)  # names the entry, never the content
 
 
 def test_a_symbolic_link_out_of_the_dataset_is_refused(rig):
@@ -186,47 +202,77 @@ def test_a_symbolic_link_inside_the_dataset_is_fine(rig):
     assert len(read_dataset(rig).trials) == 28
 
 
-@pytest.mark.parametrize("old, new, message", [
-    ('id = "c0.00-n39.3-s+000"', 'id = "c0.00-n19.8-s+000"', r"#2: duplicate trial id"),
-    ('id = "c0.00-n19.8-s+000"', "id = 5", None),
-    ('file = "trials/c0.00-n39.3-s+000.csv"', FIRST_FILE, r"#2: trial file '.*' is also trial #1's"),
-    ('id = "c0.00-n19.8-s+000"', 'id = ["a"]', r"#1 id must be a string or an integer, got an array"),
-    ('name = "example-castor-rig"', "name = 5", r"\[dataset\] name must be a string"),
-    ('[dataset]\nname = "example-castor-rig"\nkind = "castor-rig"\ndescription = "simulated treadmill-rig trials '
-     'of the reference castor"\n', 'dataset = 5\n', r"manifest.toml: dataset must be a table, got an integer 5"),
-    ('rotation = [[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]]', 'rotation = "identity"',
-     r"\[sensor\]: rotation must be a proper 3 x 3 rotation matrix of numbers"),
-    ('rotation = [[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]]', 'rotation = [[true, 0, 0], [0, 1, 0], [0, 0, 1]]',
-     r"rotation must be a proper"),
-    ('offset = [0.0, 0.0, "20mm"]', 'offset = [0.0, 0.0, "20mm"]\ngain = 2', r"\[sensor\]: unknown key 'gain'"),
-    ('offset = [0.0, 0.0, "20mm"]', "offset = [0, 0, nan]", r"\[sensor\] offset = nan is not allowed"),
-    ('preset = "reference-treadmill"', 'preset = ["x"]', r"\[castor\] preset must be a string"),
-    ('normal_force = "19.8N"', 'normal_force = "-19.8N"', r"#1 normal_force = -19.8 is not allowed; .* > 0 N"),
-    ('normal_force = "19.8N"', "normal_force = inf", r"#1 normal_force = inf is not allowed"),
-    ('sample_rate = "50Hz"', 'sample_rate = "-50Hz"', r"#1 sample_rate = -50.0 is not allowed"),
-    ('cant = 0.0', 'cant = 2.0', r"#1 cant = 2.0 is not allowed"),
-    ('sample_rate = "50Hz"', 'sample_rate = "50Hz"\nsteady_start = "-5s"', r"#1 steady_start = -5.0 is not allowed"),
-    ('sample_rate = "50Hz"', 'sample_rate = "50Hz"\nsteady_start = "7.99s"', r"#1: steady_start = 7.99 s is past the "
-                                                                          r"end of the record \(7.98 s long\)"),
-    ('swivel = "0deg"', 'swivel = true', r"#1 swivel: expected a number, got the boolean"),
-])
+@pytest.mark.parametrize(
+    "old, new, message",
+    [
+        ('id = "c0.00-n39.3-s+000"', 'id = "c0.00-n19.8-s+000"', r"#2: duplicate trial id"),
+        ('id = "c0.00-n19.8-s+000"', "id = 5", None),
+        ('file = "trials/c0.00-n39.3-s+000.csv"', FIRST_FILE, r"#2: trial file '.*' is also trial #1's"),
+        ('id = "c0.00-n19.8-s+000"', 'id = ["a"]', r"#1 id must be a string or an integer, got an array"),
+        ('name = "example-castor-rig"', "name = 5", r"\[dataset\] name must be a string"),
+        (
+            '[dataset]\nname = "example-castor-rig"\nkind = "castor-rig"\ndescription = "simulated treadmill-rig trials '
+            'of the reference castor"\n',
+            "dataset = 5\n",
+            r"manifest.toml: dataset must be a table, got an integer 5",
+        ),
+        (
+            "rotation = [[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]]",
+            'rotation = "identity"',
+            r"\[sensor\]: rotation must be a proper 3 x 3 rotation matrix of numbers",
+        ),
+        (
+            "rotation = [[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]]",
+            "rotation = [[true, 0, 0], [0, 1, 0], [0, 0, 1]]",
+            r"rotation must be a proper",
+        ),
+        ('offset = [0.0, 0.0, "20mm"]', 'offset = [0.0, 0.0, "20mm"]\ngain = 2', r"\[sensor\]: unknown key 'gain'"),
+        ('offset = [0.0, 0.0, "20mm"]', "offset = [0, 0, nan]", r"\[sensor\] offset = nan is not allowed"),
+        ('preset = "reference-treadmill"', 'preset = ["x"]', r"\[castor\] preset must be a string"),
+        ('normal_force = "19.8N"', 'normal_force = "-19.8N"', r"#1 normal_force = -19.8 is not allowed; .* > 0 N"),
+        ('normal_force = "19.8N"', "normal_force = inf", r"#1 normal_force = inf is not allowed"),
+        ('sample_rate = "50Hz"', 'sample_rate = "-50Hz"', r"#1 sample_rate = -50.0 is not allowed"),
+        ("cant = 0.0", "cant = 2.0", r"#1 cant = 2.0 is not allowed"),
+        (
+            'sample_rate = "50Hz"',
+            'sample_rate = "50Hz"\nsteady_start = "-5s"',
+            r"#1 steady_start = -5.0 is not allowed",
+        ),
+        (
+            'sample_rate = "50Hz"',
+            'sample_rate = "50Hz"\nsteady_start = "7.99s"',
+            r"#1: steady_start = 7.99 s is past the "
+            r"end of the record \(7.98 s long\)",
+        ),
+        ('swivel = "0deg"', "swivel = true", r"#1 swivel: expected a number, got the boolean"),
+    ],
+)
 def test_bad_manifest_values_are_one_error_naming_the_entry(rig, old, new, message):
     _edit_manifest(rig, old, new)
-    if message is None:   # ids 5 and "5" are the same trial
+    if message is None:  # ids 5 and "5" are the same trial
         _edit_manifest(rig, 'id = "c0.00-n39.3-s+000"', 'id = "5"')
         message = r"#2: duplicate trial id '5' \(trial #1 has id 5\)"
     with pytest.raises(DataError, match=message):
         read_dataset(rig)
 
 
-@pytest.mark.parametrize("edit, match", [
-    (lambda t: t.replace("Fz [N]", "Fy [N]"), r"header column 4 'Fy \[N\]' repeats column 3 'Fy'"),
-    (lambda t: t.replace("0.10,1,2,60", "0.10,1,2,1e308"), r"column 'Fz', data row 6 \(file line 7\): 1e\+308 \[N\] "
-                                                            r"is beyond the plausible range of a force"),
-    (lambda t: t.replace("0.10,1,2,60", "0.10,1,2,inf"), r"column 'Fz', data row 6 .* beyond the plausible range"),
-    (lambda t: "\n".join(t.split("\n")[:2]) + "\n", r"t.csv: 1 data row; a trial needs at least 2"),
-    (lambda t: t.replace("Fx [N]", "Fx [N]", 1).replace(",1,2,", ",1,\x00,", 1), r"t.csv: a NUL character on line 2"),
-])
+@pytest.mark.parametrize(
+    "edit, match",
+    [
+        (lambda t: t.replace("Fz [N]", "Fy [N]"), r"header column 4 'Fy \[N\]' repeats column 3 'Fy'"),
+        (
+            lambda t: t.replace("0.10,1,2,60", "0.10,1,2,1e308"),
+            r"column 'Fz', data row 6 \(file line 7\): 1e\+308 \[N\] "
+            r"is beyond the plausible range of a force",
+        ),
+        (lambda t: t.replace("0.10,1,2,60", "0.10,1,2,inf"), r"column 'Fz', data row 6 .* beyond the plausible range"),
+        (lambda t: "\n".join(t.split("\n")[:2]) + "\n", r"t.csv: 1 data row; a trial needs at least 2"),
+        (
+            lambda t: t.replace("Fx [N]", "Fx [N]", 1).replace(",1,2,", ",1,\x00,", 1),
+            r"t.csv: a NUL character on line 2",
+        ),
+    ],
+)
 def test_hostile_tables(tmp_path, edit, match):
     path = tmp_path / "t.csv"
     path.write_text(edit(GOOD))
@@ -234,11 +280,14 @@ def test_hostile_tables(tmp_path, edit, match):
         read_table(path, RIG_SCHEMA)
 
 
-@pytest.mark.parametrize("encode, match", [
-    (lambda t: t.replace("[N]", "[\u00b0]").encode("latin-1"), r"t.csv: not UTF-8 text \(byte 0xb0 on line 1\)"),
-    (lambda t: t.encode("utf-16"), "t.csv: the file is UTF-16 or UTF-32 text"),
-    (lambda t: bytes(range(256)) * 4, "t.csv: not UTF-8 text"),
-])
+@pytest.mark.parametrize(
+    "encode, match",
+    [
+        (lambda t: t.replace("[N]", "[\u00b0]").encode("latin-1"), r"t.csv: not UTF-8 text \(byte 0xb0 on line 1\)"),
+        (lambda t: t.encode("utf-16"), "t.csv: the file is UTF-16 or UTF-32 text"),
+        (lambda t: bytes(range(256)) * 4, "t.csv: not UTF-8 text"),
+    ],
+)
 def test_tables_that_are_not_utf8_text(tmp_path, encode, match):
     path = tmp_path / "t.csv"
     path.write_bytes(encode(GOOD))
@@ -288,5 +337,7 @@ def test_parquet_problems_are_data_errors(tmp_path):
 def test_a_kind_that_is_not_a_string_is_an_error(rig):
     """Found by the fuzz suite: kind = [..] raised TypeError (unhashable list)."""
     _edit_manifest(rig, 'kind = "castor-rig"', 'kind = ["castor-rig"]')
-    with pytest.raises(DataError, match=r"\[dataset\] kind = \['castor-rig'\]; use 'castor-rig', 'wheelchair' or 'kick-test'"):
+    with pytest.raises(
+        DataError, match=r"\[dataset\] kind = \['castor-rig'\]; use 'castor-rig', 'wheelchair' or 'kick-test'"
+    ):
         read_dataset(rig)

@@ -31,8 +31,11 @@ def test_the_analysis_recovers_what_made_the_example():
     assert fit.relaxation_length == pytest.approx(KICK_TRUTH["relaxation_length"], rel=0.05)
     assert fit.swivel_damping == pytest.approx(KICK_TRUTH["swivel_damping"], rel=0.10)
     # the figures docs/data-format.md states
-    assert (round(fit.cornering_coefficient, 2), round(fit.relaxation_length * 1000, 1),
-            round(fit.swivel_damping, 4)) == (5.96, 49.6, 0.0192)
+    assert (
+        round(fit.cornering_coefficient, 2),
+        round(fit.relaxation_length * 1000, 1),
+        round(fit.swivel_damping, 4),
+    ) == (5.96, 49.6, 0.0192)
     assert result.normal_force == 60.0 and result.swivel_inertia == KICK_TRUTH["swivel_inertia"]
     assert list(result.trials["id"]) == ["v0.30", "v0.60", "v1.20", "v2.00"]
     assert result.margin.sentence().startswith("With 0.0192 N m s/rad of swivel damping, shimmy-free at any speed")
@@ -49,13 +52,16 @@ def test_the_manifest_is_checked(tmp_path):
     manifest = folder / "manifest.toml"
     text = manifest.read_text()
     manifest.write_text(text.replace('normal_force = "60N"', 'normal_force = "55N"', 1))
-    with pytest.raises(DataError, match="trial 'v0.30' has normal_force = 55 N, trial 'v0.60' 60 N|"
-                                        "trial 'v0.60' has normal_force = 60 N, trial 'v0.30' 55 N"):
+    with pytest.raises(
+        DataError,
+        match="trial 'v0.30' has normal_force = 55 N, trial 'v0.60' 60 N|"
+        "trial 'v0.60' has normal_force = 60 N, trial 'v0.30' 55 N",
+    ):
         analyze(read_dataset(folder))
     manifest.write_text(text.replace('speed = "0.3m/s"\n', "", 1))
     with pytest.raises(DataError, match="missing key 'speed'"):
         read_dataset(folder)
-    manifest.write_text(text + '\n[sensor]\noffset = [0, 0, 0]\n')
+    manifest.write_text(text + "\n[sensor]\noffset = [0, 0, 0]\n")
     with pytest.raises(DataError, match=r"a \[sensor\] table belongs to castor-rig datasets"):
         read_dataset(folder)
     manifest.write_text(text.replace("cant = 0.1", "cant = 0.1\nsecret = 1"))
@@ -76,7 +82,7 @@ def test_runs_at_one_speed_are_refused_naming_the_dataset(tmp_path):
 
 @pytest.mark.slow
 def test_castorlab_analyze_prints_the_tire_and_the_margin(cli):
-    status, out, err = cli("analyze", str(EXAMPLE), "--format", "json", check=0)
+    _status, out, _err = cli("analyze", str(EXAMPLE), "--format", "json", check=0)
     meta = json.loads(out)["meta"]
     assert meta["dataset"] == "example-kick-test (kick-test, 4 trials)"
     assert meta["cornering_coefficient [1/rad]"].startswith("5.9")

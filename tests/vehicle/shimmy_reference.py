@@ -51,14 +51,50 @@ import sympy.physics.mechanics as me
 GRAVITY = 9.81
 
 # per-castor parameters, in this order
-CASTOR_PARAMETERS = ("cant", "rake", "bank", "wheel_radius", "stem_length", "trail", "lateral_trail",
-                     "mount_x", "mount_y", "h0", "fork_mass", "fork_com_behind", "fork_com_below",
-                     "fork_inertia", "wheel_mass", "wheel_inertia", "rotor", "rolling", "damping",
-                     "cornering", "camber_coefficient", "margin", "pneumatic_trail", "relaxation", "stiffness")
+CASTOR_PARAMETERS = (
+    "cant",
+    "rake",
+    "bank",
+    "wheel_radius",
+    "stem_length",
+    "trail",
+    "lateral_trail",
+    "mount_x",
+    "mount_y",
+    "h0",
+    "fork_mass",
+    "fork_com_behind",
+    "fork_com_below",
+    "fork_inertia",
+    "wheel_mass",
+    "wheel_inertia",
+    "rotor",
+    "rolling",
+    "damping",
+    "cornering",
+    "camber_coefficient",
+    "margin",
+    "pneumatic_trail",
+    "relaxation",
+    "stiffness",
+)
 # chassis, rear axle, handle and caregiver inputs
-CHAIR_PARAMETERS = ("chassis_mass", "chassis_x", "chassis_y", "chassis_z", "chassis_yaw_inertia",
-                    "track", "rear_rolling", "rear_radius", "rear_stiffness", "handle_x", "handle_y", "handle_z",
-                    "push", "free_moment")
+CHAIR_PARAMETERS = (
+    "chassis_mass",
+    "chassis_x",
+    "chassis_y",
+    "chassis_z",
+    "chassis_yaw_inertia",
+    "track",
+    "rear_rolling",
+    "rear_radius",
+    "rear_stiffness",
+    "handle_x",
+    "handle_y",
+    "handle_z",
+    "push",
+    "free_moment",
+)
 
 
 @dataclass(frozen=True)
@@ -66,10 +102,10 @@ class _Equations:
     """The lambdified pieces of one chair with ``n`` castors (arguments: state, parameters)."""
 
     n: int
-    system: object     # -> (M, F0, G, Eu, EN, e0): M u' = F0 + G N (Kane), Eu u' + EN N = e0 (the balance)
-    contact: object    # -> (contacts' xy (n+2, 2), rise of D (n,), v_C.l (n,), v_C.t (n,), (s x n).F.x (n,))
-    parts: object      # -> castor parts (2n, 5): mass, position in B, own inertia about the vertical
-    height: object     # (swivel, castor parameters) -> height of D above the contact point
+    system: object  # -> (M, F0, G, Eu, EN, e0): M u' = F0 + G N (Kane), Eu u' + EN N = e0 (the balance)
+    contact: object  # -> (contacts' xy (n+2, 2), rise of D (n,), v_C.l (n,), v_C.t (n,), (s x n).F.x (n,))
+    parts: object  # -> castor parts (2n, 5): mass, position in B, own inertia about the vertical
+    height: object  # (swivel, castor parameters) -> height of D above the contact point
 
 
 @dataclass
@@ -77,12 +113,12 @@ class _Model:
     """The symbolic chair: bodies, loads and what the numbers need, collected castor by castor."""
 
     bodies: list
-    forces: list            # (point, vector): every external force
-    torques: list           # (frame, vector): external couples
-    internal: list          # (frame, vector): the swivel dampers' action and reaction
-    contacts: list          # (x, y) in B of every wheel's contact, castors first
-    heights: list           # height of D above the contact point
-    rises: list             # the same less h0: the rise of D above its height at swivel 0
+    forces: list  # (point, vector): every external force
+    torques: list  # (frame, vector): external couples
+    internal: list  # (frame, vector): the swivel dampers' action and reaction
+    contacts: list  # (x, y) in B of every wheel's contact, castors first
+    heights: list  # height of D above the contact point
+    rises: list  # the same less h0: the rise of D above its height at swivel 0
     v_l: list
     v_t: list
     trailing: list
@@ -99,7 +135,7 @@ def _castor(k, frames, psyms, delta, omega, alpha, normal, model):
     n = B.z
     s = sm.cos(p["bank"]) * F.y + sm.sin(p["bank"]) * F.z
     ns = n.dot(s)
-    across = sm.sqrt(1 - ns ** 2)
+    across = sm.sqrt(1 - ns**2)
     r_wheel = -p["trail"] * F.x - p["stem_length"] * F.z + p["lateral_trail"] * s
     r_contact = r_wheel - p["wheel_radius"] * (n - ns * s) / across
     l_raw = s.cross(n)
@@ -108,22 +144,37 @@ def _castor(k, frames, psyms, delta, omega, alpha, normal, model):
     D = O.locatenew(f"D{k}", p["mount_x"] * B.x + p["mount_y"] * B.y + p["h0"] * B.z)
     D.v2pt_theory(O, N, B)
     points = {}
-    for name, offset in (("C", r_contact), ("Cp", r_contact - p["pneumatic_trail"] * l), ("W", r_wheel),
-                         ("G", -p["fork_com_behind"] * F.x - p["fork_com_below"] * F.z)):
+    for name, offset in (
+        ("C", r_contact),
+        ("Cp", r_contact - p["pneumatic_trail"] * l),
+        ("W", r_wheel),
+        ("G", -p["fork_com_behind"] * F.x - p["fork_com_below"] * F.z),
+    ):
         points[name] = D.locatenew(f"{name}{k}", offset)
-        points[name].v2pt_theory(D, N, F)     # the velocity of the fork's material point there
+        points[name].v2pt_theory(D, N, F)  # the velocity of the fork's material point there
     C, W, G = points["C"], points["W"], points["G"]
     unit = (F.x | F.x) + (F.y | F.y) + (F.z | F.z)
     model.bodies += [
         me.RigidBody(f"fork{k}", G, F, p["fork_mass"], ((p["fork_inertia"] + p["rotor"]) * (F.z | F.z), G)),
-        me.RigidBody(f"wheel{k}", W, F, p["wheel_mass"],
-                     (p["wheel_inertia"] * (s | s) + p["wheel_inertia"] / 2 * (unit - (s | s)), W))]
+        me.RigidBody(
+            f"wheel{k}",
+            W,
+            F,
+            p["wheel_mass"],
+            (p["wheel_inertia"] * (s | s) + p["wheel_inertia"] / 2 * (unit - (s | s)), W),
+        ),
+    ]
     v_l, v_t = C.vel(N).dot(l), C.vel(N).dot(t)
-    lateral = normal * p["margin"] * sm.tanh((p["cornering"] * alpha + p["camber_coefficient"] * sm.asin(ns))
-                                             / p["margin"])
+    lateral = (
+        normal * p["margin"] * sm.tanh((p["cornering"] * alpha + p["camber_coefficient"] * sm.asin(ns)) / p["margin"])
+    )
     rolling = p["rolling"] * normal * sm.sign(v_l)
-    model.forces += [(points["Cp"], lateral * t), (C, -rolling * l + normal * n),
-                     (G, -p["fork_mass"] * GRAVITY * n), (W, -p["wheel_mass"] * GRAVITY * n)]
+    model.forces += [
+        (points["Cp"], lateral * t),
+        (C, -rolling * l + normal * n),
+        (G, -p["fork_mass"] * GRAVITY * n),
+        (W, -p["wheel_mass"] * GRAVITY * n),
+    ]
     model.torques += [(F, rolling * p["wheel_radius"] * t)]
     model.internal += [(F, -p["damping"] * omega * A.z), (B, p["damping"] * omega * A.z)]
     rc = C.pos_from(O)
@@ -133,9 +184,10 @@ def _castor(k, frames, psyms, delta, omega, alpha, normal, model):
     model.v_l.append(v_l)
     model.v_t.append(v_t)
     model.trailing.append(l_raw.dot(F.x))
-    model.parts += [(p["fork_mass"], G.pos_from(O), p["fork_inertia"] * F.z.dot(n) ** 2),
-                    (p["wheel_mass"], W.pos_from(O),
-                     p["wheel_inertia"] * ns ** 2 + p["wheel_inertia"] / 2 * (1 - ns ** 2))]
+    model.parts += [
+        (p["fork_mass"], G.pos_from(O), p["fork_inertia"] * F.z.dot(n) ** 2),
+        (p["wheel_mass"], W.pos_from(O), p["wheel_inertia"] * ns**2 + p["wheel_inertia"] / 2 * (1 - ns**2)),
+    ]
 
 
 def _chassis(frames, chair, normal, model):
@@ -143,8 +195,9 @@ def _chassis(frames, chair, normal, model):
     N, B, O = frames
     Gc = O.locatenew("Gc", chair["chassis_x"] * B.x + chair["chassis_y"] * B.y + chair["chassis_z"] * B.z)
     Gc.v2pt_theory(O, N, B)
-    model.bodies.insert(0, me.RigidBody("chassis", Gc, B, chair["chassis_mass"],
-                                        (chair["chassis_yaw_inertia"] * (B.z | B.z), Gc)))
+    model.bodies.insert(
+        0, me.RigidBody("chassis", Gc, B, chair["chassis_mass"], (chair["chassis_yaw_inertia"] * (B.z | B.z), Gc))
+    )
     H = O.locatenew("H", chair["handle_x"] * B.x + chair["handle_y"] * B.y + chair["handle_z"] * B.z)
     H.v2pt_theory(O, N, B)
     model.forces += [(Gc, -chair["chassis_mass"] * GRAVITY * N.z), (H, chair["push"] * B.x)]
@@ -167,8 +220,7 @@ def _balance(frames, model, to_udot, to_speeds):
     for body in model.bodies:
         acc = body.masscenter.acc(N)
         resultant -= body.mass * acc
-        moment -= (body.masscenter.pos_from(O).cross(body.mass * acc)
-                   + body.angular_momentum(body.masscenter, N).dt(N))
+        moment -= body.masscenter.pos_from(O).cross(body.mass * acc) + body.angular_momentum(body.masscenter, N).dt(N)
     balance = sm.Matrix([resultant.dot(B.z), moment.dot(B.x), moment.dot(B.y)])
     return balance.xreplace(to_udot).xreplace(to_speeds)
 
@@ -180,31 +232,40 @@ def equations(n: int) -> _Equations:
     psi, v, r = me.dynamicsymbols("psi v r")
     delta, omega = me.dynamicsymbols(f"delta0:{n}"), me.dynamicsymbols(f"omega0:{n}")
     alpha, udot = sm.symbols(f"alpha0:{n}"), sm.symbols(f"udot0:{n + 2}")
-    normal = sm.symbols(f"N0:{n + 2}")      # castors, then rear left, rear right
+    normal = sm.symbols(f"N0:{n + 2}")  # castors, then rear left, rear right
     chair = dict(zip(CHAIR_PARAMETERS, sm.symbols(CHAIR_PARAMETERS)))
     castor_syms = [sm.symbols([f"{name}_{k}" for name in CASTOR_PARAMETERS]) for k in range(n)]
     N = me.ReferenceFrame("N")
     B = N.orientnew("B", "Axis", (psi, N.z))
     B.set_ang_vel(N, r * B.z)
     O = me.Point("O")
-    O.set_vel(N, v * B.x)     # the rear axle does not slip sideways
+    O.set_vel(N, v * B.x)  # the rear axle does not slip sideways
     frames = (N, B, O)
     model = _Model(*([] for _ in range(11)))
     for k in range(n):
         _castor(k, frames, castor_syms[k], delta[k], omega[k], alpha[k], normal[k], model)
     _chassis(frames, chair, normal[n:], model)
     u = [v, r, *omega]
-    kane = me.KanesMethod(N, q_ind=[psi, *delta], u_ind=u,
-                          kd_eqs=[psi.diff(t_) - r] + [d.diff(t_) - w for d, w in zip(delta, omega)])
+    kane = me.KanesMethod(
+        N, q_ind=[psi, *delta], u_ind=u, kd_eqs=[psi.diff(t_) - r] + [d.diff(t_) - w for d, w in zip(delta, omega)]
+    )
     kane.kanes_equations(model.bodies, model.forces + model.torques + model.internal)
     forcing = kane.forcing
-    balance = _balance(frames, model, {ui.diff(t_): ud for ui, ud in zip(u, udot)},
-                       {psi.diff(t_): r, **{d.diff(t_): w for d, w in zip(delta, omega)}})
+    balance = _balance(
+        frames,
+        model,
+        {ui.diff(t_): ud for ui, ud in zip(u, udot)},
+        {psi.diff(t_): r, **{d.diff(t_): w for d, w in zip(delta, omega)}},
+    )
     zero = {x: sm.S.Zero for x in (*udot, *normal)}
 
-    plain = {psi: sm.Symbol("psi_"), v: sm.Symbol("v_"), r: sm.Symbol("r_"),
-             **{d: sm.Symbol(f"delta_{k}") for k, d in enumerate(delta)},
-             **{w: sm.Symbol(f"omega_{k}") for k, w in enumerate(omega)}}
+    plain = {
+        psi: sm.Symbol("psi_"),
+        v: sm.Symbol("v_"),
+        r: sm.Symbol("r_"),
+        **{d: sm.Symbol(f"delta_{k}") for k, d in enumerate(delta)},
+        **{w: sm.Symbol(f"omega_{k}") for k, w in enumerate(omega)},
+    }
     state = [plain[psi], plain[v], plain[r], *[plain[d] for d in delta], *[plain[w] for w in omega], *alpha]
     params = [*chair.values(), *[x for syms in castor_syms for x in syms]]
 
@@ -215,10 +276,25 @@ def equations(n: int) -> _Equations:
             raise AssertionError(f"time functions left in the equations: {left}")
         return sm.lambdify([state, params], exprs, modules="numpy", cse=True)
 
-    system = numeric([kane.mass_matrix, forcing.xreplace(zero), forcing.jacobian(normal),
-                      balance.jacobian(udot), balance.jacobian(normal), -balance.xreplace(zero)])
-    contact = numeric([sm.Matrix(model.contacts), sm.Matrix(model.rises), sm.Matrix(model.v_l),
-                       sm.Matrix(model.v_t), sm.Matrix(model.trailing)])
+    system = numeric(
+        [
+            kane.mass_matrix,
+            forcing.xreplace(zero),
+            forcing.jacobian(normal),
+            balance.jacobian(udot),
+            balance.jacobian(normal),
+            -balance.xreplace(zero),
+        ]
+    )
+    contact = numeric(
+        [
+            sm.Matrix(model.contacts),
+            sm.Matrix(model.rises),
+            sm.Matrix(model.v_l),
+            sm.Matrix(model.v_t),
+            sm.Matrix(model.trailing),
+        ]
+    )
     parts = numeric([sm.Matrix([[m, pos.dot(B.x), pos.dot(B.y), pos.dot(B.z), izz] for m, pos, izz in model.parts])])
     height = sm.lambdify([plain[delta[0]], castor_syms[0]], model.heights[0].xreplace(plain), modules="numpy")
     return _Equations(n, system, contact, parts, height)
@@ -268,8 +344,9 @@ class ReferenceChair:
         the speed over the forward speed and the heading (default 0.9).
     """
 
-    def __init__(self, vehicle, *, tire, swivel_damping=0.0, swivel_inertia=None, handle="side-bar",
-                 caregiver=None, share=0.9):
+    def __init__(
+        self, vehicle, *, tire, swivel_damping=0.0, swivel_inertia=None, handle="side-bar", caregiver=None, share=0.9
+    ):
         mounts = list(vehicle.castors)
         self.n = n = len(mounts)
         self.eq = equations(n)
@@ -290,29 +367,54 @@ class ReferenceChair:
             if swivel_inertia is not None and _field(m, "fork_mass") + _field(m, "wheel_mass") > 0:
                 raise ValueError("swivel_inertia: a rotor for a massless castor only")
             f = _field(mount, "rolling_resistance")
-            row = {"cant": _field(c, "cant"), "rake": _field(c, "rake"), "bank": _field(c, "bank"),
-                   "wheel_radius": _field(c, "wheel_radius"), "stem_length": _field(c, "stem_length"),
-                   "trail": _field(c, "trail"), "lateral_trail": _field(c, "lateral_trail"),
-                   "mount_x": _field(mount, "x"), "mount_y": _field(mount, "y"), "h0": 0.0,
-                   "fork_mass": _field(m, "fork_mass"), "fork_com_behind": _field(m, "fork_com_behind"),
-                   "fork_com_below": _field(m, "fork_com_below"), "fork_inertia": _field(m, "fork_inertia"),
-                   "wheel_mass": _field(m, "wheel_mass"), "wheel_inertia": _field(m, "wheel_inertia"),
-                   "rotor": 0.0 if swivel_inertia is None else float(swivel_inertia), "rolling": f,
-                   "damping": float(swivel_damping), "cornering": _field(tire, "cornering_coefficient"),
-                   "camber_coefficient": _field(tire, "camber_coefficient"),
-                   "margin": float(np.sqrt(mu ** 2 - f ** 2)), "pneumatic_trail": _field(tire, "pneumatic_trail"),
-                   "relaxation": _field(tire, "relaxation_length"),
-                   "stiffness": _field(mount, "vertical_stiffness")}
+            row = {
+                "cant": _field(c, "cant"),
+                "rake": _field(c, "rake"),
+                "bank": _field(c, "bank"),
+                "wheel_radius": _field(c, "wheel_radius"),
+                "stem_length": _field(c, "stem_length"),
+                "trail": _field(c, "trail"),
+                "lateral_trail": _field(c, "lateral_trail"),
+                "mount_x": _field(mount, "x"),
+                "mount_y": _field(mount, "y"),
+                "h0": 0.0,
+                "fork_mass": _field(m, "fork_mass"),
+                "fork_com_behind": _field(m, "fork_com_behind"),
+                "fork_com_below": _field(m, "fork_com_below"),
+                "fork_inertia": _field(m, "fork_inertia"),
+                "wheel_mass": _field(m, "wheel_mass"),
+                "wheel_inertia": _field(m, "wheel_inertia"),
+                "rotor": 0.0 if swivel_inertia is None else float(swivel_inertia),
+                "rolling": f,
+                "damping": float(swivel_damping),
+                "cornering": _field(tire, "cornering_coefficient"),
+                "camber_coefficient": _field(tire, "camber_coefficient"),
+                "margin": float(np.sqrt(mu**2 - f**2)),
+                "pneumatic_trail": _field(tire, "pneumatic_trail"),
+                "relaxation": _field(tire, "relaxation_length"),
+                "stiffness": _field(mount, "vertical_stiffness"),
+            }
             row["h0"] = float(self.eq.height(0.0, [row[k] for k in CASTOR_PARAMETERS]))
             castors.append([row[k] for k in CASTOR_PARAMETERS])
         self.castor_params = castors
         h = vehicle.handle(handle)
         axle = vehicle.rear_axle
-        self.chair = {"chassis_mass": 1.0, "chassis_x": 0.0, "chassis_y": 0.0, "chassis_z": 0.0,
-                      "chassis_yaw_inertia": 1.0, "track": _field(axle, "track_width"),
-                      "rear_rolling": _field(axle, "rolling_resistance"), "rear_radius": _field(axle, "wheel_radius"),
-                      "rear_stiffness": _field(axle, "vertical_stiffness"), "handle_x": _field(h, "x"),
-                      "handle_y": _field(h, "y"), "handle_z": _field(h, "z"), "push": 0.0, "free_moment": 0.0}
+        self.chair = {
+            "chassis_mass": 1.0,
+            "chassis_x": 0.0,
+            "chassis_y": 0.0,
+            "chassis_z": 0.0,
+            "chassis_yaw_inertia": 1.0,
+            "track": _field(axle, "track_width"),
+            "rear_rolling": _field(axle, "rolling_resistance"),
+            "rear_radius": _field(axle, "wheel_radius"),
+            "rear_stiffness": _field(axle, "vertical_stiffness"),
+            "handle_x": _field(h, "x"),
+            "handle_y": _field(h, "y"),
+            "handle_z": _field(h, "z"),
+            "push": 0.0,
+            "free_moment": 0.0,
+        }
         self._chassis(vehicle)
         self.stiffness = np.array([row[-1] for row in castors] + [self.chair["rear_stiffness"]] * 2)
 
@@ -328,12 +430,20 @@ class ReferenceChair:
         def horizontal(p):
             return np.sum((p[..., :2] - com[:2]) ** 2, axis=-1)
 
-        yaw = (_field(vehicle, "yaw_inertia") - np.sum(m * horizontal(parts[:, 1:4]) + parts[:, 4])
-               - chassis_mass * horizontal(chassis_com))
+        yaw = (
+            _field(vehicle, "yaw_inertia")
+            - np.sum(m * horizontal(parts[:, 1:4]) + parts[:, 4])
+            - chassis_mass * horizontal(chassis_com)
+        )
         if chassis_mass <= 0 or yaw <= 0:
             raise ValueError("the castors outweigh the vehicle: no chassis left")
-        self.chair.update(chassis_mass=chassis_mass, chassis_x=chassis_com[0], chassis_y=chassis_com[1],
-                          chassis_z=chassis_com[2], chassis_yaw_inertia=yaw)
+        self.chair.update(
+            chassis_mass=chassis_mass,
+            chassis_x=chassis_com[0],
+            chassis_y=chassis_com[1],
+            chassis_z=chassis_com[2],
+            chassis_yaw_inertia=yaw,
+        )
 
     # ------------------------------------------------------------------ evaluation
     def _params(self, push, free_moment):
@@ -361,9 +471,9 @@ class ReferenceChair:
         matrix = np.block([[M, -G @ K], [Eu, EN @ K]])
         rhs = np.concatenate([F0.ravel() + G @ n0, e0.ravel() - EN @ n0])
         solution = np.linalg.solve(matrix, rhs)
-        udot = solution[:n + 2]
-        normal = K @ solution[n + 2:] + n0
-        alpha = np.asarray(state[3 + 2 * n:], float)
+        udot = solution[: n + 2]
+        normal = K @ solution[n + 2 :] + n0
+        alpha = np.asarray(state[3 + 2 * n :], float)
         relax = np.array([row[CASTOR_PARAMETERS.index("relaxation")] for row in self.castor_params])
         alphadot = (-v_t.ravel() - np.abs(v_l.ravel()) * alpha) / relax
         return udot, alphadot, normal
@@ -373,13 +483,13 @@ class ReferenceChair:
         n = self.n
 
         def residual(x):
-            state = self._state(x[2:2 + n], alpha=x[2 + n:], v=speed)
+            state = self._state(x[2 : 2 + n], alpha=x[2 + n :], v=speed)
             udot, alphadot, _ = self.accelerations(state, x[0], x[1])
             return np.concatenate([udot, alphadot])
 
         x = np.zeros(2 + 2 * n)
         start = np.max(np.abs(residual(x)))
-        for _ in range(30):   # Newton's method, central-difference Jacobian
+        for _ in range(30):  # Newton's method, central-difference Jacobian
             f = residual(x)
             jac = np.empty((f.size, x.size))
             for j in range(x.size):
@@ -393,14 +503,20 @@ class ReferenceChair:
         if np.max(np.abs(residual(x))) > 1e-9 * max(start, 1.0):
             raise RuntimeError(f"no straight running at {speed} m/s")
         if abs(x[0]) > self.max_force:
-            raise ValueError(f"straight running at {speed} m/s needs a push of {x[0]:.4g} N, beyond the "
-                             f"caregiver's max_force {self.max_force:.4g} N")
-        return x[0], x[1], x[2:2 + n], x[2 + n:]
+            raise ValueError(
+                f"straight running at {speed} m/s needs a push of {x[0]:.4g} N, beyond the "
+                f"caregiver's max_force {self.max_force:.4g} N"
+            )
+        return x[0], x[1], x[2 : 2 + n], x[2 + n :]
 
     def states(self):
         names = (["heading"] if self.with_heading else []) + ["speed", "yaw_rate"]
-        return tuple(names + [f"swivel_{k}" for k in range(self.n)] + [f"swivel_rate_{k}" for k in range(self.n)]
-                     + [f"slip_{k}" for k in range(self.n)])
+        return tuple(
+            names
+            + [f"swivel_{k}" for k in range(self.n)]
+            + [f"swivel_rate_{k}" for k in range(self.n)]
+            + [f"slip_{k}" for k in range(self.n)]
+        )
 
     def linearize(self, speed, step=1e-5):
         """Jacobian (5-point central differences), eigenvalues and the shimmy mode at ``speed``."""
@@ -412,7 +528,7 @@ class ReferenceChair:
         def rate(x):
             psi = x[0] if self.with_heading else 0.0
             v, r = x[h], x[h + 1]
-            delta, omega, alpha = x[h + 2:h + 2 + n], x[h + 2 + n:h + 2 + 2 * n], x[h + 2 + 2 * n:]
+            delta, omega, alpha = x[h + 2 : h + 2 + n], x[h + 2 + n : h + 2 + 2 * n], x[h + 2 + 2 * n :]
             push = push0 + self.speed_gain * (speed - v)
             moment = moment0 - self.heading_gain * psi - self.heading_damping * r
             udot, alphadot, _ = self.accelerations([psi, v, r, *delta, *omega, *alpha], push, moment)
@@ -428,7 +544,7 @@ class ReferenceChair:
         values, vectors = np.linalg.eig(jac)
         order = np.argsort(-values.real)
         values, vectors = values[order], vectors[:, order]
-        swivel = np.sum(np.abs(vectors[h + 2:h + 2 + n]) ** 2, axis=0)
+        swivel = np.sum(np.abs(vectors[h + 2 : h + 2 + n]) ** 2, axis=0)
         other = np.abs(vectors[h + 1] / np.where(values == 0, 1, values)) ** 2 + np.abs(vectors[h] / speed) ** 2
         if self.with_heading:
             other = other + np.abs(vectors[0]) ** 2

@@ -9,8 +9,11 @@ import pytest
 
 import castorlab.vehicle
 
-MODULES = sorted(m.name for m in pkgutil.iter_modules(castorlab.vehicle.__path__, "castorlab.vehicle.")
-                 if not m.name.rsplit(".", 1)[1].startswith("_"))
+MODULES = sorted(
+    m.name
+    for m in pkgutil.iter_modules(castorlab.vehicle.__path__, "castorlab.vehicle.")
+    if not m.name.rsplit(".", 1)[1].startswith("_")
+)
 
 
 def _public_callables():
@@ -63,8 +66,8 @@ def test_castor_selection_is_called_castor_index_everywhere():
 
 
 def test_results_are_frozen_dataclasses():
-    from castorlab.vehicle.trajectory import Effort, EnergyBalance, Trajectory
     from castorlab.vehicle.tipping import TippingLimits
+    from castorlab.vehicle.trajectory import Effort, EnergyBalance, Trajectory
 
     for cls in (Effort, EnergyBalance, Trajectory, TippingLimits):
         assert dataclasses.is_dataclass(cls) and cls.__dataclass_params__.frozen

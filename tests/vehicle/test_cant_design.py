@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 
 from castorlab.errors import ParameterError
-from castorlab.vehicle.maneuver import Maneuver
-from castorlab.vehicle.steady import steady_state
-from castorlab.vehicle.model import Handle, Vehicle
 from castorlab.vehicle.cant_design import design_chart, design_for_profile, zero_moment_cant
+from castorlab.vehicle.maneuver import Maneuver
+from castorlab.vehicle.model import Handle, Vehicle
+from castorlab.vehicle.steady import steady_state
 
 POC = Vehicle.preset("proof-of-concept-3-wheel")
 FOUR = Vehicle.preset("conventional-4-wheel")
@@ -42,15 +42,15 @@ def test_design_chart_is_consistent_and_monotonic():
     offsets, fractions = np.linspace(0.1, 0.5, 5), np.array([0.05, 0.1, 0.2, 0.3])
     chart = design_chart(POC, offsets, fractions)
     assert chart.cant.shape == (4, 5)
-    assert np.all(np.diff(chart.cant, axis=1) > 0)   # more offset, more cant
-    assert np.all(np.diff(chart.cant, axis=0) < 0)   # more load on the castor, less cant
+    assert np.all(np.diff(chart.cant, axis=1) > 0)  # more offset, more cant
+    assert np.all(np.diff(chart.cant, axis=0) < 0)  # more load on the castor, less cant
     # one point against an explicit vehicle whose center of mass is found by root finding
     from scipy.optimize import brentq
 
     i, j = 1, 2
-    cx, cy, cz = POC.center_of_mass
+    _cx, cy, cz = POC.center_of_mass
 
-    def excess(com_x):   # the castor's share of the load at rest
+    def excess(com_x):  # the castor's share of the load at rest
         state = steady_state(replace(POC, center_of_mass=(com_x, cy, cz)), Maneuver(speed=0.0))
         return float(state.normal_force[2] / POC.weight) - fractions[i]
 
@@ -68,27 +68,36 @@ def test_profile_of_straight_motion_reproduces_zero_moment_cant():
 
 @pytest.mark.slow
 def test_profile_with_rake_is_at_least_as_good_and_picks_a_castor():
-    profile = [Maneuver(weight=3), Maneuver(turn_radius=3.0), Maneuver(turn_radius=-3.0),
-               Maneuver(grade=0.03), Maneuver(grade=-0.03)]
+    profile = [
+        Maneuver(weight=3),
+        Maneuver(turn_radius=3.0),
+        Maneuver(turn_radius=-3.0),
+        Maneuver(grade=0.03),
+        Maneuver(grade=-0.03),
+    ]
     cant_only = design_for_profile(FOUR, profile)
     both = design_for_profile(FOUR, profile, variables=("cant", "rake"))
     assert both.rms_free_moment <= cant_only.rms_free_moment + 1e-9
     assert cant_only.castor_index in ((0,), (1,)) and len(cant_only.free_moment) == 5
     weights = np.array([3, 1, 1, 1, 1.0])
     assert cant_only.rms_free_moment == pytest.approx(
-        np.sqrt(np.sum(weights * cant_only.free_moment ** 2) / weights.sum()))
+        np.sqrt(np.sum(weights * cant_only.free_moment**2) / weights.sum())
+    )
     left = design_for_profile(FOUR, profile, castor_index=0)
     right = design_for_profile(FOUR, profile, castor_index=1)
     assert cant_only.rms_free_moment == pytest.approx(min(left.rms_free_moment, right.rms_free_moment))
 
 
-@pytest.mark.parametrize("call, match", [
-    (lambda: zero_moment_cant(POC, castor_index=3), "castor_index = 3 is not allowed"),
-    (lambda: zero_moment_cant(POC, bounds=(0.2, 0.1)), "bounds = "),
-    (lambda: design_for_profile(POC, []), "profile: give one or more"),
-    (lambda: design_for_profile(POC, [Maneuver()], variables=("bank",)), "variables = "),
-    (lambda: design_chart(POC, [0.3], [1.5]), "load_fractions"),
-])
+@pytest.mark.parametrize(
+    "call, match",
+    [
+        (lambda: zero_moment_cant(POC, castor_index=3), "castor_index = 3 is not allowed"),
+        (lambda: zero_moment_cant(POC, bounds=(0.2, 0.1)), "bounds = "),
+        (lambda: design_for_profile(POC, []), "profile: give one or more"),
+        (lambda: design_for_profile(POC, [Maneuver()], variables=("bank",)), "variables = "),
+        (lambda: design_chart(POC, [0.3], [1.5]), "load_fractions"),
+    ],
+)
 def test_bad_design_arguments(call, match):
     with pytest.raises(ParameterError, match=match):
         call()

@@ -6,8 +6,6 @@ that same handle. These paths were never taken by the suite before (mutation tes
 the maneuver, the handle and the "not found" branch could be dropped unnoticed).
 """
 
-import dataclasses
-
 import numpy as np
 import pytest
 
@@ -23,30 +21,35 @@ def _free_moment_with(cant, maneuver, handle, vehicle=VEHICLE, index=0):
     return float(np.squeeze(castorlab.steady_state(designed, maneuver, handle=handle).free_moment))
 
 
-@pytest.mark.parametrize("maneuver", [Maneuver(turn_radius=2.0), Maneuver(turn_radius=-3.0),
-                                      Maneuver(grade=0.05), Maneuver(cross_slope=-0.04),
-                                      Maneuver(direction="backward", speed=0.5)])
+@pytest.mark.parametrize(
+    "maneuver",
+    [
+        Maneuver(turn_radius=2.0),
+        Maneuver(turn_radius=-3.0),
+        Maneuver(grade=0.05),
+        Maneuver(cross_slope=-0.04),
+        Maneuver(direction="backward", speed=0.5),
+    ],
+)
 def test_the_design_zeroes_the_free_moment_of_its_own_maneuver(maneuver):
     design = castorlab.zero_moment_cant(VEHICLE, maneuver)
     assert bool(design.found) and not bool(design.undefined)
     assert abs(_free_moment_with(design.cant, maneuver, "side-bar")) < 1e-9
-    assert float(design.free_moment) == pytest.approx(_free_moment_with(design.cant, maneuver, "side-bar"),
-                                                      abs=1e-12)
+    assert float(design.free_moment) == pytest.approx(_free_moment_with(design.cant, maneuver, "side-bar"), abs=1e-12)
     straight = castorlab.zero_moment_cant(VEHICLE)
-    assert abs(float(design.cant) - float(straight.cant)) > 1e-4   # the maneuver matters
+    assert abs(float(design.cant) - float(straight.cant)) > 1e-4  # the maneuver matters
 
 
 @pytest.mark.parametrize("handle", ["rear-left", "rear-right", castorlab.Handle("mine", x=0.1, y=-0.3, z=0.8)])
 def test_the_design_is_for_the_handle_it_was_given(handle):
     design = castorlab.zero_moment_cant(VEHICLE, handle=handle)
     assert abs(_free_moment_with(design.cant, STRAIGHT, handle)) < 1e-9
-    name = handle if isinstance(handle, str) else handle
-    state = castorlab.steady_state(VEHICLE.with_castor(0, cant=float(design.cant)), handle=name)
+    state = castorlab.steady_state(VEHICLE.with_castor(0, cant=float(design.cant)), handle=handle)
     assert float(design.push_force) == pytest.approx(float(np.squeeze(state.push_force)), rel=1e-12)
 
 
 def test_bounds_without_a_root_give_not_found_not_undefined():
-    design = castorlab.zero_moment_cant(VEHICLE, bounds=(0.3, 0.5))    # the root is at 0.0898
+    design = castorlab.zero_moment_cant(VEHICLE, bounds=(0.3, 0.5))  # the root is at 0.0898
     assert not bool(design.found) and not bool(design.undefined)
     for field in ("cant", "free_moment", "push_force"):
         assert np.isnan(getattr(design, field))
@@ -88,8 +91,7 @@ def test_a_designed_cant_that_tips_is_reported_not_returned():
     assert bool(design.undefined) and not bool(design.found)
     assert np.isnan(design.cant) and np.isnan(design.free_moment) and np.isnan(design.push_force)
     # independently: at that cant the maneuver itself lifts a wheel (its tipping limits are NaN)
-    assert np.all(np.isnan(castorlab.tipping_limits(VEHICLE.with_castor(0, cant=0.35127), downhill,
-                                                    handle=high).grade))
+    assert np.all(np.isnan(castorlab.tipping_limits(VEHICLE.with_castor(0, cant=0.35127), downhill, handle=high).grade))
 
 
 def test_a_castor_without_trail_is_undefined_at_every_cant():
@@ -118,8 +120,11 @@ def test_a_batch_in_which_one_designed_cant_tips_names_it_and_counts_it():
     # the same pull back downhill, from a 1 m and a 3 m high handle: only the high one's design tips
     handle = castorlab.Handle("bar", x=0.0, y=-0.4, z=np.array([1.0, 3.0]))
     downhill = Maneuver(grade=-0.03)
-    with pytest.raises(UndefinedStateError, match=r"the cant 0\.351\d* rad .* undefined in the maneuver "
-                                                  r"\(at 1 of 2 states\): a wheel lifts off"):
+    with pytest.raises(
+        UndefinedStateError,
+        match=r"the cant 0\.351\d* rad .* undefined in the maneuver "
+        r"\(at 1 of 2 states\): a wheel lifts off",
+    ):
         castorlab.zero_moment_cant(VEHICLE, downhill, handle=handle)
     design = castorlab.zero_moment_cant(VEHICLE, downhill, handle=handle, on_undefined="nan")
     assert design.found.tolist() == [True, False] and design.undefined.tolist() == [False, True]

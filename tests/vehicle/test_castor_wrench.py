@@ -24,31 +24,37 @@ import dataclasses
 
 import numpy as np
 import pytest
+from reference import point_geometry, point_loads, tilt, turned_point
 
 from castorlab.castor.design import PRESET_MASSES
 from castorlab.castor.mass import CastorMass
 from castorlab.errors import ParameterError
-from castorlab.vehicle.model import Handle, Vehicle
 from castorlab.vehicle.maneuver import Maneuver, gravity_vector
+from castorlab.vehicle.model import Handle, Vehicle
 from castorlab.vehicle.steady import solve_steady, steady_state
-
-from reference import point_geometry, point_loads, tilt, turned_point
 
 POC = Vehicle.preset("proof-of-concept-3-wheel")
 FOUR = Vehicle.preset("conventional-4-wheel")
 NAMES = ("cant", "rake", "bank", "wheel_radius", "stem_length", "trail", "lateral_trail")
 #: a heavy castor with its fork's center of mass well off the swivel axis, so that its weight matters
-HEAVY = CastorMass(fork_mass=0.6, fork_com_behind=0.03, fork_com_below=0.09, fork_inertia=3e-4, wheel_mass=1.2,
-                   wheel_inertia=4e-3)
+HEAVY = CastorMass(
+    fork_mass=0.6, fork_com_behind=0.03, fork_com_below=0.09, fork_inertia=3e-4, wheel_mass=1.2, wheel_inertia=4e-3
+)
 
-MANEUVERS = [Maneuver(), Maneuver(grade=0.06, cross_slope=-0.05), Maneuver(grade=-0.05, cross_slope=0.07),
-             Maneuver(turn_radius=2.5, speed=1.1), Maneuver(turn_radius=-3.0, direction="backward", cross_slope=0.04)]
+MANEUVERS = [
+    Maneuver(),
+    Maneuver(grade=0.06, cross_slope=-0.05),
+    Maneuver(grade=-0.05, cross_slope=0.07),
+    Maneuver(turn_radius=2.5, speed=1.1),
+    Maneuver(turn_radius=-3.0, direction="backward", cross_slope=0.04),
+]
 
 
 def _chairs():
     three = POC.with_castor(0, cant=0.12, rake=0.05, bank=0.03, mass=HEAVY)
     four = FOUR.with_castor(0, cant=0.1, rake=-0.04, bank=0.02, mass=HEAVY).with_castor(
-        1, cant=-0.06, rake=0.03, mass=CastorMass(**PRESET_MASSES["reference-treadmill"][0]))
+        1, cant=-0.06, rake=0.03, mass=CastorMass(**PRESET_MASSES["reference-treadmill"][0])
+    )
     return {"three wheels": three, "four wheels": four.replace(center_of_mass=(0.2, 0.03, 0.45))}
 
 
@@ -81,7 +87,11 @@ def _parts(mount, g):
 def _attitude(chair, state):
     """The chassis' pitch and roll from the castors' rises, by hand: the stiffness-weighted plane."""
     half = float(chair.rear_axle.track_width) / 2
-    rows, rise, weight = [[1.0, 0.0, half], [1.0, 0.0, -half]], [0.0, 0.0], [float(chair.rear_axle.vertical_stiffness)] * 2
+    rows, rise, weight = (
+        [[1.0, 0.0, half], [1.0, 0.0, -half]],
+        [0.0, 0.0],
+        [float(chair.rear_axle.vertical_stiffness)] * 2,
+    )
     for k, mount in enumerate(chair.castors):
         at = point_geometry(*_design(mount), _float(state.swivels[k]))["r_c"]
         rows.append([1.0, float(mount.x) + at[0], float(mount.y) + at[1]])
@@ -99,7 +109,7 @@ def hand_castor_wrench(chair, mount, swivel, normal, rolling, gravity, maneuver,
     g = point_geometry(*design, swivel, turn)
     radius = float(chair.rear_axle.wheel_radius)
     d = turned_point([float(mount.x), float(mount.y), -point_geometry(*design, 0.0)["r_c"][2]], pitch, radius, roll)
-    d[2] = -g["r_c"][2]                                   # the contact on the ground
+    d[2] = -g["r_c"][2]  # the contact on the ground
     ground = point_loads(*design, swivel, normal, rolling, turn)
     v, r = _speed_rate(maneuver)
     force, moment = np.zeros(3), np.zeros(3)
@@ -108,7 +118,7 @@ def hand_castor_wrench(chair, mount, swivel, normal, rolling, gravity, maneuver,
         accel = np.array([-r * r * p[0], v * r - r * r * p[1], 0.0]) if inertia else np.zeros(3)
         f = m * (np.asarray(gravity, dtype=float) - accel)
         force, moment = force + f, moment + np.cross(point, f)
-        if inertia:                                       # Omega = r b3, steady: -Omega x J Omega
+        if inertia:  # Omega = r b3, steady: -Omega x J Omega
             omega = np.array([0.0, 0.0, r])
             moment -= np.cross(omega, dyadic @ omega)
     # the extra lateral force along t at C that cancels the body's moment about w
@@ -129,8 +139,11 @@ def _castor_wrenches(chair, maneuver, state, inertia=True):
         g = point_geometry(*_design(mount), swivel, tilt(pitch, roll))
         cx, cy = float(mount.x) + g["r_c"][0], float(mount.y) + g["r_c"][1]
         rolling = float(mount.rolling_resistance) * np.sign((v - omega * cy) * g["l"][0] + omega * cx * g["l"][1])
-        out.append(hand_castor_wrench(chair, mount, swivel, _float(state.normal[2 + k]), rolling, gravity, maneuver,
-                                      pitch, roll, inertia))
+        out.append(
+            hand_castor_wrench(
+                chair, mount, swivel, _float(state.normal[2 + k]), rolling, gravity, maneuver, pitch, roll, inertia
+            )
+        )
     return out
 
 
@@ -170,14 +183,17 @@ def _residual(chair, maneuver, state, wrenches, handle, push_vertical, direction
     total[1] += _float(state.balance.rear_lateral)
     for k, y in enumerate((half, -half)):
         normal, sign = _float(state.normal[k]), np.sign(v - omega * y)
-        add(np.array([-f * normal * sign, 0.0, normal]), np.array([0.0, y, 0.0]),
-            np.array([0.0, -f * normal * radius * sign, 0.0]))
+        add(
+            np.array([-f * normal * sign, 0.0, normal]),
+            np.array([0.0, y, 0.0]),
+            np.array([0.0, -f * normal * radius * sign, 0.0]),
+        )
     for force, moment, d, _w in wrenches:
         add(force, d, moment)
     mass, com, _own = _chassis(chair)
     g = turned_point(com, pitch, radius, roll)
     gravity = np.array([float(c) for c in gravity_vector(maneuver.grade, maneuver.cross_slope)])
-    add(mass * (gravity - np.array([-omega ** 2 * g[0], v * omega - omega ** 2 * g[1], 0.0])), g)
+    add(mass * (gravity - np.array([-(omega**2) * g[0], v * omega - omega**2 * g[1], 0.0])), g)
     return total
 
 
@@ -207,8 +223,9 @@ def test_the_six_equations_hold_with_the_castor_bodies_by_hand(name, maneuver):
     total = _residual(chair, maneuver, state, _castor_wrenches(chair, maneuver, state), handle, -20.0)
     assert np.all(np.abs(total) < 1e-9), total
     # the massless castors' wrenches would not balance it: the castors' mass is measurable
-    massless = dataclasses.replace(chair, castors=tuple(dataclasses.replace(m, castor=m.castor.replace(
-        mass=CastorMass())) for m in chair.castors))
+    massless = dataclasses.replace(
+        chair, castors=tuple(dataclasses.replace(m, castor=m.castor.replace(mass=CastorMass())) for m in chair.castors)
+    )
     wrong = _castor_wrenches(massless, maneuver, state)
     assert np.max(np.abs(_residual(massless, maneuver, state, wrong, handle, -20.0))) > 1e-3
 
@@ -234,9 +251,11 @@ def test_the_reported_castor_loads_are_those_of_the_balance():
     reported = steady_state(chair, maneuver).castor_loads[0]
     balance = solve_steady(chair, maneuver).balance
     assert np.asarray(reported.force_on_vehicle) == pytest.approx(
-        np.array([_float(c) for c in balance.castor_force[0]]), rel=1e-12)
+        np.array([_float(c) for c in balance.castor_force[0]]), rel=1e-12
+    )
     assert np.asarray(reported.moment_on_vehicle) == pytest.approx(
-        np.array([_float(c) for c in balance.castor_moment[0]]), rel=1e-12)
+        np.array([_float(c) for c in balance.castor_moment[0]]), rel=1e-12
+    )
     # the weight is in it: the vertical force on the vehicle is the mount's load, the ground's less the weight
     weight = float(chair.castors[0].castor.mass.total_mass) * 9.81
     assert float(reported.force_on_vehicle[2]) == pytest.approx(float(reported.normal_force) - weight, rel=1e-3)
@@ -261,21 +280,32 @@ def test_a_massless_castor_passes_exactly_its_loads():
 
 
 def _mirrored(vehicle):
-    mounts = tuple(dataclasses.replace(m, y=-m.y, castor=m.castor.replace(
-        cant=-m.castor.cant, bank=-m.castor.bank, lateral_trail=-m.castor.lateral_trail)) for m in vehicle.castors)
+    mounts = tuple(
+        dataclasses.replace(
+            m,
+            y=-m.y,
+            castor=m.castor.replace(cant=-m.castor.cant, bank=-m.castor.bank, lateral_trail=-m.castor.lateral_trail),
+        )
+        for m in vehicle.castors
+    )
     x, y, z = vehicle.center_of_mass
-    return dataclasses.replace(vehicle, castors=mounts, center_of_mass=(x, -y, z),
-                               handles=tuple(dataclasses.replace(h, y=-h.y) for h in vehicle.handles))
+    return dataclasses.replace(
+        vehicle,
+        castors=mounts,
+        center_of_mass=(x, -y, z),
+        handles=tuple(dataclasses.replace(h, y=-h.y) for h in vehicle.handles),
+    )
 
 
-@pytest.mark.parametrize("maneuver", [Maneuver(grade=0.05, cross_slope=0.04), Maneuver(turn_radius=3.0)],
-                         ids=lambda m: m.label)
+@pytest.mark.parametrize(
+    "maneuver", [Maneuver(grade=0.05, cross_slope=0.04), Maneuver(turn_radius=3.0)], ids=lambda m: m.label
+)
 def test_a_chair_with_massive_castors_mirrors(maneuver):
     chair = CHAIRS["three wheels"]
     mirrored = dataclasses.replace(maneuver, turn_radius=-maneuver.turn_radius, cross_slope=-maneuver.cross_slope)
     a = solve_steady(chair, maneuver).balance
     b = solve_steady(_mirrored(chair), mirrored).balance
-    flip = np.array([1.0, -1.0, 1.0])        # a polar vector's y flips, an axial vector's x and z do
+    flip = np.array([1.0, -1.0, 1.0])  # a polar vector's y flips, an axial vector's x and z do
     force_a, force_b = (np.array([_float(c) for c in r.castor_force[0]]) for r in (a, b))
     moment_a, moment_b = (np.array([_float(c) for c in r.castor_moment[0]]) for r in (a, b))
     assert force_b == pytest.approx(flip * force_a, rel=1e-10, abs=1e-10)
@@ -288,8 +318,11 @@ def test_a_chair_with_massive_castors_mirrors(maneuver):
 @pytest.mark.parametrize("direction", [np.pi / 2, -np.pi / 2, 3 * np.pi / 2, np.array([0.0, 0.2, np.pi / 2])])
 def test_a_push_perpendicular_to_the_heading_is_refused(direction):
     for function in (steady_state, solve_steady):
-        with pytest.raises(ParameterError, match=r"push_direction = .*: a push across the chair cannot hold its "
-                                                 r"speed"):
+        with pytest.raises(
+            ParameterError,
+            match=r"push_direction = .*: a push across the chair cannot hold its "
+            r"speed",
+        ):
             function(POC, handle="side-bar", push_direction=direction)
 
 

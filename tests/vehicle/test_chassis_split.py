@@ -32,7 +32,8 @@ CASES = {
     "3 wheels, canted and raked": _heavy("proof-of-concept-3-wheel", [{"cant": 0.12, "rake": 0.07}]),
     "4 wheels, cant either way": _heavy("conventional-4-wheel", [{"cant": 0.1, "rake": -0.05}, {"cant": -0.08}]),
     "4 wheels, center of mass off the centerline": replace(
-        _heavy("conventional-4-wheel", [{"cant": 0.1}, {"cant": 0.1}]), center_of_mass=(0.15, 0.04, 0.5)),
+        _heavy("conventional-4-wheel", [{"cant": 0.1}, {"cant": 0.1}]), center_of_mass=(0.15, 0.04, 0.5)
+    ),
 }
 
 
@@ -45,8 +46,10 @@ def _bodies(mount):
     fork = d - m.fork_com_behind * g["f1"] - m.fork_com_below * w
     wheel = d + g["r_a"]
     diametral = 0.5 * m.wheel_inertia
-    return [(m.fork_mass, fork, m.fork_inertia * np.outer(w, w)),
-            (m.wheel_mass, wheel, diametral * (np.eye(3) - np.outer(s, s)) + m.wheel_inertia * np.outer(s, s))]
+    return [
+        (m.fork_mass, fork, m.fork_inertia * np.outer(w, w)),
+        (m.wheel_mass, wheel, diametral * (np.eye(3) - np.outer(s, s)) + m.wheel_inertia * np.outer(s, s)),
+    ]
 
 
 @pytest.mark.parametrize("name", list(CASES))

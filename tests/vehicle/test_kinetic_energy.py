@@ -18,8 +18,9 @@ from castorlab.vehicle.equations import Motion, solve_balance
 from castorlab.vehicle.model import Vehicle
 
 # a heavy fork and wheel, so that their spin is not lost beside the chassis' energy
-MASS = castorlab.CastorMass(fork_mass=0.6, fork_com_behind=0.03, fork_com_below=0.1, fork_inertia=4e-3,
-                            wheel_mass=1.2, wheel_inertia=8e-3)
+MASS = castorlab.CastorMass(
+    fork_mass=0.6, fork_com_behind=0.03, fork_com_below=0.1, fork_inertia=4e-3, wheel_mass=1.2, wheel_inertia=8e-3
+)
 VEHICLE = Vehicle.preset("proof-of-concept-3-wheel").with_castor(0, cant=0.15, rake=0.08, mass=MASS)
 
 
@@ -38,8 +39,11 @@ def _by_hand(chair, balance, v, r, omega):
         for m, point in ((mass.fork_mass, fork), (mass.wheel_mass, r_a)):
             energy += translation(m, np.array(mount) + point, rate * np.cross(w, point))
         spin = r * b3 + rate * w
-        tensor = (mass.fork_inertia * np.outer(w, w) + 0.5 * mass.wheel_inertia * (np.eye(3) - np.outer(s, s))
-                  + mass.wheel_inertia * np.outer(s, s))
+        tensor = (
+            mass.fork_inertia * np.outer(w, w)
+            + 0.5 * mass.wheel_inertia * (np.eye(3) - np.outer(s, s))
+            + mass.wheel_inertia * np.outer(s, s)
+        )
         energy += 0.5 * spin @ tensor @ spin
     return energy
 
@@ -47,10 +51,20 @@ def _by_hand(chair, balance, v, r, omega):
 @pytest.mark.parametrize("v, r, swivel, omega", [(0.8, 0.4, 0.3, 2.0), (-0.5, -1.1, 2.5, -6.0), (0.0, 0.7, -1.0, 9.0)])
 def test_the_kinetic_energy_is_the_rigid_bodies_summed_by_hand(v, r, swivel, omega):
     chair = Chair.of(VEHICLE, floats=True)
-    motion = Motion(speed=v, yaw_rate=r, gravity=(0.0, 0.0, -9.81), handle=(0.0, -0.4, 1.0), push_direction=0.0,
-                    push_vertical=0.0, swivel=(swivel,), swivel_rate=None, slip=None, rolling_sign=np.sign)
+    motion = Motion(
+        speed=v,
+        yaw_rate=r,
+        gravity=(0.0, 0.0, -9.81),
+        handle=(0.0, -0.4, 1.0),
+        push_direction=0.0,
+        push_vertical=0.0,
+        swivel=(swivel,),
+        swivel_rate=None,
+        slip=None,
+        rolling_sign=np.sign,
+    )
     balance = solve_balance(chair, motion, push=0.0, free_moment=0.0)
-    assert abs(balance.pitch) > 1e-4              # the castor's rise turns the chassis: tilted frames
+    assert abs(balance.pitch) > 1e-4  # the castor's rise turns the chassis: tilted frames
     energy = kinetic_energy(FLOATS, chair, balance, v, r, [omega])
     assert energy == pytest.approx(_by_hand(chair, balance, v, r, [omega]), rel=1e-12)
     # the castor's own spin is a visible part of it

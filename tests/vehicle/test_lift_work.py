@@ -27,11 +27,18 @@ def _height(castor, swivel):
 @pytest.mark.parametrize("cant, rake", [(0.1, 0.08), (0.0, -0.06), (0.12, 0.05)])
 def test_the_lift_work_of_a_raked_castor_is_its_normal_force_times_the_rise(cant, rake):
     chair = POC.with_castor(0, cant=cant, rake=rake)
-    run = simulate(chair, Maneuver(grade=0.02), caregiver=Caregiver(heading_gain=20.0, heading_damping=10.0),
-                   duration=6.0, sample_rate=400.0, initial_swivel=[1.2])
+    run = simulate(
+        chair,
+        Maneuver(grade=0.02),
+        caregiver=Caregiver(heading_gain=20.0, heading_damping=10.0),
+        duration=6.0,
+        sample_rate=400.0,
+        initial_swivel=[1.2],
+    )
     height = _height(chair.castors[0].castor, run.swivel[:, 0])
-    by_hand = np.concatenate([[0.0], np.cumsum(0.5 * (run.normal_force[1:, 2] + run.normal_force[:-1, 2])
-                                                * np.diff(height))])
+    by_hand = np.concatenate(
+        [[0.0], np.cumsum(0.5 * (run.normal_force[1:, 2] + run.normal_force[:-1, 2]) * np.diff(height))]
+    )
     # D moves by millimetres as the castor swings from 1.2 rad to trailing: the work is not small
     assert np.ptp(height) > 1e-3
     assert abs(by_hand[-1]) > 0.05

@@ -15,11 +15,14 @@ def test_maneuver_errors():
         Maneuver(grade=1.2, cross_slope=1.2)
 
 
-@pytest.mark.parametrize("text, message", [
-    ("maneuver = [1, 2]\n", r"p.toml: maneuver must be an array of tables"),
-    ('[[maneuver]]\nname = ["a"]\n', r"p.toml: \[\[maneuver\]\] #1 name must be a string, got an array"),
-    ("[[maneuver]]\ndirection = 5\n", r"\[\[maneuver\]\] #1 direction must be a string"),
-])
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ("maneuver = [1, 2]\n", r"p.toml: maneuver must be an array of tables"),
+        ('[[maneuver]]\nname = ["a"]\n', r"p.toml: \[\[maneuver\]\] #1 name must be a string, got an array"),
+        ("[[maneuver]]\ndirection = 5\n", r"\[\[maneuver\]\] #1 direction must be a string"),
+    ],
+)
 def test_profile_file_with_wrong_types(tmp_path, text, message):
     """Issue 8: wrong TOML types in a use profile are one error naming file, table and key."""
     from castorlab.errors import CastorlabError

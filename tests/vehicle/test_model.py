@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from castorlab import Castor
-from castorlab.errors import CastorlabError, ParameterError
 from castorlab.constants import GRAVITY
+from castorlab.errors import CastorlabError, ParameterError
 from castorlab.vehicle.model import CastorMount, Handle, RearAxle, Vehicle, normal_forces
 from castorlab.vehicle.presets import vehicle_presets
 
@@ -87,20 +87,32 @@ y = "-40cm"
     assert float(vehicle.weight) == pytest.approx(60 * GRAVITY)
 
 
-@pytest.mark.parametrize("text, match", [
-    ("[vehicle]\nmass=1\ncenter_of_mass=[0,0,0]\nyaw_inertia=1\nwheels=3\n[rear_axle]\n[[castor]]\nx=0.4\n",
-     r"v.toml: \[vehicle\]: unknown key 'wheels'"),
-    ("[vehicle]\nmass=1\ncenter_of_mass=[0,0,0]\nyaw_inertia=1\n[rear_axle]\n[[castor]]\nx=0.4\ncnat=0.1\n",
-     r"v.toml: \[\[castor\]\] #1: unknown key 'cnat'"),
-    ("[vehicle]\nmass=1\ncenter_of_mass=[0,0,0]\n[rear_axle]\n[[castor]]\nx=0.4\n",
-     r"v.toml: \[vehicle\]: missing key 'yaw_inertia'"),
-    ("[vehicle]\nmass=1\ncenter_of_mass=[0,0,0]\nyaw_inertia=1\n[rear_axle]\n",
-     "v.toml: missing key 'castor'"),
-    ("[vehicle]\nmass='1m'\ncenter_of_mass=[0,0,0]\nyaw_inertia=1\n[rear_axle]\n[[castor]]\nx=0.4\n",
-     "mass: unknown or wrong unit 'm'"),
-    ("[vehicle]\nmass=1\ncenter_of_mass=[0,0,0]\nyaw_inertia=1\n[rear_axle]\n[[castor]]\nx=0.4\n[[handle]]\nx=0\ny=0\n",
-     r"\[\[handle\]\] #1: missing key 'name'"),
-])
+@pytest.mark.parametrize(
+    "text, match",
+    [
+        (
+            "[vehicle]\nmass=1\ncenter_of_mass=[0,0,0]\nyaw_inertia=1\nwheels=3\n[rear_axle]\n[[castor]]\nx=0.4\n",
+            r"v.toml: \[vehicle\]: unknown key 'wheels'",
+        ),
+        (
+            "[vehicle]\nmass=1\ncenter_of_mass=[0,0,0]\nyaw_inertia=1\n[rear_axle]\n[[castor]]\nx=0.4\ncnat=0.1\n",
+            r"v.toml: \[\[castor\]\] #1: unknown key 'cnat'",
+        ),
+        (
+            "[vehicle]\nmass=1\ncenter_of_mass=[0,0,0]\n[rear_axle]\n[[castor]]\nx=0.4\n",
+            r"v.toml: \[vehicle\]: missing key 'yaw_inertia'",
+        ),
+        ("[vehicle]\nmass=1\ncenter_of_mass=[0,0,0]\nyaw_inertia=1\n[rear_axle]\n", "v.toml: missing key 'castor'"),
+        (
+            "[vehicle]\nmass='1m'\ncenter_of_mass=[0,0,0]\nyaw_inertia=1\n[rear_axle]\n[[castor]]\nx=0.4\n",
+            "mass: unknown or wrong unit 'm'",
+        ),
+        (
+            "[vehicle]\nmass=1\ncenter_of_mass=[0,0,0]\nyaw_inertia=1\n[rear_axle]\n[[castor]]\nx=0.4\n[[handle]]\nx=0\ny=0\n",
+            r"\[\[handle\]\] #1: missing key 'name'",
+        ),
+    ],
+)
 def test_bad_vehicle_files(tmp_path, text, match):
     path = tmp_path / "v.toml"
     path.write_text(text)
@@ -124,22 +136,33 @@ def _drop_table(text, header):
     """``text`` without the table that starts with the line ``header``."""
     start = text.index(header + "\n")
     end = text.find("\n[", start + len(header))
-    return text[:start] + (text[end + 1:] if end >= 0 else "")
+    return text[:start] + (text[end + 1 :] if end >= 0 else "")
 
 
-@pytest.mark.parametrize("edit, message", [
-    (lambda t: "rear_axle = 5\n" + _drop_table(t, "[rear_axle]"), r"v.toml: rear_axle must be a table, got an "
-                                                                   "integer 5"),
-    (lambda t: "vehicle = [1, 2]\n" + _drop_table(t, "[vehicle]"), r"v.toml: vehicle must be a table"),
-    (lambda t: "castor = 5\n" + _drop_table(t, "[[castor]]"), r"v.toml: castor must be an array of tables"),
-    (lambda t: t.replace('name = "front"', 'name = "front"\npreset = ["x"]'),
-     r"v.toml: \[\[castor\]\] #1 preset must be a string, got an array \['x'\]"),
-    (lambda t: t.replace('name = "front"', 'name = 5'), r"\[\[castor\]\] #1 name must be a string"),
-    (lambda t: t.replace('name = "side-bar"', 'name = ["side-bar"]'), r"\[\[handle\]\] #4 name must be a string"),
-    (lambda t: t.replace("mass = 54.0", 'mass = "54m"'), r"\[vehicle\] mass: unknown or wrong unit 'm'"),
-    (lambda t: t.replace("mass = 54.0", "mass = -54.0"), r"mass = -54.0 is not allowed; mass must be a finite "
-                                                         r"mass > 0 kg"),
-])
+@pytest.mark.parametrize(
+    "edit, message",
+    [
+        (
+            lambda t: "rear_axle = 5\n" + _drop_table(t, "[rear_axle]"),
+            r"v.toml: rear_axle must be a table, got an "
+            "integer 5",
+        ),
+        (lambda t: "vehicle = [1, 2]\n" + _drop_table(t, "[vehicle]"), r"v.toml: vehicle must be a table"),
+        (lambda t: "castor = 5\n" + _drop_table(t, "[[castor]]"), r"v.toml: castor must be an array of tables"),
+        (
+            lambda t: t.replace('name = "front"', 'name = "front"\npreset = ["x"]'),
+            r"v.toml: \[\[castor\]\] #1 preset must be a string, got an array \['x'\]",
+        ),
+        (lambda t: t.replace('name = "front"', "name = 5"), r"\[\[castor\]\] #1 name must be a string"),
+        (lambda t: t.replace('name = "side-bar"', 'name = ["side-bar"]'), r"\[\[handle\]\] #4 name must be a string"),
+        (lambda t: t.replace("mass = 54.0", 'mass = "54m"'), r"\[vehicle\] mass: unknown or wrong unit 'm'"),
+        (
+            lambda t: t.replace("mass = 54.0", "mass = -54.0"),
+            r"mass = -54.0 is not allowed; mass must be a finite "
+            r"mass > 0 kg",
+        ),
+    ],
+)
 def test_vehicle_file_with_wrong_types_is_one_error_naming_file_table_and_key(tmp_path, edit, message):
     path = tmp_path / "v.toml"
     text = Vehicle.preset("proof-of-concept-3-wheel").to_toml()
@@ -152,10 +175,13 @@ def test_vehicle_file_with_wrong_types_is_one_error_naming_file_table_and_key(tm
 
 def test_the_calibrated_rear_rolling_resistance_is_the_calibration():
     """The preset's stored coefficient is the root the calibration finds: the control pulls 4.55 N."""
-    from castorlab.vehicle.presets import (CALIBRATED_REAR_ROLLING_RESISTANCE, PUBLISHED_PULL,
-                                           calibrate_rear_rolling_resistance)
+    from castorlab.vehicle.presets import (
+        CALIBRATED_REAR_ROLLING_RESISTANCE,
+        PUBLISHED_PULL,
+        calibrate_rear_rolling_resistance,
+    )
     from castorlab.vehicle.steady import steady_state
 
-    assert CALIBRATED_REAR_ROLLING_RESISTANCE == pytest.approx(calibrate_rear_rolling_resistance(), rel=1e-12)
+    assert pytest.approx(calibrate_rear_rolling_resistance(), rel=1e-12) == CALIBRATED_REAR_ROLLING_RESISTANCE
     control = Vehicle.preset("proof-of-concept-3-wheel").with_castor(0, cant=0.0)
     assert float(steady_state(control, handle="rear-center").push_force) == pytest.approx(PUBLISHED_PULL, abs=1e-12)

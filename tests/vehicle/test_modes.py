@@ -4,11 +4,11 @@ import numpy as np
 import pytest
 
 from castorlab.castor.tire import Tire
+from castorlab.vehicle.maneuver import Maneuver
 from castorlab.vehicle.model import Vehicle
 from castorlab.vehicle.modes import describe_modes, mode_kinds, swivel_share, unstable_modes
 from castorlab.vehicle.shimmy import chair_shimmy
 from castorlab.vehicle.stability import linearize, stability_map
-from castorlab.vehicle.maneuver import Maneuver
 
 
 def test_kinds_from_eigenvalues_and_shares():
@@ -64,8 +64,9 @@ def test_negative_rake_divergence_with_its_speed_range(rake):
     mode = divergence[0]
     assert mode.from_lowest and 0.2 < mode.high < 0.8 and mode.swivel_share > 0.9
     # the eigenvalues either side of the range's end: a real positive one below, none above
-    around = chair_shimmy(chair, [0.98 * mode.high, 1.02 * mode.high], tire=Tire.preset("solid-castor"),
-                          swivel_inertia=0.0025)
+    around = chair_shimmy(
+        chair, [0.98 * mode.high, 1.02 * mode.high], tire=Tire.preset("solid-castor"), swivel_inertia=0.0025
+    )
     real = np.abs(around.eigenvalues.imag) <= 1e-9 * np.abs(around.eigenvalues)
     assert np.any(real[0] & (around.eigenvalues[0].real > 0))
     assert not np.any(real[1] & (around.eigenvalues[1].real > 0))
@@ -78,10 +79,12 @@ def test_negative_rake_divergence_with_its_speed_range(rake):
 def test_the_divergence_range_grows_with_the_rake():
     highs = []
     for rake in (-0.05, -0.1, -0.15):
-        result = chair_shimmy(_raked(rake), np.geomspace(0.05, 3.0, 60), tire=Tire.preset("solid-castor"),
-                              swivel_inertia=0.0025)
+        result = chair_shimmy(
+            _raked(rake), np.geomspace(0.05, 3.0, 60), tire=Tire.preset("solid-castor"), swivel_inertia=0.0025
+        )
         highs.append(next(m.high for m in result.unstable_modes if m.kind == "divergence"))
     assert highs[0] < highs[1] < highs[2]
-    straight = chair_shimmy(_raked(0.0), np.geomspace(0.05, 3.0, 60), tire=Tire.preset("solid-castor"),
-                            swivel_inertia=0.0025)
+    straight = chair_shimmy(
+        _raked(0.0), np.geomspace(0.05, 3.0, 60), tire=Tire.preset("solid-castor"), swivel_inertia=0.0025
+    )
     assert not any(m.kind == "divergence" for m in straight.unstable_modes)

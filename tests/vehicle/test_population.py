@@ -2,18 +2,21 @@
 distributions inside their bounds, strict TOML with units. Its robust design: test_robust_design.py.
 """
 
-
 import numpy as np
 import pytest
 
 from castorlab.errors import ParameterError
+from castorlab.vehicle.maneuver import Maneuver
 from castorlab.vehicle.model import Vehicle
 from castorlab.vehicle.population import Distribution, Population, read_population
-from castorlab.vehicle.maneuver import Maneuver
 
 EXAMPLE = __import__("pathlib").Path(__file__).resolve().parents[2] / "examples" / "population.toml"
-PROFILE = (Maneuver(weight=6.0, name="straight"), Maneuver(turn_radius=3.0, name="left"),
-           Maneuver(turn_radius=-3.0, name="right"), Maneuver(grade=0.02, name="uphill"))
+PROFILE = (
+    Maneuver(weight=6.0, name="straight"),
+    Maneuver(turn_radius=3.0, name="left"),
+    Maneuver(turn_radius=-3.0, name="right"),
+    Maneuver(grade=0.02, name="uphill"),
+)
 
 
 @pytest.fixture(scope="module")
@@ -23,12 +26,17 @@ def chair():
 
 @pytest.fixture(scope="module")
 def population():
-    return Population({"mass": Distribution("normal", None, 8.0, 40.0, 90.0),
-                       "com_y": Distribution("normal", 0.0, 0.015),
-                       "handle_z": Distribution("uniform", low=0.9, high=1.1),
-                       "rear_rolling_resistance": Distribution("uniform", low=0.004, high=0.02),
-                       "castor_rolling_resistance": Distribution("uniform", low=0.01, high=0.04)},
-                      samples=300, seed=5)
+    return Population(
+        {
+            "mass": Distribution("normal", None, 8.0, 40.0, 90.0),
+            "com_y": Distribution("normal", 0.0, 0.015),
+            "handle_z": Distribution("uniform", low=0.9, high=1.1),
+            "rear_rolling_resistance": Distribution("uniform", low=0.004, high=0.02),
+            "castor_rolling_resistance": Distribution("uniform", low=0.01, high=0.04),
+        },
+        samples=300,
+        seed=5,
+    )
 
 
 def test_sampling_is_seeded_and_respects_the_bounds(chair, population):
@@ -40,8 +48,8 @@ def test_sampling_is_seeded_and_respects_the_bounds(chair, population):
     assert not np.array_equal(a.mass, c.mass)
     assert a.mass.min() >= 40.0 and a.mass.max() <= 90.0
     assert a.handle_z.min() >= 0.9 and a.handle_z.max() <= 1.1
-    assert np.all(a.com_x == chair.center_of_mass[0])                  # not varied: the vehicle's value
-    assert abs(a.mass.mean() - chair.mass) < 2.0                        # mean defaults to the nominal mass
+    assert np.all(a.com_x == chair.center_of_mass[0])  # not varied: the vehicle's value
+    assert abs(a.mass.mean() - chair.mass) < 2.0  # mean defaults to the nominal mass
     assert len(population.sample(chair, n=17)) == 17
 
 
@@ -55,15 +63,18 @@ def test_the_example_file_reads_with_units(chair):
     assert sample.com_z.min() >= 0.25
 
 
-@pytest.mark.parametrize("text, match", [
-    ("[population]\nsamples = 10\n[population.weight]\nstd = 1\n", "unknown key 'weight'"),
-    ("[population.mass]\nstd = 1\nsigma = 2\n", "unknown key 'sigma'"),
-    ("[population.mass]\ndistribution = 'beta'\n", "distribution = 'beta'"),
-    ("[population.mass]\nstd = '2m'\n", "mass"),
-    ("[population.handle_z]\ndistribution = 'uniform'\nlow = '1m'\n", "needs low and high"),
-    ("[population]\nsamples = 0\n", "samples = 0"),
-    ("[people]\n", "unknown key 'people'"),
-])
+@pytest.mark.parametrize(
+    "text, match",
+    [
+        ("[population]\nsamples = 10\n[population.weight]\nstd = 1\n", "unknown key 'weight'"),
+        ("[population.mass]\nstd = 1\nsigma = 2\n", "unknown key 'sigma'"),
+        ("[population.mass]\ndistribution = 'beta'\n", "distribution = 'beta'"),
+        ("[population.mass]\nstd = '2m'\n", "mass"),
+        ("[population.handle_z]\ndistribution = 'uniform'\nlow = '1m'\n", "needs low and high"),
+        ("[population]\nsamples = 0\n", "samples = 0"),
+        ("[people]\n", "unknown key 'people'"),
+    ],
+)
 def test_bad_population_files_name_the_problem(tmp_path, text, match):
     path = tmp_path / "p.toml"
     path.write_text(text)
@@ -90,8 +101,9 @@ def test_numpy_scalars_are_numbers_in_a_distribution(chair, kind):
     assert np.all(population.sample(chair).mass == 60.0)
 
 
-@pytest.mark.parametrize("value", [np.float32("nan"), np.float64("inf"), np.bool_(True), True, np.array([1.0]),
-                                   "70", np.array(70.0)])
+@pytest.mark.parametrize(
+    "value", [np.float32("nan"), np.float64("inf"), np.bool_(True), True, np.array([1.0]), "70", np.array(70.0)]
+)
 def test_a_distribution_refuses_what_is_not_one_finite_number(value):
     with pytest.raises(ParameterError, match=r"mean = .* is not allowed; use a finite number"):
         Distribution("fixed", value)

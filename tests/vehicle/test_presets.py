@@ -63,7 +63,7 @@ def test_castor_load_at_rest_is_the_moment_balance_about_the_rear_axle(name):
     contact_x = float(vehicle.castors[0].x - vehicle.castors[0].castor.trail)
     assert castor_load == pytest.approx(vehicle.weight * float(vehicle.center_of_mass[0]) / contact_x, rel=1e-9)
     assert state.normal_force.sum() == pytest.approx(vehicle.weight, rel=1e-12)
-    assert np.allclose(state.normal_force[2:], state.normal_force[2], rtol=1e-9)     # shared equally
+    assert np.allclose(state.normal_force[2:], state.normal_force[2], rtol=1e-9)  # shared equally
 
 
 def test_the_rollator_lumps_the_hand_load_on_its_handles():
@@ -82,18 +82,23 @@ def test_the_robot_drive_pushes_on_the_ground_and_balances_the_rolling_resistanc
     drive = robot.handle("drive")
     assert (float(drive.x), float(drive.y), float(drive.z)) == (0.0, 0.0, 0.0)
     state = steady_state(robot, handle="drive")
-    rolling = (float(robot.rear_axle.rolling_resistance) * state.normal_force[:2].sum()
-               + float(robot.castors[0].rolling_resistance) * state.normal_force[2])
+    rolling = (
+        float(robot.rear_axle.rolling_resistance) * state.normal_force[:2].sum()
+        + float(robot.castors[0].rolling_resistance) * state.normal_force[2]
+    )
     assert float(state.push_force) == pytest.approx(rolling, rel=1e-9)
     assert float(state.free_moment) == pytest.approx(0.0, abs=1e-12)
     # a push on the ground does not pitch the robot; only the wheels' rolling-resistance moments
     # (f N r about -b2 on each wheel rolling forward) move load off the castor: moments about the axle
     n_rear, n_castor = state.normal_force[:2].sum(), state.normal_force[2]
-    rolling_moments = (float(robot.rear_axle.rolling_resistance * robot.rear_axle.wheel_radius) * n_rear
-                       + float(robot.castors[0].rolling_resistance * robot.castors[0].castor.wheel_radius) * n_castor)
+    rolling_moments = (
+        float(robot.rear_axle.rolling_resistance * robot.rear_axle.wheel_radius) * n_rear
+        + float(robot.castors[0].rolling_resistance * robot.castors[0].castor.wheel_radius) * n_castor
+    )
     contact_x = float(robot.castors[0].x - robot.castors[0].castor.trail)
-    assert n_castor * contact_x + rolling_moments == pytest.approx(robot.weight * float(robot.center_of_mass[0]),
-                                                                   rel=1e-9)
+    assert n_castor * contact_x + rolling_moments == pytest.approx(
+        robot.weight * float(robot.center_of_mass[0]), rel=1e-9
+    )
     assert steady_state(robot, AT_REST, handle="drive").normal_force[2] > n_castor
 
 
@@ -101,9 +106,9 @@ def test_the_robot_drive_pushes_on_the_ground_and_balances_the_rolling_resistanc
 def test_side_push_is_cancelled_by_a_small_positive_cant_of_both_castors(name):
     vehicle = Vehicle.preset(name)
     handle = SIDE[name]
-    assert float(vehicle.handle(handle).y) < 0                        # pushed from the right
+    assert float(vehicle.handle(handle).y) < 0  # pushed from the right
     vertical = steady_state(vehicle, handle=handle)
-    assert float(vertical.free_moment) < 0                            # ... it turns left, the user twists back
+    assert float(vertical.free_moment) < 0  # ... it turns left, the user twists back
     design = zero_moment_cant(vehicle, handle=handle, castor_index="all")
     cant = float(design.cant)
     assert 0.0 < cant < 0.1
@@ -132,7 +137,7 @@ def test_the_cant_shifts_the_turns_toward_the_pushing_side(name):
     turns = Maneuver(turn_radius=np.array([-2.0, 2.0]))
     before = steady_state(vehicle, turns, handle=handle).free_moment
     after = steady_state(canted, turns, handle=handle).free_moment
-    assert np.all(after > before)                                     # the whole curve moves up
+    assert np.all(after > before)  # the whole curve moves up
     assert abs(after[0]) < abs(before[0]) and abs(after[1]) > abs(before[1])
 
 
@@ -153,10 +158,11 @@ def test_a_reversing_robot_flips_its_castor_and_a_slanted_castor_pushes_the_same
     # reversing, the forward-trailing orientation is unstable and the backward-trailing one stable
     castor = mount.castor.replace(cant=0.1)
     for c in (mount.castor, castor):
-        rate = castorlab.swivel_rate(c, np.array([0.01, -0.01, math.pi - 0.01, -math.pi + 0.01]),
-                                     mount.x, mount.y, -0.3, 0.0, 0.0)
-        assert rate[0] > 0 and rate[1] < 0          # pushed away from swivel 0
-        assert rate[2] > 0 and rate[3] < 0          # pulled toward swivel pi
+        rate = castorlab.swivel_rate(
+            c, np.array([0.01, -0.01, math.pi - 0.01, -math.pi + 0.01]), mount.x, mount.y, -0.3, 0.0, 0.0
+        )
+        assert rate[0] > 0 and rate[1] < 0  # pushed away from swivel 0
+        assert rate[2] > 0 and rate[3] < 0  # pulled toward swivel pi
     # half way through the flip the slanted castor's sideways force is gone (wheel sideways)
     loads = castor.loads(np.array([0.0, math.pi / 2, math.pi]), 40.0)
     side = loads.force_on_vehicle[:, 1]

@@ -9,8 +9,8 @@ import pytest
 
 from castorlab.constants import MAX_PROFILE_WEIGHT, MAX_STARTUPS
 from castorlab.errors import ParameterError, ParameterTypeError
-from castorlab.vehicle.model import Vehicle
 from castorlab.vehicle.maneuver import Maneuver
+from castorlab.vehicle.model import Vehicle
 from castorlab.vehicle.population import Distribution, Population
 from castorlab.vehicle.robust_design import robust_design
 from castorlab.vehicle.startup import StartUp
@@ -41,13 +41,13 @@ def test_a_profile_holds_at_most_max_startups():
 
 def test_a_profile_file_with_sixty_startups_is_refused_naming_it(tmp_path):
     path = tmp_path / "many.toml"
-    path.write_text("[[startup]]\nname = \"again\"\n" * 60)
+    path.write_text('[[startup]]\nname = "again"\n' * 60)
     with pytest.raises(ParameterError, match=r"many.toml: 60 \[\[startup\]\] tables; at most 10"):
         read_startup_profile(path)
 
 
 @pytest.mark.slow
-@pytest.mark.filterwarnings("ignore:overflow encountered:RuntimeWarning")   # on the way to the refusal
+@pytest.mark.filterwarnings("ignore:overflow encountered:RuntimeWarning")  # on the way to the refusal
 def test_a_non_finite_start_up_objective_is_refused_not_printed():
     # a scale of 1e-300 rad makes each start-up's squared cost overflow: no design can be ranked
     profile = StartupProfile(startups=(StartUp(scale=1e-300),))
@@ -55,11 +55,14 @@ def test_a_non_finite_start_up_objective_is_refused_not_printed():
         startup_design(CHAIR, profile)
 
 
-@pytest.mark.parametrize("call", [
-    lambda: robust_design(CHAIR, Population(samples=10), profile=None),
-    lambda: startup_design(CHAIR, variables=None),
-    lambda: startup_design(CHAIR, bounds=5),
-])
+@pytest.mark.parametrize(
+    "call",
+    [
+        lambda: robust_design(CHAIR, Population(samples=10), profile=None),
+        lambda: startup_design(CHAIR, variables=None),
+        lambda: startup_design(CHAIR, bounds=5),
+    ],
+)
 def test_wrong_arguments_are_clear_type_errors(call):
     with pytest.raises(ParameterTypeError) as caught:
         call()
@@ -71,4 +74,3 @@ def test_a_negative_zero_standard_deviation_samples_like_zero():
     assert math.copysign(1.0, distribution.std) == 1.0
     sample = Population({"mass": distribution}, samples=20).sample(CHAIR)
     assert np.all(sample.mass == CHAIR.mass)
-

@@ -16,15 +16,19 @@ import pytest
 
 from castorlab.errors import ParameterError
 from castorlab.vehicle.cant_design import design_for_profile
+from castorlab.vehicle.maneuver import DEFAULT_PROFILE, Maneuver
 from castorlab.vehicle.model import Handle, Vehicle
 from castorlab.vehicle.population import Distribution, Population
 from castorlab.vehicle.robust_design import RobustDesign, robust_design
-from castorlab.vehicle.maneuver import DEFAULT_PROFILE, Maneuver
 from castorlab.vehicle.steady import steady_state
 
 EXAMPLE = __import__("pathlib").Path(__file__).resolve().parents[2] / "examples" / "population.toml"
-PROFILE = (Maneuver(weight=6.0, name="straight"), Maneuver(turn_radius=3.0, name="left"),
-           Maneuver(turn_radius=-3.0, name="right"), Maneuver(grade=0.02, name="uphill"))
+PROFILE = (
+    Maneuver(weight=6.0, name="straight"),
+    Maneuver(turn_radius=3.0, name="left"),
+    Maneuver(turn_radius=-3.0, name="right"),
+    Maneuver(grade=0.02, name="uphill"),
+)
 
 
 @pytest.fixture(scope="module")
@@ -34,35 +38,42 @@ def chair():
 
 @pytest.fixture(scope="module")
 def population():
-    return Population({"mass": Distribution("normal", None, 8.0, 40.0, 90.0),
-                       "com_y": Distribution("normal", 0.0, 0.015),
-                       "handle_z": Distribution("uniform", low=0.9, high=1.1),
-                       "rear_rolling_resistance": Distribution("uniform", low=0.004, high=0.02),
-                       "castor_rolling_resistance": Distribution("uniform", low=0.01, high=0.04)},
-                      samples=300, seed=5)
+    return Population(
+        {
+            "mass": Distribution("normal", None, 8.0, 40.0, 90.0),
+            "com_y": Distribution("normal", 0.0, 0.015),
+            "handle_z": Distribution("uniform", low=0.9, high=1.1),
+            "rear_rolling_resistance": Distribution("uniform", low=0.004, high=0.02),
+            "castor_rolling_resistance": Distribution("uniform", low=0.01, high=0.04),
+        },
+        samples=300,
+        seed=5,
+    )
 
 
 def profile_free_moment(vehicle, cant, profile, handle):
     designed = vehicle.with_castor(0, cant=cant)
     weights = np.array([m.weight for m in profile])
     moments = np.array([float(steady_state(designed, m, handle=handle).free_moment) for m in profile])
-    return math.sqrt(np.sum(weights * moments ** 2) / weights.sum())
+    return math.sqrt(np.sum(weights * moments**2) / weights.sum())
 
 
 def test_the_vectorized_population_equals_each_vehicle_alone(chair, population):
     design = robust_design(chair, population, PROFILE, samples=40, seed=9)
     sample = population.sample(chair, n=40, seed=9)
-    base = chair.handle("side-bar")
     for i in (0, 13, 39):
         mount = replace(chair.castors[0], rolling_resistance=float(sample.castor_rolling_resistance[i]))
-        alone = replace(chair, mass=float(sample.mass[i]),
-                        center_of_mass=(float(sample.com_x[i]), float(sample.com_y[i]), float(sample.com_z[i])),
-                        rear_axle=replace(chair.rear_axle, rolling_resistance=float(sample.rear_rolling_resistance[i])),
-                        castors=(mount,))
+        alone = replace(
+            chair,
+            mass=float(sample.mass[i]),
+            center_of_mass=(float(sample.com_x[i]), float(sample.com_y[i]), float(sample.com_z[i])),
+            rear_axle=replace(chair.rear_axle, rolling_resistance=float(sample.rear_rolling_resistance[i])),
+            castors=(mount,),
+        )
         where = Handle("h", float(sample.handle_x[i]), float(sample.handle_y[i]), float(sample.handle_z[i]))
         for k, cant in enumerate(design.cants):
             expected = profile_free_moment(alone, float(cant), PROFILE, where)
-            tol = 1e-9 if k else max(1e-9, 2 * design.surrogate_error)     # the robust cant: the surrogate
+            tol = 1e-9 if k else max(1e-9, 2 * design.surrogate_error)  # the robust cant: the surrogate
             assert design.profile_free_moment[k, i] == pytest.approx(expected, abs=tol), (i, k)
 
 
@@ -73,7 +84,7 @@ def test_a_population_of_one_vehicle_gives_its_profile_design(chair):
     assert design.nominal_cant == pytest.approx(float(nominal.cant[0]), abs=1e-12)
     # the minimum is flat: the surrogate's 1e-5 N m moves it by microradians, not the value
     assert design.cant == pytest.approx(float(nominal.cant[0]), abs=1e-4)
-    assert design.value == pytest.approx(nominal.rms_free_moment ** 2, rel=1e-6)
+    assert design.value == pytest.approx(nominal.rms_free_moment**2, rel=1e-6)
     assert np.ptp(design.profile_free_moment, axis=1) == pytest.approx(np.zeros(3), abs=1e-12)
 
 
@@ -102,13 +113,18 @@ def test_reproducible_and_the_seed_matters(chair, population):
     assert a.cant != c.cant
 
 
-@pytest.mark.parametrize("kwargs, match", [
-    (dict(statistic="median"), "statistic = 'median'"), (dict(quantile=1.0), "quantile = 1.0"),
-    (dict(threshold=0.0), "threshold = 0.0"), (dict(profile=()), "profile"),
-    (dict(bounds=(0.3, 0.1)), "bounds"),
-])
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        (dict(statistic="median"), "statistic = 'median'"),
+        (dict(quantile=1.0), "quantile = 1.0"),
+        (dict(threshold=0.0), "threshold = 0.0"),
+        (dict(profile=()), "profile"),
+        (dict(bounds=(0.3, 0.1)), "bounds"),
+    ],
+)
 def test_bad_arguments(chair, population, kwargs, match):
-    kwargs = dict(kwargs)              # the parameter's dict is shared between runs of the test
+    kwargs = dict(kwargs)  # the parameter's dict is shared between runs of the test
     profile = kwargs.pop("profile", PROFILE)
     with pytest.raises(ParameterError, match=match):
         robust_design(chair, population, profile, samples=10, **kwargs)
@@ -123,18 +139,29 @@ def test_the_default_profile_runs(chair, population):
 def test_an_array_cant_on_a_designed_castor_is_refused_naming_it(chair, population):
     """robust_design chooses the cant: an array of cants on the vehicle would be replaced silently."""
     sweep = chair.with_castor(0, cant=np.array([0.0, 0.1]))
-    with pytest.raises(ParameterError, match=r"castor 0 .*cant is an array of shape \(2,\); robust_design chooses "
-                                             r"the cant of castor_index \(0,\)"):
+    with pytest.raises(
+        ParameterError,
+        match=r"castor 0 .*cant is an array of shape \(2,\); robust_design chooses "
+        r"the cant of castor_index \(0,\)",
+    ):
         robust_design(sweep, population, PROFILE, samples=10)
 
 
-@pytest.mark.parametrize("change, match", [
-    (lambda v: v.with_castor(1, cant=np.array([0.0, 0.1])), r"castor 1 .*cant is an array of shape \(2,\); it takes"),
-    (lambda v: v.with_castor(0, rake=np.array([0.0, 0.1])), r"castor 0 .*rake is an array"),
-    (lambda v: replace(v, rear_axle=replace(v.rear_axle, track_width=np.array([0.5, 0.6]))),
-     r"rear axle track_width is an array"),
-    (lambda v: replace(v, yaw_inertia=np.array([3.0, 4.0])), r"yaw_inertia is an array"),
-])
+@pytest.mark.parametrize(
+    "change, match",
+    [
+        (
+            lambda v: v.with_castor(1, cant=np.array([0.0, 0.1])),
+            r"castor 1 .*cant is an array of shape \(2,\); it takes",
+        ),
+        (lambda v: v.with_castor(0, rake=np.array([0.0, 0.1])), r"castor 0 .*rake is an array"),
+        (
+            lambda v: replace(v, rear_axle=replace(v.rear_axle, track_width=np.array([0.5, 0.6]))),
+            r"rear axle track_width is an array",
+        ),
+        (lambda v: replace(v, yaw_inertia=np.array([3.0, 4.0])), r"yaw_inertia is an array"),
+    ],
+)
 def test_other_array_fields_of_the_nominal_vehicle_are_refused_naming_them(population, change, match):
     four = Vehicle.preset("conventional-4-wheel")
     with pytest.raises(ParameterError, match=match):

@@ -17,9 +17,9 @@ import pytest
 from castorlab.castor.design import PRESET_MASSES, CastorMass
 from castorlab.castor.tire import Tire
 from castorlab.errors import CastorlabError
+from castorlab.vehicle.caregiver import Caregiver
 from castorlab.vehicle.model import Vehicle
 from castorlab.vehicle.shimmy import chair_shimmy
-from castorlab.vehicle.caregiver import Caregiver
 
 from .shimmy_reference import GRAVITY, ReferenceChair
 
@@ -38,9 +38,12 @@ SPEEDS = (0.6, 1.5)
 def _chairs():
     poc = Vehicle.preset("proof-of-concept-3-wheel").with_castor(0, mass=MASS)
     four = Vehicle.preset("conventional-4-wheel").with_castor(0, mass=MASS).with_castor(1, mass=MASS)
-    return {"proof-of-concept": poc, "20-kg": poc.replace(mass=20.0, yaw_inertia=1.0),
-            "100x-heavy": poc.replace(mass=100 * poc.mass, yaw_inertia=100 * poc.yaw_inertia),
-            "four-wheel": four}
+    return {
+        "proof-of-concept": poc,
+        "20-kg": poc.replace(mass=20.0, yaw_inertia=1.0),
+        "100x-heavy": poc.replace(mass=100 * poc.mass, yaw_inertia=100 * poc.yaw_inertia),
+        "four-wheel": four,
+    }
 
 
 CHAIRS = _chairs()
@@ -74,7 +77,7 @@ def _castorlab_critical(chair, **options):
 
 def _castorlab_eigenvalue(chair, speed, **options):
     value = _castorlab(chair, [speed], **options).shimmy_eigenvalue[0]
-    return complex(value.real, abs(value.imag))    # either of the conjugate pair
+    return complex(value.real, abs(value.imag))  # either of the conjugate pair
 
 
 def _tolerance(chair):
@@ -116,7 +119,7 @@ def test_shimmy_eigenvalue_matches_the_reference(name, cant0):
         got = _castorlab(chair, [speed], caregiver=caregiver)
         assert got.states == linear.states
         assert _row_gap(got.jacobian[0], linear.jacobian) < _tolerance(chair)[2]
-        value = complex(got.shimmy_eigenvalue[0].real, abs(got.shimmy_eigenvalue[0].imag))   # either of the pair
+        value = complex(got.shimmy_eigenvalue[0].real, abs(got.shimmy_eigenvalue[0].imag))  # either of the pair
         assert abs(value - expected) <= _tolerance(chair)[1] * abs(expected), (speed, value, expected)
 
 
@@ -143,8 +146,9 @@ def test_the_other_terms_match_the_reference_to_round_off():
         got = _castorlab(chair, [speed], tire=tire, caregiver=caregiver)
         assert got.states == expected.states
         assert np.abs(got.jacobian[0] - expected.jacobian).max() < 1e-6 * np.abs(expected.jacobian).max()
-        assert abs(_castorlab_eigenvalue(chair, speed, tire=tire, caregiver=caregiver)
-                   - expected.shimmy_eigenvalue) < 1e-8 * abs(expected.shimmy_eigenvalue)
+        assert abs(
+            _castorlab_eigenvalue(chair, speed, tire=tire, caregiver=caregiver) - expected.shimmy_eigenvalue
+        ) < 1e-8 * abs(expected.shimmy_eigenvalue)
 
 
 def test_a_canted_castor_on_four_springs_matches_the_reference():
@@ -167,8 +171,12 @@ def _moved(chair, factor):
     """The castor ``factor`` times as far ahead of the rear axle, with its share of the load kept."""
     mount = chair.castors[0]
     x, y, z = chair.center_of_mass
-    return dataclasses.replace(chair, castors=(dataclasses.replace(mount, x=factor * mount.x),),
-                               center_of_mass=(factor * x, y, z), yaw_inertia=factor ** 2 * chair.yaw_inertia)
+    return dataclasses.replace(
+        chair,
+        castors=(dataclasses.replace(mount, x=factor * mount.x),),
+        center_of_mass=(factor * x, y, z),
+        yaw_inertia=factor**2 * chair.yaw_inertia,
+    )
 
 
 def test_the_canted_gap_is_the_chassis_pitch():
@@ -183,13 +191,14 @@ def test_the_canted_gap_is_the_chassis_pitch():
 def test_leaving_the_castor_mass_out_is_caught():
     """The massless castor with the massive castor's swivel inertia misses the reference by far more than 1 %."""
     m, castor = MASS, CHAIRS["proof-of-concept"].castors[0].castor
-    inertia = (m.fork_inertia + m.fork_mass * m.fork_com_behind ** 2 + m.wheel_inertia / 2
-               + m.wheel_mass * castor.trail ** 2)
+    inertia = m.fork_inertia + m.fork_mass * m.fork_com_behind**2 + m.wheel_inertia / 2 + m.wheel_mass * castor.trail**2
     for name, crit_miss in (("proof-of-concept", 0.03), ("20-kg", 0.3)):
         chair = CHAIRS[name]
         reference = ReferenceChair(chair, tire=TIRE, swivel_damping=DAMPING)
         massless = chair.with_castor(0, mass=CastorMass())
-        assert _castorlab_critical(massless, swivel_inertia=inertia) > (1 + crit_miss) * _reference_critical(name, False)
+        assert _castorlab_critical(massless, swivel_inertia=inertia) > (1 + crit_miss) * _reference_critical(
+            name, False
+        )
         expected = reference.linearize(0.6).shimmy_eigenvalue
         assert abs(_castorlab_eigenvalue(massless, 0.6, swivel_inertia=inertia) - expected) > 0.01 * abs(expected)
 
@@ -205,7 +214,7 @@ def test_the_reference_balances_straight_running():
     assert normal.sum() == pytest.approx(chair.mass * GRAVITY, rel=1e-12)
     drag = chair.castors[0].rolling_resistance * normal[0] + chair.rear_axle.rolling_resistance * normal[1:].sum()
     assert push == pytest.approx(drag, rel=1e-12)
-    assert moment == pytest.approx(push * chair.handle("side-bar").y, rel=1e-12)   # the push's yaw moment, undone
+    assert moment == pytest.approx(push * chair.handle("side-bar").y, rel=1e-12)  # the push's yaw moment, undone
 
 
 def test_a_push_beyond_the_caregivers_limit_is_not_linearized():

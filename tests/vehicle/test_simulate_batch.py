@@ -4,16 +4,26 @@ import numpy as np
 import pytest
 
 from castorlab.errors import ParameterError, UndefinedStateError
-from castorlab.vehicle.model import Handle, Vehicle
 from castorlab.vehicle.caregiver import Caregiver
+from castorlab.vehicle.maneuver import Maneuver
+from castorlab.vehicle.model import Handle, Vehicle
 from castorlab.vehicle.simulate import simulate
 from castorlab.vehicle.trajectory import Trajectory
-from castorlab.vehicle.maneuver import Maneuver
 
 POC = Vehicle.preset("proof-of-concept-3-wheel")
 FOUR = Vehicle.preset("conventional-4-wheel")
-FIELDS = ("x", "y", "heading", "speed", "yaw_rate", "swivel", "push_force", "free_moment", "rear_lateral_force",
-          "normal_force")
+FIELDS = (
+    "x",
+    "y",
+    "heading",
+    "speed",
+    "yaw_rate",
+    "swivel",
+    "push_force",
+    "free_moment",
+    "rear_lateral_force",
+    "normal_force",
+)
 
 
 def _largest_difference(a: Trajectory, b: Trajectory) -> float:
@@ -45,13 +55,15 @@ def test_a_two_dimensional_batch_of_caregivers_and_handle_heights():
     """Push gains (2, 1) against handle heights (3,): a (2, 3) batch; the effort is per run."""
     gains = np.array([20.0, 60.0])[:, None]
     heights = np.array([0.8, 1.0, 1.2])
-    runs = simulate(POC, handle=Handle("bar", 0.1, -0.4, z=heights), caregiver=Caregiver(speed_gain=gains),
-                    duration=10.0)
+    runs = simulate(
+        POC, handle=Handle("bar", 0.1, -0.4, z=heights), caregiver=Caregiver(speed_gain=gains), duration=10.0
+    )
     assert runs.shape == (2, 3) and runs.x.shape == (2, 3, 201) and runs.time.shape == (201,)
     effort = runs.effort(2.0)
     assert effort.rms_free_moment.shape == (2, 3) and effort.mean_push_force.shape == (2, 3)
-    one = simulate(POC, handle=Handle("bar", 0.1, -0.4, z=1.2), caregiver=Caregiver(speed_gain=60.0),
-                   duration=10.0, method="RK45")
+    one = simulate(
+        POC, handle=Handle("bar", 0.1, -0.4, z=1.2), caregiver=Caregiver(speed_gain=60.0), duration=10.0, method="RK45"
+    )
     assert _largest_difference(runs.member((1, 2)), one) < 1e-9
     assert one.effort(2.0).rms_free_moment == pytest.approx(effort.rms_free_moment[1, 2], rel=1e-9)
     # a higher push loads the castor more (the chair pitches forward): the batch sees it run by run
@@ -63,15 +75,33 @@ def test_floors_and_occupants_vary_in_one_batch():
     rougher floor needs a larger push, each run as the same run alone."""
     floors = np.array([0.004, 0.008, 0.016])
     masses = np.array([60.0, 90.0, 140.0])
-    chair = FOUR.replace(mass=masses, rear_axle=FOUR.rear_axle.__class__(
-        **{**{k: getattr(FOUR.rear_axle, k) for k in ("track_width", "wheel_radius", "vertical_stiffness")},
-           "rolling_resistance": floors}))
+    chair = FOUR.replace(
+        mass=masses,
+        rear_axle=FOUR.rear_axle.__class__(
+            **{
+                **{k: getattr(FOUR.rear_axle, k) for k in ("track_width", "wheel_radius", "vertical_stiffness")},
+                "rolling_resistance": floors,
+            }
+        ),
+    )
     runs = simulate(chair, handle="rear-left", duration=20.0, initial_speed=0.83, initial_swivel=[0.0, 0.0])
     assert np.all(np.diff(runs.effort(10.0).mean_push_force) > 0)
-    alone = simulate(chair.replace(mass=90.0, rear_axle=chair.rear_axle.__class__(
-        **{**{k: getattr(FOUR.rear_axle, k) for k in ("track_width", "wheel_radius", "vertical_stiffness")},
-           "rolling_resistance": 0.008})), handle="rear-left", duration=20.0, initial_speed=0.83,
-        initial_swivel=[0.0, 0.0], method="RK45")
+    alone = simulate(
+        chair.replace(
+            mass=90.0,
+            rear_axle=chair.rear_axle.__class__(
+                **{
+                    **{k: getattr(FOUR.rear_axle, k) for k in ("track_width", "wheel_radius", "vertical_stiffness")},
+                    "rolling_resistance": 0.008,
+                }
+            ),
+        ),
+        handle="rear-left",
+        duration=20.0,
+        initial_speed=0.83,
+        initial_swivel=[0.0, 0.0],
+        method="RK45",
+    )
     assert _largest_difference(runs.member(1), alone) < 1e-9
 
 
@@ -79,19 +109,34 @@ def test_a_member_that_tips_is_flagged_and_does_not_stop_the_batch():
     """Braking with 45 N at the 1 m high side bar lifts the castor (tests/vehicle/test_simulate.py);
     in a batch of pushes that run is NaN from its lift-off on, the others are whole."""
     forces = np.array([5.0, -45.0, 8.0])
-    kwargs = dict(caregiver=Caregiver(push="constant", force=forces), duration=1.0, initial_speed=0.83,
-                  initial_swivel=[0.0])
-    with pytest.raises(UndefinedStateError, match=r"wheel castor front lifts off in .*\(run \(1,\) of the batch\), "
-                                                  r"from t = 0 s"):
+    kwargs = dict(
+        caregiver=Caregiver(push="constant", force=forces), duration=1.0, initial_speed=0.83, initial_swivel=[0.0]
+    )
+    with pytest.raises(
+        UndefinedStateError,
+        match=r"wheel castor front lifts off in .*\(run \(1,\) of the batch\), "
+        r"from t = 0 s",
+    ):
         simulate(POC, **kwargs)
     runs = simulate(POC, on_undefined="nan", **kwargs)
     assert list(runs.undefined) == [False, True, False]
-    assert np.all(np.isfinite(runs.speed[[0, 2]])) and np.all(np.isnan(runs.speed[1]))   # lifted from t = 0 on
+    assert np.all(np.isfinite(runs.speed[[0, 2]])) and np.all(np.isnan(runs.speed[1]))  # lifted from t = 0 on
     assert np.all(np.isnan(runs.normal_force[1])) and np.all(np.isnan(runs.energy.kinetic_energy[1]))
-    assert _largest_difference(runs.member(2), simulate(POC, **{**kwargs, "caregiver": Caregiver(
-        push="constant", force=8.0)}, method="RK45")) < 1e-9
-    single = simulate(POC, caregiver=Caregiver(push="constant", force=-45.0), duration=1.0, initial_speed=0.83,
-                      initial_swivel=[0.0], on_undefined="nan")
+    assert (
+        _largest_difference(
+            runs.member(2),
+            simulate(POC, **{**kwargs, "caregiver": Caregiver(push="constant", force=8.0)}, method="RK45"),
+        )
+        < 1e-9
+    )
+    single = simulate(
+        POC,
+        caregiver=Caregiver(push="constant", force=-45.0),
+        duration=1.0,
+        initial_speed=0.83,
+        initial_swivel=[0.0],
+        on_undefined="nan",
+    )
     assert single.undefined is True and np.isnan(single.speed[-1])
 
 
@@ -106,8 +151,11 @@ def test_second_order_swivel_in_a_batch_equals_single_runs():
 
 def test_bad_batches():
     with pytest.raises(ParameterError, match="do not broadcast"):
-        simulate(POC.with_castor(0, cant=np.array([0.0, 0.1])), maneuver=Maneuver(speed=np.array([0.5, 0.7, 0.9])),
-                 duration=1.0)
+        simulate(
+            POC.with_castor(0, cant=np.array([0.0, 0.1])),
+            maneuver=Maneuver(speed=np.array([0.5, 0.7, 0.9])),
+            duration=1.0,
+        )
     with pytest.raises(ParameterError, match="not allowed for a batch"):
         simulate(POC.replace(mass=np.array([50.0, 60.0])), duration=1.0, method="BDF")
     with pytest.raises(ParameterError, match="member: this trajectory is a single run"):

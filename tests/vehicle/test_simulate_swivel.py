@@ -6,14 +6,14 @@ friction change the lateral force the ground must give (docs/vehicle.md, "Swivel
 
 import numpy as np
 import pytest
-
 from castor_frames import geometry, moment_arm
+from reference import point_geometry, point_loads, tilt, turned_point
+
 from castorlab.castor.balance import FRICTION_SMOOTHING
 from castorlab.vehicle.cant_design import zero_moment_cant
-from castorlab.vehicle.model import Vehicle
 from castorlab.vehicle.caregiver import Caregiver
+from castorlab.vehicle.model import Vehicle
 from castorlab.vehicle.simulate import simulate
-from reference import point_geometry, point_loads, tilt, turned_point
 
 POC = Vehicle.preset("proof-of-concept-3-wheel")
 DESIGNED = POC.with_castor(0, cant=float(zero_moment_cant(POC).cant))
@@ -28,31 +28,49 @@ def test_massless_first_order_castor_is_the_limit():
     """Zero inertia, damping and friction is the default model exactly; a small inertia departs from it
     in proportion (a first-order perturbation), so the first-order model is the limit I -> 0."""
     base = simulate(DESIGNED, duration=20.0)
-    assert _difference(simulate(DESIGNED, duration=20.0, swivel_inertia=0.0, swivel_damping=[0.0],
-                                swivel_friction=0.0), base) == 0.0
+    assert (
+        _difference(
+            simulate(DESIGNED, duration=20.0, swivel_inertia=0.0, swivel_damping=[0.0], swivel_friction=0.0), base
+        )
+        == 0.0
+    )
     small, smaller = (_difference(simulate(DESIGNED, duration=20.0, swivel_inertia=i), base) for i in (1e-4, 1e-5))
-    assert small == pytest.approx(10 * smaller, rel=0.05)        # linear in the inertia
-    assert smaller < 3e-3                                        # rad, rad/s, m/s and N together
+    assert small == pytest.approx(10 * smaller, rel=0.05)  # linear in the inertia
+    assert smaller < 3e-3  # rad, rad/s, m/s and N together
     assert _difference(simulate(DESIGNED, duration=20.0, swivel_inertia=1e-9), base) < 1e-6
     # and it matters at a real castor's inertia: the start-up swings the chair differently
     assert _difference(simulate(DESIGNED, duration=20.0, swivel_inertia=2e-3), base) > 1e-2
 
 
-@pytest.mark.parametrize("inertia, damping, friction", [(3e-3, 0.0, 0.0), (3e-3, 0.03, 0.0), (0.0, 0.05, 0.0),
-                                                        (3e-3, 0.02, 0.04)])
+@pytest.mark.parametrize(
+    "inertia, damping, friction", [(3e-3, 0.0, 0.0), (3e-3, 0.03, 0.0), (0.0, 0.05, 0.0), (3e-3, 0.02, 0.04)]
+)
 def test_energy_balance_with_the_fork_spin_and_the_swivel_loss(inertia, damping, friction):
     """Kinetic energy (chair and the fork's spin about w) = works - rolling loss - lift work - swivel
     loss, to integration error; the swivel loss never decreases and is zero without damping or friction."""
-    run = simulate(DESIGNED, duration=20.0, swivel_inertia=inertia, swivel_damping=damping,
-                   swivel_friction=friction, sample_rate=100.0)
+    run = simulate(
+        DESIGNED,
+        duration=20.0,
+        swivel_inertia=inertia,
+        swivel_damping=damping,
+        swivel_friction=friction,
+        sample_rate=100.0,
+    )
     energy = run.energy
     # the residual: integration error, and the forces working through the chassis' quasi-static pitch
     # as the castor's rise tilts it (about a tenth of the lift work; see EnergyBalance)
     assert np.max(np.abs(energy.residual)) < 1e-6 * energy.rolling_loss[-1] + 0.15 * np.max(np.abs(energy.lift_work))
-    upright = simulate(DESIGNED.with_castor(0, cant=0.0), duration=20.0, swivel_inertia=inertia,
-                       swivel_damping=damping, swivel_friction=friction, sample_rate=100.0, initial_swivel=[-1.2])
+    upright = simulate(
+        DESIGNED.with_castor(0, cant=0.0),
+        duration=20.0,
+        swivel_inertia=inertia,
+        swivel_damping=damping,
+        swivel_friction=friction,
+        sample_rate=100.0,
+        initial_swivel=[-1.2],
+    )
     vertical = upright.energy
-    assert np.max(np.abs(vertical.residual)) < 1e-6 * vertical.rolling_loss[-1]    # no rise: it closes
+    assert np.max(np.abs(vertical.residual)) < 1e-6 * vertical.rolling_loss[-1]  # no rise: it closes
     assert np.all(np.diff(energy.swivel_loss) >= -1e-12)
     if damping == friction == 0.0:
         assert np.max(np.abs(energy.swivel_loss)) == 0.0
@@ -60,13 +78,13 @@ def test_energy_balance_with_the_fork_spin_and_the_swivel_loss(inertia, damping,
         assert energy.swivel_loss[-1] > 1e-3
         # the swivel loss, integrated by hand from the samples: c rate^2 + mu tanh(rate / eps) rate
         rate = np.gradient(run.swivel[:, 0], run.time)
-        power = damping * rate ** 2 + friction * np.tanh(rate / FRICTION_SMOOTHING) * rate
+        power = damping * rate**2 + friction * np.tanh(rate / FRICTION_SMOOTHING) * rate
         by_hand = np.sum(0.5 * (power[1:] + power[:-1]) * np.diff(run.time))
         assert energy.swivel_loss[-1] == pytest.approx(by_hand, rel=0.05)
     if inertia > 0:
         # without the fork's spin the energy would not close: the kinetic energy includes it
         spin = np.gradient(upright.swivel[:, 0], upright.time) + upright.yaw_rate
-        assert np.max(0.5 * inertia * spin ** 2) > 100 * np.max(np.abs(vertical.residual))
+        assert np.max(0.5 * inertia * spin**2) > 100 * np.max(np.abs(vertical.residual))
 
 
 @pytest.mark.parametrize("inertia, heading_gain", [(4e-3, 40.0), (2e-2, 0.0)])
@@ -82,14 +100,23 @@ def test_whole_body_balance_by_hand_with_the_fork(inertia, heading_gain):
     no-slip rate's derivatives at the sample's attitude, as the model defines it."""
     damping, friction = 0.02, 0.02
     chair = POC.with_castor(0, cant=0.1)
-    run = simulate(chair, caregiver=Caregiver(push="constant", force=25.0, heading_gain=heading_gain,
-                                              heading_damping=heading_gain / 2),
-                   duration=2.0, initial_speed=0.3, initial_swivel=[0.6], sample_rate=400.0,
-                   swivel_inertia=inertia, swivel_damping=damping, swivel_friction=friction)
+    run = simulate(
+        chair,
+        caregiver=Caregiver(push="constant", force=25.0, heading_gain=heading_gain, heading_damping=heading_gain / 2),
+        duration=2.0,
+        initial_speed=0.3,
+        initial_swivel=[0.6],
+        sample_rate=400.0,
+        swivel_inertia=inertia,
+        swivel_damping=damping,
+        swivel_friction=friction,
+    )
     t = run.time
     mount = chair.castors[0]
-    design = [float(getattr(mount.castor, n)) for n in ("cant", "rake", "bank", "wheel_radius", "stem_length",
-                                                         "trail", "lateral_trail")]
+    design = [
+        float(getattr(mount.castor, n))
+        for n in ("cant", "rake", "bank", "wheel_radius", "stem_length", "trail", "lateral_trail")
+    ]
     radius = float(chair.rear_axle.wheel_radius)
     h0 = -point_geometry(*design, 0.0)["r_c"][2]
     # the castor turned with the chassis at every sample: its vectors, contact point and the no-slip rate
@@ -98,7 +125,7 @@ def test_whole_body_balance_by_hand_with_the_fork(inertia, heading_gain):
     def no_slip(d, pitch, v, r):
         g = point_geometry(*design, d, tilt(pitch))
         point = turned_point([mount.x, mount.y, h0], pitch, radius)
-        point[2] = -g["r_c"][2]                                  # the contact on the ground
+        point[2] = -g["r_c"][2]  # the contact on the ground
         c = point + g["r_c"]
         arm = np.cross(g["r_c"], g["t"]) @ g["w"]
         return -((v - r * c[1]) * g["t"][0] + r * c[0] * g["t"][1]) / arm, g, arm, c, point
@@ -125,11 +152,12 @@ def test_whole_body_balance_by_hand_with_the_fork(inertia, heading_gain):
         g, arm, c = frames[i]
         pitch, v, r, normal = run.pitch[i], run.speed[i], run.yaw_rate[i], run.normal_force[i]
         rolling = (v - r * c[1]) * g["l"][0] + r * c[0] * g["l"][1]
-        loads = point_loads(*design, run.swivel[i, 0], normal[2], mount.rolling_resistance * np.tanh(rolling / 0.02),
-                            tilt(pitch))
+        loads = point_loads(
+            *design, run.swivel[i, 0], normal[2], mount.rolling_resistance * np.tanh(rolling / 0.02), tilt(pitch)
+        )
         force, moment = np.zeros(3), np.zeros(3)
 
-        def add(f, p, m=np.zeros(3)):
+        def add(f, p, m=(0.0, 0.0, 0.0)):
             nonlocal force, moment
             force, moment = force + f, moment + np.cross(p, f) + m
 
@@ -138,13 +166,16 @@ def test_whole_body_balance_by_hand_with_the_fork(inertia, heading_gain):
         add(np.array([0.0, run.rear_lateral_force[i], 0.0]), np.zeros(3))
         for k, y in enumerate((half, -half)):
             sign = np.tanh((v - r * y) / 0.02)
-            add(np.array([-f_rear * normal[k] * sign, 0.0, normal[k]]), np.array([0.0, y, 0.0]),
-                np.array([0.0, -f_rear * normal[k] * chair.rear_axle.wheel_radius * sign, 0.0]))
+            add(
+                np.array([-f_rear * normal[k] * sign, 0.0, normal[k]]),
+                np.array([0.0, y, 0.0]),
+                np.array([0.0, -f_rear * normal[k] * chair.rear_axle.wheel_radius * sign, 0.0]),
+            )
         add(loads["force_on_vehicle"], mounts[i], loads["moment_on_vehicle"])
         com = turned_point(chair.center_of_mass, pitch, radius)
         ax, ay = vdot[i] - rdot[i] * com[1] - r * r * com[0], v * r + rdot[i] * com[0] - r * r * com[1]
         add(chair.mass * np.array([-ax, -ay, -9.81]), com)
-        moment[2] -= chair.yaw_inertia * rdot[i]       # the fork's rotor comes on top of the chair's inertia
+        moment[2] -= chair.yaw_inertia * rdot[i]  # the fork's rotor comes on top of the chair's inertia
         massless[i] = np.max(np.abs(np.concatenate([force, moment])))
         # the fork: the extra lateral force at C and the bearing's moments
         extra = (inertia * spin_dot[i] + damping * rates[i] + friction * np.tanh(rates[i] / FRICTION_SMOOTHING)) / arm
@@ -160,8 +191,8 @@ def test_whole_body_balance_by_hand_with_the_fork(inertia, heading_gain):
     assert np.mean(flips) < 0.1
     # (the accelerations are 400 Hz finite differences of a hard start: a few mN of their error is left)
     assert np.max(np.abs(total[~flips])) < 4e-3
-    assert np.max(massless) > 0.1          # the fork's terms are real: without them the balance misses by far more
-    assert np.max(np.abs(run.pitch)) > 1e-3   # and the chassis' pitch is real: it is in the reference
+    assert np.max(massless) > 0.1  # the fork's terms are real: without them the balance misses by far more
+    assert np.max(np.abs(run.pitch)) > 1e-3  # and the chassis' pitch is real: it is in the reference
 
 
 @pytest.mark.slow
@@ -184,14 +215,25 @@ def test_a_stiff_tire_constrains_the_swivel_whatever_its_inertia():
 
     errors = []
     for stiffness in (100.0, 10000.0):
-        tire = Tire(cornering_coefficient=stiffness, camber_coefficient=0.0, relaxation_length=0.01,
-                    friction_coefficient=100.0)
-        run = simulate_towed_castor(castor, speed, normal_force=50.0, tire=tire, swivel_inertia=2e-3,
-                                    swivel_damping=0.05, kick=1.0, duration=0.6, sample_rate=5000.0)
-        k0 = 250                                              # 0.05 s: the tire's fast modes have decayed
-        reference = solve_ivp(first_order, (run.time[k0], run.time[-1]), [run.swivel[k0]], t_eval=run.time[k0:],
-                              rtol=1e-11, atol=1e-12).y[0]
-        assert np.max(np.abs(reference - reference[-1])) > 0.4   # the castor swings back half a radian
+        tire = Tire(
+            cornering_coefficient=stiffness, camber_coefficient=0.0, relaxation_length=0.01, friction_coefficient=100.0
+        )
+        run = simulate_towed_castor(
+            castor,
+            speed,
+            normal_force=50.0,
+            tire=tire,
+            swivel_inertia=2e-3,
+            swivel_damping=0.05,
+            kick=1.0,
+            duration=0.6,
+            sample_rate=5000.0,
+        )
+        k0 = 250  # 0.05 s: the tire's fast modes have decayed
+        reference = solve_ivp(
+            first_order, (run.time[k0], run.time[-1]), [run.swivel[k0]], t_eval=run.time[k0:], rtol=1e-11, atol=1e-12
+        ).y[0]
+        assert np.max(np.abs(reference - reference[-1])) > 0.4  # the castor swings back half a radian
         errors.append(float(np.max(np.abs(run.swivel[k0:] - reference))))
     assert errors[0] < 5e-3 and errors[1] < errors[0] / 4
 
@@ -218,8 +260,23 @@ def test_the_swivel_rates_derivative_from_dual_numbers_against_finite_difference
 
     h = 1e-6
     expected = (rate(swivel + h) - rate(swivel - h)) / (2 * h) * rate(swivel)
-    b = castor_balance(ARRAYS, castor, body, (mount.x, mount.y, 0.3), 0.0, 0.0, 0.0, None, v, r, (0.0, 0.0, -9.81),
-                       swivel, None, None, np.sign)
+    b = castor_balance(
+        ARRAYS,
+        castor,
+        body,
+        (mount.x, mount.y, 0.3),
+        0.0,
+        0.0,
+        0.0,
+        None,
+        v,
+        r,
+        (0.0, 0.0, -9.81),
+        swivel,
+        None,
+        None,
+        np.sign,
+    )
     assert b.swivel_rate == pytest.approx(rate(swivel), rel=1e-12)
     assert b.accel[1] == pytest.approx(expected, rel=1e-6, abs=1e-9)
     assert np.max(np.abs(expected)) > 0.1

@@ -16,8 +16,8 @@ from castorlab.errors import UndefinedStateError
 from castorlab.vehicle import simulate as sim
 from castorlab.vehicle.caregiver import Caregiver
 from castorlab.vehicle.dynamics import batch_rates
-from castorlab.vehicle.model import Vehicle
 from castorlab.vehicle.maneuver import Maneuver
+from castorlab.vehicle.model import Vehicle
 
 POC = Vehicle.preset("proof-of-concept-3-wheel")
 FOUR = Vehicle.preset("conventional-4-wheel")
@@ -25,35 +25,55 @@ MASS = CastorMass(**PRESET_MASSES["reference-treadmill"][0])
 
 
 def _model(chair, maneuver=Maneuver(), caregiver=Caregiver(), swivel=(None, 0.0, 0.0), batch=False):
-    return sim._Model(chair, maneuver, "side-bar" if chair is not FOUR else "rear-left", caregiver, swivel=swivel,
-                      batch=batch)
+    return sim._Model(
+        chair, maneuver, "side-bar" if chair is not FOUR else "rear-left", caregiver, swivel=swivel, batch=batch
+    )
 
 
 def _state(model, heading, speed, yaw_rate, swivels):
     state = np.concatenate([model.initial_state(0.3), np.zeros(6)])
     state[2], state[3], state[4] = heading, speed, yaw_rate
-    state[5:5 + model.n] = swivels
+    state[5 : 5 + model.n] = swivels
     return state
 
 
 @settings(max_examples=60, deadline=None)
-@given(st.sampled_from(["three", "four"]), st.floats(-0.2, 0.2), st.floats(-0.1, 0.1), st.floats(-0.05, 0.05),
-       st.floats(-3.0, 3.0), st.floats(0.0, 2.0), st.floats(-1.0, 1.0), st.floats(-3.0, 3.0), st.floats(-3.0, 3.0),
-       st.booleans(), st.booleans(), st.booleans(), st.floats(0.0, 8.0))
-def test_compiled_rates_equal_the_rates_on_arrays(layout, cant, rake, bank, heading, speed, yaw_rate, d0, d1,
-                                                  second_order, constant, heavy, time):
+@given(
+    st.sampled_from(["three", "four"]),
+    st.floats(-0.2, 0.2),
+    st.floats(-0.1, 0.1),
+    st.floats(-0.05, 0.05),
+    st.floats(-3.0, 3.0),
+    st.floats(0.0, 2.0),
+    st.floats(-1.0, 1.0),
+    st.floats(-3.0, 3.0),
+    st.floats(-3.0, 3.0),
+    st.booleans(),
+    st.booleans(),
+    st.booleans(),
+    st.floats(0.0, 8.0),
+)
+def test_compiled_rates_equal_the_rates_on_arrays(
+    layout, cant, rake, bank, heading, speed, yaw_rate, d0, d1, second_order, constant, heavy, time
+):
     """Same state, same rate (motion and every energy accumulator) to 1e-12, for three and four
     wheels, tilted axes, slopes, both push models, with and without castor mass and swivel inertia."""
     chair = POC if layout == "three" else FOUR
     chair = chair.with_castor(0, cant=cant, rake=rake, bank=bank, **({"mass": MASS} if heavy else {}))
-    caregiver = Caregiver(push="constant" if constant else "speed", force=7.0, heading_gain=5.0,
-                              heading_damping=2.0, push_direction=0.05, push_vertical=-3.0)
+    caregiver = Caregiver(
+        push="constant" if constant else "speed",
+        force=7.0,
+        heading_gain=5.0,
+        heading_damping=2.0,
+        push_direction=0.05,
+        push_vertical=-3.0,
+    )
     swivel = ([5e-3] * chair_n(chair), 0.01, 0.03) if second_order else (None, 0.0, 0.0)
     try:
         model = _model(chair, Maneuver(grade=0.03, cross_slope=-0.02, speed=1.1), caregiver, swivel)
-    except UndefinedStateError:      # this chair tips in the steady push the caregiver model starts from
+    except UndefinedStateError:  # this chair tips in the steady push the caregiver model starts from
         assume(False)
-    state = _state(model, heading, speed, yaw_rate, [d0, d1][:model.n])
+    state = _state(model, heading, speed, yaw_rate, [d0, d1][: model.n])
     compiled = model.rhs(time, state)
     arrays = model.rhs(time, state[:, None])[:, 0]
     assert compiled == pytest.approx(arrays, rel=1e-12, abs=1e-12)
@@ -82,18 +102,24 @@ def test_a_batch_on_arrays_equals_its_runs_compiled(second_order):
     gains, inertias = rng.uniform(20.0, 80.0, size), rng.uniform(1e-4, 3e-3, size)
     swivel = (inertias, 0.02, [0.0, 0.04]) if second_order else (None, 0.0, 0.0)
     chair = FOUR.with_castor(0, cant=cants, rake=rakes).replace(mass=masses)
-    model = sim._Model(chair, Maneuver(grade=0.02), "rear-left", Caregiver(speed_gain=gains, ramp_time=3.0),
-                       swivel=swivel, batch=True)
+    model = sim._Model(
+        chair, Maneuver(grade=0.02), "rear-left", Caregiver(speed_gain=gains, ramp_time=3.0), swivel=swivel, batch=True
+    )
     state = np.vstack([model.initial_state(rng.uniform(0.0, 1.0, size)), np.zeros((6, size))])
     state[2], state[4] = rng.uniform(-1, 1, size), rng.uniform(-0.5, 0.5, size)
-    state[5:5 + model.n] = rng.uniform(-2.0, 2.0, (model.n, size))
+    state[5 : 5 + model.n] = rng.uniform(-2.0, 2.0, (model.n, size))
     t = rng.uniform(0.0, 6.0, size)
     batch = model.rhs(t, state)
     for i in range(size):
         one_chair = FOUR.with_castor(0, cant=float(cants[i]), rake=float(rakes[i])).replace(mass=float(masses[i]))
         one_swivel = (float(inertias[i]), 0.02, [0.0, 0.04]) if second_order else (None, 0.0, 0.0)
-        one = sim._Model(one_chair, Maneuver(grade=0.02), "rear-left",
-                         Caregiver(speed_gain=float(gains[i]), ramp_time=3.0), swivel=one_swivel)
+        one = sim._Model(
+            one_chair,
+            Maneuver(grade=0.02),
+            "rear-left",
+            Caregiver(speed_gain=float(gains[i]), ramp_time=3.0),
+            swivel=one_swivel,
+        )
         one.initial_state(float(model.values["start_speed"][i]))
         assert one.rhs(float(t[i]), state[:, i]) == pytest.approx(batch[:, i], rel=1e-11, abs=1e-11)
     # the batch's compiled rates (the parameters that vary as inputs, the rest folded) are the same numbers
@@ -123,7 +149,17 @@ def test_a_run_on_compiled_rates_equals_one_on_arrays(chair, handle):
     integration's tolerance (the two differ by rounding, which the adaptive steps amplify)."""
     arrays = sim._simulate(chair, handle=handle, compiled=False)
     compiled = sim.simulate(chair, handle=handle)
-    for name in ("x", "y", "heading", "speed", "yaw_rate", "swivel", "push_force", "free_moment",
-                 "rear_lateral_force", "normal_force"):
+    for name in (
+        "x",
+        "y",
+        "heading",
+        "speed",
+        "yaw_rate",
+        "swivel",
+        "push_force",
+        "free_moment",
+        "rear_lateral_force",
+        "normal_force",
+    ):
         scale = 1.0 + np.max(np.abs(getattr(arrays, name)))
         assert np.max(np.abs(getattr(compiled, name) - getattr(arrays, name))) < 1e-4 * scale, name

@@ -9,16 +9,22 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
+from strategies import DESIGN
 
 from castorlab.castor.design import Castor
 from castorlab.errors import ParameterError, ParameterTypeError
 from castorlab.vehicle.cant_design import zero_moment_cant
 from castorlab.vehicle.model import Vehicle
-from castorlab.vehicle.startup import (START_ORIENTATIONS, TRAILING_TOLERANCE, StartUp, mirror_vehicle, neutral_map,
-                                       run_startups, startup_metrics)
+from castorlab.vehicle.startup import (
+    START_ORIENTATIONS,
+    TRAILING_TOLERANCE,
+    StartUp,
+    mirror_vehicle,
+    neutral_map,
+    run_startups,
+    startup_metrics,
+)
 from castorlab.vehicle.steady import steady_state
-
-from strategies import DESIGN
 
 CHAIR = Vehicle.preset("proof-of-concept-3-wheel")
 REFERENCE = Castor.preset("reference-treadmill")
@@ -41,11 +47,15 @@ def test_neutral_orientation_is_the_independently_minimized_height_of_D(design):
     grid = np.linspace(-math.pi, math.pi, 3601)
     heights = castor.kinematics(grid).height
     assume(np.all(np.isfinite(heights)))
-    assume(np.ptp(heights) > 1e-9)          # a castor of constant height has no neutral orientation
+    assume(np.ptp(heights) > 1e-9)  # a castor of constant height has no neutral orientation
     k = int(np.argmin(heights))
     step = grid[1] - grid[0]
-    best = minimize_scalar(lambda a: float(castor.kinematics(a).height), bounds=(grid[k] - step, grid[k] + step),
-                           method="bounded", options=dict(xatol=1e-12))
+    best = minimize_scalar(
+        lambda a: float(castor.kinematics(a).height),
+        bounds=(grid[k] - step, grid[k] + step),
+        method="bounded",
+        options=dict(xatol=1e-12),
+    )
     independent = min(float(best.fun), float(heights[k]))
     found = castor.height_range()
     at_neutral = float(castor.kinematics(found.neutral_swivel).height)
@@ -53,12 +63,21 @@ def test_neutral_orientation_is_the_independently_minimized_height_of_D(design):
     assert at_neutral <= independent + 1e-12
     assert at_neutral == pytest.approx(independent, abs=1e-10)
     apart = abs(math.remainder(float(found.neutral_swivel) - float(best.x), 2 * math.pi))
-    if apart > 1e-4:   # two separate minima: only a tie may put them apart
+    if apart > 1e-4:  # two separate minima: only a tie may put them apart
         assert float(castor.kinematics(best.x).height) == pytest.approx(at_neutral, abs=1e-9)
 
 
-@pytest.mark.parametrize("cant, rake, bank", [(0.05, 0.0, 0.0), (0.05, 0.05, 0.0), (0.03, 0.04, 0.08),
-                                              (0.04, 0.02, -0.1), (-0.05, 0.03, 0.05), (0.02, -0.04, 0.1)])
+@pytest.mark.parametrize(
+    "cant, rake, bank",
+    [
+        (0.05, 0.0, 0.0),
+        (0.05, 0.05, 0.0),
+        (0.03, 0.04, 0.08),
+        (0.04, 0.02, -0.1),
+        (-0.05, 0.03, 0.05),
+        (0.02, -0.04, 0.1),
+    ],
+)
 def test_neutral_orientation_follows_the_first_harmonic_of_the_height(cant, rake, bank):
     """An independent formulation for small tilts: D's height is ``A sin(swivel) - B cos(swivel)`` with
     ``A = trail cant - r_w bank rake`` (the trail's tilt and the bank's camber) and
@@ -103,30 +122,34 @@ def test_neutral_map_is_height_range_on_a_grid():
 def _run(swivel, heading=None, free_moment=None, speed=None, y=None, time=None):
     time = np.linspace(0.0, 10.0, 101) if time is None else time
     n = time.size
-    return SimpleNamespace(time=time, speed=np.full(n, 1.0) if speed is None else speed,
-                           heading=np.zeros(n) if heading is None else heading,
-                           free_moment=np.zeros(n) if free_moment is None else free_moment,
-                           y=np.zeros(n) if y is None else y, swivel=np.asarray(swivel, dtype=float).reshape(n, 1),
-                           energy=SimpleNamespace(push_work=np.linspace(0.0, 50.0, n), free_moment_work=np.zeros(n)))
+    return SimpleNamespace(
+        time=time,
+        speed=np.full(n, 1.0) if speed is None else speed,
+        heading=np.zeros(n) if heading is None else heading,
+        free_moment=np.zeros(n) if free_moment is None else free_moment,
+        y=np.zeros(n) if y is None else y,
+        swivel=np.asarray(swivel, dtype=float).reshape(n, 1),
+        energy=SimpleNamespace(push_work=np.linspace(0.0, 50.0, n), free_moment_work=np.zeros(n)),
+    )
 
 
 def test_metrics_of_a_known_run():
     """Window, excursion, impulse, trailing and work on a run whose answers are known by hand."""
     vehicle = CHAIR.with_castor(0, cant=0.0)
     time = np.linspace(0.0, 10.0, 101)
-    swivel = np.where(time < 3.0, 0.5, 0.0)                 # trails from t = 3 s on
-    swivel[time == 5.0] = 2 * TRAILING_TOLERANCE           # ... but not for good until after 5 s
+    swivel = np.where(time < 3.0, 0.5, 0.0)  # trails from t = 3 s on
+    swivel[time == 5.0] = 2 * TRAILING_TOLERANCE  # ... but not for good until after 5 s
     heading = np.sin(time)
     moment = np.where(time <= 4.0, 2.0, 0.0)
     run = _run(swivel, heading=heading, free_moment=moment, y=-0.1 * time)
     metrics = startup_metrics(run, vehicle, StartUp(distance=8.0))
     # speed 1 m/s: the window of 8 m ends at t = 8 s
     assert metrics.complete and metrics.distance == pytest.approx(8.0) and metrics.time == pytest.approx(8.0)
-    assert metrics.heading_excursion == pytest.approx(1.0, abs=1e-3)     # max |sin| within 8 s
+    assert metrics.heading_excursion == pytest.approx(1.0, abs=1e-3)  # max |sin| within 8 s
     assert metrics.heading_change == pytest.approx(math.sin(8.0))
     assert metrics.lateral_offset == pytest.approx(0.8)
     assert metrics.peak_free_moment == 2.0
-    assert metrics.free_moment_impulse == pytest.approx(2.0 * 4.0 + 0.5 * 2.0 * 0.1)   # the ramp between samples
+    assert metrics.free_moment_impulse == pytest.approx(2.0 * 4.0 + 0.5 * 2.0 * 0.1)  # the ramp between samples
     assert metrics.trailing_time == pytest.approx(5.1) and metrics.trailing_distance == pytest.approx(5.1)
     steady = steady_state(vehicle, StartUp().maneuver())
     assert metrics.extra_work == pytest.approx(40.0 - float(steady.push_force) * 8.0 - 0.5 * float(vehicle.mass))
@@ -218,7 +241,11 @@ def test_a_left_side_push_mirrors_cant_bank_and_the_start_up():
     castor = chair.castors[0].castor
     assert float(designed.cant) == pytest.approx(-float(castor.cant), abs=1e-10)
     mirrored = left.castors[0].castor
-    assert (float(mirrored.cant), float(mirrored.rake), float(mirrored.bank)) == (-castor.cant, castor.rake, -castor.bank)
+    assert (float(mirrored.cant), float(mirrored.rake), float(mirrored.bank)) == (
+        -castor.cant,
+        castor.rake,
+        -castor.bank,
+    )
     assert float(steady_state(left).free_moment) == pytest.approx(-float(steady_state(chair).free_moment), abs=1e-12)
     right_run, left_run = run_startups([chair, left])
     a, b = right_run.metrics, left_run.metrics
@@ -238,13 +265,25 @@ def test_worst_start_is_no_better_than_the_neutral_start():
     neutral = run_startups(canted)[0].metrics
     assert worst.heading_excursion >= neutral.heading_excursion
     start = float(worst.start_swivel[0])
-    assert start == pytest.approx(float(neutral.start_swivel[0])) or np.isclose(
-        np.abs(np.array(START_ORIENTATIONS) - start), 0).any()
+    assert (
+        start == pytest.approx(float(neutral.start_swivel[0]))
+        or np.isclose(np.abs(np.array(START_ORIENTATIONS) - start), 0).any()
+    )
 
 
 # ---------------------------------------------------------------------- the loop of start-ups and the batch
-METRIC_FIELDS = ("heading_excursion", "heading_change", "lateral_offset", "peak_free_moment", "free_moment_impulse",
-                 "trailing_distance", "trailing_time", "extra_work", "distance", "time")
+METRIC_FIELDS = (
+    "heading_excursion",
+    "heading_change",
+    "lateral_offset",
+    "peak_free_moment",
+    "free_moment_impulse",
+    "trailing_distance",
+    "trailing_time",
+    "extra_work",
+    "distance",
+    "time",
+)
 
 
 def _largest_difference(a, b):
@@ -267,8 +306,9 @@ def test_a_batch_of_start_ups_measures_as_the_same_runs_alone_with_the_same_step
     points = [(0.0, 0.0), (0.1, -0.05), (-0.15, 0.1)]
     vehicles = [_canted(rake, bank) for rake, bank in points]
     cants = np.array([float(v.castors[0].castor.cant) for v in vehicles])
-    batch_vehicle = CHAIR.with_castor(0, cant=cants, rake=np.array([p[0] for p in points]),
-                                      bank=np.array([p[1] for p in points]))
+    batch_vehicle = CHAIR.with_castor(
+        0, cant=cants, rake=np.array([p[0] for p in points]), bank=np.array([p[1] for p in points])
+    )
     options = dict(caregiver=startup.caregiver_model(), duration=startup.duration)
     batch = simulate(batch_vehicle, startup.maneuver(), **options)
     looped = run_startups(vehicles, startup)

@@ -10,11 +10,11 @@ import pytest
 
 from castorlab.errors import ParameterError
 from castorlab.vehicle.cant_design import zero_moment_cant
+from castorlab.vehicle.maneuver import DEFAULT_PROFILE
 from castorlab.vehicle.model import Vehicle
 from castorlab.vehicle.startup import mirror_vehicle, run_startups
 from castorlab.vehicle.startup_design import startup_design
 from castorlab.vehicle.startup_profile import DEFAULT_STARTUP_PROFILE, StartupLimits, StartupProfile
-from castorlab.vehicle.maneuver import DEFAULT_PROFILE
 from castorlab.vehicle.steady import steady_state
 
 CHAIR = Vehicle.preset("proof-of-concept-3-wheel")
@@ -55,13 +55,21 @@ def test_the_design_turns_the_rest_position_and_halves_the_swing_within_the_limi
     # the limits recomputed independently of the design's screen
     castor = design.designed.castors[0].castor
     assert float(castor.height_range().peak_to_peak) == pytest.approx(design.height_change, abs=1e-12)
-    turns = [abs(float(steady_state(design.designed, m).free_moment)) for m in DEFAULT_PROFILE
-             if np.isfinite(float(m.turn_radius))]
+    turns = [
+        abs(float(steady_state(design.designed, m).free_moment))
+        for m in DEFAULT_PROFILE
+        if np.isfinite(float(m.turn_radius))
+    ]
     assert max(turns) == pytest.approx(design.limit_values["max_turn_free_moment"], rel=1e-9)
     assert design.simulations <= 16
     text = design.explanation
-    for part in ("move the rest position from -90 deg to", "the start-up swing", "falls from 40",
-                 "D now rises and falls 15.0 mm", "limit on the height change of D (15 mm)"):
+    for part in (
+        "move the rest position from -90 deg to",
+        "the start-up swing",
+        "falls from 40",
+        "D now rises and falls 15.0 mm",
+        "limit on the height change of D (15 mm)",
+    ):
         assert part in text, text
 
 
@@ -75,8 +83,9 @@ def test_the_design_reports_what_independent_computations_give(design):
         assert float(steady_state(cant_only, maneuver).free_moment) == pytest.approx(moment, abs=1e-9)
     again = run_startups([design.designed, cant_only])
     assert again[0].metrics.heading_excursion == pytest.approx(design.metrics[0].heading_excursion, rel=1e-9)
-    assert again[1].metrics.heading_excursion == pytest.approx(design.cant_only["metrics"][0].heading_excursion,
-                                                               rel=1e-9)
+    assert again[1].metrics.heading_excursion == pytest.approx(
+        design.cant_only["metrics"][0].heading_excursion, rel=1e-9
+    )
     assert abs(float(steady_state(cant_only).free_moment)) < 1e-9
     # the objective: sqrt of the weighted mean of squared free moments and squared start-up terms
     weights = [float(m.weight) for m in DEFAULT_PROFILE] + [s.weight for s in design.startups]
@@ -88,8 +97,7 @@ def test_the_design_reports_what_independent_computations_give(design):
 def test_relaxing_the_height_limit_buys_a_smaller_swing(design):
     """The trade-off: allowed more height change of D, the design turns the rest position further toward
     trailing and the chair swings less."""
-    relaxed = startup_design(CHAIR, replace(DEFAULT_STARTUP_PROFILE,
-                                            limits=StartupLimits(max_height_change=0.025)))
+    relaxed = startup_design(CHAIR, replace(DEFAULT_STARTUP_PROFILE, limits=StartupLimits(max_height_change=0.025)))
     assert relaxed.height_change > design.height_change
     assert abs(relaxed.neutral_swivel) < abs(design.neutral_swivel)
     assert relaxed.metrics[0].heading_excursion < design.metrics[0].heading_excursion
@@ -135,8 +143,9 @@ def test_the_screen_sets_aside_candidates_that_do_not_trail():
     steady state cannot even be masked); the screen marks such candidates infeasible instead of failing."""
     from castorlab.vehicle.startup_search import _Problem
 
-    problem = _Problem(CHAIR, DEFAULT_STARTUP_PROFILE, CHAIR.handle("side-bar"), 0, ("rake", "bank", "trail"),
-                       None, (-0.5, 0.5))
+    problem = _Problem(
+        CHAIR, DEFAULT_STARTUP_PROFILE, CHAIR.handle("side-bar"), 0, ("rake", "bank", "trail"), None, (-0.5, 0.5)
+    )
     found = problem.screen(np.array([[0.3, -0.3, 0.025], [0.0, 0.0, 0.05], [0.1, 0.0, 0.05]]))
     assert list(found["feasible"]) == [False, True, True]
     assert np.isnan(found["cant"][0]) and abs(found["straight"][1]) < 1e-9

@@ -6,25 +6,33 @@ import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
+from reference import point_geometry, tilt, turned_point
 
 from castorlab.errors import ParameterError, UndefinedStateError
-from castorlab.vehicle.maneuver import Maneuver
-from castorlab.vehicle.steady import steady_state
-from castorlab.vehicle.model import Handle, Vehicle
 from castorlab.vehicle.cant_design import zero_moment_cant
-
-from reference import point_geometry, tilt, turned_point
+from castorlab.vehicle.maneuver import Maneuver
+from castorlab.vehicle.model import Handle, Vehicle
+from castorlab.vehicle.steady import steady_state
 
 POC = Vehicle.preset("proof-of-concept-3-wheel")
 
 
 def mirrored(vehicle: Vehicle) -> Vehicle:
-    mounts = tuple(replace(m, y=-m.y, castor=m.castor.replace(cant=-m.castor.cant, bank=-m.castor.bank,
-                                                              lateral_trail=-m.castor.lateral_trail))
-                   for m in vehicle.castors)
+    mounts = tuple(
+        replace(
+            m,
+            y=-m.y,
+            castor=m.castor.replace(cant=-m.castor.cant, bank=-m.castor.bank, lateral_trail=-m.castor.lateral_trail),
+        )
+        for m in vehicle.castors
+    )
     x, y, z = vehicle.center_of_mass
-    return replace(vehicle, castors=mounts, center_of_mass=(x, -y, z),
-                   handles=tuple(Handle(h.name, h.x, -h.y, h.z) for h in vehicle.handles))
+    return replace(
+        vehicle,
+        castors=mounts,
+        center_of_mass=(x, -y, z),
+        handles=tuple(Handle(h.name, h.x, -h.y, h.z) for h in vehicle.handles),
+    )
 
 
 def test_published_pull_force_and_castor_load_calibration():
@@ -65,27 +73,36 @@ def test_power_balance_in_straight_motion(name, handle):
     assert float(state.push_power) == pytest.approx(float(state.rolling_loss), rel=1e-12)
 
 
-@given(radius=st.one_of(st.just(np.inf), st.floats(1.5, 30.0), st.floats(-30.0, -1.5)),
-       speed=st.floats(0.1, 1.5), backward=st.booleans(), four=st.booleans(),
-       handle=st.sampled_from(["rear-left", "rear-right", "side-bar"]), cant=st.floats(-0.2, 0.2))
+@given(
+    radius=st.one_of(st.just(np.inf), st.floats(1.5, 30.0), st.floats(-30.0, -1.5)),
+    speed=st.floats(0.1, 1.5),
+    backward=st.booleans(),
+    four=st.booleans(),
+    handle=st.sampled_from(["rear-left", "rear-right", "side-bar"]),
+    cant=st.floats(-0.2, 0.2),
+)
 def test_power_balance_in_turns(radius, speed, backward, four, handle, cant):
     """On level ground the push and the free moment supply what rolling resistance takes: every wheel
     f N times its rolling speed, the speeds assembled here by hand from the contact points."""
     vehicle = POC.with_castor(0, cant=cant)
-    if four:   # both castors canted (one alone twists the chair onto three wheels at large cants)
+    if four:  # both castors canted (one alone twists the chair onto three wheels at large cants)
         vehicle = Vehicle.preset("conventional-4-wheel").with_castor(0, cant=cant).with_castor(1, cant=0.7 * cant)
     maneuver = Maneuver(turn_radius=radius, speed=speed, direction="backward" if backward else "forward")
     state = steady_state(vehicle, maneuver, handle=handle)
     v = speed * (-1.0 if backward else 1.0)
     r = v / radius
     half = vehicle.rear_axle.track_width / 2
-    loss = sum(vehicle.rear_axle.rolling_resistance * state.normal_force[i] * abs(v - r * y)
-               for i, y in enumerate((half, -half)))
+    loss = sum(
+        vehicle.rear_axle.rolling_resistance * state.normal_force[i] * abs(v - r * y)
+        for i, y in enumerate((half, -half))
+    )
     pitch, roll, radius = float(state.pitch), float(state.roll), float(vehicle.rear_axle.wheel_radius)
     for k, mount in enumerate(vehicle.castors):
         # the contact point of the castor turned with the chassis (its rise pitches it, spec section 10)
-        design = [float(getattr(mount.castor, n)) for n in ("cant", "rake", "bank", "wheel_radius", "stem_length",
-                                                              "trail", "lateral_trail")]
+        design = [
+            float(getattr(mount.castor, n))
+            for n in ("cant", "rake", "bank", "wheel_radius", "stem_length", "trail", "lateral_trail")
+        ]
         d = turned_point([mount.x, mount.y, -point_geometry(*design, 0.0)["r_c"][2]], pitch, radius, roll)
         c = d + point_geometry(*design, float(state.swivel[k]), tilt(pitch, roll))["r_c"]
         loss += mount.rolling_resistance * state.normal_force[2 + k] * np.hypot(v - r * c[1], r * c[0])
@@ -94,13 +111,16 @@ def test_power_balance_in_turns(radius, speed, backward, four, handle, cant):
     assert supplied == pytest.approx(float(loss), rel=1e-9, abs=1e-12)
 
 
-@given(radius=st.one_of(st.just(np.inf), st.floats(1.5, 30.0), st.floats(-30.0, -1.5)),
-       grade=st.floats(-0.04, 0.04), cross=st.floats(-0.06, 0.06), backward=st.booleans())
+@given(
+    radius=st.one_of(st.just(np.inf), st.floats(1.5, 30.0), st.floats(-30.0, -1.5)),
+    grade=st.floats(-0.04, 0.04),
+    cross=st.floats(-0.06, 0.06),
+    backward=st.booleans(),
+)
 def test_mirror_symmetry(radius, grade, cross, backward):
     direction = "backward" if backward else "forward"
     a = steady_state(POC, Maneuver(turn_radius=radius, grade=grade, cross_slope=cross, direction=direction))
-    b = steady_state(mirrored(POC), Maneuver(turn_radius=-radius, grade=grade, cross_slope=-cross,
-                                              direction=direction))
+    b = steady_state(mirrored(POC), Maneuver(turn_radius=-radius, grade=grade, cross_slope=-cross, direction=direction))
     assert float(b.push_force) == pytest.approx(float(a.push_force), rel=1e-9, abs=1e-9)
     assert float(b.free_moment) == pytest.approx(-float(a.free_moment), rel=1e-9, abs=1e-9)
     assert float(b.rear_lateral_force) == pytest.approx(-float(a.rear_lateral_force), rel=1e-9, abs=1e-9)
@@ -138,8 +158,8 @@ def test_uphill_and_downhill_break_the_balance():
 
 def test_cross_slope_adds_a_sideways_gravity_component():
     chair = POC.with_castor(0, cant=float(zero_moment_cant(POC).cant))
-    right_low = steady_state(chair, Maneuver(cross_slope=0.05))   # left side higher
-    assert float(right_low.rear_lateral_force) > 20.0                # the axle holds the chair from sliding right
+    right_low = steady_state(chair, Maneuver(cross_slope=0.05))  # left side higher
+    assert float(right_low.rear_lateral_force) > 20.0  # the axle holds the chair from sliding right
     assert abs(float(right_low.free_moment)) > 0.1
 
 
@@ -161,5 +181,3 @@ def test_errors():
         steady_state(POC, Maneuver(grade=-0.08))
     with pytest.raises(ParameterError, match="unknown handle"):
         steady_state(POC, handle="front")
-
-

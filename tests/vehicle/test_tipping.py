@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from castorlab.errors import ParameterError, UndefinedStateError
-from castorlab.vehicle.model import Handle, Vehicle
 from castorlab.vehicle.maneuver import Maneuver
+from castorlab.vehicle.model import Handle, Vehicle
 from castorlab.vehicle.steady import steady_state
 from castorlab.vehicle.tipping import describe, tipping_limits
 
@@ -36,8 +36,7 @@ def test_at_each_slope_limit_a_wheel_just_touches(vehicle, maneuver):
             assert float(inside.normal_force[wheel]) == pytest.approx(0.0, abs=1e-4 * weight)
             beyond = replace(maneuver, **{field: value + 1e-4 * outward})
             # (where two wheels lift together, a symmetric chair's castors, rounding picks the one named)
-            twins = [w for w in range(len(limits.wheels))
-                     if abs(float(inside.normal_force[w])) < 1e-4 * weight]
+            twins = [w for w in range(len(limits.wheels)) if abs(float(inside.normal_force[w])) < 1e-4 * weight]
             names = "|".join(limits.wheels[w] for w in twins)
             with pytest.raises(UndefinedStateError, match=f"wheel ({names}) lifts off"):
                 steady_state(vehicle, beyond)
@@ -66,11 +65,23 @@ def test_push_limits_by_the_simulation():
     from castorlab.vehicle.simulate import simulate
 
     limit = float(tipping_limits(POC).push_force[0])
-    simulate(POC, caregiver=Caregiver(push="constant", force=0.97 * limit), duration=0.3, initial_speed=0.83,
-             initial_swivel=[0.0], sample_rate=200.0)
+    simulate(
+        POC,
+        caregiver=Caregiver(push="constant", force=0.97 * limit),
+        duration=0.3,
+        initial_speed=0.83,
+        initial_swivel=[0.0],
+        sample_rate=200.0,
+    )
     with pytest.raises(UndefinedStateError, match="castor front lifts off"):
-        simulate(POC, caregiver=Caregiver(push="constant", force=1.03 * limit), duration=0.3, initial_speed=0.83,
-                 initial_swivel=[0.0], sample_rate=200.0)
+        simulate(
+            POC,
+            caregiver=Caregiver(push="constant", force=1.03 * limit),
+            duration=0.3,
+            initial_speed=0.83,
+            initial_swivel=[0.0],
+            sample_rate=200.0,
+        )
 
 
 def test_vertical_force_limits_are_where_a_wheel_unloads():

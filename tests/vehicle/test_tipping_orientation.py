@@ -34,8 +34,10 @@ def _triangle_limits(chair, swivel):
         # the triangle's extent along ``along`` on the line where ``across`` equals ``level``
         lo, hi = np.full(np.shape(cx), np.inf), np.full(np.shape(cx), -np.inf)
         for i in range(3):
-            (a0, b0), (a1, b1) = (vertices[i][along], vertices[i][across]), (vertices[(i + 1) % 3][along],
-                                                                              vertices[(i + 1) % 3][across])
+            (a0, b0), (a1, b1) = (
+                (vertices[i][along], vertices[i][across]),
+                (vertices[(i + 1) % 3][along], vertices[(i + 1) % 3][across]),
+            )
             with np.errstate(invalid="ignore", divide="ignore"):
                 t = (level - b0) / (b1 - b0)
             point = a0 + t * (a1 - a0)
@@ -65,10 +67,12 @@ def test_three_wheeler_trailing_and_worst_against_the_support_triangle():
         # the least margin over the circle: a grid, then a bounded scalar search about its best point
         def margin(s):
             return sign * pick(_triangle_limits(chair, np.array(s)))[end]
+
         values = sign * pick(_triangle_limits(chair, swivels))[:, end]
         best = swivels[int(np.argmin(values))]
-        found = minimize_scalar(margin, bounds=(best - 0.002, best + 0.002), method="bounded",
-                                options=dict(xatol=1e-13))
+        found = minimize_scalar(
+            margin, bounds=(best - 0.002, best + 0.002), method="bounded", options=dict(xatol=1e-13)
+        )
         return sign * min(found.fun, values.min())
 
     def grade_of(x):
@@ -81,17 +85,30 @@ def test_three_wheeler_trailing_and_worst_against_the_support_triangle():
     np.testing.assert_allclose(result.cross_slope, [worst(cross_of, 0, -1), worst(cross_of, 1, 1)], atol=1e-9)
     # a castor turned is worse than trailing for the forward tip and for both sideways tips
     assert result.grade[0] > result.grade_trailing[0]
-    assert result.cross_slope[0] > result.cross_slope_trailing[0] and result.cross_slope[1] < result.cross_slope_trailing[1]
+    assert (
+        result.cross_slope[0] > result.cross_slope_trailing[0]
+        and result.cross_slope[1] < result.cross_slope_trailing[1]
+    )
     # at each end's least stable swivel the triangle gives that very limit
-    for end, field in ((0, "grade"), (1, "grade")):
+    for end, _field in ((0, "grade"), (1, "grade")):
         at = _triangle_limits(chair, np.array(result.grade_swivel[end, 0]))[0][end]
         assert at == pytest.approx(result.grade[end], abs=1e-9)
 
 
 def _normal(chair, swivel, gravity):
     body = Chair.of(chair, ndim=np.ndim(swivel) - 1)
-    motion = Motion(speed=0.0, yaw_rate=0.0, gravity=gravity, handle=(0.0, 0.0, 0.0), push_direction=0.0,
-                    push_vertical=0.0, swivel=tuple(swivel), swivel_rate=None, slip=None, rolling_sign=np.sign)
+    motion = Motion(
+        speed=0.0,
+        yaw_rate=0.0,
+        gravity=gravity,
+        handle=(0.0, 0.0, 0.0),
+        push_direction=0.0,
+        push_vertical=0.0,
+        swivel=tuple(swivel),
+        swivel_rate=None,
+        slip=None,
+        rolling_sign=np.sign,
+    )
     result = solve_balance(body, motion, forward_acceleration=0.0, yaw_acceleration=0.0)
     return np.array([np.broadcast_to(n, np.shape(swivel)[1:]) for n in result.normal])
 
@@ -107,8 +124,11 @@ def test_four_wheeler_worst_orientation_by_the_balance(field):
     """At each worst limit the named wheel carries nothing; just inside it no sampled orientation lifts a wheel."""
     chair = Vehicle.preset("conventional-4-wheel")
     result = resting_limits(chair)
-    limits, wheels, swivels = (getattr(result, field), getattr(result, f"{field}_wheel"),
-                               getattr(result, f"{field}_swivel"))
+    limits, wheels, swivels = (
+        getattr(result, field),
+        getattr(result, f"{field}_wheel"),
+        getattr(result, f"{field}_swivel"),
+    )
     rng = np.random.default_rng(4)
     sample = rng.uniform(-math.pi, math.pi, size=(2, 400))
     weight = float(chair.mass) * GRAVITY

@@ -13,11 +13,11 @@ import pytest
 
 import castorlab
 from castorlab.vehicle.equations import Motion, solve_balance
-from castorlab.vehicle.maneuver import STRAIGHT, Maneuver, maneuver_motion
+from castorlab.vehicle.maneuver import STRAIGHT, maneuver_motion
 from castorlab.vehicle.steady import solve_steady
 from castorlab.vehicle.tipping import tipping_limits
 
-CASES = [(0.0, 0.0), (-40.0, 0.3), (25.0, -0.2)]   # (push_vertical N, push_direction rad)
+CASES = [(0.0, 0.0), (-40.0, 0.3), (25.0, -0.2)]  # (push_vertical N, push_direction rad)
 
 
 def _weight(vehicle):
@@ -25,8 +25,9 @@ def _weight(vehicle):
 
 
 def _normal(vehicle, maneuver, push_vertical, push_direction):
-    state = solve_steady(vehicle, maneuver, handle="side-bar", push_vertical=push_vertical,
-                         push_direction=push_direction)
+    state = solve_steady(
+        vehicle, maneuver, handle="side-bar", push_vertical=push_vertical, push_direction=push_direction
+    )
     return np.asarray(state.normal, dtype=float).reshape(-1)
 
 
@@ -43,12 +44,10 @@ def test_slope_limits_put_the_named_wheel_at_zero_load(preset, push_vertical, pu
         assert np.isfinite(limit) and wheel >= 0
         at = _normal(vehicle, dataclasses.replace(STRAIGHT, **{field: limit}), push_vertical, push_direction)
         assert abs(at[wheel]) < 1e-8 * weight
-        assert np.all(at > -1e-8 * weight)          # the first wheel to lift, not a later one
-        inside = _normal(vehicle, dataclasses.replace(STRAIGHT, **{field: 0.99 * limit}), push_vertical,
-                         push_direction)
+        assert np.all(at > -1e-8 * weight)  # the first wheel to lift, not a later one
+        inside = _normal(vehicle, dataclasses.replace(STRAIGHT, **{field: 0.99 * limit}), push_vertical, push_direction)
         assert np.all(inside > 0)
-        beyond = _normal(vehicle, dataclasses.replace(STRAIGHT, **{field: 1.01 * limit}), push_vertical,
-                         push_direction)
+        beyond = _normal(vehicle, dataclasses.replace(STRAIGHT, **{field: 1.01 * limit}), push_vertical, push_direction)
         assert beyond[wheel] < 0
 
 
@@ -69,21 +68,32 @@ def test_vertical_force_limits_put_the_named_wheel_at_zero_load(preset, push_ver
 
 @pytest.mark.parametrize("preset", ["proof-of-concept-3-wheel", "conventional-4-wheel"])
 @pytest.mark.parametrize("push_vertical, push_direction", CASES)
-def test_push_limits_put_the_named_wheel_at_zero_load_while_the_chair_accelerates(preset, push_vertical,
-                                                                                   push_direction):
+def test_push_limits_put_the_named_wheel_at_zero_load_while_the_chair_accelerates(
+    preset, push_vertical, push_direction
+):
     # the push limit is a transient: the chair accelerates or brakes under the push while the
     # caregiver's free moment holds the heading (no yaw acceleration)
     vehicle = castorlab.Vehicle.preset(preset)
     limits = tipping_limits(vehicle, handle="side-bar", push_vertical=push_vertical, push_direction=push_direction)
-    steady = solve_steady(vehicle, STRAIGHT, handle="side-bar", push_vertical=push_vertical,
-                          push_direction=push_direction)
+    steady = solve_steady(
+        vehicle, STRAIGHT, handle="side-bar", push_vertical=push_vertical, push_direction=push_direction
+    )
     speed, yaw_rate, gravity = maneuver_motion(STRAIGHT)
     h = vehicle.handle("side-bar")
 
     def normal(push):
-        motion = Motion(speed=speed, yaw_rate=yaw_rate, gravity=tuple(gravity), handle=(h.x, h.y, h.z),
-                        push_direction=push_direction, push_vertical=push_vertical, swivel=steady.swivels,
-                        swivel_rate=None, slip=None, rolling_sign=np.sign)
+        motion = Motion(
+            speed=speed,
+            yaw_rate=yaw_rate,
+            gravity=tuple(gravity),
+            handle=(h.x, h.y, h.z),
+            push_direction=push_direction,
+            push_vertical=push_vertical,
+            swivel=steady.swivels,
+            swivel_rate=None,
+            slip=None,
+            rolling_sign=np.sign,
+        )
         result = solve_balance(steady.chair, motion, push=push, yaw_acceleration=0.0)
         return np.asarray(result.normal, dtype=float).reshape(-1)
 
@@ -98,7 +108,7 @@ def test_push_limits_put_the_named_wheel_at_zero_load_while_the_chair_accelerate
 
 def test_a_maneuver_that_already_tips_has_no_limits():
     vehicle = castorlab.Vehicle.preset("proof-of-concept-3-wheel")
-    tipped = dataclasses.replace(STRAIGHT, grade=-0.2)     # the castor already lifts (limit -0.07)
+    tipped = dataclasses.replace(STRAIGHT, grade=-0.2)  # the castor already lifts (limit -0.07)
     limits = tipping_limits(vehicle, tipped, handle="side-bar")
     for field in ("grade", "cross_slope", "push_force", "push_vertical"):
         assert np.all(np.isnan(getattr(limits, field)))

@@ -23,19 +23,43 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import ParameterError
-from .castor_views import COSINE_SAMPLES, SWIVEL_SAMPLES, castor_from_query, castor_view, shimmy_view
+from .castor_views import castor_from_query, castor_view, shimmy_view
 from .chair_views import answer_view, chair_chart, chair_view, margin_view, population_from_query, population_view
-from .query import (CASTOR_INPUTS, CHAIR_INPUTS, POPULATION_INPUTS, QUERY_KEYS, SHIMMY_INPUTS, _json,
-                    chair_from_query, chair_request, inputs_spec, one_line, vehicle_from_query)
+from .query import (
+    _json,
+    chair_from_query,
+    chair_request,
+    inputs_spec,
+    one_line,
+    vehicle_from_query,
+)
 from .uploads import encode_file, read_design_file
 from .uploads import safe_name as _safe_name
 
 # (the inputs' tables, QUERY_KEYS, SWIVEL_SAMPLES and COSINE_SAMPLES are documented where they are defined,
 # in castorlab.app.query and castorlab.app.castor_views; they are imported here for the server)
-__all__ = ["ParameterError", "inputs_spec", "castor_from_query", "castor_view", "vehicle_from_query",
-           "chair_request", "chair_from_query", "answer_view", "chair_view", "chair_chart", "margin_view", "shimmy_view",
-           "population_from_query", "population_view", "read_design_file", "encode_file", "plot_csv", "one_line",
-           "_json", "_safe_name"]
+__all__ = [
+    "ParameterError",
+    "inputs_spec",
+    "castor_from_query",
+    "castor_view",
+    "vehicle_from_query",
+    "chair_request",
+    "chair_from_query",
+    "answer_view",
+    "chair_view",
+    "chair_chart",
+    "margin_view",
+    "shimmy_view",
+    "population_from_query",
+    "population_view",
+    "read_design_file",
+    "encode_file",
+    "plot_csv",
+    "one_line",
+    "_json",
+    "_safe_name",
+]
 
 
 def _csv(columns: dict) -> str:
@@ -43,8 +67,9 @@ def _csv(columns: dict) -> str:
     lines = [",".join(names)]
     arrays = [np.asarray(columns[n], dtype=object) for n in names]
     for row in zip(*arrays):
-        lines.append(",".join("" if v is None else (repr(float(v)) if not isinstance(v, str) else f'"{v}"')
-                              for v in row))
+        lines.append(
+            ",".join("" if v is None else (repr(float(v)) if not isinstance(v, str) else f'"{v}"') for v in row)
+        )
     return "\n".join(lines) + "\n"
 
 
@@ -68,13 +93,23 @@ def plot_csv(plot: str, query: dict) -> str:
         view = castor_view(query)
         swivel = view["swivel"]
         if plot == "lateral":
-            return _csv({"swivel [rad]": swivel, "normalized_lateral_force [1]": view["lateral"]["full"],
-                         "cosine_approximation [1]": view["lateral"]["cosine"]})
+            return _csv(
+                {
+                    "swivel [rad]": swivel,
+                    "normalized_lateral_force [1]": view["lateral"]["full"],
+                    "cosine_approximation [1]": view["lateral"]["cosine"],
+                }
+            )
         if plot == "bearing":
             b = view["bearing"]
-            return _csv({"swivel [rad]": swivel, "swivel_bending_moment [N m]": b["swivel_bending_moment"],
-                         "wheel_bearing_axial_load [N]": b["wheel_bearing_axial_load"],
-                         "wheel_bearing_radial_load [N]": b["wheel_bearing_radial_load"]})
+            return _csv(
+                {
+                    "swivel [rad]": swivel,
+                    "swivel_bending_moment [N m]": b["swivel_bending_moment"],
+                    "wheel_bearing_axial_load [N]": b["wheel_bearing_axial_load"],
+                    "wheel_bearing_radial_load [N]": b["wheel_bearing_radial_load"],
+                }
+            )
         if plot == "height":
             return _csv({"swivel [rad]": swivel, "height_of_D [m]": view["height"]})
         p = view["picture"]
@@ -91,11 +126,15 @@ def plot_csv(plot: str, query: dict) -> str:
         view = chair_view(query)
         if plot == "free_moments":
             table = view["free_moments"]
-            return _csv({"maneuver": [r["maneuver"] for r in table],
-                         "free_moment_vertical_axis [N m]": [r["vertical"] for r in table],
-                         "free_moment_design [N m]": [r["design"] for r in table],
-                         "push_force_vertical_axis [N]": [r["push_force_vertical"] for r in table],
-                         "push_force_design [N]": [r["push_force_design"] for r in table]})
+            return _csv(
+                {
+                    "maneuver": [r["maneuver"] for r in table],
+                    "free_moment_vertical_axis [N m]": [r["vertical"] for r in table],
+                    "free_moment_design [N m]": [r["design"] for r in table],
+                    "push_force_vertical_axis [N]": [r["push_force_vertical"] for r in table],
+                    "push_force_design [N]": [r["push_force_design"] for r in table],
+                }
+            )
         chart = chair_chart(query)
         columns = {"offset [m]": chart["offset"]}
         for fraction, row in zip(chart["load_fraction"], chart["cant"]):
@@ -109,7 +148,14 @@ def plot_csv(plot: str, query: dict) -> str:
         return _csv(columns)
     if plot == "population":
         h = population_view(query)["histogram"]
-        return _csv({"free_moment [N m]": h["free_moment"], "density_robust [1/(N m)]": h["robust"],
-                     "density_nominal [1/(N m)]": h["nominal"], "density_vertical [1/(N m)]": h["vertical"]})
-    raise ParameterError(f"plot = {plot!r}: use one of lateral, bearing, height, castor3d, free_moments, chart, shimmy, "
-                         "population")
+        return _csv(
+            {
+                "free_moment [N m]": h["free_moment"],
+                "density_robust [1/(N m)]": h["robust"],
+                "density_nominal [1/(N m)]": h["nominal"],
+                "density_vertical [1/(N m)]": h["vertical"],
+            }
+        )
+    raise ParameterError(
+        f"plot = {plot!r}: use one of lateral, bearing, height, castor3d, free_moments, chart, shimmy, population"
+    )

@@ -50,10 +50,11 @@ def castor_from_query(query: dict) -> tuple:
 
     # the limit castorlab draw --normal-force has (the 3D view draws the same picture); beyond it the
     # force arrow's norm overflows, and no castor carries a thousand tonnes
-    state = {"normal_force": float(check_at_most("normal_force", values["normal_force"], MEASURED_LIMITS["force"],
-                                                 "force")),
-             "rolling_resistance": float(check_array("rolling_resistance", values["rolling_resistance"], "fraction")),
-             "swivel": float(check_array("swivel", values["swivel"], "finite", "angle"))}
+    state = {
+        "normal_force": float(check_at_most("normal_force", values["normal_force"], MEASURED_LIMITS["force"], "force")),
+        "rolling_resistance": float(check_array("rolling_resistance", values["rolling_resistance"], "fraction")),
+        "swivel": float(check_array("swivel", values["swivel"], "finite", "angle")),
+    }
     for name, (kind, default) in MOUNT_INPUTS.items():
         value = float(check_array(name, _value(query, name, kind, default), "finite", "angle"))
         if abs(value) > 0.5:
@@ -74,12 +75,24 @@ def _picture(castor: Castor, swivel: float, normal_force: float, rolling_resista
     theta = np.linspace(0.0, 2.0 * np.pi, 49)
     rim = A + castor.wheel_radius * (np.cos(theta)[:, None] * radial + np.sin(theta)[:, None] * across)
     size = float(castor.wheel_radius + castor.stem_length + castor.trail)
-    return {"D": _json(D), "A": _json(A), "C": _json(C), "elbow": _json(elbow),
-            "fork": _json(np.array([D, elbow, elbow - castor.trail * f1, A])),
-            "axis": _json(np.array([D + 0.35 * size * w, D - 1.15 * (castor.stem_length + castor.wheel_radius) * w])),
-            "rim": _json(rim), "w": _json(w), "s": _json(s), "l": _json(kin.l), "t": _json(kin.t),
-            "contact_force": _json(loads.contact_force), "size": size,
-            "lateral_force": float(loads.lateral_force), "camber": float(kin.camber), "height": float(kin.height)}
+    return {
+        "D": _json(D),
+        "A": _json(A),
+        "C": _json(C),
+        "elbow": _json(elbow),
+        "fork": _json(np.array([D, elbow, elbow - castor.trail * f1, A])),
+        "axis": _json(np.array([D + 0.35 * size * w, D - 1.15 * (castor.stem_length + castor.wheel_radius) * w])),
+        "rim": _json(rim),
+        "w": _json(w),
+        "s": _json(s),
+        "l": _json(kin.l),
+        "t": _json(kin.t),
+        "contact_force": _json(loads.contact_force),
+        "size": size,
+        "lateral_force": float(loads.lateral_force),
+        "camber": float(kin.camber),
+        "height": float(kin.height),
+    }
 
 
 def castor_view(query: dict) -> dict:
@@ -100,7 +113,6 @@ def castor_view(query: dict) -> dict:
         ``picture`` (the 3D castor) and ``toml`` (the design as the CLI's design file).
     """
     from ..castor.cosine import cosine_difference, cosine_lateral_force
-
     from ..castor.frames import tilted_castor
 
     design, state = castor_from_query(query)
@@ -129,12 +141,20 @@ def castor_view(query: dict) -> dict:
         "max_wheel_bearing_axial_load": float(np.nanmax(np.abs(bearing.wheel_bearing_axial_load))),
     }
     inputs = {**design.as_dict(), **state}
-    return {"inputs": {k: float(v) for k, v in inputs.items()}, "swivel": _json(swivel),
-            "lateral": {"full": _json(full), "cosine": _json(cosine)},
-            "bearing": {"swivel_bending_moment": _json(bearing.swivel_bending_moment),
-                        "wheel_bearing_axial_load": _json(bearing.wheel_bearing_axial_load),
-                        "wheel_bearing_radial_load": _json(bearing.wheel_bearing_radial_load)},
-            "height": _json(height), "summary": summary, "picture": picture, "toml": design.to_toml()}
+    return {
+        "inputs": {k: float(v) for k, v in inputs.items()},
+        "swivel": _json(swivel),
+        "lateral": {"full": _json(full), "cosine": _json(cosine)},
+        "bearing": {
+            "swivel_bending_moment": _json(bearing.swivel_bending_moment),
+            "wheel_bearing_axial_load": _json(bearing.wheel_bearing_axial_load),
+            "wheel_bearing_radial_load": _json(bearing.wheel_bearing_radial_load),
+        },
+        "height": _json(height),
+        "summary": summary,
+        "picture": picture,
+        "toml": design.to_toml(),
+    }
 
 
 def shimmy_view(query: dict) -> dict:
@@ -163,24 +183,45 @@ def shimmy_view(query: dict) -> dict:
     castor, state = castor_from_query(query)
     tire = Tire.preset(str(query.get("tire") or "solid-castor"))
     values = {name: _value(query, name, kind, default) for name, (kind, default, *_rest) in SHIMMY_INPUTS.items()}
-    lowest = 0.1   # m/s: the chart's first speed; a highest speed below it would run the axis backwards
+    lowest = 0.1  # m/s: the chart's first speed; a highest speed below it would run the axis backwards
     if not lowest < values["max_speed"] <= 20:
-        raise ParameterError(f"max_speed = {values['max_speed']!r} m/s: use a speed above {lowest:g} m/s (the "
-                             "chart's first speed) and at most 20 m/s")
+        raise ParameterError(
+            f"max_speed = {values['max_speed']!r} m/s: use a speed above {lowest:g} m/s (the "
+            "chart's first speed) and at most 20 m/s"
+        )
     trails = np.linspace(0.005, 0.1, 39)
     speeds = np.linspace(lowest, values["max_speed"], 40)
-    chart = shimmy_chart(castor, trails, speeds, normal_force=state["normal_force"], tire=tire,
-                         swivel_inertia=values["swivel_inertia"], swivel_damping=values["swivel_damping"],
-                         rolling_resistance=state["rolling_resistance"])
+    chart = shimmy_chart(
+        castor,
+        trails,
+        speeds,
+        normal_force=state["normal_force"],
+        tire=tire,
+        swivel_inertia=values["swivel_inertia"],
+        swivel_damping=values["swivel_damping"],
+        rolling_resistance=state["rolling_resistance"],
+    )
     unstable = chart.max_real > 0
     first = np.argmax(unstable, axis=1)
     critical = np.where(unstable.any(axis=1), speeds[first], np.nan)
-    margin = towed_shimmy_margin(castor, normal_force=state["normal_force"], tire=tire,
-                                 swivel_inertia=values["swivel_inertia"], swivel_damping=values["swivel_damping"],
-                                 rolling_resistance=state["rolling_resistance"], top_speed=values["max_speed"])
-    return {"inputs": {**{k: float(v) for k, v in values.items()}, "tire": tire.name if hasattr(tire, "name") else ""},
-            "castor": {**{k: float(v) for k, v in castor.as_dict().items()}, **state},
-            "trail": _json(trails), "speed": _json(speeds), "max_real": _json(chart.max_real),
-            "critical_speed": _json(critical), "design_trail": float(castor.trail), "margin": margin.sentence(),
-            "max_relaxation_length": _json(margin.max_relaxation_length),
-            "required_damping": _json(margin.required_damping)}
+    margin = towed_shimmy_margin(
+        castor,
+        normal_force=state["normal_force"],
+        tire=tire,
+        swivel_inertia=values["swivel_inertia"],
+        swivel_damping=values["swivel_damping"],
+        rolling_resistance=state["rolling_resistance"],
+        top_speed=values["max_speed"],
+    )
+    return {
+        "inputs": {**{k: float(v) for k, v in values.items()}, "tire": tire.name if hasattr(tire, "name") else ""},
+        "castor": {**{k: float(v) for k, v in castor.as_dict().items()}, **state},
+        "trail": _json(trails),
+        "speed": _json(speeds),
+        "max_real": _json(chart.max_real),
+        "critical_speed": _json(critical),
+        "design_trail": float(castor.trail),
+        "margin": margin.sentence(),
+        "max_relaxation_length": _json(margin.max_relaxation_length),
+        "required_damping": _json(margin.required_damping),
+    }

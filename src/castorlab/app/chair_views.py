@@ -15,8 +15,16 @@ from ..constants import MAX_APP_POPULATION_SAMPLES
 from ..errors import ParameterError
 from .query import POPULATION_INPUTS, _json, _value, chair_inputs, chair_request
 
-__all__ = ["CHART_OFFSETS", "CHART_LOAD_FRACTIONS", "answer_view", "chair_view", "chair_chart", "margin_view",
-           "population_from_query", "population_view"]
+__all__ = [
+    "CHART_OFFSETS",
+    "CHART_LOAD_FRACTIONS",
+    "answer_view",
+    "chair_view",
+    "chair_chart",
+    "margin_view",
+    "population_from_query",
+    "population_view",
+]
 
 #: m: push-bar offsets of the app's design chart (coarser than the report's, for a quick answer), toward the caregiver
 CHART_OFFSETS = tuple(0.05 + 0.05 * i for i in range(12))
@@ -46,9 +54,13 @@ def _castor_query(answer) -> dict:
     index = answer.castor_index[0]
     mount = answer.designed.castors[index]
     query = {k: repr(float(v)) for k, v in mount.castor.as_dict().items()}
-    query.update(normal_force=repr(answer.wheel_loads[2 + index]), swivel=repr(answer.swivel[index]),
-                 rolling_resistance=repr(float(mount.rolling_resistance)), pitch=repr(answer.pitch),
-                 roll=repr(answer.roll))
+    query.update(
+        normal_force=repr(answer.wheel_loads[2 + index]),
+        swivel=repr(answer.swivel[index]),
+        rolling_resistance=repr(float(mount.rolling_resistance)),
+        pitch=repr(answer.pitch),
+        roll=repr(answer.roll),
+    )
     if mount.castor.name:
         query["name"] = mount.castor.name
     return query
@@ -78,15 +90,29 @@ def chair_view(query: dict) -> dict:
     chair = chair_request(query)
     answer = design_answer(chair)
     table = maneuver_table(answer)
-    rows = [{"maneuver": label, "vertical": _json(table.free_moment_vertical[i]), "design": _json(table.free_moment[i]),
-             "push_force_vertical": _json(table.push_force_vertical[i]), "push_force_design": _json(table.push_force[i])}
-            for i, label in enumerate(table.maneuver)]
+    rows = [
+        {
+            "maneuver": label,
+            "vertical": _json(table.free_moment_vertical[i]),
+            "design": _json(table.free_moment[i]),
+            "push_force_vertical": _json(table.push_force_vertical[i]),
+            "push_force_design": _json(table.push_force[i]),
+        }
+        for i, label in enumerate(table.maneuver)
+    ]
     vehicle = chair.vehicle
-    return {"inputs": chair_inputs(chair),
-            "vehicle": {"name": vehicle.name, "handles": [h.name for h in vehicle.handles],
-                        "castors": len(vehicle.castors)},
-            "answer": answer_view(answer), "free_moments": rows, "castor_query": _castor_query(answer),
-            "toml": vehicle.to_toml()}
+    return {
+        "inputs": chair_inputs(chair),
+        "vehicle": {
+            "name": vehicle.name,
+            "handles": [h.name for h in vehicle.handles],
+            "castors": len(vehicle.castors),
+        },
+        "answer": answer_view(answer),
+        "free_moments": rows,
+        "castor_query": _castor_query(answer),
+        "toml": vehicle.to_toml(),
+    }
 
 
 def chair_chart(query: dict) -> dict:
@@ -113,8 +139,13 @@ def chair_chart(query: dict) -> dict:
     keep = [i for i, f in enumerate(chart.chart.load_fraction) if abs(f - chart.load_fraction) > 1e-12]
     rows = [*(_json(chart.chart.cant[i]) for i in keep), _json(chart.line)]
     fractions = [*(float(chart.chart.load_fraction[i]) for i in keep), chart.load_fraction]
-    return {"offset": _json(chart.chart.offset), "load_fraction": fractions, "cant": rows, "side": chart.side,
-            "chair": {"offset": chart.offset, "load_fraction": chart.load_fraction, "cant": _json(chart.cant)}}
+    return {
+        "offset": _json(chart.chart.offset),
+        "load_fraction": fractions,
+        "cant": rows,
+        "side": chart.side,
+        "chair": {"offset": chart.offset, "load_fraction": chart.load_fraction, "cant": _json(chart.cant)},
+    }
 
 
 def margin_view(query: dict) -> dict:
@@ -184,18 +215,24 @@ def population_from_query(query: dict) -> tuple:
     if not 0 <= low <= high < 1:
         raise ParameterError(f"floor_rr_low = {low!r}, floor_rr_high = {high!r}: use 0 <= low <= high < 1")
     if not 1 <= values["samples"] <= MAX_APP_POPULATION_SAMPLES:
-        raise ParameterError(f"samples = {values['samples']:g} is not allowed; the app draws 1 to "
-                             f"{MAX_APP_POPULATION_SAMPLES:,} vehicles (more with castorlab design --population)")
-    if not 0 <= values["seed"] < 2 ** 63:
+        raise ParameterError(
+            f"samples = {values['samples']:g} is not allowed; the app draws 1 to "
+            f"{MAX_APP_POPULATION_SAMPLES:,} vehicles (more with castorlab design --population)"
+        )
+    if not 0 <= values["seed"] < 2**63:
         raise ParameterError(f"seed = {values['seed']:g} is not allowed; use a whole number >= 0")
     if not 0 < values["threshold"] < math.inf:
         raise ParameterError(f"threshold = {values['threshold']!r} N m is not allowed; use a finite moment > 0 N m")
     mass = float(chair.vehicle.mass)
     population = Population(
-        distributions={"mass": Distribution("normal", std=values["mass_std"], low=0.5 * mass, high=1.5 * mass),
-                       "handle_z": Distribution("normal", std=values["handle_height_std"], low=0.0),
-                       "rear_rolling_resistance": Distribution("uniform", low=low, high=high)},
-        samples=int(values["samples"]), seed=int(values["seed"]))
+        distributions={
+            "mass": Distribution("normal", std=values["mass_std"], low=0.5 * mass, high=1.5 * mass),
+            "handle_z": Distribution("normal", std=values["handle_height_std"], low=0.0),
+            "rear_rolling_resistance": Distribution("uniform", low=low, high=high),
+        },
+        samples=int(values["samples"]),
+        seed=int(values["seed"]),
+    )
     return chair, population, {**values, "samples": int(values["samples"]), "seed": int(values["seed"])}
 
 
@@ -227,20 +264,37 @@ def population_view(query: dict) -> dict:
     from ..vehicle.robust_design import robust_design
 
     chair, population, values = population_from_query(query)
-    design = robust_design(chair.vehicle, population, handle=chair.handle, castor_index=chair.castor_index,
-                           threshold=values["threshold"])
+    design = robust_design(
+        chair.vehicle, population, handle=chair.handle, castor_index=chair.castor_index, threshold=values["threshold"]
+    )
     table = population_data(design).table
     cant = float(design.cant)
     return {
         "inputs": values,
-        "answer": {"cant": cant, "degrees": math.degrees(cant), "nominal_cant": float(design.nominal_cant),
-                   "sentence": design_sentence(chair, cant)},
+        "answer": {
+            "cant": cant,
+            "degrees": math.degrees(cant),
+            "nominal_cant": float(design.nominal_cant),
+            "sentence": design_sentence(chair, cant),
+        },
         "design": answer_view(design_answer(chair)),
-        "shares": {"robust": _json(design.share_above), "nominal": _json(design.nominal_share_above),
-                   "vertical": _json(design.vertical_share_above)},
-        "values": {"robust": _json(design.value), "nominal": _json(design.nominal_value),
-                   "vertical": _json(design.vertical_value)},
-        "threshold": float(design.threshold), "samples": int(design.samples), "undefined": int(design.undefined),
-        "histogram": {"free_moment": _json(table["free_moment"]), "robust": _json(table["density_robust"]),
-                      "nominal": _json(table["density_nominal"]), "vertical": _json(table["density_vertical"])},
+        "shares": {
+            "robust": _json(design.share_above),
+            "nominal": _json(design.nominal_share_above),
+            "vertical": _json(design.vertical_share_above),
+        },
+        "values": {
+            "robust": _json(design.value),
+            "nominal": _json(design.nominal_value),
+            "vertical": _json(design.vertical_value),
+        },
+        "threshold": float(design.threshold),
+        "samples": int(design.samples),
+        "undefined": int(design.undefined),
+        "histogram": {
+            "free_moment": _json(table["free_moment"]),
+            "robust": _json(table["density_robust"]),
+            "nominal": _json(table["density_nominal"]),
+            "vertical": _json(table["density_vertical"]),
+        },
     }

@@ -46,11 +46,20 @@ class BusyError(ParameterError):
 def _start_worker() -> subprocess.Popen:
     import castorlab
 
-    root = str(Path(castorlab.__file__).resolve().parents[1])   # the same castorlab in the child
-    env = dict(os.environ, MPLBACKEND="Agg", PYTHONPATH=os.pathsep.join(
-        [root] + ([os.environ["PYTHONPATH"]] if os.environ.get("PYTHONPATH") else [])))
-    return subprocess.Popen([sys.executable, "-m", "castorlab.app.jobs"], stdin=subprocess.PIPE,
-                            stdout=subprocess.PIPE, env=env, text=True, bufsize=1)
+    root = str(Path(castorlab.__file__).resolve().parents[1])  # the same castorlab in the child
+    env = dict(
+        os.environ,
+        MPLBACKEND="Agg",
+        PYTHONPATH=os.pathsep.join([root] + ([os.environ["PYTHONPATH"]] if os.environ.get("PYTHONPATH") else [])),
+    )
+    return subprocess.Popen(
+        [sys.executable, "-m", "castorlab.app.jobs"],
+        stdin=subprocess.PIPE,
+        stdout=subprocess.PIPE,
+        env=env,
+        text=True,
+        bufsize=1,
+    )
 
 
 def _take_worker() -> subprocess.Popen:
@@ -69,7 +78,7 @@ def _kill_spare() -> None:
             _SPARE.kill()
             _SPARE.wait(timeout=5)
             for stream in (_SPARE.stdin, _SPARE.stdout):
-                if stream is not None:   # never: the workers run with pipes
+                if stream is not None:  # never: the workers run with pipes
                     stream.close()
             _SPARE = None
 
@@ -97,24 +106,32 @@ def run_simulation(query: dict, say) -> dict:
         ``heading`` (rad), ``free_moment`` (N m), ``push_force`` (N)} and ``cant`` (rad, the designed cant).
     """
     from castorlab.study.answer import design_answer
-    from castorlab.vehicle.simulate import simulate
     from castorlab.vehicle.maneuver import Maneuver
+    from castorlab.vehicle.simulate import simulate
 
     from .api import _json, chair_request
 
     chair = chair_request(query)
     handle = chair.handle
     say("designing the cant for straight pushing")
-    answer = design_answer(chair)   # the chair view's answer: every chosen castor at its cant
+    answer = design_answer(chair)  # the chair view's answer: every chosen castor at its cant
     cant = answer.cant
     runs = {}
     maneuver = Maneuver()
     for label, vehicle in (("vertical axis", answer.vertical), (f"cant {cant:.4f} rad (designed)", answer.designed)):
         say(f"simulating 60 s, {label}")
-        run = simulate(vehicle, maneuver, handle=handle, duration=60.0, sample_rate=10.0,
-                       initial_speed=float(maneuver.speed), initial_swivel=[0.0] * len(vehicle.castors))
-        runs[label] = {name: _json(getattr(run, name)) for name in ("time", "x", "y", "heading", "free_moment",
-                                                                      "push_force")}
+        run = simulate(
+            vehicle,
+            maneuver,
+            handle=handle,
+            duration=60.0,
+            sample_rate=10.0,
+            initial_speed=float(maneuver.speed),
+            initial_swivel=[0.0] * len(vehicle.castors),
+        )
+        runs[label] = {
+            name: _json(getattr(run, name)) for name in ("time", "x", "y", "heading", "free_moment", "push_force")
+        }
     return {"runs": runs, "cant": cant}
 
 
@@ -156,8 +173,8 @@ def run_report(query: dict, folder, say) -> str:
 def _worker_main() -> None:
     """The worker: import the core, read one job as a JSON line, send JSON lines ``say``, then ``done`` or ``error``."""
     channel = os.fdopen(os.dup(sys.stdout.fileno()), "w", buffering=1)
-    sys.stdout = sys.stderr        # a stray print must not break the channel
-    import castorlab.report.document  # noqa: F401 - imported while the worker waits
+    sys.stdout = sys.stderr  # a stray print must not break the channel
+    import castorlab.report.document
     import castorlab.vehicle.simulate  # noqa: F401
     from castorlab.errors import CastorlabError
 
@@ -185,7 +202,7 @@ def _worker_main() -> None:
         send("error", one_line(error))
     except MemoryError:
         send("error", "out of memory")
-    except Exception as error:   # a bug: the page gets one line, the terminal the traceback
+    except Exception as error:  # a bug: the page gets one line, the terminal the traceback
         import traceback
 
         traceback.print_exc()
@@ -208,10 +225,10 @@ class Job:
         self.id = uuid.uuid4().hex[:12]
         self.kind = kind
         self.query = dict(query)
-        self.state = "running"       # running, done, error, cancelled
+        self.state = "running"  # running, done, error, cancelled
         self.messages: list[str] = []
         self.error: str | None = None
-        self.result: Any = None      # the run's JSON answer, or the report zip's path
+        self.result: Any = None  # the run's JSON answer, or the report zip's path
         self.started = time.monotonic()
         self.finished: float | None = None
         self.folder = tempfile.mkdtemp(prefix=f"castorlab-app-{kind}-")
@@ -275,9 +292,15 @@ class Job:
         with self._lock:
             done = self.state == "done"
             progress = 1.0 if done else min(0.95, len(self.messages) / EXPECTED_STEPS[self.kind])
-            return {"id": self.id, "kind": self.kind, "state": self.state, "messages": list(self.messages[-5:]),
-                    "progress": progress, "error": self.error,
-                    "seconds": (self.finished or time.monotonic()) - self.started}
+            return {
+                "id": self.id,
+                "kind": self.kind,
+                "state": self.state,
+                "messages": list(self.messages[-5:]),
+                "progress": progress,
+                "error": self.error,
+                "seconds": (self.finished or time.monotonic()) - self.started,
+            }
 
     def remove(self) -> None:
         """Cancel if running and delete the job's files.
@@ -332,8 +355,9 @@ class JobManager:
         with self._lock:
             running = self._starting + sum(j.state == "running" for j in self._jobs.values())
             if running >= self.limit:
-                raise BusyError(f"{running} jobs are running, the most the app runs at once; wait for one to end "
-                                "or cancel it")
+                raise BusyError(
+                    f"{running} jobs are running, the most the app runs at once; wait for one to end or cancel it"
+                )
             self._starting += 1
         try:
             job = Job(kind, query)
@@ -342,8 +366,8 @@ class JobManager:
                 self._starting -= 1
         with self._lock:
             self._jobs[job.id] = job
-            finished = [j for j in self._jobs.values() if j.state != "running"]   # oldest first
-            stale = finished[:max(0, len(self._jobs) - self.keep)]
+            finished = [j for j in self._jobs.values() if j.state != "running"]  # oldest first
+            stale = finished[: max(0, len(self._jobs) - self.keep)]
             for old in stale:
                 self._jobs.pop(old.id, None)
         for old in stale:
@@ -381,7 +405,6 @@ class JobManager:
         for job in jobs:
             job.remove()
         _kill_spare()
-
 
 
 if __name__ == "__main__":

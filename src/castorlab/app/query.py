@@ -18,8 +18,21 @@ from ..constants import MAX_APP_POPULATION_SAMPLES, MAX_UPLOAD_BYTES
 from ..errors import ParameterError
 from ..units import parse_quantity
 
-__all__ = ["CASTOR_INPUTS", "MOUNT_INPUTS", "CHAIR_INPUTS", "SHIMMY_INPUTS", "POPULATION_INPUTS", "QUERY_KEYS", "CHAIR_FIELDS",
-           "inputs_spec", "one_line", "vehicle_from_query", "chair_request", "chair_inputs", "chair_from_query"]
+__all__ = [
+    "CASTOR_INPUTS",
+    "MOUNT_INPUTS",
+    "CHAIR_INPUTS",
+    "SHIMMY_INPUTS",
+    "POPULATION_INPUTS",
+    "QUERY_KEYS",
+    "CHAIR_FIELDS",
+    "inputs_spec",
+    "one_line",
+    "vehicle_from_query",
+    "chair_request",
+    "chair_inputs",
+    "chair_from_query",
+]
 
 #: name -> (unit kind, default in SI, slider low, slider high, label); the castor view's inputs
 CASTOR_INPUTS = {
@@ -46,8 +59,16 @@ CHAIR_INPUTS = {
     "com_z": ("length", 0.0, 1.2, "center of mass z"),
 }
 #: the query's chair keys -> the fields of the study's request (castorlab.study.request.FIELDS)
-CHAIR_FIELDS = {"handle_offset": "handle_offset", "handle_height": "handle_z", "castor_x": "castor_x",
-                "castor_y": "castor_y", "mass": "mass", "com_x": "com_x", "com_y": "com_y", "com_z": "com_z"}
+CHAIR_FIELDS = {
+    "handle_offset": "handle_offset",
+    "handle_height": "handle_z",
+    "castor_x": "castor_x",
+    "castor_y": "castor_y",
+    "mass": "mass",
+    "com_x": "com_x",
+    "com_y": "com_y",
+    "com_z": "com_z",
+}
 #: name -> (unit kind, default in SI, slider low, slider high, label); the shimmy view's inputs
 SHIMMY_INPUTS = {
     "swivel_inertia": ("inertia", 0.0025, 0.0002, 0.02, "swivel inertia"),
@@ -70,9 +91,27 @@ POPULATION_INPUTS = {
 MOUNT_INPUTS = {"pitch": ("angle", 0.0), "roll": ("angle", 0.0)}
 #: every key a request's query may hold: the views' inputs and the few that name files, handles,
 #: castors, views and downloads (the page puts the whole design in every query, so the set is one for all routes)
-QUERY_KEYS = frozenset({*CASTOR_INPUTS, *MOUNT_INPUTS, *CHAIR_INPUTS, *SHIMMY_INPUTS, *POPULATION_INPUTS, "vehicle",
-                        "vehicle_toml", "vehicle_file", "handle", "handle_side", "castor", "tire", "name", "view",
-                        "angles", "plot", "kind"})
+QUERY_KEYS = frozenset(
+    {
+        *CASTOR_INPUTS,
+        *MOUNT_INPUTS,
+        *CHAIR_INPUTS,
+        *SHIMMY_INPUTS,
+        *POPULATION_INPUTS,
+        "vehicle",
+        "vehicle_toml",
+        "vehicle_file",
+        "handle",
+        "handle_side",
+        "castor",
+        "tire",
+        "name",
+        "view",
+        "angles",
+        "plot",
+        "kind",
+    }
+)
 
 #: the Python API's advice on undefined states (``pass on_undefined='nan' ...``), which a page cannot follow
 _API_ADVICE = re.compile(r";?\s*pass on_undefined='nan'(?: for [^;]*?)?(?=;|$)")
@@ -142,10 +181,17 @@ def inputs_spec() -> dict:
             out[name] = {"kind": kind, "default": default, "low": low, "high": high, "label": label}
         return out
 
-    return {"castor": spec(CASTOR_INPUTS), "chair": spec(CHAIR_INPUTS, with_default=False),
-            "shimmy": spec(SHIMMY_INPUTS), "population": spec(POPULATION_INPUTS), "castor_presets": list(PRESETS),
-            "vehicle_presets": list(VEHICLE_PRESETS), "tire_presets": list(TIRE_PRESETS),
-            "maneuvers": [m.label for m in TABLE], "max_upload_bytes": MAX_UPLOAD_BYTES}
+    return {
+        "castor": spec(CASTOR_INPUTS),
+        "chair": spec(CHAIR_INPUTS, with_default=False),
+        "shimmy": spec(SHIMMY_INPUTS),
+        "population": spec(POPULATION_INPUTS),
+        "castor_presets": list(PRESETS),
+        "vehicle_presets": list(VEHICLE_PRESETS),
+        "tire_presets": list(TIRE_PRESETS),
+        "maneuvers": [m.label for m in TABLE],
+        "max_upload_bytes": MAX_UPLOAD_BYTES,
+    }
 
 
 def vehicle_from_query(query: dict):
@@ -192,12 +238,22 @@ def chair_request(query: dict):
     """
     from ..study.request import build_chair
 
-    names = {**{field: key for key, field in CHAIR_FIELDS.items()}, "push_side": "handle_side", "vehicle": "vehicle",
-             "handle": "handle", "castor": "castor"}
+    names = {
+        **{field: key for key, field in CHAIR_FIELDS.items()},
+        "push_side": "handle_side",
+        "vehicle": "vehicle",
+        "handle": "handle",
+        "castor": "castor",
+    }
     values = {field: query.get(key) for key, field in CHAIR_FIELDS.items()}
-    return build_chair(vehicle_from_query(query), handle=query.get("handle") or None,
-                       push_side=query.get("handle_side") or None, castor=query.get("castor") or "all",
-                       names=names, **values)
+    return build_chair(
+        vehicle_from_query(query),
+        handle=query.get("handle") or None,
+        push_side=query.get("handle_side") or None,
+        castor=query.get("castor") or "all",
+        names=names,
+        **values,
+    )
 
 
 def chair_inputs(chair) -> dict:
@@ -216,10 +272,19 @@ def chair_inputs(chair) -> dict:
     """
     first = chair.vehicle.castors[chair.castor_index[0]]
     cx, cy, cz = (float(c) for c in chair.vehicle.center_of_mass)
-    return {"handle_offset": abs(float(chair.handle.y)), "handle_height": float(chair.handle.z),
-            "castor_x": float(first.x), "castor_y": float(first.y), "mass": float(chair.vehicle.mass), "com_x": cx,
-            "com_y": cy, "com_z": cz, "handle": chair.handle.name, "handle_side": chair.side,
-            "castor": ",".join(str(i) for i in chair.castor_index)}
+    return {
+        "handle_offset": abs(float(chair.handle.y)),
+        "handle_height": float(chair.handle.z),
+        "castor_x": float(first.x),
+        "castor_y": float(first.y),
+        "mass": float(chair.vehicle.mass),
+        "com_x": cx,
+        "com_y": cy,
+        "com_z": cz,
+        "handle": chair.handle.name,
+        "handle_side": chair.side,
+        "castor": ",".join(str(i) for i in chair.castor_index),
+    }
 
 
 def chair_from_query(query: dict) -> tuple:

@@ -30,9 +30,9 @@ import socket
 import sys
 import threading
 import traceback
+from contextlib import contextmanager
 from http import HTTPStatus
 from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
-from contextlib import contextmanager
 from pathlib import Path
 from urllib.parse import parse_qs, urlsplit
 
@@ -42,6 +42,7 @@ from ..errors import CastorlabError, ParameterError
 from . import api
 from .guard import host_is_loopback, is_loopback, same_origin
 from .jobs import BusyError, JobManager
+from .query import QUERY_KEYS
 
 __all__ = ["AppServer", "make_server", "serve", "STATIC", "CONTENT_SECURITY_POLICY"]
 
@@ -49,11 +50,19 @@ __all__ = ["AppServer", "make_server", "serve", "STATIC", "CONTENT_SECURITY_POLI
 STATIC = Path(__file__).resolve().parent / "static"
 #: what the page may load: only from the app itself, and no inline script or style (plotly.js's own
 #: rules come from static/plotly.css; it sets the rest through the style properties, which CSP allows)
-CONTENT_SECURITY_POLICY = ("default-src 'self'; script-src 'self'; style-src 'self'; "
-                           "img-src 'self' data: blob:; connect-src 'self'; font-src 'self'; object-src 'none'; "
-                           "base-uri 'none'; form-action 'none'; frame-ancestors 'none'")
-_TYPES = {".html": "text/html; charset=utf-8", ".js": "text/javascript; charset=utf-8",
-          ".css": "text/css; charset=utf-8", ".svg": "image/svg+xml", ".png": "image/png", ".txt": "text/plain"}
+CONTENT_SECURITY_POLICY = (
+    "default-src 'self'; script-src 'self'; style-src 'self'; "
+    "img-src 'self' data: blob:; connect-src 'self'; font-src 'self'; object-src 'none'; "
+    "base-uri 'none'; form-action 'none'; frame-ancestors 'none'"
+)
+_TYPES = {
+    ".html": "text/html; charset=utf-8",
+    ".js": "text/javascript; charset=utf-8",
+    ".css": "text/css; charset=utf-8",
+    ".svg": "image/svg+xml",
+    ".png": "image/png",
+    ".txt": "text/plain",
+}
 #: views that take seconds of computation: at most MAX_APP_VIEWS of them run at once
 _EXPENSIVE = frozenset({"/api/population", "/api/chart", "/api/margin", "/api/shimmy", "/api/csv"})
 #: s: how long an expensive view waits for a free slot before it is answered 503
@@ -63,7 +72,7 @@ _VIEW_WAIT = 60.0
 class _Handler(BaseHTTPRequestHandler):
     server_version = "castorlab-app"
     protocol_version = "HTTP/1.1"
-    server: AppServer   # the server that made the handler (its jobs, slots and static files)
+    server: AppServer  # the server that made the handler (its jobs, slots and static files)
     #: bytes of the request body not read yet (True: of unknown length); answered with the connection closed
     _unread = 0
 
@@ -73,13 +82,13 @@ class _Handler(BaseHTTPRequestHandler):
         self.timeout = self.server.idle_timeout
         super().setup()
 
-    def log_message(self, format, *args):  # noqa: A002 - the base class's name
+    def log_message(self, format, *args):
         if self.server.verbose:
             sys.stderr.write(f"castorlab app: {self.address_string()} {format % args}\n")
 
     def _send(self, status, body: bytes, content_type: str, headers=None) -> None:
         headers = dict(headers or {})
-        if self._unread:   # the rest of the body must not be read as the next request
+        if self._unread:  # the rest of the body must not be read as the next request
             headers["Connection"] = "close"
             self.close_connection = True
         self.send_response(status)
@@ -105,8 +114,12 @@ class _Handler(BaseHTTPRequestHandler):
         self._send(status, body, "application/json", headers)
 
     def _attachment(self, body: bytes, name: str, content_type: str) -> None:
-        self._send(HTTPStatus.OK, body, content_type,
-                   {"Content-Disposition": f'attachment; filename="{name}"', "Cache-Control": "no-store"})
+        self._send(
+            HTTPStatus.OK,
+            body,
+            content_type,
+            {"Content-Disposition": f'attachment; filename="{name}"', "Cache-Control": "no-store"},
+        )
 
     def _host_allowed(self) -> bool:
         """Refuse a page of another site that reaches the app by renaming itself (DNS rebinding)."""
@@ -133,10 +146,11 @@ class _Handler(BaseHTTPRequestHandler):
         parts = urlsplit(self.path)
         query = parse_qs(parts.query, keep_blank_values=True)
         # as the design files: an unknown key is a typo, a repeated one ambiguous; neither is dropped
-        unknown = sorted(set(query) - api.QUERY_KEYS)
+        unknown = sorted(set(query) - QUERY_KEYS)
         if unknown:
-            raise ParameterError(f"unknown query key {unknown[0]!r}; the app's keys are: "
-                                 f"{', '.join(sorted(api.QUERY_KEYS))}")
+            raise ParameterError(
+                f"unknown query key {unknown[0]!r}; the app's keys are: {', '.join(sorted(QUERY_KEYS))}"
+            )
         repeated = sorted(key for key, values in query.items() if len(values) > 1)
         if repeated:
             raise ParameterError(f"query key {repeated[0]!r} given {len(query[repeated[0]])} times; give it once")
@@ -150,13 +164,15 @@ class _Handler(BaseHTTPRequestHandler):
             return
         path = urlsplit(self.path).path
         if path.startswith("/api/") and not self._same_origin():
-            self._error("the app's API answers its own page only (this request comes from another site)",
-                        HTTPStatus.FORBIDDEN)
+            self._error(
+                "the app's API answers its own page only (this request comes from another site)", HTTPStatus.FORBIDDEN
+            )
             return
         if method == "POST" and self.headers.get("X-Castorlab") != "1":
             # a form on another site cannot set this header without the browser asking first
-            self._error("POST requests to the app come from its page (header X-Castorlab: 1)", HTTPStatus.FORBIDDEN,
-                        close=True)
+            self._error(
+                "POST requests to the app come from its page (header X-Castorlab: 1)", HTTPStatus.FORBIDDEN, close=True
+            )
             return
         try:
             self._route(method, path, self._query())
@@ -164,20 +180,22 @@ class _Handler(BaseHTTPRequestHandler):
             self._error(api.one_line(error), HTTPStatus.TOO_MANY_REQUESTS)
         except CastorlabError as error:
             self._error(api.one_line(error))
-        except (ConnectionError, TimeoutError):   # the client hung up or went silent: nobody to answer
+        except (ConnectionError, TimeoutError):  # the client hung up or went silent: nobody to answer
             self.close_connection = True
-        except Exception as error:   # a bug: one line in the page, the traceback in the terminal
+        except Exception as error:  # a bug: one line in the page, the traceback in the terminal
             traceback.print_exc()
-            self._error(f"internal error ({type(error).__name__}: {api.one_line(error)}); see the terminal",
-                        HTTPStatus.INTERNAL_SERVER_ERROR)
+            self._error(
+                f"internal error ({type(error).__name__}: {api.one_line(error)}); see the terminal",
+                HTTPStatus.INTERNAL_SERVER_ERROR,
+            )
 
-    def do_GET(self):  # noqa: N802 - the base class's name
+    def do_GET(self):
         self._dispatch("GET")
 
-    def do_HEAD(self):  # noqa: N802
+    def do_HEAD(self):
         self._dispatch("GET")
 
-    def do_POST(self):  # noqa: N802
+    def do_POST(self):
         self._dispatch("POST")
 
     # ------------------------------------------------------------------ routes
@@ -185,13 +203,18 @@ class _Handler(BaseHTTPRequestHandler):
         if method == "GET" and path in ("/", "/index.html"):
             return self._static("index.html")
         if method == "GET" and path.startswith("/static/"):
-            return self._static(path[len("/static/"):])
+            return self._static(path[len("/static/") :])
         if method == "GET" and path == "/favicon.ico":
             return self._static("favicon.svg")
-        views = {"/api/spec": lambda q: api.inputs_spec(), "/api/castor": api.castor_view,
-                 "/api/chair": api.chair_view, "/api/chart": api.chair_chart, "/api/margin": api.margin_view,
-                 "/api/shimmy": api.shimmy_view,
-                 "/api/population": api.population_view}
+        views = {
+            "/api/spec": lambda q: api.inputs_spec(),
+            "/api/castor": api.castor_view,
+            "/api/chair": api.chair_view,
+            "/api/chart": api.chair_chart,
+            "/api/margin": api.margin_view,
+            "/api/shimmy": api.shimmy_view,
+            "/api/population": api.population_view,
+        }
         if method == "GET" and path in views:
             with self._slot(path):
                 answer = views[path](query)
@@ -213,7 +236,7 @@ class _Handler(BaseHTTPRequestHandler):
             kind = query.pop("kind", "")
             return self._json(self.server.jobs.start(kind, query).status())
         if path.startswith("/api/jobs/"):
-            return self._job(method, path[len("/api/jobs/"):].split("/"))
+            return self._job(method, path[len("/api/jobs/") :].split("/"))
         self._error(f"{method} {path}: not a page or request of the app", HTTPStatus.NOT_FOUND)
 
     @contextmanager
@@ -251,19 +274,37 @@ class _Handler(BaseHTTPRequestHandler):
             return
         if length > MAX_UPLOAD_BYTES or length < 0:
             # refused before reading: the same message as a file read whole
-            self._error(f"{name}: {length} bytes; the app reads design files up to {MAX_UPLOAD_BYTES} bytes (a castor "
-                        "or vehicle file is a few hundred)", HTTPStatus.REQUEST_ENTITY_TOO_LARGE, close=True)
+            self._error(
+                f"{name}: {length} bytes; the app reads design files up to {MAX_UPLOAD_BYTES} bytes (a castor "
+                "or vehicle file is a few hundred)",
+                HTTPStatus.REQUEST_ENTITY_TOO_LARGE,
+                close=True,
+            )
             return
         raw = self.rfile.read(length)
         self._unread = length - len(raw)
         read = api.read_design_file(kind, name, raw)
         if kind == "castor":
-            self._json({"kind": kind, "name": name, "inputs": {k: float(v) for k, v in read.as_dict().items()},
-                        "castor_name": read.name})
+            self._json(
+                {
+                    "kind": kind,
+                    "name": name,
+                    "inputs": {k: float(v) for k, v in read.as_dict().items()},
+                    "castor_name": read.name,
+                }
+            )
         else:
             text = raw.decode("utf-8-sig")
-            self._json({"kind": kind, "name": name, "vehicle_toml": api.encode_file(text), "vehicle_file": name,
-                        "vehicle_name": read.name, "handles": [h.name for h in read.handles]})
+            self._json(
+                {
+                    "kind": kind,
+                    "name": name,
+                    "vehicle_toml": api.encode_file(text),
+                    "vehicle_file": name,
+                    "vehicle_name": read.name,
+                    "handles": [h.name for h in read.handles],
+                }
+            )
 
     def _job(self, method: str, parts: list) -> None:
         job = self.server.jobs.get(parts[0])
@@ -275,20 +316,31 @@ class _Handler(BaseHTTPRequestHandler):
             return self._json(job.status())
         if method == "GET" and action in ("result", "csv"):
             if job.state != "done":
-                raise ParameterError(f"job {job.id} is {job.state}" + (f": {job.error}" if job.error else "") +
-                                     "; its result is not there")
+                raise ParameterError(
+                    f"job {job.id} is {job.state}"
+                    + (f": {job.error}" if job.error else "")
+                    + "; its result is not there"
+                )
             if job.kind == "report":
                 return self._attachment(Path(job.result).read_bytes(), "castorlab-report.zip", "application/zip")
             if action == "result":
                 return self._json(job.result)
-            columns: dict[str, list] = {"run": [], "time [s]": [], "x [m]": [], "y [m]": [], "heading [rad]": [],
-                       "free_moment [N m]": [], "push_force [N]": []}
+            columns: dict[str, list] = {
+                "run": [],
+                "time [s]": [],
+                "x [m]": [],
+                "y [m]": [],
+                "heading [rad]": [],
+                "free_moment [N m]": [],
+                "push_force [N]": [],
+            }
             for label, run in job.result["runs"].items():
                 columns["run"] += [label] * len(run["time"])
                 for key in ("time", "x", "y", "heading", "free_moment", "push_force"):
                     columns[next(c for c in columns if c.startswith(key + " "))] += run[key]
-            return self._attachment(api._csv(columns).encode("utf-8"), "castorlab-trajectory.csv",
-                                    "text/csv; charset=utf-8")
+            return self._attachment(
+                api._csv(columns).encode("utf-8"), "castorlab-trajectory.csv", "text/csv; charset=utf-8"
+            )
         self._error(f"{method} /api/jobs/{'/'.join(parts)}: not a request of the app", HTTPStatus.NOT_FOUND)
 
 
@@ -321,7 +373,7 @@ class AppServer(ThreadingHTTPServer):
         if ":" in host:
             self.address_family = socket.AF_INET6
         super().__init__((host, port), _Handler)
-        from .warm import warm_up   # the socket listens: warm the views behind it, the server answers at once
+        from .warm import warm_up  # the socket listens: warm the views behind it, the server answers at once
 
         threading.Thread(target=warm_up, name="castorlab-warm-up", daemon=True).start()
 
@@ -427,12 +479,14 @@ def make_server(host: str = "127.0.0.1", port: int = 0, *, verbose: bool = False
     try:
         return AppServer(host, port, verbose=verbose)
     except OSError as error:
-        raise ParameterError(f"cannot serve on {host} port {port}: {error.strerror or error}; pick another "
-                             "--port (0: a free one)") from None
+        raise ParameterError(
+            f"cannot serve on {host} port {port}: {error.strerror or error}; pick another --port (0: a free one)"
+        ) from None
 
 
-def serve(host: str = "127.0.0.1", port: int = 8050, *, open_browser: bool = True, verbose: bool = False,
-          say=None) -> None:
+def serve(
+    host: str = "127.0.0.1", port: int = 8050, *, open_browser: bool = True, verbose: bool = False, say=None
+) -> None:
     """Serve the app until Ctrl-C, optionally opening the page in the browser.
 
     Parameters

@@ -106,8 +106,10 @@ def read_design_file(kind: str, name, raw: bytes):
     if not isinstance(raw, (bytes, bytearray)):
         raise ParameterError(f"{name}: expected the file's bytes")
     if len(raw) > MAX_UPLOAD_BYTES:
-        raise ParameterError(f"{name}: {len(raw)} bytes; the app reads design files up to {MAX_UPLOAD_BYTES} bytes "
-                             "(a castor or vehicle file is a few hundred)")
+        raise ParameterError(
+            f"{name}: {len(raw)} bytes; the app reads design files up to {MAX_UPLOAD_BYTES} bytes "
+            "(a castor or vehicle file is a few hundred)"
+        )
     return _read_cached(kind, name, bytes(raw))
 
 
@@ -122,12 +124,14 @@ def _read_cached(kind: str, name: str, raw: bytes):
             if kind == "castor":
                 castor = Castor.from_toml(path)
                 if castor.shape != ():
-                    raise ParameterError(f"{name}: the castor has arrays of values (shape {castor.shape}); the app "
-                                         "takes one value per field (sweep designs with castorlab forces or the API)")
+                    raise ParameterError(
+                        f"{name}: the castor has arrays of values (shape {castor.shape}); the app "
+                        "takes one value per field (sweep designs with castorlab forces or the API)"
+                    )
                 return castor
             vehicle = Vehicle.from_toml(path)
         except CastorlabError as error:
             # the message names the file as the user named it, as `castorlab ... FILE` prints it
             text = str(error).replace(str(path), name).replace(folder + "/", "")
             raise type(error)(text) from None
-    return check_single_values(vehicle, name)   # the one refusal of every front end
+    return check_single_values(vehicle, name)  # the one refusal of every front end

@@ -19,13 +19,20 @@ from . import api
 __all__ = ["warm_up", "WARM_QUERIES", "WARM_IMPORTS"]
 
 #: view of :mod:`castorlab.app.api` -> the query of its warming call (the page's defaults), in the page's order
-WARM_QUERIES: dict[str, dict[str, str]] = {"castor_view": {}, "chair_view": {}, "margin_view": {}, "chair_chart": {}, "shimmy_view": {}}
+WARM_QUERIES: dict[str, dict[str, str]] = {
+    "castor_view": {},
+    "chair_view": {},
+    "margin_view": {},
+    "chair_chart": {},
+    "shimmy_view": {},
+}
 #: what the population view imports (its call is not made: it takes a second, and the page shows it last)
 WARM_IMPORTS = ("castorlab.vehicle.population", "castorlab.report.population_figure")
 # the calls, bound when this module loads (before a server starts it): a view of api replaced later, in
 # a test, is never called by the warm-up
 _CALLS: tuple[tuple[Callable[..., object], dict[str, str] | None], ...] = ((api.inputs_spec, None),) + tuple(
-    (getattr(api, view), query) for view, query in WARM_QUERIES.items())
+    (getattr(api, view), query) for view, query in WARM_QUERIES.items()
+)
 
 _DONE = threading.Event()
 _LOCK = threading.Lock()
@@ -52,7 +59,7 @@ def warm_up() -> bool:
         for view, query in _CALLS:
             try:
                 view() if query is None else view(dict(query))
-            except Exception:   # noqa: BLE001 - a warming call must never stop the server
+            except Exception:
                 pass
         for name in WARM_IMPORTS:
             importlib.import_module(name)

@@ -22,5 +22,6 @@ __all__ = ["BoltPattern", "parse_pattern", "WedgeModel", "wedge_model"]
 def __getattr__(name):
     if name in ("WedgeModel", "wedge_model"):
         from . import solid
+
         return getattr(solid, name)
     raise AttributeError(f"module 'castorlab.cad' has no attribute {name!r}")

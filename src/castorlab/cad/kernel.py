@@ -19,13 +19,14 @@ from __future__ import annotations
 import importlib.util
 import sys
 import threading
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cache
-from typing import TYPE_CHECKING, Any, Callable
+from typing import TYPE_CHECKING, Any
 
 from ..errors import MissingDependencyError
 
-if TYPE_CHECKING:   # build123d's enums, for their members; imported for real only by _kernel
+if TYPE_CHECKING:  # build123d's enums, for their members; imported for real only by _kernel
     from build123d import build_enums as _enums
 
 __all__ = ["Kernel", "load"]
@@ -103,8 +104,17 @@ def _kernel() -> Kernel:
     from build123d.operations_part import extrude
     from build123d.topology import Solid
 
-    return Kernel(Solid=Solid, Plane=Plane, Pos=Pos, Polygon=Polygon, Text=Text, Keep=Keep, GeomType=GeomType,
-                  Unit=Unit, extrude=extrude)
+    return Kernel(
+        Solid=Solid,
+        Plane=Plane,
+        Pos=Pos,
+        Polygon=Polygon,
+        Text=Text,
+        Keep=Keep,
+        GeomType=GeomType,
+        Unit=Unit,
+        extrude=extrude,
+    )
 
 
 def load(needed_for: str = "the wedge's solid model") -> Kernel:
@@ -131,7 +141,7 @@ def _package():
     with _LOCK:
         if "build123d" in sys.modules:
             module = sys.modules["build123d"]
-            if module is None:   # as an import does: None in sys.modules blocks the package
+            if module is None:  # as an import does: None in sys.modules blocks the package
                 raise ImportError("import of build123d halted; None in sys.modules")
             return module
         spec = importlib.util.find_spec("build123d")
@@ -139,7 +149,7 @@ def _package():
             raise ImportError("No module named 'build123d'")
         module = importlib.util.module_from_spec(spec)
 
-        def __getattr__(name):   # PEP 562: a name the package does not hold yet completes it
+        def __getattr__(name):  # PEP 562: a name the package does not hold yet completes it
             return _complete(module, spec, name)
 
         module.__getattr__ = __getattr__

@@ -22,8 +22,22 @@ from ..errors import ParameterError, ParameterTypeError
 from ..validation import check_array, check_at_most
 from .patterns import BoltPattern, parse_pattern
 
-__all__ = ["Hole", "WedgePlan", "plan_wedge", "MIN_WALL", "MIN_THICKNESS", "MIN_ENGRAVING_RADIUS", "ENGRAVING_DEPTH",
-           "MOUNT_ROTATION", "frames", "holes", "part_size", "check_layout", "free_radius", "default_label"]
+__all__ = [
+    "Hole",
+    "WedgePlan",
+    "plan_wedge",
+    "MIN_WALL",
+    "MIN_THICKNESS",
+    "MIN_ENGRAVING_RADIUS",
+    "ENGRAVING_DEPTH",
+    "MOUNT_ROTATION",
+    "frames",
+    "holes",
+    "part_size",
+    "check_layout",
+    "free_radius",
+    "default_label",
+]
 
 #: m: least material between a hole (or counterbore) and a face, the side wall or another hole
 MIN_WALL = 2e-3
@@ -83,8 +97,8 @@ def frames(w: Wedge):
     cant, rake = w.cant, w.rake
     sx, cx, sy, cy = math.sin(cant), math.cos(cant), math.sin(rake), math.cos(rake)
     axis = np.array(w.axis, dtype=float)
-    a1 = np.array([cy, sx * sy, -cx * sy])      # Rx(cant) Ry(rake) b1
-    a2 = np.array([0.0, cx, sx])                # Rx(cant) Ry(rake) b2
+    a1 = np.array([cy, sx * sy, -cx * sy])  # Rx(cant) Ry(rake) b1
+    a2 = np.array([0.0, cx, sx])  # Rx(cant) Ry(rake) b2
     forward = np.array([1.0, 0.0, -axis[0] / axis[2]])
     return axis, a1, a2, forward / np.linalg.norm(forward)
 
@@ -116,18 +130,38 @@ def holes(w: Wedge, plate: BoltPattern, mount: BoltPattern, radius: float, min_t
     bottom = np.array([0.0, 0.0, -center])
     found = []
     # BoltPattern replaces a size left None by the bolt's default
-    assert (mount.clearance is not None and mount.counterbore_diameter is not None
-            and mount.counterbore_depth is not None)
-    assert (plate.clearance is not None and plate.counterbore_diameter is not None
-            and plate.counterbore_depth is not None)
+    assert (
+        mount.clearance is not None and mount.counterbore_diameter is not None and mount.counterbore_depth is not None
+    )
+    assert (
+        plate.clearance is not None and plate.counterbore_diameter is not None and plate.counterbore_depth is not None
+    )
     for x, y in mount.positions():
         thickness = center + (axis[0] * x + axis[1] * y) / axis[2]
-        found.append(Hole("mount", np.array([x, y, -thickness]), np.array([0.0, 0.0, 1.0]), thickness,
-                          mount.clearance / 2, mount.counterbore_diameter / 2, mount.counterbore_depth))
+        found.append(
+            Hole(
+                "mount",
+                np.array([x, y, -thickness]),
+                np.array([0.0, 0.0, 1.0]),
+                thickness,
+                mount.clearance / 2,
+                mount.counterbore_diameter / 2,
+                mount.counterbore_depth,
+            )
+        )
     for u, v in plate.positions():
         point = bottom + u * a1 + v * a2
-        found.append(Hole("plate", point, axis, -point[2] / axis[2],
-                          plate.clearance / 2, plate.counterbore_diameter / 2, plate.counterbore_depth))
+        found.append(
+            Hole(
+                "plate",
+                point,
+                axis,
+                -point[2] / axis[2],
+                plate.clearance / 2,
+                plate.counterbore_diameter / 2,
+                plate.counterbore_depth,
+            )
+        )
     return center, bottom, found
 
 
@@ -156,8 +190,9 @@ def _footprint_radius(w: Wedge, found) -> float:
     return need
 
 
-def part_size(w: Wedge, plate: BoltPattern, mount: BoltPattern, diameter=None, min_thickness=None,
-              engraving_depth: float = 0.0) -> tuple[float, float]:
+def part_size(
+    w: Wedge, plate: BoltPattern, mount: BoltPattern, diameter=None, min_thickness=None, engraving_depth: float = 0.0
+) -> tuple[float, float]:
     """The disc's radius and thin-side thickness: as given, or the least that fit.
 
     The least radius keeps :data:`MIN_WALL` around every hole and counterbore on both faces,
@@ -183,8 +218,12 @@ def part_size(w: Wedge, plate: BoltPattern, mount: BoltPattern, diameter=None, m
     """
     radius = diameter / 2 if diameter is not None else 0.05
     for _ in range(20):
-        thickness = min_thickness if min_thickness is not None else \
-            math.ceil(max(_required_thickness(w, plate, mount, radius), engraving_depth + MIN_WALL) / 0.5e-3) * 0.5e-3
+        thickness = (
+            min_thickness
+            if min_thickness is not None
+            else math.ceil(max(_required_thickness(w, plate, mount, radius), engraving_depth + MIN_WALL) / 0.5e-3)
+            * 0.5e-3
+        )
         if diameter is not None:
             break
         _, _, found = holes(w, plate, mount, radius, thickness)
@@ -213,11 +252,14 @@ def check_layout(w: Wedge, found, radius: float, min_thickness: float) -> None:
             raise ParameterError(
                 f"counterbore_depth = {hole.counterbore_depth!r} m of the {hole.kind} holes is not allowed at a "
                 f"wedge angle of {math.degrees(w.wedge_angle):.3g} deg; it must be > "
-                f"{hole.counterbore_radius * tan:.3g} m (counterbore radius * tan(wedge angle)) or 0 for none")
+                f"{hole.counterbore_radius * tan:.3g} m (counterbore radius * tan(wedge angle)) or 0 for none"
+            )
     need_radius = _footprint_radius(w, found)
     if radius < need_radius - 1e-12:
-        raise ParameterError(f"diameter = {2 * radius!r} m is too small for the bolt patterns; it must be >= "
-                             f"{2 * need_radius:.4g} m (holes, counterbores and a {MIN_WALL * 1e3:g} mm wall)")
+        raise ParameterError(
+            f"diameter = {2 * radius!r} m is too small for the bolt patterns; it must be >= "
+            f"{2 * need_radius:.4g} m (holes, counterbores and a {MIN_WALL * 1e3:g} mm wall)"
+        )
     for hole in found:
         extra = hole.counterbore_depth + hole.counterbore_radius * tan if hole.counterbore_depth else 0.0
         if hole.length < extra + MIN_WALL - 1e-12:
@@ -226,7 +268,8 @@ def check_layout(w: Wedge, found, radius: float, min_thickness: float) -> None:
                 f"({hole.counterbore_depth * 1e3:g} mm deep); it must leave {MIN_WALL * 1e3:g} mm of material "
                 f"under them: use min_thickness >= "
                 f"{min_thickness + (extra + MIN_WALL - hole.length) * (1.0 if hole.kind == 'mount' else cos):.4g} m "
-                f"or shallower counterbores")
+                f"or shallower counterbores"
+            )
     _check_gaps(found, cos)
 
 
@@ -234,17 +277,20 @@ def _check_gaps(found, cos: float) -> None:
     """Holes must keep a wall between them: the distance between the axes, sampled through the part."""
     s = np.linspace(0.0, 1.0, 21)[:, None]
     for i, first in enumerate(found):
-        for second in found[i + 1:]:
+        for second in found[i + 1 :]:
             p = first.point + s * first.length * first.direction
             q = second.point + s * second.length * second.direction
             gap = np.min(np.hypot(*(p - q)[:, :2].T))
-            widest = (max(first.radius, first.counterbore_radius * bool(first.counterbore_depth))
-                      + max(second.radius, second.counterbore_radius * bool(second.counterbore_depth))) / cos
+            widest = (
+                max(first.radius, first.counterbore_radius * bool(first.counterbore_depth))
+                + max(second.radius, second.counterbore_radius * bool(second.counterbore_depth))
+            ) / cos
             if gap < widest + MIN_WALL:
                 raise ParameterError(
                     f"the {first.kind} hole at ({first.point[0] * 1e3:.4g}, {first.point[1] * 1e3:.4g}) mm and the "
                     f"{second.kind} hole at ({second.point[0] * 1e3:.4g}, {second.point[1] * 1e3:.4g}) mm overlap; "
-                    f"turn the mount's pattern (mount_rotation) or give the mount's own pattern")
+                    f"turn the mount's pattern (mount_rotation) or give the mount's own pattern"
+                )
 
 
 def free_radius(w: Wedge, bottom, found) -> float:
@@ -285,8 +331,10 @@ def default_label(w: Wedge) -> tuple[str, str]:
     (str, str)
         E.g. ``("cant 5.7° rake 2.9°", "wedge 6.4°")``.
     """
-    return (f"cant {math.degrees(w.cant):.1f}° rake {math.degrees(w.rake):.1f}°",
-            f"wedge {math.degrees(w.wedge_angle):.1f}°")
+    return (
+        f"cant {math.degrees(w.cant):.1f}° rake {math.degrees(w.rake):.1f}°",
+        f"wedge {math.degrees(w.wedge_angle):.1f}°",
+    )
 
 
 def _as_pattern(value, name: str) -> BoltPattern:
@@ -340,8 +388,18 @@ class WedgePlan:
         return self.min_thickness + self.diameter * math.tan(self.wedge.wedge_angle)
 
 
-def plan_wedge(cant, rake=0.0, *, plate, mount=None, mount_rotation=MOUNT_ROTATION, diameter=None,
-               min_thickness=None, engrave=True, engraving_depth=ENGRAVING_DEPTH) -> WedgePlan:
+def plan_wedge(
+    cant,
+    rake=0.0,
+    *,
+    plate,
+    mount=None,
+    mount_rotation=MOUNT_ROTATION,
+    diameter=None,
+    min_thickness=None,
+    engrave=True,
+    engraving_depth=ENGRAVING_DEPTH,
+) -> WedgePlan:
     """Check a wedge adapter's options and size it, without loading the CAD kernel.
 
     Every refusal of :func:`wedge_model` happens here (the command line calls it before it loads
@@ -367,8 +425,11 @@ def plan_wedge(cant, rake=0.0, *, plate, mount=None, mount_rotation=MOUNT_ROTATI
         raise ParameterTypeError(f"engrave: expected True or False, got {engrave!r}")
     w = wedge(cant, rake)
     plate = _as_pattern(plate, "plate")
-    mount = plate.turned(float(check_at_most("mount_rotation", mount_rotation, 2 * math.pi, "angle", "finite"))) \
-        if mount is None else _as_pattern(mount, "mount")
+    mount = (
+        plate.turned(float(check_at_most("mount_rotation", mount_rotation, 2 * math.pi, "angle", "finite")))
+        if mount is None
+        else _as_pattern(mount, "mount")
+    )
     depth = float(check_array("engraving_depth", engraving_depth, "positive")) if engrave else 0.0
 
     if diameter is not None:
@@ -378,15 +439,21 @@ def plan_wedge(cant, rake=0.0, *, plate, mount=None, mount_rotation=MOUNT_ROTATI
     # size: given, or the least that fits (the radius and the thickness depend on each other)
     radius, thickness = part_size(w, plate, mount, diameter, min_thickness, depth)
     if 2 * radius > MAX_WEDGE_SIZE:
-        raise ParameterError(f"the bolt patterns ({plate.text}; {mount.text}) need a disc {2 * radius * 1e3:.0f} mm "
-                             f"across; a wedge is at most {MAX_WEDGE_SIZE:g} m (MAX_WEDGE_SIZE, docs/limits.md)")
+        raise ParameterError(
+            f"the bolt patterns ({plate.text}; {mount.text}) need a disc {2 * radius * 1e3:.0f} mm "
+            f"across; a wedge is at most {MAX_WEDGE_SIZE:g} m (MAX_WEDGE_SIZE, docs/limits.md)"
+        )
     if thickness + 2 * radius * math.tan(w.wedge_angle) > MAX_WEDGE_SIZE:
-        raise ParameterError(f"the wedge would be {(thickness + 2 * radius * math.tan(w.wedge_angle)) * 1e3:.0f} mm "
-                             f"thick at its thick side; a wedge is at most {MAX_WEDGE_SIZE:g} m (MAX_WEDGE_SIZE, "
-                             "docs/limits.md)")
+        raise ParameterError(
+            f"the wedge would be {(thickness + 2 * radius * math.tan(w.wedge_angle)) * 1e3:.0f} mm "
+            f"thick at its thick side; a wedge is at most {MAX_WEDGE_SIZE:g} m (MAX_WEDGE_SIZE, "
+            "docs/limits.md)"
+        )
     if thickness < depth + MIN_WALL:
-        raise ParameterError(f"min_thickness = {thickness!r} m is too thin for an engraving {depth * 1e3:g} mm deep; "
-                             f"it must be >= {depth + MIN_WALL:.4g} m")
+        raise ParameterError(
+            f"min_thickness = {thickness!r} m is too thin for an engraving {depth * 1e3:g} mm deep; "
+            f"it must be >= {depth + MIN_WALL:.4g} m"
+        )
     center, bottom, found = holes(w, plate, mount, radius, thickness)
     check_layout(w, found, radius, thickness)
     free = free_radius(w, bottom, found) if engrave else 0.0
@@ -394,7 +461,17 @@ def plan_wedge(cant, rake=0.0, *, plate, mount=None, mount_rotation=MOUNT_ROTATI
         raise ParameterError(
             f"no room for the engraving: the holes leave a free circle of {free * 2e3:.3g} mm diameter at the "
             f"center of the bottom face, at least {MIN_ENGRAVING_RADIUS * 2e3:g} mm is needed; "
-            f"use engrave=False (--no-engrave) or wider patterns")
-    return WedgePlan(wedge=w, plate=plate, mount=mount, diameter=2 * radius, min_thickness=thickness,
-                     engraving_depth=depth, engraving_radius=free, center_thickness=center, bottom=bottom,
-                     holes=tuple(found))
+            f"use engrave=False (--no-engrave) or wider patterns"
+        )
+    return WedgePlan(
+        wedge=w,
+        plate=plate,
+        mount=mount,
+        diameter=2 * radius,
+        min_thickness=thickness,
+        engraving_depth=depth,
+        engraving_radius=free,
+        center_thickness=center,
+        bottom=bottom,
+        holes=tuple(found),
+    )

@@ -64,8 +64,9 @@ def _wedge_of_axis(w) -> Wedge:
     cant = math.atan2(-w[1], w[2])
     rake = math.atan2(w[0], math.hypot(w[1], w[2]))
     result = wedge(cant, rake)
-    return Wedge(cant=result.cant, rake=result.rake, wedge_angle=result.wedge_angle, thick_side=result.thick_side,
-                 axis=w)
+    return Wedge(
+        cant=result.cant, rake=result.rake, wedge_angle=result.wedge_angle, thick_side=result.thick_side, axis=w
+    )
 
 
 def hole_axes(shape, radius: float):

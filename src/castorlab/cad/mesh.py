@@ -14,7 +14,15 @@ from ..constants import MESH_TOLERANCE_RANGE
 from ..errors import ParameterError
 from ..validation import check_array
 
-__all__ = ["mesh_tolerance", "triangulation", "read_triangulation", "merge_vertices", "write_stl", "write_3mf", "read_stl"]
+__all__ = [
+    "mesh_tolerance",
+    "triangulation",
+    "read_triangulation",
+    "merge_vertices",
+    "write_stl",
+    "write_3mf",
+    "read_stl",
+]
 
 
 def mesh_tolerance(tolerance) -> float:
@@ -33,8 +41,9 @@ def mesh_tolerance(tolerance) -> float:
     tolerance = float(check_array("tolerance", tolerance, "positive", kind="length"))
     finest, coarsest = MESH_TOLERANCE_RANGE
     if not finest <= tolerance <= coarsest:
-        raise ParameterError(f"tolerance = {tolerance!r} m is not allowed; a mesh tolerance is from {finest} m "
-                             f"to {coarsest} m")
+        raise ParameterError(
+            f"tolerance = {tolerance!r} m is not allowed; a mesh tolerance is from {finest} m to {coarsest} m"
+        )
     return tolerance
 
 
@@ -133,17 +142,22 @@ def merge_vertices(vertices, triangles, tolerance: float = 1e-9):
 
     pairs = cKDTree(vertices).query_pairs(tolerance, output_type="ndarray")
     n = len(vertices)
-    graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(n, n)) if len(pairs) else \
-        coo_matrix((n, n))
+    graph = (
+        coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(n, n))
+        if len(pairs)
+        else coo_matrix((n, n))
+    )
     _, label = connected_components(graph, directed=False)
     first = np.full(label.max() + 1, -1)
-    first[label[::-1]] = np.arange(n)[::-1]       # the first vertex of each group represents it
+    first[label[::-1]] = np.arange(n)[::-1]  # the first vertex of each group represents it
     merged = vertices[first]
     triangles = label[triangles]
-    keep = (triangles[:, 0] != triangles[:, 1]) & (triangles[:, 1] != triangles[:, 2]) & \
-        (triangles[:, 2] != triangles[:, 0])
+    keep = (
+        (triangles[:, 0] != triangles[:, 1])
+        & (triangles[:, 1] != triangles[:, 2])
+        & (triangles[:, 2] != triangles[:, 0])
+    )
     return merged, triangles[keep]
-
 
 
 def write_stl(path, vertices, triangles) -> None:
@@ -190,22 +204,28 @@ def write_3mf(path, vertices, triangles, *, name: str = "part") -> None:
     unique, triangles = merge_vertices(np.asarray(vertices, dtype=float), np.asarray(triangles), 1e-6)
     vertex_xml = "".join(f'<vertex x="{x:.12g}" y="{y:.12g}" z="{z:.12g}"/>' for x, y, z in unique)
     triangle_xml = "".join(f'<triangle v1="{a}" v2="{b}" v3="{c}"/>' for a, b, c in triangles)
-    model = ('<?xml version="1.0" encoding="UTF-8"?>\n'
-             '<model unit="millimeter" xml:lang="en-US" '
-             'xmlns="http://schemas.microsoft.com/3dmanufacturing/core/2015/02">'
-             f'<metadata name="Application">castorlab</metadata><resources>'
-             f'<object id="1" type="model" name={quoteattr(name)}><mesh><vertices>{vertex_xml}</vertices>'
-             f'<triangles>{triangle_xml}</triangles></mesh></object></resources>'
-             '<build><item objectid="1"/></build></model>')
-    types = ('<?xml version="1.0" encoding="UTF-8"?>\n'
-             '<Types xmlns="http://schemas.openxmlformats.org/package/2006/content-types">'
-             '<Default Extension="rels" ContentType="application/vnd.openxmlformats-package.relationships+xml"/>'
-             '<Default Extension="model" ContentType="application/vnd.ms-package.3dmanufacturing-3dmodel+xml"/>'
-             '</Types>')
-    rels = ('<?xml version="1.0" encoding="UTF-8"?>\n'
-            '<Relationships xmlns="http://schemas.openxmlformats.org/package/2006/relationships">'
-            '<Relationship Target="/3D/3dmodel.model" Id="rel0" '
-            'Type="http://schemas.microsoft.com/3dmanufacturing/2013/01/3dmodel"/></Relationships>')
+    model = (
+        '<?xml version="1.0" encoding="UTF-8"?>\n'
+        '<model unit="millimeter" xml:lang="en-US" '
+        'xmlns="http://schemas.microsoft.com/3dmanufacturing/core/2015/02">'
+        f'<metadata name="Application">castorlab</metadata><resources>'
+        f'<object id="1" type="model" name={quoteattr(name)}><mesh><vertices>{vertex_xml}</vertices>'
+        f"<triangles>{triangle_xml}</triangles></mesh></object></resources>"
+        '<build><item objectid="1"/></build></model>'
+    )
+    types = (
+        '<?xml version="1.0" encoding="UTF-8"?>\n'
+        '<Types xmlns="http://schemas.openxmlformats.org/package/2006/content-types">'
+        '<Default Extension="rels" ContentType="application/vnd.openxmlformats-package.relationships+xml"/>'
+        '<Default Extension="model" ContentType="application/vnd.ms-package.3dmanufacturing-3dmodel+xml"/>'
+        "</Types>"
+    )
+    rels = (
+        '<?xml version="1.0" encoding="UTF-8"?>\n'
+        '<Relationships xmlns="http://schemas.openxmlformats.org/package/2006/relationships">'
+        '<Relationship Target="/3D/3dmodel.model" Id="rel0" '
+        'Type="http://schemas.microsoft.com/3dmanufacturing/2013/01/3dmodel"/></Relationships>'
+    )
     with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as archive:
         archive.writestr("[Content_Types].xml", types)
         archive.writestr("_rels/.rels", rels)
@@ -225,7 +245,8 @@ def read_stl(path):
     tuple of ndarray
         Unique vertices (n, 3) in the file's units and triangles (m, 3) of indices.
     """
-    data = open(path, "rb").read()
+    with open(path, "rb") as file:
+        data = file.read()
     count = int(np.frombuffer(data, dtype="<u4", count=1, offset=80)[0]) if len(data) >= 84 else -1
     if len(data) == 84 + 50 * count:
         record = np.dtype([("normal", "<f4", 3), ("corners", "<f4", (3, 3)), ("attribute", "<u2")])

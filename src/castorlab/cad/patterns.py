@@ -24,17 +24,23 @@ __all__ = ["BoltPattern", "parse_pattern", "METRIC_BOLTS", "PATTERN_FORMS"]
 #: metric bolt -> (clearance hole ISO 273 medium, counterbore diameter DIN 974-1 for ISO 4762
 #: socket head cap screws, head height ISO 4762), all in m
 METRIC_BOLTS: dict[str, tuple[float, float, float]] = {
-    "M3": (3.4e-3, 6.5e-3, 3e-3), "M4": (4.5e-3, 8e-3, 4e-3), "M5": (5.5e-3, 10e-3, 5e-3),
-    "M6": (6.6e-3, 11e-3, 6e-3), "M8": (9.0e-3, 15e-3, 8e-3), "M10": (11.0e-3, 18e-3, 10e-3),
-    "M12": (13.5e-3, 20e-3, 12e-3), "M16": (17.5e-3, 26e-3, 16e-3),
+    "M3": (3.4e-3, 6.5e-3, 3e-3),
+    "M4": (4.5e-3, 8e-3, 4e-3),
+    "M5": (5.5e-3, 10e-3, 5e-3),
+    "M6": (6.6e-3, 11e-3, 6e-3),
+    "M8": (9.0e-3, 15e-3, 8e-3),
+    "M10": (11.0e-3, 18e-3, 10e-3),
+    "M12": (13.5e-3, 20e-3, 12e-3),
+    "M16": (17.5e-3, 26e-3, 16e-3),
 }
 #: m: counterbore depth beyond the head height, so that the head sits below the face
 HEAD_CLEARANCE = 0.5e-3
 
 #: the text forms :func:`parse_pattern` reads, as shown in its errors
-PATTERN_FORMS = ("'4x M8 on 80x60mm' (4 holes at the corners of a rectangle, first size along forward)",
-                 "'4x M6 on 70mm circle' (N >= 2 holes evenly on a bolt circle of that diameter, "
-                 "the first one forward)")
+PATTERN_FORMS = (
+    "'4x M8 on 80x60mm' (4 holes at the corners of a rectangle, first size along forward)",
+    "'4x M6 on 70mm circle' (N >= 2 holes evenly on a bolt circle of that diameter, the first one forward)",
+)
 
 _NUMBER = r"(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?"
 _UNIT = r"[a-zA-Z]+"
@@ -95,18 +101,25 @@ class BoltPattern:
         if self.layout == "circle" and self.count < 2:
             raise ParameterError(f"count = {self.count} is not allowed on a circle; use 2 or more holes")
         if self.count > MAX_BOLT_HOLES:
-            raise ParameterError(f"count = {self.count} is not allowed; a bolt pattern has at most {MAX_BOLT_HOLES} holes")
+            raise ParameterError(
+                f"count = {self.count} is not allowed; a bolt pattern has at most {MAX_BOLT_HOLES} holes"
+            )
         if any(s > MAX_WEDGE_SIZE for s in size):
             raise ParameterError(f"size = {self.size!r} is not allowed; a bolt pattern is at most {MAX_WEDGE_SIZE} m")
         object.__setattr__(self, "size", size)
         rotation = float(check_array("rotation", self.rotation))
-        if abs(rotation) > 2 * math.pi:   # 1e300 deg is no turn anyone means, and its sine is noise
-            raise ParameterError(f"rotation = {rotation:g} rad is not allowed; turn a pattern by at most one turn "
-                                 "(|rotation| <= 2 pi rad, 360 deg)")
+        if abs(rotation) > 2 * math.pi:  # 1e300 deg is no turn anyone means, and its sine is noise
+            raise ParameterError(
+                f"rotation = {rotation:g} rad is not allowed; turn a pattern by at most one turn "
+                "(|rotation| <= 2 pi rad, 360 deg)"
+            )
         object.__setattr__(self, "rotation", rotation)
         clearance, counterbore, head = METRIC_BOLTS[self.bolt]
-        defaults = {"clearance": clearance, "counterbore_diameter": counterbore,
-                    "counterbore_depth": head + HEAD_CLEARANCE}
+        defaults = {
+            "clearance": clearance,
+            "counterbore_diameter": counterbore,
+            "counterbore_depth": head + HEAD_CLEARANCE,
+        }
         for name, default in defaults.items():
             value = getattr(self, name)
             value = default if value is None else float(check_array(name, value, "nonnegative"))
@@ -116,8 +129,10 @@ class BoltPattern:
         if self.clearance <= 0:
             raise ParameterError(f"clearance = {self.clearance!r} is not allowed; clearance must be > 0 m")
         if self.counterbore_depth > 0 and self.counterbore_diameter <= self.clearance:
-            raise ParameterError(f"counterbore_diameter = {self.counterbore_diameter!r} is not allowed; it must be "
-                                 f"larger than the clearance hole ({self.clearance!r} m)")
+            raise ParameterError(
+                f"counterbore_diameter = {self.counterbore_diameter!r} is not allowed; it must be "
+                f"larger than the clearance hole ({self.clearance!r} m)"
+            )
 
     @property
     def has_counterbore(self) -> bool:
@@ -141,7 +156,7 @@ class BoltPattern:
         c, s = math.cos(self.rotation), math.sin(self.rotation)
         return points @ np.array([[c, s], [-s, c]])
 
-    def turned(self, rotation: float) -> "BoltPattern":
+    def turned(self, rotation: float) -> BoltPattern:
         """The same pattern turned further.
 
         Parameters
@@ -168,8 +183,10 @@ class BoltPattern:
 
 def _length(number: str, unit: str | None, name: str, text: str) -> float:
     if not unit:
-        raise ParameterError(f"{name} = {text!r}: write the unit of the sizes (e.g. 80x60mm); "
-                             f"allowed units: {', '.join(u for u in KINDS['length'])}")
+        raise ParameterError(
+            f"{name} = {text!r}: write the unit of the sizes (e.g. 80x60mm); "
+            f"allowed units: {', '.join(u for u in KINDS['length'])}"
+        )
     try:
         return parse_quantity(number + unit, "length", name)
     except ParameterError as error:
@@ -216,8 +233,10 @@ def parse_pattern(text: str, name: str = "pattern", **options) -> BoltPattern:
     size: tuple[float, ...]
     if rect:
         first_unit, second_unit = rect.group(2), rect.group(4)
-        size = (_length(rect.group(1), first_unit or second_unit, name, text),
-                _length(rect.group(3), second_unit or first_unit, name, text))
+        size = (
+            _length(rect.group(1), first_unit or second_unit, name, text),
+            _length(rect.group(3), second_unit or first_unit, name, text),
+        )
         layout = "rectangle"
         if count != 4:
             raise ParameterError(f"{name} = {text!r}: a rectangle has 4 holes, not {count}{forms}")

@@ -23,11 +23,11 @@ def _colors(corners, normals, axis, center_thickness):
     """Light gray, with recess floors (engraving, counterbores) darker so they show."""
     base = np.tile([0.93, 0.93, 0.9], (len(corners), 1))
     centroid = corners.mean(axis=1)
-    bottom = centroid @ axis + center_thickness * axis[2]        # signed distance from the bottom plane, mm
-    top = centroid[:, 2]                                         # from the top plane
+    bottom = centroid @ axis + center_thickness * axis[2]  # signed distance from the bottom plane, mm
+    top = centroid[:, 2]  # from the top plane
     floor_up = (np.abs(normals @ axis + 1) < 1e-6) & (bottom > 1e-4)
     floor_down = (np.abs(normals[:, 2] - 1) < 1e-6) & (top < -1e-4)
-    floor_mount = (np.abs(normals[:, 2] + 1) < 1e-6)
+    floor_mount = np.abs(normals[:, 2] + 1) < 1e-6
     base[floor_up | floor_down | (floor_mount & (bottom > 1e-4))] = [0.35, 0.45, 0.6]
     return base
 
@@ -51,6 +51,7 @@ def draw_wedge(model, *, tolerance: float = 0.05e-3, figure=None):
     """
     try:
         import matplotlib
+
         matplotlib.use("Agg", force=False)
         from matplotlib.figure import Figure
     except ImportError:
@@ -60,10 +61,16 @@ def draw_wedge(model, *, tolerance: float = 0.05e-3, figure=None):
     figure = figure or Figure(figsize=(12, 4.2))
     w = model.wedge
     radius = model.diameter / 2 * 1e3
-    views = [("top face (on the mount)", 35, -60),
-             ("bottom face from below (on the castor plate)", -40, -60),
-             (f"side: wedge angle {math.degrees(w.wedge_angle):.2f} deg, "
-              f"thick side at {math.degrees(w.thick_side):.0f} deg", 0, math.degrees(w.thick_side) - 90)]
+    views = [
+        ("top face (on the mount)", 35, -60),
+        ("bottom face from below (on the castor plate)", -40, -60),
+        (
+            f"side: wedge angle {math.degrees(w.wedge_angle):.2f} deg, "
+            f"thick side at {math.degrees(w.thick_side):.0f} deg",
+            0,
+            math.degrees(w.thick_side) - 90,
+        ),
+    ]
     corners = vertices[triangles]
     normals = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
     normals /= np.maximum(np.linalg.norm(normals, axis=1, keepdims=True), 1e-300)
@@ -82,17 +89,23 @@ def draw_wedge(model, *, tolerance: float = 0.05e-3, figure=None):
         ax.view_init(elevation, azimuth)
         if k == 2:
             ax.set_proj_type("ortho")
-        for vector, color, label in (((1, 0, 0), "tab:red", "b1 forward"), ((0, 1, 0), "tab:green", "b2 left"),
-                                     ((0, 0, 1), "tab:blue", "b3 up")):
+        for vector, color, label in (
+            ((1, 0, 0), "tab:red", "b1 forward"),
+            ((0, 1, 0), "tab:green", "b2 left"),
+            ((0, 0, 1), "tab:blue", "b3 up"),
+        ):
             tip = 0.45 * radius * np.array(vector)
             ax.quiver(-radius, -radius, middle, *tip, color=color, linewidth=1.5, arrow_length_ratio=0.25)
-            ax.text(-radius + 1.15 * tip[0], -radius + 1.15 * tip[1], middle + 1.15 * tip[2], label,
-                    color=color, fontsize=7)
+            ax.text(
+                -radius + 1.15 * tip[0], -radius + 1.15 * tip[1], middle + 1.15 * tip[2], label, color=color, fontsize=7
+            )
         ax.set_title(title, fontsize=9)
         ax.set_axis_off()
-    figure.suptitle(f"castorlab wedge adapter: cant {math.degrees(w.cant):.2f} deg, rake {math.degrees(w.rake):.2f} "
-                    f"deg; {model.diameter * 1e3:g} mm, {model.min_thickness * 1e3:.3g}-"
-                    f"{model.max_thickness * 1e3:.3g} mm thick; plate {model.plate.text}, mount {model.mount.text}",
-                    fontsize=10)
+    figure.suptitle(
+        f"castorlab wedge adapter: cant {math.degrees(w.cant):.2f} deg, rake {math.degrees(w.rake):.2f} "
+        f"deg; {model.diameter * 1e3:g} mm, {model.min_thickness * 1e3:.3g}-"
+        f"{model.max_thickness * 1e3:.3g} mm thick; plate {model.plate.text}, mount {model.mount.text}",
+        fontsize=10,
+    )
     figure.subplots_adjust(left=0.0, right=0.98, bottom=0.02, top=0.88, wspace=0.05)
     return figure

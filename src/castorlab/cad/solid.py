@@ -40,20 +40,42 @@ from ..castor.wedge import Wedge
 from ..errors import ParameterError
 from ..validation import check_array
 
-if TYPE_CHECKING:   # build123d is imported only when a solid is built
+if TYPE_CHECKING:  # build123d is imported only when a solid is built
     from build123d.topology import Solid
 from .kernel import load
-from .layout import (ENGRAVING_DEPTH, MIN_THICKNESS, MIN_WALL, MOUNT_ROTATION, WedgePlan,  # noqa: F401
-                     default_label, frames, plan_wedge)
+from .layout import (  # noqa: F401
+    ENGRAVING_DEPTH,
+    MIN_THICKNESS,
+    MIN_WALL,
+    MOUNT_ROTATION,
+    WedgePlan,
+    default_label,
+    frames,
+    plan_wedge,
+)
 from .measure import hole_axes, measure_faces, read_solid
 from .mesh import merge_vertices, mesh_tolerance, read_stl, triangulation, write_3mf, write_stl
 from .patterns import BoltPattern
 
 # the plan, the measuring and the mesh-file functions are importable from here, as they were before
 # they had modules of their own
-__all__ = ["WedgeModel", "WedgePlan", "wedge_model", "plan_wedge", "mesh_tolerance", "FORMATS", "MESH_TOLERANCE",
-           "export_format", "read_solid", "measure_faces", "hole_axes", "merge_vertices", "read_stl", "write_stl",
-           "write_3mf"]
+__all__ = [
+    "WedgeModel",
+    "WedgePlan",
+    "wedge_model",
+    "plan_wedge",
+    "mesh_tolerance",
+    "FORMATS",
+    "MESH_TOLERANCE",
+    "export_format",
+    "read_solid",
+    "measure_faces",
+    "hole_axes",
+    "merge_vertices",
+    "read_stl",
+    "write_stl",
+    "write_3mf",
+]
 
 #: file suffix -> format written by :meth:`WedgeModel.export`
 FORMATS = {".step": "step", ".stp": "step", ".stl": "stl", ".3mf": "3mf"}
@@ -129,10 +151,12 @@ class WedgeModel:
 
     def __repr__(self) -> str:
         w = self.wedge
-        return (f"WedgeModel(cant={w.cant:.6g} rad, rake={w.rake:.6g} rad, wedge_angle={w.wedge_angle:.6g} rad, "
-                f"thick_side={w.thick_side:.6g} rad, diameter={self.diameter * 1e3:g} mm, "
-                f"thickness {self.min_thickness * 1e3:.3g}-{self.max_thickness * 1e3:.3g} mm, "
-                f"plate '{self.plate.text}', mount '{self.mount.text}')")
+        return (
+            f"WedgeModel(cant={w.cant:.6g} rad, rake={w.rake:.6g} rad, wedge_angle={w.wedge_angle:.6g} rad, "
+            f"thick_side={w.thick_side:.6g} rad, diameter={self.diameter * 1e3:g} mm, "
+            f"thickness {self.min_thickness * 1e3:.3g}-{self.max_thickness * 1e3:.3g} mm, "
+            f"plate '{self.plate.text}', mount '{self.mount.text}')"
+        )
 
     @property
     def volume(self) -> float:
@@ -209,12 +233,13 @@ class WedgeModel:
             Wedge angles (rad and deg), diameter, thicknesses (m), volume (m^3).
         """
         rows = self.wedge.summary_rows()
-        rows += [("wedge: diameter", self.diameter, "m"),
-                 ("wedge: thickness at the thin side", self.min_thickness, "m"),
-                 ("wedge: thickness at the thick side", self.max_thickness, "m"),
-                 ("wedge: volume", self.analytic_volume, "m^3")]
+        rows += [
+            ("wedge: diameter", self.diameter, "m"),
+            ("wedge: thickness at the thin side", self.min_thickness, "m"),
+            ("wedge: thickness at the thick side", self.max_thickness, "m"),
+            ("wedge: volume", self.analytic_volume, "m^3"),
+        ]
         return rows
-
 
 
 def export_format(path) -> str:
@@ -232,13 +257,25 @@ def export_format(path) -> str:
     """
     suffix = os.path.splitext(os.fspath(path))[1].lower()
     if suffix not in FORMATS:
-        raise ParameterError(f"output = {os.fspath(path)!r}: unknown format {suffix or '(no suffix)'!r}; "
-                             f"allowed suffixes: {', '.join(FORMATS)}")
+        raise ParameterError(
+            f"output = {os.fspath(path)!r}: unknown format {suffix or '(no suffix)'!r}; "
+            f"allowed suffixes: {', '.join(FORMATS)}"
+        )
     return FORMATS[suffix]
 
 
-def wedge_model(cant, rake=0.0, *, plate, mount=None, mount_rotation=MOUNT_ROTATION, diameter=None,
-                min_thickness=None, engrave=True, engraving_depth=ENGRAVING_DEPTH) -> WedgeModel:
+def wedge_model(
+    cant,
+    rake=0.0,
+    *,
+    plate,
+    mount=None,
+    mount_rotation=MOUNT_ROTATION,
+    diameter=None,
+    min_thickness=None,
+    engrave=True,
+    engraving_depth=ENGRAVING_DEPTH,
+) -> WedgeModel:
     """Build the wedge adapter for a swivel axis ``(cant, rake)`` as a solid.
 
     Parameters
@@ -271,9 +308,18 @@ def wedge_model(cant, rake=0.0, *, plate, mount=None, mount_rotation=MOUNT_ROTAT
         The solid (build123d, in mm) and its dimensions in SI units; every refusal comes from
         :func:`~castorlab.cad.layout.plan_wedge`, before the CAD kernel loads.
     """
-    plan = plan_wedge(cant, rake, plate=plate, mount=mount, mount_rotation=mount_rotation, diameter=diameter,
-                      min_thickness=min_thickness, engrave=engrave, engraving_depth=engraving_depth)
-    bd = _build123d()   # after every check: a refusal never waits for the CAD kernel
+    plan = plan_wedge(
+        cant,
+        rake,
+        plate=plate,
+        mount=mount,
+        mount_rotation=mount_rotation,
+        diameter=diameter,
+        min_thickness=min_thickness,
+        engrave=engrave,
+        engraving_depth=engraving_depth,
+    )
+    bd = _build123d()  # after every check: a refusal never waits for the CAD kernel
     w, depth, radius, thickness = plan.wedge, plan.engraving_depth, plan.diameter / 2, plan.min_thickness
     center, bottom, found = plan.center_thickness, plan.bottom, list(plan.holes)
     part, volume = _drilled_disc(bd, w, found, radius, center, bottom)
@@ -286,11 +332,21 @@ def wedge_model(cant, rake=0.0, *, plate, mount=None, mount_rotation=MOUNT_ROTAT
         raise ParameterError(f"the wedge came out as {len(solids)} pieces; check the patterns and sizes")
     top_points = np.array([h.point + h.length * h.direction for h in found if h.kind == "mount"])
     return WedgeModel(
-        wedge=w, plate=plan.plate, mount=plan.mount, diameter=2 * radius, min_thickness=thickness,
-        max_thickness=thickness + 2 * radius * math.tan(w.wedge_angle), center_thickness=center, engraving=label,
-        engraving_depth=depth, engraving_area=area, analytic_volume=volume,
-        mount_points=top_points, plate_points=np.array([h.point for h in found if h.kind == "plate"]),
-        solid=solids[0])
+        wedge=w,
+        plate=plan.plate,
+        mount=plan.mount,
+        diameter=2 * radius,
+        min_thickness=thickness,
+        max_thickness=thickness + 2 * radius * math.tan(w.wedge_angle),
+        center_thickness=center,
+        engraving=label,
+        engraving_depth=depth,
+        engraving_area=area,
+        analytic_volume=volume,
+        mount_points=top_points,
+        plate_points=np.array([h.point for h in found if h.kind == "plate"]),
+        solid=solids[0],
+    )
 
 
 def _drilled_disc(bd, w: Wedge, found, radius: float, center: float, bottom):
@@ -302,24 +358,25 @@ def _drilled_disc(bd, w: Wedge, found, radius: float, center: float, bottom):
     bottom_plane = bd.Plane(origin=tuple(bottom * mm), z_dir=tuple(axis))
     part = disc.split(bd.Plane(origin=(0, 0, 0), z_dir=(0, 0, -1)), keep=bd.Keep.TOP)
     part = part.split(bottom_plane, keep=bd.Keep.TOP)
-    volume = math.pi * radius ** 2 * center
+    volume = math.pi * radius**2 * center
     cutters = []
     reach = 2 * height + 10.0  # mm: longer than any hole
     for hole in found:
         start = hole.point * mm - 5.0 * hole.direction
-        cutters.append(bd.Solid.make_cylinder(hole.radius * mm, reach, bd.Plane(origin=tuple(start),
-                                                                                z_dir=tuple(hole.direction))))
-        volume -= math.pi * hole.radius ** 2 * hole.length
+        cutters.append(
+            bd.Solid.make_cylinder(hole.radius * mm, reach, bd.Plane(origin=tuple(start), z_dir=tuple(hole.direction)))
+        )
+        volume -= math.pi * hole.radius**2 * hole.length
         if hole.counterbore_depth:
             r_cb, d = hole.counterbore_radius, hole.counterbore_depth
-            if hole.kind == "mount":   # from the bottom face, floor d above it (along the axis)
+            if hole.kind == "mount":  # from the bottom face, floor d above it (along the axis)
                 floor = hole.point + d * hole.direction
                 plane = bd.Plane(origin=tuple(floor * mm), z_dir=tuple(-hole.direction))
-            else:                      # from the top face, floor d below it along the axis
+            else:  # from the top face, floor d below it along the axis
                 floor = hole.point + (hole.length - d) * hole.direction
                 plane = bd.Plane(origin=tuple(floor * mm), z_dir=tuple(hole.direction))
             cutters.append(bd.Solid.make_cylinder(r_cb * mm, reach, plane))
-            volume -= math.pi * (r_cb ** 2 - hole.radius ** 2) * d
+            volume -= math.pi * (r_cb**2 - hole.radius**2) * d
     return part.cut(*cutters), volume
 
 
@@ -342,9 +399,16 @@ def _engraving(bd, lines, free):
     # arrow: shaft and head, from -0.55 to +0.6 free, centered at y = 0.45 free
     y0, half_shaft, half_head, head = 0.45 * free, 0.05 * free, 0.16 * free, 0.25 * free
     x0, x1 = -0.55 * free, 0.6 * free
-    arrow = bd.Polygon((x0, y0 - half_shaft), (x1 - head, y0 - half_shaft), (x1 - head, y0 - half_head),
-                       (x1, y0), (x1 - head, y0 + half_head), (x1 - head, y0 + half_shaft), (x0, y0 + half_shaft),
-                       align=None)
+    arrow = bd.Polygon(
+        (x0, y0 - half_shaft),
+        (x1 - head, y0 - half_shaft),
+        (x1 - head, y0 - half_head),
+        (x1, y0),
+        (x1 - head, y0 + half_head),
+        (x1 - head, y0 + half_shaft),
+        (x0, y0 + half_shaft),
+        align=None,
+    )
     texts = []
     for line, y in zip(lines, (0.02 * free, -0.38 * free)):
         probe = bd.Text(line, 1.0, **options)
@@ -366,4 +430,3 @@ def _area(shape) -> float:
     props = GProp_GProps()
     BRepGProp.SurfaceProperties_s(shape.wrapped, props, 1e-9)
     return props.Mass()
-

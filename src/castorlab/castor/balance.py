@@ -100,15 +100,34 @@ def _six(force, moment):
 
 def _values(frames: Frames) -> Frames:
     """Frames of :class:`~castorlab.numbers.Dual` numbers as plain values."""
+
     def v(x):
         if isinstance(x, tuple):
             return tuple(v(c) for c in x)
         return x.value if isinstance(x, Dual) else x
+
     return Frames(*(v(f) for f in frames))
 
 
-def castor_balance(xp, design, mass, mount, rolling_resistance, damping, friction, tire, v, yaw_rate, gravity, swivel,
-                   swivel_rate, slip, rolling_sign, *, frames=None) -> CastorBalance:  # noqa: C901
+def castor_balance(
+    xp,
+    design,
+    mass,
+    mount,
+    rolling_resistance,
+    damping,
+    friction,
+    tire,
+    v,
+    yaw_rate,
+    gravity,
+    swivel,
+    swivel_rate,
+    slip,
+    rolling_sign,
+    *,
+    frames=None,
+) -> CastorBalance:
     """Eliminate a castor's balance about its swivel axis.
 
     Parameters
@@ -148,7 +167,7 @@ def castor_balance(xp, design, mass, mount, rolling_resistance, damping, frictio
     heavy = mass is not None
     r = yaw_rate
     g_d = None
-    if rigid and heavy:          # the swivel rate's derivative: the frames on dual numbers
+    if rigid and heavy:  # the swivel rate's derivative: the frames on dual numbers
         g_d = castor_frames(dual_namespace(xp), design, Dual(swivel, 1.0))
         g = _values(g_d)
     else:
@@ -209,17 +228,35 @@ def castor_balance(xp, design, mass, mount, rolling_resistance, damping, frictio
         v_t = vc[0] * t[0] + vc[1] * t[1]
         slip_rate = (-v_t - xp.abs(rolling) * slip) / tire.relaxation_length
     gravity_power = 0.0
-    if heavy:     # the castor's weight at its center of mass, moving with the vehicle and the swivel
+    if heavy:  # the castor's weight at its center of mass, moving with the vehicle and the swivel
         total, com = center_of_mass(xp, mass, g)
         w_g = cross(w, com)
         gx, gy, gz = gravity
-        gravity_power = total * (gx * (v - r * (mount[1] + com[1]) + omega * w_g[0])
-                                 + gy * (r * (mount[0] + com[0]) + omega * w_g[1]) + gz * omega * w_g[2])
+        gravity_power = total * (
+            gx * (v - r * (mount[1] + com[1]) + omega * w_g[0])
+            + gy * (r * (mount[0] + com[0]) + omega * w_g[1])
+            + gz * omega * w_g[2]
+        )
     # the power rolling resistance takes: its drag along the rolling speed and its moment about w
     rolling_part = wr.normal_swivel - (rc[1] * w[0] - rc[0] * w[1])
     drag = wr.normal_force[0] * l[0] + wr.normal_force[1] * l[1]
-    return CastorBalance(per_normal=per_normal, known=known, per_forward=forward, per_yaw=yaw, lateral=lateral,
-                         swivel_rate=omega, accel=accel, slip_rate=slip_rate, contact=(cx, cy), rolling=rolling,
-                         bad=bad, loss=bearing * omega, gravity_power=gravity_power,
-                         rolling_loss=-drag * rolling - omega * rolling_part,
-                         rolling_moment=signed * design.wheel_radius, mount=mount, frames=g, wrenches=wr)
+    return CastorBalance(
+        per_normal=per_normal,
+        known=known,
+        per_forward=forward,
+        per_yaw=yaw,
+        lateral=lateral,
+        swivel_rate=omega,
+        accel=accel,
+        slip_rate=slip_rate,
+        contact=(cx, cy),
+        rolling=rolling,
+        bad=bad,
+        loss=bearing * omega,
+        gravity_power=gravity_power,
+        rolling_loss=-drag * rolling - omega * rolling_part,
+        rolling_moment=signed * design.wheel_radius,
+        mount=mount,
+        frames=g,
+        wrenches=wr,
+    )

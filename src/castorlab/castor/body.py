@@ -139,11 +139,17 @@ def rotor_of(xp, mass, design, swivel_inertia=None):
         own = swivel_inertia_of(xp, values, design)
         extra = swivel_inertia - own
         if xp.any(extra < -1e-12 * (own + 1e-300)):
-            raise ParameterError(f"swivel_inertia = {swivel_inertia!r} kg m^2 is less than the castor's mass "
-                                 f"properties give ({own!r} kg m^2); give at least that, or None")
+            raise ParameterError(
+                f"swivel_inertia = {swivel_inertia!r} kg m^2 is less than the castor's mass "
+                f"properties give ({own!r} kg m^2); give at least that, or None"
+            )
         values.fork_inertia = values.fork_inertia + xp.maximum(extra, 0.0)
-    if not (xp.any(values.fork_mass) or xp.any(values.wheel_mass) or xp.any(values.fork_inertia)
-            or xp.any(values.wheel_inertia)):
+    if not (
+        xp.any(values.fork_mass)
+        or xp.any(values.wheel_mass)
+        or xp.any(values.fork_inertia)
+        or xp.any(values.wheel_inertia)
+    ):
         return None
     return values
 
@@ -157,18 +163,20 @@ def _point_mass(m, r, mount, w, v, yaw_rate, omega, gravity):
     """The d'Alembert wrench about D of a point mass ``m`` at ``r`` from D (the module docstring)."""
     p = (mount[0] + r[0], mount[1] + r[1], mount[2] + r[2])
     w_r = cross(w, r)
-    turn = (-w_r[1], w_r[0], 0.0)                                  # b3 x (w x r)
+    turn = (-w_r[1], w_r[0], 0.0)  # b3 x (w x r)
     wr = dot(w, r)
     spin = (w[0] * wr - r[0], w[1] * wr - r[1], w[2] * wr - r[2])  # w x (w x r)
     coriolis = 2.0 * omega * yaw_rate
     omega2 = omega * omega
     r2 = yaw_rate * yaw_rate
-    accel = (-r2 * p[0] + coriolis * turn[0] + omega2 * spin[0],
-             v * yaw_rate - r2 * p[1] + coriolis * turn[1] + omega2 * spin[1],
-             omega2 * spin[2])
+    accel = (
+        -r2 * p[0] + coriolis * turn[0] + omega2 * spin[0],
+        v * yaw_rate - r2 * p[1] + coriolis * turn[1] + omega2 * spin[1],
+        omega2 * spin[2],
+    )
     force = tuple(m * (gravity[i] - accel[i]) for i in range(3))
     forward = (-m, 0.0 * m, 0.0 * m)
-    yaw = (m * p[1], -m * p[0], 0.0 * m)                          # -m b3 x p
+    yaw = (m * p[1], -m * p[0], 0.0 * m)  # -m b3 x p
     swivel = (-m * w_r[0], -m * w_r[1], -m * w_r[2])
     return tuple((f, cross(r, f)) for f in (force, forward, yaw, swivel))
 
@@ -204,10 +212,11 @@ def inertial_wrench(xp, mass, design, frames: Frames, mount, v, yaw_rate, omega,
     """
     g = frames
     w, s = g.w, g.s
-    parts = [_point_mass(mass.fork_mass, _fork_point(mass, g), mount, w, v, yaw_rate, omega, gravity),
-             _point_mass(mass.wheel_mass, g.r_a, mount, w, v, yaw_rate, omega, gravity)]
-    total = [tuple(tuple(a + b for a, b in zip(parts[0][k][j], parts[1][k][j])) for j in range(2))
-             for k in range(4)]
+    parts = [
+        _point_mass(mass.fork_mass, _fork_point(mass, g), mount, w, v, yaw_rate, omega, gravity),
+        _point_mass(mass.wheel_mass, g.r_a, mount, w, v, yaw_rate, omega, gravity),
+    ]
+    total = [tuple(tuple(a + b for a, b in zip(parts[0][k][j], parts[1][k][j])) for j in range(2)) for k in range(4)]
     # the rotors: -(J dOmega/dt + Omega x J Omega); the fork J_F = I_F w w^T, the wheel
     # J_W = I_d 1 + (I_p - I_d) s s^T with I_d = I_p / 2
     i_f, i_d = mass.fork_inertia, 0.5 * mass.wheel_inertia
@@ -215,13 +224,19 @@ def inertial_wrench(xp, mass, design, frames: Frames, mount, v, yaw_rate, omega,
     b3_w = (-w[1], w[0], 0.0 * w[0])
     sin_bank = dot(s, w)
     s_dot_turn = dot(s, b3_w)
-    spin_f = yaw_rate * w[2] + omega                              # Omega . w
-    spin_s = yaw_rate * s[2] + omega * sin_bank                   # Omega . s
+    spin_f = yaw_rate * w[2] + omega  # Omega . w
+    spin_s = yaw_rate * s[2] + omega * sin_bank  # Omega . s
     omega_x_s = cross((0.0, 0.0, yaw_rate), s)
     w_x_s = cross(w, s)
     rate = omega * yaw_rate
-    known_m = tuple(-(rate * (i_d * b3_w[i] + d_i * s_dot_turn * s[i]) + i_f * spin_f * yaw_rate * b3_w[i]
-                      + d_i * spin_s * (omega_x_s[i] + omega * w_x_s[i])) for i in range(3))
+    known_m = tuple(
+        -(
+            rate * (i_d * b3_w[i] + d_i * s_dot_turn * s[i])
+            + i_f * spin_f * yaw_rate * b3_w[i]
+            + d_i * spin_s * (omega_x_s[i] + omega * w_x_s[i])
+        )
+        for i in range(3)
+    )
     yaw_m = tuple(-(i_d * (1.0 if i == 2 else 0.0) + d_i * s[2] * s[i] + i_f * w[2] * w[i]) for i in range(3))
     swivel_m = tuple(-(i_d * w[i] + d_i * sin_bank * s[i] + i_f * w[i]) for i in range(3))
     add: tuple[tuple | None, ...] = (known_m, None, yaw_m, swivel_m)

@@ -49,8 +49,10 @@ def cosine_lateral_force(cant, swivel, normal_force, rake=0.0):
     rake = check_array("rake", rake, "angle")
     swivel = check_array("swivel", swivel, kind="angle")
     normal_force = check_array("normal_force", normal_force, "nonnegative", kind="force")
-    check_size("cosine_lateral_force", broadcast_shapes("cosine_lateral_force", cant=cant, rake=rake, swivel=swivel,
-                                                        normal_force=normal_force))
+    check_size(
+        "cosine_lateral_force",
+        broadcast_shapes("cosine_lateral_force", cant=cant, rake=rake, swivel=swivel, normal_force=normal_force),
+    )
     return normal_force * (cant * np.cos(swivel) + rake * np.sin(swivel))
 
 
@@ -108,5 +110,6 @@ def cosine_difference(castor: Castor, rolling_resistance=0.0, *, samples: int = 
     k = np.argmax(np.abs(difference), axis=0)
     return CosineDifference(
         max_difference=np.take_along_axis(np.abs(difference), k[None], axis=0)[0],
-        rms_difference=np.sqrt(np.mean(difference ** 2, axis=0)),
-        swivel_of_max=swivel.reshape(-1)[k])
+        rms_difference=np.sqrt(np.mean(difference**2, axis=0)),
+        swivel_of_max=swivel.reshape(-1)[k],
+    )

@@ -20,9 +20,9 @@ from typing import TYPE_CHECKING, Any, ClassVar
 import numpy as np
 
 from .._toml import dumps_table, expect_string, expect_table, read_toml
+from ..constants import MAX_CASTOR_SIZE
 from ..errors import ParameterError, ParameterTypeError
 from ..units import format_quantity, parse_quantity
-from ..constants import MAX_CASTOR_SIZE
 from ..validation import check_array, check_at_most, reject_unknown
 from .mass import MASS_KINDS, MASS_NAMES, MASSLESS, CastorMass
 from .wrench import ROLLING_LAWS
@@ -33,7 +33,7 @@ __all__ = ["Castor", "FIELDS", "DESIGN_NAMES", "PRESETS", "PRESET_MASSES", "pres
 @dataclass(frozen=True)
 class _Field:
     name: str
-    kind: str   # unit kind, a key of castorlab.units.KINDS
+    kind: str  # unit kind, a key of castorlab.units.KINDS
     check: str  # "angle" (|x| < pi/2), "positive", "nonnegative", "finite"
 
 
@@ -49,6 +49,8 @@ FIELDS: tuple[_Field, ...] = (
 )
 #: the design variables, in the spec's order
 DESIGN_NAMES = tuple(f.name for f in FIELDS)
+
+
 @dataclass(frozen=True, repr=False, eq=False)
 class Castor:
     """A castor wheel with a slanted swivel axis (spec section 2).
@@ -128,8 +130,10 @@ class Castor:
         if not isinstance(self.mass, CastorMass):
             raise ParameterTypeError(f"mass: expected a castorlab CastorMass, got {type(self.mass).__name__}")
         if self.rolling_law not in ROLLING_LAWS:
-            raise ParameterError(f"rolling_law = {self.rolling_law!r} is not allowed; use one of "
-                                 f"{', '.join(repr(law) for law in ROLLING_LAWS)}")
+            raise ParameterError(
+                f"rolling_law = {self.rolling_law!r} is not allowed; use one of "
+                f"{', '.join(repr(law) for law in ROLLING_LAWS)}"
+            )
         # the law as the flag the formulation takes (castorlab.castor.wrench.unit_wrenches)
         object.__setattr__(self, "_free_axle", 1.0 if self.rolling_law == "free-axle" else 0.0)
         try:
@@ -168,7 +172,7 @@ class Castor:
         """
         return {n: getattr(self, n) for n in DESIGN_NAMES}
 
-    def replace(self, **changes) -> "Castor":
+    def replace(self, **changes) -> Castor:
         """Return a copy with some fields changed; unknown names raise :class:`ParameterError`.
 
         Parameters
@@ -190,8 +194,7 @@ class Castor:
         return Castor(**values)
 
     def __repr__(self) -> str:
-        body = ", ".join(f"{spec.name}={format_quantity(getattr(self, spec.name), spec.kind)}"
-                         for spec in FIELDS)
+        body = ", ".join(f"{spec.name}={format_quantity(getattr(self, spec.name), spec.kind)}" for spec in FIELDS)
         label = f"{self.name!r}, " if self.name else ""
         if not self.mass.massless:
             body += ", " + ", ".join(f"{n}={format_quantity(v, MASS_KINDS[n])}" for n, v in self.mass.as_dict().items())
@@ -202,15 +205,19 @@ class Castor:
     def __eq__(self, other) -> bool:
         if not isinstance(other, Castor):
             return NotImplemented
-        return self.name == other.name and self.mass == other.mass and self.rolling_law == other.rolling_law and all(
-            np.array_equal(getattr(self, n), getattr(other, n)) for n in DESIGN_NAMES)
+        return (
+            self.name == other.name
+            and self.mass == other.mass
+            and self.rolling_law == other.rolling_law
+            and all(np.array_equal(getattr(self, n), getattr(other, n)) for n in DESIGN_NAMES)
+        )
 
     # unhashable, as a value that overrides == must be; typeshed types object.__hash__ as a method
     __hash__ = None  # type: ignore[assignment]
 
     # ------------------------------------------------------------------ presets and files
     @classmethod
-    def preset(cls, name: str, *, with_mass: bool = False) -> "Castor":
+    def preset(cls, name: str, *, with_mass: bool = False) -> Castor:
         """A named preset (see :func:`presets`).
 
         Parameters
@@ -227,8 +234,9 @@ class Castor:
             The preset design, named after it.
         """
         if not isinstance(name, str):
-            raise ParameterTypeError(f"castor preset: expected a name (a string), got {name!r}; available: "
-                                     f"{', '.join(PRESETS)}")
+            raise ParameterTypeError(
+                f"castor preset: expected a name (a string), got {name!r}; available: {', '.join(PRESETS)}"
+            )
         if name not in PRESETS:
             raise ParameterError(f"unknown castor preset {name!r}; available: {', '.join(PRESETS)}")
         values, _source = PRESETS[name]
@@ -236,7 +244,7 @@ class Castor:
         return cls(**values, name=name, mass=MASSLESS if mass is None else CastorMass(**mass[0]))
 
     @classmethod
-    def from_dict(cls, table: dict, source: str = "castor") -> "Castor":
+    def from_dict(cls, table: dict, source: str = "castor") -> Castor:
         """Build from a mapping of design variables; values may be SI numbers or strings with units.
 
         Parameters
@@ -273,7 +281,7 @@ class Castor:
             raise ParameterError(f"{source}: {error}") from None
 
     @classmethod
-    def from_toml(cls, path) -> "Castor":
+    def from_toml(cls, path) -> Castor:
         """Load a design from a TOML file with a ``[castor]`` table.
 
         Values are SI numbers or strings with units (``cant = "5.7deg"``);
@@ -336,6 +344,7 @@ class Castor:
             Unit vectors, points (m), camber and heading (rad), height of D (m).
         """
         from .kinematics import kinematics
+
         return kinematics(self, swivel)
 
     def loads(self, swivel, normal_force, rolling_resistance=0.0, *, on_undefined="raise"):
@@ -358,6 +367,7 @@ class Castor:
             Forces (N) and moments (N m) on the castor, the vehicle and the bearings.
         """
         from .loads import loads
+
         return loads(self, swivel, normal_force, rolling_resistance, on_undefined=on_undefined)
 
     def height_range(self):
@@ -369,6 +379,7 @@ class Castor:
             Neutral and highest swivel angles (rad) and the heights of D there (m).
         """
         from .kinematics import height_range
+
         return height_range(self)
 
     def steady_swivel(self, mount_x, mount_y, turn_radius=math.inf, direction="forward", *, center_x=0.0):
@@ -391,42 +402,59 @@ class Castor:
             The trailing swivel angle, in (-pi, pi].
         """
         from .swivel import steady_swivel
+
         return steady_swivel(self, mount_x, mount_y, turn_radius, direction, center_x=center_x)
 
 
 #: name -> (design variables in SI, where the numbers come from)
 PRESETS: dict[str, tuple[dict, str]] = {
     "reference-treadmill": (
-        dict(cant=0.1, rake=0.0, bank=0.0, wheel_radius=0.095, stem_length=0.175, trail=0.05,
-             lateral_trail=0.0),
+        dict(cant=0.1, rake=0.0, bank=0.0, wheel_radius=0.095, stem_length=0.175, trail=0.05, lateral_trail=0.0),
         "treadmill-rig castor of the published experiments (spec section 7) at the proof-of-concept "
-        "cant 0.1 rad; stem_length inferred, not published"),
+        "cant 0.1 rad; stem_length inferred, not published",
+    ),
     "reference-treadmill-vertical": (
-        dict(cant=0.0, rake=0.0, bank=0.0, wheel_radius=0.095, stem_length=0.175, trail=0.05,
-             lateral_trail=0.0),
-        "the same castor with a vertical swivel axis (the published control condition)"),
+        dict(cant=0.0, rake=0.0, bank=0.0, wheel_radius=0.095, stem_length=0.175, trail=0.05, lateral_trail=0.0),
+        "the same castor with a vertical swivel axis (the published control condition)",
+    ),
     "standard-wheelchair": (
-        dict(cant=0.0, rake=0.0, bank=0.0, wheel_radius=0.1016, stem_length=0.12, trail=0.045,
-             lateral_trail=0.0),
-        "a regular 8-inch wheelchair castor with a vertical axis; plausible dimensions, not measured"),
+        dict(cant=0.0, rake=0.0, bank=0.0, wheel_radius=0.1016, stem_length=0.12, trail=0.045, lateral_trail=0.0),
+        "a regular 8-inch wheelchair castor with a vertical axis; plausible dimensions, not measured",
+    ),
 }
 
 
 #: name -> (mass fields in SI, where the numbers come from): the presets that carry mass properties
 PRESET_MASSES: dict[str, tuple[dict, str]] = {
-    name: (dict(fork_mass=0.25, fork_com_behind=0.025, fork_com_below=0.11, fork_inertia=2.0e-4, wheel_mass=0.45,
-                wheel_inertia=2.5e-3),
-           "estimated from the dimensions (not weighed): a 190 mm solid polyurethane tire 25 mm wide on a "
-           "150 mm hub (the ring: pi (95^2 - 75^2) mm^2 x 25 mm x 1.2 g/cm^3 = 0.32 kg) with a nylon hub and two "
-           "bearings (0.13 kg) makes a 0.45 kg wheel, polar inertia 0.32 kg (95^2 + 75^2) mm^2 / 2 + hub = "
-           "2.5e-3 kg m^2; an aluminium fork with stem about 0.25 kg, its center of mass half the trail behind "
-           "the axis and 110 mm below the mount. Together 0.70 kg, of the order of catalog 7 to 8 inch "
-           "wheelchair castors with fork (0.5 to 1 kg); the wheel-only share is the uncertain part")
-    for name in ("reference-treadmill", "reference-treadmill-vertical")}
+    name: (
+        dict(
+            fork_mass=0.25,
+            fork_com_behind=0.025,
+            fork_com_below=0.11,
+            fork_inertia=2.0e-4,
+            wheel_mass=0.45,
+            wheel_inertia=2.5e-3,
+        ),
+        "estimated from the dimensions (not weighed): a 190 mm solid polyurethane tire 25 mm wide on a "
+        "150 mm hub (the ring: pi (95^2 - 75^2) mm^2 x 25 mm x 1.2 g/cm^3 = 0.32 kg) with a nylon hub and two "
+        "bearings (0.13 kg) makes a 0.45 kg wheel, polar inertia 0.32 kg (95^2 + 75^2) mm^2 / 2 + hub = "
+        "2.5e-3 kg m^2; an aluminium fork with stem about 0.25 kg, its center of mass half the trail behind "
+        "the axis and 110 mm below the mount. Together 0.70 kg, of the order of catalog 7 to 8 inch "
+        "wheelchair castors with fork (0.5 to 1 kg); the wheel-only share is the uncertain part",
+    )
+    for name in ("reference-treadmill", "reference-treadmill-vertical")
+}
 PRESET_MASSES["standard-wheelchair"] = (
-    dict(fork_mass=0.22, fork_com_behind=0.022, fork_com_below=0.08, fork_inertia=1.5e-4, wheel_mass=0.5,
-         wheel_inertia=3.0e-3),
-    "estimated as for the reference castor (8 inch, 203 mm solid tire, shorter stem); not weighed")
+    dict(
+        fork_mass=0.22,
+        fork_com_behind=0.022,
+        fork_com_below=0.08,
+        fork_inertia=1.5e-4,
+        wheel_mass=0.5,
+        wheel_inertia=3.0e-3,
+    ),
+    "estimated as for the reference castor (8 inch, 203 mm solid tire, shorter stem); not weighed",
+)
 
 
 def presets() -> dict[str, str]:

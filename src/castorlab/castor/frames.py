@@ -48,7 +48,7 @@ class Frames(NamedTuple):
     f1: tuple
     f2: tuple
     s: tuple
-    l: tuple  # noqa: E741  (the spec's name)
+    l: tuple
     t: tuple
     u: tuple
     r_a: tuple
@@ -137,22 +137,38 @@ def castor_frames(xp, design, swivel) -> Frames:
     f2 = (cd * a2[0] - sd * a1[0], cd * a2[1] - sd * a1[1], cd * a2[2] - sd * a1[2])
     s = (cb * f2[0] + sb * w[0], cb * f2[1] + sb * w[1], cb * f2[2] + sb * w[2])
     sin_camber = s[2]
-    cos_camber = xp.sqrt(s[0] * s[0] + s[1] * s[1])   # |s x n|: exact near a flat wheel (1 - s_z^2 is not)
-    inverse = 1.0 / xp.maximum(cos_camber, FLAT_WHEEL_TOL)   # flat states are flagged, not used
-    lx, ly = s[1] * inverse, -s[0] * inverse          # unit(s x n), s x n = (s_y, -s_x, 0)
+    cos_camber = xp.sqrt(s[0] * s[0] + s[1] * s[1])  # |s x n|: exact near a flat wheel (1 - s_z^2 is not)
+    inverse = 1.0 / xp.maximum(cos_camber, FLAT_WHEEL_TOL)  # flat states are flagged, not used
+    lx, ly = s[1] * inverse, -s[0] * inverse  # unit(s x n), s x n = (s_y, -s_x, 0)
     along = lx * f1[0] + ly * f1[1]
     flat = xp.logical_or(cos_camber < FLAT_WHEEL_TOL, xp.abs(along) < FLAT_WHEEL_TOL)
-    orientation = xp.copysign(1.0, along)             # the wheel trails: l.f1 > 0
+    orientation = xp.copysign(1.0, along)  # the wheel trails: l.f1 > 0
     lx, ly = orientation * lx, orientation * ly
     zero = 0.0 * lx
     rw, lw, lf, ls = design.wheel_radius, design.stem_length, design.trail, design.lateral_trail
-    r_a = (-lf * f1[0] - lw * w[0] + ls * s[0], -lf * f1[1] - lw * w[1] + ls * s[1],
-           -lf * f1[2] - lw * w[2] + ls * s[2])
+    r_a = (
+        -lf * f1[0] - lw * w[0] + ls * s[0],
+        -lf * f1[1] - lw * w[1] + ls * s[1],
+        -lf * f1[2] - lw * w[2] + ls * s[2],
+    )
     # u = unit(n - (n.s) s) = (n - sin s) / cos, whose vertical component is cos itself
     u = (-sin_camber * s[0] * inverse, -sin_camber * s[1] * inverse, cos_camber)
     r_c = (r_a[0] - rw * u[0], r_a[1] - rw * u[1], r_a[2] - rw * u[2])
-    return Frames(w=w, f1=f1, f2=f2, s=s, l=(lx, ly, zero), t=(ly, -lx, zero), u=u, r_a=r_a, r_c=r_c,
-                  sin_camber=sin_camber, cos_camber=cos_camber, orientation=orientation, flat=flat)
+    return Frames(
+        w=w,
+        f1=f1,
+        f2=f2,
+        s=s,
+        l=(lx, ly, zero),
+        t=(ly, -lx, zero),
+        u=u,
+        r_a=r_a,
+        r_c=r_c,
+        sin_camber=sin_camber,
+        cos_camber=cos_camber,
+        orientation=orientation,
+        flat=flat,
+    )
 
 
 def rotate_chassis(xp, pitch, roll, v):
@@ -205,8 +221,8 @@ def tilted_design(xp, design, pitch, roll):
     rake = xp.asin(xp.clip(w[0], -1.0, 1.0))
     cant = xp.atan2(-w[1], w[2])
     c2, s2, c3, s3 = xp.cos(cant), xp.sin(cant), xp.cos(rake), xp.sin(rake)
-    along1 = a1[0] * c3 + a1[1] * s2 * s3 - a1[2] * c2 * s3       # a1' . Rx(cant')Ry(rake') b1
-    along2 = a1[1] * c2 + a1[2] * s2                                # a1' . Rx(cant') b2
+    along1 = a1[0] * c3 + a1[1] * s2 * s3 - a1[2] * c2 * s3  # a1' . Rx(cant')Ry(rake') b1
+    along2 = a1[1] * c2 + a1[2] * s2  # a1' . Rx(cant') b2
     # a level chassis keeps the castor exactly as it is (the turn's rounding would differ from it)
     level = xp.logical_not(xp.logical_or(pitch != 0, roll != 0))
     values = dict(vars(design), cant=xp.where(level, design.cant, cant), rake=xp.where(level, design.rake, rake))

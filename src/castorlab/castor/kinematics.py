@@ -17,13 +17,14 @@ import numpy as np
 
 from .._results import ResultMixin
 from ..errors import ParameterTypeError
-from ..validation import broadcast_shapes, check_array, check_size
 from ..numbers import ARRAYS
 from ..roots import find_root
+from ..validation import broadcast_shapes, check_array, check_size
 from .design import Castor
 from .frames import castor_frames
 
 __all__ = ["Kinematics", "HeightRange", "kinematics", "height_range"]
+
 
 def _stack(vector, shape) -> np.ndarray:
     return np.stack([np.broadcast_to(np.asarray(c, dtype=float), shape) for c in vector], axis=-1)
@@ -116,12 +117,22 @@ def kinematics(castor: Castor, swivel) -> Kinematics:
     heading = np.arctan2(g.l[1], g.l[0])
     flat = np.broadcast_to(g.flat, shape)
     n = np.broadcast_to(np.array([0.0, 0.0, 1.0]), (*shape, 3))
-    out = dict(swivel=np.broadcast_to(swivel, shape).astype(float), w=_stack(g.w, shape),
-               f1=_stack(g.f1, shape), f2=_stack(g.f2, shape), s=_stack(g.s, shape),
-               l=_stack(g.l, shape), t=_stack(g.t, shape), n=n.copy(), D=D, A=A, C=C,
-               camber=np.broadcast_to(np.arcsin(np.clip(g.sin_camber, -1, 1)), shape).astype(float),
-               heading=np.broadcast_to(heading, shape).astype(float),
-               height=np.broadcast_to(height, shape).astype(float))
+    out = dict(
+        swivel=np.broadcast_to(swivel, shape).astype(float),
+        w=_stack(g.w, shape),
+        f1=_stack(g.f1, shape),
+        f2=_stack(g.f2, shape),
+        s=_stack(g.s, shape),
+        l=_stack(g.l, shape),
+        t=_stack(g.t, shape),
+        n=n.copy(),
+        D=D,
+        A=A,
+        C=C,
+        camber=np.broadcast_to(np.arcsin(np.clip(g.sin_camber, -1, 1)), shape).astype(float),
+        heading=np.broadcast_to(heading, shape).astype(float),
+        height=np.broadcast_to(height, shape).astype(float),
+    )
     if np.any(flat):
         for key in ("l", "t", "D", "A", "C", "heading", "height"):
             value = out[key].copy()
@@ -178,7 +189,7 @@ def _extreme(castor: Castor, sign: float, samples: int = 72, candidates: int = 3
     shape = castor.shape
     values = sign * _height(grid.reshape(grid.shape + (1,) * len(shape)), castor)
     values = np.broadcast_to(values, (samples, *shape))
-    center = grid[np.argsort(values, axis=0)[:candidates]]          # (candidates, *shape)
+    center = grid[np.argsort(values, axis=0)[:candidates]]  # (candidates, *shape)
     # A vertical axis has constant height: any angle is extreme, report 0.
     flat_profile = np.ptp(values, axis=0) <= 1e-15 * (1 + np.abs(values).max(axis=0))
     # each side of a candidate on its own: a grid point between two nearly level wells (pure rake) has
@@ -219,5 +230,6 @@ def height_range(castor: Castor) -> HeightRange:
     """
     low_swivel, low = _extreme(castor, 1.0)
     high_swivel, high = _extreme(castor, -1.0)
-    return HeightRange(neutral_swivel=low_swivel, min_height=low, max_swivel=high_swivel,
-                       max_height=high, peak_to_peak=high - low)
+    return HeightRange(
+        neutral_swivel=low_swivel, min_height=low, max_swivel=high_swivel, max_height=high, peak_to_peak=high - low
+    )

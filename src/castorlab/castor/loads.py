@@ -32,10 +32,20 @@ from ..trace import compile_function, register_cache
 from ..validation import broadcast_shapes, check_array, check_size
 from .design import DESIGN_NAMES, Castor
 from .frames import castor_frames
-from .wrench import balanced_wrench, unit_wrenches, undefined_state
+from .wrench import balanced_wrench, undefined_state, unit_wrenches
 
-__all__ = ["Loads", "loads", "unit_loads", "kernel", "describe_undefined", "check_on_undefined", "BLOCK", "COMPILE_AFTER",
-           "COMPILE_SIZE"]
+__all__ = [
+    "Loads",
+    "loads",
+    "unit_loads",
+    "kernel",
+    "describe_undefined",
+    "check_on_undefined",
+    "BLOCK",
+    "COMPILE_AFTER",
+    "COMPILE_SIZE",
+]
+
 
 @dataclass(frozen=True, repr=False)
 class Loads(ResultMixin):
@@ -114,14 +124,15 @@ def describe_undefined(castor: Castor, mask, states: dict, what: str) -> str:
     mask = np.asarray(mask)
     index = np.unravel_index(int(np.argmax(mask)), mask.shape) if mask.ndim else ()
     values = {**castor.as_dict(), **states}
-    shown = ", ".join(f"{name}={float(np.broadcast_to(v, mask.shape)[index]):.6g}"
-                      for name, v in values.items())
+    shown = ", ".join(f"{name}={float(np.broadcast_to(v, mask.shape)[index]):.6g}" for name, v in values.items())
     count = f"{int(mask.sum())} of {mask.size} states" if mask.ndim else "the state"
-    return (f"{what} undefined at {count}, first at {shown} (SI units): the lateral force has no "
-            "moment arm about the swivel axis ((r_C/D x t).w = 0, e.g. zero trail), the wheel plane is "
-            f"parallel to the ground, or the state is ill-conditioned (|F_t| > {MAX_LATERAL_FORCE_RATIO:g} F_n: "
-            "the moment arm nearly vanishes, and no tire holds that without sliding); pass on_undefined='nan' "
-            "for NaN with a mask")
+    return (
+        f"{what} undefined at {count}, first at {shown} (SI units): the lateral force has no "
+        "moment arm about the swivel axis ((r_C/D x t).w = 0, e.g. zero trail), the wheel plane is "
+        f"parallel to the ground, or the state is ill-conditioned (|F_t| > {MAX_LATERAL_FORCE_RATIO:g} F_n: "
+        "the moment arm nearly vanishes, and no tire holds that without sliding); pass on_undefined='nan' "
+        "for NaN with a mask"
+    )
 
 
 def check_on_undefined(on_undefined: str) -> None:
@@ -143,14 +154,34 @@ BLOCK = 8192
 
 _VECTOR_FIELDS = ("contact_force", "force_on_vehicle", "moment_on_vehicle")
 #: the rows of the packed result, per newton of normal force where they are loads
-_ROWS = ("lateral_force", "longitudinal_force", "rolling_resistance_moment", "swivel_bending_moment",
-         "wheel_bearing_axial_load", "wheel_bearing_radial_load", "contact_x", "contact_y", "contact_z",
-         "moment_x", "moment_y", "moment_z", "camber", "normal_force")
-_LOAD_ROWS = 12                      # the rows scaled by the normal force
+_ROWS = (
+    "lateral_force",
+    "longitudinal_force",
+    "rolling_resistance_moment",
+    "swivel_bending_moment",
+    "wheel_bearing_axial_load",
+    "wheel_bearing_radial_load",
+    "contact_x",
+    "contact_y",
+    "contact_z",
+    "moment_x",
+    "moment_y",
+    "moment_z",
+    "camber",
+    "normal_force",
+)
+_LOAD_ROWS = 12  # the rows scaled by the normal force
 _CAMBER, _NORMAL = 12, 13
-_SCALAR_ROWS = {"lateral_force": 0, "longitudinal_force": 1, "rolling_resistance_moment": 2,
-                "swivel_bending_moment": 3, "wheel_bearing_axial_load": 4, "wheel_bearing_radial_load": 5,
-                "camber": _CAMBER, "normal_force": _NORMAL}
+_SCALAR_ROWS = {
+    "lateral_force": 0,
+    "longitudinal_force": 1,
+    "rolling_resistance_moment": 2,
+    "swivel_bending_moment": 3,
+    "wheel_bearing_axial_load": 4,
+    "wheel_bearing_radial_load": 5,
+    "camber": _CAMBER,
+    "normal_force": _NORMAL,
+}
 _VECTOR_ROWS = {"contact_force": 6, "force_on_vehicle": 6, "moment_on_vehicle": 9}
 
 
@@ -213,11 +244,11 @@ def _plan(shape: tuple, block: int):
     """
     ndim = len(shape)
     axis = 0
-    while axis < ndim - 1 and math.prod(shape[axis + 1:]) > block:
+    while axis < ndim - 1 and math.prod(shape[axis + 1 :]) > block:
         axis += 1
-    inner = math.prod(shape[axis + 1:])
+    inner = math.prod(shape[axis + 1 :])
     step = max(1, block // max(inner, 1))
-    yield min(step, shape[axis]) * inner           # the largest block
+    yield min(step, shape[axis]) * inner  # the largest block
     for prefix in np.ndindex(*shape[:axis]):
         for start in range(0, shape[axis], step):
             yield prefix, axis, start, min(start + step, shape[axis])
@@ -227,7 +258,7 @@ def _block_of(value, shape, prefix, axis, start, stop, size):
     """``value`` (float or array broadcasting to ``shape``) over one block, flat; a float where constant."""
     if isinstance(value, float):
         return value
-    if value.shape == shape and value.size == size:           # the whole request in one block
+    if value.shape == shape and value.size == size:  # the whole request in one block
         return value.reshape(size)
     array = value.reshape((1,) * (len(shape) - value.ndim) + value.shape)
     index = tuple(i if array.shape[j] > 1 else 0 for j, i in enumerate(prefix))
@@ -235,7 +266,7 @@ def _block_of(value, shape, prefix, axis, start, stop, size):
     part = array[index]
     if part.size == 1:
         return float(part.reshape(-1)[0])
-    return np.broadcast_to(part, (stop - start, *shape[axis + 1:])).reshape(size)
+    return np.broadcast_to(part, (stop - start, *shape[axis + 1 :])).reshape(size)
 
 
 #: calls with one design and rolling coefficient after which their loads run as compiled code
@@ -273,8 +304,14 @@ def kernel(values: tuple, free_axle: float, rolling: float, size: int, normal_fo
     callable or None
         ``f(swivel)`` of a float, or ``f(swivel, out=rows)`` of a float array ``(n,)``.
     """
-    key = (values, tuple(math.copysign(1.0, v) for v in values), free_axle, rolling, math.copysign(1.0, rolling),
-           normal_force)
+    key = (
+        values,
+        tuple(math.copysign(1.0, v) for v in values),
+        free_axle,
+        rolling,
+        math.copysign(1.0, rolling),
+        normal_force,
+    )
     entry = _KERNELS.get(key)
     if entry is None:
         if len(_KERNELS) >= 256:
@@ -291,8 +328,9 @@ def kernel(values: tuple, free_axle: float, rolling: float, size: int, normal_fo
                 return (*rows, camber, bad)
             return (*(normal_force * r for r in rows), camber, normal_force, bad)
 
-        compiled = entry["code"] = compile_function(traced, 1, "castor_loads",
-                                                    target="floats" if normal_force is None else "arrays")
+        compiled = entry["code"] = compile_function(
+            traced, 1, "castor_loads", target="floats" if normal_force is None else "arrays"
+        )
     return compiled
 
 
@@ -309,11 +347,11 @@ def _solve_point(castor: Castor, values: tuple, swivel: float, fn: float, fr: fl
     if not shape:
         result = {name: np.array(out[row]) for name, row in _SCALAR_ROWS.items()}
         for name, row in _VECTOR_ROWS.items():
-            result[name] = np.array(out[row:row + 3])
+            result[name] = np.array(out[row : row + 3])
         return result, np.array(bad)
     result = {name: np.full(shape, out[row]) for name, row in _SCALAR_ROWS.items()}
     for name, row in _VECTOR_ROWS.items():
-        result[name] = np.broadcast_to(np.array(out[row:row + 3]), (*shape, 3)).copy()
+        result[name] = np.broadcast_to(np.array(out[row : row + 3]), (*shape, 3)).copy()
     return result, np.full(shape, bad)
 
 
@@ -331,7 +369,7 @@ def _solve_run(values, free_axle, swivel, fn, fr, flat, undefined, where, compil
         rows = [*out, None]
         *result, bad = compiled(swivel, out=rows)
         for row, value in zip(rows, result):
-            if value is not row:           # a constant row (or one the code could not write in place)
+            if value is not row:  # a constant row (or one the code could not write in place)
                 row[...] = value
         bad = np.broadcast_to(bad, swivel.shape)
     if not bad.any():
@@ -358,20 +396,22 @@ def _solve_blocks(castor: Castor, design: dict, swivel, fn, fr, shape: tuple):
         compiled = kernel(tuple(design.values()), castor._free_axle, fr, size, fn)
     inputs = {**design, "swivel": swivel, "fn": fn, "fr": fr}
     for prefix, axis, start, stop in plan:
-        inner = math.prod(shape[axis + 1:])
+        inner = math.prod(shape[axis + 1 :])
         m = (stop - start) * inner
         part = {k: _block_of(v, shape, prefix, axis, start, stop, m) for k, v in inputs.items()}
         sw = part.pop("swivel")
         sw = np.full(m, sw) if isinstance(sw, float) else sw
-        first = (int(np.ravel_multi_index(prefix, shape[:axis])) * math.prod(shape[axis:]) if prefix else 0) \
-            + start * inner
+        first = (
+            int(np.ravel_multi_index(prefix, shape[:axis])) * math.prod(shape[axis:]) if prefix else 0
+        ) + start * inner
         values = tuple(part[name] for name in DESIGN_NAMES)
-        any_bad |= _solve_run(values, castor._free_axle, sw, part["fn"], part["fr"], flat, undefined,
-                              slice(first, first + m), compiled)
+        any_bad |= _solve_run(
+            values, castor._free_axle, sw, part["fn"], part["fr"], flat, undefined, slice(first, first + m), compiled
+        )
     out = {name: packed[row] for name, row in _SCALAR_ROWS.items()}
     axes = (*range(1, len(shape) + 1), 0)
     for name, row in _VECTOR_ROWS.items():
-        out[name] = packed[row:row + 3].transpose(axes)
+        out[name] = packed[row : row + 3].transpose(axes)
     out["force_on_vehicle"] = out["contact_force"].copy()
     return out, undefined.reshape(shape), any_bad
 
@@ -380,20 +420,25 @@ def _as_state(name: str, value, check: str, kind: str | None):
     """A state argument checked like :func:`~castorlab.validation.check_array`, with fast paths for floats and
     float arrays (a finite sum means every entry is finite; anything else takes the full check and its message)."""
     if type(value) is float:
-        if math.isfinite(value) and (check == "finite" or (check == "nonnegative" and value >= 0.0) or
-                                     (check == "fraction" and 0.0 <= value < 1.0)):
+        if math.isfinite(value) and (
+            check == "finite"
+            or (check == "nonnegative" and value >= 0.0)
+            or (check == "fraction" and 0.0 <= value < 1.0)
+        ):
             return value
     elif type(value) is np.ndarray and value.dtype == np.float64 and value.size:
         with np.errstate(over="ignore", invalid="ignore"):
             total = float(np.add.reduce(value, axis=None))
-        if math.isfinite(total) and (check == "finite" or (check == "nonnegative" and value.min() >= 0.0) or
-                                     (check == "fraction" and value.min() >= 0.0 and value.max() < 1.0)):
+        if math.isfinite(total) and (
+            check == "finite"
+            or (check == "nonnegative" and value.min() >= 0.0)
+            or (check == "fraction" and value.min() >= 0.0 and value.max() < 1.0)
+        ):
             return value
     return check_array(name, value, check, kind=kind)
 
 
-def loads(castor: Castor, swivel, normal_force, rolling_resistance=0.0, *,
-          on_undefined: str = "raise") -> Loads:
+def loads(castor: Castor, swivel, normal_force, rolling_resistance=0.0, *, on_undefined: str = "raise") -> Loads:
     """Solve the quasi-static equilibrium of spec section 3.
 
     Parameters
@@ -431,26 +476,30 @@ def loads(castor: Castor, swivel, normal_force, rolling_resistance=0.0, *,
     fn = _as_state("normal_force", normal_force, "nonnegative", "force")
     fr = _as_state("rolling_resistance", rolling_resistance, "fraction", None)
     if type(fr) is float:
-        fr += 0.0     # -0.0 as 0.0: a cached table must not depend on which sign of zero came first
+        fr += 0.0  # -0.0 as 0.0: a cached table must not depend on which sign of zero came first
     design = dict(zip(DESIGN_NAMES, castor._values))
     floats = castor._single
     shape: tuple[int, ...]
     if floats and type(fn) is float and type(fr) is float and type(swivel) is float:
         shape = ()
-    elif floats and type(fn) is float and type(fr) is float:     # one design over an array of swivel angles
+    elif floats and type(fn) is float and type(fr) is float:  # one design over an array of swivel angles
         shape = swivel.shape
         if swivel.size > MAX_STATES:
             check_size("loads", shape)
     else:
-        shape = broadcast_shapes("loads", castor=(() if floats else castor.shape), swivel=swivel, normal_force=fn,
-                                 rolling_resistance=fr)
+        shape = broadcast_shapes(
+            "loads", castor=(() if floats else castor.shape), swivel=swivel, normal_force=fn, rolling_resistance=fr
+        )
         check_size("loads", shape)
     size = math.prod(shape)
     if size == 1:
+
         def one(v):
             return v if isinstance(v, float) else float(v.reshape(-1)[0])
-        out, undefined = _solve_point(castor, tuple(one(v) for v in design.values()), one(swivel), one(fn), one(fr),
-                                      shape)
+
+        out, undefined = _solve_point(
+            castor, tuple(one(v) for v in design.values()), one(swivel), one(fn), one(fr), shape
+        )
         any_bad = bool(undefined.any())
     elif size == 0:
         out = {name: np.empty((*shape, 3) if name in _VECTOR_FIELDS else shape) for name in _OUTPUTS}
@@ -462,21 +511,31 @@ def loads(castor: Castor, swivel, normal_force, rolling_resistance=0.0, *,
     # every load is at most about 12 F_n max(1 m, castor size): check for overflow only where that can reach 1e308
     reach = castor._size
     if (fn if type(fn) is float else np.max(fn, initial=0.0)) > 1e290 / reach:
-        finite = np.isfinite(out["lateral_force"]) & np.isfinite(out["swivel_bending_moment"]) \
-            & np.isfinite(out["wheel_bearing_radial_load"]) & np.isfinite(out["moment_on_vehicle"]).all(axis=-1) \
-            & np.isfinite(out["rolling_resistance_moment"]) & np.isfinite(out["contact_force"]).all(axis=-1)
+        finite = (
+            np.isfinite(out["lateral_force"])
+            & np.isfinite(out["swivel_bending_moment"])
+            & np.isfinite(out["wheel_bearing_radial_load"])
+            & np.isfinite(out["moment_on_vehicle"]).all(axis=-1)
+            & np.isfinite(out["rolling_resistance_moment"])
+            & np.isfinite(out["contact_force"]).all(axis=-1)
+        )
         overflow = ~undefined & ~finite
         if np.any(overflow):
-            first = float(np.broadcast_to(fn, shape)[np.unravel_index(int(np.argmax(overflow)), shape)]) \
-                if shape else fn
-            raise ParameterError(f"loads: the loads at normal_force = {first:.6g} N on a castor of size up to "
-                                 f"{reach:.3g} m exceed the float range (about 1.8e308)")
+            first = (
+                float(np.broadcast_to(fn, shape)[np.unravel_index(int(np.argmax(overflow)), shape)]) if shape else fn
+            )
+            raise ParameterError(
+                f"loads: the loads at normal_force = {first:.6g} N on a castor of size up to "
+                f"{reach:.3g} m exceed the float range (about 1.8e308)"
+            )
     if on_undefined == "raise" and any_bad:
         raise UndefinedStateError(
-            describe_undefined(castor, undefined, {"swivel": swivel, "normal_force": fn,
-                                                   "rolling_resistance": fr}, "equilibrium"),
-            mask=undefined)
-    result = object.__new__(Loads)     # the fields as they are: the checks of a constructor are done above
+            describe_undefined(
+                castor, undefined, {"swivel": swivel, "normal_force": fn, "rolling_resistance": fr}, "equilibrium"
+            ),
+            mask=undefined,
+        )
+    result = object.__new__(Loads)  # the fields as they are: the checks of a constructor are done above
     result.__dict__.update(out, undefined=undefined)
     return result
 

@@ -23,8 +23,14 @@ from ..validation import check_array, reject_unknown
 __all__ = ["CastorMass", "MASS_NAMES", "MASS_KINDS", "MASSLESS"]
 
 #: mass fields -> unit kind (keys of castorlab.units.KINDS), in order
-MASS_KINDS = {"fork_mass": "mass", "fork_com_behind": "length", "fork_com_below": "length",
-              "fork_inertia": "inertia", "wheel_mass": "mass", "wheel_inertia": "inertia"}
+MASS_KINDS = {
+    "fork_mass": "mass",
+    "fork_com_behind": "length",
+    "fork_com_below": "length",
+    "fork_inertia": "inertia",
+    "wheel_mass": "mass",
+    "wheel_inertia": "inertia",
+}
 #: names of the mass fields (TOML keys of a ``[castor]`` table, keyword arguments of :class:`CastorMass`)
 MASS_NAMES = tuple(MASS_KINDS)
 
@@ -69,13 +75,20 @@ class CastorMass:
     def __post_init__(self):
         for name, kind in MASS_KINDS.items():
             value = getattr(self, name)
-            object.__setattr__(self, name, check_array(name, value, "finite", kind) if name.startswith("fork_com")
-                               else check_bounded(name, value, f"castor_{kind}"))
+            object.__setattr__(
+                self,
+                name,
+                check_array(name, value, "finite", kind)
+                if name.startswith("fork_com")
+                else check_bounded(name, value, f"castor_{kind}"),
+            )
         try:
             np.broadcast_shapes(*(np.shape(getattr(self, n)) for n in MASS_NAMES))
         except ValueError:
-            raise ParameterError("CastorMass fields do not broadcast together: " + ", ".join(
-                f"{n}{np.shape(getattr(self, n))}" for n in MASS_NAMES if np.ndim(getattr(self, n)))) from None
+            raise ParameterError(
+                "CastorMass fields do not broadcast together: "
+                + ", ".join(f"{n}{np.shape(getattr(self, n))}" for n in MASS_NAMES if np.ndim(getattr(self, n)))
+            ) from None
 
     @property
     def total_mass(self):
@@ -97,7 +110,7 @@ class CastorMass:
         """
         return {name: getattr(self, name) for name in MASS_NAMES}
 
-    def replace(self, **changes) -> "CastorMass":
+    def replace(self, **changes) -> CastorMass:
         """A copy with some fields changed; unknown names raise :class:`~castorlab.errors.ParameterError`.
 
         Parameters

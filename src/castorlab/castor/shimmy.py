@@ -33,12 +33,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._results import ResultMixin
+from ..bounds import check_bounded
 from ..constants import GRAVITY, MAX_SPEED, MAX_STABILITY_STATES, MEASURED_LIMITS
 from ..errors import ParameterError, ParameterTypeError, UndefinedStateError
-from ..bounds import check_bounded
+from ..numbers import ARRAYS
 from ..solver_guard import solve_ivp_guarded
 from ..validation import broadcast_shapes, check_array, check_at_most, check_size
-from ..numbers import ARRAYS
 from .balance import castor_balance
 from .body import rotor_of
 from .design import Castor
@@ -48,8 +48,13 @@ from .tire_steady import tire_steady_state
 from .weight import swivel_inertia as _mass_swivel_inertia
 from .weight import weight_swivel_moment
 
-__all__ = ["TowedCastorStability", "towed_castor_stability", "TowedCastorRun", "simulate_towed_castor",
-           "steady_swivel_with_weight"]
+__all__ = [
+    "TowedCastorStability",
+    "towed_castor_stability",
+    "TowedCastorRun",
+    "simulate_towed_castor",
+    "steady_swivel_with_weight",
+]
 
 #: relative step of the finite-difference Jacobian (a 5-point stencil: error ~ step^4)
 _STEP = 1e-3
@@ -78,8 +83,23 @@ class _Towed:
         return self.tire.lateral_force(alpha, camber_of(g), self.fn, self.fr)
 
     def rates(self, swivel, rate, alpha):
-        b = castor_balance(ARRAYS, self.castor, self.body, (0.0, 0.0, 0.0), self.fr, self.damping, self.friction,
-                           self.tire, self.speed, 0.0, (0.0, 0.0, -GRAVITY), swivel, rate, alpha, np.sign)
+        b = castor_balance(
+            ARRAYS,
+            self.castor,
+            self.body,
+            (0.0, 0.0, 0.0),
+            self.fr,
+            self.damping,
+            self.friction,
+            self.tire,
+            self.speed,
+            0.0,
+            (0.0, 0.0, -GRAVITY),
+            swivel,
+            rate,
+            alpha,
+            np.sign,
+        )
         return rate, b.accel[0] * self.fn + b.accel[1], b.slip_rate
 
 
@@ -115,8 +135,9 @@ class TowedCastorStability(ResultMixin):
     undefined: np.ndarray
 
 
-def steady_swivel_with_weight(castor: Castor, tire: Tire, normal_force, rolling_resistance=0.0, *,
-                              on_undefined: str = "raise"):
+def steady_swivel_with_weight(
+    castor: Castor, tire: Tire, normal_force, rolling_resistance=0.0, *, on_undefined: str = "raise"
+):
     """Steady straight-rolling swivel on a compliant tire, with the castor's weight (rad).
 
     :func:`~castorlab.castor.tire_steady.tire_steady_state` balances the ground's moment about the
@@ -164,8 +185,11 @@ def steady_swivel_with_weight(castor: Castor, tire: Tire, normal_force, rolling_
             break
     bad = np.broadcast_to(steady.undefined, np.shape(swivel)) | ~(np.abs(residual(swivel)) <= 1e-9 * (1 + fn))
     if np.any(bad) and on_undefined == "raise":
-        raise UndefinedStateError("no steady straight rolling with the castor's weight: its moment about the "
-                                  "swivel axis exceeds what the tire can balance", mask=bad)
+        raise UndefinedStateError(
+            "no steady straight rolling with the castor's weight: its moment about the "
+            "swivel axis exceeds what the tire can balance",
+            mask=bad,
+        )
     return np.where(bad, np.nan, swivel), bad
 
 
@@ -174,36 +198,60 @@ def _check_inputs(castor, tire, speed, normal_force, rolling_resistance, swivel_
         raise ParameterTypeError(f"castor: expected a castorlab Castor, got {type(castor).__name__}")
     if swivel_inertia is None:
         if castor.mass.massless:
-            raise ParameterError("swivel_inertia: give it in kg m^2, or give the castor mass properties "
-                                 "(castor.mass) to compute it from")
+            raise ParameterError(
+                "swivel_inertia: give it in kg m^2, or give the castor mass properties (castor.mass) to compute it from"
+            )
         swivel_inertia = _mass_swivel_inertia(castor)
     if not isinstance(tire, Tire):
         raise ParameterTypeError(f"tire: expected a castorlab Tire, got {type(tire).__name__}")
     if np.any(tire.rigid):
-        raise ParameterError("tire: the shimmy model needs a finite cornering_coefficient (a rigid tire "
-                             "gives the first-order no-slip swivel of castorlab.castor.swivel)")
+        raise ParameterError(
+            "tire: the shimmy model needs a finite cornering_coefficient (a rigid tire "
+            "gives the first-order no-slip swivel of castorlab.castor.swivel)"
+        )
     if np.any(np.asarray(tire.relaxation_length) <= 0):
-        raise ParameterError("tire.relaxation_length must be > 0 m for the shimmy model (the slip lag is "
-                             "what makes a castor shimmy)")
+        raise ParameterError(
+            "tire.relaxation_length must be > 0 m for the shimmy model (the slip lag is what makes a castor shimmy)"
+        )
     speed = check_at_most("speed", speed, MAX_SPEED, "speed", "positive")
     if np.any(np.asarray(speed) < MIN_TOWING_SPEED):
-        raise ParameterError(f"speed = {speed!r} is not allowed; the towed castor's eigenvalues are resolved from "
-                             f"{MIN_TOWING_SPEED} m/s up (at a crawl the slip lag vanishes and the stability margin "
-                             "falls below the linearization's accuracy)")
-    values = (speed, check_at_most("normal_force", normal_force, MEASURED_LIMITS["force"], "force", "positive"),
-              check_array("rolling_resistance", rolling_resistance, "fraction"),
-              check_bounded("swivel_inertia", swivel_inertia, "swivel_inertia"),
-              check_bounded("swivel_damping", swivel_damping, "swivel_damping"))
-    shape = broadcast_shapes("towed castor", castor=castor.shape, speed=values[0], normal_force=values[1],
-                             rolling_resistance=values[2], swivel_inertia=values[3], swivel_damping=values[4],
-                             **tire.as_dict())
+        raise ParameterError(
+            f"speed = {speed!r} is not allowed; the towed castor's eigenvalues are resolved from "
+            f"{MIN_TOWING_SPEED} m/s up (at a crawl the slip lag vanishes and the stability margin "
+            "falls below the linearization's accuracy)"
+        )
+    values = (
+        speed,
+        check_at_most("normal_force", normal_force, MEASURED_LIMITS["force"], "force", "positive"),
+        check_array("rolling_resistance", rolling_resistance, "fraction"),
+        check_bounded("swivel_inertia", swivel_inertia, "swivel_inertia"),
+        check_bounded("swivel_damping", swivel_damping, "swivel_damping"),
+    )
+    shape = broadcast_shapes(
+        "towed castor",
+        castor=castor.shape,
+        speed=values[0],
+        normal_force=values[1],
+        rolling_resistance=values[2],
+        swivel_inertia=values[3],
+        swivel_damping=values[4],
+        **tire.as_dict(),
+    )
     check_size("towed castor stability", shape, MAX_STABILITY_STATES)
     return values
 
 
-def towed_castor_stability(castor: Castor, speed, *, normal_force, tire: Tire, swivel_inertia,
-                           swivel_damping=0.0, rolling_resistance=0.0,
-                           on_undefined: str = "raise") -> TowedCastorStability:
+def towed_castor_stability(
+    castor: Castor,
+    speed,
+    *,
+    normal_force,
+    tire: Tire,
+    swivel_inertia,
+    swivel_damping=0.0,
+    rolling_resistance=0.0,
+    on_undefined: str = "raise",
+) -> TowedCastorStability:
     """Eigenvalues of the towed castor's swivel motion about steady straight rolling.
 
     Every argument broadcasts like NumPy, so a whole stability chart is one call
@@ -237,24 +285,28 @@ def towed_castor_stability(castor: Castor, speed, *, normal_force, tire: Tire, s
     TowedCastorStability
         Eigenvalues, largest real part, stability, frequency of the shimmy mode.
     """
-    speed, fn, fr, inertia, damping = _check_inputs(castor, tire, speed, normal_force, rolling_resistance,
-                                                    swivel_inertia, swivel_damping)
+    speed, fn, fr, inertia, damping = _check_inputs(
+        castor, tire, speed, normal_force, rolling_resistance, swivel_inertia, swivel_damping
+    )
     steady_swivel, steady_undefined = steady_swivel_with_weight(castor, tire, fn, fr, on_undefined=on_undefined)
     model = _Towed(castor, tire, speed, fn, fr, inertia, damping)
     swivel = np.where(steady_undefined, 0.0, steady_swivel)  # NaN-free; masked below
     g = castor_frames(ARRAYS, castor, swivel)
     v_t, v_l = slip_terms(g, speed, 0.0)
     alpha = -v_t / np.abs(v_l)
-    state = np.broadcast_arrays(swivel, 0.0 * swivel, alpha, speed, fn, fr, inertia, damping,
-                                tire.cornering_coefficient, tire.relaxation_length)[:3]
-    with np.errstate(over="ignore", invalid="ignore"):   # overflow is caught just below as undefined
+    state = np.broadcast_arrays(
+        swivel, 0.0 * swivel, alpha, speed, fn, fr, inertia, damping, tire.cornering_coefficient, tire.relaxation_length
+    )[:3]
+    with np.errstate(over="ignore", invalid="ignore"):  # overflow is caught just below as undefined
         jacobian = _jacobian(model, state)
     # a Jacobian that overflowed (absurd loads, stiffnesses or inertias) is undefined, not a verdict
     undefined = np.broadcast_to(steady_undefined, jacobian.shape[:-2]) | ~np.all(np.isfinite(jacobian), axis=(-2, -1))
     if np.any(undefined & ~np.broadcast_to(steady_undefined, undefined.shape)) and on_undefined == "raise":
-        raise UndefinedStateError("the towed castor's linearization overflows for these values (a force, "
-                                  "stiffness or inertia far outside any castor); pass on_undefined='nan'",
-                                  mask=undefined)
+        raise UndefinedStateError(
+            "the towed castor's linearization overflows for these values (a force, "
+            "stiffness or inertia far outside any castor); pass on_undefined='nan'",
+            mask=undefined,
+        )
     jacobian = np.where(undefined[..., None, None], np.nan, jacobian)
     values: np.ndarray = np.linalg.eigvals(np.where(undefined[..., None, None], 0.0, jacobian))
     values = np.where(undefined[..., None], np.nan, values)
@@ -263,9 +315,15 @@ def towed_castor_stability(castor: Castor, speed, *, normal_force, tire: Tire, s
     least = np.take_along_axis(values, np.argmax(oscillating, axis=-1)[..., None], axis=-1)[..., 0]
     frequency = np.where(np.isfinite(oscillating.max(axis=-1)), np.abs(least.imag) / (2 * math.pi), 0.0)
     max_real = values.real[..., 0]
-    return TowedCastorStability(eigenvalues=values, max_real=max_real, stable=max_real < 0, frequency=frequency,
-                                swivel=np.where(undefined, np.nan, swivel * np.ones(max_real.shape)),
-                                jacobian=jacobian, undefined=undefined.copy())
+    return TowedCastorStability(
+        eigenvalues=values,
+        max_real=max_real,
+        stable=max_real < 0,
+        frequency=frequency,
+        swivel=np.where(undefined, np.nan, swivel * np.ones(max_real.shape)),
+        jacobian=jacobian,
+        undefined=undefined.copy(),
+    )
 
 
 def _jacobian(model: _Towed, state) -> np.ndarray:
@@ -285,8 +343,9 @@ def _jacobian(model: _Towed, state) -> np.ndarray:
             rows.append([weight * r for r in model.rates(*point)])
         columns.append([sum(r[i] for r in rows) / (12 * h) for i in range(3)])
     # columns[j][i] = d rate_i / d state_j
-    return np.stack([np.stack([np.broadcast_to(columns[j][i], shape) for j in range(3)], axis=-1)
-                     for i in range(3)], axis=-2)
+    return np.stack(
+        [np.stack([np.broadcast_to(columns[j][i], shape) for j in range(3)], axis=-1) for i in range(3)], axis=-2
+    )
 
 
 # ---------------------------------------------------------------------------- nonlinear runs
@@ -315,9 +374,20 @@ class TowedCastorRun(ResultMixin):
     steady_swivel: float
 
 
-def simulate_towed_castor(castor: Castor, speed: float, *, normal_force: float, tire: Tire, swivel_inertia: float,
-                          swivel_damping: float = 0.0, swivel_friction: float = 0.0, rolling_resistance: float = 0.0,
-                          kick: float = 0.1, duration: float = 2.0, sample_rate: float = 1000.0) -> TowedCastorRun:
+def simulate_towed_castor(
+    castor: Castor,
+    speed: float,
+    *,
+    normal_force: float,
+    tire: Tire,
+    swivel_inertia: float,
+    swivel_damping: float = 0.0,
+    swivel_friction: float = 0.0,
+    rolling_resistance: float = 0.0,
+    kick: float = 0.1,
+    duration: float = 2.0,
+    sample_rate: float = 1000.0,
+) -> TowedCastorRun:
     """Integrate the towed castor after a swivel kick, with the tire's friction limit.
 
     The lateral force saturates smoothly at the friction limit
@@ -357,8 +427,9 @@ def simulate_towed_castor(castor: Castor, speed: float, *, normal_force: float, 
     values = _check_inputs(castor, tire, speed, normal_force, rolling_resistance, swivel_inertia, swivel_damping)
     for name, value in zip(("speed", "normal_force", "rolling_resistance", "swivel_inertia", "swivel_damping"), values):
         if np.ndim(value):
-            raise ParameterError(f"simulate_towed_castor: {name} must be a single value (one run at a time), "
-                                 f"got shape {np.shape(value)}")
+            raise ParameterError(
+                f"simulate_towed_castor: {name} must be a single value (one run at a time), got shape {np.shape(value)}"
+            )
     speed, fn, fr, inertia, damping = (float(v) for v in values)
     friction = float(check_bounded("swivel_friction", swivel_friction, "swivel_friction"))
     kick = float(check_array("kick", kick, "angle"))
@@ -367,8 +438,10 @@ def simulate_towed_castor(castor: Castor, speed: float, *, normal_force: float, 
     if duration * sample_rate < 2:
         raise ParameterError(f"duration = {duration} s at sample_rate = {sample_rate} Hz gives fewer than two samples")
     if duration > 600 or duration * sample_rate > 1e5:
-        raise ParameterError(f"duration = {duration} s at sample_rate = {sample_rate} Hz asks for "
-                             f"{duration * sample_rate:.3g} samples; the limits are 600 s and 1e5 samples")
+        raise ParameterError(
+            f"duration = {duration} s at sample_rate = {sample_rate} Hz asks for "
+            f"{duration * sample_rate:.3g} samples; the limits are 600 s and 1e5 samples"
+        )
     if any(np.ndim(v) for v in tire.as_dict().values()):
         raise ParameterError("simulate_towed_castor: the tire must have scalar fields (one run at a time)")
     model = _Towed(castor, tire, speed, fn, fr, inertia, damping, friction)
@@ -376,20 +449,35 @@ def simulate_towed_castor(castor: Castor, speed: float, *, normal_force: float, 
     g = castor_frames(ARRAYS, castor, steady)
     v_t, v_l = slip_terms(g, speed, 0.0)
     start = np.array([steady + kick, 0.0, float(-v_t / abs(v_l))])
-    fastest = np.max(np.abs(towed_castor_stability(castor, speed, normal_force=fn, tire=tire, swivel_inertia=inertia,
-                                                   swivel_damping=damping, rolling_resistance=fr).eigenvalues))
+    fastest = np.max(
+        np.abs(
+            towed_castor_stability(
+                castor,
+                speed,
+                normal_force=fn,
+                tire=tire,
+                swivel_inertia=inertia,
+                swivel_damping=damping,
+                rolling_resistance=fr,
+            ).eigenvalues
+        )
+    )
     if fastest * duration > MAX_RUN_STIFFNESS:
-        raise ParameterError(f"the run is too stiff: its fastest mode ({fastest:.3g} 1/s) would take about "
-                             f"{fastest * duration:.2g} steps in {duration} s (at most {MAX_RUN_STIFFNESS:.0e}); raise "
-                             "swivel_inertia or shorten the run")
+        raise ParameterError(
+            f"the run is too stiff: its fastest mode ({fastest:.3g} 1/s) would take about "
+            f"{fastest * duration:.2g} steps in {duration} s (at most {MAX_RUN_STIFFNESS:.0e}); raise "
+            "swivel_inertia or shorten the run"
+        )
 
     def rhs(_t, y):
         return np.array(model.rates(y[0], y[1], y[2]), dtype=float)
 
     samples = np.linspace(0.0, duration, int(round(duration * sample_rate)) + 1)
-    solution = solve_ivp_guarded(rhs, (0.0, duration), start, what="simulate_towed_castor", method="LSODA",
-                                 t_eval=samples, rtol=1e-8, atol=1e-10)
+    solution = solve_ivp_guarded(
+        rhs, (0.0, duration), start, what="simulate_towed_castor", method="LSODA", t_eval=samples, rtol=1e-8, atol=1e-10
+    )
     swivel, rate, alpha = solution.y
     force = model.force(castor_frames(ARRAYS, castor, swivel), alpha)
-    return TowedCastorRun(time=solution.t, swivel=swivel, swivel_rate=rate, slip_angle=alpha,
-                          lateral_force=force, steady_swivel=steady)
+    return TowedCastorRun(
+        time=solution.t, swivel=swivel, swivel_rate=rate, slip_angle=alpha, lateral_force=force, steady_swivel=steady
+    )

@@ -38,11 +38,19 @@ def _hurwitz(jacobian) -> np.ndarray:
     """
     m = np.asarray(jacobian, dtype=float)
     a2 = -(m[..., 0, 0] + m[..., 1, 1] + m[..., 2, 2])
-    a1 = (m[..., 0, 0] * m[..., 1, 1] - m[..., 0, 1] * m[..., 1, 0] + m[..., 0, 0] * m[..., 2, 2]
-          - m[..., 0, 2] * m[..., 2, 0] + m[..., 1, 1] * m[..., 2, 2] - m[..., 1, 2] * m[..., 2, 1])
-    a0 = -(m[..., 0, 0] * (m[..., 1, 1] * m[..., 2, 2] - m[..., 1, 2] * m[..., 2, 1])
-           - m[..., 0, 1] * (m[..., 1, 0] * m[..., 2, 2] - m[..., 1, 2] * m[..., 2, 0])
-           + m[..., 0, 2] * (m[..., 1, 0] * m[..., 2, 1] - m[..., 1, 1] * m[..., 2, 0]))
+    a1 = (
+        m[..., 0, 0] * m[..., 1, 1]
+        - m[..., 0, 1] * m[..., 1, 0]
+        + m[..., 0, 0] * m[..., 2, 2]
+        - m[..., 0, 2] * m[..., 2, 0]
+        + m[..., 1, 1] * m[..., 2, 2]
+        - m[..., 1, 2] * m[..., 2, 1]
+    )
+    a0 = -(
+        m[..., 0, 0] * (m[..., 1, 1] * m[..., 2, 2] - m[..., 1, 2] * m[..., 2, 1])
+        - m[..., 0, 1] * (m[..., 1, 0] * m[..., 2, 2] - m[..., 1, 2] * m[..., 2, 0])
+        + m[..., 0, 2] * (m[..., 1, 0] * m[..., 2, 1] - m[..., 1, 1] * m[..., 2, 0])
+    )
     return np.minimum(np.minimum(a2 * a1 - a0, a0), a2)
 
 
@@ -93,12 +101,16 @@ def vertical_axis_limits(trail, *, normal_force, tire: Tire, swivel_inertia, swi
     if not isinstance(tire, Tire):
         raise ParameterTypeError(f"tire: expected a castorlab Tire, got {type(tire).__name__}")
     if np.any(tire.rigid) or np.any(np.asarray(tire.relaxation_length) <= 0):
-        raise ParameterError("vertical_axis_limits: the tire needs a finite cornering_coefficient and a "
-                             "relaxation_length > 0 m (a tire without slip lag cannot shimmy)")
+        raise ParameterError(
+            "vertical_axis_limits: the tire needs a finite cornering_coefficient and a "
+            "relaxation_length > 0 m (a tire without slip lag cannot shimmy)"
+        )
     e = check_array("trail", trail, "positive", kind="length")
     if np.any(e + np.asarray(tire.pneumatic_trail) <= 0):
-        raise ParameterError(f"trail + pneumatic_trail must be > 0 m, got trail = {trail!r} and pneumatic_trail = "
-                             f"{tire.pneumatic_trail!r}: the tire force would push the castor round")
+        raise ParameterError(
+            f"trail + pneumatic_trail must be > 0 m, got trail = {trail!r} and pneumatic_trail = "
+            f"{tire.pneumatic_trail!r}: the tire force would push the castor round"
+        )
     fn = check_array("normal_force", normal_force, "positive")
     inertia = check_bounded("swivel_inertia", swivel_inertia, "swivel_inertia")
     c = check_bounded("swivel_damping", swivel_damping, "swivel_damping")
@@ -113,9 +125,11 @@ def vertical_axis_limits(trail, *, normal_force, tire: Tire, swivel_inertia, swi
         # the smaller root written without cancellation (V1 V2 = sigma k e / I)
         low = np.where(c > 0, 2 * c * sigma * k * e / np.where(band, -b + root, 1.0), 0.0)
         high = np.where(c > 0, (-b + root) / (2 * inertia * np.where(c > 0, c, 1.0)), np.inf)
-    return VerticalAxisLimits(required_damping=required * np.ones(np.shape(b)),
-                              lower_critical_speed=np.where(band, low, np.nan),
-                              upper_critical_speed=np.where(band, high, np.nan))
+    return VerticalAxisLimits(
+        required_damping=required * np.ones(np.shape(b)),
+        lower_critical_speed=np.where(band, low, np.nan),
+        upper_critical_speed=np.where(band, high, np.nan),
+    )
 
 
 # ---------------------------------------------------------------------------- charts and design
@@ -140,8 +154,17 @@ class ShimmyChart(ResultMixin):
     frequency: np.ndarray
 
 
-def shimmy_chart(castor: Castor, trails, speeds, *, normal_force, tire: Tire, swivel_inertia,
-                 swivel_damping=0.0, rolling_resistance=0.0) -> ShimmyChart:
+def shimmy_chart(
+    castor: Castor,
+    trails,
+    speeds,
+    *,
+    normal_force,
+    tire: Tire,
+    swivel_inertia,
+    swivel_damping=0.0,
+    rolling_resistance=0.0,
+) -> ShimmyChart:
     """Stability of the towed castor over a grid of trails and speeds (one batched call).
 
     Parameters
@@ -166,14 +189,22 @@ def shimmy_chart(castor: Castor, trails, speeds, *, normal_force, tire: Tire, sw
     if trails.ndim != 1 or speeds.ndim != 1 or not trails.size or not speeds.size:
         raise ParameterError("trails and speeds must be non-empty 1-D lists")
     check_size("shimmy_chart (trails x speeds)", (trails.size, speeds.size), MAX_STABILITY_STATES)
-    result = towed_castor_stability(castor.replace(trail=trails[:, None]), speeds[None, :], normal_force=normal_force,
-                                    tire=tire, swivel_inertia=swivel_inertia, swivel_damping=swivel_damping,
-                                    rolling_resistance=rolling_resistance, on_undefined="nan")
+    result = towed_castor_stability(
+        castor.replace(trail=trails[:, None]),
+        speeds[None, :],
+        normal_force=normal_force,
+        tire=tire,
+        swivel_inertia=swivel_inertia,
+        swivel_damping=swivel_damping,
+        rolling_resistance=rolling_resistance,
+        on_undefined="nan",
+    )
     return ShimmyChart(trail=trails, speed=speeds, max_real=result.max_real, frequency=result.frequency)
 
 
-def required_damping(castor: Castor, *, normal_force, tire: Tire, swivel_inertia, speeds=None,
-                     rolling_resistance=0.0, tolerance=1e-6) -> np.ndarray:
+def required_damping(
+    castor: Castor, *, normal_force, tire: Tire, swivel_inertia, speeds=None, rolling_resistance=0.0, tolerance=1e-6
+) -> np.ndarray:
     """Smallest swivel damping that keeps the towed castor stable at every speed of ``speeds``.
 
     One batched linearization over the speeds: viscous damping enters the Jacobian linearly
@@ -202,31 +233,48 @@ def required_damping(castor: Castor, *, normal_force, tire: Tire, swivel_inertia
     ndarray, N m s/rad
         0 where the castor is stable without damping.
     """
-    speeds = np.geomspace(0.05, 10.0, 200) if speeds is None else np.atleast_1d(
-        check_array("speeds", speeds, "positive", kind="speed"))
+    speeds = (
+        np.geomspace(0.05, 10.0, 200)
+        if speeds is None
+        else np.atleast_1d(check_array("speeds", speeds, "positive", kind="speed"))
+    )
     if speeds.ndim != 1 or speeds.size == 0:
         raise ParameterError(f"speeds: give a 1-D list of one or more speeds, got shape {speeds.shape}")
     tolerance = float(check_array("tolerance", tolerance, "positive"))
     if tolerance < 1e-12:
-        raise ParameterError(f"tolerance = {tolerance!r} is not allowed; the bisection is relative and floats "
-                             "resolve it to about 1e-12")
-    shape = broadcast_shapes("required_damping", castor=castor.shape, normal_force=normal_force,
-                             swivel_inertia=swivel_inertia, rolling_resistance=rolling_resistance, **tire.as_dict())
+        raise ParameterError(
+            f"tolerance = {tolerance!r} is not allowed; the bisection is relative and floats resolve it to about 1e-12"
+        )
+    shape = broadcast_shapes(
+        "required_damping",
+        castor=castor.shape,
+        normal_force=normal_force,
+        swivel_inertia=swivel_inertia,
+        rolling_resistance=rolling_resistance,
+        **tire.as_dict(),
+    )
 
-    def axis(value, extra=2):   # a damping axis (0 and 1 N m s/rad), then the speeds, trail the design's axes
+    def axis(value, extra=2):  # a damping axis (0 and 1 N m s/rad), then the speeds, trail the design's axes
         return np.asarray(value, dtype=float).reshape(np.shape(value) + (1,) * extra)
 
     castor = castor.replace(**{k: axis(v) for k, v in castor.as_dict().items()})
     tire = tire.replace(**{k: axis(v) for k, v in tire.as_dict().items()})
     inertia = None if swivel_inertia is None else axis(swivel_inertia)
-    both = towed_castor_stability(castor, speeds, normal_force=axis(normal_force), tire=tire, swivel_inertia=inertia,
-                                  swivel_damping=np.array([0.0, 1.0])[:, None], rolling_resistance=axis(rolling_resistance),
-                                  on_undefined="nan")
+    both = towed_castor_stability(
+        castor,
+        speeds,
+        normal_force=axis(normal_force),
+        tire=tire,
+        swivel_inertia=inertia,
+        swivel_damping=np.array([0.0, 1.0])[:, None],
+        rolling_resistance=axis(rolling_resistance),
+        on_undefined="nan",
+    )
     jacobian = np.broadcast_to(both.jacobian, (*shape, 2, speeds.size, 3, 3))
     base, slope = jacobian[..., 0, :, :, :], jacobian[..., 1, :, :, :] - jacobian[..., 0, :, :, :]
     undefined = ~np.all(np.isfinite(base), axis=(-3, -2, -1))
 
-    def worst(damping):   # > 0 where some speed is unstable (the Routh-Hurwitz test of a cubic)
+    def worst(damping):  # > 0 where some speed is unstable (the Routh-Hurwitz test of a cubic)
         matrices = base + np.asarray(damping)[..., None, None, None] * slope
         return np.where(undefined, np.nan, -_hurwitz(matrices).min(axis=-1))
 
@@ -238,10 +286,12 @@ def required_damping(castor: Castor, *, normal_force, tire: Tire, swivel_inertia
             break
         high = np.where(unstable, high * 4, high)
     else:
-        raise ParameterError("required_damping: no damping up to 1e33 N m s/rad stabilizes this castor (or it has "
-                             "no steady straight rolling at all)")
+        raise ParameterError(
+            "required_damping: no damping up to 1e33 N m s/rad stabilizes this castor (or it has "
+            "no steady straight rolling at all)"
+        )
     stable_undamped = worst(low) < 0
-    for _ in range(200):   # relative bisection: at most about 40 halvings are ever needed
+    for _ in range(200):  # relative bisection: at most about 40 halvings are ever needed
         if np.all(high - low <= tolerance * high):
             break
         mid = 0.5 * (low + high)

@@ -55,8 +55,15 @@ from .design import Castor
 from .shimmy import towed_castor_stability
 from .tire import Tire
 
-__all__ = ["ShimmyCoefficients", "shimmy_coefficients", "ShimmyMargin", "towed_shimmy_margin", "margin_sentence",
-           "relaxation_length_limit", "damping_limit"]
+__all__ = [
+    "ShimmyCoefficients",
+    "shimmy_coefficients",
+    "ShimmyMargin",
+    "towed_shimmy_margin",
+    "margin_sentence",
+    "relaxation_length_limit",
+    "damping_limit",
+]
 
 
 @dataclass(frozen=True, repr=False)
@@ -88,8 +95,9 @@ class ShimmyCoefficients(ResultMixin):
     a: np.ndarray
 
 
-def shimmy_coefficients(castor: Castor, *, normal_force, tire: Tire, swivel_inertia,
-                        rolling_resistance=0.0) -> ShimmyCoefficients:
+def shimmy_coefficients(
+    castor: Castor, *, normal_force, tire: Tire, swivel_inertia, rolling_resistance=0.0
+) -> ShimmyCoefficients:
     """Read the coefficients of the towed castor's linearization (one call, at 1 m/s, undamped).
 
     Parameters
@@ -109,9 +117,15 @@ def shimmy_coefficients(castor: Castor, *, normal_force, tire: Tire, swivel_iner
     -------
     ShimmyCoefficients
     """
-    linear = towed_castor_stability(castor, 1.0, normal_force=normal_force, tire=tire,
-                                    swivel_inertia=swivel_inertia, swivel_damping=0.0,
-                                    rolling_resistance=rolling_resistance)
+    linear = towed_castor_stability(
+        castor,
+        1.0,
+        normal_force=normal_force,
+        tire=tire,
+        swivel_inertia=swivel_inertia,
+        swivel_damping=0.0,
+        rolling_resistance=rolling_resistance,
+    )
     j = linear.jacobian
     # a coefficient that is zero in exact arithmetic (the rate term of an undamped castor) comes out
     # of the balance as rounding (1e-30); the margin's branches ask "is it zero", so clear it
@@ -123,9 +137,15 @@ def shimmy_coefficients(castor: Castor, *, normal_force, tire: Tire, swivel_iner
 
         swivel_inertia = from_mass(castor)
     inertia = np.asarray(swivel_inertia, dtype=float) * np.ones(j.shape[:-2])
-    return ShimmyCoefficients(inertia=inertia, swivel_stiffness=inertia * j[..., 1, 0],
-                              slip_stiffness=inertia * j[..., 1, 2], rate_stiffness=inertia * j[..., 1, 1],
-                              p=-j[..., 2, 0] * sigma, q=-j[..., 2, 1] * sigma, a=-j[..., 2, 2] * sigma)
+    return ShimmyCoefficients(
+        inertia=inertia,
+        swivel_stiffness=inertia * j[..., 1, 0],
+        slip_stiffness=inertia * j[..., 1, 2],
+        rate_stiffness=inertia * j[..., 1, 1],
+        p=-j[..., 2, 0] * sigma,
+        q=-j[..., 2, 1] * sigma,
+        a=-j[..., 2, 2] * sigma,
+    )
 
 
 def _smallest_positive_root(c2, c1, c0):
@@ -140,7 +160,7 @@ def _roots(c2, c1, c0):
     disc = c1 * c1 - 4 * c2 * c0
     with np.errstate(divide="ignore", invalid="ignore"):
         root = np.sqrt(np.where(disc >= 0, disc, np.nan))
-        big = -0.5 * (c1 + np.where(c1 >= 0, root, -root))        # no cancellation
+        big = -0.5 * (c1 + np.where(c1 >= 0, root, -root))  # no cancellation
         quadratic = np.stack([big / c2, c0 / big])
         linear = np.stack([-c0 / c1, np.full(c0.shape, np.nan)])
     return np.where(c2 == 0, linear, quadratic)
@@ -173,15 +193,22 @@ def relaxation_length_limit(k: ShimmyCoefficients, damping, top_speed) -> tuple:
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         finite = np.where(np.isfinite(top), top, 1.0)
         # at the top speed: H(s) = -c Kd s^2 + s (c^2 V a + c Ka q - I V Ka p) + I V a (c V a + Ka q)
-        at_top = np.where(np.isfinite(top), _smallest_positive_root(
-            -c * Kd, c * c * finite * a + c * Ka * q - I * finite * Ka * p, I * finite * a * (c * finite * a + Ka * q)),
-            np.inf)
+        at_top = np.where(
+            np.isfinite(top),
+            _smallest_positive_root(
+                -c * Kd,
+                c * c * finite * a + c * Ka * q - I * finite * Ka * p,
+                I * finite * a * (c * finite * a + Ka * q),
+            ),
+            np.inf,
+        )
         # at a crawl: H -> c s (Ka q - Kd s)
         crawl = np.where((Kd > 0) & (c > 0), Ka * q / Kd, np.inf)
         # tangent to s = const: H = A V^2 + (beta s + gamma) V + c s (Ka q - Kd s), A = I c a^2
         beta, gamma = c * c * a - I * Ka * p, I * a * Ka * q
-        quad = _roots(beta * beta + 4 * I * c * c * a * a * Kd, 2 * beta * gamma - 4 * I * c * c * a * a * Ka * q,
-                      gamma * gamma)
+        quad = _roots(
+            beta * beta + 4 * I * c * c * a * a * Kd, 2 * beta * gamma - 4 * I * c * c * a * a * Ka * q, gamma * gamma
+        )
         speed_at = -(beta * quad + gamma) / (2 * I * c * a * a)
         valid = (quad > 0) & (speed_at > 0) & (speed_at <= top) & (c > 0)
         tangent = np.where(valid, quad, np.inf)
@@ -230,7 +257,7 @@ def damping_limit(k: ShimmyCoefficients, relaxation_length, top_speed) -> tuple:
 
         finite = np.where(np.isfinite(top), top, 1.0)
         at_top = np.where(np.isfinite(top), largest(finite), 0.0)
-        crawl = np.where(Ka * q - Kd * s < 0, np.inf, 0.0)     # at a crawl H -> c s (Ka q - Kd s)
+        crawl = np.where(Ka * q - Kd * s < 0, np.inf, 0.0)  # at a crawl H -> c s (Ka q - Kd s)
         # tangent to c = const: min over V of H is zero, a quadratic in x = c^2
         u = I * Ka * (a * q - s * p)
         x = _roots(s * s * a * a, 2 * s * a * u - 4 * I * a * a * s * (Ka * q - Kd * s), u * u)
@@ -243,7 +270,7 @@ def damping_limit(k: ShimmyCoefficients, relaxation_length, top_speed) -> tuple:
         pick = np.argmax(candidates, axis=0)
         needed = np.take_along_axis(candidates, pick[None], axis=0)[0] + k.rate_stiffness
         speed = np.take_along_axis(speeds, pick[None], axis=0)[0]
-        free = s < a * q / p                     # stable undamped at every speed
+        free = s < a * q / p  # stable undamped at every speed
         diverges = ~(Ka * p - Kd * a > 0)
     needed = np.where(free, 0.0, np.maximum(needed, 0.0))
     return np.where(diverges, np.inf, needed), np.where(free | diverges, np.nan, speed)
@@ -305,8 +332,16 @@ class ShimmyMargin(ResultMixin):
         return margin_sentence(self, index)
 
 
-def towed_shimmy_margin(castor: Castor, *, normal_force, tire: Tire, swivel_inertia, swivel_damping=0.0,
-                        rolling_resistance=0.0, top_speed=math.inf) -> ShimmyMargin:
+def towed_shimmy_margin(
+    castor: Castor,
+    *,
+    normal_force,
+    tire: Tire,
+    swivel_inertia,
+    swivel_damping=0.0,
+    rolling_resistance=0.0,
+    top_speed=math.inf,
+) -> ShimmyMargin:
     """The towed castor's shimmy margin in closed form (see the module's text).
 
     Parameters
@@ -333,8 +368,13 @@ def towed_shimmy_margin(castor: Castor, *, normal_force, tire: Tire, swivel_iner
     top = np.asarray(check_array("top_speed", top_speed, "any", kind="speed"), dtype=float)
     if np.any(~(top > 0)):
         raise ParameterError(f"top_speed = {top_speed!r} is not allowed; give a speed > 0 m/s (inf: any speed)")
-    k = shimmy_coefficients(castor, normal_force=normal_force, tire=tire, swivel_inertia=swivel_inertia,
-                            rolling_resistance=rolling_resistance)
+    k = shimmy_coefficients(
+        castor,
+        normal_force=normal_force,
+        tire=tire,
+        swivel_inertia=swivel_inertia,
+        rolling_resistance=rolling_resistance,
+    )
     sigma = np.asarray(tire.relaxation_length, dtype=float)
     longest, longest_speed = relaxation_length_limit(k, damping, top)
     undamped, _speed = relaxation_length_limit(k, 0.0, top)
@@ -345,12 +385,18 @@ def towed_shimmy_margin(castor: Castor, *, normal_force, tire: Tire, swivel_iner
     def full(x):
         return np.broadcast_to(np.asarray(x, dtype=float), shape).copy()
 
-    return ShimmyMargin(top_speed=full(top), relaxation_length=full(sigma), swivel_damping=full(damping),
-                        max_relaxation_length=full(longest), max_relaxation_length_speed=full(longest_speed),
-                        undamped_relaxation_length=full(undamped), required_damping=full(needed),
-                        required_damping_speed=full(needed_speed),
-                        stable=np.broadcast_to((sigma < longest) & ~diverges, shape).copy(),
-                        diverges=np.broadcast_to(diverges, shape).copy())
+    return ShimmyMargin(
+        top_speed=full(top),
+        relaxation_length=full(sigma),
+        swivel_damping=full(damping),
+        max_relaxation_length=full(longest),
+        max_relaxation_length_speed=full(longest_speed),
+        undamped_relaxation_length=full(undamped),
+        required_damping=full(needed),
+        required_damping_speed=full(needed_speed),
+        stable=np.broadcast_to((sigma < longest) & ~diverges, shape).copy(),
+        diverges=np.broadcast_to(diverges, shape).copy(),
+    )
 
 
 def _length(value: float) -> str:
@@ -374,6 +420,7 @@ def margin_sentence(margin, index=()) -> str:
     -------
     str
     """
+
     def value(name):
         return float(np.asarray(getattr(margin, name))[index])
 
@@ -381,11 +428,16 @@ def margin_sentence(margin, index=()) -> str:
     longest, needed = value("max_relaxation_length"), value("required_damping")
     where = "at any speed" if math.isinf(top) else f"at every speed up to {top:.3g} m/s"
     if bool(np.asarray(margin.diverges)[index]):
-        return (f"No tire or swivel damping makes it shimmy-free {where}: it cannot hold a trailing orientation "
-                "(it diverges).")
+        return (
+            f"No tire or swivel damping makes it shimmy-free {where}: it cannot hold a trailing orientation "
+            "(it diverges)."
+        )
     lead = f"With {damping:.3g} N m s/rad of swivel damping, shimmy-free" if damping > 0 else "Shimmy-free"
-    first = (f"{lead} {where} whatever the tire's relaxation length" if math.isinf(longest) else
-             f"{lead} {where} while the tire's relaxation length is under {_length(longest)}")
+    first = (
+        f"{lead} {where} whatever the tire's relaxation length"
+        if math.isinf(longest)
+        else f"{lead} {where} while the tire's relaxation length is under {_length(longest)}"
+    )
     if needed == 0:
         second = f"with {_length(sigma)} it needs no swivel damping"
     elif math.isinf(needed):

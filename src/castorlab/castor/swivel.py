@@ -20,9 +20,9 @@ import math
 import numpy as np
 
 from ..errors import ParameterError, ParameterTypeError, UndefinedStateError
-from ..validation import broadcast_shapes, check_array, check_size
 from ..numbers import ARRAYS
 from ..roots import find_root
+from ..validation import broadcast_shapes, check_array, check_size
 from .design import Castor
 from .frames import castor_frames, dot
 from .wrench import lateral_moment
@@ -48,7 +48,8 @@ def _curvature(turn_radius) -> np.ndarray | float:
     if np.any(radius == 0):
         raise ParameterError(
             f"turn_radius = {turn_radius!r} is not allowed; use a nonzero radius in m "
-            "(positive: center on the left, negative: right, inf: straight)")
+            "(positive: center on the left, negative: right, inf: straight)"
+        )
     curvature = 1.0 / radius
     return float(curvature) if curvature.ndim == 0 else curvature
 
@@ -124,8 +125,16 @@ def swivel_rate(castor: Castor, swivel, mount_x, mount_y, velocity_x, velocity_y
         return np.where(arm == 0, np.nan, -(vx * g.t[0] + vy * g.t[1]) / np.where(arm == 0, 1.0, arm))
 
 
-def steady_swivel(castor: Castor, mount_x, mount_y, turn_radius=math.inf, direction="forward", *,
-                  center_x=0.0, on_undefined: str = "raise") -> np.ndarray | float:
+def steady_swivel(
+    castor: Castor,
+    mount_x,
+    mount_y,
+    turn_radius=math.inf,
+    direction="forward",
+    *,
+    center_x=0.0,
+    on_undefined: str = "raise",
+) -> np.ndarray | float:
     """Steady (trailing) swivel angle for straight motion or a constant-radius turn.
 
     Parameters
@@ -166,8 +175,15 @@ def steady_swivel(castor: Castor, mount_x, mount_y, turn_radius=math.inf, direct
     center_x = check_array("center_x", center_x, kind="length")
     curvature = _curvature(turn_radius)
     sign = _direction(direction)
-    shape = broadcast_shapes("steady_swivel", castor=castor.shape, mount_x=mount_x, mount_y=mount_y,
-                             turn_radius=curvature, direction=sign, center_x=center_x)
+    shape = broadcast_shapes(
+        "steady_swivel",
+        castor=castor.shape,
+        mount_x=mount_x,
+        mount_y=mount_y,
+        turn_radius=curvature,
+        direction=sign,
+        center_x=center_x,
+    )
     check_size("steady_swivel", (_GRID + 1, *shape))
     # Offset by half a step so that the common roots 0 and pi lie inside intervals.
     grid = np.linspace(-math.pi, math.pi, _GRID + 1) + math.pi / _GRID
@@ -189,13 +205,12 @@ def steady_swivel(castor: Castor, mount_x, mount_y, turn_radius=math.inf, direct
     k = np.argmax(score, axis=0)
     found = np.take_along_axis(candidate, k[None], axis=0)[0]
     if not np.all(found) and on_undefined == "raise":
-        raise UndefinedStateError(_no_solution_message(castor, ~found, mount_x, mount_y, turn_radius),
-                                  mask=~found)
+        raise UndefinedStateError(_no_solution_message(castor, ~found, mount_x, mount_y, turn_radius), mask=~found)
     if shape == () and not found:
         return math.nan
     lower = grid.reshape(-1)[k]
     upper = grid.reshape(-1)[k + 1]
-    lower, upper = np.where(found, lower, 0.0), np.where(found, upper, 0.0)   # no root: a placeholder
+    lower, upper = np.where(found, lower, 0.0), np.where(found, upper, 0.0)  # no root: a placeholder
     root = find_root(_slip, lower, upper, xtol=1e-13, args=(castor, mount_x, mount_y, curvature, sign, center_x))
     swivel = np.where(found, _snap_straight(castor, np.angle(np.exp(1j * root)), curvature), np.nan)
     g = castor_frames(ARRAYS, castor, np.where(found, swivel, 0.0))
@@ -224,9 +239,12 @@ def _snap_straight(castor: Castor, swivel, curvature):
 def _no_solution_message(castor, mask, mount_x, mount_y, turn_radius) -> str:
     index = np.unravel_index(int(np.argmax(mask)), mask.shape) if mask.ndim else ()
     values = {**castor.as_dict(), "mount_x": mount_x, "mount_y": mount_y, "turn_radius": turn_radius}
-    shown = ", ".join(f"{k}={float(np.broadcast_to(np.asarray(v, dtype=float), mask.shape)[index]):.6g}"
-                      for k, v in values.items())
-    return (f"steady swivel undefined at {int(np.sum(mask))} of {mask.size} states, first at {shown} "
-            "(SI units): no stable trailing no-slip orientation; either the contact point sits at the "
-            "center of rotation, or the lateral moment arm (r_C/D x t).w changes sign over the turn "
-            "(a large cant with a large wheel and a short trail), so the castor does not trail")
+    shown = ", ".join(
+        f"{k}={float(np.broadcast_to(np.asarray(v, dtype=float), mask.shape)[index]):.6g}" for k, v in values.items()
+    )
+    return (
+        f"steady swivel undefined at {int(np.sum(mask))} of {mask.size} states, first at {shown} "
+        "(SI units): no stable trailing no-slip orientation; either the contact point sits at the "
+        "center of rotation, or the lateral moment arm (r_C/D x t).w changes sign over the turn "
+        "(a large cant with a large wheel and a short trail), so the castor does not trail"
+    )

@@ -32,17 +32,28 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 
 from ..errors import ParameterError
-from ..validation import check_array, reject_unknown
 from ..numbers import ARRAYS
+from ..validation import check_array, reject_unknown
 from .frames import cross, dot
 from .wrench import unit_wrenches
 
-__all__ = ["Tire", "TIRE_PRESETS", "tire_presets", "slip_terms", "swivel_moment", "camber_of", "tire_force",
-           "solid_tire_estimate", "shore_a_modulus", "SOLID_TIRES"]
+__all__ = [
+    "Tire",
+    "TIRE_PRESETS",
+    "tire_presets",
+    "slip_terms",
+    "swivel_moment",
+    "camber_of",
+    "tire_force",
+    "solid_tire_estimate",
+    "shore_a_modulus",
+    "SOLID_TIRES",
+]
 
 
 @dataclass(frozen=True, repr=False, eq=False)
@@ -83,15 +94,22 @@ class Tire:
     name: str = ""
 
     #: field -> check_array range ("any" for the cornering coefficient: inf is the rigid tire)
-    _CHECKS = {"cornering_coefficient": "any", "camber_coefficient": "nonnegative",
-               "relaxation_length": "nonnegative", "pneumatic_trail": "finite", "friction_coefficient": "positive"}
+    _CHECKS: ClassVar[dict[str, str]] = {
+        "cornering_coefficient": "any",
+        "camber_coefficient": "nonnegative",
+        "relaxation_length": "nonnegative",
+        "pneumatic_trail": "finite",
+        "friction_coefficient": "positive",
+    }
 
     def __post_init__(self):
         for name, check in self._CHECKS.items():
             object.__setattr__(self, name, check_array(name, getattr(self, name), check))
         if np.any(np.asarray(self.cornering_coefficient) <= 0):
-            raise ParameterError(f"cornering_coefficient = {self.cornering_coefficient!r} is not allowed; it must "
-                                 "be > 0 per rad (inf for a tire that cannot slip)")
+            raise ParameterError(
+                f"cornering_coefficient = {self.cornering_coefficient!r} is not allowed; it must "
+                "be > 0 per rad (inf for a tire that cannot slip)"
+            )
         if not isinstance(self.name, str):
             raise ParameterError(f"name: expected a string, got {self.name!r}")
 
@@ -110,7 +128,7 @@ class Tire:
         """
         return {name: getattr(self, name) for name in self._CHECKS}
 
-    def replace(self, **changes) -> "Tire":
+    def replace(self, **changes) -> Tire:
         """A copy with some fields changed; unknown names raise :class:`~castorlab.errors.ParameterError`.
 
         Parameters
@@ -154,8 +172,15 @@ class Tire:
             F_t; NaN where the cornering coefficient is infinite (a rigid tire
             has no force law: the equilibrium sets its force).
         """
-        return _tire_law(self.cornering_coefficient, self.camber_coefficient, self.friction_coefficient,
-                         slip, camber, normal_force, rolling_resistance)
+        return _tire_law(
+            self.cornering_coefficient,
+            self.camber_coefficient,
+            self.friction_coefficient,
+            slip,
+            camber,
+            normal_force,
+            rolling_resistance,
+        )
 
     def friction_limit(self, normal_force, rolling_resistance=0.0):
         """Largest lateral force (N) friction allows beside the rolling resistance.
@@ -175,7 +200,7 @@ class Tire:
         return _friction_limit(self.friction_coefficient, normal_force, rolling_resistance)
 
     @classmethod
-    def preset(cls, name: str) -> "Tire":
+    def preset(cls, name: str) -> Tire:
         """A named preset (see :data:`TIRE_PRESETS`).
 
         Parameters
@@ -223,9 +248,16 @@ def solid_tire_estimate(*, youngs_modulus, tread_thickness, width, radius, norma
     dict of str to float
         ``cornering_coefficient`` (1/rad), ``relaxation_length`` (m) and ``contact_half_length`` (m).
     """
-    e, h, b, r, f = (float(check_array(name, value, "positive")) for name, value in (
-        ("youngs_modulus", youngs_modulus), ("tread_thickness", tread_thickness), ("width", width),
-        ("radius", radius), ("normal_force", normal_force)))
+    e, h, b, r, f = (
+        float(check_array(name, value, "positive"))
+        for name, value in (
+            ("youngs_modulus", youngs_modulus),
+            ("tread_thickness", tread_thickness),
+            ("width", width),
+            ("radius", radius),
+            ("normal_force", normal_force),
+        )
+    )
     a = (3 * f * h * r / (2 * b * e)) ** (1 / 3)
     cornering = 2 * (e / 3) * b / h * a * a
     return {"cornering_coefficient": cornering / f, "relaxation_length": a, "contact_half_length": a}
@@ -261,24 +293,37 @@ SOLID_TIRES = {
 
 def _solid(name: str) -> dict:
     tread = SOLID_TIRES[name]
-    estimate = solid_tire_estimate(youngs_modulus=shore_a_modulus(tread["hardness"]),
-                                   tread_thickness=tread["tread_thickness"], width=tread["width"], radius=0.095,
-                                   normal_force=60.0)
+    estimate = solid_tire_estimate(
+        youngs_modulus=shore_a_modulus(tread["hardness"]),
+        tread_thickness=tread["tread_thickness"],
+        width=tread["width"],
+        radius=0.095,
+        normal_force=60.0,
+    )
     cornering = round(estimate["cornering_coefficient"], 1)
-    return {"cornering_coefficient": cornering, "relaxation_length": round(estimate["relaxation_length"], 4),
-            "camber_coefficient": round(0.1 * cornering, 2)}
+    return {
+        "cornering_coefficient": cornering,
+        "relaxation_length": round(estimate["relaxation_length"], 4),
+        "camber_coefficient": round(0.1 * cornering, 2),
+    }
 
 
 #: name -> (parameters, where the numbers come from)
 TIRE_PRESETS: dict[str, tuple[dict, str]] = {
     "solid-castor": (
-        dict(cornering_coefficient=6.0, camber_coefficient=0.6, relaxation_length=0.015, pneumatic_trail=0.0,
-             friction_coefficient=0.8),
+        dict(
+            cornering_coefficient=6.0,
+            camber_coefficient=0.6,
+            relaxation_length=0.015,
+            pneumatic_trail=0.0,
+            friction_coefficient=0.8,
+        ),
         "a hard polyurethane wheelchair castor tire on a smooth floor: plausible values of the order "
         "that hard small wheels show (cornering stiffness a few per rad per newton, camber stiffness a "
         "tenth of it, relaxation length of the order of the contact length), not measured; no published "
         "cornering stiffness or relaxation length of small castor tires was found (see solid-polyurethane for "
-        "an estimate from the tread's stiffness)"),
+        "an estimate from the tread's stiffness)",
+    ),
     "solid-polyurethane": (
         dict(**_solid("solid-polyurethane"), pneumatic_trail=0.0, friction_coefficient=0.8),
         "an estimate, not a measurement: a Shore 95A polyurethane tread 12 mm thick and 25 mm wide on a rigid "
@@ -286,27 +331,41 @@ TIRE_PRESETS: dict[str, tuple[dict, str]] = {
         "4.5 mm, which is also its relaxation length) and Gent's relation for the modulus (44 MPa); the camber "
         "coefficient is taken as a tenth of the cornering coefficient and the friction as 0.8 (guesses). The "
         "fork's lateral compliance lengthens the castor's relaxation length by C_alpha / k (about 40 mm at "
-        "30 kN/m): measure the whole castor by a kick test"),
+        "30 kN/m): measure the whole castor by a kick test",
+    ),
     "soft-roll": (
         dict(**_solid("soft-roll"), pneumatic_trail=0.0, friction_coefficient=0.9),
         "an estimate, not a measurement: a Shore 75A soft-roll tread 15 mm thick and 30 mm wide on a rigid "
         "190 mm hub at 60 N, by the brush model with a rigid carcass (solid_tire_estimate: contact half-length "
         "8.5 mm) and Gent's relation for the modulus (7 MPa); camber coefficient a tenth of the cornering "
         "coefficient and friction 0.9 (guesses); the fork's compliance adds to the relaxation length as for "
-        "solid-polyurethane"),
+        "solid-polyurethane",
+    ),
     "pneumatic": (
-        dict(cornering_coefficient=14.0, camber_coefficient=0.64, relaxation_length=0.06, pneumatic_trail=0.0,
-             friction_coefficient=1.0),
+        dict(
+            cornering_coefficient=14.0,
+            camber_coefficient=0.64,
+            relaxation_length=0.06,
+            pneumatic_trail=0.0,
+            friction_coefficient=1.0,
+        ),
         "an estimate scaled from bicycle tires, not a measurement of a castor: Dressel (2013, 14 bicycle tires, "
         "22 to 50 mm wide) found normalized cornering stiffness 0.15 to 0.35 per degree (14 /rad is the middle, "
         "0.25/deg) and normalized camber stiffness 0.0075 to 0.015 per degree (0.64 /rad, the middle); a VTI test "
         "(report 952) estimated a bicycle tire's relaxation length at 200 to 300 mm, a factor 2 to 3 above the "
         "one earlier measurement, and a friction level of about 1.0; 60 mm is that range's ratio to the wheel "
-        "radius (0.3 to 0.9) applied to a 200 mm (8 in) pneumatic castor"),
+        "radius (0.3 to 0.9) applied to a 200 mm (8 in) pneumatic castor",
+    ),
     "rigid": (
-        dict(cornering_coefficient=math.inf, camber_coefficient=0.0, relaxation_length=0.0,
-             pneumatic_trail=0.0, friction_coefficient=1.0),
-        "a tire that cannot slip: the quasi-static no-slip model of spec section 3"),
+        dict(
+            cornering_coefficient=math.inf,
+            camber_coefficient=0.0,
+            relaxation_length=0.0,
+            pneumatic_trail=0.0,
+            friction_coefficient=1.0,
+        ),
+        "a tire that cannot slip: the quasi-static no-slip model of spec section 3",
+    ),
 }
 
 
@@ -345,7 +404,9 @@ def tire_force(xp, tire, slip, camber, normal_force, rolling_resistance):
     float or ndarray, N
     """
     limit = _friction_limit(tire.friction_coefficient, normal_force, rolling_resistance, xp)
-    return limit * xp.tanh(normal_force * (tire.cornering_coefficient * slip + tire.camber_coefficient * camber) / limit)
+    return limit * xp.tanh(
+        normal_force * (tire.cornering_coefficient * slip + tire.camber_coefficient * camber) / limit
+    )
 
 
 def _tire_law(cornering, camber_stiffness, mu, slip, camber, normal_force, rolling_resistance):
@@ -418,5 +479,3 @@ def camber_of(g) -> np.ndarray:
     ndarray, rad
     """
     return np.arcsin(np.clip(g.sin_camber, -1.0, 1.0))
-
-

@@ -125,10 +125,12 @@ class TowedCastorFit(ResultMixin):
         -------
         str
         """
-        return (f"cornering coefficient {self.cornering_coefficient:.3g} +- {self.cornering_coefficient_std:.2g} /rad, "
-                f"relaxation length {self.relaxation_length * 1000:.3g} +- {self.relaxation_length_std * 1000:.2g} mm, "
-                f"swivel damping {self.swivel_damping:.3g} +- {self.swivel_damping_std:.2g} N m s/rad "
-                f"({len(self.runs)} runs, residual {self.noise:.2g} rad)")
+        return (
+            f"cornering coefficient {self.cornering_coefficient:.3g} +- {self.cornering_coefficient_std:.2g} /rad, "
+            f"relaxation length {self.relaxation_length * 1000:.3g} +- {self.relaxation_length_std * 1000:.2g} mm, "
+            f"swivel damping {self.swivel_damping:.3g} +- {self.swivel_damping_std:.2g} N m s/rad "
+            f"({len(self.runs)} runs, residual {self.noise:.2g} rad)"
+        )
 
 
 def _name(i, run) -> str:
@@ -150,26 +152,32 @@ def kick_run_checks(runs) -> list:
         ``(name, speed, time, swivel)`` per run.
     """
     if isinstance(runs, (str, bytes, Mapping)) or not isinstance(runs, Sequence):
-        raise ParameterTypeError(f"runs: expected a sequence of mappings with speed, time and swivel, got "
-                                 f"{type(runs).__name__}")
+        raise ParameterTypeError(
+            f"runs: expected a sequence of mappings with speed, time and swivel, got {type(runs).__name__}"
+        )
     checked = []
     for i, run in enumerate(runs):
         name = _name(i, run)
         if not isinstance(run, Mapping):
-            raise ParameterTypeError(f"{name}: expected a mapping with speed, time and swivel, got {type(run).__name__}")
+            raise ParameterTypeError(
+                f"{name}: expected a mapping with speed, time and swivel, got {type(run).__name__}"
+            )
         unknown = sorted(set(run) - {"speed", "time", "swivel", "id"})
         missing = [k for k in ("speed", "time", "swivel") if k not in run]
         if unknown or missing:
-            raise ParameterError(f"{name}: {'unknown key ' + repr(unknown[0]) if unknown else 'missing key ' + repr(missing[0])}"
-                                 "; a run has speed (m/s), time (s) and swivel (rad), and may have an id")
+            raise ParameterError(
+                f"{name}: {'unknown key ' + repr(unknown[0]) if unknown else 'missing key ' + repr(missing[0])}"
+                "; a run has speed (m/s), time (s) and swivel (rad), and may have an id"
+            )
         speed = check_at_most(f"{name} speed", run["speed"], MAX_SPEED, "speed", "positive")
         if np.ndim(speed) or speed < MIN_TOWING_SPEED:
             raise ParameterError(f"{name} speed = {run['speed']!r}: give one speed of at least {MIN_TOWING_SPEED} m/s")
         time = np.asarray(check_array(f"{name} time", run["time"], kind="time"), dtype=float)
         swivel = np.asarray(check_array(f"{name} swivel", run["swivel"], kind="angle"), dtype=float)
         if time.ndim != 1 or swivel.shape != time.shape:
-            raise ParameterError(f"{name}: time and swivel must be 1-D arrays of one length, got shapes "
-                                 f"{time.shape} and {swivel.shape}")
+            raise ParameterError(
+                f"{name}: time and swivel must be 1-D arrays of one length, got shapes {time.shape} and {swivel.shape}"
+            )
         if time.size < MIN_SAMPLES:
             raise ParameterError(f"{name}: {time.size} samples; a run needs at least {MIN_SAMPLES}")
         if np.any(np.diff(time) <= 0):
@@ -178,9 +186,11 @@ def kick_run_checks(runs) -> list:
         checked.append((name, float(speed), time, swivel))
     if len({s for _n, s, _t, _w in checked}) < 2:
         shown = ", ".join(f"{s:g}" for s in sorted({s for _n, s, _t, _w in checked})) or "none"
-        raise ParameterError(f"runs: speeds {shown} m/s; the fit needs runs at two or more speeds (at one speed the "
-                             "decay shows two or three numbers for three unknowns: cornering coefficient, relaxation "
-                             "length and damping cannot be told apart)")
+        raise ParameterError(
+            f"runs: speeds {shown} m/s; the fit needs runs at two or more speeds (at one speed the "
+            "decay shows two or three numbers for three unknowns: cornering coefficient, relaxation "
+            "length and damping cannot be told apart)"
+        )
     return checked
 
 
@@ -192,23 +202,27 @@ def _check_signal(name, swivel) -> None:
     for extreme, label in ((swivel.max(), "largest"), (swivel.min(), "smallest")):
         at = np.abs(swivel - extreme) <= 1e-9 * span
         if np.any(at[1:] & at[:-1]):
-            raise ParameterError(f"{name} swivel: the signal is clipped (it stays at its {label} value "
-                                 f"{extreme:.6g} rad for {int(at.sum())} samples, the sensor's range); record "
-                                 "with a larger range or a smaller kick")
+            raise ParameterError(
+                f"{name} swivel: the signal is clipped (it stays at its {label} value "
+                f"{extreme:.6g} rad for {int(at.sum())} samples, the sensor's range); record "
+                "with a larger range or a smaller kick"
+            )
     quarter = max(swivel.size // 4, 2)
     rest = swivel - np.median(swivel[-quarter:])
     first, last = np.sqrt(np.mean(rest[:quarter] ** 2)), np.sqrt(np.mean(rest[-quarter:] ** 2))
     if not last < DECAY_RATIO * first:
-        raise ParameterError(f"{name} swivel: no decay (the RMS swing of its last quarter is {last / first:.2g} "
-                             "times its first quarter's); the kick must die away within the record: record longer, "
-                             "or at a speed where the castor does not shimmy")
+        raise ParameterError(
+            f"{name} swivel: no decay (the RMS swing of its last quarter is {last / first:.2g} "
+            "times its first quarter's); the kick must die away within the record: record longer, "
+            "or at a speed where the castor does not shimmy"
+        )
 
 
 def _basis(jacobian, time) -> np.ndarray:
     """``[1, expm(J t)[0, j] for j in 0..2]`` at ``time`` for Jacobians (..., 3, 3): (..., n, 4)."""
     values, vectors = np.linalg.eig(jacobian)
     inverse = np.linalg.inv(vectors)
-    modes = np.exp(values[..., None, :] * time[..., :, None])                    # (..., n, 3)
+    modes = np.exp(values[..., None, :] * time[..., :, None])  # (..., n, 3)
     # expm(J t)[0, j] = sum_k V[0, k] exp(lambda_k t) V^-1[k, j]
     rows = np.einsum("...k,...nk,...kj->...nj", vectors[..., 0, :], modes, inverse).real
     return np.concatenate([np.ones(rows.shape[:-1] + (1,)), rows], axis=-1)
@@ -244,9 +258,16 @@ class _Problem:
         """(..., n_runs, 3, 3) for parameter arrays (...)."""
         c, s, d = (np.asarray(v, dtype=float)[..., None] for v in (cornering, relaxation, damping))
         tire = self.tire.replace(cornering_coefficient=c, relaxation_length=s)
-        result = towed_castor_stability(self.castor, self.speeds, normal_force=self.fn, tire=tire,
-                                        swivel_inertia=self.inertia, swivel_damping=d, rolling_resistance=self.fr,
-                                        on_undefined="nan")
+        result = towed_castor_stability(
+            self.castor,
+            self.speeds,
+            normal_force=self.fn,
+            tire=tire,
+            swivel_inertia=self.inertia,
+            swivel_damping=d,
+            rolling_resistance=self.fr,
+            on_undefined="nan",
+        )
         return result.jacobian
 
     def residuals(self, cornering, relaxation, damping):
@@ -278,8 +299,9 @@ def _start(problem: _Problem):
     return np.array([math.log(c[best]), math.log(s[best]), d[best]])
 
 
-def fit_towed_castor(runs, *, castor: Castor, normal_force, swivel_inertia, tire: Tire | None = None,
-                     rolling_resistance=0.0) -> TowedCastorFit:
+def fit_towed_castor(
+    runs, *, castor: Castor, normal_force, swivel_inertia, tire: Tire | None = None, rolling_resistance=0.0
+) -> TowedCastorFit:
     """Fit the tire's cornering coefficient and relaxation length, and the swivel damping, to kick tests.
 
     Parameters
@@ -330,9 +352,17 @@ def fit_towed_castor(runs, *, castor: Castor, normal_force, swivel_inertia, tire
     fr = float(check_array("rolling_resistance", rolling_resistance, "fraction"))
     problem = _Problem(castor, tire, fn, inertia, fr, kick_run_checks(runs))
     x = _start(problem)
-    for _attempt in range(3):     # refit once more if a large kick had to be trimmed
-        solution = least_squares(problem.vector, x, bounds=([-np.inf, -np.inf, 0.0], [np.inf, np.inf, np.inf]),
-                                 x_scale="jac", xtol=1e-12, ftol=1e-12, gtol=1e-12, max_nfev=400)
+    for _attempt in range(3):  # refit once more if a large kick had to be trimmed
+        solution = least_squares(
+            problem.vector,
+            x,
+            bounds=([-np.inf, -np.inf, 0.0], [np.inf, np.inf, np.inf]),
+            x_scale="jac",
+            xtol=1e-12,
+            ftol=1e-12,
+            gtol=1e-12,
+            max_nfev=400,
+        )
         x = solution.x
         if not _trim_large_kick(problem, x):
             break
@@ -366,9 +396,11 @@ def _trim_large_kick(problem, x) -> bool:
         if over.size:
             start = problem.starts[i] + int(over[-1]) + 1
             if time.size - start < MIN_SAMPLES:
-                raise ParameterError(f"{name}: the swing stays beyond the linear range nearly to the end of the record "
-                                     f"(above {LINEAR_SWING} rad, or a tire force above {LINEAR_SHARE:.0%} of the "
-                                     "friction limit); kick less hard or record longer")
+                raise ParameterError(
+                    f"{name}: the swing stays beyond the linear range nearly to the end of the record "
+                    f"(above {LINEAR_SWING} rad, or a tire force above {LINEAR_SHARE:.0%} of the "
+                    "friction limit); kick less hard or record longer"
+                )
             problem.starts[i] = start
             moved = True
     return moved
@@ -398,8 +430,10 @@ def _result(problem: _Problem, solution) -> TowedCastorFit:
     reference = np.array([cornering, relaxation, max(damping, 0.05 * scale)])
     for name, value, sigma, ref in zip(names, values, std, reference):
         if not sigma <= MAX_RELATIVE_UNCERTAINTY * ref:
-            raise ParameterError(f"runs: they cannot determine the {name} ({value:.3g} +- {sigma:.2g}); record at "
-                                 "speeds further apart, longer records, or with less noise")
+            raise ParameterError(
+                f"runs: they cannot determine the {name} ({value:.3g} +- {sigma:.2g}); record at "
+                "speeds further apart, longer records, or with less noise"
+            )
     with np.errstate(invalid="ignore", divide="ignore"):
         correlation = covariance / np.outer(std, std)
     kick_runs = []
@@ -407,12 +441,30 @@ def _result(problem: _Problem, solution) -> TowedCastorFit:
         state, coefficients = _state(problem, x, i)
         k = problem.starts[i]
         segment = problem.residuals(cornering, relaxation, damping)[i][1]
-        kick_runs.append(KickRun(speed=speed, start=float(time[k]), samples=int(time.size - k),
-                                 residual=float(np.sqrt(np.mean(segment ** 2))), offset=float(coefficients[0]),
-                                 kick=state[:, 0].copy()))
-    fitted = problem.tire.replace(cornering_coefficient=cornering, relaxation_length=relaxation,
-                                  name="kick test" if not problem.tire.name else f"kick test ({problem.tire.name} base)")
-    return TowedCastorFit(tire=fitted, cornering_coefficient=cornering, cornering_coefficient_std=float(std[0]),
-                          relaxation_length=relaxation, relaxation_length_std=float(std[1]), swivel_damping=damping,
-                          swivel_damping_std=float(std[2]), correlation=correlation, runs=tuple(kick_runs),
-                          noise=float(np.sqrt(np.mean(residual ** 2))))
+        kick_runs.append(
+            KickRun(
+                speed=speed,
+                start=float(time[k]),
+                samples=int(time.size - k),
+                residual=float(np.sqrt(np.mean(segment**2))),
+                offset=float(coefficients[0]),
+                kick=state[:, 0].copy(),
+            )
+        )
+    fitted = problem.tire.replace(
+        cornering_coefficient=cornering,
+        relaxation_length=relaxation,
+        name="kick test" if not problem.tire.name else f"kick test ({problem.tire.name} base)",
+    )
+    return TowedCastorFit(
+        tire=fitted,
+        cornering_coefficient=cornering,
+        cornering_coefficient_std=float(std[0]),
+        relaxation_length=relaxation,
+        relaxation_length_std=float(std[1]),
+        swivel_damping=damping,
+        swivel_damping_std=float(std[2]),
+        correlation=correlation,
+        runs=tuple(kick_runs),
+        noise=float(np.sqrt(np.mean(residual**2))),
+    )

@@ -87,8 +87,9 @@ def _tire_residual(swivel, castor, fn, fr, cc, cg, tp, mu):
     return swivel_moment(castor, g, force, fn, fr, tp)
 
 
-def tire_steady_state(castor: Castor, tire: Tire, normal_force, rolling_resistance=0.0, *,
-                      on_undefined: str = "raise") -> TireSteadyState:
+def tire_steady_state(
+    castor: Castor, tire: Tire, normal_force, rolling_resistance=0.0, *, on_undefined: str = "raise"
+) -> TireSteadyState:
     """Steady straight rolling of a castor on a compliant tire.
 
     The mount point D moves along b1; the swivel settles where the moment of
@@ -121,8 +122,9 @@ def tire_steady_state(castor: Castor, tire: Tire, normal_force, rolling_resistan
     rigid = tire.rigid
     stiffness = np.where(rigid, 1.0, tire.cornering_coefficient)  # rigid: solved by the loads below
     params = (fn, fr, stiffness, tire.camber_coefficient, tire.pneumatic_trail, tire.friction_coefficient)
-    shape = broadcast_shapes("tire_steady_state", castor=castor.shape, normal_force=fn, rolling_resistance=fr,
-                             **tire.as_dict())
+    shape = broadcast_shapes(
+        "tire_steady_state", castor=castor.shape, normal_force=fn, rolling_resistance=fr, **tire.as_dict()
+    )
     no_slip = np.broadcast_to(steady_swivel(castor, 0.0, 0.0, on_undefined="nan"), shape)
     if np.any(np.isnan(no_slip)) and on_undefined == "raise":
         steady_swivel(castor, 0.0, 0.0)  # raises naming the design that does not trail
@@ -136,7 +138,9 @@ def tire_steady_state(castor: Castor, tire: Tire, normal_force, rolling_resistan
         raise UndefinedStateError(
             f"no steady straight rolling at {int(undefined.sum())} of {undefined.size} states, first at {shown} "
             "(SI units): the friction-limited tire cannot make the moment about the swivel axis that holds "
-            "the castor trailing; pass on_undefined='nan' for NaN with a mask", mask=undefined)
+            "the castor trailing; pass on_undefined='nan' for NaN with a mask",
+            mask=undefined,
+        )
     swivel = np.where(undefined, np.nan, swivel)
     return _state(castor, tire, swivel, no_slip, undefined, rigid, stiffness, fn, fr, shape)
 
@@ -152,8 +156,10 @@ def _checked(castor, tire, normal_force, rolling_resistance, on_undefined) -> tu
     fn = check_array("normal_force", normal_force, "positive")
     fr = check_array("rolling_resistance", rolling_resistance, "nonnegative")
     if np.any(np.asarray(fr) >= np.asarray(tire.friction_coefficient)):
-        raise ParameterError(f"rolling_resistance = {rolling_resistance!r} must be below the tire's "
-                             f"friction_coefficient = {tire.friction_coefficient!r}: friction leaves no lateral force")
+        raise ParameterError(
+            f"rolling_resistance = {rolling_resistance!r} must be below the tire's "
+            f"friction_coefficient = {tire.friction_coefficient!r}: friction leaves no lateral force"
+        )
     return fn, fr
 
 
@@ -174,7 +180,7 @@ def _swivel_with_tire(castor, no_slip, params, shape) -> tuple:
     found = np.take_along_axis(falls, k[None], axis=0)[0]
     low = np.take_along_axis(np.broadcast_to(grid[:-1], values[:-1].shape), k[None], axis=0)[0]
     high = np.take_along_axis(np.broadcast_to(grid[1:], values[1:].shape), k[None], axis=0)[0]
-    low, high = np.where(found, low, 0.0), np.where(found, high, 0.0)      # no root: a placeholder
+    low, high = np.where(found, low, 0.0), np.where(found, high, 0.0)  # no root: a placeholder
     return find_root(_tire_residual, low, high, xtol=1e-14, args=args), found
 
 
@@ -193,9 +199,15 @@ def _state(castor, tire, swivel, no_slip, undefined, rigid, stiffness, fn, fr, s
     with np.errstate(invalid="ignore", divide="ignore"):
         share = np.where(force != 0, thrust / np.where(force != 0, force, 1.0), np.nan)
     return TireSteadyState(
-        swivel=np.asarray(swivel, dtype=float), no_slip_swivel=np.asarray(no_slip, dtype=float),
-        swivel_change=np.asarray(swivel - no_slip, dtype=float), slip_angle=np.arctan(alpha) * np.ones(shape),
-        lateral_force=force * np.ones(shape), camber=camber * np.ones(shape), camber_thrust=thrust * np.ones(shape),
-        camber_share=share * np.ones(shape), induced_drag=-force * g.t[0] * np.ones(shape),
+        swivel=np.asarray(swivel, dtype=float),
+        no_slip_swivel=np.asarray(no_slip, dtype=float),
+        swivel_change=np.asarray(swivel - no_slip, dtype=float),
+        slip_angle=np.arctan(alpha) * np.ones(shape),
+        lateral_force=force * np.ones(shape),
+        camber=camber * np.ones(shape),
+        camber_thrust=thrust * np.ones(shape),
+        camber_share=share * np.ones(shape),
+        induced_drag=-force * g.t[0] * np.ones(shape),
         friction_margin=(1.0 - contact / (tire.friction_coefficient * fn)) * np.ones(shape),
-        undefined=np.broadcast_to(undefined, shape).copy())
+        undefined=np.broadcast_to(undefined, shape).copy(),
+    )

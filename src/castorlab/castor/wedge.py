@@ -92,7 +92,7 @@ class Wedge(ResultMixin):
         """Broadcast shape of the wedge(s) (``()`` for one)."""
         return np.shape(self.wedge_angle)
 
-    def rotated(self, rotation) -> "Wedge":
+    def rotated(self, rotation) -> Wedge:
         """The same wedge turned by ``rotation`` about b3 (counter-clockwise from above).
 
         Parameters
@@ -159,12 +159,14 @@ class Wedge(ResultMixin):
             degrees.
         """
         if self.shape != ():
-            raise ParameterError(f"summary_rows: needs one wedge, this holds {self.shape}; "
-                                 "make one wedge per design")
+            raise ParameterError(f"summary_rows: needs one wedge, this holds {self.shape}; make one wedge per design")
         rows = []
-        for label, value in (("wedge: cant", self.cant), ("wedge: rake", self.rake),
-                             ("wedge: wedge angle", self.wedge_angle),
-                             ("wedge: thick side from forward, counter-clockwise from above", self.thick_side)):
+        for label, value in (
+            ("wedge: cant", self.cant),
+            ("wedge: rake", self.rake),
+            ("wedge: wedge angle", self.wedge_angle),
+            ("wedge: thick side from forward, counter-clockwise from above", self.thick_side),
+        ):
             rows.append((label, float(value), "rad"))
             rows.append((label, math.degrees(float(value)), "deg"))
         return rows
@@ -180,8 +182,14 @@ def _result(cant, rake, theta, psi, w) -> Wedge:
     def out(x):
         x = np.asarray(x, dtype=float) + 0.0  # + 0.0 turns -0.0 into 0.0
         return float(x) if x.ndim == 0 else x
-    return Wedge(cant=out(cant), rake=out(rake), wedge_angle=out(theta), thick_side=out(psi),
-                 axis=np.stack(np.broadcast_arrays(*w), axis=-1))
+
+    return Wedge(
+        cant=out(cant),
+        rake=out(rake),
+        wedge_angle=out(theta),
+        thick_side=out(psi),
+        axis=np.stack(np.broadcast_arrays(*w), axis=-1),
+    )
 
 
 def wedge(cant, rake=0.0) -> Wedge:
@@ -260,16 +268,19 @@ def _broadcast(first_name, first, second_name, second):
     try:
         return np.broadcast_arrays(first, second)
     except ValueError:
-        raise ParameterError(f"{first_name} {np.shape(first)} and {second_name} {np.shape(second)} do not "
-                             "broadcast together") from None
+        raise ParameterError(
+            f"{first_name} {np.shape(first)} and {second_name} {np.shape(second)} do not broadcast together"
+        ) from None
 
 
 def _check_wedge_angle(wedge_angle):
     theta = check_array("wedge_angle", wedge_angle, "angle")
     if np.any(np.asarray(theta) < 0):
         offending = float(np.asarray(theta)[np.asarray(theta) < 0].ravel()[0])
-        raise ParameterError(f"wedge_angle = {offending!r} is not allowed; wedge_angle must be a finite angle "
-                             "with 0 <= value < pi/2 rad (turn the wedge to change the direction)")
+        raise ParameterError(
+            f"wedge_angle = {offending!r} is not allowed; wedge_angle must be a finite angle "
+            "with 0 <= value < pi/2 rad (turn the wedge to change the direction)"
+        )
     return theta
 
 
@@ -323,5 +334,6 @@ def wedge_rotation(wedge_angle, cant, rake=0.0, *, tolerance=DEFAULT_ROTATION_TO
             f"but wedge_angle = {have!r} ({math.degrees(have):.4g} deg){where}: turning one wedge reaches only "
             f"the pairs with cos(cant) cos(rake) = cos(wedge_angle) (within tolerance {float(tolerance):g} rad); "
             f"in the same direction this wedge gives cant = {round(float(near.cant), 12) + 0.0:.6g}, "
-            f"rake = {round(float(near.rake), 12) + 0.0:.6g} rad")
+            f"rake = {round(float(near.rake), 12) + 0.0:.6g} rad"
+        )
     return wedge_from_angle(theta, needed.thick_side)

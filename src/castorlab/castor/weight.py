@@ -42,8 +42,17 @@ from .loads import loads
 from .mass import MASSLESS, CastorMass
 from .wrench import balancing_lateral_force, unit_wrenches
 
-__all__ = ["center_of_mass", "mass_properties", "MassProperties", "weight_swivel_moment", "weight_lateral_force",
-           "WeightLoads", "weight_loads", "neutral_swivel", "swivel_inertia"]
+__all__ = [
+    "center_of_mass",
+    "mass_properties",
+    "MassProperties",
+    "weight_swivel_moment",
+    "weight_lateral_force",
+    "WeightLoads",
+    "weight_loads",
+    "neutral_swivel",
+    "swivel_inertia",
+]
 
 
 def _mass_of(castor) -> CastorMass:
@@ -95,8 +104,17 @@ def weight_swivel_moment(castor, frames, gravity=(0.0, 0.0, -GRAVITY)):
     ndarray, N m
         Zero for a vertical axis on level ground.
     """
-    body = inertial_wrench(ARRAYS, _mass_of(castor), castor, frames, (0.0, 0.0, 0.0), 0.0, 0.0, 0.0,
-                           tuple(np.asarray(c, dtype=float) for c in gravity))
+    body = inertial_wrench(
+        ARRAYS,
+        _mass_of(castor),
+        castor,
+        frames,
+        (0.0, 0.0, 0.0),
+        0.0,
+        0.0,
+        0.0,
+        tuple(np.asarray(c, dtype=float) for c in gravity),
+    )
     return dot(body.known[1], frames.w)
 
 
@@ -138,6 +156,7 @@ class MassProperties(ResultMixin):
     swivel_inertia : ndarray, kg m^2
         Moment of inertia about the swivel axis (through D); it does not depend on the swivel.
     """
+
     total_mass: np.ndarray
     weight: np.ndarray
     center_of_mass: np.ndarray
@@ -186,9 +205,12 @@ def mass_properties(castor, swivel=0.0) -> MassProperties:
     g = castor_frames(ARRAYS, castor, swivel)
     com, total = center_of_mass(castor, g)
     shape = np.broadcast_shapes(*(np.shape(c) for c in com), np.shape(total))
-    return MassProperties(total_mass=np.broadcast_to(total, shape) * 1.0, weight=np.broadcast_to(total, shape) * GRAVITY,
-                          center_of_mass=np.stack([np.broadcast_to(c, shape) for c in com], axis=-1),
-                          swivel_inertia=np.broadcast_to(swivel_inertia(castor), shape) * 1.0)
+    return MassProperties(
+        total_mass=np.broadcast_to(total, shape) * 1.0,
+        weight=np.broadcast_to(total, shape) * GRAVITY,
+        center_of_mass=np.stack([np.broadcast_to(c, shape) for c in com], axis=-1),
+        swivel_inertia=np.broadcast_to(swivel_inertia(castor), shape) * 1.0,
+    )
 
 
 @dataclass(frozen=True, repr=False)
@@ -217,6 +239,7 @@ class WeightLoads(ResultMixin):
     undefined : ndarray of bool
         Where the equilibrium is undefined (see :func:`castorlab.castor.loads.loads`).
     """
+
     lateral_force: np.ndarray
     weight_lateral_force: np.ndarray
     massless_lateral_force: np.ndarray
@@ -258,19 +281,24 @@ def weight_loads(castor, swivel, normal_force, rolling_resistance=0.0, *, on_und
     base = loads(castor, swivel, normal_force, rolling_resistance, on_undefined=on_undefined)
     swivel = check_array("swivel", swivel, kind="angle")
     fn = check_array("normal_force", normal_force, "nonnegative", "force")
-    if castor.mass.massless:          # no body: the massless loads, as they are
+    if castor.mass.massless:  # no body: the massless loads, as they are
         shape = base.lateral_force.shape
         zero = np.zeros(shape)
-        return WeightLoads(lateral_force=base.lateral_force, weight_lateral_force=zero,
-                           massless_lateral_force=base.lateral_force, weight=zero.copy(),
-                           mount_normal_force=np.broadcast_to(normal_force, shape) * 1.0,
-                           force_on_vehicle=base.force_on_vehicle, moment_on_vehicle=base.moment_on_vehicle,
-                           center_of_mass=np.zeros((*shape, 3)), undefined=base.undefined)
+        return WeightLoads(
+            lateral_force=base.lateral_force,
+            weight_lateral_force=zero,
+            massless_lateral_force=base.lateral_force,
+            weight=zero.copy(),
+            mount_normal_force=np.broadcast_to(normal_force, shape) * 1.0,
+            force_on_vehicle=base.force_on_vehicle,
+            moment_on_vehicle=base.moment_on_vehicle,
+            center_of_mass=np.zeros((*shape, 3)),
+            undefined=base.undefined,
+        )
     fr = check_array("rolling_resistance", rolling_resistance, "fraction")
     g = castor_frames(ARRAYS, castor, swivel)
     wr = unit_wrenches(ARRAYS, castor, g, fr, castor._free_axle)
-    body = inertial_wrench(ARRAYS, _mass_of(castor), castor, g, (0.0, 0.0, 0.0), 0.0, 0.0, 0.0,
-                           (0.0, 0.0, -GRAVITY))
+    body = inertial_wrench(ARRAYS, _mass_of(castor), castor, g, (0.0, 0.0, 0.0), 0.0, 0.0, 0.0, (0.0, 0.0, -GRAVITY))
     shape = base.lateral_force.shape
     with np.errstate(divide="ignore", invalid="ignore"):
         lateral = balancing_lateral_force(wr, fn, dot(body.known[1], g.w))
@@ -282,22 +310,29 @@ def weight_loads(castor, swivel, normal_force, rolling_resistance=0.0, *, on_und
         return np.stack([np.broadcast_to(c, shape) for c in vector], axis=-1)
 
     force = stack(tuple(fn * wr.normal_force[i] + lateral * wr.lateral_force[i] + body.known[0][i] for i in range(3)))
-    moment = stack(tuple(fn * wr.normal_moment[i] + lateral * wr.lateral_moment[i] + body.known[1][i]
-                         for i in range(3)))
+    moment = stack(
+        tuple(fn * wr.normal_moment[i] + lateral * wr.lateral_moment[i] + body.known[1][i] for i in range(3))
+    )
     nan = base.undefined[..., None]
-    return WeightLoads(lateral_force=lateral, weight_lateral_force=lateral - base.lateral_force,
-                       massless_lateral_force=base.lateral_force, weight=np.broadcast_to(weight, shape) * 1.0,
-                       mount_normal_force=np.broadcast_to(normal_force, shape) - weight,
-                       force_on_vehicle=np.where(nan, np.nan, force), moment_on_vehicle=np.where(nan, np.nan, moment),
-                       center_of_mass=stack(com), undefined=base.undefined)
+    return WeightLoads(
+        lateral_force=lateral,
+        weight_lateral_force=lateral - base.lateral_force,
+        massless_lateral_force=base.lateral_force,
+        weight=np.broadcast_to(weight, shape) * 1.0,
+        mount_normal_force=np.broadcast_to(normal_force, shape) - weight,
+        force_on_vehicle=np.where(nan, np.nan, force),
+        moment_on_vehicle=np.where(nan, np.nan, moment),
+        center_of_mass=stack(com),
+        undefined=base.undefined,
+    )
 
 
 def _potential_slope(swivel, castor, fn):
     # d/d(swivel) of F_n h_D + W z_G(rel. D): the ground's normal force lifts D, the weight sits at G
 
     g = castor_frames(ARRAYS, castor, swivel)
-    dh = -(g.r_c[1] * g.w[0] - g.r_c[0] * g.w[1])        # dh/d(swivel) = -(r_C x n).w
-    return fn * dh - weight_swivel_moment(castor, g)       # the weight's moment is -W dz_G/d(swivel)
+    dh = -(g.r_c[1] * g.w[0] - g.r_c[0] * g.w[1])  # dh/d(swivel) = -(r_C x n).w
+    return fn * dh - weight_swivel_moment(castor, g)  # the weight's moment is -W dz_G/d(swivel)
 
 
 def neutral_swivel(castor, normal_force, *, samples: int = 72):
@@ -329,14 +364,14 @@ def neutral_swivel(castor, normal_force, *, samples: int = 72):
     slope = _potential_slope(grid, castor, fn)
     size = float(castor.wheel_radius + castor.stem_length + castor.trail + abs(castor.lateral_trail))
     if np.max(np.abs(slope)) <= 1e-12 * (fn + float(_mass_of(castor).total_mass) * GRAVITY) * size:
-        return 0.0   # a vertical axis: every orientation is level
+        return 0.0  # a vertical axis: every orientation is level
     step = grid[1] - grid[0]
     # the potential is lowest where its slope rises through zero; keep the lowest of the candidates
     rising = (slope < 0) & (np.roll(slope, -1) >= 0)
     best, best_value = 0.0, math.inf
-    for k in np.nonzero(rising)[0]:   # a handful of basins at most (the potential is a low harmonic)
+    for k in np.nonzero(rising)[0]:  # a handful of basins at most (the potential is a low harmonic)
         low, high = grid[k], grid[k] + step
-        if _potential_slope(high, castor, fn) < 0:   # the root sits on the grid point, to rounding
+        if _potential_slope(high, castor, fn) < 0:  # the root sits on the grid point, to rounding
             root = high
         else:
             root = find_root(_potential_slope, low, high, xtol=1e-15, args=(castor, fn))

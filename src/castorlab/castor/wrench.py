@@ -30,8 +30,15 @@ from typing import Any, NamedTuple
 from ..constants import MAX_LATERAL_FORCE_RATIO, MOMENT_ARM_TOL
 from .frames import Frames, cross, dot
 
-__all__ = ["UnitWrenches", "unit_wrenches", "lateral_moment", "balancing_lateral_force", "balanced_wrench",
-           "undefined_state", "ROLLING_LAWS"]
+__all__ = [
+    "UnitWrenches",
+    "unit_wrenches",
+    "lateral_moment",
+    "balancing_lateral_force",
+    "balanced_wrench",
+    "undefined_state",
+    "ROLLING_LAWS",
+]
 
 #: the rolling-resistance laws of the castor model: drag ``-f F_n`` (the published model) or
 #: ``-f F_n cos(camber)`` (a wheel on a free bearing), the moment ``f F_n r_w`` along t in both
@@ -61,7 +68,7 @@ class UnitWrenches(NamedTuple):
     normal_moment: tuple
     lateral_force: tuple
     lateral_moment: tuple
-    normal_swivel: Any   # numbers of the namespace xp: floats, arrays or traced values
+    normal_swivel: Any  # numbers of the namespace xp: floats, arrays or traced values
     arm: Any
 
 
@@ -120,20 +127,27 @@ def unit_wrenches(xp, design, frames: Frames, rolling, free_axle=0.0, pneumatic_
     rw = design.wheel_radius
     w, s, l, t, u, ra = g.w, g.s, g.l, g.t, g.u, g.r_a
     cos, sin, o = g.cos_camber, g.sin_camber, g.orientation
-    drag = -rolling * (1.0 + free_axle * (cos - 1.0))          # F_l per newton of F_n
+    drag = -rolling * (1.0 + free_axle * (cos - 1.0))  # F_l per newton of F_n
     # r_A/D x l with l horizontal; r_A/D x n with n = b3
     ra_l = (-ra[2] * l[1], ra[2] * l[0], ra[0] * l[1] - ra[1] * l[0])
     lateral = lateral_moment(design, g, pneumatic_trail)
-    lift = rw * o * sin                                        # the normal force's lever about A
-    tilt = -o * rolling * rw                                   # the rolling-resistance terms about A
-    along_s = tilt * (cos - 1.0 - free_axle * (cos - 1.0))     # (cos - k)
+    lift = rw * o * sin  # the normal force's lever about A
+    tilt = -o * rolling * rw  # the rolling-resistance terms about A
+    along_s = tilt * (cos - 1.0 - free_axle * (cos - 1.0))  # (cos - k)
     across = -tilt * sin
-    normal_moment = (ra[1] + drag * ra_l[0] + lift * l[0] + along_s * s[0] + across * u[0],
-                     -ra[0] + drag * ra_l[1] + lift * l[1] + along_s * s[1] + across * u[1],
-                     drag * ra_l[2] + along_s * s[2] + across * u[2])
-    return UnitWrenches(normal_force=(drag * l[0], drag * l[1], 1.0 + 0.0 * drag), normal_moment=normal_moment,
-                        lateral_force=t, lateral_moment=lateral, normal_swivel=dot(normal_moment, w),
-                        arm=dot(lateral, w))
+    normal_moment = (
+        ra[1] + drag * ra_l[0] + lift * l[0] + along_s * s[0] + across * u[0],
+        -ra[0] + drag * ra_l[1] + lift * l[1] + along_s * s[1] + across * u[1],
+        drag * ra_l[2] + along_s * s[2] + across * u[2],
+    )
+    return UnitWrenches(
+        normal_force=(drag * l[0], drag * l[1], 1.0 + 0.0 * drag),
+        normal_moment=normal_moment,
+        lateral_force=t,
+        lateral_moment=lateral,
+        normal_swivel=dot(normal_moment, w),
+        arm=dot(lateral, w),
+    )
 
 
 def balancing_lateral_force(wrenches: UnitWrenches, normal_force, swivel_moment=0.0):
@@ -208,8 +222,9 @@ def balanced_wrench(xp, design, frames: Frames, wrenches: UnitWrenches, rolling,
     force = (wr.normal_force[0] + ratio * t[0], wr.normal_force[1] + ratio * t[1], wr.normal_force[2])
     about_a = cross(ra, force)
     turn = -o * rw
-    moment = tuple(about_a[i] - rw * q * l[i] + turn * (drag * s[i] + rolling * (cos * s[i] - sin * u[i]))
-                   for i in range(3))
+    moment = tuple(
+        about_a[i] - rw * q * l[i] + turn * (drag * s[i] + rolling * (cos * s[i] - sin * u[i])) for i in range(3)
+    )
     return ratio, force, moment
 
 

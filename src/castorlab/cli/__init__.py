@@ -71,11 +71,16 @@ def build_parser() -> argparse.ArgumentParser:
     """
     import importlib
 
-    parser = _Parser(prog="castorlab", description=(
-        "Compute, design and check castor wheels with slanted swivel axes. SI units and radians; "
-        "values may carry units (5.7deg, 95mm, 60N) and sweeps are start:stop:step "
-        "(e.g. --swivel=-180:180:45deg)."))
+    parser = _Parser(
+        prog="castorlab",
+        description=(
+            "Compute, design and check castor wheels with slanted swivel axes. SI units and radians; "
+            "values may carry units (5.7deg, 95mm, 60N) and sweeps are start:stop:step "
+            "(e.g. --swivel=-180:180:45deg)."
+        ),
+    )
     from castorlab import __version__
+
     parser.add_argument("--version", action="version", version=f"castorlab {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     for name, (module, summary) in COMMANDS.items():
@@ -109,8 +114,13 @@ def _join_negative_values(parser, argv: list[str]) -> list[str]:
     while i < len(argv):
         token = argv[i]
         action = options.get(token)
-        if (action is not None and action.nargs is None and i + 1 < len(argv)
-                and _NEGATIVE.match(argv[i + 1]) and token.startswith("--")):
+        if (
+            action is not None
+            and action.nargs is None
+            and i + 1 < len(argv)
+            and _NEGATIVE.match(argv[i + 1])
+            and token.startswith("--")
+        ):
             out.append(f"{token}={argv[i + 1]}")
             i += 2
             continue
@@ -174,11 +184,16 @@ def main(argv: list[str] | None = None) -> int:
         parser.print_help()
         return 2
     # (the output paths and --columns say more about their own empty values)
-    empty = sorted(name for name, value in vars(args).items() if isinstance(value, str) and not value.strip()
-                   and name not in _OWN_EMPTY_MESSAGE)
-    if empty:   # an option given as "" would otherwise take its default without a word
-        sys.stderr.write(f"castorlab {args.command}: error: --{empty[0].replace('_', '-')} is empty; give a value "
-                         "or leave the option out\n")
+    empty = sorted(
+        name
+        for name, value in vars(args).items()
+        if isinstance(value, str) and not value.strip() and name not in _OWN_EMPTY_MESSAGE
+    )
+    if empty:  # an option given as "" would otherwise take its default without a word
+        sys.stderr.write(
+            f"castorlab {args.command}: error: --{empty[0].replace('_', '-')} is empty; give a value "
+            "or leave the option out\n"
+        )
         return 2
     import importlib
     import signal
@@ -201,12 +216,12 @@ def main(argv: list[str] | None = None) -> int:
     if threading.current_thread() is threading.main_thread():
         previous = {s: signal.signal(s, signalled) for s in (signal.SIGINT, signal.SIGTERM)}
     try:
-        check_outputs(args)   # every output a command names, before it imports or computes anything
+        check_outputs(args)  # every output a command names, before it imports or computes anything
         status = importlib.import_module(args._module).run(args) or 0
-        sys.stdout.flush()   # a closed pipe shows here, not at interpreter exit
+        sys.stdout.flush()  # a closed pipe shows here, not at interpreter exit
         flush_warnings()
         return status
-    except BaseException as error:   # report it once; signals from here on are only counted
+    except BaseException as error:  # report it once; signals from here on are only counted
         late.append(None)
         status = _report(parser, args, error)
         signals = [s for s in late if s is not None]
@@ -228,16 +243,18 @@ def _report(parser, args, error) -> int:
     try:
         raise error
     except CastorlabError as problem:
-        hints = take_warnings()   # an implausible bare number is likely the cause: one line says both
+        hints = take_warnings()  # an implausible bare number is likely the cause: one line says both
         hint = "".join(f"; warning: {h}" for h in hints)
         sys.stderr.write(f"castorlab {args.command}: error: {_cli_words(parser, args, problem)}{hint}\n")
         return 2
-    except ValueError as problem:   # numpy.linalg.LinAlgError: a singular balance the core did not catch
+    except ValueError as problem:  # numpy.linalg.LinAlgError: a singular balance the core did not catch
         if type(problem).__name__ != "LinAlgError":
             raise
         hint = "".join(f"; warning: {h}" for h in take_warnings())
-        sys.stderr.write(f"castorlab {args.command}: error: the balance of the vehicle cannot be solved for these "
-                         f"values ({_one_line(problem).lower()}): a value is far outside any chair or castor{hint}\n")
+        sys.stderr.write(
+            f"castorlab {args.command}: error: the balance of the vehicle cannot be solved for these "
+            f"values ({_one_line(problem).lower()}): a value is far outside any chair or castor{hint}\n"
+        )
         return 2
     except BrokenPipeError:
         _quiet_stdout()
@@ -246,8 +263,10 @@ def _report(parser, args, error) -> int:
         sys.stderr.write(f"castorlab {args.command}: error: out of memory; ask for a smaller sweep or run\n")
         return 2
     except OSError as problem:
-        sys.stderr.write(f"castorlab {args.command}: error: {_one_line(problem.strerror or problem)}: "
-                         f"{getattr(problem, 'filename', '') or ''}\n")
+        sys.stderr.write(
+            f"castorlab {args.command}: error: {_one_line(problem.strerror or problem)}: "
+            f"{getattr(problem, 'filename', '') or ''}\n"
+        )
         return 2
     except KeyboardInterrupt:
         sys.stderr.write(f"castorlab {args.command}: interrupted\n")

@@ -36,12 +36,28 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
-__all__ = ["Terminated", "check_file_target", "check_outputs", "atomic_file", "atomic_path", "write_bytes",
-           "OUTPUT_OPTIONS", "FOLDER_COMMANDS", "umask"]
+__all__ = [
+    "Terminated",
+    "check_file_target",
+    "check_outputs",
+    "atomic_file",
+    "atomic_path",
+    "write_bytes",
+    "OUTPUT_OPTIONS",
+    "FOLDER_COMMANDS",
+    "umask",
+]
 
 #: argparse dest -> option, of every option of any command that names a file it writes
-OUTPUT_OPTIONS = {"out": "--out", "chart": "--chart", "plot": "--plot", "trajectory": "--trajectory", "run": "--run",
-                  "mjcf": "--mjcf", "urdf": "--urdf"}
+OUTPUT_OPTIONS = {
+    "out": "--out",
+    "chart": "--chart",
+    "plot": "--plot",
+    "trajectory": "--trajectory",
+    "run": "--run",
+    "mjcf": "--mjcf",
+    "urdf": "--urdf",
+}
 #: commands whose ``--out`` is a folder (an :class:`~castorlab.cli._folder.OutputFolder`), not a file
 FOLDER_COMMANDS = frozenset({"report", "analyze"})
 #: (command, dest) -> the suffix of a second file written beside that output (the chart's data)
@@ -108,8 +124,10 @@ def check_file_target(path, option: str, probe: bool = False) -> Path:
         raise _error(f"{option} {str(path)!r}: a file name cannot hold a NUL character")
     path = Path(path)
     if path.is_symlink():
-        raise _error(f"{option} {path}: is a symbolic link; castorlab does not write through links (remove it or "
-                     "give another name)")
+        raise _error(
+            f"{option} {path}: is a symbolic link; castorlab does not write through links (remove it or "
+            "give another name)"
+        )
     if path.is_dir():
         raise _error(f"{option} {path}: is a folder; give a file name")
     if path.exists():
@@ -117,7 +135,7 @@ def check_file_target(path, option: str, probe: bool = False) -> Path:
             return path
         if not path.is_file():
             raise _error(f"{option} {path}: is not a regular file; not replaced")
-        if not os.access(path, os.W_OK) or not os.stat(path).st_mode & 0o222:   # root may write anything
+        if not os.access(path, os.W_OK) or not os.stat(path).st_mode & 0o222:  # root may write anything
             raise _error(f"{option} {path}: the file is read-only; not replaced")
     parent = path.parent if str(path.parent) else Path(".")
     if not parent.is_dir():
@@ -182,8 +200,9 @@ def _named(path, option: str):
         raise
     except OSError as error:
         why = (error.strerror or str(error)).rstrip(".")
-        raise _error(f"{option} {path}: cannot write there ({why[0].lower() + why[1:] if why else 'refused'})") \
-            from None
+        raise _error(
+            f"{option} {path}: cannot write there ({why[0].lower() + why[1:] if why else 'refused'})"
+        ) from None
 
 
 class _NamedStream:
@@ -248,8 +267,7 @@ def atomic_path(path, option: str):
     special = _is_special(path)
     folder = tempfile.gettempdir() if special else (path.parent if str(path.parent) else Path("."))
     with _named(path, option):
-        handle, temporary = tempfile.mkstemp(dir=folder, prefix=f".{path.name}.castorlab-",
-                                             suffix=".tmp" + path.suffix)
+        handle, temporary = tempfile.mkstemp(dir=folder, prefix=f".{path.name}.castorlab-", suffix=".tmp" + path.suffix)
     try:
         os.fchmod(handle, 0o666 & ~umask())
         os.close(handle)
@@ -259,7 +277,7 @@ def atomic_path(path, option: str):
             with _named(path, option), open(temporary, "rb") as source, open(path, "wb") as target:
                 shutil.copyfileobj(source, target)
         else:
-            check_file_target(path, option)   # nothing planted a link meanwhile
+            check_file_target(path, option)  # nothing planted a link meanwhile
             with _named(path, option):
                 os.replace(temporary, path)
     finally:
@@ -295,15 +313,15 @@ def atomic_file(path, option: str, binary: bool = False):
     text: dict[str, Any]
     mode, text = ("wb", {}) if binary else ("w", {"newline": ""})
     path = check_file_target(path, option)
-    if _is_special(path):   # a terminal, /dev/null or a named pipe: written as it is, streamed, never replaced
+    if _is_special(path):  # a terminal, /dev/null or a named pipe: written as it is, streamed, never replaced
         with _named(path, option):
-            stream = open(path, mode, **text)
+            stream = open(path, mode, **text)  # noqa: SIM115 - _closing_named closes it
         with _closing_named(stream, path, option) as named:
             yield named
         return
     with atomic_path(path, option) as temporary:
         with _named(path, option):
-            stream = open(temporary, mode, **text)
+            stream = open(temporary, mode, **text)  # noqa: SIM115 - _closing_named closes it
         with _closing_named(stream, path, option) as named:
             yield named
 

@@ -67,14 +67,16 @@ class OutputFolder:
         if target is None or str(target) == "":
             raise _error(f"{option}: an empty path; give a folder name")
         if Path(target).name in ("", ".", "..") or Path(target).resolve() == Path.cwd().resolve():
-            raise _error(f"{option} {target}: give the output folder a name (it is moved into place as a whole, "
-                         "so it cannot be the current folder or its parent)")
+            raise _error(
+                f"{option} {target}: give the output folder a name (it is moved into place as a whole, "
+                "so it cannot be the current folder or its parent)"
+            )
         self.target, self.option, self.force = Path(target), option, force
         self.protect = {Path(p).resolve() for p in protect}
         self.temporary: Path | None = None
         self._check()
         parent = self.target.parent if str(self.target.parent) else Path(".")
-        with _named(self.target, option):   # can a folder be made there? (before the work, not after it)
+        with _named(self.target, option):  # can a folder be made there? (before the work, not after it)
             os.rmdir(tempfile.mkdtemp(dir=parent, prefix=f".{self.target.name}.castorlab-", suffix=".tmp"))
 
     def _check(self) -> None:
@@ -90,8 +92,10 @@ class OutputFolder:
             foreign = self.foreign()
             if foreign and not self.force:
                 shown = ", ".join(foreign[:3]) + (f" and {len(foreign) - 3} more" if len(foreign) > 3 else "")
-                raise _error(f"{option} {target}: the folder holds files castorlab did not write ({shown}); "
-                             "give an empty or new folder, or --force to write beside them")
+                raise _error(
+                    f"{option} {target}: the folder holds files castorlab did not write ({shown}); "
+                    "give an empty or new folder, or --force to write beside them"
+                )
             if self.force and not os.access(target, os.W_OK):
                 raise _error(f"{option} {target}: the folder is read-only")
 
@@ -108,15 +112,16 @@ class OutputFolder:
             Their names, sorted (the marker file :data:`MARKER` is not among them).
         """
         ours = _proven(self.target)
-        marker = self.target / MARKER   # castorlab's own name; a link or a folder there is not castorlab's
+        marker = self.target / MARKER  # castorlab's own name; a link or a folder there is not castorlab's
         mine = {MARKER} if marker.is_file() and not marker.is_symlink() else set()
-        return sorted(entry.name for entry in self.target.iterdir() if entry.name not in mine and entry.name not in ours)
+        return sorted(
+            entry.name for entry in self.target.iterdir() if entry.name not in mine and entry.name not in ours
+        )
 
     def __enter__(self) -> Path:
         parent = self.target.parent if str(self.target.parent) else Path(".")
         with _named(self.target, self.option):
-            self.temporary = Path(tempfile.mkdtemp(dir=parent, prefix=f".{self.target.name}.castorlab-",
-                                                   suffix=".tmp"))
+            self.temporary = Path(tempfile.mkdtemp(dir=parent, prefix=f".{self.target.name}.castorlab-", suffix=".tmp"))
         return self.temporary
 
     def __exit__(self, kind, value, traceback) -> Literal[False]:
@@ -136,10 +141,10 @@ class OutputFolder:
             entry = temporary / name
             if entry.is_symlink() or not entry.is_file():
                 raise _error(f"{self.option} {target}: the report made {name!r}, which is not a plain file")
-            destination = (target / name)
+            destination = target / name
             if destination.resolve() in self.protect or (target / name).absolute() in self.protect:
                 raise _error(f"{self.option} {target}: would replace {name}, a file of the input; not written")
-        self._check()   # again: the folder may have changed while the report was drawn
+        self._check()  # again: the folder may have changed while the report was drawn
         mask = umask()
         proofs = {name: _proof(temporary / name) for name in names}
         with _signals_held():
@@ -148,8 +153,9 @@ class OutputFolder:
                 os.chmod(temporary / MARKER, 0o666 & ~mask)
                 os.chmod(temporary, 0o777 & ~mask)
                 if target.exists():
-                    old = Path(tempfile.mkdtemp(dir=temporary.parent, prefix=f".{target.name}.castorlab-old-",
-                                                suffix=".tmp"))
+                    old = Path(
+                        tempfile.mkdtemp(dir=temporary.parent, prefix=f".{target.name}.castorlab-old-", suffix=".tmp")
+                    )
                     os.rmdir(old)
                     os.rename(target, old)
                     os.rename(temporary, target)
@@ -202,7 +208,7 @@ def _proven(folder: Path) -> dict:
         return {}
     try:
         text = read_bytes(marker, what="output marker").decode("utf-8", errors="replace")
-    except (CastorlabError, OSError):   # unreadable or larger than MAX_INPUT_FILE_BYTES: it shows nothing
+    except (CastorlabError, OSError):  # unreadable or larger than MAX_INPUT_FILE_BYTES: it shows nothing
         return {}
     lines = text.splitlines()
     if not lines or lines[0] != _MARKER_HEAD or len(text) > MAX_INPUT_FILE_BYTES:
@@ -240,5 +246,7 @@ def _remove_ours(folder: Path, option: str) -> None:
         os.rmdir(folder)
     except OSError:
         kept = sorted(entry.name for entry in folder.iterdir())
-        sys.stderr.write(f"castorlab: warning: {option}: kept {', '.join(kept[:3])}"
-                         f"{' and more' if len(kept) > 3 else ''} in {folder}, which castorlab did not write\n")
+        sys.stderr.write(
+            f"castorlab: warning: {option}: kept {', '.join(kept[:3])}"
+            f"{' and more' if len(kept) > 3 else ''} in {folder}, which castorlab did not write\n"
+        )

@@ -28,9 +28,12 @@ ALIASES = {
 #: ``name = value is not allowed; what is allowed`` or ``name = value is beyond the limit of ...``; the value
 #: holds no second ``other = ...`` (``--plate = '4x M8...': counterbore_depth = -0.001 is not allowed`` is
 #: about the counterbore depth, not the plate, and is left as the core says it)
-_VALUE = re.compile(r"^(?P<name>[A-Za-z_][\w. ]*?|--[\w-]+) = (?P<value>(?:(?! = ).)+?)"
-                    r"(?P<entries> \(at \d+ of \d+ entries\))? "
-                    r"(?P<verb>is not allowed|is beyond the limit of|is below the lower bound of)(?P<rest>.*)$", re.S)
+_VALUE = re.compile(
+    r"^(?P<name>[A-Za-z_][\w. ]*?|--[\w-]+) = (?P<value>(?:(?! = ).)+?)"
+    r"(?P<entries> \(at \d+ of \d+ entries\))? "
+    r"(?P<verb>is not allowed|is beyond the limit of|is below the lower bound of)(?P<rest>.*)$",
+    re.S,
+)
 #: ``tire.relaxation_length must be > 0 m ...``
 _MUST = re.compile(r"^(?:[a-z]+\.)?(?P<name>[a-z_]+) (?P<rest>must .*)$", re.S)
 
@@ -58,7 +61,7 @@ def typed_options(parser, args) -> dict:
             continue
         command = getattr(args, "command", None)
         sub = action.choices.get(command) if command is not None else None
-        for option in (sub._actions if sub is not None else ()):
+        for option in sub._actions if sub is not None else ():
             strings = [s for s in option.option_strings if s.startswith("--")]
             if not strings or option.nargs == 0 or not isinstance(getattr(args, option.dest, None), str):
                 continue

@@ -4,15 +4,35 @@ from __future__ import annotations
 
 import argparse
 
-__all__ = ["DESIGN_OPTIONS", "UNIT_HINT", "CANT_SIGN", "HANDLE_HELP", "CHAIR_OPTIONS", "CHAIR_FIELDS", "flag",
-           "add_design_arguments", "build_castor", "add_format_argument", "figure_bytes", "add_vehicle_arguments",
-           "add_chair_arguments", "load_vehicle", "castor_index", "build_chair", "start_chair_command", "chair_meta",
-           "DEFAULT_CANT_BOUNDS", "cant_bounds"]
+__all__ = [
+    "DESIGN_OPTIONS",
+    "UNIT_HINT",
+    "CANT_SIGN",
+    "HANDLE_HELP",
+    "CHAIR_OPTIONS",
+    "CHAIR_FIELDS",
+    "flag",
+    "add_design_arguments",
+    "build_castor",
+    "add_format_argument",
+    "figure_bytes",
+    "add_vehicle_arguments",
+    "add_chair_arguments",
+    "load_vehicle",
+    "castor_index",
+    "build_chair",
+    "start_chair_command",
+    "chair_meta",
+    "DEFAULT_CANT_BOUNDS",
+    "cant_bounds",
+]
 
 #: API name -> unit kind, in the spec's order (kept here so --help needs no NumPy)
 DESIGN_OPTIONS = {
-    "cant": ("angle", "tilt of the swivel axis in the frontal plane: positive tilts its top to the right, negative "
-                      "to the left"),
+    "cant": (
+        "angle",
+        "tilt of the swivel axis in the frontal plane: positive tilts its top to the right, negative to the left",
+    ),
     "rake": ("angle", "tilt of the swivel axis in the sagittal plane, top forward"),
     "bank": ("angle", "tilt of the spin axis away from perpendicular to the swivel axis"),
     "wheel_radius": ("length", "wheel radius"),
@@ -21,11 +41,17 @@ DESIGN_OPTIONS = {
     "lateral_trail": ("length", "offset of the wheel center along the spin axis"),
 }
 #: which way the cant tilts, for --help and descriptions (spec section 2: y is to the left)
-CANT_SIGN = ("a positive cant tilts the top of the swivel axis to the right (toward -y; y is to the left), a "
-             "negative cant to the left")
+CANT_SIGN = (
+    "a positive cant tilts the top of the swivel axis to the right (toward -y; y is to the left), a "
+    "negative cant to the left"
+)
 #: unit kind -> how to write a value of it, for --help
-UNIT_HINT = {"angle": "rad or e.g. 5.7deg", "length": "m or e.g. 95mm", "force": "N or e.g. 1.2kN",
-             "dimensionless": "e.g. 0.025 or 2.5%%"}
+UNIT_HINT = {
+    "angle": "rad or e.g. 5.7deg",
+    "length": "m or e.g. 95mm",
+    "force": "N or e.g. 1.2kN",
+    "dimensionless": "e.g. 0.025 or 2.5%%",
+}
 
 
 def flag(name: str) -> str:
@@ -81,6 +107,7 @@ def build_castor(args, sweep: bool, units=None):
     """
     from castorlab.castor.design import Castor
     from castorlab.errors import ParameterError
+
     from ._units import CASTOR_SIZE, TILT, Units
 
     units = units if units is not None else Units("castor")
@@ -95,8 +122,9 @@ def build_castor(args, sweep: bool, units=None):
         text = getattr(args, name)
         if text is None:
             continue
-        changes[name] = units.read(text, kind, flag(name), sweep=sweep,
-                                   plausible=TILT if kind == "angle" else CASTOR_SIZE)
+        changes[name] = units.read(
+            text, kind, flag(name), sweep=sweep, plausible=TILT if kind == "angle" else CASTOR_SIZE
+        )
     return castor.replace(**changes) if changes else castor
 
 
@@ -112,14 +140,19 @@ def add_format_argument(parser, default="table", out: bool = True) -> None:
     out : bool, optional
         Also add ``--out`` (default True; a command with its own output options passes False).
     """
-    parser.add_argument("--format", choices=("table", "csv", "json"), default=default,
-                        help=f"output format (default: {default})")
+    parser.add_argument(
+        "--format", choices=("table", "csv", "json"), default=default, help=f"output format (default: {default})"
+    )
     from ._units import add_units_argument
 
     add_units_argument(parser)
     if out:
-        parser.add_argument("--out", "-o", metavar="FILE", help="write to FILE instead of standard output (written "
-                                                                "whole, never through a symbolic link)")
+        parser.add_argument(
+            "--out",
+            "-o",
+            metavar="FILE",
+            help="write to FILE instead of standard output (written whole, never through a symbolic link)",
+        )
 
 
 def figure_bytes(figure, path, option: str, dpi: int) -> bytes:
@@ -155,8 +188,10 @@ def figure_bytes(figure, path, option: str, dpi: int) -> bytes:
 
 
 #: --help of --handle, the same rule for every command (castorlab.study.rules.push_handle)
-HANDLE_HELP = ("push handle of the vehicle (default: side-bar, else the vehicle's handle farthest from the "
-               "center line, as castorlab report picks; 'castorlab presets show NAME' lists a preset's handles)")
+HANDLE_HELP = (
+    "push handle of the vehicle (default: side-bar, else the vehicle's handle farthest from the "
+    "center line, as castorlab report picks; 'castorlab presets show NAME' lists a preset's handles)"
+)
 
 
 def add_vehicle_arguments(parser) -> None:
@@ -168,25 +203,36 @@ def add_vehicle_arguments(parser) -> None:
         The command's subparser.
     """
     group = parser.add_argument_group("vehicle")
-    group.add_argument("--vehicle", default="proof-of-concept-3-wheel", metavar="PRESET|FILE.toml",
-                       help="vehicle preset or TOML file (default: proof-of-concept-3-wheel; "
-                            "see 'castorlab presets --vehicles')")
-    group.add_argument("--handle", metavar="NAME",
-                       help=HANDLE_HELP)
-    group.add_argument("--castor", default="all", metavar="N|all|I,J",
-                       help="castor(s) to design or override: an index, a list I,J or 'all' (default: all, every "
-                            "castor at one cant, as the report and the app do)")
+    group.add_argument(
+        "--vehicle",
+        default="proof-of-concept-3-wheel",
+        metavar="PRESET|FILE.toml",
+        help="vehicle preset or TOML file (default: proof-of-concept-3-wheel; see 'castorlab presets --vehicles')",
+    )
+    group.add_argument("--handle", metavar="NAME", help=HANDLE_HELP)
+    group.add_argument(
+        "--castor",
+        default="all",
+        metavar="N|all|I,J",
+        help="castor(s) to design or override: an index, a list I,J or 'all' (default: all, every "
+        "castor at one cant, as the report and the app do)",
+    )
     add_chair_arguments(parser, castor="the chosen castors (--castor)")
 
 
 #: chair option -> (dest, help); lengths in the vehicle frame (x forward, y left, z up)
 CHAIR_OPTIONS = {
     "--handle-x": ("handle_x", "handle's x: forward of the rear axle (m or e.g. 0mm)"),
-    "--handle-y": ("handle_y", "handle's y: to the left of the center line; a caregiver at the right pushes at "
-                               "negative y (write --handle-y=-0.4 or --handle-y=-400mm)"),
+    "--handle-y": (
+        "handle_y",
+        "handle's y: to the left of the center line; a caregiver at the right pushes at "
+        "negative y (write --handle-y=-0.4 or --handle-y=-400mm)",
+    ),
     "--handle-z": ("handle_z", "handle's height above the ground (m or e.g. 1000mm)"),
-    "--handle-offset": ("handle_offset", "distance of the handle from the center line, on the side "
-                                         "--push-side names (default: the handle's own)"),
+    "--handle-offset": (
+        "handle_offset",
+        "distance of the handle from the center line, on the side --push-side names (default: the handle's own)",
+    ),
 }
 #: what a castor option with one value or a list does (one rule for --castor-x, --castor-y, --wheel-radius)
 _EACH = "one value for all of them, or one per castor I,J in castor order"
@@ -203,24 +249,44 @@ def add_chair_arguments(parser, castor: str = "every castor") -> None:
         Which castors the castor options change, for --help.
     """
     group = parser.add_argument_group(
-        "your chair (changes the vehicle without editing TOML; x forward of the rear axle, y to the left, z up)")
+        "your chair (changes the vehicle without editing TOML; x forward of the rear axle, y to the left, z up)"
+    )
     for option, (dest, text) in CHAIR_OPTIONS.items():
         group.add_argument(option, dest=dest, metavar="X", help=text)
-    group.add_argument("--push-side", dest="push_side", choices=("left", "right"),
-                       help="side of the chair the caregiver pushes from (puts the handle at that side)")
-    group.add_argument("--castor-x", dest="castor_x", metavar="X",
-                       help=f"mount point of {castor}: forward of the rear axle (m or e.g. 420mm; {_EACH})")
-    group.add_argument("--castor-y", dest="castor_y", metavar="Y",
-                       help=f"mount point of {castor}: to the left of the center line (m; {_EACH}, e.g. "
-                            "--castor-y=0.25,-0.25; two castors at one point are refused)")
-    group.add_argument("--wheel-radius", dest="wheel_radius", metavar="X",
-                       help=f"wheel radius of {castor} (m or e.g. 95mm; {_EACH})")
+    group.add_argument(
+        "--push-side",
+        dest="push_side",
+        choices=("left", "right"),
+        help="side of the chair the caregiver pushes from (puts the handle at that side)",
+    )
+    group.add_argument(
+        "--castor-x",
+        dest="castor_x",
+        metavar="X",
+        help=f"mount point of {castor}: forward of the rear axle (m or e.g. 420mm; {_EACH})",
+    )
+    group.add_argument(
+        "--castor-y",
+        dest="castor_y",
+        metavar="Y",
+        help=f"mount point of {castor}: to the left of the center line (m; {_EACH}, e.g. "
+        "--castor-y=0.25,-0.25; two castors at one point are refused)",
+    )
+    group.add_argument(
+        "--wheel-radius", dest="wheel_radius", metavar="X", help=f"wheel radius of {castor} (m or e.g. 95mm; {_EACH})"
+    )
 
 
 #: chair field of castorlab.study.request -> the option that gives it
-CHAIR_FIELDS = {"handle_x": "--handle-x", "handle_y": "--handle-y", "handle_z": "--handle-z",
-                "handle_offset": "--handle-offset", "castor_x": "--castor-x", "castor_y": "--castor-y",
-                "wheel_radius": "--wheel-radius"}
+CHAIR_FIELDS = {
+    "handle_x": "--handle-x",
+    "handle_y": "--handle-y",
+    "handle_z": "--handle-z",
+    "handle_offset": "--handle-offset",
+    "castor_x": "--castor-x",
+    "castor_y": "--castor-y",
+    "wheel_radius": "--wheel-radius",
+}
 
 
 def load_vehicle(args):
@@ -271,8 +337,11 @@ def _reader(units):
     def read(text, kind, name, many):
         plausible = CASTOR_SIZE if name == "--wheel-radius" else None
         if many and isinstance(text, str) and "," in text:
-            return tuple(units.read(text, kind, name, plausible=plausible,
-                                    parse=lambda t, k, n: parse_elements(t.strip(), ",", k, n)))
+            return tuple(
+                units.read(
+                    text, kind, name, plausible=plausible, parse=lambda t, k, n: parse_elements(t.strip(), ",", k, n)
+                )
+            )
         return units.read(text, kind, name, plausible=plausible)
 
     return read
@@ -303,10 +372,22 @@ def build_chair(args, units=None, castor=None):
     units = units if units is not None else Units("chair")
     chosen = castor if castor is not None else getattr(args, "castor", "all")
     values = {field: getattr(args, field, None) for field in CHAIR_FIELDS}
-    names = {**CHAIR_FIELDS, "vehicle": "--vehicle", "handle": "--handle", "push_side": "--push-side",
-             "castor": "--castor" if castor is None else None}   # a command that fixes the castors has no --castor
-    return study_chair(args.vehicle, handle=args.handle, push_side=getattr(args, "push_side", None), castor=chosen,
-                       names=names, read=_reader(units), **values)
+    names = {
+        **CHAIR_FIELDS,
+        "vehicle": "--vehicle",
+        "handle": "--handle",
+        "push_side": "--push-side",
+        "castor": "--castor" if castor is None else None,
+    }  # a command that fixes the castors has no --castor
+    return study_chair(
+        args.vehicle,
+        handle=args.handle,
+        push_side=getattr(args, "push_side", None),
+        castor=chosen,
+        names=names,
+        read=_reader(units),
+        **values,
+    )
 
 
 def start_chair_command(args, command: str, outputs=("out",)):
@@ -384,11 +465,21 @@ def cant_bounds(text: str, units) -> tuple[float, float]:
 
     if text.count(":") != 1:
         raise ParameterError(f"--bounds: expected LOW:HIGH, got {text!r}")
-    low, high = (float(v) for v in units.read(text, "angle", "--bounds", default=DEFAULT_CANT_BOUNDS, plausible=1.6,
-                                              column="cant",
-                                              parse=lambda t, kind, name: parse_elements(t, ":", kind, name)))
+    low, high = (
+        float(v)
+        for v in units.read(
+            text,
+            "angle",
+            "--bounds",
+            default=DEFAULT_CANT_BOUNDS,
+            plausible=1.6,
+            column="cant",
+            parse=lambda t, kind, name: parse_elements(t, ":", kind, name),
+        )
+    )
     if not -np.pi / 2 < low < high < np.pi / 2:
         shown = f"--bounds={text}" if text.startswith("-") else f"--bounds {text}"
-        raise ParameterError(f"{shown}: use LOW:HIGH with -pi/2 < LOW < HIGH < pi/2 rad (-90 to 90 deg, "
-                             "e.g. -20:20deg)")
+        raise ParameterError(
+            f"{shown}: use LOW:HIGH with -pi/2 < LOW < HIGH < pi/2 rad (-90 to 90 deg, e.g. -20:20deg)"
+        )
     return low, high

@@ -140,8 +140,16 @@ class Writer:
         Width of each table column.
     """
 
-    def __init__(self, stream, fmt: str, columns: list[str], units: dict[str, str], meta: dict | None = None,
-                 lead: list[str] | None = None, keys: int = 1):
+    def __init__(
+        self,
+        stream,
+        fmt: str,
+        columns: list[str],
+        units: dict[str, str],
+        meta: dict | None = None,
+        lead: list[str] | None = None,
+        keys: int = 1,
+    ):
         self.stream, self.fmt, self.columns, self.units = stream, fmt, columns, units
         self.meta = dict(meta or {})
         self.lead = list(lead or [])
@@ -209,8 +217,10 @@ class Writer:
                 self.stream.write(textwrap.fill(line, TABLE_WIDTH, break_on_hyphens=False) + "\n")
             for key, value in self.meta.items():
                 value = _cell(value, 6) if isinstance(value, float) else value
-                self.stream.write(textwrap.fill(f"# {key}: {value}", TABLE_WIDTH, subsequent_indent="#   ",
-                                                break_on_hyphens=False) + "\n")
+                self.stream.write(
+                    textwrap.fill(f"# {key}: {value}", TABLE_WIDTH, subsequent_indent="#   ", break_on_hyphens=False)
+                    + "\n"
+                )
             self._plan_blocks()
             if len(self.blocks) == 1:
                 self.stream.write(self._table_header(self.blocks[0]))
@@ -218,8 +228,11 @@ class Writer:
             self.stream.write(",".join(_cell(self._header(c), None) for c in self.columns) + "\n")
         else:
             meta, meta_units = _json_meta(self.meta)
-            head = {"meta": meta, **({"meta_units": meta_units} if meta_units else {}),
-                    "units": {c: self.units.get(c, "1") for c in self.columns}}
+            head = {
+                "meta": meta,
+                **({"meta_units": meta_units} if meta_units else {}),
+                "units": {c: self.units.get(c, "1") for c in self.columns},
+            }
             self.stream.write(json.dumps(head, allow_nan=False, default=str)[:-1] + ', "states": [')
 
     def begin_table(self, data: dict) -> None:
@@ -236,8 +249,9 @@ class Writer:
             width = max(len(self._header(c)) for c in self.columns)
             for column in self.columns:
                 value = data[column].tolist()[0]
-                self.stream.write(f"{self._header(column).rjust(width)}  "
-                                  f"{value if isinstance(value, str) else _cell(value, 6)}\n")
+                self.stream.write(
+                    f"{self._header(column).rjust(width)}  {value if isinstance(value, str) else _cell(value, 6)}\n"
+                )
             self.rows_written = 1
             return
         self.write(data)
@@ -245,8 +259,12 @@ class Writer:
     def _table_rows(self, arrays, block) -> list[str]:
         lines = []
         for row in zip(*(arrays[i] for i in block)):
-            lines.append("  ".join(_cell(v, 6).rjust(self.widths[i]) if not isinstance(v, str)
-                                   else v.ljust(self.widths[i]) for v, i in zip(row, block)).rstrip())
+            lines.append(
+                "  ".join(
+                    _cell(v, 6).rjust(self.widths[i]) if not isinstance(v, str) else v.ljust(self.widths[i])
+                    for v, i in zip(row, block)
+                ).rstrip()
+            )
         return lines
 
     def write(self, data: dict) -> None:
@@ -275,16 +293,16 @@ class Writer:
             if self.fmt == "csv":
                 lines.append(",".join(_cell(v, None) for v in row))
             else:
-                record = {c: (None if isinstance(v, float) and math.isnan(v) else v)
-                          for c, v in zip(self.columns, row)}
+                record = {c: (None if isinstance(v, float) and math.isnan(v) else v) for c, v in zip(self.columns, row)}
                 try:
                     text = json.dumps(record, allow_nan=False)
                 except ValueError:
                     from castorlab.errors import ParameterError
 
                     column = next(c for c, v in record.items() if isinstance(v, float) and math.isinf(v))
-                    raise ParameterError(f"column {column!r} holds an infinite value, which JSON cannot hold "
-                                         "(use --format csv)") from None
+                    raise ParameterError(
+                        f"column {column!r} holds an infinite value, which JSON cannot hold (use --format csv)"
+                    ) from None
                 lines.append(("" if self.rows_written == 0 and not lines else ", ") + text)
         self.rows_written += len(lines)
         self.stream.write(("\n".join(lines) + "\n") if self.fmt != "json" else "".join(lines))
@@ -295,8 +313,16 @@ class Writer:
             self.stream.write("]}\n")
 
 
-def write_rows(path, fmt: str, rows: dict, units: dict, meta: dict | None = None, option: str = "--out",
-               lead: list[str] | None = None, keys: int = 1) -> None:
+def write_rows(
+    path,
+    fmt: str,
+    rows: dict,
+    units: dict,
+    meta: dict | None = None,
+    option: str = "--out",
+    lead: list[str] | None = None,
+    keys: int = 1,
+) -> None:
     """Write a small table of rows to ``path`` or standard output.
 
     Parameters
@@ -320,8 +346,10 @@ def write_rows(path, fmt: str, rows: dict, units: dict, meta: dict | None = None
     """
     import numpy as np
 
-    data = {k: np.array(v, dtype=object if v and isinstance(v[0], str) else float) if isinstance(v, list)
-            else np.asarray(v) for k, v in rows.items()}
+    data = {
+        k: np.array(v, dtype=object if v and isinstance(v[0], str) else float) if isinstance(v, list) else np.asarray(v)
+        for k, v in rows.items()
+    }
     with open_output(path, option) as stream:
         writer = Writer(stream, fmt, list(data), units, meta, lead=lead, keys=keys)
         if fmt == "table":

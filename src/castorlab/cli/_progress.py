@@ -117,8 +117,10 @@ class Progress:
         self.shown = True
         fraction = self.done / self.total
         if self.tty:
-            self.stream.write(f"\r{self.label} {_bar(fraction, self.stream)} {100 * fraction:5.1f}% "
-                              f"{self.done}/{self.total}, {_eta(expected - elapsed)} left\033[K")
+            self.stream.write(
+                f"\r{self.label} {_bar(fraction, self.stream)} {100 * fraction:5.1f}% "
+                f"{self.done}/{self.total}, {_eta(expected - elapsed)} left\033[K"
+            )
             self.stream.flush()
         elif int(10 * fraction) > self.last_decile:
             self.last_decile = int(10 * fraction)
@@ -159,8 +161,7 @@ class Activity:
         Time since the start, as of the end of the work (or now, while it runs).
     """
 
-    def __init__(self, label: str, expected: float, stream=None, threshold: float | None = None,
-                 quiet: bool = False):
+    def __init__(self, label: str, expected: float, stream=None, threshold: float | None = None, quiet: bool = False):
         if threshold is None:
             # CASTORLAB_PROGRESS_AFTER (s) lets a test see the bar of work that is fast on its machine
             threshold = float(os.environ.get("CASTORLAB_PROGRESS_AFTER", "0.5"))
@@ -180,11 +181,11 @@ class Activity:
         """Seconds since the start (frozen at the end)."""
         return (self._ended if self._ended is not None else time.perf_counter()) - self.start
 
-    def __enter__(self) -> "Activity":
+    def __enter__(self) -> Activity:
         from ._units import flush_warnings
 
-        if self.tty:   # a person watching sees a warning before the long run; a pipe gets it with the outcome,
-            flush_warnings(self.stream)   # so that an error stays one line (warning included)
+        if self.tty:  # a person watching sees a warning before the long run; a pipe gets it with the outcome,
+            flush_warnings(self.stream)  # so that an error stays one line (warning included)
         self.start = time.perf_counter()
         if self.tty:
             self._thread = threading.Thread(target=self._run, name="castorlab-progress", daemon=True)
@@ -203,7 +204,7 @@ class Activity:
 
     def _run(self) -> None:
         while True:
-            if self.elapsed >= self.threshold:     # a threshold of 0 draws at once, before the first wait
+            if self.elapsed >= self.threshold:  # a threshold of 0 draws at once, before the first wait
                 with self._lock:
                     self.stream.write(self._line())
                     self.stream.flush()
@@ -235,9 +236,10 @@ class Activity:
         with self._lock:
             if self.tty and self._drawn:
                 if kind is None:
-                    self.stream.write(f"\r{self.label} ... {colour('done', '32', self.stream)} in "
-                                      f"{self.elapsed:.2f} s\033[K\n")
-                else:   # clear the bar: the error that follows is the one line
+                    self.stream.write(
+                        f"\r{self.label} ... {colour('done', '32', self.stream)} in {self.elapsed:.2f} s\033[K\n"
+                    )
+                else:  # clear the bar: the error that follows is the one line
                     self.stream.write("\r\033[K")
             elif not self.tty and not self.quiet and kind is None:
                 self.stream.write(f"{self.label} ... done in {self.elapsed:.2f} s\n")

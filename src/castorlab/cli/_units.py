@@ -13,8 +13,17 @@ from __future__ import annotations
 import math
 import sys
 
-__all__ = ["NOISE", "PLAUSIBLE", "TILT", "CASTOR_SIZE", "TOWING_SPEED", "Units", "add_units_argument",
-           "flush_warnings", "take_warnings"]
+__all__ = [
+    "NOISE",
+    "PLAUSIBLE",
+    "TILT",
+    "CASTOR_SIZE",
+    "TOWING_SPEED",
+    "Units",
+    "add_units_argument",
+    "flush_warnings",
+    "take_warnings",
+]
 
 #: warnings not yet written: they go out before the first output (:func:`flush_warnings`), or join
 #: the one line of an error that comes first (:func:`take_warnings`)
@@ -47,6 +56,7 @@ def take_warnings() -> list[str]:
     _PENDING.clear()
     return taken
 
+
 #: SI magnitude below which a result is rounding noise, shown as 0: a nanometer, a nanonewton, a
 #: nanoradian. The closed-form loads are exact to about 1e-15 of their size (about 60 N) and the
 #: designs to the solver's 1e-12; the simulations are good to about 1e-5 of the distance travelled
@@ -73,9 +83,13 @@ def add_units_argument(parser) -> None:
     parser : argparse.ArgumentParser
         The command's subparser.
     """
-    parser.add_argument("--units", choices=("typed", "si"), default="typed",
-                        help="units of the output: those you typed (default; e.g. --swivel=-180:180:45deg "
-                             "shows angles in degrees) or si (rad, m, N, m/s)")
+    parser.add_argument(
+        "--units",
+        choices=("typed", "si"),
+        default="typed",
+        help="units of the output: those you typed (default; e.g. --swivel=-180:180:45deg "
+        "shows angles in degrees) or si (rad, m, N, m/s)",
+    )
 
 
 class Units:
@@ -101,8 +115,18 @@ class Units:
         self.columns: dict[str, str] = {}
 
     # ------------------------------------------------------------------ reading
-    def read(self, text, kind: str, option: str, *, sweep: bool = False, default=None, plausible=None,
-             column: str | None = None, parse=None):
+    def read(
+        self,
+        text,
+        kind: str,
+        option: str,
+        *,
+        sweep: bool = False,
+        default=None,
+        plausible=None,
+        column: str | None = None,
+        parse=None,
+    ):
         """Parse one option's value (SI), remember its unit and warn if a bare number is implausible.
 
         Parameters
@@ -144,7 +168,7 @@ class Units:
             return value
         unit = typed_unit(text, kind)
         if unit is None and isinstance(text, str) and kind in KINDS:
-            self.columns[column or option.lstrip("-").replace("-", "_")] = si_unit(kind)   # typed bare: SI
+            self.columns[column or option.lstrip("-").replace("-", "_")] = si_unit(kind)  # typed bare: SI
         if unit is not None:
             self.typed.setdefault(kind, []).append(unit)
             self.columns[column or option.lstrip("-").replace("-", "_")] = unit
@@ -196,8 +220,11 @@ class Units:
         if kind not in KINDS:
             return kind
         if not self.si and kind != "dimensionless":
-            if column is not None and column in self.columns and (self.columns[column] in KINDS[kind]
-                                                                  or self.columns[column] == si_unit(kind)):
+            if (
+                column is not None
+                and column in self.columns
+                and (self.columns[column] in KINDS[kind] or self.columns[column] == si_unit(kind))
+            ):
                 return self.columns[column]
             typed = set(self.typed.get(kind, ()))
             if len(typed) == 1:

@@ -23,12 +23,16 @@ def add_arguments(parser) -> None:
     parser : argparse.ArgumentParser
         The command's subparser.
     """
-    parser.add_argument("directory", metavar="DIR", help="dataset folder (holds manifest.toml), or a folder of "
-                                                         "dataset folders (as for report --data)")
+    parser.add_argument(
+        "directory",
+        metavar="DIR",
+        help="dataset folder (holds manifest.toml), or a folder of dataset folders (as for report --data)",
+    )
     add_format_argument(parser, out=False)
     parser.add_argument("--out", "-o", metavar="DIR", help="also write trials.csv and results.csv into the folder DIR")
-    parser.add_argument("--force", action="store_true",
-                        help="write into --out even if it holds other files (they are kept)")
+    parser.add_argument(
+        "--force", action="store_true", help="write into --out even if it holds other files (they are kept)"
+    )
 
 
 def _results(result) -> dict[str, object]:
@@ -37,24 +41,32 @@ def _results(result) -> dict[str, object]:
 
     if isinstance(result, KickTestAnalysis):
         fit = result.fit
-        return {"tire": fit.sentence(),
-                "cornering_coefficient [1/rad]": f"{fit.cornering_coefficient:.4g} +- {fit.cornering_coefficient_std:.2g}",
-                "relaxation_length [m]": f"{fit.relaxation_length:.4g} +- {fit.relaxation_length_std:.2g}",
-                "swivel_damping [N m s/rad]": f"{fit.swivel_damping:.4g} +- {fit.swivel_damping_std:.2g}",
-                "margin": result.margin.sentence()}
+        return {
+            "tire": fit.sentence(),
+            "cornering_coefficient [1/rad]": f"{fit.cornering_coefficient:.4g} +- {fit.cornering_coefficient_std:.2g}",
+            "relaxation_length [m]": f"{fit.relaxation_length:.4g} +- {fit.relaxation_length_std:.2g}",
+            "swivel_damping [N m s/rad]": f"{fit.swivel_damping:.4g} +- {fit.swivel_damping_std:.2g}",
+            "margin": result.margin.sentence(),
+        }
 
     if isinstance(result, RigAnalysis):
-        out: dict[str, object] = {"castor_weight [N]": result.castor_weight,
-               "model_rolling_resistance": result.model_rolling_resistance}
+        out: dict[str, object] = {
+            "castor_weight [N]": result.castor_weight,
+            "model_rolling_resistance": result.model_rolling_resistance,
+        }
         for key, value in result.regression.items():
             out[f"regression_of_rolling_resistance_on_cant_{key}"] = value
         by = result.rolling_resistance_by_cant
         for i, cant in enumerate(by["cant"]):
-            out[f"rolling_resistance_at_cant_{cant:g}"] = f"{by['mean'][i]:.4f} +- {by['std'][i]:.4f} " \
-                                                          f"(weight-corrected {by['corrected_mean'][i]:.4f})"
+            out[f"rolling_resistance_at_cant_{cant:g}"] = (
+                f"{by['mean'][i]:.4f} +- {by['std'][i]:.4f} (weight-corrected {by['corrected_mean'][i]:.4f})"
+            )
         return out
     out = {"conditions": " vs ".join(result.conditions)}
-    for name, test in (("pull_force", result.pull_force_test), ("castor_normal_force", result.castor_normal_force_test)):
+    for name, test in (
+        ("pull_force", result.pull_force_test),
+        ("castor_normal_force", result.castor_normal_force_test),
+    ):
         out[f"{name}_means [N]"] = f"{test['mean_0']:.4g} vs {test['mean_1']:.4g}"
         out[f"{name}_t"], out[f"{name}_p"] = test["t"], test["p"]
     return out
@@ -93,19 +105,34 @@ def run(args) -> int:
     datasets = [read_dataset(folder) for folder in find_datasets(args.directory)]
     several = len(datasets) > 1
     if several and args.format == "csv":
-        raise ParameterError(f"analyze {args.directory}: the folder holds {len(datasets)} datasets "
-                             f"({', '.join(d.name for d in datasets)}) with different columns; --format csv writes "
-                             "one table: pass one dataset's folder, or use --format table or json, or --out DIR "
-                             "(CSV files of each)")
+        raise ParameterError(
+            f"analyze {args.directory}: the folder holds {len(datasets)} datasets "
+            f"({', '.join(d.name for d in datasets)}) with different columns; --format csv writes "
+            "one table: pass one dataset's folder, or use --format table or json, or --out DIR "
+            "(CSV files of each)"
+        )
     folder = None
     if args.out is not None:
         protect = [p for d in datasets for p in (d.directory / "manifest.toml", *(t.path for t in d.trials))]
         folder = OutputFolder(args.out, "--out", force=args.force, protect=protect)
     units = Units("analyze", si=args.units == "si")
-    kinds = {"cant": "angle", "swivel": "angle", "nominal_normal_force": "force", "normal_force": "force",
-             "normal_force_std": "force", "lateral_force": "force", "lateral_force_std": "force", "dropped": "time",
-             "pull_force": "force", "pull_force_std": "force", "castor_normal_force": "force",
-             "castor_normal_force_std": "force", "speed": "speed", "start": "time", "residual": "angle"}
+    kinds = {
+        "cant": "angle",
+        "swivel": "angle",
+        "nominal_normal_force": "force",
+        "normal_force": "force",
+        "normal_force_std": "force",
+        "lateral_force": "force",
+        "lateral_force_std": "force",
+        "dropped": "time",
+        "pull_force": "force",
+        "pull_force_std": "force",
+        "castor_normal_force": "force",
+        "castor_normal_force_std": "force",
+        "speed": "speed",
+        "start": "time",
+        "residual": "angle",
+    }
     tables, documents = [], []
     for number, dataset in enumerate(datasets):
         result = analyze(dataset)
@@ -143,8 +170,11 @@ def run(args) -> int:
                     for key, value in results.items():
                         stream.write(f'"{key}","{value}"\n')
         final = Path(args.out)
-        names = ", ".join(str(final / f"{d.directory.name + '-' if several else ''}{kind}.csv")
-                          for d, *_rest in tables for kind in ("trials", "results"))
+        names = ", ".join(
+            str(final / f"{d.directory.name + '-' if several else ''}{kind}.csv")
+            for d, *_rest in tables
+            for kind in ("trials", "results")
+        )
         sys.stderr.write(f"wrote {names}\n")
     for dataset in datasets:
         for note in dataset.notes:

@@ -14,8 +14,12 @@ def add_arguments(parser) -> None:
         The command's subparser.
     """
     parser.add_argument("--port", default="8050", metavar="N", help="port to serve on (default 8050; 0: a free one)")
-    parser.add_argument("--host", default="127.0.0.1", metavar="H",
-                        help="address to bind (default 127.0.0.1: this computer only; 0.0.0.0 lets the network in)")
+    parser.add_argument(
+        "--host",
+        default="127.0.0.1",
+        metavar="H",
+        help="address to bind (default 127.0.0.1: this computer only; 0.0.0.0 lets the network in)",
+    )
     parser.add_argument("--no-browser", action="store_true", help="do not open the page in the browser")
     parser.add_argument("--verbose", action="store_true", help="log every request on standard error")
 

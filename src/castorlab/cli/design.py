@@ -40,35 +40,59 @@ def add_arguments(parser) -> None:
     parser : argparse.ArgumentParser
         The command's subparser.
     """
-    parser.description = (parser.description or "") + (
-        f" It opens with the answer in words; {CANT_SIGN}.")
+    parser.description = (parser.description or "") + (f" It opens with the answer in words; {CANT_SIGN}.")
     add_vehicle_arguments(parser)
     group = parser.add_argument_group("what to design for")
-    group.add_argument("--profile", metavar="FILE.toml|default",
-                       help="design for a use profile of maneuvers (default: straight motion only; with "
-                            "--population the built-in everyday profile, 'default')")
+    group.add_argument(
+        "--profile",
+        metavar="FILE.toml|default",
+        help="design for a use profile of maneuvers (default: straight motion only; with "
+        "--population the built-in everyday profile, 'default')",
+    )
     group.add_argument("--rake", action="store_true", help="design cant and rake together (with --profile)")
-    group.add_argument("--any-castor", action="store_true",
-                       help="with --profile: try every castor and keep the best")
-    group.add_argument("--bounds", default=DEFAULT_CANT_BOUNDS, metavar="LOW:HIGH",
-                       help="bounds of the designed angles (rad or e.g. -20:20deg, which also shows the angles "
-                            "in degrees; default -0.5:0.5); negative cants tilt the top of the axis to the left")
+    group.add_argument("--any-castor", action="store_true", help="with --profile: try every castor and keep the best")
+    group.add_argument(
+        "--bounds",
+        default=DEFAULT_CANT_BOUNDS,
+        metavar="LOW:HIGH",
+        help="bounds of the designed angles (rad or e.g. -20:20deg, which also shows the angles "
+        "in degrees; default -0.5:0.5); negative cants tilt the top of the axis to the left",
+    )
     add_format_argument(parser)
-    parser.add_argument("--chart", metavar="FILE.png|svg",
-                        help="also write the design chart (cant against push-bar offset) and its CSV")
-    shimmy = parser.add_argument_group("shimmy of the designed chair (its margin, the verdict on the tire and every "
-                                       "unstable mode, in the header)")
-    shimmy.add_argument("--tire", metavar="PRESET", help="tire preset of the shimmy answer: solid-castor (default, as "
-                        "castorlab shimmy), solid-polyurethane, soft-roll, pneumatic (each says where its numbers "
-                        "come from; the header repeats it)")
-    shimmy.add_argument("--relaxation-length", dest="relaxation_length", metavar="X",
-                        help="the tire's relaxation length instead of the preset's (m or e.g. 80mm)")
-    shimmy.add_argument("--swivel-damping", dest="swivel_damping", metavar="X",
-                        help="viscous swivel damping of every castor (N m s/rad; default 0)")
-    shimmy.add_argument("--shimmy-margin", dest="shimmy_margin", choices=("towed", "chair"),
-                        help="towed (default): each castor towed at its load, closed form, milliseconds; chair: the "
-                             "whole chair's linearization searched, a few tenths of a second more")
+    parser.add_argument(
+        "--chart", metavar="FILE.png|svg", help="also write the design chart (cant against push-bar offset) and its CSV"
+    )
+    shimmy = parser.add_argument_group(
+        "shimmy of the designed chair (its margin, the verdict on the tire and every unstable mode, in the header)"
+    )
+    shimmy.add_argument(
+        "--tire",
+        metavar="PRESET",
+        help="tire preset of the shimmy answer: solid-castor (default, as "
+        "castorlab shimmy), solid-polyurethane, soft-roll, pneumatic (each says where its numbers "
+        "come from; the header repeats it)",
+    )
+    shimmy.add_argument(
+        "--relaxation-length",
+        dest="relaxation_length",
+        metavar="X",
+        help="the tire's relaxation length instead of the preset's (m or e.g. 80mm)",
+    )
+    shimmy.add_argument(
+        "--swivel-damping",
+        dest="swivel_damping",
+        metavar="X",
+        help="viscous swivel damping of every castor (N m s/rad; default 0)",
+    )
+    shimmy.add_argument(
+        "--shimmy-margin",
+        dest="shimmy_margin",
+        choices=("towed", "chair"),
+        help="towed (default): each castor towed at its load, closed form, milliseconds; chair: the "
+        "whole chair's linearization searched, a few tenths of a second more",
+    )
     from . import population
+
     population.add_arguments(parser)
     from . import startup
 
@@ -80,8 +104,10 @@ def _check(args) -> None:
 
     for flag_, given in (("--rake", args.rake), ("--any-castor", args.any_castor)):
         if given and not args.profile:
-            raise ParameterError(f"{flag_} designs for a use profile: give --profile default or --profile FILE.toml "
-                                 "(straight motion alone designs one cant of the chosen castors)")
+            raise ParameterError(
+                f"{flag_} designs for a use profile: give --profile default or --profile FILE.toml "
+                "(straight motion alone designs one cant of the chosen castors)"
+            )
 
 
 def _check_modes(args) -> None:
@@ -93,16 +119,21 @@ def _check_modes(args) -> None:
     if args.population or args.startup:
         for flag in _SHIMMY_FLAGS:
             if getattr(args, flag) is not None:
-                raise ParameterError(f"--{flag.replace('_', '-')} goes with the straight or use-profile design (its "
-                                     f"shimmy answer); with {'--population' if args.population else '--startup'} it "
-                                     "would be ignored")
-    for mode, flags in (("--population FILE", ("statistic", "quantile", "threshold", "samples", "seed")),
-                        ("--startup", ("variables", "max_height_change"))):
+                raise ParameterError(
+                    f"--{flag.replace('_', '-')} goes with the straight or use-profile design (its "
+                    f"shimmy answer); with {'--population' if args.population else '--startup'} it "
+                    "would be ignored"
+                )
+    for mode, flags in (
+        ("--population FILE", ("statistic", "quantile", "threshold", "samples", "seed")),
+        ("--startup", ("variables", "max_height_change")),
+    ):
         if not getattr(args, mode[2:].split()[0]):
             for flag in flags:
                 if getattr(args, flag) is not None:
-                    raise ParameterError(f"--{flag.replace('_', '-')} goes with {mode}; without it the option "
-                                         "would be ignored")
+                    raise ParameterError(
+                        f"--{flag.replace('_', '-')} goes with {mode}; without it the option would be ignored"
+                    )
 
 
 def _design(args, chair, bounds, units):
@@ -117,12 +148,18 @@ def _design(args, chair, bounds, units):
         return design_answer(chair, bounds=bounds), None, meta
     profile = read_profile_source(args.profile)
     variables = ("cant", "rake") if args.rake else ("cant",)
-    result = design_for_profile(chair.vehicle, profile, handle=chair.handle, variables=variables,
-                                castor_index=None if args.any_castor else chair.castor_index, bounds=bounds,
-                                rake_bounds=bounds)
+    result = design_for_profile(
+        chair.vehicle,
+        profile,
+        handle=chair.handle,
+        variables=variables,
+        castor_index=None if args.any_castor else chair.castor_index,
+        bounds=bounds,
+        rake_bounds=bounds,
+    )
     meta["profile"] = args.profile
     meta["rms_free_moment"] = units.quantity(result.rms_free_moment, "moment")
-    if not result.success:   # the optimizer's words only when they matter
+    if not result.success:  # the optimizer's words only when they matter
         meta["optimizer"] = f"did not converge: {result.message}"
         units.warn(f"the optimizer did not converge ({result.message}); the design is its last iterate")
     designed = Chair(chair.vehicle, chair.handle, result.castor_index, chair.source)
@@ -134,20 +171,32 @@ def _rows(answer, profile, designed_rake):
     from castorlab.study.answer import maneuver_table
 
     indices, castors = answer.castor_index, range(len(answer.chair.vehicle.castors))
-    if profile is None:   # the answer itself, as the app and the report show it
-        table = {"maneuver": [answer.maneuver.label], "weight": [float(answer.maneuver.weight)],
-                 "push_force": [answer.push_force], "free_moment": [answer.twist],
-                 "free_moment_vertical_axis": [answer.twist_vertical], "swivel": [answer.swivel],
-                 "normal_force": [answer.wheel_loads]}
+    if profile is None:  # the answer itself, as the app and the report show it
+        table = {
+            "maneuver": [answer.maneuver.label],
+            "weight": [float(answer.maneuver.weight)],
+            "push_force": [answer.push_force],
+            "free_moment": [answer.twist],
+            "free_moment_vertical_axis": [answer.twist_vertical],
+            "swivel": [answer.swivel],
+            "normal_force": [answer.wheel_loads],
+        }
     else:
         states = maneuver_table(answer, profile, on_undefined="raise")
-        table = {"maneuver": list(states.maneuver), "weight": list(states.weight),
-                 "push_force": list(states.push_force), "free_moment": list(states.free_moment),
-                 "free_moment_vertical_axis": list(states.free_moment_vertical), "swivel": list(states.swivel),
-                 "normal_force": list(states.normal_force)}
+        table = {
+            "maneuver": list(states.maneuver),
+            "weight": list(states.weight),
+            "push_force": list(states.push_force),
+            "free_moment": list(states.free_moment),
+            "free_moment_vertical_axis": list(states.free_moment_vertical),
+            "swivel": list(states.swivel),
+            "normal_force": list(states.normal_force),
+        }
     count = len(table["maneuver"])
-    rows = {key: [float(v) if key != "maneuver" else v for v in table[key]] for key in
-            ("maneuver", "weight", "push_force", "free_moment", "free_moment_vertical_axis")}
+    rows = {
+        key: [float(v) if key != "maneuver" else v for v in table[key]]
+        for key in ("maneuver", "weight", "push_force", "free_moment", "free_moment_vertical_axis")
+    }
     for k, i in enumerate(indices):
         rows[f"cant_{i}"] = [answer.cants[k]] * count
     if designed_rake:
@@ -158,10 +207,16 @@ def _rows(answer, profile, designed_rake):
     wheels = ("rear_left", "rear_right", *castors)
     for w, wheel in enumerate(wheels):
         rows[f"normal_force_{wheel}"] = [float(row[w]) for row in table["normal_force"]]
-    kinds = {"maneuver": "", "weight": "dimensionless", "push_force": "force", "free_moment": "moment",
-             "free_moment_vertical_axis": "moment", **{k: "angle" for k in rows if k[:5] in ("cant_", "rake_")},
-             **{k: "angle" for k in rows if k.startswith("swivel_")},
-             **{k: "force" for k in rows if k.startswith("normal_force_")}}
+    kinds = {
+        "maneuver": "",
+        "weight": "dimensionless",
+        "push_force": "force",
+        "free_moment": "moment",
+        "free_moment_vertical_axis": "moment",
+        **{k: "angle" for k in rows if k[:5] in ("cant_", "rake_")},
+        **{k: "angle" for k in rows if k.startswith("swivel_")},
+        **{k: "force" for k in rows if k.startswith("normal_force_")},
+    }
     return rows, kinds
 
 
@@ -169,19 +224,24 @@ def _answer(answer, profile, rows) -> list[str]:
     """The answer in words: which way and how far to tilt, then what it does for the caregiver."""
     import numpy as np
 
-    from ._units import NOISE
-
     from castorlab.study.words import number_text
+
+    from ._units import NOISE
 
     if profile is None:
         return [answer.sentence, answer.effect]
     weights = np.asarray(rows["weight"], dtype=float)
-    rms = [float(np.sqrt(np.sum(weights * np.square(rows[key])) / np.sum(weights)))
-           for key in ("free_moment", "free_moment_vertical_axis")]
+    rms = [
+        float(np.sqrt(np.sum(weights * np.square(rows[key])) / np.sum(weights)))
+        for key in ("free_moment", "free_moment_vertical_axis")
+    ]
     said = [f"{number_text(0.0 if abs(v) < NOISE else v, 3)} N m" for v in rms]
-    return [answer.sentence, f"Over the use profile ({len(profile)} maneuvers, weighted) the RMS twist of the push is "
-                             f"{said[0]}, against {said[1]} with a vertical swivel axis; the rows show each "
-                             "maneuver."]
+    return [
+        answer.sentence,
+        f"Over the use profile ({len(profile)} maneuvers, weighted) the RMS twist of the push is "
+        f"{said[0]}, against {said[1]} with a vertical swivel axis; the rows show each "
+        "maneuver.",
+    ]
 
 
 def _meta(args, chair, answer, extra, units) -> dict:
@@ -198,16 +258,21 @@ def _meta(args, chair, answer, extra, units) -> dict:
         if isinstance(shown.value, float):
             other = np.degrees(values[0]) if shown.unit == "rad" else float(values[0])
             other_unit = "deg" if shown.unit == "rad" else "rad"
-            text = (f"{shown.value:.6g} {shown.unit} ({number_text(other, 3)} {other_unit})" if shown.value
-                    else f"0 {shown.unit}")
+            text = (
+                f"{shown.value:.6g} {shown.unit} ({number_text(other, 3)} {other_unit})"
+                if shown.value
+                else f"0 {shown.unit}"
+            )
             return Quantity(shown.value, shown.unit, text)
         return shown
 
     handle, indices = answer.chair.handle, answer.castor_index
-    meta = {**chair_meta(args, chair),
-            "handle_position": units.quantity([float(handle.x), float(handle.y), float(handle.z)], "length"),
-            "castor": list(indices) if len(indices) > 1 else indices[0],
-            "cant": angle(answer.cants, f"cant_{indices[0]}")}
+    meta = {
+        **chair_meta(args, chair),
+        "handle_position": units.quantity([float(handle.x), float(handle.y), float(handle.z)], "length"),
+        "castor": list(indices) if len(indices) > 1 else indices[0],
+        "cant": angle(answer.cants, f"cant_{indices[0]}"),
+    }
     if args.rake or args.profile:
         meta["rake"] = angle(answer.rakes, f"rake_{indices[0]}")
     meta.update(extra)
@@ -224,17 +289,29 @@ def _shimmy_meta(args, answer, units) -> dict:
 
     if args.tire is not None and args.tire not in TIRE_PRESETS:
         raise ParameterError(f"--tire {args.tire}: not a tire preset; use one of {', '.join(TIRE_PRESETS)}")
-    read = {name: None if getattr(args, name) is None else units.read(getattr(args, name), kind, flag,
-                                                                       plausible=plausible)
-            for name, kind, flag, plausible in (("relaxation_length", "length", "--relaxation-length", CASTOR_SIZE),
-                                                ("swivel_damping", "damping", "--swivel-damping", None))}
-    safety = shimmy_answer(answer, tire=args.tire or DEFAULT_TIRE, relaxation_length=read["relaxation_length"],
-                           swivel_damping=read["swivel_damping"] or 0.0, model=args.shimmy_margin or "towed")
-    return {"shimmy_margin": safety.margin_sentence, "shimmy_verdict": safety.verdict,
-            "unstable_modes": " ".join(safety.mode_sentences),
-            "max_relaxation_length": units.quantity(safety.max_relaxation_length, "length"),
-            "required_damping": units.quantity(safety.required_damping, "damping"),
-            "shimmy_conditions": safety.conditions, "tire_basis": safety.tire_basis}
+    read = {
+        name: None if getattr(args, name) is None else units.read(getattr(args, name), kind, flag, plausible=plausible)
+        for name, kind, flag, plausible in (
+            ("relaxation_length", "length", "--relaxation-length", CASTOR_SIZE),
+            ("swivel_damping", "damping", "--swivel-damping", None),
+        )
+    }
+    safety = shimmy_answer(
+        answer,
+        tire=args.tire or DEFAULT_TIRE,
+        relaxation_length=read["relaxation_length"],
+        swivel_damping=read["swivel_damping"] or 0.0,
+        model=args.shimmy_margin or "towed",
+    )
+    return {
+        "shimmy_margin": safety.margin_sentence,
+        "shimmy_verdict": safety.verdict,
+        "unstable_modes": " ".join(safety.mode_sentences),
+        "max_relaxation_length": units.quantity(safety.max_relaxation_length, "length"),
+        "required_damping": units.quantity(safety.required_damping, "damping"),
+        "shimmy_conditions": safety.conditions,
+        "tire_basis": safety.tire_basis,
+    }
 
 
 def run(args) -> int:
@@ -264,6 +341,7 @@ def run(args) -> int:
     bounds = cant_bounds(args.bounds, units)
     if args.population:
         from . import population
+
         return population.run(args, chair, bounds, units)
     answer, profile, extra = _design(args, chair, bounds, units)
     rows, kinds = _rows(answer, profile, args.rake)
@@ -293,11 +371,18 @@ def _write_chart(args, answer, chair, bounds) -> None:
     if answer is not None:
         drawn = design_chart_answer(answer, CHART_OFFSETS, CHART_LOAD_FRACTIONS, bounds=bounds)
         chart, point = drawn.chart, drawn.point()
-    else:   # a profile's design is no point of the straight-motion chart
+    else:  # a profile's design is no point of the straight-motion chart
         from castorlab.vehicle.cant_design import design_chart
 
-        chart = design_chart(chair.vehicle, CHART_OFFSETS, CHART_LOAD_FRACTIONS, handle=chair.handle,
-                             castor_index=chair.castor_index, bounds=bounds, on_undefined="nan")
+        chart = design_chart(
+            chair.vehicle,
+            CHART_OFFSETS,
+            CHART_LOAD_FRACTIONS,
+            handle=chair.handle,
+            castor_index=chair.castor_index,
+            bounds=bounds,
+            on_undefined="nan",
+        )
         point = None
     figure = plot_design_chart(chart, point=point, side=chair.side)
     write_bytes(path, figure_bytes(figure, path, "--chart", 130), "--chart")

@@ -17,12 +17,23 @@ def add_arguments(parser) -> None:
     """
     add_design_arguments(parser, sweep=False)
     parser.add_argument("--swivel", default="0", metavar="X", help="swivel angle (rad or e.g. 30deg; default 0)")
-    parser.add_argument("--normal-force", dest="normal_force", default="60", metavar="X",
-                        help="normal force for the contact-force arrow (N; default 60)")
-    parser.add_argument("--rolling-resistance", dest="rolling_resistance", default="0.025", metavar="X",
-                        help="rolling-resistance coefficient (default 0.025)")
-    parser.add_argument("--out", "-o", default="castor.png", metavar="FILE",
-                        help="output file, .png or .svg (default castor.png)")
+    parser.add_argument(
+        "--normal-force",
+        dest="normal_force",
+        default="60",
+        metavar="X",
+        help="normal force for the contact-force arrow (N; default 60)",
+    )
+    parser.add_argument(
+        "--rolling-resistance",
+        dest="rolling_resistance",
+        default="0.025",
+        metavar="X",
+        help="rolling-resistance coefficient (default 0.025)",
+    )
+    parser.add_argument(
+        "--out", "-o", default="castor.png", metavar="FILE", help="output file, .png or .svg (default castor.png)"
+    )
 
 
 def run(args) -> int:
@@ -55,12 +66,18 @@ def run(args) -> int:
     from castorlab.validation import check_at_most
 
     # the picture scales its force arrow, so any plausible load draws the same; beyond that its norm overflows
-    normal_force = check_at_most("--normal-force", parse_quantity(args.normal_force, "force", "--normal-force"),
-                                 MEASURED_LIMITS["force"], "force")
-    figure = draw_castor(castor, parse_quantity(args.swivel, "angle", "--swivel"),
-                         normal_force=normal_force,
-                         rolling_resistance=parse_quantity(args.rolling_resistance, "dimensionless",
-                                                           "--rolling-resistance"))
+    normal_force = check_at_most(
+        "--normal-force",
+        parse_quantity(args.normal_force, "force", "--normal-force"),
+        MEASURED_LIMITS["force"],
+        "force",
+    )
+    figure = draw_castor(
+        castor,
+        parse_quantity(args.swivel, "angle", "--swivel"),
+        normal_force=normal_force,
+        rolling_resistance=parse_quantity(args.rolling_resistance, "dimensionless", "--rolling-resistance"),
+    )
     write_bytes(args.out, figure_bytes(figure, args.out, "--out", 150), "--out")
     print(f"wrote {args.out}")
     return 0

@@ -27,26 +27,43 @@ def add_arguments(parser) -> None:
     """
     parser.description = (parser.description or "") + (
         " The chassis stands level when pushed straight at --handle; push the MuJoCo model at the site "
-        f"handle-<name> (docs/export.md); {CANT_SIGN}.")
+        f"handle-<name> (docs/export.md); {CANT_SIGN}."
+    )
     add_vehicle_arguments(parser)
     group = parser.add_argument_group("the model")
-    group.add_argument("--cant", metavar="X|designed",
-                       help="cant of the castors --castor picks: a value (rad or e.g. 5deg) or 'designed', the cant "
-                            "that zeroes the free moment at --handle (default: the vehicle's own)")
-    group.add_argument("--speed", default="0.83", metavar="X",
-                       help="speed of the push the chassis stands level in (m/s or e.g. 3km/h; default 0.83)")
-    group.add_argument("--no-gazebo", dest="gazebo", action="store_false",
-                       help="URDF: leave out Gazebo's extensions (suspension springs, wheel friction and contact "
-                            "stiffness)")
+    group.add_argument(
+        "--cant",
+        metavar="X|designed",
+        help="cant of the castors --castor picks: a value (rad or e.g. 5deg) or 'designed', the cant "
+        "that zeroes the free moment at --handle (default: the vehicle's own)",
+    )
+    group.add_argument(
+        "--speed",
+        default="0.83",
+        metavar="X",
+        help="speed of the push the chassis stands level in (m/s or e.g. 3km/h; default 0.83)",
+    )
+    group.add_argument(
+        "--no-gazebo",
+        dest="gazebo",
+        action="store_false",
+        help="URDF: leave out Gazebo's extensions (suspension springs, wheel friction and contact stiffness)",
+    )
     output = parser.add_argument_group("output")
     output.add_argument("--mjcf", metavar="FILE.xml", help="write the MuJoCo model (MJCF) to FILE")
     output.add_argument("--urdf", metavar="FILE.urdf", help="write the URDF robot to FILE")
-    output.add_argument("--out", "-o", metavar="FILE",
-                        help="write the model --format names to FILE instead of standard output (written whole, "
-                             "never through a symbolic link)")
-    output.add_argument("--format", choices=("mjcf", "urdf"),
-                        help="format of --out or standard output (default: by the suffix of --out, .xml or .urdf; "
-                             "else mjcf)")
+    output.add_argument(
+        "--out",
+        "-o",
+        metavar="FILE",
+        help="write the model --format names to FILE instead of standard output (written whole, "
+        "never through a symbolic link)",
+    )
+    output.add_argument(
+        "--format",
+        choices=("mjcf", "urdf"),
+        help="format of --out or standard output (default: by the suffix of --out, .xml or .urdf; else mjcf)",
+    )
 
 
 def _format(args) -> str:
@@ -60,8 +77,7 @@ def _format(args) -> str:
         return "mjcf"
     suffix = Path(args.out).suffix.lower()
     if suffix not in SUFFIXES:
-        raise ParameterError(f"--out {args.out}: give --format mjcf or urdf, or a file ending in "
-                             f"{', '.join(SUFFIXES)}")
+        raise ParameterError(f"--out {args.out}: give --format mjcf or urdf, or a file ending in {', '.join(SUFFIXES)}")
     return SUFFIXES[suffix]
 
 
@@ -110,15 +126,17 @@ def run(args) -> int:
     from ._output import open_output
     from ._units import Units, flush_warnings
 
-    targets = [(path, kind, option) for path, kind, option in ((args.mjcf, "mjcf", "--mjcf"),
-                                                               (args.urdf, "urdf", "--urdf")) if path is not None]
+    targets = [
+        (path, kind, option)
+        for path, kind, option in ((args.mjcf, "mjcf", "--mjcf"), (args.urdf, "urdf", "--urdf"))
+        if path is not None
+    ]
     if args.out is not None or not targets:
         if args.out is not None:
             check_file_target(args.out, "--out")
         targets.append((args.out, _format(args), "--out"))
     elif args.format is not None:
-        raise ParameterError("--format picks the format of --out (or standard output); --mjcf and --urdf name "
-                             "theirs")
+        raise ParameterError("--format picks the format of --out (or standard output); --mjcf and --urdf name theirs")
     for path, _kind, option in targets:
         if path is not None:
             check_file_target(path, option)
@@ -126,7 +144,7 @@ def run(args) -> int:
     if len(set(paths)) != len(paths):
         raise ParameterError(f"--mjcf, --urdf and --out name the same file {paths[0]}; give each its own")
     units = Units("export")
-    chair = build_chair(args, units)   # the study's chair (castorlab.study.request)
+    chair = build_chair(args, units)  # the study's chair (castorlab.study.request)
     vehicle, handle, chosen = chair.vehicle, chair.handle, chair.castor_index
     vehicle, cant_words = _designed(args, vehicle, handle, chosen, units)
     speed = float(units.read(args.speed, "speed", "--speed", default="0.83"))
@@ -134,10 +152,11 @@ def run(args) -> int:
         raise ParameterError(f"--speed {args.speed}: the chassis stands level in a push at a speed > 0 m/s")
     common = {"level_handle": handle, "speed": speed}
     texts = {}
-    for path, kind, option in targets:
+    for _path, kind, _option in targets:
         if kind not in texts:
-            texts[kind] = (export_mjcf(vehicle, **common) if kind == "mjcf"
-                           else export_urdf(vehicle, gazebo=args.gazebo, **common))
+            texts[kind] = (
+                export_mjcf(vehicle, **common) if kind == "mjcf" else export_urdf(vehicle, gazebo=args.gazebo, **common)
+            )
     flush_warnings()
     to_stdout = any(path is None for path, _kind, _option in targets)
     for path, kind, option in targets:
@@ -148,8 +167,10 @@ def run(args) -> int:
         with atomic_file(path, option) as stream:
             stream.write(texts[kind])
         what = "MuJoCo model (MJCF)" if kind == "mjcf" else "URDF robot"
-        print(f"wrote {path}: {what} of {vehicle.name or 'the vehicle'}{cant_words}; chassis level when pushed at "
-              f"handle {handle.name} at {speed:g} m/s; push it at site handle-{handle.name}"
-              + ("; rolling resistance: castorlab.export.runtime.RollingResistance each step" if kind == "mjcf" else ""),
-              file=sys.stderr if to_stdout else sys.stdout)
+        print(
+            f"wrote {path}: {what} of {vehicle.name or 'the vehicle'}{cant_words}; chassis level when pushed at "
+            f"handle {handle.name} at {speed:g} m/s; push it at site handle-{handle.name}"
+            + ("; rolling resistance: castorlab.export.runtime.RollingResistance each step" if kind == "mjcf" else ""),
+            file=sys.stderr if to_stdout else sys.stdout,
+        )
     return 0

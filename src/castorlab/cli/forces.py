@@ -24,14 +24,30 @@ STATE_OPTIONS = {
 UNITS = {"angle": "rad", "length": "m", "force": "N", "dimensionless": "1"}
 #: output column -> unit kind
 OUTPUTS = {
-    "lateral_force": "force", "normalized_lateral_force": "dimensionless", "longitudinal_force": "force",
-    "rolling_resistance_moment": "moment", "camber": "angle", "swivel_bending_moment": "moment",
-    "wheel_bearing_axial_load": "force", "wheel_bearing_radial_load": "force",
-    "force_on_vehicle_x": "force", "force_on_vehicle_y": "force", "force_on_vehicle_z": "force",
-    "moment_on_vehicle_x": "moment", "moment_on_vehicle_y": "moment", "moment_on_vehicle_z": "moment",
+    "lateral_force": "force",
+    "normalized_lateral_force": "dimensionless",
+    "longitudinal_force": "force",
+    "rolling_resistance_moment": "moment",
+    "camber": "angle",
+    "swivel_bending_moment": "moment",
+    "wheel_bearing_axial_load": "force",
+    "wheel_bearing_radial_load": "force",
+    "force_on_vehicle_x": "force",
+    "force_on_vehicle_y": "force",
+    "force_on_vehicle_z": "force",
+    "moment_on_vehicle_x": "moment",
+    "moment_on_vehicle_y": "moment",
+    "moment_on_vehicle_z": "moment",
 }
-TABLE_OUTPUTS = ["lateral_force", "normalized_lateral_force", "longitudinal_force", "camber",
-                 "swivel_bending_moment", "wheel_bearing_axial_load", "wheel_bearing_radial_load"]
+TABLE_OUTPUTS = [
+    "lateral_force",
+    "normalized_lateral_force",
+    "longitudinal_force",
+    "camber",
+    "swivel_bending_moment",
+    "wheel_bearing_axial_load",
+    "wheel_bearing_radial_load",
+]
 
 
 def add_arguments(parser) -> None:
@@ -42,20 +58,32 @@ def add_arguments(parser) -> None:
     parser : argparse.ArgumentParser
         The command's subparser.
     """
-    parser.epilog = ("Example: castorlab forces --preset reference-treadmill --swivel=-180:180:45deg "
-                     "--format csv. Write negative values as --swivel=-90deg.")
+    parser.epilog = (
+        "Example: castorlab forces --preset reference-treadmill --swivel=-180:180:45deg "
+        "--format csv. Write negative values as --swivel=-90deg."
+    )
     add_design_arguments(parser, sweep=True)
     group = parser.add_argument_group("state")
     for name, (kind, text, default) in STATE_OPTIONS.items():
-        group.add_argument("--" + name.replace("_", "-"), dest=name, metavar="X", default=default,
-                           help=f"{text} (value or start:stop:step; {UNIT_HINT[kind]}; default {default})")
+        group.add_argument(
+            "--" + name.replace("_", "-"),
+            dest=name,
+            metavar="X",
+            default=default,
+            help=f"{text} (value or start:stop:step; {UNIT_HINT[kind]}; default {default})",
+        )
     add_format_argument(parser)
-    parser.add_argument("--columns", metavar="A,B,...",
-                        help="columns to write (default: all for csv/json, the varying inputs and main loads "
-                             "for table)")
-    parser.add_argument("--on-undefined", choices=("raise", "nan"), default="raise",
-                        help="undefined equilibrium: stop with an error (default) or write nan and an "
-                             "'undefined' column")
+    parser.add_argument(
+        "--columns",
+        metavar="A,B,...",
+        help="columns to write (default: all for csv/json, the varying inputs and main loads for table)",
+    )
+    parser.add_argument(
+        "--on-undefined",
+        choices=("raise", "nan"),
+        default="raise",
+        help="undefined equilibrium: stop with an error (default) or write nan and an 'undefined' column",
+    )
 
 
 def _inputs(args, units):
@@ -67,6 +95,7 @@ def _inputs(args, units):
         value = np.asarray(getattr(castor, name), dtype=float)
         if value.ndim > 1:
             from castorlab.errors import ParameterError
+
             raise ParameterError(f"{name}: the design file holds a {value.ndim}-D array; the CLI sweeps 1-D lists")
         values[name] = (np.atleast_1d(value), kind)
     for name, (kind, _text, default) in STATE_OPTIONS.items():
@@ -113,11 +142,15 @@ def _check_sweep(sizes, values, columns, fmt) -> int:
     size = total * per_row
     if total > MAX_SWEEP_STATES:
         shown = " x ".join(f"{n:,} {name}" for (name, _v), n in zip(values.items(), sizes) if n > 1)
-        raise ParameterError(f"the sweep has {total:.3g} states ({shown}), about {size / 1e9:.3g} GB of {fmt}; at "
-                             f"most {MAX_SWEEP_STATES:,} states are swept in one run (use larger steps or split it)")
+        raise ParameterError(
+            f"the sweep has {total:.3g} states ({shown}), about {size / 1e9:.3g} GB of {fmt}; at "
+            f"most {MAX_SWEEP_STATES:,} states are swept in one run (use larger steps or split it)"
+        )
     if size > WARN_OUTPUT_BYTES:
-        sys.stderr.write(f"castorlab forces: warning: this sweep writes about {size / 1e9:.3g} GB ({total:,} rows of "
-                         f"{len(columns)} columns); --columns writes fewer\n")
+        sys.stderr.write(
+            f"castorlab forces: warning: this sweep writes about {size / 1e9:.3g} GB ({total:,} rows of "
+            f"{len(columns)} columns); --columns writes fewer\n"
+        )
     return total
 
 
@@ -146,8 +179,7 @@ def compute_chunk(values: dict, index, on_undefined: str) -> dict:
 
     state = {name: array[i] for (name, (array, _unit)), i in zip(values.items(), index)}
     castor = Castor(**{name: state[name] for name in DESIGN_OPTIONS})
-    loads = castor.loads(state["swivel"], state["normal_force"], state["rolling_resistance"],
-                         on_undefined=on_undefined)
+    loads = castor.loads(state["swivel"], state["normal_force"], state["rolling_resistance"], on_undefined=on_undefined)
     out = dict(state)
     out.update(loads.columns())
     with np.errstate(invalid="ignore", divide="ignore"):
@@ -172,10 +204,9 @@ def run(args) -> int:
     """
     import numpy as np
 
+    from ._files import check_file_target
     from ._output import Writer, open_output
     from ._progress import Progress
-
-    from ._files import check_file_target
 
     if args.out is not None:
         check_file_target(args.out, "--out")
@@ -193,7 +224,7 @@ def run(args) -> int:
         meta.update(fixed)
     else:
         meta["fixed"] = ", ".join(f"{k}={v}" for k, v in fixed.items())
-    keys = 0   # the leading columns that are swept inputs repeat in each block of a wrapped table
+    keys = 0  # the leading columns that are swept inputs repeat in each block of a wrapped table
     while keys < len(columns) and columns[keys] in values and values[columns[keys]][0].size > 1:
         keys += 1
     progress = Progress(total, "castorlab forces")
@@ -202,8 +233,11 @@ def run(args) -> int:
         writer = None
         for start in range(0, total, CHUNK):
             stop = min(start + CHUNK, total)
-            data = first if start == 0 else compute_chunk(
-                values, np.unravel_index(np.arange(start, stop), sizes), args.on_undefined)
+            data = (
+                first
+                if start == 0
+                else compute_chunk(values, np.unravel_index(np.arange(start, stop), sizes), args.on_undefined)
+            )
             data, shown = units.show({c: np.asarray(data[c]).reshape(-1) for c in columns}, kinds)
             if writer is None:
                 writer = Writer(stream, args.format, columns, shown, meta, keys=keys)

@@ -26,25 +26,48 @@ def add_arguments(parser) -> None:
     parser : argparse.ArgumentParser
         The command's subparser.
     """
-    parser.add_argument("--castor", metavar="PRESET|FILE.toml",
-                        help="castor preset or design file: the castor on the chair (default: the chair's own)")
-    parser.add_argument("--vehicle", default="proof-of-concept-3-wheel", metavar="PRESET|FILE.toml",
-                        help="vehicle preset or file (default proof-of-concept-3-wheel)")
+    parser.add_argument(
+        "--castor",
+        metavar="PRESET|FILE.toml",
+        help="castor preset or design file: the castor on the chair (default: the chair's own)",
+    )
+    parser.add_argument(
+        "--vehicle",
+        default="proof-of-concept-3-wheel",
+        metavar="PRESET|FILE.toml",
+        help="vehicle preset or file (default proof-of-concept-3-wheel)",
+    )
     parser.add_argument("--handle", metavar="NAME", help=HANDLE_HELP)
     parser.add_argument("--data", metavar="DIR", help="dataset folder, or a folder of dataset folders")
-    parser.add_argument("--out", "-o", default="castorlab-report", metavar="DIR",
-                        help="output folder (default ./castorlab-report), written whole: built beside it and moved "
-                             "into place when complete")
-    parser.add_argument("--png", action="store_true",
-                        help="also write each figure as PNG (the page inlines the SVG; a PNG is for pasting elsewhere)")
-    parser.add_argument("--force", action="store_true",
-                        help="write into --out even if it holds files castorlab did not write (they are kept)")
-    parser.add_argument("--startup", action="store_true",
-                        help="add the start-up figures: the swing from rest for the vertical axis, the cant-only and a "
-                             "start-up-aware design of rake and bank (a few seconds more)")
-    parser.add_argument("--population", metavar="FILE.toml",
-                        help="add the robust design for this population of occupants, caregivers and floors "
-                             "(examples/population.toml)")
+    parser.add_argument(
+        "--out",
+        "-o",
+        default="castorlab-report",
+        metavar="DIR",
+        help="output folder (default ./castorlab-report), written whole: built beside it and moved "
+        "into place when complete",
+    )
+    parser.add_argument(
+        "--png",
+        action="store_true",
+        help="also write each figure as PNG (the page inlines the SVG; a PNG is for pasting elsewhere)",
+    )
+    parser.add_argument(
+        "--force",
+        action="store_true",
+        help="write into --out even if it holds files castorlab did not write (they are kept)",
+    )
+    parser.add_argument(
+        "--startup",
+        action="store_true",
+        help="add the start-up figures: the swing from rest for the vertical axis, the cant-only and a "
+        "start-up-aware design of rake and bank (a few seconds more)",
+    )
+    parser.add_argument(
+        "--population",
+        metavar="FILE.toml",
+        help="add the robust design for this population of occupants, caregivers and floors (examples/population.toml)",
+    )
     from .population import add_statistic_arguments
 
     add_statistic_arguments(parser.add_argument_group("with --population: the robust design's statistic"))
@@ -66,7 +89,6 @@ def run(args) -> int:
         which :func:`castorlab.cli.main` turns into one line and status 2).
     """
     import time
-
     from pathlib import Path
 
     from castorlab.errors import ParameterError
@@ -90,21 +112,32 @@ def run(args) -> int:
         population = read_population(args.population)
     if args.data is not None:
         _one_dataset_of_each_kind(args.data)
-    folder = OutputFolder(args.out, "--out", force=args.force)   # refuses a bad target before the work
+    folder = OutputFolder(args.out, "--out", force=args.force)  # refuses a bad target before the work
     with Activity("castorlab report", expected=EXPECTED_SECONDS, quiet=True) as activity:
+
         def say(message):
             activity.say(f"[{time.perf_counter() - started:5.1f} s] {message}")
 
-        data = report_data(castor, chair.vehicle, args.data, handle=chair.handle.name, say=say, startup=args.startup,
-                           population=population, population_options=options)
+        data = report_data(
+            castor,
+            chair.vehicle,
+            args.data,
+            handle=chair.handle.name,
+            say=say,
+            startup=args.startup,
+            population=population,
+            population_options=options,
+        )
         with folder as temporary:
             written = write_report(data, temporary, say=say, png=args.png)
         path = Path(args.out) / written.name
         say(f"wrote {path} ({len(data.rows)} summary rows)")
     reasons = {getattr(figure, "reason", "") for _spec, figure in getattr(data, "figures", ())} - {""}
-    for reason in sorted(reasons):   # the report is written; its start-up section says why it has no design
-        print(f"castorlab report: note: no start-up-aware design for this vehicle (the report says why): {reason}",
-              file=sys.stderr)
+    for reason in sorted(reasons):  # the report is written; its start-up section says why it has no design
+        print(
+            f"castorlab report: note: no start-up-aware design for this vehicle (the report says why): {reason}",
+            file=sys.stderr,
+        )
     print(path)
     return 0
 
@@ -118,10 +151,15 @@ def _castor_and_chair(args):
     from ._options import build_chair
     from ._units import Units
 
-    castor = None if args.castor is None else Castor.preset(args.castor) if args.castor in PRESETS or not (
-        args.castor.endswith(".toml") or os.path.exists(args.castor)) else Castor.from_toml(args.castor)
-    chair = build_chair(args, Units("report"), castor="all")   # the report designs every castor at one cant
-    if castor is not None and args.wheel_radius is not None:   # the castor on the chair
+    castor = (
+        None
+        if args.castor is None
+        else Castor.preset(args.castor)
+        if args.castor in PRESETS or not (args.castor.endswith(".toml") or os.path.exists(args.castor))
+        else Castor.from_toml(args.castor)
+    )
+    chair = build_chair(args, Units("report"), castor="all")  # the report designs every castor at one cant
+    if castor is not None and args.wheel_radius is not None:  # the castor on the chair
         castor = castor.replace(wheel_radius=float(chair.vehicle.castors[0].castor.wheel_radius))
     return castor, chair
 
@@ -140,5 +178,7 @@ def _one_dataset_of_each_kind(folder) -> None:
         by_kind.setdefault(kind, []).append(found.name)
     for kind, names in by_kind.items():
         if len(names) > 1:
-            raise ParameterError(f"--data {folder}: {len(names)} {kind} datasets ({', '.join(names)}); the report "
-                                 f"shows one of each kind: pass the folder of the one to report")
+            raise ParameterError(
+                f"--data {folder}: {len(names)} {kind} datasets ({', '.join(names)}); the report "
+                f"shows one of each kind: pass the folder of the one to report"
+            )

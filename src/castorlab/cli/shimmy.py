@@ -13,8 +13,11 @@ __all__ = ["add_arguments", "run"]
 
 #: flag -> (unit kind, default, help); defaults: the 'solid-castor' tire and a plausible fork
 _OPTIONS = {
-    "swivel_inertia": ("inertia", "0.0025", "inertia of fork and wheel about the swivel axis "
-                                            "(kg m^2; default 0.0025, plausible for a 1 kg castor)"),
+    "swivel_inertia": (
+        "inertia",
+        "0.0025",
+        "inertia of fork and wheel about the swivel axis (kg m^2; default 0.0025, plausible for a 1 kg castor)",
+    ),
     "swivel_damping": ("damping", "0", "viscous swivel damping (N m s/rad; default 0)"),
     "cornering_coefficient": ("dimensionless", None, "cornering stiffness per newton of load (1/rad)"),
     "camber_coefficient": ("dimensionless", None, "camber stiffness per newton of load (1/rad)"),
@@ -25,11 +28,19 @@ _OPTIONS = {
 #: the towed castor's load: on a vehicle the whole-body balance gives it (flag -> kind, default, help)
 _TOWED = {
     "normal_force": ("force", "60", "normal force on the wheel (N; default 60; towed castor only)"),
-    "rolling_resistance": ("dimensionless", "0.025", "rolling-resistance coefficient (default 0.025; towed "
-                                                     "castor only: a vehicle's castors have their own)"),
+    "rolling_resistance": (
+        "dimensionless",
+        "0.025",
+        "rolling-resistance coefficient (default 0.025; towed castor only: a vehicle's castors have their own)",
+    ),
 }
-_TIRE_FIELDS = ("cornering_coefficient", "camber_coefficient", "relaxation_length", "pneumatic_trail",
-                "friction_coefficient")
+_TIRE_FIELDS = (
+    "cornering_coefficient",
+    "camber_coefficient",
+    "relaxation_length",
+    "pneumatic_trail",
+    "friction_coefficient",
+)
 
 
 def add_arguments(parser) -> None:
@@ -42,37 +53,76 @@ def add_arguments(parser) -> None:
     """
     add_design_arguments(parser, sweep=False)
     group = parser.add_argument_group("load, tire and swivel bearing (tire defaults: --tire solid-castor)")
-    group.add_argument("--tire", default="solid-castor", metavar="PRESET",
-                       help="tire preset the tire flags change: solid-castor (default), solid-polyurethane, soft-roll, "
-                            "pneumatic (each says where its numbers come from)")
-    for name, (kind, default, text) in {**_TOWED, **_OPTIONS}.items():
+    group.add_argument(
+        "--tire",
+        default="solid-castor",
+        metavar="PRESET",
+        help="tire preset the tire flags change: solid-castor (default), solid-polyurethane, soft-roll, "
+        "pneumatic (each says where its numbers come from)",
+    )
+    for name, (_kind, _default, text) in {**_TOWED, **_OPTIONS}.items():
         group.add_argument(flag(name), dest=name, default=None, metavar="X", help=text)
-    parser.add_argument("--speeds", default="0.2:5:0.2", metavar="A:B:STEP",
-                        help="speeds (default 0.2:5:0.2 m/s; units allowed, e.g. 1:10:1km/h)")
-    parser.add_argument("--top-speed", dest="top_speed", default=None, metavar="X",
-                        help="the margin holds up to this speed (default: any speed for the towed castor, the "
-                             "fastest of --speeds for a vehicle)")
-    parser.add_argument("--chart", metavar="FILE", help="also draw the towed castor's stability chart, trail "
-                        "against the --speeds range (.png/.svg)")
-    parser.add_argument("--trails", default="0.005:0.1:0.0025", metavar="A:B:STEP",
-                        help=f"trails of the chart (default 0.005:0.1:0.0025 m; {UNIT_HINT['length']})")
-    parser.add_argument("--run", metavar="FILE", help="also simulate a towed castor's kick at the first unstable "
-                        "speed, or the fastest speed, with the friction-limited tire, and plot it (.png/.svg)")
-    parser.add_argument("--kick", default="0.2", metavar="X", help="swivel kick of the run (rad or e.g. 10deg; "
-                        "default 0.2)")
+    parser.add_argument(
+        "--speeds",
+        default="0.2:5:0.2",
+        metavar="A:B:STEP",
+        help="speeds (default 0.2:5:0.2 m/s; units allowed, e.g. 1:10:1km/h)",
+    )
+    parser.add_argument(
+        "--top-speed",
+        dest="top_speed",
+        default=None,
+        metavar="X",
+        help="the margin holds up to this speed (default: any speed for the towed castor, the "
+        "fastest of --speeds for a vehicle)",
+    )
+    parser.add_argument(
+        "--chart",
+        metavar="FILE",
+        help="also draw the towed castor's stability chart, trail against the --speeds range (.png/.svg)",
+    )
+    parser.add_argument(
+        "--trails",
+        default="0.005:0.1:0.0025",
+        metavar="A:B:STEP",
+        help=f"trails of the chart (default 0.005:0.1:0.0025 m; {UNIT_HINT['length']})",
+    )
+    parser.add_argument(
+        "--run",
+        metavar="FILE",
+        help="also simulate a towed castor's kick at the first unstable "
+        "speed, or the fastest speed, with the friction-limited tire, and plot it (.png/.svg)",
+    )
+    parser.add_argument(
+        "--kick", default="0.2", metavar="X", help="swivel kick of the run (rad or e.g. 10deg; default 0.2)"
+    )
     chair = parser.add_argument_group("whole chair (--vehicle): the castors on the moving, yawing vehicle")
-    chair.add_argument("--vehicle", metavar="PRESET|FILE.toml",
-                       help="linearize this vehicle with its castors on the tire (see 'castorlab presets "
-                            "--vehicles'); the design options change the castors --castor picks")
-    chair.add_argument("--handle", metavar="NAME", help="the handle the caregiver pushes (default: the side bar, "
-                       "else the side-most)")
-    chair.add_argument("--castor", default="all", metavar="N|all|I,J",
-                       help="castor(s) the design options change (default all)")
-    chair.add_argument("--heading-gain", dest="heading_gain", default="0", metavar="K",
-                       help="caregiver's heading feedback, N m per rad (default 0: the caregiver holds the speed "
-                            "only)")
-    chair.add_argument("--heading-damping", dest="heading_damping", default="0", metavar="D",
-                       help="caregiver's heading-rate feedback, N m s per rad (default 0)")
+    chair.add_argument(
+        "--vehicle",
+        metavar="PRESET|FILE.toml",
+        help="linearize this vehicle with its castors on the tire (see 'castorlab presets "
+        "--vehicles'); the design options change the castors --castor picks",
+    )
+    chair.add_argument(
+        "--handle", metavar="NAME", help="the handle the caregiver pushes (default: the side bar, else the side-most)"
+    )
+    chair.add_argument(
+        "--castor", default="all", metavar="N|all|I,J", help="castor(s) the design options change (default all)"
+    )
+    chair.add_argument(
+        "--heading-gain",
+        dest="heading_gain",
+        default="0",
+        metavar="K",
+        help="caregiver's heading feedback, N m per rad (default 0: the caregiver holds the speed only)",
+    )
+    chair.add_argument(
+        "--heading-damping",
+        dest="heading_damping",
+        default="0",
+        metavar="D",
+        help="caregiver's heading-rate feedback, N m s per rad (default 0)",
+    )
     add_format_argument(parser)
 
 
@@ -81,8 +131,11 @@ def _tire(args):
     from castorlab.units import parse_quantity
 
     tire = Tire.preset(args.tire)
-    changes = {name: parse_quantity(getattr(args, name), _OPTIONS[name][0], flag(name))
-               for name in _TIRE_FIELDS if getattr(args, name) is not None}
+    changes = {
+        name: parse_quantity(getattr(args, name), _OPTIONS[name][0], flag(name))
+        for name in _TIRE_FIELDS
+        if getattr(args, name) is not None
+    }
     return tire.replace(**changes) if changes else tire
 
 
@@ -124,9 +177,12 @@ def run(args) -> int:
         if outfile is not None and not outfile.lower().endswith((".png", ".svg")):
             raise ParameterError(f"{option} = {outfile!r}: the picture is written as .png or .svg")
     if args.vehicle is None:
-        for option, value, default in (("--handle", args.handle, None), ("--castor", args.castor, "all"),
-                                       ("--heading-gain", args.heading_gain, "0"),
-                                       ("--heading-damping", args.heading_damping, "0")):
+        for option, value, default in (
+            ("--handle", args.handle, None),
+            ("--castor", args.castor, "all"),
+            ("--heading-gain", args.heading_gain, "0"),
+            ("--heading-damping", args.heading_damping, "0"),
+        ):
             if value != default:
                 raise ParameterError(f"{option} {value}: it belongs to the whole chair; add --vehicle NAME")
         return _towed(args)
@@ -141,13 +197,19 @@ def _common(args, units):
 
     from ._units import TOWING_SPEED
 
-    speeds = np.atleast_1d(units.read(args.speeds, "speed", "--speeds", sweep=True, default="0.2:5:0.2",
-                                      plausible=TOWING_SPEED, column="speed"))
-    bearing = {name: units.read(getattr(args, name) if getattr(args, name) is not None else default, kind,
-                                flag(name), default=default)
-               for name, (kind, default, _text) in _OPTIONS.items() if default is not None}
-    top = None if args.top_speed is None else units.read(args.top_speed, "speed", "--top-speed",
-                                                         plausible=TOWING_SPEED)
+    speeds = np.atleast_1d(
+        units.read(
+            args.speeds, "speed", "--speeds", sweep=True, default="0.2:5:0.2", plausible=TOWING_SPEED, column="speed"
+        )
+    )
+    bearing = {
+        name: units.read(
+            getattr(args, name) if getattr(args, name) is not None else default, kind, flag(name), default=default
+        )
+        for name, (kind, default, _text) in _OPTIONS.items()
+        if default is not None
+    }
+    top = None if args.top_speed is None else units.read(args.top_speed, "speed", "--top-speed", plausible=TOWING_SPEED)
     if top is not None and not (math.isfinite(top) and top > 0):
         from castorlab.errors import ParameterError
 
@@ -169,27 +231,39 @@ def _towed(args) -> int:
     units = Units("shimmy", si=args.units == "si")
     castor = build_castor(args, sweep=False, units=units)
     speeds, bearing, tire, top = _common(args, units)
-    loads = {name: units.read(getattr(args, name) if getattr(args, name) is not None else default, kind,
-                              flag(name), default=default) for name, (kind, default, _text) in _TOWED.items()}
+    loads = {
+        name: units.read(
+            getattr(args, name) if getattr(args, name) is not None else default, kind, flag(name), default=default
+        )
+        for name, (kind, default, _text) in _TOWED.items()
+    }
     values = {**loads, **bearing}
     result = towed_castor_stability(castor, speeds, tire=tire, **values)
     needed = float(required_damping(castor, tire=tire, **{k: v for k, v in values.items() if k != "swivel_damping"}))
     margin = towed_shimmy_margin(castor, tire=tire, top_speed=math.inf if top is None else top, **values)
-    rows = {"speed": speeds.tolist(), "max_real_part": result.max_real.tolist(),
-            "stable": ["yes" if s else "NO" for s in result.stable],
-            "shimmy_frequency": result.frequency.tolist()}
+    rows = {
+        "speed": speeds.tolist(),
+        "max_real_part": result.max_real.tolist(),
+        "stable": ["yes" if s else "NO" for s in result.stable],
+        "shimmy_frequency": result.frequency.tolist(),
+    }
     shown_speed = units.unit("speed", "speed")
     unstable = speeds[~result.stable]
     from ._options import DESIGN_OPTIONS
 
-    meta = {"castor": _changed(castor.name or "custom", args, tuple(DESIGN_OPTIONS)),
-            "tire": _changed(tire.name or "custom", args, _TIRE_FIELDS), "tire_basis": _basis(args),
-            "model": "towed castor, mount moving straight; single-point tire with relaxation",
-            "required_damping": f"{needed:.4g} N m s/rad keeps it stable from 0.05 to 10 m/s",
-            "margin": margin.sentence(),
-            "verdict": ("no shimmy at these speeds" if unstable.size == 0 else
-                        f"shimmies from {from_si(unstable.min(), shown_speed, 'speed'):.3g} {shown_speed} "
-                        "(in this list)")}
+    meta = {
+        "castor": _changed(castor.name or "custom", args, tuple(DESIGN_OPTIONS)),
+        "tire": _changed(tire.name or "custom", args, _TIRE_FIELDS),
+        "tire_basis": _basis(args),
+        "model": "towed castor, mount moving straight; single-point tire with relaxation",
+        "required_damping": f"{needed:.4g} N m s/rad keeps it stable from 0.05 to 10 m/s",
+        "margin": margin.sentence(),
+        "verdict": (
+            "no shimmy at these speeds"
+            if unstable.size == 0
+            else f"shimmies from {from_si(unstable.min(), shown_speed, 'speed'):.3g} {shown_speed} (in this list)"
+        ),
+    }
     data, shown = units.show(rows, {"speed": "speed", "max_real_part": "1/s", "stable": "", "shimmy_frequency": "Hz"})
     write_rows(args.out, args.format, data, shown, meta)
     if args.chart:
@@ -203,8 +277,15 @@ def _towed(args) -> int:
         from ._options import figure_bytes
 
         speed = float(unstable.min()) if unstable.size else float(speeds.max())
-        run = simulate_towed_castor(castor, speed, tire=tire, kick=parse_quantity(args.kick, "angle", "--kick"),
-                                    duration=2.0, sample_rate=1000.0, **values)
+        run = simulate_towed_castor(
+            castor,
+            speed,
+            tire=tire,
+            kick=parse_quantity(args.kick, "angle", "--kick"),
+            duration=2.0,
+            sample_rate=1000.0,
+            **values,
+        )
         write_bytes(args.run, figure_bytes(plot_towed_run(run, speed=speed), args.run, "--run", 150), "--run")
         print(f"wrote {args.run}")
     return 0
@@ -240,25 +321,35 @@ def _chair_of(args, units):
     from ._options import DESIGN_OPTIONS, castor_index, load_vehicle
     from ._units import CASTOR_SIZE, TILT
 
-    for option, value in (("--preset", args.preset), ("--design", args.design), ("--chart", args.chart),
-                          ("--run", args.run)):
+    for option, value in (
+        ("--preset", args.preset),
+        ("--design", args.design),
+        ("--chart", args.chart),
+        ("--run", args.run),
+    ):
         if value is not None:
-            raise ParameterError(f"{option} {value}: with --vehicle the castors are the vehicle's (change them with "
-                                 "--cant, --trail, ... and --castor N); --chart and --run draw the towed castor, "
-                                 "without --vehicle")
+            raise ParameterError(
+                f"{option} {value}: with --vehicle the castors are the vehicle's (change them with "
+                "--cant, --trail, ... and --castor N); --chart and --run draw the towed castor, "
+                "without --vehicle"
+            )
     for name in _TOWED:
         if getattr(args, name) is not None:
-            raise ParameterError(f"{flag(name)} {getattr(args, name)}: on a vehicle the whole-body balance gives each "
-                                 "castor's load and the vehicle file its rolling resistance; drop the option")
+            raise ParameterError(
+                f"{flag(name)} {getattr(args, name)}: on a vehicle the whole-body balance gives each "
+                "castor's load and the vehicle file its rolling resistance; drop the option"
+            )
     vehicle = load_vehicle(args)
     chosen = castor_indices(vehicle, castor_index(args, vehicle))
-    changes = {name: units.read(getattr(args, name), kind, flag(name), plausible=TILT if kind == "angle" else
-                                CASTOR_SIZE) for name, (kind, _text) in DESIGN_OPTIONS.items()
-               if getattr(args, name) is not None}
+    changes = {
+        name: units.read(getattr(args, name), kind, flag(name), plausible=TILT if kind == "angle" else CASTOR_SIZE)
+        for name, (kind, _text) in DESIGN_OPTIONS.items()
+        if getattr(args, name) is not None
+    }
     for index in chosen if changes else ():
         vehicle = vehicle.with_castor(index, **changes)
     handle = args.handle if args.handle is not None else push_handle(vehicle)
-    vehicle.handle(handle)   # raises naming the handles
+    vehicle.handle(handle)  # raises naming the handles
     which = "every castor" if len(chosen) == len(vehicle.castors) else f"castor {', '.join(map(str, chosen))}"
     return vehicle, handle, _changed(f"the vehicle's ({which})", args, tuple(changes))
 
@@ -266,10 +357,10 @@ def _chair_of(args, units):
 def _chair(args) -> int:
     import numpy as np
 
+    from castorlab.vehicle.caregiver import Caregiver
     from castorlab.vehicle.modes import describe_modes
     from castorlab.vehicle.shimmy import chair_shimmy
     from castorlab.vehicle.shimmy_margin import chair_shimmy_margin
-    from castorlab.vehicle.caregiver import Caregiver
 
     from ._output import write_rows
     from ._units import Units
@@ -280,45 +371,70 @@ def _chair(args) -> int:
     from castorlab.constants import MAX_CAREGIVER_GAIN
     from castorlab.validation import check_at_most
 
-    gain, damping_gain = (check_at_most(option, units.read(text, "dimensionless", option, default="0"),
-                                        MAX_CAREGIVER_GAIN, unit=unit)
-                          for option, text, unit in (("--heading-gain", args.heading_gain, "N m/rad"),
-                                                     ("--heading-damping", args.heading_damping, "N m s/rad")))
+    gain, damping_gain = (
+        check_at_most(option, units.read(text, "dimensionless", option, default="0"), MAX_CAREGIVER_GAIN, unit=unit)
+        for option, text, unit in (
+            ("--heading-gain", args.heading_gain, "N m/rad"),
+            ("--heading-damping", args.heading_damping, "N m s/rad"),
+        )
+    )
     caregiver = Caregiver(heading_gain=gain, heading_damping=damping_gain)
     common = dict(tire=tire, handle=handle, caregiver=caregiver, **bearing)
     result = chair_shimmy(vehicle, speeds, **common)
     top = float(speeds.max()) if top is None else top
     margin = chair_shimmy_margin(vehicle, top_speed=top, **common)
     kinds = np.asarray(result.mode_kinds)
-    growing = [sorted({str(k) for k, v in zip(kinds[i], result.eigenvalues[i]) if v.real > 0})
-               for i in range(speeds.size)]
-    rows = {"speed": speeds.tolist(), "max_real_part": result.max_real.tolist(),
-            "stable": ["yes" if s else "NO" for s in result.stable],
-            "shimmy_frequency": np.nan_to_num(result.shimmy_frequency).tolist(),
-            "growing_modes": [", ".join(g) if g else "none" for g in growing]}
-    feedback = "no heading feedback" if gain == 0 and damping_gain == 0 else \
-        f"heading feedback {gain:g} N m/rad, {damping_gain:g} N m s/rad"
+    growing = [
+        sorted({str(k) for k, v in zip(kinds[i], result.eigenvalues[i]) if v.real > 0}) for i in range(speeds.size)
+    ]
+    rows = {
+        "speed": speeds.tolist(),
+        "max_real_part": result.max_real.tolist(),
+        "stable": ["yes" if s else "NO" for s in result.stable],
+        "shimmy_frequency": np.nan_to_num(result.shimmy_frequency).tolist(),
+        "growing_modes": [", ".join(g) if g else "none" for g in growing],
+    }
+    feedback = (
+        "no heading feedback"
+        if gain == 0 and damping_gain == 0
+        else f"heading feedback {gain:g} N m/rad, {damping_gain:g} N m s/rad"
+    )
     shimmy = [m for m in result.unstable_modes if m.kind == "shimmy"]
-    meta = {"vehicle": vehicle.name or args.vehicle, "handle": handle, "castors": castors,
-            "tire": _changed(tire.name or "custom", args, _TIRE_FIELDS), "tire_basis": _basis(args),
-            "model": f"whole chair linearized about straight running; the caregiver holds the speed, {feedback}",
-            "unstable_modes": describe_modes(result.unstable_modes)}
+    meta = {
+        "vehicle": vehicle.name or args.vehicle,
+        "handle": handle,
+        "castors": castors,
+        "tire": _changed(tire.name or "custom", args, _TIRE_FIELDS),
+        "tire_basis": _basis(args),
+        "model": f"whole chair linearized about straight running; the caregiver holds the speed, {feedback}",
+        "unstable_modes": describe_modes(result.unstable_modes),
+    }
     others = [m for m in result.unstable_modes if m.kind != "shimmy"]
     if others and gain == 0 and damping_gain == 0:
         # the heading feedback every front end shows beside a divergence or a weave (castorlab design too)
         from castorlab.study.shimmy import HOLDING as _HOLDING
 
-        held = chair_shimmy(vehicle, speeds, **{**common, "caregiver": Caregiver(heading_gain=_HOLDING[0],
-                                                                                 heading_damping=_HOLDING[1])})
-        meta["unstable_modes_heading_held"] = (f"with the caregiver holding the heading ({_HOLDING[0]:g} N m/rad, "
-                                               f"{_HOLDING[1]:g} N m s/rad): {describe_modes(held.unstable_modes)}")
+        held = chair_shimmy(
+            vehicle, speeds, **{**common, "caregiver": Caregiver(heading_gain=_HOLDING[0], heading_damping=_HOLDING[1])}
+        )
+        meta["unstable_modes_heading_held"] = (
+            f"with the caregiver holding the heading ({_HOLDING[0]:g} N m/rad, "
+            f"{_HOLDING[1]:g} N m s/rad): {describe_modes(held.unstable_modes)}"
+        )
     meta["margin"] = margin.sentence()
     towed = [t.sentence().rstrip(".") for t in margin.towed]
-    meta["towed_castor_margin"] = (f"each castor: {towed[0]}" if len(set(towed)) == 1 else
-                                   "; ".join(f"castor {i}: {text}" for i, text in enumerate(towed)))
-    meta["verdict"] = ("no shimmy at these speeds" if not shimmy else
-                       "shimmies " + "; ".join(describe_modes([m]).removeprefix("the castors shimmy ") for m in shimmy))
-    data, shown = units.show(rows, {"speed": "speed", "max_real_part": "1/s", "stable": "", "shimmy_frequency": "Hz",
-                                    "growing_modes": ""})
+    meta["towed_castor_margin"] = (
+        f"each castor: {towed[0]}"
+        if len(set(towed)) == 1
+        else "; ".join(f"castor {i}: {text}" for i, text in enumerate(towed))
+    )
+    meta["verdict"] = (
+        "no shimmy at these speeds"
+        if not shimmy
+        else "shimmies " + "; ".join(describe_modes([m]).removeprefix("the castors shimmy ") for m in shimmy)
+    )
+    data, shown = units.show(
+        rows, {"speed": "speed", "max_real_part": "1/s", "stable": "", "shimmy_frequency": "Hz", "growing_modes": ""}
+    )
     write_rows(args.out, args.format, data, shown, meta)
     return 0

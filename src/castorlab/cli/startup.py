@@ -22,14 +22,24 @@ def add_arguments(parser) -> None:
         The ``design`` subparser.
     """
     group = parser.add_argument_group("start-up design (--startup)")
-    group.add_argument("--startup", action="store_true",
-                       help="design rake and bank for starting from rest (the cant keeps straight pushing balanced); "
-                            "--profile then reads a start-up profile with [[maneuver]], [[startup]] and [limits]")
-    group.add_argument("--variables", default=None, metavar="rake,bank[,trail]",
-                       help="with --startup: what to design besides the cant (default rake,bank)")
-    group.add_argument("--max-height-change", metavar="LENGTH",
-                       help="with --startup: limit on how far D rises and falls over a turn (e.g. 15mm; "
-                            "'none': no limit; default: the profile's, 15 mm)")
+    group.add_argument(
+        "--startup",
+        action="store_true",
+        help="design rake and bank for starting from rest (the cant keeps straight pushing balanced); "
+        "--profile then reads a start-up profile with [[maneuver]], [[startup]] and [limits]",
+    )
+    group.add_argument(
+        "--variables",
+        default=None,
+        metavar="rake,bank[,trail]",
+        help="with --startup: what to design besides the cant (default rake,bank)",
+    )
+    group.add_argument(
+        "--max-height-change",
+        metavar="LENGTH",
+        help="with --startup: limit on how far D rises and falls over a turn (e.g. 15mm; "
+        "'none': no limit; default: the profile's, 15 mm)",
+    )
 
 
 def _profile(args):
@@ -62,10 +72,9 @@ def run(args) -> int:
     import math
 
     from castorlab.errors import ParameterError
+    from castorlab.study.answer import design_sentence
     from castorlab.vehicle.startup import METRICS
     from castorlab.vehicle.startup_design import startup_design
-
-    from castorlab.study.answer import design_sentence
 
     from ._options import cant_bounds, chair_meta, start_chair_command
     from ._output import write_rows
@@ -73,13 +82,17 @@ def run(args) -> int:
 
     for flag, given in (("--rake", args.rake), ("--any-castor", args.any_castor), ("--chart", args.chart)):
         if given:
-            raise ParameterError(f"{flag} does not go with --startup (the start-up design always designs rake; "
-                                 "give --variables to choose what it designs)")
+            raise ParameterError(
+                f"{flag} does not go with --startup (the start-up design always designs rake; "
+                "give --variables to choose what it designs)"
+            )
     units, chair = start_chair_command(args, "design")
     vehicle, handle = chair.vehicle, chair.handle
     if len(chair.castor_index) != 1:
-        raise ParameterError(f"--castor {args.castor}: the start-up design designs one castor; give its index "
-                             f"(--castor 0 to {len(vehicle.castors) - 1})")
+        raise ParameterError(
+            f"--castor {args.castor}: the start-up design designs one castor; give its index "
+            f"(--castor 0 to {len(vehicle.castors) - 1})"
+        )
     index = chair.castor_index[0]
     items = [v.strip() for v in (args.variables or "rake,bank").split(",")]
     if not all(items):
@@ -88,8 +101,14 @@ def run(args) -> int:
     profile = _profile(args)
     # about 12 simulated start-ups; measured 3-4 s on an idle core (benchmarks/bench_startup.py)
     with Activity("castorlab design --startup: simulating start-ups", expected=4.0) as activity:
-        design = startup_design(vehicle, profile, handle=handle, castor_index=index, variables=variables,
-                                cant_bounds=cant_bounds(args.bounds, units))
+        design = startup_design(
+            vehicle,
+            profile,
+            handle=handle,
+            castor_index=index,
+            variables=variables,
+            cant_bounds=cant_bounds(args.bounds, units),
+        )
     elapsed = activity.elapsed
     base = design.cant_only
     rows: dict[str, list] = {"case": [], "weight": [], "quantity": [], "unit": [], "designed": [], "cant_only": []}
@@ -100,24 +119,35 @@ def run(args) -> int:
         for key, value in zip(rows, (case, weight, quantity, unit, *finite)):
             rows[key].append(value)
 
-    for label, maneuver, moment, moment0 in zip(design.maneuvers, profile.maneuvers, design.free_moment,
-                                                base["free_moment"]):
+    for label, maneuver, moment, moment0 in zip(
+        design.maneuvers, profile.maneuvers, design.free_moment, base["free_moment"]
+    ):
         add(label, float(maneuver.weight), "free_moment", "N m", float(moment), float(moment0))
     for startup, metrics, metrics0 in zip(design.startups, design.metrics, base["metrics"]):
-        add(startup.label, startup.weight, startup.metric, METRICS[startup.metric][0],
-            float(getattr(metrics, startup.metric)), float(getattr(metrics0, startup.metric)))
-    meta = {**chair_meta(args, chair), "castor": str(index),
-            "cant": f"{design.cant:.6g} rad (cant only: {base['cant']:.6g} rad)",
-            "rake": f"{design.rake:.6g} rad", "bank": f"{design.bank:.6g} rad", "trail": f"{design.trail:.6g} m",
-            "straight_free_moment": f"{_noiseless(design.straight_free_moment):.3g} N m",
-            "neutral_swivel": f"{design.neutral_swivel:.4g} rad ({math.degrees(design.neutral_swivel):.1f} deg; "
-                              f"cant only: {math.degrees(base['neutral_swivel']):.1f} deg)",
-            "height_change": f"{design.height_change:.4g} m (cant only: {base['height_change']:.4g} m)",
-            "objective": f"{design.objective:.4g} (cant only: {base['objective']:.4g})",
-            "binding": ", ".join(design.binding) or "none",
-            "design_time": f"{elapsed:.2f} s, {design.simulations} simulated start-ups"}
-    lead = [design_sentence(chair, design.cant, design.rake),
-            design.explanation]
+        add(
+            startup.label,
+            startup.weight,
+            startup.metric,
+            METRICS[startup.metric][0],
+            float(getattr(metrics, startup.metric)),
+            float(getattr(metrics0, startup.metric)),
+        )
+    meta = {
+        **chair_meta(args, chair),
+        "castor": str(index),
+        "cant": f"{design.cant:.6g} rad (cant only: {base['cant']:.6g} rad)",
+        "rake": f"{design.rake:.6g} rad",
+        "bank": f"{design.bank:.6g} rad",
+        "trail": f"{design.trail:.6g} m",
+        "straight_free_moment": f"{_noiseless(design.straight_free_moment):.3g} N m",
+        "neutral_swivel": f"{design.neutral_swivel:.4g} rad ({math.degrees(design.neutral_swivel):.1f} deg; "
+        f"cant only: {math.degrees(base['neutral_swivel']):.1f} deg)",
+        "height_change": f"{design.height_change:.4g} m (cant only: {base['height_change']:.4g} m)",
+        "objective": f"{design.objective:.4g} (cant only: {base['objective']:.4g})",
+        "binding": ", ".join(design.binding) or "none",
+        "design_time": f"{elapsed:.2f} s, {design.simulations} simulated start-ups",
+    }
+    lead = [design_sentence(chair, design.cant, design.rake), design.explanation]
     write_rows(args.out, args.format, rows, {"weight": "1", "designed": "SI", "cant_only": "SI"}, meta, lead=lead)
     return 0
 

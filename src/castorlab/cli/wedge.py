@@ -21,25 +21,54 @@ def add_arguments(parser) -> None:
     """
     add_design_arguments(parser, sweep=False)
     group = parser.add_argument_group("the part")
-    group.add_argument("--plate", required=True, metavar="PATTERN",
-                       help="the castor top plate's bolt pattern, e.g. '4x M8 on 80x60mm' (rectangle, first size "
-                            "forward) or '4x M6 on 70mm circle'; its holes run along the swivel axis")
-    group.add_argument("--mount", metavar="PATTERN",
-                       help="the mount's bolt pattern (vertical holes); default: the plate's pattern turned by "
-                            "--mount-rotation")
-    group.add_argument("--mount-rotation", dest="mount_rotation", default="45deg", metavar="X",
-                       help="turn of the default mount pattern against the plate's (default 45deg)")
+    group.add_argument(
+        "--plate",
+        required=True,
+        metavar="PATTERN",
+        help="the castor top plate's bolt pattern, e.g. '4x M8 on 80x60mm' (rectangle, first size "
+        "forward) or '4x M6 on 70mm circle'; its holes run along the swivel axis",
+    )
+    group.add_argument(
+        "--mount",
+        metavar="PATTERN",
+        help="the mount's bolt pattern (vertical holes); default: the plate's pattern turned by --mount-rotation",
+    )
+    group.add_argument(
+        "--mount-rotation",
+        dest="mount_rotation",
+        default="45deg",
+        metavar="X",
+        help="turn of the default mount pattern against the plate's (default 45deg)",
+    )
     group.add_argument("--diameter", metavar="X", help="disc diameter (m or e.g. 130mm; default: the least that fits)")
-    group.add_argument("--min-thickness", dest="min_thickness", metavar="X",
-                       help="thickness at the thin side (m or e.g. 10mm; default: the least the counterbores allow)")
-    group.add_argument("--counterbore-depth", dest="counterbore_depth", metavar="X",
-                       help="depth of all counterbores (default: bolt head height + 0.5 mm; 0 for none)")
-    group.add_argument("--no-engrave", dest="engrave", action="store_false",
-                       help="leave out the engraved forward arrow and angles")
-    group.add_argument("--tolerance", default="0.01mm", metavar="X",
-                       help="largest distance of the STL/3MF mesh from the exact surface (default 0.01mm)")
-    parser.add_argument("--out", "-o", default="wedge.step", metavar="FILE",
-                        help="output file: .step/.stp (CAD), .stl or .3mf (printing); default wedge.step")
+    group.add_argument(
+        "--min-thickness",
+        dest="min_thickness",
+        metavar="X",
+        help="thickness at the thin side (m or e.g. 10mm; default: the least the counterbores allow)",
+    )
+    group.add_argument(
+        "--counterbore-depth",
+        dest="counterbore_depth",
+        metavar="X",
+        help="depth of all counterbores (default: bolt head height + 0.5 mm; 0 for none)",
+    )
+    group.add_argument(
+        "--no-engrave", dest="engrave", action="store_false", help="leave out the engraved forward arrow and angles"
+    )
+    group.add_argument(
+        "--tolerance",
+        default="0.01mm",
+        metavar="X",
+        help="largest distance of the STL/3MF mesh from the exact surface (default 0.01mm)",
+    )
+    parser.add_argument(
+        "--out",
+        "-o",
+        default="wedge.step",
+        metavar="FILE",
+        help="output file: .step/.stp (CAD), .stl or .3mf (printing); default wedge.step",
+    )
 
 
 def run(args) -> int:
@@ -56,7 +85,6 @@ def run(args) -> int:
         Exit status (0).
     """
     import math
-
     from pathlib import Path
 
     from castorlab.cad.patterns import parse_pattern
@@ -73,27 +101,32 @@ def run(args) -> int:
     export_format(args.out)
     castor = build_castor(args, sweep=False, units=Units("wedge"))
     options = {}
-    if args.counterbore_depth is not None:   # both patterns' counterbores: named by its own option
+    if args.counterbore_depth is not None:  # both patterns' counterbores: named by its own option
         depth = parse_quantity(args.counterbore_depth, "length", "--counterbore-depth")
         options["counterbore_depth"] = float(check_at_most("counterbore_depth", depth, MAX_WEDGE_SIZE, "length"))
     plate = parse_pattern(args.plate, "--plate", **options)
     mount = parse_pattern(args.mount, "--mount", **options) if args.mount else None
-    lengths = {name: parse_quantity(getattr(args, name), "length", "--" + name.replace("_", "-"))
-               for name in ("diameter", "min_thickness") if getattr(args, name) is not None}
+    lengths = {
+        name: parse_quantity(getattr(args, name), "length", "--" + name.replace("_", "-"))
+        for name in ("diameter", "min_thickness")
+        if getattr(args, name) is not None
+    }
     tolerance = mesh_tolerance(parse_quantity(args.tolerance, "length", "--tolerance"))
     rotation = parse_quantity(args.mount_rotation, "angle", "--mount-rotation")
     design = dict(plate=plate, mount=mount, mount_rotation=rotation, engrave=args.engrave, **lengths)
-    plan_wedge(castor.cant, castor.rake, **design)   # sizes, overlaps, the 1 m limit: no kernel needed
+    plan_wedge(castor.cant, castor.rake, **design)  # sizes, overlaps, the 1 m limit: no kernel needed
     with Activity("castorlab wedge: building the solid", expected=EXPECTED_BUILD):
-        from castorlab.cad.solid import wedge_model   # loads the CAD kernel (seconds)
+        from castorlab.cad.solid import wedge_model  # loads the CAD kernel (seconds)
 
         model = wedge_model(castor.cant, castor.rake, **design)
-    with atomic_path(args.out, "--out") as temporary:   # the one output guard: whole, in place, never through a link
+    with atomic_path(args.out, "--out") as temporary:  # the one output guard: whole, in place, never through a link
         with Activity(f"castorlab wedge: writing {Path(args.out).name}", expected=EXPECTED_EXPORT):
             model.export(temporary, tolerance=tolerance)
     w = model.wedge
-    print(f"wrote {args.out}: wedge {math.degrees(w.wedge_angle):.2f} deg, thick side "
-          f"{math.degrees(w.thick_side):.1f} deg from forward (counter-clockwise from above), "
-          f"{model.diameter * 1e3:g} mm across, {model.min_thickness * 1e3:.3g} to {model.max_thickness * 1e3:.3g} mm "
-          f"thick, plate {model.plate.text}, mount {model.mount.text}")
+    print(
+        f"wrote {args.out}: wedge {math.degrees(w.wedge_angle):.2f} deg, thick side "
+        f"{math.degrees(w.thick_side):.1f} deg from forward (counter-clockwise from above), "
+        f"{model.diameter * 1e3:g} mm across, {model.min_thickness * 1e3:.3g} to {model.max_thickness * 1e3:.3g} mm "
+        f"thick, plate {model.plate.text}, mount {model.mount.text}"
+    )
     return 0

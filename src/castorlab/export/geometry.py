@@ -35,12 +35,22 @@ from ..castor.kinematics import kinematics
 from ..constants import GRAVITY
 from ..errors import ParameterError
 from ..validation import check_array, check_instance
-from ..vehicle.model import Handle, Vehicle
 from ..vehicle.maneuver import Maneuver
+from ..vehicle.model import Handle, Vehicle
 from ..vehicle.steady import steady_state
 
-__all__ = ["Inertial", "Wheel", "CastorParts", "HandleSite", "Assembly", "assembly", "rotation_rpy",
-           "MASSLESS_FRACTION", "HUB_FRACTION", "REAR_WHEEL_FRACTION"]
+__all__ = [
+    "Inertial",
+    "Wheel",
+    "CastorParts",
+    "HandleSite",
+    "Assembly",
+    "assembly",
+    "rotation_rpy",
+    "MASSLESS_FRACTION",
+    "HUB_FRACTION",
+    "REAR_WHEEL_FRACTION",
+]
 
 #: share of the vehicle's mass given to each fork and wheel body of a massless castor (dimensionless)
 MASSLESS_FRACTION = 1e-6
@@ -228,8 +238,10 @@ class Assembly:
 # ---------------------------------------------------------------------- helpers
 def _float(name: str, value) -> float:
     if np.ndim(value):
-        raise ParameterError(f"{name}: the export takes one vehicle, got {np.size(value)} values "
-                             "(export one design of a sweep at a time)")
+        raise ParameterError(
+            f"{name}: the export takes one vehicle, got {np.size(value)} values "
+            "(export one design of a sweep at a time)"
+        )
     return float(value)
 
 
@@ -238,13 +250,17 @@ def _check_single(vehicle: Vehicle) -> None:
     from dataclasses import fields
 
     axle = vehicle.rear_axle
-    values = [("mass", vehicle.mass), ("yaw_inertia", vehicle.yaw_inertia),
-              *((f"center_of_mass {k}", c) for k, c in zip("xyz", vehicle.center_of_mass)),
-              *((f"rear_axle {f.name}", getattr(axle, f.name)) for f in fields(axle))]
+    values = [
+        ("mass", vehicle.mass),
+        ("yaw_inertia", vehicle.yaw_inertia),
+        *((f"center_of_mass {k}", c) for k, c in zip("xyz", vehicle.center_of_mass)),
+        *((f"rear_axle {f.name}", getattr(axle, f.name)) for f in fields(axle)),
+    ]
     for k, mount in enumerate(vehicle.castors):
         where = f"castor {mount.name or k}"
-        values += [(f"{where} {name}", getattr(mount, name)) for name in ("x", "y", "rolling_resistance",
-                                                                          "vertical_stiffness")]
+        values += [
+            (f"{where} {name}", getattr(mount, name)) for name in ("x", "y", "rolling_resistance", "vertical_stiffness")
+        ]
         values += [(f"{where} {name}", value) for name, value in mount.castor.as_dict().items()]
         values += [(f"{where} {name}", value) for name, value in mount.castor.mass.as_dict().items()]
     for handle in vehicle.handles:
@@ -255,7 +271,7 @@ def _check_single(vehicle: Vehicle) -> None:
 
 def _point_mass(mass: float, center, radius: float) -> Inertial:
     """A small sphere: the inertia of a body whose only mass that matters is its weight."""
-    return Inertial(mass, np.asarray(center, dtype=float), np.eye(3) * 0.4 * mass * radius ** 2)
+    return Inertial(mass, np.asarray(center, dtype=float), np.eye(3) * 0.4 * mass * radius**2)
 
 
 def _disc(mass: float, center, axis, polar: float) -> Inertial:
@@ -308,8 +324,16 @@ def _level_state(vehicle: Vehicle, handle, speed: float):
 
 
 # ---------------------------------------------------------------------- the assembly
-def assembly(vehicle: Vehicle, *, level_handle="side-bar", speed: float = 0.83, hub_mass=None,
-             rear_wheel_mass=None, roll_inertia=None, pitch_inertia=None) -> Assembly:
+def assembly(
+    vehicle: Vehicle,
+    *,
+    level_handle="side-bar",
+    speed: float = 0.83,
+    hub_mass=None,
+    rear_wheel_mass=None,
+    roll_inertia=None,
+    pitch_inertia=None,
+) -> Assembly:
     """The bodies, joints and frames of ``vehicle`` for a multibody simulator.
 
     Parameters
@@ -353,8 +377,11 @@ def assembly(vehicle: Vehicle, *, level_handle="side-bar", speed: float = 0.83, 
     roll = yaw if roll_inertia is None else float(check_array("roll_inertia", roll_inertia, "positive", "inertia"))
     pitch = yaw if pitch_inertia is None else float(check_array("pitch_inertia", pitch_inertia, "positive", "inertia"))
     hub = HUB_FRACTION * mass if hub_mass is None else float(check_array("hub_mass", hub_mass, "positive", "mass"))
-    rear_mass = (REAR_WHEEL_FRACTION * mass if rear_wheel_mass is None
-                 else float(check_array("rear_wheel_mass", rear_wheel_mass, "positive", "mass")))
+    rear_mass = (
+        REAR_WHEEL_FRACTION * mass
+        if rear_wheel_mass is None
+        else float(check_array("rear_wheel_mass", rear_wheel_mass, "positive", "mass"))
+    )
     speed = float(check_array("speed", speed, "positive", "speed"))
     if isinstance(level_handle, str) and level_handle not in {h.name for h in vehicle.handles}:
         level_handle = None if level_handle == "side-bar" else vehicle.handle(level_handle)
@@ -372,15 +399,28 @@ def assembly(vehicle: Vehicle, *, level_handle="side-bar", speed: float = 0.83, 
         _check_name(name, "wheel")
     if len(set(names)) != len(names):
         raise ParameterError(f"wheel names must be unique (castors are named by CastorMount.name), got {names}")
-    handles = tuple(HandleSite(_check_name(h.name, "handle"),
-                               np.array([_float(f"handle {h.name} {k}", getattr(h, k)) for k in "xyz"]))
-                    for h in vehicle.handles)
+    handles = tuple(
+        HandleSite(
+            _check_name(h.name, "handle"), np.array([_float(f"handle {h.name} {k}", getattr(h, k)) for k in "xyz"])
+        )
+        for h in vehicle.handles
+    )
 
     parts = [w.hub for w in rear] + [w.body for w in rear]
     parts += [p for c in castors for p in (c.wheel.hub, c.fork, c.wheel.body)]
     chassis = _chassis(mass, com, np.diag([roll, pitch, yaw]), parts)
-    return Assembly(name=vehicle.name, chassis=chassis, rear_wheels=tuple(rear), castors=tuple(castors),
-                    handles=handles, mass=mass, center_of_mass=com, yaw_inertia=yaw, level=level, gravity=GRAVITY)
+    return Assembly(
+        name=vehicle.name,
+        chassis=chassis,
+        rear_wheels=tuple(rear),
+        castors=tuple(castors),
+        handles=handles,
+        mass=mass,
+        center_of_mass=com,
+        yaw_inertia=yaw,
+        level=level,
+        gravity=GRAVITY,
+    )
 
 
 def _rear_wheels(axle, normal, hub: float, rear_mass: float) -> list:
@@ -389,14 +429,23 @@ def _rear_wheels(axle, normal, hub: float, rear_mass: float) -> list:
     rear = []
     for i, (name, side) in enumerate((("rear-left", 1.0), ("rear-right", -1.0))):
         center = np.array([0.0, side * half, radius])
-        rear.append(Wheel(name=name, center=center, spin_axis=np.array([0.0, 1.0, 0.0]), radius=radius,
-                          contact=np.array([0.0, side * half, 0.0]), rolling_direction=np.array([1.0, 0.0, 0.0]),
-                          lateral_direction=np.array([0.0, -1.0, 0.0]),
-                          rolling_resistance=_float("rear rolling_resistance", axle.rolling_resistance),
-                          stiffness=_float("rear vertical_stiffness", axle.vertical_stiffness),
-                          normal_force=float(normal[i]), preload=float(normal[i]) - (hub + rear_mass) * GRAVITY,
-                          hub=_point_mass(hub, center, 0.25 * radius),
-                          body=_disc(rear_mass, center, (0.0, 1.0, 0.0), rear_mass * radius ** 2)))
+        rear.append(
+            Wheel(
+                name=name,
+                center=center,
+                spin_axis=np.array([0.0, 1.0, 0.0]),
+                radius=radius,
+                contact=np.array([0.0, side * half, 0.0]),
+                rolling_direction=np.array([1.0, 0.0, 0.0]),
+                lateral_direction=np.array([0.0, -1.0, 0.0]),
+                rolling_resistance=_float("rear rolling_resistance", axle.rolling_resistance),
+                stiffness=_float("rear vertical_stiffness", axle.vertical_stiffness),
+                normal_force=float(normal[i]),
+                preload=float(normal[i]) - (hub + rear_mass) * GRAVITY,
+                hub=_point_mass(hub, center, 0.25 * radius),
+                body=_disc(rear_mass, center, (0.0, 1.0, 0.0), rear_mass * radius**2),
+            )
+        )
     return rear
 
 
@@ -417,33 +466,47 @@ def _castor_parts(mount, index: int, normal_force: float, hub: float, tiny: floa
     wheel_mass = _float("wheel_mass", masses.wheel_mass)
     if masses.massless:
         fork = _point_mass(tiny, D + (A - D) / 2, radius)
-        wheel_body = _disc(tiny, A, s, 0.5 * tiny * radius ** 2)
+        wheel_body = _disc(tiny, A, s, 0.5 * tiny * radius**2)
     else:
-        behind, below = _float("fork_com_behind", masses.fork_com_behind), _float("fork_com_below",
-                                                                                    masses.fork_com_below)
+        behind, below = (
+            _float("fork_com_behind", masses.fork_com_behind),
+            _float("fork_com_below", masses.fork_com_below),
+        )
         center = D - behind * frame[:, 0] - below * frame[:, 2]
         # CastorMass gives one moment of the fork (about w): taken about every axis
-        fork_inertia = max(_float("fork_inertia", masses.fork_inertia), 0.4 * tiny * radius ** 2)
+        fork_inertia = max(_float("fork_inertia", masses.fork_inertia), 0.4 * tiny * radius**2)
         fork = Inertial(max(fork_mass, tiny), center, np.eye(3) * fork_inertia)
-        polar = max(_float("wheel_inertia", masses.wheel_inertia), 0.5 * tiny * radius ** 2)
+        polar = max(_float("wheel_inertia", masses.wheel_inertia), 0.5 * tiny * radius**2)
         wheel_body = _disc(max(wheel_mass, tiny), A, s, polar)
     name = mount.name or f"castor-{index}"
-    wheel = Wheel(name=name, center=A, spin_axis=s, radius=radius, contact=C,
-                  rolling_direction=np.asarray(kin.l, dtype=float), lateral_direction=np.asarray(kin.t, dtype=float),
-                  rolling_resistance=_float("castor rolling_resistance", mount.rolling_resistance),
-                  stiffness=_float("castor vertical_stiffness", mount.vertical_stiffness), normal_force=normal_force,
-                  preload=normal_force - (hub + fork.mass + wheel_body.mass) * GRAVITY,
-                  hub=_point_mass(hub, D, 0.25 * radius), body=wheel_body)
-    return CastorParts(name=name, index=index, mount=D, frame=frame, fork=fork, wheel=wheel,
-                       massless=bool(masses.massless))
+    wheel = Wheel(
+        name=name,
+        center=A,
+        spin_axis=s,
+        radius=radius,
+        contact=C,
+        rolling_direction=np.asarray(kin.l, dtype=float),
+        lateral_direction=np.asarray(kin.t, dtype=float),
+        rolling_resistance=_float("castor rolling_resistance", mount.rolling_resistance),
+        stiffness=_float("castor vertical_stiffness", mount.vertical_stiffness),
+        normal_force=normal_force,
+        preload=normal_force - (hub + fork.mass + wheel_body.mass) * GRAVITY,
+        hub=_point_mass(hub, D, 0.25 * radius),
+        body=wheel_body,
+    )
+    return CastorParts(
+        name=name, index=index, mount=D, frame=frame, fork=fork, wheel=wheel, massless=bool(masses.massless)
+    )
 
 
 def _chassis(mass: float, com, inertia, parts) -> Inertial:
     """The chassis: the whole vehicle less its parts (mass, first moments, inertia about the whole's centre)."""
     rest = mass - sum(p.mass for p in parts)
     if rest <= 0.5 * mass:
-        raise ParameterError(f"the wheels, hubs and castors weigh {mass - rest:.4g} kg of the vehicle's {mass:.4g} kg; "
-                             "lower hub_mass or rear_wheel_mass (the chassis keeps at least half)")
+        raise ParameterError(
+            f"the wheels, hubs and castors weigh {mass - rest:.4g} kg of the vehicle's {mass:.4g} kg; "
+            "lower hub_mass or rear_wheel_mass (the chassis keeps at least half)"
+        )
     center = (mass * com - sum(p.mass * p.center for p in parts)) / rest
     tensor = np.array(inertia, dtype=float)
     for p in parts + [Inertial(rest, center, np.zeros((3, 3)))]:
@@ -452,7 +515,9 @@ def _chassis(mass: float, com, inertia, parts) -> Inertial:
     # the chassis' own inertia about its own centre (the whole's less the parts', moved by parallel axes)
     moments = np.linalg.eigvalsh(tensor)
     if np.any(moments <= 0) or moments[0] + moments[1] < moments[2]:
-        raise ParameterError("the wheels, hubs and castors hold more of the vehicle's inertia than it has "
-                             f"(chassis inertia {np.round(np.diag(tensor), 6).tolist()} kg m^2 left); lower hub_mass "
-                             "or rear_wheel_mass, or give roll_inertia and pitch_inertia")
+        raise ParameterError(
+            "the wheels, hubs and castors hold more of the vehicle's inertia than it has "
+            f"(chassis inertia {np.round(np.diag(tensor), 6).tolist()} kg m^2 left); lower hub_mass "
+            "or rear_wheel_mass, or give roll_inertia and pitch_inertia"
+        )
     return Inertial(rest, center, tensor)

@@ -34,8 +34,17 @@ import numpy as np
 
 from .geometry import Assembly, Inertial, assembly
 
-__all__ = ["export_mjcf", "mjcf_document", "TIMESTEP", "FRICTION", "CONTACT_TIMECONST",
-           "CONTACT_IMPEDANCE", "IMPRATIO", "SUSPENSION_DAMPING_RATIO", "DAMPING_LIMIT"]
+__all__ = [
+    "export_mjcf",
+    "mjcf_document",
+    "TIMESTEP",
+    "FRICTION",
+    "CONTACT_TIMECONST",
+    "CONTACT_IMPEDANCE",
+    "IMPRATIO",
+    "SUSPENSION_DAMPING_RATIO",
+    "DAMPING_LIMIT",
+]
 
 #: s: the model's time step (with the implicitfast integrator)
 TIMESTEP = 2e-4
@@ -68,16 +77,20 @@ def _inertial(parent, inertial: Inertial, origin, frame) -> None:
     """An ``<inertial>`` of ``inertial`` in a body at ``origin`` with axes ``frame`` (columns)."""
     local = frame.T @ (inertial.center - origin)
     tensor = frame.T @ inertial.inertia @ frame
-    ET.SubElement(parent, "inertial", pos=_vec(local), mass=_num(inertial.mass),
-                  fullinertia=_vec([tensor[0, 0], tensor[1, 1], tensor[2, 2], tensor[0, 1], tensor[0, 2],
-                                    tensor[1, 2]]))
+    ET.SubElement(
+        parent,
+        "inertial",
+        pos=_vec(local),
+        mass=_num(inertial.mass),
+        fullinertia=_vec([tensor[0, 0], tensor[1, 1], tensor[2, 2], tensor[0, 1], tensor[0, 2], tensor[1, 2]]),
+    )
 
 
 def _visual(parent, **attributes) -> None:
     ends = attributes.get("fromto")
     if ends is not None:
         a, b = np.array(ends.split(), dtype=float).reshape(2, 3)
-        if np.linalg.norm(b - a) < 1e-6:   # a handle at the axle's height, a castor without stem: nothing to draw
+        if np.linalg.norm(b - a) < 1e-6:  # a handle at the axle's height, a castor without stem: nothing to draw
             return
     ET.SubElement(parent, "geom", {"class": "visual", **attributes})
 
@@ -85,10 +98,24 @@ def _visual(parent, **attributes) -> None:
 def _wheel_geoms(body, wheel, axis_local, rgba: str) -> None:
     """The contact ellipsoid (radius r, r, a thin half-width) and a visual tyre."""
     half_width = min(max(0.02 * wheel.radius, 5e-4), 3e-3)
-    ET.SubElement(body, "geom", {"name": f"wheel-{wheel.name}", "class": "contact", "type": "ellipsoid",
-                                 "size": _vec([wheel.radius, wheel.radius, half_width]), "zaxis": _vec(axis_local)})
-    _visual(body, type="cylinder", size=_vec([wheel.radius, max(0.12 * wheel.radius, 0.008)]), zaxis=_vec(axis_local),
-            rgba=rgba)
+    ET.SubElement(
+        body,
+        "geom",
+        {
+            "name": f"wheel-{wheel.name}",
+            "class": "contact",
+            "type": "ellipsoid",
+            "size": _vec([wheel.radius, wheel.radius, half_width]),
+            "zaxis": _vec(axis_local),
+        },
+    )
+    _visual(
+        body,
+        type="cylinder",
+        size=_vec([wheel.radius, max(0.12 * wheel.radius, 0.008)]),
+        zaxis=_vec(axis_local),
+        rgba=rgba,
+    )
 
 
 def _suspension(parent, wheel, pos, gravity: float, below: float):
@@ -102,8 +129,16 @@ def _suspension(parent, wheel, pos, gravity: float, below: float):
     hub = ET.SubElement(parent, "body", name=f"hub-{wheel.name}", pos=_vec(pos))
     share = max(wheel.normal_force / gravity, wheel.hub.mass)
     damping = min(2 * SUSPENSION_DAMPING_RATIO * math.sqrt(wheel.stiffness * share), DAMPING_LIMIT * below / TIMESTEP)
-    ET.SubElement(hub, "joint", name=f"suspension-{wheel.name}", type="slide", axis="0 0 1",
-                  stiffness=_num(wheel.stiffness), springref=_num(-wheel.sinkage), damping=_num(damping))
+    ET.SubElement(
+        hub,
+        "joint",
+        name=f"suspension-{wheel.name}",
+        type="slide",
+        axis="0 0 1",
+        stiffness=_num(wheel.stiffness),
+        springref=_num(-wheel.sinkage),
+        damping=_num(damping),
+    )
     _inertial(hub, wheel.hub, np.asarray(pos, dtype=float), np.eye(3))
     return hub
 
@@ -123,12 +158,14 @@ def _chassis_visuals(body, parts: Assembly) -> None:
         top = np.array([post[0], post[1], z])
         _visual(body, type="capsule", size=_num(radius), fromto=_vec([*post, *top]), rgba="0.3 0.3 0.35 1")
         _visual(body, type="capsule", size=_num(radius), fromto=_vec([*top, *handle.position]), rgba="0.3 0.3 0.35 1")
-        ET.SubElement(body, "site", name=f"handle-{handle.name}", pos=_vec(handle.position), size="0.02",
-                      rgba="0.9 0.2 0.1 1")
+        ET.SubElement(
+            body, "site", name=f"handle-{handle.name}", pos=_vec(handle.position), size="0.02", rgba="0.9 0.2 0.1 1"
+        )
     com = parts.center_of_mass
     width = 0.8 * abs(rear[0].center[1] - rear[1].center[1])
-    _visual(body, type="box", pos=_vec([com[0], com[1], com[2]]), size=_vec([0.2, width / 2, 0.02]),
-            rgba="0.2 0.4 0.7 0.8")
+    _visual(
+        body, type="box", pos=_vec([com[0], com[1], com[2]]), size=_vec([0.2, width / 2, 0.02]), rgba="0.2 0.4 0.7 0.8"
+    )
 
 
 def _castor_bodies(parent, castor, gravity: float) -> None:
@@ -139,20 +176,31 @@ def _castor_bodies(parent, castor, gravity: float) -> None:
     fork = ET.SubElement(hub, "body", name=f"fork-{castor.name}", xyaxes=_vec([*f1, *f2]))
     # a massless castor's fork and wheel weigh next to nothing: an armature (no effect in steady motion)
     # keeps the contact's softness, which MuJoCo scales with the body's inverse mass, like the rear wheels'
-    armature = castor.wheel.hub.mass * castor.wheel.radius ** 2 if castor.massless else 0.0
+    armature = castor.wheel.hub.mass * castor.wheel.radius**2 if castor.massless else 0.0
     ET.SubElement(fork, "joint", name=f"swivel-{castor.name}", type="hinge", axis="0 0 1", armature=_num(armature))
     _inertial(fork, castor.fork, D, frame)
     wheel = castor.wheel
     center_local = frame.T @ (wheel.center - D)
     stem_end = np.array([0.0, 0.0, float(center_local[2])])
-    _visual(fork, type="capsule", size=_num(0.1 * wheel.radius), fromto=_vec([0.0, 0.0, 0.0, *stem_end]),
-            rgba="0.3 0.3 0.35 1")
-    _visual(fork, type="capsule", size=_num(0.06 * wheel.radius), fromto=_vec([*stem_end, *center_local]),
-            rgba="0.3 0.3 0.35 1")
+    _visual(
+        fork,
+        type="capsule",
+        size=_num(0.1 * wheel.radius),
+        fromto=_vec([0.0, 0.0, 0.0, *stem_end]),
+        rgba="0.3 0.3 0.35 1",
+    )
+    _visual(
+        fork,
+        type="capsule",
+        size=_num(0.06 * wheel.radius),
+        fromto=_vec([*stem_end, *center_local]),
+        rgba="0.3 0.3 0.35 1",
+    )
     body = ET.SubElement(fork, "body", name=f"wheel-{castor.name}", pos=_vec(center_local))
     axis_local = frame.T @ wheel.spin_axis
-    ET.SubElement(body, "joint", name=f"spin-{castor.name}", type="hinge", axis=_vec(axis_local),
-                  armature=_num(armature / 2))
+    ET.SubElement(
+        body, "joint", name=f"spin-{castor.name}", type="hinge", axis=_vec(axis_local), armature=_num(armature / 2)
+    )
     _inertial(body, wheel.body, wheel.center, frame)
     _wheel_geoms(body, wheel, axis_local, "0.15 0.15 0.15 1")
 
@@ -174,32 +222,80 @@ def mjcf_document(parts: Assembly) -> str:
 
     root = ET.Element("mujoco", model=parts.name or "castorlab vehicle")
     ET.SubElement(root, "compiler", angle="radian", inertiafromgeom="false", autolimits="true")
-    ET.SubElement(root, "option", timestep=_num(TIMESTEP), integrator="implicitfast", cone="elliptic",
-                  impratio=_num(IMPRATIO), gravity=_vec([0.0, 0.0, -parts.gravity]))
+    ET.SubElement(
+        root,
+        "option",
+        timestep=_num(TIMESTEP),
+        integrator="implicitfast",
+        cone="elliptic",
+        impratio=_num(IMPRATIO),
+        gravity=_vec([0.0, 0.0, -parts.gravity]),
+    )
     ET.SubElement(root, "visual").append(ET.Element("global", offwidth="1280", offheight="960"))
     custom = ET.SubElement(root, "custom")
-    ET.SubElement(custom, "text", name="castorlab", data=(
-        f"castorlab {__version__} export of {parts.name or 'a vehicle'}; chassis level when {parts.level}; "
-        "rolling resistance: apply castorlab.export.runtime.RollingResistance each step (castorlab docs/export.md)"))
+    ET.SubElement(
+        custom,
+        "text",
+        name="castorlab",
+        data=(
+            f"castorlab {__version__} export of {parts.name or 'a vehicle'}; chassis level when {parts.level}; "
+            "rolling resistance: apply castorlab.export.runtime.RollingResistance each step (castorlab docs/export.md)"
+        ),
+    )
     for wheel in parts.wheels:
-        ET.SubElement(custom, "numeric", name=f"rolling-resistance-{wheel.name}",
-                      data=_vec([wheel.rolling_resistance, wheel.radius]))
+        ET.SubElement(
+            custom,
+            "numeric",
+            name=f"rolling-resistance-{wheel.name}",
+            data=_vec([wheel.rolling_resistance, wheel.radius]),
+        )
     default = ET.SubElement(root, "default")
-    ET.SubElement(ET.SubElement(default, "default", {"class": "contact"}), "geom", contype="0", conaffinity="0",
-                  group="3", rgba="0.5 0.5 0.5 0.3")
-    ET.SubElement(ET.SubElement(default, "default", {"class": "visual"}), "geom", contype="0", conaffinity="0",
-                  group="1", mass="0")
+    ET.SubElement(
+        ET.SubElement(default, "default", {"class": "contact"}),
+        "geom",
+        contype="0",
+        conaffinity="0",
+        group="3",
+        rgba="0.5 0.5 0.5 0.3",
+    )
+    ET.SubElement(
+        ET.SubElement(default, "default", {"class": "visual"}),
+        "geom",
+        contype="0",
+        conaffinity="0",
+        group="1",
+        mass="0",
+    )
     asset = ET.SubElement(root, "asset")
-    ET.SubElement(asset, "texture", name="sky", type="skybox", builtin="gradient", rgb1="0.93 0.95 0.97",
-                  rgb2="0.62 0.7 0.8", width="256", height="256")
-    ET.SubElement(asset, "texture", name="floor", type="2d", builtin="checker", rgb1="0.82 0.84 0.86",
-                  rgb2="0.72 0.74 0.77", width="512", height="512")
+    ET.SubElement(
+        asset,
+        "texture",
+        name="sky",
+        type="skybox",
+        builtin="gradient",
+        rgb1="0.93 0.95 0.97",
+        rgb2="0.62 0.7 0.8",
+        width="256",
+        height="256",
+    )
+    ET.SubElement(
+        asset,
+        "texture",
+        name="floor",
+        type="2d",
+        builtin="checker",
+        rgb1="0.82 0.84 0.86",
+        rgb2="0.72 0.74 0.77",
+        width="512",
+        height="512",
+    )
     ET.SubElement(asset, "material", name="floor", texture="floor", texrepeat="8 8", texuniform="true")
 
     world = ET.SubElement(root, "worldbody")
     ET.SubElement(world, "light", name="sun", pos="0 0 4", dir="0 0 -1", directional="true")
-    ET.SubElement(world, "geom", name="floor", type="plane", size="0 0 1", material="floor", contype="0",
-                  conaffinity="0")
+    ET.SubElement(
+        world, "geom", name="floor", type="plane", size="0 0 1", material="floor", contype="0", conaffinity="0"
+    )
     chassis = ET.SubElement(world, "body", name="chassis", pos="0 0 0")
     ET.SubElement(chassis, "freejoint", name="chassis")
     _inertial(chassis, parts.chassis, np.zeros(3), np.eye(3))
@@ -216,15 +312,32 @@ def mjcf_document(parts: Assembly) -> str:
     contact = ET.SubElement(root, "contact")
     solimp = _vec([CONTACT_IMPEDANCE, CONTACT_IMPEDANCE, 0.001, 0.5, 2.0])
     for wheel in parts.wheels:
-        ET.SubElement(contact, "pair", name=f"contact-{wheel.name}", geom1="floor", geom2=f"wheel-{wheel.name}",
-                      condim="3", friction=_vec([FRICTION, FRICTION, 0.0, 0.0, 0.0]),
-                      solref=_vec([CONTACT_TIMECONST, 1.0]), solimp=solimp)
+        ET.SubElement(
+            contact,
+            "pair",
+            name=f"contact-{wheel.name}",
+            geom1="floor",
+            geom2=f"wheel-{wheel.name}",
+            condim="3",
+            friction=_vec([FRICTION, FRICTION, 0.0, 0.0, 0.0]),
+            solref=_vec([CONTACT_TIMECONST, 1.0]),
+            solimp=solimp,
+        )
     ET.indent(root, space="  ")
     return '<?xml version="1.0" encoding="utf-8"?>\n' + ET.tostring(root, encoding="unicode") + "\n"
 
 
-def export_mjcf(vehicle, path=None, *, level_handle="side-bar", speed=0.83, hub_mass=None, rear_wheel_mass=None,
-                roll_inertia=None, pitch_inertia=None) -> str:
+def export_mjcf(
+    vehicle,
+    path=None,
+    *,
+    level_handle="side-bar",
+    speed=0.83,
+    hub_mass=None,
+    rear_wheel_mass=None,
+    roll_inertia=None,
+    pitch_inertia=None,
+) -> str:
     """The vehicle as a MuJoCo model (MJCF), checked against castorlab's steady states.
 
     Parameters
@@ -257,8 +370,15 @@ def export_mjcf(vehicle, path=None, *, level_handle="side-bar", speed=0.83, hub_
     >>> 'name="swivel-front"' in text and 'name="handle-side-bar"' in text
     True
     """
-    parts = assembly(vehicle, level_handle=level_handle, speed=speed, hub_mass=hub_mass,
-                     rear_wheel_mass=rear_wheel_mass, roll_inertia=roll_inertia, pitch_inertia=pitch_inertia)
+    parts = assembly(
+        vehicle,
+        level_handle=level_handle,
+        speed=speed,
+        hub_mass=hub_mass,
+        rear_wheel_mass=rear_wheel_mass,
+        roll_inertia=roll_inertia,
+        pitch_inertia=pitch_inertia,
+    )
     text = mjcf_document(parts)
     if path is not None:
         Path(path).write_text(text, encoding="utf-8")

@@ -93,8 +93,10 @@ class WheelContacts:
                 raise ParameterError(f"joint {name!r}: the model has no contact geom 'wheel-{name[5:]}'")
             wheels.append(name[5:]), bodies.append(model.jnt_bodyid[j]), geoms.append(geom), joints.append(j)
         if not wheels:
-            raise ParameterError("the model has no wheel (a hinge 'spin-<wheel>' with a geom 'wheel-<wheel>'): "
-                                 "is it exported by castorlab.export_mjcf?")
+            raise ParameterError(
+                "the model has no wheel (a hinge 'spin-<wheel>' with a geom 'wheel-<wheel>'): "
+                "is it exported by castorlab.export_mjcf?"
+            )
         self.wheels = tuple(wheels)
         self.bodies, self.geoms, self.spin_joints = np.array(bodies), np.array(geoms), np.array(joints)
         self.radii = np.array([model.geom_size[g][0] for g in geoms])
@@ -130,7 +132,7 @@ class WheelContacts:
                 continue
             mujoco.mj_contactForce(self.model, data, i, self._force)
             frame = contact.frame.reshape(3, 3)
-            sign = 1.0 if int(contact.geom2) == self.geoms[k] else -1.0   # the force on geom2
+            sign = 1.0 if int(contact.geom2) == self.geoms[k] else -1.0  # the force on geom2
             normal[k] += self._force[0]
             force[k] += sign * frame.T @ self._force[:3]
             point[k] = contact.pos
@@ -196,15 +198,18 @@ class RollingResistance:
                 start, size = model.numeric_adr[i], model.numeric_size[i]
                 if size != 2:
                     raise ParameterError(f"custom numeric {name!r}: expected 2 values (f, r in m), got {size}")
-                found[name[len(prefix):]] = model.numeric_data[start:start + 2].copy()
+                found[name[len(prefix) :]] = model.numeric_data[start : start + 2].copy()
         missing = [w for w in self.wheels.wheels if w not in found]
         if missing:
-            raise ParameterError(f"the model has no custom numeric 'rolling-resistance-{missing[0]}' (f, r): is it "
-                                 "exported by castorlab.export_mjcf?")
+            raise ParameterError(
+                f"the model has no custom numeric 'rolling-resistance-{missing[0]}' (f, r): is it "
+                "exported by castorlab.export_mjcf?"
+            )
         unknown = sorted(set(found) - set(self.wheels.wheels))
         if unknown:
-            raise ParameterError(f"custom numeric 'rolling-resistance-{unknown[0]}': the model has no wheel "
-                                 f"{unknown[0]!r}")
+            raise ParameterError(
+                f"custom numeric 'rolling-resistance-{unknown[0]}': the model has no wheel {unknown[0]!r}"
+            )
         values = np.array([found[w] for w in self.wheels.wheels])
         self.coefficients, self.radii = values[:, 0], values[:, 1]
         bodies = self.wheels.bodies
@@ -332,7 +337,7 @@ def _joints(mujoco, model, prefix: str) -> list[tuple[str, int]]:
     for j in range(model.njnt):
         name = _name(mujoco, model, mujoco.mjtObj.mjOBJ_JOINT, j)
         if name.startswith(prefix):
-            found.append((name[len(prefix):], j))
+            found.append((name[len(prefix) :], j))
     return found
 
 
@@ -340,7 +345,7 @@ def _roll_straight(mujoco, model, data, chassis: int, speed: float) -> None:
     """The chassis moving straight ahead at ``speed``, each wheel spinning to roll with it."""
     forward = data.xmat[chassis].reshape(3, 3)[:, 0]
     free = model.jnt_dofadr[model.body_jntadr[chassis]]
-    data.qvel[free:free + 3] = forward * speed
+    data.qvel[free : free + 3] = forward * speed
     up = np.array([0.0, 0.0, 1.0])
     for wheel, j in _joints(mujoco, model, "spin-"):
         geom = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, f"wheel-{wheel}")
@@ -382,7 +387,7 @@ class _Caregiver:
         forward = self.forward(data)
         mujoco.mj_subtreeVel(model, data)
         self.current = float(data.subtree_linvel[self.chassis] @ forward)
-        self.heading += math.remainder(self._raw(data) - self.heading, 2 * math.pi)   # unwrapped
+        self.heading += math.remainder(self._raw(data) - self.heading, 2 * math.pi)  # unwrapped
         error = self.speed - self.current
         self.speed_sum += error * self.dt
         self.force = self.kp * error + self.ki * self.speed_sum
@@ -398,8 +403,17 @@ class _Caregiver:
         data.xfrc_applied[self.chassis, 3:] += np.cross(arm, push) + np.array([0.0, 0.0, self.moment])
 
 
-def push(model, *, handle: str, speed: float = 0.83, duration: float = 5.0, hold_heading=True,
-         rolling: RollingResistance | None = None, control_step: float = 2e-3, data=None) -> PushRun:
+def push(
+    model,
+    *,
+    handle: str,
+    speed: float = 0.83,
+    duration: float = 5.0,
+    hold_heading=True,
+    rolling: RollingResistance | None = None,
+    control_step: float = 2e-3,
+    data=None,
+) -> PushRun:
     """Push an exported model straight at a handle site at constant speed.
 
     A caregiver's push along the chassis' heading at ``handle-<handle>`` holds the speed (PI
@@ -439,8 +453,10 @@ def push(model, *, handle: str, speed: float = 0.83, duration: float = 5.0, hold
         raise ParameterError(f"handle = {handle!r}: the model has no site 'handle-{handle}' on a body 'chassis'")
     if hold_heading is not True and hold_heading is not False:
         hold_heading = float(check_array("hold_heading", hold_heading, "nonnegative", "time"))
-    if rolling is None and any(_name(mujoco, model, mujoco.mjtObj.mjOBJ_NUMERIC, i).startswith("rolling-resistance-")
-                               for i in range(model.nnumeric)):
+    if rolling is None and any(
+        _name(mujoco, model, mujoco.mjtObj.mjOBJ_NUMERIC, i).startswith("rolling-resistance-")
+        for i in range(model.nnumeric)
+    ):
         rolling = RollingResistance(model)
     substeps = max(1, round(float(check_array("control_step", control_step, "positive", "time")) / model.opt.timestep))
     if data is None:
@@ -452,8 +468,20 @@ def push(model, *, handle: str, speed: float = 0.83, duration: float = 5.0, hold
     castors = _joints(mujoco, model, "swivel-")
     swivel_adr = np.array([model.jnt_qposadr[j] for _name_, j in castors], dtype=int)
     steps = max(1, round(float(check_array("duration", duration, "positive", "time")) / caregiver.dt))
-    record: dict[str, list] = {k: [] for k in ("time", "position", "heading", "speed", "push_force", "free_moment",
-                                               "normal_force", "lateral_force", "swivel")}
+    record: dict[str, list] = {
+        k: []
+        for k in (
+            "time",
+            "position",
+            "heading",
+            "speed",
+            "push_force",
+            "free_moment",
+            "normal_force",
+            "lateral_force",
+            "swivel",
+        )
+    }
     for _ in range(steps):
         data.xfrc_applied[:] = 0.0
         if rolling is not None:
@@ -462,10 +490,18 @@ def push(model, *, handle: str, speed: float = 0.83, duration: float = 5.0, hold
         mujoco.mj_step(model, data, nstep=substeps)
         normal, contact_force, _point = wheels.contacts(data)
         lateral = np.sum(contact_force * wheels.directions(data, caregiver.forward(data))[1], axis=1)
-        for key, value in (("time", data.time), ("position", data.xpos[chassis][:2].copy()),
-                           ("heading", caregiver.heading), ("speed", caregiver.current),
-                           ("push_force", caregiver.force), ("free_moment", caregiver.moment),
-                           ("normal_force", normal), ("lateral_force", lateral), ("swivel", data.qpos[swivel_adr])):
+        for key, value in (
+            ("time", data.time),
+            ("position", data.xpos[chassis][:2].copy()),
+            ("heading", caregiver.heading),
+            ("speed", caregiver.current),
+            ("push_force", caregiver.force),
+            ("free_moment", caregiver.moment),
+            ("normal_force", normal),
+            ("lateral_force", lateral),
+            ("swivel", data.qpos[swivel_adr]),
+        ):
             record[key].append(value)
-    return PushRun(**{k: np.array(v) for k, v in record.items()}, wheels=wheels.wheels,
-                   castors=tuple(name for name, _j in castors))
+    return PushRun(
+        **{k: np.array(v) for k, v in record.items()}, wheels=wheels.wheels, castors=tuple(name for name, _j in castors)
+    )

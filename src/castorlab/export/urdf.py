@@ -57,8 +57,16 @@ def _inertial(link, inertial: Inertial, origin, frame) -> None:
     element = ET.SubElement(link, "inertial")
     ET.SubElement(element, "origin", xyz=_vec(local), rpy="0 0 0")
     ET.SubElement(element, "mass", value=_num(inertial.mass))
-    ET.SubElement(element, "inertia", ixx=_num(tensor[0, 0]), ixy=_num(tensor[0, 1]), ixz=_num(tensor[0, 2]),
-                  iyy=_num(tensor[1, 1]), iyz=_num(tensor[1, 2]), izz=_num(tensor[2, 2]))
+    ET.SubElement(
+        element,
+        "inertia",
+        ixx=_num(tensor[0, 0]),
+        ixy=_num(tensor[0, 1]),
+        ixz=_num(tensor[0, 2]),
+        iyy=_num(tensor[1, 1]),
+        iyz=_num(tensor[1, 2]),
+        izz=_num(tensor[2, 2]),
+    )
 
 
 def _joint(robot, name: str, kind: str, parent: str, child: str, xyz, rpy=(0.0, 0.0, 0.0), axis=None):
@@ -73,8 +81,10 @@ def _joint(robot, name: str, kind: str, parent: str, child: str, xyz, rpy=(0.0, 
 
 def _wheel_shapes(link, wheel, axis_local) -> None:
     rpy = _vec(rotation_rpy(_z_to(axis_local)))
-    for tag, width in (("visual", max(0.24 * wheel.radius, 0.016)), ("collision", min(max(0.04 * wheel.radius, 1e-3),
-                                                                                      6e-3))):
+    for tag, width in (
+        ("visual", max(0.24 * wheel.radius, 0.016)),
+        ("collision", min(max(0.04 * wheel.radius, 1e-3), 6e-3)),
+    ):
         element = ET.SubElement(link, tag)
         ET.SubElement(element, "origin", xyz="0 0 0", rpy=rpy)
         ET.SubElement(ET.SubElement(element, "geometry"), "cylinder", radius=_num(wheel.radius), length=_num(width))
@@ -83,11 +93,18 @@ def _wheel_shapes(link, wheel, axis_local) -> None:
 def _suspension(robot, wheel, parent: str, xyz, gravity: float) -> None:
     hub = ET.SubElement(robot, "link", name=f"hub-{wheel.name}")
     _inertial(hub, wheel.hub, np.asarray(xyz, dtype=float), np.eye(3))
-    joint = _joint(robot, f"suspension-{wheel.name}", "prismatic", parent, f"hub-{wheel.name}", xyz,
-                   axis=(0.0, 0.0, 1.0))
+    joint = _joint(
+        robot, f"suspension-{wheel.name}", "prismatic", parent, f"hub-{wheel.name}", xyz, axis=(0.0, 0.0, 1.0)
+    )
     travel = 4.0 * abs(wheel.sinkage) + 0.01
-    ET.SubElement(joint, "limit", lower=_num(-travel), upper=_num(travel), effort=_num(10 * wheel.normal_force + 100),
-                  velocity="10")
+    ET.SubElement(
+        joint,
+        "limit",
+        lower=_num(-travel),
+        upper=_num(travel),
+        effort=_num(10 * wheel.normal_force + 100),
+        velocity="10",
+    )
     share = max(wheel.normal_force / gravity, wheel.hub.mass)
     ET.SubElement(joint, "dynamics", damping=_num(2 * np.sqrt(wheel.stiffness * share)), friction="0")
 
@@ -98,9 +115,13 @@ def _gazebo(robot, parts: Assembly) -> None:
         ET.SubElement(joint, "springStiffness").text = _num(wheel.stiffness)
         ET.SubElement(joint, "springReference").text = _num(-wheel.sinkage)
         link = ET.SubElement(robot, "gazebo", reference=f"wheel-{wheel.name}")
-        for tag, value in (("mu1", FRICTION), ("mu2", FRICTION), ("kp", CONTACT_STIFFNESS),
-                           ("kd", 2 * np.sqrt(CONTACT_STIFFNESS * max(wheel.normal_force / parts.gravity, 0.1))),
-                           ("minDepth", 0.0)):
+        for tag, value in (
+            ("mu1", FRICTION),
+            ("mu2", FRICTION),
+            ("kp", CONTACT_STIFFNESS),
+            ("kd", 2 * np.sqrt(CONTACT_STIFFNESS * max(wheel.normal_force / parts.gravity, 0.1))),
+            ("minDepth", 0.0),
+        ):
             ET.SubElement(link, tag).text = _num(value)
 
 
@@ -120,8 +141,11 @@ def urdf_document(parts: Assembly, *, gazebo: bool = True) -> str:
         The document, UTF-8 text with an XML declaration.
     """
     robot = ET.Element("robot", name=parts.name or "castorlab-vehicle")
-    robot.append(ET.Comment(f" castorlab export; chassis level when {parts.level}; names and what to add: "
-                            "castorlab docs/export.md "))
+    robot.append(
+        ET.Comment(
+            f" castorlab export; chassis level when {parts.level}; names and what to add: castorlab docs/export.md "
+        )
+    )
     chassis = ET.SubElement(robot, "link", name="chassis")
     _inertial(chassis, parts.chassis, np.zeros(3), np.eye(3))
     for handle in parts.handles:
@@ -132,29 +156,61 @@ def urdf_document(parts: Assembly, *, gazebo: bool = True) -> str:
         link = ET.SubElement(robot, "link", name=f"wheel-{wheel.name}")
         _inertial(link, wheel.body, wheel.center, np.eye(3))
         _wheel_shapes(link, wheel, wheel.spin_axis)
-        _joint(robot, f"spin-{wheel.name}", "continuous", f"hub-{wheel.name}", f"wheel-{wheel.name}", (0, 0, 0),
-               axis=wheel.spin_axis)
+        _joint(
+            robot,
+            f"spin-{wheel.name}",
+            "continuous",
+            f"hub-{wheel.name}",
+            f"wheel-{wheel.name}",
+            (0, 0, 0),
+            axis=wheel.spin_axis,
+        )
     for castor in parts.castors:
         wheel, frame, mount = castor.wheel, castor.frame, castor.mount
         _suspension(robot, wheel, "chassis", mount, parts.gravity)
         fork = ET.SubElement(robot, "link", name=f"fork-{castor.name}")
         _inertial(fork, castor.fork, mount, frame)
-        _joint(robot, f"swivel-{castor.name}", "continuous", f"hub-{wheel.name}", f"fork-{castor.name}", (0, 0, 0),
-               rpy=rotation_rpy(frame), axis=(0.0, 0.0, 1.0))
+        _joint(
+            robot,
+            f"swivel-{castor.name}",
+            "continuous",
+            f"hub-{wheel.name}",
+            f"fork-{castor.name}",
+            (0, 0, 0),
+            rpy=rotation_rpy(frame),
+            axis=(0.0, 0.0, 1.0),
+        )
         link = ET.SubElement(robot, "link", name=f"wheel-{wheel.name}")
         _inertial(link, wheel.body, wheel.center, frame)
         axis_local = frame.T @ wheel.spin_axis
         _wheel_shapes(link, wheel, axis_local)
-        _joint(robot, f"spin-{wheel.name}", "continuous", f"fork-{castor.name}", f"wheel-{wheel.name}",
-               frame.T @ (wheel.center - mount), axis=axis_local)
+        _joint(
+            robot,
+            f"spin-{wheel.name}",
+            "continuous",
+            f"fork-{castor.name}",
+            f"wheel-{wheel.name}",
+            frame.T @ (wheel.center - mount),
+            axis=axis_local,
+        )
     if gazebo:
         _gazebo(robot, parts)
     ET.indent(robot, space="  ")
     return '<?xml version="1.0" encoding="utf-8"?>\n' + ET.tostring(robot, encoding="unicode") + "\n"
 
 
-def export_urdf(vehicle, path=None, *, gazebo: bool = True, level_handle="side-bar", speed=0.83, hub_mass=None,
-                rear_wheel_mass=None, roll_inertia=None, pitch_inertia=None) -> str:
+def export_urdf(
+    vehicle,
+    path=None,
+    *,
+    gazebo: bool = True,
+    level_handle="side-bar",
+    speed=0.83,
+    hub_mass=None,
+    rear_wheel_mass=None,
+    roll_inertia=None,
+    pitch_inertia=None,
+) -> str:
     """The vehicle as a URDF robot (ROS, Gazebo), with the geometry of :func:`castorlab.export_mjcf`.
 
     Parameters
@@ -189,8 +245,15 @@ def export_urdf(vehicle, path=None, *, gazebo: bool = True, level_handle="side-b
     >>> '<joint name="swivel-front" type="continuous">' in text
     True
     """
-    parts = assembly(vehicle, level_handle=level_handle, speed=speed, hub_mass=hub_mass,
-                     rear_wheel_mass=rear_wheel_mass, roll_inertia=roll_inertia, pitch_inertia=pitch_inertia)
+    parts = assembly(
+        vehicle,
+        level_handle=level_handle,
+        speed=speed,
+        hub_mass=hub_mass,
+        rear_wheel_mass=rear_wheel_mass,
+        roll_inertia=roll_inertia,
+        pitch_inertia=pitch_inertia,
+    )
     text = urdf_document(parts, gazebo=gazebo)
     if path is not None:
         Path(path).write_text(text, encoding="utf-8")

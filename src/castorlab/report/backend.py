@@ -19,6 +19,7 @@ def require_matplotlib():
     """
     try:
         import matplotlib
+
         matplotlib.use("Agg", force=False)
         from matplotlib.figure import Figure
     except ImportError:

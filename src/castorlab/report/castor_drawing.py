@@ -31,8 +31,9 @@ CASTOR_SYMBOLS = {
 }
 
 
-def draw_castor(castor: Castor, swivel: float = 0.0, *, normal_force: float = 60.0,
-                rolling_resistance: float = 0.025, figure=None):
+def draw_castor(
+    castor: Castor, swivel: float = 0.0, *, normal_force: float = 60.0, rolling_resistance: float = 0.025, figure=None
+):
     """Draw a castor in 3D at one swivel angle, with a legend of its symbols.
 
     The labels of the arrows and points (w, s, l, t, n, F_C, D, A, C) are placed after the layout
@@ -63,7 +64,7 @@ def draw_castor(castor: Castor, swivel: float = 0.0, *, normal_force: float = 60
     require_matplotlib()
     import matplotlib
 
-    with matplotlib.rc_context({"axes.titley": None}):   # a 3-D axes places its own title
+    with matplotlib.rc_context({"axes.titley": None}):  # a 3-D axes places its own title
         return _draw_castor(castor, swivel, normal_force, rolling_resistance, figure)
 
 
@@ -71,12 +72,12 @@ def draw_castor(castor: Castor, swivel: float = 0.0, *, normal_force: float = 60
 class _Sketch:
     """What the 3-D castor is drawn from: the lines and arrows (m, vehicle frame) and their scales."""
 
-    axis: np.ndarray      # (2, 3): the swivel axis through D
-    rim: np.ndarray       # (100, 3)
-    arrows: dict          # label -> (origin, vector, length)
-    unit: float           # m: length of a unit-vector arrow
-    span: float           # m: half the side of the ground patch
-    scale: float          # m per N of the contact-force arrow
+    axis: np.ndarray  # (2, 3): the swivel axis through D
+    rim: np.ndarray  # (100, 3)
+    arrows: dict  # label -> (origin, vector, length)
+    unit: float  # m: length of a unit-vector arrow
+    span: float  # m: half the side of the ground patch
+    scale: float  # m per N of the contact-force arrow
 
 
 def _draw_castor(castor, swivel, normal_force, rolling_resistance, figure):
@@ -97,10 +98,9 @@ def _draw_castor(castor, swivel, normal_force, rolling_resistance, figure):
     ax.set_title(_title(castor, swivel, normal_force, rolling_resistance, kin, loads), fontsize=10)
     _legend(fig)
     sketch.arrows["n"] = (corner, kin.n, 0.5 * sketch.unit)
-    ax.quiver(*corner, *(0.5 * sketch.unit * kin.n), color=CASTOR_SYMBOLS["n"][0], arrow_length_ratio=0.15,
-              linewidth=2)
+    ax.quiver(*corner, *(0.5 * sketch.unit * kin.n), color=CASTOR_SYMBOLS["n"][0], arrow_length_ratio=0.15, linewidth=2)
     _label(fig, ax, sketch, kin, corner, triad)
-    fig.set_layout_engine("none")   # the layout the labels were placed in, for every file saved
+    fig.set_layout_engine("none")  # the layout the labels were placed in, for every file saved
     return fig
 
 
@@ -129,12 +129,22 @@ def _sketch(ax, castor, kin, loads) -> _Sketch:
     ax.plot(*rim.T, color="black", linewidth=2)
     force = loads.contact_force
     scale = unit / max(float(np.linalg.norm(force)), 1e-12)
-    arrows = {"w": (D, w, unit), "s": (A, kin.s, unit), "l": (C, kin.l, unit), "t": (C, kin.t, unit),
-              "F_C": (C, force, scale)}
+    arrows = {
+        "w": (D, w, unit),
+        "s": (A, kin.s, unit),
+        "l": (C, kin.l, unit),
+        "t": (C, kin.t, unit),
+        "F_C": (C, force, scale),
+    }
     for label, (origin, vector, length) in arrows.items():
         color = CASTOR_SYMBOLS[label][0]
-        ax.quiver(*origin, *(length * vector), color=color, arrow_length_ratio=0.12 if label == "F_C" else 0.18,
-                  linewidth=2.5 if label == "F_C" else 2)
+        ax.quiver(
+            *origin,
+            *(length * vector),
+            color=color,
+            arrow_length_ratio=0.12 if label == "F_C" else 0.18,
+            linewidth=2.5 if label == "F_C" else 2,
+        )
     for label, point in (("D", D), ("A", A), ("C", C)):
         ax.scatter(*point, color="black", marker=CASTOR_SYMBOLS[label][1], s=30, depthshade=False)
     points = np.vstack([axis, rim, [C + scale * force], [[span, span, 0], [-span, -span, 0]]])
@@ -153,13 +163,18 @@ def _frame_corner(ax, sketch: _Sketch, kin):
 
     projection = ax.get_proj()
     force = sketch.arrows["F_C"][1]
-    busy = np.vstack([sketch.axis, sketch.rim, [kin.C + sketch.scale * force],
-                      [kin.A + sketch.unit * kin.s, kin.C + sketch.unit * kin.l, kin.C + sketch.unit * kin.t]])
+    busy = np.vstack(
+        [
+            sketch.axis,
+            sketch.rim,
+            [kin.C + sketch.scale * force],
+            [kin.A + sketch.unit * kin.s, kin.C + sketch.unit * kin.l, kin.C + sketch.unit * kin.t],
+        ]
+    )
     busy2d = np.array(proj3d.proj_transform(*busy.T, projection)[:2]).T
     span = sketch.span
     corners = [np.array([sx * 0.85 * span, sy * 0.85 * span, 0.0]) for sx in (-1, 1) for sy in (-1, 1)]
-    distance = [np.min(np.hypot(*(busy2d - np.array(proj3d.proj_transform(*c, projection)[:2])).T))
-                for c in corners]
+    distance = [np.min(np.hypot(*(busy2d - np.array(proj3d.proj_transform(*c, projection)[:2])).T)) for c in corners]
     return corners[int(np.argmax(distance))]
 
 
@@ -168,22 +183,32 @@ def _title(castor, swivel, normal_force, rolling_resistance, kin, loads) -> str:
 
     name = castor.name or "castor"
     lateral = float(loads.lateral_force)
-    lateral = 0.0 if abs(lateral) < 1e-9 * max(normal_force, 1.0) else lateral   # below the model's precision
+    lateral = 0.0 if abs(lateral) < 1e-9 * max(normal_force, 1.0) else lateral  # below the model's precision
     # deg and rad, as the report writes angles: a cant typed in rad is found as typed
-    return (f"{name}: cant {angle_text(float(castor.cant))}, rake {angle_text(float(castor.rake))}, "
-            f"swivel {angle_text(float(swivel))}\n"
-            f"F_n {normal_force:.4g} N, f_r {rolling_resistance:.3g}: F_t = {lateral:.4g} N "
-            f"(along t), camber {np.degrees(float(loads.camber)):.2f} deg, D {1000 * float(kin.height):.1f} mm high")
+    return (
+        f"{name}: cant {angle_text(float(castor.cant))}, rake {angle_text(float(castor.rake))}, "
+        f"swivel {angle_text(float(swivel))}\n"
+        f"F_n {normal_force:.4g} N, f_r {rolling_resistance:.3g}: F_t = {lateral:.4g} N "
+        f"(along t), camber {np.degrees(float(loads.camber)):.2f} deg, D {1000 * float(kin.height):.1f} mm high"
+    )
 
 
 def _legend(fig) -> None:
     from matplotlib.lines import Line2D
 
-    handles = [Line2D([], [], color=color, linewidth=2.5) if marker is None else
-               Line2D([], [], color=color, marker=marker, linestyle="none")
-               for color, marker, _ in CASTOR_SYMBOLS.values()]
-    fig.legend(handles, [f"{symbol}: {text}" for symbol, (_, _, text) in CASTOR_SYMBOLS.items()],
-               loc="outside lower center", ncols=3, fontsize=9)
+    handles = [
+        Line2D([], [], color=color, linewidth=2.5)
+        if marker is None
+        else Line2D([], [], color=color, marker=marker, linestyle="none")
+        for color, marker, _ in CASTOR_SYMBOLS.values()
+    ]
+    fig.legend(
+        handles,
+        [f"{symbol}: {text}" for symbol, (_, _, text) in CASTOR_SYMBOLS.items()],
+        loc="outside lower center",
+        ncols=3,
+        fontsize=9,
+    )
 
 
 def _label(fig, ax, sketch: _Sketch, kin, corner, triad) -> None:
@@ -194,8 +219,8 @@ def _label(fig, ax, sketch: _Sketch, kin, corner, triad) -> None:
     canvas = fig.canvas if hasattr(fig.canvas, "get_renderer") else FigureCanvasAgg(fig)
     renderer = canvas.get_renderer()
     if fig.get_layout_engine() is not None:
-        fig.get_layout_engine().execute(fig)   # the layout alone: the labels need the axes' place, not a drawing
-    ax.apply_aspect()   # where the drawing puts the 3-D box (its aspect), as draw does first
+        fig.get_layout_engine().execute(fig)  # the layout alone: the labels need the axes' place, not a drawing
+    ax.apply_aspect()  # where the drawing puts the 3-D box (its aspect), as draw does first
 
     def screen(point):
         px, py, _ = proj3d.proj_transform(*point, ax.get_proj())
@@ -229,9 +254,17 @@ def _place_labels(fig, ax, anchors, renderer, avoid=()):
     for label, (point, color, direction) in anchors.items():
         px, py, _ = proj3d.proj_transform(*point, ax.get_proj())
         anchor = ax.transData.transform((px, py))
-        small = " " in label   # the frame triad's labels
-        text = fig.text(0, 0, label, color=color, fontsize=8 if small else 11, fontweight="normal" if small else "bold",
-                        ha="center", va="center")
+        small = " " in label  # the frame triad's labels
+        text = fig.text(
+            0,
+            0,
+            label,
+            color=color,
+            fontsize=8 if small else 11,
+            fontweight="normal" if small else "bold",
+            ha="center",
+            va="center",
+        )
         direction = np.asarray(direction, dtype=float)
         norm = np.hypot(*direction)
         base = np.arctan2(direction[1], direction[0]) if norm > 1e-9 else np.pi / 2
@@ -262,5 +295,3 @@ def _gap(a, b) -> float:
     dx = max(b.x0 - a.x1, a.x0 - b.x1)
     dy = max(b.y0 - a.y1, a.y0 - b.y1)
     return max(dx, dy)
-
-

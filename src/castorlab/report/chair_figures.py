@@ -14,18 +14,26 @@ import numpy as np
 
 from . import plots
 from .data import FigureData, ReportContext, SummaryRow
-from .spec import FigureSpec, SummarySpec
-from ..study.maneuvers import SLOPE, TURN_RADIUS
 from .design_rows import design_rows
+from .spec import FigureSpec, SummarySpec
 from .vehicle_api import design_chart_for, push_height_effect, steady, tipping
 
-__all__ = ["DESIGN", "ChartData", "DESIGN_CHART", "TurnData", "FREE_MOMENT_VS_TURN_RADIUS",
-           "PUSH_HEIGHT", "TIPPING", "WEDGE"]
+__all__ = [
+    "DESIGN",
+    "ChartData",
+    "DESIGN_CHART",
+    "TurnData",
+    "FREE_MOMENT_VS_TURN_RADIUS",
+    "PUSH_HEIGHT",
+    "TIPPING",
+    "WEDGE",
+]
 
 # ---------------------------------------------------------------------- the design (summary rows first)
 #: the designer's rows of the summary: the designed cant and what it changes against a vertical axis
-DESIGN = SummarySpec(name="design", title="the designed cant and what it changes against a vertical axis",
-                     compute=design_rows)
+DESIGN = SummarySpec(
+    name="design", title="the designed cant and what it changes against a vertical axis", compute=design_rows
+)
 
 
 # ---------------------------------------------------------------------- figure 5a
@@ -47,7 +55,7 @@ class ChartData(FigureData):
 
 
 def _design_chart(context: ReportContext) -> ChartData:
-    answer = design_chart_for(context.chair)   # the study's chart: its curve passes through the design
+    answer = design_chart_for(context.chair)  # the study's chart: its curve passes through the design
     chart = answer.chart
     table = {"offset": chart.offset}
     for fraction, cant in zip(chart.load_fraction, chart.cant):
@@ -65,10 +73,13 @@ DESIGN_CHART = FigureSpec(
         f"bar sits to the {data.point['side']} of the centerline, for castors that carry "
         "5 % to 50 % of the load at rest (color). The star is this chair's design, on the dashed line of its own "
         f"load share ({100 * data.point['load_fraction']:.0f} %). Read off the cant for another push-bar position or "
-        "seat position: more offset or less load on the castors needs more cant."),
-    compute=_design_chart, draw=lambda data: plots.plot_design_chart(data.chart, point=data.point,
-                                                                       side=data.point["side"]), cost=0.45,
-    draw_cost=0.33)
+        "seat position: more offset or less load on the castors needs more cant."
+    ),
+    compute=_design_chart,
+    draw=lambda data: plots.plot_design_chart(data.chart, point=data.point, side=data.point["side"]),
+    cost=0.45,
+    draw_cost=0.33,
+)
 
 
 # ---------------------------------------------------------------------- figure 5b
@@ -99,9 +110,13 @@ def _free_moment_vs_turn_radius(context: ReportContext) -> TurnData:
 def _draw_free_moment_vs_turn_radius(data: TurnData):
     table = data.table
     return plots.plot_free_moment_vs_radius(
-        table["turn_radius"], {"vertical axis": (table["vertical_left"], table["vertical_right"]),
-                               "designed cant": (table["designed_left"], table["designed_right"])},
-        handle=data.handle.replace("-", " "))
+        table["turn_radius"],
+        {
+            "vertical axis": (table["vertical_left"], table["vertical_right"]),
+            "designed cant": (table["designed_left"], table["designed_right"]),
+        },
+        handle=data.handle.replace("-", " "),
+    )
 
 
 #: figure 5b: free moment in steady turns, vertical axis and designed cant
@@ -109,11 +124,14 @@ FREE_MOMENT_VS_TURN_RADIUS = FigureSpec(
     name="fig5b_free_moment_vs_turn_radius",
     title="free moment in steady turns, vertical axis against the designed cant",
     caption="Free moment the caregiver must add in steady turns, against the turn radius (logarithmic axis), with a "
-            "vertical axis (gray) and the designed cant (red); left turns solid, right turns dashed. Read off how "
-            "tight a turn stays easy: on long radii the designed cant needs almost no twist, in tight turns both "
-            "need some.",
-    compute=_free_moment_vs_turn_radius, draw=_draw_free_moment_vs_turn_radius, cost=0.35,
-    draw_cost=0.22)
+    "vertical axis (gray) and the designed cant (red); left turns solid, right turns dashed. Read off how "
+    "tight a turn stays easy: on long radii the designed cant needs almost no twist, in tight turns both "
+    "need some.",
+    compute=_free_moment_vs_turn_radius,
+    draw=_draw_free_moment_vs_turn_radius,
+    cost=0.35,
+    draw_cost=0.22,
+)
 
 
 # ---------------------------------------------------------------------- figure 5c
@@ -123,26 +141,49 @@ def _push_height(context: ReportContext) -> FigureData:
     heights = effect["handle_height"]
     middle = int(np.argmin(np.abs(heights - float(context.vehicle.handle(context.handle).z))))
     castors = "castor" if len(context.designed) == 1 else f"{len(context.designed)} castors together"
-    rows = [SummaryRow(f"load on the {castors} at rest", effect["castor_load_at_rest"][0], "N",
-                       "steady_state at 0 m/s (what a scale shows)", part="design"),
-            SummaryRow(f"load on the {castors} pushed at the {context.handle.replace('-', ' ')} ({heights[middle]:g} m "
-                       "up)",
-                       effect["castor_load_pushed"][middle], "N", "steady_state, whole-body balance", part="design")]
+    rows = [
+        SummaryRow(
+            f"load on the {castors} at rest",
+            effect["castor_load_at_rest"][0],
+            "N",
+            "steady_state at 0 m/s (what a scale shows)",
+            part="design",
+        ),
+        SummaryRow(
+            f"load on the {castors} pushed at the {context.handle.replace('-', ' ')} ({heights[middle]:g} m up)",
+            effect["castor_load_pushed"][middle],
+            "N",
+            "steady_state, whole-body balance",
+            part="design",
+        ),
+    ]
     for i in (0, -1):
-        rows.append(SummaryRow(f"cant for zero free moment, push {heights[i]:g} m up", effect["zero_moment_cant"][i],
-                               "rad", "zero_moment_cant (push-height table)", part="design"))
+        rows.append(
+            SummaryRow(
+                f"cant for zero free moment, push {heights[i]:g} m up",
+                effect["zero_moment_cant"][i],
+                "rad",
+                "zero_moment_cant (push-height table)",
+                part="design",
+            )
+        )
     return FigureData(table=effect, rows=tuple(rows))
 
 
 def _draw_push_height(data: FigureData):
     table = data.table
-    cants = "\n".join(f"{h:g} m: {np.degrees(c):.2f} deg ({c:.4f} rad)"
-                      for h, c in zip(table["handle_height"], table["zero_moment_cant"]))
-    return plots.plot_curves(table["handle_height"], {"castors' load pushed": table["castor_load_pushed"],
-                                                      "castors' load at rest": table["castor_load_at_rest"]},
-                             xlabel="handle height [m]", ylabel="castors' normal force F_n [N]",
-                             title="The push loads the castor: whole-body balance",
-                             note="cant for zero free moment\n" + cants)
+    cants = "\n".join(
+        f"{h:g} m: {np.degrees(c):.2f} deg ({c:.4f} rad)"
+        for h, c in zip(table["handle_height"], table["zero_moment_cant"])
+    )
+    return plots.plot_curves(
+        table["handle_height"],
+        {"castors' load pushed": table["castor_load_pushed"], "castors' load at rest": table["castor_load_at_rest"]},
+        xlabel="handle height [m]",
+        ylabel="castors' normal force F_n [N]",
+        title="The push loads the castor: whole-body balance",
+        note="cant for zero free moment\n" + cants,
+    )
 
 
 #: figure 5c: the castor's load and the design against the height of the push
@@ -150,10 +191,14 @@ PUSH_HEIGHT = FigureSpec(
     name="fig5c_push_height",
     title="push height: the castor's load at rest and pushed, and the design",
     caption="The castors' normal force at rest (what a kitchen scale shows) and pushed at the handle, against the "
-            "handle's height (whole-body balance: a push high on the chair pitches it onto its castors). Read off "
-            "in the box the cant that zeroes the free moment at each height: the higher the push, the more load on "
-            "the castor and the less cant it needs.",
-    compute=_push_height, draw=_draw_push_height, cost=0.3, draw_cost=0.16)
+    "handle's height (whole-body balance: a push high on the chair pitches it onto its castors). Read off "
+    "in the box the cant that zeroes the free moment at each height: the higher the push, the more load on "
+    "the castor and the less cant it needs.",
+    compute=_push_height,
+    draw=_draw_push_height,
+    cost=0.3,
+    draw_cost=0.16,
+)
 
 
 def _tipping_rows(context: ReportContext) -> tuple:
@@ -163,16 +208,23 @@ def _tipping_rows(context: ReportContext) -> tuple:
     for label, name, unit in (("grade", "grade", "rad"), ("push force", "push_force", "N")):
         for side, end in ((0, "lowest"), (1, "highest")):
             wheel = int(getattr(limits, f"{name}_wheel")[side])
-            rows.append(SummaryRow(f"tipping: {end} {label} before a wheel lifts off, designed cant"
-                                   f" ({limits.wheels[wheel] if wheel >= 0 else 'none'})",
-                                   getattr(limits, name)[side], unit, "tipping_limits (straight, at the handle)",
-                                   part="design"))
+            rows.append(
+                SummaryRow(
+                    f"tipping: {end} {label} before a wheel lifts off, designed cant"
+                    f" ({limits.wheels[wheel] if wheel >= 0 else 'none'})",
+                    getattr(limits, name)[side],
+                    unit,
+                    "tipping_limits (straight, at the handle)",
+                    part="design",
+                )
+            )
     return tuple(rows)
 
 
 #: rows of the tipping limits of the designed chair
-TIPPING = SummarySpec(name="tipping limits", title="grades and push forces at which a wheel lifts off",
-                      compute=_tipping_rows)
+TIPPING = SummarySpec(
+    name="tipping limits", title="grades and push forces at which a wheel lifts off", compute=_tipping_rows
+)
 
 
 # ---------------------------------------------------------------------- the wedge adapter
@@ -183,11 +235,14 @@ def _wedge_rows(context: ReportContext) -> tuple:
     if not np.isfinite(cant):
         return ()
     part = wedge(cant, float(np.asarray(context.castor.rake).ravel()[0]))
-    return tuple(SummaryRow(label, value, unit, "castorlab.wedge; print it with castorlab wedge --plate ...",
-                            part="design")
-                 for label, value, unit in part.summary_rows() if unit == "rad")
+    return tuple(
+        SummaryRow(label, value, unit, "castorlab.wedge; print it with castorlab wedge --plate ...", part="design")
+        for label, value, unit in part.summary_rows()
+        if unit == "rad"
+    )
 
 
 #: rows of the wedge that sets the designed cant (and the castor's rake) on a vertical mount
-WEDGE = SummarySpec(name="wedge adapter", title="the wedge that tilts a vertical mount to the designed cant",
-                    compute=_wedge_rows)
+WEDGE = SummarySpec(
+    name="wedge adapter", title="the wedge that tilts a vertical mount to the designed cant", compute=_wedge_rows
+)

@@ -10,10 +10,11 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
-from typing import TYPE_CHECKING, Mapping
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -22,12 +23,24 @@ from ..errors import DataError
 from ..study.rules import push_handle
 from ..vehicle.model import Vehicle
 
-if TYPE_CHECKING:   # the analyses and the population model are imported only when a report has them
+if TYPE_CHECKING:  # the analyses and the population model are imported only when a report has them
     from ..trials.analysis import RigAnalysis, WheelchairAnalysis
     from ..vehicle.population import Population
 
-__all__ = ["REPORT_CANTS", "POPULATION_OPTIONS", "DEFAULT_ROLLING_RESISTANCE", "SWIVEL_DEGREES", "PARTS", "REFERENCE_CASTOR",
-           "SummaryRow", "ReportContext", "FigureData", "MeasuredPoints", "report_context", "find_datasets"]
+__all__ = [
+    "REPORT_CANTS",
+    "POPULATION_OPTIONS",
+    "DEFAULT_ROLLING_RESISTANCE",
+    "SWIVEL_DEGREES",
+    "PARTS",
+    "REFERENCE_CASTOR",
+    "SummaryRow",
+    "ReportContext",
+    "FigureData",
+    "MeasuredPoints",
+    "report_context",
+    "find_datasets",
+]
 
 #: rad: the cants of the published experiments, swept in the castor figures
 REPORT_CANTS = (0.0, 0.05, 0.1, 0.15, 0.2)
@@ -85,8 +98,10 @@ class SummaryRow:
         if self.part not in PARTS:
             raise DataError(f"summary row {self.quantity!r}: part {self.part!r} is not one of {', '.join(PARTS)}")
         if self.unit == "1" or not self.unit:
-            raise DataError(f"summary row {self.quantity!r}: say what the unit is ('N per newton of load', "
-                            f"'no unit'), not {self.unit!r}")
+            raise DataError(
+                f"summary row {self.quantity!r}: say what the unit is ('N per newton of load', "
+                f"'no unit'), not {self.unit!r}"
+            )
 
 
 @dataclass(frozen=True)
@@ -194,8 +209,9 @@ class ReportContext:
         if unknown:
             from ..errors import ParameterError
 
-            raise ParameterError(f"population_options: unknown key(s) {', '.join(unknown)}; allowed: "
-                                 f"{', '.join(POPULATION_OPTIONS)}")
+            raise ParameterError(
+                f"population_options: unknown key(s) {', '.join(unknown)}; allowed: {', '.join(POPULATION_OPTIONS)}"
+            )
         if self.population_options and self.population is None:
             from ..errors import ParameterError
 
@@ -203,7 +219,7 @@ class ReportContext:
         object.__setattr__(self, "population_options", dict(self.population_options))
         if not isinstance(self.vehicle, Vehicle):
             raise DataError(f"vehicle: expected a Vehicle, got {type(self.vehicle).__name__}")
-        own = self.castor is None   # the chair's own castors stay as they are (the castor figures show the first)
+        own = self.castor is None  # the chair's own castors stay as they are (the castor figures show the first)
         if own:
             object.__setattr__(self, "castor", self.vehicle.castors[0].castor)
         object.__setattr__(self, "handle", push_handle(self.vehicle, self.handle))
@@ -212,7 +228,8 @@ class ReportContext:
         if self.castor.shape != ():
             raise DataError("the report takes one castor design (no arrays)")
         if any(np.shape(v) != () for v in (self.vehicle.mass, *self.vehicle.center_of_mass)) or any(
-                m.castor.shape != () for m in self.vehicle.castors):
+            m.castor.shape != () for m in self.vehicle.castors
+        ):
             raise DataError("the report takes one vehicle (no arrays in its fields)")
         if not own:
             design = self.castor.as_dict()
@@ -220,15 +237,16 @@ class ReportContext:
             for index in range(len(vehicle.castors)):
                 vehicle = vehicle.with_castor(index, **design)
             object.__setattr__(self, "vehicle", vehicle)
-        self.vehicle.handle(self.handle)   # an unknown handle is named here, before any work
+        self.vehicle.handle(self.handle)  # an unknown handle is named here, before any work
 
     @property
     def published_castor(self) -> bool:
         """Whether the castor's geometry is the published castor's (any cant)."""
         reference = Castor.preset(REFERENCE_CASTOR).as_dict()
         mine = self.castor.as_dict()
-        return all(np.isclose(float(mine[k]), float(reference[k]), rtol=1e-9, atol=1e-12)
-                   for k in reference if k != "cant")
+        return all(
+            np.isclose(float(mine[k]), float(reference[k]), rtol=1e-9, atol=1e-12) for k in reference if k != "cant"
+        )
 
     @property
     def designed(self) -> tuple:
@@ -279,8 +297,17 @@ def find_datasets(directory) -> list[Path]:
     return found
 
 
-def report_context(castor: Castor, vehicle: Vehicle, data=None, *, handle: str | None = None,
-                   say=None, startup: bool = False, population=None, population_options=None) -> ReportContext:
+def report_context(
+    castor: Castor,
+    vehicle: Vehicle,
+    data=None,
+    *,
+    handle: str | None = None,
+    say=None,
+    startup: bool = False,
+    population=None,
+    population_options=None,
+) -> ReportContext:
     """Read and analyze the datasets, if any, and gather what the figures need.
 
     Parameters
@@ -311,7 +338,7 @@ def report_context(castor: Castor, vehicle: Vehicle, data=None, *, handle: str |
     say = say or (lambda message: None)
     rig = wheelchair = None
     if data is not None:
-        from ..trials.analysis import analyze   # only with data: the report without needs neither
+        from ..trials.analysis import analyze  # only with data: the report without needs neither
         from ..trials.io import read_dataset
 
         for folder in find_datasets(data):
@@ -321,9 +348,15 @@ def report_context(castor: Castor, vehicle: Vehicle, data=None, *, handle: str |
                 rig = analyze(dataset)
             elif dataset.kind == "wheelchair":
                 wheelchair = analyze(dataset)
-            else:   # a kick test measures the tire: castorlab analyze and the shimmy margin show it
+            else:  # a kick test measures the tire: castorlab analyze and the shimmy margin show it
                 say(f"{folder}: a {dataset.kind} dataset; the report does not show it (castorlab analyze does)")
-    return ReportContext(castor=castor, vehicle=vehicle, handle=handle, rig=rig, wheelchair=wheelchair,
-                         startup=bool(startup), population=population,
-                         population_options=dict(population_options or {}))
-
+    return ReportContext(
+        castor=castor,
+        vehicle=vehicle,
+        handle=handle,
+        rig=rig,
+        wheelchair=wheelchair,
+        startup=bool(startup),
+        population=population,
+        population_options=dict(population_options or {}),
+    )

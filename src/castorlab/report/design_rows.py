@@ -58,38 +58,76 @@ def design_rows(context: ReportContext) -> tuple:
     def row(quantity, value, unit, how, against=np.nan):
         return SummaryRow(quantity, value, unit, how, against, "design")
 
-    rows = [row(f"cant for zero free moment ({castors_text(context)}), pushed at the {handle.replace('-', ' ')}",
-                cant, "rad", f"zero_moment_cant, straight at {SPEED:g} m/s (+: top of the axis to the right)", 0.0),
-            row(f"push force, straight at {SPEED:g} m/s", answer.push_force, "N", "steady_state",
-                answer.push_force_vertical),
-            row("free moment the caregiver adds, straight", answer.twist, "N m",
-                "steady_state (+ counter-clockwise seen from above)", answer.twist_vertical)]
+    rows = [
+        row(
+            f"cant for zero free moment ({castors_text(context)}), pushed at the {handle.replace('-', ' ')}",
+            cant,
+            "rad",
+            f"zero_moment_cant, straight at {SPEED:g} m/s (+: top of the axis to the right)",
+            0.0,
+        ),
+        row(
+            f"push force, straight at {SPEED:g} m/s", answer.push_force, "N", "steady_state", answer.push_force_vertical
+        ),
+        row(
+            "free moment the caregiver adds, straight",
+            answer.twist,
+            "N m",
+            "steady_state (+ counter-clockwise seen from above)",
+            answer.twist_vertical,
+        ),
+    ]
     for name, load, upright in zip(answer.wheels, answer.wheel_loads, answer.wheel_loads_vertical):
-        rows.append(row(f"load F_n on the {name}, pushed straight", load, "N",
-                        "steady_state normal force (whole-body balance)", upright))
+        rows.append(
+            row(
+                f"load F_n on the {name}, pushed straight",
+                load,
+                "N",
+                "steady_state normal force (whole-body balance)",
+                upright,
+            )
+        )
     loads = castor_loads(chair.canted, handle, context.designed)
     upright = castor_loads(chair.vertical, handle, context.designed)
     which = answer.wheels[2 + context.designed[0]]
-    for key, label, unit in (("lateral_force", f"lateral force F_t on the {which}, straight", "N"),
-                             ("swivel_bending_moment", "swivel-bearing bending moment, straight", "N m"),
-                             ("max_swivel_bending_moment", "largest swivel-bearing bending moment over a turn of "
-                                                           "the fork, same load", "N m"),
-                             ("wheel_bearing_axial_load", "wheel-bearing axial load, straight", "N")):
+    for key, label, unit in (
+        ("lateral_force", f"lateral force F_t on the {which}, straight", "N"),
+        ("swivel_bending_moment", "swivel-bearing bending moment, straight", "N m"),
+        (
+            "max_swivel_bending_moment",
+            "largest swivel-bearing bending moment over a turn of the fork, same load",
+            "N m",
+        ),
+        ("wheel_bearing_axial_load", "wheel-bearing axial load, straight", "N"),
+    ):
         rows.append(row(label, loads[key], unit, "steady_state castor loads (whole-body balance)", upright[key]))
     ranges = castor.replace(cant=cant).height_range()
     flat = castor.replace(cant=0.0, rake=0.0).height_range()
-    rows.append(row("height change of D over a turn of the fork", ranges.peak_to_peak, "m",
-                    "height_range: the chair rises and falls this much as the castor turns round",
-                    flat.peak_to_peak))
+    rows.append(
+        row(
+            "height change of D over a turn of the fork",
+            ranges.peak_to_peak,
+            "m",
+            "height_range: the chair rises and falls this much as the castor turns round",
+            flat.peak_to_peak,
+        )
+    )
     neutral = float(ranges.neutral_swivel)
     at_rest = castor.replace(cant=cant).kinematics(neutral)
     side = side_of(float(at_rest.A[1] - at_rest.D[1]))
-    rows.append(row("neutral orientation: swivel angle the castor turns to at rest", neutral, "rad",
-                    f"height_range (lowest D): the wheel then sits to the {side} of the swivel axis; "
-                    "a vertical axis has none"))
+    rows.append(
+        row(
+            "neutral orientation: swivel angle the castor turns to at rest",
+            neutral,
+            "rad",
+            f"height_range (lowest D): the wheel then sits to the {side} of the swivel axis; a vertical axis has none",
+        )
+    )
     table = maneuver_table(answer, TABLE[1:])
-    how = {"grade": "steady_state: the push changes, the castor's force hardly does",
-           "cross": "steady_state: gravity pulls the chair to the low side"}
+    how = {
+        "grade": "steady_state: the push changes, the castor's force hardly does",
+        "cross": "steady_state: gravity pulls the chair to the low side",
+    }
     for label, moment, vertical in zip(table.maneuver, table.free_moment, table.free_moment_vertical):
         note = how["grade"] if "grade" in label else how["cross"] if "cross" in label else "steady_state"
         rows.append(row(f"free moment, {label}", moment, "N m", note, vertical))

@@ -22,8 +22,8 @@ import os
 import sys
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -33,8 +33,17 @@ from .drawing import drawn_svg, figure_png, prepare_drawing
 from .figures import SECTIONS, FigureSpec
 from .html import html_page
 
-__all__ = ["ReportData", "report_data", "compute_report", "write_report", "make_report", "write_csv",
-           "write_summary", "draw_figure", "default_workers"]
+__all__ = [
+    "ReportData",
+    "report_data",
+    "compute_report",
+    "write_report",
+    "make_report",
+    "write_csv",
+    "write_summary",
+    "draw_figure",
+    "default_workers",
+]
 
 
 @dataclass(frozen=True, eq=False)
@@ -93,8 +102,18 @@ def compute_report(context: ReportContext, *, sections=SECTIONS, say=None, worke
     return ReportData(context=context, figures=tuple(figures), rows=_ordered(rows))
 
 
-def report_data(castor, vehicle: Vehicle, data=None, *, handle: str | None = None, say=None,
-                workers=None, startup: bool = False, population=None, population_options=None) -> ReportData:
+def report_data(
+    castor,
+    vehicle: Vehicle,
+    data=None,
+    *,
+    handle: str | None = None,
+    say=None,
+    workers=None,
+    startup: bool = False,
+    population=None,
+    population_options=None,
+) -> ReportData:
     """Compute the report's figures' data and summary from the API.
 
     Parameters
@@ -125,8 +144,16 @@ def report_data(castor, vehicle: Vehicle, data=None, *, handle: str | None = Non
     ReportData
         The figures' data and the summary rows.
     """
-    context = report_context(castor, vehicle, data, handle=handle, say=say, startup=startup, population=population,
-                             population_options=population_options)
+    context = report_context(
+        castor,
+        vehicle,
+        data,
+        handle=handle,
+        say=say,
+        startup=startup,
+        population=population,
+        population_options=population_options,
+    )
     return compute_report(context, say=say, workers=default_workers() if workers is None else workers)
 
 
@@ -152,7 +179,7 @@ def _cells(column) -> list:
     if column.dtype.kind in "US":
         return [f'"{v}"' for v in column.tolist()]
     if column.dtype.kind != "O":
-        return [repr(float(v)) for v in column.tolist()]   # tolist: Python numbers, fast
+        return [repr(float(v)) for v in column.tolist()]  # tolist: Python numbers, fast
     values = (v.item() if hasattr(v, "item") else v for v in column.tolist())
     return [f'"{v}"' if isinstance(v, str) else repr(float(v)) for v in values]
 
@@ -247,13 +274,13 @@ def _page(report: ReportData, svgs: dict, out: Path, png: bool) -> Path:
 
 # ---------------------------------------------------------------------- the worker processes
 # what the forked workers work on: set before a pool forks, so that they inherit it
-_JOB: Any = None   # (context, sections) while the sections are computed, (report,) while the figures are drawn
+_JOB: Any = None  # (context, sections) while the sections are computed, (report,) while the figures are drawn
 
 
 def _worker_start():
     import signal
 
-    signal.signal(signal.SIGINT, signal.SIG_IGN)    # Ctrl-C is the parent's to handle (it stops the pool)
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the parent's to handle (it stops the pool)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
 
 
@@ -291,7 +318,7 @@ def _part(index: int, key: str):
 
 def _draw(index: int, out: str, png: bool):
     """Draw figure ``index`` of the computed report into ``out``; return its SVG text."""
-    report, = _JOB
+    (report,) = _JOB
     spec, data = report.figures[index]
     try:
         return "figure", index, draw_figure(spec, data, out, png=png), None
@@ -341,7 +368,7 @@ def _pool(workers: int, schedule, finished, wait_for=None):
                 flying.remove(handle)
                 take(handle.get())
             fill()
-            if schedule and workers > forked:   # every worker busy: this process takes the cheapest
+            if schedule and workers > forked:  # every worker busy: this process takes the cheapest
                 _, function, args = schedule.pop()
                 take(function(*args))
             elif not done:
@@ -358,8 +385,8 @@ def _compute(context, sections, workers, say) -> dict:
     global _JOB
 
     chosen = [i for i, section in enumerate(sections) if section.applies(context)]
-    context.chair   # the cant design, once, before the workers fork (they inherit it)
-    context.shimmy  # its shimmy answer, which the page says and a section's rows show (a tenth of a second)
+    context.chair  # noqa: B018 - the cant design, once, before the workers fork (they inherit it)
+    context.shimmy  # noqa: B018 - its shimmy answer, which the page says and a section's rows show (a tenth of a second)
     if min(workers, len(chosen)) <= 1:
         results = {}
         for i in chosen:
@@ -368,7 +395,9 @@ def _compute(context, sections, workers, say) -> dict:
         return results
     parts = {i: list(sections[i].jobs(context)) for i in chosen if getattr(sections[i], "jobs", None)}
     prepared: dict[int, dict] = {i: {} for i in parts}
-    schedule: list[tuple[float, Callable[..., Any], tuple]] = [(sections[i].cost + 10.0, _part, (i, key)) for i, keys in parts.items() for key in keys]
+    schedule: list[tuple[float, Callable[..., Any], tuple]] = [
+        (sections[i].cost + 10.0, _part, (i, key)) for i, keys in parts.items() for key in keys
+    ]
     schedule += [(sections[i].cost, _section, (i,)) for i in chosen if i not in parts]
     results = {}
 
@@ -435,8 +464,10 @@ def write_report(report: ReportData, out, *, say=None, workers=None, png: bool =
         svgs[spec.name] = svg
         return []
 
-    schedule = [(spec.cost if spec.draw_cost is None else spec.draw_cost, _draw, (i, str(out), png))
-                for i, (spec, _) in enumerate(report.figures)]
+    schedule = [
+        (spec.cost if spec.draw_cost is None else spec.draw_cost, _draw, (i, str(out), png))
+        for i, (spec, _) in enumerate(report.figures)
+    ]
     _JOB = (report,)
     try:
         _pool(min(workers, len(schedule)), schedule, finished)
@@ -445,8 +476,17 @@ def write_report(report: ReportData, out, *, say=None, workers=None, png: bool =
     return _page(report, svgs, out, png)
 
 
-def make_report(castor, vehicle: Vehicle, data=None, out="castorlab-report", *, handle: str | None = None,
-                workers=None, say=None, png: bool = False):
+def make_report(
+    castor,
+    vehicle: Vehicle,
+    data=None,
+    out="castorlab-report",
+    *,
+    handle: str | None = None,
+    workers=None,
+    say=None,
+    png: bool = False,
+):
     """Compute, draw and write the whole report: :func:`report_data`, then :func:`write_report`.
 
     Parameters

@@ -65,7 +65,7 @@ def drawn_svg(draw, salt: str):
         with matplotlib.rc_context(_TITLES_AT_THE_TOP):
             figure = draw()
         text = figure_svg(figure, redraw_if=_above_an_axes)
-        if text is None:   # something stands where a title is: let Matplotlib place the titles
+        if text is None:  # something stands where a title is: let Matplotlib place the titles
             figure = draw()
             text = figure_svg(figure)
     assert text is not None, "without redraw_if the SVG is always drawn"
@@ -98,12 +98,12 @@ def figure_svg(figure, *, redraw_if=None) -> str | None:
         engine = figure.get_layout_engine()
         laid_out = engine is not None and not isinstance(engine, PlaceHolderLayoutEngine)
         if laid_out:
-            engine.execute(figure)   # the layout's texts are measured by the renderer that draws them
+            engine.execute(figure)  # the layout's texts are measured by the renderer that draws them
             figure.set_layout_engine("none")
-            if redraw_if is not None and redraw_if(figure):   # the layout has placed the ticks
+            if redraw_if is not None and redraw_if(figure):  # the layout has placed the ticks
                 return None
         figure.draw(renderer)
-        if not laid_out and redraw_if is not None and redraw_if(figure):   # the drawing has
+        if not laid_out and redraw_if is not None and redraw_if(figure):  # the drawing has
             return None
         renderer.finalize()
         return stream.getvalue()
@@ -136,12 +136,16 @@ def _one_renderer(figure):
     width, height = figure.get_size_inches()
     try:
         figure.dpi = 72
-        renderer = MixedModeRenderer(figure, width, height, dpi,
-                                     RendererSVG(72 * width, 72 * height, stream, image_dpi=dpi,
-                                                 metadata=_SVG_METADATA))
+        renderer = MixedModeRenderer(
+            figure,
+            width,
+            height,
+            dpi,
+            RendererSVG(72 * width, 72 * height, stream, image_dpi=dpi, metadata=_SVG_METADATA),
+        )
         drawing = _canvas_class()(figure)
         drawing.renderer = renderer
-        drawing._is_saving = True   # what savefig says while it draws (animated artists are drawn too)
+        drawing._is_saving = True  # what savefig says while it draws (animated artists are drawn too)
         yield renderer, stream
     finally:
         figure.dpi = dpi
@@ -162,8 +166,9 @@ def figure_png(figure) -> bytes:
         The PNG file.
     """
     png = io.BytesIO()
-    figure.savefig(png, format="png", dpi=PNG_DPI, metadata={"Software": None},
-                   pil_kwargs={"compress_level": PNG_COMPRESSION})
+    figure.savefig(
+        png, format="png", dpi=PNG_DPI, metadata={"Software": None}, pil_kwargs={"compress_level": PNG_COMPRESSION}
+    )
     return png.getvalue()
 
 
@@ -175,8 +180,11 @@ def _above_an_axes(figure) -> bool:
         if ax.name == "3d":
             continue
         offset = ax.yaxis.get_offset_text()
-        if (ax.xaxis.get_ticks_position() in ("top", "unknown") or ax.xaxis.get_label_position() == "top"
-                or (offset.get_visible() and offset.get_text())):
+        if (
+            ax.xaxis.get_ticks_position() in ("top", "unknown")
+            or ax.xaxis.get_label_position() == "top"
+            or (offset.get_visible() and offset.get_text())
+        ):
             return True
     return False
 
@@ -195,7 +203,7 @@ def prepare_drawing() -> None:
     import matplotlib
 
     matplotlib.use("Agg", force=False)
-    import matplotlib.backends.backend_agg  # noqa: F401  (the castor picture places its labels with it)
+    import matplotlib.backends.backend_agg
     import mpl_toolkits.mplot3d  # noqa: F401
     from matplotlib.figure import Figure
 

@@ -28,9 +28,27 @@ from __future__ import annotations
 
 # every section and its data type is importable from here too (documented in its own module)
 # ruff: noqa: F401
-from .castor_figures import (BENDING_MOMENT, CASTOR_PICTURE, HEIGHT_VS_SWIVEL, LATERAL_FORCE_VS_LOAD,
-                             LATERAL_FORCE_VS_SWIVEL, CantCurves, CastorPicture, CosineComparison, HeightCurves)
-from .chair_figures import DESIGN, DESIGN_CHART, FREE_MOMENT_VS_TURN_RADIUS, PUSH_HEIGHT, TIPPING, WEDGE, ChartData, TurnData
+from .castor_figures import (
+    BENDING_MOMENT,
+    CASTOR_PICTURE,
+    HEIGHT_VS_SWIVEL,
+    LATERAL_FORCE_VS_LOAD,
+    LATERAL_FORCE_VS_SWIVEL,
+    CantCurves,
+    CastorPicture,
+    CosineComparison,
+    HeightCurves,
+)
+from .chair_figures import (
+    DESIGN,
+    DESIGN_CHART,
+    FREE_MOMENT_VS_TURN_RADIUS,
+    PUSH_HEIGHT,
+    TIPPING,
+    WEDGE,
+    ChartData,
+    TurnData,
+)
 from .population_figure import POPULATION_FIGURE
 from .shimmy_figure import SHIMMY, SHIMMY_CASE, SHIMMY_MARGIN, SHIMMY_SPEEDS, ShimmyData
 from .spec import FigureSpec, SummarySpec
@@ -41,8 +59,26 @@ from .trial_figures import RIG_ANALYSIS, WHEELCHAIR_PULL_FORCE, ConditionsData
 __all__ = ["FigureSpec", "SummarySpec", "SECTIONS", "FIGURES"]
 
 #: the report's sections, in the order of the summary table (each part of the summary keeps this order)
-SECTIONS = (DESIGN, CASTOR_PICTURE, LATERAL_FORCE_VS_SWIVEL, LATERAL_FORCE_VS_LOAD, HEIGHT_VS_SWIVEL, BENDING_MOMENT,
-            DESIGN_CHART, FREE_MOMENT_VS_TURN_RADIUS, PUSH_HEIGHT, TIPPING, TRAJECTORIES, STARTUP_COMPARISON,
-            NEUTRAL_MAP, WEDGE, SHIMMY_MARGIN, SHIMMY, POPULATION_FIGURE, RIG_ANALYSIS, WHEELCHAIR_PULL_FORCE)
+SECTIONS = (
+    DESIGN,
+    CASTOR_PICTURE,
+    LATERAL_FORCE_VS_SWIVEL,
+    LATERAL_FORCE_VS_LOAD,
+    HEIGHT_VS_SWIVEL,
+    BENDING_MOMENT,
+    DESIGN_CHART,
+    FREE_MOMENT_VS_TURN_RADIUS,
+    PUSH_HEIGHT,
+    TIPPING,
+    TRAJECTORIES,
+    STARTUP_COMPARISON,
+    NEUTRAL_MAP,
+    WEDGE,
+    SHIMMY_MARGIN,
+    SHIMMY,
+    POPULATION_FIGURE,
+    RIG_ANALYSIS,
+    WHEELCHAIR_PULL_FORCE,
+)
 #: the report's figures, in order
 FIGURES = tuple(section for section in SECTIONS if isinstance(section, FigureSpec))

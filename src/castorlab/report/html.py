@@ -19,15 +19,18 @@ import html
 import math
 import re
 
+from ..study.words import ANGLE_NOISE
 from .data import PARTS, ReportContext
-from .words import ANGLE_NOISE, GLOSSARY, NO_UNIT, angle_text, number_text
+from .words import GLOSSARY, NO_UNIT, angle_text, number_text
 
 __all__ = ["html_page", "value_text", "inline_svg", "answer_sentence", "shimmy_section", "PART_TITLES"]
 
 #: part of the summary -> its heading in the page
-PART_TITLES = {"design": "What the designed cant does on this chair",
-               "data": "What the measured data show",
-               "check": "Checks of the model (the paper's numbers first)"}
+PART_TITLES = {
+    "design": "What the designed cant does on this chair",
+    "data": "What the measured data show",
+    "check": "Checks of the model (the paper's numbers first)",
+}
 
 
 def value_text(value: float, unit: str, floor: float = 0.0) -> str:
@@ -80,7 +83,7 @@ def answer_sentence(context: ReportContext) -> str:
         E.g. ``"Tilt the top of the swivel axis 5.14 deg (0.0898 rad) to the right, toward the
         caregiver at the right side bar, to cancel the twist of the push."``
     """
-    return context.chair.answer.sentence   # the study's answer, as the command line and the app say it
+    return context.chair.answer.sentence  # the study's answer, as the command line and the app say it
 
 
 def shimmy_section(context: ReportContext) -> str:
@@ -101,12 +104,14 @@ def shimmy_section(context: ReportContext) -> str:
     """
     answer = context.shimmy
     modes = "".join(f"<li>{html.escape(text)}</li>" for text in answer.mode_sentences)
-    return (f"<section id='shimmy'><h2>Shimmy and the other unstable modes</h2>\n"
-            f"<p class='margin' id='shimmy-margin'>{html.escape(answer.margin_sentence)}</p>\n"
-            f"<p id='shimmy-verdict'>{html.escape(answer.verdict)}</p>\n"
-            f"<ul id='unstable-modes'>{modes}</ul>\n"
-            f"<p class='context' id='shimmy-conditions'>{html.escape(answer.conditions)} Where the tire's numbers come "
-            f"from: {html.escape(answer.tire_basis.rstrip('.'))}.</p></section>")
+    return (
+        f"<section id='shimmy'><h2>Shimmy and the other unstable modes</h2>\n"
+        f"<p class='margin' id='shimmy-margin'>{html.escape(answer.margin_sentence)}</p>\n"
+        f"<p id='shimmy-verdict'>{html.escape(answer.verdict)}</p>\n"
+        f"<ul id='unstable-modes'>{modes}</ul>\n"
+        f"<p class='context' id='shimmy-conditions'>{html.escape(answer.conditions)} Where the tire's numbers come "
+        f"from: {html.escape(answer.tire_basis.rstrip('.'))}.</p></section>"
+    )
 
 
 def inline_svg(svg: str, title: str, prefix: str = "") -> str:
@@ -147,27 +152,37 @@ def inline_svg(svg: str, title: str, prefix: str = "") -> str:
 
 def _castor_text(castor) -> str:
     """The castor's geometry in the designer's units (its own cant is what the report designs)."""
-    return (f"{castor.name or 'castor'}, wheel radius {1000 * float(castor.wheel_radius):.4g} mm, stem length "
-            f"{1000 * float(castor.stem_length):.4g} mm, trail {1000 * float(castor.trail):.4g} mm, lateral trail "
-            f"{1000 * float(castor.lateral_trail):.4g} mm, rake {angle_text(float(castor.rake))}, bank "
-            f"{angle_text(float(castor.bank))}")
+    return (
+        f"{castor.name or 'castor'}, wheel radius {1000 * float(castor.wheel_radius):.4g} mm, stem length "
+        f"{1000 * float(castor.stem_length):.4g} mm, trail {1000 * float(castor.trail):.4g} mm, lateral trail "
+        f"{1000 * float(castor.lateral_trail):.4g} mm, rake {angle_text(float(castor.rake))}, bank "
+        f"{angle_text(float(castor.bank))}"
+    )
 
 
 def _row(row) -> str:
-    vertical = (f"<td class='num vertical' data-vertical='{row.vertical!r}'>{html.escape(value_text(row.vertical, row.unit, row.floor))}</td>"
-                if math.isfinite(row.vertical) else "<td class='num vertical'></td>")
-    return (f"<tr><td>{html.escape(row.quantity)}</td><td class='num' data-value='{row.value!r}' "
-            f"data-unit='{html.escape(row.unit, quote=True)}'>{html.escape(value_text(row.value, row.unit, row.floor))}</td>"
-            f"{vertical}<td class='how'>{html.escape(row.how)}</td></tr>")
+    vertical = (
+        f"<td class='num vertical' data-vertical='{row.vertical!r}'>{html.escape(value_text(row.vertical, row.unit, row.floor))}</td>"
+        if math.isfinite(row.vertical)
+        else "<td class='num vertical'></td>"
+    )
+    return (
+        f"<tr><td>{html.escape(row.quantity)}</td><td class='num' data-value='{row.value!r}' "
+        f"data-unit='{html.escape(row.unit, quote=True)}'>{html.escape(value_text(row.value, row.unit, row.floor))}</td>"
+        f"{vertical}<td class='how'>{html.escape(row.how)}</td></tr>"
+    )
 
 
 def _figure(spec, caption: str, svg: str, png: bool) -> str:
     """A figure of the page: its heading, the inline SVG, the caption and the links to its files."""
-    files = (f"<a href='{spec.name}.png'>PNG</a> · " if png else "") + \
-        f"<a href='{spec.name}.svg'>SVG</a> · <a href='{spec.name}.csv'>data (CSV)</a>"
-    return (f"<figure id='{spec.name}'><h3>{html.escape(spec.heading)}</h3>\n"
-            f"{inline_svg(svg, spec.title, spec.number + '-')}\n"
-            f"<figcaption>{html.escape(caption)} Files: {files}</figcaption></figure>")
+    files = (
+        f"<a href='{spec.name}.png'>PNG</a> · " if png else ""
+    ) + f"<a href='{spec.name}.svg'>SVG</a> · <a href='{spec.name}.csv'>data (CSV)</a>"
+    return (
+        f"<figure id='{spec.name}'><h3>{html.escape(spec.heading)}</h3>\n"
+        f"{inline_svg(svg, spec.title, spec.number + '-')}\n"
+        f"<figcaption>{html.escape(caption)} Files: {files}</figcaption></figure>"
+    )
 
 
 def html_page(context: ReportContext, rows, figures, *, png: bool = False) -> str:
@@ -198,9 +213,11 @@ def html_page(context: ReportContext, rows, figures, *, png: bool = False) -> st
         if not chosen:
             continue
         columns = ("designed cant", "with a vertical axis") if part == "design" else ("value", "")
-        parts.append(f"<tr class='part'><th colspan='4'>{html.escape(PART_TITLES[part])}</th></tr>\n"
-                     f"<tr class='columns'><th>quantity</th><th class='num'>{columns[0]}</th>"
-                     f"<th class='num'>{columns[1]}</th><th>how</th></tr>\n" + "\n".join(_row(r) for r in chosen))
+        parts.append(
+            f"<tr class='part'><th colspan='4'>{html.escape(PART_TITLES[part])}</th></tr>\n"
+            f"<tr class='columns'><th>quantity</th><th class='num'>{columns[0]}</th>"
+            f"<th class='num'>{columns[1]}</th><th>how</th></tr>\n" + "\n".join(_row(r) for r in chosen)
+        )
     table = "\n".join(parts)
     shown = "\n".join(_figure(spec, caption, svg, png) for spec, caption, svg in figures)
     notes = ""
@@ -208,15 +225,17 @@ def html_page(context: ReportContext, rows, figures, *, png: bool = False) -> st
         if analysis is not None and analysis.notes:
             notes += "".join(f"<li>{html.escape(n)}</li>" for n in analysis.notes)
     notes = f"<h2>Notes from the data</h2><ul>{notes}</ul>" if notes else ""
-    glossary = "\n".join(f"<dt>{html.escape(term)}</dt><dd>{html.escape(meaning)}</dd>"
-                         for term, meaning in GLOSSARY.items())
+    glossary = "\n".join(
+        f"<dt>{html.escape(term)}</dt><dd>{html.escape(meaning)}</dd>" for term, meaning in GLOSSARY.items()
+    )
     assert context.handle is not None, "ReportContext chooses the handle when none is given"
     handle = vehicle.handle(context.handle)
-    castors = ", ".join(f"{m.name or i} at x = {float(m.x):.3g} m, y = {float(m.y):.3g} m"
-                        for i, m in enumerate(vehicle.castors))
+    castors = ", ".join(
+        f"{m.name or i} at x = {float(m.x):.3g} m, y = {float(m.y):.3g} m" for i, m in enumerate(vehicle.castors)
+    )
     return f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><meta name="viewport" content="width=device-width, initial-scale=1">
-<title>castorlab report: {html.escape(vehicle.name or 'custom chair')}</title>
+<title>castorlab report: {html.escape(vehicle.name or "custom chair")}</title>
 <style>
 body {{ font-family: system-ui, sans-serif; max-width: 1100px; margin: 1.5em auto; padding: 0 1em; color: #222; }}
 h1 {{ font-size: 1.5em; margin-bottom: 0.3em; }}
@@ -235,11 +254,11 @@ dl {{ display: grid; grid-template-columns: max-content 1fr; gap: 2px 1em; font-
 dt {{ font-weight: 600; font-family: monospace; }} dd {{ margin: 0; }}
 figure {{ margin: 2em 0; }} figcaption {{ font-size: 0.9em; color: #444; max-width: 900px; }}
 </style></head><body>
-<h1>castorlab report: {html.escape(vehicle.name or 'custom chair')}, pushed at the {html.escape(context.handle.replace('-', ' '))}</h1>
+<h1>castorlab report: {html.escape(vehicle.name or "custom chair")}, pushed at the {html.escape(context.handle.replace("-", " "))}</h1>
 <p class="answer" id="answer">{html.escape(answer_sentence(context))}</p>
 <p class="context">Castor on the chair: {html.escape(_castor_text(castor))}; {html.escape(castors)}.
 Handle {html.escape(context.handle)} at x = {float(handle.x):.3g} m, y = {float(handle.y):.3g} m
-({'left' if float(handle.y) > 0 else 'right'} of the centerline), {float(handle.z):.3g} m up.
+({"left" if float(handle.y) > 0 else "right"} of the centerline), {float(handle.z):.3g} m up.
 castorlab {__version__}; the quasi-static slanted-castor model (massless castor, no lateral slip, frictionless
 swivel). The numbers at full precision, in SI units: <a href="summary.csv">summary.csv</a>.</p>
 {shimmy_section(context)}

@@ -15,8 +15,17 @@ import numpy as np
 from .backend import require_matplotlib
 from .castor_drawing import CASTOR_SYMBOLS, draw_castor  # noqa: F401  (importable from here, as before)
 
-__all__ = ["draw_castor", "require_matplotlib", "plot_curves", "plot_conditions", "plot_design_chart",
-           "plot_free_moment_vs_radius", "plot_trajectories", "plot_shimmy_chart", "plot_towed_run"]
+__all__ = [
+    "draw_castor",
+    "require_matplotlib",
+    "plot_curves",
+    "plot_conditions",
+    "plot_design_chart",
+    "plot_free_moment_vs_radius",
+    "plot_trajectories",
+    "plot_shimmy_chart",
+    "plot_towed_run",
+]
 
 
 def _figure(size=(7.5, 5)):
@@ -71,12 +80,25 @@ def plot_design_chart(chart, *, point=None, side=None, figure=None):
         ax.plot(100 * np.abs(offsets), np.degrees(cant), color=cmap(norm(100 * fraction)), linewidth=1.6)
     if point is not None:
         if point.get("line") is not None:
-            ax.plot(100 * np.abs(offsets), np.degrees(point["line"]), color="black", linewidth=1.4, linestyle="--",
-                    label=f"this chair: castors carry {100 * point['load_fraction']:.0f} % at rest")
-        ax.plot(100 * abs(point["offset"]), np.degrees(point["cant"]), marker="*", markersize=15, color="black",
-                markerfacecolor="gold", linestyle="none",
-                label=f"this chair's design: {100 * abs(point['offset']):.0f} cm, {np.degrees(point['cant']):.2f} deg "
-                      f"({point['cant']:.4f} rad)")
+            ax.plot(
+                100 * np.abs(offsets),
+                np.degrees(point["line"]),
+                color="black",
+                linewidth=1.4,
+                linestyle="--",
+                label=f"this chair: castors carry {100 * point['load_fraction']:.0f} % at rest",
+            )
+        ax.plot(
+            100 * abs(point["offset"]),
+            np.degrees(point["cant"]),
+            marker="*",
+            markersize=15,
+            color="black",
+            markerfacecolor="gold",
+            linestyle="none",
+            label=f"this chair's design: {100 * abs(point['offset']):.0f} cm, {np.degrees(point['cant']):.2f} deg "
+            f"({point['cant']:.4f} rad)",
+        )
         ax.legend(fontsize=8, loc="upper left")
     bar = fig.colorbar(mpl.cm.ScalarMappable(norm=norm, cmap=cmap), ax=ax, pad=0.02)
     bar.set_label("castors' share of the load at rest [%]")
@@ -132,8 +154,11 @@ def _run_style(label: str, index: int) -> dict:
     """Color by the chair (vertical axis gray, canted red), line style by the caregiver."""
     vertical = label.startswith("vertical")
     holds = "holds" in label
-    return dict(color=("0.35" if vertical else "tab:red") if index < 4 else f"C{index}",
-                linestyle="--" if holds else "-", linewidth=1.8)
+    return dict(
+        color=("0.35" if vertical else "tab:red") if index < 4 else f"C{index}",
+        linestyle="--" if holds else "-",
+        linewidth=1.8,
+    )
 
 
 def plot_trajectories(runs: dict, *, figure=None):
@@ -183,8 +208,7 @@ def plot_trajectories(runs: dict, *, figure=None):
     path.set_title("path of the rear-axle midpoint", fontsize=10)
     # a figure legend above the panels: constrained layout makes room for it (a legend beside the
     # equal-scaled path panel was cut off at the figure's edge)
-    fig.legend(*path.get_legend_handles_labels(), fontsize=8, loc="outside upper center",
-               ncols=min(len(runs), 2))
+    fig.legend(*path.get_legend_handles_labels(), fontsize=8, loc="outside upper center", ncols=min(len(runs), 2))
     if circling:
         heading.set_yscale("symlog", linthresh=10.0)
         heading.set_ylabel("heading [deg] (symmetric log scale,\nlinear within +-10 deg)")
@@ -193,16 +217,33 @@ def plot_trajectories(runs: dict, *, figure=None):
     heading.set_xlabel("time [s]"), heading.set_title("heading (+ counter-clockwise)", fontsize=10)
     moment.set_xlabel("time [s]"), moment.set_ylabel("free moment [N m]")
     quiet = [label for label in runs if label not in pushes]
-    moment.set_title("caregiver's free moment" + ((" (zero: no run corrects the heading)"
-                                                   if not pushes else f" (zero in the {len(quiet)} other runs)")
-                                                  if quiet else ""), fontsize=10)
+    moment.set_title(
+        "caregiver's free moment"
+        + (
+            (" (zero: no run corrects the heading)" if not pushes else f" (zero in the {len(quiet)} other runs)")
+            if quiet
+            else ""
+        ),
+        fontsize=10,
+    )
     for ax in (path, heading, moment):
         ax.grid(alpha=0.3)
     return fig
 
 
-def plot_curves(x, curves: dict, *, xlabel: str, ylabel: str, title: str, styles: dict | None = None,
-                points: dict | None = None, note: str | None = None, legend_title: str | None = None, figure=None):
+def plot_curves(
+    x,
+    curves: dict,
+    *,
+    xlabel: str,
+    ylabel: str,
+    title: str,
+    styles: dict | None = None,
+    points: dict | None = None,
+    note: str | None = None,
+    legend_title: str | None = None,
+    figure=None,
+):
     """A general line plot of named curves, with optional measured points (mean and spread).
 
     Parameters
@@ -234,11 +275,27 @@ def plot_curves(x, curves: dict, *, xlabel: str, ylabel: str, title: str, styles
     for label, y in curves.items():
         ax.plot(x, y, label=label, **styles.get(label, {}))
     for label, (px, py, spread) in (points or {}).items():
-        ax.errorbar(px, py, yerr=spread, fmt="o", markersize=4, capsize=3, label=label,
-                    **{k: v for k, v in styles.get(label, {}).items() if k == "color"})
+        ax.errorbar(
+            px,
+            py,
+            yerr=spread,
+            fmt="o",
+            markersize=4,
+            capsize=3,
+            label=label,
+            **{k: v for k, v in styles.get(label, {}).items() if k == "color"},
+        )
     if note:
-        ax.text(0.01, 0.99, note, transform=ax.transAxes, fontsize=7.5, family="monospace", va="top",
-                bbox=dict(facecolor="white", alpha=0.85, edgecolor="0.8"))
+        ax.text(
+            0.01,
+            0.99,
+            note,
+            transform=ax.transAxes,
+            fontsize=7.5,
+            family="monospace",
+            va="top",
+            bbox=dict(facecolor="white", alpha=0.85, edgecolor="0.8"),
+        )
     ax.set_xlabel(xlabel), ax.set_ylabel(ylabel), ax.set_title(title, fontsize=10)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7.5, loc="upper left", bbox_to_anchor=(1.01, 1.0), title=legend_title, title_fontsize=7.5)
@@ -265,7 +322,7 @@ def plot_conditions(values: Mapping, *, ylabel: str, title: str, note: str | Non
     """
     fig = figure or _figure((6, 4.5))
     ax = fig.add_subplot()
-    for i, (condition, data) in enumerate(values.items()):
+    for i, (_condition, data) in enumerate(values.items()):
         data = np.asarray(data, dtype=float)
         ax.scatter(np.full(data.shape, i) + np.linspace(-0.08, 0.08, data.size), data, zorder=3)
         ax.hlines(data.mean(), i - 0.25, i + 0.25, color="black")
@@ -299,14 +356,20 @@ def plot_shimmy_chart(chart, *, design_trail=None, figure=None):
     # a diverging scale centered on the boundary, each side to its own extreme: blue stable, red shimmy
     low, high = float(np.nanmin(values)), float(np.nanmax(values))
     norm = TwoSlopeNorm(0.0, vmin=min(low, -1e-9), vmax=max(high, 1e-9))
-    mesh = ax.pcolormesh(chart.speed, chart.trail * 1e3, values, cmap="RdBu_r", norm=norm, shading="nearest",
-                         rasterized=True)   # an image in the SVG: a few kB instead of half a MB of cells
+    mesh = ax.pcolormesh(
+        chart.speed, chart.trail * 1e3, values, cmap="RdBu_r", norm=norm, shading="nearest", rasterized=True
+    )  # an image in the SVG: a few kB instead of half a MB of cells
     if np.nanmin(values) < 0 < np.nanmax(values):
         ax.contour(chart.speed, chart.trail * 1e3, values, levels=[0.0], colors="black", linewidths=1.5)
     if design_trail is not None:
         ax.axhline(design_trail * 1e3, color="0.2", linestyle="--", linewidth=1)
-        ax.annotate("this castor's trail", (chart.speed[0], design_trail * 1e3), xytext=(4, 4),
-                    textcoords="offset points", fontsize=8)
+        ax.annotate(
+            "this castor's trail",
+            (chart.speed[0], design_trail * 1e3),
+            xytext=(4, 4),
+            textcoords="offset points",
+            fontsize=8,
+        )
     # ticks on both sides of zero: the two slopes differ, so the default ticks can leave one side bare
     ticks = np.unique(np.r_[np.linspace(norm.vmin, 0.0, 4), np.linspace(0.0, norm.vmax, 4)])
     bar = fig.colorbar(mesh, ax=ax, ticks=ticks, label="largest real part of the eigenvalues [1/s] (> 0: shimmy)")

@@ -20,7 +20,7 @@ import numpy as np
 from .data import FigureData, SummaryRow
 from .spec import FigureSpec
 
-if TYPE_CHECKING:   # the population model is imported only when a report has a population
+if TYPE_CHECKING:  # the population model is imported only when a report has a population
     from ..vehicle.robust_design import RobustDesign
 
 __all__ = ["population_data", "draw_population", "POPULATION_FIGURE", "BINS"]
@@ -56,16 +56,36 @@ def population_data(design: RobustDesign) -> FigureData:
     unit = "(N m)^2" if design.statistic == "mean_square" else "N m"
     what = "mean square" if design.statistic == "mean_square" else f"{100 * design.quantile:g}th percentile"
     rows = (
-        SummaryRow(f"robust cant over the population ({what} of the profile free moment)", design.cant, "rad",
-                   "vehicle.robust_design.robust_design"),
-        SummaryRow(f"{what} of the profile free moment at the robust cant", design.value, unit,
-                   "vehicle.robust_design.robust_design"),
-        SummaryRow(f"share of the population above {design.threshold:g} N m at the robust cant", design.share_above,
-                   "no unit", "vehicle.robust_design.robust_design"),
-        SummaryRow(f"share above {design.threshold:g} N m at the nominal cant {design.nominal_cant:.4g} rad",
-                   design.nominal_share_above, "no unit", "vehicle.robust_design.robust_design"),
-        SummaryRow(f"share above {design.threshold:g} N m with a vertical axis", design.vertical_share_above, "no unit",
-                   "vehicle.robust_design.robust_design"),
+        SummaryRow(
+            f"robust cant over the population ({what} of the profile free moment)",
+            design.cant,
+            "rad",
+            "vehicle.robust_design.robust_design",
+        ),
+        SummaryRow(
+            f"{what} of the profile free moment at the robust cant",
+            design.value,
+            unit,
+            "vehicle.robust_design.robust_design",
+        ),
+        SummaryRow(
+            f"share of the population above {design.threshold:g} N m at the robust cant",
+            design.share_above,
+            "no unit",
+            "vehicle.robust_design.robust_design",
+        ),
+        SummaryRow(
+            f"share above {design.threshold:g} N m at the nominal cant {design.nominal_cant:.4g} rad",
+            design.nominal_share_above,
+            "no unit",
+            "vehicle.robust_design.robust_design",
+        ),
+        SummaryRow(
+            f"share above {design.threshold:g} N m with a vertical axis",
+            design.vertical_share_above,
+            "no unit",
+            "vehicle.robust_design.robust_design",
+        ),
     )
     designs = {**design.columns(), "threshold": np.full(3, design.threshold)}
     return FigureData(table=table, rows=rows, extra_tables={"designs": designs})
@@ -91,11 +111,20 @@ def draw_population(data: FigureData):
     x = data.table["free_moment"]
     designs = data.extra_tables["designs"]
     width = x[1] - x[0] if x.size > 1 else 1.0
-    for key, label, color, cant, share in zip(("robust", "nominal", "vertical"), _LABELS,
-                                              ("tab:blue", "tab:orange", "tab:gray"), designs["cant"],
-                                              designs["share_above"]):
-        ax.step(x + width / 2, data.table[f"density_{key}"], where="pre", color=color,
-                label=f"{label} ({float(cant):.4g} rad): {100 * float(share):.1f} % above")
+    for key, label, color, cant, share in zip(
+        ("robust", "nominal", "vertical"),
+        _LABELS,
+        ("tab:blue", "tab:orange", "tab:gray"),
+        designs["cant"],
+        designs["share_above"],
+    ):
+        ax.step(
+            x + width / 2,
+            data.table[f"density_{key}"],
+            where="pre",
+            color=color,
+            label=f"{label} ({float(cant):.4g} rad): {100 * float(share):.1f} % above",
+        )
     threshold = float(designs["threshold"][0])
     ax.axvline(threshold, color="black", linestyle="--", linewidth=1)
     ax.text(threshold, ax.get_ylim()[1] * 0.95, f" {threshold:g} N m", va="top")
@@ -110,8 +139,11 @@ def draw_population(data: FigureData):
 def _compute(context) -> FigureData:
     from ..vehicle.robust_design import robust_design
 
-    return population_data(robust_design(context.vehicle, getattr(context, "population"), handle=context.handle,
-                                         **getattr(context, "population_options", {})))
+    return population_data(
+        robust_design(
+            context.vehicle, context.population, handle=context.handle, **getattr(context, "population_options", {})
+        )
+    )
 
 
 def _applies(context) -> bool:
@@ -123,5 +155,8 @@ POPULATION_FIGURE = FigureSpec(
     name="fig9_population_free_moment",
     title="distribution of the free moment over a population",
     caption="Each sampled occupant, caregiver and floor's free moment (weighted RMS over the use profile) for the "
-            "robust cant, the nominal cant and a vertical axis; the dashed line is the threshold.",
-    compute=_compute, draw=draw_population, applies=_applies)
+    "robust cant, the nominal cant and a vertical axis; the dashed line is the threshold.",
+    compute=_compute,
+    draw=draw_population,
+    applies=_applies,
+)

@@ -46,22 +46,36 @@ SHIMMY_SPEEDS = np.geomspace(0.05, 10.0, 200)
 def _margin_rows(context: ReportContext) -> tuple:
     answer = context.shimmy
     tire = answer.tire
-    model = ("each castor towed at its load pushed straight, the worst" if answer.model == "towed" else
-             "the whole chair's linearization")
+    model = (
+        "each castor towed at its load pushed straight, the worst"
+        if answer.model == "towed"
+        else "the whole chair's linearization"
+    )
     sigma = 1000 * float(tire.relaxation_length)
     how = "closed form" if answer.model == "towed" else "searched on the linearization"
-    return (SummaryRow(f"largest tire relaxation length shimmy-free up to {answer.top_speed:g} m/s ({model})",
-                       answer.max_relaxation_length, "m",
-                       f"shimmy_answer: the margin, {how} ({tire.name} tire, {answer.swivel_damping:g} N m s/rad of "
-                       "swivel damping; n/a: any length)", part="design"),
-            SummaryRow(f"swivel damping the {tire.name} tire ({sigma:.3g} mm) needs, up to {answer.top_speed:g} m/s",
-                       answer.required_damping, "N m s/rad", f"shimmy_answer: the margin, {how} (0: none needed)",
-                       part="design"))
+    return (
+        SummaryRow(
+            f"largest tire relaxation length shimmy-free up to {answer.top_speed:g} m/s ({model})",
+            answer.max_relaxation_length,
+            "m",
+            f"shimmy_answer: the margin, {how} ({tire.name} tire, {answer.swivel_damping:g} N m s/rad of "
+            "swivel damping; n/a: any length)",
+            part="design",
+        ),
+        SummaryRow(
+            f"swivel damping the {tire.name} tire ({sigma:.3g} mm) needs, up to {answer.top_speed:g} m/s",
+            answer.required_damping,
+            "N m s/rad",
+            f"shimmy_answer: the margin, {how} (0: none needed)",
+            part="design",
+        ),
+    )
 
 
 #: the designed chair's shimmy margin on its tire (the study's answer): rows, said in words on the page
-SHIMMY_MARGIN = SummarySpec(name="shimmy margin", title="the designed chair's shimmy margin on its tire",
-                            compute=_margin_rows)
+SHIMMY_MARGIN = SummarySpec(
+    name="shimmy margin", title="the designed chair's shimmy margin on its tire", compute=_margin_rows
+)
 
 
 def _shimmy(context: ReportContext) -> ShimmyData:
@@ -84,13 +98,24 @@ def _shimmy(context: ReportContext) -> ShimmyData:
     else:
         try:
             needed = float(required_damping(castor, tire=tire, speeds=SHIMMY_SPEEDS, **SHIMMY_CASE))
-        except CastorlabError:   # a castor with no steady straight rolling: the chart shows it, the row says NaN
+        except CastorlabError:  # a castor with no steady straight rolling: the chart shows it, the row says NaN
             needed = np.nan
-    rows = (SummaryRow(f"largest real part of the swivel eigenvalues, towed at {SPEED:g} m/s", float(at_walking.max_real),
-                       "1/s", "towed_castor_stability (solid-castor tire; < 0: no shimmy)", part="design"),
-            SummaryRow("swivel damping needed for no shimmy from 0.05 to 10 m/s", needed, "N m s/rad",
-                       "required_damping (0: stable undamped; tire relaxation length "
-                       f"{tire.relaxation_length:g} m)", part="design"))
+    rows = (
+        SummaryRow(
+            f"largest real part of the swivel eigenvalues, towed at {SPEED:g} m/s",
+            float(at_walking.max_real),
+            "1/s",
+            "towed_castor_stability (solid-castor tire; < 0: no shimmy)",
+            part="design",
+        ),
+        SummaryRow(
+            "swivel damping needed for no shimmy from 0.05 to 10 m/s",
+            needed,
+            "N m s/rad",
+            f"required_damping (0: stable undamped; tire relaxation length {tire.relaxation_length:g} m)",
+            part="design",
+        ),
+    )
     return ShimmyData(table=table, rows=rows, chart=chart, trail=float(castor.trail))
 
 
@@ -99,8 +124,11 @@ SHIMMY = FigureSpec(
     name="fig7_shimmy_chart",
     title="shimmy: stability of the towed castor over trail and speed",
     caption="Shimmy chart: largest real part of the towed castor's swivel eigenvalues (red: it shimmies, blue: "
-            "disturbances die out) against speed and trail, for this castor at the designed cant on a solid castor "
-            "tire (relaxation length 15 mm), 60 N and no swivel damping. Read off how much trail keeps it out of "
-            "the red at the speeds you push; the dashed line is this castor's trail.",
-    compute=_shimmy, draw=lambda data: plots.plot_shimmy_chart(data.chart, design_trail=data.trail), cost=0.7,
-    draw_cost=0.24)
+    "disturbances die out) against speed and trail, for this castor at the designed cant on a solid castor "
+    "tire (relaxation length 15 mm), 60 N and no swivel damping. Read off how much trail keeps it out of "
+    "the red at the speeds you push; the dashed line is this castor's trail.",
+    compute=_shimmy,
+    draw=lambda data: plots.plot_shimmy_chart(data.chart, design_trail=data.trail),
+    cost=0.7,
+    draw_cost=0.24,
+)

@@ -7,8 +7,9 @@ specifications that :mod:`~castorlab.report.figures` then lists, without an impo
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, Callable
+from typing import Any
 
 from .data import FigureData, ReportContext
 
@@ -62,7 +63,7 @@ class FigureSpec:
 
     name: str
     title: str
-    caption: str | Callable[[Any], str]   # each figure's caption reads its own FigureData subclass
+    caption: str | Callable[[Any], str]  # each figure's caption reads its own FigureData subclass
     compute: Callable[[ReportContext], FigureData]
     draw: Callable
     applies: Callable[[ReportContext], bool] = _always

@@ -23,20 +23,24 @@ import numpy as np
 from .data import FigureData, ReportContext, SummaryRow
 from .spec import FigureSpec
 
-if TYPE_CHECKING:   # the start-up model is imported only when a report has the start-up figures
+if TYPE_CHECKING:  # the start-up model is imported only when a report has the start-up figures
     from ..vehicle.startup import NeutralMap
     from ..vehicle.startup_design import StartupDesign
 
-__all__ = ["StartupFigureData", "NeutralMapData", "startup_cases", "STARTUP_COMPARISON", "NEUTRAL_MAP",
-           "MAP_POINTS"]
+__all__ = ["StartupFigureData", "NeutralMapData", "startup_cases", "STARTUP_COMPARISON", "NEUTRAL_MAP", "MAP_POINTS"]
 
 #: grid points per axis of the neutral-orientation map (rake and bank over the design's bounds)
 MAP_POINTS = 61
 #: the chairs of the comparison, in order: key, label, color
-_CHAIRS = (("vertical_axis", "vertical axis", "tab:gray"), ("cant_only", "cant only", "tab:blue"),
-           ("startup_aware", "start-up-aware", "tab:green"))
+_CHAIRS = (
+    ("vertical_axis", "vertical axis", "tab:gray"),
+    ("cant_only", "cant only", "tab:blue"),
+    ("startup_aware", "start-up-aware", "tab:green"),
+)
 
-_last_design: list[tuple[Any, Any, StartupDesign]] = []      # [(vehicle, handle, design)]: the one design the two figures share
+_last_design: list[
+    tuple[Any, Any, StartupDesign]
+] = []  # [(vehicle, handle, design)]: the one design the two figures share
 
 
 def startup_cases(context: ReportContext):
@@ -88,8 +92,15 @@ def _no_design_figure(title: str, reason: str):
     figure = Figure(figsize=(10, 2.5), layout="constrained")
     ax = figure.subplots()
     ax.set_axis_off()
-    ax.text(0.5, 0.5, f"{title}\n\n" + textwrap.fill(f"No start-up-aware design for this vehicle: {reason}", 110),
-            ha="center", va="center", fontsize=10, wrap=True)
+    ax.text(
+        0.5,
+        0.5,
+        f"{title}\n\n" + textwrap.fill(f"No start-up-aware design for this vehicle: {reason}", 110),
+        ha="center",
+        va="center",
+        fontsize=10,
+        wrap=True,
+    )
     return figure
 
 
@@ -140,9 +151,11 @@ class NeutralMapData(FigureData):
 
 def _chairs(context: ReportContext, design) -> dict:
     vehicle = context.vehicle
-    return {"vertical_axis": vehicle.with_castor(0, cant=0.0, rake=0.0, bank=0.0),
-            "cant_only": vehicle.with_castor(0, cant=design.cant_only["cant"], rake=0.0, bank=0.0),
-            "startup_aware": design.designed}
+    return {
+        "vertical_axis": vehicle.with_castor(0, cant=0.0, rake=0.0, bank=0.0),
+        "cant_only": vehicle.with_castor(0, cant=design.cant_only["cant"], rake=0.0, bank=0.0),
+        "startup_aware": design.designed,
+    }
 
 
 def _startup_comparison(context: ReportContext) -> StartupFigureData:
@@ -150,8 +163,7 @@ def _startup_comparison(context: ReportContext) -> StartupFigureData:
 
     design, reason = _design_or_reason(context)
     if design is None:
-        return StartupFigureData(table=_no_design_table(reason), uncorrected={}, holding={}, design=None,
-                                 reason=reason)
+        return StartupFigureData(table=_no_design_table(reason), uncorrected={}, holding={}, design=None, reason=reason)
     chairs = _chairs(context, design)
     free, held = StartUp(), StartUp(caregiver="holds-heading")
     uncorrected = dict(zip(chairs, run_startups(list(chairs.values()), free, handle=context.handle)))
@@ -160,22 +172,40 @@ def _startup_comparison(context: ReportContext) -> StartupFigureData:
     rows = []
     for key, label, _color in _CHAIRS:
         run, hold = uncorrected[key].trajectory, holding[key].trajectory
-        table.update({f"{key}_x": run.x, f"{key}_y": run.y, f"{key}_heading": run.heading,
-                      f"{key}_swivel": run.swivel[:, 0], f"{key}_held_free_moment": hold.free_moment,
-                      f"{key}_held_heading": hold.heading})
-        rows.append(SummaryRow(f"start-up swing from rest over {free.distance:g} m, {label}, uncorrected caregiver",
-                               uncorrected[key].metrics.heading_excursion, "rad",
-                               "run_startups (castor starts in its neutral orientation)"))
+        table.update(
+            {
+                f"{key}_x": run.x,
+                f"{key}_y": run.y,
+                f"{key}_heading": run.heading,
+                f"{key}_swivel": run.swivel[:, 0],
+                f"{key}_held_free_moment": hold.free_moment,
+                f"{key}_held_heading": hold.heading,
+            }
+        )
+        rows.append(
+            SummaryRow(
+                f"start-up swing from rest over {free.distance:g} m, {label}, uncorrected caregiver",
+                uncorrected[key].metrics.heading_excursion,
+                "rad",
+                "run_startups (castor starts in its neutral orientation)",
+            )
+        )
     for key, label, _color in _CHAIRS:
-        rows.append(SummaryRow(f"peak free moment holding the heading at start-up, {label}",
-                               holding[key].metrics.peak_free_moment, "N m", "run_startups (PD 20 N m/rad, 10 N m s/rad)"))
-    rows += [SummaryRow("start-up-aware design: cant", design.cant, "rad", "startup_design (straight free moment zero)"),
-             SummaryRow("start-up-aware design: rake", design.rake, "rad", "startup_design"),
-             SummaryRow("start-up-aware design: bank", design.bank, "rad", "startup_design"),
-             SummaryRow("start-up-aware design: neutral (rest) orientation", design.neutral_swivel, "rad",
-                        "height_range"),
-             SummaryRow("start-up-aware design: height change of D over a turn", design.height_change, "m",
-                        "height_range")]
+        rows.append(
+            SummaryRow(
+                f"peak free moment holding the heading at start-up, {label}",
+                holding[key].metrics.peak_free_moment,
+                "N m",
+                "run_startups (PD 20 N m/rad, 10 N m s/rad)",
+            )
+        )
+    rows += [
+        SummaryRow("start-up-aware design: cant", design.cant, "rad", "startup_design (straight free moment zero)"),
+        SummaryRow("start-up-aware design: rake", design.rake, "rad", "startup_design"),
+        SummaryRow("start-up-aware design: bank", design.bank, "rad", "startup_design"),
+        SummaryRow("start-up-aware design: neutral (rest) orientation", design.neutral_swivel, "rad", "height_range"),
+        SummaryRow("start-up-aware design: height change of D over a turn", design.height_change, "m", "height_range"),
+    ]
     return StartupFigureData(table=table, rows=tuple(rows), uncorrected=uncorrected, holding=holding, design=design)
 
 
@@ -202,21 +232,29 @@ def _draw_startup_comparison(data: StartupFigureData):
         headings.plot(distance[keep], np.degrees(run.trajectory.heading[keep]), color=color, label=label)
         held = _distance(hold.trajectory)
         inside = held <= hold.metrics.distance + 1e-9
-        moments.plot(held[inside], hold.trajectory.free_moment[inside], color=color,
-                     label=f"{label}: peak {hold.metrics.peak_free_moment:.2f} N m")
+        moments.plot(
+            held[inside],
+            hold.trajectory.free_moment[inside],
+            color=color,
+            label=f"{label}: peak {hold.metrics.peak_free_moment:.2f} N m",
+        )
     paths.set_aspect("equal", adjustable="datalim")
     paths.set(xlabel="x [m]", ylabel="y [m]", title="Path from rest, caregiver holds the speed only")
     headings.set(xlabel="distance [m]", ylabel="heading [deg]", title="Heading: the start-up swing")
-    moments.set(xlabel="distance [m]", ylabel="free moment [N m]",
-                title="Free moment of a caregiver holding the heading")
+    moments.set(
+        xlabel="distance [m]", ylabel="free moment [N m]", title="Free moment of a caregiver holding the heading"
+    )
     for ax in (paths, headings, moments):
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=8)
     design = data.design
-    figure.suptitle(f"Start-up from rest at the side handle: start-up-aware design cant {design.cant:.4f} rad, "
-                    f"rake {design.rake:.4f} rad, bank {design.bank:.4f} rad (rests at "
-                    f"{math.degrees(design.neutral_swivel):.0f} deg, D rises and falls "
-                    f"{1000 * design.height_change:.1f} mm)", fontsize=10)
+    figure.suptitle(
+        f"Start-up from rest at the side handle: start-up-aware design cant {design.cant:.4f} rad, "
+        f"rake {design.rake:.4f} rad, bank {design.bank:.4f} rad (rests at "
+        f"{math.degrees(design.neutral_swivel):.0f} deg, D rises and falls "
+        f"{1000 * design.height_change:.1f} mm)",
+        fontsize=10,
+    )
     return figure
 
 
@@ -225,10 +263,13 @@ _COMPARISON_CAPTION = (
     "Left and middle: a caregiver who holds the speed and lets the chair turn; the cant-only chair swings "
     "round before it runs straight, the start-up-aware design (rake and bank move the neutral orientation "
     "toward trailing) swings less; the vertical axis never stops turning. Right: the free moment a caregiver "
-    "needs to hold the heading instead.")
+    "needs to hold the heading instead."
+)
 #: the caption of either start-up figure where the vehicle has no start-up-aware design
-_NO_DESIGN_CAPTION = ("This vehicle has no start-up-aware design, so this part shows none: {reason}. The rest of the "
-                      "report does not depend on it.")
+_NO_DESIGN_CAPTION = (
+    "This vehicle has no start-up-aware design, so this part shows none: {reason}. The rest of the "
+    "report does not depend on it."
+)
 
 
 def _caption(text: str):
@@ -241,7 +282,9 @@ STARTUP_COMPARISON = FigureSpec(
     name="fig6b_startup",
     title="start-up from rest: vertical axis, cant only and the start-up-aware design",
     caption=_caption(_COMPARISON_CAPTION),
-    compute=_startup_comparison, draw=_draw_startup_comparison)
+    compute=_startup_comparison,
+    draw=_draw_startup_comparison,
+)
 
 
 def _neutral_map(context: ReportContext) -> NeutralMapData:
@@ -256,11 +299,21 @@ def _neutral_map(context: ReportContext) -> NeutralMapData:
     banks = np.linspace(*DEFAULT_VARIABLE_BOUNDS["bank"], MAP_POINTS)
     found = neutral_map(castor, rakes, banks)
     rake, bank = np.meshgrid(rakes, banks, indexing="ij")
-    table = {"rake": rake.ravel(), "bank": bank.ravel(), "neutral_swivel": found.neutral_swivel.ravel(),
-             "height_change": found.height_change.ravel()}
+    table = {
+        "rake": rake.ravel(),
+        "bank": bank.ravel(),
+        "neutral_swivel": found.neutral_swivel.ravel(),
+        "height_change": found.height_change.ravel(),
+    }
     plain = neutral_map(castor, [0.0], [0.0])
-    rows = (SummaryRow(f"neutral orientation at cant {found.cant:.4f} rad with rake and bank 0",
-                       plain.neutral_swivel[0, 0], "rad", "neutral_map"),)
+    rows = (
+        SummaryRow(
+            f"neutral orientation at cant {found.cant:.4f} rad with rake and bank 0",
+            plain.neutral_swivel[0, 0],
+            "rad",
+            "neutral_map",
+        ),
+    )
     return NeutralMapData(table=table, rows=rows, map=found, design=design)
 
 
@@ -273,15 +326,22 @@ def _draw_neutral_map(data: NeutralMapData):
     figure = Figure(figsize=(12, 5), layout="constrained")
     left, right = figure.subplots(1, 2)
     found, design = data.map, data.design
+    assert found is not None and design is not None  # the no-design case returned above
     extent = np.degrees([found.bank[0], found.bank[-1], found.rake[0], found.rake[-1]])
     neutral = np.degrees(found.neutral_swivel)
-    image = left.imshow(neutral, origin="lower", extent=extent, aspect="auto", cmap="twilight_shifted",
-                        vmin=-180, vmax=180)
+    image = left.imshow(
+        neutral, origin="lower", extent=extent, aspect="auto", cmap="twilight_shifted", vmin=-180, vmax=180
+    )
     # no contour lines across the wrap at +-180 deg, where the angle jumps
     away = np.ma.masked_where(np.abs(neutral) > 160, neutral)
-    lines = left.contour(np.degrees(found.bank), np.degrees(found.rake), away,
-                         levels=[-135, -90, -60, -45, -30, -15, 0, 15, 30, 45, 60, 90, 135], colors="k",
-                         linewidths=0.7)
+    lines = left.contour(
+        np.degrees(found.bank),
+        np.degrees(found.rake),
+        away,
+        levels=[-135, -90, -60, -45, -30, -15, 0, 15, 30, 45, 60, 90, 135],
+        colors="k",
+        linewidths=0.7,
+    )
     left.clabel(lines, fmt="%g deg", fontsize=7)
     figure.colorbar(image, ax=left, label="neutral (rest) orientation [deg]")
     height = 1000 * found.height_change
@@ -289,16 +349,27 @@ def _draw_neutral_map(data: NeutralMapData):
     figure.colorbar(shade, ax=right, label="height change of D [mm]")
     limit = design.limits.max_height_change
     if limit is not None:
-        right.contour(np.degrees(found.bank), np.degrees(found.rake), height, levels=[1000 * limit], colors="w",
-                      linewidths=1.5, linestyles="--")
+        right.contour(
+            np.degrees(found.bank),
+            np.degrees(found.rake),
+            height,
+            levels=[1000 * limit],
+            colors="w",
+            linewidths=1.5,
+            linestyles="--",
+        )
     for ax in (left, right):
-        ax.plot(math.degrees(design.bank), math.degrees(design.rake), "r*", markersize=14, label="start-up-aware design")
+        ax.plot(
+            math.degrees(design.bank), math.degrees(design.rake), "r*", markersize=14, label="start-up-aware design"
+        )
         ax.plot(0.0, 0.0, "wo", markeredgecolor="k", label="rake and bank 0")
         ax.set(xlabel="bank [deg]", ylabel="rake [deg]")
         ax.legend(fontsize=8, loc="lower left")
     left.set_title(f"Where the castor rests (0: trailing), cant {found.cant:.4f} rad")
-    right.set_title("How far D rises and falls over a turn" + (f" (dashed: the {1000 * limit:g} mm limit)"
-                                                               if limit is not None else ""))
+    right.set_title(
+        "How far D rises and falls over a turn"
+        + (f" (dashed: the {1000 * limit:g} mm limit)" if limit is not None else "")
+    )
     return figure
 
 
@@ -307,8 +378,12 @@ NEUTRAL_MAP = FigureSpec(
     applies=_asked,
     name="fig6c_neutral_map",
     title="neutral orientation and height change of D over rake and bank",
-    caption=_caption("Where the castor rests (its neutral, lowest-D orientation; 0 deg is trailing) and how far its "
-                     "mount point D rises and falls over a turn of the fork, over rake and bank at the start-up-aware "
-                     "design's cant. Turning the rest position toward trailing costs height change: the star is the "
-                     "design, the dashed line the height limit it keeps."),
-    compute=_neutral_map, draw=_draw_neutral_map)
+    caption=_caption(
+        "Where the castor rests (its neutral, lowest-D orientation; 0 deg is trailing) and how far its "
+        "mount point D rises and falls over a turn of the fork, over rake and bank at the start-up-aware "
+        "design's cant. Turning the rest position toward trailing costs height change: the star is the "
+        "design, the dashed line the height limit it keeps."
+    ),
+    compute=_neutral_map,
+    draw=_draw_neutral_map,
+)

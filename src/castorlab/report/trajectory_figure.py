@@ -7,8 +7,8 @@ parts of the figure (``jobs``) that the report may run in parallel.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Mapping
 
 import numpy as np
 
@@ -46,30 +46,55 @@ def _held_row(canted: float, vertical: float) -> SummaryRow:
     how = "simulate from rest, PD heading hold"
     if abs(canted) < HELD_FLOOR:
         how += f" (below {HELD_FLOOR:g} N m: what is left of the start-up swing, still decaying)"
-    return SummaryRow("RMS free moment after 20 s, caregiver holds the heading", canted, "N m", how, vertical, "design",
-                      floor=HELD_FLOOR)
+    return SummaryRow(
+        "RMS free moment after 20 s, caregiver holds the heading",
+        canted,
+        "N m",
+        how,
+        vertical,
+        "design",
+        floor=HELD_FLOOR,
+    )
 
 
 def _trajectories(context: ReportContext) -> RunsData:
     chair, handle = context.chair, context.handle
     assert handle is not None, "ReportContext chooses the handle when none is given"
-    vertical_eig, canted_eig = (largest_eigenvalue_real_part(vehicle, handle)
-                                for vehicle in (chair.vertical, chair.canted))
-    rows = [SummaryRow(f"largest eigenvalue real part of straight running at {SPEED:g} m/s", canted_eig, "1/s",
-                       "linearize (negative: straight running is stable)", vertical_eig, "design")]
+    vertical_eig, canted_eig = (
+        largest_eigenvalue_real_part(vehicle, handle) for vehicle in (chair.vertical, chair.canted)
+    )
+    rows = [
+        SummaryRow(
+            f"largest eigenvalue real part of straight running at {SPEED:g} m/s",
+            canted_eig,
+            "1/s",
+            "linearize (negative: straight running is stable)",
+            vertical_eig,
+            "design",
+        )
+    ]
     runs = context.prepared.get(TRAJECTORIES_NAME) or side_push_runs(chair)
     runs = {label: runs[label] for label in run_labels(chair)}
     (_, vertical_free), (_, vertical_held), (_, canted_free), (_, canted_held) = runs.items()
-    rows += [SummaryRow(f"heading change in {DURATION:g} s of constant side push, no correction",
-                        canted_free.heading[-1], "rad", "simulate, started at speed with the castors trailing",
-                        vertical_free.heading[-1], "design"),
-             _held_row(rms_free_moment(canted_held, 20.0), rms_free_moment(vertical_held, 20.0))]
+    rows += [
+        SummaryRow(
+            f"heading change in {DURATION:g} s of constant side push, no correction",
+            canted_free.heading[-1],
+            "rad",
+            "simulate, started at speed with the castors trailing",
+            vertical_free.heading[-1],
+            "design",
+        ),
+        _held_row(rms_free_moment(canted_held, 20.0), rms_free_moment(vertical_held, 20.0)),
+    ]
     table = {"time": vertical_free.time}
     for index, run in enumerate(runs.values()):
         for key in ("x", "y", "heading", "free_moment"):
             table[f"run{index + 1}_{key}"] = getattr(run, key)
-    labels = {"run": np.array([f"run{i + 1}" for i in range(len(runs))], dtype=object),
-              "label": np.array(list(runs), dtype=object)}
+    labels = {
+        "run": np.array([f"run{i + 1}" for i in range(len(runs))], dtype=object),
+        "label": np.array(list(runs), dtype=object),
+    }
     return RunsData(table=table, rows=tuple(rows), extra_tables={"runs": labels}, runs=runs)
 
 
@@ -90,10 +115,14 @@ TRAJECTORIES = FigureSpec(
     name=TRAJECTORIES_NAME,
     title=f"simulated pushing from the side (4 runs of {DURATION:g} s)",
     caption="Simulated pushing from the side bar, vertical axis (gray) against the designed cant (red). Solid: a "
-            "constant push with no correction; dashed: a caregiver who holds the heading with a twist of the hands. "
-            "Top, the paths (equal scales); bottom, the heading and the caregiver's free moment. Read off that "
-            "without correction the vertical axis turns the chair into circles while the designed cant runs "
-            "straight, and that holding the heading costs a constant twist with the vertical axis and almost none "
-            "with the cant.",
-    compute=_trajectories, draw=lambda data: plots.plot_trajectories(data.runs), cost=0.9, draw_cost=0.46,
-    jobs=_trajectory_jobs)
+    "constant push with no correction; dashed: a caregiver who holds the heading with a twist of the hands. "
+    "Top, the paths (equal scales); bottom, the heading and the caregiver's free moment. Read off that "
+    "without correction the vertical axis turns the chair into circles while the designed cant runs "
+    "straight, and that holding the heading costs a constant twist with the vertical axis and almost none "
+    "with the cant.",
+    compute=_trajectories,
+    draw=lambda data: plots.plot_trajectories(data.runs),
+    cost=0.9,
+    draw_cost=0.46,
+    jobs=_trajectory_jobs,
+)

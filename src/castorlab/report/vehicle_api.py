@@ -20,9 +20,22 @@ from ..vehicle.model import Vehicle
 if TYPE_CHECKING:
     from ..study.answer import DesignAnswer
 
-__all__ = ["ChairCases", "chair_cases", "steady", "design_chart_for", "largest_eigenvalue_real_part",
-           "side_push_runs", "run_labels", "rms_free_moment", "push_height_effect", "tipping", "castor_loads", "SPEED",
-           "DURATION", "PUSH_HEIGHTS"]
+__all__ = [
+    "ChairCases",
+    "chair_cases",
+    "steady",
+    "design_chart_for",
+    "largest_eigenvalue_real_part",
+    "side_push_runs",
+    "run_labels",
+    "rms_free_moment",
+    "push_height_effect",
+    "tipping",
+    "castor_loads",
+    "SPEED",
+    "DURATION",
+    "PUSH_HEIGHTS",
+]
 
 #: m/s: the speed of the published trials (3 km/h), for steady states, eigenvalues and runs
 SPEED = 0.83
@@ -195,11 +208,14 @@ def castor_loads(vehicle: Vehicle, handle: str, designed=(0,), swivel=None) -> d
     swivel = np.radians(np.linspace(-180, 180, 361)) if swivel is None else np.asarray(swivel, dtype=float)
     normal = float(state.normal_force[2 + index])
     turn = mount.castor.loads(swivel, normal, mount.rolling_resistance)
-    return {"normal_force": normal, "swivel_bending_moment": float(loads.swivel_bending_moment),
-            "wheel_bearing_axial_load": float(loads.wheel_bearing_axial_load),
-            "wheel_bearing_radial_load": float(loads.wheel_bearing_radial_load),
-            "lateral_force": float(loads.lateral_force),
-            "max_swivel_bending_moment": float(np.max(turn.swivel_bending_moment))}
+    return {
+        "normal_force": normal,
+        "swivel_bending_moment": float(loads.swivel_bending_moment),
+        "wheel_bearing_axial_load": float(loads.wheel_bearing_axial_load),
+        "wheel_bearing_radial_load": float(loads.wheel_bearing_radial_load),
+        "lateral_force": float(loads.lateral_force),
+        "max_swivel_bending_moment": float(np.max(turn.swivel_bending_moment)),
+    }
 
 
 def largest_eigenvalue_real_part(vehicle: Vehicle, handle: str, speed: float = SPEED) -> float:
@@ -219,8 +235,8 @@ def largest_eigenvalue_real_part(vehicle: Vehicle, handle: str, speed: float = S
     float, 1/s
         ``max(Re(eigenvalues))`` of the motion linearized about straight running.
     """
-    from ..vehicle.stability import linearize
     from ..vehicle.maneuver import Maneuver
+    from ..vehicle.stability import linearize
 
     return float(linearize(vehicle, Maneuver(speed=speed), handle=handle).eigenvalues.real.max())
 
@@ -254,8 +270,10 @@ def side_push_runs(cases: ChairCases, only=None) -> dict:
     designed = f"designed cant {math.degrees(cases.designed_cant):.2f} deg"
     plan: dict[str, tuple[Vehicle, dict[str, Any]]] = {}
     for label, chair in (("vertical axis", cases.vertical), (designed, cases.canted)):
-        plan[f"{label}, no correction"] = (chair, dict(caregiver=constant, initial_speed=SPEED,
-                                                       initial_swivel=[0.0] * len(chair.castors)))
+        plan[f"{label}, no correction"] = (
+            chair,
+            dict(caregiver=constant, initial_speed=SPEED, initial_swivel=[0.0] * len(chair.castors)),
+        )
         # the caregiver who holds the heading starts from rest, the castors at their neutral orientation
         plan[f"{label}, caregiver holds heading"] = (chair, dict(caregiver=holding))
     if only is not None:
@@ -264,8 +282,11 @@ def side_push_runs(cases: ChairCases, only=None) -> dict:
             from ..errors import ParameterError
 
             raise ParameterError(f"only: unknown runs {sorted(unknown)}; the runs are {list(plan)}")
-    return {label: simulate(chair, handle=cases.handle, duration=DURATION, **options)
-            for label, (chair, options) in plan.items() if only is None or label in only}
+    return {
+        label: simulate(chair, handle=cases.handle, duration=DURATION, **options)
+        for label, (chair, options) in plan.items()
+        if only is None or label in only
+    }
 
 
 def run_labels(cases: ChairCases) -> tuple:
@@ -282,8 +303,11 @@ def run_labels(cases: ChairCases) -> tuple:
         Vertical axis without correction and holding the heading, then the designed cant.
     """
     designed = f"designed cant {math.degrees(cases.designed_cant):.2f} deg"
-    return tuple(f"{label}, {how}" for label in ("vertical axis", designed)
-                 for how in ("no correction", "caregiver holds heading"))
+    return tuple(
+        f"{label}, {how}"
+        for label in ("vertical axis", designed)
+        for how in ("no correction", "caregiver holds heading")
+    )
 
 
 def rms_free_moment(run, after: float) -> float:
@@ -304,8 +328,7 @@ def rms_free_moment(run, after: float) -> float:
     return float(run.effort(after).rms_free_moment)
 
 
-def push_height_effect(vehicle: Vehicle, handle: str = "side-bar", heights=PUSH_HEIGHTS, *,
-                       castor_index=0) -> dict:
+def push_height_effect(vehicle: Vehicle, handle: str = "side-bar", heights=PUSH_HEIGHTS, *, castor_index=0) -> dict:
     """How the height of the push changes the castor's load and the design (whole-body balance).
 
     The handle keeps its x and y; only its height changes. The castor's load at rest is what a
@@ -331,8 +354,8 @@ def push_height_effect(vehicle: Vehicle, handle: str = "side-bar", heights=PUSH_
         entry per height.
     """
     from ..vehicle.cant_design import zero_moment_cant
-    from ..vehicle.model import Handle
     from ..vehicle.maneuver import Maneuver
+    from ..vehicle.model import Handle
     from ..vehicle.steady import steady_state
 
     indices = tuple(castor_index) if isinstance(castor_index, (tuple, list)) else (castor_index,)
@@ -342,10 +365,13 @@ def push_height_effect(vehicle: Vehicle, handle: str = "side-bar", heights=PUSH_
     rest = steady_state(vehicle, Maneuver(speed=0.0), handle=base).normal_force
     pushed = steady_state(vehicle, Maneuver(), handle=where)
     design = zero_moment_cant(vehicle, handle=where, castor_index=indices)
-    return {"handle_height": heights,
-            "castor_load_at_rest": np.full(heights.shape, float(sum(rest[..., 2 + i] for i in indices))),
-            "castor_load_pushed": sum(pushed.normal_force[..., 2 + i] for i in indices),
-            "push_force": pushed.push_force, "zero_moment_cant": design.cant}
+    return {
+        "handle_height": heights,
+        "castor_load_at_rest": np.full(heights.shape, float(sum(rest[..., 2 + i] for i in indices))),
+        "castor_load_pushed": sum(pushed.normal_force[..., 2 + i] for i in indices),
+        "push_force": pushed.push_force,
+        "zero_moment_cant": design.cant,
+    }
 
 
 def tipping(vehicle: Vehicle, handle: str):

@@ -27,9 +27,21 @@ from .words import number_text, tilt_sentence
 if TYPE_CHECKING:
     from ..vehicle.model import Vehicle
 
-__all__ = ["DesignAnswer", "ManeuverTable", "ChartAnswer", "NoDesignError", "design_answer", "answer_for",
-           "design_sentence", "wheel_names", "maneuver_table", "design_chart_answer", "CHART_OFFSETS",
-           "CHART_LOAD_FRACTIONS", "NOISE"]
+__all__ = [
+    "DesignAnswer",
+    "ManeuverTable",
+    "ChartAnswer",
+    "NoDesignError",
+    "design_answer",
+    "answer_for",
+    "design_sentence",
+    "wheel_names",
+    "maneuver_table",
+    "design_chart_answer",
+    "CHART_OFFSETS",
+    "CHART_LOAD_FRACTIONS",
+    "NOISE",
+]
 
 #: m: push-bar offsets of the design chart, toward the caregiver
 CHART_OFFSETS = np.linspace(0.05, 0.6, 50)
@@ -57,6 +69,7 @@ def wheel_names(vehicle) -> tuple:
         ``"rear left wheel"``, ``"rear right wheel"``, then each castor (``"front castor"``, its
         index ``"castor 1"`` if unnamed).
     """
+
     def castor(index, name):
         return f"castor {index}" if not name else name if "castor" in name else f"{name} castor"
 
@@ -82,8 +95,13 @@ def design_sentence(chair: Chair, cant, rake=0.0) -> str:
         (right): "`` when the vehicle has castors besides them.
     """
     indices = chair.castor_index
-    sentence = tilt_sentence(float(cant), float(rake), handle_y=float(np.mean(chair.handle.y)),
-                             handle_name=chair.handle.name, castors=len(indices))
+    sentence = tilt_sentence(
+        float(cant),
+        float(rake),
+        handle_y=float(np.mean(chair.handle.y)),
+        handle_name=chair.handle.name,
+        castors=len(indices),
+    )
     if len(indices) == len(chair.vehicle.castors):
         return sentence
     mounts = chair.vehicle.castors
@@ -178,14 +196,17 @@ class DesignAnswer(ResultMixin):
     @property
     def effect(self) -> str:
         """The push and the twist with the design and with a vertical axis, in words."""
+
         def said(value, unit):
             return f"{number_text(0.0 if abs(value) < NOISE else value, 3)} {unit}"
 
         where = self.chair.handle.name.replace("-", " ")
         axis = "a vertical swivel axis" if len(self.castor_index) == 1 else "vertical swivel axes"
-        return (f"With it the caregiver at the {where} pushes {said(self.push_force, 'N')} ({self.maneuver.label}) "
-                f"and holds a twist of {said(abs(self.twist), 'N m')}; with {axis} the twist is "
-                f"{said(abs(self.twist_vertical), 'N m')}.")
+        return (
+            f"With it the caregiver at the {where} pushes {said(self.push_force, 'N')} ({self.maneuver.label}) "
+            f"and holds a twist of {said(abs(self.twist), 'N m')}; with {axis} the twist is "
+            f"{said(abs(self.twist_vertical), 'N m')}."
+        )
 
     def summary(self) -> dict:
         """The answer's numbers as plain values (what the app and the JSON outputs carry).
@@ -200,14 +221,26 @@ class DesignAnswer(ResultMixin):
             ``load_fraction`` (dimensionless), ``handle`` (name) and ``handle_position`` (m).
         """
         handle = self.chair.handle
-        return {"castor_index": list(self.castor_index), "cants": list(self.cants), "rakes": list(self.rakes),
-                "cant": self.cant, "sentence": self.sentence, "effect": self.effect,
-                "push_force": self.push_force, "push_force_vertical": self.push_force_vertical,
-                "twist": self.twist, "twist_vertical": self.twist_vertical, "wheels": list(self.wheels),
-                "wheel_loads": list(self.wheel_loads), "wheel_loads_vertical": list(self.wheel_loads_vertical),
-                "wheel_loads_at_rest": list(self.wheel_loads_at_rest), "swivel": list(self.swivel),
-                "load_fraction": self.load_fraction, "handle": handle.name,
-                "handle_position": [float(handle.x), float(handle.y), float(handle.z)]}
+        return {
+            "castor_index": list(self.castor_index),
+            "cants": list(self.cants),
+            "rakes": list(self.rakes),
+            "cant": self.cant,
+            "sentence": self.sentence,
+            "effect": self.effect,
+            "push_force": self.push_force,
+            "push_force_vertical": self.push_force_vertical,
+            "twist": self.twist,
+            "twist_vertical": self.twist_vertical,
+            "wheels": list(self.wheels),
+            "wheel_loads": list(self.wheel_loads),
+            "wheel_loads_vertical": list(self.wheel_loads_vertical),
+            "wheel_loads_at_rest": list(self.wheel_loads_at_rest),
+            "swivel": list(self.swivel),
+            "load_fraction": self.load_fraction,
+            "handle": handle.name,
+            "handle_position": [float(handle.x), float(handle.y), float(handle.z)],
+        }
 
 
 def _with(vehicle, indices, cants, rakes):
@@ -240,26 +273,47 @@ def answer_for(chair: Chair, cants, rakes=None, maneuver: Maneuver = STRAIGHT) -
     indices = chair.castor_index
     cants = tuple(float(c) for c in np.broadcast_to(np.asarray(cants, dtype=float), (len(indices),)))
     designed_rake = rakes is not None
-    rakes = tuple(float(chair.vehicle.castors[i].castor.rake) for i in indices) if rakes is None else tuple(
-        float(r) for r in np.broadcast_to(np.asarray(rakes, dtype=float), (len(indices),)))
+    rakes = (
+        tuple(float(chair.vehicle.castors[i].castor.rake) for i in indices)
+        if rakes is None
+        else tuple(float(r) for r in np.broadcast_to(np.asarray(rakes, dtype=float), (len(indices),)))
+    )
     designed = _with(chair.vehicle, indices, cants, rakes)
     vertical = _with(chair.vehicle, indices, (0.0,) * len(indices), (0.0,) * len(indices))
     state = steady_state(designed, maneuver, handle=chair.handle)
     upright = steady_state(vertical, maneuver, handle=chair.handle)
     rest = steady_state(chair.vehicle, replace(STRAIGHT, speed=0.0), handle=chair.handle)
     same = len(set(cants)) == 1 and len(set(rakes)) == 1
-    said = rakes if designed_rake else (0.0,) * len(indices)    # a rake is said only when designed
-    sentence = design_sentence(chair, cants[0], said[0]) if same else " ".join(
-        design_sentence(Chair(chair.vehicle, chair.handle, (i,), chair.source), c, r)
-        for i, c, r in zip(indices, cants, said))
+    said = rakes if designed_rake else (0.0,) * len(indices)  # a rake is said only when designed
+    sentence = (
+        design_sentence(chair, cants[0], said[0])
+        if same
+        else " ".join(
+            design_sentence(Chair(chair.vehicle, chair.handle, (i,), chair.source), c, r)
+            for i, c, r in zip(indices, cants, said)
+        )
+    )
     floats = lambda values: tuple(float(v) for v in np.asarray(values).ravel())  # noqa: E731
-    return DesignAnswer(chair=chair, cants=cants, rakes=rakes, maneuver=maneuver, sentence=sentence,
-                        push_force=float(state.push_force), twist=float(state.free_moment),
-                        push_force_vertical=float(upright.push_force), twist_vertical=float(upright.free_moment),
-                        wheels=wheel_names(chair.vehicle), wheel_loads=floats(state.normal_force),
-                        wheel_loads_vertical=floats(upright.normal_force),
-                        wheel_loads_at_rest=floats(rest.normal_force), swivel=floats(state.swivel),
-                        pitch=float(state.pitch), roll=float(state.roll), designed=designed, vertical=vertical)
+    return DesignAnswer(
+        chair=chair,
+        cants=cants,
+        rakes=rakes,
+        maneuver=maneuver,
+        sentence=sentence,
+        push_force=float(state.push_force),
+        twist=float(state.free_moment),
+        push_force_vertical=float(upright.push_force),
+        twist_vertical=float(upright.free_moment),
+        wheels=wheel_names(chair.vehicle),
+        wheel_loads=floats(state.normal_force),
+        wheel_loads_vertical=floats(upright.normal_force),
+        wheel_loads_at_rest=floats(rest.normal_force),
+        swivel=floats(state.swivel),
+        pitch=float(state.pitch),
+        roll=float(state.roll),
+        designed=designed,
+        vertical=vertical,
+    )
 
 
 def design_answer(chair: Chair, *, bounds=DEFAULT_BOUNDS, maneuver: Maneuver = STRAIGHT) -> DesignAnswer:
@@ -281,13 +335,16 @@ def design_answer(chair: Chair, *, bounds=DEFAULT_BOUNDS, maneuver: Maneuver = S
     """
     from ..vehicle.cant_design import zero_moment_cant
 
-    design = zero_moment_cant(chair.vehicle, maneuver, handle=chair.handle, castor_index=chair.castor_index,
-                              bounds=bounds)
+    design = zero_moment_cant(
+        chair.vehicle, maneuver, handle=chair.handle, castor_index=chair.castor_index, bounds=bounds
+    )
     if not bool(design.found):
         low, high = (float(b) for b in bounds)
-        raise NoDesignError(f"no cant within ({low:g}, {high:g}) rad makes the free moment zero at handle "
-                            f"{chair.handle.name} (y = {float(chair.handle.y):.3g} m); move the handle or the center "
-                            "of mass, or widen the bounds")
+        raise NoDesignError(
+            f"no cant within ({low:g}, {high:g}) rad makes the free moment zero at handle "
+            f"{chair.handle.name} (y = {float(chair.handle.y):.3g} m); move the handle or the center "
+            "of mass, or widen the bounds"
+        )
     return answer_for(chair, float(design.cant), None, maneuver)
 
 
@@ -325,16 +382,24 @@ def _states(vehicle, maneuvers, handle, on_undefined):
     from ..vehicle.steady import steady_state
 
     directions = {m.direction for m in maneuvers}
-    if len(directions) == 1 and all(np.ndim(getattr(m, k)) == 0 for m in maneuvers
-                                    for k in ("turn_radius", "speed", "grade", "cross_slope")):
+    if len(directions) == 1 and all(
+        np.ndim(getattr(m, k)) == 0 for m in maneuvers for k in ("turn_radius", "speed", "grade", "cross_slope")
+    ):
         # one vectorized call for the whole table
-        batch = Maneuver(**{k: np.array([float(getattr(m, k)) for m in maneuvers])
-                            for k in ("turn_radius", "speed", "grade", "cross_slope")}, direction=directions.pop())
+        batch = Maneuver(
+            **{
+                k: np.array([float(getattr(m, k)) for m in maneuvers])
+                for k in ("turn_radius", "speed", "grade", "cross_slope")
+            },
+            direction=directions.pop(),
+        )
         state = steady_state(vehicle, batch, handle=handle, on_undefined=on_undefined)
         return state.push_force, state.free_moment, state.normal_force, state.swivel
     states = [steady_state(vehicle, m, handle=handle, on_undefined=on_undefined) for m in maneuvers]
-    return tuple(np.array([np.asarray(getattr(s, k), dtype=float) for s in states])
-                 for k in ("push_force", "free_moment", "normal_force", "swivel"))
+    return tuple(
+        np.array([np.asarray(getattr(s, k), dtype=float) for s in states])
+        for k in ("push_force", "free_moment", "normal_force", "swivel")
+    )
 
 
 def maneuver_table(answer: DesignAnswer, maneuvers=TABLE, *, on_undefined: str = "nan") -> ManeuverTable:
@@ -358,13 +423,16 @@ def maneuver_table(answer: DesignAnswer, maneuvers=TABLE, *, on_undefined: str =
     handle = answer.chair.handle
     push, moment, normal, swivel = _states(answer.designed, maneuvers, handle, on_undefined)
     push0, moment0, _normal, _swivel = _states(answer.vertical, maneuvers, handle, on_undefined)
-    return ManeuverTable(maneuver=tuple(m.label for m in maneuvers),
-                         weight=np.array([float(m.weight) for m in maneuvers]),
-                         push_force=np.asarray(push, dtype=float), push_force_vertical=np.asarray(push0, dtype=float),
-                         free_moment=np.asarray(moment, dtype=float),
-                         free_moment_vertical=np.asarray(moment0, dtype=float),
-                         normal_force=np.asarray(normal, dtype=float).reshape(len(maneuvers), -1),
-                         swivel=np.asarray(swivel, dtype=float).reshape(len(maneuvers), -1))
+    return ManeuverTable(
+        maneuver=tuple(m.label for m in maneuvers),
+        weight=np.array([float(m.weight) for m in maneuvers]),
+        push_force=np.asarray(push, dtype=float),
+        push_force_vertical=np.asarray(push0, dtype=float),
+        free_moment=np.asarray(moment, dtype=float),
+        free_moment_vertical=np.asarray(moment0, dtype=float),
+        normal_force=np.asarray(normal, dtype=float).reshape(len(maneuvers), -1),
+        swivel=np.asarray(swivel, dtype=float).reshape(len(maneuvers), -1),
+    )
 
 
 @dataclass(frozen=True, eq=False, repr=False)
@@ -405,12 +473,18 @@ class ChartAnswer(ResultMixin):
             ``offset`` (m, toward the caregiver), ``side``, ``load_fraction``, ``cant`` (rad) and
             ``line`` (rad).
         """
-        return {"offset": self.offset, "side": self.side, "load_fraction": self.load_fraction, "cant": self.cant,
-                "line": self.line}
+        return {
+            "offset": self.offset,
+            "side": self.side,
+            "load_fraction": self.load_fraction,
+            "cant": self.cant,
+            "line": self.line,
+        }
 
 
-def design_chart_answer(answer: DesignAnswer, offsets=CHART_OFFSETS, load_fractions=CHART_LOAD_FRACTIONS, *,
-                        bounds=DEFAULT_BOUNDS) -> ChartAnswer:
+def design_chart_answer(
+    answer: DesignAnswer, offsets=CHART_OFFSETS, load_fractions=CHART_LOAD_FRACTIONS, *, bounds=DEFAULT_BOUNDS
+) -> ChartAnswer:
     """The design chart of the answer's chair: its curve passes through its design.
 
     Parameters
@@ -439,9 +513,22 @@ def design_chart_answer(answer: DesignAnswer, offsets=CHART_OFFSETS, load_fracti
     offsets = np.unique(np.concatenate([np.asarray(offsets, dtype=float).ravel(), [offset]]))
     grid = np.asarray(load_fractions, dtype=float).ravel()
     fractions = np.concatenate([grid, [fraction]])
-    full = design_chart(chair.vehicle, offsets, fractions, handle=chair.handle, castor_index=chair.castor_index,
-                        bounds=bounds, on_undefined="nan")
-    chart = DesignChart(offset=full.offset, load_fraction=full.load_fraction[:-1], cant=full.cant[:-1],
-                        undefined=full.undefined[:-1], castor_index=full.castor_index)
-    return ChartAnswer(chart=chart, side=chair.side, offset=offset, load_fraction=fraction, cant=answer.cant,
-                       line=full.cant[-1])
+    full = design_chart(
+        chair.vehicle,
+        offsets,
+        fractions,
+        handle=chair.handle,
+        castor_index=chair.castor_index,
+        bounds=bounds,
+        on_undefined="nan",
+    )
+    chart = DesignChart(
+        offset=full.offset,
+        load_fraction=full.load_fraction[:-1],
+        cant=full.cant[:-1],
+        undefined=full.undefined[:-1],
+        castor_index=full.castor_index,
+    )
+    return ChartAnswer(
+        chart=chart, side=chair.side, offset=offset, load_fraction=fraction, cant=answer.cant, line=full.cant[-1]
+    )

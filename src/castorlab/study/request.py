@@ -35,8 +35,18 @@ from ..validation import check_at_most
 from ..vehicle.model import Handle, Vehicle
 from .rules import SIDES, caregiver_side, push_handle
 
-__all__ = ["DEFAULT_VEHICLE", "DEFAULT_CASTORS", "FIELDS", "MOUNT_TOLERANCE", "Chair", "build_chair",
-           "load_vehicle", "check_single_values", "castor_selection", "read_value"]
+__all__ = [
+    "DEFAULT_VEHICLE",
+    "DEFAULT_CASTORS",
+    "FIELDS",
+    "MOUNT_TOLERANCE",
+    "Chair",
+    "build_chair",
+    "load_vehicle",
+    "check_single_values",
+    "castor_selection",
+    "read_value",
+]
 
 #: the vehicle a request without one describes
 DEFAULT_VEHICLE = "proof-of-concept-3-wheel"
@@ -165,9 +175,11 @@ def check_single_values(vehicle: Vehicle, where: str) -> Vehicle:
     for index, mount in enumerate(vehicle.castors):
         for field, value in mount.castor.as_dict().items():
             if np.ndim(value):
-                raise ParameterError(f"{where}: castor {index} ({mount.name or 'unnamed'}) has {np.size(value)} "
-                                     f"values of {field}; a chair takes one value per field (sweep designs with "
-                                     "castorlab forces or the Python API)")
+                raise ParameterError(
+                    f"{where}: castor {index} ({mount.name or 'unnamed'}) has {np.size(value)} "
+                    f"values of {field}; a chair takes one value per field (sweep designs with "
+                    "castorlab forces or the Python API)"
+                )
     if any(np.ndim(v) for v in (vehicle.mass, *vehicle.center_of_mass)):
         raise ParameterError(f"{where}: the mass or center of mass holds arrays; a chair takes one value per field")
     return vehicle
@@ -198,7 +210,7 @@ def load_vehicle(source=DEFAULT_VEHICLE, name: str = "vehicle") -> Vehicle:
     if not isinstance(source, str):
         raise ParameterTypeError(f"{name}: expected a preset name, a file or a Vehicle, got {source!r}")
     if source in VEHICLE_PRESETS or not (source.endswith(".toml") or os.path.exists(source)):
-        return Vehicle.preset(source)   # an unknown name raises, listing the presets
+        return Vehicle.preset(source)  # an unknown name raises, listing the presets
     return check_single_values(Vehicle.from_toml(source), f"{name} {source}")
 
 
@@ -231,12 +243,22 @@ def castor_selection(value, vehicle: Vehicle, name: str = "castor") -> tuple:
         return castor_indices(vehicle, text, name)
     except ParameterError:
         shown = ",".join(str(i) for i in value) if isinstance(value, (tuple, list)) else value
-        raise ParameterError(f"{name} {shown}: this vehicle has castors 0 to {len(vehicle.castors) - 1}; use an "
-                             "index, a list I,J of distinct ones or 'all'") from None
+        raise ParameterError(
+            f"{name} {shown}: this vehicle has castors 0 to {len(vehicle.castors) - 1}; use an "
+            "index, a list I,J of distinct ones or 'all'"
+        ) from None
 
 
-def build_chair(vehicle=DEFAULT_VEHICLE, *, handle: str | None = None, push_side: str | None = None,
-                castor=DEFAULT_CASTORS, names=None, read=None, **values) -> Chair:
+def build_chair(
+    vehicle=DEFAULT_VEHICLE,
+    *,
+    handle: str | None = None,
+    push_side: str | None = None,
+    castor=DEFAULT_CASTORS,
+    names=None,
+    read=None,
+    **values,
+) -> Chair:
     """The chair a request describes, from any front end.
 
     Parameters
@@ -300,11 +322,15 @@ def _with_handle(vehicle: Vehicle, name: str, side, given: dict, raw: dict, name
     if side is not None and side not in SIDES:
         raise ParameterError(f"{names['push_side']} = {side!r}: use 'left' or 'right'")
     if y is not None and (side is not None or offset is not None):
-        raise ParameterError(f"{names['handle_y']} places the handle at one y; give it, or {names['push_side']} with "
-                             f"{names['handle_offset']}, not both")
+        raise ParameterError(
+            f"{names['handle_y']} places the handle at one y; give it, or {names['push_side']} with "
+            f"{names['handle_offset']}, not both"
+        )
     if offset is not None and offset < 0:
-        raise ParameterError(f"{names['handle_offset']} {raw['handle_offset']}: a distance from the center line, "
-                             f">= 0 (the side is {names['push_side']})")
+        raise ParameterError(
+            f"{names['handle_offset']} {raw['handle_offset']}: a distance from the center line, "
+            f">= 0 (the side is {names['push_side']})"
+        )
     if all(v is None for v in (x, y, z, offset, side)):
         return vehicle
     known = {h.name: h for h in vehicle.handles}
@@ -313,7 +339,7 @@ def _with_handle(vehicle: Vehicle, name: str, side, given: dict, raw: dict, name
     elif x is not None and (y is not None or (side is not None and offset is not None)):
         handle = Handle(name, x, 0.0)
     else:
-        vehicle.handle(name)   # raises naming the handles
+        vehicle.handle(name)  # raises naming the handles
     if side is not None or offset is not None:
         distance = abs(float(handle.y)) if offset is None else offset
         side = caregiver_side(handle) if side is None else side
@@ -329,9 +355,11 @@ def _each(field: str, value, indices, raw: dict, names: dict) -> dict:
         return dict.fromkeys(indices, value)
     if len(value) != len(indices):
         chosen = ", ".join(str(i) for i in indices)
-        raise ParameterError(f"{names[field]} {raw[field]}: {len(value)} values for {len(indices)} castor"
-                             f"{'s' if len(indices) > 1 else ''} ({chosen}); give one value for all of them or one "
-                             "value per castor, in castor order")
+        raise ParameterError(
+            f"{names[field]} {raw[field]}: {len(value)} values for {len(indices)} castor"
+            f"{'s' if len(indices) > 1 else ''} ({chosen}); give one value for all of them or one "
+            "value per castor, in castor order"
+        )
     return dict(zip(indices, value))
 
 
@@ -350,14 +378,18 @@ def _with_castors(vehicle: Vehicle, indices, given: dict, raw: dict, names: dict
     placed = [f for f in ("castor_y", "castor_x") if f in given]
     for i in range(len(mounts)):
         for j in range(i + 1, len(mounts)):
-            if placed and np.hypot(float(mounts[i].x) - float(mounts[j].x),
-                                   float(mounts[i].y) - float(mounts[j].y)) < MOUNT_TOLERANCE:
+            if (
+                placed
+                and np.hypot(float(mounts[i].x) - float(mounts[j].x), float(mounts[i].y) - float(mounts[j].y))
+                < MOUNT_TOLERANCE
+            ):
                 option = names[placed[0]]
                 pick = f" or change one castor with {names['castor']} N" if names["castor"] else ""
                 raise ParameterError(
                     f"{option} {raw[placed[0]]}: castors {i} and {j} would share the mount point "
                     f"({float(mounts[i].x):.4g}, {float(mounts[i].y):.4g}) m; give one value per castor "
-                    f"({option}=A,B, in castor order){pick}")
+                    f"({option}=A,B, in castor order){pick}"
+                )
     return vehicle.replace(castors=tuple(mounts))
 
 

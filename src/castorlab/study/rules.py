@@ -44,12 +44,13 @@ def push_handle(vehicle, handle: str | None = None) -> str:
         If ``handle`` is not one of the vehicle's, or the vehicle has no handle.
     """
     if handle is not None:
-        vehicle.handle(handle)            # refuses an unknown name, listing the vehicle's handles
+        vehicle.handle(handle)  # refuses an unknown name, listing the vehicle's handles
         return handle
     names = [h.name for h in vehicle.handles]
     if not names:
-        raise ParameterError(f"vehicle {vehicle.name or '(unnamed)'}: no [[handle]] to push it from; add one "
-                             "(name, x, y, z)")
+        raise ParameterError(
+            f"vehicle {vehicle.name or '(unnamed)'}: no [[handle]] to push it from; add one (name, x, y, z)"
+        )
     if "side-bar" in names:
         return "side-bar"
     return max(vehicle.handles, key=lambda h: float(np.max(np.abs(h.y)))).name

@@ -34,15 +34,23 @@ from .._results import ResultMixin
 from ..castor.tire import Tire
 from ..errors import ParameterError, ParameterTypeError
 from .answer import DesignAnswer
-from .words import (castor_margin_sentence, chair_margin_sentence, mode_sentences, shimmy_conditions,
-                    shimmy_verdict)
+from .words import castor_margin_sentence, chair_margin_sentence, mode_sentences, shimmy_conditions, shimmy_verdict
 
 if TYPE_CHECKING:
     from ..castor.shimmy_margin import ShimmyMargin
     from ..vehicle.shimmy_margin import ChairShimmyMargin
 
-__all__ = ["DEFAULT_TIRE", "DEFAULT_SWIVEL_INERTIA", "TOP_SPEED", "SPEEDS", "HOLDING", "MODELS", "ShimmyAnswer",
-           "shimmy_answer", "tire_of"]
+__all__ = [
+    "DEFAULT_TIRE",
+    "DEFAULT_SWIVEL_INERTIA",
+    "TOP_SPEED",
+    "SPEEDS",
+    "HOLDING",
+    "MODELS",
+    "ShimmyAnswer",
+    "shimmy_answer",
+    "tire_of",
+]
 
 #: the tire a shimmy answer is for unless told (the preset castorlab shimmy uses by default)
 DEFAULT_TIRE = "solid-castor"
@@ -174,22 +182,43 @@ class ShimmyAnswer(ResultMixin):
             ``kind``, ``low`` and ``high`` in m/s, ``from_lowest``, ``to_highest``, ``growth`` in
             1/s, ``frequency`` in Hz).
         """
+
         def number(value):
             return float(np.asarray(value))
 
-        return {"model": self.model, "tire": self.tire.name, "tire_basis": self.tire_basis,
-                "relaxation_length": number(self.tire.relaxation_length),
-                "cornering_coefficient": number(self.tire.cornering_coefficient),
-                "swivel_inertia": [float(i) for i in self.swivel_inertia], "inertia_basis": self.inertia_basis,
-                "swivel_damping": self.swivel_damping, "top_speed": self.top_speed,
-                "castor_loads": list(self.castor_loads), "max_relaxation_length": self.max_relaxation_length,
-                "undamped_relaxation_length": number(self.margin.undamped_relaxation_length),
-                "required_damping": self.required_damping, "stable": self.stable, "shimmies": self.shimmies,
-                "margin": self.margin_sentence, "verdict": self.verdict, "conditions": self.conditions,
-                "mode_sentences": list(self.mode_sentences),
-                "modes": [{"kind": m.kind, "low": m.low, "high": m.high, "from_lowest": m.from_lowest,
-                           "to_highest": m.to_highest, "growth": m.growth, "frequency": m.frequency}
-                          for m in self.modes]}
+        return {
+            "model": self.model,
+            "tire": self.tire.name,
+            "tire_basis": self.tire_basis,
+            "relaxation_length": number(self.tire.relaxation_length),
+            "cornering_coefficient": number(self.tire.cornering_coefficient),
+            "swivel_inertia": [float(i) for i in self.swivel_inertia],
+            "inertia_basis": self.inertia_basis,
+            "swivel_damping": self.swivel_damping,
+            "top_speed": self.top_speed,
+            "castor_loads": list(self.castor_loads),
+            "max_relaxation_length": self.max_relaxation_length,
+            "undamped_relaxation_length": number(self.margin.undamped_relaxation_length),
+            "required_damping": self.required_damping,
+            "stable": self.stable,
+            "shimmies": self.shimmies,
+            "margin": self.margin_sentence,
+            "verdict": self.verdict,
+            "conditions": self.conditions,
+            "mode_sentences": list(self.mode_sentences),
+            "modes": [
+                {
+                    "kind": m.kind,
+                    "low": m.low,
+                    "high": m.high,
+                    "from_lowest": m.from_lowest,
+                    "to_highest": m.to_highest,
+                    "growth": m.growth,
+                    "frequency": m.frequency,
+                }
+                for m in self.modes
+            ],
+        }
 
 
 def tire_of(tire=DEFAULT_TIRE, relaxation_length=None) -> tuple:
@@ -215,8 +244,9 @@ def tire_of(tire=DEFAULT_TIRE, relaxation_length=None) -> tuple:
     elif isinstance(tire, Tire):
         chosen = tire
         preset = TIRE_PRESETS.get(tire.name)
-        same = preset is not None and all(np.array_equal(np.asarray(getattr(tire, k)), np.asarray(v))
-                                          for k, v in preset[0].items())
+        same = preset is not None and all(
+            np.array_equal(np.asarray(getattr(tire, k)), np.asarray(v)) for k, v in preset[0].items()
+        )
         basis = preset[1] if preset is not None and same else "a tire given with its own numbers"
     else:
         raise ParameterTypeError(f"tire: expected a tire preset's name or a Tire, got {type(tire).__name__}")
@@ -230,8 +260,10 @@ def tire_of(tire=DEFAULT_TIRE, relaxation_length=None) -> tuple:
     if np.ndim(chosen.relaxation_length) or np.ndim(chosen.cornering_coefficient):
         raise ParameterError("tire: a shimmy answer is for one tire (no arrays in its fields)")
     if not np.isfinite(float(chosen.cornering_coefficient)):
-        raise ParameterError(f"tire {chosen.name or 'given'}: a rigid tire (infinite cornering coefficient) "
-                             "cannot shimmy; give a tire with a finite cornering coefficient")
+        raise ParameterError(
+            f"tire {chosen.name or 'given'}: a rigid tire (infinite cornering coefficient) "
+            "cannot shimmy; give a tire with a finite cornering coefficient"
+        )
     return chosen, basis
 
 
@@ -240,15 +272,19 @@ def _inertias(vehicle) -> tuple:
     from ..castor.weight import swivel_inertia
 
     massive = [not m.castor.mass.massless for m in vehicle.castors]
-    values = tuple(float(swivel_inertia(m.castor)) if heavy else DEFAULT_SWIVEL_INERTIA
-                   for m, heavy in zip(vehicle.castors, massive))
+    values = tuple(
+        float(swivel_inertia(m.castor)) if heavy else DEFAULT_SWIVEL_INERTIA
+        for m, heavy in zip(vehicle.castors, massive)
+    )
     if all(massive):
         basis = "from the castors' mass properties"
     elif not any(massive):
         basis = "plausible for a fork and wheel of about 1 kg"
     else:
-        basis = (f"from the mass properties where a castor has them, else {DEFAULT_SWIVEL_INERTIA:g} kg m^2 "
-                 "(plausible for about 1 kg)")
+        basis = (
+            f"from the mass properties where a castor has them, else {DEFAULT_SWIVEL_INERTIA:g} kg m^2 "
+            "(plausible for about 1 kg)"
+        )
     return values, basis
 
 
@@ -261,18 +297,23 @@ def _worst(margins) -> ShimmyMargin:
 
     short = min(margins, key=lambda m: value(m, "max_relaxation_length"))
     needs = max(margins, key=lambda m: value(m, "required_damping"))
-    return ShimmyMargin(top_speed=short.top_speed, relaxation_length=short.relaxation_length,
-                        swivel_damping=short.swivel_damping, max_relaxation_length=short.max_relaxation_length,
-                        max_relaxation_length_speed=short.max_relaxation_length_speed,
-                        undamped_relaxation_length=min((m.undamped_relaxation_length for m in margins),
-                                                       key=float),
-                        required_damping=needs.required_damping, required_damping_speed=needs.required_damping_speed,
-                        stable=np.asarray(all(bool(np.asarray(m.stable)) for m in margins)),
-                        diverges=np.asarray(any(bool(np.asarray(m.diverges)) for m in margins)))
+    return ShimmyMargin(
+        top_speed=short.top_speed,
+        relaxation_length=short.relaxation_length,
+        swivel_damping=short.swivel_damping,
+        max_relaxation_length=short.max_relaxation_length,
+        max_relaxation_length_speed=short.max_relaxation_length_speed,
+        undamped_relaxation_length=min((m.undamped_relaxation_length for m in margins), key=float),
+        required_damping=needs.required_damping,
+        required_damping_speed=needs.required_damping_speed,
+        stable=np.asarray(all(bool(np.asarray(m.stable)) for m in margins)),
+        diverges=np.asarray(any(bool(np.asarray(m.diverges)) for m in margins)),
+    )
 
 
-def shimmy_answer(answer: DesignAnswer, *, tire=DEFAULT_TIRE, relaxation_length=None, swivel_damping=0.0,
-                  model: str = "towed") -> ShimmyAnswer:
+def shimmy_answer(
+    answer: DesignAnswer, *, tire=DEFAULT_TIRE, relaxation_length=None, swivel_damping=0.0, model: str = "towed"
+) -> ShimmyAnswer:
     """The designed chair's shimmy margin on a tire, its verdict there and every mode that grows.
 
     Parameters
@@ -296,8 +337,8 @@ def shimmy_answer(answer: DesignAnswer, *, tire=DEFAULT_TIRE, relaxation_length=
     """
     from ..bounds import check_bounded
     from ..castor.shimmy_margin import towed_shimmy_margin
-    from ..vehicle.shimmy import chair_shimmy
     from ..vehicle.caregiver import Caregiver
+    from ..vehicle.shimmy import chair_shimmy
 
     if not isinstance(answer, DesignAnswer):
         raise ParameterTypeError(f"answer: expected a DesignAnswer, got {type(answer).__name__}")
@@ -310,10 +351,18 @@ def shimmy_answer(answer: DesignAnswer, *, tire=DEFAULT_TIRE, relaxation_length=
     vehicle, handle = answer.designed, answer.chair.handle
     inertia, inertia_basis = _inertias(vehicle)
     loads = tuple(answer.wheel_loads[2:])
-    towed = tuple(towed_shimmy_margin(mount.castor, normal_force=load, tire=tire, swivel_inertia=i,
-                                      swivel_damping=damping, rolling_resistance=float(mount.rolling_resistance),
-                                      top_speed=TOP_SPEED)
-                  for mount, load, i in zip(vehicle.castors, loads, inertia))
+    towed = tuple(
+        towed_shimmy_margin(
+            mount.castor,
+            normal_force=load,
+            tire=tire,
+            swivel_inertia=i,
+            swivel_damping=damping,
+            rolling_resistance=float(mount.rolling_resistance),
+            top_speed=TOP_SPEED,
+        )
+        for mount, load, i in zip(vehicle.castors, loads, inertia)
+    )
     common: dict[str, Any] = dict(tire=tire, swivel_inertia=list(inertia), swivel_damping=damping, handle=handle)
     margin: ShimmyMargin | ChairShimmyMargin
     if model == "chair":
@@ -331,11 +380,23 @@ def shimmy_answer(answer: DesignAnswer, *, tire=DEFAULT_TIRE, relaxation_length=
         holding = Caregiver(heading_gain=HOLDING[0], heading_damping=HOLDING[1])
         held = chair_shimmy(vehicle, SPEEDS, caregiver=holding, **common).unstable_modes
     speeds = (float(SPEEDS[0]), float(SPEEDS[-1]))
-    return ShimmyAnswer(tire=tire, tire_basis=basis, swivel_inertia=inertia, inertia_basis=inertia_basis,
-                        swivel_damping=damping, model=model, speeds=SPEEDS.copy(), castor_loads=loads, towed=towed,
-                        margin=margin, modes=modes, held_modes=held, margin_sentence=said,
-                        verdict=shimmy_verdict(modes, tire.name, float(tire.relaxation_length), speeds),
-                        mode_sentences=mode_sentences(modes, held, HOLDING, speeds),
-                        conditions=shimmy_conditions(tire.name, float(tire.relaxation_length),
-                                                     float(tire.cornering_coefficient), inertia, inertia_basis,
-                                                     damping))
+    return ShimmyAnswer(
+        tire=tire,
+        tire_basis=basis,
+        swivel_inertia=inertia,
+        inertia_basis=inertia_basis,
+        swivel_damping=damping,
+        model=model,
+        speeds=SPEEDS.copy(),
+        castor_loads=loads,
+        towed=towed,
+        margin=margin,
+        modes=modes,
+        held_modes=held,
+        margin_sentence=said,
+        verdict=shimmy_verdict(modes, tire.name, float(tire.relaxation_length), speeds),
+        mode_sentences=mode_sentences(modes, held, HOLDING, speeds),
+        conditions=shimmy_conditions(
+            tire.name, float(tire.relaxation_length), float(tire.cornering_coefficient), inertia, inertia_basis, damping
+        ),
+    )

@@ -13,8 +13,18 @@ import math
 
 from ..errors import ParameterError, ParameterTypeError
 
-__all__ = ["number_text", "angle_text", "side_of", "tilt_sentence", "ANGLE_NOISE", "castor_margin_sentence",
-           "chair_margin_sentence", "shimmy_verdict", "mode_sentences", "shimmy_conditions"]
+__all__ = [
+    "number_text",
+    "angle_text",
+    "side_of",
+    "tilt_sentence",
+    "ANGLE_NOISE",
+    "castor_margin_sentence",
+    "chair_margin_sentence",
+    "shimmy_verdict",
+    "mode_sentences",
+    "shimmy_conditions",
+]
 
 #: rad: an angle below this is printed as zero (far below any manufacturing tolerance)
 ANGLE_NOISE = 1e-9
@@ -53,7 +63,7 @@ def number_text(value, digits: int = 3) -> str:
     if value == 0.0:
         return "0"
     text = f"{value:.{digits}g}"
-    if "e" in text and 1.0 <= abs(value) < 1e6:   # rounded to the digits, written out: 2188.7 -> "2190"
+    if "e" in text and 1.0 <= abs(value) < 1e6:  # rounded to the digits, written out: 2188.7 -> "2190"
         return f"{round(value, digits - 1 - math.floor(math.log10(abs(value)))):.0f}"
     return text
 
@@ -129,8 +139,13 @@ def tilt_sentence(cant, rake=0.0, *, handle_y=None, handle_name=None, castors: i
         raise ParameterTypeError(f"handle_name: expected a string, got {handle_name!r}")
     if isinstance(castors, bool) or not isinstance(castors, int) or castors < 1:
         raise ParameterError(f"castors: expected a count of 1 or more, got {castors!r}")
-    axis = ("the swivel axis" if castors == 1 else "both castors' swivel axes" if castors == 2
-            else f"all {castors} castors' swivel axes")
+    axis = (
+        "the swivel axis"
+        if castors == 1
+        else "both castors' swivel axes"
+        if castors == 2
+        else f"all {castors} castors' swivel axes"
+    )
     tilted = abs(cant) >= ANGLE_NOISE
     raked = abs(rake) >= ANGLE_NOISE
     if not tilted and not raked:
@@ -143,7 +158,7 @@ def tilt_sentence(cant, rake=0.0, *, handle_y=None, handle_name=None, castors: i
             side = side_of(handle_y)
             label = f" {handle_name.replace('-', ' ')}" if handle_name else " handle"
             words = handle_name.replace("-", " ").split() if handle_name else []
-            if side in words:   # a name that says the side ("rear-left") is not said twice ("the left rear left")
+            if side in words:  # a name that says the side ("rear-left") is not said twice ("the left rear left")
                 label = " " + " ".join([w for w in words if w != side] + ["handle"])
             if side == "middle":
                 where += f" (the caregiver pushes at the middle{label})"
@@ -278,14 +293,18 @@ def mode_sentences(modes, held, holding, speeds) -> tuple:
         if mode.kind != "shimmy":
             # shimmy is said on its own (holding the heading hardly touches the castors' swing)
             left = [m for m in held if m.kind != "shimmy" and m.low <= mode.high and m.high >= mode.low]
-            text += (f", unless the caregiver holds the heading {gains}" if not left else
-                     f"; a caregiver who holds the heading {gains} leaves: {describe_modes(left)}")
+            text += (
+                f", unless the caregiver holds the heading {gains}"
+                if not left
+                else f"; a caregiver who holds the heading {gains} leaves: {describe_modes(left)}"
+            )
         said.append(text + ".")
     return tuple(said)
 
 
-def shimmy_conditions(tire_name: str, relaxation_length, cornering_coefficient, swivel_inertia, inertia_basis: str,
-                      swivel_damping) -> str:
+def shimmy_conditions(
+    tire_name: str, relaxation_length, cornering_coefficient, swivel_inertia, inertia_basis: str, swivel_damping
+) -> str:
     """The tire, swivel inertia and damping a shimmy answer is for, in words.
 
     Parameters
@@ -309,8 +328,13 @@ def shimmy_conditions(tire_name: str, relaxation_length, cornering_coefficient, 
     """
     inertia = sorted({float(i) for i in swivel_inertia})
     shown = " to ".join(f"{number_text(i, 3)}" for i in (inertia if len(inertia) == 1 else (inertia[0], inertia[-1])))
-    damping = ("no swivel damping" if float(swivel_damping) == 0 else
-               f"swivel damping {number_text(float(swivel_damping), 3)} N m s/rad")
-    return (f"Tire {tire_name or '(given)'} (relaxation length {1000 * float(relaxation_length):.3g} mm, cornering "
-            f"stiffness {number_text(float(cornering_coefficient), 3)} per rad per newton of load), swivel inertia "
-            f"{shown} kg m^2 ({inertia_basis}), {damping}.")
+    damping = (
+        "no swivel damping"
+        if float(swivel_damping) == 0
+        else f"swivel damping {number_text(float(swivel_damping), 3)} N m s/rad"
+    )
+    return (
+        f"Tire {tire_name or '(given)'} (relaxation length {1000 * float(relaxation_length):.3g} mm, cornering "
+        f"stiffness {number_text(float(cornering_coefficient), 3)} per rad per newton of load), swivel inertia "
+        f"{shown} kg m^2 ({inertia_basis}), {damping}."
+    )

@@ -26,8 +26,18 @@ from ..constants import GRAVITY
 from ..errors import DataError
 from .io import Dataset
 
-__all__ = ["steady_window", "RigAnalysis", "WheelchairAnalysis", "analyze_rig", "analyze_wheelchair",
-           "analyze", "rig_trial_forces", "projected_pull_force", "WeightDeviation", "castor_weight_deviation"]
+__all__ = [
+    "steady_window",
+    "RigAnalysis",
+    "WheelchairAnalysis",
+    "analyze_rig",
+    "analyze_wheelchair",
+    "analyze",
+    "rig_trial_forces",
+    "projected_pull_force",
+    "WeightDeviation",
+    "castor_weight_deviation",
+]
 
 
 @dataclass(frozen=True, repr=False)
@@ -90,10 +100,13 @@ def castor_weight_deviation(castor, swivel, sensor_normal_force, rolling_resista
     ground = fs + weight
     with_weight = weight_loads(castor, swivel, ground, rolling_resistance)
     model = castor.loads(swivel, fs, rolling_resistance).lateral_force / fs
-    return WeightDeviation(deviation=with_weight.lateral_force / fs - model,
-                           on_axis_deviation=with_weight.massless_lateral_force / fs - model,
-                           weight=with_weight.weight, lateral_force=with_weight.lateral_force,
-                           model_normalized_lateral_force=model)
+    return WeightDeviation(
+        deviation=with_weight.lateral_force / fs - model,
+        on_axis_deviation=with_weight.massless_lateral_force / fs - model,
+        weight=with_weight.weight,
+        lateral_force=with_weight.lateral_force,
+        model_normalized_lateral_force=model,
+    )
 
 
 def steady_window(time, signal, *, window: float = 0.5, tolerance: float = 3.0, settle: int = 3) -> int:
@@ -131,16 +144,18 @@ def steady_window(time, signal, *, window: float = 0.5, tolerance: float = 3.0, 
     if count < 4:
         raise DataError(f"the record is too short ({len(signal)} samples) for a steady window of {window} s")
     means = signal[: count * size].reshape(count, size).mean(axis=1)
-    half = signal[len(signal) // 2:]
+    half = signal[len(signal) // 2 :]
     reference = float(np.median(half))
     noise = 1.4826 * float(np.median(np.abs(half - reference)))
     limit = tolerance * noise / np.sqrt(size) + 0.01 * abs(reference)
     inside = np.abs(means - reference) <= limit
     for first in range(count):
-        if inside[first:first + settle + 1].all():
+        if inside[first : first + settle + 1].all():
             return first * size
-    raise DataError(f"the signal does not settle: no {settle + 1} consecutive {window} s windows stay near "
-                    f"its final value {reference:.4g}")
+    raise DataError(
+        f"the signal does not settle: no {settle + 1} consecutive {window} s windows stay near "
+        f"its final value {reference:.4g}"
+    )
 
 
 def rig_trial_forces(dataset: Dataset, trial) -> dict:
@@ -171,8 +186,13 @@ def rig_trial_forces(dataset: Dataset, trial) -> dict:
     moment = np.column_stack([d["Mx"], d["My"], d["Mz"]]) @ rotation.T + np.cross(offset, force)
     castor = dataset.castor.replace(cant=trial.meta["cant"], rake=trial.meta.get("rake", dataset.castor.rake))
     kin = castor.kinematics(trial.meta["swivel"])
-    return {"lateral_force": force @ kin.t, "longitudinal_force": force @ kin.l,
-            "normal_force": force @ kin.n, "moment_z": moment[:, 2], "castor": castor}
+    return {
+        "lateral_force": force @ kin.t,
+        "longitudinal_force": force @ kin.l,
+        "normal_force": force @ kin.n,
+        "moment_z": moment[:, 2],
+        "castor": castor,
+    }
 
 
 @dataclass(frozen=True, repr=False)
@@ -250,8 +270,11 @@ def analyze_rig(dataset: Dataset, model_rolling_resistance: float | None = None)
     for trial in dataset.trials:
         forces = rig_trial_forces(dataset, trial)
         time = trial.data["time"]
-        start = int(np.searchsorted(time, time[0] + trial.meta["steady_start"])) if "steady_start" in trial.meta \
+        start = (
+            int(np.searchsorted(time, time[0] + trial.meta["steady_start"]))
+            if "steady_start" in trial.meta
             else max(steady_window(time, forces["lateral_force"]), steady_window(time, forces["longitudinal_force"]))
+        )
         if len(time) - start < 10:
             raise DataError(f"{trial.path}: fewer than 10 samples remain after the start-up transient")
         keep = slice(start, None)
@@ -260,12 +283,24 @@ def analyze_rig(dataset: Dataset, model_rolling_resistance: float | None = None)
             raise DataError(f"{trial.path}: the measured normal force is not positive in the steady window")
         _check_ratios(trial, start, fn, ft, fl)
         samples.append(dict(ft=ft, fn=fn, fl=fl, fr=-fl / fn, castor=forces["castor"]))
-        rows.append(dict(id=trial.id, cant=trial.meta["cant"], swivel=trial.meta["swivel"],
-                         nominal_normal_force=trial.meta["normal_force"], normal_force=fn.mean(),
-                         normal_force_std=fn.std(ddof=1), lateral_force=ft.mean(), lateral_force_std=ft.std(ddof=1),
-                         normalized_lateral_force=(ft / fn).mean(), normalized_lateral_force_std=(ft / fn).std(ddof=1),
-                         rolling_resistance=(-fl / fn).mean(), rolling_resistance_std=(-fl / fn).std(ddof=1),
-                         dropped=float(time[start] - time[0]), steady_samples=len(fn)))
+        rows.append(
+            dict(
+                id=trial.id,
+                cant=trial.meta["cant"],
+                swivel=trial.meta["swivel"],
+                nominal_normal_force=trial.meta["normal_force"],
+                normal_force=fn.mean(),
+                normal_force_std=fn.std(ddof=1),
+                lateral_force=ft.mean(),
+                lateral_force_std=ft.std(ddof=1),
+                normalized_lateral_force=(ft / fn).mean(),
+                normalized_lateral_force_std=(ft / fn).std(ddof=1),
+                rolling_resistance=(-fl / fn).mean(),
+                rolling_resistance_std=(-fl / fn).std(ddof=1),
+                dropped=float(time[start] - time[0]),
+                steady_samples=len(fn),
+            )
+        )
     table = {key: np.array([row[key] for row in rows]) for key in rows[0]}
     largest = table["nominal_normal_force"].max()
     at_largest = np.isclose(table["nominal_normal_force"], largest) & np.isclose(table["swivel"], 0.0)
@@ -280,47 +315,81 @@ def analyze_rig(dataset: Dataset, model_rolling_resistance: float | None = None)
     by_cant = {k: np.asarray(v, dtype=float) for k, v in by_cant.items()}
     if len(cants) >= 3:
         fit = stats.linregress(table["cant"][at_largest], table["rolling_resistance"][at_largest])
-        regression = dict(slope=float(fit.slope), intercept=float(fit.intercept), rvalue=float(fit.rvalue),
-                          pvalue=float(fit.pvalue), stderr=float(fit.stderr))
+        regression = dict(
+            slope=float(fit.slope),
+            intercept=float(fit.intercept),
+            rvalue=float(fit.rvalue),
+            pvalue=float(fit.pvalue),
+            stderr=float(fit.stderr),
+        )
     else:
         regression = dict(slope=np.nan, intercept=np.nan, rvalue=np.nan, pvalue=np.nan, stderr=np.nan)
     weight = _castor_weight(table, stats)
     if model_rolling_resistance is not None:
         fr_model = float(model_rolling_resistance)
     elif np.isfinite(weight):
-        fr_model = float(np.mean(np.concatenate([-samples[i]["fl"] / (samples[i]["fn"] + weight)
-                                                 for i in np.nonzero(at_largest)[0]])))
+        fr_model = float(
+            np.mean(
+                np.concatenate([-samples[i]["fl"] / (samples[i]["fn"] + weight) for i in np.nonzero(at_largest)[0]])
+            )
+        )
     else:
         fr_model = float(np.mean(table["rolling_resistance"][at_largest]))
-    model = np.array([float(s["castor"].loads(sw, 1.0, fr_model).lateral_force)
-                      for s, sw in zip(samples, table["swivel"])])
+    model = np.array(
+        [float(s["castor"].loads(sw, 1.0, fr_model).lateral_force) for s, sw in zip(samples, table["swivel"])]
+    )
     table["model_normalized_lateral_force"] = model
     heavy = not dataset.castor.mass.massless
     if heavy:
-        table["model_with_mass_normalized_lateral_force"] = np.array([
-            float(castor_weight_deviation(s["castor"], sw, s["fn"].mean(), fr_model).deviation) + m
-            for s, sw, m in zip(samples, table["swivel"], model)])
+        table["model_with_mass_normalized_lateral_force"] = np.array(
+            [
+                float(castor_weight_deviation(s["castor"], sw, s["fn"].mean(), fr_model).deviation) + m
+                for s, sw, m in zip(samples, table["swivel"], model)
+            ]
+        )
     conditions = sorted({(c, n) for c, n in zip(table["cant"], table["nominal_normal_force"])})
-    rmse: dict[str, Any] = {"cant": [], "nominal_normal_force": [], "rmse": [], "samples": [], **({"rmse_with_mass": []} if heavy else {})}
+    rmse: dict[str, Any] = {
+        "cant": [],
+        "nominal_normal_force": [],
+        "rmse": [],
+        "samples": [],
+        **({"rmse_with_mass": []} if heavy else {}),
+    }
     for cant, load in conditions:
         members = np.nonzero((table["cant"] == cant) & (table["nominal_normal_force"] == load))[0]
         errors = np.concatenate([samples[i]["ft"] / samples[i]["fn"] - model[i] for i in members])
         rmse["cant"].append(cant), rmse["nominal_normal_force"].append(load)
-        rmse["rmse"].append(float(np.sqrt(np.mean(errors ** 2)))), rmse["samples"].append(len(errors))
+        rmse["rmse"].append(float(np.sqrt(np.mean(errors**2)))), rmse["samples"].append(len(errors))
         if heavy:
-            corrected = np.concatenate([samples[i]["ft"] / samples[i]["fn"]
-                                        - table["model_with_mass_normalized_lateral_force"][i] for i in members])
-            rmse["rmse_with_mass"].append(float(np.sqrt(np.mean(corrected ** 2))))
+            corrected = np.concatenate(
+                [
+                    samples[i]["ft"] / samples[i]["fn"] - table["model_with_mass_normalized_lateral_force"][i]
+                    for i in members
+                ]
+            )
+            rmse["rmse_with_mass"].append(float(np.sqrt(np.mean(corrected**2))))
     rmse = {k: np.asarray(v) for k, v in rmse.items()}
     # the ground carries the castor's weight too, so f_r = -F_l / (F_n,measured + W)
-    corrected_by_cant = [np.concatenate([-samples[i]["fl"] / (samples[i]["fn"] + weight)
-                                         for i in np.nonzero(at_largest & (table["cant"] == cant))[0]])
-                         for cant in cants]
+    corrected_by_cant = [
+        np.concatenate(
+            [
+                -samples[i]["fl"] / (samples[i]["fn"] + weight)
+                for i in np.nonzero(at_largest & (table["cant"] == cant))[0]
+            ]
+        )
+        for cant in cants
+    ]
     by_cant["corrected_mean"] = np.array([c.mean() for c in corrected_by_cant])
-    return RigAnalysis(trials=table, rolling_resistance_by_cant=by_cant, regression=regression,
-                       rmse_by_condition=rmse, model_rolling_resistance=fr_model, castor_weight=weight,
-                       notes=dataset.notes,
-                       known_castor_weight=float(dataset.castor.mass.total_mass * GRAVITY) if heavy else float("nan"))
+    return RigAnalysis(
+        trials=table,
+        rolling_resistance_by_cant=by_cant,
+        regression=regression,
+        rmse_by_condition=rmse,
+        model_rolling_resistance=fr_model,
+        castor_weight=weight,
+        notes=dataset.notes,
+        known_castor_weight=float(dataset.castor.mass.total_mass * GRAVITY) if heavy else float("nan"),
+    )
 
 
 def _check_ratios(trial, start: int, fn, ft, fl) -> None:
@@ -328,14 +397,18 @@ def _check_ratios(trial, start: int, fn, ft, fl) -> None:
     (MAX_LATERAL_FORCE_RATIO times the normal force) or a rolling resistance of 1 or more."""
     from ..constants import MAX_LATERAL_FORCE_RATIO
 
-    for name, ratio, limit in (("lateral", np.abs(ft) / fn, MAX_LATERAL_FORCE_RATIO),
-                               ("longitudinal (rolling-resistance)", np.abs(fl) / fn, 1.0)):
+    for name, ratio, limit in (
+        ("lateral", np.abs(ft) / fn, MAX_LATERAL_FORCE_RATIO),
+        ("longitudinal (rolling-resistance)", np.abs(fl) / fn, 1.0),
+    ):
         bad = ~(ratio < limit)
         if bad.any():
             row = start + int(np.argmax(bad))
-            raise DataError(f"{trial.path}: data row {row + 1} (file line {row + 2}): the {name} force is "
-                            f"{float(ratio[bad][0]):.3g} times the normal force, beyond the physical limit {limit:g} "
-                            "(a glitch in the force channels?)")
+            raise DataError(
+                f"{trial.path}: data row {row + 1} (file line {row + 2}): the {name} force is "
+                f"{float(ratio[bad][0]):.3g} times the normal force, beyond the physical limit {limit:g} "
+                "(a glitch in the force channels?)"
+            )
 
 
 def _castor_weight(table: dict, stats) -> float:
@@ -442,21 +515,34 @@ def analyze_wheelchair(dataset: Dataset, conditions: tuple | None = None) -> Whe
         condition = str(trial.meta["condition"])
         time, pull = trial.data["time"], projected_pull_force(trial.data)
         normal = trial.data["castor_normal_force"]
-        start = int(np.searchsorted(time, time[0] + trial.meta["steady_start"])) if "steady_start" in trial.meta \
+        start = (
+            int(np.searchsorted(time, time[0] + trial.meta["steady_start"]))
+            if "steady_start" in trial.meta
             else steady_window(time, pull, window=1.0)
+        )
         if len(time) - start < 10:
             raise DataError(f"{trial.path}: fewer than 10 samples remain after the start-up transient")
         pull_means, normal_means = _window_means(time, pull, start), _window_means(time, normal, start)
         if len(pull_means) < 2:
-            raise DataError(f"{trial.path}: the steady part ({float(time[-1] - time[start]):.3g} s) holds fewer than "
-                            "two 1-s windows for the t-test")
+            raise DataError(
+                f"{trial.path}: the steady part ({float(time[-1] - time[start]):.3g} s) holds fewer than "
+                "two 1-s windows for the t-test"
+            )
         if condition in windows:
             windows[condition]["pull"].append(pull_means)
             windows[condition]["normal"].append(normal_means)
-        rows.append(dict(id=trial.id, condition=condition, pull_force=pull[start:].mean(),
-                         pull_force_std=pull[start:].std(ddof=1), castor_normal_force=normal[start:].mean(),
-                         castor_normal_force_std=normal[start:].std(ddof=1), dropped=float(time[start] - time[0]),
-                         windows=len(pull_means)))
+        rows.append(
+            dict(
+                id=trial.id,
+                condition=condition,
+                pull_force=pull[start:].mean(),
+                pull_force_std=pull[start:].std(ddof=1),
+                castor_normal_force=normal[start:].mean(),
+                castor_normal_force_std=normal[start:].std(ddof=1),
+                dropped=float(time[start] - time[0]),
+                windows=len(pull_means),
+            )
+        )
     table = {key: np.array([row[key] for row in rows]) for key in rows[0]}
 
     def test(name):
@@ -464,8 +550,13 @@ def analyze_wheelchair(dataset: Dataset, conditions: tuple | None = None) -> Whe
         result = stats.ttest_ind(a, b)
         return dict(t=float(result.statistic), p=float(result.pvalue), mean_0=float(a.mean()), mean_1=float(b.mean()))
 
-    return WheelchairAnalysis(trials=table, conditions=conditions, pull_force_test=test("pull"),
-                              castor_normal_force_test=test("normal"), notes=dataset.notes)
+    return WheelchairAnalysis(
+        trials=table,
+        conditions=conditions,
+        pull_force_test=test("pull"),
+        castor_normal_force_test=test("normal"),
+        notes=dataset.notes,
+    )
 
 
 def analyze(dataset: Dataset):

@@ -21,31 +21,55 @@ from ..constants import GRAVITY
 from .io import write_table
 from .synthetic import RIG_COLUMNS, WHEELCHAIR_COLUMNS, simulate_rig_trial, simulate_wheelchair_trial
 
-__all__ = ["RIG_TRUTH", "WHEELCHAIR_TRUTH", "KICK_TRUTH", "make_rig_dataset", "make_wheelchair_dataset",
-           "make_kick_test_dataset"]
+__all__ = [
+    "RIG_TRUTH",
+    "WHEELCHAIR_TRUTH",
+    "KICK_TRUTH",
+    "make_rig_dataset",
+    "make_wheelchair_dataset",
+    "make_kick_test_dataset",
+]
 
 #: parameters of the simulated rig dataset (the conditions of spec section 7)
 RIG_TRUTH = dict(
     cants=(0.0, 0.05, 0.1, 0.15, 0.2),
-    loads=(19.8, 39.3, 57.5, 75.5),            # N, as the sensor reads them (castor weight not included)
-    swivels_deg=tuple(range(-180, 180, 45)),   # at cant 0.1 and 60.3 N
+    loads=(19.8, 39.3, 57.5, 75.5),  # N, as the sensor reads them (castor weight not included)
+    swivels_deg=tuple(range(-180, 180, 45)),  # at cant 0.1 and 60.3 N
     swivel_load=60.3,
-    rolling_resistance=0.025, rolling_resistance_spread=0.003,   # mean and between-trial spread
-    castor_mass=1.2,                            # kg below the sensor (chosen, not published)
-    duration=8.0, sample_rate=50.0, transient_time=0.4, seed=20261213,
+    rolling_resistance=0.025,
+    rolling_resistance_spread=0.003,  # mean and between-trial spread
+    castor_mass=1.2,  # kg below the sensor (chosen, not published)
+    duration=8.0,
+    sample_rate=50.0,
+    transient_time=0.4,
+    seed=20261213,
 )
 
 #: parameters of the simulated wheelchair dataset (the proof of concept of spec section 7)
 WHEELCHAIR_TRUTH = dict(
     conditions={"control": dict(cant=0.0, handle="rear-center"), "test": dict(cant=0.1, handle="side-bar")},
-    trials_per_condition=3, duration=30.0, sample_rate=20.0, seed=7,
+    trials_per_condition=3,
+    duration=30.0,
+    sample_rate=20.0,
+    seed=7,
 )
 
 #: parameters of the simulated kick test: the mission's slanted castor on a soft tire, towed at walking speeds
 KICK_TRUTH = dict(
-    preset="reference-treadmill", cant=0.1, cornering_coefficient=6.0, relaxation_length=0.05,
-    swivel_damping=0.02, swivel_inertia=0.0027, normal_force=60.0, rolling_resistance=0.025,
-    speeds=(0.3, 0.6, 1.2, 2.0), kick=0.05, duration=3.0, sample_rate=200.0, noise=2e-4, seed=2512,
+    preset="reference-treadmill",
+    cant=0.1,
+    cornering_coefficient=6.0,
+    relaxation_length=0.05,
+    swivel_damping=0.02,
+    swivel_inertia=0.0027,
+    normal_force=60.0,
+    rolling_resistance=0.025,
+    speeds=(0.3, 0.6, 1.2, 2.0),
+    kick=0.05,
+    duration=3.0,
+    sample_rate=200.0,
+    noise=2e-4,
+    seed=2512,
 )
 
 
@@ -58,8 +82,10 @@ def _manifest_value(value) -> str:
 
 
 def _write_manifest(path: Path, head: dict, tables: dict, trials: list) -> None:
-    lines = ["# written by examples/make_example_dataset.py (castorlab.trials.examples); simulated, not measured",
-             "[dataset]"] + [f"{k} = {_manifest_value(v)}" for k, v in head.items()]
+    lines = [
+        "# written by examples/make_example_dataset.py (castorlab.trials.examples); simulated, not measured",
+        "[dataset]",
+    ] + [f"{k} = {_manifest_value(v)}" for k, v in head.items()]
     for name, table in tables.items():
         lines += ["", f"[{name}]"] + [f"{k} = {_manifest_value(v)}" for k, v in table.items()]
     for trial in trials:
@@ -94,18 +120,43 @@ def make_rig_dataset(directory, truth: dict = RIG_TRUTH) -> dict:
         ident = f"c{cant:.2f}-n{load:.1f}-s{math.degrees(swivel):+04.0f}"
         fr = truth["rolling_resistance"] + truth["rolling_resistance_spread"] * rng.standard_normal()
         drawn[ident] = fr
-        columns = simulate_rig_trial(castor.replace(cant=cant), swivel, load + weight, rolling_resistance=fr,
-                                     castor_mass=truth["castor_mass"], duration=truth["duration"],
-                                     sample_rate=truth["sample_rate"], transient_time=truth["transient_time"], rng=rng)
+        columns = simulate_rig_trial(
+            castor.replace(cant=cant),
+            swivel,
+            load + weight,
+            rolling_resistance=fr,
+            castor_mass=truth["castor_mass"],
+            duration=truth["duration"],
+            sample_rate=truth["sample_rate"],
+            transient_time=truth["transient_time"],
+            rng=rng,
+        )
         write_table(directory / "trials" / f"{ident}.csv", columns, RIG_COLUMNS)
-        trials.append(dict(id=ident, file=f"trials/{ident}.csv", cant=cant, swivel=f"{math.degrees(swivel):g}deg",
-                           normal_force=f"{load}N", belt_speed="3km/h", sample_rate=f"{truth['sample_rate']:g}Hz"))
+        trials.append(
+            dict(
+                id=ident,
+                file=f"trials/{ident}.csv",
+                cant=cant,
+                swivel=f"{math.degrees(swivel):g}deg",
+                normal_force=f"{load}N",
+                belt_speed="3km/h",
+                sample_rate=f"{truth['sample_rate']:g}Hz",
+            )
+        )
     manifest = directory / "manifest.toml"
-    _write_manifest(manifest, dict(name="example-castor-rig", kind="castor-rig",
-                                   description="simulated treadmill-rig trials of the reference castor"),
-                    {"castor": {"preset": "reference-treadmill"},
-                     "sensor": {"rotation": [[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]],
-                                "offset": [0.0, 0.0, "20mm"]}}, trials)
+    _write_manifest(
+        manifest,
+        dict(
+            name="example-castor-rig",
+            kind="castor-rig",
+            description="simulated treadmill-rig trials of the reference castor",
+        ),
+        {
+            "castor": {"preset": "reference-treadmill"},
+            "sensor": {"rotation": [[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]], "offset": [0.0, 0.0, "20mm"]},
+        },
+        trials,
+    )
     return {"manifest": manifest, "rolling_resistance": drawn}
 
 
@@ -139,16 +190,39 @@ def make_wheelchair_dataset(directory, truth: dict = WHEELCHAIR_TRUTH) -> Path:
         handle = chair.handle(setup["handle"])
         for k in range(truth["trials_per_condition"]):
             ident = f"{condition}-{k + 1}"
-            columns = simulate_wheelchair_trial(float(state.push_force), float(state.normal_force[2]),
-                                                duration=truth["duration"], sample_rate=truth["sample_rate"],
-                                                handle_y=float(handle.y), heading=0.3 * k, rng=rng)
+            columns = simulate_wheelchair_trial(
+                float(state.push_force),
+                float(state.normal_force[2]),
+                duration=truth["duration"],
+                sample_rate=truth["sample_rate"],
+                handle_y=float(handle.y),
+                heading=0.3 * k,
+                rng=rng,
+            )
             write_table(directory / "trials" / f"{ident}.csv", columns, WHEELCHAIR_COLUMNS)
-            trials.append(dict(id=ident, file=f"trials/{ident}.csv", condition=condition, cant=setup["cant"],
-                               handle=setup["handle"], belt_speed="3km/h", load="40kg",
-                               sample_rate=f"{truth['sample_rate']:g}Hz"))
+            trials.append(
+                dict(
+                    id=ident,
+                    file=f"trials/{ident}.csv",
+                    condition=condition,
+                    cant=setup["cant"],
+                    handle=setup["handle"],
+                    belt_speed="3km/h",
+                    load="40kg",
+                    sample_rate=f"{truth['sample_rate']:g}Hz",
+                )
+            )
     manifest = directory / "manifest.toml"
-    _write_manifest(manifest, dict(name="example-wheelchair", kind="wheelchair",
-                                   description="simulated treadmill trials of the three-wheeled chair"), {}, trials)
+    _write_manifest(
+        manifest,
+        dict(
+            name="example-wheelchair",
+            kind="wheelchair",
+            description="simulated treadmill trials of the three-wheeled chair",
+        ),
+        {},
+        trials,
+    )
     return manifest
 
 
@@ -177,24 +251,48 @@ def make_kick_test_dataset(directory, truth: dict = KICK_TRUTH) -> Path:
     directory = Path(directory)
     rng = np.random.default_rng(truth["seed"])
     castor = Castor.preset(truth["preset"]).replace(cant=truth["cant"])
-    tire = Tire.preset("solid-castor").replace(cornering_coefficient=truth["cornering_coefficient"],
-                                               relaxation_length=truth["relaxation_length"])
+    tire = Tire.preset("solid-castor").replace(
+        cornering_coefficient=truth["cornering_coefficient"], relaxation_length=truth["relaxation_length"]
+    )
     trials = []
     for speed in truth["speeds"]:
-        run = simulate_towed_castor(castor, speed, normal_force=truth["normal_force"], tire=tire,
-                                    swivel_inertia=truth["swivel_inertia"], swivel_damping=truth["swivel_damping"],
-                                    rolling_resistance=truth["rolling_resistance"], kick=truth["kick"],
-                                    duration=truth["duration"], sample_rate=truth["sample_rate"])
+        run = simulate_towed_castor(
+            castor,
+            speed,
+            normal_force=truth["normal_force"],
+            tire=tire,
+            swivel_inertia=truth["swivel_inertia"],
+            swivel_damping=truth["swivel_damping"],
+            rolling_resistance=truth["rolling_resistance"],
+            kick=truth["kick"],
+            duration=truth["duration"],
+            sample_rate=truth["sample_rate"],
+        )
         zero = 0.05 * rng.standard_normal()
         swivel = run.swivel - zero + truth["noise"] * rng.standard_normal(run.time.size)
         ident = f"v{speed:.2f}"
-        write_table(directory / "trials" / f"{ident}.csv", {"time": run.time, "swivel": swivel},
-                    {"time": "s", "swivel": "rad"})
-        trials.append(dict(id=ident, file=f"trials/{ident}.csv", speed=f"{speed:g}m/s",
-                           normal_force=f"{truth['normal_force']:g}N", swivel_inertia=truth["swivel_inertia"],
-                           sample_rate=f"{truth['sample_rate']:g}Hz"))
+        write_table(
+            directory / "trials" / f"{ident}.csv", {"time": run.time, "swivel": swivel}, {"time": "s", "swivel": "rad"}
+        )
+        trials.append(
+            dict(
+                id=ident,
+                file=f"trials/{ident}.csv",
+                speed=f"{speed:g}m/s",
+                normal_force=f"{truth['normal_force']:g}N",
+                swivel_inertia=truth["swivel_inertia"],
+                sample_rate=f"{truth['sample_rate']:g}Hz",
+            )
+        )
     manifest = directory / "manifest.toml"
-    _write_manifest(manifest, dict(name="example-kick-test", kind="kick-test",
-                                   description="simulated kick tests of the slanted reference castor, towed"),
-                    {"castor": {"preset": truth["preset"], "cant": truth["cant"]}}, trials)
+    _write_manifest(
+        manifest,
+        dict(
+            name="example-kick-test",
+            kind="kick-test",
+            description="simulated kick tests of the slanted reference castor, towed",
+        ),
+        {"castor": {"preset": truth["preset"], "cant": truth["cant"]}},
+        trials,
+    )
     return manifest

@@ -48,39 +48,93 @@ from ..errors import CastorlabError, DataError, MissingDependencyError
 from ..units import KINDS, parse_quantity
 from ..validation import check_array, reject_unknown
 
-__all__ = ["Dataset", "Trial", "read_dataset", "read_table", "write_table", "RIG_SCHEMA", "WHEELCHAIR_SCHEMA",
-           "KICK_SCHEMA"]
+__all__ = [
+    "Dataset",
+    "Trial",
+    "read_dataset",
+    "read_table",
+    "write_table",
+    "RIG_SCHEMA",
+    "WHEELCHAIR_SCHEMA",
+    "KICK_SCHEMA",
+]
 
 #: castor-rig trial columns -> unit kind: time and the six sensor channels (sensor frame)
-RIG_SCHEMA = {"time": "time", "Fx": "force", "Fy": "force", "Fz": "force",
-              "Mx": "moment", "My": "moment", "Mz": "moment"}
+RIG_SCHEMA = {
+    "time": "time",
+    "Fx": "force",
+    "Fy": "force",
+    "Fz": "force",
+    "Mx": "moment",
+    "My": "moment",
+    "Mz": "moment",
+}
 #: wheelchair trial columns -> unit kind: rope force, castor normal force and marker positions
-WHEELCHAIR_SCHEMA = {"time": "time", "rope_force": "force", "castor_normal_force": "force",
-                     **{f"{m}_{a}": "length" for m in ("rope_a", "rope_b", "handle_left", "handle_right")
-                        for a in "xyz"}}
+WHEELCHAIR_SCHEMA = {
+    "time": "time",
+    "rope_force": "force",
+    "castor_normal_force": "force",
+    **{f"{m}_{a}": "length" for m in ("rope_a", "rope_b", "handle_left", "handle_right") for a in "xyz"},
+}
 #: kick-test trial columns -> unit kind: the swivel angle after a kick (any zero)
 KICK_SCHEMA = {"time": "time", "swivel": "angle"}
 _SCHEMAS = {"castor-rig": RIG_SCHEMA, "wheelchair": WHEELCHAIR_SCHEMA, "kick-test": KICK_SCHEMA}
 _TRIAL_KEYS = {
-    "castor-rig": {"id": None, "file": None, "cant": "angle", "rake": "angle", "swivel": "angle",
-                   "normal_force": "force", "belt_speed": "speed", "sample_rate": "frequency",
-                   "steady_start": "time", "rotation": None, "offset": None},
-    "wheelchair": {"id": None, "file": None, "condition": None, "cant": "angle", "handle": None,
-                   "belt_speed": "speed", "sample_rate": "frequency", "load": "mass", "steady_start": "time"},
-    "kick-test": {"id": None, "file": None, "speed": "speed", "normal_force": "force", "swivel_inertia": "inertia",
-                  "sample_rate": "frequency"},
+    "castor-rig": {
+        "id": None,
+        "file": None,
+        "cant": "angle",
+        "rake": "angle",
+        "swivel": "angle",
+        "normal_force": "force",
+        "belt_speed": "speed",
+        "sample_rate": "frequency",
+        "steady_start": "time",
+        "rotation": None,
+        "offset": None,
+    },
+    "wheelchair": {
+        "id": None,
+        "file": None,
+        "condition": None,
+        "cant": "angle",
+        "handle": None,
+        "belt_speed": "speed",
+        "sample_rate": "frequency",
+        "load": "mass",
+        "steady_start": "time",
+    },
+    "kick-test": {
+        "id": None,
+        "file": None,
+        "speed": "speed",
+        "normal_force": "force",
+        "swivel_inertia": "inertia",
+        "sample_rate": "frequency",
+    },
 }
 #: allowed range of each manifest quantity (the check of :func:`castorlab.validation.check_array`)
-_TRIAL_CHECKS = {"cant": "angle", "rake": "angle", "swivel": "finite", "normal_force": "positive",
-                 "belt_speed": "nonnegative", "sample_rate": "positive", "steady_start": "nonnegative",
-                 "load": "positive", "speed": "positive", "swivel_inertia": "positive"}
+_TRIAL_CHECKS = {
+    "cant": "angle",
+    "rake": "angle",
+    "swivel": "finite",
+    "normal_force": "positive",
+    "belt_speed": "nonnegative",
+    "sample_rate": "positive",
+    "steady_start": "nonnegative",
+    "load": "positive",
+    "speed": "positive",
+    "swivel_inertia": "positive",
+}
 #: manifest values that are text
 _TEXT_KEYS = ("file", "condition", "handle")
 #: measured columns that cannot be negative: a rope only pulls, a wheel only presses on the ground
 _NONNEGATIVE_COLUMNS = ("rope_force", "castor_normal_force")
-_REQUIRED = {"castor-rig": ("id", "file", "cant", "swivel", "normal_force", "sample_rate"),
-             "wheelchair": ("id", "file", "condition", "sample_rate"),
-             "kick-test": ("id", "file", "speed", "normal_force", "swivel_inertia", "sample_rate")}
+_REQUIRED = {
+    "castor-rig": ("id", "file", "cant", "swivel", "normal_force", "sample_rate"),
+    "wheelchair": ("id", "file", "condition", "sample_rate"),
+    "kick-test": ("id", "file", "speed", "normal_force", "swivel_inertia", "sample_rate"),
+}
 _HEADER = re.compile(r"^\s*([A-Za-z_][A-Za-z0-9_]*)\s*(?:\[(.*)\])?\s*$")
 
 
@@ -171,16 +225,20 @@ def read_table(path, schema: dict) -> tuple[dict, list[str]]:
     # a folder, a device or a named pipe is refused by the reader, which says which it is
     header, values = _read_parquet(path) if path.suffix.lower() == ".parquet" else _read_csv(path)
     if len(values) < 2:
-        raise DataError(f"{path}: {len(values)} data row{'s' if len(values) != 1 else ''}; a trial needs at least 2 "
-                        "(a time step), and its analysis 10 after the start-up")
+        raise DataError(
+            f"{path}: {len(values)} data row{'s' if len(values) != 1 else ''}; a trial needs at least 2 "
+            "(a time step), and its analysis 10 after the start-up"
+        )
     parsed: dict[str, tuple[int, str]] = {}
     for position, text in enumerate(header):
         match = _HEADER.match(text)
         if not match:
             raise DataError(f"{path}: header column {position + 1} {_quote(text)} is not 'name [unit]'")
         if match.group(1) in parsed:
-            raise DataError(f"{path}: header column {position + 1} {_quote(text)} repeats column "
-                            f"{parsed[match.group(1)][0] + 1} {match.group(1)!r}; every column name must be unique")
+            raise DataError(
+                f"{path}: header column {position + 1} {_quote(text)} repeats column "
+                f"{parsed[match.group(1)][0] + 1} {match.group(1)!r}; every column name must be unique"
+            )
         parsed[match.group(1)] = (position, (match.group(2) or "").strip())
     missing = [c for c in schema if c not in parsed]
     if missing:
@@ -196,19 +254,25 @@ def read_table(path, schema: dict) -> tuple[dict, list[str]]:
         if bad.any():
             first = int(np.argmax(bad))
             last = first + int(np.argmax(~bad[first:])) - 1 if (~bad[first:]).any() else len(array) - 1
-            raise DataError(f"{path}: column {column!r}: NaN in data rows {first + 1} to {last + 1} "
-                            f"(file lines {first + 2} to {last + 2}); fill or cut them, nothing is dropped silently")
+            raise DataError(
+                f"{path}: column {column!r}: NaN in data rows {first + 1} to {last + 1} "
+                f"(file lines {first + 2} to {last + 2}); fill or cut them, nothing is dropped silently"
+            )
         limit = MEASURED_LIMITS[kind]
         far = ~(np.abs(array) <= limit)
         if far.any():
             row = int(np.argmax(far))
-            raise DataError(f"{path}: column {column!r}, data row {row + 1} (file line {row + 2}): "
-                            f"{float(values[row, position])!r} [{unit}] is beyond the plausible range of a {kind}, "
-                            f"|value| <= {limit:g} {_si(kind)} (a sensor glitch or a wrong unit?)")
+            raise DataError(
+                f"{path}: column {column!r}, data row {row + 1} (file line {row + 2}): "
+                f"{float(values[row, position])!r} [{unit}] is beyond the plausible range of a {kind}, "
+                f"|value| <= {limit:g} {_si(kind)} (a sensor glitch or a wrong unit?)"
+            )
         if column in _NONNEGATIVE_COLUMNS and np.any(array < 0):
             row = int(np.argmax(array < 0))
-            raise DataError(f"{path}: column {column!r}, data row {row + 1} (file line {row + 2}): "
-                            f"{float(values[row, position])!r} is negative; a {column.replace('_', ' ')} cannot be")
+            raise DataError(
+                f"{path}: column {column!r}, data row {row + 1} (file line {row + 2}): "
+                f"{float(values[row, position])!r} is negative; a {column.replace('_', ' ')} cannot be"
+            )
         data[column] = array
     step = np.diff(data["time"])
     if np.any(step <= 0):
@@ -241,14 +305,17 @@ def _read_csv(path: Path):
     values = np.empty((len(body), len(header)))
     for i, row in enumerate(body):
         if len(row) != len(header):
-            raise DataError(f"{path}: data row {i + 1} (file line {i + 2}) has {len(row)} fields, "
-                            f"the header has {len(header)}")
+            raise DataError(
+                f"{path}: data row {i + 1} (file line {i + 2}) has {len(row)} fields, the header has {len(header)}"
+            )
         for j, cell in enumerate(row):
             try:
                 values[i, j] = float(cell) if cell.strip() else math.nan
             except ValueError:
-                raise DataError(f"{path}: column {_quote(header[j])}, data row {i + 1} (file line {i + 2}): "
-                                f"cannot read {_quote(cell)} as a number") from None
+                raise DataError(
+                    f"{path}: column {_quote(header[j])}, data row {i + 1} (file line {i + 2}): "
+                    f"cannot read {_quote(cell)} as a number"
+                ) from None
     return header, values
 
 
@@ -258,12 +325,14 @@ def _read_parquet(path: Path):
         import pyarrow.parquet as pq
     except ImportError:
         raise MissingDependencyError("pyarrow", "parquet", f"{path}: reading Parquet") from None
-    raw = read_bytes(path, DataError, "trial file", MAX_TABLE_FILE_BYTES)   # the one reader: capped, no devices
+    raw = read_bytes(path, DataError, "trial file", MAX_TABLE_FILE_BYTES)  # the one reader: capped, no devices
     try:
         table = pq.read_table(pa.BufferReader(raw))
     except (pa.ArrowException, OSError, ValueError) as problem:
-        raise DataError(f"{path}: not a readable Parquet file ({type(problem).__name__}: "
-                        f"{str(problem).splitlines()[0][:120] if str(problem) else 'no detail'})") from None
+        raise DataError(
+            f"{path}: not a readable Parquet file ({type(problem).__name__}: "
+            f"{str(problem).splitlines()[0][:120] if str(problem) else 'no detail'})"
+        ) from None
     header = [str(name) for name in table.column_names]
     for name, column in zip(header, table.columns):
         kind = column.type
@@ -302,27 +371,41 @@ def _trial_meta(table: dict, kind: str, where: str) -> dict:
 
 
 def _type(value) -> str:
-    return {list: "an array", dict: "a table", float: "a float", bool: "a boolean"}.get(type(value),
-                                                                                      type(value).__name__)
+    return {list: "an array", dict: "a table", float: "a float", bool: "a boolean"}.get(
+        type(value), type(value).__name__
+    )
 
 
 def _transform(table: dict, where: str):
     reject_unknown(table, ("rotation", "offset"), where, DataError)
     given = table.get("rotation", np.eye(3).tolist())
-    proper = (isinstance(given, list) and len(given) == 3
-              and all(isinstance(row, list) and len(row) == 3 for row in given)
-              and all(isinstance(v, (int, float)) and not isinstance(v, bool) for row in given for v in row))
+    proper = (
+        isinstance(given, list)
+        and len(given) == 3
+        and all(isinstance(row, list) and len(row) == 3 for row in given)
+        and all(isinstance(v, (int, float)) and not isinstance(v, bool) for row in given for v in row)
+    )
     rotation = np.array(given, dtype=float) if proper else None
-    if rotation is None or not np.all(np.isfinite(rotation)) \
-            or not np.allclose(rotation.T @ rotation, np.eye(3), atol=1e-6) or np.linalg.det(rotation) < 0:
-        raise DataError(f"{where}: rotation must be a proper 3 x 3 rotation matrix of numbers (columns: sensor "
-                        f"axes), got {_quote(repr(given))}")
+    if (
+        rotation is None
+        or not np.all(np.isfinite(rotation))
+        or not np.allclose(rotation.T @ rotation, np.eye(3), atol=1e-6)
+        or np.linalg.det(rotation) < 0
+    ):
+        raise DataError(
+            f"{where}: rotation must be a proper 3 x 3 rotation matrix of numbers (columns: sensor "
+            f"axes), got {_quote(repr(given))}"
+        )
     offset = table.get("offset", [0.0, 0.0, 0.0])
     if not isinstance(offset, list) or len(offset) != 3:
         raise DataError(f"{where}: offset must be [x, y, z], got {_quote(repr(offset))}")
     try:
-        offset = np.array([check_array(f"{where} offset", parse_quantity(o, "length", f"{where} offset"),
-                                       kind="length") for o in offset])
+        offset = np.array(
+            [
+                check_array(f"{where} offset", parse_quantity(o, "length", f"{where} offset"), kind="length")
+                for o in offset
+            ]
+        )
     except CastorlabError as error:
         raise DataError(str(error)) from None
     return rotation, offset
@@ -334,13 +417,18 @@ def _trial_path(directory: Path, file: str, where: str) -> Path:
     if not file.strip():
         raise DataError(f"{where}: file is empty; give the trial file's path relative to the dataset folder")
     control = next((c for c in file if ord(c) < 0x20 or ord(c) == 0x7F), None)
-    if control is not None:   # a NUL no file name can hold; a newline would split every message about the file
-        what = "a NUL character, which no file name can hold" if control == "\x00" else \
-            f"the control character U+{ord(control):04X}; rename the file"
+    if control is not None:  # a NUL no file name can hold; a newline would split every message about the file
+        what = (
+            "a NUL character, which no file name can hold"
+            if control == "\x00"
+            else f"the control character U+{ord(control):04X}; rename the file"
+        )
         raise DataError(f"{where}: file {_quote(file)} holds {what}")
     if Path(file).is_absolute():
-        raise DataError(f"{where}: file {_quote(file)} is an absolute path; trial files are given relative to the "
-                        "dataset folder and must lie inside it")
+        raise DataError(
+            f"{where}: file {_quote(file)} is an absolute path; trial files are given relative to the "
+            "dataset folder and must lie inside it"
+        )
     root = directory.resolve()
     path = directory / file
     try:
@@ -348,8 +436,10 @@ def _trial_path(directory: Path, file: str, where: str) -> Path:
     except (OSError, RuntimeError):  # a symbolic-link loop
         inside = False
     if not inside:
-        raise DataError(f"{where}: file {_quote(file)} leads outside the dataset folder (through '..' or a "
-                        "symbolic link); trial files must lie inside it")
+        raise DataError(
+            f"{where}: file {_quote(file)} leads outside the dataset folder (through '..' or a "
+            "symbolic link); trial files must lie inside it"
+        )
     return path
 
 
@@ -401,13 +491,13 @@ def read_dataset(directory) -> Dataset:
         except CastorlabError as error:
             raise DataError(str(error)) from None
     if kind == "castor-rig":
-        rotation, offset = _transform(expect_table(data.get("sensor", {}), f"{manifest}: sensor", DataError),
-                                      f"{manifest}: [sensor]")
+        rotation, offset = _transform(
+            expect_table(data.get("sensor", {}), f"{manifest}: sensor", DataError), f"{manifest}: [sensor]"
+        )
     else:
         for section in ("castor", "sensor") if kind == "wheelchair" else ("sensor",):
             if section in data:
-                raise DataError(f"{manifest}: a [{section}] table belongs to castor-rig datasets; this one is "
-                                f"{kind!r}")
+                raise DataError(f"{manifest}: a [{section}] table belongs to castor-rig datasets; this one is {kind!r}")
     schema = _SCHEMAS[kind]
     trials: list[Trial] = []
     notes: list[str] = []
@@ -418,41 +508,51 @@ def read_dataset(directory) -> Dataset:
         meta = _trial_meta(table, kind, where)
         key = str(meta["id"])
         if key in seen:
-            raise DataError(f"{where}: duplicate trial id {meta['id']!r} (trial #{seen[key] + 1} has id "
-                            f"{trials_table[seen[key]]['id']!r}); ids are compared as text")
+            raise DataError(
+                f"{where}: duplicate trial id {meta['id']!r} (trial #{seen[key] + 1} has id "
+                f"{trials_table[seen[key]]['id']!r}); ids are compared as text"
+            )
         seen[key] = i
         path = _trial_path(directory, meta["file"], where)
         if not path.exists():
             raise DataError(f"{where}: trial file {meta['file']!r} is not on disk ({path})")
         same = files.get(path.resolve())
         if same is not None:
-            raise DataError(f"{where}: trial file {meta['file']!r} is also trial #{same + 1}'s; every trial needs its "
-                            "own file")
+            raise DataError(
+                f"{where}: trial file {meta['file']!r} is also trial #{same + 1}'s; every trial needs its own file"
+            )
         files[path.resolve()] = i
         if kind == "castor-rig":
             assert rotation is not None and offset is not None, "a castor-rig dataset has its sensor transform"
             meta["rotation"], meta["offset"] = _transform(
-                {"rotation": meta.get("rotation", rotation.tolist()),
-                 "offset": meta.get("offset", offset.tolist())}, where)
+                {"rotation": meta.get("rotation", rotation.tolist()), "offset": meta.get("offset", offset.tolist())},
+                where,
+            )
         columns, extra = read_table(path, schema)
         if extra:
             notes.append(f"{path.name}: extra columns kept out of the analysis: {', '.join(extra)}")
         interval = float(np.median(np.diff(columns["time"])))
         if abs(interval * meta["sample_rate"] - 1.0) > 0.01:
-            raise DataError(f"{path}: the time column steps by {interval:.6g} s, but the manifest says "
-                            f"sample_rate = {meta['sample_rate']:g} Hz ({where})")
+            raise DataError(
+                f"{path}: the time column steps by {interval:.6g} s, but the manifest says "
+                f"sample_rate = {meta['sample_rate']:g} Hz ({where})"
+            )
         duration = float(columns["time"][-1] - columns["time"][0])
         if meta.get("steady_start", 0.0) >= duration:
-            raise DataError(f"{where}: steady_start = {meta['steady_start']:g} s is past the end of the record "
-                            f"({duration:g} s long)")
+            raise DataError(
+                f"{where}: steady_start = {meta['steady_start']:g} s is past the end of the record "
+                f"({duration:g} s long)"
+            )
         trials.append(Trial(id=key, path=path, meta=meta, data=columns))
     listed = set(files)
-    unlisted = sorted(str(p.relative_to(directory)) for p in directory.rglob("*")
-                      if p.suffix.lower() in (".csv", ".parquet") and p.resolve() not in listed)
+    unlisted = sorted(
+        str(p.relative_to(directory))
+        for p in directory.rglob("*")
+        if p.suffix.lower() in (".csv", ".parquet") and p.resolve() not in listed
+    )
     if unlisted:
         notes.append(f"files not in the manifest (not analyzed): {', '.join(unlisted)}")
-    return Dataset(name=name, kind=kind, directory=directory,
-                   trials=tuple(trials), castor=castor, notes=tuple(notes))
+    return Dataset(name=name, kind=kind, directory=directory, trials=tuple(trials), castor=castor, notes=tuple(notes))
 
 
 def write_table(path, columns: dict, units: dict) -> None:

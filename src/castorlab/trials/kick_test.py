@@ -51,9 +51,11 @@ def _one(dataset: Dataset, key: str, unit: str) -> float:
     values = [float(t.meta[key]) for t in dataset.trials]
     if any(abs(v - values[0]) > 1e-9 * abs(values[0]) for v in values):
         first = next(t for t in dataset.trials if abs(float(t.meta[key]) - values[0]) > 1e-9 * abs(values[0]))
-        raise DataError(f"{dataset.directory}: trial {first.id!r} has {key} = {float(first.meta[key]):g} {unit}, "
-                        f"trial {dataset.trials[0].id!r} {values[0]:g} {unit}; the fit takes one castor at one load "
-                        "(make a dataset per load)")
+        raise DataError(
+            f"{dataset.directory}: trial {first.id!r} has {key} = {float(first.meta[key]):g} {unit}, "
+            f"trial {dataset.trials[0].id!r} {values[0]:g} {unit}; the fit takes one castor at one load "
+            "(make a dataset per load)"
+        )
     return values[0]
 
 
@@ -74,15 +76,22 @@ def analyze_kick_test(dataset: Dataset) -> KickTestAnalysis:
     assert dataset.castor is not None, "a kick-test dataset has its castor"
     load = _one(dataset, "normal_force", "N")
     inertia = _one(dataset, "swivel_inertia", "kg m^2")
-    runs = [{"id": t.id, "speed": float(t.meta["speed"]), "time": t.data["time"], "swivel": t.data["swivel"]}
-            for t in dataset.trials]
+    runs = [
+        {"id": t.id, "speed": float(t.meta["speed"]), "time": t.data["time"], "swivel": t.data["swivel"]}
+        for t in dataset.trials
+    ]
     try:
         fit = fit_towed_castor(runs, castor=dataset.castor, normal_force=load, swivel_inertia=inertia)
     except ParameterError as error:
         raise DataError(f"{dataset.directory}: {error}") from None
-    margin = towed_shimmy_margin(dataset.castor, normal_force=load, tire=fit.tire, swivel_inertia=inertia,
-                                 swivel_damping=fit.swivel_damping)
-    trials = {"id": np.array([t.id for t in dataset.trials], dtype=object),
-              "speed": np.array([r.speed for r in fit.runs]), "samples": np.array([r.samples for r in fit.runs]),
-              "start": np.array([r.start for r in fit.runs]), "residual": np.array([r.residual for r in fit.runs])}
+    margin = towed_shimmy_margin(
+        dataset.castor, normal_force=load, tire=fit.tire, swivel_inertia=inertia, swivel_damping=fit.swivel_damping
+    )
+    trials = {
+        "id": np.array([t.id for t in dataset.trials], dtype=object),
+        "speed": np.array([r.speed for r in fit.runs]),
+        "samples": np.array([r.samples for r in fit.runs]),
+        "start": np.array([r.start for r in fit.runs]),
+        "residual": np.array([r.residual for r in fit.runs]),
+    }
     return KickTestAnalysis(fit=fit, margin=margin, normal_force=load, swivel_inertia=inertia, trials=trials)

@@ -37,15 +37,17 @@ import numpy as np
 from ..castor.design import Castor
 from ..constants import GRAVITY
 
-__all__ = ["simulate_rig_trial", "simulate_wheelchair_trial", "sensor_readings", "RIG_COLUMNS",
-           "WHEELCHAIR_COLUMNS"]
+__all__ = ["simulate_rig_trial", "simulate_wheelchair_trial", "sensor_readings", "RIG_COLUMNS", "WHEELCHAIR_COLUMNS"]
 
 #: columns of a simulated rig trial -> unit (what a six-axis sensor records)
 RIG_COLUMNS = {"time": "s", "Fx": "N", "Fy": "N", "Fz": "N", "Mx": "N m", "My": "N m", "Mz": "N m"}
 #: columns of a simulated wheelchair trial -> unit (rope force, castor normal force, markers)
-WHEELCHAIR_COLUMNS = {"time": "s", "rope_force": "N", "castor_normal_force": "N",
-                      **{f"{marker}_{axis}": "m" for marker in ("rope_a", "rope_b", "handle_left", "handle_right")
-                         for axis in "xyz"}}
+WHEELCHAIR_COLUMNS = {
+    "time": "s",
+    "rope_force": "N",
+    "castor_normal_force": "N",
+    **{f"{marker}_{axis}": "m" for marker in ("rope_a", "rope_b", "handle_left", "handle_right") for axis in "xyz"},
+}
 
 
 def sensor_readings(force, moment_about_d, rotation, offset):
@@ -70,10 +72,22 @@ def sensor_readings(force, moment_about_d, rotation, offset):
     return np.asarray(force) @ rotation, moment_about_sensor @ rotation
 
 
-def simulate_rig_trial(castor: Castor, swivel: float, normal_force: float, *, rolling_resistance: float = 0.025,
-                       castor_mass: float = 1.2, duration: float = 8.0, sample_rate: float = 50.0,
-                       transient_time: float = 0.4, force_noise: float = 0.3, moment_noise: float = 0.01,
-                       sensor_rotation=None, sensor_offset=(0.0, 0.0, 0.02), rng=None) -> dict:
+def simulate_rig_trial(
+    castor: Castor,
+    swivel: float,
+    normal_force: float,
+    *,
+    rolling_resistance: float = 0.025,
+    castor_mass: float = 1.2,
+    duration: float = 8.0,
+    sample_rate: float = 50.0,
+    transient_time: float = 0.4,
+    force_noise: float = 0.3,
+    moment_noise: float = 0.01,
+    sensor_rotation=None,
+    sensor_offset=(0.0, 0.0, 0.02),
+    rng=None,
+) -> dict:
     """One simulated castor-rig trial, as the sensor would record it.
 
     Parameters
@@ -110,8 +124,11 @@ def simulate_rig_trial(castor: Castor, swivel: float, normal_force: float, *, ro
         Columns of :data:`RIG_COLUMNS` (SI units, sensor frame).
     """
     rng = rng or np.random.default_rng()
-    rotation = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]]) if sensor_rotation is None \
+    rotation = (
+        np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])
+        if sensor_rotation is None
         else np.asarray(sensor_rotation, dtype=float)
+    )
     time = np.arange(int(round(duration * sample_rate))) / sample_rate
     loads = castor.loads(swivel, normal_force, rolling_resistance)
     rise = 1.0 - np.exp(-time / transient_time) * np.cos(2 * math.pi * time / (4 * transient_time))
@@ -127,14 +144,31 @@ def simulate_rig_trial(castor: Castor, swivel: float, normal_force: float, *, ro
     f_sensor, m_sensor = sensor_readings(force, moment, rotation, sensor_offset)
     f_sensor = f_sensor + rng.normal(0.0, force_noise, f_sensor.shape)
     m_sensor = m_sensor + rng.normal(0.0, moment_noise, m_sensor.shape)
-    return {"time": time, "Fx": f_sensor[:, 0], "Fy": f_sensor[:, 1], "Fz": f_sensor[:, 2],
-            "Mx": m_sensor[:, 0], "My": m_sensor[:, 1], "Mz": m_sensor[:, 2]}
+    return {
+        "time": time,
+        "Fx": f_sensor[:, 0],
+        "Fy": f_sensor[:, 1],
+        "Fz": f_sensor[:, 2],
+        "Mx": m_sensor[:, 0],
+        "My": m_sensor[:, 1],
+        "Mz": m_sensor[:, 2],
+    }
 
 
-def simulate_wheelchair_trial(push_force: float, castor_normal_force: float, *, duration: float = 30.0,
-                              sample_rate: float = 20.0, rope_angle: float = 0.05, force_noise: float = 0.6,
-                              marker_noise: float = 0.002, normal_noise: float = 1.0, handle_y: float = 0.0,
-                              heading: float = 0.0, rng=None) -> dict:
+def simulate_wheelchair_trial(
+    push_force: float,
+    castor_normal_force: float,
+    *,
+    duration: float = 30.0,
+    sample_rate: float = 20.0,
+    rope_angle: float = 0.05,
+    force_noise: float = 0.6,
+    marker_noise: float = 0.002,
+    normal_noise: float = 1.0,
+    handle_y: float = 0.0,
+    heading: float = 0.0,
+    rng=None,
+) -> dict:
     """One simulated wheelchair trial on a treadmill, pulled by a rope.
 
     The chair faces ``heading`` (rad, lab frame); the rope leaves the handle
@@ -173,12 +207,17 @@ def simulate_wheelchair_trial(push_force: float, castor_normal_force: float, *, 
     left = np.array([-math.sin(heading), math.cos(heading), 0.0])
     attach = -0.05 * forward + handle_y * left + np.array([0.0, 0.0, 0.95])
     rope_dir = math.cos(rope_angle) * forward + math.sin(rope_angle) * left
-    columns = {"time": time,
-               "rope_force": push_force / math.cos(rope_angle) + rng.normal(0.0, force_noise, n),
-               "castor_normal_force": castor_normal_force + rng.normal(0.0, normal_noise, n)}
-    markers = {"rope_a": attach, "rope_b": attach + 1.5 * rope_dir,
-               "handle_left": -0.05 * forward + 0.22 * left + np.array([0, 0, 0.95]),
-               "handle_right": -0.05 * forward - 0.22 * left + np.array([0, 0, 0.95])}
+    columns = {
+        "time": time,
+        "rope_force": push_force / math.cos(rope_angle) + rng.normal(0.0, force_noise, n),
+        "castor_normal_force": castor_normal_force + rng.normal(0.0, normal_noise, n),
+    }
+    markers = {
+        "rope_a": attach,
+        "rope_b": attach + 1.5 * rope_dir,
+        "handle_left": -0.05 * forward + 0.22 * left + np.array([0, 0, 0.95]),
+        "handle_right": -0.05 * forward - 0.22 * left + np.array([0, 0, 0.95]),
+    }
     for name, position in markers.items():
         jitter = rng.normal(0.0, marker_noise, (n, 3))
         for i, axis in enumerate("xyz"):

@@ -81,14 +81,17 @@ def integrate_batch(make_fun, t_end: float, y0: np.ndarray, t_eval: np.ndarray, 
     f1 = fun(t + h0, y + h0 * f)
     d2 = _rms((f1 - f) / scale) / h0
     with np.errstate(divide="ignore"):
-        h1 = np.where((d1 <= 1e-15) & (d2 <= 1e-15), np.maximum(1e-6, h0 * 1e-3),
-                      (0.01 / np.maximum(d1, d2)) ** (1.0 / (RK45.error_estimator_order + 1)))
+        h1 = np.where(
+            (d1 <= 1e-15) & (d2 <= 1e-15),
+            np.maximum(1e-6, h0 * 1e-3),
+            (0.01 / np.maximum(d1, d2)) ** (1.0 / (RK45.error_estimator_order + 1)),
+        )
     h_abs = np.minimum(np.minimum(100 * h0, h1), t_end)
     rejected = np.zeros(size, dtype=bool)
-    following = np.zeros(size, dtype=int)          # the next sample each run has to fill
+    following = np.zeros(size, dtype=int)  # the next sample each run has to fill
     stages = np.empty((7, n, size))
 
-    def combine(weights, k):      # sum_j weights[j] k[j] as one matrix-vector product
+    def combine(weights, k):  # sum_j weights[j] k[j] as one matrix-vector product
         return (weights @ k.reshape(k.shape[0], -1)).reshape(k.shape[1:])
 
     while active.size:
@@ -113,11 +116,11 @@ def integrate_batch(make_fun, t_end: float, y0: np.ndarray, t_eval: np.ndarray, 
             error = _rms(combine(e, k) * h / scale)
             accept = error < 1
             with np.errstate(divide="ignore"):
-                grow = np.where(error == 0, MAX_FACTOR, np.minimum(MAX_FACTOR, SAFETY * error ** exponent))
-                shrink = np.maximum(MIN_FACTOR, SAFETY * error ** exponent)
+                grow = np.where(error == 0, MAX_FACTOR, np.minimum(MAX_FACTOR, SAFETY * error**exponent))
+                shrink = np.maximum(MIN_FACTOR, SAFETY * error**exponent)
         grow = np.where(rejected[active], np.minimum(1.0, grow), grow)
         stuck |= ~np.isfinite(error) | (~accept & (ha * shrink < min_step))
-        h_abs[active] = np.where(accept, h * grow, h * shrink)      # scipy scales the clipped step
+        h_abs[active] = np.where(accept, h * grow, h * shrink)  # scipy scales the clipped step
         rejected[active] = ~accept
         done = accept & ~stuck
         if np.any(done):
@@ -130,7 +133,7 @@ def integrate_batch(make_fun, t_end: float, y0: np.ndarray, t_eval: np.ndarray, 
                 due = padded[nxt] <= tnew
                 if not due.any():
                     break
-                if q is None:                                   # Q = K^T P of RK45, as (4, n, k)
+                if q is None:  # Q = K^T P of RK45, as (4, n, k)
                     kd = k[:, :, done]
                     q = (p.T @ kd.reshape(7, -1)).reshape(p.shape[1], n, -1)
                 x = (t_eval[nxt[due]] - told[due]) / hd[due]

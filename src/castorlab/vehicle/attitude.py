@@ -65,13 +65,24 @@ def attitude(xp, chair: Chair, level):
     """
     half = chair.half
     points = [(0.0, half, chair.rear_stiffness, 0.0), (0.0, -half, chair.rear_stiffness, 0.0)]
-    points += [(part.x + g.r_c[0], part.y + g.r_c[1], part.stiffness, -g.r_c[2] - part.height)
-               for g, part in zip(level, chair.castors)]
+    points += [
+        (part.x + g.r_c[0], part.y + g.r_c[1], part.stiffness, -g.r_c[2] - part.height)
+        for g, part in zip(level, chair.castors)
+    ]
     s = {key: 0.0 for key in ("1", "x", "y", "xx", "xy", "yy", "h", "hx", "hy")}
     for x, y, k, dh in points:
         h = -k * dh
-        for key, value in (("1", k), ("x", k * x), ("y", k * y), ("xx", k * x * x), ("xy", k * x * y),
-                           ("yy", k * y * y), ("h", h), ("hx", h * x), ("hy", h * y)):
+        for key, value in (
+            ("1", k),
+            ("x", k * x),
+            ("y", k * y),
+            ("xx", k * x * x),
+            ("xy", k * x * y),
+            ("yy", k * y * y),
+            ("h", h),
+            ("hx", h * x),
+            ("hy", h * y),
+        ):
             s[key] = s[key] + value
     c00 = s["xx"] * s["yy"] - s["xy"] * s["xy"]
     c01 = s["xy"] * s["y"] - s["x"] * s["yy"]

@@ -23,13 +23,21 @@ from .._results import ResultMixin
 from ..errors import ParameterError, UndefinedStateError
 from ..roots import find_root, minimize_bounded
 from ..validation import check_instance
-from .model import Handle, Vehicle
 from .lift_off import check_on_undefined
 from .maneuver import STRAIGHT, Maneuver
+from .model import Handle, Vehicle
 from .steady import solve_steady, steady_state
 
-__all__ = ["CantDesign", "ProfileDesign", "DesignChart", "zero_moment_cant", "design_for_profile",
-           "design_chart", "castor_indices", "DEFAULT_BOUNDS"]
+__all__ = [
+    "CantDesign",
+    "ProfileDesign",
+    "DesignChart",
+    "zero_moment_cant",
+    "design_for_profile",
+    "design_chart",
+    "castor_indices",
+    "DEFAULT_BOUNDS",
+]
 
 #: rad: default search interval of the cant (beyond about 0.3 rad the cosine approximation is poor anyway)
 DEFAULT_BOUNDS = (-0.5, 0.5)
@@ -74,8 +82,9 @@ def castor_indices(vehicle: Vehicle, castor_index, name: str = "castor_index") -
 
 def _params(vehicle: Vehicle, handle: Handle) -> dict:
     (cx, cy, cz) = vehicle.center_of_mass
-    return dict(handle_x=handle.x, handle_y=handle.y, handle_z=handle.z, com_x=cx, com_y=cy, com_z=cz,
-                mass=vehicle.mass)
+    return dict(
+        handle_x=handle.x, handle_y=handle.y, handle_z=handle.z, com_x=cx, com_y=cy, com_z=cz, mass=vehicle.mass
+    )
 
 
 def _designed(vehicle: Vehicle, indices, cants, rakes=None) -> Vehicle:
@@ -87,8 +96,7 @@ def _designed(vehicle: Vehicle, indices, cants, rakes=None) -> Vehicle:
 
 
 def _with(vehicle: Vehicle, handle: Handle, indices, cant, values: dict):
-    moved = replace(vehicle, mass=values["mass"],
-                    center_of_mass=(values["com_x"], values["com_y"], values["com_z"]))
+    moved = replace(vehicle, mass=values["mass"], center_of_mass=(values["com_x"], values["com_y"], values["com_z"]))
     where = Handle(handle.name, values["handle_x"], values["handle_y"], values["handle_z"])
     return _designed(moved, indices, [cant] * len(indices)), where
 
@@ -125,8 +133,12 @@ class CantDesign(ResultMixin):
 
 
 def _check_bounds(bounds, name="bounds"):
-    if isinstance(bounds, (str, bytes)) or not hasattr(bounds, "__len__") or len(bounds) != 2 \
-            or any(isinstance(b, (bool, np.bool_)) or not isinstance(b, numbers.Real) for b in bounds):
+    if (
+        isinstance(bounds, (str, bytes))
+        or not hasattr(bounds, "__len__")
+        or len(bounds) != 2
+        or any(isinstance(b, (bool, np.bool_)) or not isinstance(b, numbers.Real) for b in bounds)
+    ):
         raise ParameterError(f"{name} = {bounds!r} is not allowed; use (low, high) with -pi/2 < low < high < pi/2")
     low, high = (float(b) for b in bounds)
     if not (-np.pi / 2 < low < high < np.pi / 2):
@@ -144,8 +156,15 @@ LIFT_PENALTY = 10.0
 SCAN = 21
 
 
-def zero_moment_cant(vehicle: Vehicle, maneuver: Maneuver = STRAIGHT, *, handle="side-bar", castor_index="all",
-                     bounds=DEFAULT_BOUNDS, on_undefined: str = "raise") -> CantDesign:
+def zero_moment_cant(
+    vehicle: Vehicle,
+    maneuver: Maneuver = STRAIGHT,
+    *,
+    handle="side-bar",
+    castor_index="all",
+    bounds=DEFAULT_BOUNDS,
+    on_undefined: str = "raise",
+) -> CantDesign:
     """Cant of the castors ``castor_index`` that makes the free moment zero.
 
     The free moment is scanned at :data:`SCAN` cants over ``bounds``; of its sign changes the
@@ -200,7 +219,7 @@ def zero_moment_cant(vehicle: Vehicle, maneuver: Maneuver = STRAIGHT, *, handle=
     nowhere = np.all(~np.isfinite(scan), axis=0)
     if on_undefined == "raise" and np.any(nowhere):
         moved, where = _with(vehicle, handle, indices, np.full(shape, low), dict(zip(_PARAMS, args)))
-        solve_steady(moved, maneuver, handle=where)   # raises, naming the state
+        solve_steady(moved, maneuver, handle=where)  # raises, naming the state
     lower = np.where(found, grid.reshape(-1)[pick], low)
     upper = np.where(found, grid.reshape(-1)[pick + 1], high)
     if np.any(found):
@@ -225,12 +244,18 @@ def zero_moment_cant(vehicle: Vehicle, maneuver: Maneuver = STRAIGHT, *, handle=
         raise UndefinedStateError(
             f"zero_moment_cant: the cant {first:.6g} rad that zeroes the free moment leaves the vehicle "
             f"undefined in {maneuver.name or 'the maneuver'}{count}: a wheel lifts off or a castor has no "
-            "moment arm; pass on_undefined='nan' for the mask")
+            "moment arm; pass on_undefined='nan' for the mask"
+        )
     undefined = nowhere | bad
     found = found & ~undefined
-    return CantDesign(cant=np.where(found, cant, np.nan), free_moment=np.where(found, final.free_moment, np.nan),
-                      push_force=np.where(found, final.push_force, np.nan), found=found, undefined=undefined,
-                      castor_index=indices)
+    return CantDesign(
+        cant=np.where(found, cant, np.nan),
+        free_moment=np.where(found, final.free_moment, np.nan),
+        push_force=np.where(found, final.push_force, np.nan),
+        found=found,
+        undefined=undefined,
+        castor_index=indices,
+    )
 
 
 @dataclass(frozen=True, repr=False)
@@ -274,9 +299,18 @@ class ProfileDesign(ResultMixin):
     undefined: bool
 
 
-def design_for_profile(vehicle: Vehicle, profile, *, handle="side-bar", variables=("cant",), castor_index=None,
-                       shared: bool = True, bounds=DEFAULT_BOUNDS, rake_bounds=DEFAULT_BOUNDS,
-                       on_undefined: str = "raise") -> ProfileDesign:
+def design_for_profile(
+    vehicle: Vehicle,
+    profile,
+    *,
+    handle="side-bar",
+    variables=("cant",),
+    castor_index=None,
+    shared: bool = True,
+    bounds=DEFAULT_BOUNDS,
+    rake_bounds=DEFAULT_BOUNDS,
+    on_undefined: str = "raise",
+) -> ProfileDesign:
     """Cant (or cant and rake) minimizing the weighted RMS free moment over ``profile``.
 
     :func:`scipy.optimize.least_squares` with bounds, on the whole-body balance; every wheel
@@ -325,8 +359,9 @@ def design_for_profile(vehicle: Vehicle, profile, *, handle="side-bar", variable
     handle = vehicle.handle(handle)
     cant_bounds = _check_bounds(bounds)
     rake_limits = _check_bounds(rake_bounds, "rake_bounds") if len(variables) == 2 else None
-    candidates = ([(i,) for i in range(len(vehicle.castors))] if castor_index is None
-                  else [castor_indices(vehicle, castor_index)])
+    candidates = (
+        [(i,) for i in range(len(vehicle.castors))] if castor_index is None else [castor_indices(vehicle, castor_index)]
+    )
     best = None
     for indices in candidates:
         count = 1 if shared else len(indices)
@@ -368,9 +403,14 @@ def design_for_profile(vehicle: Vehicle, profile, *, handle="side-bar", variable
             castor_index=indices,
             cant=np.array([float(np.asarray(final.castors[i].castor.cant)) for i in indices]),
             rake=np.array([float(np.asarray(final.castors[i].castor.rake)) for i in indices]),
-            rms_free_moment=float(np.sqrt(np.sum(weights * moments ** 2) / weights.sum())),
-            free_moment=moments, push_force=pushes, maneuvers=tuple(m.label for m in profile),
-            success=success, message=message, undefined=False)
+            rms_free_moment=float(np.sqrt(np.sum(weights * moments**2) / weights.sum())),
+            free_moment=moments,
+            push_force=pushes,
+            maneuvers=tuple(m.label for m in profile),
+            success=success,
+            message=message,
+            undefined=False,
+        )
         if best is None or best.undefined or design.rms_free_moment < best.rms_free_moment:
             best = design
     assert best is not None, "every castor choice gives a design"
@@ -385,6 +425,7 @@ def _least_squares(residuals, start, lows, highs) -> tuple:
     :func:`scipy.optimize.least_squares`.
     """
     if len(start) == 1:
+
         def objective(c):
             r = residuals(np.array([c]))
             return float(np.dot(r, r))
@@ -399,10 +440,18 @@ def _least_squares(residuals, start, lows, highs) -> tuple:
 
 def _undefined_design(indices, profile) -> ProfileDesign:
     nan = np.full(len(indices), np.nan)
-    return ProfileDesign(castor_index=indices, cant=nan, rake=nan.copy(), rms_free_moment=float("nan"),
-                         free_moment=np.full(len(profile), np.nan), push_force=np.full(len(profile), np.nan),
-                         maneuvers=tuple(m.label for m in profile), success=False,
-                         message="a steady state of the profile is undefined at the start", undefined=True)
+    return ProfileDesign(
+        castor_index=indices,
+        cant=nan,
+        rake=nan.copy(),
+        rms_free_moment=float("nan"),
+        free_moment=np.full(len(profile), np.nan),
+        push_force=np.full(len(profile), np.nan),
+        maneuvers=tuple(m.label for m in profile),
+        success=False,
+        message="a steady state of the profile is undefined at the start",
+        undefined=True,
+    )
 
 
 @dataclass(frozen=True, repr=False)
@@ -431,8 +480,16 @@ class DesignChart(ResultMixin):
     castor_index: tuple
 
 
-def design_chart(vehicle: Vehicle, offsets, load_fractions, *, handle="side-bar", castor_index="all",
-                 bounds=DEFAULT_BOUNDS, on_undefined: str = "raise") -> DesignChart:
+def design_chart(
+    vehicle: Vehicle,
+    offsets,
+    load_fractions,
+    *,
+    handle="side-bar",
+    castor_index="all",
+    bounds=DEFAULT_BOUNDS,
+    on_undefined: str = "raise",
+) -> DesignChart:
     """Required cant for straight motion against push-bar offset and castor load fraction.
 
     The push point keeps the handle's x and z and moves along y by ``offset`` from the center line
@@ -472,7 +529,7 @@ def design_chart(vehicle: Vehicle, offsets, load_fractions, *, handle="side-bar"
         raise ParameterError(f"load_fractions = {load_fractions!r}: each must lie in (0, 1)")
     indices = castor_indices(vehicle, castor_index)
     base = vehicle.handle(handle)
-    cx, cy, cz = vehicle.center_of_mass
+    _cx, cy, cz = vehicle.center_of_mass
     rest = replace(STRAIGHT, speed=0.0)
     share = []
     for x in (0.0, 0.1):
@@ -482,9 +539,15 @@ def design_chart(vehicle: Vehicle, offsets, load_fractions, *, handle="side-bar"
         share.append(sum(normal[2 + i] for i in indices) / np.sum(normal, axis=0))
     com_x = 0.1 * (fractions - share[0]) / (share[1] - share[0])
     chart_vehicle = replace(vehicle, center_of_mass=(com_x[:, None], cy, cz))
-    toward = 1.0 if float(np.mean(base.y)) > 0 else -1.0   # the caregiver's side (a center handle: right)
+    toward = 1.0 if float(np.mean(base.y)) > 0 else -1.0  # the caregiver's side (a center handle: right)
     where = Handle(base.name, base.x, toward * offsets[None, :], base.z)
-    result = zero_moment_cant(chart_vehicle, STRAIGHT, handle=where, castor_index=indices, bounds=bounds,
-                              on_undefined=on_undefined)
-    return DesignChart(offset=offsets, load_fraction=fractions, cant=result.cant,
-                       undefined=np.broadcast_to(result.undefined, result.cant.shape).copy(), castor_index=indices)
+    result = zero_moment_cant(
+        chart_vehicle, STRAIGHT, handle=where, castor_index=indices, bounds=bounds, on_undefined=on_undefined
+    )
+    return DesignChart(
+        offset=offsets,
+        load_fraction=fractions,
+        cant=result.cant,
+        undefined=np.broadcast_to(result.undefined, result.cant.shape).copy(),
+        castor_index=indices,
+    )

@@ -65,10 +65,16 @@ class Caregiver:
     def __post_init__(self):
         if self.push not in ("speed", "constant"):
             raise ParameterError(f"push = {self.push!r} is not allowed; use 'speed' or 'constant'")
-        for name, check in (("speed_gain", "nonnegative"), ("ramp_time", "nonnegative"), ("max_force", "positive"),
-                            ("force", "finite"), ("push_direction", "angle"), ("push_vertical", "finite"),
-                            ("heading_gain", "nonnegative"),
-                            ("heading_damping", "nonnegative")):
+        for name, check in (
+            ("speed_gain", "nonnegative"),
+            ("ramp_time", "nonnegative"),
+            ("max_force", "positive"),
+            ("force", "finite"),
+            ("push_direction", "angle"),
+            ("push_vertical", "finite"),
+            ("heading_gain", "nonnegative"),
+            ("heading_damping", "nonnegative"),
+        ):
             object.__setattr__(self, name, check_array(name, getattr(self, name), check))
 
     @property
@@ -77,5 +83,13 @@ class Caregiver:
         return np.broadcast_shapes(*(np.shape(getattr(self, name)) for name in _CAREGIVER_NUMBERS))
 
 
-_CAREGIVER_NUMBERS = ("speed_gain", "ramp_time", "max_force", "force", "push_direction", "push_vertical",
-                      "heading_gain", "heading_damping")
+_CAREGIVER_NUMBERS = (
+    "speed_gain",
+    "ramp_time",
+    "max_force",
+    "force",
+    "push_direction",
+    "push_vertical",
+    "heading_gain",
+    "heading_damping",
+)

@@ -11,15 +11,15 @@ body of its own (:mod:`castorlab.castor.body`).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
 from types import SimpleNamespace
+from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ..castor.body import center_of_mass, rotor_of
 from ..castor.design import DESIGN_NAMES
 from ..castor.frames import castor_frames
 from ..castor.mass import MASS_NAMES
-from ..castor.body import center_of_mass, rotor_of
 from ..errors import ParameterError
 from ..numbers import ARRAYS, FLOATS
 
@@ -139,8 +139,17 @@ class Chair:
         return len(self.castors)
 
     @classmethod
-    def of(cls, vehicle, *, floats: bool = False, ndim: int = 0, tire=None, swivel_inertia=None,
-           swivel_damping=0.0, swivel_friction=0.0) -> "Chair":
+    def of(
+        cls,
+        vehicle,
+        *,
+        floats: bool = False,
+        ndim: int = 0,
+        tire=None,
+        swivel_inertia=None,
+        swivel_damping=0.0,
+        swivel_friction=0.0,
+    ) -> Chair:
         """The equations' view of ``vehicle``.
 
         Parameters
@@ -177,14 +186,24 @@ class Chair:
         parts, heavy = [], []
         for k, mount in enumerate(mounts):
             castor = mount.castor
-            design = SimpleNamespace(**{name: convert(getattr(castor, name)) for name in DESIGN_NAMES},
-                                     free_axle=castor._free_axle)
+            design = SimpleNamespace(
+                **{name: convert(getattr(castor, name)) for name in DESIGN_NAMES}, free_axle=castor._free_axle
+            )
             frames = castor_frames(xp, design, 0.0)
             mass = _mass_of(xp, castor, design, inertias[k], convert, k)
-            parts.append(CastorPart(design=design, mass=mass, x=convert(mount.x), y=convert(mount.y),
-                                    height=-frames.r_c[2], rolling_resistance=convert(mount.rolling_resistance),
-                                    stiffness=castor_stiffness[k], damping=convert(dampings[k]),
-                                    friction=convert(frictions[k])))
+            parts.append(
+                CastorPart(
+                    design=design,
+                    mass=mass,
+                    x=convert(mount.x),
+                    y=convert(mount.y),
+                    height=-frames.r_c[2],
+                    rolling_resistance=convert(mount.rolling_resistance),
+                    stiffness=castor_stiffness[k],
+                    damping=convert(dampings[k]),
+                    friction=convert(frictions[k]),
+                )
+            )
             if not castor.mass.massless:
                 # the castor's own mass properties are part of the vehicle's mass and yaw inertia; a
                 # rotor that swivel_inertia adds beyond them is not (it turns with the chassis besides)
@@ -194,10 +213,20 @@ class Chair:
                 heavy.append((total, point, _castor_yaw_inertia(xp, own, frames, total, com)))
         chassis = _chassis(convert, vehicle, heavy)
         names = ("rear-left", "rear-right", *(f"castor {m.name or i}" for i, m in enumerate(mounts)))
-        return cls(mass=chassis[0], com=chassis[1], yaw_inertia=chassis[2], half=convert(axle.track_width) / 2,
-                   rear_radius=convert(axle.wheel_radius), rear_rolling_resistance=convert(axle.rolling_resistance),
-                   rear_stiffness=rear_stiffness, mean_stiffness=mean, castors=tuple(parts), tire=tire, names=names,
-                   xp=xp)
+        return cls(
+            mass=chassis[0],
+            com=chassis[1],
+            yaw_inertia=chassis[2],
+            half=convert(axle.track_width) / 2,
+            rear_radius=convert(axle.wheel_radius),
+            rear_rolling_resistance=convert(axle.rolling_resistance),
+            rear_stiffness=rear_stiffness,
+            mean_stiffness=mean,
+            castors=tuple(parts),
+            tire=tire,
+            names=names,
+            xp=xp,
+        )
 
 
 def _pad(value, ndim: int):
@@ -217,11 +246,13 @@ def _mass_of(xp, castor, design, swivel_inertia, convert, k):
 def _castor_yaw_inertia(xp, mass, frames, total, com):
     """The castor's moment of inertia about the vertical axis through its own center of mass, at swivel 0."""
     g = frames
-    fork = (-mass.fork_com_behind * g.f1[0] - mass.fork_com_below * g.w[0],
-            -mass.fork_com_behind * g.f1[1] - mass.fork_com_below * g.w[1])
+    fork = (
+        -mass.fork_com_behind * g.f1[0] - mass.fork_com_below * g.w[0],
+        -mass.fork_com_behind * g.f1[1] - mass.fork_com_below * g.w[1],
+    )
     points = ((mass.fork_mass, fork), (mass.wheel_mass, (g.r_a[0], g.r_a[1])))
     spread = sum(m * ((p[0] - com[0]) ** 2 + (p[1] - com[1]) ** 2) for m, p in points)
-    wheel = 0.5 * mass.wheel_inertia * (1.0 + g.s[2] * g.s[2])        # I_d + (I_p - I_d) s_z^2
+    wheel = 0.5 * mass.wheel_inertia * (1.0 + g.s[2] * g.s[2])  # I_d + (I_p - I_d) s_z^2
     return spread + mass.fork_inertia * g.w[2] * g.w[2] + wheel
 
 
@@ -235,14 +266,18 @@ def _chassis(convert, vehicle, heavy):
     castors = sum(m for m, _, _ in heavy)
     chassis = mass - castors
     if np.any(np.asarray(chassis) <= 0):
-        raise ParameterError(f"the castors weigh {float(np.max(castors)):.6g} kg, at least the vehicle's whole mass "
-                             f"({float(np.min(mass)):.6g} kg); a vehicle's mass includes its castors")
+        raise ParameterError(
+            f"the castors weigh {float(np.max(castors)):.6g} kg, at least the vehicle's whole mass "
+            f"({float(np.min(mass)):.6g} kg); a vehicle's mass includes its castors"
+        )
     point = tuple((mass * com[i] - sum(m * p[i] for m, p, _ in heavy)) / chassis for i in range(3))
     # parallel axes: I = I_B + m_B |G_B - G|^2 + sum (I_k + m_k |G_k - G|^2), horizontal distances
     spread = chassis * ((point[0] - com[0]) ** 2 + (point[1] - com[1]) ** 2)
     spread = spread + sum(m * ((p[0] - com[0]) ** 2 + (p[1] - com[1]) ** 2) + own for m, p, own in heavy)
     own = inertia - spread
     if np.any(np.asarray(own) <= 0):
-        raise ParameterError(f"yaw_inertia = {float(np.min(inertia)):.6g} kg m^2 is less than the castors' masses "
-                             "alone give about the center of mass; a vehicle's yaw inertia includes its castors")
+        raise ParameterError(
+            f"yaw_inertia = {float(np.min(inertia)):.6g} kg m^2 is less than the castors' masses "
+            "alone give about the center of mass; a vehicle's yaw inertia includes its castors"
+        )
     return chassis, point, own

@@ -22,17 +22,44 @@ from ..trace import compile_function
 from .chair import CastorPart, Chair
 from .equations import Motion, solve
 
-__all__ = ["Parameters", "PARAMETER_NAMES", "rates", "state_size", "compiled_rates", "batch_rates", "ROLLING_SMOOTHING",
-           "kinetic_energy", "flatten_chair", "take_chair", "ACCUMULATORS"]
+__all__ = [
+    "Parameters",
+    "PARAMETER_NAMES",
+    "rates",
+    "state_size",
+    "compiled_rates",
+    "batch_rates",
+    "ROLLING_SMOOTHING",
+    "kinetic_energy",
+    "flatten_chair",
+    "take_chair",
+    "ACCUMULATORS",
+]
 
 #: m/s: rolling resistance ramps in as tanh(speed / this) (avoids a jump at rest)
 ROLLING_SMOOTHING = 0.02
 #: the energy accumulators that follow the motion in the state, in order (J)
 ACCUMULATORS = ("push_work", "free_moment_work", "gravity_work", "rolling_loss", "lift_work", "swivel_loss")
 #: the caregiver's and the maneuver's numbers the rate needs, in order
-PARAMETER_NAMES = ("hx", "hy", "hz", "target_speed", "slope0", "slope1", "feedforward", "free_moment_offset",
-                   "start_speed", "speed_gain", "ramp_time", "max_force", "force", "push_direction",
-                   "push_vertical", "heading_gain", "heading_damping")
+PARAMETER_NAMES = (
+    "hx",
+    "hy",
+    "hz",
+    "target_speed",
+    "slope0",
+    "slope1",
+    "feedforward",
+    "free_moment_offset",
+    "start_speed",
+    "speed_gain",
+    "ramp_time",
+    "max_force",
+    "force",
+    "push_direction",
+    "push_vertical",
+    "heading_gain",
+    "heading_damping",
+)
 
 
 @dataclass(frozen=True)
@@ -136,13 +163,25 @@ def rates(xp, chair: Chair, p: Parameters, t, y, outputs: bool = False, flat=Non
     push = _push(xp, p, t, v)
     free = p.free_moment_offset - p.heading_gain * heading - p.heading_damping * r
     compliant = chair.tire is not None
-    motion = Motion(speed=v, yaw_rate=r, gravity=(gx, gy, gz), handle=(p.hx, p.hy, p.hz),
-                    push_direction=p.push_direction, push_vertical=p.push_vertical, swivel=tuple(y[5:5 + n]),
-                    swivel_rate=tuple(y[5 + n:5 + 2 * n]) if compliant else None,
-                    slip=tuple(y[5 + 2 * n:5 + 3 * n]) if compliant else None,
-                    rolling_sign=lambda u: xp.tanh(u / ROLLING_SMOOTHING))
-    balance, singular = solve(xp, chair, motion, dict(push=push, free_moment=free, forward_acceleration=None,
-                                                      yaw_acceleration=None), flat=flat)
+    motion = Motion(
+        speed=v,
+        yaw_rate=r,
+        gravity=(gx, gy, gz),
+        handle=(p.hx, p.hy, p.hz),
+        push_direction=p.push_direction,
+        push_vertical=p.push_vertical,
+        swivel=tuple(y[5 : 5 + n]),
+        swivel_rate=tuple(y[5 + n : 5 + 2 * n]) if compliant else None,
+        slip=tuple(y[5 + 2 * n : 5 + 3 * n]) if compliant else None,
+        rolling_sign=lambda u: xp.tanh(u / ROLLING_SMOOTHING),
+    )
+    balance, singular = solve(
+        xp,
+        chair,
+        motion,
+        dict(push=push, free_moment=free, forward_acceleration=None, yaw_acceleration=None),
+        flat=flat,
+    )
     out = [v * ch, v * sh, r, balance.forward_acceleration, balance.yaw_acceleration, *balance.swivel_rate]
     if compliant:
         out += [*balance.swivel_acceleration, *balance.slip_rate]
@@ -219,14 +258,14 @@ def batch_rates(chair: Chair, p: Parameters):
     count = 1 + size + len(varying)
 
     def traced(xp, inputs):
-        given = inputs[1 + size:]
+        given = inputs[1 + size :]
 
         def put(value):
             return given[value.index] if isinstance(value, _Input) else value
 
         traced_chair = replace(_map_leaves(marked, put), xp=xp)
         traced_p = Parameters(**{name: put(v) for name, v in numbers.items()}, speed_mode=p.speed_mode)
-        return rates(xp, traced_chair, traced_p, inputs[0], inputs[1:1 + size], flat=False)
+        return rates(xp, traced_chair, traced_p, inputs[0], inputs[1 : 1 + size], flat=False)
 
     compiled = compile_function(traced, count, "chair_batch_rates", target="arrays")
 
@@ -286,28 +325,41 @@ def kinetic_energy(xp, chair: Chair, balance, v, r, swivel_rates):
             wr = cross(w, point)
             velocity = (v - r * p[1] + omega * wr[0], r * p[0] + omega * wr[1], omega * wr[2])
             energy = energy + 0.5 * m * dot(velocity, velocity)
-        spin = (omega * w[0], omega * w[1], r + omega * w[2])            # Omega = r b3 + omega w
+        spin = (omega * w[0], omega * w[1], r + omega * w[2])  # Omega = r b3 + omega w
         along_w, along_s = dot(spin, w), dot(spin, s)
         i_d = 0.5 * mass.wheel_inertia
-        energy = energy + 0.5 * (mass.fork_inertia * along_w * along_w + i_d * dot(spin, spin)
-                                 + (mass.wheel_inertia - i_d) * along_s * along_s)
+        energy = energy + 0.5 * (
+            mass.fork_inertia * along_w * along_w
+            + i_d * dot(spin, spin)
+            + (mass.wheel_inertia - i_d) * along_s * along_s
+        )
     return energy
 
 
 # ---------------------------------------------------------------------------- batches
 def _map_leaves(chair: Chair, function) -> Chair:
     """The chair with ``function`` applied to every numeric field (the castors' too)."""
+
     def namespace(ns):
         if ns is None:
             return None
         return SimpleNamespace(**{k: (function(v) if k != "free_axle" else v) for k, v in vars(ns).items()})
 
-    parts = tuple(replace(part, design=namespace(part.design), mass=namespace(part.mass),
-                          **{f.name: function(getattr(part, f.name)) for f in fields(CastorPart)
-                             if f.name not in ("design", "mass")}) for part in chair.castors)
-    numbers = {f.name: function(getattr(chair, f.name)) for f in fields(Chair)
-               if f.name in ("mass", "yaw_inertia", "half", "rear_radius", "rear_rolling_resistance",
-                             "rear_stiffness", "mean_stiffness")}
+    parts = tuple(
+        replace(
+            part,
+            design=namespace(part.design),
+            mass=namespace(part.mass),
+            **{f.name: function(getattr(part, f.name)) for f in fields(CastorPart) if f.name not in ("design", "mass")},
+        )
+        for part in chair.castors
+    )
+    numbers = {
+        f.name: function(getattr(chair, f.name))
+        for f in fields(Chair)
+        if f.name
+        in ("mass", "yaw_inertia", "half", "rear_radius", "rear_rolling_resistance", "rear_stiffness", "mean_stiffness")
+    }
     return replace(chair, castors=parts, com=tuple(function(c) for c in chair.com), **numbers)
 
 
@@ -344,4 +396,3 @@ def take_chair(chair: Chair, index) -> Chair:
     Chair
     """
     return _map_leaves(chair, lambda v: v[index])
-

@@ -36,7 +36,8 @@ rates are left out (it is quasi-static), and so is the chassis' heave.
 
 from __future__ import annotations
 
-from typing import Any, Callable, NamedTuple
+from collections.abc import Callable
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -55,8 +56,15 @@ _LEVEL = 1e-13
 _ROWS = ("Fx", "Fy", "Fz", "Mx", "My", "Mz")
 _SPRINGS = ("A", "B", "C")
 #: the equation that solves for each unknown, when the elimination runs in a fixed order
-_PIVOT = {"push": "Fx", "forward_acceleration": "Fx", "free_moment": "Mz", "yaw_acceleration": "Mz",
-          "A": "Fz", "B": "My", "C": "Mx"}
+_PIVOT = {
+    "push": "Fx",
+    "forward_acceleration": "Fx",
+    "free_moment": "Mz",
+    "yaw_acceleration": "Mz",
+    "A": "Fz",
+    "B": "My",
+    "C": "Mx",
+}
 
 
 class Motion(NamedTuple):
@@ -190,18 +198,18 @@ class _Castor(NamedTuple):
     """A castor's part of the chair's equations: its balance, and its spring."""
 
     balance: CastorBalance
-    per_normal: list         # its wrench on the vehicle about O: per N, known, per dv/dt, per dr/dt
+    per_normal: list  # its wrench on the vehicle about O: per N, known, per dv/dt, per dr/dt
     known: list
     per_forward: list
     per_yaw: list
-    spring: tuple            # N = weight (A + B x + C y) + stiffness dh: (x, y, dh)
-    lift: object             # dh/dt, m/s
+    spring: tuple  # N = weight (A + B x + C y) + stiffness dh: (x, y, dh)
+    lift: object  # dh/dt, m/s
 
 
 def _castor(xp, chair: Chair, part, motion: Motion, k: int, pitch, roll, level_g, flat: bool) -> _Castor:
     design, swivel = part.design, motion.swivel[k]
     if flat:
-        mount, offset = (part.x, part.y, -level_g.r_c[2]), 0.0     # D as high as the castor holds it
+        mount, offset = (part.x, part.y, -level_g.r_c[2]), 0.0  # D as high as the castor holds it
         frames = level_g
     else:
         design, offset = tilted_design(xp, design, pitch, roll)
@@ -209,15 +217,35 @@ def _castor(xp, chair: Chair, part, motion: Motion, k: int, pitch, roll, level_g
         d = tilt_point(xp, chair, pitch, roll, (part.x, part.y, part.height))
         # the wheel's spring takes up what the turned chassis leaves between the contact and the ground
         mount = (d[0], d[1], -frames.r_c[2])
-    b = castor_balance(xp, design, part.mass, mount, part.rolling_resistance, part.damping, part.friction,
-                       chair.tire, motion.speed, motion.yaw_rate, motion.gravity, swivel + offset,
-                       None if motion.swivel_rate is None else motion.swivel_rate[k],
-                       None if motion.slip is None else motion.slip[k], motion.rolling_sign, frames=frames)
+    b = castor_balance(
+        xp,
+        design,
+        part.mass,
+        mount,
+        part.rolling_resistance,
+        part.damping,
+        part.friction,
+        chair.tire,
+        motion.speed,
+        motion.yaw_rate,
+        motion.gravity,
+        swivel + offset,
+        None if motion.swivel_rate is None else motion.swivel_rate[k],
+        None if motion.slip is None else motion.slip[k],
+        motion.rolling_sign,
+        frames=frames,
+    )
     dh = -level_g.r_c[2] - part.height
-    lift = -(level_g.r_c[1] * level_g.w[0] - level_g.r_c[0] * level_g.w[1]) * b.swivel_rate   # -(r_C x n).w omega
-    return _Castor(balance=b, per_normal=_about(mount, b.per_normal), known=_about(mount, b.known),
-                   per_forward=_about(mount, b.per_forward), per_yaw=_about(mount, b.per_yaw),
-                   spring=(b.contact[0], b.contact[1], dh), lift=lift)
+    lift = -(level_g.r_c[1] * level_g.w[0] - level_g.r_c[0] * level_g.w[1]) * b.swivel_rate  # -(r_C x n).w omega
+    return _Castor(
+        balance=b,
+        per_normal=_about(mount, b.per_normal),
+        known=_about(mount, b.known),
+        per_forward=_about(mount, b.per_forward),
+        per_yaw=_about(mount, b.per_yaw),
+        spring=(b.contact[0], b.contact[1], dh),
+        lift=lift,
+    )
 
 
 def _about(mount, wrench):
@@ -324,14 +352,16 @@ def _eliminate(xp, known, columns, unknown):
 
 
 def _solve_at(xp, chair, motion, given, unknown, pitch, roll, level, flat):
-    known, columns, castors, com, handle, rear_sign = _assemble(xp, chair, motion, given, unknown, pitch, roll,
-                                                                level, flat)
+    known, columns, castors, com, handle, rear_sign = _assemble(
+        xp, chair, motion, given, unknown, pitch, roll, level, flat
+    )
     solution, singular = _eliminate(xp, known, columns, unknown)
     return solution, singular, castors, com, handle, rear_sign
 
 
-def solve_balance(chair: Chair, motion: Motion, *, push=None, free_moment=None, forward_acceleration=None,
-                  yaw_acceleration=None) -> Balance:
+def solve_balance(
+    chair: Chair, motion: Motion, *, push=None, free_moment=None, forward_acceleration=None, yaw_acceleration=None
+) -> Balance:
     """Solve the chair's equations at ``motion`` for the two quantities given as None.
 
     Parameters
@@ -351,15 +381,25 @@ def solve_balance(chair: Chair, motion: Motion, *, push=None, free_moment=None, 
     """
     xp = chair.xp
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        balance, singular = solve(xp, chair, motion, dict(push=push, free_moment=free_moment,
-                                                          forward_acceleration=forward_acceleration,
-                                                          yaw_acceleration=yaw_acceleration))
+        balance, singular = solve(
+            xp,
+            chair,
+            motion,
+            dict(
+                push=push,
+                free_moment=free_moment,
+                forward_acceleration=forward_acceleration,
+                yaw_acceleration=yaw_acceleration,
+            ),
+        )
     if xp.any(singular):
         count = np.broadcast_to(singular, np.shape(balance.rear_lateral))
         raise UndefinedStateError(
             f"the whole-body balance has no unique solution at {int(np.sum(count))} of {count.size} states "
             "(a singular matrix): the wheels cannot carry the loads as placed, or a value is far outside any "
-            "vehicle (e.g. a wheel radius of 1e9 m)", mask=np.asarray(count))
+            "vehicle (e.g. a wheel radius of 1e9 m)",
+            mask=np.asarray(count),
+        )
     return balance
 
 
@@ -391,8 +431,9 @@ def solve(xp, chair: Chair, motion: Motion, values: dict, flat=None):
     pitch, roll = attitude(xp, chair, level)
     if flat is None:
         flat = not (xp.any(xp.abs(pitch) > _LEVEL) or xp.any(xp.abs(roll) > _LEVEL))
-    solution, singular, castors, com, handle, rear_sign = _solve_at(xp, chair, motion, given, unknown, pitch, roll,
-                                                                    level, flat)
+    solution, singular, castors, com, handle, rear_sign = _solve_at(
+        xp, chair, motion, given, unknown, pitch, roll, level, flat
+    )
     return _outputs(xp, chair, motion, values, solution, castors, com, handle, rear_sign, pitch, roll), singular
 
 
@@ -404,8 +445,9 @@ def _outputs(xp, chair, motion, values, solution, castors, com, handle, rear_sig
     weight = chair.rear_stiffness / chair.mean_stiffness
     normal = [weight * (a + c * chair.half), weight * (a - c * chair.half)]
     lateral, accel, forces, moments, yaws, slips = [], [], [], [], [], []
-    rolling_loss = chair.rear_rolling_resistance * (rear_sign[0] * normal[0] * (v - r * chair.half)
-                                                    + rear_sign[1] * normal[1] * (v + r * chair.half))
+    rolling_loss = chair.rear_rolling_resistance * (
+        rear_sign[0] * normal[0] * (v - r * chair.half) + rear_sign[1] * normal[1] * (v + r * chair.half)
+    )
     lift, swivel_loss, gravity = 0.0, 0.0, 0.0
     bad = False
     for part, cst in zip(chair.castors, castors):
@@ -415,8 +457,9 @@ def _outputs(xp, chair, motion, values, solution, castors, com, handle, rear_sig
         normal.append(n_k)
         lateral.append(bal.lateral[0] * n_k + bal.lateral[1] + bal.lateral[2] * vdot + bal.lateral[3] * rdot)
         accel.append(bal.accel[0] * n_k + bal.accel[1] + bal.accel[2] * vdot + bal.accel[3] * rdot)
-        total = [cst.per_normal[i] * n_k + cst.known[i] + cst.per_forward[i] * vdot + cst.per_yaw[i] * rdot
-                 for i in range(6)]
+        total = [
+            cst.per_normal[i] * n_k + cst.known[i] + cst.per_forward[i] * vdot + cst.per_yaw[i] * rdot for i in range(6)
+        ]
         forces.append(tuple(total[:3]))
         about_d = cross(bal.mount, total[:3])
         moments.append((total[3] - about_d[0], total[4] - about_d[1], total[5] - about_d[2]))
@@ -431,16 +474,37 @@ def _outputs(xp, chair, motion, values, solution, castors, com, handle, rear_sig
     gravity = gravity + chair.mass * (gx * (v - r * com[1]) + gy * r * com[0])
     ca, sa = xp.cos(motion.push_direction), xp.sin(motion.push_direction)
     push = values["push"]
-    powers = dict(push=push * (ca * (v - r * handle[1]) + sa * r * handle[0]), free_moment=values["free_moment"] * r,
-                  gravity=gravity, rolling_loss=rolling_loss, lift=lift, swivel_loss=swivel_loss)
-    return Balance(push=push, free_moment=values["free_moment"], forward_acceleration=vdot,
-                   yaw_acceleration=rdot, rear_lateral=solution["R"], normal=tuple(normal), lateral=tuple(lateral),
-                   castor_force=tuple(forces), castor_moment=tuple(moments), castor_yaw=tuple(yaws),
-                   swivel_rate=tuple(c.balance.swivel_rate for c in castors), swivel_acceleration=tuple(accel),
-                   slip_rate=None if chair.tire is None else tuple(slips),
-                   contact=tuple(c.balance.contact for c in castors), rolling=tuple(c.balance.rolling for c in castors),
-                   pitch=pitch, roll=roll, mounts=tuple(c.balance.mount for c in castors), chassis_com=tuple(com),
-                   frames=tuple(c.balance.frames for c in castors),
-                   ground_force=tuple(c.balance.wrenches.normal_force for c in castors),
-                   rolling_moment=tuple(n_k * c.balance.rolling_moment for n_k, c in zip(normal[2:], castors)),
-                   powers=powers, undefined=bad)
+    powers = dict(
+        push=push * (ca * (v - r * handle[1]) + sa * r * handle[0]),
+        free_moment=values["free_moment"] * r,
+        gravity=gravity,
+        rolling_loss=rolling_loss,
+        lift=lift,
+        swivel_loss=swivel_loss,
+    )
+    return Balance(
+        push=push,
+        free_moment=values["free_moment"],
+        forward_acceleration=vdot,
+        yaw_acceleration=rdot,
+        rear_lateral=solution["R"],
+        normal=tuple(normal),
+        lateral=tuple(lateral),
+        castor_force=tuple(forces),
+        castor_moment=tuple(moments),
+        castor_yaw=tuple(yaws),
+        swivel_rate=tuple(c.balance.swivel_rate for c in castors),
+        swivel_acceleration=tuple(accel),
+        slip_rate=None if chair.tire is None else tuple(slips),
+        contact=tuple(c.balance.contact for c in castors),
+        rolling=tuple(c.balance.rolling for c in castors),
+        pitch=pitch,
+        roll=roll,
+        mounts=tuple(c.balance.mount for c in castors),
+        chassis_com=tuple(com),
+        frames=tuple(c.balance.frames for c in castors),
+        ground_force=tuple(c.balance.wrenches.normal_force for c in castors),
+        rolling_moment=tuple(n_k * c.balance.rolling_moment for n_k, c in zip(normal[2:], castors)),
+        powers=powers,
+        undefined=bad,
+    )

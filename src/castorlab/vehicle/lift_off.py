@@ -79,4 +79,6 @@ def lift_off(names, normal: np.ndarray, where, count: bool = True) -> None:
     raise UndefinedStateError(
         f"wheel {names[wheel]} lifts off in {where(state) if callable(where) else where}{counted}: its "
         f"normal force would be {float(flat[wheel, state]):.4g} N, {100 * float(-share[wheel, state]):.3g} % of "
-        "the total normal load below zero; the vehicle tips", mask=states)
+        "the total normal load below zero; the vehicle tips",
+        mask=states,
+    )

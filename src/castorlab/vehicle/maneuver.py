@@ -14,13 +14,20 @@ from typing import Any
 
 import numpy as np
 
-from ..constants import GRAVITY, MAX_SPEED
 from ..bounds import check_bounded
+from ..constants import GRAVITY, MAX_SPEED
 from ..errors import ParameterError
 from ..validation import check_array, check_at_most, reject_unknown
 
-__all__ = ["Maneuver", "STRAIGHT", "DEFAULT_PROFILE", "maneuver_motion", "gravity_vector", "read_profile",
-           "read_maneuver_tables"]
+__all__ = [
+    "Maneuver",
+    "STRAIGHT",
+    "DEFAULT_PROFILE",
+    "maneuver_motion",
+    "gravity_vector",
+    "read_profile",
+    "read_maneuver_tables",
+]
 
 
 @dataclass(frozen=True)
@@ -67,16 +74,19 @@ class Maneuver:
         object.__setattr__(self, "cross_slope", check_array("cross_slope", self.cross_slope, "angle"))
         object.__setattr__(self, "weight", check_bounded("weight", self.weight, "profile_weight"))
         if np.any(np.sin(self.grade) ** 2 + np.sin(self.cross_slope) ** 2 >= 1):
-            raise ParameterError(f"grade = {self.grade!r} and cross_slope = {self.cross_slope!r} together "
-                                 "tilt the ground past vertical")
+            raise ParameterError(
+                f"grade = {self.grade!r} and cross_slope = {self.cross_slope!r} together tilt the ground past vertical"
+            )
 
     @property
     def label(self) -> str:
         """A short description for tables."""
         if self.name:
             return self.name
-        parts = ["straight" if np.all(np.isinf(self.turn_radius)) else
-                 f"turn R={float(np.mean(self.turn_radius)):+.3g} m", self.direction]
+        parts = [
+            "straight" if np.all(np.isinf(self.turn_radius)) else f"turn R={float(np.mean(self.turn_radius)):+.3g} m",
+            self.direction,
+        ]
         if np.any(self.grade):
             parts.append(f"grade {math.degrees(float(np.mean(self.grade))):+.3g} deg")
         if np.any(self.cross_slope):
@@ -108,7 +118,7 @@ def gravity_vector(grade, cross_slope):
     """
     gx = -GRAVITY * np.sin(grade)
     gy = -GRAVITY * np.sin(cross_slope)
-    gz = -np.sqrt(GRAVITY ** 2 - gx ** 2 - gy ** 2)
+    gz = -np.sqrt(GRAVITY**2 - gx**2 - gy**2)
     return gx, gy, gz
 
 
@@ -137,16 +147,24 @@ def maneuver_motion(maneuver: Maneuver):
 #: a plausible everyday use profile: mostly straight, turns both ways, gentle slopes
 DEFAULT_PROFILE = (
     Maneuver(weight=6.0, name="straight"),
-    Maneuver(turn_radius=2.0, name="left turn R 2 m"), Maneuver(turn_radius=-2.0, name="right turn R 2 m"),
-    Maneuver(turn_radius=5.0, name="left turn R 5 m"), Maneuver(turn_radius=-5.0, name="right turn R 5 m"),
-    Maneuver(grade=0.02, name="uphill 2 %"), Maneuver(grade=-0.02, name="downhill 2 %"),
+    Maneuver(turn_radius=2.0, name="left turn R 2 m"),
+    Maneuver(turn_radius=-2.0, name="right turn R 2 m"),
+    Maneuver(turn_radius=5.0, name="left turn R 5 m"),
+    Maneuver(turn_radius=-5.0, name="right turn R 5 m"),
+    Maneuver(grade=0.02, name="uphill 2 %"),
+    Maneuver(grade=-0.02, name="downhill 2 %"),
     Maneuver(cross_slope=0.02, name="cross slope 2 %, right side low"),
     Maneuver(cross_slope=-0.02, name="cross slope 2 %, left side low"),
 )
 
 
-_MANEUVER_KINDS = {"turn_radius": "length", "speed": "speed", "grade": "angle", "cross_slope": "angle",
-                    "weight": "dimensionless"}
+_MANEUVER_KINDS = {
+    "turn_radius": "length",
+    "speed": "speed",
+    "grade": "angle",
+    "cross_slope": "angle",
+    "weight": "dimensionless",
+}
 
 
 def read_profile(path) -> tuple[Maneuver, ...]:
@@ -172,8 +190,10 @@ def read_profile(path) -> tuple[Maneuver, ...]:
 
     data = read_toml(path)
     if "startup" in data or "limits" in data:
-        raise ParameterError(f"{path}: [[startup]] and [limits] tables belong to a start-up profile; design with "
-                             "--startup (castorlab.vehicle.startup_profile.read_startup_profile reads it)")
+        raise ParameterError(
+            f"{path}: [[startup]] and [limits] tables belong to a start-up profile; design with "
+            "--startup (castorlab.vehicle.startup_profile.read_startup_profile reads it)"
+        )
     if set(data) != {"maneuver"} or not isinstance(data["maneuver"], list):
         raise ParameterError(f"{path}: expected only [[maneuver]] tables, got keys {sorted(data)}")
     return read_maneuver_tables(data["maneuver"], path)

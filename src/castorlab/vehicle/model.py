@@ -15,6 +15,7 @@ Three wheels are statically determinate and independent of the stiffnesses; with
 stiffnesses and no height change the rule is the *affine rule* of :func:`normal_forces`. The
 named vehicles are :mod:`castorlab.vehicle.presets`.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, fields, replace
@@ -73,14 +74,20 @@ class RearAxle:
     vertical_stiffness: float = WHEEL_STIFFNESS
 
     def __post_init__(self):
-        object.__setattr__(self, "track_width", check_at_most("track_width", self.track_width, MAX_VEHICLE_SIZE,
-                                                              "length", "positive"))
-        object.__setattr__(self, "wheel_radius", check_array("rear wheel_radius", self.wheel_radius, "positive",
-                                                             "length"))
-        object.__setattr__(self, "rolling_resistance", check_array(
-            "rear rolling_resistance", self.rolling_resistance, "fraction"))
-        object.__setattr__(self, "vertical_stiffness", check_array(
-            "rear vertical_stiffness", self.vertical_stiffness, "positive_stiffness"))
+        object.__setattr__(
+            self, "track_width", check_at_most("track_width", self.track_width, MAX_VEHICLE_SIZE, "length", "positive")
+        )
+        object.__setattr__(
+            self, "wheel_radius", check_array("rear wheel_radius", self.wheel_radius, "positive", "length")
+        )
+        object.__setattr__(
+            self, "rolling_resistance", check_array("rear rolling_resistance", self.rolling_resistance, "fraction")
+        )
+        object.__setattr__(
+            self,
+            "vertical_stiffness",
+            check_array("rear vertical_stiffness", self.vertical_stiffness, "positive_stiffness"),
+        )
 
 
 @dataclass(frozen=True)
@@ -114,12 +121,16 @@ class CastorMount:
             raise ParameterTypeError(f"castor: expected a Castor, got {type(self.castor).__name__}")
         object.__setattr__(self, "x", check_at_most("castor x", self.x, MAX_VEHICLE_SIZE, "length", "positive"))
         object.__setattr__(self, "y", check_at_most("castor y", self.y, MAX_VEHICLE_SIZE, "length", "finite"))
-        object.__setattr__(self, "rolling_resistance", check_array(
-            "castor rolling_resistance", self.rolling_resistance, "fraction"))
+        object.__setattr__(
+            self, "rolling_resistance", check_array("castor rolling_resistance", self.rolling_resistance, "fraction")
+        )
         if not isinstance(self.name, str):
             raise ParameterTypeError(f"castor name: expected a string, got {self.name!r}")
-        object.__setattr__(self, "vertical_stiffness", check_array(
-            "castor vertical_stiffness", self.vertical_stiffness, "positive_stiffness"))
+        object.__setattr__(
+            self,
+            "vertical_stiffness",
+            check_array("castor vertical_stiffness", self.vertical_stiffness, "positive_stiffness"),
+        )
 
 
 @dataclass(frozen=True)
@@ -147,8 +158,9 @@ class Handle:
         if not isinstance(self.name, str):
             raise ParameterTypeError(f"handle name: expected a string, got {self.name!r}")
         for key, check in (("x", "finite"), ("y", "finite"), ("z", "nonnegative")):
-            object.__setattr__(self, key, check_at_most(f"handle {key}", getattr(self, key), MAX_VEHICLE_SIZE,
-                                                        "length", check))
+            object.__setattr__(
+                self, key, check_at_most(f"handle {key}", getattr(self, key), MAX_VEHICLE_SIZE, "length", check)
+            )
 
 
 @dataclass(frozen=True, repr=False)
@@ -191,13 +203,18 @@ class Vehicle:
         object.__setattr__(self, "handles", _sequence(self.handles, "handles", Handle))
         object.__setattr__(self, "mass", check_bounded("mass", self.mass, "vehicle_mass"))
         object.__setattr__(self, "yaw_inertia", check_bounded("yaw_inertia", self.yaw_inertia, "yaw_inertia"))
-        if isinstance(self.center_of_mass, (str, bytes)) or not hasattr(self.center_of_mass, "__len__") \
-                or len(self.center_of_mass) != 3:
+        if (
+            isinstance(self.center_of_mass, (str, bytes))
+            or not hasattr(self.center_of_mass, "__len__")
+            or len(self.center_of_mass) != 3
+        ):
             raise ParameterError(f"center_of_mass: expected (x, y, z), got {self.center_of_mass!r}")
         com = tuple(self.center_of_mass)
-        com = (check_at_most("center_of_mass x", com[0], MAX_VEHICLE_SIZE, "length", "finite"),
-               check_at_most("center_of_mass y", com[1], MAX_VEHICLE_SIZE, "length", "finite"),
-               check_at_most("center_of_mass z", com[2], MAX_VEHICLE_SIZE, "length", "nonnegative"))
+        com = (
+            check_at_most("center_of_mass x", com[0], MAX_VEHICLE_SIZE, "length", "finite"),
+            check_at_most("center_of_mass y", com[1], MAX_VEHICLE_SIZE, "length", "finite"),
+            check_at_most("center_of_mass z", com[2], MAX_VEHICLE_SIZE, "length", "nonnegative"),
+        )
         if not isinstance(self.name, str):
             raise ParameterTypeError(f"vehicle name: expected a string, got {self.name!r}")
         object.__setattr__(self, "center_of_mass", com)
@@ -226,7 +243,7 @@ class Vehicle:
                 return handle
         raise ParameterError(f"unknown handle {name!r}; this vehicle has: {', '.join(h.name for h in self.handles)}")
 
-    def replace(self, **changes) -> "Vehicle":
+    def replace(self, **changes) -> Vehicle:
         """A copy with fields changed; unknown names raise :class:`ParameterError`.
 
         Parameters
@@ -242,7 +259,7 @@ class Vehicle:
         reject_unknown(changes, [f.name for f in fields(self)], "Vehicle.replace")
         return replace(self, **changes)
 
-    def with_castor(self, index: int, **changes) -> "Vehicle":
+    def with_castor(self, index: int, **changes) -> Vehicle:
         """A copy with castor ``index``'s design fields (cant, rake, ...) changed.
 
         Parameters
@@ -272,18 +289,22 @@ class Vehicle:
 
     def __repr__(self) -> str:
         com = ", ".join(f"{float(np.mean(c)):.3g}" for c in self.center_of_mass)
-        castors = "; ".join(f"{m.name or i}: x={float(np.mean(m.x)):.3g} m y={float(np.mean(m.y)):.3g} m "
-                            f"cant={np.array2string(np.asarray(m.castor.cant), precision=4)} rad"
-                            for i, m in enumerate(self.castors))
+        castors = "; ".join(
+            f"{m.name or i}: x={float(np.mean(m.x)):.3g} m y={float(np.mean(m.y)):.3g} m "
+            f"cant={np.array2string(np.asarray(m.castor.cant), precision=4)} rad"
+            for i, m in enumerate(self.castors)
+        )
         handles = ", ".join(f"{h.name} ({float(np.mean(h.x)):.3g}, {float(np.mean(h.y)):.3g}) m" for h in self.handles)
-        return (f"Vehicle({self.name!r}, mass={np.array2string(np.asarray(self.mass), precision=4)} kg, "
-                f"center_of_mass=({com}) m, yaw_inertia={np.array2string(np.asarray(self.yaw_inertia), precision=4)} "
-                f"kg m^2, track_width={float(self.rear_axle.track_width):.3g} m, castors=[{castors}], "
-                f"handles=[{handles}])")
+        return (
+            f"Vehicle({self.name!r}, mass={np.array2string(np.asarray(self.mass), precision=4)} kg, "
+            f"center_of_mass=({com}) m, yaw_inertia={np.array2string(np.asarray(self.yaw_inertia), precision=4)} "
+            f"kg m^2, track_width={float(self.rear_axle.track_width):.3g} m, castors=[{castors}], "
+            f"handles=[{handles}])"
+        )
 
     # ------------------------------------------------------------------ presets and files
     @classmethod
-    def preset(cls, name: str) -> "Vehicle":
+    def preset(cls, name: str) -> Vehicle:
         """A named preset.
 
         Parameters
@@ -299,15 +320,16 @@ class Vehicle:
         from .presets import VEHICLE_PRESETS
 
         if not isinstance(name, str):
-            raise ParameterTypeError(f"vehicle preset: expected a name (a string), got {name!r}; available: "
-                                     f"{', '.join(VEHICLE_PRESETS)}")
+            raise ParameterTypeError(
+                f"vehicle preset: expected a name (a string), got {name!r}; available: {', '.join(VEHICLE_PRESETS)}"
+            )
         if name not in VEHICLE_PRESETS:
             raise ParameterError(f"unknown vehicle preset {name!r}; available: {', '.join(VEHICLE_PRESETS)}")
         builder, _source = VEHICLE_PRESETS[name]
         return builder()
 
     @classmethod
-    def from_toml(cls, path) -> "Vehicle":
+    def from_toml(cls, path) -> Vehicle:
         """Load a vehicle file: ``[vehicle]``, ``[rear_axle]``, ``[[castor]]`` and ``[[handle]]`` tables.
 
         A castor table has ``x``, ``y``, ``rolling_resistance``, ``name``, an
@@ -332,28 +354,42 @@ class Vehicle:
         reject_unknown(body, ("name", "mass", "center_of_mass", "yaw_inertia"), f"{source}: [vehicle]")
         _require(body, ("mass", "center_of_mass", "yaw_inertia"), f"{source}: [vehicle]")
         axle = expect_table(data["rear_axle"], f"{source}: rear_axle")
-        kinds = {"track_width": "length", "wheel_radius": "length", "rolling_resistance": "dimensionless",
-                 "vertical_stiffness": "stiffness"}
+        kinds = {
+            "track_width": "length",
+            "wheel_radius": "length",
+            "rolling_resistance": "dimensionless",
+            "vertical_stiffness": "stiffness",
+        }
         reject_unknown(axle, tuple(kinds), f"{source}: [rear_axle]")
         rear = RearAxle(**{k: parse_quantity(v, kinds[k], f"{source}: [rear_axle] {k}") for k, v in axle.items()})
-        castors = tuple(_castor_from_table(t, f"{source}: [[castor]] #{i + 1}")
-                        for i, t in enumerate(expect_tables(data["castor"], f"{source}: castor")))
+        castors = tuple(
+            _castor_from_table(t, f"{source}: [[castor]] #{i + 1}")
+            for i, t in enumerate(expect_tables(data["castor"], f"{source}: castor"))
+        )
         handles = []
         for i, table in enumerate(expect_tables(data.get("handle", []), f"{source}: handle")):
             where = f"{source}: [[handle]] #{i + 1}"
             reject_unknown(table, ("name", "x", "y", "z"), where)
             _require(table, ("name", "x", "y"), where)
-            handles.append(Handle(name=expect_string(table["name"], f"{where} name"), **{
-                k: parse_quantity(table[k], "length", f"{where} {k}") for k in ("x", "y", "z") if k in table}))
+            handles.append(
+                Handle(
+                    name=expect_string(table["name"], f"{where} name"),
+                    **{k: parse_quantity(table[k], "length", f"{where} {k}") for k in ("x", "y", "z") if k in table},
+                )
+            )
         com = body["center_of_mass"]
         if not isinstance(com, list) or len(com) != 3:
             raise ParameterError(f"{source}: [vehicle] center_of_mass: expected [x, y, z], got {com!r}")
         name = expect_string(body.get("name", ""), f"{source}: [vehicle] name")
-        return cls(rear_axle=rear, castors=castors, handles=tuple(handles), name=name,
-                   mass=parse_quantity(body["mass"], "mass", f"{source}: [vehicle] mass"),
-                   center_of_mass=tuple(parse_quantity(c, "length", f"{source}: [vehicle] center_of_mass")
-                                        for c in com),
-                   yaw_inertia=parse_quantity(body["yaw_inertia"], "inertia", f"{source}: [vehicle] yaw_inertia"))
+        return cls(
+            rear_axle=rear,
+            castors=castors,
+            handles=tuple(handles),
+            name=name,
+            mass=parse_quantity(body["mass"], "mass", f"{source}: [vehicle] mass"),
+            center_of_mass=tuple(parse_quantity(c, "length", f"{source}: [vehicle] center_of_mass") for c in com),
+            yaw_inertia=parse_quantity(body["yaw_inertia"], "inertia", f"{source}: [vehicle] yaw_inertia"),
+        )
 
     def to_toml(self, path=None) -> str:
         """Write the vehicle as TOML (SI units).
@@ -368,14 +404,27 @@ class Vehicle:
         str
             The TOML text.
         """
-        parts = [dumps_table("vehicle", {"name": self.name, "mass": self.mass,
-                                         "center_of_mass": np.array([float(c) for c in self.center_of_mass]),
-                                         "yaw_inertia": self.yaw_inertia},
-                             {"mass": "kg", "center_of_mass": "m", "yaw_inertia": "kg m^2, about the center of mass"}),
-                 dumps_table("rear_axle", {f.name: getattr(self.rear_axle, f.name) for f in fields(RearAxle)})]
+        parts = [
+            dumps_table(
+                "vehicle",
+                {
+                    "name": self.name,
+                    "mass": self.mass,
+                    "center_of_mass": np.array([float(c) for c in self.center_of_mass]),
+                    "yaw_inertia": self.yaw_inertia,
+                },
+                {"mass": "kg", "center_of_mass": "m", "yaw_inertia": "kg m^2, about the center of mass"},
+            ),
+            dumps_table("rear_axle", {f.name: getattr(self.rear_axle, f.name) for f in fields(RearAxle)}),
+        ]
         for mount in self.castors:
-            table = {"name": mount.name, "x": mount.x, "y": mount.y, "rolling_resistance": mount.rolling_resistance,
-                     "vertical_stiffness": mount.vertical_stiffness}
+            table = {
+                "name": mount.name,
+                "x": mount.x,
+                "y": mount.y,
+                "rolling_resistance": mount.rolling_resistance,
+                "vertical_stiffness": mount.vertical_stiffness,
+            }
             table.update(mount.castor.as_dict())
             parts.append(dumps_table("[castor]", table))
         for handle in self.handles:
@@ -388,21 +437,28 @@ class Vehicle:
 
 def _castor_from_table(table: dict, where: str) -> CastorMount:
     design_keys = DESIGN_NAMES
-    reject_unknown(table, ("name", "x", "y", "rolling_resistance", "vertical_stiffness", "preset", *design_keys),
-                   where)
+    reject_unknown(table, ("name", "x", "y", "rolling_resistance", "vertical_stiffness", "preset", *design_keys), where)
     _require(table, ("x",), where)
     castor = Castor.preset(expect_string(table["preset"], f"{where} preset")) if "preset" in table else Castor()
     design = {k: v for k, v in table.items() if k in design_keys}
     if design:
-        castor = castor.replace(**Castor.from_dict(design, where).as_dict()) if not castor.name else \
-            Castor.from_dict({**castor.as_dict(), **design}, where).replace(name=castor.name)
-    return CastorMount(castor=castor, name=expect_string(table.get("name", ""), f"{where} name"),
-                       x=parse_quantity(table["x"], "length", f"{where} x"),
-                       y=parse_quantity(table.get("y", 0.0), "length", f"{where} y"),
-                       rolling_resistance=parse_quantity(table.get("rolling_resistance", 0.025), "dimensionless",
-                                                         f"{where} rolling_resistance"),
-                       vertical_stiffness=parse_quantity(table.get("vertical_stiffness", WHEEL_STIFFNESS),
-                                                         "stiffness", f"{where} vertical_stiffness"))
+        castor = (
+            castor.replace(**Castor.from_dict(design, where).as_dict())
+            if not castor.name
+            else Castor.from_dict({**castor.as_dict(), **design}, where).replace(name=castor.name)
+        )
+    return CastorMount(
+        castor=castor,
+        name=expect_string(table.get("name", ""), f"{where} name"),
+        x=parse_quantity(table["x"], "length", f"{where} x"),
+        y=parse_quantity(table.get("y", 0.0), "length", f"{where} y"),
+        rolling_resistance=parse_quantity(
+            table.get("rolling_resistance", 0.025), "dimensionless", f"{where} rolling_resistance"
+        ),
+        vertical_stiffness=parse_quantity(
+            table.get("vertical_stiffness", WHEEL_STIFFNESS), "stiffness", f"{where} vertical_stiffness"
+        ),
+    )
 
 
 def normal_forces(wheel_x, wheel_y, load, x_eff, y_eff) -> np.ndarray:
@@ -425,14 +481,25 @@ def normal_forces(wheel_x, wheel_y, load, x_eff, y_eff) -> np.ndarray:
     """
     x, y = np.broadcast_arrays(np.asarray(wheel_x, dtype=float), np.asarray(wheel_y, dtype=float))
     with np.errstate(over="ignore", invalid="ignore"):
-        a, b, c = affine_coefficients(float(x.shape[-1]), x.sum(axis=-1), y.sum(axis=-1), (x * x).sum(axis=-1),
-                                      (x * y).sum(axis=-1), (y * y).sum(axis=-1), load, x_eff, y_eff)
+        a, b, c = affine_coefficients(
+            float(x.shape[-1]),
+            x.sum(axis=-1),
+            y.sum(axis=-1),
+            (x * x).sum(axis=-1),
+            (x * y).sum(axis=-1),
+            (y * y).sum(axis=-1),
+            load,
+            x_eff,
+            y_eff,
+        )
         normal = a[..., None] + b[..., None] * x + c[..., None] * y
     if not np.all(np.isfinite(normal)):
         reach = float(np.nanmax(np.abs(np.concatenate([x.ravel(), y.ravel()]))))
-        raise ParameterError(f"the wheel layout (contact points up to {reach:.3g} m from the rear axle, load "
-                             f"{float(np.max(load)):.3g} N) overflows the normal-force balance; check the track "
-                             "width, castor positions and center of mass")
+        raise ParameterError(
+            f"the wheel layout (contact points up to {reach:.3g} m from the rear axle, load "
+            f"{float(np.max(load)):.3g} N) overflows the normal-force balance; check the track "
+            "width, castor positions and center of mass"
+        )
     return normal
 
 
@@ -466,8 +533,10 @@ def affine_coefficients(n, sx, sy, sxx, sxy, syy, load, x_eff, y_eff, check: boo
     c00, c01, c02 = sxx * syy - sxy * sxy, sxy * sy - sx * syy, sx * sxy - sxx * sy
     det = n * c00 + sx * c01 + sy * c02
     if check and not np.all(np.isfinite(det)):
-        raise ParameterError(f"the wheel layout (position sums up to {float(np.nanmax(np.abs([sxx, syy]))):.3g} m^2) "
-                             "overflows the normal-force balance; check the track width and castor positions")
+        raise ParameterError(
+            f"the wheel layout (position sums up to {float(np.nanmax(np.abs([sxx, syy]))):.3g} m^2) "
+            "overflows the normal-force balance; check the track width and castor positions"
+        )
     # relative to the scale of the Gram determinant, so that small and large vehicles are judged alike
     if check and np.any(~(np.abs(det) > 1e-12 * n * np.abs(sxx) * np.abs(syy))):
         raise ParameterError("wheel contact points are on one line: the normal forces are undefined")
@@ -475,5 +544,3 @@ def affine_coefficients(n, sx, sy, sxx, sxy, syy, load, x_eff, y_eff, check: boo
     b = (r0 * c01 + r1 * (n * syy - sy * sy) + r2 * (sy * sx - n * sxy)) / det
     c = (r0 * c02 + r1 * (sx * sy - n * sxy) + r2 * (n * sxx - sx * sx)) / det
     return a, b, c
-
-

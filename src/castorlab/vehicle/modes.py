@@ -25,8 +25,16 @@ import numpy as np
 
 from .._results import ResultMixin
 
-__all__ = ["SHIMMY_SHARE", "MODE_KINDS", "UnstableMode", "swivel_share", "mode_kinds", "unstable_modes",
-           "describe_mode", "describe_modes"]
+__all__ = [
+    "SHIMMY_SHARE",
+    "MODE_KINDS",
+    "UnstableMode",
+    "swivel_share",
+    "mode_kinds",
+    "unstable_modes",
+    "describe_mode",
+    "describe_modes",
+]
 
 #: an oscillatory eigenvector whose swivel angles carry more than this share of its amplitude is shimmy
 SHIMMY_SHARE = 0.9
@@ -88,15 +96,18 @@ def swivel_share(eigenvalues, vectors, states, speed) -> np.ndarray:
     """
     values, vectors = np.asarray(eigenvalues), np.asarray(vectors)
     index = {name: i for i, name in enumerate(states)}
-    swivel = sum(np.abs(vectors[..., i, :]) ** 2 for name, i in index.items() if name.startswith("swivel_")
-                 and not name.startswith("swivel_rate"))
+    swivel = sum(
+        np.abs(vectors[..., i, :]) ** 2
+        for name, i in index.items()
+        if name.startswith("swivel_") and not name.startswith("swivel_rate")
+    )
     if "heading" in index:
         heading = np.abs(vectors[..., index["heading"], :]) ** 2
     else:
         lam = np.where(np.abs(values) > 0, np.abs(values), 1.0)
-        heading = np.abs(vectors[..., index["yaw_rate"], :]) ** 2 / lam ** 2
+        heading = np.abs(vectors[..., index["yaw_rate"], :]) ** 2 / lam**2
     scale = np.asarray(speed, dtype=float)[..., None]
-    moving = np.abs(vectors[..., index["speed"], :]) ** 2 / scale ** 2 if "speed" in index else 0.0
+    moving = np.abs(vectors[..., index["speed"], :]) ** 2 / scale**2 if "speed" in index else 0.0
     total = swivel + heading + moving
     with np.errstate(invalid="ignore", divide="ignore"):
         return np.where(total > 0, swivel / np.where(total > 0, total, 1.0), 0.0)
@@ -119,8 +130,9 @@ def mode_kinds(eigenvalues, share) -> np.ndarray:
     values = np.asarray(eigenvalues)
     oscillating = np.abs(values.imag) > _REAL * np.abs(values)
     swivel = np.asarray(share) > SHIMMY_SHARE
-    return np.where(oscillating, np.where(swivel, "shimmy", "weave"),
-                    np.where(values.real > 0, "divergence", "decay")).astype("<U10")
+    return np.where(
+        oscillating, np.where(swivel, "shimmy", "weave"), np.where(values.real > 0, "divergence", "decay")
+    ).astype("<U10")
 
 
 def unstable_modes(speeds, eigenvalues, kinds, share) -> tuple:
@@ -158,17 +170,25 @@ def unstable_modes(speeds, eigenvalues, kinds, share) -> tuple:
             low = _crossing(speeds, growth, start - 1, start) if start > 0 else float(speeds[0])
             high = _crossing(speeds, growth, stop - 1, stop) if stop < speeds.size else float(speeds[-1])
             best = start + int(np.argmax(growth[start:stop]))
-            found.append(UnstableMode(kind=kind, low=low, high=high, from_lowest=bool(start == 0),
-                                      to_highest=bool(stop == speeds.size), growth=float(growth[best]),
-                                      frequency=float(abs(chosen[best].imag) / (2 * math.pi)),
-                                      swivel_share=float(shares[best])))
+            found.append(
+                UnstableMode(
+                    kind=kind,
+                    low=low,
+                    high=high,
+                    from_lowest=bool(start == 0),
+                    to_highest=bool(stop == speeds.size),
+                    growth=float(growth[best]),
+                    frequency=float(abs(chosen[best].imag) / (2 * math.pi)),
+                    swivel_share=float(shares[best]),
+                )
+            )
     return tuple(found)
 
 
 def _crossing(speeds, growth, i, j) -> float:
     """Where the growth rate changes sign between speeds i and j (linear; the grown side if one is -inf)."""
     a, b = growth[i], growth[j]
-    if not (np.isfinite(a) and np.isfinite(b)):     # the kind appears or vanishes between them
+    if not (np.isfinite(a) and np.isfinite(b)):  # the kind appears or vanishes between them
         return float(speeds[j] if b > 0 else speeds[i])
     return float(speeds[i] - a * (speeds[j] - speeds[i]) / (b - a))
 
@@ -197,8 +217,11 @@ def describe_mode(mode: UnstableMode) -> str:
         return f"the castors shimmy {where} ({mode.frequency:.3g} Hz, {growing})"
     if mode.kind == "weave":
         return f"the chair weaves slowly {where} ({mode.frequency:.3g} Hz, {growing})"
-    who = "the castors swing away from trailing" if mode.swivel_share > 0.5 else \
-        "the chair turns away from straight running"
+    who = (
+        "the castors swing away from trailing"
+        if mode.swivel_share > 0.5
+        else "the chair turns away from straight running"
+    )
     return f"{who} {where} (a divergence, {growing})"
 
 

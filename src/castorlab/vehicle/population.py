@@ -7,11 +7,12 @@ values); :meth:`Population.sample` draws a seeded, reproducible sample of it;
 :func:`read_population` reads one from TOML. The one cant that serves most of a population is
 :func:`castorlab.vehicle.robust_design.robust_design`.
 """
+
 from __future__ import annotations
 
 import math
-import os
 import numbers
+import os
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -26,9 +27,15 @@ __all__ = ["Distribution", "Population", "PopulationSample", "read_population", 
 
 #: the parameters a population may vary, with their unit kinds
 PARAMETERS = {
-    "mass": "mass", "com_x": "length", "com_y": "length", "com_z": "length",
-    "handle_x": "length", "handle_y": "length", "handle_z": "length",
-    "rear_rolling_resistance": "dimensionless", "castor_rolling_resistance": "dimensionless",
+    "mass": "mass",
+    "com_x": "length",
+    "com_y": "length",
+    "com_z": "length",
+    "handle_x": "length",
+    "handle_y": "length",
+    "handle_z": "length",
+    "rear_rolling_resistance": "dimensionless",
+    "castor_rolling_resistance": "dimensionless",
 }
 #: samples in one population (:data:`castorlab.constants.MAX_POPULATION_SAMPLES`)
 MAX_SAMPLES = MAX_POPULATION_SAMPLES
@@ -64,7 +71,7 @@ class Distribution:
             raise ParameterError(f"distribution = {self.kind!r} is not allowed; use one of {', '.join(_KINDS)}")
         for name in ("mean", "std", "low", "high"):
             value = getattr(self, name)
-            if value is None and name != "std":   # a missing std is no std: refused, not compared with 0
+            if value is None and name != "std":  # a missing std is no std: refused, not compared with 0
                 continue
             # any real scalar, NumPy's too (np.float32, np.int64): a value read from an array is one
             if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real) or not math.isfinite(value):
@@ -72,21 +79,25 @@ class Distribution:
             object.__setattr__(self, name, float(value))
         if self.std < 0:
             raise ParameterError(f"std = {self.std!r} is not allowed; a standard deviation is >= 0")
-        object.__setattr__(self, "std", self.std + 0.0)   # -0.0 passes the test above; NumPy's sampler refuses it
+        object.__setattr__(self, "std", self.std + 0.0)  # -0.0 passes the test above; NumPy's sampler refuses it
         if self.kind == "uniform" and (self.low is None or self.high is None):
             raise ParameterError("a uniform distribution needs low and high")
         if self.low is not None and self.high is not None and not self.low <= self.high:
             raise ParameterError(f"low = {self.low!r} and high = {self.high!r}: low must not exceed high")
         if self.kind == "uniform" and not math.isfinite(self.high - self.low):
-            raise ParameterError(f"low = {self.low!r} and high = {self.high!r}: the range high - low must be a finite "
-                                 "number (below about 1.8e308)")
+            raise ParameterError(
+                f"low = {self.low!r} and high = {self.high!r}: the range high - low must be a finite "
+                "number (below about 1.8e308)"
+            )
         # what a kind does not use is refused, not dropped (a std given to a fixed value was ignored)
         unused = {"fixed": ("std", "low", "high"), "uniform": ("mean", "std")}.get(self.kind, ())
         given = [name for name in unused if getattr(self, name) is not None and (name != "std" or self.std != 0)]
         if given:
-            raise ParameterError(f"{', '.join(given)} given to a {self.kind} distribution, which does not use "
-                                 f"{'it' if len(given) == 1 else 'them'}; a {self.kind} distribution takes "
-                                 f"{'mean' if self.kind == 'fixed' else 'low and high'}")
+            raise ParameterError(
+                f"{', '.join(given)} given to a {self.kind} distribution, which does not use "
+                f"{'it' if len(given) == 1 else 'them'}; a {self.kind} distribution takes "
+                f"{'mean' if self.kind == 'fixed' else 'low and high'}"
+            )
         if self.kind == "normal" and self.mean is not None and self.std == 0 and not self._inside(self.mean):
             raise ParameterError(f"mean = {self.mean!r} lies outside [low, high]")
 
@@ -119,13 +130,15 @@ class Distribution:
             assert self.low is not None and self.high is not None, "__post_init__ checks a uniform's range"
             return rng.uniform(self.low, self.high, n)
         values = rng.normal(mean, self.std, n)
-        for _ in range(100):                     # truncation: draw the outsiders again
+        for _ in range(100):  # truncation: draw the outsiders again
             outside = ~self._inside(values)
             if not outside.any():
                 return values
             values[outside] = rng.normal(mean, self.std, int(outside.sum()))
-        raise ParameterError(f"a normal distribution (mean {mean:g}, std {self.std:g}) hardly ever falls inside "
-                             f"[{self.low}, {self.high}]: widen the bounds")
+        raise ParameterError(
+            f"a normal distribution (mean {mean:g}, std {self.std:g}) hardly ever falls inside "
+            f"[{self.low}, {self.high}]: widen the bounds"
+        )
 
 
 @dataclass(frozen=True, repr=False)
@@ -185,10 +198,11 @@ class Population:
         for name, value in self.distributions.items():
             check_instance(f"population {name}", value, Distribution)
         _check_count("samples", self.samples, 1, MAX_SAMPLES)
-        _check_count("seed", self.seed, 0, 2 ** 63 - 1)
+        _check_count("seed", self.seed, 0, 2**63 - 1)
 
-    def sample(self, vehicle: Vehicle, handle="side-bar", castor_index=0, n: int | None = None,
-               seed: int | None = None) -> PopulationSample:
+    def sample(
+        self, vehicle: Vehicle, handle="side-bar", castor_index=0, n: int | None = None, seed: int | None = None
+    ) -> PopulationSample:
         """Draw a sample around ``vehicle`` (its values stand in for the missing means).
 
         Parameters
@@ -210,11 +224,11 @@ class Population:
             The drawn values, in :data:`PARAMETERS` order of drawing.
         """
         n = self.samples if n is None else _check_count("n", n, 1, MAX_SAMPLES)
-        seed = self.seed if seed is None else _check_count("seed", seed, 0, 2 ** 63 - 1)
+        seed = self.seed if seed is None else _check_count("seed", seed, 0, 2**63 - 1)
         nominal = _nominal(vehicle, vehicle.handle(handle), castor_index)
         rng = np.random.default_rng(seed)
         values = {}
-        for name in PARAMETERS:                    # a fixed order: the seed reproduces every column
+        for name in PARAMETERS:  # a fixed order: the seed reproduces every column
             values[name] = self.distributions.get(name, Distribution()).draw(rng, n, nominal[name])
         _check_sample(values)
         return PopulationSample(**values)
@@ -227,10 +241,17 @@ def _check_count(name, value, low, high) -> int:
 
 
 def _nominal(vehicle: Vehicle, handle: Handle, castor_index: int) -> dict:
-    values = dict(mass=vehicle.mass, com_x=vehicle.center_of_mass[0], com_y=vehicle.center_of_mass[1],
-                  com_z=vehicle.center_of_mass[2], handle_x=handle.x, handle_y=handle.y, handle_z=handle.z,
-                  rear_rolling_resistance=vehicle.rear_axle.rolling_resistance,
-                  castor_rolling_resistance=vehicle.castors[castor_index].rolling_resistance)
+    values = dict(
+        mass=vehicle.mass,
+        com_x=vehicle.center_of_mass[0],
+        com_y=vehicle.center_of_mass[1],
+        com_z=vehicle.center_of_mass[2],
+        handle_x=handle.x,
+        handle_y=handle.y,
+        handle_z=handle.z,
+        rear_rolling_resistance=vehicle.rear_axle.rolling_resistance,
+        castor_rolling_resistance=vehicle.castors[castor_index].rolling_resistance,
+    )
     for name, value in values.items():
         if np.ndim(value):
             raise ParameterError(f"population: the nominal vehicle's {name} must be a single value, not an array")
@@ -239,15 +260,20 @@ def _nominal(vehicle: Vehicle, handle: Handle, castor_index: int) -> dict:
 
 def _check_sample(values: dict) -> None:
     """The drawn values within the ranges the vehicle accepts (a distribution's tail may not be)."""
-    rules = (("mass", lambda v: v > 0, "> 0 kg"), ("com_z", lambda v: v >= 0, ">= 0 m"),
-             ("handle_z", lambda v: v >= 0, ">= 0 m"),
-             ("rear_rolling_resistance", lambda v: (v >= 0) & (v < 1), "in [0, 1)"),
-             ("castor_rolling_resistance", lambda v: (v >= 0) & (v < 1), "in [0, 1)"))
+    rules = (
+        ("mass", lambda v: v > 0, "> 0 kg"),
+        ("com_z", lambda v: v >= 0, ">= 0 m"),
+        ("handle_z", lambda v: v >= 0, ">= 0 m"),
+        ("rear_rolling_resistance", lambda v: (v >= 0) & (v < 1), "in [0, 1)"),
+        ("castor_rolling_resistance", lambda v: (v >= 0) & (v < 1), "in [0, 1)"),
+    )
     for name, ok, allowed in rules:
         bad = ~ok(values[name])
         if bad.any():
-            raise ParameterError(f"population {name}: {int(bad.sum())} drawn values are not {allowed} (e.g. "
-                                 f"{float(values[name][bad][0]):.6g}); bound the distribution with low/high")
+            raise ParameterError(
+                f"population {name}: {int(bad.sum())} drawn values are not {allowed} (e.g. "
+                f"{float(values[name][bad][0]):.6g}); bound the distribution with low/high"
+            )
 
 
 def read_population(path) -> Population:
@@ -286,10 +312,12 @@ def read_population(path) -> Population:
         where = f"{path}: [population.{name}]"
         spec = expect_table(table[name], where)
         reject_unknown(spec, ("distribution", "mean", "std", "low", "high"), where)
-        values = {key: parse_quantity(value, kind, f"{where} {key}") for key, value in spec.items()
-                  if key != "distribution"}
-        kind_name = expect_string(spec.get("distribution", "normal" if "std" in spec else "fixed"),
-                                  f"{where} distribution")
+        values = {
+            key: parse_quantity(value, kind, f"{where} {key}") for key, value in spec.items() if key != "distribution"
+        }
+        kind_name = expect_string(
+            spec.get("distribution", "normal" if "std" in spec else "fixed"), f"{where} distribution"
+        )
         try:
             distributions[name] = Distribution(kind=kind_name, **values)
         except ParameterError as error:
@@ -298,10 +326,9 @@ def read_population(path) -> Population:
     for key, default in (("samples", 10_000), ("seed", 0)):
         value = table.get(key, default)
         try:
-            counts[key] = _check_count(key, value, 1 if key == "samples" else 0,
-                                       MAX_SAMPLES if key == "samples" else 2 ** 63 - 1)
+            counts[key] = _check_count(
+                key, value, 1 if key == "samples" else 0, MAX_SAMPLES if key == "samples" else 2**63 - 1
+            )
         except ParameterError as error:
             raise ParameterError(f"{path}: [population] {error}") from None
     return Population(distributions=distributions, **counts)
-
-

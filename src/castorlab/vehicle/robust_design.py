@@ -131,9 +131,12 @@ class RobustDesign(ResultMixin):
         dict of str to ndarray
             ``design`` (labels), ``cant`` (rad), ``value`` (N m or (N m)^2), ``share_above``.
         """
-        return {"design": np.array(["robust", "nominal", "vertical axis"]), "cant": self.cants,
-                "value": np.array([self.value, self.nominal_value, self.vertical_value]),
-                "share_above": np.array([self.share_above, self.nominal_share_above, self.vertical_share_above])}
+        return {
+            "design": np.array(["robust", "nominal", "vertical axis"]),
+            "cant": self.cants,
+            "value": np.array([self.value, self.nominal_value, self.vertical_value]),
+            "share_above": np.array([self.share_above, self.nominal_share_above, self.vertical_share_above]),
+        }
 
 
 def _sampled_vehicle(vehicle: Vehicle, sample: PopulationSample, indices, handle: Handle):
@@ -141,9 +144,13 @@ def _sampled_vehicle(vehicle: Vehicle, sample: PopulationSample, indices, handle
     mounts = list(vehicle.castors)
     for i in indices:
         mounts[i] = replace(mounts[i], rolling_resistance=sample.castor_rolling_resistance)
-    moved = replace(vehicle, mass=sample.mass, center_of_mass=(sample.com_x, sample.com_y, sample.com_z),
-                    rear_axle=replace(vehicle.rear_axle, rolling_resistance=sample.rear_rolling_resistance),
-                    castors=tuple(mounts))
+    moved = replace(
+        vehicle,
+        mass=sample.mass,
+        center_of_mass=(sample.com_x, sample.com_y, sample.com_z),
+        rear_axle=replace(vehicle.rear_axle, rolling_resistance=sample.rear_rolling_resistance),
+        castors=tuple(mounts),
+    )
     return moved, Handle(handle.name, sample.handle_x, sample.handle_y, sample.handle_z)
 
 
@@ -171,9 +178,20 @@ def _statistic(r, statistic, quantile):
     return float(np.mean(r * r)) if statistic == "mean_square" else float(np.quantile(r, quantile))
 
 
-def robust_design(vehicle: Vehicle, population: Population, profile=DEFAULT_PROFILE, *, handle="side-bar",
-                  castor_index=0, statistic: str = "mean_square", quantile: float = 0.9, threshold: float = 1.0,
-                  bounds=DEFAULT_BOUNDS, samples: int | None = None, seed: int | None = None) -> RobustDesign:
+def robust_design(
+    vehicle: Vehicle,
+    population: Population,
+    profile=DEFAULT_PROFILE,
+    *,
+    handle="side-bar",
+    castor_index=0,
+    statistic: str = "mean_square",
+    quantile: float = 0.9,
+    threshold: float = 1.0,
+    bounds=DEFAULT_BOUNDS,
+    samples: int | None = None,
+    seed: int | None = None,
+) -> RobustDesign:
     """The one cant that keeps the free moment small for most of a population.
 
     Parameters
@@ -206,8 +224,9 @@ def robust_design(vehicle: Vehicle, population: Population, profile=DEFAULT_PROF
         The robust cant, its statistic and share above the threshold, the same at the nominal
         cant and with a vertical axis, and each sample's profile free moment at the three.
     """
-    profile, weights, (low, high), indices = _checked(vehicle, population, profile, castor_index, statistic, quantile,
-                                                      threshold, bounds)
+    profile, weights, (low, high), indices = _checked(
+        vehicle, population, profile, castor_index, statistic, quantile, threshold, bounds
+    )
     base = vehicle.handle(handle)
     sample = population.sample(vehicle, base, indices[0], n=samples, seed=seed)
     moved, where = _sampled_vehicle(vehicle, sample, indices, base)
@@ -215,8 +234,9 @@ def robust_design(vehicle: Vehicle, population: Population, profile=DEFAULT_PROF
     nominal = float(design_for_profile(vehicle, profile, handle=base, castor_index=indices, bounds=(low, high)).cant[0])
     sample_seed = population.seed if seed is None else int(seed)
     nodes = _nodes(nominal, low, high)
-    nodes = _presearched_nodes(moved, where, sample, sample_seed, profile, indices, nodes, weights, statistic,
-                               quantile, (low, high), nominal)
+    nodes = _presearched_nodes(
+        moved, where, sample, sample_seed, profile, indices, nodes, weights, statistic, quantile, (low, high), nominal
+    )
     solved = {}
     bad = np.zeros(len(sample), dtype=bool)
     for cant in nodes:
@@ -226,11 +246,27 @@ def robust_design(vehicle: Vehicle, population: Population, profile=DEFAULT_PROF
         raise UndefinedStateError(
             f"robust_design: every sample ({len(sample)} of {len(sample)}) leaves the vehicle undefined in some "
             "maneuver of the profile (a wheel lifts off or a castor state is undefined): check the population's "
-            "centers of mass and handle positions")
-    cant, error = _robust_cant(moved, where, sample, sample_seed, profile, indices, nodes, solved, bad, weights,
-                               statistic, quantile, (low, high), nominal)
-    return _result(cant, nominal, solved, bad, weights, profile, indices, statistic, quantile, threshold, sample_seed,
-                   error)
+            "centers of mass and handle positions"
+        )
+    cant, error = _robust_cant(
+        moved,
+        where,
+        sample,
+        sample_seed,
+        profile,
+        indices,
+        nodes,
+        solved,
+        bad,
+        weights,
+        statistic,
+        quantile,
+        (low, high),
+        nominal,
+    )
+    return _result(
+        cant, nominal, solved, bad, weights, profile, indices, statistic, quantile, threshold, sample_seed, error
+    )
 
 
 def _checked(vehicle, population, profile, castor_index, statistic, quantile, threshold, bounds) -> tuple:
@@ -240,17 +276,20 @@ def _checked(vehicle, population, profile, castor_index, statistic, quantile, th
     check_instance("vehicle", vehicle, Vehicle)
     check_instance("population", population, Population)
     if isinstance(profile, (str, bytes, Maneuver)) or not hasattr(profile, "__iter__"):
-        raise ParameterTypeError(f"profile: expected a sequence of Maneuver objects, got {type(profile).__name__} "
-                                 f"{profile!r}"[:200])
+        raise ParameterTypeError(
+            f"profile: expected a sequence of Maneuver objects, got {type(profile).__name__} {profile!r}"[:200]
+        )
     if statistic not in STATISTICS:
         raise ParameterError(f"statistic = {statistic!r} is not allowed; use one of {', '.join(STATISTICS)}")
     # typeshed's numbers.Real declares __lt__ and __le__ but not __gt__, so "0 < real" does not type-check
-    if (isinstance(quantile, bool) or not isinstance(quantile, numbers.Real)
-            or not 0 < quantile < 1):  # type: ignore[operator]
+    if isinstance(quantile, bool) or not isinstance(quantile, numbers.Real) or not 0 < quantile < 1:  # type: ignore[operator]
         raise ParameterError(f"quantile = {quantile!r} is not allowed; use a number in (0, 1)")
-    if (isinstance(threshold, bool) or not isinstance(threshold, numbers.Real)
-            or not threshold > 0  # type: ignore[operator]
-            or not math.isfinite(threshold)):
+    if (
+        isinstance(threshold, bool)
+        or not isinstance(threshold, numbers.Real)
+        or not threshold > 0  # type: ignore[operator]
+        or not math.isfinite(threshold)
+    ):
         raise ParameterError(f"threshold = {threshold!r} N m is not allowed; use a finite moment > 0 N m")
     profile = tuple(profile)
     if not profile or not all(isinstance(m, Maneuver) for m in profile):
@@ -276,8 +315,9 @@ def _nodes(nominal: float, low: float, high: float) -> list:
     return nodes
 
 
-def _presearched_nodes(moved, where, sample, sample_seed, profile, indices, nodes, weights, statistic, quantile,
-                       bounds, nominal) -> list:
+def _presearched_nodes(
+    moved, where, sample, sample_seed, profile, indices, nodes, weights, statistic, quantile, bounds, nominal
+) -> list:
     """The surrogate's nodes with the robust cant of a subsample as the third one.
 
     The robust cant of the whole sample lies close to the subsample's, so a quadratic through the
@@ -295,16 +335,43 @@ def _presearched_nodes(moved, where, sample, sample_seed, profile, indices, node
         bad |= mask
     if bad.all():
         return nodes
-    cant, _ = _robust_cant(part, part_where, PopulationSample(**{k: v[check] for k, v in sample.as_dict().items()}),
-                           sample_seed, profile, indices, list(nodes), solved, bad, weights, statistic, quantile,
-                           bounds, nominal)
+    cant, _ = _robust_cant(
+        part,
+        part_where,
+        PopulationSample(**{k: v[check] for k, v in sample.as_dict().items()}),
+        sample_seed,
+        profile,
+        indices,
+        list(nodes),
+        solved,
+        bad,
+        weights,
+        statistic,
+        quantile,
+        bounds,
+        nominal,
+    )
     if min(abs(cant - c) for c in nodes[:2]) < 1e-3 * max(1.0, abs(nominal)):
         return nodes
     return [nodes[0], nodes[1], float(cant)]
 
 
-def _robust_cant(moved, where, sample, sample_seed, profile, indices, nodes, solved, bad, weights, statistic,
-                 quantile, bounds, nominal) -> tuple:
+def _robust_cant(
+    moved,
+    where,
+    sample,
+    sample_seed,
+    profile,
+    indices,
+    nodes,
+    solved,
+    bad,
+    weights,
+    statistic,
+    quantile,
+    bounds,
+    nominal,
+) -> tuple:
     """The robust cant on the surrogate, checked exactly on a subsample (all of it when the check fails).
 
     Returns ``(cant, error)``, the surrogate's largest error at the cant (N m); adds the cant's free
@@ -313,7 +380,7 @@ def _robust_cant(moved, where, sample, sample_seed, profile, indices, nodes, sol
     low, high = bounds
     check = np.random.default_rng([sample_seed, 1]).permutation(len(sample))[:CHECK_SAMPLES]
     check.sort()
-    for attempt in range(2):
+    for _attempt in range(2):
         cant, _ = _minimize(nodes, solved, weights, bad, statistic, quantile, low, high)
         if cant in solved:
             error = 0.0
@@ -334,22 +401,38 @@ def _robust_cant(moved, where, sample, sample_seed, profile, indices, nodes, sol
     return cant, error
 
 
-def _result(cant, nominal, solved, bad, weights, profile, indices, statistic, quantile, threshold, sample_seed,
-            error) -> RobustDesign:
+def _result(
+    cant, nominal, solved, bad, weights, profile, indices, statistic, quantile, threshold, sample_seed, error
+) -> RobustDesign:
     """The robust, nominal and vertical-axis designs' statistics and shares over the defined samples."""
-    keep, n = ~bad, len(bad)          # one flag per sample
+    keep, n = ~bad, len(bad)  # one flag per sample
     cants = np.array([cant, nominal, 0.0])
     r = np.full((3, n), np.nan)
     for k, c in enumerate(cants):
         r[k, keep] = _rms(solved[float(c)][:, keep], weights)
     values = [_statistic(r[k, keep], statistic, quantile) if keep.any() else math.nan for k in range(3)]
     shares = [float(np.mean(r[k, keep] > threshold)) if keep.any() else math.nan for k in range(3)]
-    return RobustDesign(castor_index=indices, cant=float(cant), statistic=statistic, quantile=float(quantile),
-                        value=values[0], nominal_cant=nominal, nominal_value=values[1], vertical_value=values[2],
-                        threshold=float(threshold), share_above=shares[0], nominal_share_above=shares[1],
-                        vertical_share_above=shares[2], profile_free_moment=r, cants=cants, samples=n,
-                        seed=sample_seed, undefined=int(bad.sum()),
-                        surrogate_error=error, maneuvers=tuple(m.label for m in profile))
+    return RobustDesign(
+        castor_index=indices,
+        cant=float(cant),
+        statistic=statistic,
+        quantile=float(quantile),
+        value=values[0],
+        nominal_cant=nominal,
+        nominal_value=values[1],
+        vertical_value=values[2],
+        threshold=float(threshold),
+        share_above=shares[0],
+        nominal_share_above=shares[1],
+        vertical_share_above=shares[2],
+        profile_free_moment=r,
+        cants=cants,
+        samples=n,
+        seed=sample_seed,
+        undefined=int(bad.sum()),
+        surrogate_error=error,
+        maneuvers=tuple(m.label for m in profile),
+    )
 
 
 def _check_single_vehicle(vehicle: Vehicle, indices) -> None:
@@ -368,24 +451,34 @@ def _check_single_vehicle(vehicle: Vehicle, indices) -> None:
                 raise ParameterError(
                     f"robust_design: the vehicle's {label} cant is an array of shape {np.shape(value)}; robust_design "
                     f"chooses the cant of castor_index {indices}, so give the nominal vehicle a single cant "
-                    "(for a sweep of cants, call robust_design once per vehicle)")
-            raise ParameterError(f"robust_design: the nominal vehicle's {label} {name} is an array of shape "
-                                 f"{np.shape(value)}; it takes a single vehicle (scalar fields)")
-        fields_of = [(f"{label} {n}", getattr(mount, n)) for n in ("x", "y", "rolling_resistance",
-                                                                     "vertical_stiffness")]
+                    "(for a sweep of cants, call robust_design once per vehicle)"
+                )
+            raise ParameterError(
+                f"robust_design: the nominal vehicle's {label} {name} is an array of shape "
+                f"{np.shape(value)}; it takes a single vehicle (scalar fields)"
+            )
+        fields_of = [
+            (f"{label} {n}", getattr(mount, n)) for n in ("x", "y", "rolling_resistance", "vertical_stiffness")
+        ]
         fields_of += [(f"{label} {n}", v) for n, v in mount.castor.mass.as_dict().items()]
         for name, value in fields_of:
             if np.ndim(value):
-                raise ParameterError(f"robust_design: the nominal vehicle's {name} is an array of shape "
-                                     f"{np.shape(value)}; it takes a single vehicle (scalar fields)")
+                raise ParameterError(
+                    f"robust_design: the nominal vehicle's {name} is an array of shape "
+                    f"{np.shape(value)}; it takes a single vehicle (scalar fields)"
+                )
     for name in ("track_width", "wheel_radius", "rolling_resistance", "vertical_stiffness"):
         value = getattr(vehicle.rear_axle, name)
         if np.ndim(value):
-            raise ParameterError(f"robust_design: the nominal vehicle's rear axle {name} is an array of shape "
-                                 f"{np.shape(value)}; it takes a single vehicle (scalar fields)")
+            raise ParameterError(
+                f"robust_design: the nominal vehicle's rear axle {name} is an array of shape "
+                f"{np.shape(value)}; it takes a single vehicle (scalar fields)"
+            )
     if np.ndim(vehicle.yaw_inertia):
-        raise ParameterError(f"robust_design: the nominal vehicle's yaw_inertia is an array of shape "
-                             f"{np.shape(vehicle.yaw_inertia)}; it takes a single vehicle (scalar fields)")
+        raise ParameterError(
+            f"robust_design: the nominal vehicle's yaw_inertia is an array of shape "
+            f"{np.shape(vehicle.yaw_inertia)}; it takes a single vehicle (scalar fields)"
+        )
 
 
 def _subset(vehicle: Vehicle, where: Handle, sample: PopulationSample, rows, indices):
@@ -415,8 +508,8 @@ def _minimize(nodes, solved, weights, bad, statistic, quantile, low, high):
     keep = ~bad
     # monomial coefficients of each M_im(cant) = a + b c + d c^2 from the three nodes
     vander = np.vander(np.array(nodes[:3]), 3, increasing=True)
-    values = np.stack([solved[c][:, keep] for c in nodes[:3]])                  # (3, maneuvers, n)
-    coef = np.tensordot(np.linalg.inv(vander), values, axes=1)                  # (3, maneuvers, n)
+    values = np.stack([solved[c][:, keep] for c in nodes[:3]])  # (3, maneuvers, n)
+    coef = np.tensordot(np.linalg.inv(vander), values, axes=1)  # (3, maneuvers, n)
     w = weights / weights.sum()
     # r^2 = sum_m w_m (a + b c + d c^2)^2: quartic coefficients per sample
     quartic = np.zeros((5, coef.shape[2]))
@@ -427,8 +520,11 @@ def _minimize(nodes, solved, weights, bad, statistic, quantile, low, high):
         return 0.0, math.nan
     if statistic == "mean_square":
         mean = quartic.mean(axis=1)
-        candidates = [low, high, *(float(z.real) for z in np.roots(np.polyder(mean[::-1]))
-                                   if abs(z.imag) < 1e-12 and low <= z.real <= high)]
+        candidates = [
+            low,
+            high,
+            *(float(z.real) for z in np.roots(np.polyder(mean[::-1])) if abs(z.imag) < 1e-12 and low <= z.real <= high),
+        ]
         best = min(candidates, key=lambda c: np.polyval(mean[::-1], c))
         return float(best), math.nan
 
@@ -437,7 +533,7 @@ def _minimize(nodes, solved, weights, bad, statistic, quantile, low, high):
         return float(np.quantile(np.sqrt(np.maximum(powers @ quartic, 0.0)), quantile))
 
     grid = np.linspace(low, high, 21)
-    squares = np.maximum((grid[:, None] ** np.arange(5)) @ quartic, 0.0)      # (grid, n)
+    squares = np.maximum((grid[:, None] ** np.arange(5)) @ quartic, 0.0)  # (grid, n)
     scores = np.quantile(np.sqrt(squares), quantile, axis=1)
     i = int(np.argmin(scores))
     lo, hi = grid[max(i - 1, 0)], grid[min(i + 1, grid.size - 1)]

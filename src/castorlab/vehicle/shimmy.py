@@ -27,22 +27,22 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from .._results import ResultMixin
+from ..bounds import check_bounded
 from ..castor.frames import castor_frames
 from ..castor.shimmy import MIN_TOWING_SPEED, steady_swivel_with_weight, towed_castor_stability
-from ..castor.tire import Tire, camber_of, slip_terms
+from ..castor.tire import Tire, slip_terms
 from ..constants import MAX_SPEED
 from ..errors import ParameterError, ParameterTypeError, UndefinedStateError
 from ..numbers import ARRAYS
-from ..bounds import check_bounded
 from ..solver_guard import eigen_guarded, solve_ivp_guarded
 from ..validation import check_array, check_at_most, check_instance
+from .caregiver import Caregiver
 from .chair import Chair
 from .dynamics import Parameters, rates, state_size
 from .equations import Motion, solve_balance
+from .maneuver import Maneuver
 from .model import Vehicle
 from .modes import SHIMMY_SHARE, mode_kinds, swivel_share, unstable_modes
-from .caregiver import Caregiver
-from .maneuver import Maneuver
 from .steady import steady_state
 
 __all__ = ["ChairShimmy", "chair_shimmy", "ChairShimmyRun", "simulate_chair_shimmy"]
@@ -70,9 +70,14 @@ class _Chair:
         self.vehicle, self.tire, self.caregiver = vehicle, tire, caregiver
         self.n = len(vehicle.castors)
         self.handle = vehicle.handle(handle)
-        self.speeds = np.asarray(speeds, dtype=float)       # (k,)
-        self.chair = Chair.of(vehicle, tire=tire, swivel_inertia=list(inertia), swivel_damping=list(damping),
-                              swivel_friction=list(friction))
+        self.speeds = np.asarray(speeds, dtype=float)  # (k,)
+        self.chair = Chair.of(
+            vehicle,
+            tire=tire,
+            swivel_inertia=list(inertia),
+            swivel_damping=list(damping),
+            swivel_friction=list(friction),
+        )
         self.free_offset = np.zeros(self.speeds.shape)
         self.push_offset = np.zeros(self.speeds.shape)
         self.base = self._equilibrium()
@@ -85,20 +90,43 @@ class _Chair:
             return np.asarray(x, dtype=float).reshape(k if shape is None else (k, *shape))
 
         speeds = per_speed(self.speeds)
-        return Parameters(hx=h.x, hy=h.y, hz=h.z, target_speed=speeds, slope0=0.0, slope1=0.0,
-                          feedforward=per_speed(self.push_offset), free_moment_offset=per_speed(self.free_offset),
-                          start_speed=speeds, speed_gain=care.speed_gain, ramp_time=0.0, max_force=care.max_force,
-                          force=care.force, push_direction=care.push_direction, push_vertical=care.push_vertical,
-                          heading_gain=care.heading_gain, heading_damping=care.heading_damping,
-                          speed_mode=care.push == "speed")
+        return Parameters(
+            hx=h.x,
+            hy=h.y,
+            hz=h.z,
+            target_speed=speeds,
+            slope0=0.0,
+            slope1=0.0,
+            feedforward=per_speed(self.push_offset),
+            free_moment_offset=per_speed(self.free_offset),
+            start_speed=speeds,
+            speed_gain=care.speed_gain,
+            ramp_time=0.0,
+            max_force=care.max_force,
+            force=care.force,
+            push_direction=care.push_direction,
+            push_vertical=care.push_vertical,
+            heading_gain=care.heading_gain,
+            heading_damping=care.heading_damping,
+            speed_mode=care.push == "speed",
+        )
 
     def _balance(self, swivel, slip):
         """The equations at straight running with the given swivels and slips: (balance, d(omega)/dt)."""
         n, v = self.n, self.speeds
         care, h = self.caregiver, self.handle
-        motion = Motion(speed=v, yaw_rate=0.0 * v, gravity=(0.0, 0.0, -9.81), handle=(h.x, h.y, h.z),
-                        push_direction=care.push_direction, push_vertical=care.push_vertical, swivel=tuple(swivel),
-                        swivel_rate=tuple(0.0 * v for _ in range(n)), slip=tuple(slip), rolling_sign=np.sign)
+        motion = Motion(
+            speed=v,
+            yaw_rate=0.0 * v,
+            gravity=(0.0, 0.0, -9.81),
+            handle=(h.x, h.y, h.z),
+            push_direction=care.push_direction,
+            push_vertical=care.push_vertical,
+            swivel=tuple(swivel),
+            swivel_rate=tuple(0.0 * v for _ in range(n)),
+            slip=tuple(slip),
+            rolling_sign=np.sign,
+        )
         values = dict(forward_acceleration=0.0, yaw_acceleration=0.0)
         if care.push != "speed":
             values = dict(push=care.force + 0.0 * v, yaw_acceleration=0.0)
@@ -121,14 +149,15 @@ class _Chair:
     def _equilibrium(self) -> np.ndarray:
         """Straight running at each speed (n_state, k): every castor's swivel and slip at rest in its balance."""
         n, v = self.n, self.speeds
-        steady = steady_state(self.vehicle, Maneuver(speed=v), handle=self.handle,
-                              push_direction=self.caregiver.push_direction)
+        steady = steady_state(
+            self.vehicle, Maneuver(speed=v), handle=self.handle, push_direction=self.caregiver.push_direction
+        )
         normal = np.moveaxis(np.asarray(steady.normal_force, dtype=float), -1, 0)
         swivel = []
         for i, mount in enumerate(self.vehicle.castors):
             value, _bad = steady_swivel_with_weight(mount.castor, self.tire, normal[2 + i], mount.rolling_resistance)
             swivel.append(np.broadcast_to(value, v.shape).astype(float))
-        values = np.array([*swivel, *self._slips(swivel)])                  # (2n, k)
+        values = np.array([*swivel, *self._slips(swivel)])  # (2n, k)
         # Newton on the castors' balances (the turned chassis and the loads move them a little)
         h = 1e-8
         for _ in range(12):
@@ -152,7 +181,8 @@ class _Chair:
                 f"chair_shimmy: running straight at {v[i]:.6g} m/s needs a push of {self.push_offset[i]:.6g} N, "
                 f"beyond the caregiver's max_force = {care.max_force:.6g} N; there is no straight running to "
                 "linearize about (give Caregiver(max_force=...) above the push)",
-                mask=np.abs(self.push_offset) > care.max_force)
+                mask=np.abs(self.push_offset) > care.max_force,
+            )
         k = v.size
         return np.concatenate([np.zeros((1, k)), v[None], np.zeros((1, k)), values[:n], np.zeros((n, k)), values[n:]])
 
@@ -171,15 +201,15 @@ class _Chair:
         knee = self.tire.friction_limit(1.0, 0.0) / self.tire.cornering_coefficient
         scale = np.ones(size)
         scale[1] = max(float(np.max(self.speeds)), 1.0)
-        scale[3 + 2 * self.n:] = min(1.0, 0.1 * float(knee))
+        scale[3 + 2 * self.n :] = min(1.0, 0.1 * float(knee))
         steps = _STEP * scale
         offsets = (-2, -1, 1, 2)
         weights = np.array([1.0, -8.0, 8.0, -1.0])
-        points = np.repeat(base[:, :, None], size * 4, axis=2)             # (size, k, size * 4)
+        points = np.repeat(base[:, :, None], size * 4, axis=2)  # (size, k, size * 4)
         for j in range(size):
             for q, o in enumerate(offsets):
                 points[j, :, 4 * j + q] += o * steps[j]
-        values = self.rates(points).reshape(size, k, size, 4)               # (i, k, j, q)
+        values = self.rates(points).reshape(size, k, size, 4)  # (i, k, j, q)
         return np.einsum("ikjq,q->kij", values, weights) / (12 * steps[None, None, :])
 
 
@@ -273,8 +303,16 @@ def _setup(vehicle, speeds, tire, swivel_inertia, swivel_damping, swivel_frictio
     return _Chair(vehicle, speeds, tire, inertia, damping, friction, handle, care), speeds, inertia, damping
 
 
-def chair_shimmy(vehicle: Vehicle, speeds, *, tire: Tire, swivel_inertia=None, swivel_damping=0.0,
-                 handle="side-bar", caregiver: Caregiver = Caregiver()) -> ChairShimmy:
+def chair_shimmy(
+    vehicle: Vehicle,
+    speeds,
+    *,
+    tire: Tire,
+    swivel_inertia=None,
+    swivel_damping=0.0,
+    handle="side-bar",
+    caregiver: Caregiver = Caregiver(),
+) -> ChairShimmy:
     """Eigenvalues of the whole chair (castors on compliant tires) about straight running, against speed.
 
     Parameters
@@ -300,16 +338,23 @@ def chair_shimmy(vehicle: Vehicle, speeds, *, tire: Tire, swivel_inertia=None, s
     ChairShimmy
         Eigenvalues, swivel shares, the shimmy mode, critical speeds and the towed-castor reference.
     """
-    model, speeds, inertia, damping = _setup(vehicle, speeds, tire, swivel_inertia, swivel_damping, 0.0, handle,
-                                             caregiver)
+    model, speeds, inertia, damping = _setup(
+        vehicle, speeds, tire, swivel_inertia, swivel_damping, 0.0, handle, caregiver
+    )
     n = model.n
     base = model.base
     jac = model.jacobian()
-    names = ("heading", "speed", "yaw_rate", *(f"swivel_{i}" for i in range(n)),
-             *(f"swivel_rate_{i}" for i in range(n)), *(f"slip_{i}" for i in range(n)))
+    names = (
+        "heading",
+        "speed",
+        "yaw_rate",
+        *(f"swivel_{i}" for i in range(n)),
+        *(f"swivel_rate_{i}" for i in range(n)),
+        *(f"slip_{i}" for i in range(n)),
+    )
     keep = list(range(len(names)))
     if model.caregiver.heading_gain == 0:
-        keep = keep[1:]          # the heading is neutral: it only integrates the yaw rate
+        keep = keep[1:]  # the heading is neutral: it only integrates the yaw rate
     jac = jac[:, keep][:, :, keep]
     values, vectors = eigen_guarded("chair_shimmy", jac)
     order = np.argsort(-values.real, axis=-1)
@@ -329,16 +374,38 @@ def chair_shimmy(vehicle: Vehicle, speeds, *, tire: Tire, swivel_inertia=None, s
     for i in range(len(s) - 1):
         if np.isfinite(real[i]) and np.isfinite(real[i + 1]) and np.sign(real[i]) != np.sign(real[i + 1]):
             critical.append(float(s[i] - real[i] * (s[i + 1] - s[i]) / (real[i + 1] - real[i])))
-    normal = model._balance(list(base[3:3 + n]), list(base[3 + 2 * n:])).normal
-    towed = np.stack([towed_castor_stability(m.castor, speeds, normal_force=np.broadcast_to(normal[2 + i], speeds.shape),
-                                             tire=tire, swivel_inertia=inertia[i], swivel_damping=damping[i],
-                                             rolling_resistance=m.rolling_resistance).eigenvalues
-                      for i, m in enumerate(vehicle.castors)], axis=1)
-    return ChairShimmy(speed=speeds, eigenvalues=values, swivel_share=share, shimmy_eigenvalue=shimmy,
-                       shimmy_frequency=np.abs(shimmy.imag) / (2 * math.pi), max_real=values.real[:, 0],
-                       stable=values.real[:, 0] < 0, critical_speeds=tuple(critical), towed_eigenvalues=towed,
-                       states=tuple(names[j] for j in keep), jacobian=jac, equilibrium=base.T[:, keep],
-                       mode_kinds=kinds, unstable_modes=unstable_modes(s, values[order], kinds[order], share[order]))
+    normal = model._balance(list(base[3 : 3 + n]), list(base[3 + 2 * n :])).normal
+    towed = np.stack(
+        [
+            towed_castor_stability(
+                m.castor,
+                speeds,
+                normal_force=np.broadcast_to(normal[2 + i], speeds.shape),
+                tire=tire,
+                swivel_inertia=inertia[i],
+                swivel_damping=damping[i],
+                rolling_resistance=m.rolling_resistance,
+            ).eigenvalues
+            for i, m in enumerate(vehicle.castors)
+        ],
+        axis=1,
+    )
+    return ChairShimmy(
+        speed=speeds,
+        eigenvalues=values,
+        swivel_share=share,
+        shimmy_eigenvalue=shimmy,
+        shimmy_frequency=np.abs(shimmy.imag) / (2 * math.pi),
+        max_real=values.real[:, 0],
+        stable=values.real[:, 0] < 0,
+        critical_speeds=tuple(critical),
+        towed_eigenvalues=towed,
+        states=tuple(names[j] for j in keep),
+        jacobian=jac,
+        equilibrium=base.T[:, keep],
+        mode_kinds=kinds,
+        unstable_modes=unstable_modes(s, values[order], kinds[order], share[order]),
+    )
 
 
 @dataclass(frozen=True, repr=False)
@@ -380,9 +447,21 @@ class ChairShimmyRun(ResultMixin):
         return out
 
 
-def simulate_chair_shimmy(vehicle: Vehicle, speed: float, *, tire: Tire, swivel_inertia=None, swivel_damping=0.0,
-                          swivel_friction=0.0, handle="side-bar", caregiver: Caregiver = Caregiver(), kick=0.01,
-                          duration: float = 2.0, sample_rate: float = 1000.0, rtol: float = 1e-9) -> ChairShimmyRun:
+def simulate_chair_shimmy(
+    vehicle: Vehicle,
+    speed: float,
+    *,
+    tire: Tire,
+    swivel_inertia=None,
+    swivel_damping=0.0,
+    swivel_friction=0.0,
+    handle="side-bar",
+    caregiver: Caregiver = Caregiver(),
+    kick=0.01,
+    duration: float = 2.0,
+    sample_rate: float = 1000.0,
+    rtol: float = 1e-9,
+) -> ChairShimmyRun:
     """Integrate the chair of :func:`chair_shimmy` after a swivel kick (the nonlinear model).
 
     Parameters
@@ -413,31 +492,49 @@ def simulate_chair_shimmy(vehicle: Vehicle, speed: float, *, tire: Tire, swivel_
 
     if np.ndim(speed):
         raise ParameterError(f"simulate_chair_shimmy: one speed at a time, got shape {np.shape(speed)}")
-    model, _speeds, _inertia, _damping = _setup(vehicle, speed, tire, swivel_inertia, swivel_damping,
-                                                swivel_friction, handle, caregiver)
+    model, _speeds, _inertia, _damping = _setup(
+        vehicle, speed, tire, swivel_inertia, swivel_damping, swivel_friction, handle, caregiver
+    )
     n = model.n
     kick = _per_castor("kick", kick, n, "angle")
     duration = float(check_array("duration", duration, "positive", "time"))
     sample_rate = float(check_array("sample_rate", sample_rate, "positive", "frequency"))
     if duration > 600 or duration * sample_rate > 1e5 or duration * sample_rate < 2:
-        raise ParameterError(f"duration = {duration} s at sample_rate = {sample_rate} Hz: give 2 to 1e5 samples "
-                             "and at most 600 s")
+        raise ParameterError(
+            f"duration = {duration} s at sample_rate = {sample_rate} Hz: give 2 to 1e5 samples and at most 600 s"
+        )
     rtol = float(check_array("rtol", rtol, "positive"))
     base = model.base[:, 0]
     start = base.copy()
-    start[3:3 + n] += kick
+    start[3 : 3 + n] += kick
 
     def rhs(_t, y):
         return model.rates(y[:, None, None])[:, 0, 0]
 
     samples = np.linspace(0.0, duration, int(round(duration * sample_rate)) + 1)
-    solution = solve_ivp_guarded(rhs, (0.0, duration), start, what="simulate_chair_shimmy", method="LSODA",
-                                 t_eval=samples, rtol=rtol, atol=rtol * 1e-3)
+    solution = solve_ivp_guarded(
+        rhs,
+        (0.0, duration),
+        start,
+        what="simulate_chair_shimmy",
+        method="LSODA",
+        t_eval=samples,
+        rtol=rtol,
+        atol=rtol * 1e-3,
+    )
     y = solution.y
     states = [np.zeros_like(y[0]), np.zeros_like(y[0]), *y]
     with np.errstate(divide="ignore", invalid="ignore"):
         _out, balance, _singular = rates(ARRAYS, model.chair, model.params(), solution.t, states, outputs=True)
     force = np.array([np.broadcast_to(f, solution.t.shape) for f in balance.lateral])
-    return ChairShimmyRun(time=solution.t, heading=y[0], speed=y[1], yaw_rate=y[2], swivel=y[3:3 + n].T,
-                          swivel_rate=y[3 + n:3 + 2 * n].T, slip=y[3 + 2 * n:].T, lateral_force=force.T,
-                          equilibrium=base)
+    return ChairShimmyRun(
+        time=solution.t,
+        heading=y[0],
+        speed=y[1],
+        yaw_rate=y[2],
+        swivel=y[3 : 3 + n].T,
+        swivel_rate=y[3 + n : 3 + 2 * n].T,
+        slip=y[3 + 2 * n :].T,
+        lateral_force=force.T,
+        equilibrium=base,
+    )

@@ -26,10 +26,10 @@ from ..castor.shimmy_margin import margin_sentence, towed_shimmy_margin
 from ..castor.tire import Tire
 from ..errors import ParameterError
 from ..validation import check_array
-from .model import Vehicle
-from .shimmy import chair_shimmy
 from .caregiver import Caregiver
 from .maneuver import Maneuver
+from .model import Vehicle
+from .shimmy import chair_shimmy
 from .steady import steady_state
 
 __all__ = ["ChairShimmyMargin", "chair_shimmy_margin"]
@@ -123,9 +123,18 @@ def _search(shimmies, guess, start, stop, tolerance):
     return 0.5 * (low + high)
 
 
-def chair_shimmy_margin(vehicle: Vehicle, *, tire: Tire, swivel_inertia=None, swivel_damping=0.0,
-                        handle="side-bar", caregiver: Caregiver = Caregiver(), top_speed=3.0, speeds=None,
-                        tolerance=1e-3) -> ChairShimmyMargin:
+def chair_shimmy_margin(
+    vehicle: Vehicle,
+    *,
+    tire: Tire,
+    swivel_inertia=None,
+    swivel_damping=0.0,
+    handle="side-bar",
+    caregiver: Caregiver = Caregiver(),
+    top_speed=3.0,
+    speeds=None,
+    tolerance=1e-3,
+) -> ChairShimmyMargin:
     """The whole chair's shimmy margin, searched on its linearization (see the module's text).
 
     Parameters
@@ -161,39 +170,80 @@ def chair_shimmy_margin(vehicle: Vehicle, *, tire: Tire, swivel_inertia=None, sw
     common = dict(swivel_inertia=swivel_inertia, handle=handle, caregiver=caregiver)
 
     def shimmies(relaxation, damping):
-        result = chair_shimmy(vehicle, speeds, tire=tire.replace(relaxation_length=relaxation),
-                              swivel_damping=damping, **common)
+        result = chair_shimmy(
+            vehicle, speeds, tire=tire.replace(relaxation_length=relaxation), swivel_damping=damping, **common
+        )
         return any(m.kind == "shimmy" for m in result.unstable_modes)
 
     given = chair_shimmy(vehicle, speeds, tire=tire, swivel_damping=swivel_damping, **common)
     damping = np.atleast_1d(np.asarray(swivel_damping, dtype=float))
     towed = _towed_margins(vehicle, speeds, tire, swivel_inertia, damping, handle, caregiver)
-    guess = {name: float(min(getattr(t, name) for t in towed)) for name in ("max_relaxation_length",
-                                                                         "undamped_relaxation_length")}
-    longest = _search(lambda s: shimmies(s, swivel_damping), guess["max_relaxation_length"], MIN_RELAXATION,
-                      MAX_RELAXATION, tolerance)
-    undamped = longest if not np.any(damping > 0) else _search(
-        lambda s: shimmies(s, 0.0), guess["undamped_relaxation_length"], MIN_RELAXATION, MAX_RELAXATION, tolerance)
+    guess = {
+        name: float(min(getattr(t, name) for t in towed))
+        for name in ("max_relaxation_length", "undamped_relaxation_length")
+    }
+    longest = _search(
+        lambda s: shimmies(s, swivel_damping), guess["max_relaxation_length"], MIN_RELAXATION, MAX_RELAXATION, tolerance
+    )
+    undamped = (
+        longest
+        if not np.any(damping > 0)
+        else _search(
+            lambda s: shimmies(s, 0.0), guess["undamped_relaxation_length"], MIN_RELAXATION, MAX_RELAXATION, tolerance
+        )
+    )
     sigma = float(tire.relaxation_length)
-    needed = 0.0 if not shimmies(sigma, 0.0) else _search(
-        lambda c: not shimmies(sigma, c), float(max(t.required_damping for t in towed)), MIN_DAMPING, MAX_DAMPING,
-        tolerance)
-    return ChairShimmyMargin(top_speed=float(speeds.max()), speeds=speeds, relaxation_length=sigma,
-                             swivel_damping=float(damping.max()), max_relaxation_length=longest,
-                             undamped_relaxation_length=undamped, required_damping=needed,
-                             stable=not any(m.kind == "shimmy" for m in given.unstable_modes), diverges=False,
-                             unstable_modes=given.unstable_modes, towed=towed, tolerance=tolerance)
+    needed = (
+        0.0
+        if not shimmies(sigma, 0.0)
+        else _search(
+            lambda c: not shimmies(sigma, c),
+            float(max(t.required_damping for t in towed)),
+            MIN_DAMPING,
+            MAX_DAMPING,
+            tolerance,
+        )
+    )
+    return ChairShimmyMargin(
+        top_speed=float(speeds.max()),
+        speeds=speeds,
+        relaxation_length=sigma,
+        swivel_damping=float(damping.max()),
+        max_relaxation_length=longest,
+        undamped_relaxation_length=undamped,
+        required_damping=needed,
+        stable=not any(m.kind == "shimmy" for m in given.unstable_modes),
+        diverges=False,
+        unstable_modes=given.unstable_modes,
+        towed=towed,
+        tolerance=tolerance,
+    )
 
 
 def _towed_margins(vehicle, speeds, tire, swivel_inertia, damping, handle, caregiver) -> tuple:
     """Each castor as a towed castor at its normal force in straight running at the top speed."""
-    steady = steady_state(vehicle, Maneuver(speed=float(speeds.max())), handle=vehicle.handle(handle),
-                          push_direction=caregiver.push_direction)
+    steady = steady_state(
+        vehicle,
+        Maneuver(speed=float(speeds.max())),
+        handle=vehicle.handle(handle),
+        push_direction=caregiver.push_direction,
+    )
     normal = np.asarray(steady.normal_force, dtype=float)[2:]
-    inertia = [None] * len(vehicle.castors) if swivel_inertia is None else np.broadcast_to(
-        np.asarray(swivel_inertia, dtype=float), (len(vehicle.castors),))
+    inertia = (
+        [None] * len(vehicle.castors)
+        if swivel_inertia is None
+        else np.broadcast_to(np.asarray(swivel_inertia, dtype=float), (len(vehicle.castors),))
+    )
     damping = np.broadcast_to(damping, (len(vehicle.castors),))
-    return tuple(towed_shimmy_margin(mount.castor, normal_force=float(normal[i]), tire=tire,
-                                     swivel_inertia=inertia[i], swivel_damping=float(damping[i]),
-                                     rolling_resistance=mount.rolling_resistance, top_speed=float(speeds.max()))
-                 for i, mount in enumerate(vehicle.castors))
+    return tuple(
+        towed_shimmy_margin(
+            mount.castor,
+            normal_force=float(normal[i]),
+            tire=tire,
+            swivel_inertia=inertia[i],
+            swivel_damping=float(damping[i]),
+            rolling_resistance=mount.rolling_resistance,
+            top_speed=float(speeds.max()),
+        )
+        for i, mount in enumerate(vehicle.castors)
+    )

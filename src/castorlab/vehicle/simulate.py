@@ -40,21 +40,29 @@ from typing import Any
 
 import numpy as np
 
+from ..bounds import check_bounded
 from ..castor.design import DESIGN_NAMES, Castor
 from ..constants import MAX_SPEED
 from ..errors import ParameterError
 from ..numbers import ARRAYS
-from ..bounds import check_bounded
 from ..solver_guard import guard_rates, solve_ivp_guarded
 from ..validation import check_array, check_at_most, check_caregiver, check_instance, check_simulation, check_size
 from ._batch import integrate_batch
 from .caregiver import _CAREGIVER_NUMBERS, Caregiver
 from .chair import Chair, per_castor
-from .dynamics import (ACCUMULATORS, Parameters, batch_rates, compiled_rates, flatten_chair, rates, state_size,
-                       take_chair)
+from .dynamics import (
+    ACCUMULATORS,
+    Parameters,
+    batch_rates,
+    compiled_rates,
+    flatten_chair,
+    rates,
+    state_size,
+    take_chair,
+)
 from .lift_off import check_on_undefined
-from .model import Handle, Vehicle
 from .maneuver import STRAIGHT, Maneuver
+from .model import Handle, Vehicle
 from .steady import steady_state
 from .trajectory import Trajectory, _trajectory
 
@@ -75,23 +83,34 @@ def _check_maneuver(maneuver: Maneuver, batch: bool = False) -> None:
     if not batch:
         for name in ("turn_radius", "speed", "grade", "cross_slope"):
             if np.ndim(getattr(maneuver, name)):
-                raise ParameterError(f"maneuver {name}: the simulation takes a single value, "
-                                     f"got shape {np.shape(getattr(maneuver, name))}")
+                raise ParameterError(
+                    f"maneuver {name}: the simulation takes a single value, "
+                    f"got shape {np.shape(getattr(maneuver, name))}"
+                )
     if not np.all(np.isinf(np.asarray(maneuver.turn_radius, dtype=float))) or maneuver.direction != "forward":
         raise ParameterError(
             f"maneuver = {maneuver.label!r}: the simulation follows straight forward pushing only "
-            "(turn_radius inf, direction 'forward'); the caregiver model does not steer a turn or push backward")
+            "(turn_radius inf, direction 'forward'); the caregiver model does not steer a turn or push backward"
+        )
 
 
 def _leaf_shapes(vehicle: Vehicle) -> list:
     """Shapes of every numeric field of ``vehicle`` (castor designs included)."""
     axle = vehicle.rear_axle
-    shapes = [np.shape(vehicle.mass), np.shape(vehicle.yaw_inertia), *(np.shape(c) for c in vehicle.center_of_mass),
-              *(np.shape(getattr(axle, k)) for k in ("track_width", "wheel_radius", "rolling_resistance",
-                                                      "vertical_stiffness"))]
+    shapes = [
+        np.shape(vehicle.mass),
+        np.shape(vehicle.yaw_inertia),
+        *(np.shape(c) for c in vehicle.center_of_mass),
+        *(
+            np.shape(getattr(axle, k))
+            for k in ("track_width", "wheel_radius", "rolling_resistance", "vertical_stiffness")
+        ),
+    ]
     for mount in vehicle.castors:
-        shapes += [mount.castor.shape, *(np.shape(getattr(mount, k)) for k in ("x", "y", "rolling_resistance",
-                                                                               "vertical_stiffness"))]
+        shapes += [
+            mount.castor.shape,
+            *(np.shape(getattr(mount, k)) for k in ("x", "y", "rolling_resistance", "vertical_stiffness")),
+        ]
         shapes += [np.shape(getattr(mount.castor.mass, k)) for k in mount.castor.mass.as_dict()]
     return shapes
 
@@ -99,11 +118,14 @@ def _leaf_shapes(vehicle: Vehicle) -> list:
 def _checked_swivel(swivel, n: int) -> tuple:
     """The swivel inertia (None or values), damping and friction, each one per castor, checked."""
     out = []
-    for (name, kind), value in zip((("swivel_inertia", "inertia"), ("swivel_damping", "damping"),
-                                    ("swivel_friction", "moment")), swivel):
+    for (name, _kind), value in zip(
+        (("swivel_inertia", "inertia"), ("swivel_damping", "damping"), ("swivel_friction", "moment")), swivel
+    ):
         values = per_castor(name, value, n)
-        checked = [None if v is None else check_bounded(name if len(values) == 1 else f"{name}[{i}]", v, name,
-                                                        zero=True) for i, v in enumerate(values)]
+        checked = [
+            None if v is None else check_bounded(name if len(values) == 1 else f"{name}[{i}]", v, name, zero=True)
+            for i, v in enumerate(values)
+        ]
         out.append(checked)
     return tuple(out)
 
@@ -115,24 +137,42 @@ class _Model:
     runs, and :meth:`take` picks runs out of it.
     """
 
-    def __init__(self, vehicle: Vehicle, maneuver: Maneuver, handle, caregiver: Caregiver,
-                 free_moment_offset: float = 0.0, *, swivel=(None, 0.0, 0.0), batch: bool = False, extra_shapes=(),
-                 on_undefined: str = "raise", tire=None):
+    def __init__(
+        self,
+        vehicle: Vehicle,
+        maneuver: Maneuver,
+        handle,
+        caregiver: Caregiver,
+        free_moment_offset: float = 0.0,
+        *,
+        swivel=(None, 0.0, 0.0),
+        batch: bool = False,
+        extra_shapes=(),
+        on_undefined: str = "raise",
+        tire=None,
+    ):
         _check_maneuver(maneuver, batch)
         if not isinstance(caregiver, Caregiver):
             raise ParameterError(f"caregiver: expected a Caregiver, got {type(caregiver).__name__}")
         handle = vehicle.handle(handle)
         n = len(vehicle.castors)
         inertia, damping, friction = _checked_swivel(swivel, n)
-        shapes = [*_leaf_shapes(vehicle), caregiver.shape, np.shape(free_moment_offset),
-                  *(np.shape(getattr(maneuver, k)) for k in ("speed", "grade", "cross_slope")),
-                  *(np.shape(getattr(handle, k)) for k in ("x", "y", "z")),
-                  *(np.shape(x) for x in (*inertia, *damping, *friction) if x is not None), *extra_shapes]
+        shapes = [
+            *_leaf_shapes(vehicle),
+            caregiver.shape,
+            np.shape(free_moment_offset),
+            *(np.shape(getattr(maneuver, k)) for k in ("speed", "grade", "cross_slope")),
+            *(np.shape(getattr(handle, k)) for k in ("x", "y", "z")),
+            *(np.shape(x) for x in (*inertia, *damping, *friction) if x is not None),
+            *extra_shapes,
+        ]
         try:
             shape = np.broadcast_shapes(*shapes)
         except ValueError:
-            raise ParameterError("simulate: the array parameters do not broadcast to one batch shape (their "
-                                 f"shapes: {sorted(set(s for s in shapes if s))})") from None
+            raise ParameterError(
+                "simulate: the array parameters do not broadcast to one batch shape (their "
+                f"shapes: {sorted(set(s for s in shapes if s))})"
+            ) from None
         if not batch:
             for mount in vehicle.castors:
                 if mount.castor.shape != ():
@@ -148,20 +188,41 @@ class _Model:
         steady_state(vehicle, Maneuver(), handle=handle)
         feedforward: float | np.ndarray = 0.0
         if caregiver.push == "speed":
-            steady = steady_state(vehicle, maneuver, handle=handle, push_direction=caregiver.push_direction,
-                                  on_undefined="nan" if batch and on_undefined == "nan" else "raise")
+            steady = steady_state(
+                vehicle,
+                maneuver,
+                handle=handle,
+                push_direction=caregiver.push_direction,
+                on_undefined="nan" if batch and on_undefined == "nan" else "raise",
+            )
             feedforward = steady.push_force
-        values = dict(hx=handle.x, hy=handle.y, hz=handle.z, target_speed=maneuver.speed,
-                      slope0=np.sin(maneuver.grade), slope1=np.sin(maneuver.cross_slope), feedforward=feedforward,
-                      free_moment_offset=free_moment_offset, start_speed=0.0,
-                      **{k: getattr(caregiver, k) for k in _CAREGIVER_NUMBERS})
+        values = dict(
+            hx=handle.x,
+            hy=handle.y,
+            hz=handle.z,
+            target_speed=maneuver.speed,
+            slope0=np.sin(maneuver.grade),
+            slope1=np.sin(maneuver.cross_slope),
+            feedforward=feedforward,
+            free_moment_offset=free_moment_offset,
+            start_speed=0.0,
+            **{k: getattr(caregiver, k) for k in _CAREGIVER_NUMBERS},
+        )
         self.speed_mode = caregiver.push == "speed"
-        chair = Chair.of(vehicle, floats=not batch, ndim=len(shape), tire=tire, swivel_inertia=inertia,
-                         swivel_damping=damping, swivel_friction=friction)
+        chair = Chair.of(
+            vehicle,
+            floats=not batch,
+            ndim=len(shape),
+            tire=tire,
+            swivel_inertia=inertia,
+            swivel_damping=damping,
+            swivel_friction=friction,
+        )
         if batch:
             self.chair = flatten_chair(chair, shape)
-            self.values: dict[str, Any] = {k: np.broadcast_to(np.asarray(v, dtype=float), shape).reshape(-1).copy()
-                           for k, v in values.items()}
+            self.values: dict[str, Any] = {
+                k: np.broadcast_to(np.asarray(v, dtype=float), shape).reshape(-1).copy() for k, v in values.items()
+            }
         else:
             self.chair = chair
             self.values = {k: float(v) for k, v in values.items()}
@@ -178,7 +239,7 @@ class _Model:
         """Components of the motion's state (a count)."""
         return state_size(self.chair)
 
-    def take(self, index: np.ndarray) -> "_Model":
+    def take(self, index: np.ndarray) -> _Model:
         """The runs ``index`` of a batch (flat indices), as a batch model of their own."""
         other = copy.copy(self)
         other.chair = take_chair(self.chair, index)
@@ -237,10 +298,23 @@ def _neutral_swivel(castor) -> float:
     return _neutral_swivel_of(tuple(float(getattr(castor, name)) for name in DESIGN_NAMES))
 
 
-def simulate(vehicle: Vehicle, maneuver: Maneuver = STRAIGHT, *, handle="side-bar", caregiver: Caregiver = Caregiver(),
-             duration: float = 60.0, sample_rate: float = 20.0, initial_speed=0.0, initial_yaw_rate=0.0,
-             initial_swivel=None, method: str | None = None, swivel_inertia=None, swivel_damping=0.0,
-             swivel_friction=0.0, on_undefined: str = "raise") -> Trajectory:
+def simulate(
+    vehicle: Vehicle,
+    maneuver: Maneuver = STRAIGHT,
+    *,
+    handle="side-bar",
+    caregiver: Caregiver = Caregiver(),
+    duration: float = 60.0,
+    sample_rate: float = 20.0,
+    initial_speed=0.0,
+    initial_yaw_rate=0.0,
+    initial_swivel=None,
+    method: str | None = None,
+    swivel_inertia=None,
+    swivel_damping=0.0,
+    swivel_friction=0.0,
+    on_undefined: str = "raise",
+) -> Trajectory:
     """Simulate the vehicle pushed by ``caregiver`` from rest: one run, or a batch of runs at once.
 
     **A batch**: every numeric parameter may be an array (vehicle fields such as ``mass``,
@@ -309,16 +383,38 @@ def simulate(vehicle: Vehicle, maneuver: Maneuver = STRAIGHT, *, handle="side-ba
     Trajectory
         Sampled states and forces (batch-shaped for a batch).
     """
-    return _simulate(vehicle, maneuver, handle=handle, caregiver=caregiver, duration=duration,
-                     sample_rate=sample_rate, initial_speed=initial_speed, initial_yaw_rate=initial_yaw_rate,
-                     initial_swivel=initial_swivel, method=method, swivel=(swivel_inertia, swivel_damping,
-                                                                           swivel_friction),
-                     on_undefined=on_undefined)
+    return _simulate(
+        vehicle,
+        maneuver,
+        handle=handle,
+        caregiver=caregiver,
+        duration=duration,
+        sample_rate=sample_rate,
+        initial_speed=initial_speed,
+        initial_yaw_rate=initial_yaw_rate,
+        initial_swivel=initial_swivel,
+        method=method,
+        swivel=(swivel_inertia, swivel_damping, swivel_friction),
+        on_undefined=on_undefined,
+    )
 
 
-def _simulate(vehicle, maneuver=STRAIGHT, *, handle="side-bar", caregiver=Caregiver(), duration=60.0,
-              sample_rate=20.0, initial_speed=0.0, initial_yaw_rate=0.0, initial_swivel=None, method=None,
-              swivel=(None, 0.0, 0.0), on_undefined="raise", compiled: bool = True) -> Trajectory:
+def _simulate(
+    vehicle,
+    maneuver=STRAIGHT,
+    *,
+    handle="side-bar",
+    caregiver=Caregiver(),
+    duration=60.0,
+    sample_rate=20.0,
+    initial_speed=0.0,
+    initial_yaw_rate=0.0,
+    initial_swivel=None,
+    method=None,
+    swivel=(None, 0.0, 0.0),
+    on_undefined="raise",
+    compiled: bool = True,
+) -> Trajectory:
     """:func:`simulate`; ``compiled=False`` integrates one run on the rates evaluated on arrays (for tests)."""
     check_instance("vehicle", vehicle, Vehicle), check_instance("caregiver", caregiver, Caregiver)
     check_instance("maneuver", maneuver, Maneuver)
@@ -333,19 +429,31 @@ def _simulate(vehicle, maneuver=STRAIGHT, *, handle="side-bar", caregiver=Caregi
         swivel_start = np.atleast_1d(check_array("initial_swivel", initial_swivel))
         if swivel_start.shape[:1] != (n,):
             raise ParameterError(f"initial_swivel: expected {n} angles, got shape {swivel_start.shape}")
-    starts = [np.shape(initial_speed), np.shape(initial_yaw_rate), *(() if swivel_start is None else
-                                                                     (swivel_start.shape[1:],))]
-    shapes = [*_leaf_shapes(vehicle), caregiver.shape, *starts,
-              *(np.shape(getattr(maneuver, k)) for k in ("speed", "grade", "cross_slope")),
-              *(np.shape(x) for value in swivel for x in (value if isinstance(value, (list, tuple)) else [value])
-                if x is not None)]
+    starts = [
+        np.shape(initial_speed),
+        np.shape(initial_yaw_rate),
+        *(() if swivel_start is None else (swivel_start.shape[1:],)),
+    ]
+    shapes = [
+        *_leaf_shapes(vehicle),
+        caregiver.shape,
+        *starts,
+        *(np.shape(getattr(maneuver, k)) for k in ("speed", "grade", "cross_slope")),
+        *(
+            np.shape(x)
+            for value in swivel
+            for x in (value if isinstance(value, (list, tuple)) else [value])
+            if x is not None
+        ),
+    ]
     if isinstance(handle, Handle):
         shapes += [np.shape(getattr(handle, k)) for k in ("x", "y", "z")]
     batch = any(s != () for s in shapes)
-    model = _Model(vehicle, maneuver, handle, caregiver, swivel=swivel, batch=batch, extra_shapes=starts,
-                   on_undefined=on_undefined)
+    model = _Model(
+        vehicle, maneuver, handle, caregiver, swivel=swivel, batch=batch, extra_shapes=starts, on_undefined=on_undefined
+    )
     samples = np.linspace(0.0, duration, int(round(duration * sample_rate)) + 1)
-    check_size("simulate (runs x samples)", (*model.shape, samples.size))      # the samples of every run are kept
+    check_size("simulate (runs x samples)", (*model.shape, samples.size))  # the samples of every run are kept
     atol = np.concatenate([np.full(model.moving, ATOL), np.full(len(ACCUMULATORS), ENERGY_ATOL)])
     if not batch:
         method = "LSODA" if method is None else method
@@ -353,21 +461,25 @@ def _simulate(vehicle, maneuver=STRAIGHT, *, handle="side-bar", caregiver=Caregi
         start[4] = float(initial_yaw_rate)
         if swivel_start is not None:
             start[5:] = swivel_start
-        start = np.concatenate([start, np.zeros(len(ACCUMULATORS))])            # energy accumulators
+        start = np.concatenate([start, np.zeros(len(ACCUMULATORS))])  # energy accumulators
         fun = model.rhs if compiled else (lambda t, y: model.rhs(t, y[:, None])[:, 0])
-        solution = solve_ivp_guarded(fun, (0.0, duration), start, what="simulate", method=method, t_eval=samples,
-                                     rtol=RTOL, atol=atol)
+        solution = solve_ivp_guarded(
+            fun, (0.0, duration), start, what="simulate", method=method, t_eval=samples, rtol=RTOL, atol=atol
+        )
         states, failed = solution.y[:, None, :], None
     else:
         if method not in (None, "RK45"):
-            raise ParameterError(f"method = {method!r} is not allowed for a batch of runs; a batch integrates with "
-                                 "'RK45' steps, each run its own (give method=None or 'RK45')")
+            raise ParameterError(
+                f"method = {method!r} is not allowed for a batch of runs; a batch integrates with "
+                "'RK45' steps, each run its own (give method=None or 'RK45')"
+            )
         start = model.initial_state(initial_speed)
         start[4] = np.broadcast_to(initial_yaw_rate, model.shape).reshape(-1)
         if swivel_start is not None:
             pad = (1,) * (len(model.shape) - (swivel_start.ndim - 1))
-            start[5:] = np.broadcast_to(swivel_start.reshape(n, *pad, *swivel_start.shape[1:]),
-                                        (n, *model.shape)).reshape(n, -1)
+            start[5:] = np.broadcast_to(
+                swivel_start.reshape(n, *pad, *swivel_start.shape[1:]), (n, *model.shape)
+            ).reshape(n, -1)
         start = np.vstack([start, np.zeros((len(ACCUMULATORS), model.size))])
 
         compiled_batch = batch_rates(model.chair, model.params) if compiled else None
@@ -378,7 +490,7 @@ def _simulate(vehicle, maneuver=STRAIGHT, *, handle="side-bar", caregiver=Caregi
             part = model.take(index)
             return lambda t, y: part.rhs(t, y)
 
-        guarded = guard_rates(lambda _t, call: call(), "simulate (batch)")   # counts the batch's rates
+        guarded = guard_rates(lambda _t, call: call(), "simulate (batch)")  # counts the batch's rates
 
         def make_guarded(index):
             fun = make_fun(index)
@@ -386,4 +498,3 @@ def _simulate(vehicle, maneuver=STRAIGHT, *, handle="side-bar", caregiver=Caregi
 
         states, _steps, failed = integrate_batch(make_guarded, duration, start, samples, RTOL, atol)
     return _trajectory(model, samples, states, failed, on_undefined)
-

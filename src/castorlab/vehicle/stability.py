@@ -15,11 +15,11 @@ from .._results import ResultMixin
 from ..errors import ParameterError
 from ..solver_guard import eigen_guarded
 from ..validation import check_array, check_instance
+from .caregiver import Caregiver
+from .maneuver import STRAIGHT, Maneuver
 from .model import Vehicle
 from .modes import mode_kinds, swivel_share, unstable_modes
-from .caregiver import Caregiver
 from .simulate import _check_maneuver, _Model
-from .maneuver import STRAIGHT, Maneuver
 from .steady import steady_state
 
 __all__ = ["Linearization", "StabilityMap", "linearize", "stability_map"]
@@ -64,8 +64,9 @@ class Linearization(ResultMixin):
         return bool(np.all(self.eigenvalues.real < 0))
 
 
-def linearize(vehicle: Vehicle, maneuver: Maneuver = STRAIGHT, *, handle="side-bar",
-              caregiver: Caregiver = Caregiver()) -> Linearization:
+def linearize(
+    vehicle: Vehicle, maneuver: Maneuver = STRAIGHT, *, handle="side-bar", caregiver: Caregiver = Caregiver()
+) -> Linearization:
     """Linearize the motion about straight running in ``maneuver``.
 
     The caregiver holds the maneuver's speed (``caregiver.push`` is taken as ``'speed'``,
@@ -100,8 +101,10 @@ def linearize(vehicle: Vehicle, maneuver: Maneuver = STRAIGHT, *, handle="side-b
     check_instance("maneuver", maneuver, Maneuver)
     _check_maneuver(maneuver)
     if float(maneuver.speed) <= 0:
-        raise ParameterError(f"maneuver speed = {float(maneuver.speed)!r} is not allowed; straight running "
-                             "is linearized at a speed > 0 m/s")
+        raise ParameterError(
+            f"maneuver speed = {float(maneuver.speed)!r} is not allowed; straight running "
+            "is linearized at a speed > 0 m/s"
+        )
     care = replace(caregiver, push="speed", ramp_time=0.0)
     steady = steady_state(vehicle, maneuver, handle=handle, push_direction=care.push_direction)
     model = _Model(vehicle, maneuver, handle, care, free_moment_offset=float(steady.free_moment))
@@ -117,10 +120,15 @@ def linearize(vehicle: Vehicle, maneuver: Maneuver = STRAIGHT, *, handle="side-b
     names = ("x", "y", "heading", "speed", "yaw_rate", *(f"swivel_{i}" for i in range(model.n)))
     states = tuple(names[i] for i in keep)
     share = swivel_share(values[order], vectors[:, order], states, speed)
-    return Linearization(eigenvalues=values[order], jacobian=jacobian,
-                         states=states, equilibrium=state[keep], free_moment=float(steady.free_moment),
-                         mode_kinds=tuple(str(k) for k in mode_kinds(values[order], share)),
-                         swivel_share=share)
+    return Linearization(
+        eigenvalues=values[order],
+        jacobian=jacobian,
+        states=states,
+        equilibrium=state[keep],
+        free_moment=float(steady.free_moment),
+        mode_kinds=tuple(str(k) for k in mode_kinds(values[order], share)),
+        swivel_share=share,
+    )
 
 
 @dataclass(frozen=True, repr=False)
@@ -152,8 +160,9 @@ class StabilityMap(ResultMixin):
     unstable_modes: tuple = ()
 
 
-def stability_map(vehicle: Vehicle, speeds, cants, *, handle="side-bar", castor_index=0,
-                  caregiver: Caregiver = Caregiver()) -> StabilityMap:
+def stability_map(
+    vehicle: Vehicle, speeds, cants, *, handle="side-bar", castor_index=0, caregiver: Caregiver = Caregiver()
+) -> StabilityMap:
     """Linearize straight running (:func:`linearize`) for every speed and cant of a grid.
 
     Parameters
@@ -182,7 +191,7 @@ def stability_map(vehicle: Vehicle, speeds, cants, *, handle="side-bar", castor_
     check_instance("vehicle", vehicle, Vehicle), check_instance("caregiver", caregiver, Caregiver)
     speeds = np.atleast_1d(check_array("speeds", speeds, "positive"))
     cants = np.atleast_1d(check_array("cants", cants, "angle"))
-    for name, values in (("speeds", speeds), ("cants", cants)):   # guard
+    for name, values in (("speeds", speeds), ("cants", cants)):  # guard
         if values.size == 0 or values.ndim != 1:
             raise ParameterError(f"{name}: give a 1-D list of one or more values, got shape {values.shape}")
     values_by_cant: list[list[np.ndarray]] = []
@@ -198,6 +207,13 @@ def stability_map(vehicle: Vehicle, speeds, cants, *, handle="side-bar", castor_
         shares_by_cant.append([line.swivel_share for line in lines])
     values, kinds, shares = np.array(values_by_cant), np.array(kinds_by_cant), np.array(shares_by_cant)
     order = np.argsort(speeds)
-    return StabilityMap(speed=speeds, cant=cants, eigenvalues=values, max_real=values.real.max(axis=-1),
-                        mode_kinds=kinds, unstable_modes=tuple(unstable_modes(speeds[order], v[order], k[order], s[order])
-                                                               for v, k, s in zip(values, kinds, shares)))
+    return StabilityMap(
+        speed=speeds,
+        cant=cants,
+        eigenvalues=values,
+        max_real=values.real.max(axis=-1),
+        mode_kinds=kinds,
+        unstable_modes=tuple(
+            unstable_modes(speeds[order], v[order], k[order], s[order]) for v, k, s in zip(values, kinds, shares)
+        ),
+    )

@@ -35,13 +35,26 @@ from ..bounds import check_bounded
 from ..castor.design import Castor
 from ..errors import ParameterError, ParameterTypeError
 from ..validation import check_array, check_instance
-from .model import Handle, Vehicle
 from .maneuver import Maneuver
+from .model import Handle, Vehicle
 from .steady import steady_state
 
-__all__ = ["StartUp", "StartupMetrics", "StartupRun", "NeutralMap", "run_startups", "startup_metrics", "neutral_map",
-           "mirror_vehicle", "METRICS", "CAREGIVERS", "TRAILING_TOLERANCE", "STARTUP_DISTANCE", "START_ORIENTATIONS",
-           "DEFAULT_STARTUPS"]
+__all__ = [
+    "StartUp",
+    "StartupMetrics",
+    "StartupRun",
+    "NeutralMap",
+    "run_startups",
+    "startup_metrics",
+    "neutral_map",
+    "mirror_vehicle",
+    "METRICS",
+    "CAREGIVERS",
+    "TRAILING_TOLERANCE",
+    "STARTUP_DISTANCE",
+    "START_ORIENTATIONS",
+    "DEFAULT_STARTUPS",
+]
 
 #: rad: the castor trails when its swivel is within this of its straight-running orientation (5 deg)
 TRAILING_TOLERANCE = math.radians(5.0)
@@ -58,8 +71,11 @@ METRICS = {
     "free_moment_impulse": ("N m s", "time integral of the magnitude of the caregiver's free moment"),
     "trailing_distance": ("m", "distance travelled until the castors trail for good (inf: not in the window)"),
     "trailing_time": ("s", "time until the castors trail for good (inf: not in the window)"),
-    "extra_work": ("J", "caregiver's work beyond a straight start: push and free-moment work minus the "
-                        "steady push times the distance and the final kinetic energy"),
+    "extra_work": (
+        "J",
+        "caregiver's work beyond a straight start: push and free-moment work minus the "
+        "steady push times the distance and the final kinetic energy",
+    ),
 }
 #: the caregiver models of a start-up: 'uncorrected' holds the speed only; 'holds-heading' also
 #: holds the heading with a PD free moment
@@ -127,24 +143,36 @@ class StartUp:
             raise ParameterError(f"caregiver = {self.caregiver!r} is not allowed; use one of {', '.join(CAREGIVERS)}")
         if isinstance(self.start, str):
             if self.start not in ("neutral", "worst"):
-                raise ParameterError(f"start = {self.start!r} is not allowed; use 'neutral', 'worst' or an angle in rad")
+                raise ParameterError(
+                    f"start = {self.start!r} is not allowed; use 'neutral', 'worst' or an angle in rad"
+                )
         elif isinstance(self.start, (bool, np.bool_)) or not isinstance(self.start, numbers.Real):
             raise ParameterTypeError(f"start: expected 'neutral', 'worst' or an angle in rad, got {self.start!r}")
         else:
             object.__setattr__(self, "start", float(check_array("start", self.start)))
         if self.metric not in METRICS:
             raise ParameterError(f"metric = {self.metric!r} is not allowed; use one of {', '.join(METRICS)}")
-        for name, check in (("speed", "positive"), ("distance", "positive"), ("scale", "positive"),
-                            ("weight", "profile_weight"), ("heading_gain", "nonnegative"),
-                            ("heading_damping", "nonnegative"), ("grade", "angle"), ("cross_slope", "angle")):
-            value = check_bounded(name, getattr(self, name), check) if check == "profile_weight" else \
-                check_array(name, getattr(self, name), check)
+        for name, check in (
+            ("speed", "positive"),
+            ("distance", "positive"),
+            ("scale", "positive"),
+            ("weight", "profile_weight"),
+            ("heading_gain", "nonnegative"),
+            ("heading_damping", "nonnegative"),
+            ("grade", "angle"),
+            ("cross_slope", "angle"),
+        ):
+            value = (
+                check_bounded(name, getattr(self, name), check)
+                if check == "profile_weight"
+                else check_array(name, getattr(self, name), check)
+            )
             if np.ndim(value):
                 raise ParameterError(f"{name}: a start-up takes a single value, got shape {np.shape(value)}")
             object.__setattr__(self, name, float(value))
         if not isinstance(self.name, str):
             raise ParameterTypeError(f"name: expected a string, got {self.name!r}")
-        self.maneuver()   # checks the speed and the slopes as a maneuver does
+        self.maneuver()  # checks the speed and the slopes as a maneuver does
 
     @property
     def label(self) -> str:
@@ -331,13 +359,21 @@ def startup_metrics(trajectory, vehicle: Vehicle, startup: StartUp = StartUp(), 
     ideal = float(steady.push_force) * float(path[end]) + 0.5 * float(vehicle.mass) * float(trajectory.speed[end]) ** 2
     neutral = np.array([float(m.castor.height_range().neutral_swivel) for m in vehicle.castors])
     impulse = float(np.sum(0.5 * (moment[1:] + moment[:-1]) * np.diff(time)))
-    return StartupMetrics(heading_excursion=float(np.max(np.abs(heading - heading[0]))),
-                          heading_change=float(heading[-1] - heading[0]),
-                          lateral_offset=float(np.max(np.abs(trajectory.y[keep]))),
-                          peak_free_moment=float(np.max(moment)), free_moment_impulse=impulse,
-                          trailing_distance=trailing_distance, trailing_time=trailing_time,
-                          extra_work=work - ideal, start_swivel=trajectory.swivel[0].copy(), neutral_swivel=neutral,
-                          distance=float(path[end]), time=float(time[-1]), complete=complete)
+    return StartupMetrics(
+        heading_excursion=float(np.max(np.abs(heading - heading[0]))),
+        heading_change=float(heading[-1] - heading[0]),
+        lateral_offset=float(np.max(np.abs(trajectory.y[keep]))),
+        peak_free_moment=float(np.max(moment)),
+        free_moment_impulse=impulse,
+        trailing_distance=trailing_distance,
+        trailing_time=trailing_time,
+        extra_work=work - ideal,
+        start_swivel=trajectory.swivel[0].copy(),
+        neutral_swivel=neutral,
+        distance=float(path[end]),
+        time=float(time[-1]),
+        complete=complete,
+    )
 
 
 def _start_swivels(vehicle: Vehicle, startup: StartUp) -> list:
@@ -358,8 +394,10 @@ def _simulate_set(vehicles, swivels, startup: StartUp, handle) -> list:
     from .simulate import simulate
 
     maneuver, caregiver, duration = startup.maneuver(), startup.caregiver_model(), startup.duration
-    return [simulate(vehicle, maneuver, handle=handle, caregiver=caregiver, duration=duration, initial_swivel=swivel)
-            for vehicle, swivel in zip(vehicles, swivels)]
+    return [
+        simulate(vehicle, maneuver, handle=handle, caregiver=caregiver, duration=duration, initial_swivel=swivel)
+        for vehicle, swivel in zip(vehicles, swivels)
+    ]
 
 
 def run_startups(vehicles, startup: StartUp = StartUp(), *, handle="side-bar") -> tuple:
@@ -452,9 +490,13 @@ def neutral_map(design: Castor, rakes, banks) -> NeutralMap:
     if rakes.ndim != 1 or banks.ndim != 1:
         raise ParameterError("rakes and banks: give 1-D sequences of angles")
     ranges = design.replace(rake=rakes[:, None], bank=banks[None, :]).height_range()
-    return NeutralMap(cant=float(design.cant), rake=rakes, bank=banks,
-                      neutral_swivel=np.broadcast_to(ranges.neutral_swivel, (rakes.size, banks.size)).copy(),
-                      height_change=np.broadcast_to(ranges.peak_to_peak, (rakes.size, banks.size)).copy())
+    return NeutralMap(
+        cant=float(design.cant),
+        rake=rakes,
+        bank=banks,
+        neutral_swivel=np.broadcast_to(ranges.neutral_swivel, (rakes.size, banks.size)).copy(),
+        height_change=np.broadcast_to(ranges.peak_to_peak, (rakes.size, banks.size)).copy(),
+    )
 
 
 def mirror_vehicle(vehicle: Vehicle) -> Vehicle:
@@ -475,11 +517,18 @@ def mirror_vehicle(vehicle: Vehicle) -> Vehicle:
         Its mirror image (same name).
     """
     check_instance("vehicle", vehicle, Vehicle)
-    mounts = tuple(replace(m, y=-np.asarray(m.y) if np.ndim(m.y) else -float(m.y),
-                           castor=m.castor.replace(cant=-np.asarray(m.castor.cant), bank=-np.asarray(m.castor.bank),
-                                                   lateral_trail=-np.asarray(m.castor.lateral_trail)))
-                   for m in vehicle.castors)
+    mounts = tuple(
+        replace(
+            m,
+            y=-np.asarray(m.y) if np.ndim(m.y) else -float(m.y),
+            castor=m.castor.replace(
+                cant=-np.asarray(m.castor.cant),
+                bank=-np.asarray(m.castor.bank),
+                lateral_trail=-np.asarray(m.castor.lateral_trail),
+            ),
+        )
+        for m in vehicle.castors
+    )
     handles = tuple(Handle(h.name, h.x, -h.y, h.z) for h in vehicle.handles)
     x, y, z = vehicle.center_of_mass
     return replace(vehicle, castors=mounts, handles=handles, center_of_mass=(x, -y, z))
-

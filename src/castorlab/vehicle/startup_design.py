@@ -26,11 +26,11 @@ from .._results import ResultMixin
 from ..castor.design import Castor
 from ..errors import ParameterError, ParameterTypeError, UndefinedStateError
 from ..validation import check_instance, reject_unknown
+from .maneuver import STRAIGHT
 from .model import Vehicle
 from .startup import METRICS
 from .startup_profile import _LIMIT_NAMES, _LIMIT_TEXT, DEFAULT_STARTUP_PROFILE, StartupLimits, StartupProfile
 from .startup_search import _Problem, _search
-from .maneuver import STRAIGHT
 from .steady import steady_state
 
 __all__ = ["StartupDesign", "startup_design", "DEFAULT_VARIABLE_BOUNDS"]
@@ -119,8 +119,10 @@ def _check_variables(variables) -> tuple:
     variables = tuple(variables)
     allowed = ("rake", "bank", "trail")
     if not variables or any(v not in allowed for v in variables) or len(set(variables)) != len(variables):
-        raise ParameterError(f"variables = {variables!r} is not allowed; use one or more of {', '.join(allowed)}, "
-                             "each once (the cant is always solved for zero straight-line free moment)")
+        raise ParameterError(
+            f"variables = {variables!r} is not allowed; use one or more of {', '.join(allowed)}, "
+            "each once (the cant is always solved for zero straight-line free moment)"
+        )
     return tuple(v for v in allowed if v in variables)
 
 
@@ -129,20 +131,33 @@ def _variable_bounds(castor: Castor, variables, bounds) -> dict:
     reject_unknown(bounds, variables, "bounds")
     out = {}
     for name in variables:
-        low, high = bounds.get(name, DEFAULT_VARIABLE_BOUNDS[name] if name != "trail" else
-                               tuple(f * float(castor.trail) for f in DEFAULT_VARIABLE_BOUNDS["trail"]))
+        low, high = bounds.get(
+            name,
+            DEFAULT_VARIABLE_BOUNDS[name]
+            if name != "trail"
+            else tuple(f * float(castor.trail) for f in DEFAULT_VARIABLE_BOUNDS["trail"]),
+        )
         low, high = float(low), float(high)
         limit = (0.0, math.inf) if name == "trail" else (-math.pi / 2, math.pi / 2)
         if not (limit[0] <= low < high < limit[1]) or (name == "trail" and low <= 0):
-            raise ParameterError(f"bounds[{name!r}] = {(low, high)!r} is not allowed; use (low, high) with "
-                                 + ("0 < low < high (m)" if name == "trail" else "-pi/2 < low < high < pi/2 (rad)"))
+            raise ParameterError(
+                f"bounds[{name!r}] = {(low, high)!r} is not allowed; use (low, high) with "
+                + ("0 < low < high (m)" if name == "trail" else "-pi/2 < low < high < pi/2 (rad)")
+            )
         out[name] = (low, high)
     return out
 
 
-def startup_design(vehicle: Vehicle, profile: StartupProfile = DEFAULT_STARTUP_PROFILE, *, handle="side-bar",
-                   castor_index: int = 0, variables=("rake", "bank"), bounds=None,
-                   cant_bounds=(-0.5, 0.5)) -> StartupDesign:
+def startup_design(
+    vehicle: Vehicle,
+    profile: StartupProfile = DEFAULT_STARTUP_PROFILE,
+    *,
+    handle="side-bar",
+    castor_index: int = 0,
+    variables=("rake", "bank"),
+    bounds=None,
+    cant_bounds=(-0.5, 0.5),
+) -> StartupDesign:
     """Rake and bank (and optionally trail) of one castor for starting from rest, cant for straight pushing.
 
     At every candidate the cant is solved for zero free moment in straight pushing (to 1e-9 N m
@@ -202,13 +217,22 @@ def _problem(vehicle, profile, handle, castor_index, variables, bounds, cant_bou
 
     check_instance("vehicle", vehicle, Vehicle), check_instance("profile", profile, StartupProfile)
     if not isinstance(variables, (str, tuple, list)):
-        raise ParameterTypeError(f"variables: expected a name or a sequence of names (rake, bank, trail), got "
-                                 f"{type(variables).__name__} {variables!r}"[:200])
-    if bounds is not None and not (isinstance(bounds, dict) and all(
-            isinstance(pair, (tuple, list)) and len(pair) == 2
-            and all(isinstance(v, numbers.Real) and not isinstance(v, bool) for v in pair) for pair in bounds.values())):
-        raise ParameterTypeError(f"bounds: expected a dict of variable -> (low, high) numbers, got "
-                                 f"{type(bounds).__name__} {bounds!r}"[:200])
+        raise ParameterTypeError(
+            f"variables: expected a name or a sequence of names (rake, bank, trail), got "
+            f"{type(variables).__name__} {variables!r}"[:200]
+        )
+    if bounds is not None and not (
+        isinstance(bounds, dict)
+        and all(
+            isinstance(pair, (tuple, list))
+            and len(pair) == 2
+            and all(isinstance(v, numbers.Real) and not isinstance(v, bool) for v in pair)
+            for pair in bounds.values()
+        )
+    ):
+        raise ParameterTypeError(
+            f"bounds: expected a dict of variable -> (low, high) numbers, got {type(bounds).__name__} {bounds!r}"[:200]
+        )
     (index,) = castor_indices(vehicle, castor_index)
     for name, value in (("mass", vehicle.mass), ("yaw_inertia", vehicle.yaw_inertia)):
         if np.ndim(value):
@@ -224,11 +248,12 @@ def _problem(vehicle, profile, handle, castor_index, variables, bounds, cant_bou
 
     # the cant-only design: rake and bank 0, the castor's own trail
     plain = vehicle.with_castor(index, rake=0.0, bank=0.0)
-    baseline_cant = zero_moment_cant(plain, handle=handle, castor_index=index, bounds=cant_bounds,
-                                     on_undefined="nan")
+    baseline_cant = zero_moment_cant(plain, handle=handle, castor_index=index, bounds=cant_bounds, on_undefined="nan")
     if not baseline_cant.found:
-        raise ParameterError(f"no cant within cant_bounds {cant_bounds} zeroes the straight-line free moment of "
-                             "this vehicle with rake and bank 0; widen cant_bounds")
+        raise ParameterError(
+            f"no cant within cant_bounds {cant_bounds} zeroes the straight-line free moment of "
+            "this vehicle with rake and bank 0; widen cant_bounds"
+        )
     return problem
 
 
@@ -238,38 +263,70 @@ def _design(problem: _Problem, best_point: np.ndarray, base: dict) -> StartupDes
     vehicle, index, variables, profile = problem.vehicle, problem.index, problem.variables, problem.profile
     final = problem.screen(best_point[None, :])
     values = {name: float(final["values"][name][0]) for name in _LIMIT_NAMES}
-    designed = vehicle.with_castor(index, cant=float(final["cant"][0]),
-                                   **{name: float(best_point[k]) for k, name in enumerate(variables)})
+    designed = vehicle.with_castor(
+        index, cant=float(final["cant"][0]), **{name: float(best_point[k]) for k, name in enumerate(variables)}
+    )
     straight = float(steady_state(designed, STRAIGHT, handle=problem.handle).free_moment)
-    (costs, metrics), = problem.startups(best_point[None, :], final["cant"])
+    ((costs, metrics),) = problem.startups(best_point[None, :], final["cant"])
     base_costs, base_metrics = problem.startups(problem.origin[None, :], base["cant"])[0]
     for startup, metric, metric0 in zip(profile.startups, metrics, base_metrics):
-        if startup.weight > 0 and startup.metric in ("trailing_distance", "trailing_time") and not (
-                np.isfinite(getattr(metric, startup.metric)) or np.isfinite(getattr(metric0, startup.metric))):
+        if (
+            startup.weight > 0
+            and startup.metric in ("trailing_distance", "trailing_time")
+            and not (np.isfinite(getattr(metric, startup.metric)) or np.isfinite(getattr(metric0, startup.metric)))
+        ):
             raise UndefinedStateError(
                 f"startup_design: in start-up {startup.label!r} the castor does not trail within the window "
                 f"({metric.distance:g} m) for the cant-only design nor for the design found, so its "
-                f"{startup.metric} cannot rank the candidates: lengthen the start-up's distance or duration")
+                f"{startup.metric} cannot rank the candidates: lengthen the start-up's distance or duration"
+            )
     base_values = {name: float(base["values"][name][0]) for name in _LIMIT_NAMES}
-    cant_only = {"cant": float(base["cant"][0]), "neutral_swivel": float(base["neutral"][0]),
-                 "height_change": base_values["max_height_change"], "free_moment": base["free_moment"][:, 0].copy(),
-                 "metrics": base_metrics, "objective": problem.objective(base["maneuver_cost"][0], base_costs),
-                 "limit_values": base_values}
-    binding = tuple(name for name in _LIMIT_NAMES if getattr(profile.limits, name) is not None
-                    and values[name] >= 0.98 * getattr(profile.limits, name))
+    cant_only = {
+        "cant": float(base["cant"][0]),
+        "neutral_swivel": float(base["neutral"][0]),
+        "height_change": base_values["max_height_change"],
+        "free_moment": base["free_moment"][:, 0].copy(),
+        "metrics": base_metrics,
+        "objective": problem.objective(base["maneuver_cost"][0], base_costs),
+        "limit_values": base_values,
+    }
+    binding = tuple(
+        name
+        for name in _LIMIT_NAMES
+        if getattr(profile.limits, name) is not None and values[name] >= 0.98 * getattr(profile.limits, name)
+    )
     mount = designed.castors[index].castor
-    result = dict(castor_index=index, variables=variables, cant=float(final["cant"][0]), rake=float(mount.rake),
-                  bank=float(mount.bank), trail=float(mount.trail), straight_free_moment=straight,
-                  neutral_swivel=float(final["neutral"][0]), height_change=values["max_height_change"],
-                  free_moment=final["free_moment"][:, 0].copy(), metrics=metrics,
-                  objective=problem.objective(final["maneuver_cost"][0], costs), limit_values=values,
-                  binding=binding, cant_only=cant_only, maneuvers=tuple(m.label for m in profile.maneuvers),
-                  startups=profile.startups, limits=profile.limits, designed=designed,
-                  simulations=problem.simulations)
-    for which, objective in (("the design found", result["objective"]), ("the cant-only design", cant_only["objective"])):
-        if not math.isfinite(objective):   # a design ranked by a NaN or infinite objective is no design
-            raise ParameterError(f"startup_design: the objective of {which} is {objective!r}, so no design can be "
-                                 "ranked; the profile's weights and start-up scales overflow (see docs/limits.md)")
+    result = dict(
+        castor_index=index,
+        variables=variables,
+        cant=float(final["cant"][0]),
+        rake=float(mount.rake),
+        bank=float(mount.bank),
+        trail=float(mount.trail),
+        straight_free_moment=straight,
+        neutral_swivel=float(final["neutral"][0]),
+        height_change=values["max_height_change"],
+        free_moment=final["free_moment"][:, 0].copy(),
+        metrics=metrics,
+        objective=problem.objective(final["maneuver_cost"][0], costs),
+        limit_values=values,
+        binding=binding,
+        cant_only=cant_only,
+        maneuvers=tuple(m.label for m in profile.maneuvers),
+        startups=profile.startups,
+        limits=profile.limits,
+        designed=designed,
+        simulations=problem.simulations,
+    )
+    for which, objective in (
+        ("the design found", result["objective"]),
+        ("the cant-only design", cant_only["objective"]),
+    ):
+        if not math.isfinite(objective):  # a design ranked by a NaN or infinite objective is no design
+            raise ParameterError(
+                f"startup_design: the objective of {which} is {objective!r}, so no design can be "
+                "ranked; the profile's weights and start-up scales overflow (see docs/limits.md)"
+            )
     return StartupDesign(**result, explanation=_explain(result, problem.castor))
 
 
@@ -298,30 +355,38 @@ def _explain(result: dict, castor: Castor) -> str:
         elif abs(value) >= 5e-4:
             changed.append(f"{name} {value:.3g} rad ({math.degrees(value):.1f} deg)")
     if not changed:
-        return (f"Within these limits the cant-only design is the best: cant {base['cant']:.4g} rad, the castor rests "
-                f"at {_degrees(base['neutral_swivel'])}; rake and bank would buy no better start-up.")
+        return (
+            f"Within these limits the cant-only design is the best: cant {base['cant']:.4g} rad, the castor rests "
+            f"at {_degrees(base['neutral_swivel'])}; rake and bank would buy no better start-up."
+        )
     first = result["startups"][0]
     before, after = getattr(base["metrics"][0], first.metric), getattr(result["metrics"][0], first.metric)
-    what = {"heading_excursion": "the start-up swing", "heading_change": "the heading change at start-up",
-            "lateral_offset": "the sideways drift at start-up",
-            "peak_free_moment": "the peak free moment at start-up",
-            "free_moment_impulse": "the free-moment impulse at start-up",
-            "trailing_distance": "the distance until the castor trails",
-            "trailing_time": "the time until the castor trails",
-            "extra_work": "the extra work of the start-up"}[first.metric]
-    text = (f"{' and '.join(changed)} (cant re-zeroed for straight pushing: {result['cant']:.4g} rad, was "
-            f"{base['cant']:.4g} rad) {'moves' if len(changed) == 1 else 'move'} the rest position from {_degrees(base['neutral_swivel'])} to "
-            f"{_degrees(result['neutral_swivel'])}; {what} ({first.caregiver} caregiver, first "
-            f"{first.distance:g} m) falls from {_metric_text(first.metric, before)} to "
-            f"{_metric_text(first.metric, after)}; D now rises and falls {1000 * result['height_change']:.1f} mm "
-            f"(was {1000 * base['height_change']:.1f} mm)")
+    what = {
+        "heading_excursion": "the start-up swing",
+        "heading_change": "the heading change at start-up",
+        "lateral_offset": "the sideways drift at start-up",
+        "peak_free_moment": "the peak free moment at start-up",
+        "free_moment_impulse": "the free-moment impulse at start-up",
+        "trailing_distance": "the distance until the castor trails",
+        "trailing_time": "the time until the castor trails",
+        "extra_work": "the extra work of the start-up",
+    }[first.metric]
+    text = (
+        f"{' and '.join(changed)} (cant re-zeroed for straight pushing: {result['cant']:.4g} rad, was "
+        f"{base['cant']:.4g} rad) {'moves' if len(changed) == 1 else 'move'} the rest position from {_degrees(base['neutral_swivel'])} to "
+        f"{_degrees(result['neutral_swivel'])}; {what} ({first.caregiver} caregiver, first "
+        f"{first.distance:g} m) falls from {_metric_text(first.metric, before)} to "
+        f"{_metric_text(first.metric, after)}; D now rises and falls {1000 * result['height_change']:.1f} mm "
+        f"(was {1000 * base['height_change']:.1f} mm)"
+    )
     turn, turn0 = result["limit_values"]["max_turn_free_moment"], base["limit_values"]["max_turn_free_moment"]
     if turn or turn0:
         text += f"; in turns the caregiver holds up to {turn:.2f} N m (was {turn0:.2f} N m)"
     text += "."
     if result["binding"]:
-        held = ", ".join(f"{_LIMIT_TEXT[n][0]} ({_limit_value(n, getattr(result['limits'], n))})"
-                         for n in result["binding"])
+        held = ", ".join(
+            f"{_LIMIT_TEXT[n][0]} ({_limit_value(n, getattr(result['limits'], n))})" for n in result["binding"]
+        )
         text += f" The limit on the {held} holds it back: relax it to turn the castor further toward trailing."
     return text
 

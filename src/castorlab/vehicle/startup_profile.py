@@ -18,8 +18,8 @@ import numpy as np
 from ..constants import MAX_STARTUPS
 from ..errors import ParameterError, ParameterTypeError
 from ..validation import check_array, check_instance, reject_unknown
-from .startup import DEFAULT_STARTUPS, METRICS, StartUp
 from .maneuver import DEFAULT_PROFILE, Maneuver
+from .startup import DEFAULT_STARTUPS, METRICS, StartUp
 
 __all__ = ["StartupLimits", "StartupProfile", "read_startup_profile", "DEFAULT_STARTUP_PROFILE"]
 
@@ -62,15 +62,22 @@ class StartupLimits:
 
 
 #: the fields of StartupLimits, the quantity each bounds and its unit
-_LIMIT_NAMES = ("max_height_change", "max_turn_free_moment", "max_slope_free_moment", "max_bending_moment",
-                "max_axial_load")
+_LIMIT_NAMES = (
+    "max_height_change",
+    "max_turn_free_moment",
+    "max_slope_free_moment",
+    "max_bending_moment",
+    "max_axial_load",
+)
 
 
-_LIMIT_TEXT = {"max_height_change": ("height change of D", "m", "length"),
-               "max_turn_free_moment": ("free moment in turns", "N m", "moment"),
-               "max_slope_free_moment": ("free moment on slopes", "N m", "moment"),
-               "max_bending_moment": ("swivel-bearing bending moment", "N m", "moment"),
-               "max_axial_load": ("wheel-bearing axial load", "N", "force")}
+_LIMIT_TEXT = {
+    "max_height_change": ("height change of D", "m", "length"),
+    "max_turn_free_moment": ("free moment in turns", "N m", "moment"),
+    "max_slope_free_moment": ("free moment on slopes", "N m", "moment"),
+    "max_bending_moment": ("swivel-bearing bending moment", "N m", "moment"),
+    "max_axial_load": ("wheel-bearing axial load", "N", "force"),
+}
 
 
 @dataclass(frozen=True)
@@ -101,8 +108,10 @@ class StartupProfile:
         if not startups:
             raise ParameterError("startups: a start-up-aware design needs at least one StartUp")
         if len(startups) > MAX_STARTUPS:
-            raise ParameterError(f"startups: {len(startups)} start-ups given; at most {MAX_STARTUPS} (MAX_STARTUPS, "
-                                 "docs/limits.md): every candidate design simulates each of them")
+            raise ParameterError(
+                f"startups: {len(startups)} start-ups given; at most {MAX_STARTUPS} (MAX_STARTUPS, "
+                "docs/limits.md): every candidate design simulates each of them"
+            )
         check_instance("limits", self.limits, StartupLimits)
         for m in maneuvers:
             if any(np.ndim(getattr(m, k)) for k in ("turn_radius", "speed", "grade", "cross_slope", "weight")):
@@ -119,8 +128,15 @@ class StartupProfile:
 DEFAULT_STARTUP_PROFILE = StartupProfile()
 
 
-_STARTUP_KINDS = {"speed": "speed", "grade": "angle", "cross_slope": "angle", "distance": "length",
-                  "weight": "dimensionless", "heading_gain": None, "heading_damping": "damping"}
+_STARTUP_KINDS = {
+    "speed": "speed",
+    "grade": "angle",
+    "cross_slope": "angle",
+    "distance": "length",
+    "weight": "dimensionless",
+    "heading_gain": None,
+    "heading_damping": "damping",
+}
 
 
 def read_startup_profile(path) -> StartupProfile:
@@ -155,8 +171,10 @@ def read_startup_profile(path) -> StartupProfile:
     startups = []
     tables = expect_tables(data.get("startup", []), f"{path}: startup")
     if len(tables) > MAX_STARTUPS:
-        raise ParameterError(f"{path}: {len(tables)} [[startup]] tables; at most {MAX_STARTUPS} (MAX_STARTUPS, "
-                             "docs/limits.md): every candidate design simulates each of them")
+        raise ParameterError(
+            f"{path}: {len(tables)} [[startup]] tables; at most {MAX_STARTUPS} (MAX_STARTUPS, "
+            "docs/limits.md): every candidate design simulates each of them"
+        )
     for i, table in enumerate(tables):
         where = f"{path}: [[startup]] #{i + 1}"
         reject_unknown(table, ("name", "caregiver", "start", "metric", "scale", *_STARTUP_KINDS), where)
@@ -165,11 +183,14 @@ def read_startup_profile(path) -> StartupProfile:
             if key in ("name", "caregiver", "metric"):
                 values[key] = expect_string(value, f"{where} {key}")
             elif key == "start":
-                values[key] = value if value in ("neutral", "worst") else parse_quantity(value, "angle", f"{where} start")
+                values[key] = (
+                    value if value in ("neutral", "worst") else parse_quantity(value, "angle", f"{where} start")
+                )
             elif key == "scale":
                 metric = table.get("metric", "heading_excursion")
                 kind = {"rad": "angle", "m": "length", "N m": "moment", "s": "time"}.get(
-                    METRICS.get(metric, ("1",))[0], "dimensionless")
+                    METRICS.get(metric, ("1",))[0], "dimensionless"
+                )
                 values[key] = parse_quantity(value, kind, f"{where} scale")
             elif key in ("grade", "cross_slope") and isinstance(value, str) and value.strip().endswith("%"):
                 values[key] = math.atan(parse_quantity(value, "dimensionless", f"{where} {key}"))
@@ -188,10 +209,12 @@ def read_startup_profile(path) -> StartupProfile:
         table = expect_table(data["limits"], f"{path}: [limits]")
         reject_unknown(table, _LIMIT_NAMES, f"{path}: [limits]")
         for key, value in table.items():
-            limits[key] = None if value == "none" else parse_quantity(value, _LIMIT_TEXT[key][2],
-                                                                         f"{path}: [limits] {key}")
+            limits[key] = (
+                None if value == "none" else parse_quantity(value, _LIMIT_TEXT[key][2], f"{path}: [limits] {key}")
+            )
     try:
-        return StartupProfile(maneuvers=maneuvers, startups=tuple(startups) or DEFAULT_STARTUPS,
-                              limits=StartupLimits(**limits))
+        return StartupProfile(
+            maneuvers=maneuvers, startups=tuple(startups) or DEFAULT_STARTUPS, limits=StartupLimits(**limits)
+        )
     except (ParameterError, ParameterTypeError) as error:
         raise ParameterError(f"{path}: {error}") from None

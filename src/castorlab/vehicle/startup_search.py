@@ -16,10 +16,10 @@ import math
 import numpy as np
 
 from ..errors import ParameterError, UndefinedStateError
+from .maneuver import STRAIGHT
 from .model import Vehicle
 from .startup import _angle, _start_swivels, run_startups
 from .startup_profile import _LIMIT_NAMES, _LIMIT_TEXT
-from .maneuver import STRAIGHT
 from .steady import solve_steady
 
 #: nothing public: the internals of :func:`castorlab.vehicle.startup_design.startup_design`
@@ -39,8 +39,8 @@ class _Problem:
         self.castor = vehicle.castors[index].castor
         self.weights = np.array([float(m.weight) for m in profile.maneuvers] + [s.weight for s in profile.startups])
         self.total = float(self.weights.sum())
-        self.cache = {}          # point -> (costs per start-up, metrics)
-        self.samples = {}        # point -> (features of the fit, start-up costs): the simulated candidates
+        self.cache = {}  # point -> (costs per start-up, metrics)
+        self.samples = {}  # point -> (features of the fit, start-up costs): the simulated candidates
         self.origin = np.array([{"rake": 0.0, "bank": 0.0, "trail": float(self.castor.trail)}[v] for v in variables])
         self.simulations = 0
 
@@ -56,8 +56,12 @@ class _Problem:
         for _attempt in range(8):
             safe = np.where(broken[:, None], self.origin, points)
             try:
-                return solve_steady(self.designs(safe, np.where(broken, float(np.asarray(self.castor.cant)), cant)),
-                                    maneuver, handle=self.handle, on_undefined="nan")
+                return solve_steady(
+                    self.designs(safe, np.where(broken, float(np.asarray(self.castor.cant)), cant)),
+                    maneuver,
+                    handle=self.handle,
+                    on_undefined="nan",
+                )
             except UndefinedStateError as error:
                 mask = None if error.mask is None else np.broadcast_to(error.mask, broken.shape)
                 if mask is None or not np.any(mask & ~broken):
@@ -67,6 +71,7 @@ class _Problem:
 
     def straight_cant(self, points: np.ndarray, broken) -> tuple[np.ndarray, np.ndarray]:
         """The cant of zero straight-line free moment at each point (secant, vectorized), and the moment."""
+
         def moment(cant):
             state = self.steady(points, cant, STRAIGHT, broken)
             value = np.where(state.undefined, np.nan, np.broadcast_to(state.balance.free_moment, cant.shape))
@@ -107,7 +112,8 @@ class _Problem:
             moment = np.broadcast_to(np.where(state.undefined, np.nan, state.balance.free_moment), (n,))
             normal = np.broadcast_to(state.normal, (state.normal.shape[0], n))
             lifted |= np.broadcast_to(state.undefined, (n,)) | np.any(
-                normal < LIFT_MARGIN * np.abs(normal).sum(axis=0), axis=0)
+                normal < LIFT_MARGIN * np.abs(normal).sum(axis=0), axis=0
+            )
             loads = np.maximum(loads, normal[2 + self.index])
             moment_rows.append(moment)
             if np.isfinite(float(maneuver.turn_radius)):
@@ -117,18 +123,23 @@ class _Problem:
         found &= ~broken
         lifted |= broken
         trailing = np.broadcast_to(self.steady(points, cant_or_own, STRAIGHT, broken).swivels[self.index], (n,))
-        vehicle = self.designs(np.where(broken[:, None], self.origin, points),
-                               np.where(broken, float(np.asarray(self.castor.cant)), cant_or_own))
+        vehicle = self.designs(
+            np.where(broken[:, None], self.origin, points),
+            np.where(broken, float(np.asarray(self.castor.cant)), cant_or_own),
+        )
         castor = vehicle.castors[self.index].castor
         ranges = castor.height_range()
         moments = np.array(moment_rows).reshape(len(self.profile.maneuvers), n)
         circle = np.linspace(-math.pi, math.pi, 73)[:, None]
         fr = float(np.asarray(self.vehicle.castors[self.index].rolling_resistance))
         bearing = castor.loads(circle, np.maximum(loads, 1e-9), fr, on_undefined="nan")
-        values = {"max_height_change": np.broadcast_to(ranges.peak_to_peak, (n,)),
-                  "max_turn_free_moment": turn, "max_slope_free_moment": slope,
-                  "max_bending_moment": np.nanmax(bearing.swivel_bending_moment, axis=0),
-                  "max_axial_load": np.nanmax(np.abs(bearing.wheel_bearing_axial_load), axis=0)}
+        values = {
+            "max_height_change": np.broadcast_to(ranges.peak_to_peak, (n,)),
+            "max_turn_free_moment": turn,
+            "max_slope_free_moment": slope,
+            "max_bending_moment": np.nanmax(bearing.swivel_bending_moment, axis=0),
+            "max_axial_load": np.nanmax(np.abs(bearing.wheel_bearing_axial_load), axis=0),
+        }
         feasible = found & ~lifted & np.all(np.isfinite(moments), axis=0)
         excess = np.zeros(n)
         for name in _LIMIT_NAMES:
@@ -136,12 +147,20 @@ class _Problem:
             if limit is not None:
                 feasible &= values[name] <= limit
                 excess = np.maximum(excess, values[name] / limit - 1.0)
-        weights = self.weights[:len(self.profile.maneuvers), None]
+        weights = self.weights[: len(self.profile.maneuvers), None]
         neutral = np.broadcast_to(ranges.neutral_swivel, (n,))
-        return {"points": points, "cant": cant, "straight": straight, "neutral": neutral,
-                "offset": np.abs(_angle(neutral - trailing)), "values": values, "feasible": feasible,
-                "excess": np.where(found & ~lifted, excess, np.inf),
-                "maneuver_cost": np.sum(weights * moments ** 2, axis=0), "free_moment": moments}
+        return {
+            "points": points,
+            "cant": cant,
+            "straight": straight,
+            "neutral": neutral,
+            "offset": np.abs(_angle(neutral - trailing)),
+            "values": values,
+            "feasible": feasible,
+            "excess": np.where(found & ~lifted, excess, np.inf),
+            "maneuver_cost": np.sum(weights * moments**2, axis=0),
+            "free_moment": moments,
+        }
 
     # -------------------------------------------------------------- the start-ups
     def startups(self, points, cants) -> list:
@@ -149,9 +168,14 @@ class _Problem:
         keys = [tuple(np.round(p, 12)) for p in points]
         todo = [k for k, key in enumerate(keys) if key not in self.cache]
         if todo:
-            vehicles = [self.vehicle.with_castor(self.index, cant=float(cants[k]),
-                                                 **{name: float(points[k][j]) for j, name in enumerate(self.variables)})
-                        for k in todo]
+            vehicles = [
+                self.vehicle.with_castor(
+                    self.index,
+                    cant=float(cants[k]),
+                    **{name: float(points[k][j]) for j, name in enumerate(self.variables)},
+                )
+                for k in todo
+            ]
             columns = []
             for startup in self.profile.startups:
                 runs = run_startups(vehicles, startup, handle=self.handle)
@@ -164,16 +188,17 @@ class _Problem:
         return [self.cache[key] for key in keys]
 
     def objective(self, maneuver_cost, costs) -> float:
-        weights = self.weights[len(self.profile.maneuvers):]
-        return math.sqrt((float(maneuver_cost) + float(np.sum(weights * costs ** 2))) / self.total)
+        weights = self.weights[len(self.profile.maneuvers) :]
+        return math.sqrt((float(maneuver_cost) + float(np.sum(weights * costs**2))) / self.total)
 
     # -------------------------------------------------------------- simulated and estimated objectives
     @staticmethod
     def features(found: dict, rows) -> np.ndarray:
         """The fit's features of candidates ``rows`` of a screen: 1, the neutral orientation's offset
         from trailing (rad) and the height change of D (cm)."""
-        return np.stack([np.ones(len(rows)), found["offset"][rows],
-                         found["values"]["max_height_change"][rows] / 0.01], axis=-1)
+        return np.stack(
+            [np.ones(len(rows)), found["offset"][rows], found["values"]["max_height_change"][rows] / 0.01], axis=-1
+        )
 
     def simulate(self, found: dict, rows) -> list:
         """True objective of the screened candidates ``rows`` of ``found`` (their start-ups simulated)."""
@@ -190,8 +215,8 @@ class _Problem:
         ys = np.array([c for _x, c in self.samples.values()])
         coefficients = np.linalg.lstsq(xs, ys, rcond=None)[0]
         costs = np.maximum(self.features(found, rows) @ coefficients, 0.0).T
-        weights = self.weights[len(self.profile.maneuvers):, None]
-        return np.sqrt((found["maneuver_cost"][rows] + np.sum(weights * costs ** 2, axis=0)) / self.total)
+        weights = self.weights[len(self.profile.maneuvers) :, None]
+        return np.sqrt((found["maneuver_cost"][rows] + np.sum(weights * costs**2, axis=0)) / self.total)
 
 
 def _screen(problem: _Problem) -> tuple[dict, np.ndarray]:
@@ -205,10 +230,16 @@ def _screen(problem: _Problem) -> tuple[dict, np.ndarray]:
         limits = problem.profile.limits
         worst = int(np.argmin(screen["excess"]))
         values = {name: float(screen["values"][name][worst]) for name in _LIMIT_NAMES}
-        over = [f"{_LIMIT_TEXT[n][0]} {values[n]:.4g} {_LIMIT_TEXT[n][1]} > {getattr(limits, n):.4g}"
-                for n in _LIMIT_NAMES if getattr(limits, n) is not None and values[n] > getattr(limits, n)]
-        raise ParameterError("no design within the bounds keeps the limits; the closest has "
-                             + ("; ".join(over) or "a wheel lifting off in a maneuver") + ": relax the limits")
+        over = [
+            f"{_LIMIT_TEXT[n][0]} {values[n]:.4g} {_LIMIT_TEXT[n][1]} > {getattr(limits, n):.4g}"
+            for n in _LIMIT_NAMES
+            if getattr(limits, n) is not None and values[n] > getattr(limits, n)
+        ]
+        raise ParameterError(
+            "no design within the bounds keeps the limits; the closest has "
+            + ("; ".join(over) or "a wheel lifting off in a maneuver")
+            + ": relax the limits"
+        )
     return screen, feasible
 
 
@@ -262,7 +293,6 @@ def _compass_search(problem: _Problem, best_point: np.ndarray, best_score: float
         if not improved:
             steps = steps / 2
     return best_point
-
 
 
 def _search(problem: _Problem, base: dict) -> np.ndarray:

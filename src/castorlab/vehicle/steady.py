@@ -26,8 +26,8 @@ from ..castor.swivel import steady_swivel
 from ..errors import ParameterError
 from ..numbers import ARRAYS
 from ..validation import check_array, check_instance
-from .chair import Chair
 from .attitude import attitude, tilt_point
+from .chair import Chair
 from .equations import Balance, Motion, solve_balance
 from .lift_off import check_on_undefined, clip_rounding, lift_off
 from .maneuver import STRAIGHT, Maneuver, maneuver_motion
@@ -97,8 +97,10 @@ class SteadyState(ResultMixin):
 
 def _label_at(maneuver: Maneuver, shape, index: int) -> str:
     """The label of state ``index`` (flat, in ``shape``) of a maneuver with array fields."""
-    values: dict[str, Any] = {name: float(np.broadcast_to(getattr(maneuver, name), shape).reshape(-1)[index])
-              for name in ("turn_radius", "speed", "grade", "cross_slope")}
+    values: dict[str, Any] = {
+        name: float(np.broadcast_to(getattr(maneuver, name), shape).reshape(-1)[index])
+        for name in ("turn_radius", "speed", "grade", "cross_slope")
+    }
     return replace(maneuver, **values).label
 
 
@@ -126,11 +128,20 @@ def _castor_loads(balance: Balance, k: int, shape, undefined) -> Loads:
         return field(np.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]))
 
     drag = contact_unit[0] * g.l[0] + contact_unit[1] * g.l[1]
-    return Loads(lateral_force=field(ft), longitudinal_force=field(drag * n), normal_force=field(n),
-                 rolling_resistance_moment=field(balance.rolling_moment[k]), contact_force=vector(contact),
-                 force_on_vehicle=vector(wr_force), moment_on_vehicle=vector(moment), swivel_bending_moment=norm(bending),
-                 wheel_bearing_axial_load=field(axial), wheel_bearing_radial_load=norm(radial),
-                 camber=field(np.arcsin(np.clip(g.sin_camber, -1.0, 1.0))), undefined=np.broadcast_to(undefined, shape))
+    return Loads(
+        lateral_force=field(ft),
+        longitudinal_force=field(drag * n),
+        normal_force=field(n),
+        rolling_resistance_moment=field(balance.rolling_moment[k]),
+        contact_force=vector(contact),
+        force_on_vehicle=vector(wr_force),
+        moment_on_vehicle=vector(moment),
+        swivel_bending_moment=norm(bending),
+        wheel_bearing_axial_load=field(axial),
+        wheel_bearing_radial_load=norm(radial),
+        camber=field(np.arcsin(np.clip(g.sin_camber, -1.0, 1.0))),
+        undefined=np.broadcast_to(undefined, shape),
+    )
 
 
 def _steady_swivels(vehicle: Vehicle, maneuver: Maneuver, nan: bool):
@@ -144,8 +155,9 @@ def _steady_swivels(vehicle: Vehicle, maneuver: Maneuver, nan: bool):
             continue
         # where a castor has no steady swivel (not even straight: no trail, say) the balance runs
         # at swivel 0 and the state is marked undefined
-        swivel = steady_swivel(mount.castor, mount.x, mount.y, maneuver.turn_radius, maneuver.direction,
-                               on_undefined="nan")
+        swivel = steady_swivel(
+            mount.castor, mount.x, mount.y, maneuver.turn_radius, maneuver.direction, on_undefined="nan"
+        )
         mask = np.isnan(swivel)
         swivels.append(np.where(mask, 0.0, swivel))
         masks.append(mask if np.any(mask) else False)
@@ -162,7 +174,7 @@ def _turned_swivels(chair: Chair, vehicle: Vehicle, maneuver: Maneuver, swivels,
     """
     for _ in range(_TURN_STEPS):
         level = [castor_frames(ARRAYS, part.design, sw) for part, sw in zip(chair.castors, swivels)]
-        with np.errstate(divide="ignore", invalid="ignore"):       # a degenerate layout: the balance says so
+        with np.errstate(divide="ignore", invalid="ignore"):  # a degenerate layout: the balance says so
             pitch, roll = attitude(ARRAYS, chair, level)
         if not (np.any(np.abs(pitch) > 1e-13) or np.any(np.abs(roll) > 1e-13)):
             return swivels
@@ -170,8 +182,15 @@ def _turned_swivels(chair: Chair, vehicle: Vehicle, maneuver: Maneuver, swivels,
         for k, part in enumerate(chair.castors):
             design, offset = tilted_design(ARRAYS, part.design, pitch, roll)
             d = tilt_point(ARRAYS, chair, pitch, roll, (part.x, part.y, part.height))
-            turned = Castor(cant=design.cant, rake=design.rake, bank=design.bank, wheel_radius=design.wheel_radius,
-                            stem_length=design.stem_length, trail=design.trail, lateral_trail=design.lateral_trail)
+            turned = Castor(
+                cant=design.cant,
+                rake=design.rake,
+                bank=design.bank,
+                wheel_radius=design.wheel_radius,
+                stem_length=design.stem_length,
+                trail=design.trail,
+                lateral_trail=design.lateral_trail,
+            )
             swivel = steady_swivel(turned, d[0], d[1], maneuver.turn_radius, maneuver.direction, on_undefined="nan")
             swivel = np.angle(np.exp(1j * (swivel - offset)))
             bad = np.isnan(swivel) | np.broadcast_to(masks[k], np.shape(swivel))
@@ -187,8 +206,15 @@ def _turned_swivels(chair: Chair, vehicle: Vehicle, maneuver: Maneuver, swivels,
 _TURN_STEPS = 8
 
 
-def steady_state(vehicle: Vehicle, maneuver: Maneuver = STRAIGHT, *, handle="side-bar", push_direction=0.0,
-                 push_vertical=0.0, on_undefined: str = "raise") -> SteadyState:
+def steady_state(
+    vehicle: Vehicle,
+    maneuver: Maneuver = STRAIGHT,
+    *,
+    handle="side-bar",
+    push_direction=0.0,
+    push_vertical=0.0,
+    on_undefined: str = "raise",
+) -> SteadyState:
     """Solve the steady whole-body balance of ``vehicle`` in ``maneuver``.
 
     All six equations of the chair and its castors (:mod:`castorlab.vehicle.equations`): the push at
@@ -229,8 +255,14 @@ def steady_state(vehicle: Vehicle, maneuver: Maneuver = STRAIGHT, *, handle="sid
     """
     check_on_undefined(on_undefined)
     nan = on_undefined == "nan"
-    state = solve_steady(vehicle, maneuver, handle=handle, push_direction=push_direction,
-                         push_vertical=push_vertical, on_undefined=on_undefined)
+    state = solve_steady(
+        vehicle,
+        maneuver,
+        handle=handle,
+        push_direction=push_direction,
+        push_vertical=push_vertical,
+        on_undefined=on_undefined,
+    )
     result, shape, undefined, normal = state.balance, state.shape, state.undefined, state.normal
     lifted = np.any(normal < 0, axis=0)
     if np.any(lifted & ~undefined) and not nan:
@@ -238,13 +270,19 @@ def steady_state(vehicle: Vehicle, maneuver: Maneuver = STRAIGHT, *, handle="sid
     undefined = undefined | lifted
     b = lambda a: np.where(undefined, np.nan, np.broadcast_to(a, shape))  # noqa: E731
     return SteadyState(
-        push_force=b(result.push), free_moment=b(result.free_moment), rear_lateral_force=b(result.rear_lateral),
+        push_force=b(result.push),
+        free_moment=b(result.free_moment),
+        rear_lateral_force=b(result.rear_lateral),
         swivel=np.stack([b(s) for s in state.swivels], axis=-1),
         normal_force=np.moveaxis(np.where(undefined, np.nan, normal), 0, -1).copy(),
         castor_yaw_moment=np.stack([b(y) for y in result.castor_yaw], axis=-1),
-        push_power=b(result.powers["push"]), rolling_loss=b(result.powers["rolling_loss"]),
+        push_power=b(result.powers["push"]),
+        rolling_loss=b(result.powers["rolling_loss"]),
         castor_loads=tuple(_castor_loads(result, k, shape, undefined) for k in range(state.chair.n)),
-        pitch=b(result.pitch), roll=b(result.roll), undefined=undefined)
+        pitch=b(result.pitch),
+        roll=b(result.roll),
+        undefined=undefined,
+    )
 
 
 @dataclass(frozen=True)
@@ -275,8 +313,16 @@ class SteadySolution:
     chair: Chair
 
 
-def solve_steady(vehicle: Vehicle, maneuver: Maneuver = STRAIGHT, *, handle="side-bar", push_direction=0.0,
-                 push_vertical=0.0, on_undefined: str = "raise", gravity=None) -> SteadySolution:
+def solve_steady(
+    vehicle: Vehicle,
+    maneuver: Maneuver = STRAIGHT,
+    *,
+    handle="side-bar",
+    push_direction=0.0,
+    push_vertical=0.0,
+    on_undefined: str = "raise",
+    gravity=None,
+) -> SteadySolution:
     """The steady balance without the lift-off check: its smooth continuation for solvers.
 
     Where a normal force comes out negative the numbers continue smoothly (as if the wheel
@@ -306,19 +352,45 @@ def solve_steady(vehicle: Vehicle, maneuver: Maneuver = STRAIGHT, *, handle="sid
     swivels, masks = _steady_swivels(vehicle, maneuver, on_undefined == "nan")
     speed, yaw_rate, slope_gravity = maneuver_motion(maneuver)
     gravity = slope_gravity if gravity is None else gravity
-    inputs = [speed, yaw_rate, *gravity, alpha, vertical, handle.x, handle.y, handle.z, vehicle.mass,
-              vehicle.yaw_inertia, *vehicle.center_of_mass, *swivels]
+    inputs = [
+        speed,
+        yaw_rate,
+        *gravity,
+        alpha,
+        vertical,
+        handle.x,
+        handle.y,
+        handle.z,
+        vehicle.mass,
+        vehicle.yaw_inertia,
+        *vehicle.center_of_mass,
+        *swivels,
+    ]
     ndim = max(np.ndim(x) for x in inputs + [m.castor.cant for m in vehicle.castors])
     chair = Chair.of(vehicle, ndim=ndim)
     swivels = _turned_swivels(chair, vehicle, maneuver, swivels, masks)
-    motion = Motion(speed=speed, yaw_rate=yaw_rate, gravity=tuple(gravity), handle=(handle.x, handle.y, handle.z),
-                    push_direction=alpha, push_vertical=vertical, swivel=tuple(swivels), swivel_rate=None, slip=None,
-                    rolling_sign=np.sign)
+    motion = Motion(
+        speed=speed,
+        yaw_rate=yaw_rate,
+        gravity=tuple(gravity),
+        handle=(handle.x, handle.y, handle.z),
+        push_direction=alpha,
+        push_vertical=vertical,
+        swivel=tuple(swivels),
+        swivel_rate=None,
+        slip=None,
+        rolling_sign=np.sign,
+    )
     with np.errstate(divide="ignore", invalid="ignore"):
         result = solve_balance(chair, motion, forward_acceleration=0.0, yaw_acceleration=0.0)
-    shape = np.broadcast_shapes(np.shape(result.push), np.shape(result.free_moment), np.shape(result.rear_lateral),
-                                *(np.shape(n) for n in result.normal), *(np.shape(mk) for mk in masks),
-                                *(np.shape(sw) for sw in swivels))
+    shape = np.broadcast_shapes(
+        np.shape(result.push),
+        np.shape(result.free_moment),
+        np.shape(result.rear_lateral),
+        *(np.shape(n) for n in result.normal),
+        *(np.shape(mk) for mk in masks),
+        *(np.shape(sw) for sw in swivels),
+    )
     undefined = np.broadcast_to(result.undefined, shape).copy()
     for mask in masks:
         undefined |= np.broadcast_to(mask, shape)
@@ -327,7 +399,11 @@ def solve_steady(vehicle: Vehicle, maneuver: Maneuver = STRAIGHT, *, handle="sid
         for k, mount in enumerate(vehicle.castors):
             loads(mount.castor, swivels[k], 1.0)
     normal = clip_rounding(np.array([np.broadcast_to(n, shape) for n in result.normal]))
-    return SteadySolution(balance=result, swivels=tuple(np.broadcast_to(sw, shape) for sw in swivels), shape=shape,
-                          undefined=undefined, normal=normal, chair=chair)
-
-
+    return SteadySolution(
+        balance=result,
+        swivels=tuple(np.broadcast_to(sw, shape) for sw in swivels),
+        shape=shape,
+        undefined=undefined,
+        normal=normal,
+        chair=chair,
+    )

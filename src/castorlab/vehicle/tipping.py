@@ -19,8 +19,8 @@ from ..constants import GRAVITY, LIFT_OFF_TOL
 from ..errors import ParameterError
 from .chair import Chair
 from .equations import Motion, solve_balance
-from .model import Vehicle
 from .maneuver import STRAIGHT, Maneuver, maneuver_motion
+from .model import Vehicle
 from .steady import solve_steady
 
 __all__ = ["TippingLimits", "tipping_limits", "describe", "RestingLimits", "resting_limits"]
@@ -107,8 +107,13 @@ def _linear_limits(base, slope, value, shape):
     upper = np.where(slope < 0, root, np.inf)
     lower = np.where(slope > 0, root, -np.inf)
     limits = np.stack([lower.max(axis=-1), upper.min(axis=-1)], axis=-1)
-    wheel = np.stack([np.where(np.isfinite(limits[..., 0]), lower.argmax(axis=-1), -1),
-                      np.where(np.isfinite(limits[..., 1]), upper.argmin(axis=-1), -1)], axis=-1)
+    wheel = np.stack(
+        [
+            np.where(np.isfinite(limits[..., 0]), lower.argmax(axis=-1), -1),
+            np.where(np.isfinite(limits[..., 1]), upper.argmin(axis=-1), -1),
+        ],
+        axis=-1,
+    )
     return np.broadcast_to(limits, (*shape, 2)), np.broadcast_to(wheel, (*shape, 2))
 
 
@@ -161,8 +166,15 @@ def _slope_limits(coefficients, start, other, shape, refine=True):
     return np.stack(limits, axis=-1), np.stack(wheels, axis=-1)
 
 
-def tipping_limits(vehicle: Vehicle, maneuver: Maneuver = STRAIGHT, *, handle="side-bar", push_direction=0.0,
-                   push_vertical=0.0, resting: bool = False) -> TippingLimits:
+def tipping_limits(
+    vehicle: Vehicle,
+    maneuver: Maneuver = STRAIGHT,
+    *,
+    handle="side-bar",
+    push_direction=0.0,
+    push_vertical=0.0,
+    resting: bool = False,
+) -> TippingLimits:
     """Grades, cross slopes and push forces at which a wheel of ``vehicle`` lifts off in ``maneuver``.
 
     Parameters
@@ -207,20 +219,28 @@ def tipping_limits(vehicle: Vehicle, maneuver: Maneuver = STRAIGHT, *, handle="s
     cross, cross_wheel = _slope_limits((n0, per[1], per[0], per[2]), maneuver.cross_slope, maneuver.grade, shape)
 
     # a vertical force at the handle, in steady motion
-    lifted = _per_wheel(solve_steady(vehicle, maneuver, push_vertical=np.asarray(push_vertical) + 1.0,
-                                     **common).normal, shape)
-    vertical, vertical_wheel = _linear_limits(here, lifted - here, np.broadcast_to(push_vertical, shape) + 0.0,
-                                              shape)
+    lifted = _per_wheel(
+        solve_steady(vehicle, maneuver, push_vertical=np.asarray(push_vertical) + 1.0, **common).normal, shape
+    )
+    vertical, vertical_wheel = _linear_limits(here, lifted - here, np.broadcast_to(push_vertical, shape) + 0.0, shape)
 
     # the push: the chair accelerates under it, the free moment holds the heading
     speed, yaw_rate, gravity = maneuver_motion(maneuver)
     handle_point = vehicle.handle(handle)
 
     def pushed(push):
-        motion = Motion(speed=speed, yaw_rate=yaw_rate, gravity=tuple(gravity),
-                        handle=(handle_point.x, handle_point.y, handle_point.z), push_direction=push_direction,
-                        push_vertical=push_vertical, swivel=steady.swivels, swivel_rate=None, slip=None,
-                        rolling_sign=np.sign)
+        motion = Motion(
+            speed=speed,
+            yaw_rate=yaw_rate,
+            gravity=tuple(gravity),
+            handle=(handle_point.x, handle_point.y, handle_point.z),
+            push_direction=push_direction,
+            push_vertical=push_vertical,
+            swivel=steady.swivels,
+            swivel_rate=None,
+            slip=None,
+            rolling_sign=np.sign,
+        )
         result = solve_balance(steady.chair, motion, push=push, yaw_acceleration=0.0)
         return _per_wheel(np.array([np.broadcast_to(n, shape) for n in result.normal]), shape)
 
@@ -235,11 +255,19 @@ def tipping_limits(vehicle: Vehicle, maneuver: Maneuver = STRAIGHT, *, handle="s
     cross, cross_wheel = masked(cross, cross_wheel)
     push, push_wheel = masked(push, push_wheel)
     vertical, vertical_wheel = masked(vertical, vertical_wheel)
-    return TippingLimits(wheels=names, normal_force=here.copy(), grade=grade, grade_wheel=grade_wheel,
-                         cross_slope=cross, cross_slope_wheel=cross_wheel, push_force=push.copy(),
-                         push_force_wheel=push_wheel.copy(), push_vertical=vertical.copy(),
-                         push_vertical_wheel=vertical_wheel.copy(),
-                         resting=resting_limits(vehicle) if resting else None)
+    return TippingLimits(
+        wheels=names,
+        normal_force=here.copy(),
+        grade=grade,
+        grade_wheel=grade_wheel,
+        cross_slope=cross,
+        cross_slope_wheel=cross_wheel,
+        push_force=push.copy(),
+        push_force_wheel=push_wheel.copy(),
+        push_vertical=vertical.copy(),
+        push_vertical_wheel=vertical_wheel.copy(),
+        resting=resting_limits(vehicle) if resting else None,
+    )
 
 
 def describe(limits: TippingLimits, index=()) -> str:
@@ -257,19 +285,21 @@ def describe(limits: TippingLimits, index=()) -> str:
     str
         E.g. ``"grade -3.7 to +9.1 deg (castor front, rear-left), ..."``.
     """
+
     def name(i):
         return limits.wheels[i] if i >= 0 else "none"
 
     parts = []
-    for label, field, unit, factor in (("grade", "grade", "deg", 180 / np.pi),
-                                       ("cross slope", "cross_slope", "deg", 180 / np.pi),
-                                       ("push", "push_force", "N", 1.0),
-                                       ("vertical force", "push_vertical", "N", 1.0)):
+    for label, field, unit, factor in (
+        ("grade", "grade", "deg", 180 / np.pi),
+        ("cross slope", "cross_slope", "deg", 180 / np.pi),
+        ("push", "push_force", "N", 1.0),
+        ("vertical force", "push_vertical", "N", 1.0),
+    ):
         low, high = (float(v) * factor for v in getattr(limits, field)[index])
         wheels = getattr(limits, f"{field}_wheel")[index]
         parts.append(f"{label} {low:+.3g} to {high:+.3g} {unit} ({name(int(wheels[0]))}, {name(int(wheels[1]))})")
     return "; ".join(parts)
-
 
 
 # ---------------------------------------------------------------------------- at rest, castors anywhere
@@ -320,9 +350,20 @@ def _resting_slope_limits(chair: Chair, swivel, shape, refine=True):
     At rest nothing rolls, and for given swivels the chassis' attitude is fixed: the normal forces
     are affine in the gravity vector.
     """
+
     def normal(gravity):
-        motion = Motion(speed=0.0, yaw_rate=0.0, gravity=gravity, handle=(0.0, 0.0, 0.0), push_direction=0.0,
-                        push_vertical=0.0, swivel=tuple(swivel), swivel_rate=None, slip=None, rolling_sign=np.sign)
+        motion = Motion(
+            speed=0.0,
+            yaw_rate=0.0,
+            gravity=gravity,
+            handle=(0.0, 0.0, 0.0),
+            push_direction=0.0,
+            push_vertical=0.0,
+            swivel=tuple(swivel),
+            swivel_rate=None,
+            slip=None,
+            rolling_sign=np.sign,
+        )
         result = solve_balance(chair, motion, forward_acceleration=0.0, yaw_acceleration=0.0)
         return _per_wheel(np.array([np.broadcast_to(n, shape) for n in result.normal]), shape)
 
@@ -354,9 +395,13 @@ def resting_limits(vehicle: Vehicle) -> RestingLimits:
     -------
     RestingLimits
     """
-    inputs = [vehicle.mass, vehicle.yaw_inertia, *vehicle.center_of_mass,
-              *(getattr(m.castor, name) for m in vehicle.castors for name in ("cant", "rake", "trail")),
-              *(getattr(m, name) for m in vehicle.castors for name in ("x", "y"))]
+    inputs = [
+        vehicle.mass,
+        vehicle.yaw_inertia,
+        *vehicle.center_of_mass,
+        *(getattr(m.castor, name) for m in vehicle.castors for name in ("cant", "rake", "trail")),
+        *(getattr(m, name) for m in vehicle.castors for name in ("x", "y")),
+    ]
     shape = np.broadcast_shapes(*(np.shape(x) for x in inputs))
     n = len(vehicle.castors)
     trailing = solve_steady(vehicle, STRAIGHT, on_undefined="nan")
@@ -371,9 +416,12 @@ def resting_limits(vehicle: Vehicle) -> RestingLimits:
 
     def scores(swivel):
         grade, _gw, cross, _cw = _resting_slope_limits(body, swivel, swivel.shape[1:], refine=False)
-        picked = np.where(ends < 2, np.take_along_axis(grade, columns[..., None], axis=-1)[..., 0],
-                          np.take_along_axis(cross, columns[..., None], axis=-1)[..., 0])
-        return np.where(np.isnan(picked), 0.0, np.where(columns == 0, -picked, picked))   # the margin left
+        picked = np.where(
+            ends < 2,
+            np.take_along_axis(grade, columns[..., None], axis=-1)[..., 0],
+            np.take_along_axis(cross, columns[..., None], axis=-1)[..., 0],
+        )
+        return np.where(np.isnan(picked), 0.0, np.where(columns == 0, -picked, picked))  # the margin left
 
     for _sweep in range(SWEEPS):
         for k in range(n):
@@ -394,10 +442,17 @@ def resting_limits(vehicle: Vehicle) -> RestingLimits:
 
     (g0, gw0), (g1, gw1) = end(grade, grade_w, 0, 0), end(grade, grade_w, 1, 1)
     (c0, cw0), (c1, cw1) = end(cross, cross_w, 2, 0), end(cross, cross_w, 3, 1)
-    swivels = np.angle(np.exp(1j * np.moveaxis(current[:, :, 0], 0, -1)))     # (4, *shape, n)
-    return RestingLimits(wheels=chair0.names, grade_trailing=grade_t, grade_trailing_wheel=grade_tw,
-                         cross_slope_trailing=cross_t, cross_slope_trailing_wheel=cross_tw,
-                         grade=np.stack([g0, g1], axis=-1), grade_wheel=np.stack([gw0, gw1], axis=-1),
-                         cross_slope=np.stack([c0, c1], axis=-1), cross_slope_wheel=np.stack([cw0, cw1], axis=-1),
-                         grade_swivel=np.stack([swivels[0], swivels[1]], axis=-2),
-                         cross_slope_swivel=np.stack([swivels[2], swivels[3]], axis=-2))
+    swivels = np.angle(np.exp(1j * np.moveaxis(current[:, :, 0], 0, -1)))  # (4, *shape, n)
+    return RestingLimits(
+        wheels=chair0.names,
+        grade_trailing=grade_t,
+        grade_trailing_wheel=grade_tw,
+        cross_slope_trailing=cross_t,
+        cross_slope_trailing_wheel=cross_tw,
+        grade=np.stack([g0, g1], axis=-1),
+        grade_wheel=np.stack([gw0, gw1], axis=-1),
+        cross_slope=np.stack([c0, c1], axis=-1),
+        cross_slope_wheel=np.stack([cw0, cw1], axis=-1),
+        grade_swivel=np.stack([swivels[0], swivels[1]], axis=-2),
+        cross_slope_swivel=np.stack([swivels[2], swivels[3]], axis=-2),
+    )

@@ -157,7 +157,7 @@ class Trajectory(ResultMixin):
         """The batch's shape (``()`` for a single run)."""
         return self.speed.shape[:-1]
 
-    def member(self, index) -> "Trajectory":
+    def member(self, index) -> Trajectory:
         """One run of a batch, as a single :class:`Trajectory`.
 
         Parameters
@@ -174,19 +174,21 @@ class Trajectory(ResultMixin):
             raise ParameterError("member: this trajectory is a single run, not a batch")
         index = index if isinstance(index, tuple) else (index,)
         if len(index) != len(self.shape):
-            raise ParameterError(f"member: give {len(self.shape)} indices for a batch of shape {self.shape}, "
-                                 f"got {index!r}")
+            raise ParameterError(
+                f"member: give {len(self.shape)} indices for a batch of shape {self.shape}, got {index!r}"
+            )
         pick = {name: value[index] for name, value in self.as_dict().items() if name not in ("time", "energy")}
         energy = EnergyBalance(**{k: v[index] for k, v in self.energy.as_dict().items()})
-        return Trajectory(time=self.time, energy=energy, **{k: (v.item() if np.ndim(v) == 0 else v)
-                                                           for k, v in pick.items()})
+        return Trajectory(
+            time=self.time, energy=energy, **{k: (v.item() if np.ndim(v) == 0 else v) for k, v in pick.items()}
+        )
 
     def columns(self):
         if self.shape:
-            raise ParameterError(f"columns: a batch of shape {self.shape} has no flat columns; take one run "
-                                 "with member(index)")
-        out = {k: v for k, v in self.as_dict().items()
-               if k not in ("swivel", "normal_force", "energy", "undefined")}
+            raise ParameterError(
+                f"columns: a batch of shape {self.shape} has no flat columns; take one run with member(index)"
+            )
+        out = {k: v for k, v in self.as_dict().items() if k not in ("swivel", "normal_force", "energy", "undefined")}
         for name in ("swivel", "normal_force"):
             values = getattr(self, name)
             for i in range(values.shape[1]):
@@ -214,10 +216,13 @@ class Trajectory(ResultMixin):
             raise ParameterError(f"after = {after!r}: the run ends at {float(self.time[-1]):g} s")
         moment = self.free_moment[..., keep]
         heading = self.heading[..., keep]
-        values = dict(mean_push_force=np.mean(self.push_force[..., keep], axis=-1),
-                      rms_free_moment=np.sqrt(np.mean(moment ** 2, axis=-1)),
-                      peak_free_moment=np.max(np.abs(moment), axis=-1),
-                      heading_change=heading[..., -1] - heading[..., 0], lateral_offset=self.y[..., -1])
+        values = dict(
+            mean_push_force=np.mean(self.push_force[..., keep], axis=-1),
+            rms_free_moment=np.sqrt(np.mean(moment**2, axis=-1)),
+            peak_free_moment=np.max(np.abs(moment), axis=-1),
+            heading_change=heading[..., -1] - heading[..., 0],
+            lateral_offset=self.y[..., -1],
+        )
         return Effort(**{k: (float(v) if np.ndim(v) == 0 else v) for k, v in values.items()})
 
 
@@ -257,27 +262,56 @@ def _trajectory(model, samples, states, failed, on_undefined) -> Trajectory:
         check_finite_states("simulate", samples, np.concatenate([normal[:, 0], states[:moving, 0]]))
     failed = nonfinite if failed is None else failed | nonfinite
     total = np.abs(normal).sum(axis=0)
-    lifted = np.any(normal < -LIFT_OFF_TOL * total, axis=0)               # (size, m)
+    lifted = np.any(normal < -LIFT_OFF_TOL * total, axis=0)  # (size, m)
     undefined = np.any(lifted, axis=1) | (np.zeros(size, bool) if failed is None else failed)
     if np.any(undefined) and on_undefined == "raise":
         run = int(np.argmax(undefined))
         if failed is not None and failed[run] and not np.any(lifted[run]):
             index = tuple(int(i) for i in np.unravel_index(run, model.shape))
-            raise ParameterError(f"the integration failed for run {index} of the batch "
-                                 "(a step below rounding or a non-finite derivative)")
+            raise ParameterError(
+                f"the integration failed for run {index} of the batch "
+                "(a step below rounding or a non-finite derivative)"
+            )
         lifted_at = float(samples[np.argmax(lifted[run])])
-        member = f" (run {tuple(int(i) for i in np.unravel_index(run, model.shape))} of the batch)" if model.batch else ""
-        lift_off(model.chair.names, normal[:, run], lambda i: f"{model.maneuver.label}, pushed at {model.handle.name}"
-                 f"{member}, from t = {lifted_at:.4g} s of the run (worst at {samples[i]:.4g} s)", count=False)
+        member = (
+            f" (run {tuple(int(i) for i in np.unravel_index(run, model.shape))} of the batch)" if model.batch else ""
+        )
+        lift_off(
+            model.chair.names,
+            normal[:, run],
+            lambda i: (
+                f"{model.maneuver.label}, pushed at {model.handle.name}"
+                f"{member}, from t = {lifted_at:.4g} s of the run (worst at {samples[i]:.4g} s)"
+            ),
+            count=False,
+        )
     v, r = states[3], states[4]
     accumulators = states[moving:]
     push_work, free_work, gravity_work, loss, lift, swivel_loss = accumulators[:6]
     residual = kinetic - kinetic[:, :1] - (push_work + free_work + gravity_work - loss - lift - swivel_loss)
-    values = dict(x=states[0], y=states[1], heading=states[2], speed=v, yaw_rate=r, push_force=push,
-                  free_moment=free, rear_lateral_force=lateral, pitch=pitch, roll=roll)
-    energy = dict(kinetic_energy=kinetic, push_work=push_work, free_moment_work=free_work, gravity_work=gravity_work,
-                  rolling_loss=loss, lift_work=lift, swivel_loss=swivel_loss, residual=residual)
-    swivels = np.moveaxis(states[5:5 + model.n], 0, -1)                     # (size, m, n)
+    values = dict(
+        x=states[0],
+        y=states[1],
+        heading=states[2],
+        speed=v,
+        yaw_rate=r,
+        push_force=push,
+        free_moment=free,
+        rear_lateral_force=lateral,
+        pitch=pitch,
+        roll=roll,
+    )
+    energy = dict(
+        kinetic_energy=kinetic,
+        push_work=push_work,
+        free_moment_work=free_work,
+        gravity_work=gravity_work,
+        rolling_loss=loss,
+        lift_work=lift,
+        swivel_loss=swivel_loss,
+        residual=residual,
+    )
+    swivels = np.moveaxis(states[5 : 5 + model.n], 0, -1)  # (size, m, n)
     normals = np.moveaxis(clip_rounding(normal), 0, -1)
     if on_undefined == "nan" and np.any(undefined):
         bad = np.cumsum(lifted, axis=1) > 0
@@ -293,7 +327,11 @@ def _trajectory(model, samples, states, failed, on_undefined) -> Trajectory:
         return np.ascontiguousarray(x).reshape(*shape, m, *tail)
 
     undefined = undefined.reshape(shape)
-    return Trajectory(time=samples, **{k: shaped(x) for k, x in values.items()},
-                      swivel=shaped(swivels, model.n), normal_force=shaped(normals, wheels),
-                      energy=EnergyBalance(**{k: shaped(x) for k, x in energy.items()}),
-                      undefined=bool(undefined) if not shape else undefined)
+    return Trajectory(
+        time=samples,
+        **{k: shaped(x) for k, x in values.items()},
+        swivel=shaped(swivels, model.n),
+        normal_force=shaped(normals, wheels),
+        energy=EnergyBalance(**{k: shaped(x) for k, x in energy.items()}),
+        undefined=bool(undefined) if not shape else undefined,
+    )
