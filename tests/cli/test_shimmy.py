@@ -165,6 +165,8 @@ def test_whole_chair_lists_every_unstable_mode_and_its_margin(cli):
     assert meta["margin"] == margin.sentence()
     growing = {row["speed"]: row["growing_modes"] for row in document["states"]}
     assert growing[0.1] == "divergence" and growing[0.9] == "none"
+    # no shimmy, but the verdict does not call the chair sound while a divergence grows
+    assert meta["verdict"] == "no shimmy at these speeds, but other modes grow (unstable_modes)"
 
 
 def test_whole_chair_refuses_what_does_not_apply(run):

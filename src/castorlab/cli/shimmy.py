@@ -429,7 +429,7 @@ def _chair(args) -> int:
         else "; ".join(f"castor {i}: {text}" for i, text in enumerate(towed))
     )
     meta["verdict"] = (
-        "no shimmy at these speeds"
+        ("no shimmy at these speeds" + (", but other modes grow (unstable_modes)" if others else ""))
         if not shimmy
         else "shimmies " + "; ".join(describe_modes([m]).removeprefix("the castors shimmy ") for m in shimmy)
     )
