@@ -237,7 +237,7 @@ def test_simulate_towed_castor_is_guarded(monkeypatch):
 def test_the_shimmy_view_refuses_a_highest_speed_below_its_first(monkeypatch):
     from castorlab.app.castor_views import shimmy_view
 
-    with pytest.raises(ParameterError, match=r"max_speed = 0.05 m/s: use a speed above 0.1 m/s"):
+    with pytest.raises(ParameterError, match=r"max_speed = 0.05 m/s: use a speed of at least 0.2 m/s"):
         shimmy_view({"max_speed": "0.05"})
 
 

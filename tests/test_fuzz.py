@@ -1677,7 +1677,7 @@ def test_fuzz_the_shimmy_view_speed_axis_never_runs_backwards(monkeypatch, max_s
         seen["speeds"] = np.asarray(speeds)
         raise CastorlabError("stop: the axis is what is tested")
 
-    monkeypatch.setattr("castorlab.castor.shimmy.shimmy_chart", chart)
+    monkeypatch.setattr("castorlab.castor.shimmy_design.shimmy_chart", chart)
     try:
         views.shimmy_view({"max_speed": repr(max_speed)})
     except CastorlabError as error:

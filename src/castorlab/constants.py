@@ -20,6 +20,7 @@ __all__ = [
     "MAX_SPEED",
     "MAX_VEHICLE_MASS",
     "MAX_VEHICLE_SIZE",
+    "MAX_CASTORS",
     "MAX_DURATION",
     "MAX_SAMPLE_RATE",
     "MAX_CAREGIVER_GAIN",
@@ -77,6 +78,9 @@ MAX_VEHICLE_MASS = 1e6
 #: m: largest vehicle dimension (track width, positions of castors, handles and the center of
 #: mass); the yaw inertia may be at most MAX_VEHICLE_MASS * MAX_VEHICLE_SIZE**2
 MAX_VEHICLE_SIZE = 1e3
+#: most castors on one vehicle: a wheelchair has one or two, a trolley or robot up to four; the
+#: whole-body solve and the chair's shimmy grow with their number (40 castors take a second and 1 GB)
+MAX_CASTORS = 8
 #: m/s: fastest maneuver (360 km/h, far beyond any castor vehicle; beyond it the centripetal terms
 #: overflow long before the physics means anything)
 MAX_SPEED = 100.0

@@ -23,6 +23,7 @@ __all__ = [
     "check_at_most",
     "check_simulation",
     "check_caregiver",
+    "check_name",
 ]
 
 #: check -> (what is allowed, with {quantity} and {unit} filled in from the unit kind)
@@ -379,3 +380,47 @@ def reject_unknown(table: dict, allowed, source: str, error=ParameterError) -> N
     unknown = [k for k in table if k not in allowed]
     if unknown:
         raise error(f"{source}: unknown key {unknown[0]!r}; allowed keys: {', '.join(allowed)}")
+
+
+def check_name(what: str, value) -> str:
+    """A name a user gave (of a castor, a handle, a vehicle): a string that prints as it reads.
+
+    Names go to terminals, tables, XML and HTML; a control or format character (an escape
+    sequence, a bidirectional override, a NUL) would clear a screen, set a window title or hide
+    text there, so such a name is refused rather than shown.
+
+    Parameters
+    ----------
+    what : str
+        What the name names, for the message (e.g. ``"handle name"``).
+    value : object
+        The name.
+
+    Returns
+    -------
+    str
+        The name, unchanged.
+
+    Raises
+    ------
+    ParameterTypeError
+        Not a string.
+    ParameterError
+        Longer than :data:`MAX_NAME_LENGTH` characters, or holding a control or format character.
+    """
+    import unicodedata
+
+    if not isinstance(value, str):
+        raise ParameterTypeError(f"{what}: expected a string, got {value!r}"[:300])
+    if len(value) > MAX_NAME_LENGTH:
+        raise ParameterError(f"{what}: {len(value)} characters; at most {MAX_NAME_LENGTH}")
+    bad = next((c for c in value if unicodedata.category(c) in ("Cc", "Cf")), None)
+    if bad is not None:
+        raise ParameterError(
+            f"{what} {value!r}: holds the control or format character {bad!r}; give a name of printable characters"
+        )
+    return value
+
+
+#: characters: longest name of a castor, a handle or a vehicle
+MAX_NAME_LENGTH = 200

@@ -185,3 +185,38 @@ def test_the_calibrated_rear_rolling_resistance_is_the_calibration():
     assert pytest.approx(calibrate_rear_rolling_resistance(), rel=1e-12) == CALIBRATED_REAR_ROLLING_RESISTANCE
     control = Vehicle.preset("proof-of-concept-3-wheel").with_castor(0, cant=0.0)
     assert float(steady_state(control, handle="rear-center").push_force) == pytest.approx(PUBLISHED_PULL, abs=1e-12)
+
+
+@pytest.mark.parametrize("name", ["\x1b[2J\x1b]0;pwned\x07x", "a\u202eb", "nul\x00", "x" * 201])
+@pytest.mark.parametrize("where", ["vehicle", "handle", "castor"])
+def test_a_name_that_would_not_print_as_it_reads_is_refused(name, where):
+    """Names reach terminals, tables and XML: escape sequences, bidi overrides and NULs are refused."""
+    from dataclasses import replace
+
+    from castorlab.errors import ParameterError
+    from castorlab.vehicle.model import Handle, Vehicle
+
+    chair = Vehicle.preset("proof-of-concept-3-wheel")
+    with pytest.raises(ParameterError, match=rf"{where} name"):
+        if where == "vehicle":
+            replace(chair, name=name)
+        elif where == "handle":
+            Handle(name, 0.0, 0.0, 1.0)
+        else:
+            replace(chair.castors[0], name=name)
+
+
+def test_a_vehicle_has_at_most_max_castors():
+    from dataclasses import replace
+
+    from castorlab.constants import MAX_CASTORS
+    from castorlab.errors import ParameterError
+    from castorlab.vehicle.model import Vehicle
+
+    chair = Vehicle.preset("conventional-4-wheel")
+    mounts = tuple(replace(chair.castors[0], y=0.01 * i, name=f"c{i}") for i in range(MAX_CASTORS))
+    assert len(replace(chair, castors=mounts).castors) == MAX_CASTORS
+    with pytest.raises(
+        ParameterError, match=rf"castors: {MAX_CASTORS + 1} castors; a vehicle has at most {MAX_CASTORS}"
+    ):
+        replace(chair, castors=(*mounts, replace(mounts[0], name="one more")))

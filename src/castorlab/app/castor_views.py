@@ -184,10 +184,10 @@ def shimmy_view(query: dict) -> dict:
     tire = Tire.preset(str(query.get("tire") or "solid-castor"))
     values = {name: _value(query, name, kind, default) for name, (kind, default, *_rest) in SHIMMY_INPUTS.items()}
     lowest = 0.1  # m/s: the chart's first speed; a highest speed below it would run the axis backwards
-    if not lowest < values["max_speed"] <= 20:
+    if not 2 * lowest <= values["max_speed"] <= 20:
         raise ParameterError(
-            f"max_speed = {values['max_speed']!r} m/s: use a speed above {lowest:g} m/s (the "
-            "chart's first speed) and at most 20 m/s"
+            f"max_speed = {values['max_speed']!r} m/s: use a speed of at least {2 * lowest:g} m/s (twice the "
+            "chart's first speed, so that its axis spans a range) and at most 20 m/s"
         )
     trails = np.linspace(0.005, 0.1, 39)
     speeds = np.linspace(lowest, values["max_speed"], 40)

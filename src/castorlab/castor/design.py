@@ -23,7 +23,7 @@ from .._toml import dumps_table, expect_string, expect_table, read_toml
 from ..constants import MAX_CASTOR_SIZE
 from ..errors import ParameterError, ParameterTypeError
 from ..units import format_quantity, parse_quantity
-from ..validation import check_array, check_at_most, reject_unknown
+from ..validation import check_array, check_at_most, check_name, reject_unknown
 from .mass import MASS_KINDS, MASS_NAMES, MASSLESS, CastorMass
 from .wrench import ROLLING_LAWS
 
@@ -125,8 +125,7 @@ class Castor:
             if spec.kind == "length":
                 value = check_at_most(spec.name, value, MAX_CASTOR_SIZE, "length", spec.check)
             object.__setattr__(self, spec.name, value)
-        if not isinstance(self.name, str):
-            raise ParameterTypeError(f"name: expected a string, got {self.name!r}")
+        check_name("name", self.name)
         if not isinstance(self.mass, CastorMass):
             raise ParameterTypeError(f"mass: expected a castorlab CastorMass, got {type(self.mass).__name__}")
         if self.rolling_law not in ROLLING_LAWS:

@@ -26,10 +26,10 @@ import numpy as np
 from .._toml import dumps_table, expect_string, expect_table, expect_tables, read_toml
 from ..bounds import check_bounded
 from ..castor.design import DESIGN_NAMES, Castor
-from ..constants import GRAVITY, MAX_VEHICLE_SIZE, WHEEL_STIFFNESS
+from ..constants import GRAVITY, MAX_CASTORS, MAX_VEHICLE_SIZE, WHEEL_STIFFNESS
 from ..errors import ParameterError, ParameterTypeError
 from ..units import parse_quantity
-from ..validation import check_array, check_at_most, reject_unknown
+from ..validation import check_array, check_at_most, check_name, reject_unknown
 
 __all__ = ["RearAxle", "CastorMount", "Handle", "Vehicle", "normal_forces", "affine_coefficients"]
 
@@ -124,8 +124,7 @@ class CastorMount:
         object.__setattr__(
             self, "rolling_resistance", check_array("castor rolling_resistance", self.rolling_resistance, "fraction")
         )
-        if not isinstance(self.name, str):
-            raise ParameterTypeError(f"castor name: expected a string, got {self.name!r}")
+        check_name("castor name", self.name)
         object.__setattr__(
             self,
             "vertical_stiffness",
@@ -155,8 +154,7 @@ class Handle:
     z: float | np.ndarray = 1.0
 
     def __post_init__(self):
-        if not isinstance(self.name, str):
-            raise ParameterTypeError(f"handle name: expected a string, got {self.name!r}")
+        check_name("handle name", self.name)
         for key, check in (("x", "finite"), ("y", "finite"), ("z", "nonnegative")):
             object.__setattr__(
                 self, key, check_at_most(f"handle {key}", getattr(self, key), MAX_VEHICLE_SIZE, "length", check)
@@ -199,6 +197,11 @@ class Vehicle:
         castors = _sequence(self.castors, "castors", CastorMount)
         if not castors:
             raise ParameterError("castors: a vehicle needs at least one castor")
+        if len(castors) > MAX_CASTORS:
+            raise ParameterError(
+                f"castors: {len(castors)} castors; a vehicle has at most {MAX_CASTORS} (MAX_CASTORS, "
+                "docs/limits.md): the whole-body solve and the shimmy grow with their number"
+            )
         object.__setattr__(self, "castors", castors)
         object.__setattr__(self, "handles", _sequence(self.handles, "handles", Handle))
         object.__setattr__(self, "mass", check_bounded("mass", self.mass, "vehicle_mass"))
@@ -215,8 +218,7 @@ class Vehicle:
             check_at_most("center_of_mass y", com[1], MAX_VEHICLE_SIZE, "length", "finite"),
             check_at_most("center_of_mass z", com[2], MAX_VEHICLE_SIZE, "length", "nonnegative"),
         )
-        if not isinstance(self.name, str):
-            raise ParameterTypeError(f"vehicle name: expected a string, got {self.name!r}")
+        check_name("vehicle name", self.name)
         object.__setattr__(self, "center_of_mass", com)
         names = [h.name for h in self.handles]
         if len(set(names)) != len(names):
