@@ -334,3 +334,15 @@ def test_the_negative_rake_chair_diverges_in_every_front_end(cli):
     assert said in meta["unstable_modes"] and any(
         m.startswith(said) for m in margin_view(_query(source))["mode_sentences"]
     )
+
+
+def test_the_apps_shimmy_answer_takes_the_swivel_damping_as_the_command_line(cli):
+    """The chair view sends its damping slider with the margin's request; the answer is the CLI's."""
+    from castorlab.app.api import margin_view
+
+    _status, out, _err = cli("design", "--tire", "pneumatic", "--swivel-damping", "0.5", "--format", "json", check=0)
+    meta = json.loads(out)["meta"]
+    damped = margin_view({"tire": "pneumatic", "swivel_damping": "0.5"})
+    assert damped["margin"] == meta["shimmy_margin"]
+    assert damped["verdict"] == meta["shimmy_verdict"]
+    assert damped["margin"] != margin_view({"tire": "pneumatic"})["margin"]

@@ -13,7 +13,7 @@ import math
 
 from ..constants import MAX_APP_POPULATION_SAMPLES
 from ..errors import ParameterError
-from .query import POPULATION_INPUTS, _json, _value, chair_inputs, chair_request
+from .query import POPULATION_INPUTS, SHIMMY_INPUTS, _json, _value, chair_inputs, chair_request
 
 __all__ = [
     "CHART_OFFSETS",
@@ -159,7 +159,8 @@ def margin_view(query: dict) -> dict:
     ----------
     query : dict of str to str
         See :func:`castorlab.app.query.chair_request`; ``tire``: a tire preset (default
-        :data:`castorlab.study.shimmy.DEFAULT_TIRE`).
+        :data:`castorlab.study.shimmy.DEFAULT_TIRE`); ``swivel_damping``: the castors' viscous swivel
+        damping, N m s/rad (the shimmy view's slider, default 0).
 
     Returns
     -------
@@ -175,10 +176,17 @@ def margin_view(query: dict) -> dict:
 
     chair = chair_request(query)
     tire = str(query.get("tire") or DEFAULT_TIRE)
-    summary = shimmy_answer(design_answer(chair), tire=tire).summary()
+    kind, default, *_rest = SHIMMY_INPUTS["swivel_damping"]
+    damping = _value(query, "swivel_damping", kind, default)
+    summary = shimmy_answer(design_answer(chair), tire=tire, swivel_damping=damping).summary()
     numbers = {key: _json(value) for key, value in summary.items() if isinstance(value, float)}
     modes = [{k: _json(v) if isinstance(v, float) else v for k, v in mode.items()} for mode in summary["modes"]]
-    return {"inputs": {**chair_inputs(chair), "tire": tire}, **summary, **numbers, "modes": modes}
+    return {
+        "inputs": {**chair_inputs(chair), "tire": tire, "swivel_damping": damping},
+        **summary,
+        **numbers,
+        "modes": modes,
+    }
 
 
 def population_from_query(query: dict) -> tuple:
