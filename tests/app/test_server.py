@@ -204,3 +204,16 @@ def test_unknown_and_repeated_query_keys_are_refused(app):
     assert design, spec.keys()
     status, _view, _ = call(app, "/api/castor?" + urlencode({**design, "view": "castor", "angles": "deg"}))
     assert status == 200
+
+
+def test_a_request_past_the_memory_is_refused_and_the_app_keeps_serving(app, monkeypatch, capfd):
+    def too_big(query):
+        raise MemoryError("Unable to allocate 454. KiB")
+
+    monkeypatch.setattr(api, "castor_view", too_big)
+    status, error, _ = call(app, "/api/castor")
+    assert status == 503 and error["error"].startswith("this request needs more memory than the computer has")
+    assert "Traceback" not in capfd.readouterr().err
+    monkeypatch.undo()
+    status, _view, _ = call(app, "/api/castor")
+    assert status == 200

@@ -182,6 +182,11 @@ class _Handler(BaseHTTPRequestHandler):
             self._error(api.one_line(error))
         except (ConnectionError, TimeoutError):  # the client hung up or went silent: nobody to answer
             self.close_connection = True
+        except MemoryError:  # a request past what this computer holds: refused, the app keeps serving
+            self._error(
+                "this request needs more memory than the computer has; ask for fewer states or samples",
+                HTTPStatus.SERVICE_UNAVAILABLE,
+            )
         except Exception as error:  # a bug: one line in the page, the traceback in the terminal
             traceback.print_exc()
             self._error(
