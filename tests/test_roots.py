@@ -67,3 +67,28 @@ def test_minimize_bounded_agrees_with_scipy_fminbound(a, b):
 def test_minimize_bounded_refuses_an_empty_interval():
     with pytest.raises(ParameterError, match=r"interval \[1.0, 1.0\] is empty"):
         minimize_bounded(lambda x: x, 1.0, 1.0)
+
+
+def test_find_root_gives_nan_where_there_is_nothing_to_bracket_and_refuses_infinite_brackets():
+    """A NaN bracket or an f that is not finite at an end: that element's root is NaN, never a number."""
+    x = find_root(lambda x: x * x - 2.0, np.array([0.0, np.nan, 0.0]), np.array([2.0, 2.0, 2.0]))
+    assert x[0] == pytest.approx(math.sqrt(2.0), abs=1e-14) and np.isnan(x[1:2]).all()
+    assert np.isnan(find_root(lambda x: np.full_like(x, np.nan), 0.0, 2.0))
+    with pytest.raises(ParameterError, match="brackets must be finite"):
+        find_root(lambda x: x - 1.0, 0.0, np.inf)
+    with pytest.raises(ParameterError, match=r"xtol = nan: use a finite tolerance > 0"):
+        find_root(lambda x: x - 1.0, 0.0, 2.0, xtol=math.nan)
+
+
+@pytest.mark.parametrize(
+    ("lower", "upper", "f", "keywords", "message"),
+    [
+        (0.0, math.inf, lambda x: (x - 1) ** 2, {}, r"interval \[0.0, inf\] must be finite"),
+        (0.0, 2.0, lambda x: math.nan, {}, r"f\(.*\) = nan is not finite"),
+        (0.0, 2.0, lambda x: (x - 1) ** 2, {"max_iterations": 0}, "max_iterations = 0"),
+        (0.0, 2.0, lambda x: (x - 1) ** 2, {"xtol": math.inf}, r"xtol = inf"),
+    ],
+)
+def test_minimize_bounded_refuses_what_it_cannot_rank(lower, upper, f, keywords, message):
+    with pytest.raises(ParameterError, match=message):
+        minimize_bounded(f, lower, upper, **keywords)

@@ -13,6 +13,8 @@ converges superlinearly and never leaves the bracket. Every element of an array 
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .errors import ParameterError
@@ -33,7 +35,9 @@ def find_root(f, lower, upper, *, xtol: float = 1e-14, args=()):
         ``f(x, *args)``, vectorized over ``x``: returns an array of x's shape (any unit).
     lower, upper : float or array_like
         Brackets (the unit of x); ``f(lower)`` and ``f(upper)`` must not have the same sign, unless
-        ``lower == upper`` (then that point is returned: a placeholder for an element without a root).
+        ``lower == upper`` (then that point is returned: a placeholder for an element without a root);
+        finite, or NaN for an element without a problem. Where a bracket is NaN or ``f`` is not
+        finite at one of its ends, that element's root is NaN.
     xtol : float, optional
         Absolute tolerance on x (unit of x; default 1e-14), on top of a relative one of 4 eps.
     args : tuple, optional
@@ -50,12 +54,26 @@ def find_root(f, lower, upper, *, xtol: float = 1e-14, args=()):
         A bracket without a sign change (a caller's fault, not a user's).
     """
     scalar = np.ndim(lower) == 0 and np.ndim(upper) == 0
-    a, b = np.broadcast_arrays(np.asarray(lower, dtype=float), np.asarray(upper, dtype=float))
+    _check_tolerance(xtol)
+    try:
+        a, b = np.broadcast_arrays(np.asarray(lower, dtype=float), np.asarray(upper, dtype=float))
+    except (TypeError, ValueError):
+        raise ParameterError("find_root: the brackets must be real numbers of shapes that broadcast") from None
+    if np.any(np.isinf(a)) or np.any(np.isinf(b)):
+        raise ParameterError("find_root: the brackets must be finite")
     a, b = a.astype(float, copy=True), b.astype(float, copy=True)
+    # an element with a NaN bracket has no problem to solve (an undefined state): its root is NaN
+    missing = np.isnan(a) | np.isnan(b)
+    a[missing], b[missing] = 0.0, 0.0
     fa, fb = (
         np.asarray(f(a, *args), dtype=float) * np.ones_like(a),
         np.asarray(f(b, *args), dtype=float) * np.ones_like(a),
     )
+    # f not finite at an end: no root can be bracketed there, the element's root is NaN (never a number)
+    nonfinite = ~(np.isfinite(fa) & np.isfinite(fb)) & (a != b)
+    missing = missing | nonfinite
+    a, b = np.where(nonfinite, 0.0, a), np.where(nonfinite, 0.0, b)
+    fa, fb = np.where(nonfinite, 0.0, fa), np.where(nonfinite, 0.0, fb)
     if np.any((np.sign(fa) * np.sign(fb) > 0) & (a != b)):
         raise ParameterError("find_root: a bracket holds no sign change")
     # the Chandrupatla state: b the newest point, a the other end of the bracket, c the previous a
@@ -97,6 +115,7 @@ def find_root(f, lower, upper, *, xtol: float = 1e-14, args=()):
         b = np.where(done, x, b)
         fa = np.where(done, fx, fa)
         fb = np.where(done, fx, fb)
+    x = np.where(missing, np.nan, x)
     return float(x) if scalar else x
 
 
@@ -123,13 +142,22 @@ def minimize_bounded(f, lower: float, upper: float, *, xtol: float = 1e-12, max_
     (float, float)
         The minimizing x (unit of x) and ``f`` there.
     """
+    if not (isinstance(lower, (int, float, np.floating)) and isinstance(upper, (int, float, np.floating))):
+        raise ParameterError(f"minimize_bounded: the interval's ends must be real numbers, got {lower!r}, {upper!r}")
+    if not (math.isfinite(lower) and math.isfinite(upper)):
+        raise ParameterError(f"minimize_bounded: the interval [{lower!r}, {upper!r}] must be finite")
     if not lower < upper:
         raise ParameterError(f"minimize_bounded: the interval [{lower!r}, {upper!r}] is empty")
+    _check_tolerance(xtol)
+    if isinstance(max_iterations, bool) or not isinstance(max_iterations, int) or not 1 <= max_iterations <= 10_000:
+        raise ParameterError(
+            f"minimize_bounded: max_iterations = {max_iterations!r}; use a whole number from 1 to 10000"
+        )
     golden = 0.5 * (3.0 - 5.0**0.5)
     sqrt_eps = np.finfo(float).eps ** 0.5
     a, b = float(lower), float(upper)
     x = w = v = a + golden * (b - a)
-    fx = fw = fv = float(f(x))
+    fx = fw = fv = _finite(f, x)
     d = e = 0.0
     for _ in range(max_iterations):
         middle = 0.5 * (a + b)
@@ -157,7 +185,7 @@ def minimize_bounded(f, lower: float, upper: float, *, xtol: float = 1e-12, max_
             e = (b - x) if x < middle else (a - x)
             d = golden * e
         u = x + (d if abs(d) >= tol1 else (tol1 if d > 0 else -tol1))
-        fu = float(f(u))
+        fu = _finite(f, u)
         if fu <= fx:
             if u < x:
                 b = x
@@ -174,3 +202,19 @@ def minimize_bounded(f, lower: float, upper: float, *, xtol: float = 1e-12, max_
             elif fu <= fv or v in (x, w):
                 v, fv = u, fu
     return float(x), float(fx)
+
+
+def _check_tolerance(xtol) -> None:
+    if isinstance(xtol, bool) or not isinstance(xtol, (int, float, np.floating)) or not 0 < xtol < math.inf:
+        raise ParameterError(f"xtol = {xtol!r}: use a finite tolerance > 0")
+
+
+def _finite(f, x: float) -> float:
+    """``f(x)`` as a float; a value that is not a finite real number is refused (a minimum cannot rank it)."""
+    try:
+        value = float(f(x))
+    except (TypeError, ValueError):
+        raise ParameterError(f"minimize_bounded: f({x!r}) is not a real number") from None
+    if not math.isfinite(value):
+        raise ParameterError(f"minimize_bounded: f({x!r}) = {value!r} is not finite")
+    return value
