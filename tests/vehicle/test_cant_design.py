@@ -101,3 +101,13 @@ def test_profile_with_rake_is_at_least_as_good_and_picks_a_castor():
 def test_bad_design_arguments(call, match):
     with pytest.raises(ParameterError, match=match):
         call()
+
+
+@pytest.mark.parametrize("bounds", [(-1e-300, 1e-300), (0.1, 0.1 + 1e-9)])
+def test_an_interval_too_narrow_to_search_is_refused_not_answered_with_nan(bounds):
+    from castorlab.errors import ParameterError
+    from castorlab.vehicle.cant_design import zero_moment_cant
+    from castorlab.vehicle.model import Vehicle
+
+    with pytest.raises(ParameterError, match=r"bounds = .* spans .* rad; give an interval at least 1e-05 rad wide"):
+        zero_moment_cant(Vehicle.preset("proof-of-concept-3-wheel"), bounds=bounds)

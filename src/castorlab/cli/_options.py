@@ -482,4 +482,11 @@ def cant_bounds(text: str, units) -> tuple[float, float]:
         raise ParameterError(
             f"{shown}: use LOW:HIGH with -pi/2 < LOW < HIGH < pi/2 rad (-90 to 90 deg, e.g. -20:20deg)"
         )
+    from castorlab.vehicle.cant_design import MIN_BOUNDS_WIDTH
+
+    if high - low < MIN_BOUNDS_WIDTH:
+        shown = f"--bounds={text}" if text.startswith("-") else f"--bounds {text}"
+        raise ParameterError(
+            f"{shown}: spans {high - low:.3g} rad; give an interval at least {MIN_BOUNDS_WIDTH:g} rad wide"
+        )
     return low, high

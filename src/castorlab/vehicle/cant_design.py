@@ -143,7 +143,16 @@ def _check_bounds(bounds, name="bounds"):
     low, high = (float(b) for b in bounds)
     if not (-np.pi / 2 < low < high < np.pi / 2):
         raise ParameterError(f"{name} = {bounds!r} is not allowed; use (low, high) with -pi/2 < low < high < pi/2")
+    if high - low < MIN_BOUNDS_WIDTH:
+        raise ParameterError(
+            f"{name} = {bounds!r} spans {high - low:.3g} rad; give an interval at least "
+            f"{MIN_BOUNDS_WIDTH:g} rad wide (the search scans it on a grid)"
+        )
     return low, high
+
+
+#: rad: narrowest search interval of a cant or rake (a thousandth of a degree is below any build tolerance)
+MIN_BOUNDS_WIDTH = 1e-5
 
 
 #: a profile design keeps every wheel's normal force above this share of the total load in every
