@@ -172,9 +172,16 @@ def test_whole_chair_lists_every_unstable_mode_and_its_margin(cli):
 def test_whole_chair_refuses_what_does_not_apply(run):
     for args, message in (
         (("--vehicle", "conventional-4-wheel", "--normal-force", "50"), "--normal-force 50: on a vehicle"),
-        (("--vehicle", "conventional-4-wheel", "--preset", "reference-treadmill"), "--preset"),
-        (("--vehicle", "conventional-4-wheel", "--chart", "c.png"), "--chart and --run draw"),
+        (
+            ("--vehicle", "conventional-4-wheel", "--preset", "reference-treadmill"),
+            "--preset reference-treadmill: names a castor",
+        ),
+        (("--vehicle", "conventional-4-wheel", "--chart", "c.png"), "--chart c.png: draws the towed castor"),
         (("--heading-gain", "5"), "--heading-gain 5: it belongs to the whole chair"),
+        # an option of a picture that is not drawn would be dropped without a word
+        (("--kick", "1"), "--kick 1: it sets the towed castor's --run picture; give --run FILE"),
+        (("--trails", "0.01:0.1:0.01"), "--trails 0.01:0.1:0.01: it sets the towed castor's --chart picture"),
+        (("--vehicle", "conventional-4-wheel", "--kick", "1"), "--kick 1: it sets the towed castor's --run picture"),
     ):
         result = run("shimmy", *args, check=2)
         assert message in result.stderr and len(result.stderr.strip().splitlines()) == 1

@@ -43,6 +43,11 @@ _TIRE_FIELDS = (
 )
 
 
+#: the towed castor's run and chart, where --kick and --trails are not given
+_DEFAULT_KICK = "0.2"
+_DEFAULT_TRAILS = "0.005:0.1:0.0025"
+
+
 def add_arguments(parser) -> None:
     """Add the options of ``castorlab shimmy`` to its subparser.
 
@@ -83,7 +88,7 @@ def add_arguments(parser) -> None:
     )
     parser.add_argument(
         "--trails",
-        default="0.005:0.1:0.0025",
+        default=None,
         metavar="A:B:STEP",
         help=f"trails of the chart (default 0.005:0.1:0.0025 m; {UNIT_HINT['length']})",
     )
@@ -94,7 +99,7 @@ def add_arguments(parser) -> None:
         "speed, or the fastest speed, with the friction-limited tire, and plot it (.png/.svg)",
     )
     parser.add_argument(
-        "--kick", default="0.2", metavar="X", help="swivel kick of the run (rad or e.g. 10deg; default 0.2)"
+        "--kick", default=None, metavar="X", help="swivel kick of the run (rad or e.g. 10deg; default 0.2)"
     )
     chair = parser.add_argument_group("whole chair (--vehicle): the castors on the moving, yawing vehicle")
     chair.add_argument(
@@ -176,6 +181,15 @@ def run(args) -> int:
     for outfile, option in ((args.chart, "--chart"), (args.run, "--run")):
         if outfile is not None and not outfile.lower().endswith((".png", ".svg")):
             raise ParameterError(f"{option} = {outfile!r}: the picture is written as .png or .svg")
+    # an option of a picture without the picture would be dropped without a word
+    for option, value, needs, picture in (
+        ("--kick", args.kick, "--run", args.run),
+        ("--trails", args.trails, "--chart", args.chart),
+    ):
+        if value is not None and (picture is None or args.vehicle is not None):
+            raise ParameterError(
+                f"{option} {value}: it sets the towed castor's {needs} picture; give {needs} FILE (without --vehicle)"
+            )
     if args.vehicle is None:
         for option, value, default in (
             ("--handle", args.handle, None),
@@ -281,7 +295,7 @@ def _towed(args) -> int:
             castor,
             speed,
             tire=tire,
-            kick=parse_quantity(args.kick, "angle", "--kick"),
+            kick=parse_quantity(args.kick or _DEFAULT_KICK, "angle", "--kick"),
             duration=2.0,
             sample_rate=1000.0,
             **values,
@@ -302,7 +316,7 @@ def _chart(args, castor, speeds, tire, values) -> None:
     from ._files import write_bytes
     from ._options import figure_bytes
 
-    trails = np.atleast_1d(parse_values(args.trails, "length", "--trails"))
+    trails = np.atleast_1d(parse_values(args.trails or _DEFAULT_TRAILS, "length", "--trails"))
     low, high = float(speeds.min()), float(speeds.max())
     if high <= low:
         low, high = low / 2, 2 * high
@@ -328,11 +342,13 @@ def _chair_of(args, units):
         ("--run", args.run),
     ):
         if value is not None:
-            raise ParameterError(
-                f"{option} {value}: with --vehicle the castors are the vehicle's (change them with "
-                "--cant, --trail, ... and --castor N); --chart and --run draw the towed castor, "
-                "without --vehicle"
+            what = (
+                "draws the towed castor, without --vehicle"
+                if option in ("--chart", "--run")
+                else "names a castor; with --vehicle the castors are the vehicle's (change them with --cant, "
+                "--trail, ... and --castor N)"
             )
+            raise ParameterError(f"{option} {value}: {what}")
     for name in _TOWED:
         if getattr(args, name) is not None:
             raise ParameterError(
