@@ -202,7 +202,9 @@ def test_generated_cross_site_gets_are_refused_before_any_work(app, counted, cas
     answer = exchange(
         app,
         request(
-            path="/api/population?samples=50000&seed=3",
+            # a small sample: an allowed request is answered in well under the read's 10 s on a loaded
+            # machine (the refusal does not depend on the size; the img-tag test below asks for 50000)
+            path="/api/population?samples=300&seed=3",
             port=app.server_address[1],
             headers={"Sec-Fetch-Site": site, "Origin": shown, "Connection": "close"},
         ),
