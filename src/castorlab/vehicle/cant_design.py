@@ -177,7 +177,7 @@ def zero_moment_cant(
     """Cant of the castors ``castor_index`` that makes the free moment zero.
 
     The free moment is scanned at :data:`SCAN` cants over ``bounds``; of its sign changes the
-    one nearest zero cant is refined to 1e-12 rad with SciPy's bracketing root finders. The
+    one nearest zero cant is refined to 1e-12 rad by castorlab's bracketing root finder. The
     search runs on the balance's smooth continuation where a wheel would lift off; the
     design itself is checked: a design that tips raises (or is NaN with ``undefined``).
 
