@@ -378,3 +378,27 @@ def test_limits_page_states_every_limit_with_its_value():
         else:
             assert f"`{value!r}`" in rows[name], (name, value)
     assert "(docs/limits.md)" in (Path(__file__).resolve().parents[1] / "README.md").read_text()
+
+
+def test_no_issue_numbers_in_the_code_the_docs_or_the_tests():
+    """Work history (issue numbers, rounds of work) belongs in the changelog and the commit messages."""
+    import re
+    import subprocess
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    listed = subprocess.run(
+        ["git", "-C", str(root), "ls-files", "src", "tests", "docs", "benchmarks", "examples", "tools", "README.md"],
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout.split()
+    pattern = re.compile(r"\b[Ii]ssues? #?\d+|\(#\d+\)|\b[Rr]ound \d\b")
+    found = []
+    for name in listed:
+        if not name.endswith((".py", ".md")) or name == "docs/changelog.md" or "/_static/" in name:
+            continue
+        for number, line in enumerate((root / name).read_text(encoding="utf-8").splitlines(), 1):
+            if pattern.search(line) and "pattern = re.compile" not in line:
+                found.append(f"{name}:{number}: {line.strip()[:80]}")
+    assert not found, "\n".join(found)

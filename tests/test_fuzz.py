@@ -1,4 +1,4 @@
-"""Fuzzing (issue 8): generated bad input may only give a valid result or a CastorlabError.
+"""Fuzzing: generated bad input may only give a valid result or a CastorlabError.
 
 Hypothesis drives the unit parser, the design and vehicle file readers, the dataset reader and
 the command line (``castorlab.cli.main`` in-process, and a few runs of the installed command)

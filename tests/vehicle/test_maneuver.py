@@ -24,7 +24,7 @@ def test_maneuver_errors():
     ],
 )
 def test_profile_file_with_wrong_types(tmp_path, text, message):
-    """Issue 8: wrong TOML types in a use profile are one error naming file, table and key."""
+    """Wrong TOML types in a use profile are one error naming file, table and key."""
     from castorlab.errors import CastorlabError
     from castorlab.vehicle.maneuver import read_profile
 

@@ -1,4 +1,4 @@
-"""Robust design over a population (issue 12, item 4).
+"""Robust design over a population.
 
 - the vectorized population path equals the steady state of each sampled vehicle built on its
   own (the public, scalar API) at the exact nodes, and the surrogate at the robust cant to its

@@ -1,4 +1,4 @@
-"""The start-up profile: its file, its checks (issue 15, item 4)."""
+"""The start-up profile: its file, its checks."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Robust cant design over a population of occupants, caregivers and floors (issue 12).
+"""Robust cant design over a population of occupants, caregivers and floors.
 
 For each sampled vehicle ``i`` of a :class:`~castorlab.vehicle.population.Population` and a use
 profile of maneuvers ``m`` with weights ``w_m`` (see

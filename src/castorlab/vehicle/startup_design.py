@@ -1,4 +1,4 @@
-"""A start-up-aware design of cant, rake and bank (issue 15).
+"""A start-up-aware design of cant, rake and bank.
 
 :func:`startup_design` chooses rake and bank (and optionally trail) of one castor, with the cant
 solved at every candidate for zero free moment in straight pushing, to minimize one objective over

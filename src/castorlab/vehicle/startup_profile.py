@@ -1,4 +1,4 @@
-"""A use profile with start-ups, and the limits a start-up-aware design keeps (issue 15).
+"""A use profile with start-ups, and the limits a start-up-aware design keeps.
 
 :class:`StartupProfile` is what :func:`~castorlab.vehicle.startup_design.startup_design` weighs:
 steady maneuvers (:class:`~castorlab.vehicle.maneuver.Maneuver`), start-ups from rest
