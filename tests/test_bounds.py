@@ -247,3 +247,25 @@ def test_a_batch_run_that_turns_non_finite_is_flagged_undefined(unbounded, name,
     run = simulate(CHAIR, duration=1.0, on_undefined="nan", **{name: np.array([value, 0.0])})
     assert run.undefined.tolist() == [True, False]
     assert np.isnan(run.speed[0]).any() and np.all(np.isfinite(run.speed[1]))
+
+
+def test_the_shimmy_margins_hold_their_state_cap():
+    """Each state of a margin or a whole-chair shimmy holds a linearization: too many are refused at once."""
+    from castorlab import Castor
+    from castorlab.castor.shimmy_margin import towed_shimmy_margin
+    from castorlab.constants import MAX_MARGIN_STATES
+
+    too_many = MAX_MARGIN_STATES + 1
+    with pytest.raises(ParameterError, match=r"towed_shimmy_margin: 1e\+04 states requested"):
+        towed_shimmy_margin(
+            Castor.preset("reference-treadmill"),
+            normal_force=np.full(too_many, 60.0),
+            tire=Tire.preset("solid-castor"),
+            swivel_inertia=0.0025,
+        )
+    with pytest.raises(ParameterError, match=r"chair_shimmy \(speeds\): 1e\+04 states requested"):
+        chair_shimmy(
+            Vehicle.preset("proof-of-concept-3-wheel"),
+            np.linspace(0.1, 3.0, too_many),
+            tire=Tire.preset("solid-castor"),
+        )

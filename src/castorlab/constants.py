@@ -21,6 +21,7 @@ __all__ = [
     "MAX_VEHICLE_MASS",
     "MAX_VEHICLE_SIZE",
     "MAX_CASTORS",
+    "MAX_MARGIN_STATES",
     "MAX_DURATION",
     "MAX_SAMPLE_RATE",
     "MAX_CAREGIVER_GAIN",
@@ -81,6 +82,9 @@ MAX_VEHICLE_SIZE = 1e3
 #: most castors on one vehicle: a wheelchair has one or two, a trolley or robot up to four; the
 #: whole-body solve and the chair's shimmy grow with their number (40 castors take a second and 1 GB)
 MAX_CASTORS = 8
+#: most states of one shimmy margin or whole-chair shimmy (designs x loads, or speeds): each holds
+#: a linearization of about 17 kB, so 1e4 take under 200 MB (3e5 took 5 GB)
+MAX_MARGIN_STATES = 10_000
 #: m/s: fastest maneuver (360 km/h, far beyond any castor vehicle; beyond it the centripetal terms
 #: overflow long before the physics means anything)
 MAX_SPEED = 100.0

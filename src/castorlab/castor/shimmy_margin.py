@@ -49,8 +49,9 @@ import numpy as np
 
 from .._results import ResultMixin
 from ..bounds import check_bounded
+from ..constants import MAX_MARGIN_STATES
 from ..errors import ParameterError
-from ..validation import check_array
+from ..validation import check_array, check_size
 from .design import Castor
 from .shimmy import towed_castor_stability
 from .tire import Tire
@@ -368,6 +369,13 @@ def towed_shimmy_margin(
     top = np.asarray(check_array("top_speed", top_speed, "any", kind="speed"), dtype=float)
     if np.any(~(top > 0)):
         raise ParameterError(f"top_speed = {top_speed!r} is not allowed; give a speed > 0 m/s (inf: any speed)")
+    try:
+        shape = np.broadcast_shapes(
+            castor.shape, *(np.shape(v) for v in (normal_force, swivel_inertia, rolling_resistance, damping, top))
+        )
+    except (ValueError, TypeError, AttributeError):
+        shape = ()  # the checks below say what does not fit
+    check_size("towed_shimmy_margin", shape, MAX_MARGIN_STATES)
     k = shimmy_coefficients(
         castor,
         normal_force=normal_force,

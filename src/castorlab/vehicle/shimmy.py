@@ -31,11 +31,11 @@ from ..bounds import check_bounded
 from ..castor.frames import castor_frames
 from ..castor.shimmy import MIN_TOWING_SPEED, steady_swivel_with_weight, towed_castor_stability
 from ..castor.tire import Tire, slip_terms
-from ..constants import MAX_SPEED
+from ..constants import MAX_MARGIN_STATES, MAX_SPEED
 from ..errors import ParameterError, ParameterTypeError, UndefinedStateError
 from ..numbers import ARRAYS
 from ..solver_guard import eigen_guarded, solve_ivp_guarded
-from ..validation import check_array, check_at_most, check_instance
+from ..validation import check_array, check_at_most, check_instance, check_size
 from .caregiver import Caregiver
 from .chair import Chair
 from .dynamics import Parameters, rates, state_size
@@ -288,6 +288,7 @@ def _setup(vehicle, speeds, tire, swivel_inertia, swivel_damping, swivel_frictio
     speeds = np.atleast_1d(check_at_most("speeds", speeds, MAX_SPEED, "speed", "positive"))
     if speeds.ndim != 1 or not speeds.size:
         raise ParameterError(f"speeds: give a 1-D list of one or more speeds, got shape {speeds.shape}")
+    check_size("chair_shimmy (speeds)", speeds.shape, MAX_MARGIN_STATES)
     if np.any(speeds < MIN_TOWING_SPEED):
         raise ParameterError(f"speeds below {MIN_TOWING_SPEED} m/s are not resolved (see towed_castor_stability)")
     n = len(vehicle.castors)
