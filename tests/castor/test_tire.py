@@ -46,3 +46,41 @@ def test_unknown_tire_fields_and_presets_are_errors():
         Tire.preset("x")
     with pytest.raises(ParameterError, match="tire: expected a castorlab Tire"):
         tire_steady_state(REFERENCE, "soft", 60.0)
+
+
+@pytest.mark.parametrize(
+    ("changes", "message"),
+    [
+        (
+            {"relaxation_length": 1e6},
+            r"relaxation_length = 1000000.0 m is not allowed; give 0 \(no lag\) or 1e-09 to 1000 m",
+        ),
+        ({"relaxation_length": 5e-324}, r"relaxation_length = 5e-324 m is not allowed"),
+        ({"cornering_coefficient": 1e300}, r"cornering_coefficient = 1e\+300 is not allowed; give at most 1e\+09"),
+        ({"name": "x\x1b[2J"}, r"name 'x\\x1b\[2J': holds the control or format character"),
+    ],
+)
+def test_a_tire_outside_its_bounds_is_refused(changes, message):
+    from castorlab.errors import ParameterError
+
+    with pytest.raises(ParameterError, match=message):
+        Tire.preset("solid-castor").replace(**changes)
+
+
+def test_a_negative_zero_relaxation_length_is_no_lag():
+    assert str(Tire.preset("solid-castor").replace(relaxation_length=-0.0).relaxation_length) == "0.0"
+
+
+def test_the_towed_margin_holds_to_the_speed_limit():
+    from castorlab import Castor
+    from castorlab.castor.shimmy_margin import towed_shimmy_margin
+    from castorlab.errors import ParameterError
+
+    with pytest.raises(ParameterError, match=r"top_speed = 1e\+300 m/s is not allowed; give at most 100 m/s"):
+        towed_shimmy_margin(
+            Castor.preset("reference-treadmill"),
+            normal_force=60.0,
+            tire=Tire.preset("solid-castor"),
+            swivel_inertia=0.0025,
+            top_speed=1e300,
+        )

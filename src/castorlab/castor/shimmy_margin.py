@@ -49,7 +49,7 @@ import numpy as np
 
 from .._results import ResultMixin
 from ..bounds import check_bounded
-from ..constants import MAX_MARGIN_STATES
+from ..constants import MAX_MARGIN_STATES, MAX_SPEED
 from ..errors import ParameterError
 from ..validation import check_array, check_size
 from .design import Castor
@@ -369,6 +369,11 @@ def towed_shimmy_margin(
     top = np.asarray(check_array("top_speed", top_speed, "any", kind="speed"), dtype=float)
     if np.any(~(top > 0)):
         raise ParameterError(f"top_speed = {top_speed!r} is not allowed; give a speed > 0 m/s (inf: any speed)")
+    if np.any(np.isfinite(top) & (top > MAX_SPEED)):
+        raise ParameterError(
+            f"top_speed = {top_speed!r} m/s is not allowed; give at most {MAX_SPEED:g} m/s "
+            "(MAX_SPEED), or inf for any speed"
+        )
     try:
         shape = np.broadcast_shapes(
             castor.shape, *(np.shape(v) for v in (normal_force, swivel_inertia, rolling_resistance, damping, top))

@@ -38,7 +38,7 @@ import numpy as np
 
 from ..errors import ParameterError
 from ..numbers import ARRAYS
-from ..validation import check_array, reject_unknown
+from ..validation import check_array, check_name, reject_unknown
 from .frames import cross, dot
 from .wrench import unit_wrenches
 
@@ -54,6 +54,15 @@ __all__ = [
     "shore_a_modulus",
     "SOLID_TIRES",
 ]
+
+
+#: per rad: stiffest finite cornering coefficient (inf is the tire that cannot slip); a hard castor
+#: tire has a few per rad, so 1e9 is a rigid tire in all but name (the rigid limit is checked at 1e7)
+MAX_CORNERING_COEFFICIENT = 1e9
+#: m: shortest nonzero relaxation length (a nanometre: the no-lag limit is checked at 1e-7 m) and the
+#: longest (a kilometre, room for a fit that the data cannot pin down); a castor tire's is of the
+#: order of its contact length, a few centimetres
+MIN_RELAXATION_LENGTH, MAX_RELAXATION_LENGTH = 1e-9, 1e3
 
 
 @dataclass(frozen=True, repr=False, eq=False)
@@ -110,8 +119,21 @@ class Tire:
                 f"cornering_coefficient = {self.cornering_coefficient!r} is not allowed; it must "
                 "be > 0 per rad (inf for a tire that cannot slip)"
             )
-        if not isinstance(self.name, str):
-            raise ParameterError(f"name: expected a string, got {self.name!r}")
+        finite = np.asarray(self.cornering_coefficient)
+        if np.any(np.isfinite(finite) & (finite > MAX_CORNERING_COEFFICIENT)):
+            raise ParameterError(
+                f"cornering_coefficient = {self.cornering_coefficient!r} is not allowed; give at most "
+                f"{MAX_CORNERING_COEFFICIENT:g} per rad, or inf for a tire that cannot slip"
+            )
+        sigma = np.asarray(self.relaxation_length, dtype=float)
+        if np.any((sigma > 0) & (sigma < MIN_RELAXATION_LENGTH)) or np.any(sigma > MAX_RELAXATION_LENGTH):
+            raise ParameterError(
+                f"relaxation_length = {self.relaxation_length!r} m is not allowed; give 0 (no lag) or "
+                f"{MIN_RELAXATION_LENGTH:g} to {MAX_RELAXATION_LENGTH:g} m"
+            )
+        # -0.0 is 0: no lag (the CLI refuses "-0mm"; the API takes it as the same length)
+        object.__setattr__(self, "relaxation_length", self.relaxation_length + 0.0)
+        check_name("name", self.name)
 
     @property
     def rigid(self) -> np.ndarray:

@@ -39,7 +39,7 @@ from ..errors import ParameterError, ParameterTypeError
 from ..validation import check_array, check_at_most
 from .design import Castor
 from .shimmy import MIN_TOWING_SPEED, towed_castor_stability
-from .tire import Tire
+from .tire import MAX_CORNERING_COEFFICIENT, MAX_RELAXATION_LENGTH, MIN_RELAXATION_LENGTH, Tire
 
 __all__ = ["KickRun", "TowedCastorFit", "fit_towed_castor", "kick_run_checks"]
 
@@ -356,7 +356,11 @@ def fit_towed_castor(
         solution = least_squares(
             problem.vector,
             x,
-            bounds=([-np.inf, -np.inf, 0.0], [np.inf, np.inf, np.inf]),
+            # the search stays inside the lengths and stiffnesses a Tire holds (log parameters)
+            bounds=(
+                [-np.inf, math.log(MIN_RELAXATION_LENGTH), 0.0],
+                [math.log(MAX_CORNERING_COEFFICIENT), math.log(MAX_RELAXATION_LENGTH), np.inf],
+            ),
             x_scale="jac",
             xtol=1e-12,
             ftol=1e-12,
