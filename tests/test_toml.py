@@ -44,11 +44,17 @@ def test_a_folder_is_not_a_file(tmp_path):
 
 
 @settings(max_examples=60, deadline=None)
-@given(st.text(st.characters(blacklist_categories=("Cs",)), max_size=30))
+@given(st.text(st.characters(blacklist_categories=("Cs", "Cc", "Cf")), max_size=30))
 def test_any_name_reads_back_as_written(tmp_path_factory, name):
-    # a name with a quote, a backslash, a newline or another control character once made a file
-    # that its own reader refused ('Illegal character')
+    # a name with a quote or a backslash once made a file that its own reader refused ('Illegal
+    # character'); control and format characters are refused in names (test_name_with_control_characters)
     path = tmp_path_factory.mktemp("toml") / "c.toml"
     castor = Castor.preset("reference-treadmill").replace(name=name)
     path.write_text(castor.to_toml(), encoding="utf-8")
     assert Castor.from_toml(path).name == name
+
+
+@pytest.mark.parametrize("name", ["line\nbreak", "tab\tname", "esc\x1b[2J", "rtl\u202eoverride"])
+def test_name_with_control_characters_is_refused(name):
+    with pytest.raises(ParameterError, match="holds the control or format character"):
+        Castor.preset("reference-treadmill").replace(name=name)
