@@ -199,7 +199,8 @@ def test_unknown_and_repeated_query_keys_are_refused(app):
         for table in spec.values()
         if isinstance(table, dict)
         for key, field in table.items()
-        if isinstance(field, dict) and "default" in field
+        # a default of None is the vehicle's own value: the page sends the value it shows
+        if isinstance(field, dict) and field.get("default") is not None
     }
     assert design, spec.keys()
     status, _view, _ = call(app, "/api/castor?" + urlencode({**design, "view": "castor", "angles": "deg"}))
@@ -216,4 +217,17 @@ def test_a_request_past_the_memory_is_refused_and_the_app_keeps_serving(app, mon
     assert "Traceback" not in capfd.readouterr().err
     monkeypatch.undo()
     status, _view, _ = call(app, "/api/castor")
+    assert status == 200
+
+
+def test_a_bad_value_of_a_key_the_view_does_not_read_is_refused(app):
+    """The page sends the whole design to every view: a bad value is refused wherever it is sent."""
+    for path, message in (
+        ("/api/chair?wheel_radius=nan", "wheel_radius"),
+        ("/api/margin?swivel_damping=abc", "swivel_damping"),
+        ("/api/chair?tire=nosuch", "tire = 'nosuch' is not a tire preset"),
+    ):
+        status, error, _ = call(app, path)
+        assert status == 400 and message in error["error"], (path, error)
+    status, _view, _ = call(app, "/api/chair?wheel_radius=0.1&tire=pneumatic")
     assert status == 200

@@ -19,6 +19,7 @@ from ..errors import ParameterError
 from ..units import parse_quantity
 
 __all__ = [
+    "check_query_values",
     "CASTOR_INPUTS",
     "MOUNT_INPUTS",
     "CHAIR_INPUTS",
@@ -307,3 +308,31 @@ def chair_from_query(query: dict) -> tuple:
     """
     chair = chair_request(query)
     return chair.vehicle, chair.handle, chair_inputs(chair)
+
+
+def check_query_values(query: dict) -> None:
+    """Refuse a value the page's query holds that is not a number of its kind, or a tire that does not exist.
+
+    The page puts the whole design in every query and each view reads the keys it needs; a bad
+    value of a key the answering view does not read would otherwise pass unseen (and answer as if
+    it were absent), so every numeric key is read here, once, for every request.
+
+    Parameters
+    ----------
+    query : dict of str to str
+        The request's query, one value per key.
+
+    Raises
+    ------
+    ParameterError
+        Naming the key, the value and what is allowed.
+    """
+    from ..castor.tire import TIRE_PRESETS
+
+    for table in (CASTOR_INPUTS, CHAIR_INPUTS, SHIMMY_INPUTS, POPULATION_INPUTS, MOUNT_INPUTS):
+        for name, (kind, *_rest) in table.items():
+            if name in query:
+                _value(query, name, kind, 0.0)
+    tire = query.get("tire")
+    if tire and tire not in TIRE_PRESETS:
+        raise ParameterError(f"tire = {tire!r} is not a tire preset; use one of {', '.join(TIRE_PRESETS)}")

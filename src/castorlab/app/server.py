@@ -42,7 +42,7 @@ from ..errors import CastorlabError, ParameterError
 from . import api
 from .guard import host_is_loopback, is_loopback, same_origin
 from .jobs import BusyError, JobManager
-from .query import QUERY_KEYS
+from .query import QUERY_KEYS, check_query_values
 
 __all__ = ["AppServer", "make_server", "serve", "STATIC", "CONTENT_SECURITY_POLICY"]
 
@@ -154,7 +154,9 @@ class _Handler(BaseHTTPRequestHandler):
         repeated = sorted(key for key, values in query.items() if len(values) > 1)
         if repeated:
             raise ParameterError(f"query key {repeated[0]!r} given {len(query[repeated[0]])} times; give it once")
-        return {key: values[0] for key, values in query.items()}
+        single = {key: values[0] for key, values in query.items()}
+        check_query_values(single)
+        return single
 
     def _dispatch(self, method: str) -> None:
         length = self._body()
