@@ -100,9 +100,13 @@ def run(args) -> int:
 
     from ._folder import OutputFolder
     from ._output import Writer, write_rows
+    from ._progress import Activity
     from ._units import Units
 
-    datasets = [read_dataset(folder) for folder in find_datasets(args.directory)]
+    # measured: about 3 s of CPU for examples/data (its fits); silent but on a terminal
+    with Activity("castorlab analyze: reading and fitting the datasets", expected=3.0, quiet=True):
+        datasets = [read_dataset(folder) for folder in find_datasets(args.directory)]
+        analyses = [analyze(dataset) for dataset in datasets]
     several = len(datasets) > 1
     if several and args.format == "csv":
         raise ParameterError(
@@ -135,7 +139,7 @@ def run(args) -> int:
     }
     tables, documents = [], []
     for number, dataset in enumerate(datasets):
-        result = analyze(dataset)
+        result = analyses[number]
         table = result.trials
         rows = {k: np.asarray(v, dtype=object if np.asarray(v).dtype.kind in "UO" else float) for k, v in table.items()}
         data, shown = units.show(rows, kinds)

@@ -349,7 +349,10 @@ def run(args) -> int:
     data, shown = units.show(rows, kinds)
     write_rows(args.out, args.format, data, shown, meta, lead=_answer(answer, profile, rows))
     if args.chart is not None:
-        _write_chart(args, answer if profile is None else None, chair, bounds)
+        from ._progress import Activity
+
+        with Activity("castorlab design: the design chart", expected=2.0, quiet=True):
+            _write_chart(args, answer if profile is None else None, chair, bounds)
     return 0
 
 

@@ -280,8 +280,11 @@ def _towed(args) -> int:
     }
     data, shown = units.show(rows, {"speed": "speed", "max_real_part": "1/s", "stable": "", "shimmy_frequency": "Hz"})
     write_rows(args.out, args.format, data, shown, meta)
+    from ._progress import Activity
+
     if args.chart:
-        _chart(args, castor, speeds, tire, values)
+        with Activity("castorlab shimmy: the stability chart", expected=2.0, quiet=True):
+            _chart(args, castor, speeds, tire, values)
     if args.run:
         from castorlab.castor.shimmy import simulate_towed_castor
         from castorlab.report.plots import plot_towed_run
@@ -291,15 +294,16 @@ def _towed(args) -> int:
         from ._options import figure_bytes
 
         speed = float(unstable.min()) if unstable.size else float(speeds.max())
-        run = simulate_towed_castor(
-            castor,
-            speed,
-            tire=tire,
-            kick=parse_quantity(args.kick or _DEFAULT_KICK, "angle", "--kick"),
-            duration=2.0,
-            sample_rate=1000.0,
-            **values,
-        )
+        with Activity("castorlab shimmy: simulating the kick", expected=3.0, quiet=True):
+            run = simulate_towed_castor(
+                castor,
+                speed,
+                tire=tire,
+                kick=parse_quantity(args.kick or _DEFAULT_KICK, "angle", "--kick"),
+                duration=2.0,
+                sample_rate=1000.0,
+                **values,
+            )
         write_bytes(args.run, figure_bytes(plot_towed_run(run, speed=speed), args.run, "--run", 150), "--run")
         print(f"wrote {args.run}")
     return 0
