@@ -168,3 +168,33 @@ def test_an_unknown_range_check_is_refused_not_taken_as_finite():
     for check in ("positive", "nonnegative_force", "fraction", "positive_stiffness"):
         with pytest.raises(ParameterError, match="mass"):
             check_array("mass", -1.0, check)
+
+
+@pytest.mark.parametrize(
+    "call",
+    [
+        lambda np, c: c.chair_shimmy_margin(
+            c.Vehicle.preset("proof-of-concept-3-wheel"), tire=c.Tire.preset("solid-castor"), top_speed=np.array([3.0])
+        ),
+        lambda np, c: c.export_mjcf(c.Vehicle.preset("proof-of-concept-3-wheel"), speed=np.array([0.83])),
+        lambda np, c: c.export_mjcf(c.Vehicle.preset("proof-of-concept-3-wheel"), hub_mass=np.array([1.0])),
+    ],
+)
+def test_a_single_value_parameter_refuses_an_array_of_one_element(call):
+    """A parameter that takes one value says so for an array, even of one element (not a bare TypeError)."""
+    import types
+
+    import numpy as np
+
+    import castorlab
+    from castorlab.castor.tire import Tire
+    from castorlab.errors import ParameterError
+
+    names = types.SimpleNamespace(
+        chair_shimmy_margin=castorlab.chair_shimmy_margin,
+        export_mjcf=castorlab.export_mjcf,
+        Vehicle=castorlab.Vehicle,
+        Tire=Tire,
+    )
+    with pytest.raises(ParameterError, match=r"takes a single value, got an array of shape \(1,\)"):
+        call(np, names)

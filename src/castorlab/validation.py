@@ -24,6 +24,7 @@ __all__ = [
     "check_simulation",
     "check_caregiver",
     "check_name",
+    "check_scalar",
 ]
 
 #: check -> (what is allowed, with {quantity} and {unit} filled in from the unit kind)
@@ -424,3 +425,28 @@ def check_name(what: str, value) -> str:
 
 #: characters: longest name of a castor, a handle or a vehicle
 MAX_NAME_LENGTH = 200
+
+
+def check_scalar(name: str, value, check: str = "finite", kind: str | None = None) -> float:
+    """:func:`check_array` for a parameter that takes one value: the value as a float.
+
+    Parameters
+    ----------
+    name, value, check, kind
+        As for :func:`check_array`.
+
+    Returns
+    -------
+    float
+        The checked value.
+
+    Raises
+    ------
+    ParameterError
+        As :func:`check_array`, or an array of any shape, even of one element (the parameter takes
+        a single value).
+    """
+    checked = check_array(name, value, check, kind)
+    if np.ndim(checked):
+        raise ParameterError(f"{name}: takes a single value, got an array of shape {np.shape(checked)}")
+    return float(checked)

@@ -166,3 +166,13 @@ def test_other_array_fields_of_the_nominal_vehicle_are_refused_naming_them(popul
     four = Vehicle.preset("conventional-4-wheel")
     with pytest.raises(ParameterError, match=match):
         robust_design(change(four), population, PROFILE, samples=10, castor_index=0)
+
+
+def test_a_population_mostly_outside_the_model_is_refused_not_designed_from_the_rest(chair):
+    """Centres of mass spread over metres tip most samples: no design from the few that stay."""
+    from castorlab.errors import UndefinedStateError
+    from castorlab.vehicle.population import Distribution, Population
+
+    wide = Population({"com_x": Distribution("uniform", low=-100.0, high=100.0)}, samples=300, seed=1)
+    with pytest.raises(UndefinedStateError, match=r"of the 300 samples leave the vehicle undefined .* more than 50%"):
+        robust_design(chair, wide)

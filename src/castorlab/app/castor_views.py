@@ -46,17 +46,17 @@ def castor_from_query(query: dict) -> tuple:
     """
     values = {name: _value(query, name, kind, default) for name, (kind, default, *_rest) in CASTOR_INPUTS.items()}
     castor = Castor(**{name: values[name] for name in _DESIGN}, name=str(query.get("name", "") or ""))
-    from ..validation import check_array, check_at_most
+    from ..validation import check_at_most, check_scalar
 
     # the limit castorlab draw --normal-force has (the 3D view draws the same picture); beyond it the
     # force arrow's norm overflows, and no castor carries a thousand tonnes
     state = {
         "normal_force": float(check_at_most("normal_force", values["normal_force"], MEASURED_LIMITS["force"], "force")),
-        "rolling_resistance": float(check_array("rolling_resistance", values["rolling_resistance"], "fraction")),
-        "swivel": float(check_array("swivel", values["swivel"], "finite", "angle")),
+        "rolling_resistance": check_scalar("rolling_resistance", values["rolling_resistance"], "fraction"),
+        "swivel": check_scalar("swivel", values["swivel"], "finite", "angle"),
     }
     for name, (kind, default) in MOUNT_INPUTS.items():
-        value = float(check_array(name, _value(query, name, kind, default), "finite", "angle"))
+        value = check_scalar(name, _value(query, name, kind, default), "finite", "angle")
         if abs(value) > 0.5:
             raise ParameterError(f"{name} = {value:.6g} rad: a chassis attitude is at most 0.5 rad (28.6 deg)")
         state[name] = value

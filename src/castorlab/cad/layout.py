@@ -19,7 +19,7 @@ import numpy as np
 from ..castor.wedge import Wedge, wedge
 from ..constants import MAX_WEDGE_SIZE
 from ..errors import ParameterError, ParameterTypeError
-from ..validation import check_array, check_at_most
+from ..validation import check_array, check_at_most, check_scalar
 from .patterns import BoltPattern, parse_pattern
 
 __all__ = [
@@ -430,7 +430,7 @@ def plan_wedge(
         if mount is None
         else _as_pattern(mount, "mount")
     )
-    depth = float(check_array("engraving_depth", engraving_depth, "positive")) if engrave else 0.0
+    depth = check_scalar("engraving_depth", engraving_depth, "positive") if engrave else 0.0
 
     if diameter is not None:
         diameter = float(check_at_most("diameter", diameter, MAX_WEDGE_SIZE, "length", "positive"))

@@ -12,7 +12,7 @@ import numpy as np
 
 from ..constants import MESH_TOLERANCE_RANGE
 from ..errors import ParameterError
-from ..validation import check_array
+from ..validation import check_scalar
 
 __all__ = [
     "mesh_tolerance",
@@ -38,7 +38,7 @@ def mesh_tolerance(tolerance) -> float:
     float, m
         ``tolerance``.
     """
-    tolerance = float(check_array("tolerance", tolerance, "positive", kind="length"))
+    tolerance = check_scalar("tolerance", tolerance, "positive", kind="length")
     finest, coarsest = MESH_TOLERANCE_RANGE
     if not finest <= tolerance <= coarsest:
         raise ParameterError(

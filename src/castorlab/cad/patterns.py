@@ -17,7 +17,7 @@ import numpy as np
 from ..constants import MAX_BOLT_HOLES, MAX_WEDGE_SIZE
 from ..errors import ParameterError, ParameterTypeError
 from ..units import KINDS, parse_quantity
-from ..validation import check_array
+from ..validation import check_scalar
 
 __all__ = ["BoltPattern", "parse_pattern", "METRIC_BOLTS", "PATTERN_FORMS"]
 
@@ -92,7 +92,7 @@ class BoltPattern:
             raise ParameterError(f"bolt = {self.bolt!r} is not allowed; bolt must be one of {', '.join(METRIC_BOLTS)}")
         if self.layout not in ("rectangle", "circle"):
             raise ParameterError(f"layout = {self.layout!r} is not allowed; layout must be 'rectangle' or 'circle'")
-        size = tuple(float(check_array("size", s, "positive")) for s in np.atleast_1d(self.size))
+        size = tuple(check_scalar("size", s, "positive") for s in np.atleast_1d(self.size))
         needed = 2 if self.layout == "rectangle" else 1
         if len(size) != needed:
             raise ParameterError(f"size = {self.size!r}: a {self.layout} needs {needed} size(s) in m")
@@ -107,7 +107,7 @@ class BoltPattern:
         if any(s > MAX_WEDGE_SIZE for s in size):
             raise ParameterError(f"size = {self.size!r} is not allowed; a bolt pattern is at most {MAX_WEDGE_SIZE} m")
         object.__setattr__(self, "size", size)
-        rotation = float(check_array("rotation", self.rotation))
+        rotation = check_scalar("rotation", self.rotation)
         if abs(rotation) > 2 * math.pi:  # 1e300 deg is no turn anyone means, and its sine is noise
             raise ParameterError(
                 f"rotation = {rotation:g} rad is not allowed; turn a pattern by at most one turn "
@@ -122,7 +122,7 @@ class BoltPattern:
         }
         for name, default in defaults.items():
             value = getattr(self, name)
-            value = default if value is None else float(check_array(name, value, "nonnegative"))
+            value = default if value is None else check_scalar(name, value, "nonnegative")
             if value > MAX_WEDGE_SIZE:
                 raise ParameterError(f"{name} = {value!r} m is not allowed; at most {MAX_WEDGE_SIZE} m")
             object.__setattr__(self, name, value)

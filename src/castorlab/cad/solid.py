@@ -38,7 +38,7 @@ import numpy as np
 
 from ..castor.wedge import Wedge
 from ..errors import ParameterError
-from ..validation import check_array
+from ..validation import check_scalar
 
 if TYPE_CHECKING:  # build123d is imported only when a solid is built
     from build123d.topology import Solid
@@ -220,7 +220,7 @@ class WedgeModel:
             the glyphs' B-spline faces they differ by up to about 1e-12 m).
         """
         tolerance = mesh_tolerance(tolerance)
-        angular_tolerance = float(check_array("angular_tolerance", angular_tolerance, "positive"))
+        angular_tolerance = check_scalar("angular_tolerance", angular_tolerance, "positive")
         vertices, triangles = triangulation(self.solid.wrapped, tolerance * 1e3, angular_tolerance)
         return merge_vertices(vertices * 1e-3, triangles)
 

@@ -38,7 +38,7 @@ from ..constants import GRAVITY, MAX_SPEED, MAX_STABILITY_STATES, MEASURED_LIMIT
 from ..errors import ParameterError, ParameterTypeError, UndefinedStateError
 from ..numbers import ARRAYS
 from ..solver_guard import solve_ivp_guarded
-from ..validation import broadcast_shapes, check_array, check_at_most, check_size
+from ..validation import broadcast_shapes, check_array, check_at_most, check_scalar, check_size
 from .balance import castor_balance
 from .body import rotor_of
 from .design import Castor
@@ -432,9 +432,9 @@ def simulate_towed_castor(
             )
     speed, fn, fr, inertia, damping = (float(v) for v in values)
     friction = float(check_bounded("swivel_friction", swivel_friction, "swivel_friction"))
-    kick = float(check_array("kick", kick, "angle"))
-    duration = float(check_array("duration", duration, "positive"))
-    sample_rate = float(check_array("sample_rate", sample_rate, "positive"))
+    kick = check_scalar("kick", kick, "angle")
+    duration = check_scalar("duration", duration, "positive")
+    sample_rate = check_scalar("sample_rate", sample_rate, "positive")
     if duration * sample_rate < 2:
         raise ParameterError(f"duration = {duration} s at sample_rate = {sample_rate} Hz gives fewer than two samples")
     if duration > 600 or duration * sample_rate > 1e5:

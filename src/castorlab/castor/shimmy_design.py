@@ -20,7 +20,7 @@ from .._results import ResultMixin
 from ..bounds import check_bounded
 from ..constants import MAX_STABILITY_STATES
 from ..errors import ParameterError, ParameterTypeError
-from ..validation import broadcast_shapes, check_array, check_size
+from ..validation import broadcast_shapes, check_array, check_scalar, check_size
 from .design import Castor
 from .shimmy import towed_castor_stability
 from .tire import Tire
@@ -240,7 +240,7 @@ def required_damping(
     )
     if speeds.ndim != 1 or speeds.size == 0:
         raise ParameterError(f"speeds: give a 1-D list of one or more speeds, got shape {speeds.shape}")
-    tolerance = float(check_array("tolerance", tolerance, "positive"))
+    tolerance = check_scalar("tolerance", tolerance, "positive")
     if tolerance < 1e-12:
         raise ParameterError(
             f"tolerance = {tolerance!r} is not allowed; the bisection is relative and floats resolve it to about 1e-12"

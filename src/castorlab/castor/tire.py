@@ -38,7 +38,7 @@ import numpy as np
 
 from ..errors import ParameterError
 from ..numbers import ARRAYS
-from ..validation import check_array, check_name, reject_unknown
+from ..validation import check_array, check_name, check_scalar, reject_unknown
 from .frames import cross, dot
 from .wrench import unit_wrenches
 
@@ -271,7 +271,7 @@ def solid_tire_estimate(*, youngs_modulus, tread_thickness, width, radius, norma
         ``cornering_coefficient`` (1/rad), ``relaxation_length`` (m) and ``contact_half_length`` (m).
     """
     e, h, b, r, f = (
-        float(check_array(name, value, "positive"))
+        check_scalar(name, value, "positive")
         for name, value in (
             ("youngs_modulus", youngs_modulus),
             ("tread_thickness", tread_thickness),
@@ -300,7 +300,7 @@ def shore_a_modulus(hardness: float) -> float:
     float, SI
         Young's modulus in N/m^2 (pascal).
     """
-    hardness = float(check_array("hardness", hardness, "positive"))
+    hardness = check_scalar("hardness", hardness, "positive")
     if not 20 <= hardness <= 99:
         raise ParameterError(f"hardness = {hardness!r} is not allowed; Gent's relation holds for Shore A 20 to 99")
     return 0.0981 * (56 + 7.62336 * hardness) / (0.137505 * (254 - 2.54 * hardness)) * 1e6

@@ -36,7 +36,7 @@ from .._results import ResultMixin
 from ..bounds import check_bounded
 from ..constants import MAX_SPEED
 from ..errors import ParameterError, ParameterTypeError
-from ..validation import check_array, check_at_most
+from ..validation import check_array, check_at_most, check_scalar
 from .design import Castor
 from .shimmy import MIN_TOWING_SPEED, towed_castor_stability
 from .tire import MAX_CORNERING_COEFFICIENT, MAX_RELAXATION_LENGTH, MIN_RELAXATION_LENGTH, Tire
@@ -341,7 +341,7 @@ def fit_towed_castor(
     tire = Tire.preset("solid-castor") if tire is None else tire
     if not isinstance(tire, Tire) or any(np.ndim(v) for v in tire.as_dict().values()):
         raise ParameterTypeError("tire: expected one castorlab Tire (scalar fields)")
-    fn = float(check_array("normal_force", normal_force, "positive", kind="force"))
+    fn = check_scalar("normal_force", normal_force, "positive", kind="force")
     if swivel_inertia is None:
         from .weight import swivel_inertia as from_mass
 
@@ -349,7 +349,7 @@ def fit_towed_castor(
             raise ParameterError("swivel_inertia: give it (kg m^2), or give the castor mass properties")
         swivel_inertia = from_mass(castor)
     inertia = float(check_bounded("swivel_inertia", swivel_inertia, "swivel_inertia"))
-    fr = float(check_array("rolling_resistance", rolling_resistance, "fraction"))
+    fr = check_scalar("rolling_resistance", rolling_resistance, "fraction")
     problem = _Problem(castor, tire, fn, inertia, fr, kick_run_checks(runs))
     x = _start(problem)
     for _attempt in range(3):  # refit once more if a large kick had to be trimmed

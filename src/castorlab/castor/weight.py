@@ -34,7 +34,7 @@ from ..constants import GRAVITY
 from ..errors import ParameterError, ParameterTypeError
 from ..numbers import ARRAYS
 from ..roots import find_root
-from ..validation import check_array
+from ..validation import check_array, check_scalar
 from .body import center_of_mass as body_center
 from .body import inertial_wrench, swivel_inertia_of
 from .frames import castor_frames, dot
@@ -359,7 +359,7 @@ def neutral_swivel(castor, normal_force, *, samples: int = 72):
     """
     if castor.shape != () or np.ndim(normal_force):
         raise ParameterError("neutral_swivel: one design and one normal force at a time")
-    fn = float(check_array("normal_force", normal_force, "positive", "force"))
+    fn = check_scalar("normal_force", normal_force, "positive", "force")
     grid = np.linspace(-math.pi, math.pi, samples, endpoint=False)
     slope = _potential_slope(grid, castor, fn)
     size = float(castor.wheel_radius + castor.stem_length + castor.trail + abs(castor.lateral_trail))

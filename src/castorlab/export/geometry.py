@@ -34,7 +34,7 @@ import numpy as np
 from ..castor.kinematics import kinematics
 from ..constants import GRAVITY
 from ..errors import ParameterError
-from ..validation import check_array, check_instance
+from ..validation import check_instance, check_scalar
 from ..vehicle.maneuver import Maneuver
 from ..vehicle.model import Handle, Vehicle
 from ..vehicle.steady import steady_state
@@ -374,15 +374,15 @@ def assembly(
     mass = _float("mass", vehicle.mass)
     com = np.array([_float(f"center_of_mass {k}", c) for k, c in zip("xyz", vehicle.center_of_mass)])
     yaw = _float("yaw_inertia", vehicle.yaw_inertia)
-    roll = yaw if roll_inertia is None else float(check_array("roll_inertia", roll_inertia, "positive", "inertia"))
-    pitch = yaw if pitch_inertia is None else float(check_array("pitch_inertia", pitch_inertia, "positive", "inertia"))
-    hub = HUB_FRACTION * mass if hub_mass is None else float(check_array("hub_mass", hub_mass, "positive", "mass"))
+    roll = yaw if roll_inertia is None else check_scalar("roll_inertia", roll_inertia, "positive", "inertia")
+    pitch = yaw if pitch_inertia is None else check_scalar("pitch_inertia", pitch_inertia, "positive", "inertia")
+    hub = HUB_FRACTION * mass if hub_mass is None else check_scalar("hub_mass", hub_mass, "positive", "mass")
     rear_mass = (
         REAR_WHEEL_FRACTION * mass
         if rear_wheel_mass is None
-        else float(check_array("rear_wheel_mass", rear_wheel_mass, "positive", "mass"))
+        else check_scalar("rear_wheel_mass", rear_wheel_mass, "positive", "mass")
     )
-    speed = float(check_array("speed", speed, "positive", "speed"))
+    speed = check_scalar("speed", speed, "positive", "speed")
     if isinstance(level_handle, str) and level_handle not in {h.name for h in vehicle.handles}:
         level_handle = None if level_handle == "side-bar" else vehicle.handle(level_handle)
     state, level = _level_state(vehicle, level_handle, speed)

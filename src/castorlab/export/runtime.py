@@ -19,7 +19,7 @@ import numpy as np
 
 from .._results import ResultMixin
 from ..errors import MissingDependencyError, ParameterError
-from ..validation import check_array
+from ..validation import check_scalar
 
 __all__ = ["WheelContacts", "RollingResistance", "PushRun", "push", "load_model", "ROLLING_SPEED"]
 
@@ -452,22 +452,22 @@ def push(
     if site < 0 or chassis < 0:
         raise ParameterError(f"handle = {handle!r}: the model has no site 'handle-{handle}' on a body 'chassis'")
     if hold_heading is not True and hold_heading is not False:
-        hold_heading = float(check_array("hold_heading", hold_heading, "nonnegative", "time"))
+        hold_heading = check_scalar("hold_heading", hold_heading, "nonnegative", "time")
     if rolling is None and any(
         _name(mujoco, model, mujoco.mjtObj.mjOBJ_NUMERIC, i).startswith("rolling-resistance-")
         for i in range(model.nnumeric)
     ):
         rolling = RollingResistance(model)
-    substeps = max(1, round(float(check_array("control_step", control_step, "positive", "time")) / model.opt.timestep))
+    substeps = max(1, round(check_scalar("control_step", control_step, "positive", "time") / model.opt.timestep))
     if data is None:
         data = mujoco.MjData(model)
         mujoco.mj_forward(model, data)
-        _roll_straight(mujoco, model, data, chassis, float(check_array("speed", speed, "nonnegative", "speed")))
+        _roll_straight(mujoco, model, data, chassis, check_scalar("speed", speed, "nonnegative", "speed"))
     caregiver = _Caregiver(model, data, chassis, site, speed, hold_heading, substeps * model.opt.timestep)
     wheels = WheelContacts(model)
     castors = _joints(mujoco, model, "swivel-")
     swivel_adr = np.array([model.jnt_qposadr[j] for _name_, j in castors], dtype=int)
-    steps = max(1, round(float(check_array("duration", duration, "positive", "time")) / caregiver.dt))
+    steps = max(1, round(check_scalar("duration", duration, "positive", "time") / caregiver.dt))
     record: dict[str, list] = {
         k: []
         for k in (

@@ -251,9 +251,9 @@ def tire_of(tire=DEFAULT_TIRE, relaxation_length=None) -> tuple:
     else:
         raise ParameterTypeError(f"tire: expected a tire preset's name or a Tire, got {type(tire).__name__}")
     if relaxation_length is not None:
-        from ..validation import check_array
+        from ..validation import check_scalar
 
-        value = float(check_array("relaxation_length", relaxation_length, "positive", kind="length"))
+        value = check_scalar("relaxation_length", relaxation_length, "positive", kind="length")
         if value != float(np.asarray(chosen.relaxation_length)):
             chosen = chosen.replace(relaxation_length=value)
             basis = f"{basis}; its relaxation length set to {1000 * value:.3g} mm"

@@ -52,6 +52,9 @@ STATISTICS = ("mean_square", "quantile")
 SURROGATE_TOL = 1e-3
 #: samples on which the surrogate is checked exactly at the robust cant
 CHECK_SAMPLES = 5_000
+#: largest share of the samples that may be left out (undefined in some maneuver) before the
+#: robust design refuses to speak for the population
+MAX_UNDEFINED_SHARE = 0.5
 
 
 @dataclass(frozen=True, repr=False)
@@ -242,10 +245,11 @@ def robust_design(
     for cant in nodes:
         solved[cant], mask = _free_moments(moved, where, profile, indices, cant)
         bad |= mask
-    if bad.all():
+    if bad.mean() > MAX_UNDEFINED_SHARE:
         raise UndefinedStateError(
-            f"robust_design: every sample ({len(sample)} of {len(sample)}) leaves the vehicle undefined in some "
-            "maneuver of the profile (a wheel lifts off or a castor state is undefined): check the population's "
+            f"robust_design: {int(bad.sum())} of the {len(sample)} samples leave the vehicle undefined in some "
+            f"maneuver of the profile (a wheel lifts off or a castor state is undefined), more than "
+            f"{MAX_UNDEFINED_SHARE:.0%}: a design from the rest would not speak for the population; check its "
             "centers of mass and handle positions"
         )
     cant, error = _robust_cant(

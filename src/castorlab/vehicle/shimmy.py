@@ -35,7 +35,7 @@ from ..constants import MAX_MARGIN_STATES, MAX_SPEED
 from ..errors import ParameterError, ParameterTypeError, UndefinedStateError
 from ..numbers import ARRAYS
 from ..solver_guard import eigen_guarded, solve_ivp_guarded
-from ..validation import check_array, check_at_most, check_instance, check_size
+from ..validation import check_array, check_at_most, check_instance, check_scalar, check_size
 from .caregiver import Caregiver
 from .chair import Chair
 from .dynamics import Parameters, rates, state_size
@@ -498,13 +498,13 @@ def simulate_chair_shimmy(
     )
     n = model.n
     kick = _per_castor("kick", kick, n, "angle")
-    duration = float(check_array("duration", duration, "positive", "time"))
-    sample_rate = float(check_array("sample_rate", sample_rate, "positive", "frequency"))
+    duration = check_scalar("duration", duration, "positive", "time")
+    sample_rate = check_scalar("sample_rate", sample_rate, "positive", "frequency")
     if duration > 600 or duration * sample_rate > 1e5 or duration * sample_rate < 2:
         raise ParameterError(
             f"duration = {duration} s at sample_rate = {sample_rate} Hz: give 2 to 1e5 samples and at most 600 s"
         )
-    rtol = float(check_array("rtol", rtol, "positive"))
+    rtol = check_scalar("rtol", rtol, "positive")
     base = model.base[:, 0]
     start = base.copy()
     start[3 : 3 + n] += kick

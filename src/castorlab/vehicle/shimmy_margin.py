@@ -25,7 +25,7 @@ from .._results import ResultMixin
 from ..castor.shimmy_margin import margin_sentence, towed_shimmy_margin
 from ..castor.tire import Tire
 from ..errors import ParameterError
-from ..validation import check_array
+from ..validation import check_array, check_scalar
 from .caregiver import Caregiver
 from .maneuver import Maneuver
 from .model import Vehicle
@@ -158,13 +158,13 @@ def chair_shimmy_margin(
     ChairShimmyMargin
     """
     if speeds is None:
-        top = float(check_array("top_speed", top_speed, "positive", kind="speed"))
+        top = check_scalar("top_speed", top_speed, "positive", kind="speed")
         speeds = np.geomspace(min(0.05, top / 20), top, 48)
     else:
         speeds = np.sort(np.atleast_1d(check_array("speeds", speeds, "positive", kind="speed")))
         if speeds.ndim != 1 or not speeds.size:
             raise ParameterError(f"speeds: give a 1-D list of one or more speeds, got shape {np.shape(speeds)}")
-    tolerance = float(check_array("tolerance", tolerance, "positive"))
+    tolerance = check_scalar("tolerance", tolerance, "positive")
     if not 1e-9 <= tolerance <= 0.1:
         raise ParameterError(f"tolerance = {tolerance!r} is not allowed; give 1e-9 to 0.1")
     common = dict(swivel_inertia=swivel_inertia, handle=handle, caregiver=caregiver)

@@ -34,7 +34,7 @@ from .._results import ResultMixin
 from ..bounds import check_bounded
 from ..castor.design import Castor
 from ..errors import ParameterError, ParameterTypeError
-from ..validation import check_array, check_instance
+from ..validation import check_array, check_instance, check_scalar
 from .maneuver import Maneuver
 from .model import Handle, Vehicle
 from .steady import steady_state
@@ -149,7 +149,7 @@ class StartUp:
         elif isinstance(self.start, (bool, np.bool_)) or not isinstance(self.start, numbers.Real):
             raise ParameterTypeError(f"start: expected 'neutral', 'worst' or an angle in rad, got {self.start!r}")
         else:
-            object.__setattr__(self, "start", float(check_array("start", self.start)))
+            object.__setattr__(self, "start", check_scalar("start", self.start))
         if self.metric not in METRICS:
             raise ParameterError(f"metric = {self.metric!r} is not allowed; use one of {', '.join(METRICS)}")
         for name, check in (
