@@ -91,7 +91,17 @@ def theory_claims() -> list[str]:
     y_h = abs(chair.handle("side-bar").y)
     mount = chair.castors[0]
     estimate = float(steady.push_force) * y_h / (float(steady.normal_force[2]) * (mount.x - mount.castor.trail))
+    shifts = []
+    for name in ("proof-of-concept-3-wheel", "conventional-4-wheel"):
+        paper = castorlab.Vehicle.preset(name)
+        free = paper
+        for i in range(len(paper.castors)):
+            free = free.with_castor(i, rolling_law="free-axle")
+        a, b = float(castorlab.zero_moment_cant(paper).cant), float(castorlab.zero_moment_cant(free).cant)
+        shifts.append(f"{name} {a:.5f} to {b:.5f} rad ({100 * (b - a) / a:+.2f} %)")
     return [
+        "On the presets the free-axle law moves the designed cant (all castors, pushed at the side bar) "
+        f"little: {shifts[0]}, {shifts[1]}.",
         f"({castor.height_range().peak_to_peak * 1e3:.0f} mm peak to peak for the reference castor at cant 0.1 rad)",
         f"this estimate gives {estimate:.3f} rad; the full balance, which `zero_moment_cant` solves, gives "
         f"{cant:.4f} rad",
