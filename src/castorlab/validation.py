@@ -438,7 +438,7 @@ def check_scalar(name: str, value, check: str = "finite", kind: str | None = Non
     Returns
     -------
     float
-        The checked value.
+        The checked value, in the unit it was given (SI in castorlab's API).
 
     Raises
     ------
