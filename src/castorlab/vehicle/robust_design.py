@@ -332,7 +332,8 @@ def _presearched_nodes(
     if check.size == len(sample):
         return nodes
     check.sort()
-    part, part_where = _subset(moved, where, sample, check, indices)
+    part_sample = _rows(sample, check)
+    part, part_where = _sampled_vehicle(moved, part_sample, indices, where)
     solved, bad = {}, np.zeros(check.size, dtype=bool)
     for cant in nodes:
         solved[cant], mask = _free_moments(part, part_where, profile, indices, cant)
@@ -342,7 +343,7 @@ def _presearched_nodes(
     cant, _ = _robust_cant(
         part,
         part_where,
-        PopulationSample(**{k: v[check] for k, v in sample.as_dict().items()}),
+        part_sample,
         sample_seed,
         profile,
         indices,
@@ -485,10 +486,14 @@ def _check_single_vehicle(vehicle: Vehicle, indices) -> None:
         )
 
 
+def _rows(sample: PopulationSample, rows) -> PopulationSample:
+    """The samples ``rows`` of a population sample."""
+    return PopulationSample(**{name: value[rows] for name, value in sample.as_dict().items()})
+
+
 def _subset(vehicle: Vehicle, where: Handle, sample: PopulationSample, rows, indices):
     """The sampled vehicle and handle restricted to the samples ``rows``."""
-    part = PopulationSample(**{name: value[rows] for name, value in sample.as_dict().items()})
-    return _sampled_vehicle(vehicle, part, indices, where)
+    return _sampled_vehicle(vehicle, _rows(sample, rows), indices, where)
 
 
 def _lagrange(nodes, cant):
